@@ -1,0 +1,36 @@
+# molecube-evo: evolution of virtual modular robots (molecubes) in Bullet,
+# as a master-worker service. One library target per folder; executables in
+# build/bin/.
+cmake_minimum_required(VERSION 3.25)
+project(molecube_evo VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Reproducibility across a cluster: one binary's results must equal another
+# machine's, so no -march=native, and no fused multiply-adds in our own code
+# (they change trajectories; see docs/simulation.md).
+add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                    -ffp-contract=off)
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)     # libbullet-dev
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)  # libxxhash-dev
+find_package(Protobuf REQUIRED)                                # libprotobuf-dev, protobuf-compiler
+find_package(spdlog REQUIRED)                                  # libspdlog-dev
+find_package(CLI11 REQUIRED)                                   # libcli11-dev
+find_package(nlohmann_json 3 REQUIRED)                         # nlohmann-json3-dev
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)                    # libeigen3-dev
+
+enable_testing()
+
+add_subdirectory(proto)
+add_subdirectory(common)
+add_subdirectory(worker)
+add_subdirectory(tests)

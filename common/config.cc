@@ -1,0 +1,22 @@
+#include "common/config.h"
+
+#include <fmt/format.h>
+
+#include "common/proto_codec.h"
+#include "common/text_format.h"
+
+namespace molecube {
+
+SimConfig ParseSimConfig(const std::string& text, const std::string& source) {
+  v1::SimConfig proto;
+  ParseTextFormat(text, source, &proto);
+  SimConfig config = SimConfigFromProto(proto);
+  if (std::string error = SimConfigError(config); !error.empty()) {
+    throw InputError(fmt::format("{}: {}", source, error));
+  }
+  return config;
+}
+
+SimConfig LoadSimConfigFile(const std::string& path) { return ParseSimConfig(ReadFile(path), path); }
+
+}  // namespace molecube

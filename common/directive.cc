@@ -1,0 +1,57 @@
+#include "common/directive.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+namespace molecube {
+
+double TargetVelocity(const Directive& directive, const DirectiveSpec& spec, int step) {
+  double v = 0.0;
+  const double t = static_cast<double>(step);
+  for (const SineTerm& term : directive.terms) {
+    const double alpha = term.amplitude_steps * spec.amplitude_step;
+    const double omega = term.frequency_steps * spec.frequency_step;
+    const double phi = term.phase_steps * std::numbers::pi / spec.phase_divisions;
+    v += alpha * std::sin(omega * std::numbers::pi * t / spec.tau_steps + phi);
+  }
+  return v;
+}
+
+double MaxTargetVelocity(const DirectiveSpec& spec) {
+  return spec.terms_per_directive * spec.max_amplitude_steps * spec.amplitude_step;
+}
+
+std::string DirectiveRangeError(const Directive& directive, const DirectiveSpec& spec) {
+  for (size_t i = 0; i < directive.terms.size(); ++i) {
+    const SineTerm& term = directive.terms[i];
+    if (std::abs(term.amplitude_steps) > spec.max_amplitude_steps) {
+      return fmt::format("term {}: amplitude_steps {} outside [-{}, {}]", i,
+                         term.amplitude_steps, spec.max_amplitude_steps,
+                         spec.max_amplitude_steps);
+    }
+    if (std::abs(term.frequency_steps) > spec.max_frequency_steps) {
+      return fmt::format("term {}: frequency_steps {} outside [-{}, {}]", i,
+                         term.frequency_steps, spec.max_frequency_steps,
+                         spec.max_frequency_steps);
+    }
+    if (term.phase_steps < 0 || term.phase_steps >= spec.phase_divisions) {
+      return fmt::format("term {}: phase_steps {} outside [0, {})", i, term.phase_steps,
+                         spec.phase_divisions);
+    }
+  }
+  return "";
+}
+
+SineTerm ClampTerm(SineTerm term, const DirectiveSpec& spec) {
+  term.amplitude_steps =
+      std::clamp(term.amplitude_steps, -spec.max_amplitude_steps, spec.max_amplitude_steps);
+  term.frequency_steps =
+      std::clamp(term.frequency_steps, -spec.max_frequency_steps, spec.max_frequency_steps);
+  term.phase_steps = std::clamp(term.phase_steps, 0, spec.phase_divisions - 1);
+  return term;
+}
+
+}  // namespace molecube

@@ -1,0 +1,13 @@
+// Logging setup shared by every executable: spdlog to stderr, with the
+// level from --log-level or the MOLECUBE_LOG environment variable.
+#pragma once
+
+#include <string>
+
+namespace molecube {
+
+// level: trace, debug, info, warn, error, off. An unknown level throws
+// std::invalid_argument naming it.
+void SetUpLogging(const std::string& level);
+
+}  // namespace molecube

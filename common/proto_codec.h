@@ -1,0 +1,29 @@
+// Conversions between the model's value types and the generated protobuf
+// messages of molecube.v1. The only place of common/ that includes them.
+// Pure functions; thread-safe.
+#pragma once
+
+#include "common/evaluation.h"
+#include "common/genome.h"
+#include "common/sim_config.h"
+#include "common/validity.h"
+#include "molecube/v1/evaluation.pb.h"
+#include "molecube/v1/genome.pb.h"
+#include "molecube/v1/sim_config.pb.h"
+
+namespace molecube {
+
+v1::Genome GenomeToProto(const Genome& genome);
+// Decodes the body words (body_codec.h, DecodeBody) and attaches one
+// directive per module; a directive count that differs from the module
+// count fails with kDirectiveCountMismatch. Does not apply BodyLimits.
+Validity GenomeFromProto(const v1::Genome& proto, int gene_length, Genome* genome);
+
+v1::SimConfig SimConfigToProto(const SimConfig& config);
+// Unset fields take the schema's defaults.
+SimConfig SimConfigFromProto(const v1::SimConfig& proto);
+
+v1::EvaluationResult ResultToProto(const EvaluationResult& result);
+EvaluationResult ResultFromProto(const v1::EvaluationResult& proto);
+
+}  // namespace molecube

@@ -1,0 +1,29 @@
+// Random valid creatures: a body grown one module at a time on random free
+// faces, with random directives. The initial population and the
+// `molecube-sim --random` sizing tool use it. Pure given the Rng.
+#pragma once
+
+#include "common/directive.h"
+#include "common/genome.h"
+#include "common/rng.h"
+#include "common/validity.h"
+
+namespace molecube {
+
+struct RandomCreatureOptions {
+  BodyLimits limits;             // the count is drawn uniformly in [min, max]
+  DirectiveSpec directives;      // random terms within these ranges
+  double passive_fraction = 0.0;  // chance that a module (not the root) is passive
+};
+
+// A random directive with spec.terms_per_directive terms.
+Directive RandomDirective(const DirectiveSpec& spec, Rng& rng);
+
+// A creature of exactly `modules` modules; CheckGenome(result) is OK for
+// limits with min <= modules <= max. Precondition: 1 <= modules <= limits.max_modules.
+Genome RandomCreature(int modules, const RandomCreatureOptions& options, Rng& rng);
+
+// A creature whose module count is uniform in [limits.min_modules, limits.max_modules].
+Genome RandomCreature(const RandomCreatureOptions& options, Rng& rng);
+
+}  // namespace molecube

@@ -1,0 +1,63 @@
+#include "common/sim_config.h"
+
+#include <cmath>
+
+#include <fmt/format.h>
+
+namespace molecube {
+
+int SimConfig::RestSteps() const { return static_cast<int>(std::lround(rest_s / time_step_s)); }
+int SimConfig::MotionSteps() const {
+  return static_cast<int>(std::lround(motion_s / time_step_s));
+}
+
+namespace {
+
+// Range checks read as a table: field name, value, low, high (inclusive
+// unless noted), one line each.
+std::string OutOfRange(const char* name, double value, double low, double high) {
+  if (std::isfinite(value) && value >= low && value <= high) return "";
+  return fmt::format("{} = {} is outside [{}, {}]", name, value, low, high);
+}
+
+std::string Positive(const char* name, double value, double high) {
+  if (std::isfinite(value) && value > 0 && value <= high) return "";
+  return fmt::format("{} = {} is outside (0, {}]", name, value, high);
+}
+
+}  // namespace
+
+std::string SimConfigError(const SimConfig& c) {
+  const DirectiveSpec& d = c.directives;
+  for (std::string error : {
+           Positive("module_size_m", c.module_size_m, 10.0),
+           Positive("molecube_mass_kg", c.molecube_mass_kg, 1000.0),
+           Positive("passive_mass_kg", c.passive_mass_kg, 1000.0),
+           Positive("motor_max_torque_nm", c.motor_max_torque_nm, 1e6),
+           OutOfRange("friction", c.friction, 0.0, 2.0),
+           OutOfRange("restitution", c.restitution, 0.0, 1.0),
+           OutOfRange("gravity_m_s2", c.gravity_m_s2, 0.0, 1000.0),
+           Positive("time_step_s", c.time_step_s, 0.1),
+           OutOfRange("rest_s", c.rest_s, 0.0, 3600.0),
+           OutOfRange("motion_s", c.motion_s, 0.0, 3600.0),
+           OutOfRange("solver_iterations", c.solver_iterations, 1, 200),
+           OutOfRange("lateral_weight", c.lateral_weight, -100.0, 100.0),
+           OutOfRange("max_modules", c.max_modules, 1, 64),
+           OutOfRange("max_connections", c.max_connections, 1, 6),
+           Positive("max_speed_m_s", c.max_speed_m_s, 1e6),
+           Positive("max_height_modules", c.max_height_modules, 1e6),
+           Positive("sink_limit_modules", c.sink_limit_modules, 1e6),
+           OutOfRange("directives.terms_per_directive", d.terms_per_directive, 1, 8),
+           Positive("directives.amplitude_step", d.amplitude_step, 1e3),
+           OutOfRange("directives.max_amplitude_steps", d.max_amplitude_steps, 0, 1000),
+           Positive("directives.frequency_step", d.frequency_step, 1e3),
+           OutOfRange("directives.max_frequency_steps", d.max_frequency_steps, 0, 1000),
+           OutOfRange("directives.phase_divisions", d.phase_divisions, 1, 1 << 20),
+           Positive("directives.tau_steps", d.tau_steps, 1e9),
+       }) {
+    if (!error.empty()) return error;
+  }
+  return "";
+}
+
+}  // namespace molecube

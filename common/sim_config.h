@@ -1,0 +1,46 @@
+// How a creature is simulated and scored: the C++ mirror of
+// molecube.v1.SimConfig, whose comments give every field's unit and range.
+// The defaults here equal the schema's (a test guards it). A plain value.
+#pragma once
+
+#include "common/directive.h"
+#include "common/validity.h"
+
+namespace molecube {
+
+enum class Representation { kRigidGroups = 0, kMultiBody = 1 };
+
+struct SimConfig {
+  double module_size_m = 0.1;
+  double molecube_mass_kg = 0.4;
+  double passive_mass_kg = 0.4;
+  double motor_max_torque_nm = 3.0;
+  double friction = 0.8;
+  double restitution = 0.0;
+  double gravity_m_s2 = 9.81;
+  double time_step_s = 1.0 / 60.0;
+  double rest_s = 5.0;
+  double motion_s = 15.0;
+  int solver_iterations = 10;
+  double lateral_weight = 0.5;
+  bool self_collision = true;
+  Representation representation = Representation::kRigidGroups;
+  int max_modules = 30;
+  int max_connections = 4;
+  double max_speed_m_s = 50.0;
+  double max_height_modules = 100.0;
+  double sink_limit_modules = 0.5;
+  DirectiveSpec directives;
+
+  int RestSteps() const;
+  int MotionSteps() const;
+  // What the simulator accepts: 1..max_modules modules, max_connections.
+  BodyLimits Limits() const { return {1, max_modules, max_connections}; }
+  friend bool operator==(const SimConfig&, const SimConfig&) = default;
+};
+
+// "" when every field is within its documented range, else the first
+// field that is not, by name, with its value and the range.
+std::string SimConfigError(const SimConfig& config);
+
+}  // namespace molecube

@@ -1,0 +1,14 @@
+# Unit and property tests (ctest label "unit"), mirroring the sources;
+# benchmarks live in tests/bench and are not part of the default run.
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(molecube_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE molecube_sim GTest::gtest GTest::gtest_main)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  target_compile_definitions(${name} PRIVATE MOLECUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
+endfunction()
+
+add_subdirectory(bench)

@@ -1,0 +1,17 @@
+# worker: the Bullet simulator (a library shared with the viewer and
+# molecube-sim) and the worker executables.
+add_library(molecube_sim STATIC
+  sim/collision_filter.cc
+  sim/creature_layout.cc
+  sim/fitness.cc
+  sim/group_bodies.cc
+  sim/molecube_shape.cc
+  sim/multibody_world.cc
+  sim/rigid_group_world.cc
+  sim/simulator.cc
+  sim/world_settings.cc
+)
+target_link_libraries(molecube_sim PUBLIC molecube_common PkgConfig::BULLET Eigen3::Eigen)
+
+add_executable(molecube-sim sim_main.cc)
+target_link_libraries(molecube-sim PRIVATE molecube_sim CLI11::CLI11)

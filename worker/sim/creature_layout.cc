@@ -1,0 +1,120 @@
+#include "worker/sim/creature_layout.h"
+
+#include <algorithm>
+#include <cassert>
+#include <numeric>
+
+namespace molecube::sim {
+
+namespace {
+
+class UnionFind {
+ public:
+  explicit UnionFind(int n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
+  int Find(int x) {
+    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    return x;
+  }
+  void Join(int a, int b) { parent_[Find(a)] = Find(b); }
+
+ private:
+  std::vector<int> parent_;
+};
+
+PartKind KindOfHalf(Half half) { return half == Half::kPlus ? PartKind::kPlusHalf : PartKind::kMinusHalf; }
+
+// The part of `module` that a neighbour on `face` is welded to.
+int PartCarryingFace(const Genome& genome, const CreatureLayout& layout, int module, int face) {
+  const Module& m = genome.modules[module];
+  if (m.type == ModuleType::kPassive) return layout.parts_of_module[module][0];
+  const Half half = HalfCarryingFace(m.orientation, face);
+  return layout.parts_of_module[module][half == Half::kPlus ? 1 : 0];
+}
+
+}  // namespace
+
+CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double lift) {
+  const int n = static_cast<int>(genome.modules.size());
+  const double s = config.module_size_m;
+  const BodyTree tree = BuildTree(genome);
+  const std::vector<Cell> cells = ComputeCells(genome, tree);
+  int min_z = 0;
+  for (const Cell& c : cells) min_z = std::min(min_z, c.z);
+
+  CreatureLayout layout;
+  layout.parts_of_module.resize(n);
+  for (const Module& m : genome.modules) layout.orientation_of_module.push_back(m.orientation);
+  for (int i = 0; i < n; ++i) {
+    const Module& m = genome.modules[i];
+    const Eigen::Vector3d centre(cells[i].x * s, cells[i].y * s, (cells[i].z - min_z) * s + s / 2 + lift);
+    auto add_part = [&](PartKind kind, MassProperties mass) {
+      mass.centroid += centre;
+      layout.parts_of_module[i].push_back(static_cast<int>(layout.parts.size()));
+      layout.parts.push_back({i, kind, 0, centre, mass});
+    };
+    if (m.type == ModuleType::kPassive) {
+      add_part(PartKind::kPassiveCube, CubeMassProperties(s, config.passive_mass_kg));
+    } else {
+      for (Half half : {Half::kMinus, Half::kPlus}) {
+        add_part(KindOfHalf(half),
+                 HalfMassProperties(m.orientation, half, s, config.molecube_mass_kg / 2));
+      }
+    }
+  }
+
+  // Weld each child to the half of its parent that carries the face, by the
+  // child's half that carries the opposite face.
+  UnionFind welds(static_cast<int>(layout.parts.size()));
+  for (int c = 1; c < n; ++c) {
+    const int face = tree.parent_face[c];
+    welds.Join(PartCarryingFace(genome, layout, tree.parent[c], face),
+               PartCarryingFace(genome, layout, c, OppositeFace(face)));
+  }
+  // Number the groups by first appearance, so part 0 is in group 0.
+  std::vector<int> group_of_root(layout.parts.size(), -1);
+  for (Part& part : layout.parts) {
+    const int root = welds.Find(static_cast<int>(&part - layout.parts.data()));
+    if (group_of_root[root] < 0) group_of_root[root] = layout.group_count++;
+    part.group = group_of_root[root];
+  }
+
+  for (int i = 0; i < n; ++i) {
+    if (genome.modules[i].type != ModuleType::kMolecube) continue;
+    const Part& minus = layout.parts[layout.parts_of_module[i][0]];
+    const Part& plus = layout.parts[layout.parts_of_module[i][1]];
+    assert(minus.group != plus.group && "a molecube's halves weld together only through a loop");
+    layout.joints.push_back(
+        {i, plus.group, minus.group, minus.module_centre, UnitAxis(genome.modules[i].orientation)});
+  }
+
+  // The group tree, breadth-first from group 0.
+  layout.group_parent.assign(layout.group_count, -1);
+  layout.group_parent_joint.assign(layout.group_count, -1);
+  std::vector<bool> seen(layout.group_count, false);
+  layout.group_order = {0};
+  seen[0] = true;
+  for (size_t k = 0; k < layout.group_order.size(); ++k) {
+    const int g = layout.group_order[k];
+    for (int j = 0; j < static_cast<int>(layout.joints.size()); ++j) {
+      const Joint& joint = layout.joints[j];
+      int other = -1;
+      if (joint.plus_group == g) other = joint.minus_group;
+      if (joint.minus_group == g) other = joint.plus_group;
+      if (other < 0 || seen[other]) continue;
+      seen[other] = true;
+      layout.group_parent[other] = g;
+      layout.group_parent_joint[other] = j;
+      layout.group_order.push_back(other);
+    }
+  }
+  assert(static_cast<int>(layout.group_order.size()) == layout.group_count);
+
+  layout.joined.assign(n, std::vector<bool>(n, false));
+  for (int i = 0; i < n; ++i) {
+    layout.joined[i][i] = true;
+    if (tree.parent[i] >= 0) layout.joined[i][tree.parent[i]] = layout.joined[tree.parent[i]][i] = true;
+  }
+  return layout;
+}
+
+}  // namespace molecube::sim

@@ -1,0 +1,57 @@
+// The mechanical structure of a creature, independent of the physics
+// engine: its parts (molecube halves and passive cubes), the rigid groups
+// they weld into, and the revolute joints between the groups. A creature of
+// m molecubes has m + 1 groups joined by m joints, a tree. Immutable.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/genome.h"
+#include "common/lattice.h"
+#include "common/sim_config.h"
+#include "worker/sim/molecube_shape.h"
+
+namespace molecube::sim {
+
+enum class PartKind { kMinusHalf, kPlusHalf, kPassiveCube };
+
+struct Part {
+  int module = 0;
+  PartKind kind = PartKind::kPassiveCube;
+  int group = 0;
+  Eigen::Vector3d module_centre;  // world position at assembly (m)
+  MassProperties mass;            // centroid and inertia in world axes at assembly
+};
+
+struct Joint {
+  int module = 0;       // the molecube
+  int plus_group = 0;   // the group that holds its "+" half
+  int minus_group = 0;  // the group that holds its "-" half
+  Eigen::Vector3d anchor;  // module centre, world, at assembly
+  Eigen::Vector3d axis;    // unit, world, from the "-" half towards the "+" half
+};
+
+struct CreatureLayout {
+  std::vector<Part> parts;
+  std::vector<std::vector<int>> parts_of_module;  // 1 (passive) or 2 (minus, plus)
+  std::vector<int> orientation_of_module;         // the genome's, 0 for passive modules
+  int group_count = 0;
+  std::vector<Joint> joints;  // one per molecube, in module order
+  // The tree of groups rooted at group 0 (which holds part 0): each group's
+  // parent group and the joint that links them (-1 for the root), in an
+  // order where a parent comes before its children.
+  std::vector<int> group_parent;
+  std::vector<int> group_parent_joint;
+  std::vector<int> group_order;
+  // Pairs of modules that never collide with each other: the two halves of
+  // one module, and a module and its parent (DESIGN.md: directly joined).
+  std::vector<std::vector<bool>> joined;
+};
+
+// Places the creature so that its lowest face is `lift` above z = 0,
+// centred on the origin in x and y. Precondition: CheckGenome is OK.
+CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double lift);
+
+}  // namespace molecube::sim

@@ -1,0 +1,18 @@
+// The fitness of the locomotion task (paper eq. 2, as DESIGN.md reads it):
+// forward progress along +y minus the weighted sideways deviation, of the
+// centre of mass, in module units. One file per task's fitness: a new task
+// adds its own beside this one.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "common/sim_config.h"
+
+namespace molecube::sim {
+
+// start: centre of mass at the end of the rest phase; end: at the end of
+// the motion phase (world, m).
+double LocomotionFitness(const Eigen::Vector3d& start, const Eigen::Vector3d& end,
+                         const SimConfig& config);
+
+}  // namespace molecube::sim

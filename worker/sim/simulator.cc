@@ -1,0 +1,133 @@
+#include "worker/sim/simulator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "common/directive.h"
+#include "common/validity.h"
+#include "worker/sim/fitness.h"
+
+namespace molecube::sim {
+
+namespace {
+
+// The creature starts this far above the ground (fraction of the module
+// size): just clear of it, so it does not start in contact.
+constexpr double kLiftFraction = 0.01;
+
+// While resting, the motors hold angle 0 with a proportional velocity
+// command: v = -gain * angle (1/s).
+constexpr double kHoldGain = 10.0;
+
+// "" while every group is sane; else why not.
+std::string Instability(const CreatureLayout& layout, const CreatureWorld& world,
+                        const SimConfig& config) {
+  const double max_height = config.max_height_modules * config.module_size_m;
+  const double min_height = -config.sink_limit_modules * config.module_size_m;
+  for (int g = 0; g < layout.group_count; ++g) {
+    const GroupState s = world.Group(g);
+    if (!s.com.allFinite() || !s.linear_velocity.allFinite()) {
+      return fmt::format("group {}: position or velocity is not finite", g);
+    }
+    if (s.linear_velocity.norm() > config.max_speed_m_s) {
+      return fmt::format("group {}: speed {:.1f} m/s above {} m/s", g, s.linear_velocity.norm(),
+                         config.max_speed_m_s);
+    }
+    if (s.com.z() > max_height) {
+      return fmt::format("group {}: {:.2f} m above the ground, above the bound of {} modules", g,
+                         s.com.z(), config.max_height_modules);
+    }
+    if (s.com.z() < min_height) {
+      return fmt::format("group {}: sank {:.3f} m below the ground", g, -s.com.z());
+    }
+  }
+  return "";
+}
+
+}  // namespace
+
+Eigen::Vector3d CentreOfMass(const CreatureLayout& layout, const CreatureWorld& world) {
+  std::vector<double> mass(layout.group_count, 0.0);
+  for (const Part& part : layout.parts) mass[part.group] += part.mass.mass;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  for (int g = 0; g < layout.group_count; ++g) {
+    sum += mass[g] * world.Group(g).com;
+    total += mass[g];
+  }
+  return sum / total;
+}
+
+PreparedCreature Prepare(const Genome& genome, const SimConfig& config) {
+  PreparedCreature creature;
+  creature.layout = BuildLayout(genome, config, kLiftFraction * config.module_size_m);
+  creature.world = config.representation == Representation::kMultiBody
+                       ? BuildMultiBodyWorld(creature.layout, config)
+                       : BuildRigidGroupWorld(creature.layout, config);
+  return creature;
+}
+
+EvaluationResult Evaluate(const Genome& genome, const SimConfig& config,
+                          const StepObserver& observer) {
+  const auto started = std::chrono::steady_clock::now();
+  EvaluationResult result;
+  auto finish = [&](EvaluationResult r) {
+    r.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
+                    .count();
+    return r;
+  };
+  if (const Validity validity = CheckGenome(genome, config.Limits(), config.directives);
+      !validity.ok()) {
+    result.status = EvalStatus::kInvalid;
+    result.reason = validity.Message();
+    return finish(result);
+  }
+  if (const std::string error = SimConfigError(config); !error.empty()) {
+    result.status = EvalStatus::kInvalid;
+    result.reason = "sim config: " + error;
+    return finish(result);
+  }
+
+  PreparedCreature creature = Prepare(genome, config);
+  CreatureWorld& world = *creature.world;
+  const std::vector<Joint>& joints = creature.layout.joints;
+  const int rest_steps = config.RestSteps();
+  const int total_steps = rest_steps + config.MotionSteps();
+  const double max_velocity = std::max(1.0, MaxTargetVelocity(config.directives));
+  Eigen::Vector3d start = CentreOfMass(creature.layout, world);
+
+  for (int step = 0; step < total_steps; ++step) {
+    if (step == rest_steps) start = CentreOfMass(creature.layout, world);
+    for (size_t j = 0; j < joints.size(); ++j) {
+      double target;
+      if (step < rest_steps) {
+        target = std::clamp(-kHoldGain * world.JointAngle(static_cast<int>(j)), -max_velocity,
+                            max_velocity);
+      } else {
+        target = TargetVelocity(genome.modules[joints[j].module].directive, config.directives,
+                                step - rest_steps);
+      }
+      world.SetMotorTarget(static_cast<int>(j), target);
+    }
+    world.Step();
+    result.steps = static_cast<uint32_t>(step + 1);
+    if (std::string why = Instability(creature.layout, world, config); !why.empty()) {
+      result.status = EvalStatus::kUnstable;
+      result.reason = fmt::format("step {}: {}", step, why);
+      return finish(result);
+    }
+    if (observer) observer(step, world);
+  }
+  if (rest_steps == total_steps) start = CentreOfMass(creature.layout, world);
+  const Eigen::Vector3d end = CentreOfMass(creature.layout, world);
+  result.status = EvalStatus::kOk;
+  result.fitness = LocomotionFitness(start, end, config);
+  result.dx_modules = (end.x() - start.x()) / config.module_size_m;
+  result.dy_modules = (end.y() - start.y()) / config.module_size_m;
+  return finish(result);
+}
+
+}  // namespace molecube::sim

@@ -1,0 +1,36 @@
+#include "worker/sim/world_settings.h"
+
+#include "worker/sim/bullet_eigen.h"
+
+namespace molecube::sim {
+
+void ConfigureWorld(const SimConfig& config, btDefaultCollisionConfiguration* collision,
+                    btDynamicsWorld* world) {
+  (void)collision;
+  world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity_m_s2)));
+  btContactSolverInfo& solver = world->getSolverInfo();
+  solver.m_numIterations = config.solver_iterations;
+}
+
+std::unique_ptr<btRigidBody> MakeGround(const SimConfig& config, btStaticPlaneShape* shape) {
+  btRigidBody::btRigidBodyConstructionInfo info(0, nullptr, shape);
+  info.m_friction = static_cast<btScalar>(config.friction);
+  info.m_restitution = static_cast<btScalar>(config.restitution);
+  return std::make_unique<btRigidBody>(info);
+}
+
+Eigen::Isometry3d JointFrame(const Joint& joint) {
+  const Eigen::Vector3d z = joint.axis.normalized();
+  // Any x perpendicular to z; the hinge only uses z and the zero angle.
+  const Eigen::Vector3d helper =
+      std::abs(z.x()) < 0.9 ? Eigen::Vector3d::UnitX() : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d x = (helper - helper.dot(z) * z).normalized();
+  Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();
+  frame.linear().col(0) = x;
+  frame.linear().col(1) = z.cross(x);
+  frame.linear().col(2) = z;
+  frame.translation() = joint.anchor;
+  return frame;
+}
+
+}  // namespace molecube::sim
