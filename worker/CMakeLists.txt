@@ -1,13 +1,13 @@
 # worker: the Bullet simulator (a library shared with the viewer and
 # molecube-sim) and the worker executables.
 add_library(molecube_sim STATIC
-  sim/collision_filter.cc
   sim/creature_layout.cc
   sim/fitness.cc
   sim/group_bodies.cc
   sim/molecube_shape.cc
   sim/multibody_world.cc
   sim/rigid_group_world.cc
+  sim/self_collision.cc
   sim/simulator.cc
   sim/world_settings.cc
 )

@@ -1,5 +1,6 @@
 #include "worker/sim/group_bodies.h"
 
+#include <algorithm>
 #include <cassert>
 
 #include <Eigen/Eigenvalues>
@@ -37,11 +38,12 @@ Eigen::Matrix3d RightHanded(Eigen::Matrix3d axes) {
 
 }  // namespace
 
-std::vector<GroupBody> BuildGroupBodies(const CreatureLayout& layout, const SimConfig& config,
-                                        const CollisionFilter& filter) {
+CreatureBodies BuildCreatureBodies(const CreatureLayout& layout, const SimConfig& config) {
   const double size = config.module_size_m;
   const double margin = kCollisionMarginFraction * size;
-  std::vector<GroupBody> groups(layout.group_count);
+  CreatureBodies bodies;
+  std::vector<GroupBody>& groups = bodies.groups;
+  groups.resize(layout.group_count);
 
   // Mass, centre of mass, then the inertia about it (parallel axis theorem).
   std::vector<Eigen::Vector3d> com(layout.group_count, Eigen::Vector3d::Zero());
@@ -75,13 +77,16 @@ std::vector<GroupBody> BuildGroupBodies(const CreatureLayout& layout, const SimC
     for (const Eigen::Vector3d& v : hull) shape->addPoint(ToBullet(v), /*recalculateLocalAabb=*/false);
     shape->recalcLocalAabb();
     shape->setMargin(static_cast<btScalar>(margin));
-    filter.Tag(shape.get(), part.module);
     Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();
     placement.translation() = part.module_centre;
-    group.shape->addChildShape(ToBullet(group.frame.inverse() * placement), shape.get());
+    const btTransform child = ToBullet(group.frame.inverse() * placement);
+    group.shape->addChildShape(child, shape.get());
+    double radius = 0.0;
+    for (const Eigen::Vector3d& v : hull) radius = std::max(radius, v.norm());
+    bodies.parts.push_back({shape.get(), child, radius + margin});
     group.children.push_back(std::move(shape));
   }
-  return groups;
+  return bodies;
 }
 
 }  // namespace molecube::sim

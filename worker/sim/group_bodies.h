@@ -12,7 +12,6 @@
 #include <Eigen/Geometry>
 
 #include "common/sim_config.h"
-#include "worker/sim/collision_filter.h"
 #include "worker/sim/creature_layout.h"
 
 namespace molecube::sim {
@@ -30,8 +29,19 @@ struct GroupBody {
   std::vector<std::unique_ptr<btCollisionShape>> children;
 };
 
-std::vector<GroupBody> BuildGroupBodies(const CreatureLayout& layout, const SimConfig& config,
-                                        const CollisionFilter& filter);
+// One part's collision hull, where it sits in its group, and its reach.
+struct PartShape {
+  const btConvexHullShape* shape = nullptr;  // owned by its GroupBody
+  btTransform child;                          // part frame (module centre) in the group frame
+  double radius = 0.0;                        // bounding sphere about the module centre, margin included
+};
+
+struct CreatureBodies {
+  std::vector<GroupBody> groups;  // as layout groups
+  std::vector<PartShape> parts;   // as layout.parts
+};
+
+CreatureBodies BuildCreatureBodies(const CreatureLayout& layout, const SimConfig& config);
 
 // The collision hull of one part in module-local coordinates, before the
 // margin: the part's vertices with every face moved inwards by `margin`.

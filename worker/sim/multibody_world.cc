@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "worker/sim/bullet_eigen.h"
-#include "worker/sim/collision_filter.h"
 #include "worker/sim/creature_world.h"
 #include "worker/sim/group_bodies.h"
+#include "worker/sim/self_collision.h"
 #include "worker/sim/world_settings.h"
 
 namespace molecube::sim {
@@ -32,14 +32,13 @@ class MultiBodyWorld final : public CreatureWorld {
  public:
   MultiBodyWorld(const CreatureLayout& layout, const SimConfig& config)
       : config_(config),
-        filter_(layout.joined, config.self_collision),
         dispatcher_(&collision_config_),
         world_(&dispatcher_, &broadphase_, &solver_, &collision_config_) {
-    InstallCollisionCallbacks();
     ConfigureWorld(config, &collision_config_, &world_);
     ground_ = MakeGround(config, &ground_shape_);
-    world_.addRigidBody(ground_.get());
-    groups_ = BuildGroupBodies(layout, config, filter_);
+    world_.addRigidBody(ground_.get(), kGroundFilter, kAllFilters);
+    CreatureBodies bodies = BuildCreatureBodies(layout, config);
+    groups_ = std::move(bodies.groups);
 
     // Links follow the breadth-first group order, so a parent link always
     // has a smaller index than its children (btMultiBody requires it).
@@ -53,7 +52,6 @@ class MultiBodyWorld final : public CreatureWorld {
     body_->setBasePos(ToBullet(Eigen::Vector3d(base.frame.translation())));
     body_->setWorldToBaseRot(ToQuaternion(base.frame.linear().transpose()));
     joint_link_.assign(layout.joints.size(), -1);
-    joint_sign_.assign(layout.joints.size(), 1.0);
     for (int k = 1; k < layout.group_count; ++k) {
       const int g = layout.group_order[k];
       const int parent = layout.group_parent[g];
@@ -89,8 +87,7 @@ class MultiBodyWorld final : public CreatureWorld {
       collider->setWorldTransform(ToBullet(groups_[g].frame));
       collider->setFriction(static_cast<btScalar>(config.friction));
       collider->setRestitution(static_cast<btScalar>(config.restitution));
-      world_.addCollisionObject(collider.get(), btBroadphaseProxy::DefaultFilter,
-                                btBroadphaseProxy::AllFilter);
+      world_.addCollisionObject(collider.get(), kCreatureFilter, kGroundFilter);
       if (g == 0) {
         body_->setBaseCollider(collider.get());
       } else {
@@ -105,11 +102,21 @@ class MultiBodyWorld final : public CreatureWorld {
       world_.addMultiBodyConstraint(motor.get());
       motors_.push_back(std::move(motor));
     }
+    if (config.self_collision) {
+      std::vector<CollisionPart> parts;
+      for (size_t p = 0; p < layout.parts.size(); ++p) {
+        const PartShape& shape = bodies.parts[p];
+        parts.push_back({colliders_[layout.parts[p].group].get(), shape.shape, shape.child, shape.radius});
+      }
+      self_collision_ = std::make_unique<SelfCollision>(layout, std::move(parts), &dispatcher_,
+                                                        ContactThreshold(config));
+    }
     UpdateGroupStates();
     previous_com_ = com_;
   }
 
   ~MultiBodyWorld() override {
+    self_collision_.reset();
     for (auto& motor : motors_) world_.removeMultiBodyConstraint(motor.get());
     for (auto& collider : colliders_) world_.removeCollisionObject(collider.get());
     world_.removeMultiBody(body_.get());
@@ -124,6 +131,7 @@ class MultiBodyWorld final : public CreatureWorld {
 
   void Step() override {
     previous_com_ = com_;
+    if (self_collision_) self_collision_->Update();
     world_.stepSimulation(static_cast<btScalar>(config_.time_step_s), 0,
                           static_cast<btScalar>(config_.time_step_s));
     UpdateGroupStates();
@@ -145,7 +153,6 @@ class MultiBodyWorld final : public CreatureWorld {
   }
 
   SimConfig config_;
-  CollisionFilter filter_;
   btDefaultCollisionConfiguration collision_config_;
   btCollisionDispatcher dispatcher_;
   btDbvtBroadphase broadphase_;
@@ -159,6 +166,7 @@ class MultiBodyWorld final : public CreatureWorld {
   std::vector<std::unique_ptr<btMultiBodyJointMotor>> motors_;
   std::vector<int> link_of_group_;
   std::vector<int> joint_link_;
+  std::unique_ptr<SelfCollision> self_collision_;
   std::vector<double> joint_sign_;
   std::vector<Eigen::Vector3d> com_, previous_com_;
   std::vector<Eigen::Isometry3d> pose_;

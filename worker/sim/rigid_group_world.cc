@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "worker/sim/bullet_eigen.h"
-#include "worker/sim/collision_filter.h"
 #include "worker/sim/creature_world.h"
 #include "worker/sim/group_bodies.h"
+#include "worker/sim/self_collision.h"
 #include "worker/sim/world_settings.h"
 
 namespace molecube::sim {
@@ -20,16 +20,15 @@ class RigidGroupWorld final : public CreatureWorld {
  public:
   RigidGroupWorld(const CreatureLayout& layout, const SimConfig& config)
       : config_(config),
-        filter_(layout.joined, config.self_collision),
         dispatcher_(&collision_config_),
         world_(&dispatcher_, &broadphase_, &solver_, &collision_config_) {
-    InstallCollisionCallbacks();
     ConfigureWorld(config, &collision_config_, &world_);
     ground_ = MakeGround(config, &ground_shape_);
-    world_.addRigidBody(ground_.get());
+    world_.addRigidBody(ground_.get(), kGroundFilter, kAllFilters);
 
-    groups_ = BuildGroupBodies(layout, config, filter_);
-    for (GroupBody& group : groups_) {
+    bodies_info_ = BuildCreatureBodies(layout, config);
+    const std::vector<GroupBody>& groups = bodies_info_.groups;
+    for (const GroupBody& group : groups) {
       btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(group.mass), nullptr,
                                                     group.shape.get(),
                                                     ToBullet(Eigen::Vector3d(group.principal_inertia)));
@@ -39,8 +38,19 @@ class RigidGroupWorld final : public CreatureWorld {
       auto body = std::make_unique<btRigidBody>(info);
       // A motor target change does not wake a sleeping body: never sleep.
       body->setActivationState(DISABLE_DEACTIVATION);
-      world_.addRigidBody(body.get());
+      // Bullet pairs creature bodies only with the ground; SelfCollision
+      // handles the pairs among them.
+      world_.addRigidBody(body.get(), kCreatureFilter, kGroundFilter);
       bodies_.push_back(std::move(body));
+    }
+    if (config.self_collision) {
+      std::vector<CollisionPart> parts;
+      for (size_t p = 0; p < layout.parts.size(); ++p) {
+        const PartShape& shape = bodies_info_.parts[p];
+        parts.push_back({bodies_[layout.parts[p].group].get(), shape.shape, shape.child, shape.radius});
+      }
+      self_collision_ = std::make_unique<SelfCollision>(layout, std::move(parts), &dispatcher_,
+                                                        ContactThreshold(config));
     }
     const btScalar max_impulse =
         static_cast<btScalar>(config.motor_max_torque_nm * config.time_step_s);
@@ -49,8 +59,8 @@ class RigidGroupWorld final : public CreatureWorld {
       btRigidBody& plus = *bodies_[joint.plus_group];
       btRigidBody& minus = *bodies_[joint.minus_group];
       auto hinge = std::make_unique<btHingeConstraint>(
-          plus, minus, ToBullet(groups_[joint.plus_group].frame.inverse() * frame),
-          ToBullet(groups_[joint.minus_group].frame.inverse() * frame),
+          plus, minus, ToBullet(groups[joint.plus_group].frame.inverse() * frame),
+          ToBullet(groups[joint.minus_group].frame.inverse() * frame),
           /*useReferenceFrameA=*/false);
       hinge->enableAngularMotor(true, 0, max_impulse);
       // Collisions between the two groups stay on: the filter drops only
@@ -61,6 +71,7 @@ class RigidGroupWorld final : public CreatureWorld {
   }
 
   ~RigidGroupWorld() override {
+    self_collision_.reset();
     for (auto& hinge : hinges_) world_.removeConstraint(hinge.get());
     for (auto& body : bodies_) world_.removeRigidBody(body.get());
     world_.removeRigidBody(ground_.get());
@@ -75,6 +86,7 @@ class RigidGroupWorld final : public CreatureWorld {
   double JointAngle(int joint) const override { return -hinges_[joint]->getHingeAngle(); }
 
   void Step() override {
+    if (self_collision_) self_collision_->Update();
     world_.stepSimulation(static_cast<btScalar>(config_.time_step_s), 0,
                           static_cast<btScalar>(config_.time_step_s));
   }
@@ -83,12 +95,11 @@ class RigidGroupWorld final : public CreatureWorld {
     const btRigidBody& body = *bodies_[group];
     const Eigen::Isometry3d pose = ToEigen(body.getCenterOfMassTransform());
     return {ToEigen(body.getCenterOfMassPosition()), ToEigen(body.getLinearVelocity()),
-            pose * groups_[group].frame.inverse()};
+            pose * bodies_info_.groups[group].frame.inverse()};
   }
 
  private:
   SimConfig config_;
-  CollisionFilter filter_;
   btDefaultCollisionConfiguration collision_config_;
   btCollisionDispatcher dispatcher_;
   btDbvtBroadphase broadphase_;
@@ -96,9 +107,10 @@ class RigidGroupWorld final : public CreatureWorld {
   btDiscreteDynamicsWorld world_;
   btStaticPlaneShape ground_shape_{btVector3(0, 0, 1), 0};
   std::unique_ptr<btRigidBody> ground_;
-  std::vector<GroupBody> groups_;
+  CreatureBodies bodies_info_;
   std::vector<std::unique_ptr<btRigidBody>> bodies_;
   std::vector<std::unique_ptr<btHingeConstraint>> hinges_;
+  std::unique_ptr<SelfCollision> self_collision_;
 };
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 namespace molecube::sim {
 
+double ContactThreshold(const SimConfig& config) { return 0.02 * config.module_size_m; }
+
 void ConfigureWorld(const SimConfig& config, btDefaultCollisionConfiguration* collision,
                     btDynamicsWorld* world) {
   (void)collision;

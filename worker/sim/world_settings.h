@@ -13,6 +13,15 @@
 
 namespace molecube::sim {
 
+// Broadphase filter groups: Bullet itself pairs creature bodies only with
+// the ground (self_collision.h handles creature-creature pairs).
+inline constexpr int kGroundFilter = 1;
+inline constexpr int kCreatureFilter = 2;
+inline constexpr int kAllFilters = -1;
+
+// Contact points are kept while the surfaces are closer than this (m).
+double ContactThreshold(const SimConfig& config);
+
 void ConfigureWorld(const SimConfig& config, btDefaultCollisionConfiguration* collision,
                     btDynamicsWorld* world);
 
