@@ -12,3 +12,17 @@ function(molecube_test name)
 endfunction()
 
 add_subdirectory(bench)
+
+molecube_test(common_tests
+  common/body_codec_test.cc
+  common/config_test.cc
+  common/genome_file_test.cc
+  common/lattice_test.cc
+  common/random_creature_test.cc
+  common/rng_test.cc
+  common/validity_test.cc
+)
+molecube_test(worker_tests
+  worker/molecube_shape_test.cc
+  worker/simulator_test.cc
+)

@@ -2,9 +2,10 @@
 
 #include <algorithm>
 #include <cassert>
+#include <cmath>
 
 #include <Eigen/Eigenvalues>
-#include <LinearMath/btGeometryUtil.h>
+#include <Eigen/LU>
 
 #include "worker/sim/bullet_eigen.h"
 
@@ -16,16 +17,54 @@ std::vector<Eigen::Vector3d> ShrunkPartVertices(PartKind kind, int orientation, 
       kind == PartKind::kPassiveCube
           ? CubeVertices(size)
           : HalfVertices(orientation, kind == PartKind::kPlusHalf ? Half::kPlus : Half::kMinus, size);
-  btAlignedObjectArray<btVector3> points;
-  for (const Eigen::Vector3d& v : vertices) points.push_back(ToBullet(v));
-  btAlignedObjectArray<btVector3> planes;
-  btGeometryUtil::getPlaneEquationsFromVertices(points, planes);
-  for (int p = 0; p < planes.size(); ++p) planes[p][3] += static_cast<btScalar>(margin);
-  btAlignedObjectArray<btVector3> shrunk;
-  btGeometryUtil::getVerticesFromPlaneEquations(planes, shrunk);
-  std::vector<Eigen::Vector3d> out;
-  for (int i = 0; i < shrunk.size(); ++i) out.push_back(ToEigen(shrunk[i]));
-  return out;
+  // Bullet's btGeometryUtil does this with an absolute tolerance of 1 cm,
+  // far too coarse for 10 cm modules, so it is done here in double with a
+  // tolerance relative to the size. The face planes n.x <= c: every plane
+  // through three vertices with all vertices on one side.
+  const double eps = 1e-9 * size;
+  std::vector<std::pair<Eigen::Vector3d, double>> planes;
+  const size_t n = vertices.size();
+  for (size_t i = 0; i < n; ++i)
+    for (size_t j = i + 1; j < n; ++j)
+      for (size_t k = j + 1; k < n; ++k) {
+        Eigen::Vector3d normal = (vertices[j] - vertices[i]).cross(vertices[k] - vertices[i]);
+        if (normal.norm() < eps) continue;
+        normal.normalize();
+        double offset = normal.dot(vertices[i]);
+        bool below = true, above = true;
+        for (const Eigen::Vector3d& v : vertices) {
+          below = below && normal.dot(v) <= offset + eps;
+          above = above && normal.dot(v) >= offset - eps;
+        }
+        if (!below && !above) continue;
+        if (!below) {
+          normal = -normal;
+          offset = -offset;
+        }
+        bool known = false;
+        for (const auto& [nn, c] : planes) known = known || ((nn - normal).norm() < 1e-9 && std::abs(c - offset) < eps);
+        if (!known) planes.emplace_back(normal, offset);
+      }
+  // Move every face inwards by the margin, and intersect the planes again.
+  for (auto& plane : planes) plane.second -= margin;
+  std::vector<Eigen::Vector3d> shrunk;
+  for (size_t a = 0; a < planes.size(); ++a)
+    for (size_t b = a + 1; b < planes.size(); ++b)
+      for (size_t c = b + 1; c < planes.size(); ++c) {
+        Eigen::Matrix3d m;
+        m.row(0) = planes[a].first;
+        m.row(1) = planes[b].first;
+        m.row(2) = planes[c].first;
+        if (std::abs(m.determinant()) < 1e-9) continue;
+        const Eigen::Vector3d p =
+            m.inverse() * Eigen::Vector3d(planes[a].second, planes[b].second, planes[c].second);
+        bool inside = true;
+        for (const auto& [nn, offset] : planes) inside = inside && nn.dot(p) <= offset + eps;
+        bool known = false;
+        for (const Eigen::Vector3d& q : shrunk) known = known || (q - p).norm() < eps;
+        if (inside && !known) shrunk.push_back(p);
+      }
+  return shrunk;
 }
 
 namespace {

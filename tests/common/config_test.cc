@@ -1,0 +1,69 @@
+// Simulation config files: the schema's defaults are the struct's, and a
+// bad file names the file, the line and the field.
+#include "common/config.h"
+
+#include <gtest/gtest.h>
+
+#include "common/proto_codec.h"
+#include "common/text_format.h"
+
+namespace molecube {
+namespace {
+
+std::string ErrorOf(const std::string& text) {
+  try {
+    ParseSimConfig(text, "cfg.pbtxt");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SimConfig, SchemaDefaultsEqualStructDefaults) {
+  EXPECT_EQ(SimConfigFromProto(v1::SimConfig{}), SimConfig{});
+  EXPECT_EQ(ParseSimConfig("", "empty"), SimConfig{});
+  EXPECT_EQ(SimConfigFromProto(SimConfigToProto(SimConfig{})), SimConfig{});
+}
+
+TEST(SimConfig, PapersPhases) {
+  const SimConfig c;
+  EXPECT_EQ(c.RestSteps(), 300);
+  EXPECT_EQ(c.MotionSteps(), 900);
+  EXPECT_DOUBLE_EQ(MaxTargetVelocity(c.directives), 8.0);
+}
+
+TEST(SimConfig, FieldsAreRead) {
+  const SimConfig c = ParseSimConfig("friction: 0.5\ndirectives { terms_per_directive: 1 }\n", "x");
+  EXPECT_EQ(c.friction, 0.5);
+  EXPECT_EQ(c.directives.terms_per_directive, 1);
+}
+
+TEST(SimConfig, SyntaxErrorNamesLineAndColumn) {
+  const std::string e = ErrorOf("friction: 0.5\nrest_s 5\n");
+  EXPECT_NE(e.find("cfg.pbtxt:2:"), std::string::npos) << e;
+}
+
+TEST(SimConfig, UnknownFieldIsNamed) {
+  const std::string e = ErrorOf("frction: 0.5\n");
+  EXPECT_NE(e.find("cfg.pbtxt:1:"), std::string::npos) << e;
+  EXPECT_NE(e.find("frction"), std::string::npos) << e;
+}
+
+TEST(SimConfig, OutOfRangeValueIsNamed) {
+  const std::string e = ErrorOf("friction: 5\n");
+  EXPECT_NE(e.find("friction = 5"), std::string::npos) << e;
+  EXPECT_NE(ErrorOf("time_step_s: 0").find("time_step_s"), std::string::npos);
+  EXPECT_NE(ErrorOf("directives { phase_divisions: 0 }").find("phase_divisions"), std::string::npos);
+}
+
+TEST(SimConfig, MissingFileIsNamed) {
+  try {
+    LoadSimConfigFile("/nonexistent/sim.pbtxt");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/sim.pbtxt"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace molecube

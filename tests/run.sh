@@ -1,0 +1,11 @@
+#!/usr/bin/env bash
+# Runs the default test suite: bootstrap (install what is missing, build),
+# then every ctest test with the default labels. Exit code = the tests'.
+# Slow and benchmark targets are left out; run them with
+#   ctest --test-dir build -L slow     (none yet)
+#   build/tests/bench/sim_bench         (the simulation benchmark)
+set -euo pipefail
+root_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+"$root_dir/deploy/bootstrap.sh"
+jobs=$(nproc 2>/dev/null || echo 2)
+ctest --test-dir "${MOLECUBE_BUILD_DIR:-$root_dir/build}" -L unit --output-on-failure -j "$jobs"

@@ -1,0 +1,112 @@
+// The simulator's physics contract: a passive block rests, a creature with
+// no amplitude stays, the sample walker walks forward, results are bitwise
+// repeatable, the limits never crash or give NaN, bad genomes are INVALID.
+#include "worker/sim/simulator.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "common/genome_file.h"
+#include "common/random_creature.h"
+
+namespace molecube::sim {
+namespace {
+
+Genome Example(const std::string& name) {
+  return LoadGenomeFile(std::string(MOLECUBE_SOURCE_DIR) + "/examples/" + name + ".pbtxt", 30);
+}
+
+Genome WithoutAmplitude(Genome g) {
+  for (Module& m : g.modules)
+    for (SineTerm& t : m.directive.terms) t.amplitude_steps = 0;
+  return g;
+}
+
+SimConfig MultiBody() {
+  SimConfig c;
+  c.representation = Representation::kMultiBody;
+  return c;
+}
+
+TEST(Simulator, PassiveBlockDroppedAtRestStaysPut) {
+  for (const SimConfig& config : {SimConfig{}, MultiBody()}) {
+    const EvaluationResult r = Evaluate(Example("passive_block"), config);
+    ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
+    EXPECT_LT(std::abs(r.fitness), 0.05);
+    EXPECT_LT(std::hypot(r.dx_modules, r.dy_modules), 0.05);
+    EXPECT_EQ(r.steps, 1200u);
+  }
+}
+
+TEST(Simulator, ZeroAmplitudeCreaturesDoNotTravel) {
+  for (const char* name : {"walker", "limits", "single"}) {
+    const EvaluationResult r = Evaluate(WithoutAmplitude(Example(name)), SimConfig{});
+    ASSERT_EQ(r.status, EvalStatus::kOk) << name << ": " << r.reason;
+    EXPECT_LT(std::hypot(r.dx_modules, r.dy_modules), 0.05) << name;
+  }
+}
+
+TEST(Simulator, SampleWalkerTravelsForward) {
+  const EvaluationResult r = Evaluate(Example("walker"), SimConfig{});
+  ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
+  EXPECT_GT(r.fitness, 1.0);
+  EXPECT_GT(r.dy_modules, 1.0);
+}
+
+TEST(Simulator, OneGenomeInTwoFreshWorldsGivesBitwiseEqualResults) {
+  RandomCreatureOptions options;
+  Rng rng(5);
+  std::vector<Genome> genomes = {Example("walker"), RandomCreature(16, options, rng)};
+  for (const SimConfig& config : {SimConfig{}, MultiBody()}) {
+    for (const Genome& g : genomes) {
+      const EvaluationResult a = Evaluate(g, config);
+      const EvaluationResult b = Evaluate(g, config);
+      EXPECT_TRUE(a.SameOutcome(b)) << a.fitness << " vs " << b.fitness;
+    }
+  }
+}
+
+TEST(Simulator, LimitsEndOkOrUnstableNeverNaN) {
+  for (const SimConfig& config : {SimConfig{}, MultiBody()}) {
+    const EvaluationResult r = Evaluate(Example("limits"), config);
+    EXPECT_TRUE(r.status == EvalStatus::kOk || r.status == EvalStatus::kUnstable) << r.reason;
+    EXPECT_TRUE(std::isfinite(r.fitness));
+  }
+}
+
+TEST(Simulator, RestHoldsJointsAndMotionFollowsTheDirective) {
+  // One molecube spinning at a constant +2 rad/s (frequency 0, phase pi/2).
+  Genome g{{Module{ModuleType::kMolecube, 0, 0, Directive{{{16, 0, 32}, {0, 0, 0}}}}}};
+  SimConfig config;
+  double rest_angle = 0, end_angle = 0;
+  const EvaluationResult r = Evaluate(g, config, [&](int step, const CreatureWorld& world) {
+    if (step == config.RestSteps() - 1) rest_angle = world.JointAngle(0);
+    if (step == config.RestSteps() + 59) end_angle = world.JointAngle(0);
+  });
+  ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
+  EXPECT_LT(std::abs(rest_angle), 0.01);
+  // 1 s at 2 rad/s; the angle wraps at pi, so compare as a rotation.
+  EXPECT_NEAR(std::remainder(end_angle - 2.0, 2 * M_PI), 0.0, 0.15) << end_angle;
+}
+
+TEST(Simulator, InvalidGenomeIsAnInvalidResultWithItsReason) {
+  Genome g = Example("walker");
+  g.modules[1].directive.terms[0].amplitude_steps = 99;
+  const EvaluationResult r = Evaluate(g, SimConfig{});
+  EXPECT_EQ(r.status, EvalStatus::kInvalid);
+  EXPECT_NE(r.reason.find("directive_out_of_range"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.steps, 0u);
+}
+
+TEST(Simulator, StabilityGuardReportsUnstable) {
+  SimConfig config;
+  config.max_speed_m_s = 0.01;  // any real motion is "too fast"
+  const EvaluationResult r = Evaluate(Example("walker"), config);
+  EXPECT_EQ(r.status, EvalStatus::kUnstable);
+  EXPECT_NE(r.reason.find("speed"), std::string::npos) << r.reason;
+  EXPECT_EQ(r.fitness, 0.0);
+}
+
+}  // namespace
+}  // namespace molecube::sim
