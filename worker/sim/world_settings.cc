@@ -6,9 +6,7 @@ namespace molecube::sim {
 
 double ContactThreshold(const SimConfig& config) { return 0.02 * config.module_size_m; }
 
-void ConfigureWorld(const SimConfig& config, btDefaultCollisionConfiguration* collision,
-                    btDynamicsWorld* world) {
-  (void)collision;
+void ConfigureWorld(const SimConfig& config, btDynamicsWorld* world) {
   world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity_m_s2)));
   btContactSolverInfo& solver = world->getSolverInfo();
   solver.m_numIterations = config.solver_iterations;

@@ -22,8 +22,7 @@ inline constexpr int kAllFilters = -1;
 // Contact points are kept while the surfaces are closer than this (m).
 double ContactThreshold(const SimConfig& config);
 
-void ConfigureWorld(const SimConfig& config, btDefaultCollisionConfiguration* collision,
-                    btDynamicsWorld* world);
+void ConfigureWorld(const SimConfig& config, btDynamicsWorld* world);
 
 // The static ground plane z = 0 with the config's friction.
 std::unique_ptr<btRigidBody> MakeGround(const SimConfig& config, btStaticPlaneShape* shape);
