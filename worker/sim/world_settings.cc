@@ -10,6 +10,9 @@ void ConfigureWorld(const SimConfig& config, btDynamicsWorld* world) {
   world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity_m_s2)));
   btContactSolverInfo& solver = world->getSolverInfo();
   solver.m_numIterations = config.solver_iterations;
+  // Split impulse acts only past a penetration of 4 cm (a meter-scale
+  // default): on 10 cm modules it never fires and costs only bookkeeping.
+  solver.m_splitImpulse = false;
 }
 
 std::unique_ptr<btRigidBody> MakeGround(const SimConfig& config, btStaticPlaneShape* shape) {
