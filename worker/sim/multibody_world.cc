@@ -103,13 +103,10 @@ class MultiBodyWorld final : public CreatureWorld {
       motors_.push_back(std::move(motor));
     }
     if (config.self_collision) {
-      std::vector<CollisionPart> parts;
-      for (size_t p = 0; p < layout.parts.size(); ++p) {
-        const PartShape& shape = bodies.parts[p];
-        parts.push_back({colliders_[layout.parts[p].group].get(), shape.shape, shape.child, shape.radius});
-      }
-      self_collision_ = std::make_unique<SelfCollision>(layout, std::move(parts), &dispatcher_,
-                                                        ContactThreshold(config));
+      std::vector<const btCollisionObject*> body_of_group;
+      for (const auto& collider : colliders_) body_of_group.push_back(collider.get());
+      self_collision_ = std::make_unique<SelfCollision>(layout, bodies.parts, body_of_group,
+                                                        &dispatcher_, ContactThreshold(config));
     }
     UpdateGroupStates();
     previous_com_ = com_;

@@ -44,13 +44,10 @@ class RigidGroupWorld final : public CreatureWorld {
       bodies_.push_back(std::move(body));
     }
     if (config.self_collision) {
-      std::vector<CollisionPart> parts;
-      for (size_t p = 0; p < layout.parts.size(); ++p) {
-        const PartShape& shape = bodies_info_.parts[p];
-        parts.push_back({bodies_[layout.parts[p].group].get(), shape.shape, shape.child, shape.radius});
-      }
-      self_collision_ = std::make_unique<SelfCollision>(layout, std::move(parts), &dispatcher_,
-                                                        ContactThreshold(config));
+      std::vector<const btCollisionObject*> body_of_group;
+      for (const auto& body : bodies_) body_of_group.push_back(body.get());
+      self_collision_ = std::make_unique<SelfCollision>(layout, bodies_info_.parts, body_of_group,
+                                                        &dispatcher_, ContactThreshold(config));
     }
     const btScalar max_impulse =
         static_cast<btScalar>(config.motor_max_torque_nm * config.time_step_s);

@@ -5,12 +5,16 @@
 
 namespace molecube::sim {
 
-SelfCollision::SelfCollision(const CreatureLayout& layout, std::vector<CollisionPart> parts,
+SelfCollision::SelfCollision(const CreatureLayout& layout, const std::vector<PartShape>& shapes,
+                             const std::vector<const btCollisionObject*>& body_of_group,
                              btCollisionDispatcher* dispatcher, double contact_threshold)
-    : parts_(std::move(parts)),
-      world_(parts_.size()),
+    : world_(shapes.size()),
       dispatcher_(dispatcher),
       threshold_(static_cast<btScalar>(contact_threshold)) {
+  for (size_t p = 0; p < shapes.size(); ++p) {
+    parts_.push_back({body_of_group[layout.parts[p].group], shapes[p].shape, shapes[p].child,
+                      shapes[p].radius});
+  }
   for (int a = 0; a < static_cast<int>(layout.parts.size()); ++a) {
     for (int b = a + 1; b < static_cast<int>(layout.parts.size()); ++b) {
       const Part& pa = layout.parts[a];

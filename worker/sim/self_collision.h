@@ -18,6 +18,7 @@
 #include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
 
 #include "worker/sim/creature_layout.h"
+#include "worker/sim/group_bodies.h"
 
 namespace molecube::sim {
 
@@ -30,8 +31,9 @@ struct CollisionPart {
 
 class SelfCollision {
  public:
-  // parts are indexed as layout.parts.
-  SelfCollision(const CreatureLayout& layout, std::vector<CollisionPart> parts,
+  // shapes are indexed as layout.parts; body_of_group as layout groups.
+  SelfCollision(const CreatureLayout& layout, const std::vector<PartShape>& shapes,
+                const std::vector<const btCollisionObject*>& body_of_group,
                 btCollisionDispatcher* dispatcher, double contact_threshold);
   ~SelfCollision();
   SelfCollision(const SelfCollision&) = delete;
