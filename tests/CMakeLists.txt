@@ -26,3 +26,18 @@ molecube_test(worker_tests
   worker/molecube_shape_test.cc
   worker/simulator_test.cc
 )
+
+# molecube-sim as a user runs it: the JSON keys, the sizing mode, and the
+# message for a file that is not there (the exit code is checked by
+# sim_cli_missing_file_fails).
+add_test(NAME sim_cli_walker_json
+         COMMAND molecube-sim ${PROJECT_SOURCE_DIR}/examples/walker.pbtxt --json)
+set_tests_properties(sim_cli_walker_json PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "\"fitness\":[0-9].*\"modules\":4.*\"status\":\"OK\",\"steps\":1200,\"wall_ms\":")
+add_test(NAME sim_cli_random COMMAND molecube-sim --random 3 --count 2 --seed 7 --json)
+set_tests_properties(sim_cli_random PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "\"median_wall_ms\":")
+add_test(NAME sim_cli_missing_file COMMAND molecube-sim /nonexistent/genome.pbtxt)
+set_tests_properties(sim_cli_missing_file PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "/nonexistent/genome.pbtxt: cannot open")
+add_test(NAME sim_cli_missing_file_fails COMMAND molecube-sim /nonexistent/genome.pbtxt)
+set_tests_properties(sim_cli_missing_file_fails PROPERTIES LABELS unit WILL_FAIL TRUE)
