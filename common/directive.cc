@@ -1,6 +1,5 @@
 #include "common/directive.h"
 
-#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -43,15 +42,6 @@ std::string DirectiveRangeError(const Directive& directive, const DirectiveSpec&
     }
   }
   return "";
-}
-
-SineTerm ClampTerm(SineTerm term, const DirectiveSpec& spec) {
-  term.amplitude_steps =
-      std::clamp(term.amplitude_steps, -spec.max_amplitude_steps, spec.max_amplitude_steps);
-  term.frequency_steps =
-      std::clamp(term.frequency_steps, -spec.max_frequency_steps, spec.max_frequency_steps);
-  term.phase_steps = std::clamp(term.phase_steps, 0, spec.phase_divisions - 1);
-  return term;
 }
 
 }  // namespace molecube

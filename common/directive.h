@@ -32,7 +32,4 @@ double MaxTargetVelocity(const DirectiveSpec& spec);
 // "" when every term is inside the spec's ranges, else what is out of range.
 std::string DirectiveRangeError(const Directive& directive, const DirectiveSpec& spec);
 
-// Clamps one term into the spec's ranges (used by operators that nudge steps).
-SineTerm ClampTerm(SineTerm term, const DirectiveSpec& spec);
-
 }  // namespace molecube

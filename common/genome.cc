@@ -1,6 +1,5 @@
 #include "common/genome.h"
 
-#include <bit>
 #include <cassert>
 
 namespace molecube {
@@ -40,12 +39,6 @@ BodyTree BuildTree(const Genome& genome) {
   }
   assert(next == n && "BuildTree needs a genome that passed CheckTree");
   return tree;
-}
-
-int CountMolecubes(const Genome& genome) {
-  int count = 0;
-  for (const Module& module : genome.modules) count += module.type == ModuleType::kMolecube;
-  return count;
 }
 
 }  // namespace molecube

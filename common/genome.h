@@ -57,6 +57,5 @@ struct BodyTree {
 // Builds the BodyTree. Precondition: CheckTree(genome) is OK (asserted).
 BodyTree BuildTree(const Genome& genome);
 
-int CountMolecubes(const Genome& genome);
 
 }  // namespace molecube

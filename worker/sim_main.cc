@@ -1,7 +1,6 @@
 // molecube-sim: evaluates genomes in this process, the quick way to look at
 // one creature's fitness or to size a machine (--random).
 #include <algorithm>
-#include <cstdio>
 #include <iostream>
 #include <optional>
 
