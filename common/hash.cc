@@ -17,6 +17,10 @@ void PutLittleEndian(std::vector<uint8_t>* out, uint64_t value, int bytes) {
 
 }  // namespace
 
+uint64_t HashBytes(std::span<const uint8_t> bytes) {
+  return XXH3_64bits(bytes.data(), bytes.size());
+}
+
 uint64_t GenomeHash(const Genome& genome) {
   // The serialization is ours, fixed: word, term count, then each term's
   // three steps as 32-bit two's complement, all little-endian.

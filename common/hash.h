@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 
 #include "common/genome.h"
@@ -12,6 +13,8 @@
 namespace molecube {
 
 uint64_t GenomeHash(const Genome& genome);
+// XXH3 of raw bytes, for digests built on top of genome hashes.
+uint64_t HashBytes(std::span<const uint8_t> bytes);
 // 16 lower-case hex digits.
 std::string HashToHex(uint64_t hash);
 

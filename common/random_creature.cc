@@ -26,18 +26,6 @@ struct Slot {
   int face;
 };
 
-Module RandomModule(const RandomCreatureOptions& options, bool is_root, Rng& rng) {
-  Module m;
-  if (!is_root && rng.Bernoulli(options.passive_fraction)) {
-    m.type = ModuleType::kPassive;
-    return m;
-  }
-  m.type = ModuleType::kMolecube;
-  m.orientation = static_cast<uint8_t>(rng.UniformInt(0, 3));
-  m.directive = RandomDirective(options.directives, rng);
-  return m;
-}
-
 // Writes the grown tree in pre-order, children in ascending face order.
 void Serialize(const std::vector<GrowingModule>& grown, int index, Genome* genome) {
   Module m = grown[index].module;
@@ -90,6 +78,18 @@ bool TryGrow(int modules, const RandomCreatureOptions& options, Rng& rng, Genome
 }
 
 }  // namespace
+
+Module RandomModule(const RandomCreatureOptions& options, bool is_root, Rng& rng) {
+  Module m;
+  if (!is_root && rng.Bernoulli(options.passive_fraction)) {
+    m.type = ModuleType::kPassive;
+    return m;
+  }
+  m.type = ModuleType::kMolecube;
+  m.orientation = static_cast<uint8_t>(rng.UniformInt(0, 3));
+  m.directive = RandomDirective(options.directives, rng);
+  return m;
+}
 
 Directive RandomDirective(const DirectiveSpec& spec, Rng& rng) {
   Directive directive;

@@ -19,6 +19,11 @@ struct RandomCreatureOptions {
 // A random directive with spec.terms_per_directive terms.
 Directive RandomDirective(const DirectiveSpec& spec, Rng& rng);
 
+// One random module without children: passive with chance
+// options.passive_fraction (never the root), else a molecube with a random
+// orientation and directive.
+Module RandomModule(const RandomCreatureOptions& options, bool is_root, Rng& rng);
+
 // A creature of exactly `modules` modules; CheckGenome(result) is OK for
 // limits with min <= modules <= max. Precondition: 1 <= modules <= limits.max_modules.
 Genome RandomCreature(int modules, const RandomCreatureOptions& options, Rng& rng);

@@ -4,6 +4,7 @@ set(MOLECUBE_PROTOS
   molecube/v1/genome.proto
   molecube/v1/sim_config.proto
   molecube/v1/evaluation.proto
+  molecube/v1/experiment.proto
 )
 set(generated_sources)
 foreach(proto ${MOLECUBE_PROTOS})

@@ -3,9 +3,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-function(molecube_test name)
+# molecube_test(NAME LIBRARY SOURCES...): one test executable per library.
+function(molecube_test name library)
   add_executable(${name} ${ARGN})
-  target_link_libraries(${name} PRIVATE molecube_sim GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${library} GTest::gtest GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${PROJECT_SOURCE_DIR})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_compile_definitions(${name} PRIVATE MOLECUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
@@ -13,7 +15,7 @@ endfunction()
 
 add_subdirectory(bench)
 
-molecube_test(common_tests
+molecube_test(common_tests molecube_common
   common/body_codec_test.cc
   common/config_test.cc
   common/genome_file_test.cc
@@ -22,9 +24,17 @@ molecube_test(common_tests
   common/rng_test.cc
   common/validity_test.cc
 )
-molecube_test(worker_tests
+molecube_test(worker_tests molecube_sim
   worker/molecube_shape_test.cc
   worker/simulator_test.cc
+)
+# The evolution engine links no physics: its tests prove it builds without.
+molecube_test(master_tests molecube_evolution
+  master/editable_body_test.cc
+  master/evolution_test.cc
+  master/experiment_config_test.cc
+  master/generation_test.cc
+  master/operators_test.cc
 )
 
 # molecube-sim as a user runs it: the JSON keys, the sizing mode, and the

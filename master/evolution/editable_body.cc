@@ -1,0 +1,153 @@
+#include "master/evolution/editable_body.h"
+
+#include <cassert>
+#include <map>
+
+namespace molecube {
+
+EditableBody::EditableBody(const Genome& genome) {
+  const BodyTree tree = BuildTree(genome);
+  nodes_.resize(genome.modules.size());
+  for (size_t i = 0; i < genome.modules.size(); ++i) {
+    nodes_[i].module = genome.modules[i];
+    nodes_[i].parent = tree.parent[i];
+    nodes_[i].parent_face = tree.parent_face[i];
+    if (tree.parent[i] >= 0) nodes_[tree.parent[i]].child[tree.parent_face[i]] = static_cast<int>(i);
+  }
+}
+
+void EditableBody::AppendPreOrder(int node, std::vector<int>* out) const {
+  // Iterative: a 64-module chain would be fine recursively, but a body is
+  // input and stack depth should not depend on it.
+  std::vector<int> stack{node};
+  while (!stack.empty()) {
+    const int n = stack.back();
+    stack.pop_back();
+    out->push_back(n);
+    for (int f = kFaceCount - 1; f >= 0; --f) {
+      if (nodes_[n].child[f] >= 0) stack.push_back(nodes_[n].child[f]);
+    }
+  }
+}
+
+std::vector<int> EditableBody::AttachedNodes() const {
+  std::vector<int> out;
+  if (!nodes_.empty()) AppendPreOrder(kRoot, &out);
+  return out;
+}
+
+std::vector<int> EditableBody::Branches() const {
+  std::vector<int> nodes = AttachedNodes();
+  if (!nodes.empty()) nodes.erase(nodes.begin());
+  return nodes;
+}
+
+std::vector<int> EditableBody::Leaves() const {
+  std::vector<int> leaves;
+  for (int n : Branches()) {
+    if (Connections(n) == 1) leaves.push_back(n);
+  }
+  return leaves;
+}
+
+Genome EditableBody::ToGenome() const {
+  Genome genome;
+  for (int n : AttachedNodes()) {
+    Module m = nodes_[n].module;
+    m.child_mask = 0;
+    for (int f = 0; f < kFaceCount; ++f) {
+      if (nodes_[n].child[f] >= 0) m.child_mask |= static_cast<uint8_t>(1u << f);
+    }
+    genome.modules.push_back(std::move(m));
+  }
+  return genome;
+}
+
+int EditableBody::Connections(int node) const {
+  int count = nodes_[node].parent >= 0 ? 1 : 0;
+  for (int c : nodes_[node].child) count += c >= 0 ? 1 : 0;
+  return count;
+}
+
+int EditableBody::BranchSize(int node) const {
+  std::vector<int> nodes;
+  AppendPreOrder(node, &nodes);
+  return static_cast<int>(nodes.size());
+}
+
+bool EditableBody::InBranch(int node, int ancestor) const {
+  for (int n = node; n >= 0; n = nodes_[n].parent) {
+    if (n == ancestor) return true;
+  }
+  return false;
+}
+
+void EditableBody::Detach(int node) {
+  Node& n = nodes_[node];
+  assert(n.parent >= 0 && "the root cannot be detached");
+  nodes_[n.parent].child[n.parent_face] = -1;
+  n.parent = -1;
+  n.parent_face = -1;
+}
+
+void EditableBody::Attach(int node, int parent, int face) {
+  assert(nodes_[node].parent < 0 && node != kRoot);
+  assert(nodes_[parent].child[face] < 0);
+  nodes_[parent].child[face] = node;
+  nodes_[node].parent = parent;
+  nodes_[node].parent_face = face;
+}
+
+int EditableBody::CopyBranch(const EditableBody& from, int node) {
+  std::vector<int> source;
+  from.AppendPreOrder(node, &source);
+  std::map<int, int> copy_of;
+  for (int s : source) {
+    const int c = static_cast<int>(nodes_.size());
+    copy_of[s] = c;
+    Node n;
+    n.module = from.nodes_[s].module;
+    if (s != node) {
+      n.parent = copy_of.at(from.nodes_[s].parent);  // pre-order: the parent came first
+      n.parent_face = from.nodes_[s].parent_face;
+      nodes_[n.parent].child[n.parent_face] = c;
+    }
+    nodes_.push_back(n);
+  }
+  return copy_of.at(node);
+}
+
+int EditableBody::AddNode(const Module& module) {
+  nodes_.push_back(Node{.module = module});
+  return static_cast<int>(nodes_.size()) - 1;
+}
+
+std::vector<Slot> EditableBody::FreeSlots(int max_connections) const {
+  const std::vector<int> attached = AttachedNodes();
+  std::map<int, Cell> cell_of;
+  std::map<Cell, int> occupied;
+  for (int n : attached) {  // pre-order: a parent's cell is known first
+    Cell c;
+    if (n != kRoot) {
+      const Cell& p = cell_of.at(nodes_[n].parent);
+      const IntVec3 d = FaceDirection(nodes_[n].parent_face);
+      c = {p.x + d[0], p.y + d[1], p.z + d[2]};
+    }
+    cell_of[n] = c;
+    occupied[c] = n;
+  }
+  std::vector<Slot> slots;
+  for (int n : attached) {
+    if (Connections(n) >= max_connections) continue;
+    for (int f = 0; f < kFaceCount; ++f) {
+      if (nodes_[n].child[f] >= 0) continue;
+      if (nodes_[n].parent >= 0 && f == OppositeFace(nodes_[n].parent_face)) continue;
+      const Cell& p = cell_of.at(n);
+      const IntVec3 d = FaceDirection(f);
+      if (!occupied.contains({p.x + d[0], p.y + d[1], p.z + d[2]})) slots.push_back({n, f});
+    }
+  }
+  return slots;
+}
+
+}  // namespace molecube

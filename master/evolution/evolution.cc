@@ -1,0 +1,81 @@
+#include "master/evolution/evolution.h"
+
+#include <chrono>
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "master/evolution/generation.h"
+#include "master/evolution/selection.h"
+
+namespace molecube {
+
+GenerationStats CompleteGeneration(Population* population, const ExperimentConfig& config,
+                                   Evaluator& evaluator) {
+  std::vector<Genome> batch;
+  std::vector<Individual*> waiting;
+  for (Individual& individual : population->individuals) {
+    if (individual.result) continue;
+    batch.push_back(individual.genome);
+    waiting.push_back(&individual);
+  }
+  if (!batch.empty()) {
+    std::vector<EvaluationResult> results = evaluator.Evaluate(batch);
+    if (results.size() != batch.size()) {
+      throw std::logic_error(fmt::format("the evaluator returned {} results for {} genomes",
+                                         results.size(), batch.size()));
+    }
+    for (size_t i = 0; i < results.size(); ++i) waiting[i]->result = std::move(results[i]);
+  }
+  RankPopulation(population);
+  return ComputeStats(*population, config);
+}
+
+const char* StopReasonName(StopReason reason) {
+  switch (reason) {
+    case StopReason::kNotYet: return "not_yet";
+    case StopReason::kGenerations: return "generations";
+    case StopReason::kTargetFitness: return "target_fitness";
+    case StopReason::kTimeLimit: return "time_limit";
+    case StopReason::kRequested: return "requested";
+  }
+  return "?";
+}
+
+StopReason CheckStop(const ExperimentConfig& config, const GenerationStats& last,
+                     double elapsed_s) {
+  if (config.stop.target_fitness && last.ok > 0 && last.best >= *config.stop.target_fitness) {
+    return StopReason::kTargetFitness;
+  }
+  if (last.generation + 1 >= config.stop.generations) return StopReason::kGenerations;
+  if (config.stop.time_limit_s > 0 && elapsed_s >= config.stop.time_limit_s) {
+    return StopReason::kTimeLimit;
+  }
+  return StopReason::kNotYet;
+}
+
+EvolutionOutcome RunEvolution(const ExperimentConfig& config, Evaluator& evaluator,
+                              EvolutionOptions options) {
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] {
+    return options.elapsed_before_s +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  };
+  EvolutionOutcome outcome;
+  Population population = options.resume_from ? NextGeneration(*options.resume_from, config)
+                                              : InitialPopulation(config);
+  while (true) {
+    outcome.last = CompleteGeneration(&population, config, evaluator);
+    outcome.reason = CheckStop(config, outcome.last, elapsed());
+    if (options.on_generation && !options.on_generation(population, outcome.last) &&
+        outcome.reason == StopReason::kNotYet) {
+      outcome.reason = StopReason::kRequested;
+    }
+    if (outcome.reason != StopReason::kNotYet) break;
+    population = NextGeneration(population, config);
+  }
+  outcome.final_ranked = std::move(population);
+  return outcome;
+}
+
+}  // namespace molecube

@@ -1,0 +1,50 @@
+// The generation loop: evaluate what is new, rank, record, stop or breed.
+// Network-free and physics-free; the master process drives it with an
+// evaluator that uses workers, and saves each completed generation from the
+// on_generation hook (the checkpoint).
+#pragma once
+
+#include <functional>
+#include <optional>
+
+#include "master/evolution/evaluator.h"
+#include "master/evolution/experiment_config.h"
+#include "master/evolution/population.h"
+#include "master/evolution/statistics.h"
+
+namespace molecube {
+
+// Evaluates the members of `population` without a result, ranks it, and
+// returns its statistics. A result count that differs from the batch size is
+// a broken evaluator: std::logic_error.
+GenerationStats CompleteGeneration(Population* population, const ExperimentConfig& config,
+                                   Evaluator& evaluator);
+
+enum class StopReason { kNotYet, kGenerations, kTargetFitness, kTimeLimit, kRequested };
+const char* StopReasonName(StopReason reason);
+
+// Whether the run ends after the generation `last` describes.
+StopReason CheckStop(const ExperimentConfig& config, const GenerationStats& last,
+                     double elapsed_s);
+
+struct EvolutionOptions {
+  // Continue after this completed, ranked generation instead of starting
+  // from a random generation 0.
+  std::optional<Population> resume_from;
+  // Wall time already spent before a resume, for stop.time_limit_s.
+  double elapsed_before_s = 0.0;
+  // Called after every completed generation, before the next is bred;
+  // returning false stops the run (StopReason::kRequested).
+  std::function<bool(const Population& ranked, const GenerationStats& stats)> on_generation;
+};
+
+struct EvolutionOutcome {
+  Population final_ranked;
+  GenerationStats last;
+  StopReason reason = StopReason::kNotYet;
+};
+
+EvolutionOutcome RunEvolution(const ExperimentConfig& config, Evaluator& evaluator,
+                              EvolutionOptions options = {});
+
+}  // namespace molecube
