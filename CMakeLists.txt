@@ -22,6 +22,7 @@ add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet)     # libbullet-dev
 pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)  # libxxhash-dev
+pkg_check_modules(ZMQ REQUIRED IMPORTED_TARGET libzmq)        # libzmq3-dev (+ cppzmq-dev headers)
 find_package(Protobuf REQUIRED)                                # libprotobuf-dev, protobuf-compiler
 find_package(spdlog REQUIRED)                                  # libspdlog-dev
 find_package(CLI11 REQUIRED)                                   # libcli11-dev

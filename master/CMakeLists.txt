@@ -1,3 +1,10 @@
-# master: the evolution engine (no network, no physics), and later the
-# dispatcher, the run store and the master process. Never links Bullet.
+# master: the evolution engine (no network, no physics), the dispatcher,
+# and the master process. Never links Bullet.
 add_subdirectory(evolution)
+add_subdirectory(dispatch)
+
+add_library(molecube_master STATIC experiment.cc progress.cc summary.cc)
+target_link_libraries(molecube_master PUBLIC molecube_dispatch)
+
+add_executable(molecube-master master_main.cc)
+target_link_libraries(molecube-master PRIVATE molecube_master CLI11::CLI11)

@@ -5,6 +5,7 @@ set(MOLECUBE_PROTOS
   molecube/v1/sim_config.proto
   molecube/v1/evaluation.proto
   molecube/v1/experiment.proto
+  molecube/v1/wire.proto
 )
 set(generated_sources)
 foreach(proto ${MOLECUBE_PROTOS})

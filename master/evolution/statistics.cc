@@ -38,6 +38,9 @@ GenerationStats ComputeStats(const Population& ranked, const ExperimentConfig& c
       ++op.kept;
     }
   }
+  if (!ranked.individuals.empty()) {
+    stats.best_modules = static_cast<int>(ranked.individuals.front().genome.modules.size());
+  }
   if (!fitness.empty()) {
     stats.best = fitness.front();
     stats.worst = fitness.back();

@@ -25,6 +25,7 @@ struct GenerationStats {
   int elites_reused = 0;    // kept from the previous generation, not evaluated again
   // Fitness over the OK individuals (module units); all 0 when none is OK.
   double best = 0, mean = 0, median = 0, worst = 0;
+  int best_modules = 0;  // module count of the best individual
   int ok = 0, unstable = 0, invalid = 0;
   std::map<int, int> module_counts;  // modules -> individuals
   std::array<OperatorStats, kOperatorCount> operators{};

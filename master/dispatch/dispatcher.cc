@@ -1,0 +1,320 @@
+#include "master/dispatch/dispatcher.h"
+
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cmath>
+#include <unordered_map>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "common/build_info.h"
+#include "common/hash.h"
+#include "common/proto_codec.h"
+#include "common/wire.h"
+
+namespace molecube {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+using std::chrono::milliseconds;
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_wake_fd{-1};
+
+// Large credits are served in several frames, each well under the size limit.
+constexpr int kMaxTasksPerFrame = 128;
+constexpr milliseconds kTickInterval{100};
+constexpr milliseconds kProgressInterval{250};
+
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+}  // namespace
+
+void Dispatcher::RequestStop() {
+  g_stop = true;
+  const uint64_t one = 1;
+  if (const int fd = g_wake_fd.load(); fd >= 0) (void)!write(fd, &one, sizeof one);
+}
+
+Dispatcher::Dispatcher(DispatchOptions options, const SimConfig& sim)
+    : options_(std::move(options)),
+      sim_proto_(SimConfigToProto(sim)),
+      sim_hash_(SimConfigHash(sim_proto_)),
+      transport_(options_.bind),
+      scheduler_(options_.scheduler),
+      wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
+  g_wake_fd = wake_fd_;
+  spdlog::info("master listening on {}", transport_.endpoint());
+}
+
+Dispatcher::~Dispatcher() {
+  g_wake_fd = -1;
+  close(wake_fd_);
+}
+
+void Dispatcher::StartLocalWorkers(int count, int threads_each, const std::string& log_level) {
+  if (count <= 0) return;
+  local_ = std::make_unique<LocalWorkers>(
+      SiblingExecutable("molecube-worker"),
+      std::vector<std::string>{"--connect", transport_.endpoint(), "--threads",
+                               std::to_string(threads_each), "--master-timeout", "30",
+                               "--log-level", log_level},
+      count);
+  spdlog::info("started {} local worker(s) of {} thread(s)", count, threads_each);
+}
+
+std::vector<EvaluationResult> Dispatcher::Evaluate(std::span<const Genome> genomes) {
+  // Twins (equal genomes) are simulated once: fitness is a function of the genome.
+  std::vector<int> distinct_of(genomes.size());
+  std::unordered_map<uint64_t, std::vector<int>> by_hash;
+  std::vector<const Genome*> distinct;
+  for (size_t i = 0; i < genomes.size(); ++i) {
+    std::vector<int>& same_hash = by_hash[GenomeHash(genomes[i])];
+    int found = -1;
+    for (int d : same_hash) {
+      if (*distinct[d] == genomes[i]) found = d;
+    }
+    if (found < 0) {
+      found = static_cast<int>(distinct.size());
+      distinct.push_back(&genomes[i]);
+      same_hash.push_back(found);
+    } else {
+      ++deduplicated_;
+    }
+    distinct_of[i] = found;
+  }
+  batch_genomes_.clear();
+  for (const Genome* g : distinct) batch_genomes_.push_back(GenomeToProto(*g));
+  batch_results_.assign(distinct.size(), std::nullopt);
+  batch_first_id_ = next_task_id_;
+  next_task_id_ += distinct.size();
+  scheduler_.Begin(batch_first_id_, static_cast<int>(distinct.size()));
+
+  const auto start = Clock::now();
+  auto last_progress = start;
+  while (!scheduler_.Done()) {
+    if (g_stop) throw Interrupted();
+    SendAssignments();
+    Poll(milliseconds(20));
+    Tick();
+    if (progress_ && Clock::now() - last_progress >= kProgressInterval) {
+      last_progress = Clock::now();
+      const double elapsed = Seconds(last_progress - start);
+      progress_({scheduler_.done_count(), scheduler_.task_count(),
+                 elapsed > 0 ? scheduler_.done_count() / elapsed : 0.0, scheduler_.worker_count()});
+    }
+  }
+  std::vector<EvaluationResult> results;
+  results.reserve(genomes.size());
+  for (size_t i = 0; i < genomes.size(); ++i) results.push_back(*batch_results_[distinct_of[i]]);
+  return results;
+}
+
+void Dispatcher::Poll(milliseconds timeout) {
+  transport_.Wait(timeout, wake_fd_);
+  uint64_t drained;
+  (void)!read(wake_fd_, &drained, sizeof drained);
+  // Bounded, so heartbeats and deadlines are served under any load.
+  for (int i = 0; i < 10000; ++i) {
+    std::optional<MasterTransport::Incoming> in = transport_.Receive();
+    if (!in) break;
+    Handle(*in);
+  }
+}
+
+void Dispatcher::SendError(const WorkerKey& peer, v1::Error::Code code, const std::string& reason) {
+  v1::Envelope envelope;
+  envelope.mutable_error()->set_code(code);
+  envelope.mutable_error()->set_reason(reason);
+  transport_.Send(peer, envelope);
+}
+
+void Dispatcher::Handle(const MasterTransport::Incoming& in) {
+  const WorkerKey& peer = in.peer;
+  const v1::Envelope& e = in.envelope;
+  auto known = peers_.find(peer);
+  if (known != peers_.end()) known->second.last_heard = Clock::now();
+  switch (e.body_case()) {
+    case v1::Envelope::kHello: OnHello(peer, e.hello()); return;
+    case v1::Envelope::kResultBatch:
+      // Results count whoever brings them: matched by task and attempt.
+      OnResults(peer, e.result_batch());
+      if (known == peers_.end()) SendError(peer, v1::Error::UNKNOWN_WORKER, "say hello first");
+      return;
+    case v1::Envelope::kWorkRequest:
+      if (known == peers_.end()) {
+        SendError(peer, v1::Error::UNKNOWN_WORKER, "say hello first");
+      } else {
+        scheduler_.Grant(peer, static_cast<int>(std::min<uint32_t>(e.work_request().credit(), 1u << 20)));
+      }
+      return;
+    case v1::Envelope::kHeartbeat:
+      if (known == peers_.end()) SendError(peer, v1::Error::UNKNOWN_WORKER, "say hello first");
+      return;
+    case v1::Envelope::kShutdown: OnGoodbye(peer, e.shutdown()); return;
+    case v1::Envelope::kError:
+      spdlog::warn("worker {} reports: {}",
+                   known != peers_.end() ? known->second.worker_id : MasterTransport::PeerName(peer),
+                   e.error().reason());
+      if (e.error().code() == v1::Error::UNKNOWN_SIM_CONFIG && known != peers_.end()) {
+        known->second.sim_config_sent = false;
+      }
+      return;
+    default:
+      spdlog::warn("dropped a message a worker does not send (body {}) from peer {}",
+                   static_cast<int>(e.body_case()), MasterTransport::PeerName(peer));
+      SendError(peer, v1::Error::BAD_MESSAGE, "workers do not send this message");
+      return;
+  }
+}
+
+void Dispatcher::OnHello(const WorkerKey& peer, const v1::Hello& hello) {
+  if (hello.protocol_version() != kProtocolVersion) {
+    SendError(peer, v1::Error::WRONG_VERSION,
+              fmt::format("this master speaks protocol version {}, the worker's hello says {}",
+                          kProtocolVersion, hello.protocol_version()));
+    return;
+  }
+  if (hello.capacity() < 1 || hello.capacity() > 100000 || hello.threads() < 1) {
+    spdlog::warn("refused a hello with capacity {} and {} threads from peer {}", hello.capacity(),
+                 hello.threads(), MasterTransport::PeerName(peer));
+    SendError(peer, v1::Error::BAD_MESSAGE, "capacity must be in [1, 100000], threads >= 1");
+    return;
+  }
+  if (hello.build_id() != kBuildId) {
+    spdlog::warn("worker {} runs build {}, this master {}: results must come from one build to "
+                 "be reproducible",
+                 hello.worker_id(), hello.build_id(), kBuildId);
+  }
+  const bool again = peers_.contains(peer);
+  peers_[peer] = Peer{hello.worker_id(), Clock::now(), false};
+  scheduler_.AddWorker(peer, static_cast<int>(hello.capacity()));
+  spdlog::info("worker {} {}: {} thread(s), capacity {}", hello.worker_id(),
+               again ? "said hello again" : "joined", hello.threads(), hello.capacity());
+}
+
+void Dispatcher::OnResults(const WorkerKey& peer, const v1::ResultBatch& batch) {
+  const auto now = Clock::now();
+  for (const v1::TaskResult& r : batch.results()) {
+    switch (scheduler_.OnResult(peer, r.task_id(), r.attempt(), now)) {
+      case Scheduler::ResultFate::kAccepted: {
+        EvaluationResult result = ResultFromProto(r.result());
+        if (result.status == EvalStatus::kOk && !std::isfinite(result.fitness)) {
+          result.status = EvalStatus::kUnstable;
+          result.reason = "the worker returned a non-finite fitness";
+        }
+        if (result.status != EvalStatus::kOk && result.status != EvalStatus::kUnstable &&
+            result.status != EvalStatus::kInvalid) {
+          result.status = EvalStatus::kInvalid;
+          result.reason = "the worker returned no status";
+        }
+        batch_results_[r.task_id() - batch_first_id_] = std::move(result);
+        ++simulations_;
+        break;
+      }
+      case Scheduler::ResultFate::kDuplicate:
+        spdlog::debug("dropped a late or duplicate result for task {} attempt {}", r.task_id(),
+                      r.attempt());
+        break;
+      case Scheduler::ResultFate::kUnknown:
+        spdlog::warn("dropped a result for task {} attempt {} from peer {}: no such task in this "
+                     "generation",
+                     r.task_id(), r.attempt(), MasterTransport::PeerName(peer));
+        break;
+    }
+  }
+}
+
+void Dispatcher::OnGoodbye(const WorkerKey& peer, const v1::Shutdown& bye) {
+  auto known = peers_.find(peer);
+  if (known == peers_.end()) return;
+  spdlog::info("worker {} leaves ({}), handing back {} task(s)", known->second.worker_id,
+               bye.reason(), bye.returned_task_ids_size());
+  scheduler_.RemoveWorker(peer);
+  peers_.erase(known);
+}
+
+void Dispatcher::Forget(const WorkerKey& peer, const std::string& why) {
+  auto known = peers_.find(peer);
+  if (known == peers_.end()) return;
+  const int held = scheduler_.Held(peer);
+  spdlog::warn("worker {} lost: {}; {} task(s) it held go back to the queue",
+               known->second.worker_id, why, held);
+  scheduler_.RemoveWorker(peer);
+  peers_.erase(known);
+}
+
+void Dispatcher::SendAssignments() {
+  for (Scheduler::Assignment& a : scheduler_.Assign(Clock::now())) {
+    Peer& peer = peers_.at(a.worker);
+    for (size_t begin = 0; begin < a.tasks.size(); begin += kMaxTasksPerFrame) {
+      v1::Envelope envelope;
+      v1::TaskBatch* batch = envelope.mutable_task_batch();
+      batch->set_run_id(options_.run_id);
+      batch->set_generation(static_cast<uint32_t>(generation_));
+      batch->set_sim_config_hash(sim_hash_);
+      if (!peer.sim_config_sent) *batch->mutable_sim_config() = sim_proto_;
+      const size_t end = std::min(a.tasks.size(), begin + kMaxTasksPerFrame);
+      for (size_t i = begin; i < end; ++i) {
+        v1::Task* task = batch->add_tasks();
+        task->set_task_id(a.tasks[i].first);
+        task->set_attempt(a.tasks[i].second);
+        *task->mutable_genome() = batch_genomes_[a.tasks[i].first - batch_first_id_];
+      }
+      if (!transport_.Send(a.worker, envelope)) {
+        Forget(a.worker, "unreachable");
+        break;
+      }
+      peer.sim_config_sent = true;
+    }
+  }
+}
+
+void Dispatcher::Tick() {
+  const auto now = Clock::now();
+  if (now - last_heartbeat_ >= options_.heartbeat) {
+    last_heartbeat_ = now;
+    v1::Envelope heartbeat;
+    heartbeat.mutable_heartbeat();
+    std::vector<WorkerKey> unreachable;
+    for (const auto& [key, peer] : peers_) {
+      if (!transport_.Send(key, heartbeat)) unreachable.push_back(key);
+    }
+    for (const WorkerKey& key : unreachable) Forget(key, "unreachable");
+  }
+  if (now - last_tick_ < kTickInterval) return;
+  last_tick_ = now;
+  std::vector<std::pair<WorkerKey, double>> silent;
+  for (const auto& [key, peer] : peers_) {
+    if (now - peer.last_heard > options_.liveness) silent.emplace_back(key, Seconds(now - peer.last_heard));
+  }
+  for (const auto& [key, seconds] : silent) Forget(key, fmt::format("silent for {:.1f} s", seconds));
+  scheduler_.ExpireDeadlines(now);
+  if (local_) local_->Supervise();
+}
+
+void Dispatcher::Shutdown(const std::string& reason) {
+  v1::Envelope bye;
+  bye.mutable_shutdown()->set_reason(reason);
+  for (const auto& [key, peer] : peers_) transport_.Send(key, bye);
+  if (local_) local_->Stop();
+  // Let the goodbyes of remote workers arrive, so the log says who left.
+  const auto until = Clock::now() + milliseconds(500);
+  while (!peers_.empty() && Clock::now() < until) Poll(milliseconds(50));
+}
+
+DispatchTotals Dispatcher::totals() const {
+  DispatchTotals t;
+  t.simulations = simulations_;
+  t.deduplicated = deduplicated_;
+  t.scheduler = scheduler_.counters();
+  t.transport = transport_.counters();
+  t.local_restarts = local_ ? local_->restarts() : 0;
+  return t;
+}
+
+}  // namespace molecube

@@ -1,0 +1,107 @@
+// The evaluator of the real service: ships a generation's genomes to the
+// workers over the master transport and waits for every result, while it
+// heartbeats, drops silent workers, re-dispatches lost or late tasks,
+// supervises local workers and shows progress. Identical genomes within a
+// batch are simulated once. Single-threaded: everything happens in
+// Evaluate's loop.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "common/sim_config.h"
+#include "master/dispatch/local_workers.h"
+#include "master/dispatch/scheduler.h"
+#include "master/dispatch/transport.h"
+#include "master/evolution/evaluator.h"
+
+namespace molecube {
+
+struct DispatchOptions {
+  std::string bind;  // e.g. tcp://127.0.0.1:5555, tcp://*:5555, ipc:///tmp/x.ipc
+  std::string run_id;
+  std::chrono::milliseconds heartbeat{1000};
+  std::chrono::milliseconds liveness{5000};  // a worker silent this long is gone
+  SchedulerOptions scheduler;
+};
+
+// What a progress display needs, while a batch runs.
+struct DispatchProgress {
+  int done = 0;         // results in for this batch
+  int total = 0;        // distinct genomes of this batch
+  double per_second = 0;  // results per second, this batch
+  int workers = 0;      // connected workers
+};
+
+struct DispatchTotals {
+  int64_t simulations = 0;   // accepted results (distinct genomes simulated)
+  int64_t deduplicated = 0;  // genomes that shared a twin's simulation
+  SchedulerCounters scheduler;
+  TransportCounters transport;
+  int local_restarts = 0;
+};
+
+class Dispatcher : public Evaluator {
+ public:
+  explicit Dispatcher(DispatchOptions options, const SimConfig& sim);
+  ~Dispatcher() override;
+
+  const std::string& endpoint() const { return transport_.endpoint(); }
+  // Starts `count` local worker processes connected to endpoint().
+  void StartLocalWorkers(int count, int threads_each, const std::string& log_level);
+  void set_generation(int generation) { generation_ = generation; }
+  void set_progress(std::function<void(const DispatchProgress&)> progress) {
+    progress_ = std::move(progress);
+  }
+  // Set from a signal handler: Evaluate throws Interrupted soon after.
+  static void RequestStop();
+  struct Interrupted : std::runtime_error {
+    Interrupted() : std::runtime_error("interrupted") {}
+  };
+
+  std::vector<EvaluationResult> Evaluate(std::span<const Genome> genomes) override;
+
+  // Tells every worker the run is over and stops local workers.
+  void Shutdown(const std::string& reason);
+  DispatchTotals totals() const;
+  int workers() const { return scheduler_.worker_count(); }
+
+ private:
+  struct Peer {
+    std::string worker_id;
+    SteadyTime last_heard;
+    bool sim_config_sent = false;
+  };
+  void Poll(std::chrono::milliseconds timeout);
+  void Handle(const MasterTransport::Incoming& in);
+  void OnHello(const WorkerKey& peer, const v1::Hello& hello);
+  void OnResults(const WorkerKey& peer, const v1::ResultBatch& batch);
+  void OnGoodbye(const WorkerKey& peer, const v1::Shutdown& bye);
+  void Forget(const WorkerKey& peer, const std::string& why);
+  void Tick();  // heartbeats, liveness, deadlines, local workers
+  void SendAssignments();
+  void SendError(const WorkerKey& peer, v1::Error::Code code, const std::string& reason);
+
+  DispatchOptions options_;
+  v1::SimConfig sim_proto_;
+  uint64_t sim_hash_;
+  MasterTransport transport_;
+  Scheduler scheduler_;
+  std::unique_ptr<LocalWorkers> local_;
+  std::map<WorkerKey, Peer> peers_;
+  int generation_ = 0;
+  uint64_t next_task_id_ = 1;
+  // The batch in flight: distinct genomes (as protos) and their results.
+  std::vector<v1::Genome> batch_genomes_;
+  std::vector<std::optional<EvaluationResult>> batch_results_;
+  uint64_t batch_first_id_ = 0;
+  SteadyTime last_tick_{};
+  SteadyTime last_heartbeat_{};
+  int64_t simulations_ = 0;
+  int64_t deduplicated_ = 0;
+  std::function<void(const DispatchProgress&)> progress_;
+  int wake_fd_ = -1;
+};
+
+}  // namespace molecube

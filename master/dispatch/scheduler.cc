@@ -1,0 +1,191 @@
+#include "master/dispatch/scheduler.h"
+
+#include <algorithm>
+#include <cassert>
+
+namespace molecube {
+
+namespace {
+constexpr size_t kDurationWindow = 1000;
+constexpr size_t kMinDurations = 20;
+}  // namespace
+
+void Scheduler::Begin(uint64_t first_id, int count) {
+  assert(Done());
+  first_id_ = first_id;
+  tasks_.clear();
+  queue_.clear();
+  done_count_ = 0;
+  for (int i = 0; i < count; ++i) {
+    Task task;
+    task.id = first_id + static_cast<uint64_t>(i);
+    tasks_.push_back(std::move(task));
+    queue_.push_back(i);
+  }
+  for (auto& [key, worker] : workers_) worker.held = 0;  // nothing of the old batch is live
+}
+
+void Scheduler::AddWorker(const WorkerKey& worker, int capacity) {
+  if (workers_.contains(worker)) RemoveWorker(worker);
+  Worker w;
+  w.capacity = capacity;
+  workers_[worker] = w;
+}
+
+void Scheduler::Grant(const WorkerKey& worker, int credit) {
+  auto it = workers_.find(worker);
+  if (it == workers_.end()) return;
+  // A worker never holds more than its capacity, whatever it asks for.
+  it->second.credit = std::min(it->second.credit + credit, it->second.capacity);
+}
+
+int Scheduler::Held(const WorkerKey& worker) const {
+  auto it = workers_.find(worker);
+  return it == workers_.end() ? 0 : it->second.held;
+}
+
+void Scheduler::DropAttempt(Task& task, size_t live_index) {
+  auto w = workers_.find(task.live[live_index].worker);
+  if (w != workers_.end()) --w->second.held;
+  task.live.erase(task.live.begin() + static_cast<std::ptrdiff_t>(live_index));
+}
+
+void Scheduler::RequeueIfOrphaned(int index) {
+  Task& task = tasks_[index];
+  if (task.done || task.queued || !task.live.empty()) return;
+  task.queued = true;
+  queue_.push_front(index);  // the tail of a generation is what everyone waits for
+  ++counters_.requeued;
+}
+
+void Scheduler::RemoveWorker(const WorkerKey& worker) {
+  if (workers_.erase(worker) == 0) return;
+  ++counters_.workers_lost;
+  for (int i = 0; i < static_cast<int>(tasks_.size()); ++i) {
+    Task& task = tasks_[i];
+    std::erase_if(task.live, [&](const Attempt& a) { return a.worker == worker; });
+    RequeueIfOrphaned(i);
+  }
+}
+
+std::chrono::milliseconds Scheduler::Deadline() const {
+  return cached_deadline_.count() > 0 ? cached_deadline_ : options_.initial_deadline;
+}
+
+void Scheduler::Dispatch(int index, const WorkerKey& key, SteadyTime now, Assignment* out) {
+  Task& task = tasks_[index];
+  Worker& worker = workers_.at(key);
+  const uint32_t attempt = task.next_attempt++;
+  task.live.push_back({attempt, key, now, now + Deadline()});
+  --worker.credit;
+  ++worker.held;
+  ++counters_.dispatched;
+  out->tasks.emplace_back(task.id, attempt);
+}
+
+int Scheduler::PickSpeculation(const WorkerKey& worker) const {
+  // The task running longest with a single live attempt elsewhere.
+  int best = -1;
+  for (int i = 0; i < static_cast<int>(tasks_.size()); ++i) {
+    const Task& task = tasks_[i];
+    if (task.done || task.live.size() != 1 || task.live[0].worker == worker) continue;
+    if (best < 0 || task.live[0].sent < tasks_[best].live[0].sent) best = i;
+  }
+  return best;
+}
+
+std::vector<Scheduler::Assignment> Scheduler::Assign(SteadyTime now) {
+  std::vector<Assignment> out;
+  for (auto& [key, worker] : workers_) {
+    if (worker.credit <= 0) continue;
+    Assignment assignment;
+    assignment.worker = key;
+    while (worker.credit > 0 && !queue_.empty()) {
+      const int index = queue_.front();
+      queue_.pop_front();
+      tasks_[index].queued = false;
+      if (tasks_[index].done) continue;
+      Dispatch(index, key, now, &assignment);
+    }
+    // An idle worker at the tail takes a second attempt of a straggler.
+    if (options_.speculate && queue_.empty() && worker.held == 0 && worker.credit > 0) {
+      if (const int index = PickSpeculation(key); index >= 0) {
+        Dispatch(index, key, now, &assignment);
+        ++counters_.speculative;
+      }
+    }
+    if (!assignment.tasks.empty()) out.push_back(std::move(assignment));
+  }
+  return out;
+}
+
+Scheduler::ResultFate Scheduler::OnResult(const WorkerKey& from, uint64_t task_id,
+                                          uint32_t attempt, SteadyTime now) {
+  // Every result returns the worker's credit for the attempt it held.
+  if (auto w = workers_.find(from); w != workers_.end()) {
+    w->second.credit = std::min(w->second.credit + 1, w->second.capacity);
+  }
+  if (task_id >= 1 && task_id < first_id_) {
+    ++counters_.duplicates;  // an earlier batch's task, done long ago (ids only grow)
+    return ResultFate::kDuplicate;
+  }
+  if (task_id == 0 || task_id >= first_id_ + tasks_.size()) {
+    ++counters_.unknown;  // never dispatched: made up
+    return ResultFate::kUnknown;
+  }
+  const int index = static_cast<int>(task_id - first_id_);
+  Task& task = tasks_[index];
+  if (attempt == 0 || attempt >= task.next_attempt) {
+    ++counters_.unknown;
+    return ResultFate::kUnknown;
+  }
+  if (task.done) {
+    ++counters_.duplicates;
+    for (size_t i = 0; i < task.live.size(); ++i) {
+      if (task.live[i].attempt == attempt) {
+        DropAttempt(task, i);
+        break;
+      }
+    }
+    return ResultFate::kDuplicate;
+  }
+  for (const Attempt& a : task.live) {
+    if (a.attempt != attempt) continue;
+    const double ms = std::chrono::duration<double, std::milli>(now - a.sent).count();
+    if (durations_ms_.size() < kDurationWindow) {
+      durations_ms_.push_back(ms);
+    } else {
+      durations_ms_[next_duration_ % kDurationWindow] = ms;
+    }
+    ++next_duration_;
+    if (next_duration_ >= kMinDurations && next_duration_ % 50 == 0) {
+      std::vector<double> sorted = durations_ms_;
+      std::sort(sorted.begin(), sorted.end());
+      const double p99 = sorted[static_cast<size_t>(0.99 * static_cast<double>(sorted.size() - 1))];
+      cached_deadline_ = std::chrono::milliseconds(
+          static_cast<int64_t>(options_.deadline_factor * p99)) + options_.deadline_margin;
+    }
+    break;
+  }
+  // The first result wins, whichever attempt it answers; the others die.
+  task.done = true;
+  ++done_count_;
+  while (!task.live.empty()) DropAttempt(task, task.live.size() - 1);
+  return ResultFate::kAccepted;
+}
+
+void Scheduler::ExpireDeadlines(SteadyTime now) {
+  for (int i = 0; i < static_cast<int>(tasks_.size()); ++i) {
+    Task& task = tasks_[i];
+    if (task.done) continue;
+    for (size_t j = task.live.size(); j-- > 0;) {
+      if (task.live[j].deadline <= now) {
+        DropAttempt(task, j);
+        ++counters_.expired;
+      }
+    }
+    RequeueIfOrphaned(i);
+  }
+}
+
+}  // namespace molecube

@@ -1,0 +1,123 @@
+// Which task goes to which worker, and what happens when a worker or a
+// task goes quiet. Pure bookkeeping (no sockets, no clock of its own: the
+// caller passes `now`), so every rule is unit-testable:
+// - workers pull: a worker gets at most the credit it granted;
+// - every dispatch is a new attempt with a deadline; a task whose attempts
+//   all died (worker lost) or expired goes back to the front of the queue;
+// - when the queue is empty, an idle worker may get a second attempt of a
+//   task still running elsewhere (the generation's tail): first result wins;
+// - results are matched by task id and attempt, never by connection; a
+//   result for a task already done is counted and dropped.
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace molecube {
+
+using WorkerKey = std::string;  // the transport's name of a connection
+using SteadyTime = std::chrono::steady_clock::time_point;
+
+struct SchedulerOptions {
+  // The deadline of an attempt before enough results are in to measure:
+  std::chrono::milliseconds initial_deadline{120000};
+  // Afterwards: factor * p99 of recent attempt durations + margin.
+  double deadline_factor = 3.0;
+  std::chrono::milliseconds deadline_margin{2000};
+  // Second attempts for the tail of a batch (see above).
+  bool speculate = true;
+};
+
+struct SchedulerCounters {
+  int64_t dispatched = 0;     // attempts sent
+  int64_t requeued = 0;       // tasks put back after a lost worker or a deadline
+  int64_t expired = 0;        // attempts past their deadline
+  int64_t speculative = 0;    // second attempts for the tail
+  int64_t duplicates = 0;     // results for tasks already done (late or speculative), dropped
+  int64_t unknown = 0;        // results for tasks or attempts never dispatched, dropped
+  int64_t workers_lost = 0;
+};
+
+class Scheduler {
+ public:
+  explicit Scheduler(SchedulerOptions options = {}) : options_(options) {}
+
+  // A new batch of `count` tasks with ids first_id, first_id + 1, ... . The
+  // previous batch must be Done(), and ids only grow from batch to batch
+  // (so an id below first_id is a late result, not a made-up one). Tasks
+  // are dispatched in id order.
+  void Begin(uint64_t first_id, int count);
+  bool Done() const { return done_count_ == static_cast<int>(tasks_.size()); }
+  int done_count() const { return done_count_; }
+  int task_count() const { return static_cast<int>(tasks_.size()); }
+
+  void AddWorker(const WorkerKey& worker, int capacity);
+  bool HasWorker(const WorkerKey& worker) const { return workers_.contains(worker); }
+  int worker_count() const { return static_cast<int>(workers_.size()); }
+  void Grant(const WorkerKey& worker, int credit);
+  // The worker is gone (silent, said goodbye, or unreachable): its attempts
+  // die, and tasks without a live attempt go back to the queue.
+  void RemoveWorker(const WorkerKey& worker);
+  // Workers whose credit and the queue allow a dispatch now.
+  struct Assignment {
+    WorkerKey worker;
+    std::vector<std::pair<uint64_t, uint32_t>> tasks;  // (task id, attempt)
+  };
+  std::vector<Assignment> Assign(SteadyTime now);
+
+  enum class ResultFate { kAccepted, kDuplicate, kUnknown };
+  // A result for (task, attempt), from `from` (credit goes back to it if it
+  // is a known worker).
+  ResultFate OnResult(const WorkerKey& from, uint64_t task_id, uint32_t attempt, SteadyTime now);
+
+  // Kills attempts past their deadline; tasks left without one are requeued.
+  void ExpireDeadlines(SteadyTime now);
+
+  const SchedulerCounters& counters() const { return counters_; }
+  // Tasks held (dispatched, unanswered) by a worker, as the master sees it.
+  int Held(const WorkerKey& worker) const;
+
+ private:
+  struct Attempt {
+    uint32_t attempt;
+    WorkerKey worker;
+    SteadyTime sent;
+    SteadyTime deadline;
+  };
+  struct Task {
+    uint64_t id;
+    uint32_t next_attempt = 1;
+    bool done = false;
+    bool queued = true;
+    std::vector<Attempt> live;
+  };
+  struct Worker {
+    int capacity = 0;
+    int credit = 0;
+    int held = 0;
+  };
+
+  std::chrono::milliseconds Deadline() const;
+  void DropAttempt(Task& task, size_t live_index);
+  void RequeueIfOrphaned(int index);
+  int PickSpeculation(const WorkerKey& worker) const;
+  void Dispatch(int index, const WorkerKey& worker, SteadyTime now, Assignment* out);
+
+  SchedulerOptions options_;
+  SchedulerCounters counters_;
+  std::vector<Task> tasks_;
+  uint64_t first_id_ = 0;
+  std::deque<int> queue_;  // task indices
+  int done_count_ = 0;
+  std::map<WorkerKey, Worker> workers_;
+  std::vector<double> durations_ms_;  // recent accepted attempts, a ring
+  size_t next_duration_ = 0;
+  std::chrono::milliseconds cached_deadline_{0};
+};
+
+}  // namespace molecube

@@ -1,0 +1,61 @@
+// The master's end of the wire: one ZeroMQ ROUTER that workers connect to.
+// The only file of the master that touches ZeroMQ. Frames that are not one
+// well-formed envelope of our version are logged with the peer and dropped
+// here (a wrong version is answered); the dispatcher only sees good ones.
+// Not thread-safe: the dispatcher's loop owns it.
+#pragma once
+
+#include <chrono>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "master/dispatch/scheduler.h"
+#include "molecube/v1/wire.pb.h"
+
+namespace zmq {
+class context_t;
+class socket_t;
+}  // namespace zmq
+
+namespace molecube {
+
+struct TransportCounters {
+  int64_t received = 0;
+  int64_t bad_messages = 0;  // malformed, oversized, multi-frame, wrong version
+};
+
+class MasterTransport {
+ public:
+  // Binds; throws std::runtime_error naming the endpoint if it cannot.
+  explicit MasterTransport(const std::string& bind_endpoint);
+  ~MasterTransport();
+
+  // What was actually bound (a "*" port resolved), for workers to connect to.
+  const std::string& endpoint() const { return endpoint_; }
+
+  // False when the peer is gone (the caller forgets it) or cannot take more.
+  bool Send(const WorkerKey& peer, const v1::Envelope& envelope);
+
+  // Waits up to `timeout` for a frame or for `wake_fd` (if >= 0).
+  void Wait(std::chrono::milliseconds timeout, int wake_fd);
+
+  struct Incoming {
+    WorkerKey peer;
+    v1::Envelope envelope;
+  };
+  // The next good envelope, if one is waiting.
+  std::optional<Incoming> Receive();
+
+  const TransportCounters& counters() const { return counters_; }
+  // A printable name of a peer for the logs (its routing id in hex).
+  static std::string PeerName(const WorkerKey& peer);
+
+ private:
+  std::string endpoint_;
+  std::unique_ptr<zmq::context_t> context_;
+  std::unique_ptr<zmq::socket_t> socket_;
+  TransportCounters counters_;
+};
+
+}  // namespace molecube

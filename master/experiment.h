@@ -1,0 +1,33 @@
+// The master process's run: load and check the experiment, bind, start the
+// local workers, run the generation loop with the dispatcher as evaluator,
+// show progress, and write RUN_DIR/summary.json at the end.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace molecube {
+
+struct MasterOptions {
+  std::string config_path;
+  std::string run_dir;
+  int workers = 1;  // local worker processes; 0: remote workers only
+  std::string bind;  // "": ipc in the run dir
+  std::optional<uint64_t> seed;
+  std::optional<int> generations;
+  std::optional<int> population;
+  int heartbeat_ms = 1000;
+  int liveness_ms = 5000;
+  std::string log_level = "info";  // also the local workers'
+};
+
+// Exit codes of molecube-master.
+inline constexpr int kMasterOk = 0;
+inline constexpr int kMasterFailed = 1;       // could not run (bind, spawn, disk)
+inline constexpr int kMasterBadInput = 2;     // a bad config file, flag or run dir
+inline constexpr int kMasterInterrupted = 130;
+
+int RunMaster(const MasterOptions& options);
+
+}  // namespace molecube

@@ -1,0 +1,52 @@
+// molecube-master: runs an evolution experiment. Owns the population and
+// the genetic operators; workers (local children, remote processes, or
+// both) simulate the creatures.
+#include <iostream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "common/logging.h"
+#include "master/experiment.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "molecube-master: evolves molecube creatures and their motion with a genetic algorithm.\n"
+      "Reads an experiment (protobuf text, see experiments/), binds an endpoint, starts\n"
+      "--workers local molecube-worker processes, and accepts remote ones that connect to\n"
+      "--bind. Writes RUN_DIR/summary.json at the end; RUN_DIR/master.endpoint names the\n"
+      "endpoint workers connect to. Ctrl-C stops the run and every local worker (exit 130).\n"
+      "Example: molecube-master --config experiments/quick.pbtxt --run-dir runs/quick"};
+  molecube::MasterOptions options;
+  options.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::string log_level = "info";
+  app.add_option("--config", options.config_path, "the experiment file (protobuf text format)")
+      ->required();
+  app.add_option("--run-dir", options.run_dir, "where the run's results go (created if missing)")
+      ->required();
+  app.add_option("--workers", options.workers,
+                 "local worker processes to start (default: one per core; 0: remote only)")
+      ->check(CLI::Range(0, 4096));
+  app.add_option("--bind", options.bind,
+                 "endpoint for workers, e.g. tcp://*:5555 (default: ipc in the run dir)");
+  app.add_option("--seed", options.seed, "override the config's seed");
+  app.add_option("--generations", options.generations, "override the config's generation limit")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--population", options.population, "override the config's population size")
+      ->check(CLI::Range(2, 100000));
+  app.add_option("--heartbeat-ms", options.heartbeat_ms, "heartbeat interval")
+      ->check(CLI::Range(10, 60000));
+  app.add_option("--liveness-ms", options.liveness_ms,
+                 "a worker silent this long is dropped and its tasks re-dispatched")
+      ->check(CLI::Range(50, 600000));
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    molecube::SetUpLogging(log_level);
+  } catch (const std::exception& e) {
+    std::cerr << "molecube-master: " << e.what() << "\n";
+    return molecube::kMasterBadInput;
+  }
+  options.log_level = log_level;
+  return molecube::RunMaster(options);
+}

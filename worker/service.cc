@@ -1,0 +1,392 @@
+#include "worker/service.h"
+
+#include <sys/eventfd.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "common/build_info.h"
+#include "common/hash.h"
+#include "common/proto_codec.h"
+#include "common/wire.h"
+#include "worker/sim/simulator.h"
+#include "worker/transport.h"
+
+namespace molecube {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::atomic<bool> g_stop_requested{false};
+std::atomic<int> g_wake_fd{-1};
+
+void Wake(int fd) {
+  const uint64_t one = 1;
+  if (fd >= 0) (void)!write(fd, &one, sizeof one);
+}
+
+struct Job {
+  uint64_t task_id = 0;
+  uint32_t attempt = 0;
+  v1::Genome genome;
+  std::shared_ptr<const SimConfig> config;
+  std::string config_error;  // the config itself was out of range
+};
+
+// What the simulation threads and the I/O thread share.
+class JobQueue {
+ public:
+  explicit JobQueue(int wake_fd) : wake_fd_(wake_fd) {}
+
+  void Push(std::vector<Job> jobs) {
+    {
+      std::lock_guard lock(mu_);
+      for (Job& j : jobs) queue_.push_back(std::move(j));
+    }
+    cv_.notify_all();
+  }
+  // Blocks until a job or the end; nullopt at the end.
+  std::optional<Job> Pop() {
+    std::unique_lock lock(mu_);
+    cv_.wait(lock, [&] { return closed_ || !queue_.empty(); });
+    if (queue_.empty()) return std::nullopt;
+    Job job = std::move(queue_.front());
+    queue_.pop_front();
+    ++running_;
+    return job;
+  }
+  void Done(v1::TaskResult result) {
+    {
+      std::lock_guard lock(mu_);
+      --running_;
+      done_.push_back(std::move(result));
+    }
+    Wake(wake_fd_);
+  }
+  std::vector<v1::TaskResult> TakeDone() {
+    std::lock_guard lock(mu_);
+    return std::exchange(done_, {});
+  }
+  // Jobs not started, removed from the queue (handed back on stop).
+  std::vector<Job> TakeQueued() {
+    std::lock_guard lock(mu_);
+    std::vector<Job> jobs(std::make_move_iterator(queue_.begin()),
+                          std::make_move_iterator(queue_.end()));
+    queue_.clear();
+    return jobs;
+  }
+  int Held() {
+    std::lock_guard lock(mu_);
+    return static_cast<int>(queue_.size() + done_.size()) + running_;
+  }
+  int Running() {
+    std::lock_guard lock(mu_);
+    return running_;
+  }
+  void Close() {
+    {
+      std::lock_guard lock(mu_);
+      closed_ = true;
+    }
+    cv_.notify_all();
+  }
+
+ private:
+  int wake_fd_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<Job> queue_;
+  std::vector<v1::TaskResult> done_;
+  int running_ = 0;
+  bool closed_ = false;
+};
+
+EvaluationResult EvaluateJob(const Job& job, const WorkerOptions& options) {
+  EvaluationResult result;
+  if (!job.config_error.empty()) {
+    result.status = EvalStatus::kInvalid;
+    result.reason = "bad sim config: " + job.config_error;
+    return result;
+  }
+  Genome genome;
+  const Validity decoded = GenomeFromProto(job.genome, job.config->max_modules, &genome);
+  if (!decoded.ok()) {
+    result.status = EvalStatus::kInvalid;
+    result.reason = decoded.Message();
+    return result;
+  }
+  if (options.synthetic_ms) {
+    // A deterministic pseudo-fitness for load tests of a deployment.
+    const auto start = Clock::now();
+    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(*options.synthetic_ms));
+    result.status = EvalStatus::kOk;
+    result.fitness = static_cast<double>(GenomeHash(genome) >> 11) * 0x1.0p-53 * 10.0;
+    result.wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+    return result;
+  }
+  try {
+    return sim::Evaluate(genome, *job.config);
+  } catch (const std::exception& e) {
+    // The simulator does not throw on genomes; this is a bug worth a line.
+    spdlog::error("task {}: the simulator threw: {}", job.task_id, e.what());
+    result.status = EvalStatus::kUnstable;
+    result.reason = fmt::format("simulator error: {}", e.what());
+    return result;
+  }
+}
+
+std::string WorkerId() {
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  return fmt::format("{}:{}", host, getpid());
+}
+
+class Service {
+ public:
+  explicit Service(const WorkerOptions& options)
+      : options_(options),
+        capacity_(options.capacity > 0 ? options.capacity : options.threads + 1),
+        wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
+        jobs_(wake_fd_),
+        transport_(options.endpoint) {}
+
+  ~Service() {
+    jobs_.Close();
+    for (std::thread& t : threads_) t.join();
+    g_wake_fd = -1;
+    close(wake_fd_);
+  }
+
+  int Run() {
+    g_wake_fd = wake_fd_;
+    for (int i = 0; i < options_.threads; ++i) {
+      threads_.emplace_back([this] { SimulationLoop(); });
+    }
+    spdlog::info("worker {} ({}), {} threads, capacity {}: connecting to {}", worker_id_,
+                 kBuildId, options_.threads, capacity_, options_.endpoint);
+    Connect();
+    while (true) {
+      transport_.Wait(std::chrono::milliseconds(std::min(options_.heartbeat_ms, 200)), wake_fd_);
+      uint64_t drained;
+      (void)!read(wake_fd_, &drained, sizeof drained);
+      while (std::optional<v1::Envelope> envelope = transport_.Receive()) {
+        last_from_master_ = Clock::now();
+        backoff_ = std::chrono::seconds(1);
+        next_reconnect_ = Clock::time_point{};
+        if (std::optional<int> exit = Handle(*envelope)) return *exit;
+      }
+      FlushResults();
+      if (g_stop_requested && !stopping_) BeginStop();
+      if (stopping_ && jobs_.Running() == 0) return FinishStop();
+      if (Clock::now() - last_heartbeat_ >= std::chrono::milliseconds(options_.heartbeat_ms)) {
+        SendHeartbeat();
+      }
+      if (std::optional<int> exit = CheckMaster(Clock::now())) return *exit;
+    }
+  }
+
+ private:
+  void SimulationLoop() {
+    while (std::optional<Job> job = jobs_.Pop()) {
+      v1::TaskResult result;
+      result.set_task_id(job->task_id);
+      result.set_attempt(job->attempt);
+      *result.mutable_result() = ResultToProto(EvaluateJob(*job, options_));
+      jobs_.Done(std::move(result));
+    }
+  }
+
+  void Connect() {
+    transport_.Reconnect();
+    SayHello();
+  }
+
+  void SayHello() {
+    v1::Envelope hello;
+    v1::Hello* h = hello.mutable_hello();
+    h->set_worker_id(worker_id_);
+    h->set_protocol_version(kProtocolVersion);
+    h->set_build_id(kBuildId);
+    h->set_threads(static_cast<uint32_t>(options_.threads));
+    h->set_capacity(static_cast<uint32_t>(capacity_));
+    transport_.Send(hello);
+    GrantFreeCredit();
+  }
+
+  void GrantFreeCredit() {
+    const int free = stopping_ ? 0 : capacity_ - jobs_.Held();
+    if (free <= 0) return;
+    v1::Envelope request;
+    request.mutable_work_request()->set_credit(static_cast<uint32_t>(free));
+    transport_.Send(request);
+  }
+
+  std::optional<int> Handle(const v1::Envelope& envelope) {
+    if (envelope.protocol_version() != kProtocolVersion) {
+      spdlog::error("the master at {} speaks protocol version {}; this worker speaks {}",
+                    options_.endpoint, envelope.protocol_version(), kProtocolVersion);
+      return kWorkerWrongVersion;
+    }
+    switch (envelope.body_case()) {
+      case v1::Envelope::kTaskBatch: AcceptTasks(envelope.task_batch()); return std::nullopt;
+      case v1::Envelope::kHeartbeat: return std::nullopt;
+      case v1::Envelope::kError: return HandleError(envelope.error());
+      case v1::Envelope::kShutdown:
+        spdlog::info("the master ends the run: {}", envelope.shutdown().reason());
+        g_stop_requested = true;
+        return std::nullopt;
+      default:
+        spdlog::warn("dropped an unexpected message (body {}) from the master",
+                     static_cast<int>(envelope.body_case()));
+        return std::nullopt;
+    }
+  }
+
+  std::optional<int> HandleError(const v1::Error& error) {
+    switch (error.code()) {
+      case v1::Error::WRONG_VERSION:
+        spdlog::error("the master refused this worker: {}", error.reason());
+        return kWorkerWrongVersion;
+      case v1::Error::UNKNOWN_WORKER:
+        spdlog::info("the master does not know this connection ({}); saying hello again",
+                     error.reason());
+        SayHello();
+        return std::nullopt;
+      default:
+        spdlog::warn("the master reports: {}", error.reason());
+        return std::nullopt;
+    }
+  }
+
+  void AcceptTasks(const v1::TaskBatch& batch) {
+    if (batch.has_sim_config()) {
+      auto config = std::make_shared<SimConfig>(SimConfigFromProto(batch.sim_config()));
+      configs_[batch.sim_config_hash()] = {config, SimConfigError(*config)};
+    }
+    auto found = configs_.find(batch.sim_config_hash());
+    if (found == configs_.end()) {
+      v1::Envelope error;
+      error.mutable_error()->set_code(v1::Error::UNKNOWN_SIM_CONFIG);
+      error.mutable_error()->set_reason(
+          fmt::format("sim config {} was never sent to this worker", HashToHex(batch.sim_config_hash())));
+      transport_.Send(error);
+      return;
+    }
+    std::vector<Job> jobs;
+    for (const v1::Task& task : batch.tasks()) {
+      Job job;
+      job.task_id = task.task_id();
+      job.attempt = task.attempt();
+      job.genome = task.genome();
+      job.config = found->second.config;
+      job.config_error = found->second.error;
+      jobs.push_back(std::move(job));
+    }
+    if (stopping_) {
+      for (Job& j : jobs) returned_.push_back(std::move(j));
+      return;
+    }
+    jobs_.Push(std::move(jobs));
+  }
+
+  void FlushResults() {
+    std::vector<v1::TaskResult> done = jobs_.TakeDone();
+    if (done.empty()) return;
+    v1::Envelope envelope;
+    for (v1::TaskResult& r : done) *envelope.mutable_result_batch()->add_results() = std::move(r);
+    transport_.Send(envelope);
+  }
+
+  void SendHeartbeat() {
+    v1::Envelope heartbeat;
+    heartbeat.mutable_heartbeat()->set_tasks_held(static_cast<uint32_t>(jobs_.Held()));
+    transport_.Send(heartbeat);
+    last_heartbeat_ = Clock::now();
+  }
+
+  void BeginStop() {
+    stopping_ = true;
+    for (Job& j : jobs_.TakeQueued()) returned_.push_back(std::move(j));
+    spdlog::info("stopping: {} running task(s) finish, {} queued handed back", jobs_.Running(),
+                 returned_.size());
+  }
+
+  int FinishStop() {
+    FlushResults();
+    v1::Envelope bye;
+    bye.mutable_shutdown()->set_reason("worker stopping");
+    for (const Job& j : returned_) {
+      bye.mutable_shutdown()->add_returned_task_ids(j.task_id);
+      bye.mutable_shutdown()->add_returned_attempts(j.attempt);
+    }
+    transport_.Send(bye);
+    transport_.Close(std::chrono::milliseconds(1000));  // let the goodbye out
+    spdlog::info("worker {} stopped", worker_id_);
+    return kWorkerOk;
+  }
+
+  std::optional<int> CheckMaster(Clock::time_point now) {
+    const auto silent = now - last_from_master_;
+    if (silent > std::chrono::duration<double>(options_.master_timeout_s)) {
+      spdlog::error("no word from the master at {} for {:.0f} s (--master-timeout {}): giving up",
+                    options_.endpoint, std::chrono::duration<double>(silent).count(),
+                    options_.master_timeout_s);
+      return kWorkerMasterGone;
+    }
+    if (silent > std::chrono::milliseconds(options_.liveness_ms) && now >= next_reconnect_) {
+      spdlog::warn("the master at {} has been silent for {:.1f} s; reconnecting (next try in {} s)",
+                   options_.endpoint, std::chrono::duration<double>(silent).count(),
+                   backoff_.count());
+      Connect();
+      next_reconnect_ = now + backoff_;
+      backoff_ = std::min(backoff_ * 2, std::chrono::seconds(32));
+    }
+    return std::nullopt;
+  }
+
+  struct KnownConfig {
+    std::shared_ptr<const SimConfig> config;
+    std::string error;
+  };
+
+  const WorkerOptions options_;
+  const int capacity_;
+  const std::string worker_id_ = WorkerId();
+  const int wake_fd_;
+  JobQueue jobs_;
+  WorkerTransport transport_;
+  std::vector<std::thread> threads_;
+  std::map<uint64_t, KnownConfig> configs_;
+  std::vector<Job> returned_;
+  bool stopping_ = false;
+  Clock::time_point last_from_master_ = Clock::now();
+  Clock::time_point last_heartbeat_{};
+  Clock::time_point next_reconnect_{};
+  std::chrono::seconds backoff_{1};
+};
+
+}  // namespace
+
+void RequestWorkerStop() {
+  g_stop_requested = true;
+  Wake(g_wake_fd.load());
+}
+
+int RunWorker(const WorkerOptions& options) {
+  Service service(options);
+  return service.Run();
+}
+
+}  // namespace molecube

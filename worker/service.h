@@ -1,0 +1,36 @@
+// The worker process's service: T simulation threads fed from one I/O
+// thread that owns the connection to the master. Stateless: everything a
+// task needs comes in its batch. The I/O thread heartbeats while
+// simulations run, reconnects with back-off when the master falls silent,
+// and gives up after --master-timeout.
+#pragma once
+
+#include <optional>
+#include <string>
+
+namespace molecube {
+
+struct WorkerOptions {
+  std::string endpoint;
+  int threads = 1;
+  int capacity = 0;               // tasks held at once; 0: threads + 1
+  double master_timeout_s = 60;   // no word from the master this long: exit non-zero
+  int heartbeat_ms = 1000;        // how often we say we are alive
+  int liveness_ms = 5000;         // master silent this long: reconnect (1 s, 2 s, ... 32 s apart)
+  std::optional<double> synthetic_ms;  // load tests: pseudo-fitness after this long, no physics
+};
+
+// Exit codes of RunWorker (and molecube-worker).
+inline constexpr int kWorkerOk = 0;              // told to stop, or signalled
+inline constexpr int kWorkerMasterGone = 3;      // no master within master_timeout_s
+inline constexpr int kWorkerWrongVersion = 4;    // the master speaks another protocol
+
+// Serves until the master says the run is over (0), a SIGTERM/SIGINT
+// (running tasks finish, queued ones are handed back; 0), or the master is
+// gone for good (kWorkerMasterGone).
+int RunWorker(const WorkerOptions& options);
+
+// Async-signal-safe: asks a running RunWorker to stop as on SIGTERM.
+void RequestWorkerStop();
+
+}  // namespace molecube

@@ -1,0 +1,66 @@
+// molecube-worker: a stateless simulation server. Connects to a master,
+// evaluates the genomes it is sent in T threads, and sends the fitness back.
+#include <csignal>
+#include <iostream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "common/logging.h"
+#include "worker/service.h"
+
+namespace {
+
+void OnSignal(int) { molecube::RequestWorkerStop(); }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "molecube-worker: evaluates molecube creatures for a molecube-master.\n"
+      "Connects to the master's endpoint, simulates the genomes it is sent in Bullet in\n"
+      "--threads threads, and returns their fitness. Stateless: start and stop as many as\n"
+      "you like, on any host that reaches the master. SIGTERM or Ctrl-C: running tasks\n"
+      "finish, queued ones are handed back, exit 0. Exit 3: the master was gone longer\n"
+      "than --master-timeout; exit 4: the master speaks another protocol version."};
+  molecube::WorkerOptions options;
+  options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::string log_level = "info";
+  app.add_option("--connect", options.endpoint,
+                 "the master's endpoint, e.g. tcp://master-host:5555 or ipc:///tmp/run.sock")
+      ->required();
+  app.add_option("--threads", options.threads, "simulation threads (default: cores)")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--capacity", options.capacity,
+                 "tasks held at once, running plus queued (default: threads + 1)")
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--master-timeout", options.master_timeout_s,
+                 "seconds without word from the master before giving up (exit 3)")
+      ->check(CLI::Range(0.1, 1e7));
+  app.add_option("--heartbeat-ms", options.heartbeat_ms, "heartbeat interval")
+      ->check(CLI::Range(10, 60000));
+  app.add_option("--liveness-ms", options.liveness_ms,
+                 "master silent this long: reconnect, with back-off from 1 s to 32 s")
+      ->check(CLI::Range(50, 600000));
+  app.add_option("--synthetic-ms", options.synthetic_ms,
+                 "load tests: no physics; each task waits this many ms and gets a "
+                 "pseudo-fitness from its genome hash")
+      ->check(CLI::Range(0.0, 1e6));
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    molecube::SetUpLogging(log_level);
+  } catch (const std::exception& e) {
+    std::cerr << "molecube-worker: " << e.what() << "\n";
+    return 2;
+  }
+  std::signal(SIGTERM, OnSignal);
+  std::signal(SIGINT, OnSignal);
+  try {
+    return molecube::RunWorker(options);
+  } catch (const std::exception& e) {
+    spdlog::critical("molecube-worker: {}", e.what());
+    return 1;
+  }
+}
