@@ -34,6 +34,7 @@ packages=(
   libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libsqlite3-dev libxxhash-dev
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3 python3-zmq
 )
 
 missing=()

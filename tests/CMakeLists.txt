@@ -51,3 +51,17 @@ set_tests_properties(sim_cli_missing_file PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "/nonexistent/genome.pbtxt: cannot open")
 add_test(NAME sim_cli_missing_file_fails COMMAND molecube-sim /nonexistent/genome.pbtxt)
 set_tests_properties(sim_cli_missing_file_fails PROPERTIES LABELS unit WILL_FAIL TRUE)
+
+# Integration tests (label "integration"): real master and worker processes
+# over loopback TCP, real physics, real signals; one ctest test per class of
+# tests/integration/test_service.py. Debian's python3 with python3-zmq
+# (installed by deploy/bootstrap.sh) runs them.
+foreach(case EndToEnd Reproducibility Faults BadPeers MasterGone NoChildLeftBehind)
+  add_test(NAME integration_${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/test_service.py ${case})
+  set_tests_properties(integration_${case} PROPERTIES
+    LABELS integration TIMEOUT 300
+    ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    # Each starts processes on both cores; running two at once only slows them.
+    RUN_SERIAL TRUE)
+endforeach()

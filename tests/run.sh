@@ -8,4 +8,6 @@ set -euo pipefail
 root_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root_dir/deploy/bootstrap.sh"
 jobs=$(nproc 2>/dev/null || echo 2)
-ctest --test-dir "${MOLECUBE_BUILD_DIR:-$root_dir/build}" -L unit --output-on-failure -j "$jobs"
+# unit and integration tests; "slow" and benchmarks are left out.
+ctest --test-dir "${MOLECUBE_BUILD_DIR:-$root_dir/build}" -L '^(unit|integration)$' \
+  --output-on-failure -j "$jobs"

@@ -1,0 +1,153 @@
+"""Starting and stopping the real molecube processes for the integration
+tests: masters and workers over loopback TCP, with their logs in files."""
+import json
+import os
+import re
+import signal
+import socket
+import subprocess
+import tempfile
+import time
+
+BIN = os.environ.get("MOLECUBE_BIN", "build/bin")
+SOURCE = os.environ.get("MOLECUBE_SOURCE_DIR", ".")
+
+# Small enough for seconds per run on 2 cores, large enough that every
+# generation has work for several workers.
+SMALL_EXPERIMENT = """
+name: "itest"
+seed: 5
+population_size: 64
+min_modules: 4
+max_modules: 8
+stop { generations: 3 }
+"""
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class Run:
+    """A scratch dir with an experiment file, and the processes started in it."""
+
+    def __init__(self, experiment=SMALL_EXPERIMENT):
+        self.dir = tempfile.mkdtemp(prefix="molecube-itest-")
+        self.config = os.path.join(self.dir, "experiment.pbtxt")
+        with open(self.config, "w") as f:
+            f.write(experiment)
+        self.processes = []
+
+    def path(self, name):
+        return os.path.join(self.dir, name)
+
+    def start(self, name, argv):
+        with open(self.path(name + ".log"), "w") as log:
+            p = subprocess.Popen(argv, stdout=log, stderr=subprocess.STDOUT)
+        p.log_path = self.path(name + ".log")
+        self.processes.append(p)
+        return p
+
+    def start_master(self, run_dir="run", workers=0, port=None, extra=()):
+        self.port = port or free_port()
+        self.endpoint = f"tcp://127.0.0.1:{self.port}"
+        self.run_dir = self.path(run_dir)
+        argv = [f"{BIN}/molecube-master", "--config", self.config, "--run-dir", self.run_dir,
+                "--workers", str(workers), "--bind", self.endpoint, *extra]
+        self.master = self.start("master", argv)
+        return self.master
+
+    def start_worker(self, name, threads=1, extra=()):
+        argv = [f"{BIN}/molecube-worker", "--connect", self.endpoint, "--threads", str(threads),
+                *extra]
+        return self.start(name, argv)
+
+    def log(self, process):
+        with open(process.log_path) as f:
+            return f.read()
+
+    def wait_for_log(self, process, pattern, count=1, timeout=30):
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            if len(re.findall(pattern, self.log(process))) >= count:
+                return
+            if process.poll() is not None:
+                break
+            time.sleep(0.05)
+        raise AssertionError(f"no {count} x /{pattern}/ in {process.log_path}:\n{self.log(process)}")
+
+    def wait(self, process, timeout=120):
+        try:
+            return process.wait(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            raise AssertionError(f"{process.args[0]} still running after {timeout} s:\n"
+                                 + self.log(process))
+
+    def summary(self):
+        with open(os.path.join(self.run_dir, "summary.json")) as f:
+            return json.load(f)
+
+    def close(self):
+        for p in self.processes:
+            if p.poll() is None:
+                try:
+                    os.kill(p.pid, signal.SIGCONT)
+                except ProcessLookupError:
+                    pass
+                p.kill()
+                p.wait()
+
+
+def run_to_completion(workers_threads, experiment=SMALL_EXPERIMENT, local_workers=0):
+    """One undisturbed run with remote workers of the given thread counts;
+    returns its summary."""
+    run = Run(experiment)
+    try:
+        master = run.start_master(workers=local_workers)
+        for i, threads in enumerate(workers_threads):
+            run.start_worker(f"worker{i}", threads)
+        rc = run.wait(master)
+        assert rc == 0, run.log(master)
+        return run.summary()
+    finally:
+        run.close()
+
+
+def children_of(pid):
+    try:
+        with open(f"/proc/{pid}/task/{pid}/children") as f:
+            return [int(x) for x in f.read().split()]
+    except FileNotFoundError:
+        return []
+
+
+def is_gone(pid):
+    """True when the process no longer runs (gone, or a zombie nobody reaped)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().split(")")[-1].split()[0] == "Z"
+    except FileNotFoundError:
+        return True
+
+
+def varint(n):
+    out = bytearray()
+    while True:
+        byte = n & 0x7F
+        n >>= 7
+        if n:
+            out.append(byte | 0x80)
+        else:
+            out.append(byte)
+            return bytes(out)
+
+
+def field(number, payload):
+    """A length-delimited protobuf field."""
+    return varint(number << 3 | 2) + varint(len(payload)) + payload
+
+
+def field_varint(number, value):
+    return varint(number << 3) + varint(value)

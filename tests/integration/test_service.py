@@ -1,0 +1,229 @@
+#!/usr/bin/python3
+"""Integration tests of the distributed service: real master and worker
+processes over loopback TCP, real physics, real signals. Each test class
+is one ctest test (tests/CMakeLists.txt)."""
+import json
+import os
+import random
+import signal
+import socket
+import subprocess
+import sys
+import time
+import unittest
+
+import zmq
+
+sys.path.insert(0, os.path.dirname(__file__))
+from service_harness import (BIN, SMALL_EXPERIMENT, Run, children_of, field, field_varint,  # noqa: E402
+                             free_port, is_gone, run_to_completion)
+
+SUMMARY_KEYS = {"generations", "evaluations", "simulations", "best_fitness", "best_genome",
+                "population_digest", "wall_seconds"}
+
+
+class EndToEnd(unittest.TestCase):
+    def test_run_with_two_local_workers(self):
+        run = Run()
+        try:
+            master = run.start_master(workers=2)
+            self.assertEqual(run.wait(master), 0, run.log(master))
+            summary = run.summary()
+            self.assertTrue(SUMMARY_KEYS <= summary.keys(), summary.keys())
+            self.assertEqual(summary["generations"], 3)
+            self.assertEqual(summary["evaluations"], 64 * 3)
+            # Generation 0 is all new; later ones keep 16 and make 48.
+            self.assertLessEqual(summary["simulations"], 64 + 2 * 48)
+            self.assertEqual(summary["simulations"] + summary["deduplicated"], 64 + 2 * 48)
+            self.assertRegex(summary["population_digest"], "^[0-9a-f]{16}$")
+
+            # The stored best re-evaluated in process: the same bits.
+            genome_path = run.path("best.json")
+            with open(genome_path, "w") as f:
+                json.dump(summary["best_genome"], f)
+            sim = subprocess.run([f"{BIN}/molecube-sim", genome_path, "--json"],
+                                 capture_output=True, text=True, check=True)
+            self.assertEqual(json.loads(sim.stdout)["fitness"], summary["best_fitness"])
+        finally:
+            run.close()
+
+
+class Reproducibility(unittest.TestCase):
+    def test_same_digest_on_one_and_on_three_workers(self):
+        one = run_to_completion([1])
+        three = run_to_completion([2, 1, 1])
+        self.assertEqual(one["population_digest"], three["population_digest"])
+        self.assertEqual(one["best_fitness"], three["best_fitness"])
+
+
+FAULT_EXPERIMENT = """
+name: "faults"
+seed: 11
+population_size: 96
+min_modules: 4
+max_modules: 10
+stop { generations: 4 }
+"""
+
+
+class Faults(unittest.TestCase):
+    def test_killed_and_stopped_workers_change_nothing(self):
+        undisturbed = run_to_completion([1, 1, 1], FAULT_EXPERIMENT)
+        run = Run(FAULT_EXPERIMENT)
+        try:
+            master = run.start_master(extra=["--liveness-ms", "1500", "--heartbeat-ms", "200"])
+            killed = run.start_worker("killed")
+            stopped = run.start_worker("stopped", extra=["--master-timeout", "60"])
+            run.start_worker("healthy")
+            run.wait_for_log(master, r"joined", count=3)
+            time.sleep(0.7)  # in the middle of generation 0
+            os.kill(killed.pid, signal.SIGKILL)
+            os.kill(stopped.pid, signal.SIGSTOP)
+            time.sleep(3.0)  # well past the master's liveness timeout
+            os.kill(stopped.pid, signal.SIGCONT)
+            self.assertEqual(run.wait(master), 0, run.log(master))
+            summary = run.summary()
+            log = run.log(master)
+            self.assertEqual(summary["population_digest"], undisturbed["population_digest"])
+            self.assertGreaterEqual(summary["requeued_tasks"], 2, log)
+            self.assertGreaterEqual(summary["dropped_late_results"], 1, log)
+            self.assertIn("lost: silent for", log)
+            self.assertRegex(log, r"[1-9][0-9]* requeued task\(s\), [1-9][0-9]* dropped late result")
+        finally:
+            run.close()
+
+
+class BadPeers(unittest.TestCase):
+    def test_master_survives_garbage_and_lies(self):
+        undisturbed = run_to_completion([], local_workers=2)
+        run = Run()
+        context = zmq.Context()
+        try:
+            master = run.start_master(workers=2)
+            run.wait_for_log(master, r"joined", count=2)
+
+            # Not ZeroMQ at all: the handshake fails and libzmq drops the connection.
+            with socket.create_connection(("127.0.0.1", run.port)) as raw:
+                raw.sendall(random.Random(1).randbytes(4096))
+
+            peer = context.socket(zmq.DEALER)
+            peer.setsockopt(zmq.LINGER, 0)
+            peer.connect(run.endpoint)
+            peer.send(random.Random(2).randbytes(300))            # not an envelope
+            peer.send(b"\x08\x01" + bytes(5 << 20))               # oversized
+            peer.send_multipart([b"\x08\x01", b"\x72\x00"])        # two frames
+            peer.send(field_varint(1, 99) + field(14, b""))       # protocol version 99
+            self.assertTrue(peer.poll(5000), "no answer to a wrong version")
+            answer = peer.recv()
+            self.assertIn(field(15, b"")[:1], answer)  # an Error body
+            self.assertIn(b"protocol version", answer)
+            # A result for a task that was never dispatched.
+            result = field(1, field_varint(1, 987654321) + field_varint(2, 1))
+            peer.send(field_varint(1, 1) + field(13, result))
+
+            self.assertEqual(run.wait(master), 0, run.log(master))
+            summary = run.summary()
+            self.assertEqual(summary["population_digest"], undisturbed["population_digest"])
+            self.assertGreaterEqual(summary["dropped_bad_messages"], 4, run.log(master))
+            self.assertGreaterEqual(summary["dropped_unknown_results"], 1, run.log(master))
+            log = run.log(master)
+            self.assertIn("oversized frame", log)
+            self.assertIn("speaks protocol version 99", log)
+        finally:
+            context.destroy(linger=0)
+            run.close()
+
+
+class MasterGone(unittest.TestCase):
+    def test_worker_without_master_gives_up(self):
+        run = Run()
+        try:
+            run.endpoint = f"tcp://127.0.0.1:{free_port()}"
+            start = time.time()
+            worker = run.start_worker("alone", extra=["--master-timeout", "2", "--liveness-ms", "500"])
+            rc = run.wait(worker, timeout=20)
+            self.assertEqual(rc, 3, run.log(worker))
+            self.assertLess(time.time() - start, 6)
+            self.assertIn("--master-timeout 2", run.log(worker))
+        finally:
+            run.close()
+
+    def test_worker_exits_when_its_master_is_killed(self):
+        run = Run()
+        try:
+            master = run.start_master()
+            worker = run.start_worker("orphan", extra=["--master-timeout", "3"])
+            run.wait_for_log(master, r"joined")
+            master.kill()
+            self.assertEqual(run.wait(worker, timeout=20), 3, run.log(worker))
+            self.assertIn("giving up", run.log(worker))
+        finally:
+            run.close()
+
+    def test_worker_refused_for_its_version_says_so(self):
+        context = zmq.Context()
+        run = Run()
+        try:
+            router = context.socket(zmq.ROUTER)
+            port = router.bind_to_random_port("tcp://127.0.0.1")
+            run.endpoint = f"tcp://127.0.0.1:{port}"
+            worker = run.start_worker("refused")
+            self.assertTrue(router.poll(10000))
+            identity, _ = router.recv_multipart()
+            error = field_varint(1, 1) + field(15, field_varint(1, 1) + field(2, b"version 2 only"))
+            router.send_multipart([identity, error])
+            self.assertEqual(run.wait(worker, timeout=20), 4, run.log(worker))
+            self.assertIn("version 2 only", run.log(worker))
+        finally:
+            context.destroy(linger=0)
+            run.close()
+
+
+class NoChildLeftBehind(unittest.TestCase):
+    def _start(self, run):
+        master = run.start_master(workers=2, extra=["--generations", "50"])
+        run.wait_for_log(master, r"joined", count=2)
+        children = children_of(master.pid)
+        self.assertEqual(len(children), 2)
+        return master, children
+
+    def _assert_gone(self, pids):
+        deadline = time.time() + 10
+        while time.time() < deadline and not all(is_gone(p) for p in pids):
+            time.sleep(0.05)
+        self.assertTrue(all(is_gone(p) for p in pids), pids)
+
+    def test_ctrl_c(self):
+        run = Run()
+        try:
+            master, children = self._start(run)
+            os.kill(master.pid, signal.SIGINT)
+            self.assertEqual(run.wait(master, timeout=20), 130, run.log(master))
+            self._assert_gone(children)
+        finally:
+            run.close()
+
+    def test_sigkill_of_the_master(self):
+        run = Run()
+        try:
+            master, children = self._start(run)
+            master.kill()
+            master.wait()
+            self._assert_gone(children)
+        finally:
+            run.close()
+
+    def test_a_dead_local_worker_is_restarted(self):
+        run = Run()
+        try:
+            master, children = self._start(run)
+            os.kill(children[0], signal.SIGKILL)
+            run.wait_for_log(master, r"local worker pid \d+ ended \(signal 9\); restarting")
+            run.wait_for_log(master, r"joined", count=3)
+            self.assertEqual(len(children_of(master.pid)), 2)
+        finally:
+            run.close()
+
+
+if __name__ == "__main__":
+    unittest.main()
