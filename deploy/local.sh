@@ -1,16 +1,25 @@
 #!/usr/bin/env bash
 # The one command for a laptop: bootstrap (install what is missing, build),
-# then evaluate the sample walker with molecube-sim and say how to go on.
-# (The distributed service and its default experiment come with the master;
-# until then this shows the simulator at work.)
+# then run the demo experiment experiments/quick.pbtxt with a local worker
+# on every core, and say where the results are.
+#   deploy/local.sh [EXPERIMENT] [extra molecube-master flags...]
 set -euo pipefail
 root_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+case "${1:-}" in
+  -h|--help)
+    sed -n '2,5p' "$0" | sed 's/^# \{0,1\}//'
+    exit 0 ;;
+esac
 "$root_dir/deploy/bootstrap.sh"
 bin="${MOLECUBE_BUILD_DIR:-$root_dir/build}/bin"
+experiment="${1:-$root_dir/experiments/quick.pbtxt}"
+[[ $# -gt 0 ]] && shift
+name=$(basename "$experiment" .pbtxt)
+run_dir="$root_dir/runs/$name-$(date +%Y%m%d-%H%M%S)"
+
 echo
-echo "Evaluating examples/walker.pbtxt (5 s rest, 15 s motion, Bullet, one core):"
-"$bin/molecube-sim" "$root_dir/examples/walker.pbtxt"
+echo "Running $experiment with $(nproc) local worker(s); results in $run_dir"
+"$bin/molecube-master" --config "$experiment" --run-dir "$run_dir" "$@"
 echo
-echo "Fitness is paper eq. 2 in module units: forward (+y) progress minus half the sideways drift."
-echo "Try:  $bin/molecube-sim examples/limits.pbtxt --json"
-echo "      $bin/molecube-sim --random 16 --count 5     # size this machine"
+echo "Results:   $run_dir/summary.json"
+echo "Best:      $run_dir/best.json   (re-evaluate it: $bin/molecube-sim $run_dir/best.json)"

@@ -128,6 +128,8 @@ int RunMaster(const MasterOptions& options) {
     const double wall = std::chrono::duration<double>(Clock::now() - start).count();
     const nlohmann::json summary = SummaryJson(config, outcome, dispatcher.totals(), wall);
     WriteJsonFile((run_dir / "summary.json").string(), summary);
+    // The best creature as a genome file that molecube-sim reads.
+    WriteJsonFile((run_dir / "best.json").string(), summary["best_genome"]);
     spdlog::info("done after {} generation(s) ({}), {:.1f} s: best fitness {} ({} modules), "
                  "population digest {}",
                  summary["generations"].get<int>(), StopReasonName(outcome.reason), wall,

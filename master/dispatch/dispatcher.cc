@@ -234,7 +234,7 @@ void Dispatcher::OnGoodbye(const WorkerKey& peer, const v1::Shutdown& bye) {
   if (known == peers_.end()) return;
   spdlog::info("worker {} leaves ({}), handing back {} task(s)", known->second.worker_id,
                bye.reason(), bye.returned_task_ids_size());
-  scheduler_.RemoveWorker(peer);
+  scheduler_.RemoveWorker(peer, /*lost=*/false);
   peers_.erase(known);
 }
 

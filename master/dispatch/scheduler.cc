@@ -26,7 +26,7 @@ void Scheduler::Begin(uint64_t first_id, int count) {
 }
 
 void Scheduler::AddWorker(const WorkerKey& worker, int capacity) {
-  if (workers_.contains(worker)) RemoveWorker(worker);
+  if (workers_.contains(worker)) RemoveWorker(worker, false);
   Worker w;
   w.capacity = capacity;
   workers_[worker] = w;
@@ -58,9 +58,9 @@ void Scheduler::RequeueIfOrphaned(int index) {
   ++counters_.requeued;
 }
 
-void Scheduler::RemoveWorker(const WorkerKey& worker) {
+void Scheduler::RemoveWorker(const WorkerKey& worker, bool lost) {
   if (workers_.erase(worker) == 0) return;
-  ++counters_.workers_lost;
+  if (lost) ++counters_.workers_lost;
   for (int i = 0; i < static_cast<int>(tasks_.size()); ++i) {
     Task& task = tasks_[i];
     std::erase_if(task.live, [&](const Attempt& a) { return a.worker == worker; });

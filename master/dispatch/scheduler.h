@@ -40,7 +40,7 @@ struct SchedulerCounters {
   int64_t speculative = 0;    // second attempts for the tail
   int64_t duplicates = 0;     // results for tasks already done (late or speculative), dropped
   int64_t unknown = 0;        // results for tasks or attempts never dispatched, dropped
-  int64_t workers_lost = 0;
+  int64_t workers_lost = 0;   // dropped without a goodbye
 };
 
 class Scheduler {
@@ -60,9 +60,10 @@ class Scheduler {
   bool HasWorker(const WorkerKey& worker) const { return workers_.contains(worker); }
   int worker_count() const { return static_cast<int>(workers_.size()); }
   void Grant(const WorkerKey& worker, int credit);
-  // The worker is gone (silent, said goodbye, or unreachable): its attempts
-  // die, and tasks without a live attempt go back to the queue.
-  void RemoveWorker(const WorkerKey& worker);
+  // The worker is gone (silent, unreachable, or it said goodbye: lost =
+  // false): its attempts die, and tasks without a live attempt go back to
+  // the queue.
+  void RemoveWorker(const WorkerKey& worker, bool lost = true);
   // Workers whose credit and the queue allow a dispatch now.
   struct Assignment {
     WorkerKey worker;
