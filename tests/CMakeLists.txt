@@ -56,7 +56,7 @@ set_tests_properties(sim_cli_missing_file_fails PROPERTIES LABELS unit WILL_FAIL
 # over loopback TCP, real physics, real signals; one ctest test per class of
 # tests/integration/test_service.py. Debian's python3 with python3-zmq
 # (installed by deploy/bootstrap.sh) runs them.
-foreach(case EndToEnd Reproducibility Faults BadPeers MasterGone NoChildLeftBehind)
+foreach(case EndToEnd Reproducibility Faults BadPeers MasterGone WorkerProtocol NoChildLeftBehind)
   add_test(NAME integration_${case}
            COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/test_service.py ${case})
   set_tests_properties(integration_${case} PROPERTIES

@@ -16,7 +16,7 @@ import zmq
 
 sys.path.insert(0, os.path.dirname(__file__))
 from service_harness import (BIN, SMALL_EXPERIMENT, Run, children_of, field, field_varint,  # noqa: E402
-                             free_port, is_gone, run_to_completion)
+                             free_port, is_gone, run_to_completion, varint)
 
 SUMMARY_KEYS = {"generations", "evaluations", "simulations", "best_fitness", "best_genome",
                 "population_digest", "wall_seconds"}
@@ -177,6 +177,74 @@ class MasterGone(unittest.TestCase):
         finally:
             context.destroy(linger=0)
             run.close()
+
+
+def task(task_id, body_words, directives):
+    genome = field(1, b"".join(varint(w) for w in body_words)) + b"".join(directives)
+    return field(5, field_varint(1, task_id) + field_varint(2, 1) + field(3, genome))
+
+
+def task_batch(*tasks):
+    # sim_config_hash (fixed64, field 3) with an all-defaults sim config.
+    body = field_varint(2, 0) + bytes([3 << 3 | 1]) + (42).to_bytes(8, "little") + field(4, b"")
+    return field_varint(1, 1) + field(12, body + b"".join(tasks))
+
+
+TWO_ZERO_TERMS = field(2, field(1, b"") + field(1, b""))
+
+
+class WorkerProtocol(unittest.TestCase):
+    """A worker against a master played by the test, message by message."""
+
+    def setUp(self):
+        self.context = zmq.Context()
+        self.router = self.context.socket(zmq.ROUTER)
+        self.router.setsockopt(zmq.LINGER, 0)
+        port = self.router.bind_to_random_port("tcp://127.0.0.1")
+        self.run = Run()
+        self.run.endpoint = f"tcp://127.0.0.1:{port}"
+
+    def tearDown(self):
+        self.context.destroy(linger=0)
+        self.run.close()
+
+    def next_message(self, tag, timeout=10):
+        """The next frame from the worker whose body has field number `tag`."""
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            if self.router.poll(100):
+                identity, frame = self.router.recv_multipart()
+                self.identity = identity
+                if frame[2:3] == bytes([tag << 3 | 2]):
+                    return frame
+        raise AssertionError(f"no message with body {tag}:\n" + self.run.log(self.worker))
+
+    def test_an_invalid_genome_gets_an_invalid_result(self):
+        self.worker = self.run.start_worker("w")
+        self.next_message(10)  # hello
+        # One module with a child on its front face, and no child: truncated.
+        self.router.send_multipart([self.identity, task_batch(task(7, [0x0001], [TWO_ZERO_TERMS]))])
+        result = self.next_message(13)
+        self.assertIn(field_varint(2, 3), result)  # status INVALID
+        self.assertIn(b"truncated", result)
+        self.router.send_multipart([self.identity, field_varint(1, 1) + field(16, b"")])
+        self.assertEqual(self.run.wait(self.worker, timeout=20), 0, self.run.log(self.worker))
+
+    def test_sigterm_finishes_the_running_task_and_hands_back_the_rest(self):
+        self.worker = self.run.start_worker("w", extra=["--synthetic-ms", "1500", "--capacity", "3"])
+        self.next_message(10)
+        single = [0x0000]
+        self.router.send_multipart([self.identity, task_batch(
+            task(1, single, [TWO_ZERO_TERMS]), task(2, single, [TWO_ZERO_TERMS]),
+            task(3, single, [TWO_ZERO_TERMS]))])
+        time.sleep(0.5)  # task 1 runs, 2 and 3 wait
+        os.kill(self.worker.pid, signal.SIGTERM)
+        result = self.next_message(13)
+        self.assertTrue(result.startswith(b"\x08\x01" + bytes([13 << 3 | 2])))
+        self.assertIn(field_varint(1, 1), result)  # task 1
+        goodbye = self.next_message(16)
+        self.assertIn(field_varint(2, 2) + field_varint(2, 3), goodbye)  # tasks 2 and 3 handed back
+        self.assertEqual(self.run.wait(self.worker, timeout=20), 0, self.run.log(self.worker))
 
 
 class NoChildLeftBehind(unittest.TestCase):
