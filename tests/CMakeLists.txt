@@ -36,6 +36,9 @@ molecube_test(master_tests molecube_evolution
   master/generation_test.cc
   master/operators_test.cc
 )
+molecube_test(dispatch_tests molecube_dispatch
+  master/scheduler_test.cc
+)
 
 # molecube-sim as a user runs it: the JSON keys, the sizing mode, and the
 # message for a file that is not there (the exit code is checked by

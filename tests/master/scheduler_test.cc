@@ -1,0 +1,170 @@
+// The scheduler's rules, one by one: credit, attempts, requeue after a lost
+// worker or a deadline, first result wins, the tail's second attempts.
+#include "master/dispatch/scheduler.h"
+
+#include <gtest/gtest.h>
+
+namespace molecube {
+namespace {
+
+using std::chrono::milliseconds;
+using Fate = Scheduler::ResultFate;
+
+SteadyTime T(int ms) { return SteadyTime{} + milliseconds(ms); }
+
+int Count(const std::vector<Scheduler::Assignment>& assignments, const WorkerKey& worker) {
+  for (const auto& a : assignments) {
+    if (a.worker == worker) return static_cast<int>(a.tasks.size());
+  }
+  return 0;
+}
+
+TEST(Scheduler, AWorkerGetsNoMoreThanItsCredit) {
+  Scheduler s;
+  s.Begin(1, 10);
+  s.AddWorker("a", 3);
+  s.Grant("a", 100);  // asks for more than its capacity
+  auto first = s.Assign(T(0));
+  ASSERT_EQ(Count(first, "a"), 3);
+  EXPECT_EQ(first[0].tasks[0], std::make_pair(uint64_t{1}, uint32_t{1}));
+  EXPECT_TRUE(s.Assign(T(1)).empty());
+  EXPECT_EQ(s.OnResult("a", 1, 1, T(5)), Fate::kAccepted);
+  EXPECT_EQ(Count(s.Assign(T(6)), "a"), 1);  // one result, one credit
+  EXPECT_EQ(s.Held("a"), 3);
+}
+
+TEST(Scheduler, ALostWorkersTasksComeBackWithANewAttempt) {
+  SchedulerOptions options;
+  options.speculate = false;
+  Scheduler s(options);
+  s.Begin(1, 4);
+  s.AddWorker("a", 2);
+  s.Grant("a", 2);
+  ASSERT_EQ(Count(s.Assign(T(0)), "a"), 2);  // tasks 1, 2
+  s.AddWorker("b", 4);
+  s.Grant("b", 4);
+  ASSERT_EQ(Count(s.Assign(T(0)), "b"), 2);  // tasks 3, 4
+  s.RemoveWorker("a");
+  EXPECT_EQ(s.counters().requeued, 2);
+  EXPECT_EQ(s.counters().workers_lost, 1);
+  s.Grant("b", 2);
+  const auto again = s.Assign(T(10));
+  ASSERT_EQ(Count(again, "b"), 2);
+  // Requeued at the front, each with attempt 2.
+  for (const auto& [task, attempt] : again[0].tasks) {
+    EXPECT_TRUE(task == 1 || task == 2);
+    EXPECT_EQ(attempt, 2u);
+  }
+}
+
+TEST(Scheduler, TheFirstResultWinsAndLateOnesAreCounted) {
+  SchedulerOptions options;
+  options.speculate = false;
+  Scheduler s(options);
+  s.Begin(1, 1);
+  s.AddWorker("a", 1);
+  s.Grant("a", 1);
+  s.Assign(T(0));
+  s.RemoveWorker("a");  // attempt 1 dies with its worker ...
+  s.AddWorker("b", 1);
+  s.Grant("b", 1);
+  s.Assign(T(1));  // ... attempt 2 goes to b
+  // a comes back with attempt 1 first: it is a valid result, and it wins.
+  EXPECT_EQ(s.OnResult("a-reconnected", 1, 1, T(2)), Fate::kAccepted);
+  EXPECT_TRUE(s.Done());
+  EXPECT_EQ(s.OnResult("b", 1, 2, T(3)), Fate::kDuplicate);
+  EXPECT_EQ(s.counters().duplicates, 1);
+  EXPECT_EQ(s.Held("b"), 0);
+}
+
+TEST(Scheduler, ResultsForTasksNeverDispatchedAreUnknown) {
+  Scheduler s;
+  s.Begin(100, 2);
+  s.AddWorker("a", 2);
+  s.Grant("a", 1);
+  s.Assign(T(0));  // task 100, attempt 1
+  EXPECT_EQ(s.OnResult("a", 100, 2, T(1)), Fate::kUnknown);  // attempt not sent yet
+  EXPECT_EQ(s.OnResult("a", 101, 1, T(1)), Fate::kUnknown);  // task not sent yet
+  EXPECT_EQ(s.OnResult("a", 5000, 1, T(1)), Fate::kUnknown);
+  EXPECT_EQ(s.OnResult("x", 0, 1, T(1)), Fate::kUnknown);
+  EXPECT_EQ(s.OnResult("a", 42, 1, T(1)), Fate::kDuplicate);  // an earlier batch
+  EXPECT_EQ(s.counters().unknown, 4);
+  EXPECT_FALSE(s.Done());
+}
+
+TEST(Scheduler, AnAttemptPastItsDeadlineIsRequeued) {
+  SchedulerOptions options;
+  options.initial_deadline = milliseconds(1000);
+  options.speculate = false;
+  Scheduler s(options);
+  s.Begin(1, 1);
+  s.AddWorker("slow", 1);
+  s.AddWorker("fast", 1);
+  s.Grant("slow", 1);
+  ASSERT_EQ(Count(s.Assign(T(0)), "slow"), 1);
+  s.ExpireDeadlines(T(999));
+  EXPECT_EQ(s.counters().expired, 0);
+  s.ExpireDeadlines(T(1000));
+  EXPECT_EQ(s.counters().expired, 1);
+  EXPECT_EQ(s.counters().requeued, 1);
+  s.Grant("fast", 1);
+  const auto again = s.Assign(T(1001));
+  ASSERT_EQ(Count(again, "fast"), 1);
+  EXPECT_EQ(again[0].tasks[0].second, 2u);
+}
+
+TEST(Scheduler, TheDeadlineFollowsMeasuredTaskTimes) {
+  SchedulerOptions options;
+  options.initial_deadline = milliseconds(100000);
+  options.speculate = false;
+  Scheduler s(options);
+  s.Begin(1, 101);
+  s.AddWorker("a", 1);
+  s.Grant("a", 1);
+  int now = 0;
+  for (uint64_t id = 1; id <= 100; ++id) {  // every task takes 50 ms
+    s.Assign(T(now));
+    now += 50;
+    ASSERT_EQ(s.OnResult("a", id, 1, T(now)), Fate::kAccepted);
+  }
+  s.Assign(T(now));  // task 101: deadline 3 x 50 ms + 2 s
+  s.ExpireDeadlines(T(now + 2149));
+  EXPECT_EQ(s.counters().expired, 0);
+  s.ExpireDeadlines(T(now + 2151));
+  EXPECT_EQ(s.counters().expired, 1);
+}
+
+TEST(Scheduler, AnIdleWorkerAtTheTailTakesASecondAttempt) {
+  Scheduler s;
+  s.Begin(1, 2);
+  s.AddWorker("a", 2);
+  s.Grant("a", 2);
+  ASSERT_EQ(Count(s.Assign(T(0)), "a"), 2);
+  s.AddWorker("b", 1);
+  s.Grant("b", 1);
+  const auto tail = s.Assign(T(10));
+  ASSERT_EQ(Count(tail, "b"), 1);
+  EXPECT_EQ(tail[0].tasks[0].second, 2u);
+  EXPECT_EQ(s.counters().speculative, 1);
+  // Never a third attempt, and never back to the worker that runs it.
+  s.AddWorker("c", 1);
+  s.Grant("c", 1);
+  const auto more = s.Assign(T(20));
+  ASSERT_EQ(Count(more, "c"), 1);
+  EXPECT_NE(more[0].tasks[0].first, tail[0].tasks[0].first);
+  s.AddWorker("d", 1);
+  s.Grant("d", 1);
+  EXPECT_TRUE(s.Assign(T(30)).empty());
+}
+
+TEST(Scheduler, AGoodbyeIsNotALoss) {
+  Scheduler s;
+  s.Begin(1, 1);
+  s.AddWorker("a", 1);
+  s.RemoveWorker("a", /*lost=*/false);
+  EXPECT_EQ(s.counters().workers_lost, 0);
+  EXPECT_EQ(s.worker_count(), 0);
+}
+
+}  // namespace
+}  // namespace molecube
