@@ -93,7 +93,9 @@ int RunMaster(const MasterOptions& options) {
     {
       std::ofstream(run_dir / "master.endpoint") << dispatcher.endpoint() << "\n";
     }
-    dispatcher.StartLocalWorkers(options.workers, 1, options.log_level);
+    Dispatcher::LocalWorkerSpec local;
+    local.log_level = options.log_level;
+    dispatcher.StartLocalWorkers(options.workers, local);
     spdlog::info("experiment '{}': population {}, {} kept, {}-{} modules, up to {} generations, "
                  "seed {}",
                  config.name, config.population_size, config.KeptCount(), config.min_modules,

@@ -160,7 +160,8 @@ class Service {
         capacity_(options.capacity > 0 ? options.capacity : options.threads + 1),
         wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
         jobs_(wake_fd_),
-        transport_(options.endpoint) {}
+        transport_(options.endpoint, std::chrono::milliseconds(options.heartbeat_ms),
+                   std::chrono::milliseconds(options.liveness_ms)) {}
 
   ~Service() {
     jobs_.Close();
@@ -176,15 +177,12 @@ class Service {
     }
     spdlog::info("worker {} ({}), {} threads, capacity {}: connecting to {}", worker_id_,
                  kBuildId, options_.threads, capacity_, options_.endpoint);
-    Connect();
     while (true) {
       transport_.Wait(std::chrono::milliseconds(std::min(options_.heartbeat_ms, 200)), wake_fd_);
       uint64_t drained;
       (void)!read(wake_fd_, &drained, sizeof drained);
+      WatchConnection();
       while (std::optional<v1::Envelope> envelope = transport_.Receive()) {
-        last_from_master_ = Clock::now();
-        backoff_ = std::chrono::seconds(1);
-        next_reconnect_ = Clock::time_point{};
         if (std::optional<int> exit = Handle(*envelope)) return *exit;
       }
       FlushResults();
@@ -208,9 +206,21 @@ class Service {
     }
   }
 
-  void Connect() {
-    transport_.Reconnect();
-    SayHello();
+  // Hello on every new connection; a word when one is lost.
+  void WatchConnection() {
+    if (transport_.connections() > connections_greeted_) {
+      if (connections_greeted_ > 0) {
+        spdlog::info("reconnected to the master at {}; saying hello again", options_.endpoint);
+      }
+      connections_greeted_ = transport_.connections();
+      SayHello();
+    }
+    if (was_connected_ && !transport_.connected()) {
+      spdlog::warn("lost the connection to the master at {}; reconnecting (1 s rising to 32 s "
+                   "apart)",
+                   options_.endpoint);
+    }
+    was_connected_ = transport_.connected();
   }
 
   void SayHello() {
@@ -338,20 +348,13 @@ class Service {
   }
 
   std::optional<int> CheckMaster(Clock::time_point now) {
-    const auto silent = now - last_from_master_;
-    if (silent > std::chrono::duration<double>(options_.master_timeout_s)) {
-      spdlog::error("no word from the master at {} for {:.0f} s (--master-timeout {}): giving up",
-                    options_.endpoint, std::chrono::duration<double>(silent).count(),
-                    options_.master_timeout_s);
+    if (transport_.connected()) return std::nullopt;
+    const double down = std::chrono::duration<double>(now - transport_.down_since()).count();
+    if (down > options_.master_timeout_s) {
+      spdlog::error("no connection to the master at {} for {:.0f} s (--master-timeout {}): "
+                    "giving up",
+                    options_.endpoint, down, options_.master_timeout_s);
       return kWorkerMasterGone;
-    }
-    if (silent > std::chrono::milliseconds(options_.liveness_ms) && now >= next_reconnect_) {
-      spdlog::warn("the master at {} has been silent for {:.1f} s; reconnecting (next try in {} s)",
-                   options_.endpoint, std::chrono::duration<double>(silent).count(),
-                   backoff_.count());
-      Connect();
-      next_reconnect_ = now + backoff_;
-      backoff_ = std::min(backoff_ * 2, std::chrono::seconds(32));
     }
     return std::nullopt;
   }
@@ -371,10 +374,9 @@ class Service {
   std::map<uint64_t, KnownConfig> configs_;
   std::vector<Job> returned_;
   bool stopping_ = false;
-  Clock::time_point last_from_master_ = Clock::now();
   Clock::time_point last_heartbeat_{};
-  Clock::time_point next_reconnect_{};
-  std::chrono::seconds backoff_{1};
+  int connections_greeted_ = 0;
+  bool was_connected_ = false;
 };
 
 }  // namespace

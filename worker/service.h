@@ -1,8 +1,9 @@
 // The worker process's service: T simulation threads fed from one I/O
 // thread that owns the connection to the master. Stateless: everything a
 // task needs comes in its batch. The I/O thread heartbeats while
-// simulations run, reconnects with back-off when the master falls silent,
-// and gives up after --master-timeout.
+// simulations run, says hello again after every reconnect (the transport
+// reconnects with back-off), and gives up when there has been no
+// connection for --master-timeout.
 #pragma once
 
 #include <optional>
@@ -14,9 +15,9 @@ struct WorkerOptions {
   std::string endpoint;
   int threads = 1;
   int capacity = 0;               // tasks held at once; 0: threads + 1
-  double master_timeout_s = 60;   // no word from the master this long: exit non-zero
+  double master_timeout_s = 60;   // no connection to the master this long: exit non-zero
   int heartbeat_ms = 1000;        // how often we say we are alive
-  int liveness_ms = 5000;         // master silent this long: reconnect (1 s, 2 s, ... 32 s apart)
+  int liveness_ms = 5000;         // a connection without traffic this long is dead: reconnect
   std::optional<double> synthetic_ms;  // load tests: pseudo-fitness after this long, no physics
 };
 

@@ -7,33 +7,60 @@
 
 namespace molecube {
 
-WorkerTransport::WorkerTransport(std::string endpoint)
-    : endpoint_(std::move(endpoint)), context_(std::make_unique<zmq::context_t>(1)) {}
+using Clock = std::chrono::steady_clock;
 
-WorkerTransport::~WorkerTransport() {
-  socket_.reset();
-  context_->close();
-}
+class WorkerTransport::Monitor : public zmq::monitor_t {
+ public:
+  int connections = 0;
+  bool connected = false;
+  Clock::time_point down_since = Clock::now();
 
-void WorkerTransport::Reconnect() {
+ private:
+  void on_event_connected(const zmq_event_t&, const char*) override {
+    ++connections;
+    connected = true;
+  }
+  void on_event_disconnected(const zmq_event_t&, const char*) override {
+    connected = false;
+    down_since = Clock::now();
+  }
+};
+
+WorkerTransport::WorkerTransport(std::string endpoint, std::chrono::milliseconds heartbeat,
+                                 std::chrono::milliseconds timeout)
+    : endpoint_(std::move(endpoint)), context_(std::make_unique<zmq::context_t>(1)) {
   socket_ = std::make_unique<zmq::socket_t>(*context_, zmq::socket_type::dealer);
   // Never block exit on unsent messages: the master re-queues what is lost.
   socket_->set(zmq::sockopt::linger, 0);
   // libzmq drops a peer that sends more than this; our own check logs.
   socket_->set(zmq::sockopt::maxmsgsize, static_cast<int64_t>(2 * kMaxMessageBytes));
-  // The service reconnects with its own back-off; libzmq's own reconnect
-  // of a socket stays quick for a brief glitch.
-  socket_->set(zmq::sockopt::reconnect_ivl, 100);
-  socket_->set(zmq::sockopt::reconnect_ivl_max, 1000);
+  socket_->set(zmq::sockopt::reconnect_ivl, 1000);
+  socket_->set(zmq::sockopt::reconnect_ivl_max, 32000);
+  socket_->set(zmq::sockopt::heartbeat_ivl, static_cast<int>(heartbeat.count()));
+  socket_->set(zmq::sockopt::heartbeat_timeout, static_cast<int>(timeout.count()));
   socket_->set(zmq::sockopt::sndhwm, 10000);
   socket_->set(zmq::sockopt::rcvhwm, 10000);
+  monitor_ = std::make_unique<Monitor>();
+  monitor_->init(*socket_, "inproc://worker-connection-monitor",
+                 ZMQ_EVENT_CONNECTED | ZMQ_EVENT_DISCONNECTED);
   socket_->connect(endpoint_);
 }
+
+WorkerTransport::~WorkerTransport() {
+  monitor_.reset();
+  socket_.reset();
+  context_->close();
+}
+
+int WorkerTransport::connections() const { return monitor_->connections; }
+bool WorkerTransport::connected() const { return monitor_->connected; }
+Clock::time_point WorkerTransport::down_since() const { return monitor_->down_since; }
 
 void WorkerTransport::Close(std::chrono::milliseconds linger) {
   if (!socket_) return;
   socket_->set(zmq::sockopt::linger, static_cast<int>(linger.count()));
-  socket_.reset();
+  monitor_->abort();
+  socket_->close();
 }
 
 bool WorkerTransport::Send(const v1::Envelope& envelope) {
@@ -46,17 +73,15 @@ bool WorkerTransport::Send(const v1::Envelope& envelope) {
   }
 }
 
-WorkerTransport::Event WorkerTransport::Wait(std::chrono::milliseconds timeout, int wake_fd) {
+void WorkerTransport::Wait(std::chrono::milliseconds timeout, int wake_fd) {
   zmq::pollitem_t items[] = {{socket_->handle(), 0, ZMQ_POLLIN, 0}, {nullptr, wake_fd, ZMQ_POLLIN, 0}};
   try {
     zmq::poll(items, 2, timeout);
   } catch (const zmq::error_t& e) {
-    if (e.num() != EINTR) throw;
-    return Event::kWake;  // a signal: the service checks its flags
+    if (e.num() != EINTR) throw;  // a signal: the service checks its flags
   }
-  if (items[1].revents & ZMQ_POLLIN) return Event::kWake;
-  if (items[0].revents & ZMQ_POLLIN) return Event::kMessage;
-  return Event::kTimeout;
+  while (monitor_->check_event(0)) {
+  }
 }
 
 std::optional<v1::Envelope> WorkerTransport::Receive() {

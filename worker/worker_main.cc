@@ -22,8 +22,8 @@ int main(int argc, char** argv) {
       "Connects to the master's endpoint, simulates the genomes it is sent in Bullet in\n"
       "--threads threads, and returns their fitness. Stateless: start and stop as many as\n"
       "you like, on any host that reaches the master. SIGTERM or Ctrl-C: running tasks\n"
-      "finish, queued ones are handed back, exit 0. Exit 3: the master was gone longer\n"
-      "than --master-timeout; exit 4: the master speaks another protocol version."};
+      "finish, queued ones are handed back, exit 0. Exit 3: no connection to the master\n"
+      "for --master-timeout seconds; exit 4: the master speaks another protocol version."};
   molecube::WorkerOptions options;
   options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::string log_level = "info";
@@ -36,12 +36,13 @@ int main(int argc, char** argv) {
                  "tasks held at once, running plus queued (default: threads + 1)")
       ->check(CLI::Range(0, 100000));
   app.add_option("--master-timeout", options.master_timeout_s,
-                 "seconds without word from the master before giving up (exit 3)")
+                 "seconds without a connection to the master before giving up (exit 3)")
       ->check(CLI::Range(0.1, 1e7));
   app.add_option("--heartbeat-ms", options.heartbeat_ms, "heartbeat interval")
       ->check(CLI::Range(10, 60000));
   app.add_option("--liveness-ms", options.liveness_ms,
-                 "master silent this long: reconnect, with back-off from 1 s to 32 s")
+                 "a connection without traffic this long is dead; reconnects follow, 1 s "
+                 "rising to 32 s apart")
       ->check(CLI::Range(50, 600000));
   app.add_option("--synthetic-ms", options.synthetic_ms,
                  "load tests: no physics; each task waits this many ms and gets a "

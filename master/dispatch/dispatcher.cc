@@ -56,15 +56,17 @@ Dispatcher::~Dispatcher() {
   close(wake_fd_);
 }
 
-void Dispatcher::StartLocalWorkers(int count, int threads_each, const std::string& log_level) {
+void Dispatcher::StartLocalWorkers(int count, const LocalWorkerSpec& spec) {
   if (count <= 0) return;
+  std::vector<std::string> arguments{"--connect",        transport_.endpoint(),
+                                     "--threads",        std::to_string(spec.threads),
+                                     "--master-timeout", "30",
+                                     "--log-level",      spec.log_level};
+  arguments.insert(arguments.end(), spec.extra_arguments.begin(), spec.extra_arguments.end());
   local_ = std::make_unique<LocalWorkers>(
-      SiblingExecutable("molecube-worker"),
-      std::vector<std::string>{"--connect", transport_.endpoint(), "--threads",
-                               std::to_string(threads_each), "--master-timeout", "30",
-                               "--log-level", log_level},
-      count);
-  spdlog::info("started {} local worker(s) of {} thread(s)", count, threads_each);
+      spec.executable.empty() ? SiblingExecutable("molecube-worker") : spec.executable,
+      std::move(arguments), count);
+  spdlog::info("started {} local worker(s) of {} thread(s)", count, spec.threads);
 }
 
 std::vector<EvaluationResult> Dispatcher::Evaluate(std::span<const Genome> genomes) {

@@ -49,7 +49,13 @@ class Dispatcher : public Evaluator {
 
   const std::string& endpoint() const { return transport_.endpoint(); }
   // Starts `count` local worker processes connected to endpoint().
-  void StartLocalWorkers(int count, int threads_each, const std::string& log_level);
+  struct LocalWorkerSpec {
+    std::string executable;  // "": molecube-worker beside this executable
+    int threads = 1;
+    std::string log_level = "info";
+    std::vector<std::string> extra_arguments;  // e.g. {"--synthetic-ms", "50"}
+  };
+  void StartLocalWorkers(int count, const LocalWorkerSpec& spec);
   void set_generation(int generation) { generation_ = generation; }
   void set_progress(std::function<void(const DispatchProgress&)> progress) {
     progress_ = std::move(progress);

@@ -3,3 +3,11 @@ find_package(benchmark REQUIRED)
 add_executable(sim_bench sim_bench.cc)
 target_link_libraries(sim_bench PRIVATE molecube_sim benchmark::benchmark)
 set_target_properties(sim_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/bench)
+
+# The service as a whole: efficiency against the simulator alone, dispatch
+# capacity with synthetic workers, the generation barrier (prints tables).
+add_executable(service_bench service_bench.cc)
+target_link_libraries(service_bench PRIVATE molecube_dispatch molecube_sim)
+target_compile_definitions(service_bench PRIVATE MOLECUBE_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+set_target_properties(service_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/bench)
+add_dependencies(service_bench molecube-worker)

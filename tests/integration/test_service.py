@@ -160,6 +160,21 @@ class MasterGone(unittest.TestCase):
         finally:
             run.close()
 
+    def test_worker_reconnects_to_a_new_master(self):
+        run = Run()
+        try:
+            first = run.start_master(run_dir="first", extra=["--generations", "100"])
+            worker = run.start_worker("w", extra=["--master-timeout", "60"])
+            run.wait_for_log(first, r"joined")
+            first.kill()
+            first.wait()
+            second = run.start_master(run_dir="second", port=run.port)
+            self.assertEqual(run.wait(second), 0, run.log(second))
+            self.assertIn("saying hello again", run.log(worker))
+            self.assertEqual(run.wait(worker, timeout=20), 0, run.log(worker))
+        finally:
+            run.close()
+
     def test_worker_refused_for_its_version_says_so(self):
         context = zmq.Context()
         run = Run()
@@ -229,6 +244,18 @@ class WorkerProtocol(unittest.TestCase):
         self.assertIn(b"truncated", result)
         self.router.send_multipart([self.identity, field_varint(1, 1) + field(16, b"")])
         self.assertEqual(self.run.wait(self.worker, timeout=20), 0, self.run.log(self.worker))
+
+    def test_a_busy_master_is_not_a_gone_master(self):
+        # The master says nothing for 4 s (breeding a huge generation, say):
+        # the connection stays up on heartbeats, the worker waits.
+        self.worker = self.run.start_worker(
+            "w", extra=["--liveness-ms", "1000", "--heartbeat-ms", "200", "--master-timeout", "2"])
+        self.next_message(10)
+        time.sleep(4)
+        self.assertIsNone(self.worker.poll(), self.run.log(self.worker))
+        self.assertNotIn("lost the connection", self.run.log(self.worker))
+        self.router.send_multipart([self.identity, task_batch(task(9, [0x0000], [TWO_ZERO_TERMS]))])
+        self.assertIn(field_varint(1, 9), self.next_message(13))
 
     def test_sigterm_finishes_the_running_task_and_hands_back_the_rest(self):
         self.worker = self.run.start_worker("w", extra=["--synthetic-ms", "1500", "--capacity", "3"])

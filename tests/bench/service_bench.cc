@@ -1,0 +1,149 @@
+// Service benchmarks, printed as tables (docs/performance.md records them):
+//  1. efficiency: evaluations/s of the whole service (master + one local
+//     worker process per core) over evaluations/s of the simulator alone in
+//     as many threads, on the same genomes, measured in one run;
+//  2. dispatch capacity: tasks/s with synthetic workers of 0 ms, and the
+//     busy share of 200 synthetic workers of 50 ms, population 10,000;
+//  3. the generation barrier: busy share of 2, 50 and 200 synthetic workers
+//     of 50 ms at the paper's 768 new creatures per generation.
+// Not a test: run build/tests/bench/service_bench [--skip-physics].
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "common/random_creature.h"
+#include "master/dispatch/dispatcher.h"
+#include "worker/sim/simulator.h"
+
+namespace molecube {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+std::vector<Genome> Creatures(int count, int min_modules, int max_modules, uint64_t seed) {
+  RandomCreatureOptions options;
+  options.limits = {min_modules, max_modules, 4};
+  Rng rng(seed);
+  std::vector<Genome> genomes;
+  for (int i = 0; i < count; ++i) genomes.push_back(RandomCreature(options, rng));
+  return genomes;
+}
+
+double SimulateAlone(const std::vector<Genome>& genomes, int threads) {
+  const SimConfig config;
+  std::atomic<size_t> next{0};
+  const auto start = Clock::now();
+  std::vector<std::thread> pool;
+  for (int t = 0; t < threads; ++t) {
+    pool.emplace_back([&] {
+      for (size_t i; (i = next++) < genomes.size();) (void)sim::Evaluate(genomes[i], config);
+    });
+  }
+  for (std::thread& t : pool) t.join();
+  return Since(start);
+}
+
+std::string Endpoint(const char* name) {
+  return fmt::format("ipc:///tmp/molecube-bench-{}-{}.ipc", name, getpid());
+}
+
+DispatchOptions Options(const char* name) {
+  DispatchOptions options;
+  options.bind = Endpoint(name);
+  options.run_id = name;
+  return options;
+}
+
+struct Service {
+  Service(const char* name, int workers, int threads, std::vector<std::string> extra)
+      : dispatcher(Options(name), SimConfig{}) {
+    Dispatcher::LocalWorkerSpec spec;
+    spec.executable = MOLECUBE_BIN_DIR "/molecube-worker";
+    spec.threads = threads;
+    spec.log_level = "warn";
+    spec.extra_arguments = std::move(extra);
+    dispatcher.StartLocalWorkers(workers, spec);
+    // Warm up: every worker connected before anything is timed.
+    const std::vector<Genome> warm = Creatures(workers, 1, 2, 99);
+    while (dispatcher.workers() < workers) (void)dispatcher.Evaluate(warm);
+  }
+  ~Service() { dispatcher.Shutdown("benchmark over"); }
+  double Time(const std::vector<Genome>& genomes) {
+    const auto start = Clock::now();
+    (void)dispatcher.Evaluate(genomes);
+    return Since(start);
+  }
+  Dispatcher dispatcher;
+};
+
+void Efficiency(int cores) {
+  std::printf("\n1. Service efficiency, %d cores, 128 random creatures of 8-16 modules, 5 s + 15 s\n",
+              cores);
+  std::printf("| round | simulator alone (s) | service (s) | efficiency |\n|---|---|---|---|\n");
+  const std::vector<Genome> genomes = Creatures(128, 8, 16, 2026);
+  Service service("efficiency", cores, 1, {});
+  double alone_sum = 0, service_sum = 0;
+  for (int round = 1; round <= 2; ++round) {
+    const double alone = SimulateAlone(genomes, cores);
+    const double served = service.Time(genomes);
+    alone_sum += alone;
+    service_sum += served;
+    std::printf("| %d | %.2f | %.2f | %.3f |\n", round, alone, served, alone / served);
+  }
+  std::printf("| all | %.2f | %.2f | **%.3f** |\n", alone_sum, service_sum, alone_sum / service_sum);
+}
+
+void Capacity() {
+  std::printf("\n2. Dispatch capacity, population 10,000 (one batch of 10,000 tasks)\n");
+  std::printf("| synthetic workers | task time | wall (s) | tasks/s | busy share |\n|---|---|---|---|---|\n");
+  const std::vector<Genome> genomes = Creatures(10000, 8, 30, 7);
+  {
+    Service service("capacity0", 8, 1, {"--synthetic-ms", "0", "--capacity", "64"});
+    const double t = service.Time(genomes);
+    std::printf("| 8 (capacity 64) | 0 ms | %.2f | **%.0f** | - |\n", t, genomes.size() / t);
+  }
+  {
+    Service service("capacity50", 200, 1, {"--synthetic-ms", "50"});
+    const double t = service.Time(genomes);
+    const double ideal = genomes.size() * 0.050 / 200;
+    std::printf("| 200 | 50 ms | %.2f | %.0f | **%.1f%%** |\n", t, genomes.size() / t,
+                100 * ideal / t);
+  }
+}
+
+void Barrier() {
+  std::printf("\n3. Generation barrier: 768 new creatures (the paper's 1024 minus 256 kept)\n");
+  std::printf("| synthetic workers | task time | wall (s) | ideal (s) | busy share |\n|---|---|---|---|---|\n");
+  const std::vector<Genome> genomes = Creatures(768, 8, 30, 8);
+  for (int workers : {2, 50, 200}) {
+    Service service("barrier", workers, 1, {"--synthetic-ms", "50"});
+    double total = 0;
+    for (int g = 0; g < 3; ++g) total += service.Time(genomes);
+    const double wall = total / 3;
+    const double ideal = genomes.size() * 0.050 / workers;
+    std::printf("| %d | 50 ms | %.3f | %.3f | %.1f%% |\n", workers, wall, ideal, 100 * ideal / wall);
+  }
+}
+
+}  // namespace
+}  // namespace molecube
+
+int main(int argc, char** argv) {
+  spdlog::set_level(spdlog::level::warn);
+  const bool skip_physics = argc > 1 && std::strcmp(argv[1], "--skip-physics") == 0;
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  if (!skip_physics) molecube::Efficiency(cores);
+  molecube::Capacity();
+  molecube::Barrier();
+  return 0;
+}
