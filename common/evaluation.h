@@ -24,7 +24,8 @@ struct EvaluationResult {
   double wall_ms = 0.0;  // not deterministic
   double dx_modules = 0.0;  // centre-of-mass displacement over the motion phase
   double dy_modules = 0.0;
-  // Equal physics: everything but the wall time.
+  std::string worker;  // who simulated it; not deterministic
+  // Equal physics: everything but the wall time and the worker.
   bool SameOutcome(const EvaluationResult& other) const;
 };
 

@@ -124,6 +124,7 @@ v1::EvaluationResult ResultToProto(const EvaluationResult& r) {
   p.set_wall_ms(r.wall_ms);
   p.set_dx_modules(r.dx_modules);
   p.set_dy_modules(r.dy_modules);
+  if (!r.worker.empty()) p.set_worker(r.worker);
   return p;
 }
 
@@ -140,6 +141,7 @@ EvaluationResult ResultFromProto(const v1::EvaluationResult& p) {
   r.wall_ms = p.wall_ms();
   r.dx_modules = p.dx_modules();
   r.dy_modules = p.dy_modules();
+  r.worker = p.worker();
   return r;
 }
 

@@ -35,6 +35,7 @@ packages=(
   libsqlite3-dev libxxhash-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-zmq
+  sqlite3 gnuplot-nox
 )
 
 missing=()

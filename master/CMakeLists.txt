@@ -2,9 +2,10 @@
 # and the master process. Never links Bullet.
 add_subdirectory(evolution)
 add_subdirectory(dispatch)
+add_subdirectory(store)
 
 add_library(molecube_master STATIC experiment.cc progress.cc summary.cc)
-target_link_libraries(molecube_master PUBLIC molecube_dispatch)
+target_link_libraries(molecube_master PUBLIC molecube_dispatch molecube_store)
 
 add_executable(molecube-master master_main.cc)
 target_link_libraries(molecube-master PRIVATE molecube_master CLI11::CLI11)

@@ -1,6 +1,8 @@
-// The master process's run: load and check the experiment, bind, start the
-// local workers, run the generation loop with the dispatcher as evaluator,
-// show progress, and write RUN_DIR/summary.json at the end.
+// The master process's run: load and check the experiment (or the stored
+// one, to resume), bind, start the local workers, run the generation loop
+// with the dispatcher as evaluator, checkpoint every generation into
+// RUN_DIR/run.db, show progress, and write RUN_DIR/summary.json and
+// best.json at the end.
 #pragma once
 
 #include <cstdint>
@@ -17,6 +19,7 @@ struct MasterOptions {
   std::optional<uint64_t> seed;
   std::optional<int> generations;
   std::optional<int> population;
+  bool resume = false;  // continue the run in run_dir from its last completed generation
   int heartbeat_ms = 1000;
   int liveness_ms = 5000;
   std::string log_level = "info";  // also the local workers'

@@ -20,8 +20,9 @@ int main(int argc, char** argv) {
   molecube::MasterOptions options;
   options.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::string log_level = "info";
-  app.add_option("--config", options.config_path, "the experiment file (protobuf text format)")
-      ->required();
+  app.add_option("--config", options.config_path,
+                 "the experiment file (protobuf text format); with --resume optional, and it must "
+                 "match the stored one but for the stop criteria");
   app.add_option("--run-dir", options.run_dir, "where the run's results go (created if missing)")
       ->required();
   app.add_option("--workers", options.workers,
@@ -34,6 +35,8 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
   app.add_option("--population", options.population, "override the config's population size")
       ->check(CLI::Range(2, 100000));
+  app.add_flag("--resume", options.resume,
+               "continue the run in --run-dir from its last completed generation");
   app.add_option("--heartbeat-ms", options.heartbeat_ms, "heartbeat interval")
       ->check(CLI::Range(10, 60000));
   app.add_option("--liveness-ms", options.liveness_ms,
@@ -45,6 +48,10 @@ int main(int argc, char** argv) {
     molecube::SetUpLogging(log_level);
   } catch (const std::exception& e) {
     std::cerr << "molecube-master: " << e.what() << "\n";
+    return molecube::kMasterBadInput;
+  }
+  if (options.config_path.empty() && !options.resume) {
+    std::cerr << "molecube-master: --config is required (unless --resume); see --help\n";
     return molecube::kMasterBadInput;
   }
   options.log_level = log_level;

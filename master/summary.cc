@@ -3,6 +3,7 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <stdexcept>
 
@@ -14,9 +15,17 @@
 namespace molecube {
 
 nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcome& outcome,
-                           const DispatchTotals& totals, double wall_seconds) {
+                           const std::vector<GenerationRecord>& history,
+                           const DispatchTotals& session, double session_seconds) {
   const Individual& best = outcome.final_ranked.individuals.front();
   const int generations = outcome.final_ranked.generation + 1;
+  int64_t simulations = 0, requeued = 0;
+  double wall = 0;
+  for (const GenerationRecord& r : history) {
+    simulations += r.simulations;
+    requeued += r.requeued;
+    wall += r.wall_seconds;
+  }
   return {
       {"experiment", config.name},
       {"seed", config.seed},
@@ -26,8 +35,7 @@ nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcom
       // Every individual of every generation got a fitness; the kept ones
       // reused theirs instead of being simulated again.
       {"evaluations", static_cast<int64_t>(generations) * config.population_size},
-      {"simulations", totals.simulations},
-      {"deduplicated", totals.deduplicated},
+      {"simulations", simulations},
       {"best_fitness", best.result->fitness},
       {"best_status", StatusName(best.result->status)},
       {"best_id", best.id},
@@ -35,15 +43,32 @@ nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcom
       {"best_genome", GenomeToJson(best.genome)},
       {"population_digest", PopulationDigest(outcome.final_ranked)},
       {"stop_reason", StopReasonName(outcome.reason)},
-      {"wall_seconds", wall_seconds},
-      {"requeued_tasks", totals.scheduler.requeued},
-      {"speculative_attempts", totals.scheduler.speculative},
-      {"dropped_late_results", totals.scheduler.duplicates},
-      {"dropped_unknown_results", totals.scheduler.unknown},
-      {"dropped_bad_messages", totals.transport.bad_messages},
-      {"workers_lost", totals.scheduler.workers_lost},
-      {"local_worker_restarts", totals.local_restarts},
+      // The generations' wall time, summed over every session of the run.
+      {"wall_seconds", wall},
+      {"requeued_tasks", requeued},
+      {"session",
+       {{"wall_seconds", session_seconds},
+        {"simulations", session.simulations},
+        {"deduplicated", session.deduplicated},
+        {"requeued_tasks", session.scheduler.requeued},
+        {"speculative_attempts", session.scheduler.speculative},
+        {"dropped_late_results", session.scheduler.duplicates},
+        {"dropped_unknown_results", session.scheduler.unknown},
+        {"dropped_bad_messages", session.transport.bad_messages},
+        {"workers_lost", session.scheduler.workers_lost},
+        {"local_worker_restarts", session.local_restarts}}},
   };
+}
+
+nlohmann::json WriteSummary(const std::string& run_dir, const ExperimentConfig& config,
+                            const EvolutionOutcome& outcome,
+                            const std::vector<GenerationRecord>& history,
+                            const DispatchTotals& session, double session_seconds) {
+  const nlohmann::json summary = SummaryJson(config, outcome, history, session, session_seconds);
+  const std::filesystem::path dir(run_dir);
+  WriteJsonFile((dir / "summary.json").string(), summary);
+  WriteJsonFile((dir / "best.json").string(), summary["best_genome"]);
+  return summary;
 }
 
 void WriteJsonFile(const std::string& path, const nlohmann::json& json) {

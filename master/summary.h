@@ -1,19 +1,31 @@
 // RUN_DIR/summary.json: what a run did, for people and scripts (DESIGN.md
-// "Contracts" lists the keys that must be there).
+// "Contracts" lists the keys that must be there), and RUN_DIR/best.json,
+// the best creature as a genome file molecube-sim and the viewer read.
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "master/dispatch/dispatcher.h"
 #include "master/evolution/evolution.h"
 #include "master/evolution/experiment_config.h"
+#include "master/store/run_store.h"
 
 namespace molecube {
 
+// Run totals come from `history` (every generation, across resumes); the
+// fault counters from `session` (this master process).
 nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcome& outcome,
-                           const DispatchTotals& totals, double wall_seconds);
+                           const std::vector<GenerationRecord>& history,
+                           const DispatchTotals& session, double session_seconds);
+
+// Writes summary.json and best.json into run_dir; returns the summary.
+nlohmann::json WriteSummary(const std::string& run_dir, const ExperimentConfig& config,
+                            const EvolutionOutcome& outcome,
+                            const std::vector<GenerationRecord>& history,
+                            const DispatchTotals& session, double session_seconds);
 
 // Writes via a temporary file and a rename, so a reader never sees half a file.
 void WriteJsonFile(const std::string& path, const nlohmann::json& json);

@@ -201,7 +201,9 @@ class Service {
       v1::TaskResult result;
       result.set_task_id(job->task_id);
       result.set_attempt(job->attempt);
-      *result.mutable_result() = ResultToProto(EvaluateJob(*job, options_));
+      EvaluationResult evaluated = EvaluateJob(*job, options_);
+      evaluated.worker = worker_id_;
+      *result.mutable_result() = ResultToProto(evaluated);
       jobs_.Done(std::move(result));
     }
   }

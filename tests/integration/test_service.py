@@ -34,7 +34,7 @@ class EndToEnd(unittest.TestCase):
             self.assertEqual(summary["evaluations"], 64 * 3)
             # Generation 0 is all new; later ones keep 16 and make 48.
             self.assertLessEqual(summary["simulations"], 64 + 2 * 48)
-            self.assertEqual(summary["simulations"] + summary["deduplicated"], 64 + 2 * 48)
+            self.assertEqual(summary["simulations"] + summary["session"]["deduplicated"], 64 + 2 * 48)
             self.assertRegex(summary["population_digest"], "^[0-9a-f]{16}$")
 
             # The stored best re-evaluated in process: the same bits.
@@ -86,7 +86,7 @@ class Faults(unittest.TestCase):
             log = run.log(master)
             self.assertEqual(summary["population_digest"], undisturbed["population_digest"])
             self.assertGreaterEqual(summary["requeued_tasks"], 2, log)
-            self.assertGreaterEqual(summary["dropped_late_results"], 1, log)
+            self.assertGreaterEqual(summary["session"]["dropped_late_results"], 1, log)
             self.assertIn("lost: silent for", log)
             self.assertRegex(log, r"[1-9][0-9]* requeued task\(s\), [1-9][0-9]* dropped late result")
         finally:
@@ -124,8 +124,8 @@ class BadPeers(unittest.TestCase):
             self.assertEqual(run.wait(master), 0, run.log(master))
             summary = run.summary()
             self.assertEqual(summary["population_digest"], undisturbed["population_digest"])
-            self.assertGreaterEqual(summary["dropped_bad_messages"], 4, run.log(master))
-            self.assertGreaterEqual(summary["dropped_unknown_results"], 1, run.log(master))
+            self.assertGreaterEqual(summary["session"]["dropped_bad_messages"], 4, run.log(master))
+            self.assertGreaterEqual(summary["session"]["dropped_unknown_results"], 1, run.log(master))
             log = run.log(master)
             self.assertIn("oversized frame", log)
             self.assertIn("speaks protocol version 99", log)

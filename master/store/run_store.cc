@@ -1,0 +1,417 @@
+#include "master/store/run_store.h"
+
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <ctime>
+#include <filesystem>
+#include <thread>
+
+#include <fmt/format.h>
+#include <google/protobuf/text_format.h>
+#include <google/protobuf/util/message_differencer.h>
+#include <nlohmann/json.hpp>
+
+#include "common/body_codec.h"
+#include "common/build_info.h"
+#include "common/hash.h"
+#include "common/proto_codec.h"
+#include "common/text_format.h"
+
+namespace molecube {
+
+namespace {
+
+namespace fs = std::filesystem;
+constexpr int kSchemaVersion = 1;
+
+constexpr const char* kSchema = R"sql(
+CREATE TABLE run (
+  id             INTEGER PRIMARY KEY CHECK (id = 1),
+  run_id         TEXT NOT NULL,
+  schema_version INTEGER NOT NULL,
+  config         TEXT NOT NULL,
+  seed           INTEGER NOT NULL,
+  build_id       TEXT NOT NULL,
+  started_at     TEXT NOT NULL
+);
+CREATE TABLE generation (
+  generation        INTEGER PRIMARY KEY,
+  completed_at      TEXT NOT NULL,
+  wall_seconds      REAL NOT NULL,
+  best              REAL NOT NULL,
+  mean              REAL NOT NULL,
+  median            REAL NOT NULL,
+  worst             REAL NOT NULL,
+  best_modules      INTEGER NOT NULL,
+  ok                INTEGER NOT NULL,
+  unstable          INTEGER NOT NULL,
+  invalid           INTEGER NOT NULL,
+  new_individuals   INTEGER NOT NULL,
+  elites_reused     INTEGER NOT NULL,
+  fallback_kept     INTEGER NOT NULL,
+  simulations       INTEGER NOT NULL,
+  requeued          INTEGER NOT NULL,
+  workers           INTEGER NOT NULL,
+  module_counts     TEXT NOT NULL,
+  population_digest TEXT NOT NULL
+);
+CREATE TABLE operator_stats (
+  generation INTEGER NOT NULL REFERENCES generation (generation),
+  operator   TEXT NOT NULL,
+  applied    INTEGER NOT NULL,
+  fallbacks  INTEGER NOT NULL,
+  kept       INTEGER NOT NULL,
+  PRIMARY KEY (generation, operator)
+);
+CREATE TABLE individual (
+  generation  INTEGER NOT NULL REFERENCES generation (generation),
+  rank        INTEGER NOT NULL,
+  id          INTEGER NOT NULL,
+  born        INTEGER NOT NULL,
+  genome      BLOB NOT NULL,
+  body_hex    TEXT NOT NULL,
+  hash        TEXT NOT NULL,
+  modules     INTEGER NOT NULL,
+  fitness     REAL NOT NULL,
+  status      TEXT NOT NULL,
+  reason      TEXT NOT NULL,
+  parent_a    INTEGER,
+  parent_b    INTEGER,
+  operator    TEXT,
+  fallback    INTEGER NOT NULL,
+  steps       INTEGER NOT NULL,
+  dx_modules  REAL NOT NULL,
+  dy_modules  REAL NOT NULL,
+  sim_wall_ms REAL NOT NULL,
+  worker      TEXT NOT NULL,
+  PRIMARY KEY (generation, rank)
+);
+CREATE INDEX individual_by_id ON individual (id, generation);
+)sql";
+
+constexpr const char* kIndividualColumns =
+    "id, born, genome, hash, fitness, status, reason, parent_a, parent_b, operator, fallback, "
+    "steps, dx_modules, dy_modules, sim_wall_ms, worker";
+
+std::string NowUtc() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buffer[32];
+  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buffer;
+}
+
+std::optional<EvalStatus> StatusFromName(const std::string& name) {
+  for (EvalStatus s : {EvalStatus::kOk, EvalStatus::kUnstable, EvalStatus::kInvalid}) {
+    if (name == StatusName(s)) return s;
+  }
+  return std::nullopt;
+}
+
+// Reads the columns of kIndividualColumns, in that order.
+Individual ReadIndividual(const Statement& row, const ExperimentConfig& config,
+                          const std::string& where) {
+  Individual individual;
+  individual.id = static_cast<IndividualId>(row.Int(0));
+  individual.born = static_cast<int>(row.Int(1));
+  v1::Genome proto;
+  if (!proto.ParseFromString(row.Blob(2))) {
+    throw StoreError(fmt::format("{}: individual {}: the genome does not decode", where, individual.id));
+  }
+  const Validity decoded = GenomeFromProto(proto, config.sim.max_modules, &individual.genome);
+  if (!decoded.ok()) {
+    throw StoreError(fmt::format("{}: individual {}: {}", where, individual.id, decoded.Message()));
+  }
+  individual.hash = GenomeHash(individual.genome);
+  if (HashToHex(individual.hash) != row.Text(3)) {
+    throw StoreError(fmt::format("{}: individual {}: the genome's hash is {}, the row says {}",
+                                 where, individual.id, HashToHex(individual.hash), row.Text(3)));
+  }
+  EvaluationResult result;
+  result.fitness = row.Real(4);
+  const std::optional<EvalStatus> status = StatusFromName(row.Text(5));
+  if (!status) {
+    throw StoreError(fmt::format("{}: individual {}: unknown status '{}'", where, individual.id, row.Text(5)));
+  }
+  result.status = *status;
+  result.reason = row.Text(6);
+  if (!row.IsNull(7)) individual.origin.parent_a = static_cast<IndividualId>(row.Int(7));
+  if (!row.IsNull(8)) individual.origin.parent_b = static_cast<IndividualId>(row.Int(8));
+  if (!row.IsNull(9)) {
+    individual.origin.op = OperatorFromName(row.Text(9));
+    if (!individual.origin.op) {
+      throw StoreError(fmt::format("{}: individual {}: unknown operator '{}'", where, individual.id, row.Text(9)));
+    }
+  }
+  individual.origin.fallback = row.Int(10) != 0;
+  result.steps = static_cast<uint32_t>(row.Int(11));
+  result.dx_modules = row.Real(12);
+  result.dy_modules = row.Real(13);
+  result.wall_ms = row.Real(14);
+  result.worker = row.Text(15);
+  individual.result = std::move(result);
+  return individual;
+}
+
+}  // namespace
+
+std::string RunStore::PathIn(const std::string& run_dir) {
+  return (fs::path(run_dir) / "run.db").string();
+}
+
+RunStore::RunStore(std::unique_ptr<Database> db, const std::string& run_dir)
+    : db_(std::move(db)), run_dir_(run_dir) {}
+
+std::unique_ptr<RunStore> RunStore::Create(const std::string& run_dir,
+                                           const ExperimentConfig& config,
+                                           const std::string& run_id) {
+  const std::string path = PathIn(run_dir);
+  if (fs::exists(path)) {
+    throw StoreError(fmt::format("{} already holds a run ({}); resume it with --resume or choose "
+                                 "another --run-dir",
+                                 run_dir, path));
+  }
+  auto db = std::make_unique<Database>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  db->Execute("PRAGMA journal_mode=WAL");
+  db->Execute("PRAGMA synchronous=FULL");
+  std::unique_ptr<RunStore> store(new RunStore(std::move(db), run_dir));
+  Transaction t(*store->db_);
+  store->db_->Execute(kSchema);
+  std::string config_text;
+  google::protobuf::TextFormat::PrintToString(ExperimentConfigToProto(config), &config_text);
+  Statement insert(*store->db_,
+                   "INSERT INTO run (id, run_id, schema_version, config, seed, build_id, "
+                   "started_at) VALUES (1, ?, ?, ?, ?, ?, ?)");
+  insert.Bind(1, run_id)
+      .Bind(2, int64_t{kSchemaVersion})
+      .Bind(3, config_text)
+      .Bind(4, static_cast<int64_t>(config.seed))
+      .Bind(5, std::string_view(kBuildId))
+      .Bind(6, NowUtc())
+      .Run();
+  t.Commit();
+  store->config_ = config;
+  store->run_id_ = run_id;
+  return store;
+}
+
+std::unique_ptr<RunStore> RunStore::Open(const std::string& run_dir, bool read_only) {
+  const std::string path = PathIn(run_dir);
+  if (!fs::exists(run_dir)) throw StoreError(fmt::format("{}: no such run dir", run_dir));
+  if (!fs::exists(path)) {
+    throw StoreError(fmt::format("{}: no run.db here: not a run dir, or its run never started", run_dir));
+  }
+  auto db = std::make_unique<Database>(path, read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE);
+  std::unique_ptr<RunStore> store(new RunStore(std::move(db), run_dir));
+  try {
+    Statement check(*store->db_, "PRAGMA quick_check");
+    if (!check.Step() || check.Text(0) != "ok") {
+      throw StoreError(fmt::format("{}: the database is damaged: {}", path, check.Text(0)));
+    }
+    store->LoadRun();
+  } catch (const StoreError& e) {
+    throw StoreError(fmt::format("{} (is it truncated or overwritten? a run dir's run.db must be "
+                                 "the one its master wrote)",
+                                 e.what()));
+  }
+  if (!read_only) store->db_->Execute("PRAGMA synchronous=FULL");
+  return store;
+}
+
+void RunStore::LoadRun() {
+  Statement run(*db_, "SELECT run_id, schema_version, config FROM run WHERE id = 1");
+  if (!run.Step()) throw StoreError(fmt::format("{}: the run table is empty", db_->path()));
+  if (run.Int(1) != kSchemaVersion) {
+    throw StoreError(fmt::format("{}: schema version {}, this build reads {}", db_->path(),
+                                 run.Int(1), kSchemaVersion));
+  }
+  run_id_ = run.Text(0);
+  config_ = ParseExperimentConfig(run.Text(2), db_->path() + " (run.config)");
+}
+
+void RunStore::UpdateStopCriteria(const ExperimentConfig& config) {
+  if (config.stop == config_.stop) return;
+  std::string config_text;
+  google::protobuf::TextFormat::PrintToString(ExperimentConfigToProto(config), &config_text);
+  Statement update(*db_, "UPDATE run SET config = ? WHERE id = 1");
+  update.Bind(1, config_text).Run();
+  config_ = config;
+}
+
+void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& record) {
+  const GenerationStats& s = record.stats;
+  Transaction t(*db_);
+  nlohmann::json counts = nlohmann::json::object();
+  for (const auto& [modules, n] : s.module_counts) counts[std::to_string(modules)] = n;
+  Statement generation(*db_,
+                       "INSERT INTO generation VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                       "?, ?, ?, ?)");
+  generation.Bind(1, int64_t{s.generation})
+      .Bind(2, record.completed_at.empty() ? NowUtc() : record.completed_at)
+      .Bind(3, record.wall_seconds)
+      .Bind(4, s.best)
+      .Bind(5, s.mean)
+      .Bind(6, s.median)
+      .Bind(7, s.worst)
+      .Bind(8, int64_t{s.best_modules})
+      .Bind(9, int64_t{s.ok})
+      .Bind(10, int64_t{s.unstable})
+      .Bind(11, int64_t{s.invalid})
+      .Bind(12, int64_t{s.new_individuals})
+      .Bind(13, int64_t{s.elites_reused})
+      .Bind(14, int64_t{s.fallback_kept})
+      .Bind(15, record.simulations)
+      .Bind(16, record.requeued)
+      .Bind(17, int64_t{record.workers})
+      .Bind(18, counts.dump())
+      .Bind(19, PopulationDigest(ranked))
+      .Run();
+  Statement op(*db_, "INSERT INTO operator_stats VALUES (?, ?, ?, ?, ?)");
+  for (int i = 0; i < kOperatorCount; ++i) {
+    const OperatorStats& o = s.operators[static_cast<size_t>(i)];
+    op.Bind(1, int64_t{s.generation})
+        .Bind(2, OperatorName(OperatorAt(i)))
+        .Bind(3, int64_t{o.applied})
+        .Bind(4, int64_t{o.fallbacks})
+        .Bind(5, int64_t{o.kept})
+        .Run();
+  }
+  Statement row(*db_,
+                "INSERT INTO individual VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+                "?, ?, ?)");
+  for (size_t rank = 0; rank < ranked.individuals.size(); ++rank) {
+    const Individual& i = ranked.individuals[rank];
+    const EvaluationResult& r = *i.result;
+    row.Bind(1, int64_t{ranked.generation})
+        .Bind(2, static_cast<int64_t>(rank))
+        .Bind(3, static_cast<int64_t>(i.id))
+        .Bind(4, int64_t{i.born})
+        .BindBlob(5, GenomeToProto(i.genome).SerializeAsString())
+        .Bind(6, BodyToHex(EncodeBody(i.genome)))
+        .Bind(7, HashToHex(i.hash))
+        .Bind(8, static_cast<int64_t>(i.genome.modules.size()))
+        .Bind(9, r.fitness)
+        .Bind(10, std::string_view(StatusName(r.status)))
+        .Bind(11, r.reason);
+    if (i.origin.parent_a) row.Bind(12, static_cast<int64_t>(*i.origin.parent_a)); else row.BindNull(12);
+    if (i.origin.parent_b) row.Bind(13, static_cast<int64_t>(*i.origin.parent_b)); else row.BindNull(13);
+    if (i.origin.op) row.Bind(14, OperatorName(*i.origin.op)); else row.BindNull(14);
+    row.Bind(15, int64_t{i.origin.fallback ? 1 : 0})
+        .Bind(16, static_cast<int64_t>(r.steps))
+        .Bind(17, r.dx_modules)
+        .Bind(18, r.dy_modules)
+        .Bind(19, r.wall_ms)
+        .Bind(20, r.worker)
+        .Run();
+  }
+  // Test hook: a window inside the checkpoint's transaction, so the crash
+  // tests can kill the master while it writes.
+  if (const char* delay = std::getenv("MOLECUBE_TEST_CHECKPOINT_DELAY_MS")) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::atoi(delay)));
+  }
+  t.Commit();
+}
+
+std::optional<int> RunStore::LastGeneration() const {
+  Statement q(*db_, "SELECT MAX(generation) FROM generation");
+  if (!q.Step() || q.IsNull(0)) return std::nullopt;
+  return static_cast<int>(q.Int(0));
+}
+
+Population RunStore::LoadGeneration(int generation) const {
+  Population population;
+  population.generation = generation;
+  Statement q(*db_, fmt::format("SELECT {} FROM individual WHERE generation = ? ORDER BY rank",
+                                kIndividualColumns));
+  q.Bind(1, int64_t{generation});
+  const std::string where = fmt::format("{} generation {}", db_->path(), generation);
+  while (q.Step()) population.individuals.push_back(ReadIndividual(q, config_, where));
+  if (static_cast<int>(population.individuals.size()) != config_.population_size) {
+    throw StoreError(fmt::format("{}: {} individuals stored, the run has {}", where,
+                                 population.individuals.size(), config_.population_size));
+  }
+  return population;
+}
+
+std::vector<GenerationRecord> RunStore::Generations() const {
+  std::vector<GenerationRecord> records;
+  Statement q(*db_,
+              "SELECT generation, completed_at, wall_seconds, best, mean, median, worst, "
+              "best_modules, ok, unstable, invalid, new_individuals, elites_reused, fallback_kept, "
+              "simulations, requeued, workers, module_counts, population_digest FROM generation "
+              "ORDER BY generation");
+  while (q.Step()) {
+    GenerationRecord r;
+    GenerationStats& s = r.stats;
+    s.generation = static_cast<int>(q.Int(0));
+    r.completed_at = q.Text(1);
+    r.wall_seconds = q.Real(2);
+    s.best = q.Real(3);
+    s.mean = q.Real(4);
+    s.median = q.Real(5);
+    s.worst = q.Real(6);
+    s.best_modules = static_cast<int>(q.Int(7));
+    s.ok = static_cast<int>(q.Int(8));
+    s.unstable = static_cast<int>(q.Int(9));
+    s.invalid = static_cast<int>(q.Int(10));
+    s.new_individuals = static_cast<int>(q.Int(11));
+    s.elites_reused = static_cast<int>(q.Int(12));
+    s.fallback_kept = static_cast<int>(q.Int(13));
+    s.population = s.ok + s.unstable + s.invalid;
+    r.simulations = q.Int(14);
+    r.requeued = q.Int(15);
+    r.workers = static_cast<int>(q.Int(16));
+    const nlohmann::json counts = nlohmann::json::parse(q.Text(17));
+    for (const auto& [modules, n] : counts.items()) {
+      s.module_counts[std::stoi(modules)] = n.get<int>();
+    }
+    r.digest = q.Text(18);
+    records.push_back(std::move(r));
+  }
+  Statement ops(*db_, "SELECT generation, operator, applied, fallbacks, kept FROM operator_stats");
+  while (ops.Step()) {
+    const int g = static_cast<int>(ops.Int(0));
+    const std::optional<OperatorKind> op = OperatorFromName(ops.Text(1));
+    if (!op || g < 0 || g >= static_cast<int>(records.size())) continue;
+    OperatorStats& o = records[static_cast<size_t>(g)].stats.operators[static_cast<size_t>(*op)];
+    o.applied = static_cast<int>(ops.Int(2));
+    o.fallbacks = static_cast<int>(ops.Int(3));
+    o.kept = static_cast<int>(ops.Int(4));
+  }
+  return records;
+}
+
+std::optional<Individual> RunStore::FindIndividual(IndividualId id) const {
+  Statement q(*db_, fmt::format("SELECT {} FROM individual WHERE id = ? ORDER BY generation DESC "
+                                "LIMIT 1",
+                                kIndividualColumns));
+  q.Bind(1, static_cast<int64_t>(id));
+  if (!q.Step()) return std::nullopt;
+  return ReadIndividual(q, config_, db_->path());
+}
+
+std::string ResumeConflict(const ExperimentConfig& stored, const ExperimentConfig& requested) {
+  v1::ExperimentConfig a = ExperimentConfigToProto(stored);
+  v1::ExperimentConfig b = ExperimentConfigToProto(requested);
+  a.clear_stop();
+  b.clear_stop();
+  std::string report;
+  google::protobuf::util::MessageDifferencer differ;
+  differ.ReportDifferencesToString(&report);
+  if (differ.Compare(a, b)) return "";
+  // One line per field: "modified: population_size: 64 -> 96".
+  std::string joined;
+  size_t start = 0;
+  while (start < report.size()) {
+    size_t end = report.find('\n', start);
+    if (end == std::string::npos) end = report.size();
+    if (end > start) joined += (joined.empty() ? "" : "; ") + report.substr(start, end - start);
+    start = end + 1;
+  }
+  return joined;
+}
+
+}  // namespace molecube

@@ -1,0 +1,80 @@
+// The run store: one SQLite database per run, RUN_DIR/run.db, in WAL mode
+// so reports can read while the master writes. docs/run-store.md documents
+// the schema. A generation is written in one transaction when it completes:
+// that is the checkpoint a resume starts from. Not thread-safe.
+#pragma once
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "master/evolution/experiment_config.h"
+#include "master/evolution/population.h"
+#include "master/evolution/statistics.h"
+#include "master/store/sqlite.h"
+
+namespace molecube {
+
+// What a generation row holds beyond GenerationStats.
+struct GenerationRecord {
+  GenerationStats stats;
+  double wall_seconds = 0;   // this generation, breeding to checkpoint
+  int64_t simulations = 0;   // simulated for this generation
+  int64_t requeued = 0;      // tasks re-dispatched during it
+  int workers = 0;           // connected at its end
+  std::string digest;        // PopulationDigest of the ranked generation
+  std::string completed_at;  // ISO 8601, UTC
+};
+
+class RunStore {
+ public:
+  static std::string PathIn(const std::string& run_dir);  // RUN_DIR/run.db
+
+  // A new run: creates run.db and records the run. Throws StoreError when
+  // the run dir already holds a run.
+  static std::unique_ptr<RunStore> Create(const std::string& run_dir,
+                                          const ExperimentConfig& config, const std::string& run_id);
+  // An existing run, for resume (read-write) or a report (read-only).
+  // Throws StoreError with a clear message for a missing, truncated or
+  // corrupt database.
+  static std::unique_ptr<RunStore> Open(const std::string& run_dir, bool read_only);
+
+  // The stored experiment (as it was run, overrides applied).
+  const ExperimentConfig& config() const { return config_; }
+  const std::string& run_id() const { return run_id_; }
+
+  // Records a changed stop criterion (a resumed run extended): the rest of
+  // the config must equal the stored one (ResumeConflict).
+  void UpdateStopCriteria(const ExperimentConfig& config);
+  // The checkpoint: the ranked generation, its figures, its operator
+  // table, one row per individual; all or nothing.
+  void SaveGeneration(const Population& ranked, const GenerationRecord& record);
+
+  // The last completed generation, if any.
+  std::optional<int> LastGeneration() const;
+  // A completed generation as the engine had it, ranked. Throws StoreError
+  // when a row does not decode or does not match its recorded hash.
+  Population LoadGeneration(int generation) const;
+  std::vector<GenerationRecord> Generations() const;
+
+  // One individual (its latest row) by id, for lineage queries.
+  std::optional<Individual> FindIndividual(IndividualId id) const;
+
+  Database& database() { return *db_; }
+
+ private:
+  RunStore(std::unique_ptr<Database> db, const std::string& run_dir);
+  void LoadRun();
+  std::unique_ptr<Database> db_;
+  std::string run_dir_;
+  ExperimentConfig config_;
+  std::string run_id_;
+};
+
+// "" when `requested` may resume a run stored with `stored`: equal but for
+// the stop criteria, which may change (a run may be extended). Otherwise the
+// differing fields, e.g. "population_size: 64 -> 96; rates.add_leaf: ...".
+std::string ResumeConflict(const ExperimentConfig& stored, const ExperimentConfig& requested);
+
+}  // namespace molecube
