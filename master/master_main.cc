@@ -8,6 +8,7 @@
 
 #include "common/logging.h"
 #include "master/experiment.h"
+#include "master/store/report.h"
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -23,8 +24,7 @@ int main(int argc, char** argv) {
   app.add_option("--config", options.config_path,
                  "the experiment file (protobuf text format); with --resume optional, and it must "
                  "match the stored one but for the stop criteria");
-  app.add_option("--run-dir", options.run_dir, "where the run's results go (created if missing)")
-      ->required();
+  app.add_option("--run-dir", options.run_dir, "where the run's results go (created if missing)");
   app.add_option("--workers", options.workers,
                  "local worker processes to start (default: one per core; 0: remote only)")
       ->check(CLI::Range(0, 4096));
@@ -43,11 +43,37 @@ int main(int argc, char** argv) {
                  "a worker silent this long is dropped and its tasks re-dispatched")
       ->check(CLI::Range(50, 600000));
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off");
+  molecube::ReportOptions report;
+  CLI::App* report_command = app.add_subcommand(
+      "report",
+      "tables and a figure of a run (finished or still going): prints the per-generation and\n"
+      "per-operator tables; writes RUN_DIR/fitness.csv, fitness.png, fitness.svg, best.pbtxt");
+  report_command->add_option("--run-dir", report.run_dir, "the run")->required();
+  report_command->add_option("--export", report.export_what,
+                             "print genomes instead: a generation number, 'best' or 'all'");
+  report_command->add_option("--format", report.format, "of --export: json (lines) or pbtxt")
+      ->check(CLI::IsMember({"json", "pbtxt"}));
+  report_command->add_option("--lineage", report.lineage,
+                             "print an individual's ancestry back to generation 0");
+  report_command->add_flag("!--no-plot", report.plot, "skip the PNG and SVG (no gnuplot)");
   CLI11_PARSE(app, argc, argv);
+  if (report_command->parsed()) {
+    try {
+      molecube::SetUpLogging(log_level);
+    } catch (const std::exception& e) {
+      std::cerr << "molecube-master: " << e.what() << "\n";
+      return molecube::kMasterBadInput;
+    }
+    return molecube::RunReport(report);
+  }
   try {
     molecube::SetUpLogging(log_level);
   } catch (const std::exception& e) {
     std::cerr << "molecube-master: " << e.what() << "\n";
+    return molecube::kMasterBadInput;
+  }
+  if (options.run_dir.empty()) {
+    std::cerr << "molecube-master: --run-dir is required; see --help\n";
     return molecube::kMasterBadInput;
   }
   if (options.config_path.empty() && !options.resume) {

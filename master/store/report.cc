@@ -1,0 +1,222 @@
+#include "master/store/report.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
+
+#include "common/genome_file.h"
+#include "master/store/run_store.h"
+
+namespace molecube {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+void PrintGenerations(const std::vector<GenerationRecord>& history) {
+  std::cout << fmt::format("{:>5} {:>9} {:>9} {:>9} {:>9} {:>7} {:>5} {:>8} {:>7} {:>9} {:>5} "
+                           "{:>8} {:>7}\n",
+                           "gen", "best", "mean", "median", "worst", "modules", "ok", "unstable",
+                           "invalid", "simulated", "kept", "requeued", "wall s");
+  for (const GenerationRecord& r : history) {
+    const GenerationStats& s = r.stats;
+    std::cout << fmt::format("{:>5} {:>9.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>7} {:>5} {:>8} {:>7} "
+                             "{:>9} {:>5} {:>8} {:>7.1f}\n",
+                             s.generation, s.best, s.mean, s.median, s.worst, s.best_modules, s.ok,
+                             s.unstable, s.invalid, r.simulations, s.elites_reused, r.requeued,
+                             r.wall_seconds);
+  }
+}
+
+void PrintOperators(const std::vector<GenerationRecord>& history) {
+  std::array<OperatorStats, kOperatorCount> total{};
+  int fallback_kept = 0;
+  for (const GenerationRecord& r : history) {
+    for (int i = 0; i < kOperatorCount; ++i) {
+      total[static_cast<size_t>(i)].applied += r.stats.operators[static_cast<size_t>(i)].applied;
+      total[static_cast<size_t>(i)].fallbacks += r.stats.operators[static_cast<size_t>(i)].fallbacks;
+      total[static_cast<size_t>(i)].kept += r.stats.operators[static_cast<size_t>(i)].kept;
+    }
+    fallback_kept += r.stats.fallback_kept;
+  }
+  auto percent = [](int part, int whole) {
+    return whole > 0 ? fmt::format("{:.1f}%", 100.0 * part / whole) : std::string("-");
+  };
+  std::cout << "\nOperators over all generations (kept: the child entered the kept set)\n";
+  std::cout << fmt::format("{:<20} {:>8} {:>9} {:>9} {:>7} {:>7}\n", "operator", "applied",
+                           "fallbacks", "fallback", "kept", "kept");
+  int fallbacks = 0;
+  for (int i = 0; i < kOperatorCount; ++i) {
+    const OperatorStats& o = total[static_cast<size_t>(i)];
+    fallbacks += o.fallbacks;
+    std::cout << fmt::format("{:<20} {:>8} {:>9} {:>9} {:>7} {:>7}\n", OperatorName(OperatorAt(i)),
+                             o.applied, o.fallbacks, percent(o.fallbacks, o.applied), o.kept,
+                             percent(o.kept, o.applied - o.fallbacks));
+  }
+  std::cout << fmt::format("{:<20} {:>8} {:>9} {:>9} {:>7} {:>7}\n", "(directive fallback)",
+                           fallbacks, "", "", fallback_kept, percent(fallback_kept, fallbacks));
+}
+
+void WriteCsv(const std::vector<GenerationRecord>& history, const fs::path& path) {
+  std::ofstream out(path, std::ios::trunc);
+  out << "generation,best,mean,median,worst,best_modules,ok,unstable,invalid,simulations,"
+         "elites_reused,requeued,wall_seconds\n";
+  for (const GenerationRecord& r : history) {
+    const GenerationStats& s = r.stats;
+    // 17 significant digits: the CSV holds the stored doubles exactly.
+    out << fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{:.3f}\n",
+                       s.generation, s.best, s.mean, s.median, s.worst, s.best_modules, s.ok,
+                       s.unstable, s.invalid, r.simulations, s.elites_reused, r.requeued,
+                       r.wall_seconds);
+  }
+  if (!out) throw StoreError(fmt::format("{}: write failed", path.string()));
+}
+
+// gnuplot draws both figures from the CSV, like the paper's Figures 8 and 9.
+bool Plot(const fs::path& dir, const std::string& title) {
+  const fs::path script = dir / "fitness.gp";
+  {
+    std::ofstream out(script, std::ios::trunc);
+    out << "set datafile separator ','\n"
+        << "set key top left\n"
+        << "set grid\n"
+        << "set xlabel 'generation'\n"
+        << "set ylabel 'fitness (module lengths)'\n"
+        << fmt::format("set title \"{}\" noenhanced\n", title)
+        << "plot_all = \"plot 'fitness.csv' using 1:2 with lines lw 2 title 'best', "
+           "'' using 1:3 with lines lw 2 title 'mean', '' using 1:4 with lines lw 2 title 'median'\"\n"
+        << "set terminal pngcairo size 900,560\nset output 'fitness.png'\neval plot_all\n"
+        << "set terminal svg size 900,560 dynamic\nset output 'fitness.svg'\neval plot_all\n";
+  }
+  const std::string command =
+      fmt::format("cd '{}' && gnuplot fitness.gp 2>&1", dir.string());
+  const int rc = std::system(command.c_str());
+  if (rc != 0) {
+    spdlog::error("gnuplot failed (exit {}) drawing {}/fitness.png and fitness.svg; is it "
+                  "installed? deploy/bootstrap.sh installs gnuplot-nox",
+                  rc, dir.string());
+    return false;
+  }
+  return true;
+}
+
+nlohmann::json IndividualJson(const Individual& i, int generation, int rank) {
+  return {{"id", i.id},
+          {"generation", generation},
+          {"rank", rank},
+          {"born", i.born},
+          {"fitness", i.result->fitness},
+          {"status", StatusName(i.result->status)},
+          {"modules", i.genome.modules.size()},
+          {"genome", GenomeToJson(i.genome)}};
+}
+
+int Export(const RunStore& store, const ReportOptions& options, int last) {
+  std::vector<int> generations;
+  const std::string& what = *options.export_what;
+  if (what == "all") {
+    for (int g = 0; g <= last; ++g) generations.push_back(g);
+  } else if (what == "best") {
+    generations.push_back(last);
+  } else {
+    int g = -1;
+    try {
+      size_t used = 0;
+      g = std::stoi(what, &used);
+      if (used != what.size()) g = -1;
+    } catch (const std::exception&) {
+    }
+    if (g < 0 || g > last) {
+      spdlog::error("--export {}: not a completed generation (0-{}), 'best' or 'all'", what, last);
+      return 2;
+    }
+    generations.push_back(g);
+  }
+  for (int g : generations) {
+    const Population p = store.LoadGeneration(g);
+    const size_t count = what == "best" ? 1 : p.individuals.size();
+    for (size_t rank = 0; rank < count; ++rank) {
+      const Individual& i = p.individuals[rank];
+      if (options.format == "pbtxt") {
+        std::cout << fmt::format("# id {} generation {} rank {} fitness {:.17g} {}\n", i.id, g, rank,
+                                 i.result->fitness, StatusName(i.result->status))
+                  << GenomeToText(i.genome) << "\n";
+      } else {
+        std::cout << IndividualJson(i, g, static_cast<int>(rank)).dump() << "\n";
+      }
+    }
+  }
+  return 0;
+}
+
+int Lineage(const RunStore& store, IndividualId id) {
+  std::optional<Individual> current = store.FindIndividual(id);
+  if (!current) {
+    spdlog::error("no individual {} in this run", id);
+    return 2;
+  }
+  std::cout << fmt::format("{:>12} {:>4} {:<20} {:>9} {:>7} {:>12}\n", "id", "born", "made by",
+                           "fitness", "modules", "donor");
+  while (current) {
+    const Origin& o = current->origin;
+    const std::string made_by = !o.op ? "random" : o.fallback ? fmt::format("{} (fallback)", OperatorName(*o.op))
+                                                              : std::string(OperatorName(*o.op));
+    std::cout << fmt::format("{:>12} {:>4} {:<20} {:>9.3f} {:>7} {:>12}\n", current->id,
+                             current->born, made_by, current->result->fitness,
+                             current->genome.modules.size(),
+                             o.parent_b ? std::to_string(*o.parent_b) : "");
+    if (!o.parent_a) break;
+    current = store.FindIndividual(*o.parent_a);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int RunReport(const ReportOptions& options) {
+  std::unique_ptr<RunStore> store;
+  try {
+    store = RunStore::Open(options.run_dir, /*read_only=*/true);
+  } catch (const StoreError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+  const std::optional<int> last = store->LastGeneration();
+  if (!last) {
+    spdlog::error("{}: no generation is complete yet", options.run_dir);
+    return 2;
+  }
+  try {
+    if (options.lineage) return Lineage(*store, *options.lineage);
+    if (options.export_what) return Export(*store, options, *last);
+
+    const std::vector<GenerationRecord> history = store->Generations();
+    PrintGenerations(history);
+    PrintOperators(history);
+    const fs::path dir(options.run_dir);
+    WriteCsv(history, dir / "fitness.csv");
+    const Population best = store->LoadGeneration(*last);
+    {
+      std::ofstream out(dir / "best.pbtxt", std::ios::trunc);
+      const Individual& b = best.individuals.front();
+      out << fmt::format("# {} individual {}, generation {}: fitness {:.17g} ({})\n",
+                         store->run_id(), b.id, *last, b.result->fitness, StatusName(b.result->status))
+          << GenomeToText(b.genome);
+    }
+    const bool plotted = !options.plot || Plot(dir, store->run_id());
+    std::cout << fmt::format("\nwrote {}/fitness.csv{}, best.pbtxt\n", options.run_dir,
+                             options.plot && plotted ? ", fitness.png, fitness.svg" : "");
+    return plotted ? 0 : 1;
+  } catch (const StoreError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
+  }
+}
+
+}  // namespace molecube

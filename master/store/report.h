@@ -1,0 +1,26 @@
+// `molecube-master report`: a run turned into tables and a figure. Prints
+// the per-generation and per-operator tables and writes, into the run dir,
+// fitness.csv, fitness.png and fitness.svg (best, mean and median fitness
+// over the generations, drawn by gnuplot) and best.pbtxt. Reads the store
+// only, so it works on a run that is still going. Exports genomes and
+// traces lineages.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+
+namespace molecube {
+
+struct ReportOptions {
+  std::string run_dir;
+  std::optional<std::string> export_what;  // a generation number, "best" or "all"
+  std::string format = "json";             // of --export: "json" (lines) or "pbtxt"
+  std::optional<uint64_t> lineage;         // an individual id
+  bool plot = true;                        // run gnuplot
+};
+
+// Exit code: 0, 1 (a plot could not be drawn), 2 (bad run dir or option).
+int RunReport(const ReportOptions& options);
+
+}  // namespace molecube
