@@ -182,6 +182,7 @@ int RunMaster(const MasterOptions& options) {
       record.simulations = totals.simulations - before.simulations;
       record.requeued = totals.scheduler.requeued - before.scheduler.requeued;
       record.workers = dispatcher.workers();
+      spdlog::debug("checkpoint: writing generation {}", ranked.generation);
       run.store->SaveGeneration(ranked, record);  // the checkpoint
       run.history.push_back(record);
       progress.GenerationDone(stats, totals, record.wall_seconds);

@@ -68,3 +68,11 @@ foreach(case EndToEnd Reproducibility Faults BadPeers MasterGone WorkerProtocol 
     # Each starts processes on both cores; running two at once only slows them.
     RUN_SERIAL TRUE)
 endforeach()
+foreach(case CrashSafety ResumeRules Report)
+  add_test(NAME integration_store_${case}
+           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/test_run_store.py ${case})
+  set_tests_properties(integration_store_${case} PROPERTIES
+    LABELS integration TIMEOUT 300
+    ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
+    RUN_SERIAL TRUE)
+endforeach()

@@ -1,0 +1,242 @@
+#!/usr/bin/python3
+"""Integration tests of the run store: crash-safe resume with real SIGKILLs
+at three points of a run, the rules of --resume, and the report. Real
+master and worker processes, real physics. Each class is one ctest test."""
+import os
+import re
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+import unittest
+
+sys.path.insert(0, os.path.dirname(__file__))
+from service_harness import BIN, SOURCE, Run  # noqa: E402
+
+CRASH_EXPERIMENT = """
+name: "crash"
+seed: 21
+population_size: 48
+min_modules: 4
+max_modules: 8
+stop { generations: 7 }
+"""
+
+# Every column of an individual row that is a function of seed and config
+# (not the wall time, not which worker).
+DETERMINISTIC = ("generation, rank, id, born, hex(genome), body_hex, hash, modules, fitness, "
+                 "status, reason, parent_a, parent_b, operator, fallback, steps, dx_modules, "
+                 "dy_modules")
+GENERATION_COLUMNS = ("generation, best, mean, median, worst, best_modules, ok, unstable, "
+                      "invalid, new_individuals, elites_reused, fallback_kept, module_counts, "
+                      "population_digest")
+
+
+def rows(db_path, sql):
+    with sqlite3.connect(f"file:{db_path}?mode=ro", uri=True) as db:
+        return db.execute(sql).fetchall()
+
+
+def master_argv(run, resume=False, extra=()):
+    argv = [f"{BIN}/molecube-master", "--run-dir", run.run_dir, "--workers", "2"]
+    argv += ["--resume"] if resume else ["--config", run.config]
+    return argv + list(extra)
+
+
+class CrashSafety(unittest.TestCase):
+    def test_three_kills_and_resumes_give_the_uninterrupted_run(self):
+        reference = Run(CRASH_EXPERIMENT)
+        crashed = Run(CRASH_EXPERIMENT)
+        try:
+            reference.run_dir = reference.path("run")
+            master = reference.start("reference", master_argv(reference))
+            self.assertEqual(reference.wait(master), 0, reference.log(master))
+
+            crashed.run_dir = crashed.path("run")
+            # 1. In the middle of a generation: generation 1 is saved, 2 runs.
+            m = crashed.start("session1", master_argv(crashed))
+            crashed.wait_for_log(m, r"generation +1:")
+            time.sleep(0.3)
+            m.kill()
+            m.wait()
+            self.assertEqual(self.last_saved(crashed), 1)
+
+            # 2. Between generations: right after a checkpoint, while breeding.
+            m = crashed.start("session2", master_argv(crashed, resume=True))
+            crashed.wait_for_log(m, r"generation +3:")
+            m.kill()
+            m.wait()
+            self.assertEqual(self.last_saved(crashed), 3)
+
+            # 3. During the checkpoint write of generation 4 (a test hook
+            #    holds its transaction open for 3 s).
+            os.environ["MOLECUBE_TEST_CHECKPOINT_DELAY_MS"] = "3000"
+            try:
+                m = crashed.start("session3", master_argv(crashed, resume=True,
+                                                          extra=["--log-level", "debug"]))
+            finally:
+                del os.environ["MOLECUBE_TEST_CHECKPOINT_DELAY_MS"]
+            crashed.wait_for_log(m, r"checkpoint: writing generation 4")
+            time.sleep(1.0)
+            m.kill()
+            m.wait()
+            self.assertEqual(self.last_saved(crashed), 3, "a half-written checkpoint must not count")
+
+            m = crashed.start("session4", master_argv(crashed, resume=True))
+            self.assertEqual(crashed.wait(m), 0, crashed.log(m))
+            self.assertIn("resuming", crashed.log(m))
+
+            self.assertEqual(crashed.summary()["population_digest"],
+                             reference.summary()["population_digest"])
+            self.assertEqual(crashed.summary()["generations"], 7)
+            for columns, table, order in ((DETERMINISTIC, "individual", "generation, rank"),
+                                          (GENERATION_COLUMNS, "generation", "generation")):
+                sql = f"SELECT {columns} FROM {table} ORDER BY {order}"
+                self.assertEqual(rows(os.path.join(crashed.run_dir, "run.db"), sql),
+                                 rows(os.path.join(reference.run_dir, "run.db"), sql))
+            self.assertEqual(len(rows(os.path.join(crashed.run_dir, "run.db"),
+                                      "SELECT id FROM individual")), 7 * 48)
+        finally:
+            reference.close()
+            crashed.close()
+
+    def last_saved(self, run):
+        return rows(os.path.join(run.run_dir, "run.db"), "SELECT MAX(generation) FROM generation")[0][0]
+
+
+SHORT_EXPERIMENT = CRASH_EXPERIMENT.replace("generations: 7", "generations: 2")
+
+
+class ResumeRules(unittest.TestCase):
+    def setUp(self):
+        self.run = Run(SHORT_EXPERIMENT)
+        self.run.run_dir = self.run.path("run")
+        m = self.run.start("first", master_argv(self.run))
+        self.assertEqual(self.run.wait(m), 0, self.run.log(m))
+
+    def tearDown(self):
+        self.run.close()
+
+    def master(self, name, argv):
+        p = self.run.start(name, argv)
+        return self.run.wait(p), self.run.log(p)
+
+    def test_a_run_dir_is_never_overwritten(self):
+        rc, log = self.master("again", master_argv(self.run))
+        self.assertEqual(rc, 2, log)
+        self.assertIn("already holds a run", log)
+        self.assertIn("--resume", log)
+
+    def test_changed_evolution_parameters_are_refused(self):
+        changed = self.run.path("changed.pbtxt")
+        with open(changed, "w") as f:
+            f.write(SHORT_EXPERIMENT + "rates { add_leaf: 0.1 remove_leaf: 0.0 }\n")
+        argv = [f"{BIN}/molecube-master", "--run-dir", self.run.run_dir, "--resume", "--config", changed]
+        rc, log = self.master("changed", argv)
+        self.assertEqual(rc, 2, log)
+        self.assertIn("rates.add_leaf", log)
+        self.assertIn("rates.remove_leaf", log)
+        rc, log = self.master("population", master_argv(self.run, resume=True, extra=["--population", "50"]))
+        self.assertEqual(rc, 2, log)
+        self.assertIn("population_size: 48 -> 50", log)
+
+    def test_a_larger_generation_limit_continues(self):
+        rc, log = self.master("same", master_argv(self.run, resume=True))
+        self.assertEqual(rc, 0, log)
+        self.assertIn("already complete", log)
+        rc, log = self.master("more", master_argv(self.run, resume=True, extra=["--generations", "4"]))
+        self.assertEqual(rc, 0, log)
+        self.assertIn("resuming", log)
+        self.assertEqual(self.run.summary()["generations"], 4)
+        self.assertEqual(rows(os.path.join(self.run.run_dir, "run.db"),
+                              "SELECT COUNT(*) FROM generation")[0][0], 4)
+
+    def test_a_damaged_run_db_gets_a_clear_error(self):
+        db = os.path.join(self.run.run_dir, "run.db")
+        subprocess.run(["sqlite3", db, "PRAGMA wal_checkpoint(TRUNCATE)"], check=True,
+                       capture_output=True)
+        with open(db, "r+b") as f:
+            f.truncate(os.path.getsize(db) // 3)
+        rc, log = self.master("truncated", master_argv(self.run, resume=True))
+        self.assertEqual(rc, 2, log)
+        self.assertIn("run.db", log)
+        self.assertRegex(log, "malformed|not a database|damaged")
+        with open(db, "wb") as f:
+            f.write(b"garbage" * 100)
+        rc, log = self.master("garbage", master_argv(self.run, resume=True))
+        self.assertEqual(rc, 2, log)
+        self.assertIn("run.db", log)
+        rc, log = self.master("missing", [f"{BIN}/molecube-master", "--run-dir",
+                                          self.run.path("nothing"), "--resume"])
+        self.assertEqual(rc, 2, log)
+        self.assertIn("no such run dir", log)
+
+
+class Report(unittest.TestCase):
+    def test_report_of_a_finished_quick_run(self):
+        run = Run()
+        try:
+            run.run_dir = run.path("quick")
+            m = run.start("master", [f"{BIN}/molecube-master", "--config",
+                                     os.path.join(SOURCE, "experiments/quick.pbtxt"),
+                                     "--run-dir", run.run_dir, "--generations", "3"])
+            self.assertEqual(run.wait(m), 0, run.log(m))
+            report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir],
+                                    capture_output=True, text=True)
+            self.assertEqual(report.returncode, 0, report.stderr)
+            self.assertIn("branch_swap", report.stdout)
+
+            db = os.path.join(run.run_dir, "run.db")
+            stored = rows(db, "SELECT generation, best, mean, median, worst FROM generation ORDER BY generation")
+            with open(os.path.join(run.run_dir, "fitness.csv")) as f:
+                lines = f.read().splitlines()
+            self.assertEqual(lines[0].split(",")[:5], ["generation", "best", "mean", "median", "worst"])
+            csv = [tuple([int(c[0])] + [float(x) for x in c[1:5]]) for c in (l.split(",") for l in lines[1:])]
+            self.assertEqual(csv, stored)
+
+            with open(os.path.join(run.run_dir, "fitness.png"), "rb") as f:
+                png = f.read()
+            self.assertTrue(png.startswith(b"\x89PNG") and len(png) > 5000)
+            with open(os.path.join(run.run_dir, "fitness.svg")) as f:
+                self.assertIn("<svg", f.read())
+
+            best = rows(db, "SELECT fitness FROM individual WHERE generation = 2 AND rank = 0")[0][0]
+            sim = subprocess.run([f"{BIN}/molecube-sim", os.path.join(run.run_dir, "best.pbtxt"), "--json"],
+                                 capture_output=True, text=True, check=True)
+            import json
+            self.assertEqual(json.loads(sim.stdout)["fitness"], best)
+
+            exported = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,
+                                       "--export", "1"], capture_output=True, text=True, check=True)
+            self.assertEqual(len(exported.stdout.splitlines()), 96)
+            best_id = rows(db, "SELECT id FROM individual WHERE generation = 2 AND rank = 0")[0][0]
+            lineage = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,
+                                      "--lineage", str(best_id)], capture_output=True, text=True, check=True)
+            self.assertIn("random", lineage.stdout.splitlines()[-1])
+        finally:
+            run.close()
+
+    def test_report_while_the_run_goes_on(self):
+        run = Run(CRASH_EXPERIMENT)
+        try:
+            run.run_dir = run.path("run")
+            m = run.start("master", master_argv(run))
+            run.wait_for_log(m, r"generation +1:")
+            report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,
+                                     "--no-plot"], capture_output=True, text=True)
+            self.assertEqual(report.returncode, 0, report.stderr)
+            self.assertRegex(report.stdout, r"\n +1 ")
+            self.assertEqual(run.wait(m), 0)
+        finally:
+            run.close()
+
+    def test_a_run_dir_without_a_run(self):
+        report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", "/nonexistent"],
+                                capture_output=True, text=True)
+        self.assertEqual(report.returncode, 2)
+        self.assertIn("/nonexistent: no such run dir", report.stderr)
+
+
+if __name__ == "__main__":
+    unittest.main()
