@@ -21,5 +21,9 @@ echo
 echo "Running $experiment with $(nproc) local worker(s); results in $run_dir"
 "$bin/molecube-master" --config "$experiment" --run-dir "$run_dir" "$@"
 echo
-echo "Results:   $run_dir/summary.json"
-echo "Best:      $run_dir/best.json   (re-evaluate it: $bin/molecube-sim $run_dir/best.json)"
+"$bin/molecube-master" report --run-dir "$run_dir" | tail -n 15
+echo
+echo "Results:   $run_dir/summary.json, run.db (sqlite3; docs/run-store.md)"
+echo "Figure:    $run_dir/fitness.png (best, mean and median fitness per generation)"
+echo "Best:      $run_dir/best.pbtxt   (re-evaluate it: $bin/molecube-sim $run_dir/best.pbtxt)"
+echo "Resume:    $bin/molecube-master --run-dir $run_dir --resume --generations 60"
