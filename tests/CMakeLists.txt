@@ -57,22 +57,18 @@ set_tests_properties(sim_cli_missing_file_fails PROPERTIES LABELS unit WILL_FAIL
 
 # Integration tests (label "integration"): real master and worker processes
 # over loopback TCP, real physics, real signals; one ctest test per class of
-# tests/integration/test_service.py. Debian's python3 with python3-zmq
-# (installed by deploy/bootstrap.sh) runs them.
-foreach(case EndToEnd Reproducibility Faults BadPeers MasterGone WorkerProtocol NoChildLeftBehind)
-  add_test(NAME integration_${case}
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/test_service.py ${case})
-  set_tests_properties(integration_${case} PROPERTIES
-    LABELS integration TIMEOUT 300
-    ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-    # Each starts processes on both cores; running two at once only slows them.
-    RUN_SERIAL TRUE)
-endforeach()
-foreach(case CrashSafety ResumeRules Report)
-  add_test(NAME integration_store_${case}
-           COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/test_run_store.py ${case})
-  set_tests_properties(integration_store_${case} PROPERTIES
-    LABELS integration TIMEOUT 300
-    ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
-    RUN_SERIAL TRUE)
-endforeach()
+# a script in tests/integration/. Debian's python3 with python3-zmq
+# (installed by deploy/bootstrap.sh) runs them. Each starts processes on both
+# cores, so they run one at a time.
+function(molecube_integration_tests prefix script)
+  foreach(case ${ARGN})
+    add_test(NAME ${prefix}_${case}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/integration/${script} ${case})
+    set_tests_properties(${prefix}_${case} PROPERTIES
+      LABELS integration TIMEOUT 300 RUN_SERIAL TRUE
+      ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endfunction()
+molecube_integration_tests(integration test_service.py
+  EndToEnd Reproducibility Faults BadPeers MasterGone WorkerProtocol NoChildLeftBehind)
+molecube_integration_tests(integration_store test_run_store.py CrashSafety ResumeRules Report)
