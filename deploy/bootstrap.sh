@@ -34,8 +34,11 @@ packages=(
   libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libsqlite3-dev libxxhash-dev
   libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-zmq
-  sqlite3 gnuplot-nox
+  python3 python3-zmq          # the integration tests (Debian's /usr/bin/python3)
+  sqlite3 gnuplot-nox          # querying run.db by hand; the report's figures
+  freeglut3-dev libpng-dev     # the viewer: window, text, PNG frames
+  xvfb xauth libgl1-mesa-dri   # headless rendering and the viewer's tests
+  imagemagick                  # molecube-view --gif
 )
 
 missing=()

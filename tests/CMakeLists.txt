@@ -72,3 +72,4 @@ endfunction()
 molecube_integration_tests(integration test_service.py
   EndToEnd Reproducibility Faults BadPeers MasterGone WorkerProtocol NoChildLeftBehind)
 molecube_integration_tests(integration_store test_run_store.py CrashSafety ResumeRules Report)
+molecube_integration_tests(integration_viewer test_viewer.py Frames Fitness BadInput)

@@ -1,0 +1,159 @@
+#!/usr/bin/python3
+"""Tests of molecube-view as a user runs it, headless under Xvfb: frames
+show the creature and its motion, the replay scores what molecube-sim
+scores, bit for bit, and bad input gets a clear error."""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+import zlib
+
+sys.path.insert(0, os.path.dirname(__file__))
+from service_harness import BIN, SOURCE, Run  # noqa: E402
+
+WALKER = os.path.join(SOURCE, "examples/walker.pbtxt")
+
+
+def view(*args):
+    return subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24",
+                           f"{BIN}/molecube-view", *args], capture_output=True, text=True)
+
+
+def read_png(path):
+    """(width, height, rows of (r, g, b)) of an 8-bit RGB PNG, with the
+    standard's five row filters undone."""
+    with open(path, "rb") as f:
+        data = f.read()
+    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
+    pos, idat = 8, b""
+    while pos < len(data):
+        length = int.from_bytes(data[pos:pos + 4], "big")
+        kind, body = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + length]
+        if kind == b"IHDR":
+            width, height = int.from_bytes(body[0:4], "big"), int.from_bytes(body[4:8], "big")
+            assert body[8] == 8 and body[9] == 2, "8-bit RGB expected"
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + length
+    raw, stride, rows, prev = zlib.decompress(idat), width * 3, [], bytearray(width * 3)
+    for y in range(height):
+        kind, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - 3] if i >= 3 else 0
+            b, c = prev[i], prev[i - 3] if i >= 3 else 0
+            if kind == 1:
+                line[i] = (line[i] + a) & 255
+            elif kind == 2:
+                line[i] = (line[i] + b) & 255
+            elif kind == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif kind == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
+        rows.append([tuple(line[x * 3:x * 3 + 3]) for x in range(width)])
+        prev = line
+    return width, height, rows
+
+
+def creature_pixels(rows):
+    """Positions of pixels in the (lit) colours of the two halves: orange
+    (the "-" half) and blue (the "+" half). Sky, ground, grid, path and
+    start marker are none of these."""
+    orange, blue = [], []
+    for y, row in enumerate(rows):
+        for x, (r, g, b) in enumerate(row):
+            if r > 90 and r - b > 70 and g > 0.35 * r:
+                orange.append((x, y))
+            elif b > 90 and b - r > 70 and b - g > 40:
+                blue.append((x, y))
+    return orange, blue
+
+
+class Frames(unittest.TestCase):
+    def test_the_walker_is_drawn_and_moves(self):
+        out = tempfile.mkdtemp(prefix="molecube-view-")
+        centres = []
+        for seconds in ("2", "19"):
+            png = os.path.join(out, f"walker-{seconds}.png")
+            result = view(WALKER, "--png", png, "--at", seconds, "--width", "480", "--height", "300")
+            self.assertEqual(result.returncode, 0, result.stderr)
+            _, _, rows = read_png(png)
+            orange, blue = creature_pixels(rows)
+            self.assertGreater(len(orange), 100, f"no orange half at {seconds} s")
+            self.assertGreater(len(blue), 100, f"no blue half at {seconds} s")
+            pixels = orange + blue
+            centres.append((sum(p[0] for p in pixels) / len(pixels), sum(p[1] for p in pixels) / len(pixels)))
+        (x0, y0), (x1, y1) = centres
+        self.assertGreater(((x1 - x0) ** 2 + (y1 - y0) ** 2) ** 0.5, 20, centres)
+
+    def test_an_animation(self):
+        out = tempfile.mkdtemp(prefix="molecube-view-")
+        gif = os.path.join(out, "walker.gif")
+        result = view(WALKER, "--gif", gif, "--fps", "4", "--width", "240", "--height", "160")
+        self.assertEqual(result.returncode, 0, result.stderr + result.stdout)
+        with open(gif, "rb") as f:
+            self.assertEqual(f.read(6), b"GIF89a")
+
+
+class Fitness(unittest.TestCase):
+    def test_the_replay_scores_what_molecube_sim_scores(self):
+        png = os.path.join(tempfile.mkdtemp(prefix="molecube-view-"), "end.png")
+        result = view(WALKER, "--png", png, "--width", "160", "--height", "100")
+        self.assertEqual(result.returncode, 0, result.stderr)
+        sim = subprocess.run([f"{BIN}/molecube-sim", WALKER, "--json"], capture_output=True, text=True, check=True)
+        expected = json.loads(sim.stdout)["fitness"]
+        printed = float(result.stdout.split("fitness ")[1].split(" ")[0])
+        self.assertEqual(printed, expected)
+        self.assertIn(f"fitness {expected!r} (OK)", result.stdout)
+
+    def test_a_run_s_best_matches_its_stored_fitness(self):
+        run = Run()
+        try:
+            run.run_dir = run.path("run")
+            master = run.start("master", [f"{BIN}/molecube-master", "--config", run.config,
+                                          "--run-dir", run.run_dir, "--generations", "2"])
+            self.assertEqual(run.wait(master), 0, run.log(master))
+            png = run.path("best.png")
+            result = view("--run-dir", run.run_dir, "--png", png, "--width", "160", "--height", "100")
+            self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+            self.assertIn("matches the stored fitness bit for bit", result.stdout)
+            result = view("--run-dir", run.run_dir, "--rank", "5", "--generation", "0",
+                          "--png", png, "--width", "160", "--height", "100")
+            self.assertEqual(result.returncode, 0, result.stdout + result.stderr)
+            self.assertIn("generation 0 rank 5", result.stdout)
+
+            result = view("--run-dir", run.run_dir, "--rank", "64", "--png", png)
+            self.assertEqual(result.returncode, 2)
+            self.assertIn("rank 64 of generation 1: ranks are 0-63", result.stderr)
+            result = view("--run-dir", run.run_dir, "--id", "77777777", "--png", png)
+            self.assertEqual(result.returncode, 2)
+            self.assertIn("no individual with id 77777777", result.stderr)
+        finally:
+            run.close()
+
+
+class BadInput(unittest.TestCase):
+    def test_missing_things_are_named(self):
+        result = view("/nonexistent/genome.pbtxt", "--png", "/tmp/x.png")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("/nonexistent/genome.pbtxt: cannot open", result.stderr)
+        result = view("--run-dir", "/nonexistent/run", "--png", "/tmp/x.png")
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("/nonexistent/run: no such run dir", result.stderr)
+        result = subprocess.run([f"{BIN}/molecube-view", WALKER, "--png", "/tmp/x.png"],
+                                capture_output=True, text=True, env={"PATH": os.environ["PATH"]})
+        self.assertEqual(result.returncode, 2)
+        self.assertIn("xvfb-run", result.stderr)
+
+    def test_help_lists_the_keys(self):
+        result = subprocess.run([f"{BIN}/molecube-view", "--help"], capture_output=True, text=True)
+        self.assertEqual(result.returncode, 0)
+        for key in ("space pause", "step", "restart", "faster", "slower", "orbit", "zoom"):
+            self.assertIn(key, result.stdout)
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,11 @@
+# viewer: 3D replay of a creature (legacy OpenGL through freeglut), in a
+# window or headless into PNG frames and animations. Drives worker/sim and
+# reads master/store.
+find_package(OpenGL REQUIRED)  # libgl-dev (via freeglut3-dev)
+find_package(GLUT REQUIRED)    # freeglut3-dev
+find_package(PNG REQUIRED)     # libpng-dev
+add_library(molecube_viewer STATIC camera.cc image_output.cc recording.cc renderer.cc scene.cc)
+target_link_libraries(molecube_viewer PUBLIC molecube_sim GLUT::GLUT OpenGL::GL OpenGL::GLU PNG::PNG)
+
+add_executable(molecube-view view_main.cc)
+target_link_libraries(molecube-view PRIVATE molecube_viewer molecube_store CLI11::CLI11)

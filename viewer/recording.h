@@ -1,0 +1,40 @@
+// One replay: the creature evaluated by the very simulator the workers use
+// (worker/sim), with the pose of every rigid group and the centre of mass
+// recorded after every step. What the viewer shows is what was scored.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "common/evaluation.h"
+#include "common/genome.h"
+#include "common/sim_config.h"
+#include "worker/sim/creature_layout.h"
+
+namespace molecube::view {
+
+struct Frame {
+  std::vector<Eigen::Isometry3d> group_poses;  // assembly-time world -> now
+  Eigen::Vector3d com;                         // world (m)
+};
+
+struct Recording {
+  SimConfig config;
+  sim::CreatureLayout layout;
+  std::vector<Frame> frames;  // frames[s]: after step s
+  EvaluationResult result;
+  Eigen::Vector3d start_com;  // at the end of the rest phase: the fitness origin
+
+  double Seconds(int frame) const { return (frame + 1) * config.time_step_s; }
+  bool InMotion(int frame) const { return frame + 1 > config.RestSteps(); }
+  // Phi so far (module units): 0 during the rest phase.
+  double FitnessSoFar(int frame) const;
+  // The frame shown at `seconds` into the replay.
+  int FrameAt(double seconds) const;
+};
+
+// Precondition: the genome is valid for the config (check first).
+Recording Record(const Genome& genome, const SimConfig& config);
+
+}  // namespace molecube::view

@@ -1,0 +1,38 @@
+// Draws one frame of a replay with legacy OpenGL (the context comes from
+// freeglut, on a screen or under Xvfb): the ground with a grid in module
+// units, the start position, the path of the centre of mass so far, every
+// part in the colour of its kind, and an overlay with the time, the phase
+// and the current fitness.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "viewer/camera.h"
+#include "viewer/recording.h"
+#include "viewer/scene.h"
+
+namespace molecube::view {
+
+class Renderer {
+ public:
+  explicit Renderer(const Recording& recording);
+
+  // Into the current GL context's back buffer, `width` x `height` pixels.
+  // `status` is an extra overlay line (paused, speed); may be empty.
+  void Draw(int frame, const OrbitCamera& camera, int width, int height,
+            const std::string& status) const;
+  // A camera that frames the whole path and the body.
+  OrbitCamera FramingCamera() const;
+
+ private:
+  void DrawGround() const;
+  void DrawPath(int frame) const;
+  void DrawCreature(int frame) const;
+  void DrawOverlay(int frame, int width, int height, const std::string& status) const;
+
+  const Recording& recording_;
+  std::vector<PartMesh> meshes_;
+};
+
+}  // namespace molecube::view
