@@ -3,6 +3,7 @@
 add_library(molecube_common STATIC
   body_codec.cc
   config.cc
+  curve_keys.cc
   directive.cc
   evaluation.cc
   genome.cc

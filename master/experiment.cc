@@ -6,12 +6,15 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 
 #include <fmt/format.h>
 #include <google/protobuf/text_format.h>
 #include <spdlog/spdlog.h>
 
+#include "common/curve_keys.h"
 #include "common/text_format.h"
+#include "master/dispatch/zap_handler.h"
 #include "master/dispatch/dispatcher.h"
 #include "master/evolution/evolution.h"
 #include "master/evolution/experiment_config.h"
@@ -101,6 +104,54 @@ Start OpenRun(const MasterOptions& options) {
   return start;
 }
 
+// The CURVE setup of the master's socket, by the rules of MasterOptions.
+// Throws InputError with what to do instead.
+std::optional<CurveServerConfig> CurveFor(const MasterOptions& options, const std::string& bind,
+                                          const fs::path& run_dir) {
+  const bool beyond_loopback = !IsLoopbackOrIpc(bind);
+  const bool asked = !options.curve_secret_path.empty() || !options.allow_keys_path.empty();
+  if (!asked && (!beyond_loopback || options.insecure)) {
+    if (beyond_loopback) {
+      spdlog::warn("SERVING PLAIN TCP BEYOND LOOPBACK on {} (--insecure): anyone who reaches this "
+                   "port can take tasks and send results",
+                   bind);
+    }
+    return std::nullopt;
+  }
+  if (options.insecure) throw InputError("--insecure contradicts --curve-secret and --allow-keys");
+  if (options.allow_keys_path.empty()) {
+    throw InputError(fmt::format(
+        "{} is beyond loopback, so CURVE is on: give --allow-keys FILE|DIR with the workers' public "
+        "keys (molecube-master keygen NAME makes a key pair), or --insecure to serve plain TCP",
+        bind));
+  }
+  CurveServerConfig curve;
+  curve.allowed_worker_keys = ReadAllowedKeys(options.allow_keys_path);
+  std::string secret = options.curve_secret_path;
+  if (secret.empty()) {
+    secret = (run_dir / "master.secret").string();
+    if (!fs::exists(secret)) {
+      WriteKeyFiles((run_dir / "master").string(), NewCurveKeyPair());
+      spdlog::info("made the master's key pair {}; workers need {}", secret,
+                   (run_dir / "master.public").string());
+    }
+  }
+  curve.master = ReadSecretKeyFile(secret);
+  // Workers find the master's public key in the run dir.
+  const fs::path master_public = run_dir / "master.public";
+  if (!fs::exists(master_public) || ReadPublicKeyFile(master_public.string()) != curve.master.public_key) {
+    std::ofstream(master_public) << "# molecube CURVE public key of the master\npublic-key = \""
+                                 << curve.master.public_key << "\"\n";
+  }
+  if (options.workers > 0) {
+    // Local workers need a key the master admits: their own, made here.
+    const std::string local = (run_dir / "local-worker").string();
+    if (!fs::exists(local + ".secret")) WriteKeyFiles(local, NewCurveKeyPair());
+    curve.allowed_worker_keys.push_back(ReadSecretKeyFile(local + ".secret").public_key);
+  }
+  return curve;
+}
+
 double TotalWall(const std::vector<GenerationRecord>& history) {
   double total = 0;
   for (const GenerationRecord& r : history) total += r.wall_seconds;
@@ -110,6 +161,21 @@ double TotalWall(const std::vector<GenerationRecord>& history) {
 }  // namespace
 
 int RunMaster(const MasterOptions& options) {
+  const fs::path run_dir(options.run_dir);
+  const std::string bind = options.bind.empty() ? DefaultBind(run_dir) : options.bind;
+  // The socket's security first: a refused setup must leave no run behind.
+  std::optional<CurveServerConfig> curve;
+  try {
+    if (!options.resume) {
+      std::error_code ec;
+      fs::create_directories(run_dir, ec);
+      if (ec) throw InputError(fmt::format("cannot create the run dir {}: {}", options.run_dir, ec.message()));
+    }
+    curve = CurveFor(options, bind, run_dir);
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kMasterBadInput;
+  }
   Start run;
   try {
     run = OpenRun(options);
@@ -121,7 +187,6 @@ int RunMaster(const MasterOptions& options) {
     return kMasterBadInput;
   }
   const ExperimentConfig& config = run.config;
-  const fs::path run_dir(options.run_dir);
 
   if (run.resume_from) {
     const GenerationRecord& last = run.history.back();
@@ -136,12 +201,6 @@ int RunMaster(const MasterOptions& options) {
     spdlog::info("resuming {} after generation {}", options.run_dir, last.stats.generation);
   }
 
-  const std::string bind = options.bind.empty() ? DefaultBind(run_dir) : options.bind;
-  if (!IsLoopbackOrIpc(bind)) {
-    spdlog::warn("SERVING PLAIN TCP BEYOND LOOPBACK on {}: anyone who reaches this port can take "
-                 "tasks and send results",
-                 bind);
-  }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   const auto start = Clock::now();
@@ -151,12 +210,17 @@ int RunMaster(const MasterOptions& options) {
     dispatch.run_id = run.store->run_id();
     dispatch.heartbeat = std::chrono::milliseconds(options.heartbeat_ms);
     dispatch.liveness = std::chrono::milliseconds(options.liveness_ms);
+    dispatch.curve = curve;
     Dispatcher dispatcher(dispatch, config.sim);
     {
       std::ofstream(run_dir / "master.endpoint") << dispatcher.endpoint() << "\n";
     }
     Dispatcher::LocalWorkerSpec local;
     local.log_level = options.log_level;
+    if (curve && options.workers > 0) {
+      local.extra_arguments = {"--curve-secret", (run_dir / "local-worker.secret").string(),
+                               "--master-key", (run_dir / "master.public").string()};
+    }
     dispatcher.StartLocalWorkers(options.workers, local);
     spdlog::info("experiment '{}': population {}, {} kept, {}-{} modules, up to {} generations, "
                  "seed {}",
@@ -224,6 +288,17 @@ int RunMaster(const MasterOptions& options) {
     spdlog::error("{}", e.what());
     return kMasterFailed;
   }
+}
+
+int RunKeygen(const std::string& prefix) {
+  try {
+    WriteKeyFiles(prefix, NewCurveKeyPair());
+  } catch (const std::exception& e) {
+    spdlog::error("{}", e.what());
+    return kMasterBadInput;
+  }
+  std::cout << fmt::format("wrote {0}.secret (keep it private) and {0}.public\n", prefix);
+  return kMasterOk;
 }
 
 }  // namespace molecube

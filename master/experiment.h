@@ -23,6 +23,10 @@ struct MasterOptions {
   int heartbeat_ms = 1000;
   int liveness_ms = 5000;
   std::string log_level = "info";  // also the local workers'
+  // CURVE: on when either file is given, and required beyond loopback.
+  std::string curve_secret_path;  // the master's key pair; default RUN_DIR/master.secret
+  std::string allow_keys_path;    // the workers' public keys: a file or a folder of *.public
+  bool insecure = false;          // serve plain TCP beyond loopback anyway
 };
 
 // Exit codes of molecube-master.
@@ -32,5 +36,8 @@ inline constexpr int kMasterBadInput = 2;     // a bad config file, flag or run 
 inline constexpr int kMasterInterrupted = 130;
 
 int RunMaster(const MasterOptions& options);
+
+// `molecube-master keygen PREFIX`: writes PREFIX.secret (0600) and PREFIX.public.
+int RunKeygen(const std::string& prefix);
 
 }  // namespace molecube

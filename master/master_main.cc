@@ -35,6 +35,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000));
   app.add_option("--population", options.population, "override the config's population size")
       ->check(CLI::Range(2, 100000));
+  app.add_option("--allow-keys", options.allow_keys_path,
+                 "CURVE: the workers' public keys, a file of public-key = \"...\" lines or a folder "
+                 "of *.public files; required when --bind is beyond loopback");
+  app.add_option("--curve-secret", options.curve_secret_path,
+                 "CURVE: the master's key pair file (default: RUN_DIR/master.secret, made if "
+                 "missing); workers need the matching RUN_DIR/master.public");
+  app.add_flag("--insecure", options.insecure,
+               "serve plain, unauthenticated TCP beyond loopback (trusted networks only)");
   app.add_flag("--resume", options.resume,
                "continue the run in --run-dir from its last completed generation");
   app.add_option("--heartbeat-ms", options.heartbeat_ms, "heartbeat interval")
@@ -56,7 +64,15 @@ int main(int argc, char** argv) {
   report_command->add_option("--lineage", report.lineage,
                              "print an individual's ancestry back to generation 0");
   report_command->add_flag("!--no-plot", report.plot, "skip the PNG and SVG (no gnuplot)");
+  std::string key_prefix;
+  CLI::App* keygen_command = app.add_subcommand(
+      "keygen", "make a CURVE key pair: PREFIX.secret (mode 0600) and PREFIX.public");
+  keygen_command->add_option("PREFIX", key_prefix, "e.g. keys/worker-node17")->required();
   CLI11_PARSE(app, argc, argv);
+  if (keygen_command->parsed()) {
+    molecube::SetUpLogging(log_level);
+    return molecube::RunKeygen(key_prefix);
+  }
   if (report_command->parsed()) {
     try {
       molecube::SetUpLogging(log_level);

@@ -73,3 +73,4 @@ molecube_integration_tests(integration test_service.py
   EndToEnd Reproducibility Faults BadPeers MasterGone WorkerProtocol NoChildLeftBehind)
 molecube_integration_tests(integration_store test_run_store.py CrashSafety ResumeRules Report)
 molecube_integration_tests(integration_viewer test_viewer.py Frames Fitness BadInput)
+molecube_integration_tests(integration_security test_security.py Security)

@@ -17,8 +17,10 @@
 #include <spdlog/spdlog.h>
 
 #include "common/build_info.h"
+#include "common/curve_keys.h"
 #include "common/hash.h"
 #include "common/proto_codec.h"
+#include "common/text_format.h"
 #include "common/wire.h"
 #include "worker/sim/simulator.h"
 #include "worker/transport.h"
@@ -161,7 +163,19 @@ class Service {
         wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
         jobs_(wake_fd_),
         transport_(options.endpoint, std::chrono::milliseconds(options.heartbeat_ms),
-                   std::chrono::milliseconds(options.liveness_ms)) {}
+                   std::chrono::milliseconds(options.liveness_ms), CurveOf(options)) {}
+
+  // Throws InputError for an unreadable or malformed key file.
+  static std::optional<WorkerTransport::Curve> CurveOf(const WorkerOptions& options) {
+    if (options.curve_secret_file.empty() && options.master_key_file.empty()) return std::nullopt;
+    if (options.curve_secret_file.empty() || options.master_key_file.empty()) {
+      throw InputError("CURVE needs both --curve-secret (this worker's key pair) and --master-key "
+                       "(the master's public key)");
+    }
+    const CurveKeyPair own = ReadSecretKeyFile(options.curve_secret_file);
+    return WorkerTransport::Curve{own.public_key, own.secret_key,
+                                  ReadPublicKeyFile(options.master_key_file)};
+  }
 
   ~Service() {
     jobs_.Close();
@@ -175,8 +189,9 @@ class Service {
     for (int i = 0; i < options_.threads; ++i) {
       threads_.emplace_back([this] { SimulationLoop(); });
     }
-    spdlog::info("worker {} ({}), {} threads, capacity {}: connecting to {}", worker_id_,
-                 kBuildId, options_.threads, capacity_, options_.endpoint);
+    spdlog::info("worker {} ({}), {} threads, capacity {}: connecting to {}{}", worker_id_,
+                 kBuildId, options_.threads, capacity_, options_.endpoint,
+                 options_.curve_secret_file.empty() ? "" : " with CURVE");
     while (true) {
       transport_.Wait(std::chrono::milliseconds(std::min(options_.heartbeat_ms, 200)), wake_fd_);
       uint64_t drained;

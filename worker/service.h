@@ -19,6 +19,8 @@ struct WorkerOptions {
   int heartbeat_ms = 1000;        // how often we say we are alive
   int liveness_ms = 5000;         // a connection without traffic this long is dead: reconnect
   std::optional<double> synthetic_ms;  // load tests: pseudo-fitness after this long, no physics
+  std::string curve_secret_file;  // this worker's key pair (CURVE); "" for plain TCP
+  std::string master_key_file;    // the master's public key (CURVE)
 };
 
 // Exit codes of RunWorker (and molecube-worker).

@@ -27,9 +27,14 @@ class WorkerTransport::Monitor : public zmq::monitor_t {
 };
 
 WorkerTransport::WorkerTransport(std::string endpoint, std::chrono::milliseconds heartbeat,
-                                 std::chrono::milliseconds timeout)
+                                 std::chrono::milliseconds timeout, const std::optional<Curve>& curve)
     : endpoint_(std::move(endpoint)), context_(std::make_unique<zmq::context_t>(1)) {
   socket_ = std::make_unique<zmq::socket_t>(*context_, zmq::socket_type::dealer);
+  if (curve) {
+    socket_->set(zmq::sockopt::curve_serverkey, curve->server_key);
+    socket_->set(zmq::sockopt::curve_publickey, curve->public_key);
+    socket_->set(zmq::sockopt::curve_secretkey, curve->secret_key);
+  }
   // Never block exit on unsent messages: the master re-queues what is lost.
   socket_->set(zmq::sockopt::linger, 0);
   // libzmq drops a peer that sends more than this; our own check logs.

@@ -26,8 +26,12 @@ class WorkerTransport {
   // Connects (asynchronously: see connections()). `heartbeat` is the
   // connection heartbeat interval, `timeout` how long without traffic
   // before the connection counts as dead.
+  // curve_*: Z85 keys, all three or none (plain).
+  struct Curve {
+    std::string public_key, secret_key, server_key;
+  };
   WorkerTransport(std::string endpoint, std::chrono::milliseconds heartbeat,
-                  std::chrono::milliseconds timeout);
+                  std::chrono::milliseconds timeout, const std::optional<Curve>& curve);
   ~WorkerTransport();
 
   const std::string& endpoint() const { return endpoint_; }

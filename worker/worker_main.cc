@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/logging.h"
+#include "common/text_format.h"
 #include "worker/service.h"
 
 namespace {
@@ -48,6 +49,12 @@ int main(int argc, char** argv) {
                  "load tests: no physics; each task waits this many ms and gets a "
                  "pseudo-fitness from its genome hash")
       ->check(CLI::Range(0.0, 1e6));
+  app.add_option("--curve-secret", options.curve_secret_file,
+                 "this worker's CURVE key pair file (molecube-master keygen makes one; mode 0600)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--master-key", options.master_key_file,
+                 "the master's public key file (RUN_DIR/master.public, or the one it was given)")
+      ->check(CLI::ExistingFile);
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off");
   CLI11_PARSE(app, argc, argv);
   try {
@@ -60,6 +67,9 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   try {
     return molecube::RunWorker(options);
+  } catch (const molecube::InputError& e) {
+    spdlog::critical("molecube-worker: {}", e.what());
+    return 2;
   } catch (const std::exception& e) {
     spdlog::critical("molecube-worker: {}", e.what());
     return 1;

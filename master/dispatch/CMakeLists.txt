@@ -5,5 +5,6 @@ add_library(molecube_dispatch STATIC
   local_workers.cc
   scheduler.cc
   transport.cc
+  zap_handler.cc
 )
 target_link_libraries(molecube_dispatch PUBLIC molecube_evolution PkgConfig::ZMQ)

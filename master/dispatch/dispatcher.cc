@@ -44,11 +44,14 @@ Dispatcher::Dispatcher(DispatchOptions options, const SimConfig& sim)
     : options_(std::move(options)),
       sim_proto_(SimConfigToProto(sim)),
       sim_hash_(SimConfigHash(sim_proto_)),
-      transport_(options_.bind),
+      transport_(options_.bind, options_.curve),
       scheduler_(options_.scheduler),
       wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
   g_wake_fd = wake_fd_;
-  spdlog::info("master listening on {}", transport_.endpoint());
+  spdlog::info("master listening on {}{}", transport_.endpoint(),
+               options_.curve ? fmt::format(" (CURVE, {} allowed worker key(s))",
+                                            options_.curve->allowed_worker_keys.size())
+                              : "");
 }
 
 Dispatcher::~Dispatcher() {
@@ -100,6 +103,9 @@ std::vector<EvaluationResult> Dispatcher::Evaluate(std::span<const Genome> genom
   auto last_progress = start;
   while (!scheduler_.Done()) {
     if (g_stop) throw Interrupted();
+    if (!transport_.healthy()) {
+      throw std::runtime_error("the CURVE authentication handler failed; stopping the run");
+    }
     SendAssignments();
     Poll(milliseconds(20));
     Tick();

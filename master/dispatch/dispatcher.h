@@ -24,6 +24,7 @@ struct DispatchOptions {
   std::chrono::milliseconds heartbeat{1000};
   std::chrono::milliseconds liveness{5000};  // a worker silent this long is gone
   SchedulerOptions scheduler;
+  std::optional<CurveServerConfig> curve;  // CURVE and the allow-list; none: plain
 };
 
 // What a progress display needs, while a batch runs.

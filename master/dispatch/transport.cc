@@ -7,12 +7,34 @@
 #include <zmq.hpp>
 
 #include "common/wire.h"
+#include "master/dispatch/zap_handler.h"
 
 namespace molecube {
 
-MasterTransport::MasterTransport(const std::string& bind_endpoint)
+// Option 93 is in the draft part of zmq.h; Debian's libzmq 4.3.4 honours it.
+#ifndef ZMQ_ZAP_ENFORCE_DOMAIN
+#define ZMQ_ZAP_ENFORCE_DOMAIN 93
+#endif
+
+MasterTransport::MasterTransport(const std::string& bind_endpoint,
+                                 const std::optional<CurveServerConfig>& curve)
     : context_(std::make_unique<zmq::context_t>(1)) {
+  if (curve) {
+    zap_ = std::make_unique<ZapHandler>(
+        *context_, std::set<std::string>(curve->allowed_worker_keys.begin(),
+                                         curve->allowed_worker_keys.end()));
+  }
   socket_ = std::make_unique<zmq::socket_t>(*context_, zmq::socket_type::router);
+  if (curve) {
+    socket_->set(zmq::sockopt::curve_server, 1);
+    socket_->set(zmq::sockopt::curve_secretkey, curve->master.secret_key);
+    socket_->set(zmq::sockopt::zap_domain, kZapDomain);
+    // Without this, libzmq admits any key when no handler answers.
+    const int enforce = 1;
+    if (zmq_setsockopt(socket_->handle(), ZMQ_ZAP_ENFORCE_DOMAIN, &enforce, sizeof enforce) != 0) {
+      throw std::runtime_error(fmt::format("ZMQ_ZAP_ENFORCE_DOMAIN: {}", zmq_strerror(zmq_errno())));
+    }
+  }
   socket_->set(zmq::sockopt::linger, 0);
   // Sending to a peer that is gone fails instead of vanishing silently.
   socket_->set(zmq::sockopt::router_mandatory, 1);
@@ -33,8 +55,12 @@ MasterTransport::MasterTransport(const std::string& bind_endpoint)
   endpoint_ = socket_->get(zmq::sockopt::last_endpoint);
 }
 
+bool MasterTransport::healthy() const { return !zap_ || !zap_->failed(); }
+int64_t MasterTransport::refused_workers() const { return zap_ ? zap_->refused() : 0; }
+
 MasterTransport::~MasterTransport() {
   socket_.reset();
+  zap_.reset();
   context_->close();
 }
 
