@@ -6,7 +6,9 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdio>
 #include <deque>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -336,7 +338,21 @@ class Service {
     transport_.Send(envelope);
   }
 
+  void WriteHealth() {
+    if (options_.health_file.empty()) return;
+    const std::string temporary = options_.health_file + ".tmp";
+    {
+      std::ofstream out(temporary, std::ios::trunc);
+      out << (transport_.connected() ? "connected" : "disconnected") << " "
+          << std::chrono::duration_cast<std::chrono::seconds>(
+                 std::chrono::system_clock::now().time_since_epoch()).count()
+          << " " << options_.endpoint << "\n";
+    }
+    std::rename(temporary.c_str(), options_.health_file.c_str());
+  }
+
   void SendHeartbeat() {
+    WriteHealth();
     v1::Envelope heartbeat;
     heartbeat.mutable_heartbeat()->set_tasks_held(static_cast<uint32_t>(jobs_.Held()));
     transport_.Send(heartbeat);

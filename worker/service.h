@@ -21,6 +21,9 @@ struct WorkerOptions {
   std::optional<double> synthetic_ms;  // load tests: pseudo-fitness after this long, no physics
   std::string curve_secret_file;  // this worker's key pair (CURVE); "" for plain TCP
   std::string master_key_file;    // the master's public key (CURVE)
+  // Rewritten every heartbeat with "connected" or "disconnected" and the
+  // time: liveness and readiness probes read it (deploy/k8s). "": none.
+  std::string health_file;
 };
 
 // Exit codes of RunWorker (and molecube-worker).

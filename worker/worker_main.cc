@@ -55,6 +55,9 @@ int main(int argc, char** argv) {
   app.add_option("--master-key", options.master_key_file,
                  "the master's public key file (RUN_DIR/master.public, or the one it was given)")
       ->check(CLI::ExistingFile);
+  app.add_option("--health-file", options.health_file,
+                 "rewrite this file every heartbeat with 'connected' or 'disconnected' and the "
+                 "time, for liveness and readiness probes");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off");
   CLI11_PARSE(app, argc, argv);
   try {
