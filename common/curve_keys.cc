@@ -64,7 +64,9 @@ bool IsZ85Key(const std::string& key) {
 
 CurveKeyPair ReadSecretKeyFile(const std::string& path) {
   struct stat st {};
-  if (stat(path.c_str(), &st) == 0 && (st.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
+  // Others must not read it; a group may (a Kubernetes secret volume is
+  // readable through the pod's fsGroup).
+  if (stat(path.c_str(), &st) == 0 && (st.st_mode & S_IRWXO) != 0) {
     throw InputError(fmt::format("{}: a secret key file must be private (chmod 600 {})", path, path));
   }
   const auto fields = ReadFields(path);

@@ -16,7 +16,7 @@ struct CurveKeyPair {
 
 // Throws InputError (common/text_format.h) naming the file and the problem:
 // missing, unreadable, no key, a key that is not 40 Z85 characters, or a
-// secret file that others may read.
+// secret file that others (not owner, not group) may read.
 CurveKeyPair ReadSecretKeyFile(const std::string& path);
 std::string ReadPublicKeyFile(const std::string& path);
 

@@ -74,4 +74,4 @@ spec:
         - name: keys
           secret:
             secretName: molecube-keys
-            defaultMode: 0400
+            defaultMode: 0440  # readable through fsGroup 1000, not by others

@@ -18,6 +18,8 @@ spec:
         app: molecube-worker
     spec:
       terminationGracePeriodSeconds: 60
+      securityContext:
+        fsGroup: 1000
       containers:
         - name: worker
           image: molecube-evo:latest
@@ -47,4 +49,4 @@ spec:
         - name: keys
           secret:
             secretName: molecube-keys
-            defaultMode: 0400
+            defaultMode: 0440  # readable through fsGroup 1000, not by others
