@@ -4,20 +4,23 @@
 #
 # Idempotent: a second run installs nothing and rebuilds only what changed.
 # Usage: deploy/bootstrap.sh [--no-build] [--build-type Release|Debug|RelWithDebInfo]
+#        [--with-slurm]   (also Slurm and munge, for the cluster tests)
 set -euo pipefail
 
 root_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build_dir="${MOLECUBE_BUILD_DIR:-$root_dir/build}"
 build_type=Release
 do_build=1
+with_slurm=0
 
 usage() {
-  sed -n '2,6p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,7p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) do_build=0 ;;
+    --with-slurm) with_slurm=1 ;;
     --build-type) build_type="${2:?--build-type needs a value}"; shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "bootstrap: unknown argument '$1' (see --help)" >&2; exit 2 ;;
@@ -40,6 +43,10 @@ packages=(
   xvfb xauth libgl1-mesa-dri   # headless rendering and the viewer's tests
   imagemagick                  # molecube-view --gif
 )
+
+if [ "$with_slurm" = 1 ]; then
+  packages+=(slurmctld slurmd slurm-client munge)
+fi
 
 missing=()
 for pkg in "${packages[@]}"; do

@@ -74,3 +74,11 @@ molecube_integration_tests(integration test_service.py
 molecube_integration_tests(integration_store test_run_store.py CrashSafety ResumeRules Report)
 molecube_integration_tests(integration_viewer test_viewer.py Frames Fitness BadInput)
 molecube_integration_tests(integration_security test_security.py Security)
+
+# Cluster tests (label "cluster", not in the default run; .ci/run runs them
+# when it can install Slurm): a real single-node Slurm cluster runs the
+# project's own sbatch script. Exit 77 means skipped, with the reason printed.
+add_test(NAME cluster_slurm COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_slurm.py)
+set_tests_properties(cluster_slurm PROPERTIES
+  LABELS cluster TIMEOUT 900 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+  ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
