@@ -6,8 +6,9 @@
 #
 #   sbatch --nodes 4 deploy/slurm/molecube.sbatch EXPERIMENT RUN_DIR
 #
-# Environment: MOLECUBE_BIN (the executables, default build/bin beside this
-# script's checkout), MOLECUBE_PORT (default 5555).
+# Submit from the checkout (or set MOLECUBE_ROOT to it). Environment:
+# MOLECUBE_BIN (the executables, default the checkout's build/bin),
+# MOLECUBE_PORT (default 5555).
 #SBATCH --job-name=molecube
 #SBATCH --ntasks-per-node=1
 #SBATCH --requeue
@@ -20,8 +21,13 @@ if [[ $# -ne 2 ]]; then
 fi
 experiment=$(realpath "$1")
 run_dir=$(realpath -m "$2")
-# sbatch runs a copy of this script; SLURM_SUBMIT_DIR is where it was submitted.
+# sbatch runs a copy of this script, so it finds the checkout by
+# MOLECUBE_ROOT, or by where it was submitted from.
 root_dir=${MOLECUBE_ROOT:-$SLURM_SUBMIT_DIR}
+if [[ ! -x "$root_dir/deploy/run-master.sh" ]]; then
+  echo "molecube.sbatch: $root_dir is not a molecube-evo checkout; submit from the checkout or set MOLECUBE_ROOT" >&2
+  exit 2
+fi
 bin="${MOLECUBE_BIN:-$root_dir/build/bin}"
 port=${MOLECUBE_PORT:-5555}
 master_host=$(scontrol show hostnames "$SLURM_JOB_NODELIST" | head -n 1)

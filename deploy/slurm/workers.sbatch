@@ -15,7 +15,7 @@ if [[ $# -ne 3 ]]; then
   echo "usage: sbatch --array=0-N deploy/slurm/workers.sbatch ENDPOINT KEY_PREFIX MASTER_PUBLIC_KEY" >&2
   exit 2
 fi
-root_dir=${MOLECUBE_ROOT:-$SLURM_SUBMIT_DIR}
+root_dir=${MOLECUBE_ROOT:-$SLURM_SUBMIT_DIR}  # the checkout: submit from it, or set this
 bin="${MOLECUBE_BIN:-$root_dir/build/bin}"
 exec "$bin/molecube-worker" --connect "$1" --threads "${SLURM_CPUS_PER_TASK:-1}" \
   --curve-secret "$2.secret" --master-key "$3" --master-timeout 300

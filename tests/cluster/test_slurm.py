@@ -111,7 +111,8 @@ class Slurm(unittest.TestCase):
             job = subprocess.run(["sbatch", "--wait", "--nodes", "1", "-D", SOURCE,
                                   f"--output={scratch}/job.log",
                                   os.path.join(SOURCE, "deploy/slurm/molecube.sbatch"), experiment, run_dir],
-                                 capture_output=True, text=True, env=env, timeout=600)
+                                 capture_output=True, text=True, env=env, timeout=600,
+                                 cwd=SOURCE)  # as a user submits: from the checkout
             log = ""
             if os.path.exists(f"{scratch}/job.log"):
                 with open(f"{scratch}/job.log") as f:
