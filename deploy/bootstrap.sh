@@ -5,6 +5,7 @@
 # Idempotent: a second run installs nothing and rebuilds only what changed.
 # Usage: deploy/bootstrap.sh [--no-build] [--build-type Release|Debug|RelWithDebInfo]
 #        [--with-slurm]   (also Slurm and munge, for the cluster tests)
+#        [--with-fuzzing] (also clang and its libFuzzer runtime, for tests/fuzz)
 set -euo pipefail
 
 root_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -12,15 +13,17 @@ build_dir="${MOLECUBE_BUILD_DIR:-$root_dir/build}"
 build_type=Release
 do_build=1
 with_slurm=0
+with_fuzzing=0
 
 usage() {
-  sed -n '2,7p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,8p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) do_build=0 ;;
     --with-slurm) with_slurm=1 ;;
+    --with-fuzzing) with_fuzzing=1 ;;
     --build-type) build_type="${2:?--build-type needs a value}"; shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "bootstrap: unknown argument '$1' (see --help)" >&2; exit 2 ;;
@@ -46,6 +49,9 @@ packages=(
 
 if [ "$with_slurm" = 1 ]; then
   packages+=(slurmctld slurmd slurm-client munge)
+fi
+if [ "$with_fuzzing" = 1 ]; then
+  packages+=(clang libclang-rt-14-dev)
 fi
 
 missing=()

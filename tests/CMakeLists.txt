@@ -14,6 +14,9 @@ function(molecube_test name library)
 endfunction()
 
 add_subdirectory(bench)
+if(MOLECUBE_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 molecube_test(common_tests molecube_common
   common/body_codec_test.cc
