@@ -211,6 +211,7 @@ int RunMaster(const MasterOptions& options) {
     dispatch.heartbeat = std::chrono::milliseconds(options.heartbeat_ms);
     dispatch.liveness = std::chrono::milliseconds(options.liveness_ms);
     dispatch.curve = curve;
+    dispatch.verify_elites = options.verify_elites;
     Dispatcher dispatcher(dispatch, config.sim);
     {
       std::ofstream(run_dir / "master.endpoint") << dispatcher.endpoint() << "\n";
@@ -237,6 +238,7 @@ int RunMaster(const MasterOptions& options) {
     EvolutionOptions evolution;
     evolution.resume_from = run.resume_from;
     evolution.elapsed_before_s = TotalWall(run.history);
+    evolution.verify_kept = options.verify_elites;
     evolution.on_generation = [&](const Population& ranked, const GenerationStats& stats) {
       const auto now = Clock::now();
       const DispatchTotals totals = dispatcher.totals();
@@ -246,6 +248,9 @@ int RunMaster(const MasterOptions& options) {
       record.simulations = totals.simulations - before.simulations;
       record.requeued = totals.scheduler.requeued - before.scheduler.requeued;
       record.workers = dispatcher.workers();
+      for (const Dispatcher::SuspectEvent& e : dispatcher.TakeSuspectEvents()) {
+        run.store->RecordSuspect(ranked.generation, e.worker_id, e.detail);
+      }
       spdlog::debug("checkpoint: writing generation {}", ranked.generation);
       run.store->SaveGeneration(ranked, record);  // the checkpoint
       run.history.push_back(record);

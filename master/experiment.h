@@ -27,6 +27,7 @@ struct MasterOptions {
   std::string curve_secret_path;  // the master's key pair; default RUN_DIR/master.secret
   std::string allow_keys_path;    // the workers' public keys: a file or a folder of *.public
   bool insecure = false;          // serve plain TCP beyond loopback anyway
+  bool verify_elites = false;     // re-evaluate every result entering the kept set elsewhere
 };
 
 // Exit codes of molecube-master.

@@ -43,6 +43,10 @@ int main(int argc, char** argv) {
                  "missing); workers need the matching RUN_DIR/master.public");
   app.add_flag("--insecure", options.insecure,
                "serve plain, unauthenticated TCP beyond loopback (trusted networks only)");
+  app.add_flag("--verify-elites", options.verify_elites,
+               "untrusted workers: every result that would enter the kept set is simulated again "
+               "on another worker; a worker whose results two others contradict is marked suspect "
+               "(log, run.db) and dropped at the second time");
   app.add_flag("--resume", options.resume,
                "continue the run in --run-dir from its last completed generation");
   app.add_option("--heartbeat-ms", options.heartbeat_ms, "heartbeat interval")

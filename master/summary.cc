@@ -56,7 +56,9 @@ nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcom
         {"dropped_unknown_results", session.scheduler.unknown},
         {"dropped_bad_messages", session.transport.bad_messages},
         {"workers_lost", session.scheduler.workers_lost},
-        {"local_worker_restarts", session.local_restarts}}},
+        {"local_worker_restarts", session.local_restarts},
+        {"verifications", session.verifications},
+        {"suspect_workers", session.suspects}}},
   };
 }
 

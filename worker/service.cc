@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cstdlib>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
@@ -220,6 +221,8 @@ class Service {
       result.set_attempt(job->attempt);
       EvaluationResult evaluated = EvaluateJob(*job, options_);
       evaluated.worker = worker_id_;
+      // Test hook: a dishonest worker, for the --verify-elites tests.
+      if (lies_ && evaluated.status == EvalStatus::kOk) evaluated.fitness += 100.0;
       *result.mutable_result() = ResultToProto(evaluated);
       jobs_.Done(std::move(result));
     }
@@ -400,6 +403,7 @@ class Service {
   const WorkerOptions options_;
   const int capacity_;
   const std::string worker_id_ = WorkerId();
+  const bool lies_ = std::getenv("MOLECUBE_TEST_WRONG_FITNESS") != nullptr;
   const int wake_fd_;
   JobQueue jobs_;
   WorkerTransport transport_;

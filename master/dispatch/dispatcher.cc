@@ -92,15 +92,27 @@ std::vector<EvaluationResult> Dispatcher::Evaluate(std::span<const Genome> genom
     }
     distinct_of[i] = found;
   }
+  std::vector<const Genome*> unique(distinct.begin(), distinct.end());
+  const std::vector<EvaluationResult> unique_results = RunBatch(unique, {});
+  std::vector<EvaluationResult> results;
+  results.reserve(genomes.size());
+  for (size_t i = 0; i < genomes.size(); ++i) results.push_back(unique_results[static_cast<size_t>(distinct_of[i])]);
+  return results;
+}
+
+std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<const Genome*>& genomes,
+                                                   std::vector<std::vector<std::string>> excluded) {
   batch_genomes_.clear();
-  for (const Genome* g : distinct) batch_genomes_.push_back(GenomeToProto(*g));
-  batch_results_.assign(distinct.size(), std::nullopt);
+  for (const Genome* g : genomes) batch_genomes_.push_back(GenomeToProto(*g));
+  batch_results_.assign(genomes.size(), std::nullopt);
   batch_first_id_ = next_task_id_;
-  next_task_id_ += distinct.size();
-  scheduler_.Begin(batch_first_id_, static_cast<int>(distinct.size()));
+  next_task_id_ += genomes.size();
+  scheduler_.Begin(batch_first_id_, static_cast<int>(genomes.size()), std::move(excluded));
 
   const auto start = Clock::now();
   auto last_progress = start;
+  auto last_result = start;
+  int last_done = 0;
   while (!scheduler_.Done()) {
     if (g_stop) throw Interrupted();
     if (!transport_.healthy()) {
@@ -109,8 +121,19 @@ std::vector<EvaluationResult> Dispatcher::Evaluate(std::span<const Genome> genom
     SendAssignments();
     Poll(milliseconds(20));
     Tick();
-    if (progress_ && Clock::now() - last_progress >= kProgressInterval) {
-      last_progress = Clock::now();
+    const auto now = Clock::now();
+    if (scheduler_.done_count() != last_done) {
+      last_done = scheduler_.done_count();
+      last_result = now;
+    } else if (now - last_result > std::chrono::seconds(30)) {
+      spdlog::warn("no result for 30 s: {} of {} task(s) open, {} worker(s) connected{}",
+                   scheduler_.task_count() - scheduler_.done_count(), scheduler_.task_count(),
+                   scheduler_.distinct_workers(),
+                   options_.verify_elites ? " (verification needs a worker other than the first)" : "");
+      last_result = now;
+    }
+    if (progress_ && now - last_progress >= kProgressInterval) {
+      last_progress = now;
       const double elapsed = Seconds(last_progress - start);
       progress_({scheduler_.done_count(), scheduler_.task_count(),
                  elapsed > 0 ? scheduler_.done_count() / elapsed : 0.0, scheduler_.worker_count()});
@@ -118,8 +141,89 @@ std::vector<EvaluationResult> Dispatcher::Evaluate(std::span<const Genome> genom
   }
   std::vector<EvaluationResult> results;
   results.reserve(genomes.size());
-  for (size_t i = 0; i < genomes.size(); ++i) results.push_back(*batch_results_[distinct_of[i]]);
+  for (std::optional<EvaluationResult>& r : batch_results_) results.push_back(std::move(*r));
   return results;
+}
+
+std::vector<EvaluationResult> Dispatcher::Verify(std::span<const Genome> genomes,
+                                                 std::span<const EvaluationResult> first) {
+  if (!options_.verify_elites) return {first.begin(), first.end()};
+  const size_t n = genomes.size();
+  // What each genome has been given so far; a result is trusted once two
+  // workers agree on it.
+  std::vector<std::vector<EvaluationResult>> seen(n);
+  std::vector<std::optional<EvaluationResult>> trusted(n);
+  for (size_t i = 0; i < n; ++i) seen[i].push_back(first[i]);
+  constexpr int kMaxOpinions = 5;
+  for (int round = 0; round < kMaxOpinions - 1; ++round) {
+    std::vector<size_t> open;
+    std::vector<const Genome*> batch;
+    std::vector<std::vector<std::string>> excluded;
+    for (size_t i = 0; i < n; ++i) {
+      if (trusted[i]) continue;
+      open.push_back(i);
+      batch.push_back(&genomes[i]);
+      std::vector<std::string> workers;
+      for (const EvaluationResult& r : seen[i]) workers.push_back(r.worker);
+      excluded.push_back(std::move(workers));
+    }
+    if (open.empty()) break;
+    const std::vector<EvaluationResult> again = RunBatch(batch, std::move(excluded));
+    verifications_ += static_cast<int64_t>(again.size());
+    for (size_t k = 0; k < open.size(); ++k) {
+      const size_t i = open[k];
+      for (const EvaluationResult& earlier : seen[i]) {
+        if (earlier.SameOutcome(again[k])) trusted[i] = earlier;
+      }
+      seen[i].push_back(again[k]);
+      if (!trusted[i]) continue;
+      // Every opinion that disagrees with the agreed one is a strike.
+      for (const EvaluationResult& r : seen[i]) {
+        if (!r.SameOutcome(*trusted[i])) {
+          Suspect(r.worker, fmt::format("fitness {} ({}) where workers {} and {} agree on {} ({}), "
+                                        "genome {}",
+                                        r.fitness, StatusName(r.status), trusted[i]->worker,
+                                        again[k].worker, trusted[i]->fitness,
+                                        StatusName(trusted[i]->status),
+                                        HashToHex(GenomeHash(genomes[i]))));
+        }
+      }
+    }
+  }
+  std::vector<EvaluationResult> out;
+  for (size_t i = 0; i < n; ++i) {
+    if (trusted[i]) {
+      out.push_back(*trusted[i]);
+      continue;
+    }
+    spdlog::error("no two of {} workers agree on genome {}: it is ranked as UNSTABLE",
+                  seen[i].size(), HashToHex(GenomeHash(genomes[i])));
+    EvaluationResult r;
+    r.status = EvalStatus::kUnstable;
+    r.reason = "workers disagree on this genome's fitness";
+    out.push_back(r);
+  }
+  return out;
+}
+
+void Dispatcher::Suspect(const std::string& worker_id, const std::string& detail) {
+  const int strikes = ++strikes_[worker_id];
+  spdlog::warn("worker {} is SUSPECT (strike {}): {}", worker_id, strikes, detail);
+  suspects_.push_back({worker_id, detail});
+  if (strikes < kStrikesToDrop) return;
+  banned_.insert(worker_id);
+  std::vector<WorkerKey> keys;
+  for (const auto& [key, peer] : peers_) {
+    if (peer.worker_id == worker_id) keys.push_back(key);
+  }
+  for (const WorkerKey& key : keys) {
+    SendError(key, v1::Error::BAD_MESSAGE, "dropped: repeated results that other workers contradict");
+    Forget(key, fmt::format("{} results contradicted by other workers; dropped from the run", strikes));
+  }
+}
+
+std::vector<Dispatcher::SuspectEvent> Dispatcher::TakeSuspectEvents() {
+  return std::exchange(suspects_, {});
 }
 
 void Dispatcher::Poll(milliseconds timeout) {
@@ -193,6 +297,11 @@ void Dispatcher::OnHello(const WorkerKey& peer, const v1::Hello& hello) {
     SendError(peer, v1::Error::BAD_MESSAGE, "capacity must be in [1, 100000], threads >= 1");
     return;
   }
+  if (banned_.contains(hello.worker_id())) {
+    spdlog::warn("refused worker {}: dropped earlier for contradicted results", hello.worker_id());
+    SendError(peer, v1::Error::BAD_MESSAGE, "this worker was dropped from the run");
+    return;
+  }
   if (hello.build_id() != kBuildId) {
     spdlog::warn("worker {} runs build {}, this master {}: results must come from one build to "
                  "be reproducible",
@@ -200,7 +309,7 @@ void Dispatcher::OnHello(const WorkerKey& peer, const v1::Hello& hello) {
   }
   const bool again = peers_.contains(peer);
   peers_[peer] = Peer{hello.worker_id(), Clock::now(), false};
-  scheduler_.AddWorker(peer, static_cast<int>(hello.capacity()));
+  scheduler_.AddWorker(peer, static_cast<int>(hello.capacity()), hello.worker_id());
   spdlog::info("worker {} {}: {} thread(s), capacity {}", hello.worker_id(),
                again ? "said hello again" : "joined", hello.threads(), hello.capacity());
 }
@@ -211,6 +320,8 @@ void Dispatcher::OnResults(const WorkerKey& peer, const v1::ResultBatch& batch) 
     switch (scheduler_.OnResult(peer, r.task_id(), r.attempt(), now)) {
       case Scheduler::ResultFate::kAccepted: {
         EvaluationResult result = ResultFromProto(r.result());
+        // Who produced it, as far as the master knows: the connection's worker.
+        if (auto known = peers_.find(peer); known != peers_.end()) result.worker = known->second.worker_id;
         if (result.status == EvalStatus::kOk && !std::isfinite(result.fitness)) {
           result.status = EvalStatus::kUnstable;
           result.reason = "the worker returned a non-finite fitness";
@@ -322,6 +433,8 @@ DispatchTotals Dispatcher::totals() const {
   t.scheduler = scheduler_.counters();
   t.transport = transport_.counters();
   t.local_restarts = local_ ? local_->restarts() : 0;
+  t.verifications = verifications_;
+  t.suspects = static_cast<int64_t>(strikes_.size());
   return t;
 }
 

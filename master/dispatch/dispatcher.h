@@ -8,6 +8,7 @@
 
 #include <functional>
 #include <memory>
+#include <set>
 #include <string>
 
 #include "common/sim_config.h"
@@ -25,6 +26,8 @@ struct DispatchOptions {
   std::chrono::milliseconds liveness{5000};  // a worker silent this long is gone
   SchedulerOptions scheduler;
   std::optional<CurveServerConfig> curve;  // CURVE and the allow-list; none: plain
+  // --verify-elites: Verify re-evaluates on other workers and arbitrates.
+  bool verify_elites = false;
 };
 
 // What a progress display needs, while a batch runs.
@@ -41,6 +44,8 @@ struct DispatchTotals {
   SchedulerCounters scheduler;
   TransportCounters transport;
   int local_restarts = 0;
+  int64_t verifications = 0;  // simulations run to verify results
+  int64_t suspects = 0;       // workers caught contradicting others
 };
 
 class Dispatcher : public Evaluator {
@@ -68,6 +73,18 @@ class Dispatcher : public Evaluator {
   };
 
   std::vector<EvaluationResult> Evaluate(std::span<const Genome> genomes) override;
+  // With verify_elites: each genome again on a worker other than the one
+  // that produced `first`, then more until two workers agree; a worker whose
+  // result two others contradict gets a strike, and after two it is dropped
+  // and refused for the rest of the run.
+  std::vector<EvaluationResult> Verify(std::span<const Genome> genomes,
+                                       std::span<const EvaluationResult> first) override;
+  struct SuspectEvent {
+    std::string worker_id;
+    std::string detail;
+  };
+  // The strikes since the last call, for the run store.
+  std::vector<SuspectEvent> TakeSuspectEvents();
 
   // Tells every worker the run is over and stops local workers.
   void Shutdown(const std::string& reason);
@@ -80,6 +97,10 @@ class Dispatcher : public Evaluator {
     SteadyTime last_heard;
     bool sim_config_sent = false;
   };
+  static constexpr int kStrikesToDrop = 2;
+  std::vector<EvaluationResult> RunBatch(const std::vector<const Genome*>& genomes,
+                                         std::vector<std::vector<std::string>> excluded);
+  void Suspect(const std::string& worker_id, const std::string& detail);
   void Poll(std::chrono::milliseconds timeout);
   void Handle(const MasterTransport::Incoming& in);
   void OnHello(const WorkerKey& peer, const v1::Hello& hello);
@@ -109,6 +130,10 @@ class Dispatcher : public Evaluator {
   int64_t deduplicated_ = 0;
   std::function<void(const DispatchProgress&)> progress_;
   int wake_fd_ = -1;
+  int64_t verifications_ = 0;
+  std::map<std::string, int> strikes_;
+  std::set<std::string> banned_;
+  std::vector<SuspectEvent> suspects_;
 };
 
 }  // namespace molecube

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cassert>
+#include <set>
 
 namespace molecube {
 
@@ -10,7 +11,7 @@ constexpr size_t kDurationWindow = 1000;
 constexpr size_t kMinDurations = 20;
 }  // namespace
 
-void Scheduler::Begin(uint64_t first_id, int count) {
+void Scheduler::Begin(uint64_t first_id, int count, std::vector<std::vector<std::string>> excluded) {
   assert(Done());
   first_id_ = first_id;
   tasks_.clear();
@@ -19,17 +20,30 @@ void Scheduler::Begin(uint64_t first_id, int count) {
   for (int i = 0; i < count; ++i) {
     Task task;
     task.id = first_id + static_cast<uint64_t>(i);
+    if (static_cast<size_t>(i) < excluded.size()) task.excluded = std::move(excluded[static_cast<size_t>(i)]);
     tasks_.push_back(std::move(task));
     queue_.push_back(i);
   }
   for (auto& [key, worker] : workers_) worker.held = 0;  // nothing of the old batch is live
 }
 
-void Scheduler::AddWorker(const WorkerKey& worker, int capacity) {
+void Scheduler::AddWorker(const WorkerKey& worker, int capacity, std::string worker_id) {
   if (workers_.contains(worker)) RemoveWorker(worker, false);
   Worker w;
   w.capacity = capacity;
+  w.id = std::move(worker_id);
   workers_[worker] = w;
+}
+
+int Scheduler::distinct_workers() const {
+  std::set<std::string> ids;
+  for (const auto& [key, w] : workers_) ids.insert(w.id.empty() ? key : w.id);
+  return static_cast<int>(ids.size());
+}
+
+bool Scheduler::Excluded(const Task& task, const Worker& worker) const {
+  return !task.excluded.empty() &&
+         std::find(task.excluded.begin(), task.excluded.end(), worker.id) != task.excluded.end();
 }
 
 void Scheduler::Grant(const WorkerKey& worker, int credit) {
@@ -89,6 +103,7 @@ int Scheduler::PickSpeculation(const WorkerKey& worker) const {
   for (int i = 0; i < static_cast<int>(tasks_.size()); ++i) {
     const Task& task = tasks_[i];
     if (task.done || task.live.size() != 1 || task.live[0].worker == worker) continue;
+    if (Excluded(task, workers_.at(worker))) continue;
     if (best < 0 || task.live[0].sent < tasks_[best].live[0].sent) best = i;
   }
   return best;
@@ -100,11 +115,19 @@ std::vector<Scheduler::Assignment> Scheduler::Assign(SteadyTime now) {
     if (worker.credit <= 0) continue;
     Assignment assignment;
     assignment.worker = key;
-    while (worker.credit > 0 && !queue_.empty()) {
-      const int index = queue_.front();
-      queue_.pop_front();
+    for (auto it = queue_.begin(); worker.credit > 0 && it != queue_.end();) {
+      const int index = *it;
+      if (tasks_[index].done) {
+        tasks_[index].queued = false;
+        it = queue_.erase(it);
+        continue;
+      }
+      if (Excluded(tasks_[index], worker)) {  // left for another worker
+        ++it;
+        continue;
+      }
       tasks_[index].queued = false;
-      if (tasks_[index].done) continue;
+      it = queue_.erase(it);
       Dispatch(index, key, now, &assignment);
     }
     // An idle worker at the tail takes a second attempt of a straggler.

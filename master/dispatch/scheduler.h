@@ -51,12 +51,16 @@ class Scheduler {
   // previous batch must be Done(), and ids only grow from batch to batch
   // (so an id below first_id is a late result, not a made-up one). Tasks
   // are dispatched in id order.
-  void Begin(uint64_t first_id, int count);
+  // `excluded[i]`, if given, names the workers (by worker id) that may not
+  // run task i: verification wants a different worker than the first.
+  void Begin(uint64_t first_id, int count, std::vector<std::vector<std::string>> excluded = {});
   bool Done() const { return done_count_ == static_cast<int>(tasks_.size()); }
   int done_count() const { return done_count_; }
   int task_count() const { return static_cast<int>(tasks_.size()); }
 
-  void AddWorker(const WorkerKey& worker, int capacity);
+  void AddWorker(const WorkerKey& worker, int capacity, std::string worker_id = "");
+  // Distinct worker ids connected now.
+  int distinct_workers() const;
   bool HasWorker(const WorkerKey& worker) const { return workers_.contains(worker); }
   int worker_count() const { return static_cast<int>(workers_.size()); }
   void Grant(const WorkerKey& worker, int credit);
@@ -96,12 +100,15 @@ class Scheduler {
     bool done = false;
     bool queued = true;
     std::vector<Attempt> live;
+    std::vector<std::string> excluded;  // worker ids that may not run it
   };
   struct Worker {
     int capacity = 0;
     int credit = 0;
     int held = 0;
+    std::string id;
   };
+  bool Excluded(const Task& task, const Worker& worker) const;
 
   std::chrono::milliseconds Deadline() const;
   void DropAttempt(Task& task, size_t live_index);

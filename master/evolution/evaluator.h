@@ -16,6 +16,16 @@ class Evaluator {
  public:
   virtual ~Evaluator() = default;
   virtual std::vector<EvaluationResult> Evaluate(std::span<const Genome> genomes) = 0;
+
+  // For untrusted workers: the trusted result of each genome, given the
+  // first one (whose `worker` says who produced it). The service evaluates
+  // again elsewhere and arbitrates a mismatch; by default the first result
+  // is trusted.
+  virtual std::vector<EvaluationResult> Verify(std::span<const Genome> genomes,
+                                               std::span<const EvaluationResult> first) {
+    (void)genomes;
+    return {first.begin(), first.end()};
+  }
 };
 
 }  // namespace molecube

@@ -1,6 +1,7 @@
 #include "master/evolution/evolution.h"
 
 #include <chrono>
+#include <set>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -10,8 +11,43 @@
 
 namespace molecube {
 
+namespace {
+
+// Verifies the new results in the kept set until it holds only verified
+// ones: a corrected result can fall out and let an unverified one in.
+void VerifyKeptSet(Population* population, const ExperimentConfig& config, Evaluator& evaluator) {
+  std::set<IndividualId> verified;
+  const size_t kept = static_cast<size_t>(config.KeptCount());
+  while (true) {
+    std::vector<Individual*> pending;
+    for (size_t rank = 0; rank < kept && rank < population->individuals.size(); ++rank) {
+      Individual& i = population->individuals[rank];
+      if (i.born == population->generation && !verified.contains(i.id)) pending.push_back(&i);
+    }
+    if (pending.empty()) return;
+    std::vector<Genome> genomes;
+    std::vector<EvaluationResult> first;
+    for (const Individual* i : pending) {
+      genomes.push_back(i->genome);
+      first.push_back(*i->result);
+    }
+    std::vector<EvaluationResult> trusted = evaluator.Verify(genomes, first);
+    if (trusted.size() != pending.size()) {
+      throw std::logic_error(fmt::format("the evaluator verified {} results of {}", trusted.size(),
+                                         pending.size()));
+    }
+    for (size_t k = 0; k < pending.size(); ++k) {
+      pending[k]->result = std::move(trusted[k]);
+      verified.insert(pending[k]->id);
+    }
+    RankPopulation(population);
+  }
+}
+
+}  // namespace
+
 GenerationStats CompleteGeneration(Population* population, const ExperimentConfig& config,
-                                   Evaluator& evaluator) {
+                                   Evaluator& evaluator, bool verify_kept) {
   std::vector<Genome> batch;
   std::vector<Individual*> waiting;
   for (Individual& individual : population->individuals) {
@@ -28,6 +64,7 @@ GenerationStats CompleteGeneration(Population* population, const ExperimentConfi
     for (size_t i = 0; i < results.size(); ++i) waiting[i]->result = std::move(results[i]);
   }
   RankPopulation(population);
+  if (verify_kept) VerifyKeptSet(population, config, evaluator);
   return ComputeStats(*population, config);
 }
 
@@ -65,7 +102,7 @@ EvolutionOutcome RunEvolution(const ExperimentConfig& config, Evaluator& evaluat
   Population population = options.resume_from ? NextGeneration(*options.resume_from, config)
                                               : InitialPopulation(config);
   while (true) {
-    outcome.last = CompleteGeneration(&population, config, evaluator);
+    outcome.last = CompleteGeneration(&population, config, evaluator, options.verify_kept);
     outcome.reason = CheckStop(config, outcome.last, elapsed());
     if (options.on_generation && !options.on_generation(population, outcome.last) &&
         outcome.reason == StopReason::kNotYet) {

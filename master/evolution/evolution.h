@@ -15,10 +15,12 @@
 namespace molecube {
 
 // Evaluates the members of `population` without a result, ranks it, and
-// returns its statistics. A result count that differs from the batch size is
-// a broken evaluator: std::logic_error.
+// returns its statistics. With `verify_kept`, every new result that ranks
+// in the kept set is verified (Evaluator::Verify) before it may stay there,
+// re-ranking until the kept set holds only verified results. A result count
+// that differs from the batch size is a broken evaluator: std::logic_error.
 GenerationStats CompleteGeneration(Population* population, const ExperimentConfig& config,
-                                   Evaluator& evaluator);
+                                   Evaluator& evaluator, bool verify_kept = false);
 
 enum class StopReason { kNotYet, kGenerations, kTargetFitness, kTimeLimit, kRequested };
 const char* StopReasonName(StopReason reason);
@@ -33,6 +35,8 @@ struct EvolutionOptions {
   std::optional<Population> resume_from;
   // Wall time already spent before a resume, for stop.time_limit_s.
   double elapsed_before_s = 0.0;
+  // Verify every result that enters the kept set (--verify-elites).
+  bool verify_kept = false;
   // Called after every completed generation, before the next is bred;
   // returning false stops the run (StopReason::kRequested).
   std::function<bool(const Population& ranked, const GenerationStats& stats)> on_generation;

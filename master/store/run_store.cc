@@ -91,6 +91,16 @@ CREATE TABLE individual (
 CREATE INDEX individual_by_id ON individual (id, generation);
 )sql";
 
+// Added after the first runs were written: made on open when missing.
+constexpr const char* kSuspectTable = R"sql(
+CREATE TABLE IF NOT EXISTS suspect_worker (
+  generation INTEGER NOT NULL,
+  worker     TEXT NOT NULL,
+  detail     TEXT NOT NULL,
+  noticed_at TEXT NOT NULL
+);
+)sql";
+
 constexpr const char* kIndividualColumns =
     "id, born, genome, hash, fitness, status, reason, parent_a, parent_b, operator, fallback, "
     "steps, dx_modules, dy_modules, sim_wall_ms, worker";
@@ -180,6 +190,7 @@ std::unique_ptr<RunStore> RunStore::Create(const std::string& run_dir,
   std::unique_ptr<RunStore> store(new RunStore(std::move(db), run_dir));
   Transaction t(*store->db_);
   store->db_->Execute(kSchema);
+  store->db_->Execute(kSuspectTable);
   std::string config_text;
   google::protobuf::TextFormat::PrintToString(ExperimentConfigToProto(config), &config_text);
   Statement insert(*store->db_,
@@ -217,7 +228,10 @@ std::unique_ptr<RunStore> RunStore::Open(const std::string& run_dir, bool read_o
                                  "the one its master wrote)",
                                  e.what()));
   }
-  if (!read_only) store->db_->Execute("PRAGMA synchronous=FULL");
+  if (!read_only) {
+    store->db_->Execute("PRAGMA synchronous=FULL");
+    store->db_->Execute(kSuspectTable);
+  }
   return store;
 }
 
@@ -313,6 +327,11 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
     std::this_thread::sleep_for(std::chrono::milliseconds(std::atoi(delay)));
   }
   t.Commit();
+}
+
+void RunStore::RecordSuspect(int generation, const std::string& worker, const std::string& detail) {
+  Statement insert(*db_, "INSERT INTO suspect_worker VALUES (?, ?, ?, ?)");
+  insert.Bind(1, int64_t{generation}).Bind(2, worker).Bind(3, detail).Bind(4, NowUtc()).Run();
 }
 
 std::optional<int> RunStore::LastGeneration() const {

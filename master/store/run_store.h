@@ -51,6 +51,10 @@ class RunStore {
   // table, one row per individual; all or nothing.
   void SaveGeneration(const Population& ranked, const GenerationRecord& record);
 
+  // A worker caught returning a result other workers contradict
+  // (--verify-elites).
+  void RecordSuspect(int generation, const std::string& worker, const std::string& detail);
+
   // The last completed generation, if any.
   std::optional<int> LastGeneration() const;
   // A completed generation as the engine had it, ranked. Throws StoreError

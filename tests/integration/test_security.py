@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """CURVE between master and workers, with real processes: only allowed keys
 get work, plain TCP cannot talk to a CURVE master, a failed ZAP handler
-admits nobody, and serving beyond loopback needs keys or --insecure."""
+admits nobody, and serving beyond loopback needs keys or --insecure. And
+--verify-elites against a worker that lies."""
 import os
 import re
 import sqlite3
@@ -115,6 +116,35 @@ class Security(unittest.TestCase):
             self.assertEqual(run.wait(worker, timeout=20), 2)
             self.assertIn("must be private", run.log(worker))
             self.assertEqual(os.stat(run.path("w.public")).st_mode & 0o777, 0o644)
+        finally:
+            run.close()
+
+
+class VerifyElites(unittest.TestCase):
+    def test_a_lying_worker_is_caught_and_the_result_stays_honest(self):
+        honest = run_to_completion([1])
+        run = Run()
+        try:
+            master = run.start_master(extra=["--verify-elites"])
+            for i in range(3):
+                run.start_worker(f"honest{i}")
+            os.environ["MOLECUBE_TEST_WRONG_FITNESS"] = "1"
+            try:
+                liar = run.start_worker("liar", extra=["--master-timeout", "60"])
+            finally:
+                del os.environ["MOLECUBE_TEST_WRONG_FITNESS"]
+            self.assertEqual(run.wait(master, timeout=300), 0, run.log(master))
+            log = run.log(master)
+            summary = run.summary()
+            self.assertEqual(summary["population_digest"], honest["population_digest"], log)
+            self.assertEqual(summary["best_fitness"], honest["best_fitness"])
+            liar_id = f"{socket_host()}:{liar.pid}"
+            self.assertIn(f"worker {liar_id} is SUSPECT", log)
+            self.assertIn(f"worker {liar_id} lost: 2 results contradicted by other workers", log)
+            with sqlite3.connect(f"file:{run.run_dir}/run.db?mode=ro", uri=True) as db:
+                suspects = {row[0] for row in db.execute("SELECT worker FROM suspect_worker")}
+            self.assertEqual(suspects, {liar_id})
+            self.assertGreater(summary["session"]["verifications"], 0)
         finally:
             run.close()
 
