@@ -4,7 +4,7 @@
 #
 # Idempotent: a second run installs nothing and rebuilds only what changed.
 # Usage: deploy/bootstrap.sh [--no-build] [--build-type Release|Debug|RelWithDebInfo]
-#        [--with-slurm]   (also Slurm and munge, for the cluster tests)
+#        [--with-cluster-tests] (also Slurm, munge and nftables, for the cluster tests)
 #        [--with-fuzzing] (also clang and its libFuzzer runtime, for tests/fuzz)
 set -euo pipefail
 
@@ -22,7 +22,7 @@ usage() {
 while [ $# -gt 0 ]; do
   case "$1" in
     --no-build) do_build=0 ;;
-    --with-slurm) with_slurm=1 ;;
+    --with-cluster-tests) with_slurm=1 ;;
     --with-fuzzing) with_fuzzing=1 ;;
     --build-type) build_type="${2:?--build-type needs a value}"; shift ;;
     -h|--help) usage; exit 0 ;;
@@ -48,7 +48,7 @@ packages=(
 )
 
 if [ "$with_slurm" = 1 ]; then
-  packages+=(slurmctld slurmd slurm-client munge)
+  packages+=(slurmctld slurmd slurm-client munge nftables iproute2)
 fi
 if [ "$with_fuzzing" = 1 ]; then
   packages+=(clang libclang-rt-14-dev)

@@ -132,7 +132,7 @@ if __name__ == "__main__":
     missing = [tool for tool in ("slurmctld", "slurmd", "sbatch", "munged") if not shutil.which(tool)
                and not os.path.exists(f"/usr/sbin/{tool}")]
     if missing:
-        skip(f"Slurm is not installed ({', '.join(missing)} missing); deploy/bootstrap.sh --with-slurm installs it")
+        skip(f"Slurm is not installed ({', '.join(missing)} missing); deploy/bootstrap.sh --with-cluster-tests installs it")
     if os.geteuid() != 0:
         skip("starting munge and the Slurm daemons needs root")
     try:
