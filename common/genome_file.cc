@@ -32,7 +32,8 @@ Genome ParseGenomeJson(const std::string& text, const std::string& source, int g
   nlohmann::json doc;
   try {
     doc = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {
+    // parse_error, and out_of_range for a number too large for a double.
     throw InputError(fmt::format("{}: not valid JSON: {}", source, e.what()));
   }
   v1::Genome proto;

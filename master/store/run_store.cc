@@ -383,9 +383,14 @@ std::vector<GenerationRecord> RunStore::Generations() const {
     r.simulations = q.Int(14);
     r.requeued = q.Int(15);
     r.workers = static_cast<int>(q.Int(16));
-    const nlohmann::json counts = nlohmann::json::parse(q.Text(17));
-    for (const auto& [modules, n] : counts.items()) {
-      s.module_counts[std::stoi(modules)] = n.get<int>();
+    try {
+      const nlohmann::json counts = nlohmann::json::parse(q.Text(17));
+      for (const auto& [modules, n] : counts.items()) {
+        s.module_counts[std::stoi(modules)] = n.get<int>();
+      }
+    } catch (const std::exception& e) {
+      throw StoreError(fmt::format("{}: generation {}: module_counts is not a JSON object of counts: {}",
+                                   db_->path(), s.generation, e.what()));
     }
     r.digest = q.Text(18);
     records.push_back(std::move(r));

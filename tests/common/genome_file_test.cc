@@ -63,5 +63,12 @@ TEST(GenomeFile, EmptyAndMissingFiles) {
   EXPECT_THROW(LoadGenomeFile("/nonexistent.pbtxt", 30), InputError);
 }
 
+// Found by fuzz_genome: a number too large for a double is a JSON error
+// (nlohmann's out_of_range), not a crash.
+TEST(GenomeFile, JsonNumberOutOfRange) {
+  const std::string e = ErrorOf(R"({"body": "0000", "directives": [[[1e999999, 0, 0]]]})");
+  EXPECT_NE(e.find("not valid JSON"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace molecube
