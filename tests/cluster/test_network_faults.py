@@ -231,5 +231,10 @@ if __name__ == "__main__":
     if sh("ip", "netns", "add", "mc-probe", check=False).returncode != 0:
         print("SKIPPED: this machine cannot create network namespaces")
         sys.exit(SKIP)
+    probe = subprocess.run(in_ns("mc-probe", "nft", "-f", "-"), input="table inet probe {\n}\n",
+                           text=True, capture_output=True)
     sh("ip", "netns", "delete", "mc-probe", check=False)
+    if probe.returncode != 0:
+        print(f"SKIPPED: nftables does not work in a network namespace here: {probe.stderr.strip()}")
+        sys.exit(SKIP)
     unittest.main()

@@ -103,7 +103,11 @@ class Slurm(unittest.TestCase):
             f.write(EXPERIMENT)
         local = run_to_completion([1], EXPERIMENT)
         cluster = SlurmCluster(scratch)
-        cluster.start()
+        try:
+            cluster.start()
+        except (subprocess.CalledProcessError, AssertionError, OSError) as e:
+            cluster.stop()
+            skip(f"Slurm could not be started on this machine: {e}")
         try:
             run_dir = os.path.join(scratch, "run")
             env = dict(cluster.env, MOLECUBE_BIN=BIN, MOLECUBE_PORT=str(free_port()))
