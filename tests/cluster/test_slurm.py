@@ -107,7 +107,7 @@ class Slurm(unittest.TestCase):
             cluster.start()
         except (subprocess.CalledProcessError, AssertionError, OSError) as e:
             cluster.stop()
-            skip(f"Slurm could not be started on this machine: {e}")
+            raise unittest.SkipTest(f"Slurm could not be started on this machine: {e}")
         try:
             run_dir = os.path.join(scratch, "run")
             env = dict(cluster.env, MOLECUBE_BIN=BIN, MOLECUBE_PORT=str(free_port()))
@@ -143,4 +143,7 @@ if __name__ == "__main__":
         pwd.getpwnam("munge")
     except KeyError:
         skip("no munge user (is munge installed?)")
-    unittest.main()
+    result = unittest.main(exit=False).result
+    if result.skipped and result.wasSuccessful():
+        skip(result.skipped[0][1])
+    sys.exit(0 if result.wasSuccessful() else 1)
