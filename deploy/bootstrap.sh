@@ -4,7 +4,7 @@
 #
 # Idempotent: a second run installs nothing and rebuilds only what changed.
 # Usage: deploy/bootstrap.sh [--no-build] [--build-type Release|Debug|RelWithDebInfo]
-#        [--with-cluster-tests] (also Slurm, munge and nftables, for the cluster tests)
+#        [--with-cluster-tests] (also Slurm, munge, nftables and sshd, for the cluster tests)
 #        [--with-fuzzing] (also clang and its libFuzzer runtime, for tests/fuzz)
 set -euo pipefail
 
@@ -48,7 +48,7 @@ packages=(
 )
 
 if [ "$with_slurm" = 1 ]; then
-  packages+=(slurmctld slurmd slurm-client munge nftables iproute2)
+  packages+=(slurmctld slurmd slurm-client munge nftables iproute2 openssh-server openssh-client)
 fi
 if [ "$with_fuzzing" = 1 ]; then
   packages+=(clang libclang-rt-14-dev)

@@ -91,3 +91,7 @@ add_test(NAME cluster_network_faults
 set_tests_properties(cluster_network_faults PROPERTIES
   LABELS cluster TIMEOUT 900 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
   ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+add_test(NAME cluster_ssh COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/cluster/test_ssh.py)
+set_tests_properties(cluster_ssh PROPERTIES
+  LABELS cluster TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+  ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")

@@ -10,8 +10,14 @@ if [[ ! -s "$state" ]]; then
   exit 0
 fi
 while read -r host pid; do
-  ssh ${SSH_OPTS:-} -n "$host" \
-    "kill -TERM $pid 2>/dev/null || exit 0; for i in \$(seq 30); do kill -0 $pid 2>/dev/null || exit 0; sleep 1; done; kill -KILL $pid" \
-    && echo "stopped the worker on $host (pid $pid)"
+  outcome=$(ssh ${SSH_OPTS:-} -n "$host" \
+    "kill -TERM $pid 2>/dev/null || { echo gone; exit 0; }
+     for i in \$(seq 30); do kill -0 $pid 2>/dev/null || { echo stopped; exit 0; }; sleep 1; done
+     kill -KILL $pid; echo killed")
+  case "$outcome" in
+    gone) echo "the worker on $host (pid $pid) had already exited" ;;
+    stopped) echo "stopped the worker on $host (pid $pid)" ;;
+    *) echo "killed the worker on $host (pid $pid): it did not stop within 30 s" ;;
+  esac
 done < "$state"
 rm -f "$state"
