@@ -233,7 +233,12 @@ if __name__ == "__main__":
         sys.exit(SKIP)
     probe = subprocess.run(in_ns("mc-probe", "nft", "-f", "-"), input="table inet probe {\n}\n",
                            text=True, capture_output=True)
+    veth = sh("ip", "link", "add", "mcprobe0", "type", "veth", "peer", "name", "mcprobe1", check=False)
+    sh("ip", "link", "delete", "mcprobe0", check=False)
     sh("ip", "netns", "delete", "mc-probe", check=False)
+    if veth.returncode != 0:
+        print(f"SKIPPED: this machine cannot create veth pairs: {veth.stderr.strip()}")
+        sys.exit(SKIP)
     if probe.returncode != 0:
         print(f"SKIPPED: nftables does not work in a network namespace here: {probe.stderr.strip()}")
         sys.exit(SKIP)

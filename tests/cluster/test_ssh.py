@@ -45,7 +45,10 @@ class Ssh(unittest.TestCase):
     def test_workers_over_ssh(self):
         local = run_to_completion([1])
         scratch = tempfile.mkdtemp(prefix="molecube-ssh-")
-        sshd = Sshd(scratch)
+        try:
+            sshd = Sshd(scratch)
+        except (subprocess.CalledProcessError, OSError) as e:
+            raise unittest.SkipTest(f"sshd could not be started on this machine: {e}")
         run = Run()
         try:
             with open(f"{scratch}/hosts", "w") as f:
@@ -97,4 +100,8 @@ if __name__ == "__main__":
     if not os.path.exists("/usr/sbin/sshd") or not shutil.which("ssh"):
         print("SKIPPED: openssh-server is not installed (deploy/bootstrap.sh --with-cluster-tests)")
         sys.exit(SKIP)
-    unittest.main()
+    result = unittest.main(exit=False).result
+    if result.skipped and result.wasSuccessful():
+        print(f"SKIPPED: {result.skipped[0][1]}")
+        sys.exit(SKIP)
+    sys.exit(0 if result.wasSuccessful() else 1)
