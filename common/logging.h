@@ -10,4 +10,8 @@ namespace molecube {
 // std::invalid_argument naming it.
 void SetUpLogging(const std::string& level);
 
+// A live progress line is on the terminal now (or not): the next log line
+// erases it first.
+void SetLiveLineDrawn(bool drawn);
+
 }  // namespace molecube

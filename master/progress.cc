@@ -5,6 +5,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "common/logging.h"
+
 namespace molecube {
 
 namespace {
@@ -33,6 +35,7 @@ void Progress::Update(int generation, const DispatchProgress& now) {
                now.workers, best.c_str());
   std::fflush(stderr);
   drawn_ = true;
+  SetLiveLineDrawn(true);
 }
 
 void Progress::Clear() {
@@ -40,6 +43,7 @@ void Progress::Clear() {
   std::fprintf(stderr, "\r\x1b[K");
   std::fflush(stderr);
   drawn_ = false;
+  SetLiveLineDrawn(false);
 }
 
 void Progress::GenerationDone(const GenerationStats& s, const DispatchTotals& totals,
