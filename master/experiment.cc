@@ -6,6 +6,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <unordered_map>
 #include <iostream>
 
 #include <fmt/format.h>
@@ -13,6 +14,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/curve_keys.h"
+#include "common/hash.h"
 #include "common/text_format.h"
 #include "master/dispatch/zap_handler.h"
 #include "master/dispatch/dispatcher.h"
@@ -232,6 +234,28 @@ int RunMaster(const MasterOptions& options) {
                       config.population_size, config.KeptCount());
     int generation = run.resume_from ? run.resume_from->generation + 1 : 0;
     dispatcher.set_generation(generation);
+    dispatcher.set_result_sink([&](const std::vector<std::pair<const Genome*, EvaluationResult>>& fresh) {
+      run.store->SaveResults(fresh);
+      spdlog::debug("saved {} result(s) of generation {}", fresh.size(), generation);
+    });
+    // Results the previous master saved before it stopped mid-generation.
+    std::unordered_map<uint64_t, std::vector<std::pair<Genome, EvaluationResult>>> saved;
+    if (run.resume_from) {
+      size_t count = 0;
+      for (auto& [genome, result] : run.store->SavedResults()) {
+        saved[GenomeHash(genome)].emplace_back(std::move(genome), std::move(result));
+        ++count;
+      }
+      if (count > 0) spdlog::info("{} result(s) saved before the interruption will be reused", count);
+    }
+    dispatcher.set_known_results([&saved](const Genome& genome) -> std::optional<EvaluationResult> {
+      auto it = saved.find(GenomeHash(genome));
+      if (it == saved.end()) return std::nullopt;
+      for (const auto& [g, r] : it->second) {
+        if (g == genome) return r;
+      }
+      return std::nullopt;
+    });
     dispatcher.set_progress([&](const DispatchProgress& p) { progress.Update(generation, p); });
     auto generation_start = Clock::now();
     DispatchTotals before = dispatcher.totals();

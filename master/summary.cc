@@ -58,6 +58,7 @@ nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcom
         {"workers_lost", session.scheduler.workers_lost},
         {"local_worker_restarts", session.local_restarts},
         {"verifications", session.verifications},
+        {"reused_saved_results", session.reused},
         {"suspect_workers", session.suspects}}},
   };
 }

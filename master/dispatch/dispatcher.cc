@@ -92,16 +92,45 @@ std::vector<EvaluationResult> Dispatcher::Evaluate(std::span<const Genome> genom
     }
     distinct_of[i] = found;
   }
-  std::vector<const Genome*> unique(distinct.begin(), distinct.end());
-  const std::vector<EvaluationResult> unique_results = RunBatch(unique, {});
+  // Results saved before a crash need no simulation.
+  std::vector<std::optional<EvaluationResult>> unique_results(distinct.size());
+  std::vector<const Genome*> to_run;
+  std::vector<size_t> run_index;
+  for (size_t d = 0; d < distinct.size(); ++d) {
+    if (known_) unique_results[d] = known_(*distinct[d]);
+    if (unique_results[d]) {
+      ++reused_;
+      continue;
+    }
+    run_index.push_back(d);
+    to_run.push_back(distinct[d]);
+  }
+  const bool sink = static_cast<bool>(result_sink_);
+  std::vector<EvaluationResult> fresh = RunBatch(to_run, {}, sink);
+  for (size_t k = 0; k < fresh.size(); ++k) unique_results[run_index[k]] = std::move(fresh[k]);
   std::vector<EvaluationResult> results;
   results.reserve(genomes.size());
-  for (size_t i = 0; i < genomes.size(); ++i) results.push_back(unique_results[static_cast<size_t>(distinct_of[i])]);
+  for (size_t i = 0; i < genomes.size(); ++i) results.push_back(*unique_results[static_cast<size_t>(distinct_of[i])]);
   return results;
 }
 
+void Dispatcher::FlushResults() {
+  std::vector<std::pair<const Genome*, EvaluationResult>> fresh;
+  for (size_t i = 0; i < batch_results_.size(); ++i) {
+    if (batch_results_[i] && !batch_flushed_[i]) {
+      fresh.emplace_back(batch_genome_ptrs_[i], *batch_results_[i]);
+      batch_flushed_[i] = true;
+    }
+  }
+  if (!fresh.empty()) result_sink_(fresh);
+}
+
 std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<const Genome*>& genomes,
-                                                   std::vector<std::vector<std::string>> excluded) {
+                                                   std::vector<std::vector<std::string>> excluded,
+                                                   bool keep) {
+  batch_genome_ptrs_ = genomes;
+  batch_flushed_.assign(genomes.size(), false);
+  auto last_flush = Clock::now();
   batch_genomes_.clear();
   for (const Genome* g : genomes) batch_genomes_.push_back(GenomeToProto(*g));
   batch_results_.assign(genomes.size(), std::nullopt);
@@ -132,6 +161,10 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<const Genom
                    options_.verify_elites ? " (verification needs a worker other than the first)" : "");
       last_result = now;
     }
+    if (keep && now - last_flush >= milliseconds(250)) {
+      FlushResults();
+      last_flush = now;
+    }
     if (progress_ && now - last_progress >= kProgressInterval) {
       last_progress = now;
       const double elapsed = Seconds(last_progress - start);
@@ -139,6 +172,7 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<const Genom
                  elapsed > 0 ? scheduler_.done_count() / elapsed : 0.0, scheduler_.worker_count()});
     }
   }
+  if (keep) FlushResults();
   std::vector<EvaluationResult> results;
   results.reserve(genomes.size());
   for (std::optional<EvaluationResult>& r : batch_results_) results.push_back(std::move(*r));
@@ -168,7 +202,7 @@ std::vector<EvaluationResult> Dispatcher::Verify(std::span<const Genome> genomes
       excluded.push_back(std::move(workers));
     }
     if (open.empty()) break;
-    const std::vector<EvaluationResult> again = RunBatch(batch, std::move(excluded));
+    const std::vector<EvaluationResult> again = RunBatch(batch, std::move(excluded), false);
     verifications_ += static_cast<int64_t>(again.size());
     for (size_t k = 0; k < open.size(); ++k) {
       const size_t i = open[k];
@@ -434,6 +468,7 @@ DispatchTotals Dispatcher::totals() const {
   t.transport = transport_.counters();
   t.local_restarts = local_ ? local_->restarts() : 0;
   t.verifications = verifications_;
+  t.reused = reused_;
   t.suspects = static_cast<int64_t>(strikes_.size());
   return t;
 }

@@ -41,6 +41,7 @@ struct DispatchProgress {
 struct DispatchTotals {
   int64_t simulations = 0;   // accepted results (distinct genomes simulated)
   int64_t deduplicated = 0;  // genomes that shared a twin's simulation
+  int64_t reused = 0;        // results saved before a crash, not simulated again
   SchedulerCounters scheduler;
   TransportCounters transport;
   int local_restarts = 0;
@@ -63,6 +64,14 @@ class Dispatcher : public Evaluator {
   };
   void StartLocalWorkers(int count, const LocalWorkerSpec& spec);
   void set_generation(int generation) { generation_ = generation; }
+  // Results as they arrive (every 250 ms, and at the end of each batch), so
+  // a crash mid-generation loses at most the last 250 ms: the run store
+  // keeps them.
+  using ResultSink = std::function<void(const std::vector<std::pair<const Genome*, EvaluationResult>>&)>;
+  void set_result_sink(ResultSink sink) { result_sink_ = std::move(sink); }
+  // Results known before (saved before a crash): used instead of simulating.
+  using KnownResult = std::function<std::optional<EvaluationResult>(const Genome&)>;
+  void set_known_results(KnownResult known) { known_ = std::move(known); }
   void set_progress(std::function<void(const DispatchProgress&)> progress) {
     progress_ = std::move(progress);
   }
@@ -98,8 +107,9 @@ class Dispatcher : public Evaluator {
     bool sim_config_sent = false;
   };
   static constexpr int kStrikesToDrop = 2;
+  // keep: hand results to the result sink as they come.
   std::vector<EvaluationResult> RunBatch(const std::vector<const Genome*>& genomes,
-                                         std::vector<std::vector<std::string>> excluded);
+                                         std::vector<std::vector<std::string>> excluded, bool keep);
   void Suspect(const std::string& worker_id, const std::string& detail);
   void Poll(std::chrono::milliseconds timeout);
   void Handle(const MasterTransport::Incoming& in);
@@ -131,6 +141,12 @@ class Dispatcher : public Evaluator {
   std::function<void(const DispatchProgress&)> progress_;
   int wake_fd_ = -1;
   int64_t verifications_ = 0;
+  int64_t reused_ = 0;
+  ResultSink result_sink_;
+  KnownResult known_;
+  std::vector<const Genome*> batch_genome_ptrs_;
+  std::vector<bool> batch_flushed_;
+  void FlushResults();
   std::map<std::string, int> strikes_;
   std::set<std::string> banned_;
   std::vector<SuspectEvent> suspects_;

@@ -99,6 +99,17 @@ CREATE TABLE IF NOT EXISTS suspect_worker (
   detail     TEXT NOT NULL,
   noticed_at TEXT NOT NULL
 );
+CREATE TABLE IF NOT EXISTS saved_result (
+  genome      BLOB NOT NULL,
+  fitness     REAL NOT NULL,
+  status      TEXT NOT NULL,
+  reason      TEXT NOT NULL,
+  steps       INTEGER NOT NULL,
+  dx_modules  REAL NOT NULL,
+  dy_modules  REAL NOT NULL,
+  sim_wall_ms REAL NOT NULL,
+  worker      TEXT NOT NULL
+);
 )sql";
 
 constexpr const char* kIndividualColumns =
@@ -321,12 +332,59 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
         .Bind(20, r.worker)
         .Run();
   }
+  // The generation is safe now: the results kept for a crash are not needed.
+  db_->Execute("DELETE FROM saved_result");
   // Test hook: a window inside the checkpoint's transaction, so the crash
   // tests can kill the master while it writes.
   if (const char* delay = std::getenv("MOLECUBE_TEST_CHECKPOINT_DELAY_MS")) {
     std::this_thread::sleep_for(std::chrono::milliseconds(std::atoi(delay)));
   }
   t.Commit();
+}
+
+void RunStore::SaveResults(const std::vector<std::pair<const Genome*, EvaluationResult>>& results) {
+  Transaction t(*db_);
+  Statement insert(*db_, "INSERT INTO saved_result VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  for (const auto& [genome, r] : results) {
+    insert.BindBlob(1, GenomeToProto(*genome).SerializeAsString())
+        .Bind(2, r.fitness)
+        .Bind(3, std::string_view(StatusName(r.status)))
+        .Bind(4, r.reason)
+        .Bind(5, static_cast<int64_t>(r.steps))
+        .Bind(6, r.dx_modules)
+        .Bind(7, r.dy_modules)
+        .Bind(8, r.wall_ms)
+        .Bind(9, r.worker)
+        .Run();
+  }
+  t.Commit();
+}
+
+std::vector<std::pair<Genome, EvaluationResult>> RunStore::SavedResults() const {
+  std::vector<std::pair<Genome, EvaluationResult>> saved;
+  Statement q(*db_, "SELECT genome, fitness, status, reason, steps, dx_modules, dy_modules, "
+                    "sim_wall_ms, worker FROM saved_result");
+  while (q.Step()) {
+    v1::Genome proto;
+    Genome genome;
+    const std::optional<EvalStatus> status = StatusFromName(q.Text(2));
+    // A row that does not decode is not worth a failed resume: it is simulated again.
+    if (!proto.ParseFromString(q.Blob(0)) || !status ||
+        !GenomeFromProto(proto, config_.sim.max_modules, &genome).ok()) {
+      continue;
+    }
+    EvaluationResult r;
+    r.fitness = q.Real(1);
+    r.status = *status;
+    r.reason = q.Text(3);
+    r.steps = static_cast<uint32_t>(q.Int(4));
+    r.dx_modules = q.Real(5);
+    r.dy_modules = q.Real(6);
+    r.wall_ms = q.Real(7);
+    r.worker = q.Text(8);
+    saved.emplace_back(std::move(genome), std::move(r));
+  }
+  return saved;
 }
 
 void RunStore::RecordSuspect(int generation, const std::string& worker, const std::string& detail) {

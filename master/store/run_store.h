@@ -51,6 +51,11 @@ class RunStore {
   // table, one row per individual; all or nothing.
   void SaveGeneration(const Population& ranked, const GenerationRecord& record);
 
+  // Results of the generation in progress, saved as they arrive so that a
+  // crash loses none; the next checkpoint clears them. A resume reuses them.
+  void SaveResults(const std::vector<std::pair<const Genome*, EvaluationResult>>& results);
+  std::vector<std::pair<Genome, EvaluationResult>> SavedResults() const;
+
   // A worker caught returning a result other workers contradict
   // (--verify-elites).
   void RecordSuspect(int generation, const std::string& worker, const std::string& detail);

@@ -54,17 +54,19 @@ class CrashSafety(unittest.TestCase):
             self.assertEqual(reference.wait(master), 0, reference.log(master))
 
             crashed.run_dir = crashed.path("run")
-            # 1. In the middle of a generation: generation 1 is saved, 2 runs.
-            m = crashed.start("session1", master_argv(crashed))
-            crashed.wait_for_log(m, r"generation +1:")
-            time.sleep(0.3)
+            # 1. In the middle of a generation: generation 1 is saved, 2 runs
+            #    and some of its results are saved too.
+            m = crashed.start("session1", master_argv(crashed, extra=["--log-level", "debug"]))
+            crashed.wait_for_log(m, r"saved \d+ result\(s\) of generation 2")
             m.kill()
             m.wait()
             self.assertEqual(self.last_saved(crashed), 1)
 
             # 2. Between generations: right after a checkpoint, while breeding.
+            #    The results saved before the crash are not simulated again.
             m = crashed.start("session2", master_argv(crashed, resume=True))
             crashed.wait_for_log(m, r"generation +3:")
+            self.assertRegex(crashed.log(m), r"[1-9]\d* result\(s\) saved before the interruption will be reused")
             m.kill()
             m.wait()
             self.assertEqual(self.last_saved(crashed), 3)
