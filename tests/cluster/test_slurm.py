@@ -9,6 +9,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+import json
 import time
 import unittest
 
@@ -88,11 +89,26 @@ class SlurmCluster:
         raise AssertionError(f"no {path}")
 
     def stop(self):
+        # Cancel what is left, then SIGTERM each daemon and wait for it (SIGKILL after 15 s).
+        subprocess.run(["scancel", "--full", "--user", "root"], env=self.env, capture_output=True)
         for pid in reversed(self.pids):
             try:
                 os.kill(pid, 15)
             except ProcessLookupError:
-                pass
+                continue
+            deadline = time.time() + 15
+            while time.time() < deadline and alive(pid):
+                time.sleep(0.1)
+            if alive(pid):
+                os.kill(pid, 9)
+
+
+def alive(pid):
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            return f.read().split(")")[-1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
 
 
 class Slurm(unittest.TestCase):
@@ -122,12 +138,46 @@ class Slurm(unittest.TestCase):
                 with open(f"{scratch}/job.log") as f:
                     log = f.read()
             self.assertEqual(job.returncode, 0, job.stdout + job.stderr + log)
-            import json
             with open(os.path.join(run_dir, "summary.json")) as f:
                 summary = json.load(f)
             self.assertEqual(summary["population_digest"], local["population_digest"], log)
             self.assertIn("CURVE", log)
             print(f"sbatch run: {time.time() - started:.1f} s, digest {summary['population_digest']}")
+
+            # The same job again, as after a requeue: it resumes the run dir (which is
+            # complete, so there is nothing left to do).
+            again = subprocess.run(["sbatch", "--wait", "--nodes", "1", f"--output={scratch}/again.log",
+                                    os.path.join(SOURCE, "deploy/slurm/molecube.sbatch"), experiment, run_dir],
+                                   capture_output=True, text=True, env=env, timeout=600, cwd=SOURCE)
+            with open(f"{scratch}/again.log") as f:
+                again_log = f.read()
+            self.assertEqual(again.returncode, 0, again_log)
+            self.assertIn("holds a run: resuming it", again_log)
+            self.assertIn("already complete", again_log)
+
+            # Workers as a job array joining a master that runs outside Slurm.
+            keys = os.path.join(scratch, "array-worker")
+            subprocess.run([f"{BIN}/molecube-master", "keygen", keys], check=True, capture_output=True)
+            outside = os.path.join(scratch, "outside")
+            port = free_port()
+            with open(os.path.join(scratch, "outside-master.log"), "w") as out:
+                master = subprocess.Popen([f"{BIN}/molecube-master", "--config", experiment, "--run-dir", outside,
+                                           "--bind", f"tcp://0.0.0.0:{port}", "--workers", "0",
+                                           "--allow-keys", keys + ".public"], stdout=out, stderr=subprocess.STDOUT)
+            for _ in range(100):
+                if os.path.exists(os.path.join(outside, "master.public")):
+                    break
+                time.sleep(0.1)
+            array = subprocess.run(["sbatch", "--array=0-1", f"--output={scratch}/array-%a.log",
+                                    os.path.join(SOURCE, "deploy/slurm/workers.sbatch"), f"tcp://127.0.0.1:{port}",
+                                    keys, os.path.join(outside, "master.public")],
+                                   capture_output=True, text=True, env=env, timeout=60, cwd=SOURCE)
+            self.assertEqual(array.returncode, 0, array.stderr)
+            self.assertEqual(master.wait(timeout=600), 0)
+            with open(os.path.join(outside, "summary.json")) as f:
+                self.assertEqual(json.load(f)["population_digest"], local["population_digest"])
+            with open(os.path.join(scratch, "outside-master.log")) as f:
+                self.assertGreaterEqual(f.read().count("joined"), 1)
         finally:
             cluster.stop()
 
