@@ -42,7 +42,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   python3 python3-zmq          # the integration tests (Debian's /usr/bin/python3)
   sqlite3 gnuplot-nox          # querying run.db by hand; the report's figures
-  freeglut3-dev libpng-dev     # the viewer: window, text, PNG frames
+  freeglut3-dev libgl-dev libpng-dev  # the viewer: window, text, OpenGL, PNG frames
   xvfb xauth libgl1-mesa-dri   # headless rendering and the viewer's tests
   imagemagick                  # molecube-view --gif
 )
