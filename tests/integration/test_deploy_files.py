@@ -1,0 +1,67 @@
+#!/usr/bin/python3
+"""The launchers in deploy/ call molecube-master and molecube-worker with
+flags that exist: every --flag given to them in the Kubernetes manifests,
+the systemd unit and the shell scripts appears in that program's --help.
+The files cannot all be run here (no cluster, no systemd); this catches
+the drift a user would meet first."""
+import glob
+import os
+import re
+import subprocess
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(__file__))
+from service_harness import BIN, SOURCE  # noqa: E402
+
+PROGRAMS = {"molecube-worker": "molecube-worker", "molecube-master": "molecube-master",
+            "molecube-run-master": "molecube-master", "run-master.sh": "molecube-master"}
+
+
+def help_flags(program):
+    out = subprocess.run([f"{BIN}/{program}", "--help"], capture_output=True, text=True, check=True).stdout
+    return set(re.findall(r"(--[a-z][a-z0-9-]*)", out))
+
+
+def invocations(path):
+    """(program, [flags]) for each call of one of PROGRAMS in the file."""
+    with open(path) as f:
+        text = f.read()
+    calls = []
+    if path.endswith(".yaml"):
+        for body in re.findall(r"command:\s*\[(.*?)\]", text, re.S):
+            tokens = [t.strip().strip('"') for t in body.replace("\n", " ").split(",")]
+            calls.append((tokens[0], [t for t in tokens[1:] if t.startswith("--")]))
+        return calls
+    text = re.sub(r"\\\n\s*", " ", text)  # join continued lines (shell and systemd)
+    for line in text.splitlines():
+        if line.lstrip().startswith("#"):
+            continue
+        for name in PROGRAMS:
+            match = re.search(re.escape(name) + r"['\"]?\s(.*)", line)
+            if match and "keygen" not in match.group(1) and "report" not in match.group(1)[:8]:
+                flags = re.findall(r"(?<![\w-])(--[a-z][a-z0-9-]*)", match.group(1))
+                calls.append((name, flags))
+                break
+    return calls
+
+
+class DeployFiles(unittest.TestCase):
+    def test_every_flag_exists(self):
+        known = {program: help_flags(program) for program in set(PROGRAMS.values())}
+        files = [p for p in glob.glob(os.path.join(SOURCE, "deploy", "**", "*"), recursive=True)
+                 if os.path.isfile(p) and not p.endswith("Containerfile")]
+        checked = 0
+        for path in files:
+            for name, flags in invocations(path):
+                program = PROGRAMS.get(os.path.basename(name), None)
+                if program is None:
+                    continue
+                for flag in flags:
+                    checked += 1
+                    self.assertIn(flag, known[program], f"{os.path.relpath(path, SOURCE)}: {name} {flag}")
+        self.assertGreater(checked, 30, "the parser found too few flags to be checking anything")
+
+
+if __name__ == "__main__":
+    unittest.main()
