@@ -75,9 +75,7 @@ Start OpenRun(const MasterOptions& options) {
   Start start;
   if (!options.resume) {
     start.config = LoadConfig(options);
-    std::error_code ec;
-    fs::create_directories(options.run_dir, ec);
-    if (ec) throw InputError(fmt::format("cannot create the run dir {}: {}", options.run_dir, ec.message()));
+    // RunMaster has made the run dir already (the CURVE keys go there first).
     start.store = RunStore::Create(options.run_dir, start.config,
                                    fmt::format("{}-{}", start.config.name, start.config.seed));
     return start;

@@ -73,25 +73,15 @@ int main(int argc, char** argv) {
       "keygen", "make a CURVE key pair: PREFIX.secret (mode 0600) and PREFIX.public");
   keygen_command->add_option("PREFIX", key_prefix, "e.g. keys/worker-node17")->required();
   CLI11_PARSE(app, argc, argv);
-  if (keygen_command->parsed()) {
-    molecube::SetUpLogging(log_level);
-    return molecube::RunKeygen(key_prefix);
-  }
-  if (report_command->parsed()) {
-    try {
-      molecube::SetUpLogging(log_level);
-    } catch (const std::exception& e) {
-      std::cerr << "molecube-master: " << e.what() << "\n";
-      return molecube::kMasterBadInput;
-    }
-    return molecube::RunReport(report);
-  }
+  // One logging set-up for every command (a bad level is an input error).
   try {
     molecube::SetUpLogging(log_level);
   } catch (const std::exception& e) {
     std::cerr << "molecube-master: " << e.what() << "\n";
     return molecube::kMasterBadInput;
   }
+  if (keygen_command->parsed()) return molecube::RunKeygen(key_prefix);
+  if (report_command->parsed()) return molecube::RunReport(report);
   if (options.run_dir.empty()) {
     std::cerr << "molecube-master: --run-dir is required; see --help\n";
     return molecube::kMasterBadInput;
