@@ -21,26 +21,46 @@ namespace fs = std::filesystem;
 constexpr std::string_view kZ85Alphabet =
     "0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ.-:+=^!/*?&<>()[]{}@%$#";
 
-// `name = "value"` lines; lines starting with '#' are comments. (Z85 has
-// '#' and '=' among its characters, so values are always quoted.)
-std::map<std::string, std::string> ReadFields(const std::string& path) {
+struct ContentLine {
+  int number;          // 1-based
+  std::string text;    // from its first non-blank character
+};
+
+// The lines that are not blank and not '#' comments. (Z85 has '#' and '='
+// among its characters, so key values are always quoted.)
+std::vector<ContentLine> ContentLines(const std::string& path) {
   std::istringstream in(ReadFile(path));
-  std::map<std::string, std::string> fields;
+  std::vector<ContentLine> lines;
   std::string line;
   int number = 0;
   while (std::getline(in, line)) {
     ++number;
     const size_t first = line.find_first_not_of(" \t\r");
     if (first == std::string::npos || line[first] == '#') continue;
+    lines.push_back({number, line.substr(first)});
+  }
+  return lines;
+}
+
+// The quoted value of a line, "" when it has none.
+std::string QuotedValue(const std::string& line) {
+  const size_t open = line.find('"'), close = line.rfind('"');
+  return open != std::string::npos && close > open ? line.substr(open + 1, close - open - 1) : "";
+}
+
+// `name = "value"` lines.
+std::map<std::string, std::string> ReadFields(const std::string& path) {
+  std::map<std::string, std::string> fields;
+  for (const auto& [number, line] : ContentLines(path)) {
     const size_t eq = line.find('=');
     const size_t open = line.find('"');
     const size_t close = line.rfind('"');
     if (eq == std::string::npos || open == std::string::npos || close <= open || eq > open) {
       throw InputError(fmt::format("{}:{}: expected name = \"value\"", path, number));
     }
-    std::string name = line.substr(first, eq - first);
+    std::string name = line.substr(0, eq);
     while (!name.empty() && (name.back() == ' ' || name.back() == '\t')) name.pop_back();
-    fields[name] = line.substr(open + 1, close - open - 1);
+    fields[name] = QuotedValue(line);
   }
   return fields;
 }
@@ -88,16 +108,8 @@ std::vector<std::string> ReadAllowedKeys(const std::string& path) {
     for (const fs::path& f : files) keys.push_back(ReadPublicKeyFile(f.string()));
   } else {
     // One quoted key per line: public-key = "KEY" (a .public file's line) or "KEY".
-    std::istringstream in(ReadFile(path));
-    std::string line;
-    int number = 0;
-    while (std::getline(in, line)) {
-      ++number;
-      const size_t first = line.find_first_not_of(" \t\r");
-      if (first == std::string::npos || line[first] == '#') continue;
-      const size_t open = line.find('"'), close = line.rfind('"');
-      const std::string key =
-          open != std::string::npos && close > open ? line.substr(open + 1, close - open - 1) : "";
+    for (const auto& [number, line] : ContentLines(path)) {
+      const std::string key = QuotedValue(line);
       if (!IsZ85Key(key)) {
         throw InputError(fmt::format("{}:{}: expected a quoted CURVE public key (40 Z85 "
                                      "characters), e.g. public-key = \"...\"",
