@@ -3,6 +3,7 @@
 add_library(molecube_sim STATIC
   sim/creature_layout.cc
   sim/fitness.cc
+  sim/ground_contacts.cc
   sim/group_bodies.cc
   sim/molecube_shape.cc
   sim/multibody_world.cc

@@ -1,6 +1,10 @@
 // CreatureWorld as one btRigidBody per rigid group (a compound of hulls)
 // joined by motorized hinge constraints: the representation measured
-// fastest here (docs/simulation.md).
+// fastest here (docs/simulation.md). Bullet supplies the bodies, the hinges
+// and the sequential-impulse solver; the contacts come from GroundContacts
+// and SelfCollision, which know the creature's geometry, so the step below
+// runs no broadphase, collision dispatch or island search: they were a third
+// of its cost and find nothing those two do not.
 #include <btBulletDynamicsCommon.h>
 
 #include <memory>
@@ -8,6 +12,7 @@
 
 #include "worker/sim/bullet_eigen.h"
 #include "worker/sim/creature_world.h"
+#include "worker/sim/ground_contacts.h"
 #include "worker/sim/group_bodies.h"
 #include "worker/sim/self_collision.h"
 #include "worker/sim/world_settings.h"
@@ -19,15 +24,14 @@ namespace {
 class RigidGroupWorld final : public CreatureWorld {
  public:
   RigidGroupWorld(const CreatureLayout& layout, const SimConfig& config)
-      : config_(config),
-        dispatcher_(&collision_config_),
-        world_(&dispatcher_, &broadphase_, &solver_, &collision_config_) {
-    ConfigureWorld(config, &world_);
+      : config_(config), collision_config_(SmallPools()), dispatcher_(&collision_config_) {
+    ConfigureSolver(config, &solver_info_);
+    solver_info_.m_timeStep = static_cast<btScalar>(config.time_step_s);
     ground_ = MakeGround(config, &ground_shape_);
-    world_.addRigidBody(ground_.get(), kGroundFilter, kAllFilters);
 
     bodies_info_ = BuildCreatureBodies(layout, config);
     const std::vector<GroupBody>& groups = bodies_info_.groups;
+    const btVector3 gravity(0, 0, static_cast<btScalar>(-config.gravity_m_s2));
     for (const GroupBody& group : groups) {
       btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(group.mass), nullptr,
                                                     group.shape.get(),
@@ -36,16 +40,18 @@ class RigidGroupWorld final : public CreatureWorld {
       info.m_friction = static_cast<btScalar>(config.friction);
       info.m_restitution = static_cast<btScalar>(config.restitution);
       auto body = std::make_unique<btRigidBody>(info);
-      // A motor target change does not wake a sleeping body: never sleep.
+      body->setGravity(gravity);
+      // Bodies never sleep: a motor target change would not wake them.
       body->setActivationState(DISABLE_DEACTIVATION);
-      // Bullet pairs creature bodies only with the ground; SelfCollision
-      // handles the pairs among them.
-      world_.addRigidBody(body.get(), kCreatureFilter, kGroundFilter);
+      body_pointers_.push_back(body.get());
       bodies_.push_back(std::move(body));
     }
+    const std::vector<const btCollisionObject*> body_of_group(body_pointers_.begin(),
+                                                              body_pointers_.end());
+    ground_contacts_ = std::make_unique<GroundContacts>(layout, bodies_info_.parts, body_of_group,
+                                                        ground_.get(), &dispatcher_,
+                                                        ContactThreshold(config));
     if (config.self_collision) {
-      std::vector<const btCollisionObject*> body_of_group;
-      for (const auto& body : bodies_) body_of_group.push_back(body.get());
       self_collision_ = std::make_unique<SelfCollision>(layout, bodies_info_.parts, body_of_group,
                                                         &dispatcher_, ContactThreshold(config));
     }
@@ -60,18 +66,15 @@ class RigidGroupWorld final : public CreatureWorld {
           ToBullet(groups[joint.minus_group].frame.inverse() * frame),
           /*useReferenceFrameA=*/false);
       hinge->enableAngularMotor(true, 0, max_impulse);
-      // Collisions between the two groups stay on: the filter drops only
-      // the pairs of directly joined modules.
-      world_.addConstraint(hinge.get(), /*disableCollisionsBetweenLinkedBodies=*/false);
+      constraints_.push_back(hinge.get());
       hinges_.push_back(std::move(hinge));
     }
   }
 
   ~RigidGroupWorld() override {
+    // Both release their manifolds to the dispatcher, which outlives them.
     self_collision_.reset();
-    for (auto& hinge : hinges_) world_.removeConstraint(hinge.get());
-    for (auto& body : bodies_) world_.removeRigidBody(body.get());
-    world_.removeRigidBody(ground_.get());
+    ground_contacts_.reset();
   }
 
   void SetMotorTarget(int joint, double velocity) override {
@@ -82,10 +85,31 @@ class RigidGroupWorld final : public CreatureWorld {
 
   double JointAngle(int joint) const override { return -hinges_[joint]->getHingeAngle(); }
 
+  // One step as btDiscreteDynamicsWorld takes it (gravity, contacts at the
+  // current poses, the solver, which also integrates the velocities, then
+  // the positions), without its collision pipeline. Damping is 0 and bodies
+  // never sleep, so those passes are left out too.
   void Step() override {
+    const btScalar dt = solver_info_.m_timeStep;
+    for (btRigidBody* body : body_pointers_) body->applyGravity();
+    ground_contacts_->Update();
     if (self_collision_) self_collision_->Update();
-    world_.stepSimulation(static_cast<btScalar>(config_.time_step_s), 0,
-                          static_cast<btScalar>(config_.time_step_s));
+    touching_.clear();
+    const int manifolds = dispatcher_.getNumManifolds();
+    for (int i = 0; i < manifolds; ++i) {
+      btPersistentManifold* manifold = dispatcher_.getManifoldByIndexInternal(i);
+      if (manifold->getNumContacts() > 0) touching_.push_back(manifold);
+    }
+    solver_.solveGroup(reinterpret_cast<btCollisionObject**>(body_pointers_.data()),
+                       static_cast<int>(body_pointers_.size()), touching_.data(),
+                       static_cast<int>(touching_.size()), constraints_.data(),
+                       static_cast<int>(constraints_.size()), solver_info_, nullptr, &dispatcher_);
+    for (btRigidBody* body : body_pointers_) {
+      btTransform next;
+      body->predictIntegratedTransform(dt, next);
+      body->proceedToTransform(next);
+      body->clearForces();
+    }
   }
 
   GroupState Group(int group) const override {
@@ -96,18 +120,31 @@ class RigidGroupWorld final : public CreatureWorld {
   }
 
  private:
+  // The dispatcher here only hands out manifolds: a creature needs one per
+  // group and per candidate pair, so Bullet's default pools (4096 each,
+  // megabytes per world) are cut down; it allocates more when they are full.
+  static btDefaultCollisionConstructionInfo SmallPools() {
+    btDefaultCollisionConstructionInfo info;
+    info.m_defaultMaxPersistentManifoldPoolSize = 256;
+    info.m_defaultMaxCollisionAlgorithmPoolSize = 16;
+    return info;
+  }
+
   SimConfig config_;
   btDefaultCollisionConfiguration collision_config_;
   btCollisionDispatcher dispatcher_;
-  btDbvtBroadphase broadphase_;
   btSequentialImpulseConstraintSolver solver_;
-  btDiscreteDynamicsWorld world_;
+  btContactSolverInfo solver_info_;
   btStaticPlaneShape ground_shape_{btVector3(0, 0, 1), 0};
   std::unique_ptr<btRigidBody> ground_;
   CreatureBodies bodies_info_;
   std::vector<std::unique_ptr<btRigidBody>> bodies_;
+  std::vector<btRigidBody*> body_pointers_;
   std::vector<std::unique_ptr<btHingeConstraint>> hinges_;
+  std::vector<btTypedConstraint*> constraints_;
+  std::unique_ptr<GroundContacts> ground_contacts_;
   std::unique_ptr<SelfCollision> self_collision_;
+  std::vector<btPersistentManifold*> touching_;
 };
 
 }  // namespace

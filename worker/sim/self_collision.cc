@@ -79,6 +79,9 @@ void SelfCollision::Update() {
     btManifoldResult result(&wrap_a, &wrap_b);
     result.setPersistentManifold(pair.manifold);
     btGjkPairDetector gjk(a.shape, b.shape, &simplex_, &penetration_);
+    // Start from last step's axis: the poses moved little, so GJK needs
+    // fewer iterations from there than from its default guess.
+    if (!pair.axis.fuzzyZero()) gjk.setCachedSeparatingAxis(pair.axis);
     btDiscreteCollisionDetectorInterface::ClosestPointInput input;
     input.m_transformA = ta;
     input.m_transformB = tb;

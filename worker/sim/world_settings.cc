@@ -6,13 +6,16 @@ namespace molecube::sim {
 
 double ContactThreshold(const SimConfig& config) { return 0.02 * config.module_size_m; }
 
-void ConfigureWorld(const SimConfig& config, btDynamicsWorld* world) {
-  world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity_m_s2)));
-  btContactSolverInfo& solver = world->getSolverInfo();
-  solver.m_numIterations = config.solver_iterations;
+void ConfigureSolver(const SimConfig& config, btContactSolverInfo* solver) {
+  solver->m_numIterations = config.solver_iterations;
   // Split impulse acts only past a penetration of 4 cm (a meter-scale
   // default): on 10 cm modules it never fires and costs only bookkeeping.
-  solver.m_splitImpulse = false;
+  solver->m_splitImpulse = false;
+}
+
+void ConfigureWorld(const SimConfig& config, btDynamicsWorld* world) {
+  world->setGravity(btVector3(0, 0, static_cast<btScalar>(-config.gravity_m_s2)));
+  ConfigureSolver(config, &world->getSolverInfo());
 }
 
 std::unique_ptr<btRigidBody> MakeGround(const SimConfig& config, btStaticPlaneShape* shape) {

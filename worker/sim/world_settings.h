@@ -22,6 +22,9 @@ inline constexpr int kAllFilters = -1;
 // Contact points are kept while the surfaces are closer than this (m).
 double ContactThreshold(const SimConfig& config);
 
+// The solver's iterations and options.
+void ConfigureSolver(const SimConfig& config, btContactSolverInfo* solver);
+// Gravity and the solver, for a representation that steps a Bullet world.
 void ConfigureWorld(const SimConfig& config, btDynamicsWorld* world);
 
 // The static ground plane z = 0 with the config's friction.

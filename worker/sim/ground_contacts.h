@@ -1,0 +1,52 @@
+// Contacts between a creature and the ground plane z = 0, made here instead
+// of by Bullet's collision pipeline. Every part is a convex hull rounded by
+// its collision margin, so its distance to the plane is exactly that of its
+// lowest hull vertex less the margin: a dot product per vertex, where
+// Bullet's compound and convex-plane algorithms cost several times more
+// (docs/simulation.md). Every vertex closer than the contact threshold is a
+// contact point, so a face lying flat touches at all its corners at once.
+// One persistent manifold per rigid group: Bullet keeps its 4 widest points
+// with the deepest, which is what the solver needs to hold a rigid body up.
+// Owned by its world; Update runs on the world's thread, before each step.
+#pragma once
+
+#include <vector>
+
+#include <btBulletDynamicsCommon.h>
+
+#include "worker/sim/creature_layout.h"
+#include "worker/sim/group_bodies.h"
+
+namespace molecube::sim {
+
+class GroundContacts {
+ public:
+  // shapes are indexed as layout.parts; bodies as layout groups. ground is
+  // the static body the contacts push against (its friction counts).
+  GroundContacts(const CreatureLayout& layout, const std::vector<PartShape>& shapes,
+                 const std::vector<const btCollisionObject*>& bodies,
+                 const btCollisionObject* ground, btCollisionDispatcher* dispatcher,
+                 double contact_threshold);
+  ~GroundContacts();
+  GroundContacts(const GroundContacts&) = delete;
+  GroundContacts& operator=(const GroundContacts&) = delete;
+
+  // Refreshes every group's ground contacts for the bodies' current poses.
+  void Update();
+
+ private:
+  struct Group {
+    const btCollisionObject* body = nullptr;
+    btPersistentManifold* manifold = nullptr;
+    std::vector<btVector3> vertices;  // every hull vertex of its parts, in the body frame
+    btScalar reach = 0;  // largest distance of a vertex from the body origin, margin included
+  };
+
+  std::vector<Group> groups_;
+  const btCollisionObject* ground_;
+  btCollisionDispatcher* dispatcher_;
+  btScalar margin_;
+  btScalar threshold_;
+};
+
+}  // namespace molecube::sim
