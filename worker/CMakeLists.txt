@@ -5,6 +5,7 @@ add_library(molecube_sim STATIC
   sim/fitness.cc
   sim/ground_contacts.cc
   sim/group_bodies.cc
+  sim/hull_distance.cc
   sim/molecube_shape.cc
   sim/multibody_world.cc
   sim/rigid_group_world.cc

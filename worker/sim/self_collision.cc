@@ -3,6 +3,8 @@
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
 
+#include <algorithm>
+
 namespace molecube::sim {
 
 SelfCollision::SelfCollision(const CreatureLayout& layout, const std::vector<PartShape>& shapes,
@@ -11,10 +13,20 @@ SelfCollision::SelfCollision(const CreatureLayout& layout, const std::vector<Par
     : world_(shapes.size()),
       dispatcher_(dispatcher),
       threshold_(static_cast<btScalar>(contact_threshold)) {
+  for (const btCollisionObject* body : body_of_group) bodies_.push_back({body, body->getWorldTransform()});
   for (size_t p = 0; p < shapes.size(); ++p) {
-    parts_.push_back({body_of_group[layout.parts[p].group], shapes[p].shape, shapes[p].child,
-                      shapes[p].radius});
+    const int group = layout.parts[p].group;
+    const btConvexHullShape& hull = *shapes[p].shape;
+    btScalar reach = 0;
+    for (int i = 0; i < hull.getNumPoints(); ++i) {
+      reach = btMax(reach, (shapes[p].child * hull.getUnscaledPoints()[i]).length());
+    }
+    parts_.push_back({body_of_group[group], group, shapes[p].shape, shapes[p].child,
+                      static_cast<btScalar>(shapes[p].radius), reach + hull.getMargin()});
   }
+  moved_.resize(parts_.size());
+  world_vertices_.resize(parts_.size());
+  world_vertices_step_.assign(parts_.size(), -1);
   for (int a = 0; a < static_cast<int>(layout.parts.size()); ++a) {
     for (int b = a + 1; b < static_cast<int>(layout.parts.size()); ++b) {
       const Part& pa = layout.parts[a];
@@ -35,7 +47,7 @@ SelfCollision::~SelfCollision() {
   for (Pair& pair : pairs_) dispatcher_->releaseManifold(pair.manifold);
 }
 
-bool SelfCollision::SeparatedAlong(const btVector3& axis, int a, int b) const {
+btScalar SelfCollision::GapAlong(const btVector3& axis, int a, int b) const {
   // Support extents of each hull along the axis, margins included.
   auto extent = [&](int part, btScalar* low, btScalar* high) {
     const btTransform& t = world_[part];
@@ -55,41 +67,119 @@ bool SelfCollision::SeparatedAlong(const btVector3& axis, int a, int b) const {
   btScalar lo_a, hi_a, lo_b, hi_b;
   extent(a, &lo_a, &hi_a);
   extent(b, &lo_b, &hi_b);
-  return lo_b - hi_a > threshold_ || lo_a - hi_b > threshold_;
+  return btMax(lo_b - hi_a, lo_a - hi_b);
+}
+
+namespace {
+
+
+// Float rounding in the motion bounds, per step (m): far below any contact
+// threshold, far above the rounding.
+constexpr btScalar kRoundingAllowance = 1e-6f;
+
+btScalar FrobeniusDistance(const btMatrix3x3& a, const btMatrix3x3& b) {
+  btScalar sum = 0;
+  for (int r = 0; r < 3; ++r) sum += (a[r] - b[r]).length2();
+  return btSqrt(sum);
+}
+
+}  // namespace
+
+void SelfCollision::Measure(Pair& pair) {
+  const btTransform& ta = world_[pair.a];
+  const btTransform& tb = world_[pair.b];
+  const CollisionPart& a = parts_[pair.a];
+  const CollisionPart& b = parts_[pair.b];
+  pair.gap = (ta.getOrigin() - tb.getOrigin()).length() - a.radius - b.radius;
+  if (pair.gap <= threshold_ && !pair.axis.fuzzyZero()) {
+    pair.gap = btMax(pair.gap, GapAlong(pair.axis, pair.a, pair.b));
+  }
+  if (pair.gap > threshold_) {
+    if (pair.manifold->getNumContacts() > 0) pair.manifold->clearManifold();
+    return;
+  }
+  btCollisionObjectWrapper wrap_a(nullptr, a.shape, a.body, ta, -1, pair.a);
+  btCollisionObjectWrapper wrap_b(nullptr, b.shape, b.body, tb, -1, pair.b);
+  btManifoldResult result(&wrap_a, &wrap_b);
+  result.setPersistentManifold(pair.manifold);
+  ++gjk_runs_;
+  if (!MeasureCores(pair, &result)) MeasurePenetration(pair, &result);
+  result.refreshContactPoints();
+}
+
+const Eigen::Vector3d* SelfCollision::WorldVertices(int part) {
+  std::vector<Eigen::Vector3d>& out = world_vertices_[part];
+  if (world_vertices_step_[part] != step_) {
+    world_vertices_step_[part] = step_;
+    const btTransform& t = world_[part];
+    const btConvexHullShape& hull = *parts_[part].shape;
+    out.resize(hull.getNumPoints());
+    Eigen::Matrix3d rotation;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) rotation(r, c) = t.getBasis()[r][c];
+    const Eigen::Vector3d origin(t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z());
+    for (int i = 0; i < hull.getNumPoints(); ++i) {
+      const btVector3& v = hull.getUnscaledPoints()[i];
+      out[i] = rotation * Eigen::Vector3d(v.x(), v.y(), v.z()) + origin;
+    }
+  }
+  return out.data();
+}
+
+bool SelfCollision::MeasureCores(Pair& pair, btManifoldResult* result) {
+  const btConvexHullShape& a = *parts_[pair.a].shape;
+  const btConvexHullShape& b = *parts_[pair.b].shape;
+  const HullDistanceResult cores = HullDistance(WorldVertices(pair.a), a.getNumPoints(),
+                                                WorldVertices(pair.b), b.getNumPoints(), &pair.warm);
+  if (!cores.separated) return false;
+  // The parts are the cores rounded by their margins: the same normal,
+  // the distance less both margins.
+  const Eigen::Vector3d normal = (cores.on_a - cores.on_b) / cores.distance;  // from b to a
+  const double distance = cores.distance - a.getMargin() - b.getMargin();
+  const Eigen::Vector3d on_b = cores.on_b + b.getMargin() * normal;
+  pair.axis = btVector3(static_cast<btScalar>(normal.x()), static_cast<btScalar>(normal.y()),
+                        static_cast<btScalar>(normal.z()));
+  pair.gap = static_cast<btScalar>(std::max(distance, 0.0));
+  result->addContactPoint(pair.axis,
+                          btVector3(static_cast<btScalar>(on_b.x()), static_cast<btScalar>(on_b.y()),
+                                    static_cast<btScalar>(on_b.z())),
+                          static_cast<btScalar>(distance));
+  return true;
+}
+
+void SelfCollision::MeasurePenetration(Pair& pair, btManifoldResult* result) {
+  ++penetration_runs_;
+  const CollisionPart& a = parts_[pair.a];
+  const CollisionPart& b = parts_[pair.b];
+  btGjkPairDetector gjk(a.shape, b.shape, &simplex_, &penetration_);
+  btDiscreteCollisionDetectorInterface::ClosestPointInput input;
+  input.m_transformA = world_[pair.a];
+  input.m_transformB = world_[pair.b];
+  gjk.getClosestPoints(input, *result, nullptr);
+  pair.axis = gjk.getCachedSeparatingAxis();
+  if (!pair.axis.fuzzyZero()) pair.axis.normalize();
+  pair.gap = 0;
 }
 
 void SelfCollision::Update() {
+  // How far a body's points can have moved since the last Update: a point
+  // at distance r from its origin moved at most |d origin| + r |d basis|.
+  ++step_;
+  for (Body& body : bodies_) {
+    const btTransform& now = body.object->getWorldTransform();
+    body.moved_origin = (now.getOrigin() - body.last.getOrigin()).length();
+    body.moved_basis = FrobeniusDistance(now.getBasis(), body.last.getBasis());
+    body.last = now;
+  }
   for (size_t p = 0; p < parts_.size(); ++p) {
-    world_[p] = parts_[p].body->getWorldTransform() * parts_[p].child;
+    const Body& body = bodies_[parts_[p].body_index];
+    world_[p] = body.last * parts_[p].child;
+    moved_[p] = body.moved_origin + parts_[p].reach * body.moved_basis + kRoundingAllowance;
   }
   for (Pair& pair : pairs_) {
-    const btTransform& ta = world_[pair.a];
-    const btTransform& tb = world_[pair.b];
-    const btScalar reach =
-        static_cast<btScalar>(parts_[pair.a].radius + parts_[pair.b].radius) + threshold_;
-    if ((ta.getOrigin() - tb.getOrigin()).length2() > reach * reach ||
-        (!pair.axis.fuzzyZero() && SeparatedAlong(pair.axis, pair.a, pair.b))) {
-      if (pair.manifold->getNumContacts() > 0) pair.manifold->clearManifold();
-      continue;
-    }
-    const CollisionPart& a = parts_[pair.a];
-    const CollisionPart& b = parts_[pair.b];
-    btCollisionObjectWrapper wrap_a(nullptr, a.shape, a.body, ta, -1, pair.a);
-    btCollisionObjectWrapper wrap_b(nullptr, b.shape, b.body, tb, -1, pair.b);
-    btManifoldResult result(&wrap_a, &wrap_b);
-    result.setPersistentManifold(pair.manifold);
-    btGjkPairDetector gjk(a.shape, b.shape, &simplex_, &penetration_);
-    // Start from last step's axis: the poses moved little, so GJK needs
-    // fewer iterations from there than from its default guess.
-    if (!pair.axis.fuzzyZero()) gjk.setCachedSeparatingAxis(pair.axis);
-    btDiscreteCollisionDetectorInterface::ClosestPointInput input;
-    input.m_transformA = ta;
-    input.m_transformB = tb;
-    gjk.getClosestPoints(input, result, nullptr);
-    ++gjk_runs_;
-    pair.axis = gjk.getCachedSeparatingAxis();
-    if (!pair.axis.fuzzyZero()) pair.axis.normalize();
-    result.refreshContactPoints();
+    pair.gap -= moved_[pair.a] + moved_[pair.b];
+    if (pair.gap > threshold_) continue;  // still apart: no contacts, none kept
+    Measure(pair);
   }
 }
 

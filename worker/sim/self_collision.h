@@ -1,16 +1,21 @@
 // Collisions between the parts of one creature, done here instead of by
 // Bullet's compound-compound algorithm, which measured 3-4x the cost of the
 // rest of a step (docs/simulation.md). Every pair of parts in different
-// rigid groups whose modules are not directly joined is a candidate; each
-// step, a candidate is dropped by a bounding-sphere test or by the
-// separating axis it had last step (both exact: they prove separation), and
-// only the rest run GJK. Contacts go into one persistent manifold per pair,
-// which Bullet's solver then treats as its own.
+// rigid groups whose modules are not directly joined is a candidate. Each
+// candidate keeps a proven lower bound on its distance (its gap), shrunk
+// every step by how far the two parts can have moved; while it stays above
+// the contact threshold the pair costs one subtraction. When it runs out,
+// a bounding-sphere test, then the separating axis of the pair's last GJK,
+// then GJK itself measure a new one. All three are exact: no contact is
+// ever skipped. Contacts go into one persistent manifold per pair, which
+// Bullet's solver then treats as its own.
 // Owned by its world; Update runs on the world's thread, before each step.
 #pragma once
 
 #include <memory>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include <btBulletDynamicsCommon.h>
 
@@ -19,14 +24,17 @@
 
 #include "worker/sim/creature_layout.h"
 #include "worker/sim/group_bodies.h"
+#include "worker/sim/hull_distance.h"
 
 namespace molecube::sim {
 
 struct CollisionPart {
   const btCollisionObject* body = nullptr;  // the group's rigid body or link collider
+  int body_index = 0;                       // into SelfCollision's bodies
   const btConvexHullShape* shape = nullptr;
-  btTransform child;  // part frame in the body frame
-  double radius = 0;  // bounding sphere about the part frame's origin, margin included
+  btTransform child;    // part frame in the body frame
+  btScalar radius = 0;  // bounding sphere about the part frame's origin, margin included
+  btScalar reach = 0;   // farthest point from the body frame's origin, margin included
 };
 
 class SelfCollision {
@@ -45,25 +53,48 @@ class SelfCollision {
   int candidate_pairs() const { return static_cast<int>(pairs_.size()); }
   // GJK runs since construction (for the benchmark and the docs).
   long gjk_runs() const { return gjk_runs_; }
+  // Of those, the ones that needed Bullet's penetration solver.
+  long penetration_runs() const { return penetration_runs_; }
 
  private:
   struct Pair {
     int a = 0, b = 0;
     btPersistentManifold* manifold = nullptr;
-    btVector3 axis{0, 0, 0};  // last separating direction; zero when none
+    btVector3 axis{0, 0, 0};  // separating direction of the last GJK; zero when none
+    btScalar gap = 0;         // the parts are at least this far apart (m); 0 if unknown
+    HullWarmStart warm;       // where the pair's next HullDistance starts
   };
-  // True when the two parts, projected on axis, are farther apart than the
-  // contact threshold.
-  bool SeparatedAlong(const btVector3& axis, int a, int b) const;
+  struct Body {
+    const btCollisionObject* object = nullptr;
+    btTransform last;  // its pose at the previous Update
+    btScalar moved_origin = 0, moved_basis = 0;  // |origin change|, Frobenius |basis change|
+  };
+  // A lower bound on the distance between the two parts along axis: the gap
+  // between their support extents, margins included (negative if they overlap).
+  btScalar GapAlong(const btVector3& axis, int a, int b) const;
+  // Measures the pair anew: its gap, its contacts if they touch.
+  void Measure(Pair& pair);
+  // The GJK of hull_distance.h; false when the cores overlap.
+  bool MeasureCores(Pair& pair, btManifoldResult* result);
+  // Bullet's GJK with EPA, for cores that overlap.
+  void MeasurePenetration(Pair& pair, btManifoldResult* result);
+  // The part's hull vertices in world coordinates at this step.
+  const Eigen::Vector3d* WorldVertices(int part);
 
   std::vector<CollisionPart> parts_;
+  std::vector<Body> bodies_;
   std::vector<btTransform> world_;  // per part, this step
+  std::vector<btScalar> moved_;     // per part: how far any of its points can have moved this step
+  std::vector<std::vector<Eigen::Vector3d>> world_vertices_;  // per part, when computed this step
+  std::vector<long> world_vertices_step_;                     // the step they are for
+  long step_ = 0;
   std::vector<Pair> pairs_;
   btCollisionDispatcher* dispatcher_;
   btScalar threshold_;
   btVoronoiSimplexSolver simplex_;
   btGjkEpaPenetrationDepthSolver penetration_;
   long gjk_runs_ = 0;
+  long penetration_runs_ = 0;
 };
 
 }  // namespace molecube::sim
