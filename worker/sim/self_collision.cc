@@ -90,13 +90,14 @@ void SelfCollision::Measure(Pair& pair) {
   const btTransform& tb = world_[pair.b];
   const CollisionPart& a = parts_[pair.a];
   const CollisionPart& b = parts_[pair.b];
-  pair.gap = (ta.getOrigin() - tb.getOrigin()).length() - a.radius - b.radius;
-  if (pair.gap <= threshold_ && !pair.axis.fuzzyZero()) {
-    pair.gap = btMax(pair.gap, GapAlong(pair.axis, pair.a, pair.b));
-  }
-  if (pair.gap > threshold_) {
-    if (pair.manifold->getNumContacts() > 0) pair.manifold->clearManifold();
-    return;
+  // A pair that touched at the last step most likely still does: the
+  // cheap tests would only fail before GJK.
+  if (pair.manifold->getNumContacts() == 0) {
+    pair.gap = (ta.getOrigin() - tb.getOrigin()).length() - a.radius - b.radius;
+    if (pair.gap <= threshold_ && !pair.axis.fuzzyZero()) {
+      pair.gap = btMax(pair.gap, GapAlong(pair.axis, pair.a, pair.b));
+    }
+    if (pair.gap > threshold_) return;
   }
   btCollisionObjectWrapper wrap_a(nullptr, a.shape, a.body, ta, -1, pair.a);
   btCollisionObjectWrapper wrap_b(nullptr, b.shape, b.body, tb, -1, pair.b);
@@ -104,6 +105,12 @@ void SelfCollision::Measure(Pair& pair) {
   result.setPersistentManifold(pair.manifold);
   ++gjk_runs_;
   if (!MeasureCores(pair, &result)) MeasurePenetration(pair, &result);
+  if (pair.gap > threshold_) {
+    // Apart: the old points go too, whatever their distance along their
+    // old normals says.
+    pair.manifold->clearManifold();
+    return;
+  }
   result.refreshContactPoints();
 }
 
