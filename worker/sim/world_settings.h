@@ -13,8 +13,9 @@
 
 namespace molecube::sim {
 
-// Broadphase filter groups: Bullet itself pairs creature bodies only with
-// the ground (self_collision.h handles creature-creature pairs).
+// Broadphase filter groups, for the multibody world: Bullet pairs its links
+// only with the ground (self_collision.h handles creature-creature pairs).
+// The rigid-group world runs no broadphase: it makes every contact itself.
 inline constexpr int kGroundFilter = 1;
 inline constexpr int kCreatureFilter = 2;
 inline constexpr int kAllFilters = -1;
