@@ -72,7 +72,6 @@ btScalar SelfCollision::GapAlong(const btVector3& axis, int a, int b) const {
 
 namespace {
 
-
 // Float rounding in the motion bounds, per step (m): far below any contact
 // threshold, far above the rounding.
 constexpr btScalar kRoundingAllowance = 1e-6f;
