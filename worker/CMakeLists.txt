@@ -2,6 +2,7 @@
 # molecube-sim) and the worker executables.
 add_library(molecube_sim STATIC
   sim/creature_layout.cc
+  sim/creature_solver.cc
   sim/fitness.cc
   sim/ground_contacts.cc
   sim/group_bodies.cc

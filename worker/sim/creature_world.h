@@ -33,6 +33,10 @@ class CreatureWorld {
 
 std::unique_ptr<CreatureWorld> BuildRigidGroupWorld(const CreatureLayout& layout,
                                                     const SimConfig& config);
+// For tests: the rigid-group world with Bullet's own solver loop, which
+// CreatureSolver must match bit for bit (tests/worker/creature_solver_test.cc).
+std::unique_ptr<CreatureWorld> BuildRigidGroupWorldWithBulletSolver(const CreatureLayout& layout,
+                                                                   const SimConfig& config);
 std::unique_ptr<CreatureWorld> BuildMultiBodyWorld(const CreatureLayout& layout,
                                                    const SimConfig& config);
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "worker/sim/bullet_eigen.h"
+#include "worker/sim/creature_solver.h"
 #include "worker/sim/creature_world.h"
 #include "worker/sim/ground_contacts.h"
 #include "worker/sim/group_bodies.h"
@@ -23,8 +24,12 @@ namespace {
 
 class RigidGroupWorld final : public CreatureWorld {
  public:
-  RigidGroupWorld(const CreatureLayout& layout, const SimConfig& config)
-      : config_(config), collision_config_(SmallPools()), dispatcher_(&collision_config_) {
+  RigidGroupWorld(const CreatureLayout& layout, const SimConfig& config, bool bullet_solver)
+      : config_(config),
+        collision_config_(SmallPools()),
+        dispatcher_(&collision_config_),
+        solver_(bullet_solver ? std::make_unique<btSequentialImpulseConstraintSolver>()
+                              : std::make_unique<CreatureSolver>()) {
     ConfigureSolver(config, &solver_info_);
     solver_info_.m_timeStep = static_cast<btScalar>(config.time_step_s);
     ground_ = MakeGround(config, &ground_shape_);
@@ -100,7 +105,7 @@ class RigidGroupWorld final : public CreatureWorld {
       btPersistentManifold* manifold = dispatcher_.getManifoldByIndexInternal(i);
       if (manifold->getNumContacts() > 0) touching_.push_back(manifold);
     }
-    solver_.solveGroup(reinterpret_cast<btCollisionObject**>(body_pointers_.data()),
+    solver_->solveGroup(reinterpret_cast<btCollisionObject**>(body_pointers_.data()),
                        static_cast<int>(body_pointers_.size()), touching_.data(),
                        static_cast<int>(touching_.size()), constraints_.data(),
                        static_cast<int>(constraints_.size()), solver_info_, nullptr, &dispatcher_);
@@ -133,7 +138,7 @@ class RigidGroupWorld final : public CreatureWorld {
   SimConfig config_;
   btDefaultCollisionConfiguration collision_config_;
   btCollisionDispatcher dispatcher_;
-  btSequentialImpulseConstraintSolver solver_;
+  std::unique_ptr<btSequentialImpulseConstraintSolver> solver_;
   btContactSolverInfo solver_info_;
   btStaticPlaneShape ground_shape_{btVector3(0, 0, 1), 0};
   std::unique_ptr<btRigidBody> ground_;
@@ -151,7 +156,12 @@ class RigidGroupWorld final : public CreatureWorld {
 
 std::unique_ptr<CreatureWorld> BuildRigidGroupWorld(const CreatureLayout& layout,
                                                     const SimConfig& config) {
-  return std::make_unique<RigidGroupWorld>(layout, config);
+  return std::make_unique<RigidGroupWorld>(layout, config, /*bullet_solver=*/false);
+}
+
+std::unique_ptr<CreatureWorld> BuildRigidGroupWorldWithBulletSolver(const CreatureLayout& layout,
+                                                                   const SimConfig& config) {
+  return std::make_unique<RigidGroupWorld>(layout, config, /*bullet_solver=*/true);
 }
 
 }  // namespace molecube::sim
