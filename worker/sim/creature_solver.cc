@@ -52,16 +52,19 @@ inline void Apply(btSolverBody& a, btSolverBody& b, const btSolverConstraint& ro
   ApplyTo(b, row.m_contactNormal2, row.m_angularComponentB, delta);
 }
 
-// A row with both limits (joints, motors, friction). Returns the change of
+// One row: its impulse, clamped to the row's limits, applied to both
+// bodies. Joints, motors and friction have both limits; contact normals
+// only the lower one (they push, never pull). Returns the change of
 // impulse: the solver stops early only once every row's is exactly 0 (its
 // threshold is 0), which this decides as well as Bullet's scaled residual.
-inline btScalar ResolveRow(btSolverBody& a, btSolverBody& b, const btSolverConstraint& row) {
+template <bool kUpperLimit>
+inline btScalar Resolve(btSolverBody& a, btSolverBody& b, const btSolverConstraint& row) {
   btScalar delta = UnclampedImpulse(a, b, row);
   const btScalar sum = btScalar(row.m_appliedImpulse) + delta;
   if (sum < row.m_lowerLimit) {
     delta = row.m_lowerLimit - row.m_appliedImpulse;
     row.m_appliedImpulse = row.m_lowerLimit;
-  } else if (sum > row.m_upperLimit) {
+  } else if (kUpperLimit && sum > row.m_upperLimit) {
     delta = row.m_upperLimit - row.m_appliedImpulse;
     row.m_appliedImpulse = row.m_upperLimit;
   } else {
@@ -71,19 +74,8 @@ inline btScalar ResolveRow(btSolverBody& a, btSolverBody& b, const btSolverConst
   return delta;
 }
 
-// A row bounded only below (contact normals: they push, never pull).
-inline btScalar ResolveRowLowerLimit(btSolverBody& a, btSolverBody& b, const btSolverConstraint& row) {
-  btScalar delta = UnclampedImpulse(a, b, row);
-  const btScalar sum = btScalar(row.m_appliedImpulse) + delta;
-  if (sum < row.m_lowerLimit) {
-    delta = row.m_lowerLimit - row.m_appliedImpulse;
-    row.m_appliedImpulse = row.m_lowerLimit;
-  } else {
-    row.m_appliedImpulse = sum;
-  }
-  Apply(a, b, row, delta);
-  return delta;
-}
+constexpr auto ResolveRow = Resolve<true>;
+constexpr auto ResolveRowLowerLimit = Resolve<false>;
 
 }  // namespace
 
