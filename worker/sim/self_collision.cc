@@ -21,7 +21,7 @@ SelfCollision::SelfCollision(const CreatureLayout& layout, const std::vector<Par
     for (int i = 0; i < hull.getNumPoints(); ++i) {
       reach = btMax(reach, (shapes[p].child * hull.getUnscaledPoints()[i]).length());
     }
-    parts_.push_back({body_of_group[group], group, shapes[p].shape, shapes[p].child,
+    parts_.push_back({group, shapes[p].shape, shapes[p].child,
                       static_cast<btScalar>(shapes[p].radius), reach + hull.getMargin()});
   }
   moved_.resize(parts_.size());
@@ -36,7 +36,7 @@ SelfCollision::SelfCollision(const CreatureLayout& layout, const std::vector<Par
       Pair pair;
       pair.a = a;
       pair.b = b;
-      pair.manifold = dispatcher_->getNewManifold(parts_[a].body, parts_[b].body);
+      pair.manifold = dispatcher_->getNewManifold(body_of_group[pa.group], body_of_group[pb.group]);
       pair.manifold->setContactBreakingThreshold(threshold_);
       pairs_.push_back(pair);
     }
@@ -98,11 +98,10 @@ void SelfCollision::Measure(Pair& pair) {
     }
     if (pair.gap > threshold_) return;
   }
-  btCollisionObjectWrapper wrap_a(nullptr, a.shape, a.body, ta, -1, pair.a);
-  btCollisionObjectWrapper wrap_b(nullptr, b.shape, b.body, tb, -1, pair.b);
+  btCollisionObjectWrapper wrap_a(nullptr, a.shape, bodies_[a.body_index].object, ta, -1, pair.a);
+  btCollisionObjectWrapper wrap_b(nullptr, b.shape, bodies_[b.body_index].object, tb, -1, pair.b);
   btManifoldResult result(&wrap_a, &wrap_b);
   result.setPersistentManifold(pair.manifold);
-  ++gjk_runs_;
   if (!MeasureCores(pair, &result)) MeasurePenetration(pair, &result);
   if (pair.gap > threshold_) {
     // Apart: the old points go too, whatever their distance along their
@@ -154,7 +153,6 @@ bool SelfCollision::MeasureCores(Pair& pair, btManifoldResult* result) {
 }
 
 void SelfCollision::MeasurePenetration(Pair& pair, btManifoldResult* result) {
-  ++penetration_runs_;
   const CollisionPart& a = parts_[pair.a];
   const CollisionPart& b = parts_[pair.b];
   btGjkPairDetector gjk(a.shape, b.shape, &simplex_, &penetration_);

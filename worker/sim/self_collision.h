@@ -29,8 +29,7 @@
 namespace molecube::sim {
 
 struct CollisionPart {
-  const btCollisionObject* body = nullptr;  // the group's rigid body or link collider
-  int body_index = 0;                       // into SelfCollision's bodies
+  int body_index = 0;  // into SelfCollision's bodies: its group's rigid body or link collider
   const btConvexHullShape* shape = nullptr;
   btTransform child;    // part frame in the body frame
   btScalar radius = 0;  // bounding sphere about the part frame's origin, margin included
@@ -49,12 +48,6 @@ class SelfCollision {
 
   // Refreshes every candidate pair's contacts for the bodies' current poses.
   void Update();
-
-  int candidate_pairs() const { return static_cast<int>(pairs_.size()); }
-  // GJK runs since construction (for the benchmark and the docs).
-  long gjk_runs() const { return gjk_runs_; }
-  // Of those, the ones that needed Bullet's penetration solver.
-  long penetration_runs() const { return penetration_runs_; }
 
  private:
   struct Pair {
@@ -93,8 +86,6 @@ class SelfCollision {
   btScalar threshold_;
   btVoronoiSimplexSolver simplex_;
   btGjkEpaPenetrationDepthSolver penetration_;
-  long gjk_runs_ = 0;
-  long penetration_runs_ = 0;
 };
 
 }  // namespace molecube::sim
