@@ -16,6 +16,8 @@ add_library(molecube_common STATIC
   rng.cc
   sim_config.cc
   text_format.cc
+  trial_spec.cc
+  trials.cc
   validity.cc
   wire.cc
 )

@@ -10,6 +10,10 @@ namespace molecube {
 SimConfig ParseSimConfig(const std::string& text, const std::string& source) {
   v1::SimConfig proto;
   ParseTextFormat(text, source, &proto);
+  return CheckedSimConfig(proto, source);
+}
+
+SimConfig CheckedSimConfig(const v1::SimConfig& proto, const std::string& source) {
   if (std::string error = RetiredSimConfigFieldError(proto); !error.empty()) {
     throw InputError(fmt::format("{}: {}", source, error));
   }

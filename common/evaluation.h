@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace molecube {
 
@@ -25,7 +26,11 @@ struct EvaluationResult {
   double dx_modules = 0.0;  // centre-of-mass displacement over the motion phase
   double dy_modules = 0.0;
   std::string worker;  // who simulated it; not deterministic
-  // Equal physics: everything but the wall time and the worker.
+  // Robust fitness (common/trials.h): an aggregated result keeps its
+  // trials' results here, in trial order; a single trial's result has none.
+  std::vector<EvaluationResult> trials;
+  // Equal physics: everything but the wall time, the worker and the trials
+  // (each trial is compared on its own).
   bool SameOutcome(const EvaluationResult& other) const;
 };
 

@@ -1,12 +1,16 @@
 #include "common/genome_file.h"
 
+#include <cctype>
+
 #include <fmt/format.h>
 #include <google/protobuf/text_format.h>
 #include <nlohmann/json.hpp>
 
 #include "common/body_codec.h"
+#include "common/config.h"
 #include "common/proto_codec.h"
 #include "common/text_format.h"
+#include "molecube/v1/creature.pb.h"
 
 namespace molecube {
 
@@ -70,6 +74,59 @@ Genome LoadGenomeFile(const std::string& path, int gene_length) {
   if (first == std::string::npos) throw InputError(fmt::format("{}: the file is empty", path));
   return text[first] == '{' ? ParseGenomeJson(text, path, gene_length)
                             : ParseGenomeText(text, path, gene_length);
+}
+
+namespace {
+
+// A creature file's first field is `genome` or `sim_config`; a genome
+// file's is `body` or `directives`.
+bool IsCreatureText(const std::string& text) {
+  size_t at = 0;
+  while (at < text.size()) {
+    const size_t start = text.find_first_not_of(" \t\r\n", at);
+    if (start == std::string::npos) return false;
+    if (text[start] == '#') {
+      at = text.find('\n', start);
+      if (at == std::string::npos) return false;
+      continue;
+    }
+    size_t end = start;
+    while (end < text.size() && (std::isalnum(static_cast<unsigned char>(text[end])) || text[end] == '_')) ++end;
+    const std::string field = text.substr(start, end - start);
+    return field == "genome" || field == "sim_config";
+  }
+  return false;
+}
+
+}  // namespace
+
+CreatureFile LoadCreatureFile(const std::string& path, int gene_length) {
+  const std::string text = ReadFile(path);
+  if (!IsCreatureText(text)) return {LoadGenomeFile(path, gene_length), std::nullopt};
+  v1::Creature proto;
+  ParseTextFormat(text, path, &proto);
+  if (!proto.has_genome()) throw InputError(fmt::format("{}: the creature file has no genome", path));
+  CreatureFile file;
+  if (proto.has_sim_config()) {
+    file.sim_config = CheckedSimConfig(proto.sim_config(), path + " (sim_config)");
+    gene_length = file.sim_config->max_modules;
+  }
+  file.genome = Decode(proto.genome(), path + " (genome)", gene_length);
+  if (proto.has_fitness()) file.fitness = proto.fitness();
+  file.trial_fitness.assign(proto.trial_fitness().begin(), proto.trial_fitness().end());
+  return file;
+}
+
+std::string CreatureToText(const Genome& genome, const SimConfig& config,
+                           const EvaluationResult& stored) {
+  v1::Creature proto;
+  *proto.mutable_genome() = GenomeToProto(genome);
+  *proto.mutable_sim_config() = SimConfigToProto(config);
+  proto.set_fitness(stored.fitness);
+  for (const EvaluationResult& t : stored.trials) proto.add_trial_fitness(t.fitness);
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(proto, &text);
+  return text;
 }
 
 std::string GenomeToText(const Genome& genome) {

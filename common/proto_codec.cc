@@ -75,6 +75,16 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
   d->set_max_frequency_steps(static_cast<uint32_t>(c.directives.max_frequency_steps));
   d->set_phase_divisions(static_cast<uint32_t>(c.directives.phase_divisions));
   d->set_tau_s(c.directives.tau_s);
+  v1::TrialSpec* t = p.mutable_trials();
+  t->set_count(static_cast<uint32_t>(c.trials.count));
+  t->set_seed(c.trials.seed);
+  t->set_friction_range(c.trials.friction_range);
+  t->set_torque_range(c.trials.torque_range);
+  t->set_mass_range(c.trials.mass_range);
+  t->set_tilt_deg(c.trials.tilt_deg);
+  t->set_rest_angle_deg(c.trials.rest_angle_deg);
+  t->set_aggregate(static_cast<v1::TrialAggregate>(c.trials.aggregate));
+  t->set_quantile(c.trials.quantile);
   return p;
 }
 
@@ -122,6 +132,16 @@ SimConfig SimConfigFromProto(const v1::SimConfig& p) {
   c.directives.max_frequency_steps = ToInt(d.max_frequency_steps());
   c.directives.phase_divisions = ToInt(d.phase_divisions());
   c.directives.tau_s = d.tau_s();
+  const v1::TrialSpec& t = p.trials();
+  c.trials.count = ToInt(t.count());
+  c.trials.seed = t.seed();
+  c.trials.friction_range = t.friction_range();
+  c.trials.torque_range = t.torque_range();
+  c.trials.mass_range = t.mass_range();
+  c.trials.tilt_deg = t.tilt_deg();
+  c.trials.rest_angle_deg = t.rest_angle_deg();
+  c.trials.aggregate = static_cast<TrialAggregate>(t.aggregate());
+  c.trials.quantile = t.quantile();
   return c;
 }
 

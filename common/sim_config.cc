@@ -59,7 +59,7 @@ std::string SimConfigError(const SimConfig& c) {
        }) {
     if (!error.empty()) return error;
   }
-  return "";
+  return TrialSpecError(c.trials);
 }
 
 }  // namespace molecube

@@ -4,6 +4,7 @@
 #pragma once
 
 #include "common/directive.h"
+#include "common/trial_spec.h"
 #include "common/validity.h"
 
 namespace molecube {
@@ -33,6 +34,7 @@ struct SimConfig {
   double max_height_modules = 100.0;
   double sink_limit_modules = 0.5;
   DirectiveSpec directives;
+  TrialSpec trials;  // robust fitness: one nominal trial by default
 
   int RestSteps() const;
   int MotionSteps() const;

@@ -42,6 +42,9 @@ void ApplyOverrides(const MasterOptions& options, ExperimentConfig* config) {
 ExperimentConfig LoadConfig(const MasterOptions& options) {
   ExperimentConfig config = LoadExperimentConfigFile(options.config_path);
   ApplyOverrides(options, &config);
+  // The trials draw from the run's seed unless the config names their own;
+  // stored resolved, so a creature file made from the run carries it.
+  if (config.sim.trials.seed == 0) config.sim.trials.seed = config.seed;
   if (std::string error = ExperimentConfigError(config); !error.empty()) {
     throw InputError(fmt::format("{} with the command-line overrides: {}", options.config_path, error));
   }
@@ -224,33 +227,39 @@ int RunMaster(const MasterOptions& options) {
     }
     dispatcher.StartLocalWorkers(options.workers, local);
     spdlog::info("experiment '{}': population {}, {} kept, {}-{} modules, up to {} generations, "
-                 "seed {}",
+                 "seed {}, {}",
                  config.name, config.population_size, config.KeptCount(), config.min_modules,
-                 config.max_modules, config.stop.generations, config.seed);
+                 config.max_modules, config.stop.generations, config.seed,
+                 config.sim.trials.count == 1
+                     ? std::string("one trial per evaluation")
+                     : fmt::format("{} trials per evaluation ({} of their fitness)",
+                                   config.sim.trials.count, AggregateName(config.sim.trials.aggregate)));
 
     Progress progress(isatty(STDERR_FILENO) != 0, config.stop.generations,
-                      config.population_size, config.KeptCount());
+                      config.population_size, config.KeptCount(), config.sim.trials.count);
     int generation = run.resume_from ? run.resume_from->generation + 1 : 0;
     dispatcher.set_generation(generation);
-    dispatcher.set_result_sink([&](const std::vector<std::pair<const Genome*, EvaluationResult>>& fresh) {
-      run.store->SaveResults(fresh);
-      spdlog::debug("saved {} result(s) of generation {}", fresh.size(), generation);
+    dispatcher.set_result_sink([&](const std::vector<Dispatcher::TrialResult>& fresh) {
+      std::vector<TrialRecord> records;
+      for (const Dispatcher::TrialResult& r : fresh) records.push_back({r.genome, r.trial, &r.result});
+      run.store->SaveResults(records);
+      spdlog::debug("saved {} trial result(s) of generation {}", fresh.size(), generation);
     });
-    // Results the previous master saved before it stopped mid-generation.
-    std::unordered_map<uint64_t, std::vector<std::pair<Genome, EvaluationResult>>> saved;
+    // Trial results the previous master saved before it stopped mid-generation.
+    std::unordered_map<uint64_t, std::vector<SavedTrialResult>> saved;
     if (run.resume_from) {
       size_t count = 0;
-      for (auto& [genome, result] : run.store->SavedResults()) {
-        saved[GenomeHash(genome)].emplace_back(std::move(genome), std::move(result));
+      for (SavedTrialResult& r : run.store->SavedResults()) {
+        saved[GenomeHash(r.genome)].push_back(std::move(r));
         ++count;
       }
-      if (count > 0) spdlog::info("{} result(s) saved before the interruption will be reused", count);
+      if (count > 0) spdlog::info("{} trial result(s) saved before the interruption will be reused", count);
     }
-    dispatcher.set_known_results([&saved](const Genome& genome) -> std::optional<EvaluationResult> {
+    dispatcher.set_known_results([&saved](const Genome& genome, int trial) -> std::optional<EvaluationResult> {
       auto it = saved.find(GenomeHash(genome));
       if (it == saved.end()) return std::nullopt;
-      for (const auto& [g, r] : it->second) {
-        if (g == genome) return r;
+      for (const SavedTrialResult& r : it->second) {
+        if (r.trial == trial && r.genome == genome) return r.result;
       }
       return std::nullopt;
     });

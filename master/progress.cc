@@ -20,17 +20,17 @@ std::string Clock(double seconds) {
 
 }  // namespace
 
-Progress::Progress(bool live, int generations, int population, int kept)
-    : live_(live), generations_(generations), population_(population), kept_(kept) {}
+Progress::Progress(bool live, int generations, int population, int kept, int trials)
+    : live_(live), generations_(generations), population_(population), kept_(kept), trials_(trials) {}
 
 void Progress::Update(int generation, const DispatchProgress& now) {
   if (!live_) return;
   const double rate = now.per_second > 0 ? now.per_second : rate_;
   const int left_in_generation = now.total - now.done;
   const int generations_after = std::max(0, generations_ - generation - 1);
-  const double eta = rate > 0 ? (left_in_generation + generations_after * (population_ - kept_)) / rate : -1;
+  const double eta = rate > 0 ? (left_in_generation + generations_after * (population_ - kept_) * trials_) / rate : -1;
   const std::string best = best_ ? fmt::format("{:.3f}", *best_) : "-";
-  std::fprintf(stderr, "\r\x1b[Kgeneration %d/%d  %d/%d evaluations  %.1f/s  ETA %s  %d worker(s)  best %s",
+  std::fprintf(stderr, "\r\x1b[Kgeneration %d/%d  %d/%d simulations  %.1f/s  ETA %s  %d worker(s)  best %s",
                generation, generations_, now.done, now.total, now.per_second, Clock(eta).c_str(),
                now.workers, best.c_str());
   std::fflush(stderr);

@@ -1,5 +1,5 @@
 // What a person watching a run sees: on a terminal, one live line that is
-// redrawn in place (evaluations done of total, rate, ETA, workers, best so
+// redrawn in place (simulations done of total, rate, ETA, workers, best so
 // far); always, one log line per finished generation.
 #pragma once
 
@@ -13,8 +13,9 @@ namespace molecube {
 
 class Progress {
  public:
-  // live: draw the live line (stderr is a terminal).
-  Progress(bool live, int generations, int population, int kept);
+  // live: draw the live line (stderr is a terminal). trials: simulations
+  // per evaluation (SimConfig::trials).
+  Progress(bool live, int generations, int population, int kept, int trials);
 
   // During a generation.
   void Update(int generation, const DispatchProgress& now);
@@ -28,6 +29,7 @@ class Progress {
   int generations_;
   int population_;
   int kept_;
+  int trials_;
   bool drawn_ = false;
   std::optional<double> best_;
   double rate_ = 0;  // results per second, smoothed over generations

@@ -6,6 +6,7 @@ set(MOLECUBE_PROTOS
   molecube/v1/evaluation.proto
   molecube/v1/experiment.proto
   molecube/v1/wire.proto
+  molecube/v1/creature.proto
 )
 set(generated_sources)
 foreach(proto ${MOLECUBE_PROTOS})

@@ -26,6 +26,7 @@ molecube_test(common_tests molecube_common
   common/lattice_test.cc
   common/random_creature_test.cc
   common/rng_test.cc
+  common/trials_test.cc
   common/validity_test.cc
 )
 molecube_test(worker_tests molecube_sim
@@ -53,7 +54,7 @@ molecube_test(dispatch_tests molecube_dispatch
 add_test(NAME sim_cli_walker_json
          COMMAND molecube-sim ${PROJECT_SOURCE_DIR}/examples/walker.pbtxt --json)
 set_tests_properties(sim_cli_walker_json PROPERTIES LABELS unit
-  PASS_REGULAR_EXPRESSION "\"fitness\":[0-9].*\"modules\":4.*\"status\":\"OK\",\"steps\":1200,\"wall_ms\":")
+  PASS_REGULAR_EXPRESSION "\"fitness\":[0-9].*\"modules\":4.*\"status\":\"OK\",\"steps\":1200,\"trials\":\\[{.*\"trial\":0}\\],\"wall_ms\":")
 add_test(NAME sim_cli_random COMMAND molecube-sim --random 3 --count 2 --seed 7 --json)
 set_tests_properties(sim_cli_random PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "\"median_wall_ms\":")
 add_test(NAME sim_cli_missing_file COMMAND molecube-sim /nonexistent/genome.pbtxt)
@@ -81,6 +82,7 @@ molecube_integration_tests(integration test_service.py
 molecube_integration_tests(integration_store test_run_store.py CrashSafety ResumeRules Report)
 molecube_integration_tests(integration_viewer test_viewer.py Frames Fitness BadInput)
 molecube_integration_tests(integration_security test_security.py Security VerifyElites)
+molecube_integration_tests(integration_robust test_robust_fitness.py SameTrials Resume CreatureFile)
 
 # Cluster tests (label "cluster", not in the default run; .ci/run runs them
 # when it can install Slurm): a real single-node Slurm cluster runs the

@@ -18,13 +18,13 @@ int Recording::FrameAt(double seconds) const {
   return std::clamp(frame, 0, static_cast<int>(frames.size()) - 1);
 }
 
-Recording Record(const Genome& genome, const SimConfig& config) {
+Recording Record(const Genome& genome, const SimConfig& config, int trial) {
   Recording recording;
   recording.config = config;
   // The layout Evaluate builds for itself: BuildLayout is deterministic.
-  recording.layout = sim::Prepare(genome, config).layout;
+  recording.layout = sim::Prepare(genome, config, trial).layout;
   const int groups = recording.layout.group_count;
-  recording.result = sim::Evaluate(genome, config, [&](int, const sim::CreatureWorld& world) {
+  recording.result = sim::Evaluate(genome, config, trial, [&](int, const sim::CreatureWorld& world) {
     Frame frame;
     frame.group_poses.reserve(static_cast<size_t>(groups));
     for (int g = 0; g < groups; ++g) frame.group_poses.push_back(world.Group(g).pose);

@@ -34,7 +34,8 @@ struct Recording {
   int FrameAt(double seconds) const;
 };
 
-// Precondition: the genome is valid for the config (check first).
-Recording Record(const Genome& genome, const SimConfig& config);
+// Trial `trial` of the config's (0: the nominal physics). Precondition: the
+// genome is valid for the config (check first).
+Recording Record(const Genome& genome, const SimConfig& config, int trial = 0);
 
 }  // namespace molecube::view

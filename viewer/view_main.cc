@@ -37,7 +37,8 @@ constexpr const char* kKeys =
 struct Subject {
   Genome genome;
   SimConfig config;
-  std::optional<double> stored_fitness;
+  int trial = 0;  // the one replayed
+  std::optional<double> stored_fitness;  // of that trial
   std::string label;
 };
 
@@ -47,12 +48,21 @@ struct Options {
   std::string run_dir;
   std::optional<int> rank, generation;
   std::optional<uint64_t> id;
+  int trial = 0;
   std::string png, frames_dir, gif, mp4;
   std::optional<double> at;
   double fps = 30;
   int width = 960, height = 600;
   double speed = 1.0;
 };
+
+int CheckTrial(int trial, const SimConfig& config, const std::string& source) {
+  if (trial < 0 || trial >= config.trials.count) {
+    throw InputError(fmt::format("--trial {}: {} has trials 0-{} (sim config trials.count = {})",
+                                 trial, source, config.trials.count - 1, config.trials.count));
+  }
+  return trial;
+}
 
 // Throws InputError or StoreError with what was wrong.
 Subject Load(const Options& o) {
@@ -83,19 +93,40 @@ Subject Load(const Options& o) {
       s.label = fmt::format("{} generation {} rank {} (id {})", store->run_id(), g, rank, chosen.id);
     }
     s.genome = chosen.genome;
-    s.stored_fitness = chosen.result->fitness;
+    s.trial = CheckTrial(o.trial, s.config, o.run_dir);
+    const std::vector<EvaluationResult>& trials = chosen.result->trials;
+    s.stored_fitness = static_cast<size_t>(s.trial) < trials.size()
+                           ? trials[static_cast<size_t>(s.trial)].fitness
+                           : chosen.result->fitness;
     return s;
   }
   s.config = o.sim_config_path.empty() ? SimConfig{} : LoadSimConfigFile(o.sim_config_path);
-  s.genome = LoadGenomeFile(o.genome_path, s.config.max_modules);
+  const CreatureFile file = LoadCreatureFile(o.genome_path, s.config.max_modules);
+  s.genome = file.genome;
   s.label = o.genome_path;
+  if (file.sim_config && o.sim_config_path.empty()) {
+    s.config = *file.sim_config;
+    s.trial = CheckTrial(o.trial, s.config, o.genome_path);
+    // A creature file made by report says what each trial scored.
+    if (static_cast<size_t>(s.trial) < file.trial_fitness.size()) {
+      s.stored_fitness = file.trial_fitness[static_cast<size_t>(s.trial)];
+    } else if (s.config.trials.count == 1) {
+      s.stored_fitness = file.fitness;
+    }
+  } else {
+    s.trial = CheckTrial(o.trial, s.config, o.genome_path);
+  }
   return s;
 }
 
 // Prints what the replay scored; false when it differs from the stored fitness.
 bool ReportFitness(const Subject& subject, const Recording& recording) {
   const EvaluationResult& r = recording.result;
-  std::cout << fmt::format("{}: fitness {} ({}{}), {} steps\n", subject.label, r.fitness,
+  const std::string trial =
+      subject.config.trials.count > 1
+          ? fmt::format(" trial {} of {}", subject.trial, subject.config.trials.count)
+          : "";
+  std::cout << fmt::format("{}{}: fitness {} ({}{}), {} steps\n", subject.label, trial, r.fitness,
                            StatusName(r.status), r.reason.empty() ? "" : ": " + r.reason, r.steps);
   if (!subject.stored_fitness) return true;
   if (std::bit_cast<uint64_t>(*subject.stored_fitness) == std::bit_cast<uint64_t>(r.fitness)) {
@@ -268,8 +299,13 @@ int main(int argc, char** argv) {
       kKeys)};
   Options o;
   std::string log_level = "warn";
-  app.add_option("GENOME", o.genome_path, "a genome file (protobuf text or JSON)");
-  app.add_option("--sim-config", o.sim_config_path, "with GENOME: the simulation config");
+  app.add_option("GENOME", o.genome_path,
+                 "a genome file (protobuf text or JSON) or a creature file (genome and sim config, "
+                 "as report's best.pbtxt)");
+  app.add_option("--sim-config", o.sim_config_path,
+                 "with GENOME: the simulation config (default: the creature file's, else the defaults)");
+  app.add_option("--trial", o.trial,
+                 "replay this trial of a robust evaluation (0, the default, is the nominal physics)");
   app.add_option("--run-dir", o.run_dir, "a run: shows the best of its last generation unless told");
   app.add_option("--rank", o.rank, "with --run-dir: this rank (0 = best)");
   app.add_option("--generation", o.generation, "with --run-dir: of this generation (default: the last)");
@@ -317,7 +353,7 @@ int main(int argc, char** argv) {
                  "run it under Xvfb: xvfb-run -a molecube-view ...\n";
     return 2;
   }
-  const Recording recording = Record(subject.genome, subject.config);
+  const Recording recording = Record(subject.genome, subject.config, subject.trial);
   try {
     OpenContext(&argc, argv, o.width, o.height, "molecube-view: " + subject.label);
     const bool headless = !o.png.empty() || !o.frames_dir.empty() || !o.gif.empty() || !o.mp4.empty();

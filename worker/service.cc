@@ -46,6 +46,7 @@ struct Job {
   uint64_t task_id = 0;
   uint32_t attempt = 0;
   v1::Genome genome;
+  uint32_t trial = 0;  // of the config's trials
   std::shared_ptr<const SimConfig> config;
   std::string config_error;  // the config itself was out of range
 };
@@ -137,12 +138,13 @@ EvaluationResult EvaluateJob(const Job& job, const WorkerOptions& options) {
     const auto start = Clock::now();
     std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(*options.synthetic_ms));
     result.status = EvalStatus::kOk;
-    result.fitness = static_cast<double>(GenomeHash(genome) >> 11) * 0x1.0p-53 * 10.0;
+    result.fitness = static_cast<double>(GenomeHash(genome) >> 11) * 0x1.0p-53 * 10.0 +
+                     0.125 * static_cast<double>(job.trial);
     result.wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
     return result;
   }
   try {
-    return sim::Evaluate(genome, *job.config);
+    return sim::Evaluate(genome, *job.config, static_cast<int>(std::min<uint32_t>(job.trial, 1u << 20)));
   } catch (const std::exception& e) {
     // The simulator does not throw on genomes; this is a bug worth a line.
     spdlog::error("task {}: the simulator threw: {}", job.task_id, e.what());
@@ -322,6 +324,7 @@ class Service {
       job.task_id = task.task_id();
       job.attempt = task.attempt();
       job.genome = task.genome();
+      job.trial = task.trial();
       job.config = found->second.config;
       job.config_error = found->second.error;
       jobs.push_back(std::move(job));

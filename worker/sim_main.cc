@@ -1,6 +1,7 @@
 // molecube-sim: evaluates genomes in this process, the quick way to look at
 // one creature's fitness or to size a machine (--random).
 #include <algorithm>
+#include <bit>
 #include <iostream>
 #include <optional>
 
@@ -15,6 +16,7 @@
 #include "common/logging.h"
 #include "common/random_creature.h"
 #include "common/text_format.h"
+#include "common/trials.h"
 #include "worker/sim/simulator.h"
 
 namespace {
@@ -22,8 +24,31 @@ namespace {
 using molecube::EvalStatus;
 using molecube::EvaluationResult;
 
-nlohmann::json ResultJson(const EvaluationResult& r, const molecube::Genome& genome) {
+nlohmann::json TrialsJson(const EvaluationResult& r, const molecube::Genome& genome,
+                          const molecube::SimConfig& config) {
+  nlohmann::json trials = nlohmann::json::array();
+  const int modules = static_cast<int>(genome.modules.size());
+  for (size_t k = 0; k < r.trials.size(); ++k) {
+    const EvaluationResult& t = r.trials[k];
+    trials.push_back({{"trial", k},
+                      {"fitness", t.fitness},
+                      {"status", molecube::StatusName(t.status)},
+                      {"reason", t.reason},
+                      {"steps", t.steps},
+                      {"dx_modules", t.dx_modules},
+                      {"dy_modules", t.dy_modules},
+                      {"perturbation",
+                       molecube::PerturbationJson(molecube::DrawTrial(config, static_cast<int>(k)), modules)}});
+  }
+  return trials;
+}
+
+nlohmann::json ResultJson(const EvaluationResult& r, const molecube::Genome& genome,
+                          const molecube::SimConfig& config) {
   return {{"fitness", r.fitness},
+          {"aggregate", molecube::AggregateName(config.trials.aggregate)},
+          {"spread", molecube::TrialSpread(r)},
+          {"trials", TrialsJson(r, genome, config)},
           {"status", molecube::StatusName(r.status)},
           {"reason", r.reason},
           {"modules", genome.modules.size()},
@@ -38,6 +63,14 @@ std::string ResultLine(const EvaluationResult& r, const molecube::Genome& genome
   std::string line = fmt::format("{} fitness {} modules {} steps {} wall {:.1f} ms",
                                  molecube::StatusName(r.status), r.fitness,
                                  genome.modules.size(), r.steps, r.wall_ms);
+  if (r.trials.size() > 1) {
+    line += fmt::format(" ({} trials, spread {:.3f}:", r.trials.size(), molecube::TrialSpread(r));
+    for (const EvaluationResult& t : r.trials) {
+      line += t.status == EvalStatus::kOk ? fmt::format(" {:.3f}", t.fitness)
+                                          : fmt::format(" {}", molecube::StatusName(t.status));
+    }
+    line += ")";
+  }
   if (!r.reason.empty()) line += " (" + r.reason + ")";
   return line;
 }
@@ -54,17 +87,21 @@ double Median(std::vector<double> values) {
 int main(int argc, char** argv) {
   CLI::App app{
       "Evaluates molecube creatures in this process: builds each in Bullet, rests 5 s, moves\n"
-      "15 s, and prints fitness (paper eq. 2, module units), status, modules, steps, wall time."};
+      "15 s, and prints fitness (paper eq. 2, module units), status, modules, steps, wall time.\n"
+      "With robust fitness (sim config trials.count > 1) every trial runs and the fitness is\n"
+      "their aggregate."};
   std::string genome_path, sim_config_path, log_level;
   bool json = false;
   std::optional<int> random_modules;
   int count = 10;
   uint64_t seed = 1;
   app.add_option("genome", genome_path,
-                 "genome file: protobuf text format (molecube.v1.Genome) or JSON "
-                 "{\"body\": hex, \"directives\": [...]}");
+                 "genome file: protobuf text format (molecube.v1.Genome), JSON "
+                 "{\"body\": hex, \"directives\": [...]}, or a creature file (molecube.v1.Creature: "
+                 "genome and sim config, as report's best.pbtxt)");
   app.add_option("--sim-config", sim_config_path,
-                 "simulation config (molecube.v1.SimConfig, text format); defaults otherwise")
+                 "simulation config (molecube.v1.SimConfig, text format); default: the creature "
+                 "file's, else the defaults")
       ->check(CLI::ExistingFile);
   app.add_flag("--json", json, "print one JSON object instead of text");
   app.add_option("--random", random_modules,
@@ -77,22 +114,41 @@ int main(int argc, char** argv) {
 
   try {
     molecube::SetUpLogging(log_level);
-    const molecube::SimConfig config = sim_config_path.empty()
-                                           ? molecube::SimConfig{}
-                                           : molecube::LoadSimConfigFile(sim_config_path);
+    molecube::SimConfig config = sim_config_path.empty()
+                                     ? molecube::SimConfig{}
+                                     : molecube::LoadSimConfigFile(sim_config_path);
     if (random_modules.has_value() == !genome_path.empty()) {
       std::cerr << "molecube-sim: give either a GENOME file or --random N (see --help)\n";
       return 2;
     }
     if (!genome_path.empty()) {
-      const molecube::Genome genome = molecube::LoadGenomeFile(genome_path, config.max_modules);
-      const EvaluationResult result = molecube::sim::Evaluate(genome, config);
+      const molecube::CreatureFile file = molecube::LoadCreatureFile(genome_path, config.max_modules);
+      if (sim_config_path.empty() && file.sim_config) {
+        config = *file.sim_config;
+      } else if (file.sim_config) {
+        spdlog::info("{} carries a sim config; --sim-config {} overrides it", genome_path, sim_config_path);
+      }
+      const molecube::Genome& genome = file.genome;
+      const EvaluationResult result = molecube::sim::EvaluateTrials(genome, config);
+      // A creature file says what its run stored: the replay must match it.
+      const bool check = file.fitness && sim_config_path.empty();
+      const bool matches = check && std::bit_cast<uint64_t>(*file.fitness) == std::bit_cast<uint64_t>(result.fitness);
       if (json) {
-        nlohmann::json out = ResultJson(result, genome);
+        nlohmann::json out = ResultJson(result, genome, config);
         out["genome"] = genome_path;
+        if (check) {
+          out["stored_fitness"] = *file.fitness;
+          out["matches_stored"] = matches;
+        }
         std::cout << out.dump() << "\n";
       } else {
         std::cout << genome_path << ": " << ResultLine(result, genome) << "\n";
+        if (check) {
+          std::cout << (matches ? "the fitness matches the stored one bit for bit\n"
+                                : fmt::format("THE FITNESS DIFFERS from the stored {} (another build, "
+                                              "or another machine's floating point?)\n",
+                                              *file.fitness));
+        }
       }
       if (result.status == EvalStatus::kInvalid) {
         std::cerr << "molecube-sim: " << genome_path << ": invalid genome: " << result.reason << "\n";
@@ -114,10 +170,10 @@ int main(int argc, char** argv) {
     nlohmann::json results = nlohmann::json::array();
     for (int i = 0; i < count; ++i) {
       const molecube::Genome genome = molecube::RandomCreature(*random_modules, options, rng);
-      const EvaluationResult result = molecube::sim::Evaluate(genome, config);
+      const EvaluationResult result = molecube::sim::EvaluateTrials(genome, config);
       wall_ms.push_back(result.wall_ms);
       if (json) {
-        results.push_back(ResultJson(result, genome));
+        results.push_back(ResultJson(result, genome, config));
       } else {
         std::cout << fmt::format("creature {:>3}: ", i) << ResultLine(result, genome) << "\n";
       }

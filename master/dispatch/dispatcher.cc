@@ -13,6 +13,7 @@
 #include "common/build_info.h"
 #include "common/hash.h"
 #include "common/proto_codec.h"
+#include "common/trials.h"
 #include "common/wire.h"
 
 namespace molecube {
@@ -44,6 +45,7 @@ Dispatcher::Dispatcher(DispatchOptions options, const SimConfig& sim)
     : options_(std::move(options)),
       sim_proto_(SimConfigToProto(sim)),
       sim_hash_(SimConfigHash(sim_proto_)),
+      trials_(sim.trials),
       transport_(options_.bind, options_.curve),
       scheduler_(options_.scheduler),
       wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
@@ -92,51 +94,68 @@ std::vector<EvaluationResult> Dispatcher::Evaluate(std::span<const Genome> genom
     }
     distinct_of[i] = found;
   }
-  // Results saved before a crash need no simulation.
-  std::vector<std::optional<EvaluationResult>> unique_results(distinct.size());
-  std::vector<const Genome*> to_run;
-  std::vector<size_t> run_index;
+  // One task per trial of each distinct genome; trials saved before a crash
+  // need no simulation.
+  const size_t trial_count = static_cast<size_t>(trials_.count);
+  std::vector<std::vector<EvaluationResult>> trials(distinct.size(),
+                                                    std::vector<EvaluationResult>(trial_count));
+  std::vector<TrialTask> to_run;
+  std::vector<std::pair<size_t, size_t>> run_slot;
   for (size_t d = 0; d < distinct.size(); ++d) {
-    if (known_) unique_results[d] = known_(*distinct[d]);
-    if (unique_results[d]) {
-      ++reused_;
-      continue;
+    for (size_t k = 0; k < trial_count; ++k) {
+      if (known_) {
+        if (std::optional<EvaluationResult> saved = known_(*distinct[d], static_cast<int>(k))) {
+          trials[d][k] = std::move(*saved);
+          ++reused_;
+          continue;
+        }
+      }
+      to_run.push_back({distinct[d], static_cast<int>(k)});
+      run_slot.emplace_back(d, k);
     }
-    run_index.push_back(d);
-    to_run.push_back(distinct[d]);
   }
   const bool sink = static_cast<bool>(result_sink_);
   std::vector<EvaluationResult> fresh = RunBatch(to_run, {}, sink);
-  for (size_t k = 0; k < fresh.size(); ++k) unique_results[run_index[k]] = std::move(fresh[k]);
+  for (size_t t = 0; t < fresh.size(); ++t) {
+    trials[run_slot[t].first][run_slot[t].second] = std::move(fresh[t]);
+  }
+  std::vector<EvaluationResult> unique_results;
+  unique_results.reserve(distinct.size());
+  for (std::vector<EvaluationResult>& t : trials) unique_results.push_back(AggregateTrials(std::move(t), trials_));
   std::vector<EvaluationResult> results;
   results.reserve(genomes.size());
-  for (size_t i = 0; i < genomes.size(); ++i) results.push_back(*unique_results[static_cast<size_t>(distinct_of[i])]);
+  for (size_t i = 0; i < genomes.size(); ++i) results.push_back(unique_results[static_cast<size_t>(distinct_of[i])]);
   return results;
 }
 
 void Dispatcher::FlushResults() {
-  std::vector<std::pair<const Genome*, EvaluationResult>> fresh;
+  std::vector<TrialResult> fresh;
   for (size_t i = 0; i < batch_results_.size(); ++i) {
     if (batch_results_[i] && !batch_flushed_[i]) {
-      fresh.emplace_back(batch_genome_ptrs_[i], *batch_results_[i]);
+      fresh.push_back({batch_tasks_[i].genome, batch_tasks_[i].trial, *batch_results_[i]});
       batch_flushed_[i] = true;
     }
   }
   if (!fresh.empty()) result_sink_(fresh);
 }
 
-std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<const Genome*>& genomes,
+std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<TrialTask>& tasks,
                                                    std::vector<std::vector<std::string>> excluded,
                                                    bool keep) {
-  batch_genome_ptrs_ = genomes;
-  batch_flushed_.assign(genomes.size(), false);
+  batch_tasks_ = tasks;
+  batch_flushed_.assign(tasks.size(), false);
   auto last_flush = Clock::now();
+  // A genome's proto is made once for all its trials.
   batch_genomes_.clear();
-  for (const Genome* g : genomes) batch_genomes_.push_back(GenomeToProto(*g));
-  batch_results_.assign(genomes.size(), std::nullopt);
+  batch_genome_of_.clear();
+  for (size_t t = 0; t < tasks.size(); ++t) {
+    if (t == 0 || tasks[t].genome != tasks[t - 1].genome) batch_genomes_.push_back(GenomeToProto(*tasks[t].genome));
+    batch_genome_of_.push_back(batch_genomes_.size() - 1);
+  }
+  batch_results_.assign(tasks.size(), std::nullopt);
   batch_first_id_ = next_task_id_;
-  next_task_id_ += genomes.size();
-  scheduler_.Begin(batch_first_id_, static_cast<int>(genomes.size()), std::move(excluded));
+  next_task_id_ += tasks.size();
+  scheduler_.Begin(batch_first_id_, static_cast<int>(tasks.size()), std::move(excluded));
 
   const auto start = Clock::now();
   auto last_progress = start;
@@ -174,7 +193,7 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<const Genom
   }
   if (keep) FlushResults();
   std::vector<EvaluationResult> results;
-  results.reserve(genomes.size());
+  results.reserve(tasks.size());
   for (std::optional<EvaluationResult>& r : batch_results_) results.push_back(std::move(*r));
   return results;
 }
@@ -182,21 +201,36 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<const Genom
 std::vector<EvaluationResult> Dispatcher::Verify(std::span<const Genome> genomes,
                                                  std::span<const EvaluationResult> first) {
   if (!options_.verify_elites) return {first.begin(), first.end()};
-  const size_t n = genomes.size();
-  // What each genome has been given so far; a result is trusted once two
+  // Every trial of every genome is verified on its own: (genome, trial) items.
+  struct Item {
+    size_t genome;
+    int trial;
+  };
+  std::vector<Item> items;
+  // What each item has been given so far; a result is trusted once two
   // workers agree on it.
-  std::vector<std::vector<EvaluationResult>> seen(n);
-  std::vector<std::optional<EvaluationResult>> trusted(n);
-  for (size_t i = 0; i < n; ++i) seen[i].push_back(first[i]);
+  std::vector<std::vector<EvaluationResult>> seen;
+  for (size_t i = 0; i < genomes.size(); ++i) {
+    // A result of one trial may come without its trials list.
+    const std::vector<EvaluationResult> own{first[i]};
+    const std::vector<EvaluationResult>& trials = first[i].trials.empty() ? own : first[i].trials;
+    for (size_t k = 0; k < trials.size(); ++k) {
+      items.push_back({i, static_cast<int>(k)});
+      EvaluationResult t = trials[k];
+      t.trials.clear();
+      seen.push_back({std::move(t)});
+    }
+  }
+  std::vector<std::optional<EvaluationResult>> trusted(items.size());
   constexpr int kMaxOpinions = 5;
   for (int round = 0; round < kMaxOpinions - 1; ++round) {
     std::vector<size_t> open;
-    std::vector<const Genome*> batch;
+    std::vector<TrialTask> batch;
     std::vector<std::vector<std::string>> excluded;
-    for (size_t i = 0; i < n; ++i) {
+    for (size_t i = 0; i < items.size(); ++i) {
       if (trusted[i]) continue;
       open.push_back(i);
-      batch.push_back(&genomes[i]);
+      batch.push_back({&genomes[items[i].genome], items[i].trial});
       std::vector<std::string> workers;
       for (const EvaluationResult& r : seen[i]) workers.push_back(r.worker);
       excluded.push_back(std::move(workers));
@@ -215,26 +249,36 @@ std::vector<EvaluationResult> Dispatcher::Verify(std::span<const Genome> genomes
       for (const EvaluationResult& r : seen[i]) {
         if (!r.SameOutcome(*trusted[i])) {
           Suspect(r.worker, fmt::format("fitness {} ({}) where workers {} and {} agree on {} ({}), "
-                                        "genome {}",
+                                        "genome {} trial {}",
                                         r.fitness, StatusName(r.status), trusted[i]->worker,
                                         again[k].worker, trusted[i]->fitness,
                                         StatusName(trusted[i]->status),
-                                        HashToHex(GenomeHash(genomes[i]))));
+                                        HashToHex(GenomeHash(genomes[items[i].genome])), items[i].trial));
         }
       }
     }
   }
-  std::vector<EvaluationResult> out;
-  for (size_t i = 0; i < n; ++i) {
+  std::vector<std::vector<EvaluationResult>> agreed(genomes.size());
+  std::vector<std::string> disagreement(genomes.size());
+  for (size_t i = 0; i < items.size(); ++i) {
+    const size_t g = items[i].genome;
     if (trusted[i]) {
-      out.push_back(*trusted[i]);
+      agreed[g].push_back(*trusted[i]);
+    } else if (disagreement[g].empty()) {
+      disagreement[g] = fmt::format("workers disagree on trial {} of this genome", items[i].trial);
+      spdlog::error("no two of {} workers agree on trial {} of genome {}: it is ranked as UNSTABLE",
+                    seen[i].size(), items[i].trial, HashToHex(GenomeHash(genomes[g])));
+    }
+  }
+  std::vector<EvaluationResult> out;
+  for (size_t g = 0; g < genomes.size(); ++g) {
+    if (disagreement[g].empty()) {
+      out.push_back(AggregateTrials(std::move(agreed[g]), trials_));
       continue;
     }
-    spdlog::error("no two of {} workers agree on genome {}: it is ranked as UNSTABLE",
-                  seen[i].size(), HashToHex(GenomeHash(genomes[i])));
     EvaluationResult r;
     r.status = EvalStatus::kUnstable;
-    r.reason = "workers disagree on this genome's fitness";
+    r.reason = disagreement[g];
     out.push_back(r);
   }
   return out;
@@ -416,7 +460,9 @@ void Dispatcher::SendAssignments() {
         v1::Task* task = batch->add_tasks();
         task->set_task_id(a.tasks[i].first);
         task->set_attempt(a.tasks[i].second);
-        *task->mutable_genome() = batch_genomes_[a.tasks[i].first - batch_first_id_];
+        const size_t t = a.tasks[i].first - batch_first_id_;
+        *task->mutable_genome() = batch_genomes_[batch_genome_of_[t]];
+        task->set_trial(static_cast<uint32_t>(batch_tasks_[t].trial));
       }
       if (!transport_.Send(a.worker, envelope)) {
         Forget(a.worker, "unreachable");

@@ -1,9 +1,10 @@
 // The evaluator of the real service: ships a generation's genomes to the
-// workers over the master transport and waits for every result, while it
-// heartbeats, drops silent workers, re-dispatches lost or late tasks,
-// supervises local workers and shows progress. Identical genomes within a
-// batch are simulated once. Single-threaded: everything happens in
-// Evaluate's loop.
+// workers over the master transport, one task per trial of each genome
+// (SimConfig::trials), and waits for every result, while it heartbeats,
+// drops silent workers, re-dispatches lost or late tasks, supervises local
+// workers and shows progress; a genome's result is the aggregate of its
+// trials. Identical genomes within a batch are simulated once.
+// Single-threaded: everything happens in Evaluate's loop.
 #pragma once
 
 #include <functional>
@@ -33,15 +34,15 @@ struct DispatchOptions {
 // What a progress display needs, while a batch runs.
 struct DispatchProgress {
   int done = 0;         // results in for this batch
-  int total = 0;        // distinct genomes of this batch
+  int total = 0;        // simulations of this batch: trials of distinct genomes
   double per_second = 0;  // results per second, this batch
   int workers = 0;      // connected workers
 };
 
 struct DispatchTotals {
-  int64_t simulations = 0;   // accepted results (distinct genomes simulated)
-  int64_t deduplicated = 0;  // genomes that shared a twin's simulation
-  int64_t reused = 0;        // results saved before a crash, not simulated again
+  int64_t simulations = 0;   // accepted results (trials of distinct genomes simulated)
+  int64_t deduplicated = 0;  // genomes that shared a twin's simulations
+  int64_t reused = 0;        // trial results saved before a crash, not simulated again
   SchedulerCounters scheduler;
   TransportCounters transport;
   int local_restarts = 0;
@@ -64,13 +65,20 @@ class Dispatcher : public Evaluator {
   };
   void StartLocalWorkers(int count, const LocalWorkerSpec& spec);
   void set_generation(int generation) { generation_ = generation; }
-  // Results as they arrive (every 250 ms, and at the end of each batch), so
-  // a crash mid-generation loses at most the last 250 ms: the run store
-  // keeps them.
-  using ResultSink = std::function<void(const std::vector<std::pair<const Genome*, EvaluationResult>>&)>;
+  // One simulation's result: a trial of a genome.
+  struct TrialResult {
+    const Genome* genome;
+    int trial;
+    EvaluationResult result;
+  };
+  // Trial results as they arrive (every 250 ms, and at the end of each
+  // batch), so a crash mid-generation loses at most the last 250 ms: the run
+  // store keeps them.
+  using ResultSink = std::function<void(const std::vector<TrialResult>&)>;
   void set_result_sink(ResultSink sink) { result_sink_ = std::move(sink); }
-  // Results known before (saved before a crash): used instead of simulating.
-  using KnownResult = std::function<std::optional<EvaluationResult>(const Genome&)>;
+  // Trial results known before (saved before a crash): used instead of
+  // simulating.
+  using KnownResult = std::function<std::optional<EvaluationResult>(const Genome&, int trial)>;
   void set_known_results(KnownResult known) { known_ = std::move(known); }
   void set_progress(std::function<void(const DispatchProgress&)> progress) {
     progress_ = std::move(progress);
@@ -82,8 +90,9 @@ class Dispatcher : public Evaluator {
   };
 
   std::vector<EvaluationResult> Evaluate(std::span<const Genome> genomes) override;
-  // With verify_elites: each genome again on a worker other than the one
-  // that produced `first`, then more until two workers agree; a worker whose
+  // With verify_elites: each trial of each genome again on a worker other
+  // than the one that produced it in `first`, then more until two workers
+  // agree; a worker whose
   // result two others contradict gets a strike, and after two it is dropped
   // and refused for the rest of the run.
   std::vector<EvaluationResult> Verify(std::span<const Genome> genomes,
@@ -107,8 +116,14 @@ class Dispatcher : public Evaluator {
     bool sim_config_sent = false;
   };
   static constexpr int kStrikesToDrop = 2;
-  // keep: hand results to the result sink as they come.
-  std::vector<EvaluationResult> RunBatch(const std::vector<const Genome*>& genomes,
+  struct TrialTask {
+    const Genome* genome;
+    int trial;
+  };
+  // Simulates the tasks, one result per task in their order; `excluded`
+  // names, per task, the workers it must not go to. keep: hand results to
+  // the result sink as they come.
+  std::vector<EvaluationResult> RunBatch(const std::vector<TrialTask>& tasks,
                                          std::vector<std::vector<std::string>> excluded, bool keep);
   void Suspect(const std::string& worker_id, const std::string& detail);
   void Poll(std::chrono::milliseconds timeout);
@@ -124,14 +139,17 @@ class Dispatcher : public Evaluator {
   DispatchOptions options_;
   v1::SimConfig sim_proto_;
   uint64_t sim_hash_;
+  TrialSpec trials_;
   MasterTransport transport_;
   Scheduler scheduler_;
   std::unique_ptr<LocalWorkers> local_;
   std::map<WorkerKey, Peer> peers_;
   int generation_ = 0;
   uint64_t next_task_id_ = 1;
-  // The batch in flight: distinct genomes (as protos) and their results.
+  // The batch in flight: its tasks, their genomes as protos, their results.
+  std::vector<TrialTask> batch_tasks_;
   std::vector<v1::Genome> batch_genomes_;
+  std::vector<size_t> batch_genome_of_;  // per task: its genome in batch_genomes_
   std::vector<std::optional<EvaluationResult>> batch_results_;
   uint64_t batch_first_id_ = 0;
   SteadyTime last_tick_{};
@@ -144,7 +162,6 @@ class Dispatcher : public Evaluator {
   int64_t reused_ = 0;
   ResultSink result_sink_;
   KnownResult known_;
-  std::vector<const Genome*> batch_genome_ptrs_;
   std::vector<bool> batch_flushed_;
   void FlushResults();
   std::map<std::string, int> strikes_;

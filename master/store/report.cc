@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/genome_file.h"
+#include "common/trials.h"
 #include "master/store/run_store.h"
 
 namespace molecube {
@@ -20,17 +21,19 @@ namespace {
 namespace fs = std::filesystem;
 
 void PrintGenerations(const std::vector<GenerationRecord>& history) {
-  std::cout << fmt::format("{:>5} {:>9} {:>9} {:>9} {:>9} {:>7} {:>5} {:>8} {:>7} {:>9} {:>5} "
-                           "{:>8} {:>7}\n",
-                           "gen", "best", "mean", "median", "worst", "modules", "ok", "unstable",
-                           "invalid", "simulated", "kept", "requeued", "wall s");
+  // spread: the mean over the kept set of the standard deviation of its
+  // trials' fitnesses (robust fitness; 0 with one trial).
+  std::cout << fmt::format("{:>5} {:>9} {:>9} {:>9} {:>9} {:>7} {:>7} {:>5} {:>8} {:>7} {:>9} "
+                           "{:>5} {:>8} {:>7}\n",
+                           "gen", "best", "mean", "median", "worst", "spread", "modules", "ok",
+                           "unstable", "invalid", "simulated", "kept", "requeued", "wall s");
   for (const GenerationRecord& r : history) {
     const GenerationStats& s = r.stats;
-    std::cout << fmt::format("{:>5} {:>9.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>7} {:>5} {:>8} {:>7} "
-                             "{:>9} {:>5} {:>8} {:>7.1f}\n",
-                             s.generation, s.best, s.mean, s.median, s.worst, s.best_modules, s.ok,
-                             s.unstable, s.invalid, r.simulations, s.elites_reused, r.requeued,
-                             r.wall_seconds);
+    std::cout << fmt::format("{:>5} {:>9.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>7.3f} {:>7} {:>5} {:>8} "
+                             "{:>7} {:>9} {:>5} {:>8} {:>7.1f}\n",
+                             s.generation, s.best, s.mean, s.median, s.worst, r.kept_spread,
+                             s.best_modules, s.ok, s.unstable, s.invalid, r.simulations,
+                             s.elites_reused, r.requeued, r.wall_seconds);
   }
 }
 
@@ -66,14 +69,14 @@ void PrintOperators(const std::vector<GenerationRecord>& history) {
 void WriteCsv(const std::vector<GenerationRecord>& history, const fs::path& path) {
   std::ofstream out(path, std::ios::trunc);
   out << "generation,best,mean,median,worst,best_modules,ok,unstable,invalid,simulations,"
-         "elites_reused,requeued,wall_seconds\n";
+         "elites_reused,requeued,wall_seconds,kept_spread\n";
   for (const GenerationRecord& r : history) {
     const GenerationStats& s = r.stats;
     // 17 significant digits: the CSV holds the stored doubles exactly.
-    out << fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{:.3f}\n",
+    out << fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{},{},{},{},{},{},{},{:.3f},{:.17g}\n",
                        s.generation, s.best, s.mean, s.median, s.worst, s.best_modules, s.ok,
                        s.unstable, s.invalid, r.simulations, s.elites_reused, r.requeued,
-                       r.wall_seconds);
+                       r.wall_seconds, r.kept_spread);
   }
   if (!out) throw StoreError(fmt::format("{}: write failed", path.string()));
 }
@@ -106,15 +109,42 @@ bool Plot(const fs::path& dir, const std::string& title) {
   return true;
 }
 
-nlohmann::json IndividualJson(const Individual& i, int generation, int rank) {
+nlohmann::json IndividualJson(const Individual& i, int generation, int rank,
+                              const std::vector<nlohmann::json>& perturbations) {
+  nlohmann::json trials = nlohmann::json::array();
+  for (size_t k = 0; k < i.result->trials.size(); ++k) {
+    const EvaluationResult& t = i.result->trials[k];
+    nlohmann::json trial = {{"trial", k},
+                            {"fitness", t.fitness},
+                            {"status", StatusName(t.status)},
+                            {"dx_modules", t.dx_modules},
+                            {"dy_modules", t.dy_modules},
+                            {"worker", t.worker}};
+    if (k < perturbations.size()) trial["perturbation"] = perturbations[k];
+    trials.push_back(std::move(trial));
+  }
   return {{"id", i.id},
           {"generation", generation},
           {"rank", rank},
           {"born", i.born},
           {"fitness", i.result->fitness},
+          {"spread", TrialSpread(*i.result)},
           {"status", StatusName(i.result->status)},
           {"modules", i.genome.modules.size()},
-          {"genome", GenomeToJson(i.genome)}};
+          {"genome", GenomeToJson(i.genome)},
+          {"trials", trials}};
+}
+
+std::vector<nlohmann::json> Perturbations(const RunStore& store) {
+  std::vector<nlohmann::json> out;
+  for (const std::string& text : store.TrialPerturbations()) {
+    try {
+      out.push_back(nlohmann::json::parse(text));
+    } catch (const nlohmann::json::exception& e) {
+      throw StoreError(fmt::format("run.db trial {}: the perturbation is not JSON: {}", out.size(), e.what()));
+    }
+  }
+  return out;
 }
 
 int Export(const RunStore& store, const ReportOptions& options, int last) {
@@ -138,6 +168,7 @@ int Export(const RunStore& store, const ReportOptions& options, int last) {
     }
     generations.push_back(g);
   }
+  const std::vector<nlohmann::json> perturbations = Perturbations(store);
   for (int g : generations) {
     const Population p = store.LoadGeneration(g);
     const size_t count = what == "best" ? 1 : p.individuals.size();
@@ -148,7 +179,7 @@ int Export(const RunStore& store, const ReportOptions& options, int last) {
                                  i.result->fitness, StatusName(i.result->status))
                   << GenomeToText(i.genome) << "\n";
       } else {
-        std::cout << IndividualJson(i, g, static_cast<int>(rank)).dump() << "\n";
+        std::cout << IndividualJson(i, g, static_cast<int>(rank), perturbations).dump() << "\n";
       }
     }
   }
@@ -205,9 +236,12 @@ int RunReport(const ReportOptions& options) {
     {
       std::ofstream out(dir / "best.pbtxt", std::ios::trunc);
       const Individual& b = best.individuals.front();
-      out << fmt::format("# {} individual {}, generation {}: fitness {:.17g} ({})\n",
-                         store->run_id(), b.id, *last, b.result->fitness, StatusName(b.result->status))
-          << GenomeToText(b.genome);
+      // A creature file: molecube-sim and molecube-view need nothing else.
+      out << fmt::format("# {} individual {}, generation {}: fitness {:.17g} ({}), {} trial(s)\n"
+                         "# molecube-sim best.pbtxt reproduces it; molecube-view best.pbtxt shows it\n",
+                         store->run_id(), b.id, *last, b.result->fitness, StatusName(b.result->status),
+                         store->config().sim.trials.count)
+          << CreatureToText(b.genome, store->config().sim, *b.result);
     }
     const bool plotted = !options.plot || Plot(dir, store->run_id());
     std::cout << fmt::format("\nwrote {}/fitness.csv{}, best.pbtxt\n", options.run_dir,

@@ -18,13 +18,15 @@
 #include "common/hash.h"
 #include "common/proto_codec.h"
 #include "common/text_format.h"
+#include "common/trials.h"
 
 namespace molecube {
 
 namespace {
 
 namespace fs = std::filesystem;
-constexpr int kSchemaVersion = 1;
+// 2: robust fitness (the trial and individual_trial tables, the spread).
+constexpr int kSchemaVersion = 2;
 
 constexpr const char* kSchema = R"sql(
 CREATE TABLE run (
@@ -55,7 +57,8 @@ CREATE TABLE generation (
   requeued          INTEGER NOT NULL,
   workers           INTEGER NOT NULL,
   module_counts     TEXT NOT NULL,
-  population_digest TEXT NOT NULL
+  population_digest TEXT NOT NULL,
+  kept_spread       REAL NOT NULL
 );
 CREATE TABLE operator_stats (
   generation INTEGER NOT NULL REFERENCES generation (generation),
@@ -86,9 +89,29 @@ CREATE TABLE individual (
   dy_modules  REAL NOT NULL,
   sim_wall_ms REAL NOT NULL,
   worker      TEXT NOT NULL,
+  fitness_spread REAL NOT NULL,
   PRIMARY KEY (generation, rank)
 );
 CREATE INDEX individual_by_id ON individual (id, generation);
+CREATE TABLE trial (
+  trial        INTEGER PRIMARY KEY,
+  perturbation TEXT NOT NULL
+);
+CREATE TABLE individual_trial (
+  generation  INTEGER NOT NULL,
+  rank        INTEGER NOT NULL,
+  trial       INTEGER NOT NULL,
+  fitness     REAL NOT NULL,
+  status      TEXT NOT NULL,
+  reason      TEXT NOT NULL,
+  steps       INTEGER NOT NULL,
+  dx_modules  REAL NOT NULL,
+  dy_modules  REAL NOT NULL,
+  sim_wall_ms REAL NOT NULL,
+  worker      TEXT NOT NULL,
+  PRIMARY KEY (generation, rank, trial),
+  FOREIGN KEY (generation, rank) REFERENCES individual (generation, rank)
+);
 )sql";
 
 // Added after the first runs were written: made on open when missing.
@@ -101,6 +124,7 @@ CREATE TABLE IF NOT EXISTS suspect_worker (
 );
 CREATE TABLE IF NOT EXISTS saved_result (
   genome      BLOB NOT NULL,
+  trial       INTEGER NOT NULL,
   fitness     REAL NOT NULL,
   status      TEXT NOT NULL,
   reason      TEXT NOT NULL,
@@ -112,9 +136,14 @@ CREATE TABLE IF NOT EXISTS saved_result (
 );
 )sql";
 
+// ReadIndividual reads the first 16; the last two say where its trials are.
 constexpr const char* kIndividualColumns =
     "id, born, genome, hash, fitness, status, reason, parent_a, parent_b, operator, fallback, "
-    "steps, dx_modules, dy_modules, sim_wall_ms, worker";
+    "steps, dx_modules, dy_modules, sim_wall_ms, worker, generation, rank";
+
+// One trial's result, in individual_trial and saved_result.
+constexpr const char* kTrialResultColumns =
+    "fitness, status, reason, steps, dx_modules, dy_modules, sim_wall_ms, worker";
 
 std::string NowUtc() {
   const std::time_t now = std::time(nullptr);
@@ -130,6 +159,44 @@ std::optional<EvalStatus> StatusFromName(const std::string& name) {
     if (name == StatusName(s)) return s;
   }
   return std::nullopt;
+}
+
+// Binds the columns of kTrialResultColumns from `first` on.
+void BindTrialResult(Statement& s, int first, const EvaluationResult& r) {
+  s.Bind(first, r.fitness)
+      .Bind(first + 1, std::string_view(StatusName(r.status)))
+      .Bind(first + 2, r.reason)
+      .Bind(first + 3, static_cast<int64_t>(r.steps))
+      .Bind(first + 4, r.dx_modules)
+      .Bind(first + 5, r.dy_modules)
+      .Bind(first + 6, r.wall_ms)
+      .Bind(first + 7, r.worker);
+}
+
+// Reads the columns of kTrialResultColumns from `first` on; nullopt when
+// the status is not one of ours.
+std::optional<EvaluationResult> ReadTrialResult(const Statement& q, int first) {
+  const std::optional<EvalStatus> status = StatusFromName(q.Text(first + 1));
+  if (!status) return std::nullopt;
+  EvaluationResult r;
+  r.fitness = q.Real(first);
+  r.status = *status;
+  r.reason = q.Text(first + 2);
+  r.steps = static_cast<uint32_t>(q.Int(first + 3));
+  r.dx_modules = q.Real(first + 4);
+  r.dy_modules = q.Real(first + 5);
+  r.wall_ms = q.Real(first + 6);
+  r.worker = q.Text(first + 7);
+  return r;
+}
+
+// The mean spread of the trials' fitnesses over the kept set.
+double KeptSpread(const Population& ranked, int kept) {
+  const size_t n = std::min(ranked.individuals.size(), static_cast<size_t>(std::max(kept, 0)));
+  if (n == 0) return 0.0;
+  double sum = 0;
+  for (size_t i = 0; i < n; ++i) sum += TrialSpread(*ranked.individuals[i].result);
+  return sum / static_cast<double>(n);
 }
 
 // Reads the columns of kIndividualColumns, in that order.
@@ -214,6 +281,12 @@ std::unique_ptr<RunStore> RunStore::Create(const std::string& run_dir,
       .Bind(5, std::string_view(kBuildId))
       .Bind(6, NowUtc())
       .Run();
+  Statement trial(*store->db_, "INSERT INTO trial (trial, perturbation) VALUES (?, ?)");
+  for (int k = 0; k < config.sim.trials.count; ++k) {
+    trial.Bind(1, int64_t{k})
+        .Bind(2, PerturbationJson(DrawTrial(config.sim, k), config.sim.max_modules).dump())
+        .Run();
+  }
   t.Commit();
   store->config_ = config;
   store->run_id_ = run_id;
@@ -250,8 +323,9 @@ void RunStore::LoadRun() {
   Statement run(*db_, "SELECT run_id, schema_version, config FROM run WHERE id = 1");
   if (!run.Step()) throw StoreError(fmt::format("{}: the run table is empty", db_->path()));
   if (run.Int(1) != kSchemaVersion) {
-    throw StoreError(fmt::format("{}: schema version {}, this build reads {}", db_->path(),
-                                 run.Int(1), kSchemaVersion));
+    throw StoreError(fmt::format("{}: schema version {}, this build reads {} (a run written by "
+                                 "another build: report or resume it with that build)",
+                                 db_->path(), run.Int(1), kSchemaVersion));
   }
   run_id_ = run.Text(0);
   config_ = ParseExperimentConfig(run.Text(2), db_->path() + " (run.config)");
@@ -273,7 +347,7 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
   for (const auto& [modules, n] : s.module_counts) counts[std::to_string(modules)] = n;
   Statement generation(*db_,
                        "INSERT INTO generation VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                       "?, ?, ?, ?)");
+                       "?, ?, ?, ?, ?)");
   generation.Bind(1, int64_t{s.generation})
       .Bind(2, record.completed_at.empty() ? NowUtc() : record.completed_at)
       .Bind(3, record.wall_seconds)
@@ -293,6 +367,7 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
       .Bind(17, int64_t{record.workers})
       .Bind(18, counts.dump())
       .Bind(19, PopulationDigest(ranked))
+      .Bind(20, KeptSpread(ranked, config_.KeptCount()))
       .Run();
   Statement op(*db_, "INSERT INTO operator_stats VALUES (?, ?, ?, ?, ?)");
   for (int i = 0; i < kOperatorCount; ++i) {
@@ -306,7 +381,10 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
   }
   Statement row(*db_,
                 "INSERT INTO individual VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                "?, ?, ?)");
+                "?, ?, ?, ?)");
+  Statement trial_row(*db_, fmt::format("INSERT INTO individual_trial (generation, rank, trial, {}) "
+                                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
+                                        kTrialResultColumns));
   for (size_t rank = 0; rank < ranked.individuals.size(); ++rank) {
     const Individual& i = ranked.individuals[rank];
     const EvaluationResult& r = *i.result;
@@ -330,7 +408,15 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
         .Bind(18, r.dy_modules)
         .Bind(19, r.wall_ms)
         .Bind(20, r.worker)
+        .Bind(21, TrialSpread(r))
         .Run();
+    for (size_t k = 0; k < r.trials.size(); ++k) {
+      trial_row.Bind(1, int64_t{ranked.generation})
+          .Bind(2, static_cast<int64_t>(rank))
+          .Bind(3, static_cast<int64_t>(k));
+      BindTrialResult(trial_row, 4, r.trials[k]);
+      trial_row.Run();
+    }
   }
   // The generation is safe now: the results kept for a crash are not needed.
   db_->Execute("DELETE FROM saved_result");
@@ -342,47 +428,34 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
   t.Commit();
 }
 
-void RunStore::SaveResults(const std::vector<std::pair<const Genome*, EvaluationResult>>& results) {
+void RunStore::SaveResults(const std::vector<TrialRecord>& results) {
   Transaction t(*db_);
-  Statement insert(*db_, "INSERT INTO saved_result VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
-  for (const auto& [genome, r] : results) {
-    insert.BindBlob(1, GenomeToProto(*genome).SerializeAsString())
-        .Bind(2, r.fitness)
-        .Bind(3, std::string_view(StatusName(r.status)))
-        .Bind(4, r.reason)
-        .Bind(5, static_cast<int64_t>(r.steps))
-        .Bind(6, r.dx_modules)
-        .Bind(7, r.dy_modules)
-        .Bind(8, r.wall_ms)
-        .Bind(9, r.worker)
-        .Run();
+  Statement insert(*db_, fmt::format("INSERT INTO saved_result (genome, trial, {}) VALUES (?, ?, ?, "
+                                     "?, ?, ?, ?, ?, ?, ?)",
+                                     kTrialResultColumns));
+  for (const TrialRecord& r : results) {
+    insert.BindBlob(1, GenomeToProto(*r.genome).SerializeAsString()).Bind(2, int64_t{r.trial});
+    BindTrialResult(insert, 3, *r.result);
+    insert.Run();
   }
   t.Commit();
 }
 
-std::vector<std::pair<Genome, EvaluationResult>> RunStore::SavedResults() const {
-  std::vector<std::pair<Genome, EvaluationResult>> saved;
-  Statement q(*db_, "SELECT genome, fitness, status, reason, steps, dx_modules, dy_modules, "
-                    "sim_wall_ms, worker FROM saved_result");
+std::vector<SavedTrialResult> RunStore::SavedResults() const {
+  std::vector<SavedTrialResult> saved;
+  Statement q(*db_, fmt::format("SELECT genome, trial, {} FROM saved_result", kTrialResultColumns));
   while (q.Step()) {
     v1::Genome proto;
-    Genome genome;
-    const std::optional<EvalStatus> status = StatusFromName(q.Text(2));
+    SavedTrialResult r;
+    std::optional<EvaluationResult> result = ReadTrialResult(q, 2);
     // A row that does not decode is not worth a failed resume: it is simulated again.
-    if (!proto.ParseFromString(q.Blob(0)) || !status ||
-        !GenomeFromProto(proto, config_.sim.max_modules, &genome).ok()) {
+    if (!proto.ParseFromString(q.Blob(0)) || !result ||
+        !GenomeFromProto(proto, config_.sim.max_modules, &r.genome).ok()) {
       continue;
     }
-    EvaluationResult r;
-    r.fitness = q.Real(1);
-    r.status = *status;
-    r.reason = q.Text(3);
-    r.steps = static_cast<uint32_t>(q.Int(4));
-    r.dx_modules = q.Real(5);
-    r.dy_modules = q.Real(6);
-    r.wall_ms = q.Real(7);
-    r.worker = q.Text(8);
-    saved.emplace_back(std::move(genome), std::move(r));
+    r.trial = static_cast<int>(q.Int(1));
+    r.result = std::move(*result);
+    saved.push_back(std::move(r));
   }
   return saved;
 }
@@ -410,6 +483,9 @@ Population RunStore::LoadGeneration(int generation) const {
     throw StoreError(fmt::format("{}: {} individuals stored, the run has {}", where,
                                  population.individuals.size(), config_.population_size));
   }
+  for (size_t rank = 0; rank < population.individuals.size(); ++rank) {
+    population.individuals[rank].result->trials = LoadTrials(generation, static_cast<int>(rank));
+  }
   return population;
 }
 
@@ -418,8 +494,8 @@ std::vector<GenerationRecord> RunStore::Generations() const {
   Statement q(*db_,
               "SELECT generation, completed_at, wall_seconds, best, mean, median, worst, "
               "best_modules, ok, unstable, invalid, new_individuals, elites_reused, fallback_kept, "
-              "simulations, requeued, workers, module_counts, population_digest FROM generation "
-              "ORDER BY generation");
+              "simulations, requeued, workers, module_counts, population_digest, kept_spread "
+              "FROM generation ORDER BY generation");
   while (q.Step()) {
     GenerationRecord r;
     GenerationStats& s = r.stats;
@@ -451,6 +527,7 @@ std::vector<GenerationRecord> RunStore::Generations() const {
                                    db_->path(), s.generation, e.what()));
     }
     r.digest = q.Text(18);
+    r.kept_spread = q.Real(19);
     records.push_back(std::move(r));
   }
   Statement ops(*db_, "SELECT generation, operator, applied, fallbacks, kept FROM operator_stats");
@@ -472,7 +549,39 @@ std::optional<Individual> RunStore::FindIndividual(IndividualId id) const {
                                 kIndividualColumns));
   q.Bind(1, static_cast<int64_t>(id));
   if (!q.Step()) return std::nullopt;
-  return ReadIndividual(q, config_, db_->path());
+  Individual individual = ReadIndividual(q, config_, db_->path());
+  individual.result->trials = LoadTrials(static_cast<int>(q.Int(16)), static_cast<int>(q.Int(17)));
+  return individual;
+}
+
+std::vector<EvaluationResult> RunStore::LoadTrials(int generation, int rank) const {
+  Statement q(*db_, fmt::format("SELECT {} FROM individual_trial WHERE generation = ? AND rank = ? "
+                                "ORDER BY trial",
+                                kTrialResultColumns));
+  q.Bind(1, int64_t{generation}).Bind(2, int64_t{rank});
+  std::vector<EvaluationResult> trials;
+  while (q.Step()) {
+    std::optional<EvaluationResult> r = ReadTrialResult(q, 0);
+    if (!r) {
+      throw StoreError(fmt::format("{}: generation {} rank {} trial {}: unknown status '{}'",
+                                   db_->path(), generation, rank, trials.size(), q.Text(1)));
+    }
+    trials.push_back(std::move(*r));
+  }
+  if (static_cast<int>(trials.size()) != config_.sim.trials.count) {
+    throw StoreError(fmt::format("{}: generation {} rank {}: {} trial result(s) stored, the run has "
+                                 "{} trial(s)",
+                                 db_->path(), generation, rank, trials.size(),
+                                 config_.sim.trials.count));
+  }
+  return trials;
+}
+
+std::vector<std::string> RunStore::TrialPerturbations() const {
+  Statement q(*db_, "SELECT perturbation FROM trial ORDER BY trial");
+  std::vector<std::string> out;
+  while (q.Step()) out.push_back(q.Text(0));
+  return out;
 }
 
 std::string ResumeConflict(const ExperimentConfig& stored, const ExperimentConfig& requested) {

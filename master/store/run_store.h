@@ -24,7 +24,20 @@ struct GenerationRecord {
   int64_t requeued = 0;      // tasks re-dispatched during it
   int workers = 0;           // connected at its end
   std::string digest;        // PopulationDigest of the ranked generation
+  double kept_spread = 0;    // mean TrialSpread over the kept set
   std::string completed_at;  // ISO 8601, UTC
+};
+
+// One trial's result, for the results saved mid-generation.
+struct TrialRecord {
+  const Genome* genome;
+  int trial;
+  const EvaluationResult* result;
+};
+struct SavedTrialResult {
+  Genome genome;
+  int trial = 0;
+  EvaluationResult result;
 };
 
 class RunStore {
@@ -51,10 +64,14 @@ class RunStore {
   // table, one row per individual; all or nothing.
   void SaveGeneration(const Population& ranked, const GenerationRecord& record);
 
-  // Results of the generation in progress, saved as they arrive so that a
-  // crash loses none; the next checkpoint clears them. A resume reuses them.
-  void SaveResults(const std::vector<std::pair<const Genome*, EvaluationResult>>& results);
-  std::vector<std::pair<Genome, EvaluationResult>> SavedResults() const;
+  // Trial results of the generation in progress, saved as they arrive so
+  // that a crash loses none; the next checkpoint clears them. A resume
+  // reuses them.
+  void SaveResults(const std::vector<TrialRecord>& results);
+  std::vector<SavedTrialResult> SavedResults() const;
+
+  // Each trial's perturbation (PerturbationJson), in trial order.
+  std::vector<std::string> TrialPerturbations() const;
 
   // A worker caught returning a result other workers contradict
   // (--verify-elites).
@@ -69,6 +86,8 @@ class RunStore {
 
   // One individual (its latest row) by id, for lineage queries.
   std::optional<Individual> FindIndividual(IndividualId id) const;
+  // The trial results of an individual's row.
+  std::vector<EvaluationResult> LoadTrials(int generation, int rank) const;
 
   Database& database() { return *db_; }
 

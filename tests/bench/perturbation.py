@@ -1,7 +1,10 @@
 #!/usr/bin/python3
 """Re-evaluates the best genomes of a finished run under small changes of the
 physics, and prints one table: how much fitness the elites keep when the
-friction or the motor torque moves by a few percent.
+friction or the motor torque moves by a few percent. Every evaluation here
+is one trial: a robust run's trials are taken out of its config, so the
+nominal row is trial 0 and the changed rows are values the run's random
+trials never drew exactly (and +-8% is outside their ranges).
 
     tests/bench/perturbation.py runs/quick-DATE [--genomes 24] [--bin build/bin]
 
@@ -37,6 +40,14 @@ def sim_block(run_dir):
         if depth == 0:
             return config[i + 1:j]
     sys.exit(f"perturbation.py: {db}: unbalanced sim block")
+
+
+def without_trials(block):
+    """The sim block with its trials block removed: one nominal trial."""
+    start = block.find("trials {")
+    if start < 0:
+        return block
+    return block[:start] + block[block.index("}", start) + 1:]
 
 
 def with_field(block, field, change):
@@ -78,10 +89,10 @@ def main():
     # The run's own sim config, with one field changed at a time: the
     # friction and the motor torque by a few percent, and the solver run
     # to convergence (a fitness that lives on solver error does not keep).
-    block = sim_block(args.run_dir)
+    block = without_trials(sim_block(args.run_dir))
     changes = [("nominal", block)]
     for field in ("friction", "motor_max_torque_nm"):
-        for factor in (0.98, 1.02, 0.95, 1.05):
+        for factor in (0.98, 1.02, 0.95, 1.05, 0.92, 1.08):
             changes.append((f"{field} x{factor}", with_field(block, field, lambda v, f=factor: v * f)))
     for iterations in (20, 40, 80):
         changes.append((f"solver_iterations {iterations}", with_field(block, "solver_iterations", lambda v, i=iterations: i)))
@@ -94,6 +105,7 @@ def main():
             files.append(path)
         rows = []
         nominal = None
+        all_shares = []
         for name, text in changes:
             cfg = os.path.join(tmp, "sim.pbtxt")
             with open(cfg, "w") as f:
@@ -108,12 +120,16 @@ def main():
             if nominal is None:
                 nominal = fitness
             kept = [f / n for f, n in zip(fitness, nominal) if n > 0]
+            if name.startswith(("friction", "motor")):
+                all_shares += kept
             rows.append((name, statistics.mean(fitness), max(fitness), statistics.median(kept), min(kept)))
     print(f"the {len(genomes)} best distinct genomes of {args.run_dir}, generation {last}")
     print(f"| change | mean fitness | best | median kept share | worst kept share |")
     print(f"|---|---|---|---|---|")
     for name, mean, best, med, worst in rows:
         print(f"| {name} | {mean:.2f} | {best:.2f} | {med:.2f} | {worst:.2f} |")
+    print(f"median kept share over the {len(all_shares)} (genome, friction or torque change) pairs: "
+          f"{statistics.median(all_shares):.2f}")
 
 
 if __name__ == "__main__":

@@ -57,7 +57,7 @@ class CrashSafety(unittest.TestCase):
             # 1. In the middle of a generation: generation 1 is saved, 2 runs
             #    and some of its results are saved too.
             m = crashed.start("session1", master_argv(crashed, extra=["--log-level", "debug"]))
-            crashed.wait_for_log(m, r"saved \d+ result\(s\) of generation 2")
+            crashed.wait_for_log(m, r"saved \d+ trial result\(s\) of generation 2")
             m.kill()
             m.wait()
             self.assertEqual(self.last_saved(crashed), 1)
@@ -66,7 +66,7 @@ class CrashSafety(unittest.TestCase):
             #    The results saved before the crash are not simulated again.
             m = crashed.start("session2", master_argv(crashed, resume=True))
             crashed.wait_for_log(m, r"generation +3:")
-            self.assertRegex(crashed.log(m), r"[1-9]\d* result\(s\) saved before the interruption will be reused")
+            self.assertRegex(crashed.log(m), r"[1-9]\d* trial result\(s\) saved before the interruption will be reused")
             m.kill()
             m.wait()
             self.assertEqual(self.last_saved(crashed), 3)

@@ -15,7 +15,7 @@ import unittest
 import zmq
 
 sys.path.insert(0, os.path.dirname(__file__))
-from service_harness import (BIN, SMALL_EXPERIMENT, Run, children_of, field, field_varint,  # noqa: E402
+from service_harness import (BIN, PROTOCOL_VERSION, SMALL_EXPERIMENT, Run, children_of, field, field_varint,  # noqa: E402
                              free_port, is_gone, run_to_completion, varint)
 
 SUMMARY_KEYS = {"generations", "evaluations", "simulations", "best_fitness", "best_genome",
@@ -119,7 +119,7 @@ class BadPeers(unittest.TestCase):
             self.assertIn(b"protocol version", answer)
             # A result for a task that was never dispatched.
             result = field(1, field_varint(1, 987654321) + field_varint(2, 1))
-            peer.send(field_varint(1, 1) + field(13, result))
+            peer.send(field_varint(1, PROTOCOL_VERSION) + field(13, result))
 
             self.assertEqual(run.wait(master), 0, run.log(master))
             summary = run.summary()
@@ -185,10 +185,11 @@ class MasterGone(unittest.TestCase):
             worker = run.start_worker("refused")
             self.assertTrue(router.poll(10000))
             identity, _ = router.recv_multipart()
-            error = field_varint(1, 1) + field(15, field_varint(1, 1) + field(2, b"version 2 only"))
+            # An envelope in the worker's version, refusing it.
+            error = field_varint(1, PROTOCOL_VERSION) + field(15, field_varint(1, 1) + field(2, b"version 3 only"))
             router.send_multipart([identity, error])
             self.assertEqual(run.wait(worker, timeout=20), 4, run.log(worker))
-            self.assertIn("version 2 only", run.log(worker))
+            self.assertIn("version 3 only", run.log(worker))
         finally:
             context.destroy(linger=0)
             run.close()
@@ -202,7 +203,7 @@ def task(task_id, body_words, directives):
 def task_batch(*tasks):
     # sim_config_hash (fixed64, field 3) with an all-defaults sim config.
     body = field_varint(2, 0) + bytes([3 << 3 | 1]) + (42).to_bytes(8, "little") + field(4, b"")
-    return field_varint(1, 1) + field(12, body + b"".join(tasks))
+    return field_varint(1, PROTOCOL_VERSION) + field(12, body + b"".join(tasks))
 
 
 TWO_ZERO_TERMS = field(2, field(1, b"") + field(1, b""))
@@ -242,7 +243,7 @@ class WorkerProtocol(unittest.TestCase):
         result = self.next_message(13)
         self.assertIn(field_varint(2, 3), result)  # status INVALID
         self.assertIn(b"truncated", result)
-        self.router.send_multipart([self.identity, field_varint(1, 1) + field(16, b"")])
+        self.router.send_multipart([self.identity, field_varint(1, PROTOCOL_VERSION) + field(16, b"")])
         self.assertEqual(self.run.wait(self.worker, timeout=20), 0, self.run.log(self.worker))
 
     def test_a_busy_master_is_not_a_gone_master(self):
@@ -267,7 +268,7 @@ class WorkerProtocol(unittest.TestCase):
         time.sleep(0.5)  # task 1 runs, 2 and 3 wait
         os.kill(self.worker.pid, signal.SIGTERM)
         result = self.next_message(13)
-        self.assertTrue(result.startswith(b"\x08\x01" + bytes([13 << 3 | 2])))
+        self.assertTrue(result.startswith(field_varint(1, PROTOCOL_VERSION) + bytes([13 << 3 | 2])))
         self.assertIn(field_varint(1, 1), result)  # task 1
         goodbye = self.next_message(16)
         self.assertIn(field_varint(2, 2) + field_varint(2, 3), goodbye)  # tasks 2 and 3 handed back

@@ -378,7 +378,7 @@ TEST(Physics, RandomStillCreaturesStayStill) {
       double final_drift = 0;
       const CreatureLayout layout = BuildLayout(genome, config, 0.001);
       const EvaluationResult r =
-          Evaluate(genome, config, [&](int step, const CreatureWorld& world) {
+          Evaluate(genome, config, 0, [&](int step, const CreatureWorld& world) {
             if (step + 1 != config.RestSteps() + config.MotionSteps())
               return;
             for (const Joint& j : layout.joints) {

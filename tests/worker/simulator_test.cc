@@ -10,6 +10,7 @@
 
 #include "common/genome_file.h"
 #include "common/random_creature.h"
+#include "common/trials.h"
 
 namespace molecube::sim {
 namespace {
@@ -69,7 +70,7 @@ TEST(Simulator, RestHoldsJointsAndMotionFollowsTheDirective) {
   Genome g{{Module{ModuleType::kMolecube, 0, 0, Directive{{{16, 0, 32}, {0, 0, 0}}}}}};
   SimConfig config;
   double rest_angle = 0, end_angle = 0;
-  const EvaluationResult r = Evaluate(g, config, [&](int step, const CreatureWorld& world) {
+  const EvaluationResult r = Evaluate(g, config, 0, [&](int step, const CreatureWorld& world) {
     if (step == config.RestSteps() - 1) rest_angle = world.JointAngle(0);
     if (step == config.RestSteps() + 59) end_angle = world.JointAngle(0);
   });
@@ -89,7 +90,7 @@ TEST(Simulator, DirectiveFollowsSimulatedTimeAtAnyTimeStep) {
     config.time_step_s = step_s;
     const int at = config.RestSteps() + static_cast<int>(std::lround(0.5 / step_s)) - 1;  // 0.5 s in
     double rest_angle = 0, angle = 0;
-    const EvaluationResult r = Evaluate(g, config, [&](int step, const CreatureWorld& world) {
+    const EvaluationResult r = Evaluate(g, config, 0, [&](int step, const CreatureWorld& world) {
       if (step == config.RestSteps() - 1) rest_angle = world.JointAngle(0);
       if (step == at) angle = world.JointAngle(0);
     });
@@ -114,6 +115,49 @@ TEST(Simulator, StabilityGuardReportsUnstable) {
   EXPECT_EQ(r.status, EvalStatus::kUnstable);
   EXPECT_NE(r.reason.find("speed"), std::string::npos) << r.reason;
   EXPECT_EQ(r.fitness, 0.0);
+}
+
+// Robust fitness: trial k is the nominal physics with trial k's friction,
+// torque, masses, slope and rest angles; trial 0 is the nominal physics.
+TEST(Simulator, ATrialIsTheNominalPhysicsWithItsPerturbation) {
+  const Genome walker = Example("walker");
+  SimConfig robust;
+  robust.rest_s = 2;
+  robust.motion_s = 5;
+  robust.trials.count = 3;
+  robust.trials.seed = 9;
+  robust.trials.friction_range = 0.1;
+  robust.trials.torque_range = 0.1;
+  SimConfig nominal = robust;
+  nominal.trials = TrialSpec{};
+  const EvaluationResult zero = Evaluate(walker, robust, 0);
+  ASSERT_EQ(zero.status, EvalStatus::kOk) << zero.reason;
+  EXPECT_TRUE(zero.SameOutcome(Evaluate(walker, nominal)));
+  std::vector<EvaluationResult> trials{zero};
+  for (int k = 1; k < 3; ++k) {
+    SimConfig by_hand = TrialConfig(robust, DrawTrial(robust, k));
+    by_hand.trials = TrialSpec{};
+    const EvaluationResult trial = Evaluate(walker, robust, k);
+    EXPECT_TRUE(trial.SameOutcome(Evaluate(walker, by_hand))) << "trial " << k;
+    EXPECT_NE(trial.fitness, zero.fitness) << "trial " << k;
+    trials.push_back(trial);
+  }
+  const EvaluationResult all = EvaluateTrials(walker, robust);
+  EXPECT_EQ(all.fitness, (trials[0].fitness + trials[1].fitness + trials[2].fitness) / 3);
+  ASSERT_EQ(all.trials.size(), 3u);
+  for (int k = 0; k < 3; ++k) EXPECT_TRUE(all.trials[k].SameOutcome(trials[k]));
+  // The masses, the slope and the rest angles each change the outcome.
+  for (auto set : {+[](TrialSpec& t) { t.mass_range = 0.1; }, +[](TrialSpec& t) { t.tilt_deg = 2; },
+                   +[](TrialSpec& t) { t.rest_angle_deg = 5; }}) {
+    SimConfig other = robust;
+    other.trials.friction_range = other.trials.torque_range = 0;
+    set(other.trials);
+    EXPECT_NE(Evaluate(walker, other, 1).fitness, zero.fitness);
+    EXPECT_TRUE(Evaluate(walker, other, 0).SameOutcome(zero));
+  }
+  const EvaluationResult outside = Evaluate(walker, robust, 3);
+  EXPECT_EQ(outside.status, EvalStatus::kInvalid);
+  EXPECT_NE(outside.reason.find("trial 3 is outside [0, 3)"), std::string::npos) << outside.reason;
 }
 
 }  // namespace

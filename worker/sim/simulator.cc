@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "common/directive.h"
+#include "common/trials.h"
 #include "common/validity.h"
 #include "worker/sim/fitness.h"
 
@@ -18,8 +19,8 @@ namespace {
 // size): just clear of it, so it does not start in contact.
 constexpr double kLiftFraction = 0.01;
 
-// While resting, the motors hold angle 0 with a proportional velocity
-// command: v = -gain * angle (1/s).
+// While resting, the motors hold their rest angle (0, or the trial's) with
+// a proportional velocity command: v = -gain * (angle - rest angle) (1/s).
 constexpr double kHoldGain = 10.0;
 
 // "" while every group is sane; else why not.
@@ -61,16 +62,37 @@ Eigen::Vector3d CentreOfMass(const CreatureLayout& layout, const CreatureWorld& 
   return sum / total;
 }
 
-PreparedCreature Prepare(const Genome& genome, const SimConfig& config) {
+namespace {
+
+PreparedCreature Build(const Genome& genome, const SimConfig& trial_config,
+                       const TrialPerturbation& perturbation) {
   PreparedCreature creature;
-  creature.layout = BuildLayout(genome, config, kLiftFraction * config.module_size_m);
-  creature.world = config.representation == Representation::kMultiBody
-                       ? BuildMultiBodyWorld(creature.layout, config)
-                       : BuildRigidGroupWorld(creature.layout, config);
+  creature.layout = BuildLayout(genome, trial_config, kLiftFraction * trial_config.module_size_m);
+  for (Part& part : creature.layout.parts) {
+    const double scale = perturbation.mass_scales[static_cast<size_t>(part.module)];
+    part.mass.mass *= scale;
+    part.mass.inertia *= scale;
+  }
+  creature.world = trial_config.representation == Representation::kMultiBody
+                       ? BuildMultiBodyWorld(creature.layout, trial_config)
+                       : BuildRigidGroupWorld(creature.layout, trial_config);
   return creature;
 }
 
-EvaluationResult Evaluate(const Genome& genome, const SimConfig& config,
+}  // namespace
+
+PreparedCreature Prepare(const Genome& genome, const SimConfig& config, int trial) {
+  const TrialPerturbation perturbation = DrawTrial(config, trial);
+  return Build(genome, TrialConfig(config, perturbation), perturbation);
+}
+
+EvaluationResult EvaluateTrials(const Genome& genome, const SimConfig& config) {
+  std::vector<EvaluationResult> trials;
+  for (int k = 0; k < config.trials.count; ++k) trials.push_back(Evaluate(genome, config, k));
+  return AggregateTrials(std::move(trials), config.trials);
+}
+
+EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int trial,
                           const StepObserver& observer) {
   const auto started = std::chrono::steady_clock::now();
   EvaluationResult result;
@@ -79,19 +101,27 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& config,
                     .count();
     return r;
   };
-  if (const Validity validity = CheckGenome(genome, config.Limits(), config.directives);
+  if (const Validity validity = CheckGenome(genome, nominal.Limits(), nominal.directives);
       !validity.ok()) {
     result.status = EvalStatus::kInvalid;
     result.reason = validity.Message();
     return finish(result);
   }
-  if (const std::string error = SimConfigError(config); !error.empty()) {
+  if (const std::string error = SimConfigError(nominal); !error.empty()) {
     result.status = EvalStatus::kInvalid;
     result.reason = "sim config: " + error;
     return finish(result);
   }
+  if (trial < 0 || trial >= nominal.trials.count) {
+    result.status = EvalStatus::kInvalid;
+    result.reason = fmt::format("trial {} is outside [0, {}) of the sim config's trials.count", trial,
+                                nominal.trials.count);
+    return finish(result);
+  }
 
-  PreparedCreature creature = Prepare(genome, config);
+  const TrialPerturbation perturbation = DrawTrial(nominal, trial);
+  const SimConfig config = TrialConfig(nominal, perturbation);
+  PreparedCreature creature = Build(genome, config, perturbation);
   CreatureWorld& world = *creature.world;
   const std::vector<Joint>& joints = creature.layout.joints;
   const int rest_steps = config.RestSteps();
@@ -104,8 +134,9 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& config,
     for (size_t j = 0; j < joints.size(); ++j) {
       double target;
       if (step < rest_steps) {
-        target = std::clamp(-kHoldGain * world.JointAngle(static_cast<int>(j)), -max_velocity,
-                            max_velocity);
+        const double rest_angle = perturbation.rest_angles_rad[static_cast<size_t>(joints[j].module)];
+        target = std::clamp(-kHoldGain * (world.JointAngle(static_cast<int>(j)) - rest_angle),
+                            -max_velocity, max_velocity);
       } else {
         target = TargetVelocity(genome.modules[joints[j].module].directive, config.directives,
                                 (step - rest_steps) * config.time_step_s);
