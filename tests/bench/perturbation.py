@@ -6,10 +6,11 @@ is one trial: a robust run's trials are taken out of its config, so the
 nominal row is trial 0 and the changed rows are values the run's random
 trials never drew exactly (and +-8% is outside their ranges).
 
-    tests/bench/perturbation.py runs/quick-DATE [--genomes 24] [--bin build/bin]
+    tests/bench/perturbation.py runs/quick-DATE [--genomes N | --all-ranks] [--bin build/bin]
 
 Reads the run's last generation (molecube-master report --export), writes
-each of its best --genomes distinct genomes to a JSON genome file, and runs
+each distinct genome of its kept set (or, with --all-ranks, of the whole
+generation; at most --genomes of them) to a JSON genome file, and runs
 molecube-sim on it with the run's own simulation config changed by one
 field at a time. Nothing in the run dir is changed.
 """
@@ -24,13 +25,26 @@ import sys
 import tempfile
 
 
+def stored_config(run_dir):
+    """The run's experiment config (text format, every field), from run.db."""
+    db = os.path.join(run_dir, "run.db")
+    try:
+        return sqlite3.connect(f"file:{db}?mode=ro", uri=True).execute("SELECT config FROM run").fetchone()[0]
+    except sqlite3.Error as e:
+        sys.exit(f"perturbation.py: {db}: {e}")
+
+
+def kept_count(config):
+    """population_size x kept_fraction, as the engine rounds it."""
+    population = int(re.search(r"^population_size: (\d+)$", config, re.M).group(1))
+    fraction = float(re.search(r"^kept_fraction: (\S+)$", config, re.M).group(1))
+    return int(population * fraction + 0.5)
+
+
 def sim_block(run_dir):
     """The run's simulation config (text format, every field), from run.db."""
     db = os.path.join(run_dir, "run.db")
-    try:
-        config = sqlite3.connect(f"file:{db}?mode=ro", uri=True).execute("SELECT config FROM run").fetchone()[0]
-    except sqlite3.Error as e:
-        sys.exit(f"perturbation.py: {db}: {e}")
+    config = stored_config(run_dir)
     start = config.find("\nsim {")
     if start < 0:
         sys.exit(f"perturbation.py: {db}: the stored config has no sim block")
@@ -62,7 +76,8 @@ def with_field(block, field, change):
 def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("run_dir")
-    parser.add_argument("--genomes", type=int, default=24, help="how many of the best distinct genomes (default 24)")
+    parser.add_argument("--genomes", type=int, default=1000, help="at most this many distinct genomes, best first")
+    parser.add_argument("--all-ranks", action="store_true", help="the whole last generation, not only its kept set")
     parser.add_argument("--bin", default=os.path.join(os.path.dirname(__file__), "..", "..", "build", "bin"))
     args = parser.parse_args()
     summary_path = os.path.join(args.run_dir, "summary.json")
@@ -76,11 +91,14 @@ def main():
                              "--export", str(last)], capture_output=True, text=True)
     if export.returncode != 0:
         sys.exit(f"perturbation.py: report --export {last} failed: {export.stderr.strip()}")
-    # The best --genomes distinct genomes by rank (a converged kept set
-    # holds many copies of one).
+    # The distinct genomes by rank (a converged kept set holds many copies
+    # of one).
+    ranks = None if args.all_ranks else kept_count(stored_config(args.run_dir))
     genomes, seen = [], set()
     for line in export.stdout.splitlines():
         row = json.loads(line)
+        if ranks is not None and row["rank"] >= ranks:
+            continue
         key = json.dumps(row["genome"], sort_keys=True)
         if row["status"] == "OK" and key not in seen and len(genomes) < args.genomes:
             seen.add(key)
@@ -123,7 +141,8 @@ def main():
             if name.startswith(("friction", "motor")):
                 all_shares += kept
             rows.append((name, statistics.mean(fitness), max(fitness), statistics.median(kept), min(kept)))
-    print(f"the {len(genomes)} best distinct genomes of {args.run_dir}, generation {last}")
+    what = "generation" if args.all_ranks else f"kept set ({ranks} ranks)"
+    print(f"the {len(genomes)} distinct genomes of the {what} of {args.run_dir}, generation {last}")
     print(f"| change | mean fitness | best | median kept share | worst kept share |")
     print(f"|---|---|---|---|---|")
     for name, mean, best, med, worst in rows:

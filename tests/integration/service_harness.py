@@ -66,6 +66,14 @@ class Run:
                 *extra]
         return self.start(name, argv)
 
+    def start_lying_worker(self, name):
+        """A worker that adds 100 to every fitness (a test hook of molecube-worker)."""
+        os.environ["MOLECUBE_TEST_WRONG_FITNESS"] = "1"
+        try:
+            return self.start_worker(name, extra=["--master-timeout", "60"])
+        finally:
+            del os.environ["MOLECUBE_TEST_WRONG_FITNESS"]
+
     def log(self, process):
         with open(process.log_path) as f:
             return f.read()

@@ -143,6 +143,28 @@ class Resume(unittest.TestCase):
             crashed.close()
 
 
+class VerifyTrials(unittest.TestCase):
+    def test_verify_elites_checks_every_trial_and_catches_a_liar(self):
+        honest = finished(1)
+        run = Run(ROBUST_EXPERIMENT)
+        try:
+            master = run.start_master(extra=["--verify-elites"])
+            for i in range(2):
+                run.start_worker(f"honest{i}")
+            liar = run.start_lying_worker("liar")
+            self.assertEqual(run.wait(master, timeout=280), 0, run.log(master))
+            log = run.log(master)
+            self.assertEqual(run.summary()["population_digest"], honest.summary()["population_digest"], log)
+            self.assertRegex(log, rf"worker [^ ]+:{liar.pid} is SUSPECT \(strike 1\): .* trial \d")
+            self.assertGreater(run.summary()["session"]["verifications"], 0)
+            sql = f"SELECT {TRIAL_COLUMNS} FROM individual_trial ORDER BY generation, rank, trial"
+            self.assertEqual(rows(os.path.join(run.run_dir, "run.db"), sql),
+                             rows(os.path.join(honest.run_dir, "run.db"), sql))
+        finally:
+            honest.close()
+            run.close()
+
+
 class CreatureFile(unittest.TestCase):
     def test_best_pbtxt_reproduces_the_stored_fitness_alone(self):
         run = finished(2)

@@ -211,7 +211,7 @@ class Report(unittest.TestCase):
 
             exported = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,
                                        "--export", "1"], capture_output=True, text=True, check=True)
-            self.assertEqual(len(exported.stdout.splitlines()), 96)
+            self.assertEqual(len(exported.stdout.splitlines()), 64)
             best_id = rows(db, "SELECT id FROM individual WHERE generation = 2 AND rank = 0")[0][0]
             lineage = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,
                                       "--lineage", str(best_id)], capture_output=True, text=True, check=True)

@@ -128,11 +128,7 @@ class VerifyElites(unittest.TestCase):
             master = run.start_master(extra=["--verify-elites"])
             for i in range(3):
                 run.start_worker(f"honest{i}")
-            os.environ["MOLECUBE_TEST_WRONG_FITNESS"] = "1"
-            try:
-                liar = run.start_worker("liar", extra=["--master-timeout", "60"])
-            finally:
-                del os.environ["MOLECUBE_TEST_WRONG_FITNESS"]
+            liar = run.start_lying_worker("liar")
             self.assertEqual(run.wait(master, timeout=300), 0, run.log(master))
             log = run.log(master)
             summary = run.summary()

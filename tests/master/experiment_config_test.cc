@@ -75,6 +75,10 @@ TEST(ExperimentConfig, ShippedExperimentsLoad) {
       LoadExperimentConfigFile(MOLECUBE_SOURCE_DIR "/experiments/quick.pbtxt");
   EXPECT_LT(quick.population_size, paper.population_size);
   EXPECT_EQ(quick.rates, paper.rates);
+  // The demo evolves with robust fitness; the paper judged by one trial.
+  EXPECT_GT(quick.sim.trials.count, 1);
+  EXPECT_TRUE(quick.sim.trials.Perturbs());
+  EXPECT_EQ(paper.sim.trials.count, 1);
 }
 
 TEST(ExperimentConfig, SyntaxErrorNamesLineAndField) {
