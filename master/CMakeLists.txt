@@ -4,7 +4,7 @@ add_subdirectory(evolution)
 add_subdirectory(dispatch)
 add_subdirectory(store)
 
-add_library(molecube_master STATIC experiment.cc progress.cc summary.cc)
+add_library(molecube_master STATIC experiment.cc progress.cc run_dir_lock.cc summary.cc)
 target_link_libraries(molecube_master PUBLIC molecube_dispatch molecube_store)
 
 add_executable(molecube-master master_main.cc)

@@ -21,6 +21,7 @@
 #include "master/evolution/evolution.h"
 #include "master/evolution/experiment_config.h"
 #include "master/progress.h"
+#include "master/run_dir_lock.h"
 #include "master/store/run_store.h"
 #include "master/summary.h"
 
@@ -166,7 +167,9 @@ double TotalWall(const std::vector<GenerationRecord>& history) {
 int RunMaster(const MasterOptions& options) {
   const fs::path run_dir(options.run_dir);
   const std::string bind = options.bind.empty() ? DefaultBind(run_dir) : options.bind;
-  // The socket's security first: a refused setup must leave no run behind.
+  // The run dir's lock first (one master per run dir), then the socket's
+  // security: a refused setup must leave no run behind.
+  std::optional<RunDirLock> lock;
   std::optional<CurveServerConfig> curve;
   try {
     if (!options.resume) {
@@ -174,6 +177,8 @@ int RunMaster(const MasterOptions& options) {
       fs::create_directories(run_dir, ec);
       if (ec) throw InputError(fmt::format("cannot create the run dir {}: {}", options.run_dir, ec.message()));
     }
+    // A missing run dir to resume is OpenRun's to report.
+    if (fs::is_directory(run_dir)) lock.emplace(options.run_dir);
     curve = CurveFor(options, bind, run_dir);
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());

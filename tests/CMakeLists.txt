@@ -47,6 +47,9 @@ molecube_test(master_tests molecube_evolution
 molecube_test(dispatch_tests molecube_dispatch
   master/scheduler_test.cc
 )
+molecube_test(master_process_tests molecube_master
+  master/run_dir_lock_test.cc
+)
 
 # molecube-sim as a user runs it: the JSON keys, the sizing mode, and the
 # message for a file that is not there (the exit code is checked by
@@ -79,7 +82,7 @@ function(molecube_integration_tests prefix script)
 endfunction()
 molecube_integration_tests(integration test_service.py
   EndToEnd Reproducibility Faults BadPeers MasterGone WorkerProtocol NoChildLeftBehind)
-molecube_integration_tests(integration_store test_run_store.py CrashSafety ResumeRules Report)
+molecube_integration_tests(integration_store test_run_store.py CrashSafety OneMaster ResumeRules Report)
 molecube_integration_tests(integration_viewer test_viewer.py Frames Fitness BadInput)
 molecube_integration_tests(integration_security test_security.py Security VerifyElites)
 molecube_integration_tests(integration_robust test_robust_fitness.py SameTrials Resume VerifyTrials CreatureFile)

@@ -278,7 +278,7 @@ class Service {
       case v1::Envelope::kHeartbeat: return std::nullopt;
       case v1::Envelope::kError: return HandleError(envelope.error());
       case v1::Envelope::kShutdown:
-        spdlog::info("the master ends the run: {}", envelope.shutdown().reason());
+        spdlog::info("worker {}: the master ends the run: {}", worker_id_, envelope.shutdown().reason());
         g_stop_requested = true;
         return std::nullopt;
       default:

@@ -1,5 +1,6 @@
 #include "master/dispatch/transport.h"
 
+#include <filesystem>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -62,6 +63,12 @@ MasterTransport::~MasterTransport() {
   socket_.reset();
   zap_.reset();
   context_->close();
+  // libzmq leaves an ipc endpoint's socket file behind; it is ours (the run
+  // dir is locked to this master), and a stale one only confuses a reader.
+  if (endpoint_.starts_with("ipc://")) {
+    std::error_code ignored;
+    std::filesystem::remove(endpoint_.substr(6), ignored);
+  }
 }
 
 std::string MasterTransport::PeerName(const WorkerKey& peer) {

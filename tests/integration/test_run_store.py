@@ -110,6 +110,39 @@ class CrashSafety(unittest.TestCase):
 SHORT_EXPERIMENT = CRASH_EXPERIMENT.replace("generations: 7", "generations: 2")
 
 
+class OneMaster(unittest.TestCase):
+    def test_a_second_master_on_a_live_run_dir_is_refused_and_the_run_goes_on(self):
+        reference = Run(CRASH_EXPERIMENT)
+        live = Run(CRASH_EXPERIMENT)
+        try:
+            reference.run_dir = reference.path("run")
+            m = reference.start("reference", master_argv(reference))
+            self.assertEqual(reference.wait(m), 0, reference.log(m))
+
+            live.run_dir = live.path("run")
+            first = live.start("first", master_argv(live))
+            live.wait_for_log(first, r"generation +1:")
+            for name, argv in (("resumer", master_argv(live, resume=True)),
+                               ("creator", master_argv(live))):
+                second = live.start(name, argv)
+                self.assertEqual(live.wait(second, timeout=30), 2, live.log(second))
+                log = live.log(second)
+                self.assertIn(f"{live.run_dir} is in use by another master (pid {first.pid} on host ", log)
+                self.assertNotIn("listening", log)  # refused before binding anything
+            self.assertIsNone(first.poll(), "the live master must go on")
+            self.assertEqual(live.wait(first), 0, live.log(first))
+            self.assertEqual(live.summary()["population_digest"], reference.summary()["population_digest"])
+            self.assertFalse(os.path.exists(os.path.join(live.run_dir, "master.ipc")),
+                             "the master's ipc socket file is removed when it ends")
+            # Once it has ended, the run dir is free again.
+            again = live.start("again", master_argv(live, resume=True))
+            self.assertEqual(live.wait(again), 0, live.log(again))
+            self.assertIn("already complete", live.log(again))
+        finally:
+            reference.close()
+            live.close()
+
+
 class ResumeRules(unittest.TestCase):
     def setUp(self):
         self.run = Run(SHORT_EXPERIMENT)
