@@ -85,6 +85,7 @@ molecube_integration_tests(integration test_service.py
 molecube_integration_tests(integration_store test_run_store.py CrashSafety OneMaster ResumeRules Report)
 molecube_integration_tests(integration_viewer test_viewer.py Frames Fitness BadInput)
 molecube_integration_tests(integration_security test_security.py Security VerifyElites)
+molecube_integration_tests(integration_golden test_golden.py GoldenExamples GoldenRun)
 molecube_integration_tests(integration_robust test_robust_fitness.py SameTrials Resume VerifyTrials CreatureFile)
 
 # Cluster tests (label "cluster", not in the default run; .ci/run runs them

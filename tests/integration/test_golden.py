@@ -1,0 +1,96 @@
+#!/usr/bin/python3
+"""Golden figures: the exact fitness bits of the sample creatures and the
+population_digest of a fixed small run, on 1 and on 3 workers. The other
+determinism tests compare two runs of the same binary; these catch a drift
+between builds (a new compiler, compiler flags, Bullet version, a change of
+the simulator or of the project's random numbers).
+
+What may legitimately change these figures, and then the new ones go here in
+the same commit, with the reason in its message: a deliberate change of the
+physics (worker/sim/), of the directive or fitness formulas, of a SimConfig
+default, of the trial draws (common/trials.cc), of the random numbers or the
+operators (common/rng.cc, master/evolution/). Nothing else should: a build
+on another machine of the same Debian release must give the same bits.
+The run's config is this test's own, so retuning experiments/ leaves it be."""
+import json
+import os
+import subprocess
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(__file__))
+from service_harness import BIN, SOURCE, Run  # noqa: E402
+
+# fitness as float.hex(), so that equality is bitwise.
+EXAMPLES = {
+    "walker": "0x1.5d7ae1e142c88p+3",         # 10.921250286066666
+    "single": "-0x1.c4554da600000p-3",        # -0.22086582815973088
+    "passive_block": "0x0.0p+0",
+    "limits": "0x1.46ca427176e4dp+0",         # 1.2765237357151762
+}
+ROBUST_SIM = ("motion_s: 8\n"
+              "trials { count: 3 seed: 5 friction_range: 0.05 torque_range: 0.05 mass_range: 0.05 "
+              "tilt_deg: 1 rest_angle_deg: 2 }\n")
+ROBUST_WALKER = (1.3681852133396992, [3.2321800198608486, 0.738607235933392, 0.13376838422485715])
+
+GOLDEN_EXPERIMENT = """
+name: "golden"
+seed: 2027
+population_size: 24
+kept_fraction: 0.25
+min_modules: 3
+max_modules: 6
+stop { generations: 3 }
+sim {
+  motion_s: 8
+  trials { count: 2 friction_range: 0.05 torque_range: 0.05 mass_range: 0.05 tilt_deg: 1 rest_angle_deg: 2 }
+}
+"""
+GOLDEN_DIGEST = "32ff96d7d01eb3a9"
+GOLDEN_BEST = 3.481736489944571
+
+
+def sim(*args):
+    out = subprocess.run([f"{BIN}/molecube-sim", *args, "--json"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout)
+
+
+class GoldenExamples(unittest.TestCase):
+    def test_the_sample_creatures_score_their_golden_bits(self):
+        for name, bits in EXAMPLES.items():
+            result = sim(os.path.join(SOURCE, "examples", f"{name}.pbtxt"))
+            self.assertEqual(result["status"], "OK", name)
+            self.assertEqual(float(result["fitness"]).hex(), bits, f"{name}: {result['fitness']!r}")
+
+    def test_the_walkers_trials_score_their_golden_bits(self):
+        run = Run()
+        try:
+            config = run.path("robust_sim.pbtxt")
+            with open(config, "w") as f:
+                f.write(ROBUST_SIM)
+            result = sim(os.path.join(SOURCE, "examples", "walker.pbtxt"), "--sim-config", config)
+            self.assertEqual(result["fitness"], ROBUST_WALKER[0])
+            self.assertEqual([t["fitness"] for t in result["trials"]], ROBUST_WALKER[1])
+        finally:
+            run.close()
+
+
+class GoldenRun(unittest.TestCase):
+    def test_a_fixed_small_run_gives_its_golden_digest_on_one_and_three_workers(self):
+        for workers in (1, 3):
+            run = Run(GOLDEN_EXPERIMENT)
+            try:
+                run.run_dir = run.path("run")
+                m = run.start("master", [f"{BIN}/molecube-master", "--config", run.config,
+                                         "--run-dir", run.run_dir, "--workers", str(workers)])
+                self.assertEqual(run.wait(m), 0, run.log(m))
+                summary = run.summary()
+                self.assertEqual(summary["population_digest"], GOLDEN_DIGEST, f"{workers} worker(s)")
+                self.assertEqual(summary["best_fitness"], GOLDEN_BEST, f"{workers} worker(s)")
+            finally:
+                run.close()
+
+
+if __name__ == "__main__":
+    unittest.main()
