@@ -19,15 +19,16 @@
 #include "common/proto_codec.h"
 #include "common/text_format.h"
 #include "common/trials.h"
+#include "master/store/migrations.h"
 
 namespace molecube {
 
 namespace {
 
 namespace fs = std::filesystem;
-// 2: robust fitness (the trial and individual_trial tables, the spread).
-constexpr int kSchemaVersion = 2;
 
+// The schema of kSchemaVersion (migrations.h): a change here is a new
+// version and a migration step there.
 constexpr const char* kSchema = R"sql(
 CREATE TABLE run (
   id             INTEGER PRIMARY KEY CHECK (id = 1),
@@ -300,12 +301,25 @@ std::unique_ptr<RunStore> RunStore::Open(const std::string& run_dir, bool read_o
     throw StoreError(fmt::format("{}: no run.db here: not a run dir, or its run never started", run_dir));
   }
   auto db = std::make_unique<Database>(path, read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE);
-  std::unique_ptr<RunStore> store(new RunStore(std::move(db), run_dir));
+  int version = 0;
   try {
-    Statement check(*store->db_, "PRAGMA quick_check");
+    Statement check(*db, "PRAGMA quick_check");
     if (!check.Step() || check.Text(0) != "ok") {
       throw StoreError(fmt::format("{}: the database is damaged: {}", path, check.Text(0)));
     }
+    version = SchemaVersion(*db);
+  } catch (const StoreError& e) {
+    throw StoreError(fmt::format("{} (is it truncated or overwritten? a run dir's run.db must be "
+                                 "the one its master wrote)",
+                                 e.what()));
+  }
+  // An older schema: migrated in place for a resume, in a copy for readers.
+  if (version != kSchemaVersion) {
+    if (read_only) db = Database::InMemoryCopyOf(*db);
+    Migrate(*db);
+  }
+  std::unique_ptr<RunStore> store(new RunStore(std::move(db), run_dir));
+  try {
     store->LoadRun();
   } catch (const StoreError& e) {
     throw StoreError(fmt::format("{} (is it truncated or overwritten? a run dir's run.db must be "
@@ -323,9 +337,8 @@ void RunStore::LoadRun() {
   Statement run(*db_, "SELECT run_id, schema_version, config FROM run WHERE id = 1");
   if (!run.Step()) throw StoreError(fmt::format("{}: the run table is empty", db_->path()));
   if (run.Int(1) != kSchemaVersion) {
-    throw StoreError(fmt::format("{}: schema version {}, this build reads {} (a run written by "
-                                 "another build: report or resume it with that build)",
-                                 db_->path(), run.Int(1), kSchemaVersion));
+    throw StoreError(fmt::format("{}: schema version {}, this build reads {}", db_->path(), run.Int(1),
+                                 kSchemaVersion));
   }
   run_id_ = run.Text(0);
   config_ = ParseExperimentConfig(run.Text(2), db_->path() + " (run.config)");

@@ -15,6 +15,17 @@ Database::Database(const std::string& path, int flags) : path_(path) {
   sqlite3_extended_result_codes(db_, 1);
 }
 
+std::unique_ptr<Database> Database::InMemoryCopyOf(const Database& source) {
+  auto copy = std::make_unique<Database>(":memory:", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  copy->path_ = source.path_;
+  sqlite3_backup* backup = sqlite3_backup_init(copy->db_, "main", source.db_, "main");
+  if (!backup) copy->Fail("cannot copy the database into memory");
+  const int rc = sqlite3_backup_step(backup, -1);
+  sqlite3_backup_finish(backup);
+  if (rc != SQLITE_DONE) source.Fail("cannot copy the database into memory");
+  return copy;
+}
+
 Database::~Database() { sqlite3_close(db_); }
 
 void Database::Fail(const std::string& what) const {

@@ -7,6 +7,7 @@
 #include <sqlite3.h>
 
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -22,6 +23,9 @@ class Database {
  public:
   // flags: SQLITE_OPEN_READONLY or SQLITE_OPEN_READWRITE [| SQLITE_OPEN_CREATE].
   Database(const std::string& path, int flags);
+  // A writable copy in memory of `source` (for reading an older schema
+  // through a migration without touching the file); path() stays the file's.
+  static std::unique_ptr<Database> InMemoryCopyOf(const Database& source);
   ~Database();
   Database(const Database&) = delete;
   Database& operator=(const Database&) = delete;

@@ -2,8 +2,10 @@
 """Integration tests of the run store: crash-safe resume with real SIGKILLs
 at three points of a run, the rules of --resume, and the report. Real
 master and worker processes, real physics. Each class is one ctest test."""
+import json
 import os
 import re
+import shutil
 import signal
 import sqlite3
 import subprocess
@@ -108,6 +110,81 @@ class CrashSafety(unittest.TestCase):
 
 
 SHORT_EXPERIMENT = CRASH_EXPERIMENT.replace("generations: 7", "generations: 2")
+
+# tests/fixtures/run-store/vN/run.db: a run of FIXTURE_EXPERIMENT (2
+# generations) written by the code of schema version N (its README says
+# which commit). Every version since 1 must open: read-only for report and
+# the viewer (the file untouched), migrated in place by --resume.
+FIXTURES = os.path.join(SOURCE, "tests", "fixtures", "run-store")
+FIXTURE_EXPERIMENT = """
+name: "fixture"
+seed: 8
+population_size: 16
+min_modules: 3
+max_modules: 5
+stop { generations: 2 }
+sim { motion_s: 4 }
+"""
+
+
+class OldRunDirs(unittest.TestCase):
+    def test_every_schema_version_opens_and_resumes_to_the_fresh_run(self):
+        fresh = Run(FIXTURE_EXPERIMENT.replace("generations: 2", "generations: 3"))
+        try:
+            fresh.run_dir = fresh.path("run")
+            m = fresh.start("fresh", master_argv(fresh))
+            self.assertEqual(fresh.wait(m), 0, fresh.log(m))
+            versions = sorted(int(d[1:]) for d in os.listdir(FIXTURES) if d.startswith("v"))
+            self.assertEqual(versions[0], 1)
+            self.assertEqual(versions, list(range(1, versions[-1] + 1)), "a fixture per version")
+            for version in versions:
+                run = Run(FIXTURE_EXPERIMENT)
+                try:
+                    run.run_dir = run.path("run")
+                    os.makedirs(run.run_dir)
+                    db = os.path.join(run.run_dir, "run.db")
+                    shutil.copy(os.path.join(FIXTURES, f"v{version}", "run.db"), db)
+                    with open(db, "rb") as f:
+                        before = f.read()
+                    report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,
+                                             "--no-plot"], capture_output=True, text=True)
+                    self.assertEqual(report.returncode, 0, f"v{version}: {report.stderr}")
+                    self.assertRegex(report.stdout, r"\n +1 ")
+                    with open(db, "rb") as f:
+                        self.assertEqual(f.read(), before, f"v{version}: report must not change run.db")
+                    sim = subprocess.run([f"{BIN}/molecube-sim", os.path.join(run.run_dir, "best.pbtxt"),
+                                          "--json"], capture_output=True, text=True)
+                    self.assertEqual(sim.returncode, 0, sim.stderr)
+                    self.assertTrue(json.loads(sim.stdout)["matches_stored"], f"v{version}")
+
+                    m = run.start(f"resume-v{version}", master_argv(run, resume=True,
+                                                                   extra=["--generations", "3"]))
+                    self.assertEqual(run.wait(m), 0, run.log(m))
+                    self.assertEqual(rows(db, "SELECT schema_version FROM run")[0][0], versions[-1])
+                    self.assertEqual(run.summary()["population_digest"], fresh.summary()["population_digest"],
+                                     f"v{version}")
+                    sql = f"SELECT {DETERMINISTIC} FROM individual ORDER BY generation, rank"
+                    self.assertEqual(rows(db, sql), rows(os.path.join(fresh.run_dir, "run.db"), sql))
+                finally:
+                    run.close()
+        finally:
+            fresh.close()
+
+    def test_a_newer_schema_is_refused_with_both_versions_named(self):
+        run = Run(FIXTURE_EXPERIMENT)
+        try:
+            run.run_dir = run.path("run")
+            os.makedirs(run.run_dir)
+            db = os.path.join(run.run_dir, "run.db")
+            shutil.copy(os.path.join(FIXTURES, "v1", "run.db"), db)
+            with sqlite3.connect(db) as c:
+                c.execute("UPDATE run SET schema_version = 99")
+            report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir],
+                                    capture_output=True, text=True)
+            self.assertEqual(report.returncode, 2)
+            self.assertIn("schema version 99, this build reads 1 to", report.stderr)
+        finally:
+            run.close()
 
 
 class OneMaster(unittest.TestCase):
