@@ -4,8 +4,8 @@ add_subdirectory(evolution)
 add_subdirectory(dispatch)
 add_subdirectory(store)
 
-add_library(molecube_master STATIC experiment.cc progress.cc run_dir_lock.cc summary.cc)
-target_link_libraries(molecube_master PUBLIC molecube_dispatch molecube_store)
+add_library(molecube_master STATIC experiment.cc master_cli.cc progress.cc run_dir_lock.cc summary.cc)
+target_link_libraries(molecube_master PUBLIC molecube_dispatch molecube_store PRIVATE CLI11::CLI11)
 
 add_executable(molecube-master master_main.cc)
-target_link_libraries(molecube-master PRIVATE molecube_master CLI11::CLI11)
+target_link_libraries(molecube-master PRIVATE molecube_master)

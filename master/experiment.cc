@@ -220,6 +220,8 @@ int RunMaster(const MasterOptions& options) {
     dispatch.liveness = std::chrono::milliseconds(options.liveness_ms);
     dispatch.curve = curve;
     dispatch.verify_elites = options.verify_elites;
+    if (dispatch.curve) dispatch.curve->fail_after_requests = options.hooks.zap_fail_after;
+    run.store->set_checkpoint_hook(options.hooks.inside_checkpoint);
     Dispatcher dispatcher(dispatch, config.sim);
     {
       std::ofstream(run_dir / "master.endpoint") << dispatcher.endpoint() << "\n";
@@ -249,6 +251,7 @@ int RunMaster(const MasterOptions& options) {
       for (const Dispatcher::TrialResult& r : fresh) records.push_back({r.genome, r.trial, &r.result});
       run.store->SaveResults(records);
       spdlog::debug("saved {} trial result(s) of generation {}", fresh.size(), generation);
+      if (options.hooks.results_saved) options.hooks.results_saved(generation);
     });
     // Trial results the previous master saved before it stopped mid-generation.
     std::unordered_map<uint64_t, std::vector<SavedTrialResult>> saved;
@@ -289,6 +292,7 @@ int RunMaster(const MasterOptions& options) {
       }
       spdlog::debug("checkpoint: writing generation {}", ranked.generation);
       run.store->SaveGeneration(ranked, record);  // the checkpoint
+      if (options.hooks.checkpoint_done) options.hooks.checkpoint_done(ranked.generation);
       run.history.push_back(record);
       progress.GenerationDone(stats, totals, record.wall_seconds);
       before = totals;

@@ -6,10 +6,22 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <optional>
 #include <string>
 
 namespace molecube {
+
+// Points where a test-only build of the master (molecube-test-master,
+// tests/integration/test_master_main.cc) stops itself, so that the crash
+// tests kill it exactly there; molecube-master sets none. Each gets the
+// generation.
+struct MasterHooks {
+  std::function<void(int)> results_saved;      // trial results of the generation in progress saved
+  std::function<void(int)> inside_checkpoint;  // its checkpoint's transaction open, not committed
+  std::function<void(int)> checkpoint_done;    // its checkpoint committed
+  std::optional<int> zap_fail_after;           // the CURVE handler fails after this many requests
+};
 
 struct MasterOptions {
   std::string config_path;
@@ -28,6 +40,7 @@ struct MasterOptions {
   std::string allow_keys_path;    // the workers' public keys: a file or a folder of *.public
   bool insecure = false;          // serve plain TCP beyond loopback anyway
   bool verify_elites = false;     // re-evaluate every result entering the kept set elsewhere
+  MasterHooks hooks;
 };
 
 // Exit codes of molecube-master.

@@ -66,6 +66,16 @@ set_tests_properties(sim_cli_missing_file PROPERTIES LABELS unit
 add_test(NAME sim_cli_missing_file_fails COMMAND molecube-sim /nonexistent/genome.pbtxt)
 set_tests_properties(sim_cli_missing_file_fails PROPERTIES LABELS unit WILL_FAIL TRUE)
 
+# Test-only builds of the programs, for the integration tests: a master that
+# stops itself at chosen points (the crash tests kill it exactly there) and a
+# worker that lies. Beside the real programs in bin/, never installed.
+add_executable(molecube-test-master integration/test_master_main.cc)
+target_link_libraries(molecube-test-master PRIVATE molecube_master)
+add_executable(molecube-test-lying-worker integration/lying_worker_main.cc)
+target_link_libraries(molecube-test-lying-worker PRIVATE molecube_worker)
+set_target_properties(molecube-test-master molecube-test-lying-worker PROPERTIES
+  RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
 # Integration tests (label "integration"): real master and worker processes
 # over loopback TCP, real physics, real signals; one ctest test per class of
 # a script in tests/integration/. Debian's python3 with python3-zmq

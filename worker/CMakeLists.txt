@@ -22,8 +22,8 @@ add_executable(molecube-sim sim_main.cc)
 target_link_libraries(molecube-sim PRIVATE molecube_sim CLI11::CLI11)
 
 # The worker process: the ZeroMQ transport, the service loop, main.
-add_library(molecube_worker STATIC service.cc transport.cc)
-target_link_libraries(molecube_worker PUBLIC molecube_sim PkgConfig::ZMQ)
+add_library(molecube_worker STATIC service.cc transport.cc worker_cli.cc)
+target_link_libraries(molecube_worker PUBLIC molecube_sim PkgConfig::ZMQ PRIVATE CLI11::CLI11)
 
 add_executable(molecube-worker worker_main.cc)
-target_link_libraries(molecube-worker PRIVATE molecube_worker CLI11::CLI11)
+target_link_libraries(molecube-worker PRIVATE molecube_worker)

@@ -224,7 +224,7 @@ class Service {
       EvaluationResult evaluated = EvaluateJob(*job, options_);
       evaluated.worker = worker_id_;
       // Test hook: a dishonest worker, for the --verify-elites tests.
-      if (lies_ && evaluated.status == EvalStatus::kOk) evaluated.fitness += 100.0;
+      if (options_.result_filter) options_.result_filter(evaluated);
       *result.mutable_result() = ResultToProto(evaluated);
       jobs_.Done(std::move(result));
     }
@@ -406,7 +406,6 @@ class Service {
   const WorkerOptions options_;
   const int capacity_;
   const std::string worker_id_ = WorkerId();
-  const bool lies_ = std::getenv("MOLECUBE_TEST_WRONG_FITNESS") != nullptr;
   const int wake_fd_;
   JobQueue jobs_;
   WorkerTransport transport_;

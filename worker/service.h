@@ -6,8 +6,11 @@
 // connection for --master-timeout.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
+
+#include "common/evaluation.h"
 
 namespace molecube {
 
@@ -24,6 +27,9 @@ struct WorkerOptions {
   // Rewritten every heartbeat with "connected" or "disconnected" and the
   // time: liveness and readiness probes read it (deploy/k8s). "": none.
   std::string health_file;
+  // Applied to every result before it is sent. molecube-worker sets none; a
+  // test-only build (molecube-test-lying-worker) makes a worker that lies.
+  std::function<void(EvaluationResult&)> result_filter;
 };
 
 // Exit codes of RunWorker (and molecube-worker).

@@ -22,8 +22,9 @@ MasterTransport::MasterTransport(const std::string& bind_endpoint,
     : context_(std::make_unique<zmq::context_t>(1)) {
   if (curve) {
     zap_ = std::make_unique<ZapHandler>(
-        *context_, std::set<std::string>(curve->allowed_worker_keys.begin(),
-                                         curve->allowed_worker_keys.end()));
+        *context_,
+        std::set<std::string>(curve->allowed_worker_keys.begin(), curve->allowed_worker_keys.end()),
+        curve->fail_after_requests);
   }
   socket_ = std::make_unique<zmq::socket_t>(*context_, zmq::socket_type::router);
   if (curve) {

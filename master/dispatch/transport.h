@@ -31,6 +31,9 @@ struct TransportCounters {
 struct CurveServerConfig {
   CurveKeyPair master;
   std::vector<std::string> allowed_worker_keys;
+  // Tests (MasterHooks::zap_fail_after): the handler fails after this many
+  // requests, to prove that a dead handler admits nobody.
+  std::optional<int> fail_after_requests;
 };
 
 class ZapHandler;

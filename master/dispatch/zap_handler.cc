@@ -12,8 +12,9 @@
 
 namespace molecube {
 
-ZapHandler::ZapHandler(zmq::context_t& context, std::set<std::string> allowed_z85_keys)
-    : allowed_(std::move(allowed_z85_keys)) {
+ZapHandler::ZapHandler(zmq::context_t& context, std::set<std::string> allowed_z85_keys,
+                       std::optional<int> fail_after_requests)
+    : allowed_(std::move(allowed_z85_keys)), fail_after_requests_(fail_after_requests) {
   thread_ = std::thread([this, &context] { Serve(context); });
   // The handler must be bound before the ROUTER binds (RFC 27).
   while (!bound_ && !failed_) std::this_thread::yield();
@@ -34,9 +35,6 @@ void ZapHandler::Serve(zmq::context_t& context) {
     socket.set(zmq::sockopt::linger, 0);
     socket.bind("inproc://zeromq.zap.01");
     bound_ = true;
-    // Test hook: the handler fails after this many requests, so the tests
-    // can prove that a dead handler admits nobody.
-    const char* fail_after = std::getenv("MOLECUBE_TEST_ZAP_FAIL_AFTER");
     int64_t requests = 0;
     while (!stop_) {
       zmq::pollitem_t item{socket.handle(), 0, ZMQ_POLLIN, 0};
@@ -44,7 +42,9 @@ void ZapHandler::Serve(zmq::context_t& context) {
       if (!(item.revents & ZMQ_POLLIN)) continue;
       std::vector<zmq::message_t> request;
       (void)zmq::recv_multipart(socket, std::back_inserter(request));
-      if (fail_after && ++requests > std::atoi(fail_after)) throw std::runtime_error("test hook");
+      if (fail_after_requests_ && ++requests > *fail_after_requests_) {
+        throw std::runtime_error("failing as told (fail_after_requests)");
+      }
       // version, request id, domain, address, identity, mechanism, credentials...
       if (request.size() < 6) throw std::runtime_error("a malformed ZAP request");
       const std::string domain = request[2].to_string();

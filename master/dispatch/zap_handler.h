@@ -9,6 +9,7 @@
 #pragma once
 
 #include <atomic>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -25,7 +26,9 @@ inline constexpr const char* kZapDomain = "molecube";
 
 class ZapHandler {
  public:
-  ZapHandler(zmq::context_t& context, std::set<std::string> allowed_z85_keys);
+  // fail_after_requests (tests only): fail after this many requests.
+  ZapHandler(zmq::context_t& context, std::set<std::string> allowed_z85_keys,
+             std::optional<int> fail_after_requests = std::nullopt);
   ~ZapHandler();  // stops the thread
   ZapHandler(const ZapHandler&) = delete;
   ZapHandler& operator=(const ZapHandler&) = delete;
@@ -36,6 +39,7 @@ class ZapHandler {
  private:
   void Serve(zmq::context_t& context);
   std::set<std::string> allowed_;
+  std::optional<int> fail_after_requests_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> failed_{false};
   std::atomic<bool> bound_{false};

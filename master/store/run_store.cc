@@ -433,11 +433,7 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
   }
   // The generation is safe now: the results kept for a crash are not needed.
   db_->Execute("DELETE FROM saved_result");
-  // Test hook: a window inside the checkpoint's transaction, so the crash
-  // tests can kill the master while it writes.
-  if (const char* delay = std::getenv("MOLECUBE_TEST_CHECKPOINT_DELAY_MS")) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(std::atoi(delay)));
-  }
+  if (checkpoint_hook_) checkpoint_hook_(ranked.generation);
   t.Commit();
 }
 

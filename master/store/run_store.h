@@ -4,6 +4,7 @@
 // that is the checkpoint a resume starts from. Not thread-safe.
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -63,6 +64,9 @@ class RunStore {
   // The checkpoint: the ranked generation, its figures, its operator
   // table, one row per individual; all or nothing.
   void SaveGeneration(const Population& ranked, const GenerationRecord& record);
+  // Called inside SaveGeneration's transaction, before the commit, with the
+  // generation (MasterHooks::inside_checkpoint).
+  void set_checkpoint_hook(std::function<void(int)> hook) { checkpoint_hook_ = std::move(hook); }
 
   // Trial results of the generation in progress, saved as they arrive so
   // that a crash loses none; the next checkpoint clears them. A resume
@@ -98,6 +102,7 @@ class RunStore {
   std::string run_dir_;
   ExperimentConfig config_;
   std::string run_id_;
+  std::function<void(int)> checkpoint_hook_;
 };
 
 // "" when `requested` may resume a run stored with `stored`: equal but for

@@ -52,11 +52,11 @@ class Run:
         self.processes.append(p)
         return p
 
-    def start_master(self, run_dir="run", workers=0, port=None, extra=()):
+    def start_master(self, run_dir="run", workers=0, port=None, extra=(), program="molecube-master"):
         self.port = port or free_port()
         self.endpoint = f"tcp://127.0.0.1:{self.port}"
         self.run_dir = self.path(run_dir)
-        argv = [f"{BIN}/molecube-master", "--config", self.config, "--run-dir", self.run_dir,
+        argv = [f"{BIN}/{program}", "--config", self.config, "--run-dir", self.run_dir,
                 "--workers", str(workers), "--bind", self.endpoint, *extra]
         self.master = self.start("master", argv)
         return self.master
@@ -67,12 +67,24 @@ class Run:
         return self.start(name, argv)
 
     def start_lying_worker(self, name):
-        """A worker that adds 100 to every fitness (a test hook of molecube-worker)."""
-        os.environ["MOLECUBE_TEST_WRONG_FITNESS"] = "1"
-        try:
-            return self.start_worker(name, extra=["--master-timeout", "60"])
-        finally:
-            del os.environ["MOLECUBE_TEST_WRONG_FITNESS"]
+        """A worker that adds 100 to every fitness (the test-only build
+        molecube-test-lying-worker)."""
+        argv = [f"{BIN}/molecube-test-lying-worker", "--connect", self.endpoint, "--threads", "1",
+                "--master-timeout", "60"]
+        return self.start(name, argv)
+
+    def wait_stopped(self, process, timeout=60):
+        """Until the process has stopped itself (molecube-test-master's
+        --stop-* points): its state in /proc is T."""
+        deadline = time.time() + timeout
+        while time.time() < deadline:
+            if process.poll() is not None:
+                raise AssertionError(f"{process.args[0]} ended instead of stopping:\n{self.log(process)}")
+            with open(f"/proc/{process.pid}/stat") as f:
+                if f.read().rsplit(")", 1)[1].split()[0] == "T":
+                    return
+            time.sleep(0.02)
+        raise AssertionError(f"{process.args[0]} did not stop within {timeout} s:\n{self.log(process)}")
 
     def log(self, process):
         with open(process.log_path) as f:

@@ -40,8 +40,8 @@ def rows(db_path, sql):
         return db.execute(sql).fetchall()
 
 
-def master_argv(run, resume=False, extra=()):
-    argv = [f"{BIN}/molecube-master", "--run-dir", run.run_dir, "--workers", "2"]
+def master_argv(run, resume=False, extra=(), program="molecube-master"):
+    argv = [f"{BIN}/{program}", "--run-dir", run.run_dir, "--workers", "2"]
     argv += ["--resume"] if resume else ["--config", run.config]
     return argv + list(extra)
 
@@ -56,33 +56,34 @@ class CrashSafety(unittest.TestCase):
             self.assertEqual(reference.wait(master), 0, reference.log(master))
 
             crashed.run_dir = crashed.path("run")
+            # The test-only master stops itself at the named point; it is
+            # killed there, so each crash hits its window whatever the speed.
             # 1. In the middle of a generation: generation 1 is saved, 2 runs
             #    and some of its results are saved too.
-            m = crashed.start("session1", master_argv(crashed, extra=["--log-level", "debug"]))
-            crashed.wait_for_log(m, r"saved \d+ trial result\(s\) of generation 2")
+            m = crashed.start("session1", master_argv(crashed, extra=["--stop-after-saved", "2"],
+                                                      program="molecube-test-master"))
+            crashed.wait_stopped(m)
             m.kill()
             m.wait()
             self.assertEqual(self.last_saved(crashed), 1)
+            self.assertGreater(self.saved_results(crashed), 0)
 
             # 2. Between generations: right after a checkpoint, while breeding.
             #    The results saved before the crash are not simulated again.
-            m = crashed.start("session2", master_argv(crashed, resume=True))
-            crashed.wait_for_log(m, r"generation +3:")
+            m = crashed.start("session2", master_argv(crashed, resume=True,
+                                                      extra=["--stop-after-checkpoint", "3"],
+                                                      program="molecube-test-master"))
+            crashed.wait_stopped(m)
             self.assertRegex(crashed.log(m), r"[1-9]\d* trial result\(s\) saved before the interruption will be reused")
             m.kill()
             m.wait()
             self.assertEqual(self.last_saved(crashed), 3)
 
-            # 3. During the checkpoint write of generation 4 (a test hook
-            #    holds its transaction open for 3 s).
-            os.environ["MOLECUBE_TEST_CHECKPOINT_DELAY_MS"] = "3000"
-            try:
-                m = crashed.start("session3", master_argv(crashed, resume=True,
-                                                          extra=["--log-level", "debug"]))
-            finally:
-                del os.environ["MOLECUBE_TEST_CHECKPOINT_DELAY_MS"]
-            crashed.wait_for_log(m, r"checkpoint: writing generation 4")
-            time.sleep(1.0)
+            # 3. During the checkpoint write of generation 4, its transaction open.
+            m = crashed.start("session3", master_argv(crashed, resume=True,
+                                                      extra=["--stop-in-checkpoint", "4"],
+                                                      program="molecube-test-master"))
+            crashed.wait_stopped(m)
             m.kill()
             m.wait()
             self.assertEqual(self.last_saved(crashed), 3, "a half-written checkpoint must not count")
@@ -107,6 +108,9 @@ class CrashSafety(unittest.TestCase):
 
     def last_saved(self, run):
         return rows(os.path.join(run.run_dir, "run.db"), "SELECT MAX(generation) FROM generation")[0][0]
+
+    def saved_results(self, run):
+        return rows(os.path.join(run.run_dir, "run.db"), "SELECT COUNT(*) FROM saved_result")[0][0]
 
 
 SHORT_EXPERIMENT = CRASH_EXPERIMENT.replace("generations: 7", "generations: 2")

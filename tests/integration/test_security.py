@@ -65,11 +65,9 @@ class Security(unittest.TestCase):
             os.mkdir(keys)
             for name in ("first", "second"):
                 os.rename(run.path(name + ".public"), os.path.join(keys, name + ".public"))
-            os.environ["MOLECUBE_TEST_ZAP_FAIL_AFTER"] = "1"
-            try:
-                master = run.start_master(extra=["--allow-keys", keys, "--generations", "50"])
-            finally:
-                del os.environ["MOLECUBE_TEST_ZAP_FAIL_AFTER"]
+            # The test-only master's CURVE handler fails after one request.
+            master = run.start_master(extra=["--allow-keys", keys, "--generations", "50",
+                                             "--zap-fail-after", "1"], program="molecube-test-master")
             run.wait_for_log(master, "CURVE, 2 allowed worker key")
             master_key = os.path.join(run.run_dir, "master.public")
             first = run.start_worker("first", extra=["--curve-secret", run.path("first.secret"),

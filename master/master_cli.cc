@@ -1,0 +1,98 @@
+#include "master/master_cli.h"
+
+#include <iostream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+
+#include "common/logging.h"
+#include "master/store/report.h"
+
+namespace molecube {
+
+int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
+  CLI::App app{
+      "molecube-master: evolves molecube creatures and their motion with a genetic algorithm.\n"
+      "Reads an experiment (protobuf text, see experiments/), binds an endpoint, starts\n"
+      "--workers local molecube-worker processes, and accepts remote ones that connect to\n"
+      "--bind. Writes RUN_DIR/summary.json at the end; RUN_DIR/master.endpoint names the\n"
+      "endpoint workers connect to. Ctrl-C stops the run and every local worker (exit 130).\n"
+      "Example: molecube-master --config experiments/quick.pbtxt --run-dir runs/quick"};
+  MasterOptions options;
+  options.workers = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::string log_level = "info";
+  app.add_option("--config", options.config_path,
+                 "the experiment file (protobuf text format); with --resume optional, and it must "
+                 "match the stored one but for the stop criteria");
+  app.add_option("--run-dir", options.run_dir, "where the run's results go (created if missing)");
+  app.add_option("--workers", options.workers,
+                 "local worker processes to start (default: one per core; 0: remote only)")
+      ->check(CLI::Range(0, 4096));
+  app.add_option("--bind", options.bind,
+                 "endpoint for workers, e.g. tcp://*:5555 (default: ipc in the run dir)");
+  app.add_option("--seed", options.seed, "override the config's seed");
+  app.add_option("--generations", options.generations, "override the config's generation limit")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--population", options.population, "override the config's population size")
+      ->check(CLI::Range(2, 100000));
+  app.add_option("--allow-keys", options.allow_keys_path,
+                 "CURVE: the workers' public keys, a file of public-key = \"...\" lines or a folder "
+                 "of *.public files; required when --bind is beyond loopback");
+  app.add_option("--curve-secret", options.curve_secret_path,
+                 "CURVE: the master's key pair file (default: RUN_DIR/master.secret, made if "
+                 "missing); workers need the matching RUN_DIR/master.public");
+  app.add_flag("--insecure", options.insecure,
+               "serve plain, unauthenticated TCP beyond loopback (trusted networks only)");
+  app.add_flag("--verify-elites", options.verify_elites,
+               "untrusted workers: every result that would enter the kept set is simulated again "
+               "on another worker; a worker whose results two others contradict is marked suspect "
+               "(log, run.db) and dropped at the second time");
+  app.add_flag("--resume", options.resume,
+               "continue the run in --run-dir from its last completed generation");
+  app.add_option("--heartbeat-ms", options.heartbeat_ms, "heartbeat interval")
+      ->check(CLI::Range(10, 60000));
+  app.add_option("--liveness-ms", options.liveness_ms,
+                 "a worker silent this long is dropped and its tasks re-dispatched")
+      ->check(CLI::Range(50, 600000));
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off");
+  ReportOptions report;
+  CLI::App* report_command = app.add_subcommand(
+      "report",
+      "tables and a figure of a run (finished or still going): prints the per-generation and\n"
+      "per-operator tables; writes RUN_DIR/fitness.csv, fitness.png, fitness.svg, best.pbtxt");
+  report_command->add_option("--run-dir", report.run_dir, "the run")->required();
+  report_command->add_option("--export", report.export_what,
+                             "print genomes instead: a generation number, 'best' or 'all'");
+  report_command->add_option("--format", report.format, "of --export: json (lines) or pbtxt")
+      ->check(CLI::IsMember({"json", "pbtxt"}));
+  report_command->add_option("--lineage", report.lineage,
+                             "print an individual's ancestry back to generation 0");
+  report_command->add_flag("!--no-plot", report.plot, "skip the PNG and SVG (no gnuplot)");
+  std::string key_prefix;
+  CLI::App* keygen_command = app.add_subcommand(
+      "keygen", "make a CURVE key pair: PREFIX.secret (mode 0600) and PREFIX.public");
+  keygen_command->add_option("PREFIX", key_prefix, "e.g. keys/worker-node17")->required();
+  CLI11_PARSE(app, argc, argv);
+  // One logging set-up for every command (a bad level is an input error).
+  try {
+    SetUpLogging(log_level);
+  } catch (const std::exception& e) {
+    std::cerr << "molecube-master: " << e.what() << "\n";
+    return kMasterBadInput;
+  }
+  if (keygen_command->parsed()) return RunKeygen(key_prefix);
+  if (report_command->parsed()) return RunReport(report);
+  if (options.run_dir.empty()) {
+    std::cerr << "molecube-master: --run-dir is required; see --help\n";
+    return kMasterBadInput;
+  }
+  if (options.config_path.empty() && !options.resume) {
+    std::cerr << "molecube-master: --config is required (unless --resume); see --help\n";
+    return kMasterBadInput;
+  }
+  options.log_level = log_level;
+  options.hooks = hooks;
+  return RunMaster(options);
+}
+
+}  // namespace molecube

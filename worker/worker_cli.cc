@@ -1,0 +1,85 @@
+#include "worker/worker_cli.h"
+
+#include <csignal>
+#include <iostream>
+#include <thread>
+
+#include <CLI/CLI.hpp>
+#include <spdlog/spdlog.h>
+
+#include "common/logging.h"
+#include "common/text_format.h"
+#include "worker/service.h"
+
+namespace molecube {
+
+namespace {
+
+void OnSignal(int) { RequestWorkerStop(); }
+
+}  // namespace
+
+int WorkerMain(int argc, char** argv, std::function<void(EvaluationResult&)> result_filter) {
+  CLI::App app{
+      "molecube-worker: evaluates molecube creatures for a molecube-master.\n"
+      "Connects to the master's endpoint, simulates the genomes it is sent in Bullet in\n"
+      "--threads threads, and returns their fitness. Stateless: start and stop as many as\n"
+      "you like, on any host that reaches the master. SIGTERM or Ctrl-C: running tasks\n"
+      "finish, queued ones are handed back, exit 0. Exit 3: no connection to the master\n"
+      "for --master-timeout seconds; exit 4: the master speaks another protocol version."};
+  WorkerOptions options;
+  options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  std::string log_level = "info";
+  app.add_option("--connect", options.endpoint,
+                 "the master's endpoint, e.g. tcp://master-host:5555 or ipc:///tmp/run.sock")
+      ->required();
+  app.add_option("--threads", options.threads, "simulation threads (default: cores)")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--capacity", options.capacity,
+                 "tasks held at once, running plus queued (default: threads + 1)")
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--master-timeout", options.master_timeout_s,
+                 "seconds without a connection to the master before giving up (exit 3)")
+      ->check(CLI::Range(0.1, 1e7));
+  app.add_option("--heartbeat-ms", options.heartbeat_ms, "heartbeat interval")
+      ->check(CLI::Range(10, 60000));
+  app.add_option("--liveness-ms", options.liveness_ms,
+                 "a connection without traffic this long is dead; reconnects follow, 1 s "
+                 "rising to 32 s apart")
+      ->check(CLI::Range(50, 600000));
+  app.add_option("--synthetic-ms", options.synthetic_ms,
+                 "load tests: no physics; each task waits this many ms and gets a "
+                 "pseudo-fitness from its genome hash")
+      ->check(CLI::Range(0.0, 1e6));
+  app.add_option("--curve-secret", options.curve_secret_file,
+                 "this worker's CURVE key pair file (molecube-master keygen makes one; mode 0600)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--master-key", options.master_key_file,
+                 "the master's public key file (RUN_DIR/master.public, or the one it was given)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--health-file", options.health_file,
+                 "rewrite this file every heartbeat with 'connected' or 'disconnected' and the "
+                 "time, for liveness and readiness probes");
+  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off");
+  CLI11_PARSE(app, argc, argv);
+  options.result_filter = std::move(result_filter);
+  try {
+    SetUpLogging(log_level);
+  } catch (const std::exception& e) {
+    std::cerr << "molecube-worker: " << e.what() << "\n";
+    return 2;
+  }
+  std::signal(SIGTERM, OnSignal);
+  std::signal(SIGINT, OnSignal);
+  try {
+    return RunWorker(options);
+  } catch (const InputError& e) {
+    spdlog::critical("molecube-worker: {}", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    spdlog::critical("molecube-worker: {}", e.what());
+    return 1;
+  }
+}
+
+}  // namespace molecube
