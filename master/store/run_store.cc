@@ -2,11 +2,8 @@
 
 #include <unistd.h>
 
-#include <chrono>
-#include <cstdlib>
 #include <ctime>
 #include <filesystem>
-#include <thread>
 
 #include <fmt/format.h>
 #include <google/protobuf/text_format.h>
@@ -20,131 +17,13 @@
 #include "common/text_format.h"
 #include "common/trials.h"
 #include "master/store/migrations.h"
+#include "master/store/run_tables.h"
 
 namespace molecube {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-// The schema of kSchemaVersion (migrations.h): a change here is a new
-// version and a migration step there.
-constexpr const char* kSchema = R"sql(
-CREATE TABLE run (
-  id             INTEGER PRIMARY KEY CHECK (id = 1),
-  run_id         TEXT NOT NULL,
-  schema_version INTEGER NOT NULL,
-  config         TEXT NOT NULL,
-  seed           INTEGER NOT NULL,
-  build_id       TEXT NOT NULL,
-  started_at     TEXT NOT NULL
-);
-CREATE TABLE generation (
-  generation        INTEGER PRIMARY KEY,
-  completed_at      TEXT NOT NULL,
-  wall_seconds      REAL NOT NULL,
-  best              REAL NOT NULL,
-  mean              REAL NOT NULL,
-  median            REAL NOT NULL,
-  worst             REAL NOT NULL,
-  best_modules      INTEGER NOT NULL,
-  ok                INTEGER NOT NULL,
-  unstable          INTEGER NOT NULL,
-  invalid           INTEGER NOT NULL,
-  new_individuals   INTEGER NOT NULL,
-  elites_reused     INTEGER NOT NULL,
-  fallback_kept     INTEGER NOT NULL,
-  simulations       INTEGER NOT NULL,
-  requeued          INTEGER NOT NULL,
-  workers           INTEGER NOT NULL,
-  module_counts     TEXT NOT NULL,
-  population_digest TEXT NOT NULL,
-  kept_spread       REAL NOT NULL
-);
-CREATE TABLE operator_stats (
-  generation INTEGER NOT NULL REFERENCES generation (generation),
-  operator   TEXT NOT NULL,
-  applied    INTEGER NOT NULL,
-  fallbacks  INTEGER NOT NULL,
-  kept       INTEGER NOT NULL,
-  PRIMARY KEY (generation, operator)
-);
-CREATE TABLE individual (
-  generation  INTEGER NOT NULL REFERENCES generation (generation),
-  rank        INTEGER NOT NULL,
-  id          INTEGER NOT NULL,
-  born        INTEGER NOT NULL,
-  genome      BLOB NOT NULL,
-  body_hex    TEXT NOT NULL,
-  hash        TEXT NOT NULL,
-  modules     INTEGER NOT NULL,
-  fitness     REAL NOT NULL,
-  status      TEXT NOT NULL,
-  reason      TEXT NOT NULL,
-  parent_a    INTEGER,
-  parent_b    INTEGER,
-  operator    TEXT,
-  fallback    INTEGER NOT NULL,
-  steps       INTEGER NOT NULL,
-  dx_modules  REAL NOT NULL,
-  dy_modules  REAL NOT NULL,
-  sim_wall_ms REAL NOT NULL,
-  worker      TEXT NOT NULL,
-  fitness_spread REAL NOT NULL,
-  PRIMARY KEY (generation, rank)
-);
-CREATE INDEX individual_by_id ON individual (id, generation);
-CREATE TABLE trial (
-  trial        INTEGER PRIMARY KEY,
-  perturbation TEXT NOT NULL
-);
-CREATE TABLE individual_trial (
-  generation  INTEGER NOT NULL,
-  rank        INTEGER NOT NULL,
-  trial       INTEGER NOT NULL,
-  fitness     REAL NOT NULL,
-  status      TEXT NOT NULL,
-  reason      TEXT NOT NULL,
-  steps       INTEGER NOT NULL,
-  dx_modules  REAL NOT NULL,
-  dy_modules  REAL NOT NULL,
-  sim_wall_ms REAL NOT NULL,
-  worker      TEXT NOT NULL,
-  PRIMARY KEY (generation, rank, trial),
-  FOREIGN KEY (generation, rank) REFERENCES individual (generation, rank)
-);
-)sql";
-
-// Added after the first runs were written: made on open when missing.
-constexpr const char* kSuspectTable = R"sql(
-CREATE TABLE IF NOT EXISTS suspect_worker (
-  generation INTEGER NOT NULL,
-  worker     TEXT NOT NULL,
-  detail     TEXT NOT NULL,
-  noticed_at TEXT NOT NULL
-);
-CREATE TABLE IF NOT EXISTS saved_result (
-  genome      BLOB NOT NULL,
-  trial       INTEGER NOT NULL,
-  fitness     REAL NOT NULL,
-  status      TEXT NOT NULL,
-  reason      TEXT NOT NULL,
-  steps       INTEGER NOT NULL,
-  dx_modules  REAL NOT NULL,
-  dy_modules  REAL NOT NULL,
-  sim_wall_ms REAL NOT NULL,
-  worker      TEXT NOT NULL
-);
-)sql";
-
-// ReadIndividual reads the first 16; the last two say where its trials are.
-constexpr const char* kIndividualColumns =
-    "id, born, genome, hash, fitness, status, reason, parent_a, parent_b, operator, fallback, "
-    "steps, dx_modules, dy_modules, sim_wall_ms, worker, generation, rank";
-
-// One trial's result, in individual_trial and saved_result.
-constexpr const char* kTrialResultColumns =
-    "fitness, status, reason, steps, dx_modules, dy_modules, sim_wall_ms, worker";
 
 std::string NowUtc() {
   const std::time_t now = std::time(nullptr);
@@ -162,32 +41,12 @@ std::optional<EvalStatus> StatusFromName(const std::string& name) {
   return std::nullopt;
 }
 
-// Binds the columns of kTrialResultColumns from `first` on.
-void BindTrialResult(Statement& s, int first, const EvaluationResult& r) {
-  s.Bind(first, r.fitness)
-      .Bind(first + 1, std::string_view(StatusName(r.status)))
-      .Bind(first + 2, r.reason)
-      .Bind(first + 3, static_cast<int64_t>(r.steps))
-      .Bind(first + 4, r.dx_modules)
-      .Bind(first + 5, r.dy_modules)
-      .Bind(first + 6, r.wall_ms)
-      .Bind(first + 7, r.worker);
-}
-
-// Reads the columns of kTrialResultColumns from `first` on; nullopt when
-// the status is not one of ours.
-std::optional<EvaluationResult> ReadTrialResult(const Statement& q, int first) {
-  const std::optional<EvalStatus> status = StatusFromName(q.Text(first + 1));
+// The row's result with its status checked; nullopt for a status that is not ours.
+std::optional<EvaluationResult> CheckedResult(const ResultColumns& row) {
+  const std::optional<EvalStatus> status = StatusFromName(row.status);
   if (!status) return std::nullopt;
-  EvaluationResult r;
-  r.fitness = q.Real(first);
+  EvaluationResult r = row.result;
   r.status = *status;
-  r.reason = q.Text(first + 2);
-  r.steps = static_cast<uint32_t>(q.Int(first + 3));
-  r.dx_modules = q.Real(first + 4);
-  r.dy_modules = q.Real(first + 5);
-  r.wall_ms = q.Real(first + 6);
-  r.worker = q.Text(first + 7);
   return r;
 }
 
@@ -200,14 +59,32 @@ double KeptSpread(const Population& ranked, int kept) {
   return sum / static_cast<double>(n);
 }
 
-// Reads the columns of kIndividualColumns, in that order.
-Individual ReadIndividual(const Statement& row, const ExperimentConfig& config,
-                          const std::string& where) {
+IndividualRow ToRow(const Individual& i, int generation, int rank) {
+  IndividualRow row;
+  row.generation = generation;
+  row.rank = rank;
+  row.id = static_cast<int64_t>(i.id);
+  row.born = i.born;
+  row.genome = GenomeToProto(i.genome).SerializeAsString();
+  row.body_hex = BodyToHex(EncodeBody(i.genome));
+  row.hash = HashToHex(i.hash);
+  row.modules = static_cast<int>(i.genome.modules.size());
+  row.result = *i.result;
+  if (i.origin.parent_a) row.parent_a = static_cast<int64_t>(*i.origin.parent_a);
+  if (i.origin.parent_b) row.parent_b = static_cast<int64_t>(*i.origin.parent_b);
+  if (i.origin.op) row.op = std::string(OperatorName(*i.origin.op));
+  row.fallback = i.origin.fallback;
+  row.fitness_spread = TrialSpread(*i.result);
+  return row;
+}
+
+// The individual of a row, its genome decoded and checked against its hash.
+Individual FromRow(const IndividualRow& row, const ExperimentConfig& config, const std::string& where) {
   Individual individual;
-  individual.id = static_cast<IndividualId>(row.Int(0));
-  individual.born = static_cast<int>(row.Int(1));
+  individual.id = static_cast<IndividualId>(row.id);
+  individual.born = row.born;
   v1::Genome proto;
-  if (!proto.ParseFromString(row.Blob(2))) {
+  if (!proto.ParseFromString(row.genome)) {
     throw StoreError(fmt::format("{}: individual {}: the genome does not decode", where, individual.id));
   }
   const Validity decoded = GenomeFromProto(proto, config.sim.max_modules, &individual.genome);
@@ -215,33 +92,23 @@ Individual ReadIndividual(const Statement& row, const ExperimentConfig& config,
     throw StoreError(fmt::format("{}: individual {}: {}", where, individual.id, decoded.Message()));
   }
   individual.hash = GenomeHash(individual.genome);
-  if (HashToHex(individual.hash) != row.Text(3)) {
+  if (HashToHex(individual.hash) != row.hash) {
     throw StoreError(fmt::format("{}: individual {}: the genome's hash is {}, the row says {}",
-                                 where, individual.id, HashToHex(individual.hash), row.Text(3)));
+                                 where, individual.id, HashToHex(individual.hash), row.hash));
   }
-  EvaluationResult result;
-  result.fitness = row.Real(4);
-  const std::optional<EvalStatus> status = StatusFromName(row.Text(5));
-  if (!status) {
-    throw StoreError(fmt::format("{}: individual {}: unknown status '{}'", where, individual.id, row.Text(5)));
+  individual.result = CheckedResult(row);
+  if (!individual.result) {
+    throw StoreError(fmt::format("{}: individual {}: unknown status '{}'", where, individual.id, row.status));
   }
-  result.status = *status;
-  result.reason = row.Text(6);
-  if (!row.IsNull(7)) individual.origin.parent_a = static_cast<IndividualId>(row.Int(7));
-  if (!row.IsNull(8)) individual.origin.parent_b = static_cast<IndividualId>(row.Int(8));
-  if (!row.IsNull(9)) {
-    individual.origin.op = OperatorFromName(row.Text(9));
+  if (row.parent_a) individual.origin.parent_a = static_cast<IndividualId>(*row.parent_a);
+  if (row.parent_b) individual.origin.parent_b = static_cast<IndividualId>(*row.parent_b);
+  if (row.op) {
+    individual.origin.op = OperatorFromName(*row.op);
     if (!individual.origin.op) {
-      throw StoreError(fmt::format("{}: individual {}: unknown operator '{}'", where, individual.id, row.Text(9)));
+      throw StoreError(fmt::format("{}: individual {}: unknown operator '{}'", where, individual.id, *row.op));
     }
   }
-  individual.origin.fallback = row.Int(10) != 0;
-  result.steps = static_cast<uint32_t>(row.Int(11));
-  result.dx_modules = row.Real(12);
-  result.dy_modules = row.Real(13);
-  result.wall_ms = row.Real(14);
-  result.worker = row.Text(15);
-  individual.result = std::move(result);
+  individual.origin.fallback = row.fallback;
   return individual;
 }
 
@@ -268,25 +135,20 @@ std::unique_ptr<RunStore> RunStore::Create(const std::string& run_dir,
   db->Execute("PRAGMA synchronous=FULL");
   std::unique_ptr<RunStore> store(new RunStore(std::move(db), run_dir));
   Transaction t(*store->db_);
-  store->db_->Execute(kSchema);
-  store->db_->Execute(kSuspectTable);
-  std::string config_text;
-  google::protobuf::TextFormat::PrintToString(ExperimentConfigToProto(config), &config_text);
-  Statement insert(*store->db_,
-                   "INSERT INTO run (id, run_id, schema_version, config, seed, build_id, "
-                   "started_at) VALUES (1, ?, ?, ?, ?, ?, ?)");
-  insert.Bind(1, run_id)
-      .Bind(2, int64_t{kSchemaVersion})
-      .Bind(3, config_text)
-      .Bind(4, static_cast<int64_t>(config.seed))
-      .Bind(5, std::string_view(kBuildId))
-      .Bind(6, NowUtc())
-      .Run();
-  Statement trial(*store->db_, "INSERT INTO trial (trial, perturbation) VALUES (?, ?)");
+  store->db_->Execute(SchemaSql());
+  RunRow run;
+  run.run_id = run_id;
+  run.schema_version = kSchemaVersion;
+  google::protobuf::TextFormat::PrintToString(ExperimentConfigToProto(config), &run.config);
+  run.seed = static_cast<int64_t>(config.seed);
+  run.build_id = kBuildId;
+  run.started_at = NowUtc();
+  Statement insert_run(*store->db_, RunTable().InsertSql());
+  RunTable().Insert(insert_run, run);
+  Statement insert_trial(*store->db_, TrialTable().InsertSql());
   for (int k = 0; k < config.sim.trials.count; ++k) {
-    trial.Bind(1, int64_t{k})
-        .Bind(2, PerturbationJson(DrawTrial(config.sim, k), config.sim.max_modules).dump())
-        .Run();
+    TrialTable().Insert(insert_trial,
+                        {k, PerturbationJson(DrawTrial(config.sim, k), config.sim.max_modules).dump()});
   }
   t.Commit();
   store->config_ = config;
@@ -328,20 +190,21 @@ std::unique_ptr<RunStore> RunStore::Open(const std::string& run_dir, bool read_o
   }
   if (!read_only) {
     store->db_->Execute("PRAGMA synchronous=FULL");
-    store->db_->Execute(kSuspectTable);
+    store->db_->Execute(LateTablesSql());
   }
   return store;
 }
 
 void RunStore::LoadRun() {
-  Statement run(*db_, "SELECT run_id, schema_version, config FROM run WHERE id = 1");
-  if (!run.Step()) throw StoreError(fmt::format("{}: the run table is empty", db_->path()));
-  if (run.Int(1) != kSchemaVersion) {
-    throw StoreError(fmt::format("{}: schema version {}, this build reads {}", db_->path(), run.Int(1),
-                                 kSchemaVersion));
+  Statement q(*db_, RunTable().SelectSql("WHERE id = 1"));
+  if (!q.Step()) throw StoreError(fmt::format("{}: the run table is empty", db_->path()));
+  const RunRow run = RunTable().Read(q);
+  if (run.schema_version != kSchemaVersion) {
+    throw StoreError(fmt::format("{}: schema version {}, this build reads {}", db_->path(),
+                                 run.schema_version, kSchemaVersion));
   }
-  run_id_ = run.Text(0);
-  config_ = ParseExperimentConfig(run.Text(2), db_->path() + " (run.config)");
+  run_id_ = run.run_id;
+  config_ = ParseExperimentConfig(run.config, db_->path() + " (run.config)");
 }
 
 void RunStore::UpdateStopCriteria(const ExperimentConfig& config) {
@@ -358,77 +221,48 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
   Transaction t(*db_);
   nlohmann::json counts = nlohmann::json::object();
   for (const auto& [modules, n] : s.module_counts) counts[std::to_string(modules)] = n;
-  Statement generation(*db_,
-                       "INSERT INTO generation VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                       "?, ?, ?, ?, ?)");
-  generation.Bind(1, int64_t{s.generation})
-      .Bind(2, record.completed_at.empty() ? NowUtc() : record.completed_at)
-      .Bind(3, record.wall_seconds)
-      .Bind(4, s.best)
-      .Bind(5, s.mean)
-      .Bind(6, s.median)
-      .Bind(7, s.worst)
-      .Bind(8, int64_t{s.best_modules})
-      .Bind(9, int64_t{s.ok})
-      .Bind(10, int64_t{s.unstable})
-      .Bind(11, int64_t{s.invalid})
-      .Bind(12, int64_t{s.new_individuals})
-      .Bind(13, int64_t{s.elites_reused})
-      .Bind(14, int64_t{s.fallback_kept})
-      .Bind(15, record.simulations)
-      .Bind(16, record.requeued)
-      .Bind(17, int64_t{record.workers})
-      .Bind(18, counts.dump())
-      .Bind(19, PopulationDigest(ranked))
-      .Bind(20, KeptSpread(ranked, config_.KeptCount()))
-      .Run();
-  Statement op(*db_, "INSERT INTO operator_stats VALUES (?, ?, ?, ?, ?)");
+  GenerationRow g;
+  g.generation = s.generation;
+  g.completed_at = record.completed_at.empty() ? NowUtc() : record.completed_at;
+  g.wall_seconds = record.wall_seconds;
+  g.best = s.best;
+  g.mean = s.mean;
+  g.median = s.median;
+  g.worst = s.worst;
+  g.best_modules = s.best_modules;
+  g.ok = s.ok;
+  g.unstable = s.unstable;
+  g.invalid = s.invalid;
+  g.new_individuals = s.new_individuals;
+  g.elites_reused = s.elites_reused;
+  g.fallback_kept = s.fallback_kept;
+  g.simulations = record.simulations;
+  g.requeued = record.requeued;
+  g.workers = record.workers;
+  g.module_counts = counts.dump();
+  g.population_digest = PopulationDigest(ranked);
+  g.kept_spread = KeptSpread(ranked, config_.KeptCount());
+  Statement insert_generation(*db_, GenerationTable().InsertSql());
+  GenerationTable().Insert(insert_generation, g);
+
+  Statement insert_operator(*db_, OperatorTable().InsertSql());
   for (int i = 0; i < kOperatorCount; ++i) {
     const OperatorStats& o = s.operators[static_cast<size_t>(i)];
-    op.Bind(1, int64_t{s.generation})
-        .Bind(2, OperatorName(OperatorAt(i)))
-        .Bind(3, int64_t{o.applied})
-        .Bind(4, int64_t{o.fallbacks})
-        .Bind(5, int64_t{o.kept})
-        .Run();
+    OperatorTable().Insert(insert_operator,
+                           {s.generation, std::string(OperatorName(OperatorAt(i))), o.applied, o.fallbacks, o.kept});
   }
-  Statement row(*db_,
-                "INSERT INTO individual VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-                "?, ?, ?, ?)");
-  Statement trial_row(*db_, fmt::format("INSERT INTO individual_trial (generation, rank, trial, {}) "
-                                        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)",
-                                        kTrialResultColumns));
+  Statement insert_individual(*db_, IndividualTable().InsertSql());
+  Statement insert_trial(*db_, IndividualTrialTable().InsertSql());
   for (size_t rank = 0; rank < ranked.individuals.size(); ++rank) {
     const Individual& i = ranked.individuals[rank];
-    const EvaluationResult& r = *i.result;
-    row.Bind(1, int64_t{ranked.generation})
-        .Bind(2, static_cast<int64_t>(rank))
-        .Bind(3, static_cast<int64_t>(i.id))
-        .Bind(4, int64_t{i.born})
-        .BindBlob(5, GenomeToProto(i.genome).SerializeAsString())
-        .Bind(6, BodyToHex(EncodeBody(i.genome)))
-        .Bind(7, HashToHex(i.hash))
-        .Bind(8, static_cast<int64_t>(i.genome.modules.size()))
-        .Bind(9, r.fitness)
-        .Bind(10, std::string_view(StatusName(r.status)))
-        .Bind(11, r.reason);
-    if (i.origin.parent_a) row.Bind(12, static_cast<int64_t>(*i.origin.parent_a)); else row.BindNull(12);
-    if (i.origin.parent_b) row.Bind(13, static_cast<int64_t>(*i.origin.parent_b)); else row.BindNull(13);
-    if (i.origin.op) row.Bind(14, OperatorName(*i.origin.op)); else row.BindNull(14);
-    row.Bind(15, int64_t{i.origin.fallback ? 1 : 0})
-        .Bind(16, static_cast<int64_t>(r.steps))
-        .Bind(17, r.dx_modules)
-        .Bind(18, r.dy_modules)
-        .Bind(19, r.wall_ms)
-        .Bind(20, r.worker)
-        .Bind(21, TrialSpread(r))
-        .Run();
-    for (size_t k = 0; k < r.trials.size(); ++k) {
-      trial_row.Bind(1, int64_t{ranked.generation})
-          .Bind(2, static_cast<int64_t>(rank))
-          .Bind(3, static_cast<int64_t>(k));
-      BindTrialResult(trial_row, 4, r.trials[k]);
-      trial_row.Run();
+    IndividualTable().Insert(insert_individual, ToRow(i, ranked.generation, static_cast<int>(rank)));
+    for (size_t k = 0; k < i.result->trials.size(); ++k) {
+      IndividualTrialRow trial;
+      trial.generation = ranked.generation;
+      trial.rank = static_cast<int>(rank);
+      trial.trial = static_cast<int>(k);
+      trial.result = i.result->trials[k];
+      IndividualTrialTable().Insert(insert_trial, trial);
     }
   }
   // The generation is safe now: the results kept for a crash are not needed.
@@ -439,30 +273,31 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
 
 void RunStore::SaveResults(const std::vector<TrialRecord>& results) {
   Transaction t(*db_);
-  Statement insert(*db_, fmt::format("INSERT INTO saved_result (genome, trial, {}) VALUES (?, ?, ?, "
-                                     "?, ?, ?, ?, ?, ?, ?)",
-                                     kTrialResultColumns));
+  Statement insert(*db_, SavedResultTable().InsertSql());
   for (const TrialRecord& r : results) {
-    insert.BindBlob(1, GenomeToProto(*r.genome).SerializeAsString()).Bind(2, int64_t{r.trial});
-    BindTrialResult(insert, 3, *r.result);
-    insert.Run();
+    SavedResultRow row;
+    row.genome = GenomeToProto(*r.genome).SerializeAsString();
+    row.trial = r.trial;
+    row.result = *r.result;
+    SavedResultTable().Insert(insert, row);
   }
   t.Commit();
 }
 
 std::vector<SavedTrialResult> RunStore::SavedResults() const {
   std::vector<SavedTrialResult> saved;
-  Statement q(*db_, fmt::format("SELECT genome, trial, {} FROM saved_result", kTrialResultColumns));
+  Statement q(*db_, SavedResultTable().SelectSql());
   while (q.Step()) {
+    const SavedResultRow row = SavedResultTable().Read(q);
     v1::Genome proto;
     SavedTrialResult r;
-    std::optional<EvaluationResult> result = ReadTrialResult(q, 2);
+    std::optional<EvaluationResult> result = CheckedResult(row);
     // A row that does not decode is not worth a failed resume: it is simulated again.
-    if (!proto.ParseFromString(q.Blob(0)) || !result ||
+    if (!proto.ParseFromString(row.genome) || !result ||
         !GenomeFromProto(proto, config_.sim.max_modules, &r.genome).ok()) {
       continue;
     }
-    r.trial = static_cast<int>(q.Int(1));
+    r.trial = row.trial;
     r.result = std::move(*result);
     saved.push_back(std::move(r));
   }
@@ -470,8 +305,8 @@ std::vector<SavedTrialResult> RunStore::SavedResults() const {
 }
 
 void RunStore::RecordSuspect(int generation, const std::string& worker, const std::string& detail) {
-  Statement insert(*db_, "INSERT INTO suspect_worker VALUES (?, ?, ?, ?)");
-  insert.Bind(1, int64_t{generation}).Bind(2, worker).Bind(3, detail).Bind(4, NowUtc()).Run();
+  Statement insert(*db_, SuspectTable().InsertSql());
+  SuspectTable().Insert(insert, {generation, worker, detail, NowUtc()});
 }
 
 std::optional<int> RunStore::LastGeneration() const {
@@ -483,11 +318,10 @@ std::optional<int> RunStore::LastGeneration() const {
 Population RunStore::LoadGeneration(int generation) const {
   Population population;
   population.generation = generation;
-  Statement q(*db_, fmt::format("SELECT {} FROM individual WHERE generation = ? ORDER BY rank",
-                                kIndividualColumns));
+  Statement q(*db_, IndividualTable().SelectSql("WHERE generation = ? ORDER BY rank"));
   q.Bind(1, int64_t{generation});
   const std::string where = fmt::format("{} generation {}", db_->path(), generation);
-  while (q.Step()) population.individuals.push_back(ReadIndividual(q, config_, where));
+  while (q.Step()) population.individuals.push_back(FromRow(IndividualTable().Read(q), config_, where));
   if (static_cast<int>(population.individuals.size()) != config_.population_size) {
     throw StoreError(fmt::format("{}: {} individuals stored, the run has {}", where,
                                  population.individuals.size(), config_.population_size));
@@ -500,34 +334,31 @@ Population RunStore::LoadGeneration(int generation) const {
 
 std::vector<GenerationRecord> RunStore::Generations() const {
   std::vector<GenerationRecord> records;
-  Statement q(*db_,
-              "SELECT generation, completed_at, wall_seconds, best, mean, median, worst, "
-              "best_modules, ok, unstable, invalid, new_individuals, elites_reused, fallback_kept, "
-              "simulations, requeued, workers, module_counts, population_digest, kept_spread "
-              "FROM generation ORDER BY generation");
+  Statement q(*db_, GenerationTable().SelectSql("ORDER BY generation"));
   while (q.Step()) {
+    const GenerationRow g = GenerationTable().Read(q);
     GenerationRecord r;
     GenerationStats& s = r.stats;
-    s.generation = static_cast<int>(q.Int(0));
-    r.completed_at = q.Text(1);
-    r.wall_seconds = q.Real(2);
-    s.best = q.Real(3);
-    s.mean = q.Real(4);
-    s.median = q.Real(5);
-    s.worst = q.Real(6);
-    s.best_modules = static_cast<int>(q.Int(7));
-    s.ok = static_cast<int>(q.Int(8));
-    s.unstable = static_cast<int>(q.Int(9));
-    s.invalid = static_cast<int>(q.Int(10));
-    s.new_individuals = static_cast<int>(q.Int(11));
-    s.elites_reused = static_cast<int>(q.Int(12));
-    s.fallback_kept = static_cast<int>(q.Int(13));
+    s.generation = g.generation;
+    r.completed_at = g.completed_at;
+    r.wall_seconds = g.wall_seconds;
+    s.best = g.best;
+    s.mean = g.mean;
+    s.median = g.median;
+    s.worst = g.worst;
+    s.best_modules = g.best_modules;
+    s.ok = g.ok;
+    s.unstable = g.unstable;
+    s.invalid = g.invalid;
+    s.new_individuals = g.new_individuals;
+    s.elites_reused = g.elites_reused;
+    s.fallback_kept = g.fallback_kept;
     s.population = s.ok + s.unstable + s.invalid;
-    r.simulations = q.Int(14);
-    r.requeued = q.Int(15);
-    r.workers = static_cast<int>(q.Int(16));
+    r.simulations = g.simulations;
+    r.requeued = g.requeued;
+    r.workers = g.workers;
     try {
-      const nlohmann::json counts = nlohmann::json::parse(q.Text(17));
+      const nlohmann::json counts = nlohmann::json::parse(g.module_counts);
       for (const auto& [modules, n] : counts.items()) {
         s.module_counts[std::stoi(modules)] = n.get<int>();
       }
@@ -535,45 +366,43 @@ std::vector<GenerationRecord> RunStore::Generations() const {
       throw StoreError(fmt::format("{}: generation {}: module_counts is not a JSON object of counts: {}",
                                    db_->path(), s.generation, e.what()));
     }
-    r.digest = q.Text(18);
-    r.kept_spread = q.Real(19);
+    r.digest = g.population_digest;
+    r.kept_spread = g.kept_spread;
     records.push_back(std::move(r));
   }
-  Statement ops(*db_, "SELECT generation, operator, applied, fallbacks, kept FROM operator_stats");
+  Statement ops(*db_, OperatorTable().SelectSql());
   while (ops.Step()) {
-    const int g = static_cast<int>(ops.Int(0));
-    const std::optional<OperatorKind> op = OperatorFromName(ops.Text(1));
-    if (!op || g < 0 || g >= static_cast<int>(records.size())) continue;
-    OperatorStats& o = records[static_cast<size_t>(g)].stats.operators[static_cast<size_t>(*op)];
-    o.applied = static_cast<int>(ops.Int(2));
-    o.fallbacks = static_cast<int>(ops.Int(3));
-    o.kept = static_cast<int>(ops.Int(4));
+    const OperatorRow o = OperatorTable().Read(ops);
+    const std::optional<OperatorKind> op = OperatorFromName(o.op);
+    if (!op || o.generation < 0 || o.generation >= static_cast<int>(records.size())) continue;
+    OperatorStats& stats = records[static_cast<size_t>(o.generation)].stats.operators[static_cast<size_t>(*op)];
+    stats.applied = o.applied;
+    stats.fallbacks = o.fallbacks;
+    stats.kept = o.kept;
   }
   return records;
 }
 
 std::optional<Individual> RunStore::FindIndividual(IndividualId id) const {
-  Statement q(*db_, fmt::format("SELECT {} FROM individual WHERE id = ? ORDER BY generation DESC "
-                                "LIMIT 1",
-                                kIndividualColumns));
+  Statement q(*db_, IndividualTable().SelectSql("WHERE id = ? ORDER BY generation DESC LIMIT 1"));
   q.Bind(1, static_cast<int64_t>(id));
   if (!q.Step()) return std::nullopt;
-  Individual individual = ReadIndividual(q, config_, db_->path());
-  individual.result->trials = LoadTrials(static_cast<int>(q.Int(16)), static_cast<int>(q.Int(17)));
+  const IndividualRow row = IndividualTable().Read(q);
+  Individual individual = FromRow(row, config_, db_->path());
+  individual.result->trials = LoadTrials(row.generation, row.rank);
   return individual;
 }
 
 std::vector<EvaluationResult> RunStore::LoadTrials(int generation, int rank) const {
-  Statement q(*db_, fmt::format("SELECT {} FROM individual_trial WHERE generation = ? AND rank = ? "
-                                "ORDER BY trial",
-                                kTrialResultColumns));
+  Statement q(*db_, IndividualTrialTable().SelectSql("WHERE generation = ? AND rank = ? ORDER BY trial"));
   q.Bind(1, int64_t{generation}).Bind(2, int64_t{rank});
   std::vector<EvaluationResult> trials;
   while (q.Step()) {
-    std::optional<EvaluationResult> r = ReadTrialResult(q, 0);
+    const IndividualTrialRow row = IndividualTrialTable().Read(q);
+    std::optional<EvaluationResult> r = CheckedResult(row);
     if (!r) {
       throw StoreError(fmt::format("{}: generation {} rank {} trial {}: unknown status '{}'",
-                                   db_->path(), generation, rank, trials.size(), q.Text(1)));
+                                   db_->path(), generation, rank, row.trial, row.status));
     }
     trials.push_back(std::move(*r));
   }
@@ -587,9 +416,9 @@ std::vector<EvaluationResult> RunStore::LoadTrials(int generation, int rank) con
 }
 
 std::vector<std::string> RunStore::TrialPerturbations() const {
-  Statement q(*db_, "SELECT perturbation FROM trial ORDER BY trial");
+  Statement q(*db_, TrialTable().SelectSql("ORDER BY trial"));
   std::vector<std::string> out;
-  while (q.Step()) out.push_back(q.Text(0));
+  while (q.Step()) out.push_back(TrialTable().Read(q).perturbation);
   return out;
 }
 
