@@ -49,6 +49,7 @@ molecube_test(dispatch_tests molecube_dispatch
 )
 molecube_test(master_process_tests molecube_master
   master/run_dir_lock_test.cc
+  master/run_store_test.cc
 )
 
 # molecube-sim as a user runs it: the JSON keys, the sizing mode, and the

@@ -1,0 +1,136 @@
+// The run store's tables and migrations, without a master: a table's SQL
+// and a row's round trip come from its one column list; a file of every
+// older version migrates to the columns a new file has; a reader's
+// migration leaves the file as it was.
+#include "master/store/run_store.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "master/store/migrations.h"
+#include "master/store/run_tables.h"
+#include "master/store/table.h"
+
+namespace molecube {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct ToyRow {
+  int64_t id = 0;
+  double x = 0;
+  std::string name;
+  std::optional<int64_t> parent;
+  std::optional<std::string> label;
+};
+
+const Table<ToyRow>& Toys() {
+  static const Table<ToyRow> table(
+      "toy", {
+                 IntColumn<ToyRow>("id", [](auto& r) -> auto& { return r.id; }, "INTEGER PRIMARY KEY"),
+                 RealColumn<ToyRow>("x", [](auto& r) -> auto& { return r.x; }),
+                 TextColumn<ToyRow>("name", [](auto& r) -> auto& { return r.name; }),
+                 OptionalIntColumn<ToyRow>("parent", [](auto& r) -> auto& { return r.parent; }),
+                 OptionalTextColumn<ToyRow>("label", [](auto& r) -> auto& { return r.label; }),
+             });
+  return table;
+}
+
+TEST(Table, OneColumnListMakesTheSqlAndTheRoundTrip) {
+  EXPECT_EQ(Toys().InsertSql(), "INSERT INTO toy (id, x, name, parent, label) VALUES (?, ?, ?, ?, ?)");
+  EXPECT_EQ(Toys().SelectSql("ORDER BY id"), "SELECT id, x, name, parent, label FROM toy ORDER BY id");
+  Database db(":memory:", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  db.Execute(Toys().CreateSql());
+  Statement insert(db, Toys().InsertSql());
+  Toys().Insert(insert, {1, 0.1, "one", std::nullopt, std::nullopt});
+  Toys().Insert(insert, {2, -2.5e300, "two", 1, "child"});
+  Statement select(db, Toys().SelectSql("ORDER BY id"));
+  ASSERT_TRUE(select.Step());
+  ToyRow a = Toys().Read(select);
+  EXPECT_EQ(a.id, 1);
+  EXPECT_EQ(a.x, 0.1);
+  EXPECT_EQ(a.name, "one");
+  EXPECT_FALSE(a.parent);
+  EXPECT_FALSE(a.label);
+  ASSERT_TRUE(select.Step());
+  ToyRow b = Toys().Read(select);
+  EXPECT_EQ(b.x, -2.5e300);
+  EXPECT_EQ(b.parent, 1);
+  EXPECT_EQ(b.label, "child");
+  EXPECT_FALSE(select.Step());
+}
+
+// Table -> its column names, as SQLite has them.
+std::map<std::string, std::set<std::string>> Columns(const Database& db) {
+  std::map<std::string, std::set<std::string>> out;
+  Statement tables(db, "SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY name");
+  while (tables.Step()) {
+    const std::string table = tables.Text(0);
+    Statement info(db, "SELECT name FROM pragma_table_info(?)");
+    info.Bind(1, std::string_view(table));
+    while (info.Step()) out[table].insert(info.Text(0));
+  }
+  return out;
+}
+
+std::string Fixture(int version) {
+  return std::string(MOLECUBE_SOURCE_DIR) + "/tests/fixtures/run-store/v" + std::to_string(version) + "/run.db";
+}
+
+TEST(Migrations, EveryOlderVersionReachesTheColumnsOfANewFile) {
+  Database fresh(":memory:", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  fresh.Execute(SchemaSql());
+  for (int version = 1; version < kSchemaVersion; ++version) {
+    Database file(Fixture(version), SQLITE_OPEN_READONLY);
+    ASSERT_EQ(SchemaVersion(file), version);
+    std::unique_ptr<Database> copy = Database::InMemoryCopyOf(file);
+    Migrate(*copy);
+    EXPECT_EQ(SchemaVersion(*copy), kSchemaVersion);
+    copy->Execute(LateTablesSql());  // as a writable open makes them
+    EXPECT_EQ(Columns(*copy), Columns(fresh)) << "version " << version;
+  }
+  Database newest(Fixture(kSchemaVersion), SQLITE_OPEN_READONLY);
+  EXPECT_EQ(SchemaVersion(newest), kSchemaVersion) << "a fixture of the current version is missing";
+  EXPECT_EQ(Columns(newest), Columns(fresh));
+}
+
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+TEST(Migrations, AReaderSeesAVersionOneRunAsOneNominalTrialAndLeavesTheFile) {
+  const fs::path dir = fs::path(::testing::TempDir()) / ("v1-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(Fixture(1), dir / "run.db");
+  const std::string before = Bytes((dir / "run.db").string());
+  {
+    const std::unique_ptr<RunStore> store = RunStore::Open(dir.string(), /*read_only=*/true);
+    EXPECT_EQ(store->config().sim.trials.count, 1);
+    EXPECT_EQ(store->config().sim.trials.seed, store->config().seed);
+    const Population last = store->LoadGeneration(*store->LastGeneration());
+    for (const Individual& i : last.individuals) {
+      ASSERT_EQ(i.result->trials.size(), 1u);
+      EXPECT_TRUE(i.result->trials[0].SameOutcome(*i.result));
+    }
+    EXPECT_EQ(store->TrialPerturbations().size(), 1u);
+  }
+  EXPECT_EQ(Bytes((dir / "run.db").string()), before);
+  {
+    const std::unique_ptr<RunStore> store = RunStore::Open(dir.string(), /*read_only=*/false);
+  }
+  Database migrated((dir / "run.db").string(), SQLITE_OPEN_READONLY);
+  EXPECT_EQ(SchemaVersion(migrated), kSchemaVersion);
+}
+
+}  // namespace
+}  // namespace molecube
