@@ -19,6 +19,20 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 add_compile_options(-Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
                     -ffp-contract=off)
 
+option(MOLECUBE_WERROR "Treat compiler warnings as errors" OFF)
+if(MOLECUBE_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+# A checked build for the tests: AddressSanitizer and UBSan (with a Debug
+# build type, so that asserts run too). .ci/run builds the unit tests so.
+option(MOLECUBE_SANITIZE "Build with AddressSanitizer and UBSan" OFF)
+if(MOLECUBE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined
+                      -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
 # libFuzzer targets (tests/fuzz): the decoders and parsers under address and
 # undefined-behaviour sanitizers, the libraries instrumented for coverage.
 option(MOLECUBE_FUZZ "Build the libFuzzer targets (needs clang)" OFF)

@@ -21,16 +21,16 @@ add_library(molecube_common STATIC
   validity.cc
   wire.cc
 )
-# The build id: version plus the commit the build was configured at.
-execute_process(COMMAND git rev-parse --short HEAD
-                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE MOLECUBE_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT MOLECUBE_GIT_COMMIT)
-  set(MOLECUBE_GIT_COMMIT "unknown")
-endif()
-set(MOLECUBE_BUILD_ID "${PROJECT_VERSION}+${MOLECUBE_GIT_COMMIT}")
-configure_file(build_info.h.in ${PROJECT_BINARY_DIR}/generated/common/build_info.h @ONLY)
+# The build id: version plus the commit being built, taken at every build
+# (configure_file inside the script writes only when it changes).
+add_custom_target(build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DVERSION=${PROJECT_VERSION}
+          -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/build_info.h.in
+          -DOUTPUT=${PROJECT_BINARY_DIR}/generated/common/build_info.h
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/build_info.cmake
+  BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/common/build_info.h
+  COMMENT "build id")
+add_dependencies(molecube_common build_info)
 
 target_include_directories(molecube_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(molecube_common

@@ -1,4 +1,4 @@
-// The paper's 16-bit body words, depth-first (layout in DESIGN.md and in
+// The paper's 16-bit body words, depth-first (layout in docs/model.md and in
 // proto/molecube/v1/genome.proto), to and from the genome model, and the
 // packed hex form of a body ("0024a000..." : 4 hex digits per word).
 // Pure functions; thread-safe.

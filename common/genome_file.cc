@@ -102,7 +102,11 @@ bool IsCreatureText(const std::string& text) {
 
 CreatureFile LoadCreatureFile(const std::string& path, int gene_length) {
   const std::string text = ReadFile(path);
-  if (!IsCreatureText(text)) return {LoadGenomeFile(path, gene_length), std::nullopt};
+  if (!IsCreatureText(text)) {
+    CreatureFile file;
+    file.genome = LoadGenomeFile(path, gene_length);
+    return file;
+  }
   v1::Creature proto;
   ParseTextFormat(text, path, &proto);
   if (!proto.has_genome()) throw InputError(fmt::format("{}: the creature file has no genome", path));

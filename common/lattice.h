@@ -40,7 +40,7 @@ IntVec3 AxisOfOrientation(int orientation);
 
 enum class Half : int { kMinus = 0, kPlus = 1 };
 // The half of a molecube that carries (7/8 of) a face: the face with outward
-// normal s*e_k belongs to the "+" half when s*d_k > 0 (DESIGN.md).
+// normal s*e_k belongs to the "+" half when s*d_k > 0 (docs/model.md).
 Half HalfCarryingFace(int orientation, int face);
 
 // The cell of each module, root at (0,0,0); a child on face f of the module

@@ -1,4 +1,4 @@
-// RUN_DIR/summary.json: what a run did, for people and scripts (DESIGN.md
+// RUN_DIR/summary.json: what a run did, for people and scripts (docs/model.md
 // "Contracts" lists the keys that must be there), and RUN_DIR/best.json,
 // the best creature as a genome file molecube-sim and the viewer read.
 #pragma once

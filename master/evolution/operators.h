@@ -1,4 +1,4 @@
-// The genetic operators of the paper (DESIGN.md "Evolution"): crossover
+// The genetic operators of the paper (docs/model.md, "Evolution"): crossover
 // between two creatures and mutation of one. Each is a pure function of its
 // parent(s), the context and an explicit Rng: it returns a valid child, or
 // nullopt when the operation is not achievable (no suitable branch, face or

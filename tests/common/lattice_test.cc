@@ -1,4 +1,4 @@
-// Lattice geometry: cells of a body, and the DESIGN.md rule for which half
+// Lattice geometry: cells of a body, and the docs/model.md rule for which half
 // of a molecube carries each face, checked against the geometry itself.
 #include "common/lattice.h"
 

@@ -46,7 +46,7 @@ struct CreatureLayout {
   std::vector<int> group_parent_joint;
   std::vector<int> group_order;
   // Pairs of modules that never collide with each other: the two halves of
-  // one module, and a module and its parent (DESIGN.md: directly joined).
+  // one module, and a module and its parent (docs/model.md: directly joined).
   std::vector<std::vector<bool>> joined;
 };
 

@@ -1,4 +1,4 @@
-// The fitness of the locomotion task (paper eq. 2, as DESIGN.md reads it):
+// The fitness of the locomotion task (paper eq. 2, as docs/model.md reads it):
 // forward progress along +y minus the weighted sideways deviation, of the
 // centre of mass, in module units. One file per task's fitness: a new task
 // adds its own beside this one.
