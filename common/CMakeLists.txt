@@ -2,6 +2,7 @@
 # config loading, hashing, RNG and logging. No physics, no network.
 add_library(molecube_common STATIC
   body_codec.cc
+  check.cc
   config.cc
   curve_keys.cc
   directive.cc

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "common/check.h"
 #include "common/rng.h"
 
 namespace molecube {
@@ -82,6 +83,8 @@ nlohmann::json PerturbationJson(const TrialPerturbation& p, int modules) {
 }
 
 EvaluationResult AggregateTrials(std::vector<EvaluationResult> trials, const TrialSpec& spec) {
+  MOLECUBE_CHECK(static_cast<int>(trials.size()) == spec.count, "{} trial result(s) for {} trials",
+                 trials.size(), spec.count);
   if (trials.size() == 1) {
     EvaluationResult single = trials.front();
     single.trials = std::move(trials);

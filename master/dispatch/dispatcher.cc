@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/build_info.h"
+#include "common/check.h"
 #include "common/hash.h"
 #include "common/proto_codec.h"
 #include "common/trials.h"
@@ -194,7 +195,10 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<TrialTask>&
   if (keep) FlushResults();
   std::vector<EvaluationResult> results;
   results.reserve(tasks.size());
-  for (std::optional<EvaluationResult>& r : batch_results_) results.push_back(std::move(*r));
+  for (size_t t = 0; t < batch_results_.size(); ++t) {
+    MOLECUBE_CHECK(batch_results_[t].has_value(), "task {} of the batch has no result", t);
+    results.push_back(std::move(*batch_results_[t]));
+  }
   return results;
 }
 

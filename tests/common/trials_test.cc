@@ -178,6 +178,12 @@ TEST(Trials, OneTrialIsItsOwnResult) {
   EXPECT_EQ(r.trials.size(), 1u);
 }
 
+TEST(TrialsDeathTest, TooFewTrialResultsAreABrokenInvariant) {
+  TrialSpec spec;
+  spec.count = 3;
+  EXPECT_DEATH(AggregateTrials({Ok(1), Ok(2)}, spec), "check failed.*2 trial result\\(s\\) for 3 trials");
+}
+
 std::string ErrorOf(const std::string& text) {
   try {
     ParseSimConfig(text, "cfg.pbtxt");
