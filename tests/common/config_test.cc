@@ -71,6 +71,26 @@ TEST(SimConfig, GroundTiltIsReadAndBounded) {
   EXPECT_NE(ErrorOf("ground_tilt_deg: 46").find("ground_tilt_deg = 46"), std::string::npos);
 }
 
+TEST(SimConfig, BadTrialSettingsAreRefusedWithTheFieldNamed) {
+  EXPECT_EQ(ErrorOf("trials { count: 4 friction_range: 0.05 }"), "");
+  for (const auto& [text, named] : std::vector<std::pair<std::string, std::string>>{
+           {"trials { count: 0 }", "trials.count = 0"},
+           {"trials { count: 65 friction_range: 0.1 }", "trials.count = 65"},
+           {"trials { count: 2 friction_range: 0.7 }", "trials.friction_range = 0.7"},
+           {"trials { count: 2 torque_range: -0.1 }", "trials.torque_range = -0.1"},
+           {"trials { count: 2 mass_range: nan }", "trials.mass_range = nan"},
+           {"trials { count: 2 tilt_deg: 11 }", "trials.tilt_deg = 11"},
+           {"trials { count: 2 rest_angle_deg: 30 }", "trials.rest_angle_deg = 30"},
+           {"trials { count: 2 tilt_deg: 1 aggregate: QUANTILE quantile: 1.5 }", "trials.quantile = 1.5"},
+           {"trials { count: 3 }", "trials.count = 3 but no perturbation range is set"},
+       }) {
+    const std::string error = ErrorOf(text);
+    EXPECT_NE(error.find("cfg.pbtxt"), std::string::npos) << text << " -> " << error;
+    EXPECT_NE(error.find(named), std::string::npos) << text << " -> " << error;
+  }
+  EXPECT_NE(ErrorOf("trials { aggregate: MEDIAN }").find("MEDIAN"), std::string::npos);
+}
+
 TEST(SimConfig, MissingFileIsNamed) {
   try {
     LoadSimConfigFile("/nonexistent/sim.pbtxt");

@@ -184,35 +184,6 @@ TEST(TrialsDeathTest, TooFewTrialResultsAreABrokenInvariant) {
   EXPECT_DEATH(AggregateTrials({Ok(1), Ok(2)}, spec), "check failed.*2 trial result\\(s\\) for 3 trials");
 }
 
-std::string ErrorOf(const std::string& text) {
-  try {
-    ParseSimConfig(text, "cfg.pbtxt");
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "";
-}
-
-TEST(Trials, BadSettingsAreRefusedWithTheFieldNamed) {
-  EXPECT_EQ(ErrorOf("trials { count: 4 friction_range: 0.05 }"), "");
-  for (const auto& [text, named] : std::vector<std::pair<std::string, std::string>>{
-           {"trials { count: 0 }", "trials.count = 0"},
-           {"trials { count: 65 friction_range: 0.1 }", "trials.count = 65"},
-           {"trials { count: 2 friction_range: 0.7 }", "trials.friction_range = 0.7"},
-           {"trials { count: 2 torque_range: -0.1 }", "trials.torque_range = -0.1"},
-           {"trials { count: 2 mass_range: nan }", "trials.mass_range = nan"},
-           {"trials { count: 2 tilt_deg: 11 }", "trials.tilt_deg = 11"},
-           {"trials { count: 2 rest_angle_deg: 30 }", "trials.rest_angle_deg = 30"},
-           {"trials { count: 2 tilt_deg: 1 aggregate: QUANTILE quantile: 1.5 }", "trials.quantile = 1.5"},
-           {"trials { count: 3 }", "trials.count = 3 but no perturbation range is set"},
-       }) {
-    const std::string error = ErrorOf(text);
-    EXPECT_NE(error.find("cfg.pbtxt"), std::string::npos) << text << " -> " << error;
-    EXPECT_NE(error.find(named), std::string::npos) << text << " -> " << error;
-  }
-  EXPECT_NE(ErrorOf("trials { aggregate: MEDIAN }").find("MEDIAN"), std::string::npos);
-}
-
 TEST(Trials, ACreatureFileCarriesItsConfigAndFitness) {
   const std::string dir = ::testing::TempDir();
   const Genome genome = LoadGenomeFile(std::string(MOLECUBE_SOURCE_DIR) + "/examples/walker.pbtxt", 30);
