@@ -18,6 +18,7 @@
 #include "common/text_format.h"
 #include "master/dispatch/zap_handler.h"
 #include "master/dispatch/dispatcher.h"
+#include "master/dispatch/zmq_transport.h"
 #include "master/evolution/evolution.h"
 #include "master/evolution/experiment_config.h"
 #include "master/progress.h"
@@ -30,7 +31,7 @@ namespace molecube {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using Steady = std::chrono::steady_clock;
 
 void OnSignal(int) { Dispatcher::RequestStop(); }
 
@@ -211,18 +212,21 @@ int RunMaster(const MasterOptions& options) {
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  const auto start = Clock::now();
+  const auto start = Steady::now();
   try {
     DispatchOptions dispatch;
-    dispatch.bind = bind;
     dispatch.run_id = run.store->run_id();
     dispatch.heartbeat = std::chrono::milliseconds(options.heartbeat_ms);
     dispatch.liveness = std::chrono::milliseconds(options.liveness_ms);
-    dispatch.curve = curve;
     dispatch.verify_elites = options.verify_elites;
-    if (dispatch.curve) dispatch.curve->fail_after_requests = options.hooks.zap_fail_after;
+    if (curve) curve->fail_after_requests = options.hooks.zap_fail_after;
     run.store->set_checkpoint_hook(options.hooks.inside_checkpoint);
-    Dispatcher dispatcher(dispatch, config.sim);
+    auto transport = std::make_unique<ZmqTransport>(bind, curve);
+    spdlog::info("master listening on {}{}", transport->endpoint(),
+                 curve ? fmt::format(" (CURVE, {} allowed worker key(s))", curve->allowed_worker_keys.size())
+                       : "");
+    const SteadyClock clock;
+    Dispatcher dispatcher(dispatch, config.sim, std::move(transport), clock);
     {
       std::ofstream(run_dir / "master.endpoint") << dispatcher.endpoint() << "\n";
     }
@@ -254,32 +258,23 @@ int RunMaster(const MasterOptions& options) {
       if (options.hooks.results_saved) options.hooks.results_saved(generation);
     });
     // Trial results the previous master saved before it stopped mid-generation.
-    std::unordered_map<uint64_t, std::vector<SavedTrialResult>> saved;
+    SavedTrials saved;
     if (run.resume_from) {
-      size_t count = 0;
-      for (SavedTrialResult& r : run.store->SavedResults()) {
-        saved[GenomeHash(r.genome)].push_back(std::move(r));
-        ++count;
+      for (SavedTrialResult& r : run.store->SavedResults()) saved.Add(r.genome, r.trial, std::move(r.result));
+      if (saved.size() > 0) {
+        spdlog::info("{} trial result(s) saved before the interruption will be reused", saved.size());
       }
-      if (count > 0) spdlog::info("{} trial result(s) saved before the interruption will be reused", count);
     }
-    dispatcher.set_known_results([&saved](const Genome& genome, int trial) -> std::optional<EvaluationResult> {
-      auto it = saved.find(GenomeHash(genome));
-      if (it == saved.end()) return std::nullopt;
-      for (const SavedTrialResult& r : it->second) {
-        if (r.trial == trial && r.genome == genome) return r.result;
-      }
-      return std::nullopt;
-    });
+    dispatcher.set_saved_trials(&saved);
     dispatcher.set_progress([&](const DispatchProgress& p) { progress.Update(generation, p); });
-    auto generation_start = Clock::now();
+    auto generation_start = Steady::now();
     DispatchTotals before = dispatcher.totals();
     EvolutionOptions evolution;
     evolution.resume_from = run.resume_from;
     evolution.elapsed_before_s = TotalWall(run.history);
     evolution.verify_kept = options.verify_elites;
     evolution.on_generation = [&](const Population& ranked, const GenerationStats& stats) {
-      const auto now = Clock::now();
+      const auto now = Steady::now();
       const DispatchTotals totals = dispatcher.totals();
       GenerationRecord record;
       record.stats = stats;
@@ -296,7 +291,7 @@ int RunMaster(const MasterOptions& options) {
       run.history.push_back(record);
       progress.GenerationDone(stats, totals, record.wall_seconds);
       before = totals;
-      generation_start = Clock::now();
+      generation_start = Steady::now();
       generation = ranked.generation + 1;
       dispatcher.set_generation(generation);
       return true;
@@ -314,7 +309,7 @@ int RunMaster(const MasterOptions& options) {
       return kMasterInterrupted;
     }
     dispatcher.Shutdown("the run is complete");
-    const double wall = std::chrono::duration<double>(Clock::now() - start).count();
+    const double wall = std::chrono::duration<double>(Steady::now() - start).count();
     const DispatchTotals totals = dispatcher.totals();
     const nlohmann::json summary =
         WriteSummary(run_dir.string(), config, outcome, run.history, totals, wall);

@@ -11,7 +11,7 @@ namespace molecube {
 
 namespace {
 
-std::string Clock(double seconds) {
+std::string HoursMinutesSeconds(double seconds) {
   if (!(seconds >= 0) || seconds > 1e7) return "--:--";
   const long s = static_cast<long>(seconds + 0.5);
   return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
@@ -31,7 +31,7 @@ void Progress::Update(int generation, const DispatchProgress& now) {
   const double eta = rate > 0 ? (left_in_generation + generations_after * (population_ - kept_) * trials_) / rate : -1;
   const std::string best = best_ ? fmt::format("{:.3f}", *best_) : "-";
   std::fprintf(stderr, "\r\x1b[Kgeneration %d/%d  %d/%d simulations  %.1f/s  ETA %s  %d worker(s)  best %s",
-               generation, generations_, now.done, now.total, now.per_second, Clock(eta).c_str(),
+               generation, generations_, now.done, now.total, now.per_second, HoursMinutesSeconds(eta).c_str(),
                now.workers, best.c_str());
   std::fflush(stderr);
   drawn_ = true;

@@ -45,6 +45,8 @@ molecube_test(master_tests molecube_evolution
   master/operators_test.cc
 )
 molecube_test(dispatch_tests molecube_dispatch
+  master/dispatch_parts_test.cc
+  master/dispatcher_test.cc
   master/scheduler_test.cc
 )
 molecube_test(master_process_tests molecube_master

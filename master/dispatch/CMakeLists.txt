@@ -1,10 +1,13 @@
 # Dispatch: the scheduler (pure bookkeeping), the ZeroMQ transport, local
 # worker processes, and the dispatcher that drives them.
 add_library(molecube_dispatch STATIC
+  deduplicator.cc
   dispatcher.cc
   local_workers.cc
+  peer_registry.cc
   scheduler.cc
-  transport.cc
+  verification.cc
+  zmq_transport.cc
   zap_handler.cc
 )
 target_link_libraries(molecube_dispatch PUBLIC molecube_evolution PkgConfig::ZMQ)

@@ -1,19 +1,25 @@
 // The evaluator of the real service: ships a generation's genomes to the
-// workers over the master transport, one task per trial of each genome
+// workers over a Transport, one task per trial of each genome
 // (SimConfig::trials), and waits for every result, while it heartbeats,
 // drops silent workers, re-dispatches lost or late tasks, supervises local
 // workers and shows progress; a genome's result is the aggregate of its
-// trials. Identical genomes within a batch are simulated once.
+// trials. The rules live in parts with one concern each, all testable
+// without sockets: which task goes where (scheduler.h), who is connected
+// and trusted (peer_registry.h), which simulations a batch needs
+// (deduplicator.h), and what verification concludes (verification.h). The
+// dispatcher is the loop that wires them to the transport and the clock.
 // Single-threaded: everything happens in Evaluate's loop.
 #pragma once
 
 #include <functional>
 #include <memory>
-#include <set>
 #include <string>
 
 #include "common/sim_config.h"
+#include "master/dispatch/clock.h"
+#include "master/dispatch/deduplicator.h"
 #include "master/dispatch/local_workers.h"
+#include "master/dispatch/peer_registry.h"
 #include "master/dispatch/scheduler.h"
 #include "master/dispatch/transport.h"
 #include "master/evolution/evaluator.h"
@@ -21,12 +27,10 @@
 namespace molecube {
 
 struct DispatchOptions {
-  std::string bind;  // e.g. tcp://127.0.0.1:5555, tcp://*:5555, ipc:///tmp/x.ipc
   std::string run_id;
   std::chrono::milliseconds heartbeat{1000};
   std::chrono::milliseconds liveness{5000};  // a worker silent this long is gone
   SchedulerOptions scheduler;
-  std::optional<CurveServerConfig> curve;  // CURVE and the allow-list; none: plain
   // --verify-elites: Verify re-evaluates on other workers and arbitrates.
   bool verify_elites = false;
 };
@@ -52,10 +56,12 @@ struct DispatchTotals {
 
 class Dispatcher : public Evaluator {
  public:
-  explicit Dispatcher(DispatchOptions options, const SimConfig& sim);
+  // `clock` must outlive the dispatcher.
+  Dispatcher(DispatchOptions options, const SimConfig& sim, std::unique_ptr<Transport> transport,
+             const Clock& clock);
   ~Dispatcher() override;
 
-  const std::string& endpoint() const { return transport_.endpoint(); }
+  const std::string& endpoint() const { return transport_->endpoint(); }
   // Starts `count` local worker processes connected to endpoint().
   struct LocalWorkerSpec {
     std::string executable;  // "": molecube-worker beside this executable
@@ -76,10 +82,9 @@ class Dispatcher : public Evaluator {
   // store keeps them.
   using ResultSink = std::function<void(const std::vector<TrialResult>&)>;
   void set_result_sink(ResultSink sink) { result_sink_ = std::move(sink); }
-  // Trial results known before (saved before a crash): used instead of
-  // simulating.
-  using KnownResult = std::function<std::optional<EvaluationResult>(const Genome&, int trial)>;
-  void set_known_results(KnownResult known) { known_ = std::move(known); }
+  // Trial results saved before a crash: used instead of simulating. Must
+  // outlive the dispatcher's use of it.
+  void set_saved_trials(const SavedTrials* saved) { saved_ = saved; }
   void set_progress(std::function<void(const DispatchProgress&)> progress) {
     progress_ = std::move(progress);
   }
@@ -110,24 +115,16 @@ class Dispatcher : public Evaluator {
   int workers() const { return scheduler_.worker_count(); }
 
  private:
-  struct Peer {
-    std::string worker_id;
-    SteadyTime last_heard;
-    bool sim_config_sent = false;
-  };
-  static constexpr int kStrikesToDrop = 2;
-  struct TrialTask {
-    const Genome* genome;
-    int trial;
-  };
   // Simulates the tasks, one result per task in their order; `excluded`
   // names, per task, the workers it must not go to. keep: hand results to
   // the result sink as they come.
   std::vector<EvaluationResult> RunBatch(const std::vector<TrialTask>& tasks,
                                          std::vector<std::vector<std::string>> excluded, bool keep);
+  void FlushResults();
+  void ReportProgress(SteadyTime start);
   void Suspect(const std::string& worker_id, const std::string& detail);
   void Poll(std::chrono::milliseconds timeout);
-  void Handle(const MasterTransport::Incoming& in);
+  void Handle(const Transport::Incoming& in);
   void OnHello(const WorkerKey& peer, const v1::Hello& hello);
   void OnResults(const WorkerKey& peer, const v1::ResultBatch& batch);
   void OnGoodbye(const WorkerKey& peer, const v1::Shutdown& bye);
@@ -140,32 +137,34 @@ class Dispatcher : public Evaluator {
   v1::SimConfig sim_proto_;
   uint64_t sim_hash_;
   TrialSpec trials_;
-  MasterTransport transport_;
+  std::unique_ptr<Transport> transport_;
+  const Clock& clock_;
   Scheduler scheduler_;
+  PeerRegistry peers_;
   std::unique_ptr<LocalWorkers> local_;
-  std::map<WorkerKey, Peer> peers_;
   int generation_ = 0;
   uint64_t next_task_id_ = 1;
-  // The batch in flight: its tasks, their genomes as protos, their results.
-  std::vector<TrialTask> batch_tasks_;
-  std::vector<v1::Genome> batch_genomes_;
-  std::vector<size_t> batch_genome_of_;  // per task: its genome in batch_genomes_
-  std::vector<std::optional<EvaluationResult>> batch_results_;
-  uint64_t batch_first_id_ = 0;
+  // The batch in flight: its tasks, their genomes as protos (one per genome
+  // for all its trials), their results.
+  struct InFlight {
+    std::vector<TrialTask> tasks;
+    std::vector<v1::Genome> genomes;
+    std::vector<size_t> genome_of;  // per task: its genome in `genomes`
+    std::vector<std::optional<EvaluationResult>> results;
+    std::vector<bool> flushed;  // handed to the result sink
+    uint64_t first_id = 0;
+  } batch_;
   SteadyTime last_tick_{};
   SteadyTime last_heartbeat_{};
+  SteadyTime last_progress_{};
   int64_t simulations_ = 0;
   int64_t deduplicated_ = 0;
-  std::function<void(const DispatchProgress&)> progress_;
-  int wake_fd_ = -1;
   int64_t verifications_ = 0;
   int64_t reused_ = 0;
+  std::function<void(const DispatchProgress&)> progress_;
+  int wake_fd_ = -1;
   ResultSink result_sink_;
-  KnownResult known_;
-  std::vector<bool> batch_flushed_;
-  void FlushResults();
-  std::map<std::string, int> strikes_;
-  std::set<std::string> banned_;
+  const SavedTrials* saved_ = nullptr;
   std::vector<SuspectEvent> suspects_;
 };
 

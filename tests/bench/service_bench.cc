@@ -19,6 +19,7 @@
 
 #include "common/random_creature.h"
 #include "master/dispatch/dispatcher.h"
+#include "master/dispatch/zmq_transport.h"
 #include "worker/sim/simulator.h"
 
 namespace molecube {
@@ -59,14 +60,13 @@ std::string Endpoint(const char* name) {
 
 DispatchOptions Options(const char* name) {
   DispatchOptions options;
-  options.bind = Endpoint(name);
   options.run_id = name;
   return options;
 }
 
 struct Service {
   Service(const char* name, int workers, int threads, std::vector<std::string> extra)
-      : dispatcher(Options(name), SimConfig{}) {
+      : dispatcher(Options(name), SimConfig{}, std::make_unique<ZmqTransport>(Endpoint(name)), clock) {
     Dispatcher::LocalWorkerSpec spec;
     spec.executable = MOLECUBE_BIN_DIR "/molecube-worker";
     spec.threads = threads;
@@ -83,6 +83,7 @@ struct Service {
     (void)dispatcher.Evaluate(genomes);
     return Since(start);
   }
+  const SteadyClock clock;  // before the dispatcher, which holds it
   Dispatcher dispatcher;
 };
 

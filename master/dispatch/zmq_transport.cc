@@ -1,4 +1,4 @@
-#include "master/dispatch/transport.h"
+#include "master/dispatch/zmq_transport.h"
 
 #include <filesystem>
 #include <stdexcept>
@@ -17,7 +17,7 @@ namespace molecube {
 #define ZMQ_ZAP_ENFORCE_DOMAIN 93
 #endif
 
-MasterTransport::MasterTransport(const std::string& bind_endpoint,
+ZmqTransport::ZmqTransport(const std::string& bind_endpoint,
                                  const std::optional<CurveServerConfig>& curve)
     : context_(std::make_unique<zmq::context_t>(1)) {
   if (curve) {
@@ -57,10 +57,10 @@ MasterTransport::MasterTransport(const std::string& bind_endpoint,
   endpoint_ = socket_->get(zmq::sockopt::last_endpoint);
 }
 
-bool MasterTransport::healthy() const { return !zap_ || !zap_->failed(); }
-int64_t MasterTransport::refused_workers() const { return zap_ ? zap_->refused() : 0; }
+bool ZmqTransport::healthy() const { return !zap_ || !zap_->failed(); }
+int64_t ZmqTransport::refused_workers() const { return zap_ ? zap_->refused() : 0; }
 
-MasterTransport::~MasterTransport() {
+ZmqTransport::~ZmqTransport() {
   socket_.reset();
   zap_.reset();
   context_->close();
@@ -72,13 +72,13 @@ MasterTransport::~MasterTransport() {
   }
 }
 
-std::string MasterTransport::PeerName(const WorkerKey& peer) {
+std::string PeerName(const WorkerKey& peer) {
   std::string hex;
   for (unsigned char c : peer) hex += fmt::format("{:02x}", c);
   return hex;
 }
 
-bool MasterTransport::Send(const WorkerKey& peer, const v1::Envelope& envelope) {
+bool ZmqTransport::Send(const WorkerKey& peer, const v1::Envelope& envelope) {
   const std::string bytes = EncodeEnvelope(envelope);
   try {
     if (!socket_->send(zmq::buffer(peer), zmq::send_flags::sndmore | zmq::send_flags::dontwait)) {
@@ -91,7 +91,7 @@ bool MasterTransport::Send(const WorkerKey& peer, const v1::Envelope& envelope) 
   }
 }
 
-void MasterTransport::Wait(std::chrono::milliseconds timeout, int wake_fd) {
+void ZmqTransport::Wait(std::chrono::milliseconds timeout, int wake_fd) {
   zmq::pollitem_t items[] = {{socket_->handle(), 0, ZMQ_POLLIN, 0},
                              {nullptr, wake_fd, ZMQ_POLLIN, 0}};
   try {
@@ -101,7 +101,7 @@ void MasterTransport::Wait(std::chrono::milliseconds timeout, int wake_fd) {
   }
 }
 
-std::optional<MasterTransport::Incoming> MasterTransport::Receive() {
+std::optional<ZmqTransport::Incoming> ZmqTransport::Receive() {
   while (true) {
     zmq::message_t identity;
     if (!socket_->recv(identity, zmq::recv_flags::dontwait)) return std::nullopt;

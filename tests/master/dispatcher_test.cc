@@ -1,0 +1,154 @@
+// The dispatcher's loop over a fake transport and a fake clock: results in
+// genome order whatever worker gives them, twins simulated once, saved
+// trials reused, a silent worker dropped on liveness and its tasks done by
+// another, a stuck one's tasks expired, a lying worker caught by
+// verification and banned. No sockets, no sleeps: the fake clock moves only
+// while the dispatcher waits with nothing to read.
+#include "master/dispatch/dispatcher.h"
+
+#include <gtest/gtest.h>
+
+#include "common/random_creature.h"
+#include "common/rng.h"
+#include "tests/master/fake_transport.h"
+
+namespace molecube {
+namespace {
+
+using testing::FakeClock;
+using testing::FakeFitness;
+using testing::FakeTransport;
+using testing::FakeWorker;
+
+std::vector<Genome> Creatures(int count, uint64_t seed) {
+  Rng rng(seed);
+  RandomCreatureOptions options;
+  std::vector<Genome> genomes;
+  for (int i = 0; i < count; ++i) genomes.push_back(RandomCreature(2 + i % 5, options, rng));
+  return genomes;
+}
+
+struct Rig {
+  explicit Rig(SimConfig sim = {}, DispatchOptions options = {}) {
+    auto owned = std::make_unique<FakeTransport>(clock);
+    transport = owned.get();
+    options.run_id = "test";
+    dispatcher = std::make_unique<Dispatcher>(options, sim, std::move(owned), clock);
+  }
+  FakeClock clock;
+  FakeTransport* transport;
+  std::unique_ptr<Dispatcher> dispatcher;
+};
+
+TEST(Dispatcher, ResultsComeInGenomeOrderFromAnyWorker) {
+  Rig rig;
+  rig.transport->Connect("a", {.id = "wa", .capacity = 3});
+  rig.transport->Connect("b", {.id = "wb", .capacity = 5});
+  const std::vector<Genome> genomes = Creatures(40, 1);
+  const std::vector<EvaluationResult> results = rig.dispatcher->Evaluate(genomes);
+  ASSERT_EQ(results.size(), genomes.size());
+  for (size_t i = 0; i < genomes.size(); ++i) {
+    EXPECT_EQ(results[i].fitness, FakeFitness(genomes[i], 0)) << "genome " << i;
+    EXPECT_EQ(results[i].status, EvalStatus::kOk);
+  }
+  EXPECT_GT(rig.transport->worker("a").tasks_done, 0);
+  EXPECT_GT(rig.transport->worker("b").tasks_done, 0);
+  EXPECT_EQ(rig.dispatcher->totals().simulations, 40);
+}
+
+TEST(Dispatcher, TwinsAreSimulatedOnceAndSavedTrialsNotAgain) {
+  SimConfig sim;
+  sim.trials.count = 3;
+  sim.trials.friction_range = 0.05;
+  Rig rig(sim);
+  rig.transport->Connect("a", {.id = "wa"});
+  std::vector<Genome> genomes = Creatures(6, 2);
+  genomes.push_back(genomes[0]);
+  genomes.push_back(genomes[3]);
+  SavedTrials saved;
+  EvaluationResult kept;
+  kept.status = EvalStatus::kOk;
+  kept.fitness = 1234.5;  // not what a worker would say: proves it was not simulated
+  saved.Add(genomes[1], 2, kept);
+  rig.dispatcher->set_saved_trials(&saved);
+  const std::vector<EvaluationResult> results = rig.dispatcher->Evaluate(genomes);
+  const DispatchTotals totals = rig.dispatcher->totals();
+  EXPECT_EQ(totals.deduplicated, 2);
+  EXPECT_EQ(totals.reused, 1);
+  EXPECT_EQ(totals.simulations, 6 * 3 - 1);
+  EXPECT_EQ(rig.transport->worker("a").tasks_done, 6 * 3 - 1);
+  ASSERT_EQ(results.size(), 8u);
+  EXPECT_EQ(results[6].fitness, results[0].fitness);
+  EXPECT_EQ(results[7].fitness, results[3].fitness);
+  ASSERT_EQ(results[1].trials.size(), 3u);
+  EXPECT_EQ(results[1].trials[2].fitness, 1234.5);
+  EXPECT_EQ(results[1].trials[1].fitness, FakeFitness(genomes[1], 1));
+  // The mean of the three trials.
+  EXPECT_DOUBLE_EQ(results[0].fitness,
+                   (FakeFitness(genomes[0], 0) + FakeFitness(genomes[0], 1) + FakeFitness(genomes[0], 2)) / 3);
+}
+
+TEST(Dispatcher, ASilentWorkerIsDroppedAndItsTasksGoElsewhere) {
+  DispatchOptions options;
+  options.liveness = std::chrono::milliseconds(3000);
+  options.scheduler.speculate = false;  // else the tail goes to b at once
+  Rig rig({}, options);
+  rig.transport->Connect("mute", {.id = "w-mute", .capacity = 4, .alive = false});
+  rig.transport->Connect("b", {.id = "wb", .capacity = 2});
+  const std::vector<Genome> genomes = Creatures(12, 3);
+  const SteadyTime start = rig.clock.Now();
+  const std::vector<EvaluationResult> results = rig.dispatcher->Evaluate(genomes);
+  for (size_t i = 0; i < genomes.size(); ++i) EXPECT_EQ(results[i].fitness, FakeFitness(genomes[i], 0));
+  EXPECT_EQ(rig.transport->worker("b").tasks_done, 12);
+  EXPECT_EQ(rig.dispatcher->workers(), 1);
+  const DispatchTotals totals = rig.dispatcher->totals();
+  EXPECT_EQ(totals.scheduler.workers_lost, 1);
+  EXPECT_GE(totals.scheduler.requeued, 1);
+  // Dropped after its silence, not before.
+  EXPECT_GE(rig.clock.Now() - start, options.liveness);
+}
+
+TEST(Dispatcher, AWorkerThatHoldsTasksButStillBeatsLosesThemAtTheDeadline) {
+  DispatchOptions options;
+  options.scheduler.initial_deadline = std::chrono::milliseconds(10000);
+  options.scheduler.speculate = false;
+  Rig rig({}, options);
+  rig.transport->Connect("stuck", {.id = "w-stuck", .capacity = 3, .answers_tasks = false});
+  rig.transport->Connect("b", {.id = "wb", .capacity = 1});
+  const std::vector<Genome> genomes = Creatures(5, 4);
+  const std::vector<EvaluationResult> results = rig.dispatcher->Evaluate(genomes);
+  for (size_t i = 0; i < genomes.size(); ++i) EXPECT_EQ(results[i].fitness, FakeFitness(genomes[i], 0));
+  EXPECT_EQ(rig.dispatcher->workers(), 2);  // alive: only its attempts expired
+  EXPECT_GE(rig.dispatcher->totals().scheduler.expired, 3);
+}
+
+TEST(Dispatcher, VerificationCatchesALiarAndBansIt) {
+  DispatchOptions options;
+  options.verify_elites = true;
+  Rig rig({}, options);
+  rig.transport->Connect("liar", {.id = "w-liar", .capacity = 8, .lie = 100});
+  rig.transport->Connect("h1", {.id = "w-h1", .capacity = 1});
+  rig.transport->Connect("h2", {.id = "w-h2", .capacity = 1});
+  const std::vector<Genome> genomes = Creatures(6, 5);
+  const std::vector<EvaluationResult> first = rig.dispatcher->Evaluate(genomes);
+  const std::vector<EvaluationResult> verified = rig.dispatcher->Verify(genomes, first);
+  ASSERT_EQ(verified.size(), genomes.size());
+  for (size_t i = 0; i < genomes.size(); ++i) {
+    EXPECT_EQ(verified[i].fitness, FakeFitness(genomes[i], 0)) << "genome " << i;
+  }
+  const std::vector<Dispatcher::SuspectEvent> events = rig.dispatcher->TakeSuspectEvents();
+  ASSERT_GE(events.size(), 2u);
+  for (const auto& e : events) EXPECT_EQ(e.worker_id, "w-liar");
+  EXPECT_EQ(rig.dispatcher->totals().suspects, 1);
+  EXPECT_EQ(rig.dispatcher->workers(), 2);  // the liar is dropped
+  // ... and refused when it says hello again.
+  rig.transport->Connect("liar-again", {.id = "w-liar"});
+  (void)rig.dispatcher->Evaluate(Creatures(1, 6));
+  const std::vector<v1::Envelope>& sent = rig.transport->sent_to("liar-again");
+  ASSERT_FALSE(sent.empty());
+  EXPECT_EQ(sent.front().body_case(), v1::Envelope::kError);
+  EXPECT_NE(sent.front().error().reason().find("dropped"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace molecube

@@ -1,0 +1,146 @@
+// In-process fakes behind the dispatcher's seams, for unit tests of its
+// logic without sockets or sleeps: a clock that moves only when told to (or
+// when the dispatcher waits with nothing to read), and a transport whose
+// peers are scripted workers that answer at once. The real processes over
+// real sockets are the integration tests' (tests/integration/).
+#pragma once
+
+#include <deque>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/evaluation.h"
+#include "common/genome.h"
+#include "common/proto_codec.h"
+#include "common/wire.h"
+#include "master/dispatch/clock.h"
+#include "master/dispatch/transport.h"
+
+namespace molecube::testing {
+
+class FakeClock : public Clock {
+ public:
+  SteadyTime Now() const override { return now_; }
+  void Advance(std::chrono::milliseconds d) { now_ += d; }
+
+ private:
+  SteadyTime now_ = SteadyTime{} + std::chrono::hours(1);
+};
+
+// What a fake worker returns for a trial of a genome: a figure of the
+// genome's hash, so that twins agree and distinct genomes do not.
+inline double FakeFitness(const v1::Genome& genome, int trial) {
+  return static_cast<double>(std::hash<std::string>{}(genome.SerializeAsString()) % 10007) / 100.0 + trial;
+}
+inline double FakeFitness(const Genome& genome, int trial) { return FakeFitness(GenomeToProto(genome), trial); }
+
+struct FakeWorker {
+  std::string id;
+  int capacity = 4;
+  double lie = 0;            // added to every fitness it returns
+  bool answers_tasks = true;  // false: takes tasks and never answers
+  bool alive = true;          // false: answers nothing at all (heartbeats neither)
+  // How its simulator differs, if it does: fitness for (genome, trial).
+  std::function<double(const v1::Genome&, int)> fitness = [](const v1::Genome& g, int k) {
+    return FakeFitness(g, k);
+  };
+  int tasks_done = 0;
+};
+
+class FakeTransport : public Transport {
+ public:
+  explicit FakeTransport(FakeClock& clock) : clock_(clock) {}
+
+  // The worker connects: it says hello and grants its capacity as credit.
+  void Connect(const WorkerKey& key, FakeWorker worker) {
+    v1::Envelope hello;
+    v1::Hello* h = hello.mutable_hello();
+    h->set_worker_id(worker.id);
+    h->set_protocol_version(kProtocolVersion);
+    h->set_threads(1);
+    h->set_capacity(static_cast<uint32_t>(worker.capacity));
+    Push(key, hello);
+    v1::Envelope credit;
+    credit.mutable_work_request()->set_credit(static_cast<uint32_t>(worker.capacity));
+    Push(key, credit);
+    workers_[key] = std::move(worker);
+  }
+  FakeWorker& worker(const WorkerKey& key) { return workers_.at(key); }
+  // Every envelope the master sent to a peer, in order.
+  const std::vector<v1::Envelope>& sent_to(const WorkerKey& key) { return sent_[key]; }
+
+  const std::string& endpoint() const override { return endpoint_; }
+  bool Send(const WorkerKey& key, const v1::Envelope& envelope) override {
+    sent_[key].push_back(envelope);
+    auto it = workers_.find(key);
+    if (it == workers_.end()) return false;
+    Answer(key, it->second, envelope);
+    return true;
+  }
+  // Nothing to read: the time the dispatcher would have waited passes.
+  void Wait(std::chrono::milliseconds timeout, int) override {
+    if (inbox_.empty()) clock_.Advance(timeout);
+  }
+  std::optional<Incoming> Receive() override {
+    if (inbox_.empty()) return std::nullopt;
+    Incoming in = std::move(inbox_.front());
+    inbox_.pop_front();
+    ++counters_.received;
+    return in;
+  }
+  TransportCounters counters() const override { return counters_; }
+  bool healthy() const override { return true; }
+
+ private:
+  void Push(const WorkerKey& key, v1::Envelope envelope) {
+    envelope.set_protocol_version(kProtocolVersion);
+    inbox_.push_back({key, std::move(envelope)});
+  }
+  void Answer(const WorkerKey& key, FakeWorker& worker, const v1::Envelope& envelope) {
+    if (!worker.alive) return;
+    switch (envelope.body_case()) {
+      case v1::Envelope::kHeartbeat: {
+        v1::Envelope beat;
+        beat.mutable_heartbeat();
+        Push(key, beat);
+        return;
+      }
+      case v1::Envelope::kTaskBatch: {
+        if (!worker.answers_tasks) return;
+        v1::Envelope reply;
+        for (const v1::Task& task : envelope.task_batch().tasks()) {
+          v1::TaskResult* r = reply.mutable_result_batch()->add_results();
+          r->set_task_id(task.task_id());
+          r->set_attempt(task.attempt());
+          EvaluationResult result;
+          result.status = EvalStatus::kOk;
+          result.steps = 1;
+          result.fitness = worker.fitness(task.genome(), static_cast<int>(task.trial())) +
+                           worker.lie;
+          *r->mutable_result() = ResultToProto(result);
+          ++worker.tasks_done;
+        }
+        Push(key, reply);
+        return;
+      }
+      case v1::Envelope::kShutdown: {
+        v1::Envelope bye;
+        bye.mutable_shutdown()->set_reason("the master ends the run");
+        Push(key, bye);
+        return;
+      }
+      default: return;
+    }
+  }
+
+  FakeClock& clock_;
+  std::string endpoint_ = "fake://master";
+  std::map<WorkerKey, FakeWorker> workers_;
+  std::map<WorkerKey, std::vector<v1::Envelope>> sent_;
+  std::deque<Incoming> inbox_;
+  TransportCounters counters_;
+};
+
+}  // namespace molecube::testing
