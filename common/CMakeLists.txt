@@ -12,6 +12,7 @@ add_library(molecube_common STATIC
   hash.cc
   lattice.cc
   logging.cc
+  portable_math.cc
   proto_codec.cc
   random_creature.cc
   rng.cc

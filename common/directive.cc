@@ -5,6 +5,8 @@
 
 #include <fmt/format.h>
 
+#include "common/portable_math.h"
+
 namespace molecube {
 
 double TargetVelocity(const Directive& directive, const DirectiveSpec& spec, double t_s) {
@@ -13,7 +15,7 @@ double TargetVelocity(const Directive& directive, const DirectiveSpec& spec, dou
     const double alpha = term.amplitude_steps * spec.amplitude_step;
     const double omega = term.frequency_steps * spec.frequency_step;
     const double phi = term.phase_steps * std::numbers::pi / spec.phase_divisions;
-    v += alpha * std::sin(omega * std::numbers::pi * t_s / spec.tau_s + phi);
+    v += alpha * portable::Sin(omega * std::numbers::pi * t_s / spec.tau_s + phi);
   }
   return v;
 }

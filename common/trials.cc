@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/check.h"
+#include "common/portable_math.h"
 #include "common/rng.h"
 
 namespace molecube {
@@ -54,14 +55,14 @@ SimConfig TrialConfig(const SimConfig& config, const TrialPerturbation& p) {
     // Slopes add as gradients: the ground's height falls by tan(tilt) per
     // metre towards the azimuth.
     auto gradient = [](double tilt_deg, double azimuth_deg) {
-      const double g = std::tan(tilt_deg * kDegree);
-      return std::pair{g * std::cos(azimuth_deg * kDegree), g * std::sin(azimuth_deg * kDegree)};
+      const double g = portable::Tan(tilt_deg * kDegree);
+      return std::pair{g * portable::Cos(azimuth_deg * kDegree), g * portable::Sin(azimuth_deg * kDegree)};
     };
     const auto [bx, by] = gradient(config.ground_tilt_deg, config.ground_tilt_azimuth_deg);
     const auto [tx, ty] = gradient(p.tilt_deg, p.tilt_azimuth_deg);
     const double x = bx + tx, y = by + ty;
-    c.ground_tilt_deg = std::atan(std::hypot(x, y)) / kDegree;
-    c.ground_tilt_azimuth_deg = std::atan2(y, x) / kDegree;
+    c.ground_tilt_deg = portable::Atan(std::sqrt(x * x + y * y)) / kDegree;
+    c.ground_tilt_azimuth_deg = portable::Atan2(y, x) / kDegree;
   }
   return c;
 }

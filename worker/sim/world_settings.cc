@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "common/portable_math.h"
 #include "worker/sim/bullet_eigen.h"
 
 namespace molecube::sim {
@@ -20,9 +21,10 @@ btVector3 Gravity(const SimConfig& config) {
   const double tilt = config.ground_tilt_deg * std::numbers::pi / 180;
   const double azimuth = config.ground_tilt_azimuth_deg * std::numbers::pi / 180;
   const double g = config.gravity_m_s2;
-  return btVector3(static_cast<btScalar>(g * std::sin(tilt) * std::cos(azimuth)),
-                   static_cast<btScalar>(g * std::sin(tilt) * std::sin(azimuth)),
-                   static_cast<btScalar>(-g * std::cos(tilt)));
+  // The project's own trigonometry: same bits on every CPU (portable_math.h).
+  return btVector3(static_cast<btScalar>(g * portable::Sin(tilt) * portable::Cos(azimuth)),
+                   static_cast<btScalar>(g * portable::Sin(tilt) * portable::Sin(azimuth)),
+                   static_cast<btScalar>(-g * portable::Cos(tilt)));
 }
 
 void ConfigureWorld(const SimConfig& config, btDynamicsWorld* world) {
