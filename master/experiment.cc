@@ -163,80 +163,156 @@ double TotalWall(const std::vector<GenerationRecord>& history) {
   return total;
 }
 
-}  // namespace
+// One master process's run, in the order of its steps. Run() returns the
+// exit code; each step throws InputError or StoreError for what the user
+// must fix (exit 2), anything else for what went wrong (exit 1).
+class MasterRun {
+ public:
+  explicit MasterRun(const MasterOptions& options)
+      : options_(options),
+        run_dir_(options.run_dir),
+        bind_(options.bind.empty() ? DefaultBind(run_dir_) : options.bind) {}
 
-int RunMaster(const MasterOptions& options) {
-  const fs::path run_dir(options.run_dir);
-  const std::string bind = options.bind.empty() ? DefaultBind(run_dir) : options.bind;
+  int Run() {
+    try {
+      LockAndSecure();
+      run_ = OpenRun(options_);
+    } catch (const std::exception& e) {  // InputError, StoreError, a held lock
+      spdlog::error("{}", e.what());
+      return kMasterBadInput;
+    }
+    if (AlreadyComplete()) return kMasterOk;
+    std::signal(SIGINT, OnSignal);
+    std::signal(SIGTERM, OnSignal);
+    session_start_ = Steady::now();
+    try {
+      StartService();
+      KeepResults();
+      CheckPhysics();
+      LogExperiment();
+      EvolutionOutcome outcome;
+      try {
+        outcome = RunEvolution(run_.config, *dispatcher_, EvolutionSettings());
+      } catch (const Dispatcher::Interrupted&) {
+        progress_->Clear();
+        spdlog::warn("interrupted during generation {}; every completed generation is saved: "
+                     "continue with --resume",
+                     generation_);
+        dispatcher_->Shutdown("the master was interrupted");
+        return kMasterInterrupted;
+      }
+      dispatcher_->Shutdown("the run is complete");
+      Finish(outcome);
+      return kMasterOk;
+    } catch (const std::exception& e) {
+      spdlog::error("{}", e.what());
+      return kMasterFailed;
+    }
+  }
+
+ private:
   // The run dir's lock first (one master per run dir), then the socket's
   // security: a refused setup must leave no run behind.
-  std::optional<RunDirLock> lock;
-  std::optional<CurveServerConfig> curve;
-  try {
-    if (!options.resume) {
+  void LockAndSecure() {
+    if (!options_.resume) {
       std::error_code ec;
-      fs::create_directories(run_dir, ec);
-      if (ec) throw InputError(fmt::format("cannot create the run dir {}: {}", options.run_dir, ec.message()));
+      fs::create_directories(run_dir_, ec);
+      if (ec) throw InputError(fmt::format("cannot create the run dir {}: {}", options_.run_dir, ec.message()));
     }
     // A missing run dir to resume is OpenRun's to report.
-    if (fs::is_directory(run_dir)) lock.emplace(options.run_dir);
-    curve = CurveFor(options, bind, run_dir);
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kMasterBadInput;
+    if (fs::is_directory(run_dir_)) lock_.emplace(options_.run_dir);
+    curve_ = CurveFor(options_, bind_, run_dir_);
+    if (curve_) curve_->fail_after_requests = options_.hooks.zap_fail_after;
   }
-  Start run;
-  try {
-    run = OpenRun(options);
-  } catch (const InputError& e) {
-    spdlog::error("{}", e.what());
-    return kMasterBadInput;
-  } catch (const StoreError& e) {
-    spdlog::error("{}", e.what());
-    return kMasterBadInput;
-  }
-  const ExperimentConfig& config = run.config;
 
-  if (run.resume_from) {
-    const GenerationRecord& last = run.history.back();
-    const StopReason done = CheckStop(config, last.stats, TotalWall(run.history));
-    if (done != StopReason::kNotYet) {
-      spdlog::info("{}: the run is already complete (generation {}, stop: {}); nothing to do",
-                   options.run_dir, last.stats.generation, StopReasonName(done));
-      EvolutionOutcome outcome{*run.resume_from, last.stats, done};
-      WriteSummary(run_dir.string(), config, outcome, run.history, DispatchTotals{}, 0.0);
-      return kMasterOk;
+  // A resumed run that has met its stop criteria: the summary again, no work.
+  bool AlreadyComplete() {
+    if (!run_.resume_from) return false;
+    const GenerationRecord& last = run_.history.back();
+    const StopReason done = CheckStop(run_.config, last.stats, TotalWall(run_.history));
+    if (done == StopReason::kNotYet) {
+      spdlog::info("resuming {} after generation {}", options_.run_dir, last.stats.generation);
+      return false;
     }
-    spdlog::info("resuming {} after generation {}", options.run_dir, last.stats.generation);
+    spdlog::info("{}: the run is already complete (generation {}, stop: {}); nothing to do",
+                 options_.run_dir, last.stats.generation, StopReasonName(done));
+    EvolutionOutcome outcome{*run_.resume_from, last.stats, done};
+    WriteSummary(run_dir_.string(), run_.config, outcome, run_.history, DispatchTotals{}, 0.0,
+                 run_.store->OtherPhysicsWorkers());
+    return true;
   }
 
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-  const auto start = Steady::now();
-  try {
+  // The socket, the dispatcher and the local workers.
+  void StartService() {
     DispatchOptions dispatch;
-    dispatch.run_id = run.store->run_id();
-    dispatch.heartbeat = std::chrono::milliseconds(options.heartbeat_ms);
-    dispatch.liveness = std::chrono::milliseconds(options.liveness_ms);
-    dispatch.verify_elites = options.verify_elites;
-    if (curve) curve->fail_after_requests = options.hooks.zap_fail_after;
-    run.store->set_checkpoint_hook(options.hooks.inside_checkpoint);
-    auto transport = std::make_unique<ZmqTransport>(bind, curve);
+    dispatch.run_id = run_.store->run_id();
+    dispatch.heartbeat = std::chrono::milliseconds(options_.heartbeat_ms);
+    dispatch.liveness = std::chrono::milliseconds(options_.liveness_ms);
+    dispatch.verify_elites = options_.verify_elites;
+    dispatch.accept_any_physics = options_.accept_any_physics;
+    run_.store->set_checkpoint_hook(options_.hooks.inside_checkpoint);
+    auto transport = std::make_unique<ZmqTransport>(bind_, curve_);
     spdlog::info("master listening on {}{}", transport->endpoint(),
-                 curve ? fmt::format(" (CURVE, {} allowed worker key(s))", curve->allowed_worker_keys.size())
-                       : "");
-    const SteadyClock clock;
-    Dispatcher dispatcher(dispatch, config.sim, std::move(transport), clock);
-    {
-      std::ofstream(run_dir / "master.endpoint") << dispatcher.endpoint() << "\n";
-    }
+                 curve_ ? fmt::format(" (CURVE, {} allowed worker key(s))", curve_->allowed_worker_keys.size())
+                        : "");
+    dispatcher_ = std::make_unique<Dispatcher>(dispatch, run_.config.sim, std::move(transport), clock_);
+    std::ofstream(run_dir_ / "master.endpoint") << dispatcher_->endpoint() << "\n";
     Dispatcher::LocalWorkerSpec local;
-    local.log_level = options.log_level;
-    if (curve && options.workers > 0) {
-      local.extra_arguments = {"--curve-secret", (run_dir / "local-worker.secret").string(),
-                               "--master-key", (run_dir / "master.public").string()};
+    local.log_level = options_.log_level;
+    if (curve_ && options_.workers > 0) {
+      local.extra_arguments = {"--curve-secret", (run_dir_ / "local-worker.secret").string(),
+                               "--master-key", (run_dir_ / "master.public").string()};
     }
-    dispatcher.StartLocalWorkers(options.workers, local);
+    dispatcher_->StartLocalWorkers(options_.workers, local);
+  }
+
+  // Trial results go to the run store as they arrive, and those the previous
+  // master saved before it stopped mid-generation are reused.
+  void KeepResults() {
+    generation_ = run_.resume_from ? run_.resume_from->generation + 1 : 0;
+    dispatcher_->set_generation(generation_);
+    dispatcher_->set_result_sink([this](const std::vector<Dispatcher::TrialResult>& fresh) {
+      std::vector<TrialRecord> records;
+      for (const Dispatcher::TrialResult& r : fresh) records.push_back({r.genome, r.trial, &r.result});
+      run_.store->SaveResults(records);
+      spdlog::debug("saved {} trial result(s) of generation {}", fresh.size(), generation_);
+      if (options_.hooks.results_saved) options_.hooks.results_saved(generation_);
+    });
+    if (run_.resume_from) {
+      for (SavedTrialResult& r : run_.store->SavedResults()) saved_.Add(r.genome, r.trial, std::move(r.result));
+      if (saved_.size() > 0) {
+        spdlog::info("{} trial result(s) saved before the interruption will be reused", saved_.size());
+      }
+    }
+    dispatcher_->set_saved_trials(&saved_);
+  }
+
+  // Workers must simulate the run's physics bit for bit: the stored
+  // reference, or the first worker's, kept for later sessions.
+  void CheckPhysics() {
+    std::vector<SavedTrialResult> stored = run_.store->PhysicsReference();
+    if (!stored.empty()) {
+      PhysicsReference reference;
+      for (SavedTrialResult& s : stored) {
+        reference.items.push_back({std::move(s.genome), s.trial});
+        reference.results.push_back(std::move(s.result));
+      }
+      dispatcher_->set_physics_reference(std::move(reference));
+    }
+    dispatcher_->set_physics_reference_sink([this](const PhysicsReference& reference) {
+      std::vector<TrialRecord> records;
+      for (size_t i = 0; i < reference.items.size(); ++i) {
+        records.push_back({&reference.items[i].genome, reference.items[i].trial, &reference.results[i]});
+      }
+      run_.store->SavePhysicsReference(records);
+    });
+    dispatcher_->set_other_physics_sink([this](const std::string& worker, const std::string& detail) {
+      run_.store->RecordOtherPhysics(worker, detail);
+    });
+  }
+
+  void LogExperiment() const {
+    const ExperimentConfig& config = run_.config;
     spdlog::info("experiment '{}': population {}, {} kept, {}-{} modules, up to {} generations, "
                  "seed {}, {}",
                  config.name, config.population_size, config.KeptCount(), config.min_modules,
@@ -245,90 +321,93 @@ int RunMaster(const MasterOptions& options) {
                      ? std::string("one trial per evaluation")
                      : fmt::format("{} trials per evaluation ({} of their fitness)",
                                    config.sim.trials.count, AggregateName(config.sim.trials.aggregate)));
+  }
 
-    Progress progress(isatty(STDERR_FILENO) != 0, config.stop.generations,
-                      config.population_size, config.KeptCount(), config.sim.trials.count);
-    int generation = run.resume_from ? run.resume_from->generation + 1 : 0;
-    dispatcher.set_generation(generation);
-    dispatcher.set_result_sink([&](const std::vector<Dispatcher::TrialResult>& fresh) {
-      std::vector<TrialRecord> records;
-      for (const Dispatcher::TrialResult& r : fresh) records.push_back({r.genome, r.trial, &r.result});
-      run.store->SaveResults(records);
-      spdlog::debug("saved {} trial result(s) of generation {}", fresh.size(), generation);
-      if (options.hooks.results_saved) options.hooks.results_saved(generation);
-    });
-    // Trial results the previous master saved before it stopped mid-generation.
-    SavedTrials saved;
-    if (run.resume_from) {
-      for (SavedTrialResult& r : run.store->SavedResults()) saved.Add(r.genome, r.trial, std::move(r.result));
-      if (saved.size() > 0) {
-        spdlog::info("{} trial result(s) saved before the interruption will be reused", saved.size());
-      }
-    }
-    dispatcher.set_saved_trials(&saved);
-    dispatcher.set_progress([&](const DispatchProgress& p) { progress.Update(generation, p); });
-    auto generation_start = Steady::now();
-    DispatchTotals before = dispatcher.totals();
+  EvolutionOptions EvolutionSettings() {
+    const ExperimentConfig& config = run_.config;
+    progress_ = std::make_unique<Progress>(isatty(STDERR_FILENO) != 0, config.stop.generations,
+                                           config.population_size, config.KeptCount(), config.sim.trials.count);
+    dispatcher_->set_progress([this](const DispatchProgress& p) { progress_->Update(generation_, p); });
+    generation_start_ = Steady::now();
+    before_ = dispatcher_->totals();
     EvolutionOptions evolution;
-    evolution.resume_from = run.resume_from;
-    evolution.elapsed_before_s = TotalWall(run.history);
-    evolution.verify_kept = options.verify_elites;
-    evolution.on_generation = [&](const Population& ranked, const GenerationStats& stats) {
-      const auto now = Steady::now();
-      const DispatchTotals totals = dispatcher.totals();
-      GenerationRecord record;
-      record.stats = stats;
-      record.wall_seconds = std::chrono::duration<double>(now - generation_start).count();
-      record.simulations = totals.simulations - before.simulations;
-      record.requeued = totals.scheduler.requeued - before.scheduler.requeued;
-      record.workers = dispatcher.workers();
-      for (const Dispatcher::SuspectEvent& e : dispatcher.TakeSuspectEvents()) {
-        run.store->RecordSuspect(ranked.generation, e.worker_id, e.detail);
-      }
-      spdlog::debug("checkpoint: writing generation {}", ranked.generation);
-      run.store->SaveGeneration(ranked, record);  // the checkpoint
-      if (options.hooks.checkpoint_done) options.hooks.checkpoint_done(ranked.generation);
-      run.history.push_back(record);
-      progress.GenerationDone(stats, totals, record.wall_seconds);
-      before = totals;
-      generation_start = Steady::now();
-      generation = ranked.generation + 1;
-      dispatcher.set_generation(generation);
+    evolution.resume_from = run_.resume_from;
+    evolution.elapsed_before_s = TotalWall(run_.history);
+    evolution.verify_kept = options_.verify_elites;
+    evolution.on_generation = [this](const Population& ranked, const GenerationStats& stats) {
+      Checkpoint(ranked, stats);
       return true;
     };
+    return evolution;
+  }
 
-    EvolutionOutcome outcome;
-    try {
-      outcome = RunEvolution(config, dispatcher, evolution);
-    } catch (const Dispatcher::Interrupted&) {
-      progress.Clear();
-      spdlog::warn("interrupted during generation {}; every completed generation is saved: "
-                   "continue with --resume",
-                   generation);
-      dispatcher.Shutdown("the master was interrupted");
-      return kMasterInterrupted;
+  // After every generation: its record and the ranked population into
+  // run.db, in one transaction.
+  void Checkpoint(const Population& ranked, const GenerationStats& stats) {
+    const DispatchTotals totals = dispatcher_->totals();
+    GenerationRecord record;
+    record.stats = stats;
+    record.wall_seconds = std::chrono::duration<double>(Steady::now() - generation_start_).count();
+    record.simulations = totals.simulations - before_.simulations;
+    record.requeued = totals.scheduler.requeued - before_.scheduler.requeued;
+    record.workers = dispatcher_->workers();
+    for (const Dispatcher::SuspectEvent& e : dispatcher_->TakeSuspectEvents()) {
+      run_.store->RecordSuspect(ranked.generation, e.worker_id, e.detail);
     }
-    dispatcher.Shutdown("the run is complete");
-    const double wall = std::chrono::duration<double>(Steady::now() - start).count();
-    const DispatchTotals totals = dispatcher.totals();
+    spdlog::debug("checkpoint: writing generation {}", ranked.generation);
+    run_.store->SaveGeneration(ranked, record);
+    if (options_.hooks.checkpoint_done) options_.hooks.checkpoint_done(ranked.generation);
+    run_.history.push_back(record);
+    progress_->GenerationDone(stats, totals, record.wall_seconds);
+    before_ = totals;
+    generation_start_ = Steady::now();
+    generation_ = ranked.generation + 1;
+    dispatcher_->set_generation(generation_);
+  }
+
+  void Finish(const EvolutionOutcome& outcome) {
+    const double wall = std::chrono::duration<double>(Steady::now() - session_start_).count();
+    const DispatchTotals totals = dispatcher_->totals();
+    const std::vector<std::string> other_physics = run_.store->OtherPhysicsWorkers();
     const nlohmann::json summary =
-        WriteSummary(run_dir.string(), config, outcome, run.history, totals, wall);
+        WriteSummary(run_dir_.string(), run_.config, outcome, run_.history, totals, wall, other_physics);
     spdlog::info("done after {} generation(s) ({}): best fitness {} ({} modules), population "
                  "digest {}",
                  summary["generations"].get<int>(), StopReasonName(outcome.reason),
                  summary["best_fitness"].get<double>(), summary["best_modules"].get<int>(),
                  summary["population_digest"].get<std::string>());
     spdlog::info("this session: {} simulations, {} requeued task(s), {} dropped late result(s), "
-                 "{} dropped bad message(s), {} worker(s) lost, {:.1f} s",
+                 "{} dropped bad message(s), {} worker(s) lost, {} refused for other physics, {:.1f} s",
                  totals.simulations, totals.scheduler.requeued, totals.scheduler.duplicates,
-                 totals.transport.bad_messages, totals.scheduler.workers_lost, wall);
-    spdlog::info("results: {} (run.db, summary.json, best.json)", run_dir.string());
-    return kMasterOk;
-  } catch (const std::exception& e) {
-    spdlog::error("{}", e.what());
-    return kMasterFailed;
+                 totals.transport.bad_messages, totals.scheduler.workers_lost,
+                 totals.other_physics_refused, wall);
+    if (!other_physics.empty()) {
+      spdlog::warn("this run is NOT REPRODUCIBLE: {} worker(s) with other physics were admitted "
+                   "(--accept-any-physics)",
+                   other_physics.size());
+    }
+    spdlog::info("results: {} (run.db, summary.json, best.json)", run_dir_.string());
   }
-}
+
+  const MasterOptions& options_;
+  const fs::path run_dir_;
+  const std::string bind_;
+  std::optional<RunDirLock> lock_;
+  std::optional<CurveServerConfig> curve_;
+  Start run_;
+  const SteadyClock clock_;  // before the dispatcher, which holds it
+  std::unique_ptr<Dispatcher> dispatcher_;
+  std::unique_ptr<Progress> progress_;
+  SavedTrials saved_;
+  int generation_ = 0;
+  Steady::time_point session_start_;
+  Steady::time_point generation_start_;
+  DispatchTotals before_;
+};
+
+}  // namespace
+
+int RunMaster(const MasterOptions& options) { return MasterRun(options).Run(); }
 
 int RunKeygen(const std::string& prefix) {
   try {

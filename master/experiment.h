@@ -40,6 +40,7 @@ struct MasterOptions {
   std::string allow_keys_path;    // the workers' public keys: a file or a folder of *.public
   bool insecure = false;          // serve plain TCP beyond loopback anyway
   bool verify_elites = false;     // re-evaluate every result entering the kept set elsewhere
+  bool accept_any_physics = false;  // admit workers whose calibration differs (not reproducible)
   MasterHooks hooks;
 };
 

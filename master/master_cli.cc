@@ -47,6 +47,10 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
                "untrusted workers: every result that would enter the kept set is simulated again "
                "on another worker; a worker whose results two others contradict is marked suspect "
                "(log, run.db) and dropped at the second time");
+  app.add_flag("--accept-any-physics", options.accept_any_physics,
+               "admit a worker whose simulator gives other bits than the run's on the calibration "
+               "at hello (another Bullet, compiler or CPU path) instead of refusing it; the run is "
+               "then not reproducible, and summary.json says so");
   app.add_flag("--resume", options.resume,
                "continue the run in --run-dir from its last completed generation");
   app.add_option("--heartbeat-ms", options.heartbeat_ms, "heartbeat interval")

@@ -16,7 +16,8 @@ namespace molecube {
 
 nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcome& outcome,
                            const std::vector<GenerationRecord>& history,
-                           const DispatchTotals& session, double session_seconds) {
+                           const DispatchTotals& session, double session_seconds,
+                           const std::vector<std::string>& other_physics) {
   const Individual& best = outcome.final_ranked.individuals.front();
   const int generations = outcome.final_ranked.generation + 1;
   int64_t simulations = 0, requeued = 0;
@@ -46,6 +47,10 @@ nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcom
       // The generations' wall time, summed over every session of the run.
       {"wall_seconds", wall},
       {"requeued_tasks", requeued},
+      // Every worker simulated the run's physics bit for bit, unless some
+      // were admitted with other physics (--accept-any-physics).
+      {"reproducible", other_physics.empty()},
+      {"other_physics_workers", other_physics},
       {"session",
        {{"wall_seconds", session_seconds},
         {"simulations", session.simulations},
@@ -59,15 +64,19 @@ nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcom
         {"local_worker_restarts", session.local_restarts},
         {"verifications", session.verifications},
         {"reused_saved_results", session.reused},
-        {"suspect_workers", session.suspects}}},
+        {"suspect_workers", session.suspects},
+        {"calibration_simulations", session.calibrations},
+        {"other_physics_refused", session.other_physics_refused},
+        {"other_physics_admitted", session.other_physics_admitted}}},
   };
 }
 
 nlohmann::json WriteSummary(const std::string& run_dir, const ExperimentConfig& config,
                             const EvolutionOutcome& outcome,
                             const std::vector<GenerationRecord>& history,
-                            const DispatchTotals& session, double session_seconds) {
-  const nlohmann::json summary = SummaryJson(config, outcome, history, session, session_seconds);
+                            const DispatchTotals& session, double session_seconds,
+                            const std::vector<std::string>& other_physics) {
+  const nlohmann::json summary = SummaryJson(config, outcome, history, session, session_seconds, other_physics);
   const std::filesystem::path dir(run_dir);
   WriteJsonFile((dir / "summary.json").string(), summary);
   WriteJsonFile((dir / "best.json").string(), summary["best_genome"]);

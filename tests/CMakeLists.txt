@@ -71,13 +71,16 @@ add_test(NAME sim_cli_missing_file_fails COMMAND molecube-sim /nonexistent/genom
 set_tests_properties(sim_cli_missing_file_fails PROPERTIES LABELS unit WILL_FAIL TRUE)
 
 # Test-only builds of the programs, for the integration tests: a master that
-# stops itself at chosen points (the crash tests kill it exactly there) and a
-# worker that lies. Beside the real programs in bin/, never installed.
+# stops itself at chosen points (the crash tests kill it exactly there), a
+# worker that lies and one whose physics differ. Beside the real programs in
+# bin/, never installed.
 add_executable(molecube-test-master integration/test_master_main.cc)
 target_link_libraries(molecube-test-master PRIVATE molecube_master)
 add_executable(molecube-test-lying-worker integration/lying_worker_main.cc)
 target_link_libraries(molecube-test-lying-worker PRIVATE molecube_worker)
-set_target_properties(molecube-test-master molecube-test-lying-worker PROPERTIES
+add_executable(molecube-test-other-physics-worker integration/other_physics_worker_main.cc)
+target_link_libraries(molecube-test-other-physics-worker PRIVATE molecube_worker)
+set_target_properties(molecube-test-master molecube-test-lying-worker molecube-test-other-physics-worker PROPERTIES
   RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 # Integration tests (label "integration"): real master and worker processes
@@ -100,6 +103,7 @@ molecube_integration_tests(integration_store test_run_store.py CrashSafety OneMa
 molecube_integration_tests(integration_viewer test_viewer.py Frames Fitness BadInput)
 molecube_integration_tests(integration_security test_security.py Security VerifyElites)
 molecube_integration_tests(integration_golden test_golden.py GoldenExamples GoldenRun)
+molecube_integration_tests(integration_physics test_physics_check.py OtherPhysics)
 molecube_integration_tests(integration_robust test_robust_fitness.py SameTrials Resume VerifyTrials CreatureFile)
 
 # Cluster tests (label "cluster", not in the default run; .ci/run runs them

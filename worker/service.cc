@@ -224,7 +224,7 @@ class Service {
       EvaluationResult evaluated = EvaluateJob(*job, options_);
       evaluated.worker = worker_id_;
       // Test hook: a dishonest worker, for the --verify-elites tests.
-      if (options_.result_filter) options_.result_filter(evaluated);
+      if (options_.result_filter) options_.result_filter(job->task_id, evaluated);
       *result.mutable_result() = ResultToProto(evaluated);
       jobs_.Done(std::move(result));
     }
@@ -293,6 +293,9 @@ class Service {
       case v1::Error::WRONG_VERSION:
         spdlog::error("the master refused this worker: {}", error.reason());
         return kWorkerWrongVersion;
+      case v1::Error::OTHER_PHYSICS:
+        spdlog::error("the master refused this worker: {}", error.reason());
+        return kWorkerOtherPhysics;
       case v1::Error::UNKNOWN_WORKER:
         spdlog::info("the master does not know this connection ({}); saying hello again",
                      error.reason());
@@ -307,6 +310,7 @@ class Service {
   void AcceptTasks(const v1::TaskBatch& batch) {
     if (batch.has_sim_config()) {
       auto config = std::make_shared<SimConfig>(SimConfigFromProto(batch.sim_config()));
+      if (options_.sim_config_filter) options_.sim_config_filter(*config);
       configs_[batch.sim_config_hash()] = {config, SimConfigError(*config)};
     }
     auto found = configs_.find(batch.sim_config_hash());

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "common/evaluation.h"
+#include "common/sim_config.h"
 
 namespace molecube {
 
@@ -27,15 +28,19 @@ struct WorkerOptions {
   // Rewritten every heartbeat with "connected" or "disconnected" and the
   // time: liveness and readiness probes read it (deploy/k8s). "": none.
   std::string health_file;
-  // Applied to every result before it is sent. molecube-worker sets none; a
-  // test-only build (molecube-test-lying-worker) makes a worker that lies.
-  std::function<void(EvaluationResult&)> result_filter;
+  // Test-only builds change the worker through these (molecube-worker sets
+  // neither): applied to every result, with its task id, before it is sent
+  // (molecube-test-lying-worker), and to every sim config the master sends
+  // before anything is simulated under it (molecube-test-other-physics-worker).
+  std::function<void(uint64_t task_id, EvaluationResult&)> result_filter;
+  std::function<void(SimConfig&)> sim_config_filter;
 };
 
 // Exit codes of RunWorker (and molecube-worker).
 inline constexpr int kWorkerOk = 0;              // told to stop, or signalled
 inline constexpr int kWorkerMasterGone = 3;      // no master within master_timeout_s
 inline constexpr int kWorkerWrongVersion = 4;    // the master speaks another protocol
+inline constexpr int kWorkerOtherPhysics = 5;    // the master found other physics here
 
 // Serves until the master says the run is over (0), a SIGTERM/SIGINT
 // (running tasks finish, queued ones are handed back; 0), or the master is

@@ -19,7 +19,7 @@ void OnSignal(int) { RequestWorkerStop(); }
 
 }  // namespace
 
-int WorkerMain(int argc, char** argv, std::function<void(EvaluationResult&)> result_filter) {
+int WorkerMain(int argc, char** argv, WorkerHooks hooks) {
   CLI::App app{
       "molecube-worker: evaluates molecube creatures for a molecube-master.\n"
       "Connects to the master's endpoint, simulates the genomes it is sent in Bullet in\n"
@@ -62,7 +62,8 @@ int WorkerMain(int argc, char** argv, std::function<void(EvaluationResult&)> res
                  "time, for liveness and readiness probes");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off");
   CLI11_PARSE(app, argc, argv);
-  options.result_filter = std::move(result_filter);
+  options.result_filter = std::move(hooks.result_filter);
+  options.sim_config_filter = std::move(hooks.sim_config_filter);
   try {
     SetUpLogging(log_level);
   } catch (const std::exception& e) {

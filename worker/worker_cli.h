@@ -5,10 +5,15 @@
 #include <functional>
 
 #include "common/evaluation.h"
+#include "common/sim_config.h"
 
 namespace molecube {
 
-// result_filter: WorkerOptions::result_filter (none in molecube-worker).
-int WorkerMain(int argc, char** argv, std::function<void(EvaluationResult&)> result_filter = {});
+// What a test-only build changes (WorkerOptions); molecube-worker: nothing.
+struct WorkerHooks {
+  std::function<void(uint64_t task_id, EvaluationResult&)> result_filter;
+  std::function<void(SimConfig&)> sim_config_filter;
+};
+int WorkerMain(int argc, char** argv, WorkerHooks hooks = {});
 
 }  // namespace molecube

@@ -5,6 +5,7 @@ add_library(molecube_dispatch STATIC
   dispatcher.cc
   local_workers.cc
   peer_registry.cc
+  physics_check.cc
   scheduler.cc
   verification.cc
   zmq_transport.cc

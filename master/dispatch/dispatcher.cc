@@ -29,6 +29,9 @@ std::atomic<int> g_wake_fd{-1};
 constexpr int kMaxTasksPerFrame = 128;
 constexpr milliseconds kTickInterval{100};
 constexpr milliseconds kProgressInterval{250};
+// Calibration tasks (physics_check.h) have ids of their own, far above the
+// batches': a calibration result is never taken for a task's.
+constexpr uint64_t kCalibrationTaskBase = uint64_t{1} << 62;
 // Results go to the run store this often, so a crash loses at most this much.
 constexpr milliseconds kFlushInterval{250};
 
@@ -53,6 +56,16 @@ Dispatcher::Dispatcher(DispatchOptions options, const SimConfig& sim,
       scheduler_(options_.scheduler),
       wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
   g_wake_fd = wake_fd_;
+  calibration_ = CalibrationSet(sim);
+  for (const CalibrationItem& item : calibration_) calibration_genomes_.push_back(GenomeToProto(item.genome));
+}
+
+void Dispatcher::set_physics_reference(PhysicsReference reference) {
+  // The run keeps its calibration set: a resumed run compares the same ones.
+  calibration_ = reference.items;
+  calibration_genomes_.clear();
+  for (const CalibrationItem& item : calibration_) calibration_genomes_.push_back(GenomeToProto(item.genome));
+  reference_ = std::move(reference);
 }
 
 Dispatcher::~Dispatcher() {
@@ -228,7 +241,12 @@ void Dispatcher::Handle(const Transport::Incoming& in) {
       if (!known) {
         SendError(peer, v1::Error::UNKNOWN_WORKER, "say hello first");
       } else {
-        scheduler_.Grant(peer, static_cast<int>(std::min<uint32_t>(e.work_request().credit(), 1u << 20)));
+        const int credit = static_cast<int>(std::min<uint32_t>(e.work_request().credit(), 1u << 20));
+        if (known->admitted) {
+          scheduler_.Grant(peer, credit);
+        } else {
+          known->pending_credit += credit;
+        }
       }
       return;
     case v1::Envelope::kHeartbeat:
@@ -263,15 +281,112 @@ void Dispatcher::OnHello(const WorkerKey& peer, const v1::Hello& hello) {
                  "be reproducible",
                  hello.worker_id(), hello.build_id(), kBuildId);
   }
-  const bool fresh = peers_.Join(peer, hello.worker_id(), clock_.Now());
-  scheduler_.AddWorker(peer, static_cast<int>(hello.capacity()), hello.worker_id());
-  spdlog::info("worker {} {}: {} thread(s), capacity {}", hello.worker_id(),
-               fresh ? "joined" : "said hello again", hello.threads(), hello.capacity());
+  if (const PeerRegistry::Peer* known = peers_.Find(peer); known && known->worker_id == hello.worker_id()) {
+    // A hello again on a connection the master knows (the worker missed an
+    // answer): nothing to start over, its calibration or its tasks go on.
+    spdlog::debug("worker {} said hello again", hello.worker_id());
+    return;
+  }
+  scheduler_.RemoveWorker(peer, /*lost=*/false);
+  const bool fresh = peers_.Join(peer, hello.worker_id(), static_cast<int>(hello.capacity()), clock_.Now());
+  spdlog::info("worker {} {}: {} thread(s), capacity {}; checking its physics ({} calibration "
+               "simulations)",
+               hello.worker_id(), fresh ? "says hello" : "says hello under a new id", hello.threads(),
+               hello.capacity(), calibration_.size());
+  StartCalibration(peer, *peers_.Find(peer));
+}
+
+void Dispatcher::StartCalibration(const WorkerKey& key, PeerRegistry::Peer& peer) {
+  peer.calibration.assign(calibration_.size(), std::nullopt);
+  v1::Envelope envelope;
+  v1::TaskBatch* batch = envelope.mutable_task_batch();
+  batch->set_run_id(options_.run_id);
+  batch->set_generation(static_cast<uint32_t>(generation_));
+  batch->set_sim_config_hash(sim_hash_);
+  *batch->mutable_sim_config() = sim_proto_;
+  for (size_t i = 0; i < calibration_.size(); ++i) {
+    v1::Task* task = batch->add_tasks();
+    task->set_task_id(kCalibrationTaskBase + i);
+    task->set_attempt(1);
+    *task->mutable_genome() = calibration_genomes_[i];
+    task->set_trial(static_cast<uint32_t>(calibration_[i].trial));
+  }
+  if (!transport_->Send(key, envelope)) {
+    Forget(key, "unreachable");
+    return;
+  }
+  peer.sim_config_sent = true;
+}
+
+void Dispatcher::OnCalibrationResult(const WorkerKey& key, const v1::TaskResult& r) {
+  PeerRegistry::Peer* peer = peers_.Find(key);
+  const uint64_t index = r.task_id() - kCalibrationTaskBase;
+  if (!peer || peer->admitted || index >= peer->calibration.size() || peer->calibration[index]) return;
+  EvaluationResult result = ResultFromProto(r.result());
+  result.worker = peer->worker_id;
+  peer->calibration[index] = std::move(result);
+  ++calibrations_;
+  for (const std::optional<EvaluationResult>& c : peer->calibration) {
+    if (!c) return;
+  }
+  FinishCalibration(key, *peer);
+}
+
+void Dispatcher::FinishCalibration(const WorkerKey& key, PeerRegistry::Peer& peer) {
+  std::vector<EvaluationResult> got;
+  for (std::optional<EvaluationResult>& c : peer.calibration) got.push_back(std::move(*c));
+  peer.calibration.clear();
+  if (!reference_) {
+    reference_ = PhysicsReference{calibration_, got};
+    spdlog::info("worker {} sets the run's physics reference ({} calibration simulations)",
+                 peer.worker_id, got.size());
+    if (reference_sink_) reference_sink_(*reference_);
+    Admit(key, peer);
+    return;
+  }
+  const std::string difference = PhysicsDifference(*reference_, got);
+  if (difference.empty()) {
+    spdlog::debug("worker {}: its {} calibration simulations equal the reference bit for bit",
+                  peer.worker_id, got.size());
+    Admit(key, peer);
+    return;
+  }
+  const std::string& reference_worker = reference_->results.front().worker;
+  if (options_.accept_any_physics) {
+    spdlog::warn("worker {} simulates OTHER PHYSICS than the run's reference (worker {}), admitted "
+                 "(--accept-any-physics): this run is not reproducible\n{}",
+                 peer.worker_id, reference_worker, difference);
+    ++other_physics_admitted_;
+    if (other_physics_sink_) other_physics_sink_(peer.worker_id, difference);
+    Admit(key, peer);
+    return;
+  }
+  spdlog::error("refused worker {}: its simulator gives other bits than the run's physics "
+                "reference (worker {}); --accept-any-physics would admit it, and the run would not "
+                "be reproducible\n{}",
+                peer.worker_id, reference_worker, difference);
+  ++other_physics_refused_;
+  SendError(key, v1::Error::OTHER_PHYSICS,
+            fmt::format("this worker's simulator gives other bits than the run's (worker {}): {}",
+                        reference_worker, difference.substr(0, difference.find('\n'))));
+  peers_.Remove(key);
+}
+
+void Dispatcher::Admit(const WorkerKey& key, PeerRegistry::Peer& peer) {
+  peer.admitted = true;
+  scheduler_.AddWorker(key, peer.capacity, peer.worker_id);
+  scheduler_.Grant(key, peer.pending_credit);
+  peer.pending_credit = 0;
+  spdlog::info("worker {} joined (capacity {})", peer.worker_id, peer.capacity);
 }
 
 void Dispatcher::OnResults(const WorkerKey& peer, const v1::ResultBatch& batch) {
   const SteadyTime now = clock_.Now();
   for (const v1::TaskResult& r : batch.results()) {
+    if (r.task_id() >= kCalibrationTaskBase) {
+      OnCalibrationResult(peer, r);
+      continue;
+    }
     switch (scheduler_.OnResult(peer, r.task_id(), r.attempt(), now)) {
       case Scheduler::ResultFate::kAccepted: {
         EvaluationResult result = ResultFromProto(r.result());
@@ -388,6 +503,9 @@ DispatchTotals Dispatcher::totals() const {
   t.verifications = verifications_;
   t.reused = reused_;
   t.suspects = peers_.suspects();
+  t.calibrations = calibrations_;
+  t.other_physics_refused = other_physics_refused_;
+  t.other_physics_admitted = other_physics_admitted_;
   return t;
 }
 

@@ -6,7 +6,8 @@
 // trials. The rules live in parts with one concern each, all testable
 // without sockets: which task goes where (scheduler.h), who is connected
 // and trusted (peer_registry.h), which simulations a batch needs
-// (deduplicator.h), and what verification concludes (verification.h). The
+// (deduplicator.h), what verification concludes (verification.h), and
+// whether a new worker simulates the run's physics (physics_check.h). The
 // dispatcher is the loop that wires them to the transport and the clock.
 // Single-threaded: everything happens in Evaluate's loop.
 #pragma once
@@ -20,6 +21,7 @@
 #include "master/dispatch/deduplicator.h"
 #include "master/dispatch/local_workers.h"
 #include "master/dispatch/peer_registry.h"
+#include "master/dispatch/physics_check.h"
 #include "master/dispatch/scheduler.h"
 #include "master/dispatch/transport.h"
 #include "master/evolution/evaluator.h"
@@ -33,6 +35,9 @@ struct DispatchOptions {
   SchedulerOptions scheduler;
   // --verify-elites: Verify re-evaluates on other workers and arbitrates.
   bool verify_elites = false;
+  // --accept-any-physics: a worker whose calibration differs from the run's
+  // physics reference is admitted (with a warning) instead of refused.
+  bool accept_any_physics = false;
 };
 
 // What a progress display needs, while a batch runs.
@@ -52,6 +57,9 @@ struct DispatchTotals {
   int local_restarts = 0;
   int64_t verifications = 0;  // simulations run to verify results
   int64_t suspects = 0;       // workers caught contradicting others
+  int64_t calibrations = 0;   // simulations of the calibration set (physics_check.h)
+  int64_t other_physics_refused = 0;   // workers refused for other physics
+  int64_t other_physics_admitted = 0;  // ... admitted all the same (--accept-any-physics)
 };
 
 class Dispatcher : public Evaluator {
@@ -88,6 +96,16 @@ class Dispatcher : public Evaluator {
   void set_progress(std::function<void(const DispatchProgress&)> progress) {
     progress_ = std::move(progress);
   }
+  // The run's physics reference (physics_check.h): the stored one on
+  // resume; without one, the first worker to finish the calibration sets
+  // it, and `sink` is told (the run store keeps it).
+  void set_physics_reference(PhysicsReference reference);
+  void set_physics_reference_sink(std::function<void(const PhysicsReference&)> sink) {
+    reference_sink_ = std::move(sink);
+  }
+  // A worker admitted with other physics (accept_any_physics), for the run store.
+  using OtherPhysicsSink = std::function<void(const std::string& worker_id, const std::string& detail)>;
+  void set_other_physics_sink(OtherPhysicsSink sink) { other_physics_sink_ = std::move(sink); }
   // Set from a signal handler: Evaluate throws Interrupted soon after.
   static void RequestStop();
   struct Interrupted : std::runtime_error {
@@ -128,6 +146,10 @@ class Dispatcher : public Evaluator {
   void OnHello(const WorkerKey& peer, const v1::Hello& hello);
   void OnResults(const WorkerKey& peer, const v1::ResultBatch& batch);
   void OnGoodbye(const WorkerKey& peer, const v1::Shutdown& bye);
+  void StartCalibration(const WorkerKey& key, PeerRegistry::Peer& peer);
+  void OnCalibrationResult(const WorkerKey& key, const v1::TaskResult& r);
+  void FinishCalibration(const WorkerKey& key, PeerRegistry::Peer& peer);
+  void Admit(const WorkerKey& key, PeerRegistry::Peer& peer);
   void Forget(const WorkerKey& peer, const std::string& why);
   void Tick();  // heartbeats, liveness, deadlines, local workers
   void SendAssignments();
@@ -166,6 +188,15 @@ class Dispatcher : public Evaluator {
   ResultSink result_sink_;
   const SavedTrials* saved_ = nullptr;
   std::vector<SuspectEvent> suspects_;
+  // The physics check: the calibration set, as protos, and the reference.
+  std::vector<CalibrationItem> calibration_;
+  std::vector<v1::Genome> calibration_genomes_;
+  std::optional<PhysicsReference> reference_;
+  std::function<void(const PhysicsReference&)> reference_sink_;
+  OtherPhysicsSink other_physics_sink_;
+  int64_t calibrations_ = 0;
+  int64_t other_physics_refused_ = 0;
+  int64_t other_physics_admitted_ = 0;
 };
 
 }  // namespace molecube

@@ -25,9 +25,13 @@ std::optional<PeerRegistry::Refusal> PeerRegistry::CheckHello(const v1::Hello& h
   return std::nullopt;
 }
 
-bool PeerRegistry::Join(const WorkerKey& key, const std::string& worker_id, SteadyTime now) {
+bool PeerRegistry::Join(const WorkerKey& key, const std::string& worker_id, int capacity, SteadyTime now) {
   const bool fresh = !peers_.contains(key);
-  peers_[key] = Peer{worker_id, now, false};
+  Peer peer;
+  peer.worker_id = worker_id;
+  peer.last_heard = now;
+  peer.capacity = capacity;
+  peers_[key] = std::move(peer);
   return fresh;
 }
 

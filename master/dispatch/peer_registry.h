@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "common/evaluation.h"
 #include "master/dispatch/scheduler.h"
 #include "molecube/v1/wire.pb.h"
 
@@ -25,6 +26,12 @@ class PeerRegistry {
     std::string worker_id;
     SteadyTime last_heard;
     bool sim_config_sent = false;  // the run's sim config went with a task batch
+    int capacity = 0;
+    // Until its calibration agrees with the run's physics (physics_check.h)
+    // a peer is not in the scheduler: the credit it grants waits here.
+    bool admitted = false;
+    int pending_credit = 0;
+    std::vector<std::optional<EvaluationResult>> calibration;  // per calibration item
   };
 
   // Why a hello cannot be admitted, if it cannot: the error to send.
@@ -34,8 +41,9 @@ class PeerRegistry {
   };
   std::optional<Refusal> CheckHello(const v1::Hello& hello) const;
 
-  // The peer joins (or says hello again: the result is false then).
-  bool Join(const WorkerKey& key, const std::string& worker_id, SteadyTime now);
+  // The peer joins, not admitted yet (or says hello again, and starts
+  // over: the result is false then).
+  bool Join(const WorkerKey& key, const std::string& worker_id, int capacity, SteadyTime now);
   Peer* Find(const WorkerKey& key);
   void Heard(const WorkerKey& key, SteadyTime now);
   void Remove(const WorkerKey& key) { peers_.erase(key); }

@@ -7,6 +7,7 @@
 
 #include "common/trials.h"
 #include "master/evolution/experiment_config.h"
+#include "master/store/run_tables.h"
 
 namespace molecube {
 
@@ -70,12 +71,20 @@ INSERT INTO individual_trial
   }
 }
 
+// 2 -> 3, the physics check at hello: the run's reference is empty until
+// the next worker joins (it becomes the reference), and no worker was
+// admitted with other physics.
+void AddPhysicsCheck(Database& db) {
+  db.Execute(PhysicsReferenceTable().CreateSql() + OtherPhysicsTable().CreateSql());
+}
+
 struct Step {
   int from;
   void (*apply)(Database&);
 };
 constexpr Step kSteps[] = {
     {1, AddTrials},
+    {2, AddPhysicsCheck},
 };
 static_assert(std::size(kSteps) == kSchemaVersion - 1, "one step per schema version");
 

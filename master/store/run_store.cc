@@ -304,6 +304,51 @@ std::vector<SavedTrialResult> RunStore::SavedResults() const {
   return saved;
 }
 
+void RunStore::SavePhysicsReference(const std::vector<TrialRecord>& items) {
+  Transaction t(*db_);
+  Statement insert(*db_, PhysicsReferenceTable().InsertSql());
+  for (size_t i = 0; i < items.size(); ++i) {
+    PhysicsReferenceRow row;
+    row.item = static_cast<int>(i);
+    row.genome = GenomeToProto(*items[i].genome).SerializeAsString();
+    row.trial = items[i].trial;
+    row.result = *items[i].result;
+    PhysicsReferenceTable().Insert(insert, row);
+  }
+  t.Commit();
+}
+
+std::vector<SavedTrialResult> RunStore::PhysicsReference() const {
+  std::vector<SavedTrialResult> reference;
+  Statement q(*db_, PhysicsReferenceTable().SelectSql("ORDER BY item"));
+  while (q.Step()) {
+    const PhysicsReferenceRow row = PhysicsReferenceTable().Read(q);
+    v1::Genome proto;
+    SavedTrialResult r;
+    std::optional<EvaluationResult> result = CheckedResult(row);
+    if (!proto.ParseFromString(row.genome) || !result ||
+        !GenomeFromProto(proto, config_.sim.max_modules, &r.genome).ok()) {
+      throw StoreError(fmt::format("{}: physics_reference item {} does not decode", db_->path(), row.item));
+    }
+    r.trial = row.trial;
+    r.result = std::move(*result);
+    reference.push_back(std::move(r));
+  }
+  return reference;
+}
+
+void RunStore::RecordOtherPhysics(const std::string& worker, const std::string& detail) {
+  Statement insert(*db_, OtherPhysicsTable().InsertSql());
+  OtherPhysicsTable().Insert(insert, {worker, detail, NowUtc()});
+}
+
+std::vector<std::string> RunStore::OtherPhysicsWorkers() const {
+  std::vector<std::string> workers;
+  Statement q(*db_, OtherPhysicsTable().SelectSql());
+  while (q.Step()) workers.push_back(OtherPhysicsTable().Read(q).worker);
+  return workers;
+}
+
 void RunStore::RecordSuspect(int generation, const std::string& worker, const std::string& detail) {
   Statement insert(*db_, SuspectTable().InsertSql());
   SuspectTable().Insert(insert, {generation, worker, detail, NowUtc()});

@@ -81,6 +81,16 @@ class RunStore {
   // (--verify-elites).
   void RecordSuspect(int generation, const std::string& worker, const std::string& detail);
 
+  // The run's physics reference (master/dispatch/physics_check.h): the
+  // calibration simulations of the first accepted worker, in order. Saved
+  // once; empty until then.
+  void SavePhysicsReference(const std::vector<TrialRecord>& items);
+  std::vector<SavedTrialResult> PhysicsReference() const;
+  // A worker admitted with other physics (--accept-any-physics): the run is
+  // not reproducible from then on.
+  void RecordOtherPhysics(const std::string& worker, const std::string& detail);
+  std::vector<std::string> OtherPhysicsWorkers() const;
+
   // The last completed generation, if any.
   std::optional<int> LastGeneration() const;
   // A completed generation as the engine had it, ranked. Throws StoreError

@@ -168,11 +168,36 @@ const Table<SuspectRow>& SuspectTable() {
   return table;
 }
 
+const Table<PhysicsReferenceRow>& PhysicsReferenceTable() {
+  using R = PhysicsReferenceRow;
+  static const Table<R> table("physics_reference",
+                              Join(Join({
+                                            IntColumn<R>("item", [](auto& r) -> auto& { return r.item; },
+                                                         "INTEGER PRIMARY KEY"),
+                                            BlobColumn<R>("genome", [](auto& r) -> auto& { return r.genome; }),
+                                            IntColumn<R>("trial", [](auto& r) -> auto& { return r.trial; }),
+                                        },
+                                        EvaluationColumns<R>()),
+                                   SimulationColumns<R>()));
+  return table;
+}
+
+const Table<OtherPhysicsRow>& OtherPhysicsTable() {
+  using R = OtherPhysicsRow;
+  static const Table<R> table("other_physics_worker", {
+      TextColumn<R>("worker", [](auto& r) -> auto& { return r.worker; }),
+      TextColumn<R>("detail", [](auto& r) -> auto& { return r.detail; }),
+      TextColumn<R>("noticed_at", [](auto& r) -> auto& { return r.noticed_at; }),
+  });
+  return table;
+}
+
 std::string SchemaSql() {
   return RunTable().CreateSql() + GenerationTable().CreateSql() + OperatorTable().CreateSql() +
          IndividualTable().CreateSql() +
          "CREATE INDEX individual_by_id ON individual (id, generation);\n" +
-         TrialTable().CreateSql() + IndividualTrialTable().CreateSql() + LateTablesSql();
+         TrialTable().CreateSql() + IndividualTrialTable().CreateSql() +
+         PhysicsReferenceTable().CreateSql() + OtherPhysicsTable().CreateSql() + LateTablesSql();
 }
 
 std::string LateTablesSql() {

@@ -81,6 +81,21 @@ struct TrialRow {
   std::string perturbation;  // PerturbationJson
 };
 
+// The run's physics reference: the calibration set and the first accepted
+// worker's results of it (master/dispatch/physics_check.h).
+struct PhysicsReferenceRow : ResultColumns {
+  int item = 0;
+  std::string genome;  // molecube.v1.Genome bytes
+  int trial = 0;
+};
+
+// A worker admitted although its physics differ (--accept-any-physics).
+struct OtherPhysicsRow {
+  std::string worker;
+  std::string detail;
+  std::string noticed_at;
+};
+
 struct SuspectRow {
   int generation = 0;
   std::string worker;
@@ -96,6 +111,8 @@ const Table<IndividualTrialRow>& IndividualTrialTable();
 const Table<SavedResultRow>& SavedResultTable();
 const Table<TrialRow>& TrialTable();
 const Table<SuspectRow>& SuspectTable();
+const Table<PhysicsReferenceRow>& PhysicsReferenceTable();  // schema 3
+const Table<OtherPhysicsRow>& OtherPhysicsTable();          // schema 3
 
 // Every table and index of a new run.db.
 std::string SchemaSql();

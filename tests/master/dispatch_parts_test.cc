@@ -191,9 +191,9 @@ TEST(PeerRegistry, HellosAreCheckedAndBannedWorkersRefused) {
 TEST(PeerRegistry, SilenceIsMeasuredFromTheLastMessage) {
   PeerRegistry peers;
   const SteadyTime t0 = SteadyTime{} + milliseconds(1000);
-  EXPECT_TRUE(peers.Join("k1", "w1", t0));
-  EXPECT_TRUE(peers.Join("k2", "w1", t0));  // the same worker id on a second connection
-  EXPECT_FALSE(peers.Join("k2", "w1", t0));
+  EXPECT_TRUE(peers.Join("k1", "w1", 2, t0));
+  EXPECT_TRUE(peers.Join("k2", "w1", 2, t0));  // the same worker id on a second connection
+  EXPECT_FALSE(peers.Join("k2", "w1", 2, t0));
   peers.Heard("k2", t0 + milliseconds(4000));
   EXPECT_TRUE(peers.Silent(t0 + milliseconds(5000), milliseconds(5000)).empty());
   const auto silent = peers.Silent(t0 + milliseconds(5500), milliseconds(5000));

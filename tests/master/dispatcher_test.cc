@@ -2,12 +2,13 @@
 // genome order whatever worker gives them, twins simulated once, saved
 // trials reused, a silent worker dropped on liveness and its tasks done by
 // another, a stuck one's tasks expired, a lying worker caught by
-// verification and banned. No sockets, no sleeps: the fake clock moves only
+// verification and banned, a worker with other physics refused at hello. No sockets, no sleeps: the fake clock moves only
 // while the dispatcher waits with nothing to read.
 #include "master/dispatch/dispatcher.h"
 
 #include <gtest/gtest.h>
 
+#include "common/proto_codec.h"
 #include "common/random_creature.h"
 #include "common/rng.h"
 #include "tests/master/fake_transport.h"
@@ -148,6 +149,66 @@ TEST(Dispatcher, VerificationCatchesALiarAndBansIt) {
   ASSERT_FALSE(sent.empty());
   EXPECT_EQ(sent.front().body_case(), v1::Envelope::kError);
   EXPECT_NE(sent.front().error().reason().find("dropped"), std::string::npos);
+}
+
+double OtherPhysics(const v1::Genome& genome, int trial) { return FakeFitness(genome, trial) * (1 + 1e-12); }
+
+TEST(Dispatcher, AWorkerWithOtherPhysicsIsRefusedAtHello) {
+  Rig rig;
+  std::optional<PhysicsReference> stored;
+  rig.dispatcher->set_physics_reference_sink([&](const PhysicsReference& r) { stored = r; });
+  rig.transport->Connect("a", {.id = "wa"});
+  rig.transport->Connect("b", {.id = "wb", .fitness = OtherPhysics});
+  const std::vector<Genome> genomes = Creatures(10, 7);
+  const std::vector<EvaluationResult> results = rig.dispatcher->Evaluate(genomes);
+  for (size_t i = 0; i < genomes.size(); ++i) EXPECT_EQ(results[i].fitness, FakeFitness(genomes[i], 0));
+  EXPECT_EQ(rig.transport->worker("a").tasks_done, 10);
+  EXPECT_EQ(rig.transport->worker("b").tasks_done, 0);
+  EXPECT_EQ(rig.dispatcher->workers(), 1);
+  const DispatchTotals totals = rig.dispatcher->totals();
+  EXPECT_EQ(totals.other_physics_refused, 1);
+  EXPECT_EQ(totals.calibrations, 2 * static_cast<int64_t>(stored->items.size()));
+  // The reference is a's, and b was told why it is refused.
+  ASSERT_TRUE(stored);
+  ASSERT_FALSE(stored->results.empty());
+  EXPECT_EQ(stored->results[0].worker, "wa");
+  EXPECT_EQ(stored->results[0].fitness, FakeFitness(GenomeToProto(stored->items[0].genome), 0));
+  const v1::Envelope& refusal = rig.transport->sent_to("b").back();
+  ASSERT_EQ(refusal.body_case(), v1::Envelope::kError);
+  EXPECT_EQ(refusal.error().code(), v1::Error::OTHER_PHYSICS);
+  EXPECT_NE(refusal.error().reason().find("fitness"), std::string::npos) << refusal.error().reason();
+}
+
+TEST(Dispatcher, AStoredReferenceHoldsEvenTheFirstWorker) {
+  Rig first;
+  std::optional<PhysicsReference> stored;
+  first.dispatcher->set_physics_reference_sink([&](const PhysicsReference& r) { stored = r; });
+  first.transport->Connect("a", {.id = "wa"});
+  (void)first.dispatcher->Evaluate(Creatures(2, 8));
+  ASSERT_TRUE(stored);
+  // A resumed run: its first worker has other physics.
+  Rig resumed;
+  resumed.dispatcher->set_physics_reference(*stored);
+  resumed.transport->Connect("odd", {.id = "w-odd", .fitness = OtherPhysics});
+  resumed.transport->Connect("b", {.id = "wb"});
+  (void)resumed.dispatcher->Evaluate(Creatures(4, 9));
+  EXPECT_EQ(resumed.transport->worker("odd").tasks_done, 0);
+  EXPECT_EQ(resumed.transport->worker("b").tasks_done, 4);
+  EXPECT_EQ(resumed.dispatcher->totals().other_physics_refused, 1);
+}
+
+TEST(Dispatcher, AcceptAnyPhysicsAdmitsTheOddWorkerAndSaysSo) {
+  DispatchOptions options;
+  options.accept_any_physics = true;
+  Rig rig({}, options);
+  std::vector<std::string> odd;
+  rig.dispatcher->set_other_physics_sink([&](const std::string& id, const std::string&) { odd.push_back(id); });
+  rig.transport->Connect("a", {.id = "wa", .capacity = 1});
+  rig.transport->Connect("b", {.id = "wb", .capacity = 1, .fitness = OtherPhysics});
+  (void)rig.dispatcher->Evaluate(Creatures(12, 10));
+  EXPECT_GT(rig.transport->worker("b").tasks_done, 0);
+  EXPECT_EQ(odd, (std::vector<std::string>{"wb"}));
+  EXPECT_EQ(rig.dispatcher->totals().other_physics_admitted, 1);
 }
 
 }  // namespace

@@ -36,6 +36,10 @@ inline double FakeFitness(const v1::Genome& genome, int trial) {
 }
 inline double FakeFitness(const Genome& genome, int trial) { return FakeFitness(GenomeToProto(genome), trial); }
 
+// A scripted worker. The first task batch it gets is the calibration at
+// hello (physics_check.h): it answers that one honestly whatever the flags
+// below, which apply from the second on, so a faulty worker gets admitted
+// first; only `fitness` (its simulator) applies to the calibration too.
 struct FakeWorker {
   std::string id;
   int capacity = 4;
@@ -46,7 +50,8 @@ struct FakeWorker {
   std::function<double(const v1::Genome&, int)> fitness = [](const v1::Genome& g, int k) {
     return FakeFitness(g, k);
   };
-  int tasks_done = 0;
+  int tasks_done = 0;       // tasks of the run's batches answered
+  int batches_seen = 0;
 };
 
 class FakeTransport : public Transport {
@@ -99,7 +104,8 @@ class FakeTransport : public Transport {
     inbox_.push_back({key, std::move(envelope)});
   }
   void Answer(const WorkerKey& key, FakeWorker& worker, const v1::Envelope& envelope) {
-    if (!worker.alive) return;
+    const bool calibration = envelope.body_case() == v1::Envelope::kTaskBatch && worker.batches_seen++ == 0;
+    if (!worker.alive && !calibration) return;
     switch (envelope.body_case()) {
       case v1::Envelope::kHeartbeat: {
         v1::Envelope beat;
@@ -108,7 +114,7 @@ class FakeTransport : public Transport {
         return;
       }
       case v1::Envelope::kTaskBatch: {
-        if (!worker.answers_tasks) return;
+        if (!worker.answers_tasks && !calibration) return;
         v1::Envelope reply;
         for (const v1::Task& task : envelope.task_batch().tasks()) {
           v1::TaskResult* r = reply.mutable_result_batch()->add_results();
@@ -118,9 +124,9 @@ class FakeTransport : public Transport {
           result.status = EvalStatus::kOk;
           result.steps = 1;
           result.fitness = worker.fitness(task.genome(), static_cast<int>(task.trial())) +
-                           worker.lie;
+                           (calibration ? 0 : worker.lie);
           *r->mutable_result() = ResultToProto(result);
-          ++worker.tasks_done;
+          if (!calibration) ++worker.tasks_done;
         }
         Push(key, reply);
         return;
