@@ -1,27 +1,26 @@
-# common: the genome model, codecs, lattice geometry, validity, directives,
-# config loading, hashing, RNG and logging. No physics, no network.
-add_library(molecube_common STATIC
+# common, in two targets, so that the model cannot include protobuf:
+# - molecube_model: the genome model, lattice geometry, validity, directives,
+#   trials, hashing, RNG, logging, checks. No protobuf, no physics, no network.
+# - molecube_codec: the formats at the edges, on top of the model: protobuf
+#   codecs (wire envelopes, genomes, configs), text-format files, key files.
+# Only molecube_codec links molecube_proto, whose include dir holds the
+# generated *.pb.h: a model file that includes one does not compile.
+add_library(molecube_model STATIC
   body_codec.cc
   check.cc
-  config.cc
-  curve_keys.cc
   directive.cc
   evaluation.cc
   genome.cc
-  genome_file.cc
   hash.cc
   lattice.cc
   logging.cc
   portable_math.cc
-  proto_codec.cc
   random_creature.cc
   rng.cc
   sim_config.cc
-  text_format.cc
   trial_spec.cc
   trials.cc
   validity.cc
-  wire.cc
 )
 # The build id: version plus the commit being built, taken at every build
 # (configure_file inside the script writes only when it changes).
@@ -32,9 +31,18 @@ add_custom_target(build_info
           -P ${CMAKE_CURRENT_SOURCE_DIR}/build_info.cmake
   BYPRODUCTS ${PROJECT_BINARY_DIR}/generated/common/build_info.h
   COMMENT "build id")
-add_dependencies(molecube_common build_info)
-
-target_include_directories(molecube_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
-target_link_libraries(molecube_common
-  PUBLIC molecube_proto spdlog::spdlog nlohmann_json::nlohmann_json
+add_dependencies(molecube_model build_info)
+target_include_directories(molecube_model PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(molecube_model
+  PUBLIC spdlog::spdlog nlohmann_json::nlohmann_json
   PRIVATE PkgConfig::XXHASH)
+
+add_library(molecube_codec STATIC
+  config.cc
+  curve_keys.cc
+  genome_file.cc
+  proto_codec.cc
+  text_format.cc
+  wire.cc
+)
+target_link_libraries(molecube_codec PUBLIC molecube_model molecube_proto)

@@ -21,16 +21,19 @@ Validity Invalid(InvalidReason reason, std::string detail) {
 }  // namespace
 
 uint16_t EncodeWord(const Module& module) {
-  return static_cast<uint16_t>((static_cast<uint32_t>(module.type) << kTypeShift) |
-                               (static_cast<uint32_t>(module.orientation & 0xF) << kOrientationShift) |
-                               (module.child_mask & kChildMask));
+  return static_cast<uint16_t>(
+      (static_cast<uint32_t>(module.type) << kTypeShift) |
+      (static_cast<uint32_t>(module.orientation & 0xF) << kOrientationShift) |
+      (module.child_mask & kChildMask));
 }
 
 std::vector<uint16_t> EncodeBody(const Genome& genome, int gene_length) {
   std::vector<uint16_t> words;
   words.reserve(std::max<size_t>(genome.modules.size(), gene_length));
-  for (const Module& module : genome.modules) words.push_back(EncodeWord(module));
-  while (static_cast<int>(words.size()) < gene_length) words.push_back(0);
+  for (const Module& module : genome.modules)
+    words.push_back(EncodeWord(module));
+  while (static_cast<int>(words.size()) < gene_length)
+    words.push_back(0);
   return words;
 }
 
@@ -40,7 +43,8 @@ Validity DecodeBody(std::span<const uint32_t> words, int gene_length, Genome* ge
     return Invalid(InvalidReason::kGeneTooLong,
                    fmt::format("{} words, the gene holds {}", words.size(), gene_length));
   }
-  if (words.empty()) return Invalid(InvalidReason::kEmptyBody, "the body has no word");
+  if (words.empty())
+    return Invalid(InvalidReason::kEmptyBody, "the body has no word");
   size_t needed = 1;  // slots the pre-order walk has opened so far
   for (size_t i = 0; i < needed; ++i) {
     if (i >= words.size()) {
@@ -67,9 +71,10 @@ Validity DecodeBody(std::span<const uint32_t> words, int gene_length, Genome* ge
                                  word, orientation));
     }
     if (type == 1 && orientation != 0) {
-      return Invalid(InvalidReason::kBadOrientation,
-                     fmt::format("word {} (0x{:04x}): passive module with orientation {}, must be 0",
-                                 i, word, orientation));
+      return Invalid(
+          InvalidReason::kBadOrientation,
+          fmt::format("word {} (0x{:04x}): passive module with orientation {}, must be 0", i, word,
+                      orientation));
     }
     if (word & kUnusedMask) {
       return Invalid(InvalidReason::kUnusedBitsSet,
@@ -97,7 +102,8 @@ Validity DecodeBody(std::span<const uint32_t> words, int gene_length, Genome* ge
 std::string BodyToHex(std::span<const uint16_t> words) {
   std::string hex;
   hex.reserve(words.size() * 4);
-  for (uint16_t word : words) hex += fmt::format("{:04x}", word);
+  for (uint16_t word : words)
+    hex += fmt::format("{:04x}", word);
   return hex;
 }
 
@@ -106,18 +112,19 @@ Validity BodyFromHex(const std::string& hex, std::vector<uint32_t>* words) {
   std::string digits;
   for (size_t i = 0; i < hex.size(); ++i) {
     const unsigned char c = static_cast<unsigned char>(hex[i]);
-    if (std::isspace(c)) continue;
+    if (std::isspace(c))
+      continue;
     if (!std::isxdigit(c)) {
-      return Invalid(InvalidReason::kWordOutOfRange,
-                     fmt::format("hex body: character '{}' at position {} is not a hex digit",
-                                 hex[i], i));
+      return Invalid(
+          InvalidReason::kWordOutOfRange,
+          fmt::format("hex body: character '{}' at position {} is not a hex digit", hex[i], i));
     }
     digits += static_cast<char>(c);
   }
   if (digits.size() % 4 != 0) {
-    return Invalid(InvalidReason::kTruncatedTree,
-                   fmt::format("hex body: {} hex digits, not a multiple of 4 (4 per word)",
-                               digits.size()));
+    return Invalid(
+        InvalidReason::kTruncatedTree,
+        fmt::format("hex body: {} hex digits, not a multiple of 4 (4 per word)", digits.size()));
   }
   for (size_t i = 0; i < digits.size(); i += 4) {
     words->push_back(static_cast<uint32_t>(std::stoul(digits.substr(i, 4), nullptr, 16)));

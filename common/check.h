@@ -10,13 +10,14 @@
 #include <fmt/format.h>
 
 namespace molecube {
-[[noreturn]] void CheckFailed(const char* file, int line, const char* condition, const std::string& detail);
+[[noreturn]] void CheckFailed(const char* file, int line, const char* condition,
+                              const std::string& detail);
 }  // namespace molecube
 
 // MOLECUBE_CHECK(condition, "format {}", args...): aborts when false.
-#define MOLECUBE_CHECK(condition, ...)                                                      \
-  do {                                                                                      \
-    if (!(condition)) [[unlikely]] {                                                        \
-      ::molecube::CheckFailed(__FILE__, __LINE__, #condition, fmt::format(__VA_ARGS__));   \
-    }                                                                                       \
+#define MOLECUBE_CHECK(condition, ...)                                                   \
+  do {                                                                                   \
+    if (!(condition)) [[unlikely]] {                                                     \
+      ::molecube::CheckFailed(__FILE__, __LINE__, #condition, fmt::format(__VA_ARGS__)); \
+    }                                                                                    \
   } while (false)

@@ -24,6 +24,8 @@ SimConfig CheckedSimConfig(const v1::SimConfig& proto, const std::string& source
   return config;
 }
 
-SimConfig LoadSimConfigFile(const std::string& path) { return ParseSimConfig(ReadFile(path), path); }
+SimConfig LoadSimConfigFile(const std::string& path) {
+  return ParseSimConfig(ReadFile(path), path);
+}
 
 }  // namespace molecube

@@ -1,7 +1,5 @@
 #include "common/curve_keys.h"
 
-#include <sys/stat.h>
-
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -9,6 +7,7 @@
 #include <sstream>
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 
 #include "common/text_format.h"
 
@@ -22,8 +21,8 @@ constexpr std::string_view kZ85Alphabet =
     "0123456789abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ.-:+=^!/*?&<>()[]{}@%$#";
 
 struct ContentLine {
-  int number;          // 1-based
-  std::string text;    // from its first non-blank character
+  int number;        // 1-based
+  std::string text;  // from its first non-blank character
 };
 
 // The lines that are not blank and not '#' comments. (Z85 has '#' and '='
@@ -36,7 +35,8 @@ std::vector<ContentLine> ContentLines(const std::string& path) {
   while (std::getline(in, line)) {
     ++number;
     const size_t first = line.find_first_not_of(" \t\r");
-    if (first == std::string::npos || line[first] == '#') continue;
+    if (first == std::string::npos || line[first] == '#')
+      continue;
     lines.push_back({number, line.substr(first)});
   }
   return lines;
@@ -59,7 +59,8 @@ std::map<std::string, std::string> ReadFields(const std::string& path) {
       throw InputError(fmt::format("{}:{}: expected name = \"value\"", path, number));
     }
     std::string name = line.substr(0, eq);
-    while (!name.empty() && (name.back() == ' ' || name.back() == '\t')) name.pop_back();
+    while (!name.empty() && (name.back() == ' ' || name.back() == '\t'))
+      name.pop_back();
     fields[name] = QuotedValue(line);
   }
   return fields;
@@ -68,7 +69,8 @@ std::map<std::string, std::string> ReadFields(const std::string& path) {
 std::string Field(const std::map<std::string, std::string>& fields, const std::string& name,
                   const std::string& path) {
   auto it = fields.find(name);
-  if (it == fields.end()) throw InputError(fmt::format("{}: no {} in this key file", path, name));
+  if (it == fields.end())
+    throw InputError(fmt::format("{}: no {} in this key file", path, name));
   if (!IsZ85Key(it->second)) {
     throw InputError(fmt::format("{}: {} is not a CURVE key (40 Z85 characters)", path, name));
   }
@@ -78,8 +80,9 @@ std::string Field(const std::map<std::string, std::string>& fields, const std::s
 }  // namespace
 
 bool IsZ85Key(const std::string& key) {
-  return key.size() == 40 &&
-         std::all_of(key.begin(), key.end(), [](char c) { return kZ85Alphabet.find(c) != std::string_view::npos; });
+  return key.size() == 40 && std::all_of(key.begin(), key.end(), [](char c) {
+           return kZ85Alphabet.find(c) != std::string_view::npos;
+         });
 }
 
 CurveKeyPair ReadSecretKeyFile(const std::string& path) {
@@ -87,7 +90,8 @@ CurveKeyPair ReadSecretKeyFile(const std::string& path) {
   // Others must not read it; a group may (a Kubernetes secret volume is
   // readable through the pod's fsGroup).
   if (stat(path.c_str(), &st) == 0 && (st.st_mode & S_IRWXO) != 0) {
-    throw InputError(fmt::format("{}: a secret key file must be private (chmod 600 {})", path, path));
+    throw InputError(
+        fmt::format("{}: a secret key file must be private (chmod 600 {})", path, path));
   }
   const auto fields = ReadFields(path);
   return {Field(fields, "public-key", path), Field(fields, "secret-key", path)};
@@ -102,30 +106,35 @@ std::vector<std::string> ReadAllowedKeys(const std::string& path) {
   if (fs::is_directory(path)) {
     std::vector<fs::path> files;
     for (const auto& entry : fs::directory_iterator(path)) {
-      if (entry.path().extension() == ".public") files.push_back(entry.path());
+      if (entry.path().extension() == ".public")
+        files.push_back(entry.path());
     }
     std::sort(files.begin(), files.end());
-    for (const fs::path& f : files) keys.push_back(ReadPublicKeyFile(f.string()));
+    for (const fs::path& f : files)
+      keys.push_back(ReadPublicKeyFile(f.string()));
   } else {
     // One quoted key per line: public-key = "KEY" (a .public file's line) or "KEY".
     for (const auto& [number, line] : ContentLines(path)) {
       const std::string key = QuotedValue(line);
       if (!IsZ85Key(key)) {
-        throw InputError(fmt::format("{}:{}: expected a quoted CURVE public key (40 Z85 "
-                                     "characters), e.g. public-key = \"...\"",
-                                     path, number));
+        throw InputError(
+            fmt::format("{}:{}: expected a quoted CURVE public key (40 Z85 "
+                        "characters), e.g. public-key = \"...\"",
+                        path, number));
       }
       keys.push_back(key);
     }
   }
-  if (keys.empty()) throw InputError(fmt::format("{}: no public keys: nobody could connect", path));
+  if (keys.empty())
+    throw InputError(fmt::format("{}: no public keys: nobody could connect", path));
   return keys;
 }
 
 void WriteKeyFiles(const std::string& prefix, const CurveKeyPair& keys) {
   const std::string secret = prefix + ".secret", pub = prefix + ".public";
   for (const std::string& p : {secret, pub}) {
-    if (fs::exists(p)) throw InputError(fmt::format("{} exists; refusing to overwrite a key", p));
+    if (fs::exists(p))
+      throw InputError(fmt::format("{} exists; refusing to overwrite a key", p));
   }
   {
     // Created private: the secret never exists with wider permissions.
@@ -135,13 +144,15 @@ void WriteKeyFiles(const std::string& prefix, const CurveKeyPair& keys) {
     out << "# molecube CURVE key pair: keep this file private\n"
         << "public-key = \"" << keys.public_key << "\"\n"
         << "secret-key = \"" << keys.secret_key << "\"\n";
-    if (!out) throw InputError(fmt::format("{}: write failed", secret));
+    if (!out)
+      throw InputError(fmt::format("{}: write failed", secret));
   }
   fs::permissions(secret, fs::perms::owner_read | fs::perms::owner_write);
   std::ofstream out(pub);
   out << "# molecube CURVE public key: give it to the other side\n"
       << "public-key = \"" << keys.public_key << "\"\n";
-  if (!out) throw InputError(fmt::format("{}: write failed", pub));
+  if (!out)
+    throw InputError(fmt::format("{}: write failed", pub));
 }
 
 }  // namespace molecube

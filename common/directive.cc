@@ -28,14 +28,12 @@ std::string DirectiveRangeError(const Directive& directive, const DirectiveSpec&
   for (size_t i = 0; i < directive.terms.size(); ++i) {
     const SineTerm& term = directive.terms[i];
     if (std::abs(term.amplitude_steps) > spec.max_amplitude_steps) {
-      return fmt::format("term {}: amplitude_steps {} outside [-{}, {}]", i,
-                         term.amplitude_steps, spec.max_amplitude_steps,
-                         spec.max_amplitude_steps);
+      return fmt::format("term {}: amplitude_steps {} outside [-{}, {}]", i, term.amplitude_steps,
+                         spec.max_amplitude_steps, spec.max_amplitude_steps);
     }
     if (std::abs(term.frequency_steps) > spec.max_frequency_steps) {
-      return fmt::format("term {}: frequency_steps {} outside [-{}, {}]", i,
-                         term.frequency_steps, spec.max_frequency_steps,
-                         spec.max_frequency_steps);
+      return fmt::format("term {}: frequency_steps {} outside [-{}, {}]", i, term.frequency_steps,
+                         spec.max_frequency_steps, spec.max_frequency_steps);
     }
     if (term.phase_steps < 0 || term.phase_steps >= spec.phase_divisions) {
       return fmt::format("term {}: phase_steps {} outside [0, {})", i, term.phase_steps,

@@ -6,15 +6,20 @@ namespace molecube {
 
 const char* StatusName(EvalStatus status) {
   switch (status) {
-    case EvalStatus::kOk: return "OK";
-    case EvalStatus::kUnstable: return "UNSTABLE";
-    case EvalStatus::kInvalid: return "INVALID";
+    case EvalStatus::kOk:
+      return "OK";
+    case EvalStatus::kUnstable:
+      return "UNSTABLE";
+    case EvalStatus::kInvalid:
+      return "INVALID";
   }
   return "UNSPECIFIED";
 }
 
 namespace {
-bool SameBits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+bool SameBits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
 }  // namespace
 
 bool EvaluationResult::SameOutcome(const EvaluationResult& other) const {

@@ -20,9 +20,9 @@ const char* StatusName(EvalStatus status);
 struct EvaluationResult {
   double fitness = 0.0;  // paper eq. 2, module units; 0 unless OK
   EvalStatus status = EvalStatus::kInvalid;
-  std::string reason;    // why not OK; "" when OK
-  uint32_t steps = 0;    // physics steps simulated
-  double wall_ms = 0.0;  // not deterministic
+  std::string reason;       // why not OK; "" when OK
+  uint32_t steps = 0;       // physics steps simulated
+  double wall_ms = 0.0;     // not deterministic
   double dx_modules = 0.0;  // centre-of-mass displacement over the motion phase
   double dy_modules = 0.0;
   std::string worker;  // who simulated it; not deterministic

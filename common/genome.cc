@@ -11,7 +11,8 @@ BodyTree BuildTree(const Genome& genome) {
   tree.parent_face.assign(n, -1);
   tree.subtree_end.assign(n, n);
   tree.children.assign(n, {});
-  if (n == 0) return tree;
+  if (n == 0)
+    return tree;
 
   // Iterative pre-order walk: a frame is (module, next face to look at).
   struct Frame {
@@ -23,7 +24,8 @@ BodyTree BuildTree(const Genome& genome) {
   while (!stack.empty()) {
     Frame& top = stack.back();
     const uint8_t mask = genome.modules[top.module].child_mask;
-    while (top.face < 6 && !(mask & (1u << top.face))) ++top.face;
+    while (top.face < 6 && !(mask & (1u << top.face)))
+      ++top.face;
     if (top.face == 6) {
       tree.subtree_end[top.module] = next;
       stack.pop_back();

@@ -48,14 +48,13 @@ struct Genome {
 // The tree shape of a genome whose masks describe one tree exactly
 // (body_codec.h, CheckTree): parent links and subtree extents, all derived.
 struct BodyTree {
-  std::vector<int> parent;         // -1 for the root
-  std::vector<int> parent_face;    // face of the parent this module sits on; -1 for the root
-  std::vector<int> subtree_end;    // one past the last module of i's subtree
+  std::vector<int> parent;       // -1 for the root
+  std::vector<int> parent_face;  // face of the parent this module sits on; -1 for the root
+  std::vector<int> subtree_end;  // one past the last module of i's subtree
   std::vector<std::vector<int>> children;  // ascending face order
 };
 
 // Builds the BodyTree. Precondition: CheckTree(genome) is OK (asserted).
 BodyTree BuildTree(const Genome& genome);
-
 
 }  // namespace molecube

@@ -46,7 +46,8 @@ Genome ParseGenomeJson(const std::string& text, const std::string& source, int g
     if (Validity v = BodyFromHex(doc.at("body").get<std::string>(), &words); !v.ok()) {
       throw InputError(fmt::format("{}: {}", source, v.Message()));
     }
-    for (uint32_t w : words) proto.add_body(w);
+    for (uint32_t w : words)
+      proto.add_body(w);
     for (const nlohmann::json& directive : doc.at("directives")) {
       v1::Directive* d = proto.add_directives();
       for (const nlohmann::json& term : directive) {
@@ -71,7 +72,8 @@ Genome ParseGenomeJson(const std::string& text, const std::string& source, int g
 Genome LoadGenomeFile(const std::string& path, int gene_length) {
   const std::string text = ReadFile(path);
   const size_t first = text.find_first_not_of(" \t\r\n");
-  if (first == std::string::npos) throw InputError(fmt::format("{}: the file is empty", path));
+  if (first == std::string::npos)
+    throw InputError(fmt::format("{}: the file is empty", path));
   return text[first] == '{' ? ParseGenomeJson(text, path, gene_length)
                             : ParseGenomeText(text, path, gene_length);
 }
@@ -84,14 +86,18 @@ bool IsCreatureText(const std::string& text) {
   size_t at = 0;
   while (at < text.size()) {
     const size_t start = text.find_first_not_of(" \t\r\n", at);
-    if (start == std::string::npos) return false;
+    if (start == std::string::npos)
+      return false;
     if (text[start] == '#') {
       at = text.find('\n', start);
-      if (at == std::string::npos) return false;
+      if (at == std::string::npos)
+        return false;
       continue;
     }
     size_t end = start;
-    while (end < text.size() && (std::isalnum(static_cast<unsigned char>(text[end])) || text[end] == '_')) ++end;
+    while (end < text.size() &&
+           (std::isalnum(static_cast<unsigned char>(text[end])) || text[end] == '_'))
+      ++end;
     const std::string field = text.substr(start, end - start);
     return field == "genome" || field == "sim_config";
   }
@@ -109,14 +115,16 @@ CreatureFile LoadCreatureFile(const std::string& path, int gene_length) {
   }
   v1::Creature proto;
   ParseTextFormat(text, path, &proto);
-  if (!proto.has_genome()) throw InputError(fmt::format("{}: the creature file has no genome", path));
+  if (!proto.has_genome())
+    throw InputError(fmt::format("{}: the creature file has no genome", path));
   CreatureFile file;
   if (proto.has_sim_config()) {
     file.sim_config = CheckedSimConfig(proto.sim_config(), path + " (sim_config)");
     gene_length = file.sim_config->max_modules;
   }
   file.genome = Decode(proto.genome(), path + " (genome)", gene_length);
-  if (proto.has_fitness()) file.fitness = proto.fitness();
+  if (proto.has_fitness())
+    file.fitness = proto.fitness();
   file.trial_fitness.assign(proto.trial_fitness().begin(), proto.trial_fitness().end());
   return file;
 }
@@ -127,7 +135,8 @@ std::string CreatureToText(const Genome& genome, const SimConfig& config,
   *proto.mutable_genome() = GenomeToProto(genome);
   *proto.mutable_sim_config() = SimConfigToProto(config);
   proto.set_fitness(stored.fitness);
-  for (const EvaluationResult& t : stored.trials) proto.add_trial_fitness(t.fitness);
+  for (const EvaluationResult& t : stored.trials)
+    proto.add_trial_fitness(t.fitness);
   std::string text;
   google::protobuf::TextFormat::PrintToString(proto, &text);
   return text;

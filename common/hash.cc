@@ -1,9 +1,9 @@
 #include "common/hash.h"
 
+#include <vector>
+
 #include <fmt/format.h>
 #include <xxhash.h>
-
-#include <vector>
 
 #include "common/body_codec.h"
 
@@ -12,7 +12,8 @@ namespace molecube {
 namespace {
 
 void PutLittleEndian(std::vector<uint8_t>* out, uint64_t value, int bytes) {
-  for (int i = 0; i < bytes; ++i) out->push_back(static_cast<uint8_t>(value >> (8 * i)));
+  for (int i = 0; i < bytes; ++i)
+    out->push_back(static_cast<uint8_t>(value >> (8 * i)));
 }
 
 }  // namespace
@@ -38,6 +39,8 @@ uint64_t GenomeHash(const Genome& genome) {
   return XXH3_64bits(bytes.data(), bytes.size());
 }
 
-std::string HashToHex(uint64_t hash) { return fmt::format("{:016x}", hash); }
+std::string HashToHex(uint64_t hash) {
+  return fmt::format("{:016x}", hash);
+}
 
 }  // namespace molecube

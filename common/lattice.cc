@@ -5,8 +5,8 @@
 namespace molecube {
 
 IntVec3 FaceDirection(int face) {
-  static constexpr IntVec3 kDirections[kFaceCount] = {
-      {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}, {-1, 0, 0}, {1, 0, 0}};
+  static constexpr IntVec3 kDirections[kFaceCount] = {{0, 1, 0},  {0, -1, 0}, {0, 0, 1},
+                                                      {0, 0, -1}, {-1, 0, 0}, {1, 0, 0}};
   assert(face >= 0 && face < kFaceCount);
   return kDirections[face];
 }

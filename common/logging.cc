@@ -39,7 +39,9 @@ class LiveLineAwareSink : public spdlog::sinks::base_sink<std::mutex> {
 
 }  // namespace
 
-void SetLiveLineDrawn(bool drawn) { g_live_line = drawn; }
+void SetLiveLineDrawn(bool drawn) {
+  g_live_line = drawn;
+}
 
 void SetUpLogging(const std::string& level) {
   std::string wanted = level;

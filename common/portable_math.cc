@@ -22,11 +22,10 @@ double SinKernel(double r) {
   const double p =
       -1.0 / 6 +
       z * (1.0 / 120 +
-           z * (-1.0 / 5040 +
-                z * (1.0 / 362880 +
-                     z * (-1.0 / 39916800 +
-                          z * (1.0 / 6227020800 +
-                               z * (-1.0 / 1307674368000 + z * (1.0 / 355687428096000)))))));
+           z * (-1.0 / 5040 + z * (1.0 / 362880 + z * (-1.0 / 39916800 +
+                                                       z * (1.0 / 6227020800 +
+                                                            z * (-1.0 / 1307674368000 +
+                                                                 z * (1.0 / 355687428096000)))))));
   return r + r * z * p;
 }
 
@@ -39,8 +38,8 @@ double CosKernel(double r) {
                 z * (1.0 / 40320 +
                      z * (-1.0 / 3628800 +
                           z * (1.0 / 479001600 +
-                               z * (-1.0 / 87178291200 +
-                                    z * (1.0 / 20922789888000 + z * (-1.0 / 6402373705728000))))))));
+                               z * (-1.0 / 87178291200 + z * (1.0 / 20922789888000 +
+                                                              z * (-1.0 / 6402373705728000))))))));
   return 1.0 + z * p;
 }
 
@@ -56,53 +55,74 @@ double Reduce(double x, int* quadrant) {
 double AtanKernel(double t) {
   const double z = t * t;
   double p = -1.0 / 27;
-  for (int n = 25; n >= 3; n -= 2) p = (n % 4 == 1 ? 1.0 : -1.0) / n + z * p;
+  for (int n = 25; n >= 3; n -= 2)
+    p = (n % 4 == 1 ? 1.0 : -1.0) / n + z * p;
   return t + t * z * p;
 }
 
 }  // namespace
 
 double Sin(double x) {
-  if (!std::isfinite(x)) return std::nan("");
+  if (!std::isfinite(x))
+    return std::nan("");
   int q;
   const double r = Reduce(x, &q);
   switch (q) {
-    case 0: return SinKernel(r);
-    case 1: return CosKernel(r);
-    case 2: return -SinKernel(r);
-    default: return -CosKernel(r);
+    case 0:
+      return SinKernel(r);
+    case 1:
+      return CosKernel(r);
+    case 2:
+      return -SinKernel(r);
+    default:
+      return -CosKernel(r);
   }
 }
 
 double Cos(double x) {
-  if (!std::isfinite(x)) return std::nan("");
+  if (!std::isfinite(x))
+    return std::nan("");
   int q;
   const double r = Reduce(x, &q);
   switch (q) {
-    case 0: return CosKernel(r);
-    case 1: return -SinKernel(r);
-    case 2: return -CosKernel(r);
-    default: return SinKernel(r);
+    case 0:
+      return CosKernel(r);
+    case 1:
+      return -SinKernel(r);
+    case 2:
+      return -CosKernel(r);
+    default:
+      return SinKernel(r);
   }
 }
 
-double Tan(double x) { return Sin(x) / Cos(x); }
+double Tan(double x) {
+  return Sin(x) / Cos(x);
+}
 
 double Atan(double x) {
-  if (std::isnan(x)) return x;
-  if (std::isinf(x)) return x > 0 ? kHalfPi : -kHalfPi;
-  if (std::abs(x) > 1) return (x > 0 ? kHalfPi : -kHalfPi) - Atan(1 / x);
+  if (std::isnan(x))
+    return x;
+  if (std::isinf(x))
+    return x > 0 ? kHalfPi : -kHalfPi;
+  if (std::abs(x) > 1)
+    return (x > 0 ? kHalfPi : -kHalfPi) - Atan(1 / x);
   // atan(x) = 2 atan(x / (1 + sqrt(1 + x^2))), twice: |t| <= tan(pi/16).
   double t = x;
-  for (int i = 0; i < 2; ++i) t = t / (1 + std::sqrt(1 + t * t));
+  for (int i = 0; i < 2; ++i)
+    t = t / (1 + std::sqrt(1 + t * t));
   return 4 * AtanKernel(t);
 }
 
 double Atan2(double y, double x) {
-  if (std::isnan(x) || std::isnan(y)) return std::nan("");
-  if (x > 0) return Atan(y / x);
-  if (x < 0) return std::signbit(y) ? Atan(y / x) - kPi : Atan(y / x) + kPi;
-  if (y == 0) return std::signbit(x) ? (std::signbit(y) ? -kPi : kPi) : y;
+  if (std::isnan(x) || std::isnan(y))
+    return std::nan("");
+  if (x > 0)
+    return Atan(y / x);
+  if (x < 0)
+    return std::signbit(y) ? Atan(y / x) - kPi : Atan(y / x) + kPi;
+  if (y == 0)
+    return std::signbit(x) ? (std::signbit(y) ? -kPi : kPi) : y;
   return y > 0 ? kHalfPi : -kHalfPi;
 }
 

@@ -8,7 +8,8 @@ namespace molecube {
 
 v1::Genome GenomeToProto(const Genome& genome) {
   v1::Genome proto;
-  for (uint16_t word : EncodeBody(genome)) proto.add_body(word);
+  for (uint16_t word : EncodeBody(genome))
+    proto.add_body(word);
   for (const Module& module : genome.modules) {
     v1::Directive* directive = proto.add_directives();
     for (const SineTerm& term : module.directive.terms) {
@@ -23,7 +24,8 @@ v1::Genome GenomeToProto(const Genome& genome) {
 
 Validity GenomeFromProto(const v1::Genome& proto, int gene_length, Genome* genome) {
   const std::span<const uint32_t> words(proto.body().data(), proto.body().size());
-  if (Validity body = DecodeBody(words, gene_length, genome); !body.ok()) return body;
+  if (Validity body = DecodeBody(words, gene_length, genome); !body.ok())
+    return body;
   if (proto.directives_size() != static_cast<int>(genome->modules.size())) {
     const size_t modules = genome->modules.size();
     genome->modules.clear();
@@ -36,7 +38,8 @@ Validity GenomeFromProto(const v1::Genome& proto, int gene_length, Genome* genom
     for (const v1::SineTerm& t : proto.directives(i).terms()) {
       // phase_steps is unsigned on the wire; anything past int32 is out of
       // every range and must not wrap to a valid value.
-      const int32_t phase = t.phase_steps() > 0x7FFFFFFFu ? -1 : static_cast<int32_t>(t.phase_steps());
+      const int32_t phase =
+          t.phase_steps() > 0x7FFFFFFFu ? -1 : static_cast<int32_t>(t.phase_steps());
       terms.push_back({t.amplitude_steps(), t.frequency_steps(), phase});
     }
   }
@@ -61,7 +64,7 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
   p.set_lateral_weight(c.lateral_weight);
   p.set_self_collision(c.self_collision);
   p.set_representation(c.representation == Representation::kMultiBody ? v1::MULTIBODY
-                                                                       : v1::RIGID_GROUPS);
+                                                                      : v1::RIGID_GROUPS);
   p.set_max_modules(static_cast<uint32_t>(c.max_modules));
   p.set_max_connections(static_cast<uint32_t>(c.max_connections));
   p.set_max_speed_m_s(c.max_speed_m_s);
@@ -91,11 +94,14 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
 namespace {
 // Unsigned schema fields land in int members; a huge value saturates so the
 // range check reports it instead of wrapping to something plausible.
-int ToInt(uint32_t value) { return value > 0x7FFFFFFFu ? 0x7FFFFFFF : static_cast<int>(value); }
+int ToInt(uint32_t value) {
+  return value > 0x7FFFFFFFu ? 0x7FFFFFFF : static_cast<int>(value);
+}
 }  // namespace
 
 std::string RetiredSimConfigFieldError(const v1::SimConfig& p) {
-  if (!p.directives().has_tau_steps()) return "";
+  if (!p.directives().has_tau_steps())
+    return "";
   return "directives.tau_steps is retired: tau is now directives.tau_s, in seconds "
          "(tau_s = tau_steps * time_step_s; the paper's 60 steps at 60 Hz are tau_s: 1)";
 }
@@ -117,8 +123,8 @@ SimConfig SimConfigFromProto(const v1::SimConfig& p) {
   c.solver_iterations = ToInt(p.solver_iterations());
   c.lateral_weight = p.lateral_weight();
   c.self_collision = p.self_collision();
-  c.representation =
-      p.representation() == v1::MULTIBODY ? Representation::kMultiBody : Representation::kRigidGroups;
+  c.representation = p.representation() == v1::MULTIBODY ? Representation::kMultiBody
+                                                         : Representation::kRigidGroups;
   c.max_modules = ToInt(p.max_modules());
   c.max_connections = ToInt(p.max_connections());
   c.max_speed_m_s = p.max_speed_m_s();
@@ -154,7 +160,8 @@ v1::EvaluationResult ResultToProto(const EvaluationResult& r) {
   p.set_wall_ms(r.wall_ms);
   p.set_dx_modules(r.dx_modules);
   p.set_dy_modules(r.dy_modules);
-  if (!r.worker.empty()) p.set_worker(r.worker);
+  if (!r.worker.empty())
+    p.set_worker(r.worker);
   return p;
 }
 
@@ -162,9 +169,15 @@ EvaluationResult ResultFromProto(const v1::EvaluationResult& p) {
   EvaluationResult r;
   r.fitness = p.fitness();
   switch (p.status()) {
-    case v1::OK: r.status = EvalStatus::kOk; break;
-    case v1::UNSTABLE: r.status = EvalStatus::kUnstable; break;
-    default: r.status = EvalStatus::kInvalid; break;
+    case v1::OK:
+      r.status = EvalStatus::kOk;
+      break;
+    case v1::UNSTABLE:
+      r.status = EvalStatus::kUnstable;
+      break;
+    default:
+      r.status = EvalStatus::kInvalid;
+      break;
   }
   r.reason = p.reason();
   r.steps = p.steps();

@@ -31,11 +31,13 @@ void Serialize(const std::vector<GrowingModule>& grown, int index, Genome* genom
   Module m = grown[index].module;
   m.child_mask = 0;
   for (int f = 0; f < kFaceCount; ++f) {
-    if (grown[index].child_on_face[f] >= 0) m.child_mask |= static_cast<uint8_t>(1u << f);
+    if (grown[index].child_on_face[f] >= 0)
+      m.child_mask |= static_cast<uint8_t>(1u << f);
   }
   genome->modules.push_back(m);
   for (int f = 0; f < kFaceCount; ++f) {
-    if (grown[index].child_on_face[f] >= 0) Serialize(grown, grown[index].child_on_face[f], genome);
+    if (grown[index].child_on_face[f] >= 0)
+      Serialize(grown, grown[index].child_on_face[f], genome);
   }
 }
 
@@ -48,16 +50,21 @@ bool TryGrow(int modules, const RandomCreatureOptions& options, Rng& rng, Genome
   while (static_cast<int>(grown.size()) < modules) {
     slots.clear();
     for (int i = 0; i < static_cast<int>(grown.size()); ++i) {
-      if (grown[i].connections >= options.limits.max_connections) continue;
+      if (grown[i].connections >= options.limits.max_connections)
+        continue;
       for (int f = 0; f < kFaceCount; ++f) {
-        if (grown[i].child_on_face[f] >= 0) continue;
-        if (grown[i].parent >= 0 && f == OppositeFace(grown[i].parent_face)) continue;
+        if (grown[i].child_on_face[f] >= 0)
+          continue;
+        if (grown[i].parent >= 0 && f == OppositeFace(grown[i].parent_face))
+          continue;
         const IntVec3 d = FaceDirection(f);
         const Cell c{grown[i].cell.x + d[0], grown[i].cell.y + d[1], grown[i].cell.z + d[2]};
-        if (!occupied.contains(c)) slots.push_back({i, f});
+        if (!occupied.contains(c))
+          slots.push_back({i, f});
       }
     }
-    if (slots.empty()) return false;
+    if (slots.empty())
+      return false;
     const Slot slot = rng.Choice(std::span<const Slot>(slots));
     const IntVec3 d = FaceDirection(slot.face);
     GrowingModule child;
@@ -114,16 +121,17 @@ Genome RandomCreature(int modules, const RandomCreatureOptions& options, Rng& rn
   // A self-avoiding growth can box itself in; that is rare, so retrying with
   // the same Rng stream stays deterministic and terminates fast.
   for (int attempt = 0; attempt < 1000; ++attempt) {
-    if (TryGrow(modules, options, rng, &genome)) return genome;
+    if (TryGrow(modules, options, rng, &genome))
+      return genome;
   }
-  throw std::invalid_argument(fmt::format(
-      "could not grow a creature of {} modules with at most {} connections per module", modules,
-      options.limits.max_connections));
+  throw std::invalid_argument(
+      fmt::format("could not grow a creature of {} modules with at most {} connections per module",
+                  modules, options.limits.max_connections));
 }
 
 Genome RandomCreature(const RandomCreatureOptions& options, Rng& rng) {
-  const int modules = static_cast<int>(
-      rng.UniformInt(options.limits.min_modules, options.limits.max_modules));
+  const int modules =
+      static_cast<int>(rng.UniformInt(options.limits.min_modules, options.limits.max_modules));
   return RandomCreature(modules, options, rng);
 }
 

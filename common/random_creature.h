@@ -11,8 +11,8 @@
 namespace molecube {
 
 struct RandomCreatureOptions {
-  BodyLimits limits;             // the count is drawn uniformly in [min, max]
-  DirectiveSpec directives;      // random terms within these ranges
+  BodyLimits limits;              // the count is drawn uniformly in [min, max]
+  DirectiveSpec directives;       // random terms within these ranges
   double passive_fraction = 0.0;  // chance that a module (not the root) is passive
 };
 

@@ -15,12 +15,15 @@ uint64_t Mix(uint64_t x) {
 
 }  // namespace
 
-Rng Rng::ForStream(uint64_t seed, uint64_t stream) { return Rng(Mix(Mix(seed) ^ Mix(~stream))); }
+Rng Rng::ForStream(uint64_t seed, uint64_t stream) {
+  return Rng(Mix(Mix(seed) ^ Mix(~stream)));
+}
 
 int64_t Rng::UniformInt(int64_t low, int64_t high) {
   assert(low <= high);
   const uint64_t span = static_cast<uint64_t>(high) - static_cast<uint64_t>(low);
-  if (span == UINT64_MAX) return static_cast<int64_t>(NextU64());
+  if (span == UINT64_MAX)
+    return static_cast<int64_t>(NextU64());
   const uint64_t range = span + 1;
   // Rejection sampling: draws past the largest multiple of range would bias
   // the low values.
@@ -32,6 +35,8 @@ int64_t Rng::UniformInt(int64_t low, int64_t high) {
   return static_cast<int64_t>(static_cast<uint64_t>(low) + draw % range);
 }
 
-double Rng::UniformReal() { return static_cast<double>(NextU64() >> 11) * 0x1.0p-53; }
+double Rng::UniformReal() {
+  return static_cast<double>(NextU64() >> 11) * 0x1.0p-53;
+}
 
 }  // namespace molecube

@@ -6,7 +6,9 @@
 
 namespace molecube {
 
-int SimConfig::RestSteps() const { return static_cast<int>(std::lround(rest_s / time_step_s)); }
+int SimConfig::RestSteps() const {
+  return static_cast<int>(std::lround(rest_s / time_step_s));
+}
 int SimConfig::MotionSteps() const {
   return static_cast<int>(std::lround(motion_s / time_step_s));
 }
@@ -16,12 +18,14 @@ namespace {
 // Range checks read as a table: field name, value, low, high (inclusive
 // unless noted), one line each.
 std::string OutOfRange(const char* name, double value, double low, double high) {
-  if (std::isfinite(value) && value >= low && value <= high) return "";
+  if (std::isfinite(value) && value >= low && value <= high)
+    return "";
   return fmt::format("{} = {} is outside [{}, {}]", name, value, low, high);
 }
 
 std::string Positive(const char* name, double value, double high) {
-  if (std::isfinite(value) && value > 0 && value <= high) return "";
+  if (std::isfinite(value) && value > 0 && value <= high)
+    return "";
   return fmt::format("{} = {} is outside (0, {}]", name, value, high);
 }
 
@@ -57,7 +61,8 @@ std::string SimConfigError(const SimConfig& c) {
            OutOfRange("directives.phase_divisions", d.phase_divisions, 1, 1 << 20),
            Positive("directives.tau_s", d.tau_s, 1e6),
        }) {
-    if (!error.empty()) return error;
+    if (!error.empty())
+      return error;
   }
   return TrialSpecError(c.trials);
 }

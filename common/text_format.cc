@@ -13,10 +13,12 @@ namespace molecube {
 
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
+  if (!in)
+    throw InputError(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
   std::ostringstream content;
   content << in.rdbuf();
-  if (in.bad()) throw InputError(fmt::format("{}: read failed: {}", path, std::strerror(errno)));
+  if (in.bad())
+    throw InputError(fmt::format("{}: read failed: {}", path, std::strerror(errno)));
   return content.str();
 }
 
@@ -26,7 +28,8 @@ class CollectErrors : public google::protobuf::io::ErrorCollector {
  public:
   explicit CollectErrors(std::string source) : source_(std::move(source)) {}
   void AddError(int line, int column, const std::string& message) override {
-    if (!first_.empty()) return;  // the first error is the one to fix
+    if (!first_.empty())
+      return;  // the first error is the one to fix
     // The parser counts from 0; editors count from 1.
     first_ = fmt::format("{}:{}:{}: {}", source_, line + 1, column + 1, message);
   }

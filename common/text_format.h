@@ -7,14 +7,9 @@
 
 #include <google/protobuf/message.h>
 
-namespace molecube {
+#include "common/input_error.h"
 
-// Thrown for a file that cannot be read or parsed; what() names the file,
-// and the line and column where the parser has them.
-class InputError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+namespace molecube {
 
 // The whole file as a string; throws InputError naming the path and errno.
 std::string ReadFile(const std::string& path);

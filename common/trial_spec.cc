@@ -8,9 +8,12 @@ namespace molecube {
 
 const char* AggregateName(TrialAggregate aggregate) {
   switch (aggregate) {
-    case TrialAggregate::kMean: return "MEAN";
-    case TrialAggregate::kMin: return "MIN";
-    case TrialAggregate::kQuantile: return "QUANTILE";
+    case TrialAggregate::kMean:
+      return "MEAN";
+    case TrialAggregate::kMin:
+      return "MIN";
+    case TrialAggregate::kQuantile:
+      return "QUANTILE";
   }
   return "UNSPECIFIED";
 }
@@ -23,7 +26,8 @@ bool TrialSpec::Perturbs() const {
 namespace {
 
 std::string OutOfRange(const char* name, double value, double low, double high) {
-  if (std::isfinite(value) && value >= low && value <= high) return "";
+  if (std::isfinite(value) && value >= low && value <= high)
+    return "";
   return fmt::format("trials.{} = {} is outside [{}, {}]", name, value, low, high);
 }
 
@@ -39,13 +43,15 @@ std::string TrialSpecError(const TrialSpec& s) {
            OutOfRange("rest_angle_deg", s.rest_angle_deg, 0.0, 20.0),
            OutOfRange("quantile", s.quantile, 0.0, 1.0),
        }) {
-    if (!error.empty()) return error;
+    if (!error.empty())
+      return error;
   }
   if (s.count > 1 && !s.Perturbs()) {
-    return fmt::format("trials.count = {} but no perturbation range is set (friction_range, "
-                       "torque_range, mass_range, tilt_deg, rest_angle_deg): every trial would "
-                       "repeat the nominal one",
-                       s.count);
+    return fmt::format(
+        "trials.count = {} but no perturbation range is set (friction_range, "
+        "torque_range, mass_range, tilt_deg, rest_angle_deg): every trial would "
+        "repeat the nominal one",
+        s.count);
   }
   return "";
 }

@@ -22,7 +22,9 @@ constexpr uint64_t kTrialStreamTag = 0x7472'6961'6c73'0000ULL;  // "trials"
 constexpr double kDegree = std::numbers::pi / 180;
 
 // Uniform in [-1, 1).
-double Symmetric(Rng& rng) { return 2 * rng.UniformReal() - 1; }
+double Symmetric(Rng& rng) {
+  return 2 * rng.UniformReal() - 1;
+}
 
 }  // namespace
 
@@ -33,7 +35,8 @@ TrialPerturbation DrawTrial(const SimConfig& config, int trial) {
   const size_t modules = static_cast<size_t>(config.max_modules);
   p.mass_scales.assign(modules, 1.0);
   p.rest_angles_rad.assign(modules, 0.0);
-  if (trial == 0) return p;
+  if (trial == 0)
+    return p;
   // Every number is drawn whatever the ranges, in a fixed order, so a range
   // scales its own draws and never shifts another's.
   Rng rng = Rng::ForStream(spec.seed ^ kTrialStreamTag, static_cast<uint64_t>(trial));
@@ -41,13 +44,16 @@ TrialPerturbation DrawTrial(const SimConfig& config, int trial) {
   p.torque_scale = 1 + spec.torque_range * Symmetric(rng);
   p.tilt_deg = spec.tilt_deg * rng.UniformReal();
   p.tilt_azimuth_deg = 360 * rng.UniformReal();
-  for (double& scale : p.mass_scales) scale = 1 + spec.mass_range * Symmetric(rng);
-  for (double& angle : p.rest_angles_rad) angle = spec.rest_angle_deg * kDegree * Symmetric(rng);
+  for (double& scale : p.mass_scales)
+    scale = 1 + spec.mass_range * Symmetric(rng);
+  for (double& angle : p.rest_angles_rad)
+    angle = spec.rest_angle_deg * kDegree * Symmetric(rng);
   return p;
 }
 
 SimConfig TrialConfig(const SimConfig& config, const TrialPerturbation& p) {
-  if (p.trial == 0) return config;
+  if (p.trial == 0)
+    return config;
   SimConfig c = config;
   c.friction = config.friction * p.friction_scale;
   c.motor_max_torque_nm = config.motor_max_torque_nm * p.torque_scale;
@@ -56,7 +62,8 @@ SimConfig TrialConfig(const SimConfig& config, const TrialPerturbation& p) {
     // metre towards the azimuth.
     auto gradient = [](double tilt_deg, double azimuth_deg) {
       const double g = portable::Tan(tilt_deg * kDegree);
-      return std::pair{g * portable::Cos(azimuth_deg * kDegree), g * portable::Sin(azimuth_deg * kDegree)};
+      return std::pair{g * portable::Cos(azimuth_deg * kDegree),
+                       g * portable::Sin(azimuth_deg * kDegree)};
     };
     const auto [bx, by] = gradient(config.ground_tilt_deg, config.ground_tilt_azimuth_deg);
     const auto [tx, ty] = gradient(p.tilt_deg, p.tilt_azimuth_deg);
@@ -100,7 +107,8 @@ EvaluationResult AggregateTrials(std::vector<EvaluationResult> trials, const Tri
   }
   for (const EvalStatus worst : {EvalStatus::kInvalid, EvalStatus::kUnstable}) {
     for (size_t k = 0; k < trials.size() && r.status == EvalStatus::kOk; ++k) {
-      if (trials[k].status != worst) continue;
+      if (trials[k].status != worst)
+        continue;
       r.status = worst;
       r.reason = fmt::format("trial {}: {}", k, trials[k].reason);
     }
@@ -115,11 +123,14 @@ EvaluationResult AggregateTrials(std::vector<EvaluationResult> trials, const Tri
     switch (spec.aggregate) {
       case TrialAggregate::kMean: {
         double sum = 0;
-        for (double f : fitness) sum += f;
+        for (double f : fitness)
+          sum += f;
         r.fitness = sum / static_cast<double>(fitness.size());
         break;
       }
-      case TrialAggregate::kMin: r.fitness = *std::min_element(fitness.begin(), fitness.end()); break;
+      case TrialAggregate::kMin:
+        r.fitness = *std::min_element(fitness.begin(), fitness.end());
+        break;
       case TrialAggregate::kQuantile: {
         std::sort(fitness.begin(), fitness.end());
         const double h = spec.quantile * static_cast<double>(fitness.size() - 1);
@@ -135,12 +146,15 @@ EvaluationResult AggregateTrials(std::vector<EvaluationResult> trials, const Tri
 }
 
 double TrialSpread(const EvaluationResult& result) {
-  if (result.status != EvalStatus::kOk || result.trials.size() < 2) return 0.0;
+  if (result.status != EvalStatus::kOk || result.trials.size() < 2)
+    return 0.0;
   double mean = 0;
-  for (const EvaluationResult& t : result.trials) mean += t.fitness;
+  for (const EvaluationResult& t : result.trials)
+    mean += t.fitness;
   mean /= static_cast<double>(result.trials.size());
   double sum = 0;
-  for (const EvaluationResult& t : result.trials) sum += (t.fitness - mean) * (t.fitness - mean);
+  for (const EvaluationResult& t : result.trials)
+    sum += (t.fitness - mean) * (t.fitness - mean);
   return std::sqrt(sum / static_cast<double>(result.trials.size()));
 }
 

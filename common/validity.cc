@@ -11,29 +11,47 @@ namespace molecube {
 
 const char* ReasonName(InvalidReason reason) {
   switch (reason) {
-    case InvalidReason::kNone: return "ok";
-    case InvalidReason::kEmptyBody: return "empty_body";
-    case InvalidReason::kWordOutOfRange: return "word_out_of_range";
-    case InvalidReason::kReservedModuleType: return "reserved_module_type";
-    case InvalidReason::kBadOrientation: return "bad_orientation";
-    case InvalidReason::kUnusedBitsSet: return "unused_bits_set";
-    case InvalidReason::kTruncatedTree: return "truncated_tree";
-    case InvalidReason::kTrailingModules: return "trailing_modules";
-    case InvalidReason::kGeneTooLong: return "gene_too_long";
-    case InvalidReason::kFaceTowardsParent: return "face_towards_parent";
-    case InvalidReason::kCellCollision: return "cell_collision";
-    case InvalidReason::kTooFewModules: return "too_few_modules";
-    case InvalidReason::kTooManyModules: return "too_many_modules";
-    case InvalidReason::kTooManyConnections: return "too_many_connections";
-    case InvalidReason::kDirectiveCountMismatch: return "directive_count_mismatch";
-    case InvalidReason::kWrongTermCount: return "wrong_term_count";
-    case InvalidReason::kDirectiveOutOfRange: return "directive_out_of_range";
+    case InvalidReason::kNone:
+      return "ok";
+    case InvalidReason::kEmptyBody:
+      return "empty_body";
+    case InvalidReason::kWordOutOfRange:
+      return "word_out_of_range";
+    case InvalidReason::kReservedModuleType:
+      return "reserved_module_type";
+    case InvalidReason::kBadOrientation:
+      return "bad_orientation";
+    case InvalidReason::kUnusedBitsSet:
+      return "unused_bits_set";
+    case InvalidReason::kTruncatedTree:
+      return "truncated_tree";
+    case InvalidReason::kTrailingModules:
+      return "trailing_modules";
+    case InvalidReason::kGeneTooLong:
+      return "gene_too_long";
+    case InvalidReason::kFaceTowardsParent:
+      return "face_towards_parent";
+    case InvalidReason::kCellCollision:
+      return "cell_collision";
+    case InvalidReason::kTooFewModules:
+      return "too_few_modules";
+    case InvalidReason::kTooManyModules:
+      return "too_many_modules";
+    case InvalidReason::kTooManyConnections:
+      return "too_many_connections";
+    case InvalidReason::kDirectiveCountMismatch:
+      return "directive_count_mismatch";
+    case InvalidReason::kWrongTermCount:
+      return "wrong_term_count";
+    case InvalidReason::kDirectiveOutOfRange:
+      return "directive_out_of_range";
   }
   return "unknown";
 }
 
 std::string Validity::Message() const {
-  if (ok()) return "ok";
+  if (ok())
+    return "ok";
   return fmt::format("{}: {}", ReasonName(reason), detail);
 }
 
@@ -47,7 +65,8 @@ Validity Invalid(InvalidReason reason, std::string detail) {
 
 Validity CheckTree(const Genome& genome) {
   const int n = static_cast<int>(genome.modules.size());
-  if (n == 0) return Invalid(InvalidReason::kEmptyBody, "the body has no module");
+  if (n == 0)
+    return Invalid(InvalidReason::kEmptyBody, "the body has no module");
   for (int i = 0; i < n; ++i) {
     const Module& m = genome.modules[i];
     if (m.type != ModuleType::kMolecube && m.type != ModuleType::kPassive) {
@@ -56,9 +75,9 @@ Validity CheckTree(const Genome& genome) {
                                  static_cast<int>(m.type)));
     }
     if (m.type == ModuleType::kMolecube && m.orientation > 3) {
-      return Invalid(InvalidReason::kBadOrientation,
-                     fmt::format("module {}: molecube orientation {} is not in 0-3", i,
-                                 m.orientation));
+      return Invalid(
+          InvalidReason::kBadOrientation,
+          fmt::format("module {}: molecube orientation {} is not in 0-3", i, m.orientation));
     }
     if (m.type == ModuleType::kPassive && m.orientation != 0) {
       return Invalid(InvalidReason::kBadOrientation,
@@ -66,9 +85,9 @@ Validity CheckTree(const Genome& genome) {
                                  m.orientation));
     }
     if (m.child_mask & 0xC0) {
-      return Invalid(InvalidReason::kUnusedBitsSet,
-                     fmt::format("module {}: bits 6-7 of the word are set (mask 0x{:02x})", i,
-                                 m.child_mask));
+      return Invalid(
+          InvalidReason::kUnusedBitsSet,
+          fmt::format("module {}: bits 6-7 of the word are set (mask 0x{:02x})", i, m.child_mask));
     }
   }
   // Pre-order: module i's children take the next free slots, so the tree
@@ -83,15 +102,16 @@ Validity CheckTree(const Genome& genome) {
     needed += std::popcount(genome.modules[i].child_mask);
   }
   if (needed > n) {
-    return Invalid(InvalidReason::kTruncatedTree,
-                   fmt::format("the child masks describe {} modules but the body has only {}",
-                               needed, n));
+    return Invalid(
+        InvalidReason::kTruncatedTree,
+        fmt::format("the child masks describe {} modules but the body has only {}", needed, n));
   }
   return {};
 }
 
 Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const DirectiveSpec& spec) {
-  if (Validity tree_ok = CheckTree(genome); !tree_ok.ok()) return tree_ok;
+  if (Validity tree_ok = CheckTree(genome); !tree_ok.ok())
+    return tree_ok;
   const int n = static_cast<int>(genome.modules.size());
   if (n > limits.max_modules) {
     return Invalid(InvalidReason::kTooManyModules,
@@ -123,7 +143,8 @@ Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const Direc
   const std::vector<Cell> cells = ComputeCells(genome, tree);
   std::vector<std::pair<Cell, int>> by_cell;
   by_cell.reserve(n);
-  for (int i = 0; i < n; ++i) by_cell.emplace_back(cells[i], i);
+  for (int i = 0; i < n; ++i)
+    by_cell.emplace_back(cells[i], i);
   std::sort(by_cell.begin(), by_cell.end());
   for (int i = 1; i < n; ++i) {
     if (by_cell[i].first == by_cell[i - 1].first) {
@@ -138,14 +159,13 @@ Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const Direc
     const int terms = static_cast<int>(m.directive.terms.size());
     const int wanted = m.type == ModuleType::kMolecube ? spec.terms_per_directive : 0;
     if (terms != wanted) {
-      return Invalid(InvalidReason::kWrongTermCount,
-                     fmt::format("module {} ({}): {} sine terms, expected {}", i,
-                                 m.type == ModuleType::kMolecube ? "molecube" : "passive", terms,
-                                 wanted));
+      return Invalid(
+          InvalidReason::kWrongTermCount,
+          fmt::format("module {} ({}): {} sine terms, expected {}", i,
+                      m.type == ModuleType::kMolecube ? "molecube" : "passive", terms, wanted));
     }
     if (std::string error = DirectiveRangeError(m.directive, spec); !error.empty()) {
-      return Invalid(InvalidReason::kDirectiveOutOfRange,
-                     fmt::format("module {}: {}", i, error));
+      return Invalid(InvalidReason::kDirectiveOutOfRange, fmt::format("module {}: {}", i, error));
     }
   }
   return {};

@@ -6,6 +6,8 @@
 # Usage: deploy/bootstrap.sh [--no-build] [--build-type Release|Debug|RelWithDebInfo]
 #        [--with-cluster-tests] (also Slurm, munge, nftables and sshd, for the cluster tests)
 #        [--with-fuzzing] (also clang and its libFuzzer runtime, for tests/fuzz)
+#        [--developer] (also clang-format, clang-tidy and ctags: tools/check-format.sh,
+#        tools/clang-tidy.sh, tools/longest.py; .ci/run checks the format)
 set -euo pipefail
 
 root_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -14,9 +16,10 @@ build_type=Release
 do_build=1
 with_slurm=0
 with_fuzzing=0
+with_developer=0
 
 usage() {
-  sed -n '2,8p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,10p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 while [ $# -gt 0 ]; do
@@ -24,6 +27,7 @@ while [ $# -gt 0 ]; do
     --no-build) do_build=0 ;;
     --with-cluster-tests) with_slurm=1 ;;
     --with-fuzzing) with_fuzzing=1 ;;
+    --developer) with_developer=1 ;;
     --build-type) build_type="${2:?--build-type needs a value}"; shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "bootstrap: unknown argument '$1' (see --help)" >&2; exit 2 ;;
@@ -49,6 +53,9 @@ packages=(
 
 if [ "$with_slurm" = 1 ]; then
   packages+=(slurmctld slurmd slurm-client munge nftables iproute2 openssh-server openssh-client)
+fi
+if [ "$with_developer" = 1 ]; then
+  packages+=(clang-format clang-tidy universal-ctags)
 fi
 if [ "$with_fuzzing" = 1 ]; then
   packages+=(clang libclang-rt-14-dev)

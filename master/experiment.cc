@@ -1,23 +1,22 @@
 #include "master/experiment.h"
 
-#include <unistd.h>
-
 #include <chrono>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
-#include <unordered_map>
 #include <iostream>
+#include <unordered_map>
 
 #include <fmt/format.h>
 #include <google/protobuf/text_format.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include "common/curve_keys.h"
 #include "common/hash.h"
 #include "common/text_format.h"
-#include "master/dispatch/zap_handler.h"
 #include "master/dispatch/dispatcher.h"
+#include "master/dispatch/zap_handler.h"
 #include "master/dispatch/zmq_transport.h"
 #include "master/evolution/evolution.h"
 #include "master/evolution/experiment_config.h"
@@ -33,12 +32,17 @@ namespace {
 namespace fs = std::filesystem;
 using Steady = std::chrono::steady_clock;
 
-void OnSignal(int) { Dispatcher::RequestStop(); }
+void OnSignal(int) {
+  Dispatcher::RequestStop();
+}
 
 void ApplyOverrides(const MasterOptions& options, ExperimentConfig* config) {
-  if (options.seed) config->seed = *options.seed;
-  if (options.generations) config->stop.generations = *options.generations;
-  if (options.population) config->population_size = *options.population;
+  if (options.seed)
+    config->seed = *options.seed;
+  if (options.generations)
+    config->stop.generations = *options.generations;
+  if (options.population)
+    config->population_size = *options.population;
 }
 
 ExperimentConfig LoadConfig(const MasterOptions& options) {
@@ -46,9 +50,11 @@ ExperimentConfig LoadConfig(const MasterOptions& options) {
   ApplyOverrides(options, &config);
   // The trials draw from the run's seed unless the config names their own;
   // stored resolved, so a creature file made from the run carries it.
-  if (config.sim.trials.seed == 0) config.sim.trials.seed = config.seed;
+  if (config.sim.trials.seed == 0)
+    config.sim.trials.seed = config.seed;
   if (std::string error = ExperimentConfigError(config); !error.empty()) {
-    throw InputError(fmt::format("{} with the command-line overrides: {}", options.config_path, error));
+    throw InputError(
+        fmt::format("{} with the command-line overrides: {}", options.config_path, error));
   }
   return config;
 }
@@ -57,7 +63,8 @@ ExperimentConfig LoadConfig(const MasterOptions& options) {
 // loopback tcp when the path is too long for a unix socket.
 std::string DefaultBind(const fs::path& run_dir) {
   const std::string path = fs::absolute(run_dir / "master.ipc").string();
-  if (path.size() < 100) return "ipc://" + path;
+  if (path.size() < 100)
+    return "ipc://" + path;
   return "tcp://127.0.0.1:*";
 }
 
@@ -91,14 +98,16 @@ Start OpenRun(const MasterOptions& options) {
   if (!options.config_path.empty()) {
     start.config = LoadConfig(options);
     if (std::string conflict = ResumeConflict(stored, start.config); !conflict.empty()) {
-      throw InputError(fmt::format("cannot resume {}: the config differs from the stored one (only "
-                                   "the stop criteria may change): {}",
-                                   options.run_dir, conflict));
+      throw InputError(
+          fmt::format("cannot resume {}: the config differs from the stored one (only "
+                      "the stop criteria may change): {}",
+                      options.run_dir, conflict));
     }
   } else {
     ApplyOverrides(options, &start.config);
     if (std::string conflict = ResumeConflict(stored, start.config); !conflict.empty()) {
-      throw InputError(fmt::format("cannot resume {} with these flags: {}", options.run_dir, conflict));
+      throw InputError(
+          fmt::format("cannot resume {} with these flags: {}", options.run_dir, conflict));
     }
   }
   start.store->UpdateStopCriteria(start.config);
@@ -117,16 +126,19 @@ std::optional<CurveServerConfig> CurveFor(const MasterOptions& options, const st
   const bool asked = !options.curve_secret_path.empty() || !options.allow_keys_path.empty();
   if (!asked && (!beyond_loopback || options.insecure)) {
     if (beyond_loopback) {
-      spdlog::warn("SERVING PLAIN TCP BEYOND LOOPBACK on {} (--insecure): anyone who reaches this "
-                   "port can take tasks and send results",
-                   bind);
+      spdlog::warn(
+          "SERVING PLAIN TCP BEYOND LOOPBACK on {} (--insecure): anyone who reaches this "
+          "port can take tasks and send results",
+          bind);
     }
     return std::nullopt;
   }
-  if (options.insecure) throw InputError("--insecure contradicts --curve-secret and --allow-keys");
+  if (options.insecure)
+    throw InputError("--insecure contradicts --curve-secret and --allow-keys");
   if (options.allow_keys_path.empty()) {
     throw InputError(fmt::format(
-        "{} is beyond loopback, so CURVE is on: give --allow-keys FILE|DIR with the workers' public "
+        "{} is beyond loopback, so CURVE is on: give --allow-keys FILE|DIR with the workers' "
+        "public "
         "keys (molecube-master keygen NAME makes a key pair), or --insecure to serve plain TCP",
         bind));
   }
@@ -144,14 +156,16 @@ std::optional<CurveServerConfig> CurveFor(const MasterOptions& options, const st
   curve.master = ReadSecretKeyFile(secret);
   // Workers find the master's public key in the run dir.
   const fs::path master_public = run_dir / "master.public";
-  if (!fs::exists(master_public) || ReadPublicKeyFile(master_public.string()) != curve.master.public_key) {
+  if (!fs::exists(master_public) ||
+      ReadPublicKeyFile(master_public.string()) != curve.master.public_key) {
     std::ofstream(master_public) << "# molecube CURVE public key of the master\npublic-key = \""
                                  << curve.master.public_key << "\"\n";
   }
   if (options.workers > 0) {
     // Local workers need a key the master admits: their own, made here.
     const std::string local = (run_dir / "local-worker").string();
-    if (!fs::exists(local + ".secret")) WriteKeyFiles(local, NewCurveKeyPair());
+    if (!fs::exists(local + ".secret"))
+      WriteKeyFiles(local, NewCurveKeyPair());
     curve.allowed_worker_keys.push_back(ReadSecretKeyFile(local + ".secret").public_key);
   }
   return curve;
@@ -159,7 +173,8 @@ std::optional<CurveServerConfig> CurveFor(const MasterOptions& options, const st
 
 double TotalWall(const std::vector<GenerationRecord>& history) {
   double total = 0;
-  for (const GenerationRecord& r : history) total += r.wall_seconds;
+  for (const GenerationRecord& r : history)
+    total += r.wall_seconds;
   return total;
 }
 
@@ -181,7 +196,8 @@ class MasterRun {
       spdlog::error("{}", e.what());
       return kMasterBadInput;
     }
-    if (AlreadyComplete()) return kMasterOk;
+    if (AlreadyComplete())
+      return kMasterOk;
     std::signal(SIGINT, OnSignal);
     std::signal(SIGTERM, OnSignal);
     session_start_ = Steady::now();
@@ -195,9 +211,10 @@ class MasterRun {
         outcome = RunEvolution(run_.config, *dispatcher_, EvolutionSettings());
       } catch (const Dispatcher::Interrupted&) {
         progress_->Clear();
-        spdlog::warn("interrupted during generation {}; every completed generation is saved: "
-                     "continue with --resume",
-                     generation_);
+        spdlog::warn(
+            "interrupted during generation {}; every completed generation is saved: "
+            "continue with --resume",
+            generation_);
         dispatcher_->Shutdown("the master was interrupted");
         return kMasterInterrupted;
       }
@@ -217,17 +234,22 @@ class MasterRun {
     if (!options_.resume) {
       std::error_code ec;
       fs::create_directories(run_dir_, ec);
-      if (ec) throw InputError(fmt::format("cannot create the run dir {}: {}", options_.run_dir, ec.message()));
+      if (ec)
+        throw InputError(
+            fmt::format("cannot create the run dir {}: {}", options_.run_dir, ec.message()));
     }
     // A missing run dir to resume is OpenRun's to report.
-    if (fs::is_directory(run_dir_)) lock_.emplace(options_.run_dir);
+    if (fs::is_directory(run_dir_))
+      lock_.emplace(options_.run_dir);
     curve_ = CurveFor(options_, bind_, run_dir_);
-    if (curve_) curve_->fail_after_requests = options_.hooks.zap_fail_after;
+    if (curve_)
+      curve_->fail_after_requests = options_.hooks.zap_fail_after;
   }
 
   // A resumed run that has met its stop criteria: the summary again, no work.
   bool AlreadyComplete() {
-    if (!run_.resume_from) return false;
+    if (!run_.resume_from)
+      return false;
     const GenerationRecord& last = run_.history.back();
     const StopReason done = CheckStop(run_.config, last.stats, TotalWall(run_.history));
     if (done == StopReason::kNotYet) {
@@ -253,9 +275,11 @@ class MasterRun {
     run_.store->set_checkpoint_hook(options_.hooks.inside_checkpoint);
     auto transport = std::make_unique<ZmqTransport>(bind_, curve_);
     spdlog::info("master listening on {}{}", transport->endpoint(),
-                 curve_ ? fmt::format(" (CURVE, {} allowed worker key(s))", curve_->allowed_worker_keys.size())
+                 curve_ ? fmt::format(" (CURVE, {} allowed worker key(s))",
+                                      curve_->allowed_worker_keys.size())
                         : "");
-    dispatcher_ = std::make_unique<Dispatcher>(dispatch, run_.config.sim, std::move(transport), clock_);
+    dispatcher_ =
+        std::make_unique<Dispatcher>(dispatch, run_.config.sim, std::move(transport), clock_);
     std::ofstream(run_dir_ / "master.endpoint") << dispatcher_->endpoint() << "\n";
     Dispatcher::LocalWorkerSpec local;
     local.log_level = options_.log_level;
@@ -273,15 +297,19 @@ class MasterRun {
     dispatcher_->set_generation(generation_);
     dispatcher_->set_result_sink([this](const std::vector<Dispatcher::TrialResult>& fresh) {
       std::vector<TrialRecord> records;
-      for (const Dispatcher::TrialResult& r : fresh) records.push_back({r.genome, r.trial, &r.result});
+      for (const Dispatcher::TrialResult& r : fresh)
+        records.push_back({r.genome, r.trial, &r.result});
       run_.store->SaveResults(records);
       spdlog::debug("saved {} trial result(s) of generation {}", fresh.size(), generation_);
-      if (options_.hooks.results_saved) options_.hooks.results_saved(generation_);
+      if (options_.hooks.results_saved)
+        options_.hooks.results_saved(generation_);
     });
     if (run_.resume_from) {
-      for (SavedTrialResult& r : run_.store->SavedResults()) saved_.Add(r.genome, r.trial, std::move(r.result));
+      for (SavedTrialResult& r : run_.store->SavedResults())
+        saved_.Add(r.genome, r.trial, std::move(r.result));
       if (saved_.size() > 0) {
-        spdlog::info("{} trial result(s) saved before the interruption will be reused", saved_.size());
+        spdlog::info("{} trial result(s) saved before the interruption will be reused",
+                     saved_.size());
       }
     }
     dispatcher_->set_saved_trials(&saved_);
@@ -302,32 +330,38 @@ class MasterRun {
     dispatcher_->set_physics_reference_sink([this](const PhysicsReference& reference) {
       std::vector<TrialRecord> records;
       for (size_t i = 0; i < reference.items.size(); ++i) {
-        records.push_back({&reference.items[i].genome, reference.items[i].trial, &reference.results[i]});
+        records.push_back(
+            {&reference.items[i].genome, reference.items[i].trial, &reference.results[i]});
       }
       run_.store->SavePhysicsReference(records);
     });
-    dispatcher_->set_other_physics_sink([this](const std::string& worker, const std::string& detail) {
-      run_.store->RecordOtherPhysics(worker, detail);
-    });
+    dispatcher_->set_other_physics_sink(
+        [this](const std::string& worker, const std::string& detail) {
+          run_.store->RecordOtherPhysics(worker, detail);
+        });
   }
 
   void LogExperiment() const {
     const ExperimentConfig& config = run_.config;
-    spdlog::info("experiment '{}': population {}, {} kept, {}-{} modules, up to {} generations, "
-                 "seed {}, {}",
-                 config.name, config.population_size, config.KeptCount(), config.min_modules,
-                 config.max_modules, config.stop.generations, config.seed,
-                 config.sim.trials.count == 1
-                     ? std::string("one trial per evaluation")
-                     : fmt::format("{} trials per evaluation ({} of their fitness)",
-                                   config.sim.trials.count, AggregateName(config.sim.trials.aggregate)));
+    spdlog::info(
+        "experiment '{}': population {}, {} kept, {}-{} modules, up to {} generations, "
+        "seed {}, {}",
+        config.name, config.population_size, config.KeptCount(), config.min_modules,
+        config.max_modules, config.stop.generations, config.seed,
+        config.sim.trials.count == 1
+            ? std::string("one trial per evaluation")
+            : fmt::format("{} trials per evaluation ({} of their fitness)", config.sim.trials.count,
+                          AggregateName(config.sim.trials.aggregate)));
   }
 
   EvolutionOptions EvolutionSettings() {
     const ExperimentConfig& config = run_.config;
     progress_ = std::make_unique<Progress>(isatty(STDERR_FILENO) != 0, config.stop.generations,
-                                           config.population_size, config.KeptCount(), config.sim.trials.count);
-    dispatcher_->set_progress([this](const DispatchProgress& p) { progress_->Update(generation_, p); });
+                                           config.population_size, config.KeptCount(),
+                                           config.sim.trials.count);
+    dispatcher_->set_progress([this](const DispatchProgress& p) {
+      progress_->Update(generation_, p);
+    });
     generation_start_ = Steady::now();
     before_ = dispatcher_->totals();
     EvolutionOptions evolution;
@@ -356,7 +390,8 @@ class MasterRun {
     }
     spdlog::debug("checkpoint: writing generation {}", ranked.generation);
     run_.store->SaveGeneration(ranked, record);
-    if (options_.hooks.checkpoint_done) options_.hooks.checkpoint_done(ranked.generation);
+    if (options_.hooks.checkpoint_done)
+      options_.hooks.checkpoint_done(ranked.generation);
     run_.history.push_back(record);
     progress_->GenerationDone(stats, totals, record.wall_seconds);
     before_ = totals;
@@ -369,22 +404,25 @@ class MasterRun {
     const double wall = std::chrono::duration<double>(Steady::now() - session_start_).count();
     const DispatchTotals totals = dispatcher_->totals();
     const std::vector<std::string> other_physics = run_.store->OtherPhysicsWorkers();
-    const nlohmann::json summary =
-        WriteSummary(run_dir_.string(), run_.config, outcome, run_.history, totals, wall, other_physics);
-    spdlog::info("done after {} generation(s) ({}): best fitness {} ({} modules), population "
-                 "digest {}",
-                 summary["generations"].get<int>(), StopReasonName(outcome.reason),
-                 summary["best_fitness"].get<double>(), summary["best_modules"].get<int>(),
-                 summary["population_digest"].get<std::string>());
-    spdlog::info("this session: {} simulations, {} requeued task(s), {} dropped late result(s), "
-                 "{} dropped bad message(s), {} worker(s) lost, {} refused for other physics, {:.1f} s",
-                 totals.simulations, totals.scheduler.requeued, totals.scheduler.duplicates,
-                 totals.transport.bad_messages, totals.scheduler.workers_lost,
-                 totals.other_physics_refused, wall);
+    const nlohmann::json summary = WriteSummary(run_dir_.string(), run_.config, outcome,
+                                                run_.history, totals, wall, other_physics);
+    spdlog::info(
+        "done after {} generation(s) ({}): best fitness {} ({} modules), population "
+        "digest {}",
+        summary["generations"].get<int>(), StopReasonName(outcome.reason),
+        summary["best_fitness"].get<double>(), summary["best_modules"].get<int>(),
+        summary["population_digest"].get<std::string>());
+    spdlog::info(
+        "this session: {} simulations, {} requeued task(s), {} dropped late result(s), "
+        "{} dropped bad message(s), {} worker(s) lost, {} refused for other physics, {:.1f} s",
+        totals.simulations, totals.scheduler.requeued, totals.scheduler.duplicates,
+        totals.transport.bad_messages, totals.scheduler.workers_lost, totals.other_physics_refused,
+        wall);
     if (!other_physics.empty()) {
-      spdlog::warn("this run is NOT REPRODUCIBLE: {} worker(s) with other physics were admitted "
-                   "(--accept-any-physics)",
-                   other_physics.size());
+      spdlog::warn(
+          "this run is NOT REPRODUCIBLE: {} worker(s) with other physics were admitted "
+          "(--accept-any-physics)",
+          other_physics.size());
     }
     spdlog::info("results: {} (run.db, summary.json, best.json)", run_dir_.string());
   }
@@ -407,7 +445,9 @@ class MasterRun {
 
 }  // namespace
 
-int RunMaster(const MasterOptions& options) { return MasterRun(options).Run(); }
+int RunMaster(const MasterOptions& options) {
+  return MasterRun(options).Run();
+}
 
 int RunKeygen(const std::string& prefix) {
   try {

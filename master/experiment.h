@@ -26,7 +26,7 @@ struct MasterHooks {
 struct MasterOptions {
   std::string config_path;
   std::string run_dir;
-  int workers = 1;  // local worker processes; 0: remote workers only
+  int workers = 1;   // local worker processes; 0: remote workers only
   std::string bind;  // "": ipc in the run dir
   std::optional<uint64_t> seed;
   std::optional<int> generations;
@@ -36,18 +36,18 @@ struct MasterOptions {
   int liveness_ms = 5000;
   std::string log_level = "info";  // also the local workers'
   // CURVE: on when either file is given, and required beyond loopback.
-  std::string curve_secret_path;  // the master's key pair; default RUN_DIR/master.secret
-  std::string allow_keys_path;    // the workers' public keys: a file or a folder of *.public
-  bool insecure = false;          // serve plain TCP beyond loopback anyway
-  bool verify_elites = false;     // re-evaluate every result entering the kept set elsewhere
+  std::string curve_secret_path;    // the master's key pair; default RUN_DIR/master.secret
+  std::string allow_keys_path;      // the workers' public keys: a file or a folder of *.public
+  bool insecure = false;            // serve plain TCP beyond loopback anyway
+  bool verify_elites = false;       // re-evaluate every result entering the kept set elsewhere
   bool accept_any_physics = false;  // admit workers whose calibration differs (not reproducible)
   MasterHooks hooks;
 };
 
 // Exit codes of molecube-master.
 inline constexpr int kMasterOk = 0;
-inline constexpr int kMasterFailed = 1;       // could not run (bind, spawn, disk)
-inline constexpr int kMasterBadInput = 2;     // a bad config file, flag or run dir
+inline constexpr int kMasterFailed = 1;    // could not run (bind, spawn, disk)
+inline constexpr int kMasterBadInput = 2;  // a bad config file, flag or run dir
 inline constexpr int kMasterInterrupted = 130;
 
 int RunMaster(const MasterOptions& options);

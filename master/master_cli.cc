@@ -35,9 +35,10 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
       ->check(CLI::Range(1, 1000000));
   app.add_option("--population", options.population, "override the config's population size")
       ->check(CLI::Range(2, 100000));
-  app.add_option("--allow-keys", options.allow_keys_path,
-                 "CURVE: the workers' public keys, a file of public-key = \"...\" lines or a folder "
-                 "of *.public files; required when --bind is beyond loopback");
+  app.add_option(
+      "--allow-keys", options.allow_keys_path,
+      "CURVE: the workers' public keys, a file of public-key = \"...\" lines or a folder "
+      "of *.public files; required when --bind is beyond loopback");
   app.add_option("--curve-secret", options.curve_secret_path,
                  "CURVE: the master's key pair file (default: RUN_DIR/master.secret, made if "
                  "missing); workers need the matching RUN_DIR/master.public");
@@ -84,8 +85,10 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
     std::cerr << "molecube-master: " << e.what() << "\n";
     return kMasterBadInput;
   }
-  if (keygen_command->parsed()) return RunKeygen(key_prefix);
-  if (report_command->parsed()) return RunReport(report);
+  if (keygen_command->parsed())
+    return RunKeygen(key_prefix);
+  if (report_command->parsed())
+    return RunReport(report);
   if (options.run_dir.empty()) {
     std::cerr << "molecube-master: --run-dir is required; see --help\n";
     return kMasterBadInput;

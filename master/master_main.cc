@@ -3,4 +3,6 @@
 // both) simulate the creatures.
 #include "master/master_cli.h"
 
-int main(int argc, char** argv) { return molecube::MasterMain(argc, argv); }
+int main(int argc, char** argv) {
+  return molecube::MasterMain(argc, argv);
+}

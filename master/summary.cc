@@ -76,7 +76,8 @@ nlohmann::json WriteSummary(const std::string& run_dir, const ExperimentConfig& 
                             const std::vector<GenerationRecord>& history,
                             const DispatchTotals& session, double session_seconds,
                             const std::vector<std::string>& other_physics) {
-  const nlohmann::json summary = SummaryJson(config, outcome, history, session, session_seconds, other_physics);
+  const nlohmann::json summary =
+      SummaryJson(config, outcome, history, session, session_seconds, other_physics);
   const std::filesystem::path dir(run_dir);
   WriteJsonFile((dir / "summary.json").string(), summary);
   WriteJsonFile((dir / "best.json").string(), summary["best_genome"]);
@@ -89,7 +90,9 @@ void WriteJsonFile(const std::string& path, const nlohmann::json& json) {
     std::ofstream out(temporary, std::ios::trunc);
     out << json.dump(2) << "\n";
     out.flush();
-    if (!out) throw std::runtime_error(fmt::format("{}: write failed: {}", temporary, std::strerror(errno)));
+    if (!out)
+      throw std::runtime_error(
+          fmt::format("{}: write failed: {}", temporary, std::strerror(errno)));
   }
   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
     throw std::runtime_error(fmt::format("{}: rename failed: {}", path, std::strerror(errno)));

@@ -18,7 +18,7 @@ if(MOLECUBE_FUZZ)
   add_subdirectory(fuzz)
 endif()
 
-molecube_test(common_tests molecube_common
+molecube_test(common_tests molecube_codec
   common/body_codec_test.cc
   common/config_test.cc
   common/portable_math_test.cc
@@ -37,6 +37,8 @@ molecube_test(worker_tests molecube_sim
   worker/molecube_shape_test.cc
   worker/simulator_test.cc
 )
+# The tests read genome and config files: the codec beside the model.
+target_link_libraries(worker_tests PRIVATE molecube_codec)
 # The evolution engine links no physics: its tests prove it builds without.
 molecube_test(master_tests molecube_evolution
   master/editable_body_test.cc
@@ -45,6 +47,7 @@ molecube_test(master_tests molecube_evolution
   master/generation_test.cc
   master/operators_test.cc
 )
+target_link_libraries(master_tests PRIVATE molecube_codec)
 molecube_test(dispatch_tests molecube_dispatch
   master/dispatch_parts_test.cc
   master/dispatcher_test.cc
@@ -54,6 +57,16 @@ molecube_test(master_process_tests molecube_master
   master/run_dir_lock_test.cc
   master/run_store_test.cc
 )
+
+# The model cannot include protobuf (common/CMakeLists.txt): a file that
+# tries does not compile with the model's include path.
+add_test(NAME model_cannot_include_protobuf
+  COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 -fsyntax-only
+          "-I$<JOIN:$<TARGET_PROPERTY:molecube_model,INTERFACE_INCLUDE_DIRECTORIES>,;-I>"
+          ${CMAKE_CURRENT_SOURCE_DIR}/common/model_includes_proto.cc
+  COMMAND_EXPAND_LISTS)
+set_tests_properties(model_cannot_include_protobuf PROPERTIES LABELS unit
+  PASS_REGULAR_EXPRESSION "molecube/v1/genome.pb.h: No such file")
 
 # molecube-sim as a user runs it: the JSON keys, the sizing mode, and the
 # message for a file that is not there (the exit code is checked by

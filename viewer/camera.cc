@@ -18,6 +18,8 @@ void OrbitCamera::Orbit(double dyaw_deg, double dpitch_deg) {
   pitch_deg = std::clamp(pitch_deg + dpitch_deg, 3.0, 89.0);
 }
 
-void OrbitCamera::Zoom(double factor) { distance_m = std::clamp(distance_m * factor, 0.1, 100.0); }
+void OrbitCamera::Zoom(double factor) {
+  distance_m = std::clamp(distance_m * factor, 0.1, 100.0);
+}
 
 }  // namespace molecube::view

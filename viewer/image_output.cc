@@ -1,8 +1,5 @@
 #include "viewer/image_output.h"
 
-#include <GL/gl.h>
-#include <png.h>
-
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -11,7 +8,9 @@
 #include <memory>
 #include <stdexcept>
 
+#include <GL/gl.h>
 #include <fmt/format.h>
+#include <png.h>
 
 namespace molecube::view {
 
@@ -30,9 +29,11 @@ std::vector<unsigned char> ReadBackBuffer(int width, int height) {
   return top_down;
 }
 
-void WritePng(const std::string& path, const std::vector<unsigned char>& rgb, int width, int height) {
+void WritePng(const std::string& path, const std::vector<unsigned char>& rgb, int width,
+              int height) {
   std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "wb"), std::fclose);
-  if (!file) throw std::runtime_error(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
+  if (!file)
+    throw std::runtime_error(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {

@@ -12,7 +12,8 @@ namespace molecube::view {
 std::vector<unsigned char> ReadBackBuffer(int width, int height);
 
 // Throws std::runtime_error naming the file on failure.
-void WritePng(const std::string& path, const std::vector<unsigned char>& rgb, int width, int height);
+void WritePng(const std::string& path, const std::vector<unsigned char>& rgb, int width,
+              int height);
 
 // PNG frames (sorted by name in `dir`) into one animation; throws
 // std::runtime_error when the tool is missing or fails.

@@ -9,7 +9,8 @@
 namespace molecube::view {
 
 double Recording::FitnessSoFar(int frame) const {
-  if (!InMotion(frame) || frames.empty()) return 0.0;
+  if (!InMotion(frame) || frames.empty())
+    return 0.0;
   return sim::LocomotionFitness(start_com, frames[static_cast<size_t>(frame)].com, config);
 }
 
@@ -24,13 +25,15 @@ Recording Record(const Genome& genome, const SimConfig& config, int trial) {
   // The layout Evaluate builds for itself: BuildLayout is deterministic.
   recording.layout = sim::Prepare(genome, config, trial).layout;
   const int groups = recording.layout.group_count;
-  recording.result = sim::Evaluate(genome, config, trial, [&](int, const sim::CreatureWorld& world) {
-    Frame frame;
-    frame.group_poses.reserve(static_cast<size_t>(groups));
-    for (int g = 0; g < groups; ++g) frame.group_poses.push_back(world.Group(g).pose);
-    frame.com = sim::CentreOfMass(recording.layout, world);
-    recording.frames.push_back(std::move(frame));
-  });
+  recording.result =
+      sim::Evaluate(genome, config, trial, [&](int, const sim::CreatureWorld& world) {
+        Frame frame;
+        frame.group_poses.reserve(static_cast<size_t>(groups));
+        for (int g = 0; g < groups; ++g)
+          frame.group_poses.push_back(world.Group(g).pose);
+        frame.com = sim::CentreOfMass(recording.layout, world);
+        recording.frames.push_back(std::move(frame));
+      });
   const int rest = config.RestSteps();
   recording.start_com = recording.frames.empty() ? Eigen::Vector3d::Zero()
                         : rest > 0 && rest <= static_cast<int>(recording.frames.size())

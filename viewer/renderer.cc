@@ -1,22 +1,24 @@
 #include "viewer/renderer.h"
 
-#include <GL/freeglut.h>
-
 #include <algorithm>
 #include <cmath>
 
+#include <GL/freeglut.h>
 #include <fmt/format.h>
 
 namespace molecube::view {
 
 namespace {
 
-void Colour(const Rgb& c) { glColor3ub(c[0], c[1], c[2]); }
+void Colour(const Rgb& c) {
+  glColor3ub(c[0], c[1], c[2]);
+}
 
 }  // namespace
 
 Renderer::Renderer(const Recording& recording)
-    : recording_(recording), meshes_(BuildMeshes(recording.layout, recording.config.module_size_m)) {}
+    : recording_(recording),
+      meshes_(BuildMeshes(recording.layout, recording.config.module_size_m)) {}
 
 OrbitCamera Renderer::FramingCamera() const {
   Eigen::Vector3d low = recording_.frames.front().com, high = low;
@@ -135,9 +137,9 @@ void Renderer::DrawOverlay(int frame, int width, int height, const std::string& 
   glMatrixMode(GL_MODELVIEW);
   glLoadIdentity();
   const double seconds = recording_.Seconds(frame);
-  const std::string phi = recording_.InMotion(frame)
-                              ? fmt::format("{:+.3f} module lengths", recording_.FitnessSoFar(frame))
-                              : std::string("-");
+  const std::string phi = recording_.InMotion(frame) ? fmt::format("{:+.3f} module lengths",
+                                                                   recording_.FitnessSoFar(frame))
+                                                     : std::string("-");
   const std::vector<std::string> lines = {
       fmt::format("t = {:5.2f} s   {}", seconds, recording_.InMotion(frame) ? "motion" : "rest"),
       fmt::format("fitness so far: {}", phi),
@@ -146,9 +148,11 @@ void Renderer::DrawOverlay(int frame, int width, int height, const std::string& 
   glColor3ub(20, 20, 20);
   int y = height - 24;
   for (const std::string& line : lines) {
-    if (line.empty()) continue;
+    if (line.empty())
+      continue;
     glRasterPos2i(12, y);
-    glutBitmapString(GLUT_BITMAP_HELVETICA_18, reinterpret_cast<const unsigned char*>(line.c_str()));
+    glutBitmapString(GLUT_BITMAP_HELVETICA_18,
+                     reinterpret_cast<const unsigned char*>(line.c_str()));
     y -= 24;
   }
   glEnable(GL_DEPTH_TEST);

@@ -1,7 +1,6 @@
 #include "viewer/scene.h"
 
 #include <Eigen/Geometry>
-
 #include <LinearMath/btConvexHullComputer.h>
 
 #include "worker/sim/molecube_shape.h"
@@ -14,7 +13,8 @@ namespace {
 // faces themselves.
 void BuildHull(const std::vector<Eigen::Vector3d>& points, PartMesh* mesh) {
   std::vector<double> coords;
-  for (const Eigen::Vector3d& p : points) coords.insert(coords.end(), {p.x(), p.y(), p.z()});
+  for (const Eigen::Vector3d& p : points)
+    coords.insert(coords.end(), {p.x(), p.y(), p.z()});
   btConvexHullComputer hull;
   hull.compute(coords.data(), 3 * sizeof(double), static_cast<int>(points.size()), 0, 0);
   auto at = [&](int v) {
@@ -22,7 +22,8 @@ void BuildHull(const std::vector<Eigen::Vector3d>& points, PartMesh* mesh) {
     return Eigen::Vector3d(p.x(), p.y(), p.z());
   };
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& p : points) centre += p / static_cast<double>(points.size());
+  for (const Eigen::Vector3d& p : points)
+    centre += p / static_cast<double>(points.size());
   for (int f = 0; f < hull.faces.size(); ++f) {
     const btConvexHullComputer::Edge* first = &hull.edges[hull.faces[f]];
     std::vector<Eigen::Vector3d> polygon;
@@ -56,7 +57,8 @@ std::vector<PartMesh> BuildMeshes(const sim::CreatureLayout& layout, double modu
             : sim::HalfVertices(orientation,
                                 part.kind == sim::PartKind::kPlusHalf ? Half::kPlus : Half::kMinus,
                                 module_size);
-    for (Eigen::Vector3d& v : vertices) v += part.module_centre;
+    for (Eigen::Vector3d& v : vertices)
+      v += part.module_centre;
     PartMesh mesh;
     mesh.group = part.group;
     mesh.colour = part.kind == sim::PartKind::kPassiveCube ? kPassiveColour

@@ -1,9 +1,6 @@
 // molecube-view: replays one creature in 3D with the simulator the workers
 // use, in a window or headless (PNG frames, GIF, MP4), and prints the
 // fitness it saw, compared bit for bit with the stored one.
-#include <GL/freeglut.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
@@ -12,7 +9,9 @@
 #include <optional>
 
 #include <CLI/CLI.hpp>
+#include <GL/freeglut.h>
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include "common/config.h"
 #include "common/genome_file.h"
@@ -37,7 +36,7 @@ constexpr const char* kKeys =
 struct Subject {
   Genome genome;
   SimConfig config;
-  int trial = 0;  // the one replayed
+  int trial = 0;                         // the one replayed
   std::optional<double> stored_fitness;  // of that trial
   std::string label;
 };
@@ -71,26 +70,30 @@ Subject Load(const Options& o) {
     const std::unique_ptr<RunStore> store = RunStore::Open(o.run_dir, /*read_only=*/true);
     s.config = store->config().sim;
     const std::optional<int> last = store->LastGeneration();
-    if (!last) throw InputError(fmt::format("{}: no generation is complete yet", o.run_dir));
+    if (!last)
+      throw InputError(fmt::format("{}: no generation is complete yet", o.run_dir));
     Individual chosen;
     if (o.id) {
       std::optional<Individual> found = store->FindIndividual(*o.id);
-      if (!found) throw InputError(fmt::format("{}: no individual with id {}", o.run_dir, *o.id));
+      if (!found)
+        throw InputError(fmt::format("{}: no individual with id {}", o.run_dir, *o.id));
       chosen = *found;
       s.label = fmt::format("{} individual {}", store->run_id(), *o.id);
     } else {
       const int g = o.generation.value_or(*last);
       if (g < 0 || g > *last) {
-        throw InputError(fmt::format("{}: generation {} is not complete (0-{} are)", o.run_dir, g, *last));
+        throw InputError(
+            fmt::format("{}: generation {} is not complete (0-{} are)", o.run_dir, g, *last));
       }
       const Population p = store->LoadGeneration(g);
       const int rank = o.rank.value_or(0);
       if (rank < 0 || rank >= static_cast<int>(p.individuals.size())) {
-        throw InputError(fmt::format("{}: rank {} of generation {}: ranks are 0-{}", o.run_dir, rank,
-                                     g, p.individuals.size() - 1));
+        throw InputError(fmt::format("{}: rank {} of generation {}: ranks are 0-{}", o.run_dir,
+                                     rank, g, p.individuals.size() - 1));
       }
       chosen = p.individuals[static_cast<size_t>(rank)];
-      s.label = fmt::format("{} generation {} rank {} (id {})", store->run_id(), g, rank, chosen.id);
+      s.label =
+          fmt::format("{} generation {} rank {} (id {})", store->run_id(), g, rank, chosen.id);
     }
     s.genome = chosen.genome;
     s.trial = CheckTrial(o.trial, s.config, o.run_dir);
@@ -128,14 +131,16 @@ bool ReportFitness(const Subject& subject, const Recording& recording) {
           : "";
   std::cout << fmt::format("{}{}: fitness {} ({}{}), {} steps\n", subject.label, trial, r.fitness,
                            StatusName(r.status), r.reason.empty() ? "" : ": " + r.reason, r.steps);
-  if (!subject.stored_fitness) return true;
+  if (!subject.stored_fitness)
+    return true;
   if (std::bit_cast<uint64_t>(*subject.stored_fitness) == std::bit_cast<uint64_t>(r.fitness)) {
     std::cout << "the replay matches the stored fitness bit for bit\n";
     return true;
   }
-  std::cout << fmt::format("THE REPLAY DIFFERS from the stored fitness {} (another build, or "
-                           "another machine's floating point?)\n",
-                           *subject.stored_fitness);
+  std::cout << fmt::format(
+      "THE REPLAY DIFFERS from the stored fitness {} (another build, or "
+      "another machine's floating point?)\n",
+      *subject.stored_fitness);
   return false;
 }
 
@@ -155,7 +160,8 @@ int Headless(const Options& o, const Subject& subject, const Recording& recordin
     WritePng(path, ReadBackBuffer(o.width, o.height), o.width, o.height);
   };
   if (!o.png.empty()) {
-    render(recording.FrameAt(o.at.value_or(recording.Seconds(static_cast<int>(recording.frames.size()) - 1))),
+    render(recording.FrameAt(
+               o.at.value_or(recording.Seconds(static_cast<int>(recording.frames.size()) - 1))),
            o.png);
     std::cout << "wrote " << o.png << "\n";
   }
@@ -170,9 +176,12 @@ int Headless(const Options& o, const Subject& subject, const Recording& recordin
     for (double t = 0; t <= duration + 1e-9; t += 1.0 / o.fps) {
       render(recording.FrameAt(t), (dir / fmt::format("frame_{:05d}.png", written++)).string());
     }
-    if (!o.gif.empty()) AssembleGif(dir.string(), o.fps, o.gif);
-    if (!o.mp4.empty()) AssembleMp4(dir.string(), o.fps, o.mp4);
-    if (o.frames_dir.empty()) fs::remove_all(dir);
+    if (!o.gif.empty())
+      AssembleGif(dir.string(), o.fps, o.gif);
+    if (!o.mp4.empty())
+      AssembleMp4(dir.string(), o.fps, o.mp4);
+    if (o.frames_dir.empty())
+      fs::remove_all(dir);
     std::cout << fmt::format("wrote {} frames at {} fps{}{}{}\n", written, o.fps,
                              o.frames_dir.empty() ? "" : " into " + o.frames_dir,
                              o.gif.empty() ? "" : ", " + o.gif, o.mp4.empty() ? "" : ", " + o.mp4);
@@ -195,7 +204,9 @@ struct Window {
 };
 Window* g_window = nullptr;
 
-int LastFrame() { return static_cast<int>(g_window->recording->frames.size()) - 1; }
+int LastFrame() {
+  return static_cast<int>(g_window->recording->frames.size()) - 1;
+}
 
 void Display() {
   Window& w = *g_window;
@@ -212,7 +223,9 @@ void Display() {
 
 void Tick(int) {
   Window& w = *g_window;
-  if (!w.paused) w.position = std::min<double>(w.position + w.speed * w.recording->config.time_step_s * 60.0, LastFrame());
+  if (!w.paused)
+    w.position = std::min<double>(w.position + w.speed * w.recording->config.time_step_s * 60.0,
+                                  LastFrame());
   if (!w.reported && static_cast<int>(w.position) >= LastFrame()) {
     w.reported = true;
     w.matches = ReportFitness(*w.subject, *w.recording);
@@ -224,22 +237,44 @@ void Tick(int) {
 void Keyboard(unsigned char key, int, int) {
   Window& w = *g_window;
   switch (key) {
-    case ' ': w.paused = !w.paused; break;
-    case '.': w.paused = true; w.position = std::min<double>(static_cast<int>(w.position) + 1, LastFrame()); break;
-    case ',': w.paused = true; w.position = std::max(0, static_cast<int>(w.position) - 1); break;
-    case 'r': w.position = 0; break;
-    case '+': case '=': w.speed = std::min(16.0, w.speed * 2); break;
-    case '-': w.speed = std::max(1.0 / 16, w.speed / 2); break;
-    case 'f': w.follow = !w.follow; break;
-    case 'q': case 27: glutLeaveMainLoop(); break;
-    default: break;
+    case ' ':
+      w.paused = !w.paused;
+      break;
+    case '.':
+      w.paused = true;
+      w.position = std::min<double>(static_cast<int>(w.position) + 1, LastFrame());
+      break;
+    case ',':
+      w.paused = true;
+      w.position = std::max(0, static_cast<int>(w.position) - 1);
+      break;
+    case 'r':
+      w.position = 0;
+      break;
+    case '+':
+    case '=':
+      w.speed = std::min(16.0, w.speed * 2);
+      break;
+    case '-':
+      w.speed = std::max(1.0 / 16, w.speed / 2);
+      break;
+    case 'f':
+      w.follow = !w.follow;
+      break;
+    case 'q':
+    case 27:
+      glutLeaveMainLoop();
+      break;
+    default:
+      break;
   }
 }
 
 void Mouse(int button, int state, int x, int y) {
   Window& w = *g_window;
   if (button == 3 || button == 4) {  // the wheel
-    if (state == GLUT_DOWN) w.camera.Zoom(button == 3 ? 0.9 : 1.1);
+    if (state == GLUT_DOWN)
+      w.camera.Zoom(button == 3 ? 0.9 : 1.1);
     return;
   }
   w.drag_button = state == GLUT_DOWN ? button : -1;
@@ -252,8 +287,10 @@ void Motion(int x, int y) {
   const int dx = x - w.drag_x, dy = y - w.drag_y;
   w.drag_x = x;
   w.drag_y = y;
-  if (w.drag_button == GLUT_LEFT_BUTTON) w.camera.Orbit(-0.4 * dx, 0.3 * dy);
-  if (w.drag_button == GLUT_RIGHT_BUTTON) w.camera.Zoom(1.0 + 0.01 * dy);
+  if (w.drag_button == GLUT_LEFT_BUTTON)
+    w.camera.Orbit(-0.4 * dx, 0.3 * dy);
+  if (w.drag_button == GLUT_RIGHT_BUTTON)
+    w.camera.Zoom(1.0 + 0.01 * dy);
 }
 
 void Reshape(int width, int height) {
@@ -280,7 +317,8 @@ int Interactive(const Options& o, const Subject& subject, const Recording& recor
   glutTimerFunc(16, Tick, 0);
   std::cout << kKeys << "\n";
   glutMainLoop();
-  if (!w.reported) w.matches = ReportFitness(subject, recording);
+  if (!w.reported)
+    w.matches = ReportFitness(subject, recording);
   g_window = nullptr;
   return w.matches ? 0 : 1;
 }
@@ -295,30 +333,38 @@ int main(int argc, char** argv) {
       "the fitness it saw (compared bit for bit with the stored one for a run's creature).\n"
       "Orange and blue: the two halves of each molecube; grey: passive cubes; green cross: the\n"
       "start position; red: the path of the centre of mass. The grid is in module lengths.\n"
-      "Headless (--png, --frames, --gif, --mp4): no window; needs an X display, e.g. xvfb-run -a.\n{}",
+      "Headless (--png, --frames, --gif, --mp4): no window; needs an X display, e.g. xvfb-run "
+      "-a.\n{}",
       kKeys)};
   Options o;
   std::string log_level = "warn";
   app.add_option("GENOME", o.genome_path,
                  "a genome file (protobuf text or JSON) or a creature file (genome and sim config, "
                  "as report's best.pbtxt)");
-  app.add_option("--sim-config", o.sim_config_path,
-                 "with GENOME: the simulation config (default: the creature file's, else the defaults)");
-  app.add_option("--trial", o.trial,
-                 "replay this trial of a robust evaluation (0, the default, is the nominal physics)");
-  app.add_option("--run-dir", o.run_dir, "a run: shows the best of its last generation unless told");
+  app.add_option(
+      "--sim-config", o.sim_config_path,
+      "with GENOME: the simulation config (default: the creature file's, else the defaults)");
+  app.add_option(
+      "--trial", o.trial,
+      "replay this trial of a robust evaluation (0, the default, is the nominal physics)");
+  app.add_option("--run-dir", o.run_dir,
+                 "a run: shows the best of its last generation unless told");
   app.add_option("--rank", o.rank, "with --run-dir: this rank (0 = best)");
-  app.add_option("--generation", o.generation, "with --run-dir: of this generation (default: the last)");
+  app.add_option("--generation", o.generation,
+                 "with --run-dir: of this generation (default: the last)");
   app.add_option("--id", o.id, "with --run-dir: the individual with this id");
   app.add_option("--png", o.png, "headless: render one frame into this PNG file");
   app.add_option("--at", o.at, "with --png: the time of the frame (s; default: the end)");
-  app.add_option("--frames", o.frames_dir, "headless: every frame into this folder (frame_00000.png ...)");
-  app.add_option("--fps", o.fps, "frames per second of --frames, --gif, --mp4")->check(CLI::Range(1.0, 240.0));
+  app.add_option("--frames", o.frames_dir,
+                 "headless: every frame into this folder (frame_00000.png ...)");
+  app.add_option("--fps", o.fps, "frames per second of --frames, --gif, --mp4")
+      ->check(CLI::Range(1.0, 240.0));
   app.add_option("--gif", o.gif, "headless: an animated GIF (ImageMagick)");
   app.add_option("--mp4", o.mp4, "headless: an MP4 video (ffmpeg, if installed)");
   app.add_option("--width", o.width, "image width (pixels)")->check(CLI::Range(64, 8192));
   app.add_option("--height", o.height, "image height (pixels)")->check(CLI::Range(64, 8192));
-  app.add_option("--speed", o.speed, "window: replay speed (1 = real time)")->check(CLI::Range(1.0 / 16, 16.0));
+  app.add_option("--speed", o.speed, "window: replay speed (1 = real time)")
+      ->check(CLI::Range(1.0 / 16, 16.0));
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off");
   CLI11_PARSE(app, argc, argv);
 
@@ -345,7 +391,8 @@ int main(int argc, char** argv) {
   if (const molecube::Validity v =
           molecube::CheckGenome(subject.genome, subject.config.Limits(), subject.config.directives);
       !v.ok()) {
-    std::cerr << "molecube-view: " << subject.label << ": not a valid creature: " << v.Message() << "\n";
+    std::cerr << "molecube-view: " << subject.label << ": not a valid creature: " << v.Message()
+              << "\n";
     return 1;
   }
   if (std::getenv("DISPLAY") == nullptr) {
@@ -356,7 +403,8 @@ int main(int argc, char** argv) {
   const Recording recording = Record(subject.genome, subject.config, subject.trial);
   try {
     OpenContext(&argc, argv, o.width, o.height, "molecube-view: " + subject.label);
-    const bool headless = !o.png.empty() || !o.frames_dir.empty() || !o.gif.empty() || !o.mp4.empty();
+    const bool headless =
+        !o.png.empty() || !o.frames_dir.empty() || !o.gif.empty() || !o.mp4.empty();
     return headless ? Headless(o, subject, recording) : Interactive(o, subject, recording);
   } catch (const std::exception& e) {
     std::cerr << "molecube-view: " << e.what() << "\n";

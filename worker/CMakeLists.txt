@@ -16,14 +16,14 @@ add_library(molecube_sim STATIC
   sim/simulator.cc
   sim/world_settings.cc
 )
-target_link_libraries(molecube_sim PUBLIC molecube_common PkgConfig::BULLET Eigen3::Eigen)
+target_link_libraries(molecube_sim PUBLIC molecube_model PkgConfig::BULLET Eigen3::Eigen)
 
 add_executable(molecube-sim sim_main.cc)
-target_link_libraries(molecube-sim PRIVATE molecube_sim CLI11::CLI11)
+target_link_libraries(molecube-sim PRIVATE molecube_sim molecube_codec CLI11::CLI11)
 
 # The worker process: the ZeroMQ transport, the service loop, main.
 add_library(molecube_worker STATIC service.cc transport.cc worker_cli.cc)
-target_link_libraries(molecube_worker PUBLIC molecube_sim PkgConfig::ZMQ PRIVATE CLI11::CLI11)
+target_link_libraries(molecube_worker PUBLIC molecube_sim molecube_codec PkgConfig::ZMQ PRIVATE CLI11::CLI11)
 
 add_executable(molecube-worker worker_main.cc)
 target_link_libraries(molecube-worker PRIVATE molecube_worker)

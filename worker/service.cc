@@ -1,13 +1,10 @@
 #include "worker/service.h"
 
-#include <sys/eventfd.h>
-#include <unistd.h>
-
 #include <atomic>
-#include <cstdlib>
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <fstream>
 #include <map>
@@ -18,6 +15,8 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
 
 #include "common/build_info.h"
 #include "common/curve_keys.h"
@@ -39,7 +38,8 @@ std::atomic<int> g_wake_fd{-1};
 
 void Wake(int fd) {
   const uint64_t one = 1;
-  if (fd >= 0) (void)!write(fd, &one, sizeof one);
+  if (fd >= 0)
+    (void)!write(fd, &one, sizeof one);
 }
 
 struct Job {
@@ -59,15 +59,19 @@ class JobQueue {
   void Push(std::vector<Job> jobs) {
     {
       std::lock_guard lock(mu_);
-      for (Job& j : jobs) queue_.push_back(std::move(j));
+      for (Job& j : jobs)
+        queue_.push_back(std::move(j));
     }
     cv_.notify_all();
   }
   // Blocks until a job or the end; nullopt at the end.
   std::optional<Job> Pop() {
     std::unique_lock lock(mu_);
-    cv_.wait(lock, [&] { return closed_ || !queue_.empty(); });
-    if (queue_.empty()) return std::nullopt;
+    cv_.wait(lock, [&] {
+      return closed_ || !queue_.empty();
+    });
+    if (queue_.empty())
+      return std::nullopt;
     Job job = std::move(queue_.front());
     queue_.pop_front();
     ++running_;
@@ -144,7 +148,8 @@ EvaluationResult EvaluateJob(const Job& job, const WorkerOptions& options) {
     return result;
   }
   try {
-    return sim::Evaluate(genome, *job.config, static_cast<int>(std::min<uint32_t>(job.trial, 1u << 20)));
+    return sim::Evaluate(genome, *job.config,
+                         static_cast<int>(std::min<uint32_t>(job.trial, 1u << 20)));
   } catch (const std::exception& e) {
     // The simulator does not throw on genomes; this is a bug worth a line.
     spdlog::error("task {}: the simulator threw: {}", job.task_id, e.what());
@@ -172,10 +177,12 @@ class Service {
 
   // Throws InputError for an unreadable or malformed key file.
   static std::optional<WorkerTransport::Curve> CurveOf(const WorkerOptions& options) {
-    if (options.curve_secret_file.empty() && options.master_key_file.empty()) return std::nullopt;
+    if (options.curve_secret_file.empty() && options.master_key_file.empty())
+      return std::nullopt;
     if (options.curve_secret_file.empty() || options.master_key_file.empty()) {
-      throw InputError("CURVE needs both --curve-secret (this worker's key pair) and --master-key "
-                       "(the master's public key)");
+      throw InputError(
+          "CURVE needs both --curve-secret (this worker's key pair) and --master-key "
+          "(the master's public key)");
     }
     const CurveKeyPair own = ReadSecretKeyFile(options.curve_secret_file);
     return WorkerTransport::Curve{own.public_key, own.secret_key,
@@ -184,7 +191,8 @@ class Service {
 
   ~Service() {
     jobs_.Close();
-    for (std::thread& t : threads_) t.join();
+    for (std::thread& t : threads_)
+      t.join();
     g_wake_fd = -1;
     close(wake_fd_);
   }
@@ -192,7 +200,9 @@ class Service {
   int Run() {
     g_wake_fd = wake_fd_;
     for (int i = 0; i < options_.threads; ++i) {
-      threads_.emplace_back([this] { SimulationLoop(); });
+      threads_.emplace_back([this] {
+        SimulationLoop();
+      });
     }
     spdlog::info("worker {} ({}), {} threads, capacity {}: connecting to {}{}", worker_id_,
                  kBuildId, options_.threads, capacity_, options_.endpoint,
@@ -203,15 +213,19 @@ class Service {
       (void)!read(wake_fd_, &drained, sizeof drained);
       WatchConnection();
       while (std::optional<v1::Envelope> envelope = transport_.Receive()) {
-        if (std::optional<int> exit = Handle(*envelope)) return *exit;
+        if (std::optional<int> exit = Handle(*envelope))
+          return *exit;
       }
       FlushResults();
-      if (g_stop_requested && !stopping_) BeginStop();
-      if (stopping_ && jobs_.Running() == 0) return FinishStop();
+      if (g_stop_requested && !stopping_)
+        BeginStop();
+      if (stopping_ && jobs_.Running() == 0)
+        return FinishStop();
       if (Clock::now() - last_heartbeat_ >= std::chrono::milliseconds(options_.heartbeat_ms)) {
         SendHeartbeat();
       }
-      if (std::optional<int> exit = CheckMaster(Clock::now())) return *exit;
+      if (std::optional<int> exit = CheckMaster(Clock::now()))
+        return *exit;
     }
   }
 
@@ -224,7 +238,8 @@ class Service {
       EvaluationResult evaluated = EvaluateJob(*job, options_);
       evaluated.worker = worker_id_;
       // Test hook: a dishonest worker, for the --verify-elites tests.
-      if (options_.result_filter) options_.result_filter(job->task_id, evaluated);
+      if (options_.result_filter)
+        options_.result_filter(job->task_id, evaluated);
       *result.mutable_result() = ResultToProto(evaluated);
       jobs_.Done(std::move(result));
     }
@@ -240,9 +255,10 @@ class Service {
       SayHello();
     }
     if (was_connected_ && !transport_.connected()) {
-      spdlog::warn("lost the connection to the master at {}; reconnecting (1 s rising to 32 s "
-                   "apart)",
-                   options_.endpoint);
+      spdlog::warn(
+          "lost the connection to the master at {}; reconnecting (1 s rising to 32 s "
+          "apart)",
+          options_.endpoint);
     }
     was_connected_ = transport_.connected();
   }
@@ -261,7 +277,8 @@ class Service {
 
   void GrantFreeCredit() {
     const int free = stopping_ ? 0 : capacity_ - jobs_.Held();
-    if (free <= 0) return;
+    if (free <= 0)
+      return;
     v1::Envelope request;
     request.mutable_work_request()->set_credit(static_cast<uint32_t>(free));
     transport_.Send(request);
@@ -274,11 +291,16 @@ class Service {
       return kWorkerWrongVersion;
     }
     switch (envelope.body_case()) {
-      case v1::Envelope::kTaskBatch: AcceptTasks(envelope.task_batch()); return std::nullopt;
-      case v1::Envelope::kHeartbeat: return std::nullopt;
-      case v1::Envelope::kError: return HandleError(envelope.error());
+      case v1::Envelope::kTaskBatch:
+        AcceptTasks(envelope.task_batch());
+        return std::nullopt;
+      case v1::Envelope::kHeartbeat:
+        return std::nullopt;
+      case v1::Envelope::kError:
+        return HandleError(envelope.error());
       case v1::Envelope::kShutdown:
-        spdlog::info("worker {}: the master ends the run: {}", worker_id_, envelope.shutdown().reason());
+        spdlog::info("worker {}: the master ends the run: {}", worker_id_,
+                     envelope.shutdown().reason());
         g_stop_requested = true;
         return std::nullopt;
       default:
@@ -310,15 +332,16 @@ class Service {
   void AcceptTasks(const v1::TaskBatch& batch) {
     if (batch.has_sim_config()) {
       auto config = std::make_shared<SimConfig>(SimConfigFromProto(batch.sim_config()));
-      if (options_.sim_config_filter) options_.sim_config_filter(*config);
+      if (options_.sim_config_filter)
+        options_.sim_config_filter(*config);
       configs_[batch.sim_config_hash()] = {config, SimConfigError(*config)};
     }
     auto found = configs_.find(batch.sim_config_hash());
     if (found == configs_.end()) {
       v1::Envelope error;
       error.mutable_error()->set_code(v1::Error::UNKNOWN_SIM_CONFIG);
-      error.mutable_error()->set_reason(
-          fmt::format("sim config {} was never sent to this worker", HashToHex(batch.sim_config_hash())));
+      error.mutable_error()->set_reason(fmt::format("sim config {} was never sent to this worker",
+                                                    HashToHex(batch.sim_config_hash())));
       transport_.Send(error);
       return;
     }
@@ -334,7 +357,8 @@ class Service {
       jobs.push_back(std::move(job));
     }
     if (stopping_) {
-      for (Job& j : jobs) returned_.push_back(std::move(j));
+      for (Job& j : jobs)
+        returned_.push_back(std::move(j));
       return;
     }
     jobs_.Push(std::move(jobs));
@@ -342,20 +366,24 @@ class Service {
 
   void FlushResults() {
     std::vector<v1::TaskResult> done = jobs_.TakeDone();
-    if (done.empty()) return;
+    if (done.empty())
+      return;
     v1::Envelope envelope;
-    for (v1::TaskResult& r : done) *envelope.mutable_result_batch()->add_results() = std::move(r);
+    for (v1::TaskResult& r : done)
+      *envelope.mutable_result_batch()->add_results() = std::move(r);
     transport_.Send(envelope);
   }
 
   void WriteHealth() {
-    if (options_.health_file.empty()) return;
+    if (options_.health_file.empty())
+      return;
     const std::string temporary = options_.health_file + ".tmp";
     {
       std::ofstream out(temporary, std::ios::trunc);
       out << (transport_.connected() ? "connected" : "disconnected") << " "
           << std::chrono::duration_cast<std::chrono::seconds>(
-                 std::chrono::system_clock::now().time_since_epoch()).count()
+                 std::chrono::system_clock::now().time_since_epoch())
+                 .count()
           << " " << options_.endpoint << "\n";
     }
     std::rename(temporary.c_str(), options_.health_file.c_str());
@@ -371,7 +399,8 @@ class Service {
 
   void BeginStop() {
     stopping_ = true;
-    for (Job& j : jobs_.TakeQueued()) returned_.push_back(std::move(j));
+    for (Job& j : jobs_.TakeQueued())
+      returned_.push_back(std::move(j));
     spdlog::info("stopping: {} running task(s) finish, {} queued handed back", jobs_.Running(),
                  returned_.size());
   }
@@ -391,12 +420,14 @@ class Service {
   }
 
   std::optional<int> CheckMaster(Clock::time_point now) {
-    if (transport_.connected()) return std::nullopt;
+    if (transport_.connected())
+      return std::nullopt;
     const double down = std::chrono::duration<double>(now - transport_.down_since()).count();
     if (down > options_.master_timeout_s) {
-      spdlog::error("no connection to the master at {} for {:.0f} s (--master-timeout {}): "
-                    "giving up",
-                    options_.endpoint, down, options_.master_timeout_s);
+      spdlog::error(
+          "no connection to the master at {} for {:.0f} s (--master-timeout {}): "
+          "giving up",
+          options_.endpoint, down, options_.master_timeout_s);
       return kWorkerMasterGone;
     }
     return std::nullopt;

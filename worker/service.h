@@ -18,13 +18,13 @@ namespace molecube {
 struct WorkerOptions {
   std::string endpoint;
   int threads = 1;
-  int capacity = 0;               // tasks held at once; 0: threads + 1
-  double master_timeout_s = 60;   // no connection to the master this long: exit non-zero
-  int heartbeat_ms = 1000;        // how often we say we are alive
-  int liveness_ms = 5000;         // a connection without traffic this long is dead: reconnect
+  int capacity = 0;                    // tasks held at once; 0: threads + 1
+  double master_timeout_s = 60;        // no connection to the master this long: exit non-zero
+  int heartbeat_ms = 1000;             // how often we say we are alive
+  int liveness_ms = 5000;              // a connection without traffic this long is dead: reconnect
   std::optional<double> synthetic_ms;  // load tests: pseudo-fitness after this long, no physics
-  std::string curve_secret_file;  // this worker's key pair (CURVE); "" for plain TCP
-  std::string master_key_file;    // the master's public key (CURVE)
+  std::string curve_secret_file;       // this worker's key pair (CURVE); "" for plain TCP
+  std::string master_key_file;         // the master's public key (CURVE)
   // Rewritten every heartbeat with "connected" or "disconnected" and the
   // time: liveness and readiness probes read it (deploy/k8s). "": none.
   std::string health_file;
@@ -37,10 +37,10 @@ struct WorkerOptions {
 };
 
 // Exit codes of RunWorker (and molecube-worker).
-inline constexpr int kWorkerOk = 0;              // told to stop, or signalled
-inline constexpr int kWorkerMasterGone = 3;      // no master within master_timeout_s
-inline constexpr int kWorkerWrongVersion = 4;    // the master speaks another protocol
-inline constexpr int kWorkerOtherPhysics = 5;    // the master found other physics here
+inline constexpr int kWorkerOk = 0;            // told to stop, or signalled
+inline constexpr int kWorkerMasterGone = 3;    // no master within master_timeout_s
+inline constexpr int kWorkerWrongVersion = 4;  // the master speaks another protocol
+inline constexpr int kWorkerOtherPhysics = 5;  // the master found other physics here
 
 // Serves until the master says the run is over (0), a SIGTERM/SIGINT
 // (running tasks finish, queued ones are handed back; 0), or the master is

@@ -30,15 +30,16 @@ nlohmann::json TrialsJson(const EvaluationResult& r, const molecube::Genome& gen
   const int modules = static_cast<int>(genome.modules.size());
   for (size_t k = 0; k < r.trials.size(); ++k) {
     const EvaluationResult& t = r.trials[k];
-    trials.push_back({{"trial", k},
-                      {"fitness", t.fitness},
-                      {"status", molecube::StatusName(t.status)},
-                      {"reason", t.reason},
-                      {"steps", t.steps},
-                      {"dx_modules", t.dx_modules},
-                      {"dy_modules", t.dy_modules},
-                      {"perturbation",
-                       molecube::PerturbationJson(molecube::DrawTrial(config, static_cast<int>(k)), modules)}});
+    trials.push_back(
+        {{"trial", k},
+         {"fitness", t.fitness},
+         {"status", molecube::StatusName(t.status)},
+         {"reason", t.reason},
+         {"steps", t.steps},
+         {"dx_modules", t.dx_modules},
+         {"dy_modules", t.dy_modules},
+         {"perturbation",
+          molecube::PerturbationJson(molecube::DrawTrial(config, static_cast<int>(k)), modules)}});
   }
   return trials;
 }
@@ -61,8 +62,8 @@ nlohmann::json ResultJson(const EvaluationResult& r, const molecube::Genome& gen
 
 std::string ResultLine(const EvaluationResult& r, const molecube::Genome& genome) {
   std::string line = fmt::format("{} fitness {} modules {} steps {} wall {:.1f} ms",
-                                 molecube::StatusName(r.status), r.fitness,
-                                 genome.modules.size(), r.steps, r.wall_ms);
+                                 molecube::StatusName(r.status), r.fitness, genome.modules.size(),
+                                 r.steps, r.wall_ms);
   if (r.trials.size() > 1) {
     line += fmt::format(" ({} trials, spread {:.3f}:", r.trials.size(), molecube::TrialSpread(r));
     for (const EvaluationResult& t : r.trials) {
@@ -71,12 +72,14 @@ std::string ResultLine(const EvaluationResult& r, const molecube::Genome& genome
     }
     line += ")";
   }
-  if (!r.reason.empty()) line += " (" + r.reason + ")";
+  if (!r.reason.empty())
+    line += " (" + r.reason + ")";
   return line;
 }
 
 double Median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
+  if (values.empty())
+    return 0.0;
   std::sort(values.begin(), values.end());
   const size_t mid = values.size() / 2;
   return values.size() % 2 ? values[mid] : (values[mid - 1] + values[mid]) / 2;
@@ -95,10 +98,11 @@ int main(int argc, char** argv) {
   std::optional<int> random_modules;
   int count = 10;
   uint64_t seed = 1;
-  app.add_option("genome", genome_path,
-                 "genome file: protobuf text format (molecube.v1.Genome), JSON "
-                 "{\"body\": hex, \"directives\": [...]}, or a creature file (molecube.v1.Creature: "
-                 "genome and sim config, as report's best.pbtxt)");
+  app.add_option(
+      "genome", genome_path,
+      "genome file: protobuf text format (molecube.v1.Genome), JSON "
+      "{\"body\": hex, \"directives\": [...]}, or a creature file (molecube.v1.Creature: "
+      "genome and sim config, as report's best.pbtxt)");
   app.add_option("--sim-config", sim_config_path,
                  "simulation config (molecube.v1.SimConfig, text format); default: the creature "
                  "file's, else the defaults")
@@ -107,7 +111,8 @@ int main(int argc, char** argv) {
   app.add_option("--random", random_modules,
                  "evaluate random valid creatures of exactly this many modules")
       ->check(CLI::Range(1, 64));
-  app.add_option("--count", count, "with --random: how many creatures")->check(CLI::Range(1, 1000000));
+  app.add_option("--count", count, "with --random: how many creatures")
+      ->check(CLI::Range(1, 1000000));
   app.add_option("--seed", seed, "with --random: the seed of the creatures");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
   CLI11_PARSE(app, argc, argv);
@@ -122,17 +127,20 @@ int main(int argc, char** argv) {
       return 2;
     }
     if (!genome_path.empty()) {
-      const molecube::CreatureFile file = molecube::LoadCreatureFile(genome_path, config.max_modules);
+      const molecube::CreatureFile file =
+          molecube::LoadCreatureFile(genome_path, config.max_modules);
       if (sim_config_path.empty() && file.sim_config) {
         config = *file.sim_config;
       } else if (file.sim_config) {
-        spdlog::info("{} carries a sim config; --sim-config {} overrides it", genome_path, sim_config_path);
+        spdlog::info("{} carries a sim config; --sim-config {} overrides it", genome_path,
+                     sim_config_path);
       }
       const molecube::Genome& genome = file.genome;
       const EvaluationResult result = molecube::sim::EvaluateTrials(genome, config);
       // A creature file says what its run stored: the replay must match it.
       const bool check = file.fitness && sim_config_path.empty();
-      const bool matches = check && std::bit_cast<uint64_t>(*file.fitness) == std::bit_cast<uint64_t>(result.fitness);
+      const bool matches = check && std::bit_cast<uint64_t>(*file.fitness) ==
+                                        std::bit_cast<uint64_t>(result.fitness);
       if (json) {
         nlohmann::json out = ResultJson(result, genome, config);
         out["genome"] = genome_path;
@@ -144,22 +152,25 @@ int main(int argc, char** argv) {
       } else {
         std::cout << genome_path << ": " << ResultLine(result, genome) << "\n";
         if (check) {
-          std::cout << (matches ? "the fitness matches the stored one bit for bit\n"
-                                : fmt::format("THE FITNESS DIFFERS from the stored {} (another build, "
-                                              "or another machine's floating point?)\n",
-                                              *file.fitness));
+          std::cout << (matches
+                            ? "the fitness matches the stored one bit for bit\n"
+                            : fmt::format("THE FITNESS DIFFERS from the stored {} (another build, "
+                                          "or another machine's floating point?)\n",
+                                          *file.fitness));
         }
       }
       if (result.status == EvalStatus::kInvalid) {
-        std::cerr << "molecube-sim: " << genome_path << ": invalid genome: " << result.reason << "\n";
+        std::cerr << "molecube-sim: " << genome_path << ": invalid genome: " << result.reason
+                  << "\n";
         return 1;
       }
       return 0;
     }
 
     if (*random_modules > config.max_modules) {
-      std::cerr << fmt::format("molecube-sim: --random {} is above max_modules {} of the sim config\n",
-                               *random_modules, config.max_modules);
+      std::cerr << fmt::format(
+          "molecube-sim: --random {} is above max_modules {} of the sim config\n", *random_modules,
+          config.max_modules);
       return 2;
     }
     molecube::RandomCreatureOptions options;

@@ -27,7 +27,8 @@ class WorkerTransport::Monitor : public zmq::monitor_t {
 };
 
 WorkerTransport::WorkerTransport(std::string endpoint, std::chrono::milliseconds heartbeat,
-                                 std::chrono::milliseconds timeout, const std::optional<Curve>& curve)
+                                 std::chrono::milliseconds timeout,
+                                 const std::optional<Curve>& curve)
     : endpoint_(std::move(endpoint)), context_(std::make_unique<zmq::context_t>(1)) {
   socket_ = std::make_unique<zmq::socket_t>(*context_, zmq::socket_type::dealer);
   if (curve) {
@@ -57,12 +58,19 @@ WorkerTransport::~WorkerTransport() {
   context_->close();
 }
 
-int WorkerTransport::connections() const { return monitor_->connections; }
-bool WorkerTransport::connected() const { return monitor_->connected; }
-Clock::time_point WorkerTransport::down_since() const { return monitor_->down_since; }
+int WorkerTransport::connections() const {
+  return monitor_->connections;
+}
+bool WorkerTransport::connected() const {
+  return monitor_->connected;
+}
+Clock::time_point WorkerTransport::down_since() const {
+  return monitor_->down_since;
+}
 
 void WorkerTransport::Close(std::chrono::milliseconds linger) {
-  if (!socket_) return;
+  if (!socket_)
+    return;
   socket_->set(zmq::sockopt::linger, static_cast<int>(linger.count()));
   monitor_->abort();
   socket_->close();
@@ -79,11 +87,13 @@ bool WorkerTransport::Send(const v1::Envelope& envelope) {
 }
 
 void WorkerTransport::Wait(std::chrono::milliseconds timeout, int wake_fd) {
-  zmq::pollitem_t items[] = {{socket_->handle(), 0, ZMQ_POLLIN, 0}, {nullptr, wake_fd, ZMQ_POLLIN, 0}};
+  zmq::pollitem_t items[] = {{socket_->handle(), 0, ZMQ_POLLIN, 0},
+                             {nullptr, wake_fd, ZMQ_POLLIN, 0}};
   try {
     zmq::poll(items, 2, timeout);
   } catch (const zmq::error_t& e) {
-    if (e.num() != EINTR) throw;  // a signal: the service checks its flags
+    if (e.num() != EINTR)
+      throw;  // a signal: the service checks its flags
   }
   while (monitor_->check_event(0)) {
   }
@@ -92,7 +102,8 @@ void WorkerTransport::Wait(std::chrono::milliseconds timeout, int wake_fd) {
 std::optional<v1::Envelope> WorkerTransport::Receive() {
   while (true) {
     zmq::message_t frame;
-    if (!socket_->recv(frame, zmq::recv_flags::dontwait)) return std::nullopt;
+    if (!socket_->recv(frame, zmq::recv_flags::dontwait))
+      return std::nullopt;
     bool more = frame.more();
     while (more) {  // our protocol is one frame; drain and drop the rest
       zmq::message_t extra;
@@ -101,7 +112,8 @@ std::optional<v1::Envelope> WorkerTransport::Receive() {
     }
     v1::Envelope envelope;
     std::string error;
-    if (DecodeEnvelope(frame.to_string_view(), &envelope, &error)) return envelope;
+    if (DecodeEnvelope(frame.to_string_view(), &envelope, &error))
+      return envelope;
     spdlog::warn("dropped a message from the master at {}: {}", endpoint_, error);
   }
 }

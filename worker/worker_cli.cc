@@ -15,7 +15,9 @@ namespace molecube {
 
 namespace {
 
-void OnSignal(int) { RequestWorkerStop(); }
+void OnSignal(int) {
+  RequestWorkerStop();
+}
 
 }  // namespace
 

@@ -11,4 +11,4 @@ add_library(molecube_dispatch STATIC
   zmq_transport.cc
   zap_handler.cc
 )
-target_link_libraries(molecube_dispatch PUBLIC molecube_evolution PkgConfig::ZMQ)
+target_link_libraries(molecube_dispatch PUBLIC molecube_evolution molecube_codec PkgConfig::ZMQ)

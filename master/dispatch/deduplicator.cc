@@ -12,14 +12,17 @@ void SavedTrials::Add(const Genome& genome, int trial, EvaluationResult result) 
 
 std::optional<EvaluationResult> SavedTrials::Find(const Genome& genome, int trial) const {
   const auto* saved = by_genome_.Find(genome);
-  if (!saved) return std::nullopt;
+  if (!saved)
+    return std::nullopt;
   for (const auto& [k, result] : *saved) {
-    if (k == trial) return result;
+    if (k == trial)
+      return result;
   }
   return std::nullopt;
 }
 
-BatchPlan::BatchPlan(std::span<const Genome> genomes, const TrialSpec& trials, const SavedTrials* saved)
+BatchPlan::BatchPlan(std::span<const Genome> genomes, const TrialSpec& trials,
+                     const SavedTrials* saved)
     : trials_(trials) {
   GenomeMap<int> distinct;
   std::vector<const Genome*> first_of;
@@ -40,7 +43,8 @@ BatchPlan::BatchPlan(std::span<const Genome> genomes, const TrialSpec& trials, c
   for (size_t d = 0; d < first_of.size(); ++d) {
     for (size_t k = 0; k < trial_count; ++k) {
       if (saved) {
-        if (std::optional<EvaluationResult> result = saved->Find(*first_of[d], static_cast<int>(k))) {
+        if (std::optional<EvaluationResult> result =
+                saved->Find(*first_of[d], static_cast<int>(k))) {
           distinct_trials_[d][k] = std::move(*result);
           ++reused_;
           continue;
@@ -53,7 +57,8 @@ BatchPlan::BatchPlan(std::span<const Genome> genomes, const TrialSpec& trials, c
 }
 
 std::vector<EvaluationResult> BatchPlan::Results(std::vector<EvaluationResult> fresh) && {
-  MOLECUBE_CHECK(fresh.size() == tasks_.size(), "{} results for {} tasks", fresh.size(), tasks_.size());
+  MOLECUBE_CHECK(fresh.size() == tasks_.size(), "{} results for {} tasks", fresh.size(),
+                 tasks_.size());
   for (size_t t = 0; t < fresh.size(); ++t) {
     distinct_trials_[task_slot_[t].first][task_slot_[t].second] = std::move(fresh[t]);
   }
@@ -64,7 +69,8 @@ std::vector<EvaluationResult> BatchPlan::Results(std::vector<EvaluationResult> f
   }
   std::vector<EvaluationResult> results;
   results.reserve(distinct_of_.size());
-  for (int d : distinct_of_) results.push_back(distinct[static_cast<size_t>(d)]);
+  for (int d : distinct_of_)
+    results.push_back(distinct[static_cast<size_t>(d)]);
   return results;
 }
 

@@ -25,16 +25,21 @@ class GenomeMap {
  public:
   Value* Find(const Genome& genome) {
     auto it = buckets_.find(GenomeHash(genome));
-    if (it == buckets_.end()) return nullptr;
+    if (it == buckets_.end())
+      return nullptr;
     for (auto& [key, value] : it->second) {
-      if (key == genome) return &value;
+      if (key == genome)
+        return &value;
     }
     return nullptr;
   }
-  const Value* Find(const Genome& genome) const { return const_cast<GenomeMap*>(this)->Find(genome); }
+  const Value* Find(const Genome& genome) const {
+    return const_cast<GenomeMap*>(this)->Find(genome);
+  }
   // The value of `genome`, default-made if it had none.
   Value& operator[](const Genome& genome) {
-    if (Value* found = Find(genome)) return *found;
+    if (Value* found = Find(genome))
+      return *found;
     ++size_;
     return buckets_[GenomeHash(genome)].emplace_back(genome, Value{}).second;
   }

@@ -1,20 +1,19 @@
 #include "master/dispatch/dispatcher.h"
 
-#include <sys/eventfd.h>
-#include <unistd.h>
-
 #include <atomic>
 #include <cmath>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <sys/eventfd.h>
+#include <unistd.h>
 
 #include "common/build_info.h"
 #include "common/check.h"
 #include "common/hash.h"
 #include "common/proto_codec.h"
-#include "master/dispatch/verification.h"
 #include "common/wire.h"
+#include "master/dispatch/verification.h"
 
 namespace molecube {
 
@@ -35,14 +34,17 @@ constexpr uint64_t kCalibrationTaskBase = uint64_t{1} << 62;
 // Results go to the run store this often, so a crash loses at most this much.
 constexpr milliseconds kFlushInterval{250};
 
-double Seconds(SteadyTime::duration d) { return std::chrono::duration<double>(d).count(); }
+double Seconds(SteadyTime::duration d) {
+  return std::chrono::duration<double>(d).count();
+}
 
 }  // namespace
 
 void Dispatcher::RequestStop() {
   g_stop = true;
   const uint64_t one = 1;
-  if (const int fd = g_wake_fd.load(); fd >= 0) (void)!write(fd, &one, sizeof one);
+  if (const int fd = g_wake_fd.load(); fd >= 0)
+    (void)!write(fd, &one, sizeof one);
 }
 
 Dispatcher::Dispatcher(DispatchOptions options, const SimConfig& sim,
@@ -57,14 +59,16 @@ Dispatcher::Dispatcher(DispatchOptions options, const SimConfig& sim,
       wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
   g_wake_fd = wake_fd_;
   calibration_ = CalibrationSet(sim);
-  for (const CalibrationItem& item : calibration_) calibration_genomes_.push_back(GenomeToProto(item.genome));
+  for (const CalibrationItem& item : calibration_)
+    calibration_genomes_.push_back(GenomeToProto(item.genome));
 }
 
 void Dispatcher::set_physics_reference(PhysicsReference reference) {
   // The run keeps its calibration set: a resumed run compares the same ones.
   calibration_ = reference.items;
   calibration_genomes_.clear();
-  for (const CalibrationItem& item : calibration_) calibration_genomes_.push_back(GenomeToProto(item.genome));
+  for (const CalibrationItem& item : calibration_)
+    calibration_genomes_.push_back(GenomeToProto(item.genome));
   reference_ = std::move(reference);
 }
 
@@ -74,7 +78,8 @@ Dispatcher::~Dispatcher() {
 }
 
 void Dispatcher::StartLocalWorkers(int count, const LocalWorkerSpec& spec) {
-  if (count <= 0) return;
+  if (count <= 0)
+    return;
   std::vector<std::string> arguments{"--connect",        transport_->endpoint(),
                                      "--threads",        std::to_string(spec.threads),
                                      "--master-timeout", "30",
@@ -102,7 +107,8 @@ void Dispatcher::FlushResults() {
       batch_.flushed[i] = true;
     }
   }
-  if (!fresh.empty()) result_sink_(fresh);
+  if (!fresh.empty())
+    result_sink_(fresh);
 }
 
 std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<TrialTask>& tasks,
@@ -113,7 +119,8 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<TrialTask>&
   batch_.genomes.clear();
   batch_.genome_of.clear();
   for (size_t t = 0; t < tasks.size(); ++t) {
-    if (t == 0 || tasks[t].genome != tasks[t - 1].genome) batch_.genomes.push_back(GenomeToProto(*tasks[t].genome));
+    if (t == 0 || tasks[t].genome != tasks[t - 1].genome)
+      batch_.genomes.push_back(GenomeToProto(*tasks[t].genome));
     batch_.genome_of.push_back(batch_.genomes.size() - 1);
   }
   batch_.results.assign(tasks.size(), std::nullopt);
@@ -127,7 +134,8 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<TrialTask>&
   last_progress_ = start;
   int last_done = 0;
   while (!scheduler_.Done()) {
-    if (g_stop) throw Interrupted();
+    if (g_stop)
+      throw Interrupted();
     if (!transport_->healthy()) {
       throw std::runtime_error("the CURVE authentication handler failed; stopping the run");
     }
@@ -139,10 +147,11 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<TrialTask>&
       last_done = scheduler_.done_count();
       last_result = now;
     } else if (now - last_result > std::chrono::seconds(30)) {
-      spdlog::warn("no result for 30 s: {} of {} task(s) open, {} worker(s) connected{}",
-                   scheduler_.task_count() - scheduler_.done_count(), scheduler_.task_count(),
-                   scheduler_.distinct_workers(),
-                   options_.verify_elites ? " (verification needs a worker other than the first)" : "");
+      spdlog::warn(
+          "no result for 30 s: {} of {} task(s) open, {} worker(s) connected{}",
+          scheduler_.task_count() - scheduler_.done_count(), scheduler_.task_count(),
+          scheduler_.distinct_workers(),
+          options_.verify_elites ? " (verification needs a worker other than the first)" : "");
       last_result = now;
     }
     if (keep && now - last_flush >= kFlushInterval) {
@@ -151,7 +160,8 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<TrialTask>&
     }
     ReportProgress(start);
   }
-  if (keep) FlushResults();
+  if (keep)
+    FlushResults();
   std::vector<EvaluationResult> results;
   results.reserve(tasks.size());
   for (size_t t = 0; t < batch_.results.size(); ++t) {
@@ -163,7 +173,8 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<TrialTask>&
 
 void Dispatcher::ReportProgress(SteadyTime start) {
   const SteadyTime now = clock_.Now();
-  if (!progress_ || now - last_progress_ < kProgressInterval) return;
+  if (!progress_ || now - last_progress_ < kProgressInterval)
+    return;
   last_progress_ = now;
   const double elapsed = Seconds(now - start);
   progress_({scheduler_.done_count(), scheduler_.task_count(),
@@ -172,7 +183,8 @@ void Dispatcher::ReportProgress(SteadyTime start) {
 
 std::vector<EvaluationResult> Dispatcher::Verify(std::span<const Genome> genomes,
                                                  std::span<const EvaluationResult> first) {
-  if (!options_.verify_elites) return {first.begin(), first.end()};
+  if (!options_.verify_elites)
+    return {first.begin(), first.end()};
   Verification verification(genomes, first);
   for (std::vector<Verification::Request> round = verification.NextRound(); !round.empty();
        round = verification.NextRound()) {
@@ -195,10 +207,13 @@ void Dispatcher::Suspect(const std::string& worker_id, const std::string& detail
   const int strikes = peers_.Strike(worker_id);
   spdlog::warn("worker {} is SUSPECT (strike {}): {}", worker_id, strikes, detail);
   suspects_.push_back({worker_id, detail});
-  if (!peers_.banned(worker_id)) return;
+  if (!peers_.banned(worker_id))
+    return;
   for (const WorkerKey& key : peers_.KeysOf(worker_id)) {
-    SendError(key, v1::Error::BAD_MESSAGE, "dropped: repeated results that other workers contradict");
-    Forget(key, fmt::format("{} results contradicted by other workers; dropped from the run", strikes));
+    SendError(key, v1::Error::BAD_MESSAGE,
+              "dropped: repeated results that other workers contradict");
+    Forget(key,
+           fmt::format("{} results contradicted by other workers; dropped from the run", strikes));
   }
 }
 
@@ -213,7 +228,8 @@ void Dispatcher::Poll(milliseconds timeout) {
   // Bounded, so heartbeats and deadlines are served under any load.
   for (int i = 0; i < 10000; ++i) {
     std::optional<Transport::Incoming> in = transport_->Receive();
-    if (!in) break;
+    if (!in)
+      break;
     Handle(*in);
   }
 }
@@ -229,19 +245,24 @@ void Dispatcher::Handle(const Transport::Incoming& in) {
   const WorkerKey& peer = in.peer;
   const v1::Envelope& e = in.envelope;
   PeerRegistry::Peer* known = peers_.Find(peer);
-  if (known) known->last_heard = clock_.Now();
+  if (known)
+    known->last_heard = clock_.Now();
   switch (e.body_case()) {
-    case v1::Envelope::kHello: OnHello(peer, e.hello()); return;
+    case v1::Envelope::kHello:
+      OnHello(peer, e.hello());
+      return;
     case v1::Envelope::kResultBatch:
       // Results count whoever brings them: matched by task and attempt.
       OnResults(peer, e.result_batch());
-      if (!known) SendError(peer, v1::Error::UNKNOWN_WORKER, "say hello first");
+      if (!known)
+        SendError(peer, v1::Error::UNKNOWN_WORKER, "say hello first");
       return;
     case v1::Envelope::kWorkRequest:
       if (!known) {
         SendError(peer, v1::Error::UNKNOWN_WORKER, "say hello first");
       } else {
-        const int credit = static_cast<int>(std::min<uint32_t>(e.work_request().credit(), 1u << 20));
+        const int credit =
+            static_cast<int>(std::min<uint32_t>(e.work_request().credit(), 1u << 20));
         if (known->admitted) {
           scheduler_.Grant(peer, credit);
         } else {
@@ -250,12 +271,14 @@ void Dispatcher::Handle(const Transport::Incoming& in) {
       }
       return;
     case v1::Envelope::kHeartbeat:
-      if (!known) SendError(peer, v1::Error::UNKNOWN_WORKER, "say hello first");
+      if (!known)
+        SendError(peer, v1::Error::UNKNOWN_WORKER, "say hello first");
       return;
-    case v1::Envelope::kShutdown: OnGoodbye(peer, e.shutdown()); return;
+    case v1::Envelope::kShutdown:
+      OnGoodbye(peer, e.shutdown());
+      return;
     case v1::Envelope::kError:
-      spdlog::warn("worker {} reports: {}",
-                   known ? known->worker_id : PeerName(peer),
+      spdlog::warn("worker {} reports: {}", known ? known->worker_id : PeerName(peer),
                    e.error().reason());
       if (e.error().code() == v1::Error::UNKNOWN_SIM_CONFIG && known) {
         known->sim_config_sent = false;
@@ -277,22 +300,26 @@ void Dispatcher::OnHello(const WorkerKey& peer, const v1::Hello& hello) {
     return;
   }
   if (hello.build_id() != kBuildId) {
-    spdlog::warn("worker {} runs build {}, this master {}: results must come from one build to "
-                 "be reproducible",
-                 hello.worker_id(), hello.build_id(), kBuildId);
+    spdlog::warn(
+        "worker {} runs build {}, this master {}: results must come from one build to "
+        "be reproducible",
+        hello.worker_id(), hello.build_id(), kBuildId);
   }
-  if (const PeerRegistry::Peer* known = peers_.Find(peer); known && known->worker_id == hello.worker_id()) {
+  if (const PeerRegistry::Peer* known = peers_.Find(peer);
+      known && known->worker_id == hello.worker_id()) {
     // A hello again on a connection the master knows (the worker missed an
     // answer): nothing to start over, its calibration or its tasks go on.
     spdlog::debug("worker {} said hello again", hello.worker_id());
     return;
   }
   scheduler_.RemoveWorker(peer, /*lost=*/false);
-  const bool fresh = peers_.Join(peer, hello.worker_id(), static_cast<int>(hello.capacity()), clock_.Now());
-  spdlog::info("worker {} {}: {} thread(s), capacity {}; checking its physics ({} calibration "
-               "simulations)",
-               hello.worker_id(), fresh ? "says hello" : "says hello under a new id", hello.threads(),
-               hello.capacity(), calibration_.size());
+  const bool fresh =
+      peers_.Join(peer, hello.worker_id(), static_cast<int>(hello.capacity()), clock_.Now());
+  spdlog::info(
+      "worker {} {}: {} thread(s), capacity {}; checking its physics ({} calibration "
+      "simulations)",
+      hello.worker_id(), fresh ? "says hello" : "says hello under a new id", hello.threads(),
+      hello.capacity(), calibration_.size());
   StartCalibration(peer, *peers_.Find(peer));
 }
 
@@ -321,26 +348,30 @@ void Dispatcher::StartCalibration(const WorkerKey& key, PeerRegistry::Peer& peer
 void Dispatcher::OnCalibrationResult(const WorkerKey& key, const v1::TaskResult& r) {
   PeerRegistry::Peer* peer = peers_.Find(key);
   const uint64_t index = r.task_id() - kCalibrationTaskBase;
-  if (!peer || peer->admitted || index >= peer->calibration.size() || peer->calibration[index]) return;
+  if (!peer || peer->admitted || index >= peer->calibration.size() || peer->calibration[index])
+    return;
   EvaluationResult result = ResultFromProto(r.result());
   result.worker = peer->worker_id;
   peer->calibration[index] = std::move(result);
   ++calibrations_;
   for (const std::optional<EvaluationResult>& c : peer->calibration) {
-    if (!c) return;
+    if (!c)
+      return;
   }
   FinishCalibration(key, *peer);
 }
 
 void Dispatcher::FinishCalibration(const WorkerKey& key, PeerRegistry::Peer& peer) {
   std::vector<EvaluationResult> got;
-  for (std::optional<EvaluationResult>& c : peer.calibration) got.push_back(std::move(*c));
+  for (std::optional<EvaluationResult>& c : peer.calibration)
+    got.push_back(std::move(*c));
   peer.calibration.clear();
   if (!reference_) {
     reference_ = PhysicsReference{calibration_, got};
     spdlog::info("worker {} sets the run's physics reference ({} calibration simulations)",
                  peer.worker_id, got.size());
-    if (reference_sink_) reference_sink_(*reference_);
+    if (reference_sink_)
+      reference_sink_(*reference_);
     Admit(key, peer);
     return;
   }
@@ -353,18 +384,21 @@ void Dispatcher::FinishCalibration(const WorkerKey& key, PeerRegistry::Peer& pee
   }
   const std::string& reference_worker = reference_->results.front().worker;
   if (options_.accept_any_physics) {
-    spdlog::warn("worker {} simulates OTHER PHYSICS than the run's reference (worker {}), admitted "
-                 "(--accept-any-physics): this run is not reproducible\n{}",
-                 peer.worker_id, reference_worker, difference);
+    spdlog::warn(
+        "worker {} simulates OTHER PHYSICS than the run's reference (worker {}), admitted "
+        "(--accept-any-physics): this run is not reproducible\n{}",
+        peer.worker_id, reference_worker, difference);
     ++other_physics_admitted_;
-    if (other_physics_sink_) other_physics_sink_(peer.worker_id, difference);
+    if (other_physics_sink_)
+      other_physics_sink_(peer.worker_id, difference);
     Admit(key, peer);
     return;
   }
-  spdlog::error("refused worker {}: its simulator gives other bits than the run's physics "
-                "reference (worker {}); --accept-any-physics would admit it, and the run would not "
-                "be reproducible\n{}",
-                peer.worker_id, reference_worker, difference);
+  spdlog::error(
+      "refused worker {}: its simulator gives other bits than the run's physics "
+      "reference (worker {}); --accept-any-physics would admit it, and the run would not "
+      "be reproducible\n{}",
+      peer.worker_id, reference_worker, difference);
   ++other_physics_refused_;
   SendError(key, v1::Error::OTHER_PHYSICS,
             fmt::format("this worker's simulator gives other bits than the run's (worker {}): {}",
@@ -391,7 +425,8 @@ void Dispatcher::OnResults(const WorkerKey& peer, const v1::ResultBatch& batch) 
       case Scheduler::ResultFate::kAccepted: {
         EvaluationResult result = ResultFromProto(r.result());
         // Who produced it, as far as the master knows: the connection's worker.
-        if (const PeerRegistry::Peer* known = peers_.Find(peer)) result.worker = known->worker_id;
+        if (const PeerRegistry::Peer* known = peers_.Find(peer))
+          result.worker = known->worker_id;
         if (result.status == EvalStatus::kOk && !std::isfinite(result.fitness)) {
           result.status = EvalStatus::kUnstable;
           result.reason = "the worker returned a non-finite fitness";
@@ -410,9 +445,10 @@ void Dispatcher::OnResults(const WorkerKey& peer, const v1::ResultBatch& batch) 
                       r.attempt());
         break;
       case Scheduler::ResultFate::kUnknown:
-        spdlog::warn("dropped a result for task {} attempt {} from peer {}: no such task in this "
-                     "generation",
-                     r.task_id(), r.attempt(), PeerName(peer));
+        spdlog::warn(
+            "dropped a result for task {} attempt {} from peer {}: no such task in this "
+            "generation",
+            r.task_id(), r.attempt(), PeerName(peer));
         break;
     }
   }
@@ -420,7 +456,8 @@ void Dispatcher::OnResults(const WorkerKey& peer, const v1::ResultBatch& batch) 
 
 void Dispatcher::OnGoodbye(const WorkerKey& peer, const v1::Shutdown& bye) {
   const PeerRegistry::Peer* known = peers_.Find(peer);
-  if (!known) return;
+  if (!known)
+    return;
   spdlog::info("worker {} leaves ({}), handing back {} task(s)", known->worker_id, bye.reason(),
                bye.returned_task_ids_size());
   scheduler_.RemoveWorker(peer, /*lost=*/false);
@@ -429,7 +466,8 @@ void Dispatcher::OnGoodbye(const WorkerKey& peer, const v1::Shutdown& bye) {
 
 void Dispatcher::Forget(const WorkerKey& peer, const std::string& why) {
   const PeerRegistry::Peer* known = peers_.Find(peer);
-  if (!known) return;
+  if (!known)
+    return;
   spdlog::warn("worker {} lost: {}; {} task(s) it held go back to the queue", known->worker_id, why,
                scheduler_.Held(peer));
   scheduler_.RemoveWorker(peer);
@@ -445,7 +483,8 @@ void Dispatcher::SendAssignments() {
       batch->set_run_id(options_.run_id);
       batch->set_generation(static_cast<uint32_t>(generation_));
       batch->set_sim_config_hash(sim_hash_);
-      if (!peer.sim_config_sent) *batch->mutable_sim_config() = sim_proto_;
+      if (!peer.sim_config_sent)
+        *batch->mutable_sim_config() = sim_proto_;
       const size_t end = std::min(a.tasks.size(), begin + kMaxTasksPerFrame);
       for (size_t i = begin; i < end; ++i) {
         v1::Task* task = batch->add_tasks();
@@ -472,25 +511,33 @@ void Dispatcher::Tick() {
     heartbeat.mutable_heartbeat();
     std::vector<WorkerKey> unreachable;
     for (const auto& [key, peer] : peers_.peers()) {
-      if (!transport_->Send(key, heartbeat)) unreachable.push_back(key);
+      if (!transport_->Send(key, heartbeat))
+        unreachable.push_back(key);
     }
-    for (const WorkerKey& key : unreachable) Forget(key, "unreachable");
+    for (const WorkerKey& key : unreachable)
+      Forget(key, "unreachable");
   }
-  if (now - last_tick_ < kTickInterval) return;
+  if (now - last_tick_ < kTickInterval)
+    return;
   last_tick_ = now;
-  for (const auto& [key, seconds] : peers_.Silent(now, options_.liveness)) Forget(key, fmt::format("silent for {:.1f} s", seconds));
+  for (const auto& [key, seconds] : peers_.Silent(now, options_.liveness))
+    Forget(key, fmt::format("silent for {:.1f} s", seconds));
   scheduler_.ExpireDeadlines(now);
-  if (local_) local_->Supervise();
+  if (local_)
+    local_->Supervise();
 }
 
 void Dispatcher::Shutdown(const std::string& reason) {
   v1::Envelope bye;
   bye.mutable_shutdown()->set_reason(reason);
-  for (const auto& [key, peer] : peers_.peers()) transport_->Send(key, bye);
-  if (local_) local_->Stop();
+  for (const auto& [key, peer] : peers_.peers())
+    transport_->Send(key, bye);
+  if (local_)
+    local_->Stop();
   // Let the goodbyes of remote workers arrive, so the log says who left.
   const SteadyTime until = clock_.Now() + milliseconds(500);
-  while (!peers_.empty() && clock_.Now() < until) Poll(milliseconds(50));
+  while (!peers_.empty() && clock_.Now() < until)
+    Poll(milliseconds(50));
 }
 
 DispatchTotals Dispatcher::totals() const {

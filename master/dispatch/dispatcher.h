@@ -42,10 +42,10 @@ struct DispatchOptions {
 
 // What a progress display needs, while a batch runs.
 struct DispatchProgress {
-  int done = 0;         // results in for this batch
-  int total = 0;        // simulations of this batch: trials of distinct genomes
+  int done = 0;           // results in for this batch
+  int total = 0;          // simulations of this batch: trials of distinct genomes
   double per_second = 0;  // results per second, this batch
-  int workers = 0;      // connected workers
+  int workers = 0;        // connected workers
 };
 
 struct DispatchTotals {
@@ -55,9 +55,9 @@ struct DispatchTotals {
   SchedulerCounters scheduler;
   TransportCounters transport;
   int local_restarts = 0;
-  int64_t verifications = 0;  // simulations run to verify results
-  int64_t suspects = 0;       // workers caught contradicting others
-  int64_t calibrations = 0;   // simulations of the calibration set (physics_check.h)
+  int64_t verifications = 0;           // simulations run to verify results
+  int64_t suspects = 0;                // workers caught contradicting others
+  int64_t calibrations = 0;            // simulations of the calibration set (physics_check.h)
   int64_t other_physics_refused = 0;   // workers refused for other physics
   int64_t other_physics_admitted = 0;  // ... admitted all the same (--accept-any-physics)
 };
@@ -104,7 +104,8 @@ class Dispatcher : public Evaluator {
     reference_sink_ = std::move(sink);
   }
   // A worker admitted with other physics (accept_any_physics), for the run store.
-  using OtherPhysicsSink = std::function<void(const std::string& worker_id, const std::string& detail)>;
+  using OtherPhysicsSink =
+      std::function<void(const std::string& worker_id, const std::string& detail)>;
   void set_other_physics_sink(OtherPhysicsSink sink) { other_physics_sink_ = std::move(sink); }
   // Set from a signal handler: Evaluate throws Interrupted soon after.
   static void RequestStop();

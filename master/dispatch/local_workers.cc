@@ -1,9 +1,5 @@
 #include "master/dispatch/local_workers.h"
 
-#include <sys/prctl.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <csignal>
 #include <cstring>
 #include <filesystem>
@@ -12,6 +8,9 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace molecube {
 
@@ -41,21 +40,26 @@ LocalWorkers::LocalWorkers(std::string executable, std::vector<std::string> argu
   }
 }
 
-LocalWorkers::~LocalWorkers() { Stop(); }
+LocalWorkers::~LocalWorkers() {
+  Stop();
+}
 
 pid_t LocalWorkers::Spawn() {
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(executable_.c_str()));
-  for (const std::string& a : arguments_) argv.push_back(const_cast<char*>(a.c_str()));
+  for (const std::string& a : arguments_)
+    argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   const pid_t parent = getpid();
   const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error(fmt::format("fork: {}", std::strerror(errno)));
+  if (pid < 0)
+    throw std::runtime_error(fmt::format("fork: {}", std::strerror(errno)));
   if (pid == 0) {
     // Die with the master, even if it is SIGKILLed; and do not miss a
     // master that died before this line.
     prctl(PR_SET_PDEATHSIG, SIGKILL);
-    if (getppid() != parent) _exit(1);
+    if (getppid() != parent)
+      _exit(1);
     // Ctrl-C on the terminal reaches the whole foreground group; the master
     // stops its workers itself, in order.
     setpgid(0, 0);
@@ -67,16 +71,19 @@ pid_t LocalWorkers::Spawn() {
 }
 
 void LocalWorkers::Supervise() {
-  if (stopped_) return;
+  if (stopped_)
+    return;
   const auto now = Clock::now();
   for (Child& child : children_) {
     if (child.pid > 0) {
       int status = 0;
-      if (waitpid(child.pid, &status, WNOHANG) != child.pid) continue;
+      if (waitpid(child.pid, &status, WNOHANG) != child.pid)
+        continue;
       const std::string how = WIFSIGNALED(status) ? fmt::format("signal {}", WTERMSIG(status))
                                                   : fmt::format("exit {}", WEXITSTATUS(status));
       child.quick_deaths = now - child.started < kQuickDeath ? child.quick_deaths + 1 : 0;
-      const auto pause = std::chrono::seconds(std::min(30, child.quick_deaths * child.quick_deaths));
+      const auto pause =
+          std::chrono::seconds(std::min(30, child.quick_deaths * child.quick_deaths));
       spdlog::warn("local worker pid {} ended ({}); restarting{}", child.pid, how,
                    pause.count() > 0 ? fmt::format(" in {} s", pause.count()) : "");
       child.pid = -1;
@@ -91,10 +98,12 @@ void LocalWorkers::Supervise() {
 }
 
 void LocalWorkers::Stop(std::chrono::milliseconds grace) {
-  if (stopped_) return;
+  if (stopped_)
+    return;
   stopped_ = true;
   for (const Child& child : children_) {
-    if (child.pid > 0) kill(child.pid, SIGTERM);
+    if (child.pid > 0)
+      kill(child.pid, SIGTERM);
   }
   const auto deadline = Clock::now() + grace;
   for (Child& child : children_) {
@@ -116,7 +125,8 @@ void LocalWorkers::Stop(std::chrono::milliseconds grace) {
 std::vector<pid_t> LocalWorkers::pids() const {
   std::vector<pid_t> out;
   for (const Child& c : children_) {
-    if (c.pid > 0) out.push_back(c.pid);
+    if (c.pid > 0)
+      out.push_back(c.pid);
   }
   return out;
 }

@@ -5,11 +5,11 @@
 // no process is ever left behind.
 #pragma once
 
-#include <sys/types.h>
-
 #include <chrono>
 #include <string>
 #include <vector>
+
+#include <sys/types.h>
 
 namespace molecube {
 

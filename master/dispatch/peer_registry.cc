@@ -25,7 +25,8 @@ std::optional<PeerRegistry::Refusal> PeerRegistry::CheckHello(const v1::Hello& h
   return std::nullopt;
 }
 
-bool PeerRegistry::Join(const WorkerKey& key, const std::string& worker_id, int capacity, SteadyTime now) {
+bool PeerRegistry::Join(const WorkerKey& key, const std::string& worker_id, int capacity,
+                        SteadyTime now) {
   const bool fresh = !peers_.contains(key);
   Peer peer;
   peer.worker_id = worker_id;
@@ -41,11 +42,12 @@ PeerRegistry::Peer* PeerRegistry::Find(const WorkerKey& key) {
 }
 
 void PeerRegistry::Heard(const WorkerKey& key, SteadyTime now) {
-  if (Peer* peer = Find(key)) peer->last_heard = now;
+  if (Peer* peer = Find(key))
+    peer->last_heard = now;
 }
 
-std::vector<std::pair<WorkerKey, double>> PeerRegistry::Silent(SteadyTime now,
-                                                                std::chrono::milliseconds liveness) const {
+std::vector<std::pair<WorkerKey, double>> PeerRegistry::Silent(
+    SteadyTime now, std::chrono::milliseconds liveness) const {
   std::vector<std::pair<WorkerKey, double>> silent;
   for (const auto& [key, peer] : peers_) {
     if (now - peer.last_heard > liveness) {
@@ -58,14 +60,16 @@ std::vector<std::pair<WorkerKey, double>> PeerRegistry::Silent(SteadyTime now,
 std::vector<WorkerKey> PeerRegistry::KeysOf(const std::string& worker_id) const {
   std::vector<WorkerKey> keys;
   for (const auto& [key, peer] : peers_) {
-    if (peer.worker_id == worker_id) keys.push_back(key);
+    if (peer.worker_id == worker_id)
+      keys.push_back(key);
   }
   return keys;
 }
 
 int PeerRegistry::Strike(const std::string& worker_id) {
   const int strikes = ++strikes_[worker_id];
-  if (strikes >= kStrikesToBan) banned_.insert(worker_id);
+  if (strikes >= kStrikesToBan)
+    banned_.insert(worker_id);
   return strikes;
 }
 

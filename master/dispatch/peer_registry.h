@@ -51,7 +51,8 @@ class PeerRegistry {
   bool empty() const { return peers_.empty(); }
 
   // Peers not heard for longer than `liveness`, with their silence in s.
-  std::vector<std::pair<WorkerKey, double>> Silent(SteadyTime now, std::chrono::milliseconds liveness) const;
+  std::vector<std::pair<WorkerKey, double>> Silent(SteadyTime now,
+                                                   std::chrono::milliseconds liveness) const;
   // The connections of a worker id (a worker may reconnect under a new key).
   std::vector<WorkerKey> KeysOf(const std::string& worker_id) const;
 

@@ -18,11 +18,14 @@ namespace {
 constexpr uint64_t kCalibrationSeed = 0x6d6f6c6563756265;  // "molecube"
 constexpr int kCalibrationSizes[] = {3, 5, 8};
 
-std::string Figure(double v) { return fmt::format("{:a} ({})", v, v); }
+std::string Figure(double v) {
+  return fmt::format("{:a} ({})", v, v);
+}
 
 void CompareFigure(const char* name, double here, double there, std::vector<std::string>* out) {
   if (std::bit_cast<uint64_t>(here) != std::bit_cast<uint64_t>(there)) {
-    out->push_back(fmt::format("{} {} here, {} in the reference", name, Figure(here), Figure(there)));
+    out->push_back(
+        fmt::format("{} {} here, {} in the reference", name, Figure(here), Figure(there)));
   }
 }
 
@@ -38,27 +41,32 @@ std::vector<CalibrationItem> CalibrationSet(const SimConfig& sim) {
   for (int size : kCalibrationSizes) {
     Genome genome = RandomCreature(std::min(size, sim.max_modules), options, rng);
     items.push_back({genome, 0});
-    if (sim.trials.count > 1) items.push_back({std::move(genome), sim.trials.count - 1});
+    if (sim.trials.count > 1)
+      items.push_back({std::move(genome), sim.trials.count - 1});
   }
   return items;
 }
 
-std::string PhysicsDifference(const PhysicsReference& reference, std::span<const EvaluationResult> got) {
+std::string PhysicsDifference(const PhysicsReference& reference,
+                              std::span<const EvaluationResult> got) {
   if (got.size() != reference.results.size()) {
-    return fmt::format("{} calibration results for {} in the reference", got.size(), reference.results.size());
+    return fmt::format("{} calibration results for {} in the reference", got.size(),
+                       reference.results.size());
   }
   std::vector<std::string> lines;
   for (size_t i = 0; i < got.size(); ++i) {
     const EvaluationResult& here = got[i];
     const EvaluationResult& there = reference.results[i];
-    if (here.SameOutcome(there)) continue;
+    if (here.SameOutcome(there))
+      continue;
     std::vector<std::string> figures;
     CompareFigure("fitness", here.fitness, there.fitness, &figures);
     CompareFigure("dx", here.dx_modules, there.dx_modules, &figures);
     CompareFigure("dy", here.dy_modules, there.dy_modules, &figures);
     if (here.status != there.status || here.reason != there.reason) {
-      figures.push_back(fmt::format("status {} '{}' here, {} '{}' in the reference", StatusName(here.status),
-                                    here.reason, StatusName(there.status), there.reason));
+      figures.push_back(fmt::format("status {} '{}' here, {} '{}' in the reference",
+                                    StatusName(here.status), here.reason, StatusName(there.status),
+                                    there.reason));
     }
     if (here.steps != there.steps) {
       figures.push_back(fmt::format("{} steps here, {} in the reference", here.steps, there.steps));

@@ -36,6 +36,7 @@ struct PhysicsReference {
 
 // "" when `got` (one result per item) has the reference's outcomes bit for
 // bit; else every figure that differs, with both values in hex and decimal.
-std::string PhysicsDifference(const PhysicsReference& reference, std::span<const EvaluationResult> got);
+std::string PhysicsDifference(const PhysicsReference& reference,
+                              std::span<const EvaluationResult> got);
 
 }  // namespace molecube

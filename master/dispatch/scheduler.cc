@@ -11,7 +11,8 @@ constexpr size_t kDurationWindow = 1000;
 constexpr size_t kMinDurations = 20;
 }  // namespace
 
-void Scheduler::Begin(uint64_t first_id, int count, std::vector<std::vector<std::string>> excluded) {
+void Scheduler::Begin(uint64_t first_id, int count,
+                      std::vector<std::vector<std::string>> excluded) {
   assert(Done());
   first_id_ = first_id;
   tasks_.clear();
@@ -20,15 +21,18 @@ void Scheduler::Begin(uint64_t first_id, int count, std::vector<std::vector<std:
   for (int i = 0; i < count; ++i) {
     Task task;
     task.id = first_id + static_cast<uint64_t>(i);
-    if (static_cast<size_t>(i) < excluded.size()) task.excluded = std::move(excluded[static_cast<size_t>(i)]);
+    if (static_cast<size_t>(i) < excluded.size())
+      task.excluded = std::move(excluded[static_cast<size_t>(i)]);
     tasks_.push_back(std::move(task));
     queue_.push_back(i);
   }
-  for (auto& [key, worker] : workers_) worker.held = 0;  // nothing of the old batch is live
+  for (auto& [key, worker] : workers_)
+    worker.held = 0;  // nothing of the old batch is live
 }
 
 void Scheduler::AddWorker(const WorkerKey& worker, int capacity, std::string worker_id) {
-  if (workers_.contains(worker)) RemoveWorker(worker, false);
+  if (workers_.contains(worker))
+    RemoveWorker(worker, false);
   Worker w;
   w.capacity = capacity;
   w.id = std::move(worker_id);
@@ -37,7 +41,8 @@ void Scheduler::AddWorker(const WorkerKey& worker, int capacity, std::string wor
 
 int Scheduler::distinct_workers() const {
   std::set<std::string> ids;
-  for (const auto& [key, w] : workers_) ids.insert(w.id.empty() ? key : w.id);
+  for (const auto& [key, w] : workers_)
+    ids.insert(w.id.empty() ? key : w.id);
   return static_cast<int>(ids.size());
 }
 
@@ -48,7 +53,8 @@ bool Scheduler::Excluded(const Task& task, const Worker& worker) const {
 
 void Scheduler::Grant(const WorkerKey& worker, int credit) {
   auto it = workers_.find(worker);
-  if (it == workers_.end()) return;
+  if (it == workers_.end())
+    return;
   // A worker never holds more than its capacity, whatever it asks for.
   it->second.credit = std::min(it->second.credit + credit, it->second.capacity);
 }
@@ -60,24 +66,30 @@ int Scheduler::Held(const WorkerKey& worker) const {
 
 void Scheduler::DropAttempt(Task& task, size_t live_index) {
   auto w = workers_.find(task.live[live_index].worker);
-  if (w != workers_.end()) --w->second.held;
+  if (w != workers_.end())
+    --w->second.held;
   task.live.erase(task.live.begin() + static_cast<std::ptrdiff_t>(live_index));
 }
 
 void Scheduler::RequeueIfOrphaned(int index) {
   Task& task = tasks_[index];
-  if (task.done || task.queued || !task.live.empty()) return;
+  if (task.done || task.queued || !task.live.empty())
+    return;
   task.queued = true;
   queue_.push_front(index);  // the tail of a generation is what everyone waits for
   ++counters_.requeued;
 }
 
 void Scheduler::RemoveWorker(const WorkerKey& worker, bool lost) {
-  if (workers_.erase(worker) == 0) return;
-  if (lost) ++counters_.workers_lost;
+  if (workers_.erase(worker) == 0)
+    return;
+  if (lost)
+    ++counters_.workers_lost;
   for (int i = 0; i < static_cast<int>(tasks_.size()); ++i) {
     Task& task = tasks_[i];
-    std::erase_if(task.live, [&](const Attempt& a) { return a.worker == worker; });
+    std::erase_if(task.live, [&](const Attempt& a) {
+      return a.worker == worker;
+    });
     RequeueIfOrphaned(i);
   }
 }
@@ -102,9 +114,12 @@ int Scheduler::PickSpeculation(const WorkerKey& worker) const {
   int best = -1;
   for (int i = 0; i < static_cast<int>(tasks_.size()); ++i) {
     const Task& task = tasks_[i];
-    if (task.done || task.live.size() != 1 || task.live[0].worker == worker) continue;
-    if (Excluded(task, workers_.at(worker))) continue;
-    if (best < 0 || task.live[0].sent < tasks_[best].live[0].sent) best = i;
+    if (task.done || task.live.size() != 1 || task.live[0].worker == worker)
+      continue;
+    if (Excluded(task, workers_.at(worker)))
+      continue;
+    if (best < 0 || task.live[0].sent < tasks_[best].live[0].sent)
+      best = i;
   }
   return best;
 }
@@ -112,7 +127,8 @@ int Scheduler::PickSpeculation(const WorkerKey& worker) const {
 std::vector<Scheduler::Assignment> Scheduler::Assign(SteadyTime now) {
   std::vector<Assignment> out;
   for (auto& [key, worker] : workers_) {
-    if (worker.credit <= 0) continue;
+    if (worker.credit <= 0)
+      continue;
     Assignment assignment;
     assignment.worker = key;
     for (auto it = queue_.begin(); worker.credit > 0 && it != queue_.end();) {
@@ -137,13 +153,14 @@ std::vector<Scheduler::Assignment> Scheduler::Assign(SteadyTime now) {
         ++counters_.speculative;
       }
     }
-    if (!assignment.tasks.empty()) out.push_back(std::move(assignment));
+    if (!assignment.tasks.empty())
+      out.push_back(std::move(assignment));
   }
   return out;
 }
 
-Scheduler::ResultFate Scheduler::OnResult(const WorkerKey& from, uint64_t task_id,
-                                          uint32_t attempt, SteadyTime now) {
+Scheduler::ResultFate Scheduler::OnResult(const WorkerKey& from, uint64_t task_id, uint32_t attempt,
+                                          SteadyTime now) {
   // Every result returns the worker's credit for the attempt it held.
   if (auto w = workers_.find(from); w != workers_.end()) {
     w->second.credit = std::min(w->second.credit + 1, w->second.capacity);
@@ -173,7 +190,8 @@ Scheduler::ResultFate Scheduler::OnResult(const WorkerKey& from, uint64_t task_i
     return ResultFate::kDuplicate;
   }
   for (const Attempt& a : task.live) {
-    if (a.attempt != attempt) continue;
+    if (a.attempt != attempt)
+      continue;
     const double ms = std::chrono::duration<double, std::milli>(now - a.sent).count();
     if (durations_ms_.size() < kDurationWindow) {
       durations_ms_.push_back(ms);
@@ -185,22 +203,25 @@ Scheduler::ResultFate Scheduler::OnResult(const WorkerKey& from, uint64_t task_i
       std::vector<double> sorted = durations_ms_;
       std::sort(sorted.begin(), sorted.end());
       const double p99 = sorted[static_cast<size_t>(0.99 * static_cast<double>(sorted.size() - 1))];
-      cached_deadline_ = std::chrono::milliseconds(
-          static_cast<int64_t>(options_.deadline_factor * p99)) + options_.deadline_margin;
+      cached_deadline_ =
+          std::chrono::milliseconds(static_cast<int64_t>(options_.deadline_factor * p99)) +
+          options_.deadline_margin;
     }
     break;
   }
   // The first result wins, whichever attempt it answers; the others die.
   task.done = true;
   ++done_count_;
-  while (!task.live.empty()) DropAttempt(task, task.live.size() - 1);
+  while (!task.live.empty())
+    DropAttempt(task, task.live.size() - 1);
   return ResultFate::kAccepted;
 }
 
 void Scheduler::ExpireDeadlines(SteadyTime now) {
   for (int i = 0; i < static_cast<int>(tasks_.size()); ++i) {
     Task& task = tasks_[i];
-    if (task.done) continue;
+    if (task.done)
+      continue;
     for (size_t j = task.live.size(); j-- > 0;) {
       if (task.live[j].deadline <= now) {
         DropAttempt(task, j);

@@ -34,13 +34,13 @@ struct SchedulerOptions {
 };
 
 struct SchedulerCounters {
-  int64_t dispatched = 0;     // attempts sent
-  int64_t requeued = 0;       // tasks put back after a lost worker or a deadline
-  int64_t expired = 0;        // attempts past their deadline
-  int64_t speculative = 0;    // second attempts for the tail
-  int64_t duplicates = 0;     // results for tasks already done (late or speculative), dropped
-  int64_t unknown = 0;        // results for tasks or attempts never dispatched, dropped
-  int64_t workers_lost = 0;   // dropped without a goodbye
+  int64_t dispatched = 0;    // attempts sent
+  int64_t requeued = 0;      // tasks put back after a lost worker or a deadline
+  int64_t expired = 0;       // attempts past their deadline
+  int64_t speculative = 0;   // second attempts for the tail
+  int64_t duplicates = 0;    // results for tasks already done (late or speculative), dropped
+  int64_t unknown = 0;       // results for tasks or attempts never dispatched, dropped
+  int64_t workers_lost = 0;  // dropped without a goodbye
 };
 
 class Scheduler {

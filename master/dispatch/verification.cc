@@ -19,16 +19,19 @@ Verdict Arbitrate(std::span<const EvaluationResult> opinions) {
       }
     }
   }
-  if (!verdict.agreed) return verdict;
+  if (!verdict.agreed)
+    return verdict;
   for (size_t i = 0; i < opinions.size(); ++i) {
-    if (!opinions[i].SameOutcome(*verdict.agreed)) verdict.dissenters.push_back(i);
+    if (!opinions[i].SameOutcome(*verdict.agreed))
+      verdict.dissenters.push_back(i);
   }
   return verdict;
 }
 
 Verification::Verification(std::span<const Genome> genomes, std::span<const EvaluationResult> first)
     : genomes_(genomes) {
-  MOLECUBE_CHECK(genomes.size() == first.size(), "{} results for {} genomes", first.size(), genomes.size());
+  MOLECUBE_CHECK(genomes.size() == first.size(), "{} results for {} genomes", first.size(),
+                 genomes.size());
   for (size_t g = 0; g < genomes.size(); ++g) {
     const std::vector<EvaluationResult> own{first[g]};
     const std::vector<EvaluationResult>& trials = first[g].trials.empty() ? own : first[g].trials;
@@ -43,35 +46,41 @@ Verification::Verification(std::span<const Genome> genomes, std::span<const Eval
 std::vector<Verification::Request> Verification::NextRound() {
   open_.clear();
   std::vector<Request> requests;
-  if (rounds_ >= kMaxOpinions - 1) return requests;
+  if (rounds_ >= kMaxOpinions - 1)
+    return requests;
   ++rounds_;
   for (size_t i = 0; i < items_.size(); ++i) {
-    if (items_[i].agreed) continue;
+    if (items_[i].agreed)
+      continue;
     open_.push_back(i);
     std::vector<std::string> excluded;
-    for (const EvaluationResult& r : items_[i].opinions) excluded.push_back(r.worker);
+    for (const EvaluationResult& r : items_[i].opinions)
+      excluded.push_back(r.worker);
     requests.push_back({items_[i].genome, items_[i].trial, std::move(excluded)});
   }
   return requests;
 }
 
 std::vector<Verification::Strike> Verification::Record(std::span<const EvaluationResult> again) {
-  MOLECUBE_CHECK(again.size() == open_.size(), "{} results for {} requests", again.size(), open_.size());
+  MOLECUBE_CHECK(again.size() == open_.size(), "{} results for {} requests", again.size(),
+                 open_.size());
   std::vector<Strike> strikes;
   for (size_t r = 0; r < open_.size(); ++r) {
     Item& item = items_[open_[r]];
     item.opinions.push_back(again[r]);
     Verdict verdict = Arbitrate(item.opinions);
-    if (!verdict.agreed) continue;
+    if (!verdict.agreed)
+      continue;
     item.agreed = std::move(verdict.agreed);
     for (size_t d : verdict.dissenters) {
       const EvaluationResult& wrong = item.opinions[d];
-      strikes.push_back({wrong.worker,
-                         fmt::format("fitness {} ({}) where workers {} and {} agree on {} ({}), genome {} trial {}",
-                                     wrong.fitness, StatusName(wrong.status), item.agreed->worker,
-                                     again[r].worker, item.agreed->fitness,
-                                     StatusName(item.agreed->status),
-                                     HashToHex(GenomeHash(genomes_[item.genome])), item.trial)});
+      strikes.push_back(
+          {wrong.worker,
+           fmt::format(
+               "fitness {} ({}) where workers {} and {} agree on {} ({}), genome {} trial {}",
+               wrong.fitness, StatusName(wrong.status), item.agreed->worker, again[r].worker,
+               item.agreed->fitness, StatusName(item.agreed->status),
+               HashToHex(GenomeHash(genomes_[item.genome])), item.trial)});
     }
   }
   open_.clear();
@@ -85,7 +94,8 @@ std::vector<EvaluationResult> Verification::Results(const TrialSpec& trials) con
     if (item.agreed) {
       agreed[item.genome].push_back(*item.agreed);
     } else if (disagreement[item.genome].empty()) {
-      disagreement[item.genome] = fmt::format("workers disagree on trial {} of this genome", item.trial);
+      disagreement[item.genome] =
+          fmt::format("workers disagree on trial {} of this genome", item.trial);
       spdlog::error("no two of {} workers agree on trial {} of genome {}: it is ranked as UNSTABLE",
                     item.opinions.size(), item.trial, HashToHex(GenomeHash(genomes_[item.genome])));
     }

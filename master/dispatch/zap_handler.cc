@@ -15,9 +15,12 @@ namespace molecube {
 ZapHandler::ZapHandler(zmq::context_t& context, std::set<std::string> allowed_z85_keys,
                        std::optional<int> fail_after_requests)
     : allowed_(std::move(allowed_z85_keys)), fail_after_requests_(fail_after_requests) {
-  thread_ = std::thread([this, &context] { Serve(context); });
+  thread_ = std::thread([this, &context] {
+    Serve(context);
+  });
   // The handler must be bound before the ROUTER binds (RFC 27).
-  while (!bound_ && !failed_) std::this_thread::yield();
+  while (!bound_ && !failed_)
+    std::this_thread::yield();
   if (failed_) {
     thread_.join();
     throw std::runtime_error("the CURVE authentication handler could not start");
@@ -26,7 +29,8 @@ ZapHandler::ZapHandler(zmq::context_t& context, std::set<std::string> allowed_z8
 
 ZapHandler::~ZapHandler() {
   stop_ = true;
-  if (thread_.joinable()) thread_.join();
+  if (thread_.joinable())
+    thread_.join();
 }
 
 void ZapHandler::Serve(zmq::context_t& context) {
@@ -39,14 +43,16 @@ void ZapHandler::Serve(zmq::context_t& context) {
     while (!stop_) {
       zmq::pollitem_t item{socket.handle(), 0, ZMQ_POLLIN, 0};
       zmq::poll(&item, 1, std::chrono::milliseconds(100));
-      if (!(item.revents & ZMQ_POLLIN)) continue;
+      if (!(item.revents & ZMQ_POLLIN))
+        continue;
       std::vector<zmq::message_t> request;
       (void)zmq::recv_multipart(socket, std::back_inserter(request));
       if (fail_after_requests_ && ++requests > *fail_after_requests_) {
         throw std::runtime_error("failing as told (fail_after_requests)");
       }
       // version, request id, domain, address, identity, mechanism, credentials...
-      if (request.size() < 6) throw std::runtime_error("a malformed ZAP request");
+      if (request.size() < 6)
+        throw std::runtime_error("a malformed ZAP request");
       const std::string domain = request[2].to_string();
       const std::string address = request[3].to_string();
       const std::string mechanism = request[5].to_string();
@@ -74,15 +80,17 @@ void ZapHandler::Serve(zmq::context_t& context) {
       zmq::send_multipart(socket, reply);
     }
   } catch (const std::exception& e) {
-    spdlog::critical("the CURVE authentication handler failed: {}; no worker is admitted from now "
-                     "on, and the run stops",
-                     e.what());
+    spdlog::critical(
+        "the CURVE authentication handler failed: {}; no worker is admitted from now "
+        "on, and the run stops",
+        e.what());
     failed_ = true;
   }
 }
 
 CurveKeyPair NewCurveKeyPair() {
-  if (!zmq_has("curve")) throw std::runtime_error("this libzmq has no CURVE support");
+  if (!zmq_has("curve"))
+    throw std::runtime_error("this libzmq has no CURVE support");
   char public_key[41] = {}, secret_key[41] = {};
   if (zmq_curve_keypair(public_key, secret_key) != 0) {
     throw std::runtime_error(fmt::format("zmq_curve_keypair: {}", zmq_strerror(zmq_errno())));

@@ -18,7 +18,7 @@ namespace molecube {
 #endif
 
 ZmqTransport::ZmqTransport(const std::string& bind_endpoint,
-                                 const std::optional<CurveServerConfig>& curve)
+                           const std::optional<CurveServerConfig>& curve)
     : context_(std::make_unique<zmq::context_t>(1)) {
   if (curve) {
     zap_ = std::make_unique<ZapHandler>(
@@ -34,7 +34,8 @@ ZmqTransport::ZmqTransport(const std::string& bind_endpoint,
     // Without this, libzmq admits any key when no handler answers.
     const int enforce = 1;
     if (zmq_setsockopt(socket_->handle(), ZMQ_ZAP_ENFORCE_DOMAIN, &enforce, sizeof enforce) != 0) {
-      throw std::runtime_error(fmt::format("ZMQ_ZAP_ENFORCE_DOMAIN: {}", zmq_strerror(zmq_errno())));
+      throw std::runtime_error(
+          fmt::format("ZMQ_ZAP_ENFORCE_DOMAIN: {}", zmq_strerror(zmq_errno())));
     }
   }
   socket_->set(zmq::sockopt::linger, 0);
@@ -57,8 +58,12 @@ ZmqTransport::ZmqTransport(const std::string& bind_endpoint,
   endpoint_ = socket_->get(zmq::sockopt::last_endpoint);
 }
 
-bool ZmqTransport::healthy() const { return !zap_ || !zap_->failed(); }
-int64_t ZmqTransport::refused_workers() const { return zap_ ? zap_->refused() : 0; }
+bool ZmqTransport::healthy() const {
+  return !zap_ || !zap_->failed();
+}
+int64_t ZmqTransport::refused_workers() const {
+  return zap_ ? zap_->refused() : 0;
+}
 
 ZmqTransport::~ZmqTransport() {
   socket_.reset();
@@ -74,7 +79,8 @@ ZmqTransport::~ZmqTransport() {
 
 std::string PeerName(const WorkerKey& peer) {
   std::string hex;
-  for (unsigned char c : peer) hex += fmt::format("{:02x}", c);
+  for (unsigned char c : peer)
+    hex += fmt::format("{:02x}", c);
   return hex;
 }
 
@@ -86,7 +92,8 @@ bool ZmqTransport::Send(const WorkerKey& peer, const v1::Envelope& envelope) {
     }
     return socket_->send(zmq::buffer(bytes), zmq::send_flags::dontwait).has_value();
   } catch (const zmq::error_t& e) {
-    if (e.num() != EHOSTUNREACH) spdlog::warn("send to peer {}: {}", PeerName(peer), e.what());
+    if (e.num() != EHOSTUNREACH)
+      spdlog::warn("send to peer {}: {}", PeerName(peer), e.what());
     return false;
   }
 }
@@ -97,14 +104,16 @@ void ZmqTransport::Wait(std::chrono::milliseconds timeout, int wake_fd) {
   try {
     zmq::poll(items, wake_fd >= 0 ? 2 : 1, timeout);
   } catch (const zmq::error_t& e) {
-    if (e.num() != EINTR) throw;
+    if (e.num() != EINTR)
+      throw;
   }
 }
 
 std::optional<ZmqTransport::Incoming> ZmqTransport::Receive() {
   while (true) {
     zmq::message_t identity;
-    if (!socket_->recv(identity, zmq::recv_flags::dontwait)) return std::nullopt;
+    if (!socket_->recv(identity, zmq::recv_flags::dontwait))
+      return std::nullopt;
     Incoming in{identity.to_string(), {}};
     std::vector<zmq::message_t> frames;
     bool more = identity.more();

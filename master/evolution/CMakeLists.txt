@@ -11,4 +11,4 @@ add_library(molecube_evolution STATIC
   selection.cc
   statistics.cc
 )
-target_link_libraries(molecube_evolution PUBLIC molecube_common)
+target_link_libraries(molecube_evolution PUBLIC molecube_model PRIVATE molecube_codec)

@@ -12,7 +12,8 @@ EditableBody::EditableBody(const Genome& genome) {
     nodes_[i].module = genome.modules[i];
     nodes_[i].parent = tree.parent[i];
     nodes_[i].parent_face = tree.parent_face[i];
-    if (tree.parent[i] >= 0) nodes_[tree.parent[i]].child[tree.parent_face[i]] = static_cast<int>(i);
+    if (tree.parent[i] >= 0)
+      nodes_[tree.parent[i]].child[tree.parent_face[i]] = static_cast<int>(i);
   }
 }
 
@@ -25,27 +26,31 @@ void EditableBody::AppendPreOrder(int node, std::vector<int>* out) const {
     stack.pop_back();
     out->push_back(n);
     for (int f = kFaceCount - 1; f >= 0; --f) {
-      if (nodes_[n].child[f] >= 0) stack.push_back(nodes_[n].child[f]);
+      if (nodes_[n].child[f] >= 0)
+        stack.push_back(nodes_[n].child[f]);
     }
   }
 }
 
 std::vector<int> EditableBody::AttachedNodes() const {
   std::vector<int> out;
-  if (!nodes_.empty()) AppendPreOrder(kRoot, &out);
+  if (!nodes_.empty())
+    AppendPreOrder(kRoot, &out);
   return out;
 }
 
 std::vector<int> EditableBody::Branches() const {
   std::vector<int> nodes = AttachedNodes();
-  if (!nodes.empty()) nodes.erase(nodes.begin());
+  if (!nodes.empty())
+    nodes.erase(nodes.begin());
   return nodes;
 }
 
 std::vector<int> EditableBody::Leaves() const {
   std::vector<int> leaves;
   for (int n : Branches()) {
-    if (Connections(n) == 1) leaves.push_back(n);
+    if (Connections(n) == 1)
+      leaves.push_back(n);
   }
   return leaves;
 }
@@ -56,7 +61,8 @@ Genome EditableBody::ToGenome() const {
     Module m = nodes_[n].module;
     m.child_mask = 0;
     for (int f = 0; f < kFaceCount; ++f) {
-      if (nodes_[n].child[f] >= 0) m.child_mask |= static_cast<uint8_t>(1u << f);
+      if (nodes_[n].child[f] >= 0)
+        m.child_mask |= static_cast<uint8_t>(1u << f);
     }
     genome.modules.push_back(std::move(m));
   }
@@ -65,7 +71,8 @@ Genome EditableBody::ToGenome() const {
 
 int EditableBody::Connections(int node) const {
   int count = nodes_[node].parent >= 0 ? 1 : 0;
-  for (int c : nodes_[node].child) count += c >= 0 ? 1 : 0;
+  for (int c : nodes_[node].child)
+    count += c >= 0 ? 1 : 0;
   return count;
 }
 
@@ -77,7 +84,8 @@ int EditableBody::BranchSize(int node) const {
 
 bool EditableBody::InBranch(int node, int ancestor) const {
   for (int n = node; n >= 0; n = nodes_[n].parent) {
-    if (n == ancestor) return true;
+    if (n == ancestor)
+      return true;
   }
   return false;
 }
@@ -138,13 +146,17 @@ std::vector<Slot> EditableBody::FreeSlots(int max_connections) const {
   }
   std::vector<Slot> slots;
   for (int n : attached) {
-    if (Connections(n) >= max_connections) continue;
+    if (Connections(n) >= max_connections)
+      continue;
     for (int f = 0; f < kFaceCount; ++f) {
-      if (nodes_[n].child[f] >= 0) continue;
-      if (nodes_[n].parent >= 0 && f == OppositeFace(nodes_[n].parent_face)) continue;
+      if (nodes_[n].child[f] >= 0)
+        continue;
+      if (nodes_[n].parent >= 0 && f == OppositeFace(nodes_[n].parent_face))
+        continue;
       const Cell& p = cell_of.at(n);
       const IntVec3 d = FaceDirection(f);
-      if (!occupied.contains({p.x + d[0], p.y + d[1], p.z + d[2]})) slots.push_back({n, f});
+      if (!occupied.contains({p.x + d[0], p.y + d[1], p.z + d[2]}))
+        slots.push_back({n, f});
     }
   }
   return slots;

@@ -22,9 +22,11 @@ void VerifyKeptSet(Population* population, const ExperimentConfig& config, Evalu
     std::vector<Individual*> pending;
     for (size_t rank = 0; rank < kept && rank < population->individuals.size(); ++rank) {
       Individual& i = population->individuals[rank];
-      if (i.born == population->generation && !verified.contains(i.id)) pending.push_back(&i);
+      if (i.born == population->generation && !verified.contains(i.id))
+        pending.push_back(&i);
     }
-    if (pending.empty()) return;
+    if (pending.empty())
+      return;
     std::vector<Genome> genomes;
     std::vector<EvaluationResult> first;
     for (const Individual* i : pending) {
@@ -33,8 +35,8 @@ void VerifyKeptSet(Population* population, const ExperimentConfig& config, Evalu
     }
     std::vector<EvaluationResult> trusted = evaluator.Verify(genomes, first);
     if (trusted.size() != pending.size()) {
-      throw std::logic_error(fmt::format("the evaluator verified {} results of {}", trusted.size(),
-                                         pending.size()));
+      throw std::logic_error(
+          fmt::format("the evaluator verified {} results of {}", trusted.size(), pending.size()));
     }
     for (size_t k = 0; k < pending.size(); ++k) {
       pending[k]->result = std::move(trusted[k]);
@@ -51,7 +53,8 @@ GenerationStats CompleteGeneration(Population* population, const ExperimentConfi
   std::vector<Genome> batch;
   std::vector<Individual*> waiting;
   for (Individual& individual : population->individuals) {
-    if (individual.result) continue;
+    if (individual.result)
+      continue;
     batch.push_back(individual.genome);
     waiting.push_back(&individual);
   }
@@ -61,20 +64,27 @@ GenerationStats CompleteGeneration(Population* population, const ExperimentConfi
       throw std::logic_error(fmt::format("the evaluator returned {} results for {} genomes",
                                          results.size(), batch.size()));
     }
-    for (size_t i = 0; i < results.size(); ++i) waiting[i]->result = std::move(results[i]);
+    for (size_t i = 0; i < results.size(); ++i)
+      waiting[i]->result = std::move(results[i]);
   }
   RankPopulation(population);
-  if (verify_kept) VerifyKeptSet(population, config, evaluator);
+  if (verify_kept)
+    VerifyKeptSet(population, config, evaluator);
   return ComputeStats(*population, config);
 }
 
 const char* StopReasonName(StopReason reason) {
   switch (reason) {
-    case StopReason::kNotYet: return "not_yet";
-    case StopReason::kGenerations: return "generations";
-    case StopReason::kTargetFitness: return "target_fitness";
-    case StopReason::kTimeLimit: return "time_limit";
-    case StopReason::kRequested: return "requested";
+    case StopReason::kNotYet:
+      return "not_yet";
+    case StopReason::kGenerations:
+      return "generations";
+    case StopReason::kTargetFitness:
+      return "target_fitness";
+    case StopReason::kTimeLimit:
+      return "time_limit";
+    case StopReason::kRequested:
+      return "requested";
   }
   return "?";
 }
@@ -84,7 +94,8 @@ StopReason CheckStop(const ExperimentConfig& config, const GenerationStats& last
   if (config.stop.target_fitness && last.ok > 0 && last.best >= *config.stop.target_fitness) {
     return StopReason::kTargetFitness;
   }
-  if (last.generation + 1 >= config.stop.generations) return StopReason::kGenerations;
+  if (last.generation + 1 >= config.stop.generations)
+    return StopReason::kGenerations;
   if (config.stop.time_limit_s > 0 && elapsed_s >= config.stop.time_limit_s) {
     return StopReason::kTimeLimit;
   }
@@ -108,7 +119,8 @@ EvolutionOutcome RunEvolution(const ExperimentConfig& config, Evaluator& evaluat
         outcome.reason == StopReason::kNotYet) {
       outcome.reason = StopReason::kRequested;
     }
-    if (outcome.reason != StopReason::kNotYet) break;
+    if (outcome.reason != StopReason::kNotYet)
+      break;
     population = NextGeneration(population, config);
   }
   outcome.final_ranked = std::move(population);

@@ -26,8 +26,7 @@ enum class StopReason { kNotYet, kGenerations, kTargetFitness, kTimeLimit, kRequ
 const char* StopReasonName(StopReason reason);
 
 // Whether the run ends after the generation `last` describes.
-StopReason CheckStop(const ExperimentConfig& config, const GenerationStats& last,
-                     double elapsed_s);
+StopReason CheckStop(const ExperimentConfig& config, const GenerationStats& last, double elapsed_s);
 
 struct EvolutionOptions {
   // Continue after this completed, ranked generation instead of starting

@@ -6,6 +6,7 @@
 
 #include "common/proto_codec.h"
 #include "common/text_format.h"
+#include "master/evolution/experiment_config_codec.h"
 
 namespace molecube {
 
@@ -14,13 +15,15 @@ namespace {
 // The rates message has one double field per operator, named as the
 // operator: reflection keeps the schema and OperatorKind one list.
 const google::protobuf::FieldDescriptor* RateField(OperatorKind op) {
-  const auto* field = v1::OperatorRates::descriptor()->FindFieldByName(std::string(OperatorName(op)));
+  const auto* field =
+      v1::OperatorRates::descriptor()->FindFieldByName(std::string(OperatorName(op)));
   assert(field != nullptr && "OperatorRates has a field for every OperatorKind");
   return field;
 }
 
 std::string OutOfRange(const std::string& name, double value, double low, double high) {
-  if (std::isfinite(value) && value >= low && value <= high) return "";
+  if (std::isfinite(value) && value >= low && value <= high)
+    return "";
   return fmt::format("{} = {} is outside [{}, {}]", name, value, low, high);
 }
 
@@ -59,7 +62,8 @@ v1::ExperimentConfig ExperimentConfigToProto(const ExperimentConfig& c) {
   p.set_operator_attempts(static_cast<uint32_t>(c.operator_attempts));
   v1::StopCriteria* stop = p.mutable_stop();
   stop->set_generations(static_cast<uint32_t>(c.stop.generations));
-  if (c.stop.target_fitness) stop->set_target_fitness(*c.stop.target_fitness);
+  if (c.stop.target_fitness)
+    stop->set_target_fitness(*c.stop.target_fitness);
   stop->set_time_limit_s(c.stop.time_limit_s);
   *p.mutable_sim() = SimConfigToProto(c.sim);
   return p;
@@ -70,7 +74,9 @@ ExperimentConfig ExperimentConfigFromProto(const v1::ExperimentConfig& p) {
   c.name = p.name();
   c.seed = p.seed();
   // uint32 fields can exceed int: clamp so the range check reports them.
-  auto to_int = [](uint32_t v) { return static_cast<int>(std::min<uint32_t>(v, INT32_MAX)); };
+  auto to_int = [](uint32_t v) {
+    return static_cast<int>(std::min<uint32_t>(v, INT32_MAX));
+  };
   c.population_size = to_int(p.population_size());
   c.kept_fraction = p.kept_fraction();
   for (int i = 0; i < kOperatorCount; ++i) {
@@ -84,14 +90,16 @@ ExperimentConfig ExperimentConfigFromProto(const v1::ExperimentConfig& p) {
   c.tournament_size = to_int(p.tournament_size());
   c.operator_attempts = to_int(p.operator_attempts());
   c.stop.generations = to_int(p.stop().generations());
-  if (p.stop().has_target_fitness()) c.stop.target_fitness = p.stop().target_fitness();
+  if (p.stop().has_target_fitness())
+    c.stop.target_fitness = p.stop().target_fitness();
   c.stop.time_limit_s = p.stop().time_limit_s();
   c.sim = SimConfigFromProto(p.sim());
   return c;
 }
 
 std::string ExperimentConfigError(const ExperimentConfig& c) {
-  if (std::string e = SimConfigError(c.sim); !e.empty()) return "sim." + e;
+  if (std::string e = SimConfigError(c.sim); !e.empty())
+    return "sim." + e;
   for (std::string e : {
            OutOfRange("population_size", c.population_size, 2, 100000),
            OutOfRange("passive_fraction", c.passive_fraction, 0.0, 1.0),
@@ -99,18 +107,21 @@ std::string ExperimentConfigError(const ExperimentConfig& c) {
            OutOfRange("stop.generations", c.stop.generations, 1, 1000000),
            OutOfRange("stop.time_limit_s", c.stop.time_limit_s, 0.0, 1e9),
        }) {
-    if (!e.empty()) return e;
+    if (!e.empty())
+      return e;
   }
   if (!(c.kept_fraction > 0.0 && c.kept_fraction < 1.0)) {
-    return fmt::format("kept_fraction = {} is outside (0, 1): some creatures must be kept and "
-                       "some must be new",
-                       c.kept_fraction);
+    return fmt::format(
+        "kept_fraction = {} is outside (0, 1): some creatures must be kept and "
+        "some must be new",
+        c.kept_fraction);
   }
   const int kept = c.KeptCount();
   if (kept < 1 || kept >= c.population_size) {
-    return fmt::format("kept_fraction = {} of population_size = {} keeps {} creatures; it must "
-                       "keep at least 1 and fewer than all",
-                       c.kept_fraction, c.population_size, kept);
+    return fmt::format(
+        "kept_fraction = {} of population_size = {} keeps {} creatures; it must "
+        "keep at least 1 and fewer than all",
+        c.kept_fraction, c.population_size, kept);
   }
   double sum = c.kept_fraction;
   for (int i = 0; i < kOperatorCount; ++i) {
@@ -122,10 +133,12 @@ std::string ExperimentConfigError(const ExperimentConfig& c) {
     sum += r;
   }
   if (std::abs(sum - 1.0) > 1e-9) {
-    return fmt::format("kept_fraction ({:.6g}) plus the operator rates ({:.6g}) add up to {:.6g}, not 1",
-                       c.kept_fraction, sum - c.kept_fraction, sum);
+    return fmt::format(
+        "kept_fraction ({:.6g}) plus the operator rates ({:.6g}) add up to {:.6g}, not 1",
+        c.kept_fraction, sum - c.kept_fraction, sum);
   }
-  if (c.min_modules < 1) return fmt::format("min_modules = {} is below 1", c.min_modules);
+  if (c.min_modules < 1)
+    return fmt::format("min_modules = {} is below 1", c.min_modules);
   if (c.min_modules > c.max_modules) {
     return fmt::format("min_modules = {} is greater than max_modules = {}", c.min_modules,
                        c.max_modules);
@@ -135,9 +148,10 @@ std::string ExperimentConfigError(const ExperimentConfig& c) {
                        c.max_modules, c.sim.max_modules);
   }
   if (c.sim.max_connections < 2 && c.max_modules > 2) {
-    return fmt::format("max_modules = {} needs sim.max_connections >= 2 (it is {}): with one "
-                       "connection per module a body has at most 2 modules",
-                       c.max_modules, c.sim.max_connections);
+    return fmt::format(
+        "max_modules = {} needs sim.max_connections >= 2 (it is {}): with one "
+        "connection per module a body has at most 2 modules",
+        c.max_modules, c.sim.max_connections);
   }
   if (c.tournament_size < 1 || c.tournament_size > kept) {
     return fmt::format("tournament_size = {} is outside [1, {}] (the kept count)",

@@ -12,7 +12,6 @@
 #include "common/sim_config.h"
 #include "common/validity.h"
 #include "master/evolution/operator_kind.h"
-#include "molecube/v1/experiment.pb.h"
 
 namespace molecube {
 
@@ -50,10 +49,6 @@ struct ExperimentConfig {
   static std::array<double, kOperatorCount> PaperRates();
   friend bool operator==(const ExperimentConfig&, const ExperimentConfig&) = default;
 };
-
-v1::ExperimentConfig ExperimentConfigToProto(const ExperimentConfig& config);
-// Unset fields take the schema's defaults. No checks: see ExperimentConfigError.
-ExperimentConfig ExperimentConfigFromProto(const v1::ExperimentConfig& proto);
 
 // "" when the config is usable, else the first broken rule in words, naming
 // the field(s) and value(s): a range, rates that do not add up to 1, a kept

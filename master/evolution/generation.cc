@@ -13,16 +13,19 @@ namespace {
 // An operator drawn with probability proportional to its rate.
 OperatorKind DrawOperator(const ExperimentConfig& config, Rng& rng) {
   double total = 0;
-  for (double r : config.rates) total += r;
+  for (double r : config.rates)
+    total += r;
   const double u = rng.UniformReal() * total;
   double cumulative = 0;
   int last_possible = 0;
   for (int i = 0; i < kOperatorCount; ++i) {
     const double r = config.rates[static_cast<size_t>(i)];
-    if (r <= 0) continue;
+    if (r <= 0)
+      continue;
     cumulative += r;
     last_possible = i;
-    if (u < cumulative) return OperatorAt(i);
+    if (u < cumulative)
+      return OperatorAt(i);
   }
   return OperatorAt(last_possible);  // u within rounding of the total
 }

@@ -29,6 +29,8 @@ bool IsCrossover(OperatorKind op);
 std::string_view OperatorName(OperatorKind op);
 std::optional<OperatorKind> OperatorFromName(std::string_view name);
 
-inline OperatorKind OperatorAt(int index) { return static_cast<OperatorKind>(index); }
+inline OperatorKind OperatorAt(int index) {
+  return static_cast<OperatorKind>(index);
+}
 
 }  // namespace molecube

@@ -25,16 +25,20 @@ std::vector<int> Sample(std::vector<int> items, int k, Rng& rng) {
 }
 
 Child Checked(Genome genome, const OperatorContext& ctx) {
-  if (!CheckGenome(genome, ctx.limits, ctx.directives).ok()) return std::nullopt;
+  if (!CheckGenome(genome, ctx.limits, ctx.directives).ok())
+    return std::nullopt;
   return genome;
 }
 
-int Size(const Genome& g) { return static_cast<int>(g.modules.size()); }
+int Size(const Genome& g) {
+  return static_cast<int>(g.modules.size());
+}
 
 std::vector<int> Molecubes(const Genome& genome) {
   std::vector<int> cubes;
   for (int i = 0; i < Size(genome); ++i) {
-    if (genome.modules[i].type == ModuleType::kMolecube) cubes.push_back(i);
+    if (genome.modules[i].type == ModuleType::kMolecube)
+      cubes.push_back(i);
   }
   return cubes;
 }
@@ -59,7 +63,8 @@ Child RedrawDirectives(const Genome& a, int count, const std::vector<int>& cubes
         changed = true;
       }
     }
-    if (!changed) return std::nullopt;  // a spec with (almost) one possible directive
+    if (!changed)
+      return std::nullopt;  // a spec with (almost) one possible directive
   }
   return Checked(std::move(child), ctx);
 }
@@ -75,8 +80,10 @@ int32_t& StepsOf(SineTerm& term, int field) {
 }
 
 std::pair<int32_t, int32_t> RangeOf(const DirectiveSpec& spec, int field) {
-  if (field == 0) return {-spec.max_amplitude_steps, spec.max_amplitude_steps};
-  if (field == 1) return {-spec.max_frequency_steps, spec.max_frequency_steps};
+  if (field == 0)
+    return {-spec.max_amplitude_steps, spec.max_amplitude_steps};
+  if (field == 1)
+    return {-spec.max_frequency_steps, spec.max_frequency_steps};
   return {0, spec.phase_divisions - 1};
 }
 
@@ -86,7 +93,8 @@ std::vector<Parameter> MovableParameters(const DirectiveSpec& spec) {
   for (int t = 0; t < spec.terms_per_directive; ++t) {
     for (int field = 0; field < 3; ++field) {
       const auto [low, high] = RangeOf(spec, field);
-      if (high > low) params.push_back({t, field});
+      if (high > low)
+        params.push_back({t, field});
     }
   }
   return params;
@@ -98,19 +106,22 @@ Child BranchSwap(const Genome& a, const Genome& b, const OperatorContext& ctx, R
   const EditableBody body_a(a);
   const EditableBody body_b(b);
   const std::vector<int> branches = body_a.Branches();
-  if (branches.empty()) return std::nullopt;
+  if (branches.empty())
+    return std::nullopt;
   for (int attempt = 0; attempt < ctx.attempts; ++attempt) {
     const int cut = Pick(branches, rng);
     const int kept_size = Size(a) - body_a.BranchSize(cut);
     const int donor = static_cast<int>(rng.UniformInt(0, Size(b) - 1));
     const int size = kept_size + body_b.BranchSize(donor);
-    if (size < ctx.limits.min_modules || size > ctx.limits.max_modules) continue;
+    if (size < ctx.limits.min_modules || size > ctx.limits.max_modules)
+      continue;
     EditableBody child = body_a;
     const int parent = child.parent(cut);
     const int face = child.parent_face(cut);
     child.Detach(cut);
     child.Attach(child.CopyBranch(body_b, donor), parent, face);
-    if (Child valid = Checked(child.ToGenome(), ctx)) return valid;
+    if (Child valid = Checked(child.ToGenome(), ctx))
+      return valid;
   }
   return std::nullopt;
 }
@@ -119,28 +130,33 @@ Child AddBranch(const Genome& a, const Genome& b, const OperatorContext& ctx, Rn
   const EditableBody body_a(a);
   const EditableBody body_b(b);
   const std::vector<Slot> slots = body_a.FreeSlots(ctx.limits.max_connections);
-  if (slots.empty() || Size(a) >= ctx.limits.max_modules) return std::nullopt;
+  if (slots.empty() || Size(a) >= ctx.limits.max_modules)
+    return std::nullopt;
   for (int attempt = 0; attempt < ctx.attempts; ++attempt) {
     const int donor = static_cast<int>(rng.UniformInt(0, Size(b) - 1));
-    if (Size(a) + body_b.BranchSize(donor) > ctx.limits.max_modules) continue;
+    if (Size(a) + body_b.BranchSize(donor) > ctx.limits.max_modules)
+      continue;
     const Slot slot = Pick(slots, rng);
     EditableBody child = body_a;
     child.Attach(child.CopyBranch(body_b, donor), slot.module, slot.face);
-    if (Child valid = Checked(child.ToGenome(), ctx)) return valid;
+    if (Child valid = Checked(child.ToGenome(), ctx))
+      return valid;
   }
   return std::nullopt;
 }
 
 Child ChangeMove(const Genome& a, const OperatorContext& ctx, Rng& rng) {
   const std::vector<int> cubes = Molecubes(a);
-  if (cubes.empty()) return std::nullopt;
+  if (cubes.empty())
+    return std::nullopt;
   return RedrawDirectives(a, OneToThree(static_cast<int>(cubes.size()), rng), cubes, ctx, rng);
 }
 
 Child SmoothChangeMove(const Genome& a, const OperatorContext& ctx, Rng& rng) {
   const std::vector<int> cubes = Molecubes(a);
   const std::vector<Parameter> params = MovableParameters(ctx.directives);
-  if (cubes.empty() || params.empty()) return std::nullopt;
+  if (cubes.empty() || params.empty())
+    return std::nullopt;
   Genome child = a;
   for (int m : Sample(cubes, OneToThree(static_cast<int>(cubes.size()), rng), rng)) {
     const Parameter p = Pick(params, rng);
@@ -156,10 +172,12 @@ Child SmoothChangeMove(const Genome& a, const OperatorContext& ctx, Rng& rng) {
 }
 
 Child AddLeaf(const Genome& a, const OperatorContext& ctx, Rng& rng) {
-  if (Size(a) >= ctx.limits.max_modules) return std::nullopt;
+  if (Size(a) >= ctx.limits.max_modules)
+    return std::nullopt;
   EditableBody child(a);
   const std::vector<Slot> slots = child.FreeSlots(ctx.limits.max_connections);
-  if (slots.empty()) return std::nullopt;
+  if (slots.empty())
+    return std::nullopt;
   const Slot slot = Pick(slots, rng);
   const RandomCreatureOptions options{ctx.limits, ctx.directives, ctx.passive_fraction};
   child.Attach(child.AddNode(RandomModule(options, false, rng)), slot.module, slot.face);
@@ -167,10 +185,12 @@ Child AddLeaf(const Genome& a, const OperatorContext& ctx, Rng& rng) {
 }
 
 Child RemoveLeaf(const Genome& a, const OperatorContext& ctx, Rng& rng) {
-  if (Size(a) <= ctx.limits.min_modules) return std::nullopt;
+  if (Size(a) <= ctx.limits.min_modules)
+    return std::nullopt;
   EditableBody child(a);
   const std::vector<int> leaves = child.Leaves();
-  if (leaves.empty()) return std::nullopt;
+  if (leaves.empty())
+    return std::nullopt;
   child.Detach(Pick(leaves, rng));
   return Checked(child.ToGenome(), ctx);
 }
@@ -179,9 +199,11 @@ Child RemoveBranch(const Genome& a, const OperatorContext& ctx, Rng& rng) {
   EditableBody child(a);
   std::vector<int> removable;
   for (int n : child.Branches()) {
-    if (Size(a) - child.BranchSize(n) >= ctx.limits.min_modules) removable.push_back(n);
+    if (Size(a) - child.BranchSize(n) >= ctx.limits.min_modules)
+      removable.push_back(n);
   }
-  if (removable.empty()) return std::nullopt;
+  if (removable.empty())
+    return std::nullopt;
   child.Detach(Pick(removable, rng));
   return Checked(child.ToGenome(), ctx);
 }
@@ -189,7 +211,8 @@ Child RemoveBranch(const Genome& a, const OperatorContext& ctx, Rng& rng) {
 Child MoveBranch(const Genome& a, const OperatorContext& ctx, Rng& rng) {
   const EditableBody body(a);
   const std::vector<int> branches = body.Branches();
-  if (branches.empty()) return std::nullopt;
+  if (branches.empty())
+    return std::nullopt;
   for (int attempt = 0; attempt < ctx.attempts; ++attempt) {
     EditableBody child = body;
     const int moved = Pick(branches, rng);
@@ -197,10 +220,12 @@ Child MoveBranch(const Genome& a, const OperatorContext& ctx, Rng& rng) {
     child.Detach(moved);
     std::vector<Slot> slots = child.FreeSlots(ctx.limits.max_connections);
     std::erase(slots, from);  // "another" place: the old one gives the parent back
-    if (slots.empty()) continue;
+    if (slots.empty())
+      continue;
     const Slot to = Pick(slots, rng);
     child.Attach(moved, to.module, to.face);
-    if (Child valid = Checked(child.ToGenome(), ctx)) return valid;
+    if (Child valid = Checked(child.ToGenome(), ctx))
+      return valid;
   }
   return std::nullopt;
 }
@@ -208,15 +233,18 @@ Child MoveBranch(const Genome& a, const OperatorContext& ctx, Rng& rng) {
 Child SwapBranches(const Genome& a, const OperatorContext& ctx, Rng& rng) {
   const EditableBody body(a);
   const std::vector<int> branches = body.Branches();
-  if (branches.size() < 2) return std::nullopt;
+  if (branches.size() < 2)
+    return std::nullopt;
   for (int attempt = 0; attempt < ctx.attempts; ++attempt) {
     const int first = Pick(branches, rng);
     // Never a branch with one of its ancestors (or descendants).
     std::vector<int> partners;
     for (int n : branches) {
-      if (!body.InBranch(n, first) && !body.InBranch(first, n)) partners.push_back(n);
+      if (!body.InBranch(n, first) && !body.InBranch(first, n))
+        partners.push_back(n);
     }
-    if (partners.empty()) continue;
+    if (partners.empty())
+      continue;
     const int second = Pick(partners, rng);
     EditableBody child = body;
     const Slot place_first{child.parent(first), child.parent_face(first)};
@@ -225,7 +253,8 @@ Child SwapBranches(const Genome& a, const OperatorContext& ctx, Rng& rng) {
     child.Detach(second);
     child.Attach(first, place_second.module, place_second.face);
     child.Attach(second, place_first.module, place_first.face);
-    if (Child valid = Checked(child.ToGenome(), ctx)) return valid;
+    if (Child valid = Checked(child.ToGenome(), ctx))
+      return valid;
   }
   return std::nullopt;
 }
@@ -233,22 +262,32 @@ Child SwapBranches(const Genome& a, const OperatorContext& ctx, Rng& rng) {
 Child ApplyOperator(OperatorKind op, const Genome& a, const Genome& b, const OperatorContext& ctx,
                     Rng& rng) {
   switch (op) {
-    case OperatorKind::kBranchSwap: return BranchSwap(a, b, ctx, rng);
-    case OperatorKind::kAddBranch: return AddBranch(a, b, ctx, rng);
-    case OperatorKind::kChangeMove: return ChangeMove(a, ctx, rng);
-    case OperatorKind::kSmoothChangeMove: return SmoothChangeMove(a, ctx, rng);
-    case OperatorKind::kAddLeaf: return AddLeaf(a, ctx, rng);
-    case OperatorKind::kRemoveLeaf: return RemoveLeaf(a, ctx, rng);
-    case OperatorKind::kRemoveBranch: return RemoveBranch(a, ctx, rng);
-    case OperatorKind::kMoveBranch: return MoveBranch(a, ctx, rng);
-    case OperatorKind::kSwapBranches: return SwapBranches(a, ctx, rng);
+    case OperatorKind::kBranchSwap:
+      return BranchSwap(a, b, ctx, rng);
+    case OperatorKind::kAddBranch:
+      return AddBranch(a, b, ctx, rng);
+    case OperatorKind::kChangeMove:
+      return ChangeMove(a, ctx, rng);
+    case OperatorKind::kSmoothChangeMove:
+      return SmoothChangeMove(a, ctx, rng);
+    case OperatorKind::kAddLeaf:
+      return AddLeaf(a, ctx, rng);
+    case OperatorKind::kRemoveLeaf:
+      return RemoveLeaf(a, ctx, rng);
+    case OperatorKind::kRemoveBranch:
+      return RemoveBranch(a, ctx, rng);
+    case OperatorKind::kMoveBranch:
+      return MoveBranch(a, ctx, rng);
+    case OperatorKind::kSwapBranches:
+      return SwapBranches(a, ctx, rng);
   }
   return std::nullopt;
 }
 
 Genome DirectiveFallback(const Genome& a, const OperatorContext& ctx, Rng& rng) {
   const std::vector<int> cubes = Molecubes(a);
-  if (cubes.empty()) return a;
+  if (cubes.empty())
+    return a;
   Child child = RedrawDirectives(a, 1, cubes, ctx, rng);
   return child ? *child : a;
 }

@@ -18,7 +18,8 @@ bool operator==(const Individual& a, const Individual& b) {
 std::string PopulationDigest(const Population& ranked) {
   std::vector<uint8_t> bytes;
   auto put = [&bytes](uint64_t value) {
-    for (int i = 0; i < 8; ++i) bytes.push_back(static_cast<uint8_t>(value >> (8 * i)));
+    for (int i = 0; i < 8; ++i)
+      bytes.push_back(static_cast<uint8_t>(value >> (8 * i)));
   };
   for (const Individual& individual : ranked.individuals) {
     assert(individual.result.has_value());

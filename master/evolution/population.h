@@ -22,7 +22,9 @@ inline constexpr uint64_t kIdsPerGeneration = 1'000'000;
 inline IndividualId MakeId(int generation, int slot) {
   return static_cast<uint64_t>(generation) * kIdsPerGeneration + static_cast<uint64_t>(slot);
 }
-inline int GenerationOfId(IndividualId id) { return static_cast<int>(id / kIdsPerGeneration); }
+inline int GenerationOfId(IndividualId id) {
+  return static_cast<int>(id / kIdsPerGeneration);
+}
 
 // How a creature was made.
 struct Origin {

@@ -8,11 +8,13 @@ namespace molecube {
 bool RanksAbove(const Individual& a, const Individual& b) {
   assert(a.result && b.result);
   // EvalStatus orders OK < UNSTABLE < INVALID: a lower status ranks higher.
-  if (a.result->status != b.result->status) return a.result->status < b.result->status;
+  if (a.result->status != b.result->status)
+    return a.result->status < b.result->status;
   if (a.result->status == EvalStatus::kOk && a.result->fitness != b.result->fitness) {
     return a.result->fitness > b.result->fitness;
   }
-  if (a.hash != b.hash) return a.hash < b.hash;
+  if (a.hash != b.hash)
+    return a.hash < b.hash;
   return a.id < b.id;
 }
 

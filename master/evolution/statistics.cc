@@ -19,8 +19,12 @@ GenerationStats ComputeStats(const Population& ranked, const ExperimentConfig& c
         ++stats.ok;
         fitness.push_back(individual.result->fitness);
         break;
-      case EvalStatus::kUnstable: ++stats.unstable; break;
-      case EvalStatus::kInvalid: ++stats.invalid; break;
+      case EvalStatus::kUnstable:
+        ++stats.unstable;
+        break;
+      case EvalStatus::kInvalid:
+        ++stats.invalid;
+        break;
     }
     ++stats.module_counts[static_cast<int>(individual.genome.modules.size())];
     if (individual.born != ranked.generation) {
@@ -28,12 +32,14 @@ GenerationStats ComputeStats(const Population& ranked, const ExperimentConfig& c
       continue;
     }
     ++stats.new_individuals;
-    if (!individual.origin.op) continue;  // a random creature of generation 0
+    if (!individual.origin.op)
+      continue;  // a random creature of generation 0
     OperatorStats& op = stats.operators[static_cast<size_t>(*individual.origin.op)];
     ++op.applied;
     if (individual.origin.fallback) {
       ++op.fallbacks;
-      if (rank < kept) ++stats.fallback_kept;
+      if (rank < kept)
+        ++stats.fallback_kept;
     } else if (rank < kept) {
       ++op.kept;
     }
@@ -45,7 +51,8 @@ GenerationStats ComputeStats(const Population& ranked, const ExperimentConfig& c
     stats.best = fitness.front();
     stats.worst = fitness.back();
     double sum = 0;
-    for (double f : fitness) sum += f;
+    for (double f : fitness)
+      sum += f;
     stats.mean = sum / static_cast<double>(fitness.size());
     const size_t n = fitness.size();
     // Descending order: the middle element, or the mean of the two middle ones.

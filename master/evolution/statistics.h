@@ -14,7 +14,7 @@ namespace molecube {
 struct OperatorStats {
   int applied = 0;    // children of this generation for which the operator was drawn
   int fallbacks = 0;  // ... of which it was not achievable (the fallback was used)
-  int kept = 0;       // ... of which the operator's own child (not a fallback) ranks in the kept set
+  int kept = 0;  // ... of which the operator's own child (not a fallback) ranks in the kept set
   friend bool operator==(const OperatorStats&, const OperatorStats&) = default;
 };
 

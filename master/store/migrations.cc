@@ -6,7 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/trials.h"
-#include "master/evolution/experiment_config.h"
+#include "master/evolution/experiment_config_codec.h"
 #include "master/store/run_tables.h"
 
 namespace molecube {
@@ -27,12 +27,14 @@ void AddTrials(Database& db) {
   int64_t seed = 0;
   {
     Statement run(db, "SELECT config, seed FROM run WHERE id = 1");
-    if (!run.Step()) throw StoreError(fmt::format("{}: the run table is empty", db.path()));
+    if (!run.Step())
+      throw StoreError(fmt::format("{}: the run table is empty", db.path()));
     text = run.Text(0);
     seed = run.Int(1);
   }
   ExperimentConfig config = ParseExperimentConfig(text, db.path() + " (run.config)");
-  if (config.sim.trials.seed == 0) config.sim.trials.seed = static_cast<uint64_t>(seed);
+  if (config.sim.trials.seed == 0)
+    config.sim.trials.seed = static_cast<uint64_t>(seed);
   std::string resolved;
   google::protobuf::TextFormat::PrintToString(ExperimentConfigToProto(config), &resolved);
   Statement update(db, "UPDATE run SET config = ? WHERE id = 1");
@@ -91,21 +93,25 @@ static_assert(std::size(kSteps) == kSchemaVersion - 1, "one step per schema vers
 }  // namespace
 
 int SchemaVersion(const Database& db) {
-  if (!HasTable(db, "run")) throw StoreError(fmt::format("{}: no run table", db.path()));
+  if (!HasTable(db, "run"))
+    throw StoreError(fmt::format("{}: no run table", db.path()));
   Statement q(db, "SELECT schema_version FROM run WHERE id = 1");
-  if (!q.Step()) throw StoreError(fmt::format("{}: the run table is empty", db.path()));
+  if (!q.Step())
+    throw StoreError(fmt::format("{}: the run table is empty", db.path()));
   return static_cast<int>(q.Int(0));
 }
 
 void Migrate(Database& db) {
   const int found = SchemaVersion(db);
   if (found > kSchemaVersion || found < 1) {
-    throw StoreError(fmt::format("{}: schema version {}, this build reads 1 to {} (a run written by "
-                                 "a newer build: report or resume it with that build)",
-                                 db.path(), found, kSchemaVersion));
+    throw StoreError(
+        fmt::format("{}: schema version {}, this build reads 1 to {} (a run written by "
+                    "a newer build: report or resume it with that build)",
+                    db.path(), found, kSchemaVersion));
   }
   for (const Step& step : kSteps) {
-    if (step.from < SchemaVersion(db)) continue;
+    if (step.from < SchemaVersion(db))
+      continue;
     Transaction t(db);
     step.apply(db);
     Statement bump(db, "UPDATE run SET schema_version = ? WHERE id = 1");

@@ -23,17 +23,18 @@ namespace fs = std::filesystem;
 void PrintGenerations(const std::vector<GenerationRecord>& history) {
   // spread: the mean over the kept set of the standard deviation of its
   // trials' fitnesses (robust fitness; 0 with one trial).
-  std::cout << fmt::format("{:>5} {:>9} {:>9} {:>9} {:>9} {:>7} {:>7} {:>5} {:>8} {:>7} {:>9} "
-                           "{:>5} {:>8} {:>7}\n",
-                           "gen", "best", "mean", "median", "worst", "spread", "modules", "ok",
-                           "unstable", "invalid", "simulated", "kept", "requeued", "wall s");
+  std::cout << fmt::format(
+      "{:>5} {:>9} {:>9} {:>9} {:>9} {:>7} {:>7} {:>5} {:>8} {:>7} {:>9} "
+      "{:>5} {:>8} {:>7}\n",
+      "gen", "best", "mean", "median", "worst", "spread", "modules", "ok", "unstable", "invalid",
+      "simulated", "kept", "requeued", "wall s");
   for (const GenerationRecord& r : history) {
     const GenerationStats& s = r.stats;
-    std::cout << fmt::format("{:>5} {:>9.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>7.3f} {:>7} {:>5} {:>8} "
-                             "{:>7} {:>9} {:>5} {:>8} {:>7.1f}\n",
-                             s.generation, s.best, s.mean, s.median, s.worst, r.kept_spread,
-                             s.best_modules, s.ok, s.unstable, s.invalid, r.simulations,
-                             s.elites_reused, r.requeued, r.wall_seconds);
+    std::cout << fmt::format(
+        "{:>5} {:>9.3f} {:>9.3f} {:>9.3f} {:>9.3f} {:>7.3f} {:>7} {:>5} {:>8} "
+        "{:>7} {:>9} {:>5} {:>8} {:>7.1f}\n",
+        s.generation, s.best, s.mean, s.median, s.worst, r.kept_spread, s.best_modules, s.ok,
+        s.unstable, s.invalid, r.simulations, s.elites_reused, r.requeued, r.wall_seconds);
   }
 }
 
@@ -43,7 +44,8 @@ void PrintOperators(const std::vector<GenerationRecord>& history) {
   for (const GenerationRecord& r : history) {
     for (int i = 0; i < kOperatorCount; ++i) {
       total[static_cast<size_t>(i)].applied += r.stats.operators[static_cast<size_t>(i)].applied;
-      total[static_cast<size_t>(i)].fallbacks += r.stats.operators[static_cast<size_t>(i)].fallbacks;
+      total[static_cast<size_t>(i)].fallbacks +=
+          r.stats.operators[static_cast<size_t>(i)].fallbacks;
       total[static_cast<size_t>(i)].kept += r.stats.operators[static_cast<size_t>(i)].kept;
     }
     fallback_kept += r.stats.fallback_kept;
@@ -78,7 +80,8 @@ void WriteCsv(const std::vector<GenerationRecord>& history, const fs::path& path
                        s.unstable, s.invalid, r.simulations, s.elites_reused, r.requeued,
                        r.wall_seconds, r.kept_spread);
   }
-  if (!out) throw StoreError(fmt::format("{}: write failed", path.string()));
+  if (!out)
+    throw StoreError(fmt::format("{}: write failed", path.string()));
 }
 
 // gnuplot draws both figures from the CSV, like the paper's Figures 8 and 9.
@@ -93,17 +96,18 @@ bool Plot(const fs::path& dir, const std::string& title) {
         << "set ylabel 'fitness (module lengths)'\n"
         << fmt::format("set title \"{}\" noenhanced\n", title)
         << "plot_all = \"plot 'fitness.csv' using 1:2 with lines lw 2 title 'best', "
-           "'' using 1:3 with lines lw 2 title 'mean', '' using 1:4 with lines lw 2 title 'median'\"\n"
+           "'' using 1:3 with lines lw 2 title 'mean', '' using 1:4 with lines lw 2 title "
+           "'median'\"\n"
         << "set terminal pngcairo size 900,560\nset output 'fitness.png'\neval plot_all\n"
         << "set terminal svg size 900,560 dynamic\nset output 'fitness.svg'\neval plot_all\n";
   }
-  const std::string command =
-      fmt::format("cd '{}' && gnuplot fitness.gp 2>&1", dir.string());
+  const std::string command = fmt::format("cd '{}' && gnuplot fitness.gp 2>&1", dir.string());
   const int rc = std::system(command.c_str());
   if (rc != 0) {
-    spdlog::error("gnuplot failed (exit {}) drawing {}/fitness.png and fitness.svg; is it "
-                  "installed? deploy/bootstrap.sh installs gnuplot-nox",
-                  rc, dir.string());
+    spdlog::error(
+        "gnuplot failed (exit {}) drawing {}/fitness.png and fitness.svg; is it "
+        "installed? deploy/bootstrap.sh installs gnuplot-nox",
+        rc, dir.string());
     return false;
   }
   return true;
@@ -120,7 +124,8 @@ nlohmann::json IndividualJson(const Individual& i, int generation, int rank,
                             {"dx_modules", t.dx_modules},
                             {"dy_modules", t.dy_modules},
                             {"worker", t.worker}};
-    if (k < perturbations.size()) trial["perturbation"] = perturbations[k];
+    if (k < perturbations.size())
+      trial["perturbation"] = perturbations[k];
     trials.push_back(std::move(trial));
   }
   return {{"id", i.id},
@@ -141,7 +146,8 @@ std::vector<nlohmann::json> Perturbations(const RunStore& store) {
     try {
       out.push_back(nlohmann::json::parse(text));
     } catch (const nlohmann::json::exception& e) {
-      throw StoreError(fmt::format("run.db trial {}: the perturbation is not JSON: {}", out.size(), e.what()));
+      throw StoreError(
+          fmt::format("run.db trial {}: the perturbation is not JSON: {}", out.size(), e.what()));
     }
   }
   return out;
@@ -151,7 +157,8 @@ int Export(const RunStore& store, const ReportOptions& options, int last) {
   std::vector<int> generations;
   const std::string& what = *options.export_what;
   if (what == "all") {
-    for (int g = 0; g <= last; ++g) generations.push_back(g);
+    for (int g = 0; g <= last; ++g)
+      generations.push_back(g);
   } else if (what == "best") {
     generations.push_back(last);
   } else {
@@ -159,7 +166,8 @@ int Export(const RunStore& store, const ReportOptions& options, int last) {
     try {
       size_t used = 0;
       g = std::stoi(what, &used);
-      if (used != what.size()) g = -1;
+      if (used != what.size())
+        g = -1;
     } catch (const std::exception&) {
     }
     if (g < 0 || g > last) {
@@ -175,8 +183,8 @@ int Export(const RunStore& store, const ReportOptions& options, int last) {
     for (size_t rank = 0; rank < count; ++rank) {
       const Individual& i = p.individuals[rank];
       if (options.format == "pbtxt") {
-        std::cout << fmt::format("# id {} generation {} rank {} fitness {:.17g} {}\n", i.id, g, rank,
-                                 i.result->fitness, StatusName(i.result->status))
+        std::cout << fmt::format("# id {} generation {} rank {} fitness {:.17g} {}\n", i.id, g,
+                                 rank, i.result->fitness, StatusName(i.result->status))
                   << GenomeToText(i.genome) << "\n";
       } else {
         std::cout << IndividualJson(i, g, static_cast<int>(rank), perturbations).dump() << "\n";
@@ -196,13 +204,15 @@ int Lineage(const RunStore& store, IndividualId id) {
                            "fitness", "modules", "donor");
   while (current) {
     const Origin& o = current->origin;
-    const std::string made_by = !o.op ? "random" : o.fallback ? fmt::format("{} (fallback)", OperatorName(*o.op))
-                                                              : std::string(OperatorName(*o.op));
+    const std::string made_by = !o.op        ? "random"
+                                : o.fallback ? fmt::format("{} (fallback)", OperatorName(*o.op))
+                                             : std::string(OperatorName(*o.op));
     std::cout << fmt::format("{:>12} {:>4} {:<20} {:>9.3f} {:>7} {:>12}\n", current->id,
                              current->born, made_by, current->result->fitness,
                              current->genome.modules.size(),
                              o.parent_b ? std::to_string(*o.parent_b) : "");
-    if (!o.parent_a) break;
+    if (!o.parent_a)
+      break;
     current = store.FindIndividual(*o.parent_a);
   }
   return 0;
@@ -224,8 +234,10 @@ int RunReport(const ReportOptions& options) {
     return 2;
   }
   try {
-    if (options.lineage) return Lineage(*store, *options.lineage);
-    if (options.export_what) return Export(*store, options, *last);
+    if (options.lineage)
+      return Lineage(*store, *options.lineage);
+    if (options.export_what)
+      return Export(*store, options, *last);
 
     const std::vector<GenerationRecord> history = store->Generations();
     PrintGenerations(history);
@@ -237,10 +249,11 @@ int RunReport(const ReportOptions& options) {
       std::ofstream out(dir / "best.pbtxt", std::ios::trunc);
       const Individual& b = best.individuals.front();
       // A creature file: molecube-sim and molecube-view need nothing else.
-      out << fmt::format("# {} individual {}, generation {}: fitness {:.17g} ({}), {} trial(s)\n"
-                         "# molecube-sim best.pbtxt reproduces it; molecube-view best.pbtxt shows it\n",
-                         store->run_id(), b.id, *last, b.result->fitness, StatusName(b.result->status),
-                         store->config().sim.trials.count)
+      out << fmt::format(
+                 "# {} individual {}, generation {}: fitness {:.17g} ({}), {} trial(s)\n"
+                 "# molecube-sim best.pbtxt reproduces it; molecube-view best.pbtxt shows it\n",
+                 store->run_id(), b.id, *last, b.result->fitness, StatusName(b.result->status),
+                 store->config().sim.trials.count)
           << CreatureToText(b.genome, store->config().sim, *b.result);
     }
     const bool plotted = !options.plot || Plot(dir, store->run_id());

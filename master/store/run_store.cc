@@ -1,7 +1,5 @@
 #include "master/store/run_store.h"
 
-#include <unistd.h>
-
 #include <ctime>
 #include <filesystem>
 
@@ -9,6 +7,7 @@
 #include <google/protobuf/text_format.h>
 #include <google/protobuf/util/message_differencer.h>
 #include <nlohmann/json.hpp>
+#include <unistd.h>
 
 #include "common/body_codec.h"
 #include "common/build_info.h"
@@ -16,6 +15,7 @@
 #include "common/proto_codec.h"
 #include "common/text_format.h"
 #include "common/trials.h"
+#include "master/evolution/experiment_config_codec.h"
 #include "master/store/migrations.h"
 #include "master/store/run_tables.h"
 
@@ -36,7 +36,8 @@ std::string NowUtc() {
 
 std::optional<EvalStatus> StatusFromName(const std::string& name) {
   for (EvalStatus s : {EvalStatus::kOk, EvalStatus::kUnstable, EvalStatus::kInvalid}) {
-    if (name == StatusName(s)) return s;
+    if (name == StatusName(s))
+      return s;
   }
   return std::nullopt;
 }
@@ -44,7 +45,8 @@ std::optional<EvalStatus> StatusFromName(const std::string& name) {
 // The row's result with its status checked; nullopt for a status that is not ours.
 std::optional<EvaluationResult> CheckedResult(const ResultColumns& row) {
   const std::optional<EvalStatus> status = StatusFromName(row.status);
-  if (!status) return std::nullopt;
+  if (!status)
+    return std::nullopt;
   EvaluationResult r = row.result;
   r.status = *status;
   return r;
@@ -53,9 +55,11 @@ std::optional<EvaluationResult> CheckedResult(const ResultColumns& row) {
 // The mean spread of the trials' fitnesses over the kept set.
 double KeptSpread(const Population& ranked, int kept) {
   const size_t n = std::min(ranked.individuals.size(), static_cast<size_t>(std::max(kept, 0)));
-  if (n == 0) return 0.0;
+  if (n == 0)
+    return 0.0;
   double sum = 0;
-  for (size_t i = 0; i < n; ++i) sum += TrialSpread(*ranked.individuals[i].result);
+  for (size_t i = 0; i < n; ++i)
+    sum += TrialSpread(*ranked.individuals[i].result);
   return sum / static_cast<double>(n);
 }
 
@@ -70,22 +74,27 @@ IndividualRow ToRow(const Individual& i, int generation, int rank) {
   row.hash = HashToHex(i.hash);
   row.modules = static_cast<int>(i.genome.modules.size());
   row.result = *i.result;
-  if (i.origin.parent_a) row.parent_a = static_cast<int64_t>(*i.origin.parent_a);
-  if (i.origin.parent_b) row.parent_b = static_cast<int64_t>(*i.origin.parent_b);
-  if (i.origin.op) row.op = std::string(OperatorName(*i.origin.op));
+  if (i.origin.parent_a)
+    row.parent_a = static_cast<int64_t>(*i.origin.parent_a);
+  if (i.origin.parent_b)
+    row.parent_b = static_cast<int64_t>(*i.origin.parent_b);
+  if (i.origin.op)
+    row.op = std::string(OperatorName(*i.origin.op));
   row.fallback = i.origin.fallback;
   row.fitness_spread = TrialSpread(*i.result);
   return row;
 }
 
 // The individual of a row, its genome decoded and checked against its hash.
-Individual FromRow(const IndividualRow& row, const ExperimentConfig& config, const std::string& where) {
+Individual FromRow(const IndividualRow& row, const ExperimentConfig& config,
+                   const std::string& where) {
   Individual individual;
   individual.id = static_cast<IndividualId>(row.id);
   individual.born = row.born;
   v1::Genome proto;
   if (!proto.ParseFromString(row.genome)) {
-    throw StoreError(fmt::format("{}: individual {}: the genome does not decode", where, individual.id));
+    throw StoreError(
+        fmt::format("{}: individual {}: the genome does not decode", where, individual.id));
   }
   const Validity decoded = GenomeFromProto(proto, config.sim.max_modules, &individual.genome);
   if (!decoded.ok()) {
@@ -98,14 +107,18 @@ Individual FromRow(const IndividualRow& row, const ExperimentConfig& config, con
   }
   individual.result = CheckedResult(row);
   if (!individual.result) {
-    throw StoreError(fmt::format("{}: individual {}: unknown status '{}'", where, individual.id, row.status));
+    throw StoreError(
+        fmt::format("{}: individual {}: unknown status '{}'", where, individual.id, row.status));
   }
-  if (row.parent_a) individual.origin.parent_a = static_cast<IndividualId>(*row.parent_a);
-  if (row.parent_b) individual.origin.parent_b = static_cast<IndividualId>(*row.parent_b);
+  if (row.parent_a)
+    individual.origin.parent_a = static_cast<IndividualId>(*row.parent_a);
+  if (row.parent_b)
+    individual.origin.parent_b = static_cast<IndividualId>(*row.parent_b);
   if (row.op) {
     individual.origin.op = OperatorFromName(*row.op);
     if (!individual.origin.op) {
-      throw StoreError(fmt::format("{}: individual {}: unknown operator '{}'", where, individual.id, *row.op));
+      throw StoreError(
+          fmt::format("{}: individual {}: unknown operator '{}'", where, individual.id, *row.op));
     }
   }
   individual.origin.fallback = row.fallback;
@@ -126,9 +139,10 @@ std::unique_ptr<RunStore> RunStore::Create(const std::string& run_dir,
                                            const std::string& run_id) {
   const std::string path = PathIn(run_dir);
   if (fs::exists(path)) {
-    throw StoreError(fmt::format("{} already holds a run ({}); resume it with --resume or choose "
-                                 "another --run-dir",
-                                 run_dir, path));
+    throw StoreError(
+        fmt::format("{} already holds a run ({}); resume it with --resume or choose "
+                    "another --run-dir",
+                    run_dir, path));
   }
   auto db = std::make_unique<Database>(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   db->Execute("PRAGMA journal_mode=WAL");
@@ -147,8 +161,9 @@ std::unique_ptr<RunStore> RunStore::Create(const std::string& run_dir,
   RunTable().Insert(insert_run, run);
   Statement insert_trial(*store->db_, TrialTable().InsertSql());
   for (int k = 0; k < config.sim.trials.count; ++k) {
-    TrialTable().Insert(insert_trial,
-                        {k, PerturbationJson(DrawTrial(config.sim, k), config.sim.max_modules).dump()});
+    TrialTable().Insert(
+        insert_trial,
+        {k, PerturbationJson(DrawTrial(config.sim, k), config.sim.max_modules).dump()});
   }
   t.Commit();
   store->config_ = config;
@@ -158,11 +173,14 @@ std::unique_ptr<RunStore> RunStore::Create(const std::string& run_dir,
 
 std::unique_ptr<RunStore> RunStore::Open(const std::string& run_dir, bool read_only) {
   const std::string path = PathIn(run_dir);
-  if (!fs::exists(run_dir)) throw StoreError(fmt::format("{}: no such run dir", run_dir));
+  if (!fs::exists(run_dir))
+    throw StoreError(fmt::format("{}: no such run dir", run_dir));
   if (!fs::exists(path)) {
-    throw StoreError(fmt::format("{}: no run.db here: not a run dir, or its run never started", run_dir));
+    throw StoreError(
+        fmt::format("{}: no run.db here: not a run dir, or its run never started", run_dir));
   }
-  auto db = std::make_unique<Database>(path, read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE);
+  auto db =
+      std::make_unique<Database>(path, read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE);
   int version = 0;
   try {
     Statement check(*db, "PRAGMA quick_check");
@@ -171,22 +189,25 @@ std::unique_ptr<RunStore> RunStore::Open(const std::string& run_dir, bool read_o
     }
     version = SchemaVersion(*db);
   } catch (const StoreError& e) {
-    throw StoreError(fmt::format("{} (is it truncated or overwritten? a run dir's run.db must be "
-                                 "the one its master wrote)",
-                                 e.what()));
+    throw StoreError(
+        fmt::format("{} (is it truncated or overwritten? a run dir's run.db must be "
+                    "the one its master wrote)",
+                    e.what()));
   }
   // An older schema: migrated in place for a resume, in a copy for readers.
   if (version != kSchemaVersion) {
-    if (read_only) db = Database::InMemoryCopyOf(*db);
+    if (read_only)
+      db = Database::InMemoryCopyOf(*db);
     Migrate(*db);
   }
   std::unique_ptr<RunStore> store(new RunStore(std::move(db), run_dir));
   try {
     store->LoadRun();
   } catch (const StoreError& e) {
-    throw StoreError(fmt::format("{} (is it truncated or overwritten? a run dir's run.db must be "
-                                 "the one its master wrote)",
-                                 e.what()));
+    throw StoreError(
+        fmt::format("{} (is it truncated or overwritten? a run dir's run.db must be "
+                    "the one its master wrote)",
+                    e.what()));
   }
   if (!read_only) {
     store->db_->Execute("PRAGMA synchronous=FULL");
@@ -197,7 +218,8 @@ std::unique_ptr<RunStore> RunStore::Open(const std::string& run_dir, bool read_o
 
 void RunStore::LoadRun() {
   Statement q(*db_, RunTable().SelectSql("WHERE id = 1"));
-  if (!q.Step()) throw StoreError(fmt::format("{}: the run table is empty", db_->path()));
+  if (!q.Step())
+    throw StoreError(fmt::format("{}: the run table is empty", db_->path()));
   const RunRow run = RunTable().Read(q);
   if (run.schema_version != kSchemaVersion) {
     throw StoreError(fmt::format("{}: schema version {}, this build reads {}", db_->path(),
@@ -208,7 +230,8 @@ void RunStore::LoadRun() {
 }
 
 void RunStore::UpdateStopCriteria(const ExperimentConfig& config) {
-  if (config.stop == config_.stop) return;
+  if (config.stop == config_.stop)
+    return;
   std::string config_text;
   google::protobuf::TextFormat::PrintToString(ExperimentConfigToProto(config), &config_text);
   Statement update(*db_, "UPDATE run SET config = ? WHERE id = 1");
@@ -220,7 +243,8 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
   const GenerationStats& s = record.stats;
   Transaction t(*db_);
   nlohmann::json counts = nlohmann::json::object();
-  for (const auto& [modules, n] : s.module_counts) counts[std::to_string(modules)] = n;
+  for (const auto& [modules, n] : s.module_counts)
+    counts[std::to_string(modules)] = n;
   GenerationRow g;
   g.generation = s.generation;
   g.completed_at = record.completed_at.empty() ? NowUtc() : record.completed_at;
@@ -248,14 +272,15 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
   Statement insert_operator(*db_, OperatorTable().InsertSql());
   for (int i = 0; i < kOperatorCount; ++i) {
     const OperatorStats& o = s.operators[static_cast<size_t>(i)];
-    OperatorTable().Insert(insert_operator,
-                           {s.generation, std::string(OperatorName(OperatorAt(i))), o.applied, o.fallbacks, o.kept});
+    OperatorTable().Insert(insert_operator, {s.generation, std::string(OperatorName(OperatorAt(i))),
+                                             o.applied, o.fallbacks, o.kept});
   }
   Statement insert_individual(*db_, IndividualTable().InsertSql());
   Statement insert_trial(*db_, IndividualTrialTable().InsertSql());
   for (size_t rank = 0; rank < ranked.individuals.size(); ++rank) {
     const Individual& i = ranked.individuals[rank];
-    IndividualTable().Insert(insert_individual, ToRow(i, ranked.generation, static_cast<int>(rank)));
+    IndividualTable().Insert(insert_individual,
+                             ToRow(i, ranked.generation, static_cast<int>(rank)));
     for (size_t k = 0; k < i.result->trials.size(); ++k) {
       IndividualTrialRow trial;
       trial.generation = ranked.generation;
@@ -267,7 +292,8 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
   }
   // The generation is safe now: the results kept for a crash are not needed.
   db_->Execute("DELETE FROM saved_result");
-  if (checkpoint_hook_) checkpoint_hook_(ranked.generation);
+  if (checkpoint_hook_)
+    checkpoint_hook_(ranked.generation);
   t.Commit();
 }
 
@@ -328,7 +354,8 @@ std::vector<SavedTrialResult> RunStore::PhysicsReference() const {
     std::optional<EvaluationResult> result = CheckedResult(row);
     if (!proto.ParseFromString(row.genome) || !result ||
         !GenomeFromProto(proto, config_.sim.max_modules, &r.genome).ok()) {
-      throw StoreError(fmt::format("{}: physics_reference item {} does not decode", db_->path(), row.item));
+      throw StoreError(
+          fmt::format("{}: physics_reference item {} does not decode", db_->path(), row.item));
     }
     r.trial = row.trial;
     r.result = std::move(*result);
@@ -345,7 +372,8 @@ void RunStore::RecordOtherPhysics(const std::string& worker, const std::string& 
 std::vector<std::string> RunStore::OtherPhysicsWorkers() const {
   std::vector<std::string> workers;
   Statement q(*db_, OtherPhysicsTable().SelectSql());
-  while (q.Step()) workers.push_back(OtherPhysicsTable().Read(q).worker);
+  while (q.Step())
+    workers.push_back(OtherPhysicsTable().Read(q).worker);
   return workers;
 }
 
@@ -356,7 +384,8 @@ void RunStore::RecordSuspect(int generation, const std::string& worker, const st
 
 std::optional<int> RunStore::LastGeneration() const {
   Statement q(*db_, "SELECT MAX(generation) FROM generation");
-  if (!q.Step() || q.IsNull(0)) return std::nullopt;
+  if (!q.Step() || q.IsNull(0))
+    return std::nullopt;
   return static_cast<int>(q.Int(0));
 }
 
@@ -366,7 +395,8 @@ Population RunStore::LoadGeneration(int generation) const {
   Statement q(*db_, IndividualTable().SelectSql("WHERE generation = ? ORDER BY rank"));
   q.Bind(1, int64_t{generation});
   const std::string where = fmt::format("{} generation {}", db_->path(), generation);
-  while (q.Step()) population.individuals.push_back(FromRow(IndividualTable().Read(q), config_, where));
+  while (q.Step())
+    population.individuals.push_back(FromRow(IndividualTable().Read(q), config_, where));
   if (static_cast<int>(population.individuals.size()) != config_.population_size) {
     throw StoreError(fmt::format("{}: {} individuals stored, the run has {}", where,
                                  population.individuals.size(), config_.population_size));
@@ -408,8 +438,9 @@ std::vector<GenerationRecord> RunStore::Generations() const {
         s.module_counts[std::stoi(modules)] = n.get<int>();
       }
     } catch (const std::exception& e) {
-      throw StoreError(fmt::format("{}: generation {}: module_counts is not a JSON object of counts: {}",
-                                   db_->path(), s.generation, e.what()));
+      throw StoreError(
+          fmt::format("{}: generation {}: module_counts is not a JSON object of counts: {}",
+                      db_->path(), s.generation, e.what()));
     }
     r.digest = g.population_digest;
     r.kept_spread = g.kept_spread;
@@ -419,8 +450,10 @@ std::vector<GenerationRecord> RunStore::Generations() const {
   while (ops.Step()) {
     const OperatorRow o = OperatorTable().Read(ops);
     const std::optional<OperatorKind> op = OperatorFromName(o.op);
-    if (!op || o.generation < 0 || o.generation >= static_cast<int>(records.size())) continue;
-    OperatorStats& stats = records[static_cast<size_t>(o.generation)].stats.operators[static_cast<size_t>(*op)];
+    if (!op || o.generation < 0 || o.generation >= static_cast<int>(records.size()))
+      continue;
+    OperatorStats& stats =
+        records[static_cast<size_t>(o.generation)].stats.operators[static_cast<size_t>(*op)];
     stats.applied = o.applied;
     stats.fallbacks = o.fallbacks;
     stats.kept = o.kept;
@@ -431,7 +464,8 @@ std::vector<GenerationRecord> RunStore::Generations() const {
 std::optional<Individual> RunStore::FindIndividual(IndividualId id) const {
   Statement q(*db_, IndividualTable().SelectSql("WHERE id = ? ORDER BY generation DESC LIMIT 1"));
   q.Bind(1, static_cast<int64_t>(id));
-  if (!q.Step()) return std::nullopt;
+  if (!q.Step())
+    return std::nullopt;
   const IndividualRow row = IndividualTable().Read(q);
   Individual individual = FromRow(row, config_, db_->path());
   individual.result->trials = LoadTrials(row.generation, row.rank);
@@ -439,7 +473,8 @@ std::optional<Individual> RunStore::FindIndividual(IndividualId id) const {
 }
 
 std::vector<EvaluationResult> RunStore::LoadTrials(int generation, int rank) const {
-  Statement q(*db_, IndividualTrialTable().SelectSql("WHERE generation = ? AND rank = ? ORDER BY trial"));
+  Statement q(*db_,
+              IndividualTrialTable().SelectSql("WHERE generation = ? AND rank = ? ORDER BY trial"));
   q.Bind(1, int64_t{generation}).Bind(2, int64_t{rank});
   std::vector<EvaluationResult> trials;
   while (q.Step()) {
@@ -452,10 +487,10 @@ std::vector<EvaluationResult> RunStore::LoadTrials(int generation, int rank) con
     trials.push_back(std::move(*r));
   }
   if (static_cast<int>(trials.size()) != config_.sim.trials.count) {
-    throw StoreError(fmt::format("{}: generation {} rank {}: {} trial result(s) stored, the run has "
-                                 "{} trial(s)",
-                                 db_->path(), generation, rank, trials.size(),
-                                 config_.sim.trials.count));
+    throw StoreError(
+        fmt::format("{}: generation {} rank {}: {} trial result(s) stored, the run has "
+                    "{} trial(s)",
+                    db_->path(), generation, rank, trials.size(), config_.sim.trials.count));
   }
   return trials;
 }
@@ -463,7 +498,8 @@ std::vector<EvaluationResult> RunStore::LoadTrials(int generation, int rank) con
 std::vector<std::string> RunStore::TrialPerturbations() const {
   Statement q(*db_, TrialTable().SelectSql("ORDER BY trial"));
   std::vector<std::string> out;
-  while (q.Step()) out.push_back(TrialTable().Read(q).perturbation);
+  while (q.Step())
+    out.push_back(TrialTable().Read(q).perturbation);
   return out;
 }
 
@@ -475,14 +511,17 @@ std::string ResumeConflict(const ExperimentConfig& stored, const ExperimentConfi
   std::string report;
   google::protobuf::util::MessageDifferencer differ;
   differ.ReportDifferencesToString(&report);
-  if (differ.Compare(a, b)) return "";
+  if (differ.Compare(a, b))
+    return "";
   // One line per field: "modified: population_size: 64 -> 96".
   std::string joined;
   size_t start = 0;
   while (start < report.size()) {
     size_t end = report.find('\n', start);
-    if (end == std::string::npos) end = report.size();
-    if (end > start) joined += (joined.empty() ? "" : "; ") + report.substr(start, end - start);
+    if (end == std::string::npos)
+      end = report.size();
+    if (end > start)
+      joined += (joined.empty() ? "" : "; ") + report.substr(start, end - start);
     start = end + 1;
   }
   return joined;

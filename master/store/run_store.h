@@ -48,7 +48,8 @@ class RunStore {
   // A new run: creates run.db and records the run. Throws StoreError when
   // the run dir already holds a run.
   static std::unique_ptr<RunStore> Create(const std::string& run_dir,
-                                          const ExperimentConfig& config, const std::string& run_id);
+                                          const ExperimentConfig& config,
+                                          const std::string& run_id);
   // An existing run, for resume (read-write) or a report (read-only).
   // Throws StoreError with a clear message for a missing, truncated or
   // corrupt database.

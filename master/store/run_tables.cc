@@ -2,6 +2,10 @@
 
 namespace molecube {
 
+// The column lists read as tables, one column a line; clang-format 14 breaks
+// the `-> auto&` lambdas apart, so it leaves this file be.
+// clang-format off
+
 namespace {
 
 // The evaluation's columns of a row derived from ResultColumns, in the order
@@ -203,5 +207,7 @@ std::string SchemaSql() {
 std::string LateTablesSql() {
   return SuspectTable().CreateSql(/*if_not_exists=*/true) + SavedResultTable().CreateSql(true);
 }
+
+// clang-format on
 
 }  // namespace molecube

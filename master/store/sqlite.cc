@@ -19,14 +19,18 @@ std::unique_ptr<Database> Database::InMemoryCopyOf(const Database& source) {
   auto copy = std::make_unique<Database>(":memory:", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   copy->path_ = source.path_;
   sqlite3_backup* backup = sqlite3_backup_init(copy->db_, "main", source.db_, "main");
-  if (!backup) copy->Fail("cannot copy the database into memory");
+  if (!backup)
+    copy->Fail("cannot copy the database into memory");
   const int rc = sqlite3_backup_step(backup, -1);
   sqlite3_backup_finish(backup);
-  if (rc != SQLITE_DONE) source.Fail("cannot copy the database into memory");
+  if (rc != SQLITE_DONE)
+    source.Fail("cannot copy the database into memory");
   return copy;
 }
 
-Database::~Database() { sqlite3_close(db_); }
+Database::~Database() {
+  sqlite3_close(db_);
+}
 
 void Database::Fail(const std::string& what) const {
   throw StoreError(fmt::format("{}: {}: {}", path_, what, sqlite3_errmsg(db_)));
@@ -47,7 +51,9 @@ Statement::Statement(const Database& db, const std::string& sql) : db_(db) {
   }
 }
 
-Statement::~Statement() { sqlite3_finalize(statement_); }
+Statement::~Statement() {
+  sqlite3_finalize(statement_);
+}
 
 Statement& Statement::Bind(int index, int64_t value) {
   sqlite3_bind_int64(statement_, index, value);
@@ -58,11 +64,13 @@ Statement& Statement::Bind(int index, double value) {
   return *this;
 }
 Statement& Statement::Bind(int index, std::string_view text) {
-  sqlite3_bind_text(statement_, index, text.data(), static_cast<int>(text.size()), SQLITE_TRANSIENT);
+  sqlite3_bind_text(statement_, index, text.data(), static_cast<int>(text.size()),
+                    SQLITE_TRANSIENT);
   return *this;
 }
 Statement& Statement::BindBlob(int index, std::string_view bytes) {
-  sqlite3_bind_blob(statement_, index, bytes.data(), static_cast<int>(bytes.size()), SQLITE_TRANSIENT);
+  sqlite3_bind_blob(statement_, index, bytes.data(), static_cast<int>(bytes.size()),
+                    SQLITE_TRANSIENT);
   return *this;
 }
 Statement& Statement::BindNull(int index) {
@@ -72,13 +80,16 @@ Statement& Statement::BindNull(int index) {
 
 bool Statement::Step() {
   const int rc = sqlite3_step(statement_);
-  if (rc == SQLITE_ROW) return true;
-  if (rc == SQLITE_DONE) return false;
+  if (rc == SQLITE_ROW)
+    return true;
+  if (rc == SQLITE_DONE)
+    return false;
   db_.Fail("query failed");
 }
 
 void Statement::Run() {
-  if (Step()) db_.Fail("a statement returned rows unexpectedly");
+  if (Step())
+    db_.Fail("a statement returned rows unexpectedly");
   Reset();
 }
 
@@ -90,8 +101,12 @@ void Statement::Reset() {
 bool Statement::IsNull(int column) const {
   return sqlite3_column_type(statement_, column) == SQLITE_NULL;
 }
-int64_t Statement::Int(int column) const { return sqlite3_column_int64(statement_, column); }
-double Statement::Real(int column) const { return sqlite3_column_double(statement_, column); }
+int64_t Statement::Int(int column) const {
+  return sqlite3_column_int64(statement_, column);
+}
+double Statement::Real(int column) const {
+  return sqlite3_column_double(statement_, column);
+}
 std::string Statement::Text(int column) const {
   const unsigned char* text = sqlite3_column_text(statement_, column);
   return text ? std::string(reinterpret_cast<const char*>(text),
@@ -105,10 +120,13 @@ std::string Statement::Blob(int column) const {
               : std::string();
 }
 
-Transaction::Transaction(Database& db) : db_(db) { db_.Execute("BEGIN IMMEDIATE"); }
+Transaction::Transaction(Database& db) : db_(db) {
+  db_.Execute("BEGIN IMMEDIATE");
+}
 
 Transaction::~Transaction() {
-  if (!done_) sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
+  if (!done_)
+    sqlite3_exec(db_.handle(), "ROLLBACK", nullptr, nullptr, nullptr);
 }
 
 void Transaction::Commit() {

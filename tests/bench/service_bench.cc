@@ -7,8 +7,6 @@
 //  3. the generation barrier: busy share of 2, 50 and 200 synthetic workers
 //     of 50 ms at the paper's 768 new creatures per generation.
 // Not a test: run build/tests/bench/service_bench [--skip-physics].
-#include <unistd.h>
-
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -16,6 +14,7 @@
 #include <thread>
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include "common/random_creature.h"
 #include "master/dispatch/dispatcher.h"
@@ -36,7 +35,8 @@ std::vector<Genome> Creatures(int count, int min_modules, int max_modules, uint6
   options.limits = {min_modules, max_modules, 4};
   Rng rng(seed);
   std::vector<Genome> genomes;
-  for (int i = 0; i < count; ++i) genomes.push_back(RandomCreature(options, rng));
+  for (int i = 0; i < count; ++i)
+    genomes.push_back(RandomCreature(options, rng));
   return genomes;
 }
 
@@ -47,10 +47,12 @@ double SimulateAlone(const std::vector<Genome>& genomes, int threads) {
   std::vector<std::thread> pool;
   for (int t = 0; t < threads; ++t) {
     pool.emplace_back([&] {
-      for (size_t i; (i = next++) < genomes.size();) (void)sim::Evaluate(genomes[i], config);
+      for (size_t i; (i = next++) < genomes.size();)
+        (void)sim::Evaluate(genomes[i], config);
     });
   }
-  for (std::thread& t : pool) t.join();
+  for (std::thread& t : pool)
+    t.join();
   return Since(start);
 }
 
@@ -66,7 +68,8 @@ DispatchOptions Options(const char* name) {
 
 struct Service {
   Service(const char* name, int workers, int threads, std::vector<std::string> extra)
-      : dispatcher(Options(name), SimConfig{}, std::make_unique<ZmqTransport>(Endpoint(name)), clock) {
+      : dispatcher(Options(name), SimConfig{}, std::make_unique<ZmqTransport>(Endpoint(name)),
+                   clock) {
     Dispatcher::LocalWorkerSpec spec;
     spec.executable = MOLECUBE_BIN_DIR "/molecube-worker";
     spec.threads = threads;
@@ -75,7 +78,8 @@ struct Service {
     dispatcher.StartLocalWorkers(workers, spec);
     // Warm up: every worker connected before anything is timed.
     const std::vector<Genome> warm = Creatures(workers, 1, 2, 99);
-    while (dispatcher.workers() < workers) (void)dispatcher.Evaluate(warm);
+    while (dispatcher.workers() < workers)
+      (void)dispatcher.Evaluate(warm);
   }
   ~Service() { dispatcher.Shutdown("benchmark over"); }
   double Time(const std::vector<Genome>& genomes) {
@@ -88,8 +92,9 @@ struct Service {
 };
 
 void Efficiency(int cores) {
-  std::printf("\n1. Service efficiency, %d cores, 128 random creatures of 8-16 modules, 5 s + 15 s\n",
-              cores);
+  std::printf(
+      "\n1. Service efficiency, %d cores, 128 random creatures of 8-16 modules, 5 s + 15 s\n",
+      cores);
   std::printf("| round | simulator alone (s) | service (s) | efficiency |\n|---|---|---|---|\n");
   const std::vector<Genome> genomes = Creatures(128, 8, 16, 2026);
   Service service("efficiency", cores, 1, {});
@@ -101,12 +106,15 @@ void Efficiency(int cores) {
     service_sum += served;
     std::printf("| %d | %.2f | %.2f | %.3f |\n", round, alone, served, alone / served);
   }
-  std::printf("| all | %.2f | %.2f | **%.3f** |\n", alone_sum, service_sum, alone_sum / service_sum);
+  std::printf("| all | %.2f | %.2f | **%.3f** |\n", alone_sum, service_sum,
+              alone_sum / service_sum);
 }
 
 void Capacity() {
   std::printf("\n2. Dispatch capacity, population 10,000 (one batch of 10,000 tasks)\n");
-  std::printf("| synthetic workers | task time | wall (s) | tasks/s | busy share |\n|---|---|---|---|---|\n");
+  std::printf(
+      "| synthetic workers | task time | wall (s) | tasks/s | busy share "
+      "|\n|---|---|---|---|---|\n");
   const std::vector<Genome> genomes = Creatures(10000, 8, 30, 7);
   {
     Service service("capacity0", 8, 1, {"--synthetic-ms", "0", "--capacity", "64"});
@@ -124,15 +132,19 @@ void Capacity() {
 
 void Barrier() {
   std::printf("\n3. Generation barrier: 768 new creatures (the paper's 1024 minus 256 kept)\n");
-  std::printf("| synthetic workers | task time | wall (s) | ideal (s) | busy share |\n|---|---|---|---|---|\n");
+  std::printf(
+      "| synthetic workers | task time | wall (s) | ideal (s) | busy share "
+      "|\n|---|---|---|---|---|\n");
   const std::vector<Genome> genomes = Creatures(768, 8, 30, 8);
   for (int workers : {2, 50, 200}) {
     Service service("barrier", workers, 1, {"--synthetic-ms", "50"});
     double total = 0;
-    for (int g = 0; g < 3; ++g) total += service.Time(genomes);
+    for (int g = 0; g < 3; ++g)
+      total += service.Time(genomes);
     const double wall = total / 3;
     const double ideal = genomes.size() * 0.050 / workers;
-    std::printf("| %d | 50 ms | %.3f | %.3f | %.1f%% |\n", workers, wall, ideal, 100 * ideal / wall);
+    std::printf("| %d | 50 ms | %.3f | %.3f | %.1f%% |\n", workers, wall, ideal,
+                100 * ideal / wall);
   }
 }
 
@@ -143,7 +155,8 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::warn);
   const bool skip_physics = argc > 1 && std::strcmp(argv[1], "--skip-physics") == 0;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (!skip_physics) molecube::Efficiency(cores);
+  if (!skip_physics)
+    molecube::Efficiency(cores);
   molecube::Capacity();
   molecube::Barrier();
   return 0;

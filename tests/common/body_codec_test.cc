@@ -4,7 +4,6 @@
 #include "common/body_codec.h"
 
 #include <gtest/gtest.h>
-
 #include <nlohmann/json.hpp>
 
 #include "common/genome_file.h"
@@ -15,7 +14,9 @@
 namespace molecube {
 namespace {
 
-std::vector<uint32_t> Words(std::initializer_list<uint32_t> w) { return w; }
+std::vector<uint32_t> Words(std::initializer_list<uint32_t> w) {
+  return w;
+}
 
 InvalidReason DecodeReason(const std::vector<uint32_t>& words, int gene_length = 30) {
   Genome genome;

@@ -53,7 +53,8 @@ TEST(SimConfig, OutOfRangeValueIsNamed) {
   const std::string e = ErrorOf("friction: 5\n");
   EXPECT_NE(e.find("friction = 5"), std::string::npos) << e;
   EXPECT_NE(ErrorOf("time_step_s: 0").find("time_step_s"), std::string::npos);
-  EXPECT_NE(ErrorOf("directives { phase_divisions: 0 }").find("phase_divisions"), std::string::npos);
+  EXPECT_NE(ErrorOf("directives { phase_divisions: 0 }").find("phase_divisions"),
+            std::string::npos);
 }
 
 TEST(SimConfig, RetiredTauInStepsIsRefusedWithItsReplacement) {
@@ -81,7 +82,8 @@ TEST(SimConfig, BadTrialSettingsAreRefusedWithTheFieldNamed) {
            {"trials { count: 2 mass_range: nan }", "trials.mass_range = nan"},
            {"trials { count: 2 tilt_deg: 11 }", "trials.tilt_deg = 11"},
            {"trials { count: 2 rest_angle_deg: 30 }", "trials.rest_angle_deg = 30"},
-           {"trials { count: 2 tilt_deg: 1 aggregate: QUANTILE quantile: 1.5 }", "trials.quantile = 1.5"},
+           {"trials { count: 2 tilt_deg: 1 aggregate: QUANTILE quantile: 1.5 }",
+            "trials.quantile = 1.5"},
            {"trials { count: 3 }", "trials.count = 3 but no perturbation range is set"},
        }) {
     const std::string error = ErrorOf(text);

@@ -2,14 +2,12 @@
 // and the problem; a secret others can read is refused.
 #include "common/curve_keys.h"
 
-#include <sys/stat.h>
-
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
 
 #include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "common/text_format.h"
@@ -52,7 +50,9 @@ TEST(CurveKeys, WrittenFilesReadBack) {
   EXPECT_EQ(read.secret_key, kSecret);
   EXPECT_EQ(ReadPublicKeyFile(prefix + ".public"), kPublic);
   EXPECT_EQ(ReadAllowedKeys(prefix + ".public"), std::vector<std::string>{kPublic});
-  EXPECT_NE(ErrorOf([&] { WriteKeyFiles(prefix, {kPublic, kSecret}); }).find("refusing to overwrite"),
+  EXPECT_NE(ErrorOf([&] {
+              WriteKeyFiles(prefix, {kPublic, kSecret});
+            }).find("refusing to overwrite"),
             std::string::npos);
 }
 
@@ -62,18 +62,28 @@ TEST(CurveKeys, ASecretOthersCanReadIsRefused) {
   fs::remove(prefix + ".public");
   WriteKeyFiles(prefix, {kPublic, kSecret});
   fs::permissions(prefix + ".secret", fs::perms::others_read, fs::perm_options::add);
-  EXPECT_NE(ErrorOf([&] { ReadSecretKeyFile(prefix + ".secret"); }).find("must be private"),
+  EXPECT_NE(ErrorOf([&] {
+              ReadSecretKeyFile(prefix + ".secret");
+            }).find("must be private"),
             std::string::npos);
 }
 
 TEST(CurveKeys, BadAllowListsNameTheLine) {
   const std::string path = Scratch("allow.txt");
   std::ofstream(path) << "# workers\npublic-key = \"" << kPublic << "\"\n\"short\"\n";
-  const std::string e = ErrorOf([&] { ReadAllowedKeys(path); });
+  const std::string e = ErrorOf([&] {
+    ReadAllowedKeys(path);
+  });
   EXPECT_NE(e.find("allow.txt:3: expected a quoted CURVE public key"), std::string::npos) << e;
   std::ofstream(path, std::ios::trunc) << "# nobody\n";
-  EXPECT_NE(ErrorOf([&] { ReadAllowedKeys(path); }).find("no public keys"), std::string::npos);
-  EXPECT_NE(ErrorOf([&] { ReadPublicKeyFile(path); }).find("no public-key"), std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              ReadAllowedKeys(path);
+            }).find("no public keys"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([&] {
+              ReadPublicKeyFile(path);
+            }).find("no public-key"),
+            std::string::npos);
 }
 
 TEST(CurveKeys, Z85Shape) {

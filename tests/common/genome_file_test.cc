@@ -33,7 +33,8 @@ TEST(GenomeFile, ExamplesLoadAndAreValid) {
 
 TEST(GenomeFile, TruncatedFile) {
   // Cut in the middle of a directive.
-  const std::string e = ErrorOf("body: 0x0001\nbody: 0x0000\ndirectives { terms { amplitude_steps: 3");
+  const std::string e =
+      ErrorOf("body: 0x0001\nbody: 0x0000\ndirectives { terms { amplitude_steps: 3");
   EXPECT_NE(e.find("g.pbtxt:3:"), std::string::npos) << e;
 }
 

@@ -23,8 +23,7 @@ TEST(Lattice, CellsFollowFaces) {
   Genome g;
   g.modules = {Module{ModuleType::kMolecube, 0, 0b100001, {}},
                Module{ModuleType::kMolecube, 1, 0b000100, {}},
-               Module{ModuleType::kMolecube, 2, 0, {}},
-               Module{ModuleType::kPassive, 0, 0, {}}};
+               Module{ModuleType::kMolecube, 2, 0, {}}, Module{ModuleType::kPassive, 0, 0, {}}};
   const BodyTree tree = BuildTree(g);
   const std::vector<Cell> cells = ComputeCells(g, tree);
   EXPECT_EQ(cells[0], (Cell{0, 0, 0}));
@@ -72,7 +71,8 @@ TEST(Lattice, CarryingHalfHoldsSevenEighthsOfEveryFace) {
 TEST(Lattice, EachHalfCarriesThreeFaces) {
   for (int orientation = 0; orientation < 4; ++orientation) {
     int plus = 0;
-    for (int face = 0; face < kFaceCount; ++face) plus += HalfCarryingFace(orientation, face) == Half::kPlus;
+    for (int face = 0; face < kFaceCount; ++face)
+      plus += HalfCarryingFace(orientation, face) == Half::kPlus;
     EXPECT_EQ(plus, 3);
     EXPECT_EQ(HalfCarryingFace(orientation, 0) == Half::kPlus,
               HalfCarryingFace(orientation, 1) == Half::kMinus);  // opposite faces, opposite halves

@@ -28,7 +28,8 @@ TEST(PortableMath, CloseToTheCLibraryOnRandomArguments) {
     const double x = (rng.UniformReal() * 2 - 1) * (i % 2 ? 50 : 2000);
     worst_sin = std::max(worst_sin, UlpError(Sin(x), std::sin(x)));
     worst_cos = std::max(worst_cos, UlpError(Cos(x), std::cos(x)));
-    if (std::abs(std::cos(x)) > 1e-3) worst_tan = std::max(worst_tan, UlpError(Tan(x), std::tan(x)));
+    if (std::abs(std::cos(x)) > 1e-3)
+      worst_tan = std::max(worst_tan, UlpError(Tan(x), std::tan(x)));
     const double a = (rng.UniformReal() * 2 - 1) * (i % 3 ? 3 : 1e6);
     worst_atan = std::max(worst_atan, UlpError(Atan(a), std::atan(a)));
     const double y = rng.UniformReal() * 2 - 1;

@@ -2,10 +2,10 @@
 // and the same creature for the same seed.
 #include "common/random_creature.h"
 
-#include <gtest/gtest.h>
-
 #include <map>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "common/hash.h"
 
@@ -32,7 +32,8 @@ TEST(RandomCreature, ModuleCountIsUniform) {
   Rng rng(2);
   std::map<int, int> counts;
   const int draws = 23 * 400;
-  for (int i = 0; i < draws; ++i) counts[static_cast<int>(RandomCreature(options, rng).modules.size())]++;
+  for (int i = 0; i < draws; ++i)
+    counts[static_cast<int>(RandomCreature(options, rng).modules.size())]++;
   ASSERT_EQ(counts.size(), 23u);
   EXPECT_EQ(counts.begin()->first, 8);
   EXPECT_EQ(counts.rbegin()->first, 30);
@@ -46,7 +47,8 @@ TEST(RandomCreature, SameSeedSameCreature) {
   RandomCreatureOptions options;
   options.passive_fraction = 0.25;
   Rng a(99), b(99);
-  for (int i = 0; i < 20; ++i) EXPECT_EQ(RandomCreature(options, a), RandomCreature(options, b));
+  for (int i = 0; i < 20; ++i)
+    EXPECT_EQ(RandomCreature(options, a), RandomCreature(options, b));
 }
 
 TEST(RandomCreature, GoldenHashGuardsCrossMachineReproducibility) {

@@ -12,7 +12,8 @@ const std::vector<int64_t> kGoldenDraws = {-27, 65, 15, 71, -57};
 TEST(Rng, GoldenSequence) {
   Rng rng = Rng::ForStream(42, 7);
   std::vector<int64_t> draws;
-  for (int i = 0; i < 5; ++i) draws.push_back(rng.UniformInt(-100, 100));
+  for (int i = 0; i < 5; ++i)
+    draws.push_back(rng.UniformInt(-100, 100));
   EXPECT_EQ(draws, kGoldenDraws);
 }
 
@@ -25,7 +26,8 @@ TEST(Rng, UniformIntStaysInRangeAndCoversIt) {
     ASSERT_LE(v, 3);
     seen[v + 3]++;
   }
-  for (int count : seen) EXPECT_GT(count, 800);
+  for (int count : seen)
+    EXPECT_GT(count, 800);
 }
 
 TEST(Rng, UniformRealInUnitInterval) {

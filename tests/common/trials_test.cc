@@ -3,10 +3,10 @@
 // trials' results aggregate by the documented rules.
 #include "common/trials.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 #include "common/config.h"
 #include "common/genome_file.h"
@@ -51,7 +51,8 @@ TEST(Trials, TrialZeroIsTheNominalPhysics) {
 
 TEST(Trials, ADrawIsAFunctionOfSeedAndTrialOnly) {
   const SimConfig c = Robust();
-  for (int k = 1; k < c.trials.count; ++k) ExpectSame(DrawTrial(c, k), DrawTrial(c, k));
+  for (int k = 1; k < c.trials.count; ++k)
+    ExpectSame(DrawTrial(c, k), DrawTrial(c, k));
   // Other seeds and other trials draw otherwise.
   SimConfig other = c;
   other.trials.seed = 78;
@@ -92,8 +93,10 @@ TEST(Trials, RandomSpecsDrawWithinTheirRanges) {
     EXPECT_LE(std::abs(p.torque_scale - 1), c.trials.torque_range);
     EXPECT_GE(p.tilt_deg, 0);
     EXPECT_LE(p.tilt_deg, c.trials.tilt_deg);
-    for (double m : p.mass_scales) EXPECT_LE(std::abs(m - 1), c.trials.mass_range);
-    for (double a : p.rest_angles_rad) EXPECT_LE(std::abs(a) * 180 / M_PI, c.trials.rest_angle_deg + 1e-12);
+    for (double m : p.mass_scales)
+      EXPECT_LE(std::abs(m - 1), c.trials.mass_range);
+    for (double a : p.rest_angles_rad)
+      EXPECT_LE(std::abs(a) * 180 / M_PI, c.trials.rest_angle_deg + 1e-12);
     const SimConfig t = TrialConfig(c, p);
     EXPECT_EQ(t.friction, c.friction * p.friction_scale);
     EXPECT_EQ(t.motor_max_torque_nm, c.motor_max_torque_nm * p.torque_scale);
@@ -181,12 +184,14 @@ TEST(Trials, OneTrialIsItsOwnResult) {
 TEST(TrialsDeathTest, TooFewTrialResultsAreABrokenInvariant) {
   TrialSpec spec;
   spec.count = 3;
-  EXPECT_DEATH(AggregateTrials({Ok(1), Ok(2)}, spec), "check failed.*2 trial result\\(s\\) for 3 trials");
+  EXPECT_DEATH(AggregateTrials({Ok(1), Ok(2)}, spec),
+               "check failed.*2 trial result\\(s\\) for 3 trials");
 }
 
 TEST(Trials, ACreatureFileCarriesItsConfigAndFitness) {
   const std::string dir = ::testing::TempDir();
-  const Genome genome = LoadGenomeFile(std::string(MOLECUBE_SOURCE_DIR) + "/examples/walker.pbtxt", 30);
+  const Genome genome =
+      LoadGenomeFile(std::string(MOLECUBE_SOURCE_DIR) + "/examples/walker.pbtxt", 30);
   SimConfig config = Robust(3);
   config.max_modules = 12;
   EvaluationResult stored = AggregateTrials({Ok(1.0 / 3), Ok(0.1), Ok(-0.7)}, config.trials);
@@ -202,7 +207,8 @@ TEST(Trials, ACreatureFileCarriesItsConfigAndFitness) {
   EXPECT_EQ(file.fitness, stored.fitness);
   EXPECT_EQ(file.trial_fitness, (std::vector<double>{1.0 / 3, 0.1, -0.7}));
   // A plain genome file has no config.
-  EXPECT_FALSE(LoadCreatureFile(std::string(MOLECUBE_SOURCE_DIR) + "/examples/walker.pbtxt", 30).sim_config);
+  EXPECT_FALSE(
+      LoadCreatureFile(std::string(MOLECUBE_SOURCE_DIR) + "/examples/walker.pbtxt", 30).sim_config);
   // A bad config inside is named with the file.
   {
     std::ofstream out(path);
@@ -212,7 +218,8 @@ TEST(Trials, ACreatureFileCarriesItsConfigAndFitness) {
     LoadCreatureFile(path, 30);
     FAIL() << "a bad sim config in a creature file was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("creature.pbtxt (sim_config): trials.count = 2"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("creature.pbtxt (sim_config): trials.count = 2"),
+              std::string::npos)
         << e.what();
   }
 }

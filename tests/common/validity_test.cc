@@ -2,9 +2,9 @@
 // valid creature looks like.
 #include "common/validity.h"
 
-#include <gtest/gtest.h>
-
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "common/random_creature.h"
 
@@ -31,7 +31,9 @@ Validity Check(const Genome& g, BodyLimits limits = {1, 30, 4}) {
 }
 
 // A chain root -> front -> front.
-Genome Chain3() { return Genome{{Cube(0b000001), Cube(0b000001), Cube(0)}}; }
+Genome Chain3() {
+  return Genome{{Cube(0b000001), Cube(0b000001), Cube(0)}};
+}
 
 TEST(Validity, ValidCreatures) {
   EXPECT_TRUE(Check(Chain3()).ok());
@@ -45,7 +47,9 @@ TEST(Validity, ValidCreatures) {
   }
 }
 
-TEST(Validity, EmptyBody) { EXPECT_EQ(Check(Genome{}).reason, InvalidReason::kEmptyBody); }
+TEST(Validity, EmptyBody) {
+  EXPECT_EQ(Check(Genome{}).reason, InvalidReason::kEmptyBody);
+}
 
 TEST(Validity, ReservedModuleType) {
   Genome g = Chain3();

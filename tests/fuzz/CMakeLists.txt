@@ -3,7 +3,7 @@
 # docs/reliability.md has the figures and how to run them.
 foreach(target fuzz_envelope fuzz_genome fuzz_config)
   add_executable(${target} ${target}.cc)
-  target_link_libraries(${target} PRIVATE molecube_evolution)
+  target_link_libraries(${target} PRIVATE molecube_evolution molecube_codec)
   target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
   set_target_properties(${target} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests/fuzz)

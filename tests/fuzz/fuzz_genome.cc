@@ -16,9 +16,11 @@ namespace {
 
 void CheckAndRoundTrip(const molecube::Genome& genome) {
   const molecube::Validity v = molecube::CheckGenome(genome, {1, 64, 6}, {});
-  if (!v.ok()) return;
+  if (!v.ok())
+    return;
   molecube::Genome again;
-  if (!molecube::GenomeFromProto(molecube::GenomeToProto(genome), 64, &again).ok() || !(again == genome)) {
+  if (!molecube::GenomeFromProto(molecube::GenomeToProto(genome), 64, &again).ok() ||
+      !(again == genome)) {
     std::abort();  // a valid genome must survive the wire
   }
 }
@@ -30,7 +32,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   molecube::v1::Genome proto;
   if (proto.ParseFromString(bytes)) {
     molecube::Genome genome;
-    if (molecube::GenomeFromProto(proto, 64, &genome).ok()) CheckAndRoundTrip(genome);
+    if (molecube::GenomeFromProto(proto, 64, &genome).ok())
+      CheckAndRoundTrip(genome);
   }
   for (auto parse : {molecube::ParseGenomeText, molecube::ParseGenomeJson}) {
     try {

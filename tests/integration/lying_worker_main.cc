@@ -10,7 +10,8 @@ int main(int argc, char** argv) {
   molecube::WorkerHooks hooks;
   hooks.result_filter = [](uint64_t task_id, molecube::EvaluationResult& r) {
     constexpr uint64_t kCalibrationTasks = uint64_t{1} << 62;
-    if (task_id < kCalibrationTasks && r.status == molecube::EvalStatus::kOk) r.fitness += 100.0;
+    if (task_id < kCalibrationTasks && r.status == molecube::EvalStatus::kOk)
+      r.fitness += 100.0;
   };
   return molecube::WorkerMain(argc, argv, hooks);
 }

@@ -9,6 +9,8 @@
 
 int main(int argc, char** argv) {
   molecube::WorkerHooks hooks;
-  hooks.sim_config_filter = [](molecube::SimConfig& config) { config.gravity_m_s2 *= 1 + 1e-6; };
+  hooks.sim_config_filter = [](molecube::SimConfig& config) {
+    config.gravity_m_s2 *= 1 + 1e-6;
+  };
   return molecube::WorkerMain(argc, argv, hooks);
 }

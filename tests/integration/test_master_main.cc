@@ -8,8 +8,6 @@
 //   --stop-in-checkpoint G     inside the checkpoint transaction of generation G
 //   --stop-after-checkpoint G  once generation G is committed
 //   --zap-fail-after N         the CURVE handler fails after N requests
-#include <unistd.h>
-
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
@@ -19,6 +17,7 @@
 #include <vector>
 
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include "master/master_cli.h"
 
@@ -27,7 +26,8 @@ namespace {
 // The hook that stops this process the first time it fires for `generation`.
 std::function<void(int)> StopAt(int generation, const char* where) {
   return [generation, where, fired = false](int g) mutable {
-    if (g != generation || fired) return;
+    if (g != generation || fired)
+      return;
     fired = true;
     spdlog::info("test build: stopping {} of generation {} (pid {})", where, g, getpid());
     spdlog::default_logger()->flush();
@@ -53,10 +53,14 @@ int main(int argc, char** argv) {
       return 2;
     }
     const int n = std::atoi(argv[++i]);
-    if (flag == "--stop-after-saved") hooks.results_saved = StopAt(n, "after saving results");
-    if (flag == "--stop-in-checkpoint") hooks.inside_checkpoint = StopAt(n, "inside the checkpoint");
-    if (flag == "--stop-after-checkpoint") hooks.checkpoint_done = StopAt(n, "after the checkpoint");
-    if (flag == "--zap-fail-after") hooks.zap_fail_after = n;
+    if (flag == "--stop-after-saved")
+      hooks.results_saved = StopAt(n, "after saving results");
+    if (flag == "--stop-in-checkpoint")
+      hooks.inside_checkpoint = StopAt(n, "inside the checkpoint");
+    if (flag == "--stop-after-checkpoint")
+      hooks.checkpoint_done = StopAt(n, "after the checkpoint");
+    if (flag == "--zap-fail-after")
+      hooks.zap_fail_after = n;
   }
   rest.push_back(nullptr);
   return molecube::MasterMain(static_cast<int>(rest.size()) - 1, rest.data(), hooks);

@@ -19,7 +19,8 @@ std::vector<Genome> Creatures(int count, uint64_t seed) {
   Rng rng(seed);
   RandomCreatureOptions options;
   std::vector<Genome> genomes;
-  for (int i = 0; i < count; ++i) genomes.push_back(RandomCreature(2 + i % 4, options, rng));
+  for (int i = 0; i < count; ++i)
+    genomes.push_back(RandomCreature(2 + i % 4, options, rng));
   return genomes;
 }
 
@@ -37,12 +38,14 @@ TEST(BatchPlan, RandomBatchesWithTwinsGiveEachGenomeItsDistinctResult) {
   for (int round = 0; round < 50; ++round) {
     std::vector<Genome> batch;
     const int size = 1 + static_cast<int>(rng.UniformInt(0, 30));
-    for (int i = 0; i < size; ++i) batch.push_back(pool[static_cast<size_t>(rng.UniformInt(0, 9))]);
+    for (int i = 0; i < size; ++i)
+      batch.push_back(pool[static_cast<size_t>(rng.UniformInt(0, 9))]);
     TrialSpec trials;
     trials.count = 1 + static_cast<int>(rng.UniformInt(0, 3));
     BatchPlan plan(batch, trials, nullptr);
     GenomeMap<int> distinct;
-    for (const Genome& g : batch) distinct[g] = 1;
+    for (const Genome& g : batch)
+      distinct[g] = 1;
     ASSERT_EQ(plan.tasks().size(), distinct.size() * static_cast<size_t>(trials.count));
     EXPECT_EQ(plan.twins(), size - static_cast<int>(distinct.size()));
     // A result per task that names its genome and trial.
@@ -54,8 +57,10 @@ TEST(BatchPlan, RandomBatchesWithTwinsGiveEachGenomeItsDistinctResult) {
     ASSERT_EQ(results.size(), batch.size());
     for (size_t i = 0; i < batch.size(); ++i) {
       double sum = 0;
-      for (int k = 0; k < trials.count; ++k) sum += static_cast<double>(GenomeHash(batch[i]) % 1000) + 0.001 * k;
-      EXPECT_DOUBLE_EQ(results[i].fitness, sum / trials.count) << "round " << round << " genome " << i;
+      for (int k = 0; k < trials.count; ++k)
+        sum += static_cast<double>(GenomeHash(batch[i]) % 1000) + 0.001 * k;
+      EXPECT_DOUBLE_EQ(results[i].fitness, sum / trials.count)
+          << "round " << round << " genome " << i;
     }
   }
 }
@@ -85,7 +90,8 @@ TEST(BatchPlan, SavedTrialsAreNotTasks) {
 TEST(Arbitrate, TheFirstTwoThatAgreeWinAndEveryOtherOpinionDissents) {
   EXPECT_FALSE(Arbitrate(std::vector<EvaluationResult>{Ok(1, "a")}).agreed);
   EXPECT_FALSE(Arbitrate(std::vector<EvaluationResult>{Ok(1, "a"), Ok(2, "b")}).agreed);
-  const Verdict v = Arbitrate(std::vector<EvaluationResult>{Ok(9, "liar"), Ok(1, "b"), Ok(1, "c"), Ok(3, "d")});
+  const Verdict v =
+      Arbitrate(std::vector<EvaluationResult>{Ok(9, "liar"), Ok(1, "b"), Ok(1, "c"), Ok(3, "d")});
   ASSERT_TRUE(v.agreed);
   EXPECT_EQ(v.agreed->fitness, 1);
   EXPECT_EQ(v.agreed->worker, "b");
@@ -101,16 +107,20 @@ TEST(Arbitrate, RandomOpinionsAgreeOnlyWhenTwoShareAnOutcome) {
   for (int round = 0; round < 500; ++round) {
     std::vector<EvaluationResult> opinions;
     const int n = 1 + static_cast<int>(rng.UniformInt(0, 5));
-    for (int i = 0; i < n; ++i) opinions.push_back(Ok(static_cast<double>(rng.UniformInt(0, 3))));
+    for (int i = 0; i < n; ++i)
+      opinions.push_back(Ok(static_cast<double>(rng.UniformInt(0, 3))));
     const Verdict v = Arbitrate(opinions);
     bool pair = false;
     for (int i = 0; i < n; ++i) {
-      for (int j = i + 1; j < n; ++j) pair |= opinions[i].fitness == opinions[j].fitness;
+      for (int j = i + 1; j < n; ++j)
+        pair |= opinions[i].fitness == opinions[j].fitness;
     }
     ASSERT_EQ(v.agreed.has_value(), pair) << "round " << round;
-    if (!pair) continue;
+    if (!pair)
+      continue;
     size_t agreeing = 0;
-    for (const EvaluationResult& o : opinions) agreeing += o.fitness == v.agreed->fitness;
+    for (const EvaluationResult& o : opinions)
+      agreeing += o.fitness == v.agreed->fitness;
     EXPECT_GE(agreeing, 2u);
     EXPECT_EQ(v.dissenters.size(), opinions.size() - agreeing);
   }
@@ -131,7 +141,9 @@ TEST(Verification, RoundsExcludeEarlierWorkersAndStrikeTheDissenter) {
   EXPECT_EQ(round[3].trial, 1);
   EXPECT_EQ(round[3].excluded, (std::vector<std::string>{"liar"}));
   // Genome 0 confirmed; the liar's trials contradicted by b.
-  EXPECT_TRUE(v.Record(std::vector<EvaluationResult>{Ok(7, "b"), Ok(8, "b"), Ok(30, "b"), Ok(50, "b")}).empty());
+  EXPECT_TRUE(
+      v.Record(std::vector<EvaluationResult>{Ok(7, "b"), Ok(8, "b"), Ok(30, "b"), Ok(50, "b")})
+          .empty());
   round = v.NextRound();
   ASSERT_EQ(round.size(), 2u);
   EXPECT_EQ(round[0].excluded, (std::vector<std::string>{"liar", "b"}));
@@ -152,7 +164,9 @@ TEST(Verification, NoAgreementAfterFiveOpinionsIsUnstable) {
   int rounds = 0;
   for (auto round = v.NextRound(); !round.empty(); round = v.NextRound()) {
     ++rounds;
-    EXPECT_TRUE(v.Record(std::vector<EvaluationResult>{Ok(1 + rounds, std::string(1, static_cast<char>('a' + rounds)))}).empty());
+    EXPECT_TRUE(v.Record(std::vector<EvaluationResult>{
+                             Ok(1 + rounds, std::string(1, static_cast<char>('a' + rounds)))})
+                    .empty());
   }
   EXPECT_EQ(rounds, Verification::kMaxOpinions - 1);
   const std::vector<EvaluationResult> results = v.Results(TrialSpec{});

@@ -2,8 +2,8 @@
 // genome order whatever worker gives them, twins simulated once, saved
 // trials reused, a silent worker dropped on liveness and its tasks done by
 // another, a stuck one's tasks expired, a lying worker caught by
-// verification and banned, a worker with other physics refused at hello. No sockets, no sleeps: the fake clock moves only
-// while the dispatcher waits with nothing to read.
+// verification and banned, a worker with other physics refused at hello. No sockets, no sleeps: the
+// fake clock moves only while the dispatcher waits with nothing to read.
 #include "master/dispatch/dispatcher.h"
 
 #include <gtest/gtest.h>
@@ -25,7 +25,8 @@ std::vector<Genome> Creatures(int count, uint64_t seed) {
   Rng rng(seed);
   RandomCreatureOptions options;
   std::vector<Genome> genomes;
-  for (int i = 0; i < count; ++i) genomes.push_back(RandomCreature(2 + i % 5, options, rng));
+  for (int i = 0; i < count; ++i)
+    genomes.push_back(RandomCreature(2 + i % 5, options, rng));
   return genomes;
 }
 
@@ -85,8 +86,9 @@ TEST(Dispatcher, TwinsAreSimulatedOnceAndSavedTrialsNotAgain) {
   EXPECT_EQ(results[1].trials[2].fitness, 1234.5);
   EXPECT_EQ(results[1].trials[1].fitness, FakeFitness(genomes[1], 1));
   // The mean of the three trials.
-  EXPECT_DOUBLE_EQ(results[0].fitness,
-                   (FakeFitness(genomes[0], 0) + FakeFitness(genomes[0], 1) + FakeFitness(genomes[0], 2)) / 3);
+  EXPECT_DOUBLE_EQ(
+      results[0].fitness,
+      (FakeFitness(genomes[0], 0) + FakeFitness(genomes[0], 1) + FakeFitness(genomes[0], 2)) / 3);
 }
 
 TEST(Dispatcher, ASilentWorkerIsDroppedAndItsTasksGoElsewhere) {
@@ -99,7 +101,8 @@ TEST(Dispatcher, ASilentWorkerIsDroppedAndItsTasksGoElsewhere) {
   const std::vector<Genome> genomes = Creatures(12, 3);
   const SteadyTime start = rig.clock.Now();
   const std::vector<EvaluationResult> results = rig.dispatcher->Evaluate(genomes);
-  for (size_t i = 0; i < genomes.size(); ++i) EXPECT_EQ(results[i].fitness, FakeFitness(genomes[i], 0));
+  for (size_t i = 0; i < genomes.size(); ++i)
+    EXPECT_EQ(results[i].fitness, FakeFitness(genomes[i], 0));
   EXPECT_EQ(rig.transport->worker("b").tasks_done, 12);
   EXPECT_EQ(rig.dispatcher->workers(), 1);
   const DispatchTotals totals = rig.dispatcher->totals();
@@ -118,7 +121,8 @@ TEST(Dispatcher, AWorkerThatHoldsTasksButStillBeatsLosesThemAtTheDeadline) {
   rig.transport->Connect("b", {.id = "wb", .capacity = 1});
   const std::vector<Genome> genomes = Creatures(5, 4);
   const std::vector<EvaluationResult> results = rig.dispatcher->Evaluate(genomes);
-  for (size_t i = 0; i < genomes.size(); ++i) EXPECT_EQ(results[i].fitness, FakeFitness(genomes[i], 0));
+  for (size_t i = 0; i < genomes.size(); ++i)
+    EXPECT_EQ(results[i].fitness, FakeFitness(genomes[i], 0));
   EXPECT_EQ(rig.dispatcher->workers(), 2);  // alive: only its attempts expired
   EXPECT_GE(rig.dispatcher->totals().scheduler.expired, 3);
 }
@@ -139,7 +143,8 @@ TEST(Dispatcher, VerificationCatchesALiarAndBansIt) {
   }
   const std::vector<Dispatcher::SuspectEvent> events = rig.dispatcher->TakeSuspectEvents();
   ASSERT_GE(events.size(), 2u);
-  for (const auto& e : events) EXPECT_EQ(e.worker_id, "w-liar");
+  for (const auto& e : events)
+    EXPECT_EQ(e.worker_id, "w-liar");
   EXPECT_EQ(rig.dispatcher->totals().suspects, 1);
   EXPECT_EQ(rig.dispatcher->workers(), 2);  // the liar is dropped
   // ... and refused when it says hello again.
@@ -151,17 +156,22 @@ TEST(Dispatcher, VerificationCatchesALiarAndBansIt) {
   EXPECT_NE(sent.front().error().reason().find("dropped"), std::string::npos);
 }
 
-double OtherPhysics(const v1::Genome& genome, int trial) { return FakeFitness(genome, trial) * (1 + 1e-12); }
+double OtherPhysics(const v1::Genome& genome, int trial) {
+  return FakeFitness(genome, trial) * (1 + 1e-12);
+}
 
 TEST(Dispatcher, AWorkerWithOtherPhysicsIsRefusedAtHello) {
   Rig rig;
   std::optional<PhysicsReference> stored;
-  rig.dispatcher->set_physics_reference_sink([&](const PhysicsReference& r) { stored = r; });
+  rig.dispatcher->set_physics_reference_sink([&](const PhysicsReference& r) {
+    stored = r;
+  });
   rig.transport->Connect("a", {.id = "wa"});
   rig.transport->Connect("b", {.id = "wb", .fitness = OtherPhysics});
   const std::vector<Genome> genomes = Creatures(10, 7);
   const std::vector<EvaluationResult> results = rig.dispatcher->Evaluate(genomes);
-  for (size_t i = 0; i < genomes.size(); ++i) EXPECT_EQ(results[i].fitness, FakeFitness(genomes[i], 0));
+  for (size_t i = 0; i < genomes.size(); ++i)
+    EXPECT_EQ(results[i].fitness, FakeFitness(genomes[i], 0));
   EXPECT_EQ(rig.transport->worker("a").tasks_done, 10);
   EXPECT_EQ(rig.transport->worker("b").tasks_done, 0);
   EXPECT_EQ(rig.dispatcher->workers(), 1);
@@ -176,13 +186,16 @@ TEST(Dispatcher, AWorkerWithOtherPhysicsIsRefusedAtHello) {
   const v1::Envelope& refusal = rig.transport->sent_to("b").back();
   ASSERT_EQ(refusal.body_case(), v1::Envelope::kError);
   EXPECT_EQ(refusal.error().code(), v1::Error::OTHER_PHYSICS);
-  EXPECT_NE(refusal.error().reason().find("fitness"), std::string::npos) << refusal.error().reason();
+  EXPECT_NE(refusal.error().reason().find("fitness"), std::string::npos)
+      << refusal.error().reason();
 }
 
 TEST(Dispatcher, AStoredReferenceHoldsEvenTheFirstWorker) {
   Rig first;
   std::optional<PhysicsReference> stored;
-  first.dispatcher->set_physics_reference_sink([&](const PhysicsReference& r) { stored = r; });
+  first.dispatcher->set_physics_reference_sink([&](const PhysicsReference& r) {
+    stored = r;
+  });
   first.transport->Connect("a", {.id = "wa"});
   (void)first.dispatcher->Evaluate(Creatures(2, 8));
   ASSERT_TRUE(stored);
@@ -202,7 +215,9 @@ TEST(Dispatcher, AcceptAnyPhysicsAdmitsTheOddWorkerAndSaysSo) {
   options.accept_any_physics = true;
   Rig rig({}, options);
   std::vector<std::string> odd;
-  rig.dispatcher->set_other_physics_sink([&](const std::string& id, const std::string&) { odd.push_back(id); });
+  rig.dispatcher->set_other_physics_sink([&](const std::string& id, const std::string&) {
+    odd.push_back(id);
+  });
   rig.transport->Connect("a", {.id = "wa", .capacity = 1});
   rig.transport->Connect("b", {.id = "wb", .capacity = 1, .fitness = OtherPhysics});
   (void)rig.dispatcher->Evaluate(Creatures(12, 10));

@@ -40,7 +40,7 @@ TEST(EditableBody, DetachAndAttachMoveABranch) {
   const Genome moved = body.ToGenome();
   ASSERT_EQ(moved.modules.size(), 4u);
   EXPECT_EQ(moved.modules[0].child_mask, (1u << kUp) | (1u << kRight));
-  EXPECT_EQ(moved.modules[1].child_mask, 0);          // the one above, first in face order
+  EXPECT_EQ(moved.modules[1].child_mask, 0);             // the one above, first in face order
   EXPECT_EQ(moved.modules[2].child_mask, 1u << kFront);  // the moved branch
 }
 

@@ -14,9 +14,11 @@ namespace {
 std::set<Cell> Target() {
   std::set<Cell> cells;
   for (int x = -1; x <= 1; ++x) {
-    for (int y = -1; y <= 1; ++y) cells.insert({x, y, 0});
+    for (int y = -1; y <= 1; ++y)
+      cells.insert({x, y, 0});
   }
-  for (int z = 1; z <= 3; ++z) cells.insert({0, 0, z});
+  for (int z = 1; z <= 3; ++z)
+    cells.insert({0, 0, z});
   return cells;
 }
 
@@ -41,7 +43,8 @@ TEST(Evolution, BestNeverDecreasesAndTheTargetIsReached) {
   };
   const EvolutionOutcome outcome = RunEvolution(config, evaluator, options);
   ASSERT_EQ(best.size(), 30u);
-  for (size_t g = 1; g < best.size(); ++g) EXPECT_GE(best[g], best[g - 1]) << "generation " << g;
+  for (size_t g = 1; g < best.size(); ++g)
+    EXPECT_GE(best[g], best[g - 1]) << "generation " << g;
   EXPECT_EQ(outcome.last.best, 12.0) << "first generation best " << best.front();
   EXPECT_LT(best.front(), 12.0);
 }

@@ -1,10 +1,9 @@
 // Experiment config files: the schema's defaults are the paper's, the
 // shipped experiments load, and every refused case says why.
-#include "master/evolution/experiment_config.h"
-
 #include <gtest/gtest.h>
 
 #include "common/text_format.h"
+#include "master/evolution/experiment_config_codec.h"
 
 namespace molecube {
 namespace {
@@ -22,7 +21,8 @@ std::string ErrorOf(const std::string& text) {
   EXPECT_NE(std::string(haystack).find(needle), std::string::npos) << (haystack)
 
 TEST(ExperimentConfig, RetiredTauInStepsIsRefused) {
-  EXPECT_CONTAINS(ErrorOf("sim { directives { tau_steps: 60 } }"), "exp.pbtxt: sim.directives.tau_steps is retired");
+  EXPECT_CONTAINS(ErrorOf("sim { directives { tau_steps: 60 } }"),
+                  "exp.pbtxt: sim.directives.tau_steps is retired");
 }
 
 TEST(ExperimentConfig, DefaultsAreThePapers) {
@@ -57,9 +57,9 @@ TEST(ExperimentConfig, ProtoRoundTrip) {
 
 TEST(ExperimentConfig, EveryOperatorHasARateField) {
   for (int i = 0; i < kOperatorCount; ++i) {
-    EXPECT_NE(v1::OperatorRates::descriptor()->FindFieldByName(
-                  std::string(OperatorName(OperatorAt(i)))),
-              nullptr)
+    EXPECT_NE(
+        v1::OperatorRates::descriptor()->FindFieldByName(std::string(OperatorName(OperatorAt(i)))),
+        nullptr)
         << OperatorName(OperatorAt(i));
     EXPECT_EQ(OperatorFromName(OperatorName(OperatorAt(i))), OperatorAt(i));
   }
@@ -98,8 +98,8 @@ TEST(ExperimentConfig, RatesThatDoNotAddUpAreRefused) {
 }
 
 TEST(ExperimentConfig, KeptFractionOutsideZeroOneIsRefused) {
-  for (const char* text : {"kept_fraction: 0", "kept_fraction: 1", "kept_fraction: 1.5",
-                           "kept_fraction: -0.25"}) {
+  for (const char* text :
+       {"kept_fraction: 0", "kept_fraction: 1", "kept_fraction: 1.5", "kept_fraction: -0.25"}) {
     EXPECT_CONTAINS(ErrorOf(text), "is outside (0, 1)");
   }
   // A fraction in (0, 1) that still keeps nobody.

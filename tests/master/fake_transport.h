@@ -32,9 +32,12 @@ class FakeClock : public Clock {
 // What a fake worker returns for a trial of a genome: a figure of the
 // genome's hash, so that twins agree and distinct genomes do not.
 inline double FakeFitness(const v1::Genome& genome, int trial) {
-  return static_cast<double>(std::hash<std::string>{}(genome.SerializeAsString()) % 10007) / 100.0 + trial;
+  return static_cast<double>(std::hash<std::string>{}(genome.SerializeAsString()) % 10007) / 100.0 +
+         trial;
 }
-inline double FakeFitness(const Genome& genome, int trial) { return FakeFitness(GenomeToProto(genome), trial); }
+inline double FakeFitness(const Genome& genome, int trial) {
+  return FakeFitness(GenomeToProto(genome), trial);
+}
 
 // A scripted worker. The first task batch it gets is the calibration at
 // hello (physics_check.h): it answers that one honestly whatever the flags
@@ -43,14 +46,14 @@ inline double FakeFitness(const Genome& genome, int trial) { return FakeFitness(
 struct FakeWorker {
   std::string id;
   int capacity = 4;
-  double lie = 0;            // added to every fitness it returns
+  double lie = 0;             // added to every fitness it returns
   bool answers_tasks = true;  // false: takes tasks and never answers
   bool alive = true;          // false: answers nothing at all (heartbeats neither)
   // How its simulator differs, if it does: fitness for (genome, trial).
   std::function<double(const v1::Genome&, int)> fitness = [](const v1::Genome& g, int k) {
     return FakeFitness(g, k);
   };
-  int tasks_done = 0;       // tasks of the run's batches answered
+  int tasks_done = 0;  // tasks of the run's batches answered
   int batches_seen = 0;
 };
 
@@ -80,16 +83,19 @@ class FakeTransport : public Transport {
   bool Send(const WorkerKey& key, const v1::Envelope& envelope) override {
     sent_[key].push_back(envelope);
     auto it = workers_.find(key);
-    if (it == workers_.end()) return false;
+    if (it == workers_.end())
+      return false;
     Answer(key, it->second, envelope);
     return true;
   }
   // Nothing to read: the time the dispatcher would have waited passes.
   void Wait(std::chrono::milliseconds timeout, int) override {
-    if (inbox_.empty()) clock_.Advance(timeout);
+    if (inbox_.empty())
+      clock_.Advance(timeout);
   }
   std::optional<Incoming> Receive() override {
-    if (inbox_.empty()) return std::nullopt;
+    if (inbox_.empty())
+      return std::nullopt;
     Incoming in = std::move(inbox_.front());
     inbox_.pop_front();
     ++counters_.received;
@@ -104,8 +110,10 @@ class FakeTransport : public Transport {
     inbox_.push_back({key, std::move(envelope)});
   }
   void Answer(const WorkerKey& key, FakeWorker& worker, const v1::Envelope& envelope) {
-    const bool calibration = envelope.body_case() == v1::Envelope::kTaskBatch && worker.batches_seen++ == 0;
-    if (!worker.alive && !calibration) return;
+    const bool calibration =
+        envelope.body_case() == v1::Envelope::kTaskBatch && worker.batches_seen++ == 0;
+    if (!worker.alive && !calibration)
+      return;
     switch (envelope.body_case()) {
       case v1::Envelope::kHeartbeat: {
         v1::Envelope beat;
@@ -114,7 +122,8 @@ class FakeTransport : public Transport {
         return;
       }
       case v1::Envelope::kTaskBatch: {
-        if (!worker.answers_tasks && !calibration) return;
+        if (!worker.answers_tasks && !calibration)
+          return;
         v1::Envelope reply;
         for (const v1::Task& task : envelope.task_batch().tasks()) {
           v1::TaskResult* r = reply.mutable_result_batch()->add_results();
@@ -126,7 +135,8 @@ class FakeTransport : public Transport {
           result.fitness = worker.fitness(task.genome(), static_cast<int>(task.trial())) +
                            (calibration ? 0 : worker.lie);
           *r->mutable_result() = ResultToProto(result);
-          if (!calibration) ++worker.tasks_done;
+          if (!calibration)
+            ++worker.tasks_done;
         }
         Push(key, reply);
         return;
@@ -137,7 +147,8 @@ class FakeTransport : public Transport {
         Push(key, bye);
         return;
       }
-      default: return;
+      default:
+        return;
     }
   }
 

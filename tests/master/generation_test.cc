@@ -2,11 +2,11 @@
 // arrival order, statistics, and the determinism resume relies on.
 #include "master/evolution/generation.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <random>
+
+#include <gtest/gtest.h>
 
 #include "common/proto_codec.h"
 #include "master/evolution/evolution.h"
@@ -54,7 +54,8 @@ TEST(Generation, KeptCreaturesCarryOverUnchangedWithTheirResults) {
   ASSERT_EQ(next.individuals.size(), 64u);
   EXPECT_EQ(next.generation, 1);
   const int kept = config.KeptCount();
-  for (int i = 0; i < kept; ++i) EXPECT_EQ(next.individuals[i], ranked.individuals[i]);
+  for (int i = 0; i < kept; ++i)
+    EXPECT_EQ(next.individuals[i], ranked.individuals[i]);
   for (int i = kept; i < 64; ++i) {
     const Individual& child = next.individuals[i];
     EXPECT_FALSE(child.result.has_value());
@@ -64,7 +65,8 @@ TEST(Generation, KeptCreaturesCarryOverUnchangedWithTheirResults) {
     // Parents are drawn among the kept only.
     auto rank_of = [&](IndividualId id) {
       for (int r = 0; r < 64; ++r) {
-        if (ranked.individuals[r].id == id) return r;
+        if (ranked.individuals[r].id == id)
+          return r;
       }
       return -1;
     };
@@ -72,7 +74,8 @@ TEST(Generation, KeptCreaturesCarryOverUnchangedWithTheirResults) {
     if (child.origin.parent_b) {
       EXPECT_LT(rank_of(*child.origin.parent_b), kept);
     }
-    EXPECT_EQ(child.origin.parent_b.has_value(), IsCrossover(*child.origin.op) && !child.origin.fallback);
+    EXPECT_EQ(child.origin.parent_b.has_value(),
+              IsCrossover(*child.origin.op) && !child.origin.fallback);
     EXPECT_TRUE(CheckGenome(child.genome, config.Limits(), config.sim.directives).ok());
   }
 }
@@ -84,7 +87,8 @@ TEST(Generation, RealizedOperatorMixMatchesTheRates) {
   const int children = config.population_size - config.KeptCount();
   std::array<int, kOperatorCount> drawn{};
   for (const Individual& i : next.individuals) {
-    if (i.born == 1) ++drawn[static_cast<size_t>(*i.origin.op)];
+    if (i.born == 1)
+      ++drawn[static_cast<size_t>(*i.origin.op)];
   }
   for (int k = 0; k < kOperatorCount; ++k) {
     const double p = config.rates[static_cast<size_t>(k)] / (1.0 - config.kept_fraction);
@@ -187,7 +191,8 @@ TEST(Generation, KeptCountsOnlyChildrenInTheKeptSet) {
   EXPECT_EQ(s.elites_reused, config.KeptCount());
   EXPECT_EQ(s.new_individuals, 128 - config.KeptCount());
   int kept_children = 0;
-  for (int r = 0; r < config.KeptCount(); ++r) kept_children += next.individuals[r].born == 1;
+  for (int r = 0; r < config.KeptCount(); ++r)
+    kept_children += next.individuals[r].born == 1;
   int counted = s.fallback_kept;
   int applied = 0;
   for (const OperatorStats& op : s.operators) {

@@ -3,11 +3,11 @@
 // operator changes exactly what it says and nothing else.
 #include "master/evolution/operators.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <functional>
 #include <tuple>
+
+#include <gtest/gtest.h>
 
 #include "common/lattice.h"
 #include "common/random_creature.h"
@@ -36,7 +36,8 @@ ModuleKey KeyOf(const Module& m) {
 
 std::vector<ModuleKey> Multiset(const Genome& g) {
   std::vector<ModuleKey> keys;
-  for (const Module& m : g.modules) keys.push_back(KeyOf(m));
+  for (const Module& m : g.modules)
+    keys.push_back(KeyOf(m));
   std::sort(keys.begin(), keys.end());
   return keys;
 }
@@ -48,7 +49,8 @@ bool IsSubMultiset(const Genome& part, const Genome& whole) {
 }
 
 bool SameBody(const Genome& a, const Genome& b) {
-  if (a.modules.size() != b.modules.size()) return false;
+  if (a.modules.size() != b.modules.size())
+    return false;
   for (size_t i = 0; i < a.modules.size(); ++i) {
     if (a.modules[i].type != b.modules[i].type ||
         a.modules[i].orientation != b.modules[i].orientation ||
@@ -80,7 +82,8 @@ double RunTrials(OperatorKind op, uint64_t seed, const Check& check,
     const Genome a = RandomCreature(options, rng);
     const Genome b = RandomCreature(options, rng);
     const Child child = ApplyOperator(op, a, b, ctx, rng);
-    if (!child) continue;
+    if (!child)
+      continue;
     ++achieved;
     const Validity v = CheckGenome(*child, ctx.limits, ctx.directives);
     EXPECT_TRUE(v.ok()) << OperatorName(op) << " trial " << trial << ": " << v.Message();
@@ -110,10 +113,11 @@ TEST(Operators, RemoveLeafRemovesExactlyOneModule) {
 }
 
 TEST(Operators, RemoveBranchShrinksWithinLimits) {
-  const double achieved = RunTrials(OperatorKind::kRemoveBranch, 3, [](auto& a, auto&, auto& child) {
-    ASSERT_LT(child.modules.size(), a.modules.size());
-    ASSERT_TRUE(IsSubMultiset(child, a));
-  });
+  const double achieved =
+      RunTrials(OperatorKind::kRemoveBranch, 3, [](auto& a, auto&, auto& child) {
+        ASSERT_LT(child.modules.size(), a.modules.size());
+        ASSERT_TRUE(IsSubMultiset(child, a));
+      });
   EXPECT_GT(achieved, 0.9);
 }
 
@@ -126,9 +130,10 @@ TEST(Operators, MoveBranchKeepsEveryModuleAndDirective) {
 }
 
 TEST(Operators, SwapBranchesKeepsEveryModuleAndDirective) {
-  const double achieved = RunTrials(OperatorKind::kSwapBranches, 5, [](auto& a, auto&, auto& child) {
-    ASSERT_EQ(Multiset(child), Multiset(a));
-  });
+  const double achieved =
+      RunTrials(OperatorKind::kSwapBranches, 5, [](auto& a, auto&, auto& child) {
+        ASSERT_EQ(Multiset(child), Multiset(a));
+      });
   EXPECT_GT(achieved, 0.5);
 }
 
@@ -145,7 +150,8 @@ TEST(Operators, SwapNeverPairsABranchWithItsAncestor) {
   OperatorContext ctx = PaperContext();
   ASSERT_TRUE(CheckGenome(chain, ctx.limits, ctx.directives).ok());
   Rng rng(6);
-  for (int i = 0; i < 100; ++i) EXPECT_FALSE(SwapBranches(chain, ctx, rng).has_value());
+  for (int i = 0; i < 100; ++i)
+    EXPECT_FALSE(SwapBranches(chain, ctx, rng).has_value());
 }
 
 TEST(Operators, ChangeMoveRedrawsOneToThreeDirectives) {
@@ -173,7 +179,8 @@ TEST(Operators, SmoothChangeMoveStepsEachTouchedParameterByOne) {
             for (auto [x, y] : {std::pair{before[t].amplitude_steps, after[t].amplitude_steps},
                                 std::pair{before[t].frequency_steps, after[t].frequency_steps},
                                 std::pair{before[t].phase_steps, after[t].phase_steps}}) {
-              if (x == y) continue;
+              if (x == y)
+                continue;
               ++touched;
               ASSERT_EQ(std::abs(x - y), 1);
             }
@@ -200,30 +207,32 @@ TEST(Operators, SmoothChangeMoveStaysInRangeAtTheEdges) {
 }
 
 TEST(Operators, BranchSwapTakesModulesFromBothParents) {
-  const double achieved = RunTrials(OperatorKind::kBranchSwap, 10, [](auto& a, auto& b, auto& child) {
-    const auto keys_a = Multiset(a);
-    const auto keys_b = Multiset(b);
-    for (const ModuleKey& k : Multiset(child)) {
-      ASSERT_TRUE(std::binary_search(keys_a.begin(), keys_a.end(), k) ||
-                  std::binary_search(keys_b.begin(), keys_b.end(), k));
-    }
-    ASSERT_EQ(KeyOf(child.modules[0]), KeyOf(a.modules[0])) << "the root is never swapped";
-  });
+  const double achieved =
+      RunTrials(OperatorKind::kBranchSwap, 10, [](auto& a, auto& b, auto& child) {
+        const auto keys_a = Multiset(a);
+        const auto keys_b = Multiset(b);
+        for (const ModuleKey& k : Multiset(child)) {
+          ASSERT_TRUE(std::binary_search(keys_a.begin(), keys_a.end(), k) ||
+                      std::binary_search(keys_b.begin(), keys_b.end(), k));
+        }
+        ASSERT_EQ(KeyOf(child.modules[0]), KeyOf(a.modules[0])) << "the root is never swapped";
+      });
   EXPECT_GT(achieved, 0.5);
 }
 
 TEST(Operators, AddBranchGraftsOntoTheWholeFirstParent) {
-  const double achieved = RunTrials(OperatorKind::kAddBranch, 11, [](auto& a, auto& b, auto& child) {
-    ASSERT_GT(child.modules.size(), a.modules.size());
-    ASSERT_TRUE(IsSubMultiset(a, child));
-    ASSERT_LE(child.modules.size() - a.modules.size(), b.modules.size());
-    const auto keys_a = Multiset(a);
-    const auto keys_b = Multiset(b);
-    for (const ModuleKey& k : Multiset(child)) {
-      ASSERT_TRUE(std::binary_search(keys_a.begin(), keys_a.end(), k) ||
-                  std::binary_search(keys_b.begin(), keys_b.end(), k));
-    }
-  });
+  const double achieved =
+      RunTrials(OperatorKind::kAddBranch, 11, [](auto& a, auto& b, auto& child) {
+        ASSERT_GT(child.modules.size(), a.modules.size());
+        ASSERT_TRUE(IsSubMultiset(a, child));
+        ASSERT_LE(child.modules.size() - a.modules.size(), b.modules.size());
+        const auto keys_a = Multiset(a);
+        const auto keys_b = Multiset(b);
+        for (const ModuleKey& k : Multiset(child)) {
+          ASSERT_TRUE(std::binary_search(keys_a.begin(), keys_a.end(), k) ||
+                      std::binary_search(keys_b.begin(), keys_b.end(), k));
+        }
+      });
   EXPECT_GT(achieved, 0.3);
 }
 
@@ -259,7 +268,8 @@ TEST(Operators, SameRngSameChild) {
   const Genome b = RandomCreature(options, parents);
   for (int i = 0; i < kOperatorCount; ++i) {
     Rng r1(99), r2(99);
-    EXPECT_EQ(ApplyOperator(OperatorAt(i), a, b, ctx, r1), ApplyOperator(OperatorAt(i), a, b, ctx, r2))
+    EXPECT_EQ(ApplyOperator(OperatorAt(i), a, b, ctx, r1),
+              ApplyOperator(OperatorAt(i), a, b, ctx, r2))
         << OperatorName(OperatorAt(i));
   }
 }

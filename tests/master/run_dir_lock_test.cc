@@ -2,13 +2,13 @@
 // the holder named, and the lock goes with its holder.
 #include "master/run_dir_lock.h"
 
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <optional>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "common/text_format.h"
 
@@ -31,7 +31,8 @@ TEST(RunDirLock, ASecondLockIsRefusedWithTheHolderNamed) {
   } catch (const InputError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find(dir + " is in use by another master"), std::string::npos) << what;
-    EXPECT_NE(what.find("pid " + std::to_string(getpid()) + " on host "), std::string::npos) << what;
+    EXPECT_NE(what.find("pid " + std::to_string(getpid()) + " on host "), std::string::npos)
+        << what;
   }
   first.reset();
   RunDirLock again(dir);  // released with its holder
@@ -59,7 +60,8 @@ TEST(RunDirLock, AMissingDirIsNamed) {
     RunDirLock lock("/nonexistent/run");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/run/master.lock"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("/nonexistent/run/master.lock"), std::string::npos)
+        << e.what();
   }
 }
 

@@ -4,14 +4,14 @@
 // migration leaves the file as it was.
 #include "master/store/run_store.h"
 
-#include <gtest/gtest.h>
-#include <unistd.h>
-
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
 
 #include "master/store/migrations.h"
 #include "master/store/run_tables.h"
@@ -33,18 +33,25 @@ struct ToyRow {
 const Table<ToyRow>& Toys() {
   static const Table<ToyRow> table(
       "toy", {
-                 IntColumn<ToyRow>("id", [](auto& r) -> auto& { return r.id; }, "INTEGER PRIMARY KEY"),
-                 RealColumn<ToyRow>("x", [](auto& r) -> auto& { return r.x; }),
-                 TextColumn<ToyRow>("name", [](auto& r) -> auto& { return r.name; }),
-                 OptionalIntColumn<ToyRow>("parent", [](auto& r) -> auto& { return r.parent; }),
-                 OptionalTextColumn<ToyRow>("label", [](auto& r) -> auto& { return r.label; }),
+                 IntColumn<ToyRow>(
+                     "id", [](auto& r) -> auto& { return r.id; }, "INTEGER PRIMARY KEY"),
+                 RealColumn<ToyRow>(
+                     "x", [](auto& r) -> auto& { return r.x; }),
+                 TextColumn<ToyRow>(
+                     "name", [](auto& r) -> auto& { return r.name; }),
+                 OptionalIntColumn<ToyRow>(
+                     "parent", [](auto& r) -> auto& { return r.parent; }),
+                 OptionalTextColumn<ToyRow>(
+                     "label", [](auto& r) -> auto& { return r.label; }),
              });
   return table;
 }
 
 TEST(Table, OneColumnListMakesTheSqlAndTheRoundTrip) {
-  EXPECT_EQ(Toys().InsertSql(), "INSERT INTO toy (id, x, name, parent, label) VALUES (?, ?, ?, ?, ?)");
-  EXPECT_EQ(Toys().SelectSql("ORDER BY id"), "SELECT id, x, name, parent, label FROM toy ORDER BY id");
+  EXPECT_EQ(Toys().InsertSql(),
+            "INSERT INTO toy (id, x, name, parent, label) VALUES (?, ?, ?, ?, ?)");
+  EXPECT_EQ(Toys().SelectSql("ORDER BY id"),
+            "SELECT id, x, name, parent, label FROM toy ORDER BY id");
   Database db(":memory:", SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   db.Execute(Toys().CreateSql());
   Statement insert(db, Toys().InsertSql());
@@ -74,13 +81,15 @@ std::map<std::string, std::set<std::string>> Columns(const Database& db) {
     const std::string table = tables.Text(0);
     Statement info(db, "SELECT name FROM pragma_table_info(?)");
     info.Bind(1, std::string_view(table));
-    while (info.Step()) out[table].insert(info.Text(0));
+    while (info.Step())
+      out[table].insert(info.Text(0));
   }
   return out;
 }
 
 std::string Fixture(int version) {
-  return std::string(MOLECUBE_SOURCE_DIR) + "/tests/fixtures/run-store/v" + std::to_string(version) + "/run.db";
+  return std::string(MOLECUBE_SOURCE_DIR) + "/tests/fixtures/run-store/v" +
+         std::to_string(version) + "/run.db";
 }
 
 TEST(Migrations, EveryOlderVersionReachesTheColumnsOfANewFile) {
@@ -125,9 +134,7 @@ TEST(Migrations, AReaderSeesAVersionOneRunAsOneNominalTrialAndLeavesTheFile) {
     EXPECT_EQ(store->TrialPerturbations().size(), 1u);
   }
   EXPECT_EQ(Bytes((dir / "run.db").string()), before);
-  {
-    const std::unique_ptr<RunStore> store = RunStore::Open(dir.string(), /*read_only=*/false);
-  }
+  { const std::unique_ptr<RunStore> store = RunStore::Open(dir.string(), /*read_only=*/false); }
   Database migrated((dir / "run.db").string(), SQLITE_OPEN_READONLY);
   EXPECT_EQ(SchemaVersion(migrated), kSchemaVersion);
 }

@@ -10,11 +10,14 @@ namespace {
 using std::chrono::milliseconds;
 using Fate = Scheduler::ResultFate;
 
-SteadyTime T(int ms) { return SteadyTime{} + milliseconds(ms); }
+SteadyTime T(int ms) {
+  return SteadyTime{} + milliseconds(ms);
+}
 
 int Count(const std::vector<Scheduler::Assignment>& assignments, const WorkerKey& worker) {
   for (const auto& a : assignments) {
-    if (a.worker == worker) return static_cast<int>(a.tasks.size());
+    if (a.worker == worker)
+      return static_cast<int>(a.tasks.size());
   }
   return 0;
 }
@@ -82,7 +85,7 @@ TEST(Scheduler, ResultsForTasksNeverDispatchedAreUnknown) {
   s.Begin(100, 2);
   s.AddWorker("a", 2);
   s.Grant("a", 1);
-  s.Assign(T(0));  // task 100, attempt 1
+  s.Assign(T(0));                                            // task 100, attempt 1
   EXPECT_EQ(s.OnResult("a", 100, 2, T(1)), Fate::kUnknown);  // attempt not sent yet
   EXPECT_EQ(s.OnResult("a", 101, 1, T(1)), Fate::kUnknown);  // task not sent yet
   EXPECT_EQ(s.OnResult("a", 5000, 1, T(1)), Fate::kUnknown);

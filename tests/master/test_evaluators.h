@@ -20,7 +20,7 @@ class HashEvaluator : public Evaluator {
     for (const Genome& g : genomes) {
       const uint64_t h = GenomeHash(g);
       EvaluationResult r;
-      r.status = (h & 15) == 0 ? EvalStatus::kUnstable
+      r.status = (h & 15) == 0   ? EvalStatus::kUnstable
                  : (h & 15) == 1 ? EvalStatus::kInvalid
                                  : EvalStatus::kOk;
       r.fitness = r.status == EvalStatus::kOk ? static_cast<double>(h >> 11) * 0x1.0p-53 * 10 : 0;
@@ -46,7 +46,8 @@ class ShapeEvaluator : public Evaluator {
     for (const Genome& g : genomes) {
       EvaluationResult r;
       r.status = EvalStatus::kOk;
-      for (const Cell& c : ComputeCells(g, BuildTree(g))) r.fitness += target_.contains(c) ? 1 : -1;
+      for (const Cell& c : ComputeCells(g, BuildTree(g)))
+        r.fitness += target_.contains(c) ? 1 : -1;
       results.push_back(r);
     }
     return results;

@@ -3,14 +3,13 @@
 // confirm a resting contact.
 #include "worker/sim/hull_distance.h"
 
-#include <gtest/gtest.h>
-
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
 
 #include "worker/sim/creature_layout.h"
 #include "worker/sim/group_bodies.h"
@@ -22,13 +21,15 @@ namespace {
 using Eigen::Vector3d;
 
 std::vector<Vector3d> Moved(std::vector<Vector3d> vertices, const Eigen::Isometry3d& pose) {
-  for (Vector3d& v : vertices) v = pose * v;
+  for (Vector3d& v : vertices)
+    v = pose * v;
   return vertices;
 }
 
 HullDistanceResult Distance(const std::vector<Vector3d>& a, const std::vector<Vector3d>& b,
                             HullWarmStart* warm = nullptr) {
-  return HullDistance(a.data(), static_cast<int>(a.size()), b.data(), static_cast<int>(b.size()), warm);
+  return HullDistance(a.data(), static_cast<int>(a.size()), b.data(), static_cast<int>(b.size()),
+                      warm);
 }
 
 Eigen::Isometry3d Translation(double x, double y, double z) {
@@ -63,7 +64,8 @@ TEST(HullDistance, OverlappingHullsAreNotSeparated) {
 // Every part hull a creature can have: the cube and both halves in the
 // four orientations.
 std::vector<std::vector<Vector3d>> AllHulls() {
-  std::vector<std::vector<Vector3d>> hulls = {ShrunkPartVertices(PartKind::kPassiveCube, 0, 0.1, 0.004)};
+  std::vector<std::vector<Vector3d>> hulls = {
+      ShrunkPartVertices(PartKind::kPassiveCube, 0, 0.1, 0.004)};
   for (int o = 0; o < 4; ++o) {
     hulls.push_back(ShrunkPartVertices(PartKind::kMinusHalf, o, 0.1, 0.004));
     hulls.push_back(ShrunkPartVertices(PartKind::kPlusHalf, o, 0.1, 0.004));
@@ -82,7 +84,8 @@ double SegmentDistance(const Vector3d& a, const Vector3d& b) {
 double TriangleDistance(const Vector3d& a, const Vector3d& b, const Vector3d& c) {
   double best = std::min({SegmentDistance(a, b), SegmentDistance(b, c), SegmentDistance(a, c)});
   Vector3d n = (b - a).cross(c - a);
-  if (n.squaredNorm() < 1e-30) return best;
+  if (n.squaredNorm() < 1e-30)
+    return best;
   n.normalize();
   const Vector3d p = a.dot(n) * n;  // the origin projected on the plane
   const Vector3d e0 = b - a, e1 = c - a, q = p - a;
@@ -90,7 +93,8 @@ double TriangleDistance(const Vector3d& a, const Vector3d& b, const Vector3d& c)
   const double den = d00 * d11 - d01 * d01;
   const double v = (d11 * q.dot(e0) - d01 * q.dot(e1)) / den;
   const double w = (d00 * q.dot(e1) - d01 * q.dot(e0)) / den;
-  if (v >= 0 && w >= 0 && v + w <= 1) best = std::min(best, std::abs(a.dot(n)));
+  if (v >= 0 && w >= 0 && v + w <= 1)
+    best = std::min(best, std::abs(a.dot(n)));
   return best;
 }
 
@@ -112,7 +116,8 @@ TEST(HullDistance, EqualsBruteForceOnRandomPoses) {
     const auto b = Moved(hulls[(trial / hulls.size()) % hulls.size()], random_pose(0.1));
     std::vector<Vector3d> difference;
     for (const Vector3d& x : a)
-      for (const Vector3d& y : b) difference.push_back(x - y);
+      for (const Vector3d& y : b)
+        difference.push_back(x - y);
     const HullDistanceResult ours = Distance(a, b);
     if (ours.separated) {
       double exact = INFINITY;
@@ -129,7 +134,8 @@ TEST(HullDistance, EqualsBruteForceOnRandomPoses) {
       for (int k = 0; k < 500; ++k) {
         const Vector3d d = Vector3d(unit(rng), unit(rng), unit(rng)).normalized();
         double low = INFINITY, high = -INFINITY;
-        for (const Vector3d& m : difference) low = std::min(low, d.dot(m)), high = std::max(high, d.dot(m));
+        for (const Vector3d& m : difference)
+          low = std::min(low, d.dot(m)), high = std::max(high, d.dot(m));
         ASSERT_LE(low, 1e-12) << "trial " << trial;
         ASSERT_GE(high, -1e-12) << "trial " << trial;
       }

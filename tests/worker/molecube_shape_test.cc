@@ -37,9 +37,11 @@ TEST(MoleculeShape, MassPropertiesMatchNumericalIntegration) {
       for (int j = 0; j < k; ++j)
         for (int l = 0; l < k; ++l) {
           const Eigen::Vector3d p((i + 0.5) / k - 0.5, (j + 0.5) / k - 0.5, (l + 0.5) / k - 0.5);
-          if (d.dot(p) > 0) points.push_back(p * size);
+          if (d.dot(p) > 0)
+            points.push_back(p * size);
         }
-    for (const auto& p : points) sum += p;
+    for (const auto& p : points)
+      sum += p;
     const Eigen::Vector3d centroid = sum / points.size();
     Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
     const double m = mass / points.size();
@@ -60,7 +62,8 @@ TEST(MoleculeShape, ShrunkHullKeepsFacesAtMarginDepth) {
   const double size = 0.1, margin = 0.004;
   const auto hull = ShrunkPartVertices(PartKind::kPassiveCube, 0, size, margin);
   ASSERT_EQ(hull.size(), 8u);
-  for (const Eigen::Vector3d& v : hull) EXPECT_NEAR(v.cwiseAbs().maxCoeff() + margin, size / 2, 1e-6);
+  for (const Eigen::Vector3d& v : hull)
+    EXPECT_NEAR(v.cwiseAbs().maxCoeff() + margin, size / 2, 1e-6);
   const auto half = ShrunkPartVertices(PartKind::kPlusHalf, 2, size, margin);
   EXPECT_EQ(half.size(), 10u);
 }

@@ -4,9 +4,9 @@
 // (The physics itself, still creatures included: physics_test.cc.)
 #include "worker/sim/simulator.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
+
+#include <gtest/gtest.h>
 
 #include "common/genome_file.h"
 #include "common/random_creature.h"
@@ -71,8 +71,10 @@ TEST(Simulator, RestHoldsJointsAndMotionFollowsTheDirective) {
   SimConfig config;
   double rest_angle = 0, end_angle = 0;
   const EvaluationResult r = Evaluate(g, config, 0, [&](int step, const CreatureWorld& world) {
-    if (step == config.RestSteps() - 1) rest_angle = world.JointAngle(0);
-    if (step == config.RestSteps() + 59) end_angle = world.JointAngle(0);
+    if (step == config.RestSteps() - 1)
+      rest_angle = world.JointAngle(0);
+    if (step == config.RestSteps() + 59)
+      end_angle = world.JointAngle(0);
   });
   ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
   EXPECT_LT(std::abs(rest_angle), 0.01);
@@ -88,11 +90,14 @@ TEST(Simulator, DirectiveFollowsSimulatedTimeAtAnyTimeStep) {
   for (double step_s : {1.0 / 60, 1.0 / 120}) {
     SimConfig config;
     config.time_step_s = step_s;
-    const int at = config.RestSteps() + static_cast<int>(std::lround(0.5 / step_s)) - 1;  // 0.5 s in
+    const int at =
+        config.RestSteps() + static_cast<int>(std::lround(0.5 / step_s)) - 1;  // 0.5 s in
     double rest_angle = 0, angle = 0;
     const EvaluationResult r = Evaluate(g, config, 0, [&](int step, const CreatureWorld& world) {
-      if (step == config.RestSteps() - 1) rest_angle = world.JointAngle(0);
-      if (step == at) angle = world.JointAngle(0);
+      if (step == config.RestSteps() - 1)
+        rest_angle = world.JointAngle(0);
+      if (step == at)
+        angle = world.JointAngle(0);
     });
     ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
     EXPECT_NEAR(angle - rest_angle, 1.0 / M_PI, 0.03) << "time step " << step_s;
@@ -145,10 +150,18 @@ TEST(Simulator, ATrialIsTheNominalPhysicsWithItsPerturbation) {
   const EvaluationResult all = EvaluateTrials(walker, robust);
   EXPECT_EQ(all.fitness, (trials[0].fitness + trials[1].fitness + trials[2].fitness) / 3);
   ASSERT_EQ(all.trials.size(), 3u);
-  for (int k = 0; k < 3; ++k) EXPECT_TRUE(all.trials[k].SameOutcome(trials[k]));
+  for (int k = 0; k < 3; ++k)
+    EXPECT_TRUE(all.trials[k].SameOutcome(trials[k]));
   // The masses, the slope and the rest angles each change the outcome.
-  for (auto set : {+[](TrialSpec& t) { t.mass_range = 0.1; }, +[](TrialSpec& t) { t.tilt_deg = 2; },
-                   +[](TrialSpec& t) { t.rest_angle_deg = 5; }}) {
+  for (auto set : {+[](TrialSpec& t) {
+                     t.mass_range = 0.1;
+                   },
+                   +[](TrialSpec& t) {
+                     t.tilt_deg = 2;
+                   },
+                   +[](TrialSpec& t) {
+                     t.rest_angle_deg = 5;
+                   }}) {
     SimConfig other = robust;
     other.trials.friction_range = other.trials.torque_range = 0;
     set(other.trials);

@@ -12,7 +12,8 @@ class UnionFind {
  public:
   explicit UnionFind(int n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
   int Find(int x) {
-    while (parent_[x] != x) x = parent_[x] = parent_[parent_[x]];
+    while (parent_[x] != x)
+      x = parent_[x] = parent_[parent_[x]];
     return x;
   }
   void Join(int a, int b) { parent_[Find(a)] = Find(b); }
@@ -21,12 +22,15 @@ class UnionFind {
   std::vector<int> parent_;
 };
 
-PartKind KindOfHalf(Half half) { return half == Half::kPlus ? PartKind::kPlusHalf : PartKind::kMinusHalf; }
+PartKind KindOfHalf(Half half) {
+  return half == Half::kPlus ? PartKind::kPlusHalf : PartKind::kMinusHalf;
+}
 
 // The part of `module` that a neighbour on `face` is welded to.
 int PartCarryingFace(const Genome& genome, const CreatureLayout& layout, int module, int face) {
   const Module& m = genome.modules[module];
-  if (m.type == ModuleType::kPassive) return layout.parts_of_module[module][0];
+  if (m.type == ModuleType::kPassive)
+    return layout.parts_of_module[module][0];
   const Half half = HalfCarryingFace(m.orientation, face);
   return layout.parts_of_module[module][half == Half::kPlus ? 1 : 0];
 }
@@ -39,14 +43,17 @@ CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double
   const BodyTree tree = BuildTree(genome);
   const std::vector<Cell> cells = ComputeCells(genome, tree);
   int min_z = 0;
-  for (const Cell& c : cells) min_z = std::min(min_z, c.z);
+  for (const Cell& c : cells)
+    min_z = std::min(min_z, c.z);
 
   CreatureLayout layout;
   layout.parts_of_module.resize(n);
-  for (const Module& m : genome.modules) layout.orientation_of_module.push_back(m.orientation);
+  for (const Module& m : genome.modules)
+    layout.orientation_of_module.push_back(m.orientation);
   for (int i = 0; i < n; ++i) {
     const Module& m = genome.modules[i];
-    const Eigen::Vector3d centre(cells[i].x * s, cells[i].y * s, (cells[i].z - min_z) * s + s / 2 + lift);
+    const Eigen::Vector3d centre(cells[i].x * s, cells[i].y * s,
+                                 (cells[i].z - min_z) * s + s / 2 + lift);
     auto add_part = [&](PartKind kind, MassProperties mass) {
       mass.centroid += centre;
       layout.parts_of_module[i].push_back(static_cast<int>(layout.parts.size()));
@@ -74,12 +81,14 @@ CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double
   std::vector<int> group_of_root(layout.parts.size(), -1);
   for (Part& part : layout.parts) {
     const int root = welds.Find(static_cast<int>(&part - layout.parts.data()));
-    if (group_of_root[root] < 0) group_of_root[root] = layout.group_count++;
+    if (group_of_root[root] < 0)
+      group_of_root[root] = layout.group_count++;
     part.group = group_of_root[root];
   }
 
   for (int i = 0; i < n; ++i) {
-    if (genome.modules[i].type != ModuleType::kMolecube) continue;
+    if (genome.modules[i].type != ModuleType::kMolecube)
+      continue;
     const Part& minus = layout.parts[layout.parts_of_module[i][0]];
     const Part& plus = layout.parts[layout.parts_of_module[i][1]];
     assert(minus.group != plus.group && "a molecube's halves weld together only through a loop");
@@ -98,9 +107,12 @@ CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double
     for (int j = 0; j < static_cast<int>(layout.joints.size()); ++j) {
       const Joint& joint = layout.joints[j];
       int other = -1;
-      if (joint.plus_group == g) other = joint.minus_group;
-      if (joint.minus_group == g) other = joint.plus_group;
-      if (other < 0 || seen[other]) continue;
+      if (joint.plus_group == g)
+        other = joint.minus_group;
+      if (joint.minus_group == g)
+        other = joint.plus_group;
+      if (other < 0 || seen[other])
+        continue;
       seen[other] = true;
       layout.group_parent[other] = g;
       layout.group_parent_joint[other] = j;
@@ -112,7 +124,8 @@ CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double
   layout.joined.assign(n, std::vector<bool>(n, false));
   for (int i = 0; i < n; ++i) {
     layout.joined[i][i] = true;
-    if (tree.parent[i] >= 0) layout.joined[i][tree.parent[i]] = layout.joined[tree.parent[i]][i] = true;
+    if (tree.parent[i] >= 0)
+      layout.joined[i][tree.parent[i]] = layout.joined[tree.parent[i]][i] = true;
   }
   return layout;
 }

@@ -26,9 +26,9 @@ struct Part {
 };
 
 struct Joint {
-  int module = 0;       // the molecube
-  int plus_group = 0;   // the group that holds its "+" half
-  int minus_group = 0;  // the group that holds its "-" half
+  int module = 0;          // the molecube
+  int plus_group = 0;      // the group that holds its "+" half
+  int minus_group = 0;     // the group that holds its "-" half
   Eigen::Vector3d anchor;  // module centre, world, at assembly
   Eigen::Vector3d axis;    // unit, world, from the "-" half towards the "+" half
 };

@@ -82,7 +82,8 @@ inline btScalar ResolveFriction(btSolverBody& a, btSolverBody& b, btSolverConstr
   const btScalar limit = first.m_friction * btMax(normal_impulse, btScalar(0));
   // A contact that pushes with nothing holds no friction: if it held none
   // before either, there is nothing to compute (it would clamp to 0).
-  if (!(limit > 0) && first.m_appliedImpulse == 0 && second.m_appliedImpulse == 0) return 0;
+  if (!(limit > 0) && first.m_appliedImpulse == 0 && second.m_appliedImpulse == 0)
+    return 0;
   const btScalar delta_1 = UnclampedImpulse(a, b, first);
   const btScalar delta_2 = UnclampedImpulse(a, b, second);
   btScalar total_1 = btScalar(first.m_appliedImpulse) + delta_1;

@@ -13,10 +13,10 @@
 namespace molecube::sim {
 
 struct GroupState {
-  Eigen::Vector3d com;              // centre of mass, world (m)
-  Eigen::Vector3d linear_velocity;  // m/s
+  Eigen::Vector3d com;               // centre of mass, world (m)
+  Eigen::Vector3d linear_velocity;   // m/s
   Eigen::Vector3d angular_velocity;  // rad/s, world axes
-  Eigen::Isometry3d pose;           // group frame -> world; assembly-time world -> now
+  Eigen::Isometry3d pose;            // group frame -> world; assembly-time world -> now
 };
 
 class CreatureWorld {

@@ -23,7 +23,8 @@ GroundContacts::GroundContacts(const CreatureLayout& layout, const std::vector<P
       margin_(0),
       threshold_(static_cast<btScalar>(contact_threshold)),
       friction_(static_cast<btScalar>(friction)) {
-  for (size_t g = 0; g < groups_.size(); ++g) groups_[g].body = bodies[g];
+  for (size_t g = 0; g < groups_.size(); ++g)
+    groups_[g].body = bodies[g];
   for (size_t p = 0; p < shapes.size(); ++p) {
     Group& group = groups_[layout.parts[p].group];
     const btConvexHullShape& hull = *shapes[p].shape;
@@ -42,12 +43,14 @@ GroundContacts::GroundContacts(const CreatureLayout& layout, const std::vector<P
       group.reach = std::max(group.reach, v.length());
     }
   }
-  for (Group& group : groups_) group.reach += margin_;
+  for (Group& group : groups_)
+    group.reach += margin_;
 }
 
 GroundContacts::~GroundContacts() {
   for (Group& group : groups_)
-    for (VertexSet& set : group.sets) dispatcher_->releaseManifold(set.manifold);
+    for (VertexSet& set : group.sets)
+      dispatcher_->releaseManifold(set.manifold);
 }
 
 void GroundContacts::Update() {
@@ -58,7 +61,8 @@ void GroundContacts::Update() {
     const btScalar height = pose.getOrigin().z();
     if (height - group.reach > threshold_) {
       for (VertexSet& set : group.sets)
-        if (set.manifold->getNumContacts() > 0) set.manifold->clearManifold();
+        if (set.manifold->getNumContacts() > 0)
+          set.manifold->clearManifold();
       continue;
     }
     // Only the height of each vertex decides; the rest of the point is
@@ -72,11 +76,13 @@ void GroundContacts::Update() {
       result.setPersistentManifold(&manifold);
       for (const btVector3& v : set.vertices) {
         const btScalar distance = z_row.dot(v) + height - margin_;
-        if (distance >= threshold_) continue;
+        if (distance >= threshold_)
+          continue;
         const btVector3 world = pose * v;
         result.addContactPoint(up, btVector3(world.x(), world.y(), 0), distance);
       }
-      if (manifold.getNumContacts() == 0) continue;
+      if (manifold.getNumContacts() == 0)
+        continue;
       result.refreshContactPoints();
       for (int i = 0; i < manifold.getNumContacts(); ++i) {
         manifold.getContactPoint(i).m_combinedFriction = friction_;

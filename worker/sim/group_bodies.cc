@@ -18,7 +18,8 @@ std::vector<Eigen::Vector3d> ShrunkPartVertices(PartKind kind, int orientation, 
   const std::vector<Eigen::Vector3d> vertices =
       kind == PartKind::kPassiveCube
           ? CubeVertices(size)
-          : HalfVertices(orientation, kind == PartKind::kPlusHalf ? Half::kPlus : Half::kMinus, size);
+          : HalfVertices(orientation, kind == PartKind::kPlusHalf ? Half::kPlus : Half::kMinus,
+                         size);
   // Bullet's btGeometryUtil does this with an absolute tolerance of 1 cm,
   // far too coarse for 10 cm modules, so it is done here in double with a
   // tolerance relative to the size. The face planes n.x <= c: every plane
@@ -30,7 +31,8 @@ std::vector<Eigen::Vector3d> ShrunkPartVertices(PartKind kind, int orientation, 
     for (size_t j = i + 1; j < n; ++j)
       for (size_t k = j + 1; k < n; ++k) {
         Eigen::Vector3d normal = (vertices[j] - vertices[i]).cross(vertices[k] - vertices[i]);
-        if (normal.norm() < eps) continue;
+        if (normal.norm() < eps)
+          continue;
         normal.normalize();
         double offset = normal.dot(vertices[i]);
         bool below = true, above = true;
@@ -38,17 +40,21 @@ std::vector<Eigen::Vector3d> ShrunkPartVertices(PartKind kind, int orientation, 
           below = below && normal.dot(v) <= offset + eps;
           above = above && normal.dot(v) >= offset - eps;
         }
-        if (!below && !above) continue;
+        if (!below && !above)
+          continue;
         if (!below) {
           normal = -normal;
           offset = -offset;
         }
         bool known = false;
-        for (const auto& [nn, c] : planes) known = known || ((nn - normal).norm() < 1e-9 && std::abs(c - offset) < eps);
-        if (!known) planes.emplace_back(normal, offset);
+        for (const auto& [nn, c] : planes)
+          known = known || ((nn - normal).norm() < 1e-9 && std::abs(c - offset) < eps);
+        if (!known)
+          planes.emplace_back(normal, offset);
       }
   // Move every face inwards by the margin, and intersect the planes again.
-  for (auto& plane : planes) plane.second -= margin;
+  for (auto& plane : planes)
+    plane.second -= margin;
   std::vector<Eigen::Vector3d> shrunk;
   for (size_t a = 0; a < planes.size(); ++a)
     for (size_t b = a + 1; b < planes.size(); ++b)
@@ -57,14 +63,18 @@ std::vector<Eigen::Vector3d> ShrunkPartVertices(PartKind kind, int orientation, 
         m.row(0) = planes[a].first;
         m.row(1) = planes[b].first;
         m.row(2) = planes[c].first;
-        if (std::abs(m.determinant()) < 1e-9) continue;
+        if (std::abs(m.determinant()) < 1e-9)
+          continue;
         const Eigen::Vector3d p =
             m.inverse() * Eigen::Vector3d(planes[a].second, planes[b].second, planes[c].second);
         bool inside = true;
-        for (const auto& [nn, offset] : planes) inside = inside && nn.dot(p) <= offset + eps;
+        for (const auto& [nn, offset] : planes)
+          inside = inside && nn.dot(p) <= offset + eps;
         bool known = false;
-        for (const Eigen::Vector3d& q : shrunk) known = known || (q - p).norm() < eps;
-        if (inside && !known) shrunk.push_back(p);
+        for (const Eigen::Vector3d& q : shrunk)
+          known = known || (q - p).norm() < eps;
+        if (inside && !known)
+          shrunk.push_back(p);
       }
   return shrunk;
 }
@@ -73,7 +83,8 @@ namespace {
 
 // A right-handed orthonormal frame from a symmetric eigen-decomposition.
 Eigen::Matrix3d RightHanded(Eigen::Matrix3d axes) {
-  if (axes.determinant() < 0) axes.col(2) = -axes.col(2);
+  if (axes.determinant() < 0)
+    axes.col(2) = -axes.col(2);
   return axes;
 }
 
@@ -93,12 +104,13 @@ CreatureBodies BuildCreatureBodies(const CreatureLayout& layout, const SimConfig
     com[part.group] += part.mass.mass * part.mass.centroid;
   }
   std::vector<Eigen::Matrix3d> inertia(layout.group_count, Eigen::Matrix3d::Zero());
-  for (int g = 0; g < layout.group_count; ++g) com[g] /= groups[g].mass;
+  for (int g = 0; g < layout.group_count; ++g)
+    com[g] /= groups[g].mass;
   for (const Part& part : layout.parts) {
     const Eigen::Vector3d r = part.mass.centroid - com[part.group];
-    inertia[part.group] += part.mass.inertia +
-                           part.mass.mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() -
-                                             r * r.transpose());
+    inertia[part.group] +=
+        part.mass.inertia +
+        part.mass.mass * (r.squaredNorm() * Eigen::Matrix3d::Identity() - r * r.transpose());
   }
   for (int g = 0; g < layout.group_count; ++g) {
     Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(inertia[g]);
@@ -109,22 +121,26 @@ CreatureBodies BuildCreatureBodies(const CreatureLayout& layout, const SimConfig
                                                         /*initialChildCapacity=*/4);
   }
 
-  std::map<std::pair<PartKind, int>, std::pair<btConvexHullShape*, double>> hull_of;  // and its radius
+  std::map<std::pair<PartKind, int>, std::pair<btConvexHullShape*, double>>
+      hull_of;  // and its radius
   for (const Part& part : layout.parts) {
     GroupBody& group = groups[part.group];
     const int orientation =
         part.kind == PartKind::kPassiveCube ? 0 : layout.orientation_of_module[part.module];
     auto [found, is_new] = hull_of.try_emplace({part.kind, orientation});
     if (is_new) {
-      const std::vector<Eigen::Vector3d> hull = ShrunkPartVertices(part.kind, orientation, size, margin);
+      const std::vector<Eigen::Vector3d> hull =
+          ShrunkPartVertices(part.kind, orientation, size, margin);
       auto shape = std::make_unique<btConvexHullShape>();
-      for (const Eigen::Vector3d& v : hull) shape->addPoint(ToBullet(v), /*recalculateLocalAabb=*/false);
+      for (const Eigen::Vector3d& v : hull)
+        shape->addPoint(ToBullet(v), /*recalculateLocalAabb=*/false);
       shape->recalcLocalAabb();
       shape->setMargin(static_cast<btScalar>(margin));
       // Faces and planes, for the contact clipping of face_contacts.h.
       shape->initializePolyhedralFeatures();
       double radius = 0.0;
-      for (const Eigen::Vector3d& v : hull) radius = std::max(radius, v.norm());
+      for (const Eigen::Vector3d& v : hull)
+        radius = std::max(radius, v.norm());
       found->second = {shape.get(), radius};
       bodies.hulls.push_back(std::move(shape));
     }

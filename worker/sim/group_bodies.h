@@ -7,9 +7,8 @@
 #include <memory>
 #include <vector>
 
-#include <btBulletDynamicsCommon.h>
-
 #include <Eigen/Geometry>
+#include <btBulletDynamicsCommon.h>
 
 #include "common/sim_config.h"
 #include "worker/sim/creature_layout.h"
@@ -25,14 +24,14 @@ struct GroupBody {
   double mass = 0.0;
   Eigen::Vector3d principal_inertia = Eigen::Vector3d::Zero();
   Eigen::Isometry3d frame = Eigen::Isometry3d::Identity();  // group frame -> world at assembly
-  std::unique_ptr<btCompoundShape> shape;  // its parts, children of hulls below
+  std::unique_ptr<btCompoundShape> shape;                   // its parts, children of hulls below
 };
 
 // One part's collision hull, where it sits in its group, and its reach.
 struct PartShape {
   const btConvexHullShape* shape = nullptr;  // owned by CreatureBodies::hulls
-  btTransform child;                          // part frame (module centre) in the group frame
-  double radius = 0.0;                        // bounding sphere about the module centre, margin included
+  btTransform child;                         // part frame (module centre) in the group frame
+  double radius = 0.0;  // bounding sphere about the module centre, margin included
 };
 
 struct CreatureBodies {

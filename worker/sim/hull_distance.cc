@@ -35,7 +35,8 @@ struct Simplex {
 
   Vector3d Closest() const {
     Vector3d p = Vector3d::Zero();
-    for (int i = 0; i < count; ++i) p += weight[i] * v[i].w;
+    for (int i = 0; i < count; ++i)
+      p += weight[i] * v[i].w;
     return p;
   }
 };
@@ -51,9 +52,11 @@ Simplex Point(const Vertex& a) {
 Simplex Segment(const Vertex& a, const Vertex& b) {
   const Vector3d ab = b.w - a.w;
   const double t = -a.w.dot(ab);
-  if (t <= 0) return Point(a);
+  if (t <= 0)
+    return Point(a);
   const double length2 = ab.squaredNorm();
-  if (t >= length2) return Point(b);
+  if (t >= length2)
+    return Point(b);
   const double u = t / length2;
   Simplex s;
   s.v[0] = a;
@@ -74,17 +77,23 @@ const Simplex& Nearest(const Simplex& x, const Simplex& y) {
 Simplex Triangle(const Vertex& a, const Vertex& b, const Vertex& c) {
   const Vector3d ab = b.w - a.w, ac = c.w - a.w;
   const double d1 = -ab.dot(a.w), d2 = -ac.dot(a.w);
-  if (d1 <= 0 && d2 <= 0) return Point(a);
+  if (d1 <= 0 && d2 <= 0)
+    return Point(a);
   const double d3 = -ab.dot(b.w), d4 = -ac.dot(b.w);
-  if (d3 >= 0 && d4 <= d3) return Point(b);
+  if (d3 >= 0 && d4 <= d3)
+    return Point(b);
   const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return Segment(a, b);
+  if (vc <= 0 && d1 >= 0 && d3 <= 0)
+    return Segment(a, b);
   const double d5 = -ab.dot(c.w), d6 = -ac.dot(c.w);
-  if (d6 >= 0 && d5 <= d6) return Point(c);
+  if (d6 >= 0 && d5 <= d6)
+    return Point(c);
   const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return Segment(a, c);
+  if (vb <= 0 && d2 >= 0 && d6 <= 0)
+    return Segment(a, c);
   const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return Segment(b, c);
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0)
+    return Segment(b, c);
   const double sum = va + vb + vc;  // |ab x ac|^2
   if (sum <= 1e-12 * ab.squaredNorm() * ac.squaredNorm()) {
     // Degenerate (collinear): the nearest of its edges.
@@ -107,7 +116,8 @@ Simplex Triangle(const Vertex& a, const Vertex& b, const Vertex& c) {
 // (Ericson 5.1.6). A flat tetrahedron has no inside: all faces count.
 Simplex Tetrahedron(const Vertex& a, const Vertex& b, const Vertex& c, const Vertex& d,
                     bool* inside) {
-  const Vertex* faces[4][4] = {{&a, &b, &c, &d}, {&a, &c, &d, &b}, {&a, &d, &b, &c}, {&b, &d, &c, &a}};
+  const Vertex* faces[4][4] = {
+      {&a, &b, &c, &d}, {&a, &c, &d, &b}, {&a, &d, &b, &c}, {&b, &d, &c, &a}};
   *inside = true;
   Simplex best;
   double best_distance2 = INFINITY;
@@ -117,7 +127,8 @@ Simplex Tetrahedron(const Vertex& a, const Vertex& b, const Vertex& c, const Ver
     const double origin_side = -p.dot(normal);
     const double other_side = (face[3]->w - p).dot(normal);
     const bool flat = std::abs(other_side) <= 1e-10 * normal.norm() * (face[3]->w - p).norm();
-    if (!flat && origin_side * other_side >= 0) continue;
+    if (!flat && origin_side * other_side >= 0)
+      continue;
     *inside = false;
     const Simplex candidate = Triangle(*face[0], *face[1], *face[2]);
     const double distance2 = candidate.Closest().squaredNorm();
@@ -155,11 +166,13 @@ HullDistanceResult HullDistance(const Eigen::Vector3d* a, int a_count, const Eig
     double high = -INFINITY, low = INFINITY;
     for (int i = 0; i < a_count; ++i) {
       const double x = d.dot(a[i]);
-      if (x > high) high = x, v.ia = i;
+      if (x > high)
+        high = x, v.ia = i;
     }
     for (int j = 0; j < b_count; ++j) {
       const double x = d.dot(b[j]);
-      if (x < low) low = x, v.ib = j;
+      if (x < low)
+        low = x, v.ib = j;
     }
     v.w = a[v.ia] - b[v.ib];
     ++result.iterations;
@@ -181,26 +194,31 @@ HullDistanceResult HullDistance(const Eigen::Vector3d* a, int a_count, const Eig
     const Vector3d v = simplex.Closest();
     const double distance2 = v.squaredNorm();
     if (distance2 < kTouching * kTouching) {
-      if (warm != nullptr) warm->count = 0;
+      if (warm != nullptr)
+        warm->count = 0;
       return result;
     }
     const Vertex w = support(-v);
-    if (distance2 - v.dot(w.w) <= kRelativeTolerance * distance2) break;
+    if (distance2 - v.dot(w.w) <= kRelativeTolerance * distance2)
+      break;
     bool known = false;
     for (int k = 0; k < simplex.count; ++k) {
       known = known || (simplex.v[k].ia == w.ia && simplex.v[k].ib == w.ib);
     }
-    if (known) break;
+    if (known)
+      break;
     Simplex grown = simplex;
     grown.v[grown.count++] = w;
     grown = Reduce(grown, &inside);
     if (inside) {
-      if (warm != nullptr) warm->count = 0;
+      if (warm != nullptr)
+        warm->count = 0;
       return result;
     }
     // Each step must bring the simplex nearer; when rounding stops that,
     // the last one is as near as double precision gets.
-    if (grown.Closest().squaredNorm() >= distance2) break;
+    if (grown.Closest().squaredNorm() >= distance2)
+      break;
     simplex = grown;
   }
   result.separated = true;

@@ -8,7 +8,6 @@
 
 namespace molecube::sim {
 
-
 void JointSystem::SideOf(int row, int side, Side* out) const {
   const btSolverConstraint& c = (*rows_)[row];
   const int id = side == 0 ? c.m_solverBodyIdA : c.m_solverBodyIdB;

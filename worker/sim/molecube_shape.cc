@@ -26,7 +26,8 @@ std::vector<Eigen::Vector3d> HalfVertices(int orientation, Half half, double siz
   // Corners c in {-h, h}^3 have d.c in {+-3h, +-h}: none lies on the plane.
   const std::vector<Eigen::Vector3d> corners = CubeVertices(size);
   for (const Eigen::Vector3d& c : corners) {
-    if (side * d.dot(c) > 0) vertices.push_back(c);
+    if (side * d.dot(c) > 0)
+      vertices.push_back(c);
   }
   // The plane d.x = 0 cuts exactly the 6 edges whose ends lie on opposite
   // sides; it cuts them at their midpoints (d.c = +-h at both ends).
@@ -50,7 +51,8 @@ MassProperties HalfMassProperties(int orientation, Half half, double size, doubl
   const double axial = mass * s2 / 6.0;
   const double transverse = mass * s2 * 343.0 / 3072.0;
   // I = transverse * 1 + (axial - transverse) * a a^T
-  p.inertia = transverse * Eigen::Matrix3d::Identity() + (axial - transverse) * axis * axis.transpose();
+  p.inertia =
+      transverse * Eigen::Matrix3d::Identity() + (axial - transverse) * axis * axis.transpose();
   return p;
 }
 

@@ -2,15 +2,15 @@
 // group 0, every other rigid group a link on a revolute joint. Exact joints,
 // but measured 2-3x slower than rigid groups (docs/simulation.md): kept as
 // the reference it is compared with, selected by SimConfig.representation.
+#include <memory>
+#include <vector>
+
 #include <BulletDynamics/Featherstone/btMultiBody.h>
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 #include <btBulletDynamicsCommon.h>
-
-#include <memory>
-#include <vector>
 
 #include "worker/sim/bullet_eigen.h"
 #include "worker/sim/creature_world.h"
@@ -45,7 +45,8 @@ class MultiBodyWorld final : public CreatureWorld {
     // has a smaller index than its children (btMultiBody requires it).
     const int links = layout.group_count - 1;
     link_of_group_.assign(layout.group_count, -1);
-    for (int k = 1; k < layout.group_count; ++k) link_of_group_[layout.group_order[k]] = k - 1;
+    for (int k = 1; k < layout.group_count; ++k)
+      link_of_group_[layout.group_order[k]] = k - 1;
     const GroupBody& base = groups_[0];
     body_ = std::make_unique<btMultiBody>(links, static_cast<btScalar>(base.mass),
                                           ToBullet(Eigen::Vector3d(base.principal_inertia)),
@@ -63,7 +64,8 @@ class MultiBodyWorld final : public CreatureWorld {
       // axis flipped when the link holds the "-" half, q is always the "+"
       // half's angle relative to the "-" half.
       const double sign = joint.plus_group == g ? 1.0 : -1.0;
-      const Eigen::Matrix3d parent_to_child = child_frame.linear().transpose() * parent_frame.linear();
+      const Eigen::Matrix3d parent_to_child =
+          child_frame.linear().transpose() * parent_frame.linear();
       body_->setupRevolute(
           k - 1, static_cast<btScalar>(groups_[g].mass),
           ToBullet(Eigen::Vector3d(groups_[g].principal_inertia)), link_of_group_[parent],
@@ -83,7 +85,8 @@ class MultiBodyWorld final : public CreatureWorld {
     world_.addMultiBody(body_.get());
 
     for (int g = 0; g < layout.group_count; ++g) {
-      auto collider = std::make_unique<btMultiBodyLinkCollider>(body_.get(), g == 0 ? -1 : link_of_group_[g]);
+      auto collider =
+          std::make_unique<btMultiBodyLinkCollider>(body_.get(), g == 0 ? -1 : link_of_group_[g]);
       collider->setCollisionShape(groups_[g].shape.get());
       collider->setWorldTransform(ToBullet(groups_[g].frame));
       collider->setFriction(static_cast<btScalar>(config.friction));
@@ -99,16 +102,18 @@ class MultiBodyWorld final : public CreatureWorld {
     const btScalar max_impulse =
         static_cast<btScalar>(config.motor_max_torque_nm * config.time_step_s);
     for (size_t j = 0; j < layout.joints.size(); ++j) {
-      auto motor = std::make_unique<btMultiBodyJointMotor>(body_.get(), joint_link_[j], 0, max_impulse);
+      auto motor =
+          std::make_unique<btMultiBodyJointMotor>(body_.get(), joint_link_[j], 0, max_impulse);
       world_.addMultiBodyConstraint(motor.get());
       motors_.push_back(std::move(motor));
     }
     if (config.self_collision) {
       std::vector<const btCollisionObject*> body_of_group;
-      for (const auto& collider : colliders_) body_of_group.push_back(collider.get());
-      self_collision_ = std::make_unique<SelfCollision>(layout, bodies.parts, body_of_group,
-                                                        &dispatcher_, ContactThreshold(config),
-                                                        config.friction);
+      for (const auto& collider : colliders_)
+        body_of_group.push_back(collider.get());
+      self_collision_ =
+          std::make_unique<SelfCollision>(layout, bodies.parts, body_of_group, &dispatcher_,
+                                          ContactThreshold(config), config.friction);
     }
     UpdateGroupStates();
     previous_com_ = com_;
@@ -117,8 +122,10 @@ class MultiBodyWorld final : public CreatureWorld {
 
   ~MultiBodyWorld() override {
     self_collision_.reset();
-    for (auto& motor : motors_) world_.removeMultiBodyConstraint(motor.get());
-    for (auto& collider : colliders_) world_.removeCollisionObject(collider.get());
+    for (auto& motor : motors_)
+      world_.removeMultiBodyConstraint(motor.get());
+    for (auto& collider : colliders_)
+      world_.removeCollisionObject(collider.get());
     world_.removeMultiBody(body_.get());
     world_.removeRigidBody(ground_.get());
   }
@@ -132,7 +139,8 @@ class MultiBodyWorld final : public CreatureWorld {
   void Step() override {
     previous_com_ = com_;
     previous_pose_ = pose_;
-    if (self_collision_) self_collision_->Update();
+    if (self_collision_)
+      self_collision_->Update();
     world_.stepSimulation(static_cast<btScalar>(config_.time_step_s), 0,
                           static_cast<btScalar>(config_.time_step_s));
     UpdateGroupStates();
@@ -141,7 +149,8 @@ class MultiBodyWorld final : public CreatureWorld {
   GroupState Group(int group) const override {
     // Velocities from the last step's motion (the links' own are in joint
     // space).
-    const Eigen::AngleAxisd turn(pose_[group].linear() * previous_pose_[group].linear().transpose());
+    const Eigen::AngleAxisd turn(pose_[group].linear() *
+                                 previous_pose_[group].linear().transpose());
     return {com_[group], (com_[group] - previous_com_[group]) / config_.time_step_s,
             turn.axis() * turn.angle() / config_.time_step_s,
             pose_[group] * groups_[group].frame.inverse()};

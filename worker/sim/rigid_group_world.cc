@@ -5,10 +5,10 @@
 // and SelfCollision, which know the creature's geometry, so the step below
 // runs no broadphase, collision dispatch or island search: they were a third
 // of its cost and find nothing those two do not.
-#include <btBulletDynamicsCommon.h>
-
 #include <memory>
 #include <vector>
+
+#include <btBulletDynamicsCommon.h>
 
 #include "worker/sim/bullet_eigen.h"
 #include "worker/sim/creature_solver.h"
@@ -33,9 +33,9 @@ class RigidGroupWorld final : public CreatureWorld {
     const std::vector<GroupBody>& groups = bodies_info_.groups;
     const btVector3 gravity = Gravity(config);
     for (const GroupBody& group : groups) {
-      btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(group.mass), nullptr,
-                                                    group.shape.get(),
-                                                    ToBullet(Eigen::Vector3d(group.principal_inertia)));
+      btRigidBody::btRigidBodyConstructionInfo info(
+          static_cast<btScalar>(group.mass), nullptr, group.shape.get(),
+          ToBullet(Eigen::Vector3d(group.principal_inertia)));
       info.m_startWorldTransform = ToBullet(group.frame);
       // (The contacts set their friction themselves: the config's.)
       info.m_restitution = static_cast<btScalar>(config.restitution);
@@ -48,13 +48,13 @@ class RigidGroupWorld final : public CreatureWorld {
     }
     const std::vector<const btCollisionObject*> body_of_group(body_pointers_.begin(),
                                                               body_pointers_.end());
-    ground_contacts_ = std::make_unique<GroundContacts>(layout, bodies_info_.parts, body_of_group,
-                                                        ground_.get(), &dispatcher_,
-                                                        ContactThreshold(config), config.friction);
+    ground_contacts_ =
+        std::make_unique<GroundContacts>(layout, bodies_info_.parts, body_of_group, ground_.get(),
+                                         &dispatcher_, ContactThreshold(config), config.friction);
     if (config.self_collision) {
-      self_collision_ = std::make_unique<SelfCollision>(layout, bodies_info_.parts, body_of_group,
-                                                        &dispatcher_, ContactThreshold(config),
-                                                        config.friction);
+      self_collision_ =
+          std::make_unique<SelfCollision>(layout, bodies_info_.parts, body_of_group, &dispatcher_,
+                                          ContactThreshold(config), config.friction);
     }
     const btScalar max_impulse =
         static_cast<btScalar>(config.motor_max_torque_nm * config.time_step_s);
@@ -92,14 +92,17 @@ class RigidGroupWorld final : public CreatureWorld {
   // never sleep, so those passes are left out too.
   void Step() override {
     const btScalar dt = solver_info_.m_timeStep;
-    for (btRigidBody* body : body_pointers_) body->applyGravity();
+    for (btRigidBody* body : body_pointers_)
+      body->applyGravity();
     ground_contacts_->Update();
-    if (self_collision_) self_collision_->Update();
+    if (self_collision_)
+      self_collision_->Update();
     touching_.clear();
     const int manifolds = dispatcher_.getNumManifolds();
     for (int i = 0; i < manifolds; ++i) {
       btPersistentManifold* manifold = dispatcher_.getManifoldByIndexInternal(i);
-      if (manifold->getNumContacts() > 0) touching_.push_back(manifold);
+      if (manifold->getNumContacts() > 0)
+        touching_.push_back(manifold);
     }
     solver_.solveGroup(reinterpret_cast<btCollisionObject**>(body_pointers_.data()),
                        static_cast<int>(body_pointers_.size()), touching_.data(),

@@ -1,11 +1,11 @@
 #include "worker/sim/self_collision.h"
 
-#include "worker/sim/face_contacts.h"
+#include <algorithm>
 
 #include <BulletCollision/CollisionDispatch/btCollisionObjectWrapper.h>
 #include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
 
-#include <algorithm>
+#include "worker/sim/face_contacts.h"
 
 namespace molecube::sim {
 
@@ -17,7 +17,8 @@ SelfCollision::SelfCollision(const CreatureLayout& layout, const std::vector<Par
       dispatcher_(dispatcher),
       threshold_(static_cast<btScalar>(contact_threshold)),
       friction_(static_cast<btScalar>(friction)) {
-  for (const btCollisionObject* body : body_of_group) bodies_.push_back({body, body->getWorldTransform()});
+  for (const btCollisionObject* body : body_of_group)
+    bodies_.push_back({body, body->getWorldTransform()});
   for (size_t p = 0; p < shapes.size(); ++p) {
     const int group = layout.parts[p].group;
     const btConvexHullShape& hull = *shapes[p].shape;
@@ -36,7 +37,8 @@ SelfCollision::SelfCollision(const CreatureLayout& layout, const std::vector<Par
       const Part& pa = layout.parts[a];
       const Part& pb = layout.parts[b];
       // Parts of one group never move relative to each other.
-      if (pa.group == pb.group || layout.joined[pa.module][pb.module]) continue;
+      if (pa.group == pb.group || layout.joined[pa.module][pb.module])
+        continue;
       Pair pair;
       pair.a = a;
       pair.b = b;
@@ -48,7 +50,8 @@ SelfCollision::SelfCollision(const CreatureLayout& layout, const std::vector<Par
 }
 
 SelfCollision::~SelfCollision() {
-  for (Pair& pair : pairs_) dispatcher_->releaseManifold(pair.manifold);
+  for (Pair& pair : pairs_)
+    dispatcher_->releaseManifold(pair.manifold);
 }
 
 btScalar SelfCollision::GapAlong(const btVector3& axis, int a, int b) const {
@@ -82,7 +85,8 @@ constexpr btScalar kRoundingAllowance = 1e-6f;
 
 btScalar FrobeniusDistance(const btMatrix3x3& a, const btMatrix3x3& b) {
   btScalar sum = 0;
-  for (int r = 0; r < 3; ++r) sum += (a[r] - b[r]).length2();
+  for (int r = 0; r < 3; ++r)
+    sum += (a[r] - b[r]).length2();
   return btSqrt(sum);
 }
 
@@ -100,13 +104,15 @@ void SelfCollision::Measure(Pair& pair) {
     if (pair.gap <= threshold_ && !pair.axis.fuzzyZero()) {
       pair.gap = btMax(pair.gap, GapAlong(pair.axis, pair.a, pair.b));
     }
-    if (pair.gap > threshold_) return;
+    if (pair.gap > threshold_)
+      return;
   }
   btCollisionObjectWrapper wrap_a(nullptr, a.shape, bodies_[a.body_index].object, ta, -1, pair.a);
   btCollisionObjectWrapper wrap_b(nullptr, b.shape, bodies_[b.body_index].object, tb, -1, pair.b);
   btManifoldResult result(&wrap_a, &wrap_b);
   result.setPersistentManifold(pair.manifold);
-  if (!MeasureCores(pair, &result)) MeasurePenetration(pair, &result);
+  if (!MeasureCores(pair, &result))
+    MeasurePenetration(pair, &result);
   if (pair.gap > threshold_) {
     // Apart: the old points go too, whatever their distance along their
     // old normals says.
@@ -128,7 +134,8 @@ const Eigen::Vector3d* SelfCollision::WorldVertices(int part) {
     out.resize(hull.getNumPoints());
     Eigen::Matrix3d rotation;
     for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) rotation(r, c) = t.getBasis()[r][c];
+      for (int c = 0; c < 3; ++c)
+        rotation(r, c) = t.getBasis()[r][c];
     const Eigen::Vector3d origin(t.getOrigin().x(), t.getOrigin().y(), t.getOrigin().z());
     for (int i = 0; i < hull.getNumPoints(); ++i) {
       const btVector3& v = hull.getUnscaledPoints()[i];
@@ -141,9 +148,10 @@ const Eigen::Vector3d* SelfCollision::WorldVertices(int part) {
 bool SelfCollision::MeasureCores(Pair& pair, btManifoldResult* result) {
   const btConvexHullShape& a = *parts_[pair.a].shape;
   const btConvexHullShape& b = *parts_[pair.b].shape;
-  const HullDistanceResult cores = HullDistance(WorldVertices(pair.a), a.getNumPoints(),
-                                                WorldVertices(pair.b), b.getNumPoints(), &pair.warm);
-  if (!cores.separated) return false;
+  const HullDistanceResult cores = HullDistance(
+      WorldVertices(pair.a), a.getNumPoints(), WorldVertices(pair.b), b.getNumPoints(), &pair.warm);
+  if (!cores.separated)
+    return false;
   // The parts are the cores rounded by their margins: the same normal,
   // the distance less both margins.
   const Eigen::Vector3d normal = (cores.on_a - cores.on_b) / cores.distance;  // from b to a
@@ -152,18 +160,21 @@ bool SelfCollision::MeasureCores(Pair& pair, btManifoldResult* result) {
   pair.axis = btVector3(static_cast<btScalar>(normal.x()), static_cast<btScalar>(normal.y()),
                         static_cast<btScalar>(normal.z()));
   pair.gap = static_cast<btScalar>(std::max(distance, 0.0));
-  if (distance >= threshold_) return true;
+  if (distance >= threshold_)
+    return true;
   const std::vector<FaceContact> face =
       FaceContacts(a, world_[pair.a], b, world_[pair.b], pair.axis,
                    static_cast<btScalar>(cores.distance), threshold_);
   if (face.empty()) {
     // The clipping found no area (a corner or an edge meets): the closest point.
-    result->addContactPoint(pair.axis,
-                            btVector3(static_cast<btScalar>(on_b.x()), static_cast<btScalar>(on_b.y()),
-                                      static_cast<btScalar>(on_b.z())),
-                            static_cast<btScalar>(distance));
+    result->addContactPoint(
+        pair.axis,
+        btVector3(static_cast<btScalar>(on_b.x()), static_cast<btScalar>(on_b.y()),
+                  static_cast<btScalar>(on_b.z())),
+        static_cast<btScalar>(distance));
   }
-  for (const FaceContact& point : face) result->addContactPoint(pair.axis, point.on_b, point.distance);
+  for (const FaceContact& point : face)
+    result->addContactPoint(pair.axis, point.on_b, point.distance);
   return true;
 }
 
@@ -176,7 +187,8 @@ void SelfCollision::MeasurePenetration(Pair& pair, btManifoldResult* result) {
   input.m_transformB = world_[pair.b];
   gjk.getClosestPoints(input, *result, nullptr);
   pair.axis = gjk.getCachedSeparatingAxis();
-  if (!pair.axis.fuzzyZero()) pair.axis.normalize();
+  if (!pair.axis.fuzzyZero())
+    pair.axis.normalize();
   pair.gap = 0;
 }
 
@@ -197,7 +209,8 @@ void SelfCollision::Update() {
   }
   for (Pair& pair : pairs_) {
     pair.gap -= moved_[pair.a] + moved_[pair.b];
-    if (pair.gap > threshold_) continue;  // still apart: no contacts, none kept
+    if (pair.gap > threshold_)
+      continue;  // still apart: no contacts, none kept
     Measure(pair);
   }
 }

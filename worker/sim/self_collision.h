@@ -17,12 +17,10 @@
 #include <memory>
 #include <vector>
 
-#include <Eigen/Core>
-
-#include <btBulletDynamicsCommon.h>
-
 #include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
 #include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
+#include <Eigen/Core>
+#include <btBulletDynamicsCommon.h>
 
 #include "worker/sim/creature_layout.h"
 #include "worker/sim/group_bodies.h"
@@ -61,7 +59,7 @@ class SelfCollision {
   };
   struct Body {
     const btCollisionObject* object = nullptr;
-    btTransform last;  // its pose at the previous Update
+    btTransform last;                            // its pose at the previous Update
     btScalar moved_origin = 0, moved_basis = 0;  // |origin change|, Frobenius |basis change|
   };
   // A lower bound on the distance between the two parts along axis: the gap

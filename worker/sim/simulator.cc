@@ -52,7 +52,8 @@ std::string Instability(const CreatureLayout& layout, const CreatureWorld& world
 
 Eigen::Vector3d CentreOfMass(const CreatureLayout& layout, const CreatureWorld& world) {
   std::vector<double> mass(layout.group_count, 0.0);
-  for (const Part& part : layout.parts) mass[part.group] += part.mass.mass;
+  for (const Part& part : layout.parts)
+    mass[part.group] += part.mass.mass;
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   double total = 0.0;
   for (int g = 0; g < layout.group_count; ++g) {
@@ -88,7 +89,8 @@ PreparedCreature Prepare(const Genome& genome, const SimConfig& config, int tria
 
 EvaluationResult EvaluateTrials(const Genome& genome, const SimConfig& config) {
   std::vector<EvaluationResult> trials;
-  for (int k = 0; k < config.trials.count; ++k) trials.push_back(Evaluate(genome, config, k));
+  for (int k = 0; k < config.trials.count; ++k)
+    trials.push_back(Evaluate(genome, config, k));
   return AggregateTrials(std::move(trials), config.trials);
 }
 
@@ -97,8 +99,9 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
   const auto started = std::chrono::steady_clock::now();
   EvaluationResult result;
   auto finish = [&](EvaluationResult r) {
-    r.wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
-                    .count();
+    r.wall_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - started)
+            .count();
     return r;
   };
   if (const Validity validity = CheckGenome(genome, nominal.Limits(), nominal.directives);
@@ -114,8 +117,8 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
   }
   if (trial < 0 || trial >= nominal.trials.count) {
     result.status = EvalStatus::kInvalid;
-    result.reason = fmt::format("trial {} is outside [0, {}) of the sim config's trials.count", trial,
-                                nominal.trials.count);
+    result.reason = fmt::format("trial {} is outside [0, {}) of the sim config's trials.count",
+                                trial, nominal.trials.count);
     return finish(result);
   }
 
@@ -130,11 +133,13 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
   Eigen::Vector3d start = CentreOfMass(creature.layout, world);
 
   for (int step = 0; step < total_steps; ++step) {
-    if (step == rest_steps) start = CentreOfMass(creature.layout, world);
+    if (step == rest_steps)
+      start = CentreOfMass(creature.layout, world);
     for (size_t j = 0; j < joints.size(); ++j) {
       double target;
       if (step < rest_steps) {
-        const double rest_angle = perturbation.rest_angles_rad[static_cast<size_t>(joints[j].module)];
+        const double rest_angle =
+            perturbation.rest_angles_rad[static_cast<size_t>(joints[j].module)];
         target = std::clamp(-kHoldGain * (world.JointAngle(static_cast<int>(j)) - rest_angle),
                             -max_velocity, max_velocity);
       } else {
@@ -150,9 +155,11 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
       result.reason = fmt::format("step {}: {}", step, why);
       return finish(result);
     }
-    if (observer) observer(step, world);
+    if (observer)
+      observer(step, world);
   }
-  if (rest_steps == total_steps) start = CentreOfMass(creature.layout, world);
+  if (rest_steps == total_steps)
+    start = CentreOfMass(creature.layout, world);
   const Eigen::Vector3d end = CentreOfMass(creature.layout, world);
   result.status = EvalStatus::kOk;
   result.fitness = LocomotionFitness(start, end, config);

@@ -8,7 +8,9 @@
 
 namespace molecube::sim {
 
-double ContactThreshold(const SimConfig& config) { return 0.02 * config.module_size_m; }
+double ContactThreshold(const SimConfig& config) {
+  return 0.02 * config.module_size_m;
+}
 
 void ConfigureSolver(const SimConfig& config, btContactSolverInfo* solver) {
   solver->m_numIterations = config.solver_iterations;

@@ -4,9 +4,8 @@
 
 #include <memory>
 
-#include <btBulletDynamicsCommon.h>
-
 #include <Eigen/Geometry>
+#include <btBulletDynamicsCommon.h>
 
 #include "common/sim_config.h"
 #include "worker/sim/creature_layout.h"
