@@ -28,9 +28,6 @@ std::atomic<int> g_wake_fd{-1};
 constexpr int kMaxTasksPerFrame = 128;
 constexpr milliseconds kTickInterval{100};
 constexpr milliseconds kProgressInterval{250};
-// Calibration tasks (physics_check.h) have ids of their own, far above the
-// batches': a calibration result is never taken for a task's.
-constexpr uint64_t kCalibrationTaskBase = uint64_t{1} << 62;
 // Results go to the run store this often, so a crash loses at most this much.
 constexpr milliseconds kFlushInterval{250};
 
@@ -56,20 +53,13 @@ Dispatcher::Dispatcher(DispatchOptions options, const SimConfig& sim,
       transport_(std::move(transport)),
       clock_(clock),
       scheduler_(options_.scheduler),
-      wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
+      wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
+      physics_(sim) {
   g_wake_fd = wake_fd_;
-  calibration_ = CalibrationSet(sim);
-  for (const CalibrationItem& item : calibration_)
-    calibration_genomes_.push_back(GenomeToProto(item.genome));
 }
 
 void Dispatcher::set_physics_reference(PhysicsReference reference) {
-  // The run keeps its calibration set: a resumed run compares the same ones.
-  calibration_ = reference.items;
-  calibration_genomes_.clear();
-  for (const CalibrationItem& item : calibration_)
-    calibration_genomes_.push_back(GenomeToProto(item.genome));
-  reference_ = std::move(reference);
+  physics_.set_reference(std::move(reference));
 }
 
 Dispatcher::~Dispatcher() {
@@ -319,25 +309,19 @@ void Dispatcher::OnHello(const WorkerKey& peer, const v1::Hello& hello) {
       "worker {} {}: {} thread(s), capacity {}; checking its physics ({} calibration "
       "simulations)",
       hello.worker_id(), fresh ? "says hello" : "says hello under a new id", hello.threads(),
-      hello.capacity(), calibration_.size());
+      hello.capacity(), physics_.size());
   StartCalibration(peer, *peers_.Find(peer));
 }
 
 void Dispatcher::StartCalibration(const WorkerKey& key, PeerRegistry::Peer& peer) {
-  peer.calibration.assign(calibration_.size(), std::nullopt);
+  peer.calibration.assign(physics_.size(), std::nullopt);
   v1::Envelope envelope;
   v1::TaskBatch* batch = envelope.mutable_task_batch();
   batch->set_run_id(options_.run_id);
   batch->set_generation(static_cast<uint32_t>(generation_));
   batch->set_sim_config_hash(sim_hash_);
   *batch->mutable_sim_config() = sim_proto_;
-  for (size_t i = 0; i < calibration_.size(); ++i) {
-    v1::Task* task = batch->add_tasks();
-    task->set_task_id(kCalibrationTaskBase + i);
-    task->set_attempt(1);
-    *task->mutable_genome() = calibration_genomes_[i];
-    task->set_trial(static_cast<uint32_t>(calibration_[i].trial));
-  }
+  physics_.AddTasks(batch);
   if (!transport_->Send(key, envelope)) {
     Forget(key, "unreachable");
     return;
@@ -347,9 +331,10 @@ void Dispatcher::StartCalibration(const WorkerKey& key, PeerRegistry::Peer& peer
 
 void Dispatcher::OnCalibrationResult(const WorkerKey& key, const v1::TaskResult& r) {
   PeerRegistry::Peer* peer = peers_.Find(key);
-  const uint64_t index = r.task_id() - kCalibrationTaskBase;
-  if (!peer || peer->admitted || index >= peer->calibration.size() || peer->calibration[index])
+  const uint64_t index = r.task_id() - PhysicsCheck::kFirstTaskId;
+  if (!peer || peer->admitted || index >= peer->calibration.size() || peer->calibration[index]) {
     return;
+  }
   EvaluationResult result = ResultFromProto(r.result());
   result.worker = peer->worker_id;
   peer->calibration[index] = std::move(result);
@@ -366,23 +351,25 @@ void Dispatcher::FinishCalibration(const WorkerKey& key, PeerRegistry::Peer& pee
   for (std::optional<EvaluationResult>& c : peer.calibration)
     got.push_back(std::move(*c));
   peer.calibration.clear();
-  if (!reference_) {
-    reference_ = PhysicsReference{calibration_, got};
-    spdlog::info("worker {} sets the run's physics reference ({} calibration simulations)",
-                 peer.worker_id, got.size());
-    if (reference_sink_)
-      reference_sink_(*reference_);
-    Admit(key, peer);
-    return;
+  const PhysicsCheck::Judgement judgement = physics_.Judge(got);
+  switch (judgement.verdict) {
+    case PhysicsCheck::Verdict::kReference:
+      spdlog::info("worker {} sets the run's physics reference ({} calibration simulations)",
+                   peer.worker_id, got.size());
+      if (reference_sink_)
+        reference_sink_(*physics_.reference());
+      Admit(key, peer);
+      return;
+    case PhysicsCheck::Verdict::kSame:
+      spdlog::debug("worker {}: its {} calibration simulations equal the reference bit for bit",
+                    peer.worker_id, got.size());
+      Admit(key, peer);
+      return;
+    case PhysicsCheck::Verdict::kOther:
+      break;
   }
-  const std::string difference = PhysicsDifference(*reference_, got);
-  if (difference.empty()) {
-    spdlog::debug("worker {}: its {} calibration simulations equal the reference bit for bit",
-                  peer.worker_id, got.size());
-    Admit(key, peer);
-    return;
-  }
-  const std::string& reference_worker = reference_->results.front().worker;
+  const std::string& reference_worker = physics_.reference()->results.front().worker;
+  const std::string& difference = judgement.difference;
   if (options_.accept_any_physics) {
     spdlog::warn(
         "worker {} simulates OTHER PHYSICS than the run's reference (worker {}), admitted "
@@ -395,9 +382,9 @@ void Dispatcher::FinishCalibration(const WorkerKey& key, PeerRegistry::Peer& pee
     return;
   }
   spdlog::error(
-      "refused worker {}: its simulator gives other bits than the run's physics "
-      "reference (worker {}); --accept-any-physics would admit it, and the run would not "
-      "be reproducible\n{}",
+      "refused worker {}: its simulator gives other bits than the run's physics reference "
+      "(worker {}); --accept-any-physics would admit it, and the run would not be "
+      "reproducible\n{}",
       peer.worker_id, reference_worker, difference);
   ++other_physics_refused_;
   SendError(key, v1::Error::OTHER_PHYSICS,
@@ -417,7 +404,7 @@ void Dispatcher::Admit(const WorkerKey& key, PeerRegistry::Peer& peer) {
 void Dispatcher::OnResults(const WorkerKey& peer, const v1::ResultBatch& batch) {
   const SteadyTime now = clock_.Now();
   for (const v1::TaskResult& r : batch.results()) {
-    if (r.task_id() >= kCalibrationTaskBase) {
+    if (PhysicsCheck::IsCalibrationTask(r.task_id())) {
       OnCalibrationResult(peer, r);
       continue;
     }

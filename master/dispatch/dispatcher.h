@@ -189,10 +189,7 @@ class Dispatcher : public Evaluator {
   ResultSink result_sink_;
   const SavedTrials* saved_ = nullptr;
   std::vector<SuspectEvent> suspects_;
-  // The physics check: the calibration set, as protos, and the reference.
-  std::vector<CalibrationItem> calibration_;
-  std::vector<v1::Genome> calibration_genomes_;
-  std::optional<PhysicsReference> reference_;
+  PhysicsCheck physics_;
   std::function<void(const PhysicsReference&)> reference_sink_;
   OtherPhysicsSink other_physics_sink_;
   int64_t calibrations_ = 0;

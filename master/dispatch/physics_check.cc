@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include "common/proto_codec.h"
 #include "common/random_creature.h"
 #include "common/rng.h"
 
@@ -76,6 +77,43 @@ std::string PhysicsDifference(const PhysicsReference& reference,
                                 fmt::join(figures, "; ")));
   }
   return fmt::format("{}", fmt::join(lines, "\n"));
+}
+
+PhysicsCheck::PhysicsCheck(const SimConfig& sim) {
+  SetItems(CalibrationSet(sim));
+}
+
+void PhysicsCheck::SetItems(std::vector<CalibrationItem> items) {
+  items_ = std::move(items);
+  genomes_.clear();
+  for (const CalibrationItem& item : items_)
+    genomes_.push_back(GenomeToProto(item.genome));
+}
+
+void PhysicsCheck::set_reference(PhysicsReference reference) {
+  SetItems(reference.items);
+  reference_ = std::move(reference);
+}
+
+void PhysicsCheck::AddTasks(v1::TaskBatch* batch) const {
+  for (size_t i = 0; i < items_.size(); ++i) {
+    v1::Task* task = batch->add_tasks();
+    task->set_task_id(kFirstTaskId + i);
+    task->set_attempt(1);
+    *task->mutable_genome() = genomes_[i];
+    task->set_trial(static_cast<uint32_t>(items_[i].trial));
+  }
+}
+
+PhysicsCheck::Judgement PhysicsCheck::Judge(const std::vector<EvaluationResult>& results) {
+  if (!reference_) {
+    reference_ = PhysicsReference{items_, results};
+    return {Verdict::kReference, ""};
+  }
+  std::string difference = PhysicsDifference(*reference_, results);
+  if (difference.empty())
+    return {Verdict::kSame, ""};
+  return {Verdict::kOther, std::move(difference)};
 }
 
 }  // namespace molecube

@@ -8,6 +8,8 @@
 // library. docs/reliability.md, "Same physics on every worker".
 #pragma once
 
+#include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -15,6 +17,7 @@
 #include "common/evaluation.h"
 #include "common/genome.h"
 #include "common/sim_config.h"
+#include "molecube/v1/wire.pb.h"
 
 namespace molecube {
 
@@ -38,5 +41,42 @@ struct PhysicsReference {
 // bit; else every figure that differs, with both values in hex and decimal.
 std::string PhysicsDifference(const PhysicsReference& reference,
                               std::span<const EvaluationResult> got);
+
+// A run's check: its calibration set, as tasks, and its reference once
+// there is one. Pure logic; the dispatcher sends the tasks, collects a
+// worker's results and acts on the verdict.
+class PhysicsCheck {
+ public:
+  // Calibration tasks have ids of their own, far above any batch's, so a
+  // calibration result is never taken for a task's.
+  static constexpr uint64_t kFirstTaskId = uint64_t{1} << 62;
+  static bool IsCalibrationTask(uint64_t task_id) { return task_id >= kFirstTaskId; }
+
+  explicit PhysicsCheck(const SimConfig& sim);
+  // A stored reference (a resumed run): its calibration set is the run's.
+  void set_reference(PhysicsReference reference);
+  const std::optional<PhysicsReference>& reference() const { return reference_; }
+  size_t size() const { return items_.size(); }
+  // The calibration tasks, ids kFirstTaskId + item, attempt 1.
+  void AddTasks(v1::TaskBatch* batch) const;
+
+  enum class Verdict {
+    kReference,  // the first worker's: it becomes the reference
+    kSame,       // bit for bit the reference
+    kOther,      // other physics: `difference` says how
+  };
+  struct Judgement {
+    Verdict verdict;
+    std::string difference;
+  };
+  // A worker's results, one per item in order.
+  Judgement Judge(const std::vector<EvaluationResult>& results);
+
+ private:
+  void SetItems(std::vector<CalibrationItem> items);
+  std::vector<CalibrationItem> items_;
+  std::vector<v1::Genome> genomes_;  // the items' genomes as sent
+  std::optional<PhysicsReference> reference_;
+};
 
 }  // namespace molecube

@@ -1,13 +1,16 @@
 // The dispatcher's parts on their own: the batch plan (twins, saved
 // trials), verification's arbitration and rounds, the peer registry's
-// liveness, hellos, strikes and bans. Pure logic: no transport at all.
+// liveness, hellos, strikes and bans, the physics check's calibration set
+// and verdicts. Pure logic: no transport at all.
 #include <gtest/gtest.h>
 
 #include "common/random_creature.h"
 #include "common/rng.h"
+#include "common/validity.h"
 #include "common/wire.h"
 #include "master/dispatch/deduplicator.h"
 #include "master/dispatch/peer_registry.h"
+#include "master/dispatch/physics_check.h"
 #include "master/dispatch/verification.h"
 
 namespace molecube {
@@ -217,6 +220,57 @@ TEST(PeerRegistry, SilenceIsMeasuredFromTheLastMessage) {
   EXPECT_EQ(peers.KeysOf("w1"), (std::vector<WorkerKey>{"k1", "k2"}));
   peers.Remove("k1");
   EXPECT_EQ(peers.KeysOf("w1"), (std::vector<WorkerKey>{"k2"}));
+}
+
+TEST(PhysicsCheck, TheCalibrationSetIsValidAndFixedForRandomSimConfigs) {
+  Rng rng(21);
+  for (int round = 0; round < 100; ++round) {
+    SimConfig sim;
+    sim.max_modules = static_cast<int>(rng.UniformInt(1, 40));
+    sim.trials.count = static_cast<int>(rng.UniformInt(1, 8));
+    sim.directives.max_amplitude_steps = static_cast<int>(rng.UniformInt(1, 8));
+    const std::vector<CalibrationItem> items = CalibrationSet(sim);
+    ASSERT_EQ(items.size(), sim.trials.count > 1 ? 6u : 3u);
+    for (const CalibrationItem& item : items) {
+      EXPECT_TRUE(CheckGenome(item.genome, sim.Limits(), sim.directives).ok()) << "round " << round;
+      EXPECT_LT(item.trial, sim.trials.count);
+    }
+    const std::vector<CalibrationItem> again = CalibrationSet(sim);
+    for (size_t i = 0; i < items.size(); ++i)
+      EXPECT_EQ(again[i].genome, items[i].genome);
+  }
+}
+
+TEST(PhysicsCheck, TheFirstResultsAreTheReferenceAndOneBitIsADifference) {
+  SimConfig sim;
+  PhysicsCheck check(sim);
+  v1::TaskBatch batch;
+  check.AddTasks(&batch);
+  ASSERT_EQ(static_cast<size_t>(batch.tasks_size()), check.size());
+  EXPECT_TRUE(PhysicsCheck::IsCalibrationTask(batch.tasks(0).task_id()));
+  EXPECT_FALSE(PhysicsCheck::IsCalibrationTask(PhysicsCheck::kFirstTaskId - 1));
+  std::vector<EvaluationResult> first;
+  for (size_t i = 0; i < check.size(); ++i)
+    first.push_back(Ok(1.5 + static_cast<double>(i), "a"));
+  EXPECT_EQ(check.Judge(first).verdict, PhysicsCheck::Verdict::kReference);
+  std::vector<EvaluationResult> same = first;
+  for (EvaluationResult& r : same)
+    r.worker = "b";  // who and how long do not count
+  same[0].wall_ms = 99;
+  EXPECT_EQ(check.Judge(same).verdict, PhysicsCheck::Verdict::kSame);
+  std::vector<EvaluationResult> other = first;
+  other[1].fitness = std::nextafter(other[1].fitness, 10.0);
+  const PhysicsCheck::Judgement judgement = check.Judge(other);
+  EXPECT_EQ(judgement.verdict, PhysicsCheck::Verdict::kOther);
+  EXPECT_NE(judgement.difference.find("calibration item 1"), std::string::npos)
+      << judgement.difference;
+  EXPECT_NE(judgement.difference.find("0x1.4000000000001p+1"), std::string::npos)
+      << judgement.difference;
+  EXPECT_EQ(judgement.difference.find("item 0"), std::string::npos);
+  // A stored reference replaces the set and the reference.
+  PhysicsCheck resumed(sim);
+  resumed.set_reference(*check.reference());
+  EXPECT_EQ(resumed.Judge(other).verdict, PhysicsCheck::Verdict::kOther);
 }
 
 }  // namespace
