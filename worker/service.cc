@@ -221,7 +221,10 @@ class Service {
         BeginStop();
       if (stopping_ && jobs_.Running() == 0)
         return FinishStop();
-      if (Clock::now() - last_heartbeat_ >= std::chrono::milliseconds(options_.heartbeat_ms)) {
+      // Not before the first hello: a heartbeat queued ahead of it would
+      // reach the master first and be answered "say hello first".
+      if (connections_greeted_ > 0 &&
+          Clock::now() - last_heartbeat_ >= std::chrono::milliseconds(options_.heartbeat_ms)) {
         SendHeartbeat();
       }
       if (std::optional<int> exit = CheckMaster(Clock::now()))
