@@ -8,6 +8,7 @@
 add_library(molecube_model STATIC
   body_codec.cc
   check.cc
+  descriptors.cc
   directive.cc
   evaluation.cc
   genome.cc

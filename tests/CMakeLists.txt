@@ -21,6 +21,7 @@ endif()
 molecube_test(common_tests molecube_codec
   common/body_codec_test.cc
   common/config_test.cc
+  common/descriptors_test.cc
   common/portable_math_test.cc
   common/curve_keys_test.cc
   common/genome_file_test.cc
