@@ -15,21 +15,26 @@ constexpr std::array<std::string_view, kDescriptorCount> kNames = {
 
 }  // namespace
 
-int ModuleCount(const Genome& genome) { return static_cast<int>(genome.modules.size()); }
+int ModuleCount(const Genome& genome) {
+  return static_cast<int>(genome.modules.size());
+}
 
 int LimbCount(const Genome& genome) {
-  if (genome.modules.empty()) return 0;
+  if (genome.modules.empty())
+    return 0;
   return static_cast<int>(BuildTree(genome).children[0].size());
 }
 
 int LeafCount(const Genome& genome) {
   int leaves = 0;
-  for (const Module& m : genome.modules) leaves += m.child_mask == 0;
+  for (const Module& m : genome.modules)
+    leaves += m.child_mask == 0;
   return leaves;
 }
 
 int LongestLimb(const Genome& genome) {
-  if (genome.modules.empty()) return 0;
+  if (genome.modules.empty())
+    return 0;
   const BodyTree tree = BuildTree(genome);
   // Pre-order: a parent comes before its children.
   std::vector<int> depth(genome.modules.size(), 0);
@@ -44,15 +49,18 @@ int LongestLimb(const Genome& genome) {
 double Branching(const Genome& genome) {
   const int m = ModuleCount(genome);
   const int most = (m - 1) / 2;
-  if (most < 1) return 0;
+  if (most < 1)
+    return 0;
   const BodyTree tree = BuildTree(genome);
   int branching = 0;
-  for (const std::vector<int>& children : tree.children) branching += children.size() >= 2;
+  for (const std::vector<int>& children : tree.children)
+    branching += children.size() >= 2;
   return static_cast<double>(branching) / most;
 }
 
 double Proportion(const Genome& genome) {
-  if (genome.modules.empty()) return 0;
+  if (genome.modules.empty())
+    return 0;
   const std::vector<Cell> cells = ComputeCells(genome, BuildTree(genome));
   std::array<int, 3> low{0, 0, 0}, high{0, 0, 0};
   for (const Cell& c : cells) {
@@ -63,13 +71,15 @@ double Proportion(const Genome& genome) {
     }
   }
   std::array<int, 3> side;
-  for (int k = 0; k < 3; ++k) side[k] = high[k] - low[k] + 1;
+  for (int k = 0; k < 3; ++k)
+    side[k] = high[k] - low[k] + 1;
   return static_cast<double>(*std::min_element(side.begin(), side.end())) /
          *std::max_element(side.begin(), side.end());
 }
 
 double Symmetry(const Genome& genome) {
-  if (genome.modules.empty()) return 0;
+  if (genome.modules.empty())
+    return 0;
   const std::vector<Cell> cells = ComputeCells(genome, BuildTree(genome));
   const std::set<Cell> occupied(cells.begin(), cells.end());
   double best = 0;
@@ -78,7 +88,8 @@ double Symmetry(const Genome& genome) {
     for (const Cell& c : cells) {
       Cell mirror = c;
       int* coordinate = axis == 0 ? &mirror.x : &mirror.y;
-      if (*coordinate == 0) continue;
+      if (*coordinate == 0)
+        continue;
       ++off_plane;
       *coordinate = -*coordinate;
       mirrored += occupied.contains(mirror);
@@ -88,23 +99,32 @@ double Symmetry(const Genome& genome) {
   return best;
 }
 
-std::string_view DescriptorName(Descriptor d) { return kNames[static_cast<size_t>(d)]; }
+std::string_view DescriptorName(Descriptor d) {
+  return kNames[static_cast<size_t>(d)];
+}
 
 std::optional<Descriptor> DescriptorByName(std::string_view name) {
   for (size_t i = 0; i < kNames.size(); ++i) {
-    if (kNames[i] == name) return static_cast<Descriptor>(i);
+    if (kNames[i] == name)
+      return static_cast<Descriptor>(i);
   }
   return std::nullopt;
 }
 
 double DescriptorValue(Descriptor d, const Genome& genome) {
   switch (d) {
-    case Descriptor::kModuleCount: return ModuleCount(genome);
-    case Descriptor::kLimbCount: return LimbCount(genome);
-    case Descriptor::kLongestLimb: return LongestLimb(genome);
-    case Descriptor::kBranching: return Branching(genome);
-    case Descriptor::kProportion: return Proportion(genome);
-    case Descriptor::kSymmetry: return Symmetry(genome);
+    case Descriptor::kModuleCount:
+      return ModuleCount(genome);
+    case Descriptor::kLimbCount:
+      return LimbCount(genome);
+    case Descriptor::kLongestLimb:
+      return LongestLimb(genome);
+    case Descriptor::kBranching:
+      return Branching(genome);
+    case Descriptor::kProportion:
+      return Proportion(genome);
+    case Descriptor::kSymmetry:
+      return Symmetry(genome);
   }
   return 0;
 }

@@ -42,6 +42,7 @@ molecube_test(worker_tests molecube_sim
 target_link_libraries(worker_tests PRIVATE molecube_codec)
 # The evolution engine links no physics: its tests prove it builds without.
 molecube_test(master_tests molecube_evolution
+  master/archive_test.cc
   master/editable_body_test.cc
   master/evolution_test.cc
   master/experiment_config_test.cc

@@ -3,6 +3,7 @@
 add_library(molecube_evolution STATIC
   editable_body.cc
   evolution.cc
+  archive.cc
   experiment_config.cc
   generation.cc
   operator_kind.cc

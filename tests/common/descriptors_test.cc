@@ -21,7 +21,9 @@ Genome Body(std::initializer_list<int> masks) {
   }
   return g;
 }
-constexpr int F(Face f) { return 1 << f; }
+constexpr int F(Face f) {
+  return 1 << f;
+}
 
 struct Expected {
   int modules, limbs, leaves, longest;
