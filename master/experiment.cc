@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <google/protobuf/text_format.h>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
@@ -18,8 +19,8 @@
 #include "master/dispatch/dispatcher.h"
 #include "master/dispatch/zap_handler.h"
 #include "master/dispatch/zmq_transport.h"
-#include "master/evolution/evolution.h"
 #include "master/evolution/experiment_config.h"
+#include "master/evolution/search.h"
 #include "master/progress.h"
 #include "master/run_dir_lock.h"
 #include "master/store/run_store.h"
@@ -192,6 +193,11 @@ class MasterRun {
     try {
       LockAndSecure();
       run_ = OpenRun(options_);
+      if (options_.verify_elites && run_.config.algorithm == Algorithm::kMapElites) {
+        throw InputError(
+            "--verify-elites verifies the GA's kept set; it does not work with "
+            "algorithm MAP_ELITES yet");
+      }
     } catch (const std::exception& e) {  // InputError, StoreError, a held lock
       spdlog::error("{}", e.what());
       return kMasterBadInput;
@@ -208,7 +214,7 @@ class MasterRun {
       LogExperiment();
       EvolutionOutcome outcome;
       try {
-        outcome = RunEvolution(run_.config, *dispatcher_, EvolutionSettings());
+        outcome = RunSearch(run_.config, *dispatcher_, EvolutionSettings());
       } catch (const Dispatcher::Interrupted&) {
         progress_->Clear();
         spdlog::warn(
@@ -258,7 +264,13 @@ class MasterRun {
     }
     spdlog::info("{}: the run is already complete (generation {}, stop: {}); nothing to do",
                  options_.run_dir, last.stats.generation, StopReasonName(done));
-    EvolutionOutcome outcome{*run_.resume_from, last.stats, done};
+    EvolutionOutcome outcome{*run_.resume_from, last.stats, done, std::nullopt};
+    if (run_.config.algorithm == Algorithm::kMapElites) {
+      const Archive archive = ReplayArchive(run_.config, last.stats.generation, LoadBatch());
+      if (!archive.Occupied().empty())
+        outcome.final_ranked = RankedElites(archive, last.stats.generation);
+      outcome.archive = FiguresOf(archive, run_.config);
+    }
     WriteSummary(run_dir_.string(), run_.config, outcome, run_.history, DispatchTotals{}, 0.0,
                  run_.store->OtherPhysicsWorkers());
     return true;
@@ -343,6 +355,15 @@ class MasterRun {
 
   void LogExperiment() const {
     const ExperimentConfig& config = run_.config;
+    if (config.algorithm == Algorithm::kMapElites) {
+      std::vector<std::string> axes;
+      for (const ArchiveAxis& a : config.map_elites.axes) {
+        axes.push_back(fmt::format("{} ({} bins over [{}, {}])", DescriptorName(a.descriptor),
+                                   a.bins, a.min, a.max));
+      }
+      spdlog::info("MAP-Elites: batches of {} bred from an archive over {}", config.population_size,
+                   fmt::join(axes, " x "));
+    }
     spdlog::info(
         "experiment '{}': population {}, {} kept, {}-{} modules, up to {} generations, "
         "seed {}, {}",
@@ -368,11 +389,18 @@ class MasterRun {
     evolution.resume_from = run_.resume_from;
     evolution.elapsed_before_s = TotalWall(run_.history);
     evolution.verify_kept = options_.verify_elites;
+    evolution.load_generation = LoadBatch();
     evolution.on_generation = [this](const Population& ranked, const GenerationStats& stats) {
       Checkpoint(ranked, stats);
       return true;
     };
     return evolution;
+  }
+
+  std::function<Population(int)> LoadBatch() const {
+    return [store = run_.store.get()](int generation) {
+      return store->LoadGeneration(generation);
+    };
   }
 
   // After every generation: its record and the ranked population into

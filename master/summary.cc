@@ -27,7 +27,7 @@ nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcom
     requeued += r.requeued;
     wall += r.wall_seconds;
   }
-  return {
+  nlohmann::json summary = {
       {"experiment", config.name},
       {"seed", config.seed},
       {"build_id", kBuildId},
@@ -44,6 +44,7 @@ nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcom
       {"best_genome", GenomeToJson(best.genome)},
       {"population_digest", PopulationDigest(outcome.final_ranked)},
       {"stop_reason", StopReasonName(outcome.reason)},
+      {"algorithm", AlgorithmName(config.algorithm)},
       // The generations' wall time, summed over every session of the run.
       {"wall_seconds", wall},
       {"requeued_tasks", requeued},
@@ -69,6 +70,17 @@ nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcom
         {"other_physics_refused", session.other_physics_refused},
         {"other_physics_admitted", session.other_physics_admitted}}},
   };
+  if (outcome.archive) {
+    // MAP-Elites: the archive (docs/quality-diversity.md); best_* and
+    // population_digest are of its elites, ranked.
+    summary["archive_cells"] = outcome.archive->cells;
+    summary["archive_occupied"] = outcome.archive->occupied;
+    summary["archive_coverage"] = outcome.archive->coverage;
+    summary["qd_score"] = outcome.archive->qd_score;
+    summary["qd_offset"] = config.map_elites.qd_offset;
+    summary["archive_digest"] = outcome.archive->digest;
+  }
+  return summary;
 }
 
 nlohmann::json WriteSummary(const std::string& run_dir, const ExperimentConfig& config,

@@ -6,6 +6,7 @@ add_library(molecube_evolution STATIC
   archive.cc
   experiment_config.cc
   generation.cc
+  map_elites.cc
   operator_kind.cc
   operators.cc
   population.cc

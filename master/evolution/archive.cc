@@ -11,8 +11,10 @@
 namespace molecube {
 
 int BinOf(const ArchiveAxis& axis, double value) {
-  if (!(value > axis.min)) return 0;  // also NaN
-  if (value >= axis.max) return axis.bins - 1;
+  if (!(value > axis.min))
+    return 0;  // also NaN
+  if (value >= axis.max)
+    return axis.bins - 1;
   const double scaled = (value - axis.min) / (axis.max - axis.min) * axis.bins;
   return std::min(axis.bins - 1, static_cast<int>(std::floor(scaled)));
 }
@@ -29,7 +31,8 @@ Archive::Archive(std::vector<ArchiveAxis> axes) : axes_(std::move(axes)) {
 
 std::vector<int> Archive::BinsOf(const Genome& genome) const {
   std::vector<int> bins;
-  for (const ArchiveAxis& axis : axes_) bins.push_back(BinOf(axis, DescriptorValue(axis.descriptor, genome)));
+  for (const ArchiveAxis& axis : axes_)
+    bins.push_back(BinOf(axis, DescriptorValue(axis.descriptor, genome)));
   return bins;
 }
 
@@ -53,9 +56,11 @@ std::vector<int> Archive::BinsOfCell(size_t cell) const {
 
 bool Archive::Offer(const Individual& individual) {
   MOLECUBE_CHECK(individual.result.has_value(), "individual {} offered unevaluated", individual.id);
-  if (individual.result->status != EvalStatus::kOk) return false;
+  if (individual.result->status != EvalStatus::kOk)
+    return false;
   std::optional<Individual>& incumbent = elites_[CellOf(individual.genome)];
-  if (incumbent && !RanksAbove(individual, *incumbent)) return false;
+  if (incumbent && !RanksAbove(individual, *incumbent))
+    return false;
   incumbent = individual;
   return true;
 }
@@ -63,7 +68,8 @@ bool Archive::Offer(const Individual& individual) {
 std::vector<size_t> Archive::Occupied() const {
   std::vector<size_t> cells;
   for (size_t i = 0; i < elites_.size(); ++i) {
-    if (elites_[i]) cells.push_back(i);
+    if (elites_[i])
+      cells.push_back(i);
   }
   return cells;
 }
@@ -75,7 +81,8 @@ double Archive::Coverage() const {
 double Archive::QdScore(double offset) const {
   double score = 0;
   for (const std::optional<Individual>& e : elites_) {
-    if (e) score += e->result->fitness - offset;
+    if (e)
+      score += e->result->fitness - offset;
   }
   return score;
 }
@@ -85,7 +92,8 @@ std::string Archive::Digest() const {
   // say the whole archive.
   Population cells;
   for (const std::optional<Individual>& e : elites_) {
-    if (e) cells.individuals.push_back(*e);
+    if (e)
+      cells.individuals.push_back(*e);
   }
   return PopulationDigest(cells);
 }

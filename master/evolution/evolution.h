@@ -6,6 +6,7 @@
 
 #include <functional>
 #include <optional>
+#include <string>
 
 #include "master/evolution/evaluator.h"
 #include "master/evolution/experiment_config.h"
@@ -39,12 +40,26 @@ struct EvolutionOptions {
   // Called after every completed generation, before the next is bred;
   // returning false stops the run (StopReason::kRequested).
   std::function<bool(const Population& ranked, const GenerationStats& stats)> on_generation;
+  // A stored generation by number: MAP-Elites replays every stored batch on
+  // resume (map_elites.h).
+  std::function<Population(int generation)> load_generation;
+};
+
+// A MAP-Elites archive's figures (summary.json).
+struct ArchiveFigures {
+  size_t cells = 0;
+  size_t occupied = 0;
+  double coverage = 0;  // occupied / cells
+  double qd_score = 0;  // sum of (fitness - qd_offset) over occupied cells
+  std::string digest;   // Archive::Digest
 };
 
 struct EvolutionOutcome {
+  // The GA: the last generation, ranked. MAP-Elites: the archive's elites, ranked.
   Population final_ranked;
   GenerationStats last;
   StopReason reason = StopReason::kNotYet;
+  std::optional<ArchiveFigures> archive;  // MAP-Elites only
 };
 
 EvolutionOutcome RunEvolution(const ExperimentConfig& config, Evaluator& evaluator,

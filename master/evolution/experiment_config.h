@@ -8,14 +8,24 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "common/sim_config.h"
 #include "common/validity.h"
+#include "master/evolution/archive.h"
 #include "master/evolution/operator_kind.h"
 
 namespace molecube {
 
 enum class ParentSelection { kUniform = 0, kTournament = 1 };
+enum class Algorithm { kGenerational = 0, kMapElites = 1 };
+const char* AlgorithmName(Algorithm algorithm);  // "GENERATIONAL", "MAP_ELITES"
+
+struct MapElitesConfig {
+  std::vector<ArchiveAxis> axes;
+  double qd_offset = -10;
+  friend bool operator==(const MapElitesConfig&, const MapElitesConfig&) = default;
+};
 
 struct StopCriteria {
   int generations = 100;
@@ -39,6 +49,8 @@ struct ExperimentConfig {
   int operator_attempts = 8;
   StopCriteria stop;
   SimConfig sim;
+  Algorithm algorithm = Algorithm::kGenerational;
+  MapElitesConfig map_elites;  // with kMapElites
 
   // round(population_size * kept_fraction): 256 of 1024.
   int KeptCount() const;

@@ -10,7 +10,18 @@ namespace molecube {
 
 namespace {
 
-// An operator drawn with probability proportional to its rate.
+// A crossover's donor: another kept creature when there is one.
+int SelectDonor(int parent, int kept, const ExperimentConfig& config, Rng& rng) {
+  int donor = SelectParent(kept, config, rng);
+  for (int attempt = 0; donor == parent && kept > 1 && attempt < config.operator_attempts;
+       ++attempt) {
+    donor = SelectParent(kept, config, rng);
+  }
+  return donor;
+}
+
+}  // namespace
+
 OperatorKind DrawOperator(const ExperimentConfig& config, Rng& rng) {
   double total = 0;
   for (double r : config.rates)
@@ -30,17 +41,26 @@ OperatorKind DrawOperator(const ExperimentConfig& config, Rng& rng) {
   return OperatorAt(last_possible);  // u within rounding of the total
 }
 
-// A crossover's donor: another kept creature when there is one.
-int SelectDonor(int parent, int kept, const ExperimentConfig& config, Rng& rng) {
-  int donor = SelectParent(kept, config, rng);
-  for (int attempt = 0; donor == parent && kept > 1 && attempt < config.operator_attempts;
-       ++attempt) {
-    donor = SelectParent(kept, config, rng);
+Individual MakeChild(OperatorKind op, const Individual& parent, const Individual* donor,
+                     const OperatorContext& ctx, IndividualId id, int generation, Rng& rng) {
+  Individual child;
+  child.id = id;
+  child.born = generation;
+  child.origin.op = op;
+  child.origin.parent_a = parent.id;
+  if (donor)
+    child.origin.parent_b = donor->id;
+  Child made = ApplyOperator(op, parent.genome, donor ? donor->genome : parent.genome, ctx, rng);
+  if (made) {
+    child.genome = std::move(*made);
+  } else {
+    child.origin.fallback = true;
+    child.origin.parent_b.reset();
+    child.genome = DirectiveFallback(parent.genome, ctx, rng);
   }
-  return donor;
+  child.hash = GenomeHash(child.genome);
+  return child;
 }
-
-}  // namespace
 
 OperatorContext OperatorContextOf(const ExperimentConfig& config) {
   return {config.Limits(), config.sim.directives, config.passive_fraction,
@@ -48,15 +68,19 @@ OperatorContext OperatorContextOf(const ExperimentConfig& config) {
 }
 
 Population InitialPopulation(const ExperimentConfig& config) {
-  Rng rng = Rng::ForStream(config.seed, 0);
+  return RandomPopulation(config, 0);
+}
+
+Population RandomPopulation(const ExperimentConfig& config, int generation) {
+  Rng rng = Rng::ForStream(config.seed, static_cast<uint64_t>(generation));
   const RandomCreatureOptions options{config.Limits(), config.sim.directives,
                                       config.passive_fraction};
   Population population;
-  population.generation = 0;
+  population.generation = generation;
   for (int slot = 0; slot < config.population_size; ++slot) {
     Individual individual;
-    individual.id = MakeId(0, slot);
-    individual.born = 0;
+    individual.id = MakeId(generation, slot);
+    individual.born = generation;
     individual.genome = RandomCreature(options, rng);
     individual.hash = GenomeHash(individual.genome);
     population.individuals.push_back(std::move(individual));
@@ -77,27 +101,10 @@ Population NextGeneration(const Population& ranked, const ExperimentConfig& conf
   for (int slot = kept; slot < config.population_size; ++slot) {
     const OperatorKind op = DrawOperator(config, rng);
     const int a = SelectParent(kept, config, rng);
-    const Individual& parent = ranked.individuals[a];
-    Individual child;
-    child.id = MakeId(generation, slot);
-    child.born = generation;
-    child.origin.op = op;
-    child.origin.parent_a = parent.id;
-    const Individual* donor = nullptr;
-    if (IsCrossover(op)) {
-      donor = &ranked.individuals[SelectDonor(a, kept, config, rng)];
-      child.origin.parent_b = donor->id;
-    }
-    Child made = ApplyOperator(op, parent.genome, donor ? donor->genome : parent.genome, ctx, rng);
-    if (made) {
-      child.genome = std::move(*made);
-    } else {
-      child.origin.fallback = true;
-      child.origin.parent_b.reset();
-      child.genome = DirectiveFallback(parent.genome, ctx, rng);
-    }
-    child.hash = GenomeHash(child.genome);
-    next.individuals.push_back(std::move(child));
+    const Individual* donor =
+        IsCrossover(op) ? &ranked.individuals[SelectDonor(a, kept, config, rng)] : nullptr;
+    next.individuals.push_back(MakeChild(op, ranked.individuals[a], donor, ctx,
+                                         MakeId(generation, slot), generation, rng));
   }
   return next;
 }

@@ -12,6 +12,8 @@
 
 #include "common/genome_file.h"
 #include "common/trials.h"
+#include "master/evolution/map_elites.h"
+#include "master/store/archive_report.h"
 #include "master/store/run_store.h"
 
 namespace molecube {
@@ -244,7 +246,14 @@ int RunReport(const ReportOptions& options) {
     PrintOperators(history);
     const fs::path dir(options.run_dir);
     WriteCsv(history, dir / "fitness.csv");
-    const Population best = store->LoadGeneration(*last);
+    const bool map_elites = store->config().algorithm == Algorithm::kMapElites;
+    // MAP-Elites: the best is the archive's, not the last batch's.
+    const Population best = map_elites
+                                ? RankedElites(ReplayArchiveHistory(*store, *last).archive, *last)
+                                : store->LoadGeneration(*last);
+    bool archive_plotted = true;
+    if (map_elites)
+      archive_plotted = WriteArchiveReport(*store, *last, dir, options.plot);
     {
       std::ofstream out(dir / "best.pbtxt", std::ios::trunc);
       const Individual& b = best.individuals.front();
@@ -256,9 +265,13 @@ int RunReport(const ReportOptions& options) {
                  store->config().sim.trials.count)
           << CreatureToText(b.genome, store->config().sim, *b.result);
     }
-    const bool plotted = !options.plot || Plot(dir, store->run_id());
-    std::cout << fmt::format("\nwrote {}/fitness.csv{}, best.pbtxt\n", options.run_dir,
-                             options.plot && plotted ? ", fitness.png, fitness.svg" : "");
+    const bool plotted = (!options.plot || Plot(dir, store->run_id())) && archive_plotted;
+    std::cout << fmt::format(
+        "\nwrote {}/fitness.csv{}, best.pbtxt{}\n", options.run_dir,
+        options.plot && plotted ? ", fitness.png, fitness.svg" : "",
+        map_elites
+            ? fmt::format(", archive.csv, qd.csv{}", options.plot && plotted ? ", archive.png" : "")
+            : "");
     return plotted ? 0 : 1;
   } catch (const StoreError& e) {
     spdlog::error("{}", e.what());

@@ -79,15 +79,18 @@ TEST(Archive, TheOrderOfOffersDoesNotChangeTheArchive) {
                                       {Descriptor::kSymmetry, 4, 0, 1},
                                       {Descriptor::kLimbCount, 3, 0, 6}};
   Archive first(axes);
-  for (const Individual& i : offers) first.Offer(i);
+  for (const Individual& i : offers)
+    first.Offer(i);
   EXPECT_GT(first.Occupied().size(), 10u);
   for (int round = 0; round < 20; ++round) {
     std::vector<Individual> shuffled = offers;
     for (size_t i = shuffled.size() - 1; i > 0; --i) {
-      std::swap(shuffled[i], shuffled[static_cast<size_t>(rng.UniformInt(0, static_cast<int64_t>(i)))]);
+      std::swap(shuffled[i],
+                shuffled[static_cast<size_t>(rng.UniformInt(0, static_cast<int64_t>(i)))]);
     }
     Archive again(axes);
-    for (const Individual& i : shuffled) again.Offer(i);
+    for (const Individual& i : shuffled)
+      again.Offer(i);
     ASSERT_EQ(again.Digest(), first.Digest()) << "round " << round;
     ASSERT_EQ(again.Occupied(), first.Occupied());
   }
