@@ -47,6 +47,7 @@ molecube_test(master_tests molecube_evolution
   master/evolution_test.cc
   master/experiment_config_test.cc
   master/generation_test.cc
+  master/map_elites_test.cc
   master/operators_test.cc
 )
 target_link_libraries(master_tests PRIVATE molecube_codec)
@@ -119,6 +120,7 @@ molecube_integration_tests(integration_viewer test_viewer.py Frames Fitness BadI
 molecube_integration_tests(integration_security test_security.py Security VerifyElites)
 molecube_integration_tests(integration_golden test_golden.py GoldenExamples GoldenRun)
 molecube_integration_tests(integration_physics test_physics_check.py OtherPhysics)
+molecube_integration_tests(integration_map_elites test_map_elites.py MapElites)
 molecube_integration_tests(integration_robust test_robust_fitness.py SameTrials Resume VerifyTrials CreatureFile)
 
 # Cluster tests (label "cluster", not in the default run; .ci/run runs them

@@ -39,7 +39,8 @@ Archive ReplayArchive(const ExperimentConfig& config, int last,
                       const std::function<Population(int generation)>& load_batch) {
   Archive archive(config.map_elites.axes);
   for (int g = 0; g <= last; ++g) {
-    for (const Individual& i : load_batch(g).individuals) archive.Offer(i);
+    for (const Individual& i : load_batch(g).individuals)
+      archive.Offer(i);
   }
   return archive;
 }
@@ -57,7 +58,8 @@ ArchiveFigures FiguresOf(const Archive& archive, const ExperimentConfig& config)
 Population RankedElites(const Archive& archive, int generation) {
   Population elites;
   elites.generation = generation;
-  for (size_t cell : archive.Occupied()) elites.individuals.push_back(*archive.elite(cell));
+  for (size_t cell : archive.Occupied())
+    elites.individuals.push_back(*archive.elite(cell));
   RankPopulation(&elites);
   return elites;
 }
@@ -83,7 +85,8 @@ EvolutionOutcome RunMapElites(const ExperimentConfig& config, Evaluator& evaluat
   while (true) {
     // --verify-elites is the GA's (the master refuses it with MAP-Elites).
     outcome.last = CompleteGeneration(&batch, config, evaluator, /*verify_kept=*/false);
-    for (const Individual& i : batch.individuals) archive.Offer(i);
+    for (const Individual& i : batch.individuals)
+      archive.Offer(i);
     outcome.reason = CheckStop(config, outcome.last, elapsed());
     if (options.on_generation && !options.on_generation(batch, outcome.last) &&
         outcome.reason == StopReason::kNotYet) {

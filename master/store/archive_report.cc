@@ -51,7 +51,8 @@ void WriteQdCsv(const std::vector<ArchiveFigures>& per_batch, const fs::path& pa
   out << "batch,occupied,cells,coverage,qd_score\n";
   for (size_t b = 0; b < per_batch.size(); ++b) {
     const ArchiveFigures& f = per_batch[b];
-    out << fmt::format("{},{},{},{:.17g},{:.17g}\n", b, f.occupied, f.cells, f.coverage, f.qd_score);
+    out << fmt::format("{},{},{},{:.17g},{:.17g}\n", b, f.occupied, f.cells, f.coverage,
+                       f.qd_score);
   }
   if (!out)
     throw StoreError(fmt::format("{}: write failed", path.string()));
@@ -94,9 +95,10 @@ bool PlotHeatmap(const Archive& archive, const fs::path& dir, const std::string&
        << "set cblabel 'fitness (module lengths)'\nset palette rgb 33,13,10\n"
        << "set datafile missing 'NaN'\nset style fill solid\n"
        << fmt::format("set xrange [{}:{}]\nset yrange [{}:{}]\n", x.min, x.max, y.min, y.max)
-       << fmt::format("plot 'archive.dat' matrix using ({}+($1+0.5)*{}):({}+($2+0.5)*{}):3 "
-                      "with image notitle\n",
-                      x.min, wx, y.min, wy);
+       << fmt::format(
+              "plot 'archive.dat' matrix using ({}+($1+0.5)*{}):({}+($2+0.5)*{}):3 "
+              "with image notitle\n",
+              x.min, wx, y.min, wy);
   }
   const std::string command = fmt::format("cd '{}' && gnuplot archive.gp 2>&1", dir.string());
   if (const int rc = std::system(command.c_str()); rc != 0) {
@@ -112,7 +114,8 @@ ArchiveHistory ReplayArchiveHistory(const RunStore& store, int last) {
   const ExperimentConfig& config = store.config();
   ArchiveHistory h{Archive(config.map_elites.axes), {}};
   for (int g = 0; g <= last; ++g) {
-    for (const Individual& i : store.LoadGeneration(g).individuals) h.archive.Offer(i);
+    for (const Individual& i : store.LoadGeneration(g).individuals)
+      h.archive.Offer(i);
     h.per_batch.push_back(FiguresOf(h.archive, config));
   }
   return h;
@@ -122,7 +125,8 @@ bool WriteArchiveReport(const RunStore& store, int last, const fs::path& dir, bo
   const ArchiveHistory h = ReplayArchiveHistory(store, last);
   std::cout << fmt::format("\nMAP-Elites archive ({} cells; QD score offset {}):\n",
                            h.archive.cell_count(), store.config().map_elites.qd_offset)
-            << fmt::format("{:>5} {:>8} {:>9} {:>11}\n", "batch", "occupied", "coverage", "qd_score");
+            << fmt::format("{:>5} {:>8} {:>9} {:>11}\n", "batch", "occupied", "coverage",
+                           "qd_score");
   for (size_t b = 0; b < h.per_batch.size(); ++b) {
     const ArchiveFigures& f = h.per_batch[b];
     std::cout << fmt::format("{:>5} {:>8} {:>8.1f}% {:>11.3f}\n", b, f.occupied, 100 * f.coverage,

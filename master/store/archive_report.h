@@ -22,6 +22,7 @@ ArchiveHistory ReplayArchiveHistory(const RunStore& store, int last);
 
 // Writes archive.csv and qd.csv, prints the per-batch table and, with
 // `plot`, draws archive.png with gnuplot; false when gnuplot failed.
-bool WriteArchiveReport(const RunStore& store, int last, const std::filesystem::path& dir, bool plot);
+bool WriteArchiveReport(const RunStore& store, int last, const std::filesystem::path& dir,
+                        bool plot);
 
 }  // namespace molecube

@@ -127,5 +127,25 @@ TEST(ExperimentConfig, OtherRangesAreNamed) {
   EXPECT_CONTAINS(ErrorOf("sim { friction: 7 }"), "sim.friction = 7");
 }
 
+TEST(ExperimentConfig, MapElitesSettingsAreCheckedAndRoundTrip) {
+  const ExperimentConfig qd =
+      LoadExperimentConfigFile(MOLECUBE_SOURCE_DIR "/experiments/qd-quick.pbtxt");
+  EXPECT_EQ(qd.algorithm, Algorithm::kMapElites);
+  ASSERT_EQ(qd.map_elites.axes.size(), 2u);
+  EXPECT_EQ(qd.map_elites.axes[0].descriptor, Descriptor::kModuleCount);
+  EXPECT_EQ(qd.map_elites.axes[1].descriptor, Descriptor::kLongestLimb);
+  EXPECT_EQ(ExperimentConfigFromProto(ExperimentConfigToProto(qd)), qd);
+  const std::string me = "algorithm: MAP_ELITES\n";
+  EXPECT_CONTAINS(ErrorOf(me), "map_elites has 0 axes; MAP_ELITES needs 1 to 3");
+  EXPECT_CONTAINS(ErrorOf(me + "map_elites { axes { name: \"reach\" } }"),
+                  "map_elites.axes[0].name = 'reach' is not a descriptor");
+  EXPECT_CONTAINS(ErrorOf(me + "map_elites { axes { name: \"symmetry\" bins: 0 } }"),
+                  "map_elites.axes[0].bins = 0 is outside [1, 1000]");
+  EXPECT_CONTAINS(ErrorOf(me + "map_elites { axes { name: \"symmetry\" min: 1 max: 1 } }"),
+                  "map_elites.axes[0] (symmetry): min = 1 must be below max = 1");
+  EXPECT_CONTAINS(ErrorOf("map_elites { axes { name: \"symmetry\" } }"),
+                  "set algorithm: MAP_ELITES");
+}
+
 }  // namespace
 }  // namespace molecube

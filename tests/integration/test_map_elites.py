@@ -1,0 +1,129 @@
+#!/usr/bin/python3
+"""MAP-Elites with real masters and workers (issue 17's "done when"): a run
+fills an archive, its summary has the archive's figures, the same seed gives
+the same archive on 1 and on 3 workers, `report` writes archive.csv, qd.csv
+and the heatmap, and a master SIGKILLed mid-run (the test-only build stops
+itself right after a checkpoint, or mid-batch, and is killed there) resumes to
+the archive digest of the uninterrupted run."""
+import csv
+import os
+import subprocess
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(__file__))
+from service_harness import BIN, Run  # noqa: E402
+
+QD_EXPERIMENT = """
+name: "qd-itest"
+seed: 11
+algorithm: MAP_ELITES
+population_size: 16
+min_modules: 3
+max_modules: 8
+stop { generations: 6 }
+map_elites {
+  axes { name: "module_count" bins: 6 min: 3 max: 9 }
+  axes { name: "longest_limb" bins: 7 min: 1 max: 8 }
+}
+sim { motion_s: 5 }
+"""
+
+
+def master_argv(run, workers, resume=False, extra=(), program="molecube-master"):
+    argv = [f"{BIN}/{program}", "--run-dir", run.run_dir, "--workers", str(workers)]
+    argv += ["--resume"] if resume else ["--config", run.config]
+    return argv + list(extra)
+
+
+def finished_run(workers):
+    run = Run(QD_EXPERIMENT)
+    run.run_dir = run.path("run")
+    m = run.start("master", master_argv(run, workers))
+    assert run.wait(m) == 0, run.log(m)
+    return run
+
+
+class MapElites(unittest.TestCase):
+    def test_a_run_fills_its_archive_the_same_on_one_and_three_workers(self):
+        one, three = finished_run(1), finished_run(3)
+        try:
+            a, b = one.summary(), three.summary()
+            self.assertEqual(a["algorithm"], "MAP_ELITES")
+            self.assertEqual(a["archive_cells"], 42)
+            self.assertGreater(a["archive_occupied"], 10)
+            self.assertAlmostEqual(a["archive_coverage"], a["archive_occupied"] / 42)
+            self.assertGreater(a["qd_score"], 0)
+            for key in ("archive_digest", "archive_occupied", "qd_score", "population_digest",
+                        "best_fitness"):
+                self.assertEqual(a[key], b[key], key)
+
+            out = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", one.run_dir],
+                                 capture_output=True, text=True)
+            self.assertEqual(out.returncode, 0, out.stderr)
+            self.assertIn("MAP-Elites archive (42 cells", out.stdout)
+            for name in ("archive.csv", "qd.csv", "archive.png", "best.pbtxt"):
+                self.assertTrue(os.path.getsize(os.path.join(one.run_dir, name)) > 0, name)
+            with open(os.path.join(one.run_dir, "archive.csv")) as f:
+                rows = list(csv.DictReader(f))
+            self.assertEqual(len(rows), a["archive_occupied"])
+            self.assertEqual(max(float(r["fitness"]) for r in rows), a["best_fitness"])
+            for r in rows:  # each elite sits in the bins of its own descriptors
+                self.assertLessEqual(float(r["module_count_low"]), float(r["module_count"]))
+                self.assertEqual(int(r["modules"]), int(float(r["module_count"])))
+            with open(os.path.join(one.run_dir, "qd.csv")) as f:
+                qd = list(csv.DictReader(f))
+            self.assertEqual(len(qd), 6)
+            # An elite is only ever replaced by a better one: the QD score never falls.
+            scores = [float(r["qd_score"]) for r in qd]
+            self.assertEqual(scores, sorted(scores))
+            self.assertAlmostEqual(scores[-1], a["qd_score"])
+        finally:
+            one.close()
+            three.close()
+
+    def test_kills_and_resumes_give_the_archive_of_the_uninterrupted_run(self):
+        reference = finished_run(2)
+        crashed = Run(QD_EXPERIMENT)
+        try:
+            crashed.run_dir = crashed.path("run")
+            m = crashed.start("session1", master_argv(crashed, 2, extra=["--stop-after-checkpoint", "2"],
+                                                      program="molecube-test-master"))
+            crashed.wait_stopped(m)
+            m.kill()
+            m.wait()
+            m = crashed.start("session2", master_argv(crashed, 2, resume=True,
+                                                      extra=["--stop-after-saved", "4"],
+                                                      program="molecube-test-master"))
+            crashed.wait_stopped(m)
+            m.kill()
+            m.wait()
+            m = crashed.start("session3", master_argv(crashed, 2, resume=True))
+            self.assertEqual(crashed.wait(m), 0, crashed.log(m))
+            self.assertIn("resuming", crashed.log(m))
+            got, want = crashed.summary(), reference.summary()
+            self.assertEqual(got["archive_digest"], want["archive_digest"])
+            self.assertEqual(got["population_digest"], want["population_digest"])
+            self.assertEqual(got["generations"], 6)
+            # A resumed run that is complete says the same again.
+            m = crashed.start("session4", master_argv(crashed, 2, resume=True))
+            self.assertEqual(crashed.wait(m), 0, crashed.log(m))
+            self.assertIn("already complete", crashed.log(m))
+            self.assertEqual(crashed.summary()["archive_digest"], want["archive_digest"])
+        finally:
+            reference.close()
+            crashed.close()
+
+    def test_a_bad_archive_axis_is_refused_with_its_field(self):
+        run = Run(QD_EXPERIMENT.replace('name: "longest_limb"', 'name: "height"'))
+        try:
+            run.run_dir = run.path("run")
+            m = run.start("master", master_argv(run, 1))
+            self.assertEqual(run.wait(m), 2)
+            self.assertIn("map_elites.axes[1].name = 'height' is not a descriptor", run.log(m))
+        finally:
+            run.close()
+
+
+if __name__ == "__main__":
+    unittest.main()

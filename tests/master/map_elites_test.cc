@@ -1,0 +1,103 @@
+// MAP-Elites with a fitness of the test's own (no physics): the archive
+// fills and its QD score never falls, parents come from the archive, the
+// same seed gives the same archive, and a resume from the stored batches
+// gives the archive of the uninterrupted run.
+#include "master/evolution/map_elites.h"
+
+#include <map>
+
+#include <gtest/gtest.h>
+
+#include "tests/master/test_evaluators.h"
+
+namespace molecube {
+namespace {
+
+std::set<Cell> Target() {
+  std::set<Cell> cells;
+  for (int y = 0; y <= 4; ++y)
+    cells.insert({0, y, 0});
+  for (int x = -2; x <= 2; ++x)
+    cells.insert({x, 2, 0});
+  return cells;
+}
+
+ExperimentConfig QdConfig() {
+  ExperimentConfig c;
+  c.algorithm = Algorithm::kMapElites;
+  c.population_size = 48;
+  c.min_modules = 2;
+  c.max_modules = 12;
+  c.seed = 9;
+  c.stop.generations = 12;
+  c.map_elites.axes = {{Descriptor::kModuleCount, 11, 2, 13}, {Descriptor::kLimbCount, 4, 1, 5}};
+  return c;
+}
+
+TEST(MapElites, TheArchiveFillsAndItsScoreNeverFalls) {
+  const ExperimentConfig config = QdConfig();
+  testing::ShapeEvaluator evaluator(Target());
+  std::map<IndividualId, Individual> seen;
+  std::vector<Population> batches;
+  EvolutionOptions options;
+  options.on_generation = [&](const Population& batch, const GenerationStats&) {
+    batches.push_back(batch);
+    for (const Individual& i : batch.individuals) seen[i.id] = i;
+    return true;
+  };
+  const EvolutionOutcome outcome = RunMapElites(config, evaluator, options);
+  ASSERT_EQ(batches.size(), 12u);
+  ASSERT_TRUE(outcome.archive);
+  EXPECT_GT(outcome.archive->occupied, 20u);
+  EXPECT_EQ(outcome.archive->cells, 44u);
+  // Batch b + 1's parents are elites of the archive after batch b.
+  double last_score = -1e300;
+  for (size_t b = 0; b < batches.size(); ++b) {
+    const Archive after =
+        ReplayArchive(config, static_cast<int>(b), [&](int g) { return batches[static_cast<size_t>(g)]; });
+    EXPECT_GE(after.QdScore(-10), last_score);
+    last_score = after.QdScore(-10);
+    if (b + 1 == batches.size())
+      break;
+    for (const Individual& child : batches[b + 1].individuals) {
+      ASSERT_TRUE(child.origin.parent_a);
+      const Individual& parent = seen.at(*child.origin.parent_a);
+      const std::optional<Individual>& elite = after.elite(after.CellOf(parent.genome));
+      ASSERT_TRUE(elite);
+      EXPECT_EQ(elite->id, parent.id) << "batch " << b + 1 << " child " << child.id;
+    }
+  }
+  EXPECT_EQ(outcome.archive->qd_score, last_score);
+  // The final ranking is the archive's elites, best first.
+  EXPECT_EQ(outcome.final_ranked.individuals.size(), outcome.archive->occupied);
+  for (const Individual& e : outcome.final_ranked.individuals)
+    EXPECT_LE(e.result->fitness, outcome.final_ranked.individuals.front().result->fitness);
+}
+
+TEST(MapElites, AResumeFromTheStoredBatchesGivesTheSameArchive) {
+  const ExperimentConfig config = QdConfig();
+  testing::ShapeEvaluator evaluator(Target());
+  std::vector<Population> stored;
+  EvolutionOptions straight;
+  straight.on_generation = [&](const Population& batch, const GenerationStats&) {
+    stored.push_back(batch);
+    return true;
+  };
+  const EvolutionOutcome whole = RunMapElites(config, evaluator, straight);
+
+  for (int stop_after : {0, 4, 10}) {
+    EvolutionOptions resumed;
+    resumed.resume_from = stored[static_cast<size_t>(stop_after)];
+    resumed.load_generation = [&](int g) { return stored[static_cast<size_t>(g)]; };
+    const EvolutionOutcome rest = RunMapElites(config, evaluator, resumed);
+    EXPECT_EQ(rest.archive->digest, whole.archive->digest) << "resumed after " << stop_after;
+    EXPECT_EQ(PopulationDigest(rest.final_ranked), PopulationDigest(whole.final_ranked));
+  }
+  // And another seed gives another archive.
+  ExperimentConfig other = config;
+  other.seed = 10;
+  EXPECT_NE(RunMapElites(other, evaluator, {}).archive->digest, whole.archive->digest);
+}
+
+}  // namespace
+}  // namespace molecube
