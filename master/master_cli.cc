@@ -73,6 +73,10 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
   report_command->add_option("--lineage", report.lineage,
                              "print an individual's ancestry back to generation 0");
   report_command->add_flag("!--no-plot", report.plot, "skip the PNG and SVG (no gnuplot)");
+  report_command->add_option("--archive-axes", report.archive_axes,
+                             "bin every creature the run evaluated by the map_elites axes of this "
+                             "experiment file (also for a GA run): archive.csv, qd.csv, "
+                             "archive.png");
   std::string key_prefix;
   CLI::App* keygen_command = app.add_subcommand(
       "keygen", "make a CURVE key pair: PREFIX.secret (mode 0600) and PREFIX.public");

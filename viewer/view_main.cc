@@ -7,6 +7,7 @@
 #include <iostream>
 #include <memory>
 #include <optional>
+#include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <GL/freeglut.h>
@@ -18,6 +19,7 @@
 #include "common/logging.h"
 #include "common/text_format.h"
 #include "common/validity.h"
+#include "master/evolution/map_elites.h"
 #include "master/store/run_store.h"
 #include "viewer/image_output.h"
 #include "viewer/recording.h"
@@ -47,6 +49,7 @@ struct Options {
   std::string run_dir;
   std::optional<int> rank, generation;
   std::optional<uint64_t> id;
+  std::string cell;  // MAP-Elites: "I,J": the elite of the cell with these bins
   int trial = 0;
   std::string png, frames_dir, gif, mp4;
   std::optional<double> at;
@@ -63,6 +66,46 @@ int CheckTrial(int trial, const SimConfig& config, const std::string& source) {
   return trial;
 }
 
+// The elite of a MAP-Elites run's cell named by its bins ("3,2"), from the
+// archive rebuilt from the stored batches.
+Individual CellElite(const RunStore& store, int last, const std::string& cell,
+                     const std::string& run_dir) {
+  const ExperimentConfig& config = store.config();
+  if (config.algorithm != Algorithm::kMapElites) {
+    throw InputError(fmt::format("--cell: {} is not a MAP-Elites run (algorithm {})", run_dir,
+                                 AlgorithmName(config.algorithm)));
+  }
+  const std::vector<ArchiveAxis>& axes = config.map_elites.axes;
+  std::vector<int> bins;
+  std::stringstream in(cell);
+  for (std::string part; std::getline(in, part, ',');) {
+    char* end = nullptr;
+    const long bin = std::strtol(part.c_str(), &end, 10);
+    const size_t k = bins.size();
+    if (part.empty() || *end != '\0' || k >= axes.size() || bin < 0 || bin >= axes[k].bins) {
+      std::string ranges;
+      for (const ArchiveAxis& a : axes) {
+        ranges += fmt::format("{}{} in 0-{}", ranges.empty() ? "" : ", ",
+                              DescriptorName(a.descriptor), a.bins - 1);
+      }
+      throw InputError(fmt::format("--cell {}: give one bin per axis, {}", cell, ranges));
+    }
+    bins.push_back(static_cast<int>(bin));
+  }
+  if (bins.size() != axes.size())
+    throw InputError(fmt::format("--cell {}: the archive has {} axes", cell, axes.size()));
+  const Archive archive = ReplayArchive(config, last, [&](int g) {
+    return store.LoadGeneration(g);
+  });
+  size_t index = 0;
+  for (size_t k = 0; k < axes.size(); ++k)
+    index = index * static_cast<size_t>(axes[k].bins) + bins[k];
+  const std::optional<Individual>& elite = archive.elite(index);
+  if (!elite)
+    throw InputError(fmt::format("--cell {}: no creature was found for this cell", cell));
+  return *elite;
+}
+
 // Throws InputError or StoreError with what was wrong.
 Subject Load(const Options& o) {
   Subject s;
@@ -73,7 +116,10 @@ Subject Load(const Options& o) {
     if (!last)
       throw InputError(fmt::format("{}: no generation is complete yet", o.run_dir));
     Individual chosen;
-    if (o.id) {
+    if (!o.cell.empty()) {
+      chosen = CellElite(*store, *last, o.cell, o.run_dir);
+      s.label = fmt::format("{} cell {} (id {})", store->run_id(), o.cell, chosen.id);
+    } else if (o.id) {
       std::optional<Individual> found = store->FindIndividual(*o.id);
       if (!found)
         throw InputError(fmt::format("{}: no individual with id {}", o.run_dir, *o.id));
@@ -353,6 +399,9 @@ int main(int argc, char** argv) {
   app.add_option("--generation", o.generation,
                  "with --run-dir: of this generation (default: the last)");
   app.add_option("--id", o.id, "with --run-dir: the individual with this id");
+  app.add_option("--cell", o.cell,
+                 "with --run-dir of a MAP-Elites run: the elite of the cell with these bins, "
+                 "one per axis, e.g. 3,2 (report's archive.csv lists them)");
   app.add_option("--png", o.png, "headless: render one frame into this PNG file");
   app.add_option("--at", o.at, "with --png: the time of the frame (s; default: the end)");
   app.add_option("--frames", o.frames_dir,
@@ -372,12 +421,13 @@ int main(int argc, char** argv) {
     std::cerr << "molecube-view: give a GENOME file or --run-dir DIR (see --help)\n";
     return 2;
   }
-  if (o.run_dir.empty() && (o.rank || o.id || o.generation)) {
-    std::cerr << "molecube-view: --rank, --id and --generation need --run-dir\n";
+  if (o.run_dir.empty() && (o.rank || o.id || o.generation || !o.cell.empty())) {
+    std::cerr << "molecube-view: --rank, --id, --cell and --generation need --run-dir\n";
     return 2;
   }
-  if (o.id && (o.rank || o.generation)) {
-    std::cerr << "molecube-view: --id names one individual; drop --rank and --generation\n";
+  if ((o.id || !o.cell.empty()) && (o.rank || o.generation || (o.id && !o.cell.empty()))) {
+    std::cerr << "molecube-view: --id and --cell each name one individual; give one, without "
+                 "--rank and --generation\n";
     return 2;
   }
   Subject subject;

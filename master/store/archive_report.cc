@@ -110,21 +110,25 @@ bool PlotHeatmap(const Archive& archive, const fs::path& dir, const std::string&
 
 }  // namespace
 
-ArchiveHistory ReplayArchiveHistory(const RunStore& store, int last) {
-  const ExperimentConfig& config = store.config();
-  ArchiveHistory h{Archive(config.map_elites.axes), {}};
+ArchiveHistory ReplayArchiveHistory(const RunStore& store, int last, const ExperimentConfig& grid) {
+  ArchiveHistory h{Archive(grid.map_elites.axes), {}};
   for (int g = 0; g <= last; ++g) {
+    // A GA generation holds its kept creatures again: offering them twice
+    // changes nothing.
     for (const Individual& i : store.LoadGeneration(g).individuals)
       h.archive.Offer(i);
-    h.per_batch.push_back(FiguresOf(h.archive, config));
+    h.per_batch.push_back(FiguresOf(h.archive, grid));
   }
   return h;
 }
 
-bool WriteArchiveReport(const RunStore& store, int last, const fs::path& dir, bool plot) {
-  const ArchiveHistory h = ReplayArchiveHistory(store, last);
-  std::cout << fmt::format("\nMAP-Elites archive ({} cells; QD score offset {}):\n",
-                           h.archive.cell_count(), store.config().map_elites.qd_offset)
+bool WriteArchiveReport(const RunStore& store, int last, const ExperimentConfig& grid,
+                        const fs::path& dir, bool plot) {
+  const ArchiveHistory h = ReplayArchiveHistory(store, last, grid);
+  const bool own = store.config().algorithm == Algorithm::kMapElites;
+  std::cout << fmt::format("\n{} ({} cells; QD score offset {}):\n",
+                           own ? "MAP-Elites archive" : "the run's creatures binned as an archive",
+                           h.archive.cell_count(), grid.map_elites.qd_offset)
             << fmt::format("{:>5} {:>8} {:>9} {:>11}\n", "batch", "occupied", "coverage",
                            "qd_score");
   for (size_t b = 0; b < h.per_batch.size(); ++b) {

@@ -13,16 +13,19 @@
 
 namespace molecube {
 
-// The archive after batch `last`, with the figures after every batch.
+// The archive over `grid`'s axes after batch (generation) `last` of the
+// stored run, with the figures after every batch. `grid`: the run's own
+// config for a MAP-Elites run, or another experiment's axes to bin a GA
+// run's creatures the same way.
 struct ArchiveHistory {
   Archive archive;
   std::vector<ArchiveFigures> per_batch;
 };
-ArchiveHistory ReplayArchiveHistory(const RunStore& store, int last);
+ArchiveHistory ReplayArchiveHistory(const RunStore& store, int last, const ExperimentConfig& grid);
 
 // Writes archive.csv and qd.csv, prints the per-batch table and, with
 // `plot`, draws archive.png with gnuplot; false when gnuplot failed.
-bool WriteArchiveReport(const RunStore& store, int last, const std::filesystem::path& dir,
-                        bool plot);
+bool WriteArchiveReport(const RunStore& store, int last, const ExperimentConfig& grid,
+                        const std::filesystem::path& dir, bool plot);
 
 }  // namespace molecube

@@ -11,6 +11,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/genome_file.h"
+#include "common/input_error.h"
 #include "common/trials.h"
 #include "master/evolution/map_elites.h"
 #include "master/store/archive_report.h"
@@ -246,14 +247,27 @@ int RunReport(const ReportOptions& options) {
     PrintOperators(history);
     const fs::path dir(options.run_dir);
     WriteCsv(history, dir / "fitness.csv");
-    const bool map_elites = store->config().algorithm == Algorithm::kMapElites;
+    const bool own_archive = store->config().algorithm == Algorithm::kMapElites;
     // MAP-Elites: the best is the archive's, not the last batch's.
-    const Population best = map_elites
-                                ? RankedElites(ReplayArchiveHistory(*store, *last).archive, *last)
-                                : store->LoadGeneration(*last);
+    const Population best =
+        own_archive
+            ? RankedElites(ReplayArchiveHistory(*store, *last, store->config()).archive, *last)
+            : store->LoadGeneration(*last);
+    const bool map_elites = own_archive || !options.archive_axes.empty();
     bool archive_plotted = true;
-    if (map_elites)
-      archive_plotted = WriteArchiveReport(*store, *last, dir, options.plot);
+    if (map_elites) {
+      ExperimentConfig grid = store->config();
+      if (!options.archive_axes.empty()) {
+        grid = LoadExperimentConfigFile(options.archive_axes);
+        if (grid.algorithm != Algorithm::kMapElites) {
+          throw InputError(
+              fmt::format("--archive-axes {}: it has no map_elites axes (algorithm "
+                          "is not MAP_ELITES)",
+                          options.archive_axes));
+        }
+      }
+      archive_plotted = WriteArchiveReport(*store, *last, grid, dir, options.plot);
+    }
     {
       std::ofstream out(dir / "best.pbtxt", std::ios::trunc);
       const Individual& b = best.individuals.front();
@@ -273,6 +287,9 @@ int RunReport(const ReportOptions& options) {
             ? fmt::format(", archive.csv, qd.csv{}", options.plot && plotted ? ", archive.png" : "")
             : "");
     return plotted ? 0 : 1;
+  } catch (const InputError& e) {
+    spdlog::error("{}", e.what());
+    return 2;
   } catch (const StoreError& e) {
     spdlog::error("{}", e.what());
     return 2;

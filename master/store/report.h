@@ -18,6 +18,10 @@ struct ReportOptions {
   std::string format = "json";             // of --export: "json" (lines) or "pbtxt"
   std::optional<uint64_t> lineage;         // an individual id
   bool plot = true;                        // run gnuplot
+  // An experiment file whose map_elites axes the run's creatures are
+  // binned by, also for a GA run: its coverage and QD score, to compare it
+  // with MAP-Elites (docs/quality-diversity.md). "": the run's own axes.
+  std::string archive_axes;
 };
 
 // Exit code: 0, 1 (a plot could not be drawn), 2 (bad run dir or option).

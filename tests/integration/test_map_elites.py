@@ -2,7 +2,7 @@
 """MAP-Elites with real masters and workers (issue 17's "done when"): a run
 fills an archive, its summary has the archive's figures, the same seed gives
 the same archive on 1 and on 3 workers, `report` writes archive.csv, qd.csv
-and the heatmap, and a master SIGKILLed mid-run (the test-only build stops
+and the heatmap, the viewer replays a cell's elite, and a master SIGKILLed mid-run (the test-only build stops
 itself right after a checkpoint, or mid-batch, and is killed there) resumes to
 the archive digest of the uninterrupted run."""
 import csv
@@ -74,6 +74,21 @@ class MapElites(unittest.TestCase):
             with open(os.path.join(one.run_dir, "qd.csv")) as f:
                 qd = list(csv.DictReader(f))
             self.assertEqual(len(qd), 6)
+            # The viewer replays a cell's elite to its stored fitness.
+            cell = rows[0]
+            bins = f"{cell['module_count_bin']},{cell['longest_limb_bin']}"
+            png = os.path.join(one.run_dir, "cell.png")
+            out = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24",
+                                  f"{BIN}/molecube-view", "--run-dir", one.run_dir, "--cell", bins,
+                                  "--png", png, "--width", "160", "--height", "100"],
+                                 capture_output=True, text=True)
+            self.assertEqual(out.returncode, 0, out.stderr)
+            self.assertIn(f"cell {bins} (id {cell['id']})", out.stdout + out.stderr)
+            self.assertIn("matches the stored fitness bit for bit", out.stdout + out.stderr)
+            out = subprocess.run([f"{BIN}/molecube-view", "--run-dir", one.run_dir, "--cell", "9,0",
+                                  "--png", png], capture_output=True, text=True)
+            self.assertEqual(out.returncode, 2)
+            self.assertIn("module_count in 0-5, longest_limb in 0-6", out.stderr)
             # An elite is only ever replaced by a better one: the QD score never falls.
             scores = [float(r["qd_score"]) for r in qd]
             self.assertEqual(scores, sorted(scores))

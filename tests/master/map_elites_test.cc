@@ -42,7 +42,8 @@ TEST(MapElites, TheArchiveFillsAndItsScoreNeverFalls) {
   EvolutionOptions options;
   options.on_generation = [&](const Population& batch, const GenerationStats&) {
     batches.push_back(batch);
-    for (const Individual& i : batch.individuals) seen[i.id] = i;
+    for (const Individual& i : batch.individuals)
+      seen[i.id] = i;
     return true;
   };
   const EvolutionOutcome outcome = RunMapElites(config, evaluator, options);
@@ -53,8 +54,9 @@ TEST(MapElites, TheArchiveFillsAndItsScoreNeverFalls) {
   // Batch b + 1's parents are elites of the archive after batch b.
   double last_score = -1e300;
   for (size_t b = 0; b < batches.size(); ++b) {
-    const Archive after =
-        ReplayArchive(config, static_cast<int>(b), [&](int g) { return batches[static_cast<size_t>(g)]; });
+    const Archive after = ReplayArchive(config, static_cast<int>(b), [&](int g) {
+      return batches[static_cast<size_t>(g)];
+    });
     EXPECT_GE(after.QdScore(-10), last_score);
     last_score = after.QdScore(-10);
     if (b + 1 == batches.size())
@@ -88,7 +90,9 @@ TEST(MapElites, AResumeFromTheStoredBatchesGivesTheSameArchive) {
   for (int stop_after : {0, 4, 10}) {
     EvolutionOptions resumed;
     resumed.resume_from = stored[static_cast<size_t>(stop_after)];
-    resumed.load_generation = [&](int g) { return stored[static_cast<size_t>(g)]; };
+    resumed.load_generation = [&](int g) {
+      return stored[static_cast<size_t>(g)];
+    };
     const EvolutionOutcome rest = RunMapElites(config, evaluator, resumed);
     EXPECT_EQ(rest.archive->digest, whole.archive->digest) << "resumed after " << stop_after;
     EXPECT_EQ(PopulationDigest(rest.final_ranked), PopulationDigest(whole.final_ranked));
