@@ -12,6 +12,7 @@
 #include "master/dispatch/peer_registry.h"
 #include "master/dispatch/physics_check.h"
 #include "master/dispatch/verification.h"
+#include "tests/master/random_genomes.h"
 
 namespace molecube {
 namespace {
@@ -19,12 +20,7 @@ namespace {
 using std::chrono::milliseconds;
 
 std::vector<Genome> Creatures(int count, uint64_t seed) {
-  Rng rng(seed);
-  RandomCreatureOptions options;
-  std::vector<Genome> genomes;
-  for (int i = 0; i < count; ++i)
-    genomes.push_back(RandomCreature(2 + i % 4, options, rng));
-  return genomes;
+  return testing::RandomGenomes(count, seed);
 }
 
 EvaluationResult Ok(double fitness, const std::string& worker = "") {

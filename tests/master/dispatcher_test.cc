@@ -12,6 +12,7 @@
 #include "common/random_creature.h"
 #include "common/rng.h"
 #include "tests/master/fake_transport.h"
+#include "tests/master/random_genomes.h"
 
 namespace molecube {
 namespace {
@@ -22,12 +23,7 @@ using testing::FakeTransport;
 using testing::FakeWorker;
 
 std::vector<Genome> Creatures(int count, uint64_t seed) {
-  Rng rng(seed);
-  RandomCreatureOptions options;
-  std::vector<Genome> genomes;
-  for (int i = 0; i < count; ++i)
-    genomes.push_back(RandomCreature(2 + i % 5, options, rng));
-  return genomes;
+  return testing::RandomGenomes(count, seed);
 }
 
 struct Rig {
