@@ -87,9 +87,19 @@ std::map<std::string, std::set<std::string>> Columns(const Database& db) {
   return out;
 }
 
+// A fresh copy of a fixture: opening a WAL-mode database, even read-only,
+// writes -shm and -wal files beside it, which do not belong in the sources.
 std::string Fixture(int version) {
-  return std::string(MOLECUBE_SOURCE_DIR) + "/tests/fixtures/run-store/v" +
-         std::to_string(version) + "/run.db";
+  const std::string v = std::to_string(version);
+  const fs::path source =
+      fs::path(MOLECUBE_SOURCE_DIR) / "tests/fixtures/run-store" / ("v" + v) / "run.db";
+  std::string name = "fixture-v";
+  name.append(v).append("-").append(std::to_string(getpid()));
+  const fs::path dir = fs::path(::testing::TempDir()) / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(source, dir / "run.db");
+  return (dir / "run.db").string();
 }
 
 TEST(Migrations, EveryOlderVersionReachesTheColumnsOfANewFile) {
