@@ -62,12 +62,12 @@ double AtanKernel(double t) {
 
 }  // namespace
 
-double Sin(double x) {
-  if (!std::isfinite(x))
-    return std::nan("");
-  int q;
-  const double r = Reduce(x, &q);
-  switch (q) {
+namespace {
+
+// sin(k * pi/2 + r) for k mod 4 = quadrant; cos(x) = sin(x + pi/2) is the
+// next quadrant.
+double SinOfQuadrant(double r, int quadrant) {
+  switch (quadrant & 3) {
     case 0:
       return SinKernel(r);
     case 1:
@@ -79,21 +79,22 @@ double Sin(double x) {
   }
 }
 
+}  // namespace
+
+double Sin(double x) {
+  if (!std::isfinite(x))
+    return std::nan("");
+  int q;
+  const double r = Reduce(x, &q);
+  return SinOfQuadrant(r, q);
+}
+
 double Cos(double x) {
   if (!std::isfinite(x))
     return std::nan("");
   int q;
   const double r = Reduce(x, &q);
-  switch (q) {
-    case 0:
-      return CosKernel(r);
-    case 1:
-      return -SinKernel(r);
-    case 2:
-      return -CosKernel(r);
-    default:
-      return SinKernel(r);
-  }
+  return SinOfQuadrant(r, q + 1);
 }
 
 double Tan(double x) {

@@ -102,6 +102,17 @@ StopReason CheckStop(const ExperimentConfig& config, const GenerationStats& last
   return StopReason::kNotYet;
 }
 
+StopReason AfterGeneration(const ExperimentConfig& config, const Population& ranked,
+                           const GenerationStats& stats, double elapsed_s,
+                           const EvolutionOptions& options) {
+  const StopReason reason = CheckStop(config, stats, elapsed_s);
+  if (options.on_generation && !options.on_generation(ranked, stats) &&
+      reason == StopReason::kNotYet) {
+    return StopReason::kRequested;
+  }
+  return reason;
+}
+
 EvolutionOutcome RunEvolution(const ExperimentConfig& config, Evaluator& evaluator,
                               EvolutionOptions options) {
   const auto start = std::chrono::steady_clock::now();
@@ -114,11 +125,7 @@ EvolutionOutcome RunEvolution(const ExperimentConfig& config, Evaluator& evaluat
                                               : InitialPopulation(config);
   while (true) {
     outcome.last = CompleteGeneration(&population, config, evaluator, options.verify_kept);
-    outcome.reason = CheckStop(config, outcome.last, elapsed());
-    if (options.on_generation && !options.on_generation(population, outcome.last) &&
-        outcome.reason == StopReason::kNotYet) {
-      outcome.reason = StopReason::kRequested;
-    }
+    outcome.reason = AfterGeneration(config, population, outcome.last, elapsed(), options);
     if (outcome.reason != StopReason::kNotYet)
       break;
     population = NextGeneration(population, config);

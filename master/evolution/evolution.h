@@ -62,6 +62,13 @@ struct EvolutionOutcome {
   std::optional<ArchiveFigures> archive;  // MAP-Elites only
 };
 
+// After a completed generation: why the run ends there, if it does, with
+// the on_generation hook told first (it may stop the run). Every search
+// algorithm's loop ends its generations through this.
+StopReason AfterGeneration(const ExperimentConfig& config, const Population& ranked,
+                           const GenerationStats& stats, double elapsed_s,
+                           const EvolutionOptions& options);
+
 EvolutionOutcome RunEvolution(const ExperimentConfig& config, Evaluator& evaluator,
                               EvolutionOptions options = {});
 

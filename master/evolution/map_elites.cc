@@ -87,11 +87,7 @@ EvolutionOutcome RunMapElites(const ExperimentConfig& config, Evaluator& evaluat
     outcome.last = CompleteGeneration(&batch, config, evaluator, /*verify_kept=*/false);
     for (const Individual& i : batch.individuals)
       archive.Offer(i);
-    outcome.reason = CheckStop(config, outcome.last, elapsed());
-    if (options.on_generation && !options.on_generation(batch, outcome.last) &&
-        outcome.reason == StopReason::kNotYet) {
-      outcome.reason = StopReason::kRequested;
-    }
+    outcome.reason = AfterGeneration(config, batch, outcome.last, elapsed(), options);
     if (outcome.reason != StopReason::kNotYet)
       break;
     batch = NextBatch(archive, config, batch.generation + 1);
