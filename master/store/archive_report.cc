@@ -122,9 +122,8 @@ ArchiveHistory ReplayArchiveHistory(const RunStore& store, int last, const Exper
   return h;
 }
 
-bool WriteArchiveReport(const RunStore& store, int last, const ExperimentConfig& grid,
-                        const fs::path& dir, bool plot) {
-  const ArchiveHistory h = ReplayArchiveHistory(store, last, grid);
+bool WriteArchiveReport(const ArchiveHistory& h, const RunStore& store,
+                        const ExperimentConfig& grid, const fs::path& dir, bool plot) {
   const bool own = store.config().algorithm == Algorithm::kMapElites;
   std::cout << fmt::format("\n{} ({} cells; QD score offset {}):\n",
                            own ? "MAP-Elites archive" : "the run's creatures binned as an archive",

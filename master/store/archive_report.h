@@ -23,9 +23,10 @@ struct ArchiveHistory {
 };
 ArchiveHistory ReplayArchiveHistory(const RunStore& store, int last, const ExperimentConfig& grid);
 
-// Writes archive.csv and qd.csv, prints the per-batch table and, with
-// `plot`, draws archive.png with gnuplot; false when gnuplot failed.
-bool WriteArchiveReport(const RunStore& store, int last, const ExperimentConfig& grid,
-                        const std::filesystem::path& dir, bool plot);
+// Writes a replayed archive's archive.csv and qd.csv, prints the per-batch
+// table and, with `plot`, draws archive.png with gnuplot; false when gnuplot
+// failed.
+bool WriteArchiveReport(const ArchiveHistory& history, const RunStore& store,
+                        const ExperimentConfig& grid, const std::filesystem::path& dir, bool plot);
 
 }  // namespace molecube

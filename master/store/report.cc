@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -248,26 +249,35 @@ int RunReport(const ReportOptions& options) {
     const fs::path dir(options.run_dir);
     WriteCsv(history, dir / "fitness.csv");
     const bool own_archive = store->config().algorithm == Algorithm::kMapElites;
-    // MAP-Elites: the best is the archive's, not the last batch's.
-    const Population best =
-        own_archive
-            ? RankedElites(ReplayArchiveHistory(*store, *last, store->config()).archive, *last)
-            : store->LoadGeneration(*last);
-    const bool map_elites = own_archive || !options.archive_axes.empty();
-    bool archive_plotted = true;
-    if (map_elites) {
-      ExperimentConfig grid = store->config();
-      if (!options.archive_axes.empty()) {
-        grid = LoadExperimentConfigFile(options.archive_axes);
-        if (grid.algorithm != Algorithm::kMapElites) {
-          throw InputError(
-              fmt::format("--archive-axes {}: it has no map_elites axes (algorithm "
-                          "is not MAP_ELITES)",
-                          options.archive_axes));
-        }
+    // The archive's axes: another experiment's (--archive-axes), or the run's own.
+    std::optional<ExperimentConfig> grid;
+    if (!options.archive_axes.empty()) {
+      grid = LoadExperimentConfigFile(options.archive_axes);
+      if (grid->algorithm != Algorithm::kMapElites) {
+        throw InputError(
+            fmt::format("--archive-axes {}: it has no map_elites axes (algorithm "
+                        "is not MAP_ELITES)",
+                        options.archive_axes));
       }
-      archive_plotted = WriteArchiveReport(*store, *last, grid, dir, options.plot);
+    } else if (own_archive) {
+      grid = store->config();
     }
+    // One replay of the stored batches serves the report and the best.
+    std::optional<ArchiveHistory> archive;
+    if (grid)
+      archive = ReplayArchiveHistory(*store, *last, *grid);
+    // MAP-Elites: the best is the archive's, not the last batch's.
+    Population best;
+    if (!own_archive) {
+      best = store->LoadGeneration(*last);
+    } else if (grid->map_elites.axes == store->config().map_elites.axes) {
+      best = RankedElites(archive->archive, *last);
+    } else {
+      best = RankedElites(ReplayArchiveHistory(*store, *last, store->config()).archive, *last);
+    }
+    const bool map_elites = grid.has_value();
+    const bool archive_plotted =
+        !map_elites || WriteArchiveReport(*archive, *store, *grid, dir, options.plot);
     {
       std::ofstream out(dir / "best.pbtxt", std::ios::trunc);
       const Individual& b = best.individuals.front();
