@@ -54,11 +54,24 @@ find_package(CLI11 REQUIRED)                                   # libcli11-dev
 find_package(nlohmann_json 3 REQUIRED)                         # nlohmann-json3-dev
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)                    # libeigen3-dev
 
+# A server-only build (the runtime image's build stage): no viewer (no
+# OpenGL) and no tests (no GoogleTest), so it needs fewer packages.
+option(MOLECUBE_VIEWER "Build molecube-view (needs OpenGL, freeglut, libpng)" ON)
+include(CMakeDependentOption)
+cmake_dependent_option(MOLECUBE_TESTS "Build the tests and benchmarks" ON "MOLECUBE_VIEWER" OFF)
+
+include(GNUInstallDirs)
 enable_testing()
 
 add_subdirectory(proto)
 add_subdirectory(common)
 add_subdirectory(worker)
 add_subdirectory(master)
-add_subdirectory(viewer)
-add_subdirectory(tests)
+if(MOLECUBE_VIEWER)
+  add_subdirectory(viewer)
+endif()
+if(MOLECUBE_TESTS)
+  add_subdirectory(tests)
+endif()
+
+include(deploy/install.cmake)

@@ -4,10 +4,15 @@
 #
 # Idempotent: a second run installs nothing and rebuilds only what changed.
 # Usage: deploy/bootstrap.sh [--no-build] [--build-type Release|Debug|RelWithDebInfo]
-#        [--with-cluster-tests] (also Slurm, munge, nftables and sshd, for the cluster tests)
+#        [--with-cluster-tests] (also Slurm, munge, nftables and sshd, for the cluster tests,
+#        and podman, runc and debootstrap, for the container tests)
 #        [--with-fuzzing] (also clang and its libFuzzer runtime, for tests/fuzz)
 #        [--developer] (also clang-format, clang-tidy and ctags: tools/check-format.sh,
 #        tools/clang-tidy.sh, tools/longest.py; .ci/run checks the format)
+#        [--headless] (master, worker and molecube-sim only: no viewer, no tests, fewer packages)
+#        [--package] (after the build, the Debian packages into build/packages: cpack)
+#        [--runtime] (only the runtime libraries the programs need, no compiler; never builds:
+#        a host or image that runs the .deb or binaries built elsewhere)
 set -euo pipefail
 
 root_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -17,9 +22,12 @@ do_build=1
 with_slurm=0
 with_fuzzing=0
 with_developer=0
+headless=0
+package=0
+runtime_only=0
 
 usage() {
-  sed -n '2,10p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 while [ $# -gt 0 ]; do
@@ -28,6 +36,9 @@ while [ $# -gt 0 ]; do
     --with-cluster-tests) with_slurm=1 ;;
     --with-fuzzing) with_fuzzing=1 ;;
     --developer) with_developer=1 ;;
+    --headless) headless=1 ;;
+    --package) package=1 ;;
+    --runtime) runtime_only=1; do_build=0 ;;
     --build-type) build_type="${2:?--build-type needs a value}"; shift ;;
     -h|--help) usage; exit 0 ;;
     *) echo "bootstrap: unknown argument '$1' (see --help)" >&2; exit 2 ;;
@@ -35,24 +46,37 @@ while [ $# -gt 0 ]; do
   shift
 done
 
-# What the build, the tests and the benchmarks need, all from Debian 12.
+# What the build needs, all from Debian 12 (the packages' Depends are
+# computed by dpkg-shlibdeps, in build-essential, with file).
 packages=(
-  build-essential cmake ninja-build pkg-config
+  build-essential cmake ninja-build pkg-config file
   libbullet-dev libeigen3-dev
   libprotobuf-dev protobuf-compiler
   libzmq3-dev cppzmq-dev
   libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libsqlite3-dev libxxhash-dev
-  libgtest-dev libgmock-dev libbenchmark-dev
-  python3 python3-zmq          # the integration tests (Debian's /usr/bin/python3)
-  sqlite3 gnuplot-nox          # querying run.db by hand; the report's figures
-  freeglut3-dev libgl-dev libpng-dev  # the viewer: window, text, OpenGL, PNG frames
-  xvfb xauth libgl1-mesa-dri   # headless rendering and the viewer's tests
-  imagemagick                  # molecube-view --gif
+  gnuplot-nox                  # the report's figures
 )
+if [ "$headless" = 0 ]; then
+  packages+=(
+    libgtest-dev libgmock-dev libbenchmark-dev
+    python3 python3-zmq          # the integration tests (Debian's /usr/bin/python3)
+    sqlite3                      # querying run.db by hand
+    freeglut3-dev libgl-dev libpng-dev  # the viewer: window, text, OpenGL, PNG frames
+    xvfb xauth libgl1-mesa-dri   # headless rendering and the viewer's tests
+    imagemagick                  # molecube-view --gif
+  )
+fi
+# What master, worker and molecube-sim load at run time: the libraries the
+# molecube-evo package's Depends name (test_packages.py checks that they agree).
+if [ "$runtime_only" = 1 ]; then
+  packages=(libbullet3.24 libprotobuf32 libzmq5 libspdlog1.10 libfmt9 libsqlite3-0 libxxhash0
+            gnuplot-nox)
+fi
 
 if [ "$with_slurm" = 1 ]; then
   packages+=(slurmctld slurmd slurm-client munge nftables iproute2 openssh-server openssh-client)
+  packages+=(podman runc debootstrap netavark aardvark-dns iptables catatonit python3-yaml)
 fi
 if [ "$with_developer" = 1 ]; then
   packages+=(clang-format clang-tidy universal-ctags)
@@ -94,8 +118,16 @@ fi
 [ "$do_build" -eq 1 ] || exit 0
 
 jobs=$(nproc 2>/dev/null || echo 2)
+viewer=$([ "$headless" = 1 ] && echo OFF || echo ON)
 if [ ! -f "$build_dir/CMakeCache.txt" ]; then
-  cmake -S "$root_dir" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type"
+  cmake -S "$root_dir" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE="$build_type" -DMOLECUBE_VIEWER="$viewer"
+elif ! grep -q "^MOLECUBE_VIEWER:BOOL=$viewer\$" "$build_dir/CMakeCache.txt"; then
+  cmake "$build_dir" -DMOLECUBE_VIEWER="$viewer"
 fi
 cmake --build "$build_dir" --parallel "$jobs"
 echo "bootstrap: built into $build_dir (executables in $build_dir/bin)"
+if [ "$package" = 1 ]; then
+  cpack --config "$build_dir/CPackConfig.cmake" -B "$build_dir/packages"
+  rm -rf "$build_dir/packages/_CPack_Packages"
+  echo "bootstrap: Debian packages in $build_dir/packages:" "$(cd "$build_dir/packages" && ls ./*.deb)"
+fi

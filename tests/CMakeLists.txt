@@ -140,3 +140,22 @@ set_tests_properties(cluster_ssh PROPERTIES
   LABELS cluster TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
   ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 molecube_integration_tests(integration_deploy test_deploy_files.py DeployFiles)
+
+# Container tests (label "container", not in the default run nor in .ci/run,
+# whose time they would double): the runtime image, the Kubernetes manifests,
+# the systemd unit and the Debian package, run for real by podman. The
+# fixture test container_setup builds the image, the packages and the local
+# reference run once per test run. Exit 77 only when podman cannot run.
+#   deploy/bootstrap.sh --with-cluster-tests && ctest --test-dir build -L container
+function(molecube_container_test name script)
+  add_test(NAME ${name} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/container/${script})
+  set_tests_properties(${name} PROPERTIES
+    LABELS container TIMEOUT 1800 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+    ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endfunction()
+molecube_container_test(container_setup test_setup.py)
+set_tests_properties(container_setup PROPERTIES FIXTURES_SETUP container TIMEOUT 3600)
+foreach(test image kube systemd package)
+  molecube_container_test(container_${test} test_${test}.py)
+  set_tests_properties(container_${test} PROPERTIES FIXTURES_REQUIRED container)
+endforeach()

@@ -43,7 +43,7 @@ spec:
       containers:
         - name: master
           image: molecube-evo:latest
-          command: [molecube-run-master, /experiments/paper.pbtxt, /runs/paper,
+          command: [molecube-run-master, /usr/share/molecube-evo/experiments/paper.pbtxt, /runs/paper,
                     --bind, "tcp://0.0.0.0:5555", --workers, "0",
                     --curve-secret, /keys/master.secret, --allow-keys, /keys/worker.public]
           ports:
