@@ -69,7 +69,8 @@ class Systemd(unittest.TestCase):
         scratch = tempfile.mkdtemp(prefix="molecube-systemd-")
         subprocess.run([f"{BIN}/molecube-master", "keygen", f"{scratch}/worker"], check=True,
                        capture_output=True)
-        run = Run(experiment=open(os.path.join(SOURCE, "experiments", "quick.pbtxt")).read())
+        with open(os.path.join(SOURCE, "experiments", "quick.pbtxt")) as f:
+            run = Run(experiment=f.read())
         try:
             run.start_master(port=free_port(), extra=["--generations", "3", "--allow-keys",
                                                       f"{scratch}/worker.public"])
@@ -77,11 +78,12 @@ class Systemd(unittest.TestCase):
             self.install_instance(run, scratch)
             in_container("systemctl", "start", "molecube-worker@test")
             run.wait_for_log(run.master, r"worker \S+ joined", timeout=60)
-            run.wait_for_log(run.master, r"generation 0\b", timeout=300)  # it served a whole generation
+            run.wait_for_log(run.master, r"generation +0:", timeout=300)  # it served a whole generation
             self.assertEqual(in_container("systemctl", "is-active", "molecube-worker@test").stdout.strip(),
                              "active")
             in_container("systemctl", "stop", "molecube-worker@test")
-            run.wait_for_log(run.master, r"leaves \(worker stopping\), handing back \d+ task", timeout=60)
+            # Mid-generation: one task running (it finishes), one queued (handed back).
+            run.wait_for_log(run.master, r"leaves \(worker stopping\), handing back [1-9]\d* task", timeout=60)
             state = in_container("systemctl", "is-active", "molecube-worker@test", check=False).stdout.strip()
             self.assertEqual(state, "inactive", in_container("journalctl", "-u", "molecube-worker@test",
                                                              check=False).stdout)
