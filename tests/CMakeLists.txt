@@ -139,7 +139,7 @@ add_test(NAME cluster_ssh COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/c
 set_tests_properties(cluster_ssh PROPERTIES
   LABELS cluster TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
   ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
-molecube_integration_tests(integration_deploy test_deploy_files.py DeployFiles)
+molecube_integration_tests(integration_deploy test_deploy_files.py DeployFiles InstallRules)
 
 # Container tests (label "container", not in the default run nor in .ci/run,
 # whose time they would double): the runtime image, the Kubernetes manifests,

@@ -2,13 +2,17 @@
 """The launchers in deploy/ call molecube-master and molecube-worker with
 flags that exist: every --flag given to them in the Kubernetes manifests,
 the systemd unit and the shell scripts appears in that program's --help.
-The files cannot all be run here (no cluster, no systemd); this catches
-the drift a user would meet first."""
+The files themselves run in the container tests (label container, not in
+the default run); this catches the drift a user would meet first. And
+`cmake --install` puts every file where docs/deploy.md says, and the
+installed molecube-run-master finds the installed master beside it."""
 import glob
 import os
 import re
+import shutil
 import subprocess
 import sys
+import tempfile
 import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
@@ -61,6 +65,34 @@ class DeployFiles(unittest.TestCase):
                     checked += 1
                     self.assertIn(flag, known[program], f"{os.path.relpath(path, SOURCE)}: {name} {flag}")
         self.assertGreater(checked, 30, "the parser found too few flags to be checking anything")
+
+
+INSTALLED = ["bin/molecube-master", "bin/molecube-worker", "bin/molecube-sim", "bin/molecube-run-master",
+             "bin/molecube-view", "share/molecube-evo/experiments/quick.pbtxt",
+             "share/molecube-evo/experiments/paper.pbtxt", "share/molecube-evo/examples/walker.pbtxt",
+             "share/doc/molecube-evo/README.md", "share/doc/molecube-evo/deploy.md",
+             "lib/systemd/system/molecube-worker@.service"]
+
+
+class InstallRules(unittest.TestCase):
+    def test_install_layout(self):
+        prefix = tempfile.mkdtemp(prefix="molecube-install-")
+        try:
+            build = os.path.dirname(os.path.abspath(BIN))
+            subprocess.run(["cmake", "--install", build, "--prefix", prefix], check=True, capture_output=True)
+            for path in INSTALLED:
+                self.assertTrue(os.path.isfile(os.path.join(prefix, path)), f"cmake --install puts no {path}")
+            for program in ("molecube-master", "molecube-worker", "molecube-sim", "molecube-run-master"):
+                self.assertTrue(os.access(os.path.join(prefix, "bin", program), os.X_OK), program)
+            # The installed launcher runs the installed master (MOLECUBE_BIN unset):
+            # a config that does not exist is the master's own error, naming the file.
+            env = {k: v for k, v in os.environ.items() if k != "MOLECUBE_BIN"}
+            ran = subprocess.run([os.path.join(prefix, "bin", "molecube-run-master"), "/nonexistent.pbtxt",
+                                  os.path.join(prefix, "run")], env=env, capture_output=True, text=True)
+            self.assertIn("/nonexistent.pbtxt: cannot open", ran.stderr + ran.stdout, ran.stderr)
+            self.assertEqual(ran.returncode, 2)
+        finally:
+            shutil.rmtree(prefix, ignore_errors=True)
 
 
 if __name__ == "__main__":
