@@ -141,8 +141,9 @@ set_tests_properties(cluster_ssh PROPERTIES
   ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 molecube_integration_tests(integration_deploy test_deploy_files.py DeployFiles InstallRules)
 
-# Container tests (label "container", not in the default run nor in .ci/run,
-# whose time they would double): the runtime image, the Kubernetes manifests,
+# Container tests (labels "container" and "cluster"; not in the default run,
+# and .ci/run leaves them out of its cluster tests, whose time they would
+# more than double): the runtime image, the Kubernetes manifests,
 # the systemd unit and the Debian package, run for real by podman. The
 # fixture test container_setup builds the image, the packages and the local
 # reference run once per test run. Exit 77 only when podman cannot run.
@@ -150,7 +151,7 @@ molecube_integration_tests(integration_deploy test_deploy_files.py DeployFiles I
 function(molecube_container_test name script)
   add_test(NAME ${name} COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/container/${script})
   set_tests_properties(${name} PROPERTIES
-    LABELS container TIMEOUT 1800 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
+    LABELS "container;cluster" TIMEOUT 1800 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
     ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endfunction()
 molecube_container_test(container_setup test_setup.py)
