@@ -18,6 +18,7 @@ add_library(molecube_model STATIC
   portable_math.cc
   random_creature.cc
   rng.cc
+  run_program.cc
   sim_config.cc
   trial_spec.cc
   trials.cc

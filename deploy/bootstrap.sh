@@ -55,6 +55,8 @@ packages=(
   libzmq3-dev cppzmq-dev
   libspdlog-dev libfmt-dev libcli11-dev nlohmann-json3-dev
   libsqlite3-dev libxxhash-dev
+  libcpp-httplib-dev           # the dashboard's HTTP server
+  libjs-chart.js libjs-three   # the dashboard page's chart and 3D replay, served by the master
   gnuplot-nox                  # the report's figures
 )
 if [ "$headless" = 0 ]; then
@@ -64,14 +66,16 @@ if [ "$headless" = 0 ]; then
     sqlite3                      # querying run.db by hand
     freeglut3-dev libgl-dev libpng-dev  # the viewer: window, text, OpenGL, PNG frames
     xvfb xauth libgl1-mesa-dri   # headless rendering and the viewer's tests
-    imagemagick                  # molecube-view --gif
+    imagemagick fonts-dejavu-core  # molecube-view --gif; report --images' contact sheet
+    chromium                     # the dashboard's browser test (tests/browser, playwright-core)
   )
+  command -v npm >/dev/null 2>&1 || packages+=(nodejs npm)
 fi
 # What master, worker and molecube-sim load at run time: the libraries the
 # molecube-evo package's Depends name (test_packages.py checks that they agree).
 if [ "$runtime_only" = 1 ]; then
   packages=(libbullet3.24 libprotobuf32 libzmq5 libspdlog1.10 libfmt9 libsqlite3-0 libxxhash0
-            gnuplot-nox)
+            libcpp-httplib0.11 libjs-chart.js libjs-three gnuplot-nox)
 fi
 
 if [ "$with_slurm" = 1 ]; then
@@ -113,6 +117,17 @@ if [ ${#missing[@]} -gt 0 ]; then
   fi
 else
   echo "bootstrap: all ${#packages[@]} packages already installed"
+fi
+
+# The browser test's driver, from the npm registry, as package-lock.json pins it.
+browser_tests="$root_dir/tests/browser"
+if [ "$headless" = 0 ] && [ "$runtime_only" = 0 ] &&
+   [ ! "$browser_tests/node_modules/.package-lock.json" -nt "$browser_tests/package-lock.json" ]; then
+  echo "bootstrap: installing the browser test's playwright-core (npm ci in tests/browser)"
+  if ! (cd "$browser_tests" && npm ci --no-audit --no-fund --loglevel=error); then
+    echo "bootstrap: 'npm ci' in tests/browser failed: is the npm registry reachable?" >&2
+    exit 1
+  fi
 fi
 
 [ "$do_build" -eq 1 ] || exit 0

@@ -48,8 +48,9 @@ set(CPACK_DEBIAN_SERVER_PACKAGE_NAME molecube-evo)
 set(CPACK_COMPONENT_SERVER_DESCRIPTION "molecube-evo master, worker and molecube-sim
  A genetic algorithm evolves trees of molecube modules and their motion
  controllers; stateless workers simulate them in Bullet over ZeroMQ.")
-# report draws its figures with gnuplot; the worker unit needs a system user.
-set(CPACK_DEBIAN_SERVER_PACKAGE_RECOMMENDS gnuplot-nox)
+# report draws its figures with gnuplot; the dashboard's page draws with
+# Debian's Chart.js and three.js; the worker unit needs a system user.
+set(CPACK_DEBIAN_SERVER_PACKAGE_RECOMMENDS "gnuplot-nox, libjs-chart.js, libjs-three")
 set(CPACK_DEBIAN_SERVER_PACKAGE_DEPENDS passwd)
 set(CPACK_DEBIAN_SERVER_PACKAGE_CONTROL_EXTRA ${PROJECT_SOURCE_DIR}/deploy/debian/postinst)
 

@@ -15,7 +15,9 @@
 
 #include "common/curve_keys.h"
 #include "common/hash.h"
+#include "common/run_program.h"
 #include "common/text_format.h"
+#include "master/dashboard/dashboard_server.h"
 #include "master/dispatch/dispatcher.h"
 #include "master/dispatch/zap_handler.h"
 #include "master/dispatch/zmq_transport.h"
@@ -211,6 +213,7 @@ class MasterRun {
       StartService();
       KeepResults();
       CheckPhysics();
+      StartDashboard();
       LogExperiment();
       EvolutionOutcome outcome;
       try {
@@ -222,13 +225,19 @@ class MasterRun {
             "continue with --resume",
             generation_);
         dispatcher_->Shutdown("the master was interrupted");
+        PublishEnd("interrupted");
         return kMasterInterrupted;
       }
       dispatcher_->Shutdown("the run is complete");
       Finish(outcome);
+      PublishEnd("finished");
       return kMasterOk;
+    } catch (const InputError& e) {  // a bad --http
+      spdlog::error("{}", e.what());
+      return kMasterBadInput;
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
+      PublishEnd("failed");
       return kMasterFailed;
     }
   }
@@ -353,6 +362,54 @@ class MasterRun {
         });
   }
 
+  // --http: the dashboard over this run dir, with the live figures
+  // (docs/dashboard.md). Its URL goes to the log and to RUN_DIR/dashboard.url.
+  void StartDashboard() {
+    if (options_.http.empty())
+      return;
+    DashboardOptions dashboard;
+    dashboard.address = ParseHttpAddress(options_.http);
+    dashboard.allow_remote = options_.http_remote;
+    dashboard.run_dirs = {run_dir_.string()};
+    dashboard.live = &live_;
+    dashboard.sim_executable = SiblingExecutable("molecube-sim");
+    dashboard_ = std::make_unique<DashboardServer>(std::move(dashboard));
+    dashboard_->Start();
+    std::ofstream(run_dir_ / "dashboard.url") << dashboard_->url() << "\n";
+    spdlog::info("dashboard: {}", dashboard_->url());
+  }
+
+  // The dashboard's live figures, from the dispatcher's progress (its
+  // thread; a copy under a mutex, so the loop never waits on a reader).
+  void PublishProgress(const DispatchProgress& p) {
+    if (!dashboard_)
+      return;
+    LiveSnapshot snapshot;
+    snapshot.state = "running";
+    snapshot.generation = generation_;
+    snapshot.done = p.done;
+    snapshot.total = p.total;
+    snapshot.per_second = p.per_second;
+    snapshot.workers = p.workers;
+    snapshot.worker_rows = dispatcher_->worker_rows();
+    const int left = run_.config.stop.generations - generation_ - 1;  // after this one
+    if (p.per_second > 0 && left >= 0)
+      snapshot.eta_seconds =
+          (p.total - p.done + static_cast<double>(left) * p.total) / p.per_second;
+    live_.Publish(std::move(snapshot));
+  }
+
+  void PublishEnd(const std::string& state) {
+    if (!dashboard_)
+      return;
+    LiveSnapshot snapshot = live_.Get();
+    snapshot.state = state;
+    snapshot.eta_seconds = state == "finished" ? 0 : -1;
+    snapshot.worker_rows = dispatcher_ ? dispatcher_->worker_rows() : snapshot.worker_rows;
+    live_.Publish(std::move(snapshot));
+    dashboard_->Stop();
+  }
+
   void LogExperiment() const {
     const ExperimentConfig& config = run_.config;
     if (config.algorithm == Algorithm::kMapElites) {
@@ -382,6 +439,7 @@ class MasterRun {
                                            config.sim.trials.count);
     dispatcher_->set_progress([this](const DispatchProgress& p) {
       progress_->Update(generation_, p);
+      PublishProgress(p);
     });
     generation_start_ = Steady::now();
     before_ = dispatcher_->totals();
@@ -426,6 +484,14 @@ class MasterRun {
     generation_start_ = Steady::now();
     generation_ = ranked.generation + 1;
     dispatcher_->set_generation(generation_);
+    if (dashboard_) {  // the stored generation, to the page (the rate stays the last one)
+      LiveSnapshot snapshot = live_.Get();
+      snapshot.generation = generation_;
+      snapshot.done = 0;
+      snapshot.workers = dispatcher_->workers();
+      snapshot.worker_rows = dispatcher_->worker_rows();
+      live_.Publish(std::move(snapshot));
+    }
   }
 
   void Finish(const EvolutionOutcome& outcome) {
@@ -464,6 +530,8 @@ class MasterRun {
   const SteadyClock clock_;  // before the dispatcher, which holds it
   std::unique_ptr<Dispatcher> dispatcher_;
   std::unique_ptr<Progress> progress_;
+  LiveStatus live_;
+  std::unique_ptr<DashboardServer> dashboard_;  // after live_: stopped before it goes
   SavedTrials saved_;
   int generation_ = 0;
   Steady::time_point session_start_;

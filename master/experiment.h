@@ -9,6 +9,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace molecube {
 
@@ -41,6 +42,8 @@ struct MasterOptions {
   bool insecure = false;            // serve plain TCP beyond loopback anyway
   bool verify_elites = false;       // re-evaluate every result entering the kept set elsewhere
   bool accept_any_physics = false;  // admit workers whose calibration differs (not reproducible)
+  std::string http;                 // --http ADDR:PORT: the dashboard (""): none
+  bool http_remote = false;         // --http-remote: beyond loopback, with a token
   MasterHooks hooks;
 };
 
@@ -54,5 +57,14 @@ int RunMaster(const MasterOptions& options);
 
 // `molecube-master keygen PREFIX`: writes PREFIX.secret (0600) and PREFIX.public.
 int RunKeygen(const std::string& prefix);
+
+// `molecube-master serve`: the dashboard over run dirs (a campaign's dir
+// stands for every run dir in it), read-only, until SIGINT or SIGTERM.
+struct ServeOptions {
+  std::vector<std::string> run_dirs;
+  std::string http = "127.0.0.1:8080";
+  bool http_remote = false;
+};
+int RunServe(const ServeOptions& options);
 
 }  // namespace molecube

@@ -59,6 +59,12 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
   app.add_option("--liveness-ms", options.liveness_ms,
                  "a worker silent this long is dropped and its tasks re-dispatched")
       ->check(CLI::Range(50, 600000));
+  app.add_option("--http", options.http,
+                 "serve the live dashboard at ADDR:PORT (or :PORT, loopback; port 0: any free "
+                 "one); its URL goes to the log and RUN_DIR/dashboard.url (docs/dashboard.md)");
+  app.add_flag("--http-remote", options.http_remote,
+               "let --http listen beyond loopback; every request must then carry the token in "
+               "the URL the master prints");
   app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off");
   ReportOptions report;
   CLI::App* report_command = app.add_subcommand(
@@ -77,6 +83,24 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
                              "bin every creature the run evaluated by the map_elites axes of this "
                              "experiment file (also for a GA run): archive.csv, qd.csv, "
                              "archive.png");
+  ServeOptions serve;
+  CLI::App* serve_command = app.add_subcommand(
+      "serve",
+      "the dashboard over finished or running runs, read-only from their run.db, until Ctrl-C;\n"
+      "several --run-dir side by side (a campaign's dir stands for every run in it)");
+  serve_command->add_option("--run-dir", serve.run_dirs, "a run dir (repeat for more)")->required();
+  serve_command->add_option("--http", serve.http,
+                            "ADDR:PORT, :PORT or PORT (default 127.0.0.1:8080)");
+  serve_command->add_flag("--http-remote", serve.http_remote,
+                          "listen beyond loopback, with a token in the printed URL");
+  report_command->add_flag("--images", report.images,
+                           "also draw the best creature of every Nth generation (molecube-view, "
+                           "headless) into RUN_DIR/images/, with a contact sheet");
+  report_command
+      ->add_option("--image-every", report.image_every,
+                   "with --images: every this many generations (default: about 12 "
+                   "pictures in all)")
+      ->check(CLI::Range(1, 1000000));
   std::string key_prefix;
   CLI::App* keygen_command = app.add_subcommand(
       "keygen", "make a CURVE key pair: PREFIX.secret (mode 0600) and PREFIX.public");
@@ -93,6 +117,8 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
     return RunKeygen(key_prefix);
   if (report_command->parsed())
     return RunReport(report);
+  if (serve_command->parsed())
+    return RunServe(serve);
   if (options.run_dir.empty()) {
     std::cerr << "molecube-master: --run-dir is required; see --help\n";
     return kMasterBadInput;

@@ -19,7 +19,7 @@ add_library(molecube_sim STATIC
 target_link_libraries(molecube_sim PUBLIC molecube_model PkgConfig::BULLET Eigen3::Eigen)
 
 add_executable(molecube-sim sim_main.cc)
-target_link_libraries(molecube-sim PRIVATE molecube_sim molecube_codec CLI11::CLI11)
+target_link_libraries(molecube-sim PRIVATE molecube_replay molecube_codec CLI11::CLI11)  # viewer/: --replay-json
 
 # The worker process: the ZeroMQ transport, the service loop, main.
 add_library(molecube_worker STATIC service.cc transport.cc worker_cli.cc)

@@ -2,6 +2,8 @@
 // one creature's fitness or to size a machine (--random).
 #include <algorithm>
 #include <bit>
+#include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <optional>
 
@@ -17,6 +19,8 @@
 #include "common/random_creature.h"
 #include "common/text_format.h"
 #include "common/trials.h"
+#include "viewer/recording.h"
+#include "viewer/replay_json.h"
 #include "worker/sim/simulator.h"
 
 namespace {
@@ -85,6 +89,76 @@ double Median(std::vector<double> values) {
   return values.size() % 2 ? values[mid] : (values[mid - 1] + values[mid]) / 2;
 }
 
+// The nominal trial again, recorded (the same simulation: its fitness is
+// trial 0's bit for bit), with the whole evaluation's fitness beside it.
+void WriteReplay(const std::string& path, const molecube::Genome& genome,
+                 const molecube::SimConfig& config, const EvaluationResult& result,
+                 std::optional<double> stored) {
+  const molecube::view::Recording recording = molecube::view::Record(genome, config, 0);
+  nlohmann::json replay = molecube::view::ReplayJson(recording, 30);
+  const double trial0 = result.trials.empty() ? result.fitness : result.trials.front().fitness;
+  replay["matches_trial"] =
+      std::bit_cast<uint64_t>(recording.result.fitness) == std::bit_cast<uint64_t>(trial0);
+  replay["evaluation_fitness"] = result.fitness;
+  replay["trials"] = std::max<size_t>(1, result.trials.size());
+  replay["aggregate"] = molecube::AggregateName(config.trials.aggregate);
+  replay["stored_fitness"] = stored ? nlohmann::json(*stored) : nlohmann::json(nullptr);
+  replay["matches_stored"] =
+      stored && std::bit_cast<uint64_t>(*stored) == std::bit_cast<uint64_t>(result.fitness);
+  // Written whole, then renamed: a reader never sees half a replay.
+  const std::string partial = path + ".partial";
+  {
+    std::ofstream out(partial, std::ios::trunc);
+    out << replay.dump();
+    if (!out)
+      throw std::runtime_error(fmt::format("cannot write {}", partial));
+  }
+  std::filesystem::rename(partial, path);
+}
+
+// One genome or creature file: evaluated (every trial), printed, checked
+// against the fitness a creature file stored; with replay_path, the nominal
+// trial recorded as the dashboard's replay JSON (viewer/replay_json.h).
+int EvaluateFile(const std::string& genome_path, molecube::SimConfig config, bool config_given,
+                 bool json, const std::string& replay_path) {
+  const molecube::CreatureFile file = molecube::LoadCreatureFile(genome_path, config.max_modules);
+  if (!config_given && file.sim_config) {
+    config = *file.sim_config;
+  } else if (file.sim_config) {
+    spdlog::info("{} carries a sim config; --sim-config overrides it", genome_path);
+  }
+  const molecube::Genome& genome = file.genome;
+  const EvaluationResult result = molecube::sim::EvaluateTrials(genome, config);
+  // A creature file says what its run stored: the replay must match it.
+  const bool check = file.fitness && !config_given;
+  const bool matches =
+      check && std::bit_cast<uint64_t>(*file.fitness) == std::bit_cast<uint64_t>(result.fitness);
+  if (json) {
+    nlohmann::json out = ResultJson(result, genome, config);
+    out["genome"] = genome_path;
+    if (check) {
+      out["stored_fitness"] = *file.fitness;
+      out["matches_stored"] = matches;
+    }
+    std::cout << out.dump() << "\n";
+  } else {
+    std::cout << genome_path << ": " << ResultLine(result, genome) << "\n";
+    if (check) {
+      std::cout << (matches ? "the fitness matches the stored one bit for bit\n"
+                            : fmt::format("THE FITNESS DIFFERS from the stored {} (another build, "
+                                          "or another machine's floating point?)\n",
+                                          *file.fitness));
+    }
+  }
+  if (result.status == EvalStatus::kInvalid) {
+    std::cerr << "molecube-sim: " << genome_path << ": invalid genome: " << result.reason << "\n";
+    return 1;
+  }
+  if (!replay_path.empty())
+    WriteReplay(replay_path, genome, config, result, check ? file.fitness : std::nullopt);
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -93,7 +167,7 @@ int main(int argc, char** argv) {
       "15 s, and prints fitness (paper eq. 2, module units), status, modules, steps, wall time.\n"
       "With robust fitness (sim config trials.count > 1) every trial runs and the fitness is\n"
       "their aggregate."};
-  std::string genome_path, sim_config_path, log_level;
+  std::string genome_path, sim_config_path, log_level, replay_path;
   bool json = false;
   std::optional<int> random_modules;
   int count = 10;
@@ -108,6 +182,9 @@ int main(int argc, char** argv) {
                  "file's, else the defaults")
       ->check(CLI::ExistingFile);
   app.add_flag("--json", json, "print one JSON object instead of text");
+  app.add_option("--replay-json", replay_path,
+                 "also record the nominal trial into this file as a replay for the dashboard's "
+                 "browser view (every part's triangles, each group's pose at 30 frames/s)");
   app.add_option("--random", random_modules,
                  "evaluate random valid creatures of exactly this many modules")
       ->check(CLI::Range(1, 64));
@@ -126,46 +203,12 @@ int main(int argc, char** argv) {
       std::cerr << "molecube-sim: give either a GENOME file or --random N (see --help)\n";
       return 2;
     }
-    if (!genome_path.empty()) {
-      const molecube::CreatureFile file =
-          molecube::LoadCreatureFile(genome_path, config.max_modules);
-      if (sim_config_path.empty() && file.sim_config) {
-        config = *file.sim_config;
-      } else if (file.sim_config) {
-        spdlog::info("{} carries a sim config; --sim-config {} overrides it", genome_path,
-                     sim_config_path);
-      }
-      const molecube::Genome& genome = file.genome;
-      const EvaluationResult result = molecube::sim::EvaluateTrials(genome, config);
-      // A creature file says what its run stored: the replay must match it.
-      const bool check = file.fitness && sim_config_path.empty();
-      const bool matches = check && std::bit_cast<uint64_t>(*file.fitness) ==
-                                        std::bit_cast<uint64_t>(result.fitness);
-      if (json) {
-        nlohmann::json out = ResultJson(result, genome, config);
-        out["genome"] = genome_path;
-        if (check) {
-          out["stored_fitness"] = *file.fitness;
-          out["matches_stored"] = matches;
-        }
-        std::cout << out.dump() << "\n";
-      } else {
-        std::cout << genome_path << ": " << ResultLine(result, genome) << "\n";
-        if (check) {
-          std::cout << (matches
-                            ? "the fitness matches the stored one bit for bit\n"
-                            : fmt::format("THE FITNESS DIFFERS from the stored {} (another build, "
-                                          "or another machine's floating point?)\n",
-                                          *file.fitness));
-        }
-      }
-      if (result.status == EvalStatus::kInvalid) {
-        std::cerr << "molecube-sim: " << genome_path << ": invalid genome: " << result.reason
-                  << "\n";
-        return 1;
-      }
-      return 0;
+    if (!replay_path.empty() && genome_path.empty()) {
+      std::cerr << "molecube-sim: --replay-json records a GENOME file's creature, not --random\n";
+      return 2;
     }
+    if (!genome_path.empty())
+      return EvaluateFile(genome_path, config, !sim_config_path.empty(), json, replay_path);
 
     if (*random_modules > config.max_modules) {
       std::cerr << fmt::format(

@@ -8,6 +8,7 @@ add_library(molecube_dispatch STATIC
   physics_check.cc
   scheduler.cc
   verification.cc
+  worker_tally.cc
   zmq_transport.cc
   zap_handler.cc
 )

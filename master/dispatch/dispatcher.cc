@@ -195,6 +195,7 @@ std::vector<EvaluationResult> Dispatcher::Verify(std::span<const Genome> genomes
 
 void Dispatcher::Suspect(const std::string& worker_id, const std::string& detail) {
   const int strikes = peers_.Strike(worker_id);
+  tally_.Strike(worker_id);
   spdlog::warn("worker {} is SUSPECT (strike {}): {}", worker_id, strikes, detail);
   suspects_.push_back({worker_id, detail});
   if (!peers_.banned(worker_id))
@@ -310,6 +311,7 @@ void Dispatcher::OnHello(const WorkerKey& peer, const v1::Hello& hello) {
       "simulations)",
       hello.worker_id(), fresh ? "says hello" : "says hello under a new id", hello.threads(),
       hello.capacity(), physics_.size());
+  tally_.Hello(hello.worker_id(), static_cast<int>(hello.threads()));
   StartCalibration(peer, *peers_.Find(peer));
 }
 
@@ -387,6 +389,7 @@ void Dispatcher::FinishCalibration(const WorkerKey& key, PeerRegistry::Peer& pee
       "reproducible\n{}",
       peer.worker_id, reference_worker, difference);
   ++other_physics_refused_;
+  tally_.Refused(peer.worker_id);
   SendError(key, v1::Error::OTHER_PHYSICS,
             fmt::format("this worker's simulator gives other bits than the run's (worker {}): {}",
                         reference_worker, difference.substr(0, difference.find('\n'))));
@@ -399,6 +402,7 @@ void Dispatcher::Admit(const WorkerKey& key, PeerRegistry::Peer& peer) {
   scheduler_.Grant(key, peer.pending_credit);
   peer.pending_credit = 0;
   spdlog::info("worker {} joined (capacity {})", peer.worker_id, peer.capacity);
+  tally_.Admitted(peer.worker_id);
 }
 
 void Dispatcher::OnResults(const WorkerKey& peer, const v1::ResultBatch& batch) {
@@ -412,8 +416,10 @@ void Dispatcher::OnResults(const WorkerKey& peer, const v1::ResultBatch& batch) 
       case Scheduler::ResultFate::kAccepted: {
         EvaluationResult result = ResultFromProto(r.result());
         // Who produced it, as far as the master knows: the connection's worker.
-        if (const PeerRegistry::Peer* known = peers_.Find(peer))
+        if (const PeerRegistry::Peer* known = peers_.Find(peer)) {
           result.worker = known->worker_id;
+          tally_.Done(known->worker_id);
+        }
         if (result.status == EvalStatus::kOk && !std::isfinite(result.fitness)) {
           result.status = EvalStatus::kUnstable;
           result.reason = "the worker returned a non-finite fitness";
@@ -447,6 +453,7 @@ void Dispatcher::OnGoodbye(const WorkerKey& peer, const v1::Shutdown& bye) {
     return;
   spdlog::info("worker {} leaves ({}), handing back {} task(s)", known->worker_id, bye.reason(),
                bye.returned_task_ids_size());
+  tally_.Left(known->worker_id);
   scheduler_.RemoveWorker(peer, /*lost=*/false);
   peers_.Remove(peer);
 }
@@ -457,6 +464,7 @@ void Dispatcher::Forget(const WorkerKey& peer, const std::string& why) {
     return;
   spdlog::warn("worker {} lost: {}; {} task(s) it held go back to the queue", known->worker_id, why,
                scheduler_.Held(peer));
+  tally_.Lost(known->worker_id);
   scheduler_.RemoveWorker(peer);
   peers_.Remove(peer);
 }

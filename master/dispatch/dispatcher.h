@@ -24,6 +24,7 @@
 #include "master/dispatch/physics_check.h"
 #include "master/dispatch/scheduler.h"
 #include "master/dispatch/transport.h"
+#include "master/dispatch/worker_tally.h"
 #include "master/evolution/evaluator.h"
 
 namespace molecube {
@@ -132,6 +133,8 @@ class Dispatcher : public Evaluator {
   void Shutdown(const std::string& reason);
   DispatchTotals totals() const;
   int workers() const { return scheduler_.worker_count(); }
+  // Every worker seen in this session, for the dashboard (worker_tally.h).
+  std::vector<WorkerRow> worker_rows() const { return tally_.Rows(); }
 
  private:
   // Simulates the tasks, one result per task in their order; `excluded`
@@ -164,6 +167,7 @@ class Dispatcher : public Evaluator {
   const Clock& clock_;
   Scheduler scheduler_;
   PeerRegistry peers_;
+  WorkerTally tally_;
   std::unique_ptr<LocalWorkers> local_;
   int generation_ = 0;
   uint64_t next_task_id_ = 1;

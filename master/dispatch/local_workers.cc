@@ -21,11 +21,6 @@ using Clock = std::chrono::steady_clock;
 constexpr auto kQuickDeath = std::chrono::seconds(2);
 }  // namespace
 
-std::string SiblingExecutable(const std::string& name) {
-  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe");
-  return (self.parent_path() / name).string();
-}
-
 LocalWorkers::LocalWorkers(std::string executable, std::vector<std::string> arguments, int count)
     : executable_(std::move(executable)), arguments_(std::move(arguments)) {
   if (access(executable_.c_str(), X_OK) != 0) {

@@ -11,6 +11,8 @@
 
 #include <sys/types.h>
 
+#include "common/run_program.h"  // SiblingExecutable, for the workers' path
+
 namespace molecube {
 
 class LocalWorkers {
@@ -45,8 +47,5 @@ class LocalWorkers {
   int restarts_ = 0;
   bool stopped_ = false;
 };
-
-// molecube-worker next to the running executable (build/bin/).
-std::string SiblingExecutable(const std::string& name);
 
 }  // namespace molecube

@@ -16,6 +16,7 @@
 #include "common/trials.h"
 #include "master/evolution/map_elites.h"
 #include "master/store/archive_report.h"
+#include "master/store/report_images.h"
 #include "master/store/run_store.h"
 
 namespace molecube {
@@ -296,7 +297,8 @@ int RunReport(const ReportOptions& options) {
         map_elites
             ? fmt::format(", archive.csv, qd.csv{}", options.plot && plotted ? ", archive.png" : "")
             : "");
-    return plotted ? 0 : 1;
+    const bool drawn = !options.images || WriteImages(options.run_dir, *last, options.image_every);
+    return plotted && drawn ? 0 : 1;
   } catch (const InputError& e) {
     spdlog::error("{}", e.what());
     return 2;

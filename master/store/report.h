@@ -22,9 +22,13 @@ struct ReportOptions {
   // binned by, also for a GA run: its coverage and QD score, to compare it
   // with MAP-Elites (docs/quality-diversity.md). "": the run's own axes.
   std::string archive_axes;
+  // --images: the best of every image_every-th generation drawn into
+  // RUN_DIR/images/ with a contact sheet (report_images.h); 0: about 12.
+  bool images = false;
+  int image_every = 0;
 };
 
-// Exit code: 0, 1 (a plot could not be drawn), 2 (bad run dir or option).
+// Exit code: 0, 1 (a plot or a picture could not be drawn), 2 (bad run dir or option).
 int RunReport(const ReportOptions& options);
 
 }  // namespace molecube

@@ -1,0 +1,48 @@
+// What only the running master knows, for the dashboard: the generation in
+// progress, the rate, the ETA, the workers. The run's thread publishes a
+// snapshot (a copy, under a mutex held for the copy only); the HTTP threads
+// read copies and wait for the next one. Everything else the dashboard shows
+// comes from run.db, read-only, the same for a live run and a finished one.
+#pragma once
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "master/dispatch/worker_tally.h"
+
+namespace molecube {
+
+struct LiveSnapshot {
+  std::string state = "starting";  // starting, running, finished, interrupted, failed
+  int generation = 0;              // the generation in progress (or the last one, at the end)
+  int done = 0;                    // its simulations done, of `total`
+  int total = 0;
+  double per_second = 0;    // simulations per second, this generation
+  double eta_seconds = -1;  // until the stop generation; -1: not known yet
+  int workers = 0;          // connected
+  std::vector<WorkerRow> worker_rows;
+  uint64_t version = 0;  // Publish numbers the snapshots
+};
+
+class LiveStatus {
+ public:
+  void Publish(LiveSnapshot snapshot);
+  LiveSnapshot Get() const;
+  // Blocks until a snapshot newer than `version` is published, `timeout`
+  // passes or Stop() is called; false when stopped.
+  bool WaitNewer(uint64_t version, std::chrono::milliseconds timeout) const;
+  // Wakes every waiter for good (the master is shutting the server down).
+  void Stop();
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;
+  LiveSnapshot snapshot_;
+  bool stopped_ = false;
+};
+
+}  // namespace molecube

@@ -1,0 +1,147 @@
+#include "master/dashboard/run_json.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include <google/protobuf/text_format.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include "master/evolution/experiment_config_codec.h"
+#include "master/evolution/operator_kind.h"
+#include "master/store/run_store.h"
+
+namespace molecube {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A run dir another master may be running: its lock file names a live pid
+// on this host ("pid P on host H, since ..."). Never takes the lock: a
+// reader must not make a starting master fail.
+bool HeldByLiveMaster(const fs::path& dir) {
+  std::ifstream in(dir / "master.lock");
+  std::string word, host, on_word, host_word;
+  long pid = 0;
+  if (!(in >> word >> pid >> on_word >> host_word >> host) || word != "pid")
+    return false;
+  if (!host.empty() && host.back() == ',')
+    host.pop_back();
+  char own[256] = {};
+  gethostname(own, sizeof own - 1);
+  return host == own && pid > 0 && kill(static_cast<pid_t>(pid), 0) == 0;
+}
+
+std::string StoredState(const fs::path& dir) {
+  if (HeldByLiveMaster(dir))
+    return "running";
+  return fs::exists(dir / "summary.json") ? "finished" : "stopped";
+}
+
+}  // namespace
+
+nlohmann::json RunStatusJson(const std::string& run_dir, const LiveSnapshot* live) {
+  const std::unique_ptr<RunStore> store = RunStore::Open(run_dir, /*read_only=*/true);
+  const ExperimentConfig& config = store->config();
+  const std::vector<GenerationRecord> history = store->Generations();
+  nlohmann::json best = nullptr;
+  for (const GenerationRecord& r : history) {
+    if (r.stats.ok > 0 && (best.is_null() || r.stats.best > best.get<double>()))
+      best = r.stats.best;
+  }
+  nlohmann::json status = {
+      {"experiment", config.name},
+      {"run_id", store->run_id()},
+      {"run_dir", run_dir},
+      {"algorithm", AlgorithmName(config.algorithm)},
+      {"seed", config.seed},
+      {"population", config.population_size},
+      {"generations_planned", config.stop.generations},
+      {"generation", history.size()},
+      {"evaluations", static_cast<int64_t>(history.size()) * config.population_size},
+      {"best_fitness", best},
+      {"workers", history.empty() ? 0 : history.back().workers},
+      {"state", live ? live->state : StoredState(run_dir)},
+  };
+  if (live) {
+    status["workers"] = live->workers;
+    status["in_progress"] = {
+        {"generation", live->generation}, {"done", live->done}, {"total", live->total}};
+    status["evaluations_per_second"] = live->per_second;
+    status["eta_seconds"] =
+        live->eta_seconds < 0 ? nlohmann::json(nullptr) : nlohmann::json(live->eta_seconds);
+  }
+  return status;
+}
+
+nlohmann::json GenerationsJson(const std::string& run_dir) {
+  const std::unique_ptr<RunStore> store = RunStore::Open(run_dir, /*read_only=*/true);
+  nlohmann::json rows = nlohmann::json::array();
+  for (const GenerationRecord& r : store->Generations()) {
+    const GenerationStats& s = r.stats;
+    rows.push_back({{"generation", s.generation},
+                    {"best", s.best},
+                    {"mean", s.mean},
+                    {"median", s.median},
+                    {"worst", s.worst},
+                    {"best_modules", s.best_modules},
+                    {"ok", s.ok},
+                    {"unstable", s.unstable},
+                    {"invalid", s.invalid},
+                    {"simulations", r.simulations},
+                    {"requeued", r.requeued},
+                    {"workers", r.workers},
+                    {"wall_seconds", r.wall_seconds},
+                    {"kept_spread", r.kept_spread},
+                    {"digest", r.digest},
+                    {"completed_at", r.completed_at}});
+  }
+  return rows;
+}
+
+nlohmann::json OperatorsJson(const std::string& run_dir) {
+  const std::unique_ptr<RunStore> store = RunStore::Open(run_dir, /*read_only=*/true);
+  std::array<OperatorStats, kOperatorCount> total{};
+  for (const GenerationRecord& r : store->Generations()) {
+    for (size_t i = 0; i < total.size(); ++i) {
+      total[i].applied += r.stats.operators[i].applied;
+      total[i].fallbacks += r.stats.operators[i].fallbacks;
+      total[i].kept += r.stats.operators[i].kept;
+    }
+  }
+  nlohmann::json rows = nlohmann::json::array();
+  for (int i = 0; i < kOperatorCount; ++i) {
+    const OperatorStats& o = total[static_cast<size_t>(i)];
+    rows.push_back({{"operator", std::string(OperatorName(OperatorAt(i)))},
+                    {"applied", o.applied},
+                    {"fallbacks", o.fallbacks},
+                    {"kept", o.kept}});
+  }
+  return rows;
+}
+
+nlohmann::json ConfigJson(const std::string& run_dir) {
+  const std::unique_ptr<RunStore> store = RunStore::Open(run_dir, /*read_only=*/true);
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(ExperimentConfigToProto(store->config()), &text);
+  return {{"text", text}};
+}
+
+nlohmann::json WorkersJson(const std::vector<WorkerRow>& rows) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const WorkerRow& r : rows) {
+    out.push_back({{"worker_id", r.worker_id},
+                   {"host", r.host},
+                   {"threads", r.threads},
+                   {"tasks_done", r.tasks_done},
+                   {"lost", r.lost},
+                   {"strikes", r.strikes},
+                   {"connected", r.connected},
+                   {"state", r.state}});
+  }
+  return out;
+}
+
+}  // namespace molecube

@@ -1,0 +1,90 @@
+// `molecube-master serve`: the dashboard over finished or running run dirs,
+// from their run.db alone, until SIGINT or SIGTERM.
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "common/input_error.h"
+#include "common/run_program.h"
+#include "master/dashboard/dashboard_server.h"
+#include "master/experiment.h"
+#include "master/store/run_store.h"
+
+namespace molecube {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// A run dir, or a campaign's dir: every run dir directly in it, by name.
+std::vector<std::string> ExpandRunDirs(const std::vector<std::string>& given) {
+  std::vector<std::string> dirs;
+  for (const std::string& dir : given) {
+    if (fs::exists(RunStore::PathIn(dir))) {
+      dirs.push_back(dir);
+      continue;
+    }
+    std::vector<std::string> inside;
+    if (fs::is_directory(dir)) {
+      for (const fs::directory_entry& e : fs::directory_iterator(dir)) {
+        if (e.is_directory() && fs::exists(RunStore::PathIn(e.path().string())))
+          inside.push_back(e.path().string());
+      }
+    }
+    if (inside.empty()) {
+      throw InputError(fmt::format(
+          "--run-dir {}: no run.db there, nor in any folder in it (not a run dir or a campaign's)",
+          dir));
+    }
+    std::sort(inside.begin(), inside.end());
+    dirs.insert(dirs.end(), inside.begin(), inside.end());
+  }
+  return dirs;
+}
+
+}  // namespace
+
+int RunServe(const ServeOptions& options) {
+  sigset_t signals;
+  sigemptyset(&signals);
+  sigaddset(&signals, SIGINT);
+  sigaddset(&signals, SIGTERM);
+  // Blocked before the server's threads start, so that they inherit the
+  // mask and only sigwait below takes the signal.
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  std::unique_ptr<DashboardServer> server;
+  size_t runs = 0;
+  try {
+    DashboardOptions dashboard;
+    dashboard.run_dirs = ExpandRunDirs(options.run_dirs);
+    runs = dashboard.run_dirs.size();
+    for (const std::string& dir : dashboard.run_dirs)
+      RunStore::Open(dir, /*read_only=*/true);  // a broken run.db is refused now, by name
+    dashboard.address = ParseHttpAddress(options.http);
+    dashboard.allow_remote = options.http_remote;
+    dashboard.sim_executable = SiblingExecutable("molecube-sim");
+    server = std::make_unique<DashboardServer>(std::move(dashboard));
+    server->Start();
+  } catch (const InputError& e) {
+    spdlog::error("{}", e.what());
+    return kMasterBadInput;
+  } catch (const StoreError& e) {
+    spdlog::error("{}", e.what());
+    return kMasterBadInput;
+  } catch (const std::exception& e) {  // the address cannot be bound
+    spdlog::error("{}", e.what());
+    return kMasterFailed;
+  }
+  spdlog::info("dashboard of {} run(s): {}", runs, server->url());
+  std::cout << server->url() << std::endl;
+  int signal = 0;
+  sigwait(&signals, &signal);
+  spdlog::info("dashboard stopping ({})", signal == SIGINT ? "SIGINT" : "SIGTERM");
+  server->Stop();
+  return kMasterOk;
+}
+
+}  // namespace molecube

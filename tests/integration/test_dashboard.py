@@ -1,0 +1,322 @@
+#!/usr/bin/python3
+"""The dashboard (docs/dashboard.md) on real masters: `--http` during a run
+and `serve` over finished run dirs. The JSON API returns exactly what run.db
+holds; bad paths, methods and run numbers get 4xx; beyond loopback needs
+--http-remote and then the token; an open event stream does not keep the
+master from exiting; and Debian's headless Chromium, driven by
+playwright-core (tests/browser/), sees the page of a live run: the name, the
+generation count advancing, a drawn chart, the worker table, the replay
+canvas with the creature, whose replayed fitness equals the stored one."""
+import http.client
+import json
+import os
+import re
+import shutil
+import sqlite3
+import subprocess
+import sys
+import time
+import unittest
+import urllib.error
+import urllib.request
+
+sys.path.insert(0, os.path.dirname(__file__))
+from service_harness import BIN, SOURCE, Run  # noqa: E402
+
+EXPERIMENT = """
+name: "dash"
+seed: 3
+population_size: 32
+min_modules: 4
+max_modules: 8
+stop { generations: 3 }
+"""
+BROWSER_DIR = os.path.join(SOURCE, "tests", "browser")
+
+
+def get(url, method="GET", data=None, headers=None):
+    """(status, parsed JSON or text, headers) of one request."""
+    request = urllib.request.Request(url, method=method, data=data, headers=headers or {})
+    try:
+        with urllib.request.urlopen(request, timeout=30) as response:
+            body, status, got = response.read(), response.status, response.headers
+    except urllib.error.HTTPError as e:
+        body, status, got = e.read(), e.code, e.headers
+    if got.get("Content-Type", "").startswith("image/"):
+        return status, body, got
+    text = body.decode()
+    if got.get("Content-Type", "").startswith("application/json"):
+        return status, json.loads(text), got
+    return status, text, got
+
+
+def wait_for_file(path, process, timeout=30):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        if os.path.exists(path) and os.path.getsize(path) > 0:
+            with open(path) as f:
+                return f.read().strip()
+        if process.poll() is not None:
+            break
+        time.sleep(0.05)
+    raise AssertionError(f"no {path}")
+
+
+def stored_generations(run_dir):
+    with sqlite3.connect(f"file:{run_dir}/run.db?mode=ro", uri=True) as db:
+        db.row_factory = sqlite3.Row
+        return [dict(r) for r in db.execute("SELECT * FROM generation ORDER BY generation")]
+
+
+def stored_operators(run_dir):
+    with sqlite3.connect(f"file:{run_dir}/run.db?mode=ro", uri=True) as db:
+        return {op: (applied, fallbacks, kept) for op, applied, fallbacks, kept in db.execute(
+            "SELECT operator, SUM(applied), SUM(fallbacks), SUM(kept) FROM operator_stats GROUP BY operator")}
+
+
+def finished_run(experiment=EXPERIMENT, extra=()):
+    run = Run(experiment)
+    run.start_master(workers=2, extra=list(extra))
+    assert run.wait(run.master) == 0, run.log(run.master)
+    return run
+
+
+class Api(unittest.TestCase):
+    def assert_matches_store(self, base, run_dir):
+        status, generations, _ = get(base + "api/runs/0/generations")
+        self.assertEqual(status, 200)
+        stored = stored_generations(run_dir)
+        self.assertEqual(len(generations), len(stored))
+        for served, row in zip(generations, stored):
+            for key in ("generation", "best", "mean", "median", "worst", "best_modules", "ok", "unstable",
+                        "invalid", "simulations", "requeued", "workers", "wall_seconds", "kept_spread",
+                        "completed_at"):
+                self.assertEqual(served[key], row[key], f"generation {row['generation']} {key}")
+            self.assertEqual(served["digest"], row["population_digest"])
+        status, operators, _ = get(base + "api/runs/0/operators")
+        self.assertEqual({o["operator"]: (o["applied"], o["fallbacks"], o["kept"]) for o in operators},
+                         stored_operators(run_dir))
+        status, s, _ = get(base + "api/status")
+        self.assertEqual(s["generation"], len(stored))
+        self.assertEqual(s["best_fitness"], max(r["best"] for r in stored))
+        self.assertEqual(s["evaluations"], len(stored) * 32)
+
+    def test_live_run(self):
+        run = Run(EXPERIMENT.replace("generations: 3", "generations: 200"))
+        try:
+            run.start_master(workers=2, extra=["--http", "127.0.0.1:0"])
+            base = wait_for_file(os.path.join(run.run_dir, "dashboard.url"), run.master)
+            self.assertRegex(base, r"^http://127\.0\.0\.1:\d+/$")
+            run.wait_for_log(run.master, r"generation +1:", timeout=120)
+            status, s, _ = get(base + "api/status")
+            self.assertEqual(status, 200)
+            for key in ("experiment", "generation", "evaluations", "best_fitness", "workers"):
+                self.assertIn(key, s)
+            self.assertEqual((s["experiment"], s["state"], s["workers"]), ("dash", "running", 2))
+            self.assertGreaterEqual(s["generation"], 2)
+            status, workers, _ = get(base + "api/runs/0/workers")
+            self.assertEqual(len(workers), 2)
+            self.assertTrue(all(w["connected"] and w["threads"] == 1 for w in workers), workers)
+            self.assertGreater(sum(w["tasks_done"] for w in workers), 0)
+            # An event stream, held open while the master is stopped: it ends, and so does the master.
+            host, port = re.match(r"http://([^:]+):(\d+)/", base).groups()
+            stream = http.client.HTTPConnection(host, int(port), timeout=30)
+            stream.request("GET", "/api/events")
+            events = stream.getresponse()
+            self.assertEqual(events.getheader("Content-Type"), "text/event-stream")
+            first = events.readline() + events.readline()
+            self.assertTrue(first.startswith(b"event: status\ndata: ["), first)
+            run.master.send_signal(2)
+            self.assertEqual(run.wait(run.master, timeout=20), 130, run.log(run.master))
+            events.read()  # the stream ends with the master
+            stream.close()
+        finally:
+            run.close()
+
+    def test_finished_run_exact_numbers_and_refusals(self):
+        run = finished_run()
+        server = None
+        try:
+            server = subprocess.Popen([f"{BIN}/molecube-master", "serve", "--run-dir", run.run_dir,
+                                       "--http", "127.0.0.1:0"], stdout=subprocess.PIPE, text=True)
+            base = server.stdout.readline().strip()
+            self.assertRegex(base, r"^http://127\.0\.0\.1:\d+/$")
+            self.assert_matches_store(base, run.run_dir)
+            _, s, _ = get(base + "api/status")
+            self.assertEqual(s["state"], "finished")
+            self.assertEqual(get(base + "api/runs/0/config")[1]["text"].count('name: "dash"'), 1)
+            status, page, _ = get(base)
+            self.assertEqual(status, 200)
+            self.assertIn("<title>molecube-evo dashboard</title>", page)
+            for path in ("dashboard.js", "vendor/chart.min.js", "vendor/three.min.js"):
+                self.assertEqual(get(base + path)[0], 200, path)
+            # Refusals: 4xx with a message, and the server still serves afterwards.
+            for path, code in (("nothing", 404), ("api/runs/7/status", 404), ("api/runs/x/status", 404),
+                               ("api/runs/0/replay/99", 404), ("api/runs/0/images/..%2Frun.db", 404),
+                               ("api/runs/0/images/nope.png", 404)):
+                status, body, _ = get(base + path)
+                self.assertEqual(status, code, path)
+                self.assertIn("error", body, path)
+            for method in ("POST", "PUT", "DELETE", "PATCH"):
+                status, body, headers = get(base + "api/status", method=method, data=b"x")
+                self.assertEqual(status, 405, method)
+                self.assertEqual(headers.get("Allow"), "GET")
+            status, _, _ = get(base + "api/status", headers={"Range": "bytes=9-1"})
+            self.assertLess(status, 500)
+            self.assertEqual(get(base + "api/status")[0], 200)
+            # The replay: the stored best of the last generation, replayed bit for bit.
+            last = len(stored_generations(run.run_dir)) - 1
+            status, replay, _ = get(base + f"api/runs/0/replay/{last}")
+            self.assertEqual(status, 200)
+            self.assertEqual(replay["format"], "molecube-replay-1")
+            self.assertTrue(replay["matches_stored"], replay["stored_fitness"])
+            self.assertEqual(replay["stored_fitness"], stored_generations(run.run_dir)[last]["best"])
+            self.assertGreater(len(replay["frames"]), 100)
+            self.assertTrue(os.path.exists(os.path.join(run.run_dir, "dashboard", f"replay-{last}.json")))
+        finally:
+            if server:
+                server.terminate()
+                self.assertEqual(server.wait(timeout=10), 0)
+                server.stdout.close()
+            run.close()
+
+    def test_remote_needs_flag_and_token(self):
+        run = finished_run()
+        try:
+            refused = subprocess.run([f"{BIN}/molecube-master", "serve", "--run-dir", run.run_dir,
+                                      "--http", "0.0.0.0:0"], capture_output=True, text=True, timeout=30)
+            self.assertEqual(refused.returncode, 2)
+            self.assertIn("--http-remote", refused.stderr + refused.stdout)
+            server = subprocess.Popen([f"{BIN}/molecube-master", "serve", "--run-dir", run.run_dir,
+                                       "--http", "0.0.0.0:0", "--http-remote"], stdout=subprocess.PIPE, text=True)
+            try:
+                url = server.stdout.readline().strip()
+                match = re.match(r"^http://HOST:(\d+)/\?token=([0-9a-f]{32})$", url)
+                self.assertTrue(match, url)
+                base = f"http://127.0.0.1:{match.group(1)}/"
+                self.assertEqual(get(base + "api/status")[0], 401)
+                self.assertEqual(get(base + "api/status?token=" + "0" * 32)[0], 401)
+                status, _, headers = get(base + "?token=" + match.group(2))
+                self.assertEqual(status, 200)
+                cookie = headers.get("Set-Cookie").split(";")[0]
+                self.assertEqual(get(base + "api/status", headers={"Cookie": cookie})[0], 200)
+            finally:
+                server.terminate()
+                server.wait(timeout=10)
+                server.stdout.close()
+        finally:
+            run.close()
+
+    def test_bad_http_flags(self):
+        run = Run(EXPERIMENT)
+        for spec, message in (("127.0.0.1:99999", "not a number in [0, 65535]"), ("host:", "is not a number"),
+                              ("0.0.0.0:8080", "--http-remote")):
+            result = subprocess.run([f"{BIN}/molecube-master", "--config", run.config, "--run-dir",
+                                     run.path("bad-" + spec.replace(":", "_")), "--http", spec, "--workers", "0"],
+                                    capture_output=True, text=True, timeout=30)
+            self.assertEqual(result.returncode, 2, spec)
+            self.assertIn(message, result.stderr + result.stdout, spec)
+        missing = subprocess.run([f"{BIN}/molecube-master", "serve", "--run-dir", "/nonexistent", "--http", ":0"],
+                                 capture_output=True, text=True, timeout=30)
+        self.assertEqual(missing.returncode, 2)
+        self.assertIn("/nonexistent: no run.db", missing.stderr + missing.stdout)
+
+
+class Serve(unittest.TestCase):
+    def test_two_runs_side_by_side_and_a_campaign_dir(self):
+        a = finished_run()
+        b = finished_run(EXPERIMENT.replace("seed: 3", "seed: 4"))
+        campaign = os.path.join(a.dir, "campaign")
+        os.makedirs(campaign)
+        for name, run in (("dash-seed-3", a), ("dash-seed-4", b)):
+            shutil.copytree(run.run_dir, os.path.join(campaign, name))
+        try:
+            for dirs in ([a.run_dir, b.run_dir], [campaign]):
+                argv = [f"{BIN}/molecube-master", "serve", "--http", "127.0.0.1:0"]
+                for d in dirs:
+                    argv += ["--run-dir", d]
+                server = subprocess.Popen(argv, stdout=subprocess.PIPE, text=True)
+                try:
+                    base = server.stdout.readline().strip()
+                    _, runs, _ = get(base + "api/runs")
+                    self.assertEqual([r["seed"] for r in runs], [3, 4])
+                    for i, run in enumerate((a, b)):
+                        _, generations, _ = get(base + f"api/runs/{i}/generations")
+                        self.assertEqual([g["best"] for g in generations],
+                                         [r["best"] for r in stored_generations(run.run_dir)])
+                finally:
+                    server.terminate()
+                    server.wait(timeout=10)
+                    server.stdout.close()
+        finally:
+            a.close()
+            b.close()
+
+
+class Images(unittest.TestCase):
+    def test_report_images_on_the_page(self):
+        run = finished_run(EXPERIMENT.replace("generations: 3", "generations: 5"))
+        try:
+            drawn = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir, "--no-plot",
+                                    "--images", "--image-every", "2"], capture_output=True, text=True, timeout=120)
+            self.assertEqual(drawn.returncode, 0, drawn.stderr)
+            expected = ["contact-sheet.png", "gen-0000.png", "gen-0002.png", "gen-0004.png"]
+            self.assertEqual(sorted(f for f in os.listdir(os.path.join(run.run_dir, "images")) if f.endswith(".png")),
+                             expected)
+            server = subprocess.Popen([f"{BIN}/molecube-master", "serve", "--run-dir", run.run_dir,
+                                       "--http", "127.0.0.1:0"], stdout=subprocess.PIPE, text=True)
+            try:
+                base = server.stdout.readline().strip()
+                self.assertEqual(get(base + "api/runs/0/images")[1], expected)
+                status, png, headers = get(base + "api/runs/0/images/gen-0004.png")
+                self.assertEqual((status, headers.get("Content-Type")), (200, "image/png"))
+            finally:
+                server.terminate()
+                server.wait(timeout=10)
+                server.stdout.close()
+        finally:
+            run.close()
+
+
+def browser_available():
+    if not os.path.exists("/usr/bin/chromium"):
+        return "Debian's chromium is not installed (deploy/bootstrap.sh installs it)"
+    if not os.path.isdir(os.path.join(BROWSER_DIR, "node_modules", "playwright-core")):
+        return "tests/browser has no node_modules (deploy/bootstrap.sh runs npm ci there)"
+    return None
+
+
+class Browser(unittest.TestCase):
+    def test_page_of_a_live_run(self):
+        reason = browser_available()
+        if reason:
+            self.fail(reason)
+        run = Run(EXPERIMENT.replace("generations: 3", "generations: 200"))
+        try:
+            run.start_master(workers=2, extra=["--http", "127.0.0.1:0"])
+            base = wait_for_file(os.path.join(run.run_dir, "dashboard.url"), run.master)
+            run.wait_for_log(run.master, r"generation +1:", timeout=120)
+            shot = os.path.join(os.path.dirname(os.path.abspath(BIN)), "dashboard-test.png")
+            checked = subprocess.run(["node", os.path.join(BROWSER_DIR, "dashboard_check.js"), base, shot, "8"],
+                                     capture_output=True, text=True, timeout=180, cwd=BROWSER_DIR)
+            self.assertEqual(checked.returncode, 0, checked.stderr)
+            seen = json.loads(checked.stdout.strip().splitlines()[-1])
+            self.assertTrue(seen["experiment"].startswith("dash"), seen)
+            self.assertEqual(seen["state"], "running")
+            count = lambda text: int(text.split(" / ")[0])  # noqa: E731
+            self.assertGreater(count(seen["generation_later"]), count(seen["generation_first"]), seen)
+            self.assertGreater(seen["chart_pixels"], 1000, seen)
+            self.assertEqual(seen["worker_rows"], 2, seen)
+            self.assertEqual(seen["operator_rows"], 9, seen)
+            self.assertGreater(seen["replay_creature_pixels"], 500, seen)
+            self.assertEqual(seen["replay_matches"], "true", seen)
+            self.assertIn("equal bit for bit", seen["replay_info"])
+            self.assertEqual(seen["connection"], "live")
+            self.assertEqual(seen["errors"], [])
+            self.assertTrue(os.path.getsize(shot) > 10000)
+        finally:
+            run.close()
+
+
+if __name__ == "__main__":
+    unittest.main()

@@ -1,0 +1,83 @@
+#include "viewer/replay_json.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include "viewer/scene.h"
+
+namespace molecube::view {
+
+namespace {
+
+// Coordinates as integers of their unit: small JSON, read back by scaling.
+constexpr double kPositionUnit = 1e-5;    // m, the parts' corners
+constexpr double kPoseUnit = 1e-4;        // m, the groups' positions and the centre of mass
+constexpr double kQuaternionUnit = 1e-5;  // the groups' orientations
+
+int64_t InUnits(double value, double unit) {
+  return std::llround(value / unit);
+}
+
+nlohmann::json PartsJson(const Recording& recording) {
+  nlohmann::json parts = nlohmann::json::array();
+  for (const PartMesh& mesh : BuildMeshes(recording.layout, recording.config.module_size_m)) {
+    std::vector<int64_t> positions;
+    positions.reserve(mesh.triangles.size() * 9);
+    for (const Triangle& t : mesh.triangles) {
+      for (const Eigen::Vector3d& corner : t.corners) {
+        for (int axis = 0; axis < 3; ++axis)
+          positions.push_back(InUnits(corner[axis], kPositionUnit));
+      }
+    }
+    parts.push_back({{"group", mesh.group},
+                     {"colour", {mesh.colour[0], mesh.colour[1], mesh.colour[2]}},
+                     {"positions", positions}});
+  }
+  return parts;
+}
+
+nlohmann::json PoseJson(const Eigen::Isometry3d& pose) {
+  const Eigen::Quaterniond q(pose.rotation());
+  const Eigen::Vector3d& p = pose.translation();
+  return {InUnits(p.x(), kPoseUnit),       InUnits(p.y(), kPoseUnit),
+          InUnits(p.z(), kPoseUnit),       InUnits(q.x(), kQuaternionUnit),
+          InUnits(q.y(), kQuaternionUnit), InUnits(q.z(), kQuaternionUnit),
+          InUnits(q.w(), kQuaternionUnit)};
+}
+
+}  // namespace
+
+nlohmann::json ReplayJson(const Recording& recording, int frames_per_second) {
+  const double dt = recording.config.time_step_s;
+  const int every =
+      std::max(1, static_cast<int>(std::lround(1.0 / (std::max(1, frames_per_second) * dt))));
+  nlohmann::json frames = nlohmann::json::array();
+  const int count = static_cast<int>(recording.frames.size());
+  for (int f = every - 1; f < count; f += every) {
+    const Frame& frame = recording.frames[static_cast<size_t>(f)];
+    nlohmann::json poses = nlohmann::json::array();
+    for (const Eigen::Isometry3d& pose : frame.group_poses)
+      poses.push_back(PoseJson(pose));
+    frames.push_back({{"t", recording.Seconds(f)},
+                      {"fitness_so_far", recording.FitnessSoFar(f)},
+                      {"com",
+                       {InUnits(frame.com.x(), kPoseUnit), InUnits(frame.com.y(), kPoseUnit),
+                        InUnits(frame.com.z(), kPoseUnit)}},
+                      {"poses", poses}});
+  }
+  return {{"format", kReplayFormat},
+          {"position_unit_m", kPositionUnit},
+          {"pose_unit_m", kPoseUnit},
+          {"quaternion_unit", kQuaternionUnit},
+          {"time_step_s", dt},
+          {"frame_every_steps", every},
+          {"rest_seconds", recording.config.RestSteps() * dt},
+          {"module_size_m", recording.config.module_size_m},
+          {"groups", recording.layout.group_count},
+          {"fitness", recording.result.fitness},
+          {"status", StatusName(recording.result.status)},
+          {"parts", PartsJson(recording)},
+          {"frames", frames}};
+}
+
+}  // namespace molecube::view
