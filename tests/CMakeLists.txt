@@ -57,6 +57,7 @@ molecube_test(dispatch_tests molecube_dispatch
   master/scheduler_test.cc
 )
 molecube_test(master_process_tests molecube_master
+  master/dashboard_test.cc
   master/run_dir_lock_test.cc
   master/run_store_test.cc
 )

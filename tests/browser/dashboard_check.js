@@ -3,7 +3,9 @@
 // name, the generation count at load and a few seconds later, whether the
 // fitness chart and the replay canvas have drawn something, the worker
 // table's rows, and the replay's verdict. Takes a screenshot.
-//   node dashboard_check.js URL SCREENSHOT.png [SECONDS_TO_WATCH]
+//   node dashboard_check.js URL SCREENSHOT.png [SECONDS_TO_WATCH] [CLIP_HEIGHT]
+// CLIP_HEIGHT: the screenshot is the page's top this many pixels high
+// (the docs' pictures), else the whole page.
 'use strict';
 
 const { chromium } = require('playwright-core');
@@ -51,7 +53,7 @@ async function creaturePixels(page) {
 }
 
 async function main() {
-  const [url, screenshot, watch] = process.argv.slice(2);
+  const [url, screenshot, watch, clipHeight] = process.argv.slice(2);
   const browser = await chromium.launch({
     executablePath: '/usr/bin/chromium',
     headless: true,
@@ -89,7 +91,9 @@ async function main() {
       connection: await page.evaluate(() => document.getElementById('connection').textContent),
       errors,
     };
-    await page.screenshot({ path: screenshot, fullPage: true });
+    await page.screenshot(clipHeight
+      ? { path: screenshot, clip: { x: 0, y: 0, width: 1280, height: Number(clipHeight) } }
+      : { path: screenshot, fullPage: true });
     console.log(JSON.stringify(result));
   } finally {
     await browser.close();

@@ -2,7 +2,8 @@
 // genome order whatever worker gives them, twins simulated once, saved
 // trials reused, a silent worker dropped on liveness and its tasks done by
 // another, a stuck one's tasks expired, a lying worker caught by
-// verification and banned, a worker with other physics refused at hello. No sockets, no sleeps: the
+// verification and banned, a worker with other physics refused at hello;
+// the worker table counts each one's work. No sockets, no sleeps: the
 // fake clock moves only while the dispatcher waits with nothing to read.
 #include "master/dispatch/dispatcher.h"
 
@@ -52,6 +53,17 @@ TEST(Dispatcher, ResultsComeInGenomeOrderFromAnyWorker) {
   EXPECT_GT(rig.transport->worker("a").tasks_done, 0);
   EXPECT_GT(rig.transport->worker("b").tasks_done, 0);
   EXPECT_EQ(rig.dispatcher->totals().simulations, 40);
+  // The dashboard's worker table counts what each one did.
+  const std::vector<WorkerRow> rows = rig.dispatcher->worker_rows();
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].worker_id, "wa");
+  EXPECT_EQ(rows[0].tasks_done, rig.transport->worker("a").tasks_done);
+  EXPECT_EQ(rows[1].tasks_done, rig.transport->worker("b").tasks_done);
+  for (const WorkerRow& r : rows) {
+    EXPECT_TRUE(r.connected);
+    EXPECT_EQ(r.state, "working");
+    EXPECT_EQ(r.lost, 0);
+  }
 }
 
 TEST(Dispatcher, TwinsAreSimulatedOnceAndSavedTrialsNotAgain) {
@@ -106,6 +118,14 @@ TEST(Dispatcher, ASilentWorkerIsDroppedAndItsTasksGoElsewhere) {
   EXPECT_GE(totals.scheduler.requeued, 1);
   // Dropped after its silence, not before.
   EXPECT_GE(rig.clock.Now() - start, options.liveness);
+  const std::vector<WorkerRow> rows = rig.dispatcher->worker_rows();
+  ASSERT_EQ(rows.size(), 2u);
+  EXPECT_EQ(rows[0].worker_id, "wb");  // connected first
+  EXPECT_EQ(rows[0].tasks_done, 12);
+  EXPECT_EQ(rows[1].worker_id, "w-mute");
+  EXPECT_FALSE(rows[1].connected);
+  EXPECT_EQ(rows[1].lost, 1);
+  EXPECT_EQ(rows[1].state, "lost");
 }
 
 TEST(Dispatcher, AWorkerThatHoldsTasksButStillBeatsLosesThemAtTheDeadline) {
@@ -143,6 +163,13 @@ TEST(Dispatcher, VerificationCatchesALiarAndBansIt) {
     EXPECT_EQ(e.worker_id, "w-liar");
   EXPECT_EQ(rig.dispatcher->totals().suspects, 1);
   EXPECT_EQ(rig.dispatcher->workers(), 2);  // the liar is dropped
+  const std::vector<WorkerRow> rows = rig.dispatcher->worker_rows();
+  const auto liar = std::find_if(rows.begin(), rows.end(), [](const WorkerRow& r) {
+    return r.worker_id == "w-liar";
+  });
+  ASSERT_NE(liar, rows.end());
+  EXPECT_EQ(liar->strikes, static_cast<int>(events.size()));
+  EXPECT_FALSE(liar->connected);
   // ... and refused when it says hello again.
   rig.transport->Connect("liar-again", {.id = "w-liar"});
   (void)rig.dispatcher->Evaluate(Creatures(1, 6));

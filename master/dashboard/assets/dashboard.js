@@ -110,6 +110,7 @@ function drawChart() {
   state.runs.forEach((r, i) => {
     if (i === state.selected || !state.generations[i]) return;
     datasets.push({ label: 'best, ' + r.run_id, borderColor: colours[i % colours.length],
+                    backgroundColor: colours[i % colours.length],
                     data: state.generations[i].map(g => ({ x: g.generation, y: g.best })),
                     pointRadius: 0, borderWidth: 1.5, tension: 0 });
   });
