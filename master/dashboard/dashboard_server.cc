@@ -24,7 +24,8 @@ namespace fs = std::filesystem;
 using httplib::Request;
 using httplib::Response;
 
-constexpr auto kStreamInterval = std::chrono::seconds(2);  // an event at least this often
+constexpr auto kStreamInterval = std::chrono::milliseconds(2000);  // an event at least this often
+constexpr auto kMinStreamInterval = std::chrono::milliseconds(1000);  // ... and at most
 
 void SendJson(Response& res, const nlohmann::json& body, int status = 200) {
   res.status = status;
@@ -318,18 +319,25 @@ void DashboardServer::Routes() {
         "text/event-stream",
         [this, version, first](size_t, httplib::DataSink& sink) {
           LiveStatus& source = options_.live ? *options_.live : idle_;
-          if (!*first && !source.WaitNewer(*version, kStreamInterval)) {
-            sink.done();
-            return false;
+          // At most one event per kMinStreamInterval (each reads every
+          // run's run.db), at least one per kStreamInterval; at shutdown the
+          // last state (finished, interrupted) still goes out, then the end.
+          bool running = true;
+          if (!*first) {
+            running = source.Pause(kMinStreamInterval) &&
+                      source.WaitNewer(*version, kStreamInterval - kMinStreamInterval);
           }
           *first = false;
-          if (stopping_) {
-            sink.done();
-            return false;
+          const uint64_t now = source.Get().version;
+          if (running || now != *version) {
+            *version = now;
+            const std::string event = "event: status\ndata: " + AllStatuses().dump() + "\n\n";
+            if (!sink.write(event.data(), event.size()))
+              return false;
           }
-          *version = source.Get().version;
-          const std::string event = "event: status\ndata: " + AllStatuses().dump() + "\n\n";
-          return sink.write(event.data(), event.size());
+          if (!running)
+            sink.done();
+          return running;
         },
         [this](bool) {
           --streams_;

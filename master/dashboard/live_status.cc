@@ -24,6 +24,14 @@ bool LiveStatus::WaitNewer(uint64_t version, std::chrono::milliseconds timeout) 
   return !stopped_;
 }
 
+bool LiveStatus::Pause(std::chrono::milliseconds duration) const {
+  std::unique_lock lock(mutex_);
+  changed_.wait_for(lock, duration, [&] {
+    return stopped_;
+  });
+  return !stopped_;
+}
+
 void LiveStatus::Stop() {
   {
     std::lock_guard lock(mutex_);

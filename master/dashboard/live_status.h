@@ -35,6 +35,8 @@ class LiveStatus {
   // Blocks until a snapshot newer than `version` is published, `timeout`
   // passes or Stop() is called; false when stopped.
   bool WaitNewer(uint64_t version, std::chrono::milliseconds timeout) const;
+  // Sleeps `duration` unless Stop() is called meanwhile; false when stopped.
+  bool Pause(std::chrono::milliseconds duration) const;
   // Wakes every waiter for good (the master is shutting the server down).
   void Stop();
 

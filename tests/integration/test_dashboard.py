@@ -118,7 +118,8 @@ class Api(unittest.TestCase):
             self.assertEqual(len(workers), 2)
             self.assertTrue(all(w["connected"] and w["threads"] == 1 for w in workers), workers)
             self.assertGreater(sum(w["tasks_done"] for w in workers), 0)
-            # An event stream, held open while the master is stopped: it ends, and so does the master.
+            # An event stream, held open while the master is stopped: it tells the
+            # end, and ends, and so does the master.
             host, port = re.match(r"http://([^:]+):(\d+)/", base).groups()
             stream = http.client.HTTPConnection(host, int(port), timeout=30)
             stream.request("GET", "/api/events")
@@ -128,8 +129,9 @@ class Api(unittest.TestCase):
             self.assertTrue(first.startswith(b"event: status\ndata: ["), first)
             run.master.send_signal(2)
             self.assertEqual(run.wait(run.master, timeout=20), 130, run.log(run.master))
-            events.read()  # the stream ends with the master
+            rest = events.read()  # the stream ends with the master, its last state last
             stream.close()
+            self.assertIn(b'"state":"interrupted"', rest.rsplit(b"event: status", 1)[-1])
         finally:
             run.close()
 

@@ -1,13 +1,12 @@
 // The dashboard's parts that need no server: --http's address rule and the
 // live snapshot's hand-over between threads. The server itself is tested
 // on real masters (tests/integration/test_dashboard.py).
-#include "master/dashboard/dashboard_server.h"
-
 #include <thread>
 
 #include <gtest/gtest.h>
 
 #include "common/input_error.h"
+#include "master/dashboard/dashboard_server.h"
 #include "master/dashboard/live_status.h"
 
 namespace molecube {
@@ -62,7 +61,9 @@ TEST(LiveStatus, WaitersSeeEveryPublishAndStop) {
     seen = s.version;
   }
   publisher.join();
-  std::thread stopper([&] { live.Stop(); });
+  std::thread stopper([&] {
+    live.Stop();
+  });
   EXPECT_FALSE(live.WaitNewer(seen, std::chrono::seconds(30)));  // woken, not timed out
   stopper.join();
 }
