@@ -4,11 +4,12 @@ add_subdirectory(evolution)
 add_subdirectory(dispatch)
 add_subdirectory(store)
 add_subdirectory(dashboard)
+add_subdirectory(campaign)
 
 add_library(molecube_master STATIC experiment.cc master_cli.cc progress.cc run_dir_lock.cc serve.cc
             summary.cc)
 target_link_libraries(molecube_master PUBLIC molecube_dispatch molecube_store molecube_dashboard
-                      PRIVATE CLI11::CLI11)
+                      molecube_campaign PRIVATE CLI11::CLI11)
 
 add_executable(molecube-master master_main.cc)
 target_link_libraries(molecube-master PRIVATE molecube_master)

@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include "common/logging.h"
+#include "master/campaign/campaign_report.h"
 #include "master/store/report.h"
 
 namespace molecube {
@@ -71,7 +72,14 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
       "report",
       "tables and a figure of a run (finished or still going): prints the per-generation and\n"
       "per-operator tables; writes RUN_DIR/fitness.csv, fitness.png, fitness.svg, best.pbtxt");
-  report_command->add_option("--run-dir", report.run_dir, "the run")->required();
+  report_command->add_option("--run-dir", report.run_dir, "the run");
+  std::string campaign_dir;
+  report_command
+      ->add_option("--campaign", campaign_dir,
+                   "instead of a run: a campaign's dir (run dirs CONFIG-seed-S): "
+                   "campaign.csv, campaign.png and .svg, and a comparison of the "
+                   "configurations over the seeds (Mann-Whitney U, A12, Holm)")
+      ->excludes("--run-dir");
   report_command->add_option("--export", report.export_what,
                              "print genomes instead: a generation number, 'best' or 'all'");
   report_command->add_option("--format", report.format, "of --export: json (lines) or pbtxt")
@@ -115,8 +123,15 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
   }
   if (keygen_command->parsed())
     return RunKeygen(key_prefix);
-  if (report_command->parsed())
+  if (report_command->parsed()) {
+    if (!campaign_dir.empty())
+      return RunCampaignReport(campaign_dir, report.plot);
+    if (report.run_dir.empty()) {
+      std::cerr << "molecube-master report: --run-dir (or --campaign) is required; see --help\n";
+      return kMasterBadInput;
+    }
     return RunReport(report);
+  }
   if (serve_command->parsed())
     return RunServe(serve);
   if (options.run_dir.empty()) {

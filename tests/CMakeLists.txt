@@ -58,6 +58,7 @@ molecube_test(dispatch_tests molecube_dispatch
 )
 molecube_test(master_process_tests molecube_master
   master/dashboard_test.cc
+  master/seed_statistics_test.cc
   master/run_dir_lock_test.cc
   master/run_store_test.cc
 )
@@ -142,6 +143,7 @@ set_tests_properties(cluster_ssh PROPERTIES
   ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 molecube_integration_tests(integration_deploy test_deploy_files.py DeployFiles InstallRules)
 molecube_integration_tests(integration_dashboard test_dashboard.py Api Serve Images Browser)
+molecube_integration_tests(integration_campaign test_campaign_report.py CampaignReport)
 
 # Container tests (labels "container" and "cluster"; not in the default run,
 # and .ci/run leaves them out of its cluster tests, whose time they would
