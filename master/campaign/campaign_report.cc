@@ -38,8 +38,7 @@ Across Summarise(const std::vector<double>& values) {
           MeanConfidenceInterval(values)};
 }
 
-std::vector<double> AtGeneration(const std::vector<CampaignRun>& runs, int generation,
-                                 bool best) {
+std::vector<double> AtGeneration(const std::vector<CampaignRun>& runs, int generation, bool best) {
   std::vector<double> values;
   for (const CampaignRun& r : runs) {
     const std::vector<double>& series = best ? r.best : r.median;
@@ -105,9 +104,10 @@ bool Plot(const std::map<std::string, std::vector<CampaignRun>>& campaign, const
   }
   const std::string command = fmt::format("cd '{}' && gnuplot campaign.gp 2>&1", dir.string());
   if (const int rc = std::system(command.c_str()); rc != 0) {
-    spdlog::error("gnuplot failed (exit {}) drawing {}/campaign.png; deploy/bootstrap.sh "
-                  "installs gnuplot-nox",
-                  rc, dir.string());
+    spdlog::error(
+        "gnuplot failed (exit {}) drawing {}/campaign.png; deploy/bootstrap.sh "
+        "installs gnuplot-nox",
+        rc, dir.string());
     return false;
   }
   return true;
@@ -124,15 +124,14 @@ void PrintComparison(const std::map<std::string, std::vector<CampaignRun>>& camp
   if (last < 0)
     return;
   std::cout << fmt::format("\nBest fitness at generation {} (the last every run reached)\n", last);
-  std::cout << fmt::format("{:<24} {:>5} {:>9} {:>9} {:>21}\n", "config", "seeds", "mean",
-                           "median", "95% interval of mean");
+  std::cout << fmt::format("{:<24} {:>5} {:>9} {:>9} {:>21}\n", "config", "seeds", "mean", "median",
+                           "95% interval of mean");
   for (const auto& [config, runs] : campaign) {
     const Across a = Summarise(AtGeneration(runs, last, true));
-    std::cout << fmt::format("{:<24} {:>5} {:>9.3f} {:>9.3f} {:>21}\n", config, a.seeds, a.mean,
-                             a.median,
-                             std::isnan(a.ci.low)
-                                 ? std::string("(one seed)")
-                                 : fmt::format("[{:.3f}, {:.3f}]", a.ci.low, a.ci.high));
+    std::cout << fmt::format(
+        "{:<24} {:>5} {:>9.3f} {:>9.3f} {:>21}\n", config, a.seeds, a.mean, a.median,
+        std::isnan(a.ci.low) ? std::string("(one seed)")
+                             : fmt::format("[{:.3f}, {:.3f}]", a.ci.low, a.ci.high));
   }
   struct Pair {
     std::string a, b;
@@ -154,9 +153,10 @@ void PrintComparison(const std::map<std::string, std::vector<CampaignRun>>& camp
     p.push_back(pair.test.p_value);
   const std::vector<double> holm = HolmAdjusted(p);
   const bool adjust = pairs.size() > 1;
-  std::cout << fmt::format("\nMann-Whitney U (two-sided) and Vargha-Delaney A12 of the first over "
-                           "the second{}\n",
-                           adjust ? "; p Holm-adjusted over the comparisons" : "");
+  std::cout << fmt::format(
+      "\nMann-Whitney U (two-sided) and Vargha-Delaney A12 of the first over "
+      "the second{}\n",
+      adjust ? "; p Holm-adjusted over the comparisons" : "");
   for (size_t k = 0; k < pairs.size(); ++k) {
     const Pair& pair = pairs[k];
     std::cout << fmt::format("{} vs {}: U = {}, p = {:.4g}{}{}, A12 = {:.3f}\n", pair.a, pair.b,
@@ -191,12 +191,13 @@ std::map<std::string, std::vector<CampaignRun>> LoadCampaign(const std::string& 
     }
   }
   if (campaign.empty()) {
-    throw InputError(fmt::format(
-        "--campaign {}: no run dir in it (folders CONFIG-seed-S with a run.db)", dir));
+    throw InputError(
+        fmt::format("--campaign {}: no run dir in it (folders CONFIG-seed-S with a run.db)", dir));
   }
   for (auto& [config, runs] : campaign) {
-    std::sort(runs.begin(), runs.end(),
-              [](const CampaignRun& a, const CampaignRun& b) { return a.seed < b.seed; });
+    std::sort(runs.begin(), runs.end(), [](const CampaignRun& a, const CampaignRun& b) {
+      return a.seed < b.seed;
+    });
   }
   return campaign;
 }

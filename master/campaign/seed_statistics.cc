@@ -22,9 +22,8 @@ double BetaContinuedFraction(double x, double a, double b) {
   double fraction = d;
   for (int m = 1; m <= 500; ++m) {
     // The even step, then the odd one.
-    for (const double numerator :
-         {m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m)),
-          -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))}) {
+    for (const double numerator : {m * (b - m) * x / ((a + 2 * m - 1) * (a + 2 * m)),
+                                   -(a + m) * (a + b + m) * x / ((a + 2 * m) * (a + 2 * m + 1))}) {
       d = 1 + numerator * d;
       d = 1 / (std::fabs(d) < kTiny ? kTiny : d);
       c = 1 + numerator / c;
@@ -55,7 +54,9 @@ double RegularizedBeta(double x, double a, double b) {
 std::vector<double> PooledRanks(std::span<const double> pooled, double* tie_term) {
   std::vector<size_t> order(pooled.size());
   std::iota(order.begin(), order.end(), 0);
-  std::sort(order.begin(), order.end(), [&](size_t i, size_t j) { return pooled[i] < pooled[j]; });
+  std::sort(order.begin(), order.end(), [&](size_t i, size_t j) {
+    return pooled[i] < pooled[j];
+  });
   std::vector<double> ranks(pooled.size());
   *tie_term = 0;
   for (size_t start = 0; start < order.size();) {
@@ -154,8 +155,8 @@ Interval MeanConfidenceInterval(std::span<const double> values, double level) {
   if (values.size() < 2)
     return {kNaN, kNaN};
   const double n = static_cast<double>(values.size());
-  const double half = StudentTQuantile((1 + level) / 2, n - 1) * SampleStandardDeviation(values) /
-                      std::sqrt(n);
+  const double half =
+      StudentTQuantile((1 + level) / 2, n - 1) * SampleStandardDeviation(values) / std::sqrt(n);
   const double mean = Mean(values);
   return {mean - half, mean + half};
 }
@@ -176,7 +177,8 @@ MannWhitney MannWhitneyU(std::span<const double> a, std::span<const double> b) {
     const std::vector<double> counts = ExactUCounts(static_cast<int>(m), static_cast<int>(n));
     const double total = std::accumulate(counts.begin(), counts.end(), 0.0);
     const auto u = static_cast<size_t>(std::lround(result.u));
-    const double below = std::accumulate(counts.begin(), counts.begin() + static_cast<long>(u) + 1, 0.0);
+    const double below =
+        std::accumulate(counts.begin(), counts.begin() + static_cast<long>(u) + 1, 0.0);
     const double above = std::accumulate(counts.begin() + static_cast<long>(u), counts.end(), 0.0);
     result.p_value = std::min(1.0, 2 * std::min(below, above) / total);
     result.exact = true;
@@ -206,8 +208,9 @@ std::vector<double> HolmAdjusted(std::span<const double> p_values) {
   const size_t count = p_values.size();
   std::vector<size_t> order(count);
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](size_t i, size_t j) { return p_values[i] < p_values[j]; });
+  std::stable_sort(order.begin(), order.end(), [&](size_t i, size_t j) {
+    return p_values[i] < p_values[j];
+  });
   std::vector<double> adjusted(count);
   double running = 0;
   for (size_t rank = 0; rank < count; ++rank) {

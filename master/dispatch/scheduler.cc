@@ -4,6 +4,8 @@
 #include <cassert>
 #include <set>
 
+#include <fmt/format.h>
+
 namespace molecube {
 
 namespace {
@@ -17,6 +19,7 @@ void Scheduler::Begin(uint64_t first_id, int count,
   first_id_ = first_id;
   tasks_.clear();
   queue_.clear();
+  single_live_.clear();
   done_count_ = 0;
   for (int i = 0; i < count; ++i) {
     Task task;
@@ -64,11 +67,32 @@ int Scheduler::Held(const WorkerKey& worker) const {
   return it == workers_.end() ? 0 : it->second.held;
 }
 
-void Scheduler::DropAttempt(Task& task, size_t live_index) {
+void Scheduler::Unindex(int index) {
+  const Task& task = tasks_[index];
+  if (task.live.size() == 1)
+    single_live_.erase({task.live[0].sent, index});
+}
+
+void Scheduler::Index(int index) {
+  const Task& task = tasks_[index];
+  if (!task.done && task.live.size() == 1)
+    single_live_.insert({task.live[0].sent, index});
+}
+
+void Scheduler::AddAttempt(int index, Attempt attempt) {
+  Unindex(index);
+  tasks_[index].live.push_back(std::move(attempt));
+  Index(index);
+}
+
+void Scheduler::DropAttempt(int index, size_t live_index) {
+  Task& task = tasks_[index];
   auto w = workers_.find(task.live[live_index].worker);
   if (w != workers_.end())
     --w->second.held;
+  Unindex(index);
   task.live.erase(task.live.begin() + static_cast<std::ptrdiff_t>(live_index));
+  Index(index);
 }
 
 void Scheduler::RequeueIfOrphaned(int index) {
@@ -87,9 +111,13 @@ void Scheduler::RemoveWorker(const WorkerKey& worker, bool lost) {
     ++counters_.workers_lost;
   for (int i = 0; i < static_cast<int>(tasks_.size()); ++i) {
     Task& task = tasks_[i];
+    if (task.live.empty())
+      continue;
+    Unindex(i);
     std::erase_if(task.live, [&](const Attempt& a) {
       return a.worker == worker;
     });
+    Index(i);
     RequeueIfOrphaned(i);
   }
 }
@@ -102,7 +130,7 @@ void Scheduler::Dispatch(int index, const WorkerKey& key, SteadyTime now, Assign
   Task& task = tasks_[index];
   Worker& worker = workers_.at(key);
   const uint32_t attempt = task.next_attempt++;
-  task.live.push_back({attempt, key, now, now + Deadline()});
+  AddAttempt(index, {attempt, key, now, now + Deadline()});
   --worker.credit;
   ++worker.held;
   ++counters_.dispatched;
@@ -110,18 +138,16 @@ void Scheduler::Dispatch(int index, const WorkerKey& key, SteadyTime now, Assign
 }
 
 int Scheduler::PickSpeculation(const WorkerKey& worker) const {
-  // The task running longest with a single live attempt elsewhere.
-  int best = -1;
-  for (int i = 0; i < static_cast<int>(tasks_.size()); ++i) {
-    const Task& task = tasks_[i];
-    if (task.done || task.live.size() != 1 || task.live[0].worker == worker)
-      continue;
-    if (Excluded(task, workers_.at(worker)))
-      continue;
-    if (best < 0 || task.live[0].sent < tasks_[best].live[0].sent)
-      best = i;
+  // The task running longest with a single live attempt elsewhere: the
+  // oldest candidate that is not this worker's own (at most its capacity
+  // of them come first) nor excluded for it.
+  const Worker& w = workers_.at(worker);
+  for (const auto& [sent, index] : single_live_) {
+    const Task& task = tasks_[index];
+    if (task.live[0].worker != worker && !Excluded(task, w))
+      return index;
   }
-  return best;
+  return -1;
 }
 
 std::vector<Scheduler::Assignment> Scheduler::Assign(SteadyTime now) {
@@ -183,7 +209,7 @@ Scheduler::ResultFate Scheduler::OnResult(const WorkerKey& from, uint64_t task_i
     ++counters_.duplicates;
     for (size_t i = 0; i < task.live.size(); ++i) {
       if (task.live[i].attempt == attempt) {
-        DropAttempt(task, i);
+        DropAttempt(index, i);
         break;
       }
     }
@@ -210,11 +236,39 @@ Scheduler::ResultFate Scheduler::OnResult(const WorkerKey& from, uint64_t task_i
     break;
   }
   // The first result wins, whichever attempt it answers; the others die.
+  Unindex(index);
   task.done = true;
   ++done_count_;
   while (!task.live.empty())
-    DropAttempt(task, task.live.size() - 1);
+    DropAttempt(index, task.live.size() - 1);
   return ResultFate::kAccepted;
+}
+
+std::string Scheduler::InvariantError() const {
+  std::set<std::pair<SteadyTime, int>> expected;
+  std::map<WorkerKey, int> held;
+  for (int i = 0; i < static_cast<int>(tasks_.size()); ++i) {
+    const Task& task = tasks_[i];
+    if (!task.done && task.live.size() == 1)
+      expected.insert({task.live[0].sent, i});
+    if (task.done && !task.live.empty())
+      return fmt::format("task {} is done with live attempts", task.id);
+    if (task.live.size() > 2)
+      return fmt::format("task {} has more than two live attempts", task.id);
+    if (task.live.size() == 2 && task.live[0].worker == task.live[1].worker)
+      return fmt::format("task {} runs twice on worker {}", task.id, task.live[0].worker);
+    for (const Attempt& a : task.live)
+      ++held[a.worker];
+  }
+  if (expected != single_live_) {
+    return fmt::format("the speculation index holds {} task(s), the tasks say {}",
+                       single_live_.size(), expected.size());
+  }
+  for (const auto& [key, worker] : workers_) {
+    if (worker.held != held[key])
+      return fmt::format("worker {} holds {}, its attempts say {}", key, worker.held, held[key]);
+  }
+  return "";
 }
 
 void Scheduler::ExpireDeadlines(SteadyTime now) {
@@ -224,7 +278,7 @@ void Scheduler::ExpireDeadlines(SteadyTime now) {
       continue;
     for (size_t j = task.live.size(); j-- > 0;) {
       if (task.live[j].deadline <= now) {
-        DropAttempt(task, j);
+        DropAttempt(i, j);
         ++counters_.expired;
       }
     }

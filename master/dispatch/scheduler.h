@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <deque>
 #include <map>
+#include <set>
 #include <string>
 #include <unordered_map>
 #include <vector>
@@ -84,6 +85,10 @@ class Scheduler {
   void ExpireDeadlines(SteadyTime now);
 
   const SchedulerCounters& counters() const { return counters_; }
+  // "" when the bookkeeping agrees with itself (the speculation index holds
+  // exactly the tasks not done with one live attempt; each worker's held
+  // count is its live attempts), else what disagrees. For the tests.
+  std::string InvariantError() const;
   // Tasks held (dispatched, unanswered) by a worker, as the master sees it.
   int Held(const WorkerKey& worker) const;
 
@@ -111,7 +116,12 @@ class Scheduler {
   bool Excluded(const Task& task, const Worker& worker) const;
 
   std::chrono::milliseconds Deadline() const;
-  void DropAttempt(Task& task, size_t live_index);
+  // Every change of a task's live attempts goes through these, which keep
+  // single_live_ true.
+  void AddAttempt(int index, Attempt attempt);
+  void DropAttempt(int index, size_t live_index);
+  void Unindex(int index);
+  void Index(int index);
   void RequeueIfOrphaned(int index);
   int PickSpeculation(const WorkerKey& worker) const;
   void Dispatch(int index, const WorkerKey& worker, SteadyTime now, Assignment* out);
@@ -121,6 +131,11 @@ class Scheduler {
   std::vector<Task> tasks_;
   uint64_t first_id_ = 0;
   std::deque<int> queue_;  // task indices
+  // The candidates for a second attempt: tasks not done with exactly one
+  // live attempt, by that attempt's send time (then index). PickSpeculation
+  // takes the oldest one another worker holds, without scanning the tasks:
+  // a dispatch decision costs the same with 100 or 100,000 tasks queued.
+  std::set<std::pair<SteadyTime, int>> single_live_;
   int done_count_ = 0;
   std::map<WorkerKey, Worker> workers_;
   std::vector<double> durations_ms_;  // recent accepted attempts, a ring

@@ -5,12 +5,16 @@
 //  2. dispatch capacity: tasks/s with synthetic workers of 0 ms, and the
 //     busy share of 200 synthetic workers of 50 ms, population 10,000;
 //  3. the generation barrier: busy share of 2, 50 and 200 synthetic workers
-//     of 50 ms at the paper's 768 new creatures per generation.
-// Not a test: run build/tests/bench/service_bench [--skip-physics].
+//     of 50 ms at the paper's 768 new creatures per generation;
+//  4. the scheduler alone with 100,000 queued tasks and 200 workers: the
+//     cost of a dispatch decision at the head of the batch and at its tail
+//     (second attempts), against 1,000 tasks: it must not grow with the queue.
+// Not a test: run build/tests/bench/service_bench [--skip-physics] [--scheduler-only].
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <set>
 #include <thread>
 
 #include <spdlog/spdlog.h>
@@ -18,6 +22,7 @@
 
 #include "common/random_creature.h"
 #include "master/dispatch/dispatcher.h"
+#include "master/dispatch/scheduler.h"
 #include "master/dispatch/zmq_transport.h"
 #include "worker/sim/simulator.h"
 
@@ -148,16 +153,90 @@ void Barrier() {
   }
 }
 
+// One batch through the scheduler alone, 200 workers of capacity 2: tasks
+// dispatched and answered until the queue is empty (the head: each decision
+// takes the next queued task), then the last 400 left in flight while idle
+// workers ask (the tail: each decision searches for a second attempt).
+// Microseconds per decision.
+std::pair<double, double> SchedulerDecisions(int tasks) {
+  Scheduler s;
+  s.Begin(1, tasks);
+  constexpr int kWorkers = 200;
+  std::vector<WorkerKey> keys;
+  for (int w = 0; w < kWorkers; ++w) {
+    keys.push_back(fmt::format("w{}", w));
+    s.AddWorker(keys.back(), 2, fmt::format("id{}", w));
+    s.Grant(keys.back(), 2);
+  }
+  SteadyTime now{};
+  int dispatched = 0;
+  std::vector<Scheduler::Assignment> assignments;
+  const auto head = Clock::now();
+  while (dispatched < tasks) {
+    now += std::chrono::milliseconds(1);
+    assignments = s.Assign(now);
+    for (const Scheduler::Assignment& a : assignments)
+      dispatched += static_cast<int>(a.tasks.size());
+    if (dispatched >= tasks)
+      break;  // the last ones stay in flight
+    for (const Scheduler::Assignment& a : assignments) {
+      for (const auto& [task, attempt] : a.tasks)
+        (void)s.OnResult(a.worker, task, attempt, now);
+    }
+  }
+  const double head_us = Since(head) * 1e6 / dispatched;
+  // The tail: half the workers finish theirs and go idle; each idle worker's
+  // ask is a search for a second attempt of a straggler, round after round
+  // (each round's second attempts answered, freeing their workers again).
+  const std::set<WorkerKey> finishing(keys.begin(), keys.begin() + kWorkers / 2);
+  for (const Scheduler::Assignment& a : assignments) {
+    if (finishing.contains(a.worker)) {
+      for (const auto& [task, attempt] : a.tasks)
+        (void)s.OnResult(a.worker, task, attempt, now);
+    }
+  }
+  int speculative = 0;
+  double tail_seconds = 0;
+  for (;;) {
+    now += std::chrono::milliseconds(1);
+    const auto start = Clock::now();
+    assignments = s.Assign(now);
+    tail_seconds += Since(start);
+    if (assignments.empty())
+      break;
+    for (const Scheduler::Assignment& a : assignments) {
+      speculative += static_cast<int>(a.tasks.size());
+      for (const auto& [task, attempt] : a.tasks)
+        (void)s.OnResult(a.worker, task, attempt, now);
+    }
+  }
+  return {head_us, tail_seconds * 1e6 / std::max(1, speculative)};
+}
+
+void SchedulerAtScale() {
+  std::printf(
+      "\n4. Scheduler alone, 200 workers of capacity 2: microseconds per dispatch decision\n");
+  std::printf("| queued tasks | at the head | at the tail (second attempts) |\n|---|---|---|\n");
+  for (int tasks : {1000, 100000}) {
+    const auto [head, tail] = SchedulerDecisions(tasks);
+    std::printf("| %d | %.2f | %.2f |\n", tasks, head, tail);
+  }
+}
+
 }  // namespace
 }  // namespace molecube
 
 int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::warn);
   const bool skip_physics = argc > 1 && std::strcmp(argv[1], "--skip-physics") == 0;
+  const bool scheduler_only = argc > 1 && std::strcmp(argv[1], "--scheduler-only") == 0;
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  if (!skip_physics)
+  if (!skip_physics && !scheduler_only)
     molecube::Efficiency(cores);
-  molecube::Capacity();
-  molecube::Barrier();
+  if (!scheduler_only) {
+    molecube::Capacity();
+    molecube::Barrier();
+  }
+  molecube::SchedulerAtScale();
   return 0;
 }

@@ -1,6 +1,9 @@
 // The scheduler's rules, one by one: credit, attempts, requeue after a lost
-// worker or a deadline, first result wins, the tail's second attempts.
+// worker or a deadline, first result wins, the tail's second attempts; and
+// its bookkeeping (the speculation index among it) over random histories.
 #include "master/dispatch/scheduler.h"
+
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -167,6 +170,81 @@ TEST(Scheduler, AGoodbyeIsNotALoss) {
   s.RemoveWorker("a", /*lost=*/false);
   EXPECT_EQ(s.counters().workers_lost, 0);
   EXPECT_EQ(s.worker_count(), 0);
+}
+
+// Many random histories with a fixed seed: workers join, leave and get
+// lost, take credit, answer (late, twice, or with made-up attempts), and
+// deadlines pass; after every step the bookkeeping agrees with itself, and
+// every batch ends done with each task accepted once.
+TEST(Scheduler, RandomHistoriesKeepTheBookkeepingTrue) {
+  std::mt19937_64 rng(20261217);
+  auto below = [&](int n) {
+    return static_cast<int>(rng() % static_cast<uint64_t>(n));
+  };
+  for (int history = 0; history < 300; ++history) {
+    SchedulerOptions options;
+    options.initial_deadline = milliseconds(50 + below(200));
+    Scheduler s(options);
+    const int tasks = 1 + below(60);
+    std::vector<std::vector<std::string>> excluded(static_cast<size_t>(tasks));
+    for (auto& e : excluded) {
+      if (below(8) == 0)
+        e.push_back("id" + std::to_string(below(5)));
+    }
+    s.Begin(1, tasks, excluded);
+    struct Sent {
+      WorkerKey worker;
+      uint64_t task;
+      uint32_t attempt;
+    };
+    std::vector<Sent> sent;
+    int now = 0, accepted = 0, next_worker = 0;
+    auto add_worker = [&] {
+      const WorkerKey key = "w" + std::to_string(next_worker++);
+      s.AddWorker(key, 1 + below(4), "id" + std::to_string(below(5)));
+      s.Grant(key, 1 + below(4));
+    };
+    add_worker();
+    for (int step = 0; step < 4000 && !s.Done(); ++step) {
+      now += below(40);
+      switch (below(10)) {
+        case 0:
+          if (s.worker_count() < 5)
+            add_worker();
+          break;
+        case 1:
+          if (below(4) == 0 && !sent.empty())  // a worker lost or gone, maybe an old one
+            s.RemoveWorker(sent[static_cast<size_t>(below(static_cast<int>(sent.size())))].worker,
+                           below(2) == 0);
+          break;
+        case 2:
+          s.ExpireDeadlines(T(now));
+          break;
+        case 3:
+        case 4:
+          for (auto& a : s.Assign(T(now))) {
+            for (const auto& [task, attempt] : a.tasks)
+              sent.push_back({a.worker, task, attempt});
+          }
+          break;
+        default:
+          if (!sent.empty()) {
+            const size_t i = static_cast<size_t>(below(static_cast<int>(sent.size())));
+            const Sent r = sent[i];
+            const uint32_t attempt = below(20) == 0 ? r.attempt + 7 : r.attempt;  // made up
+            if (s.OnResult(r.worker, r.task, attempt, T(now)) == Fate::kAccepted)
+              ++accepted;
+            if (below(3) != 0)  // sometimes the same result comes again
+              sent.erase(sent.begin() + static_cast<std::ptrdiff_t>(i));
+          }
+      }
+      if (s.worker_count() == 0)
+        add_worker();
+      ASSERT_EQ(s.InvariantError(), "") << "history " << history << " step " << step;
+    }
+    ASSERT_TRUE(s.Done()) << "history " << history;
+    EXPECT_EQ(accepted, tasks) << "history " << history;
+  }
 }
 
 }  // namespace

@@ -58,13 +58,15 @@ TEST(SeedStatistics, MannWhitneyExactTextbookExample) {
   EXPECT_EQ(swapped.u, 3);
   EXPECT_NEAR(swapped.p_value, r.p_value, 1e-12);
   // Complete separation of 3 and 3: p = 2 / C(6, 3).
-  EXPECT_NEAR(MannWhitneyU(std::vector<double>{1, 2, 3}, std::vector<double>{4, 5, 6}).p_value,
-              0.1, 1e-12);
+  EXPECT_NEAR(MannWhitneyU(std::vector<double>{1, 2, 3}, std::vector<double>{4, 5, 6}).p_value, 0.1,
+              1e-12);
 }
 
 TEST(SeedStatistics, MannWhitneyAsSciPyHasIt) {
-  const std::vector<double> x = {-0.802, -1.324, -0.248, 0.42, 1.136, 0.11, -0.553, -0.785, 0.749, 1.635};
-  const std::vector<double> y = {1.073, -0.433, -0.158, 2.4, 1.003, -0.932, 0.716, -0.363, 0.171, 0.312};
+  const std::vector<double> x = {-0.802, -1.324, -0.248, 0.42,  1.136,
+                                 0.11,   -0.553, -0.785, 0.749, 1.635};
+  const std::vector<double> y = {1.073,  -0.433, -0.158, 2.4,   1.003,
+                                 -0.932, 0.716,  -0.363, 0.171, 0.312};
   const MannWhitney exact = MannWhitneyU(x, y);
   EXPECT_EQ(exact.u, 41);
   EXPECT_TRUE(exact.exact);
