@@ -103,14 +103,7 @@ nlohmann::json GenerationsJson(const std::string& run_dir) {
 
 nlohmann::json OperatorsJson(const std::string& run_dir) {
   const std::unique_ptr<RunStore> store = RunStore::Open(run_dir, /*read_only=*/true);
-  std::array<OperatorStats, kOperatorCount> total{};
-  for (const GenerationRecord& r : store->Generations()) {
-    for (size_t i = 0; i < total.size(); ++i) {
-      total[i].applied += r.stats.operators[i].applied;
-      total[i].fallbacks += r.stats.operators[i].fallbacks;
-      total[i].kept += r.stats.operators[i].kept;
-    }
-  }
+  const std::array<OperatorStats, kOperatorCount> total = OperatorTotals(store->Generations());
   nlohmann::json rows = nlohmann::json::array();
   for (int i = 0; i < kOperatorCount; ++i) {
     const OperatorStats& o = total[static_cast<size_t>(i)];

@@ -44,17 +44,10 @@ void PrintGenerations(const std::vector<GenerationRecord>& history) {
 }
 
 void PrintOperators(const std::vector<GenerationRecord>& history) {
-  std::array<OperatorStats, kOperatorCount> total{};
+  const std::array<OperatorStats, kOperatorCount> total = OperatorTotals(history);
   int fallback_kept = 0;
-  for (const GenerationRecord& r : history) {
-    for (int i = 0; i < kOperatorCount; ++i) {
-      total[static_cast<size_t>(i)].applied += r.stats.operators[static_cast<size_t>(i)].applied;
-      total[static_cast<size_t>(i)].fallbacks +=
-          r.stats.operators[static_cast<size_t>(i)].fallbacks;
-      total[static_cast<size_t>(i)].kept += r.stats.operators[static_cast<size_t>(i)].kept;
-    }
+  for (const GenerationRecord& r : history)
     fallback_kept += r.stats.fallback_kept;
-  }
   auto percent = [](int part, int whole) {
     return whole > 0 ? fmt::format("{:.1f}%", 100.0 * part / whole) : std::string("-");
   };

@@ -527,4 +527,17 @@ std::string ResumeConflict(const ExperimentConfig& stored, const ExperimentConfi
   return joined;
 }
 
+std::array<OperatorStats, kOperatorCount> OperatorTotals(
+    const std::vector<GenerationRecord>& history) {
+  std::array<OperatorStats, kOperatorCount> total{};
+  for (const GenerationRecord& r : history) {
+    for (size_t i = 0; i < total.size(); ++i) {
+      total[i].applied += r.stats.operators[i].applied;
+      total[i].fallbacks += r.stats.operators[i].fallbacks;
+      total[i].kept += r.stats.operators[i].kept;
+    }
+  }
+  return total;
+}
+
 }  // namespace molecube

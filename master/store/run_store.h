@@ -4,6 +4,7 @@
 // that is the checkpoint a resume starts from. Not thread-safe.
 #pragma once
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -28,6 +29,11 @@ struct GenerationRecord {
   double kept_spread = 0;    // mean TrialSpread over the kept set
   std::string completed_at;  // ISO 8601, UTC
 };
+
+// Each operator's figures summed over the generations (report's table, the
+// dashboard's).
+std::array<OperatorStats, kOperatorCount> OperatorTotals(
+    const std::vector<GenerationRecord>& history);
 
 // One trial's result, for the results saved mid-generation.
 struct TrialRecord {

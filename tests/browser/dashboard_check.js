@@ -10,12 +10,13 @@
 
 const { chromium } = require('playwright-core');
 
-// Pixels of a canvas that are neither its background nor transparent: a
-// canvas that drew nothing has none.
-async function drawnPixels(page, selector) {
+// What a canvas shows: its pixels that differ from its first one (its
+// background: a canvas that drew nothing has none), and those of the
+// creature's colours (the halves' orange and blue); -1 without the canvas.
+async function canvasPixels(page, selector) {
   return page.evaluate(sel => {
     const source = document.querySelector(sel);
-    if (!source) return -1;
+    if (!source) return { drawn: -1, creature: -1 };
     const copy = document.createElement('canvas');
     copy.width = source.width;
     copy.height = source.height;
@@ -23,33 +24,14 @@ async function drawnPixels(page, selector) {
     ctx.drawImage(source, 0, 0);
     const data = ctx.getImageData(0, 0, copy.width, copy.height).data;
     const [r0, g0, b0, a0] = [data[0], data[1], data[2], data[3]];
-    let drawn = 0;
+    let drawn = 0, creature = 0;
     for (let i = 0; i < data.length; i += 4) {
-      if (Math.abs(data[i] - r0) + Math.abs(data[i + 1] - g0) + Math.abs(data[i + 2] - b0) +
-          Math.abs(data[i + 3] - a0) > 30) ++drawn;
+      const [r, g, b, a] = [data[i], data[i + 1], data[i + 2], data[i + 3]];
+      if (Math.abs(r - r0) + Math.abs(g - g0) + Math.abs(b - b0) + Math.abs(a - a0) > 30) ++drawn;
+      if ((r > 120 && r > b + 60) || (b > 100 && b > r + 60)) ++creature;
     }
-    return drawn;
+    return { drawn, creature };
   }, selector);
-}
-
-// Pixels of the creature's colours (the halves' orange and blue) in the replay.
-async function creaturePixels(page) {
-  return page.evaluate(() => {
-    const source = document.querySelector('#replay canvas');
-    if (!source) return -1;
-    const copy = document.createElement('canvas');
-    copy.width = source.width;
-    copy.height = source.height;
-    const ctx = copy.getContext('2d');
-    ctx.drawImage(source, 0, 0);
-    const data = ctx.getImageData(0, 0, copy.width, copy.height).data;
-    let count = 0;
-    for (let i = 0; i < data.length; i += 4) {
-      const [r, g, b] = [data[i], data[i + 1], data[i + 2]];
-      if ((r > 120 && r > b + 60) || (b > 100 && b > r + 60)) ++count;
-    }
-    return count;
-  });
 }
 
 async function main() {
@@ -76,16 +58,18 @@ async function main() {
     await page.waitForFunction(() => document.getElementById('replay').dataset.rendered === 'true',
                                null, { timeout: 60000 }).catch(() => {});
     await page.waitForTimeout(1000);  // a few replay frames
+    const chart = await canvasPixels(page, '#fitness-chart');
+    const replay = await canvasPixels(page, '#replay canvas');
     const result = {
       experiment: await page.evaluate(() => document.getElementById('experiment').textContent),
       state: await page.evaluate(() => document.getElementById('state').textContent),
       generation_first: first,
       generation_later: later,
-      chart_pixels: await drawnPixels(page, '#fitness-chart'),
+      chart_pixels: chart.drawn,
       worker_rows: await page.evaluate(() => document.querySelectorAll('#workers tbody tr').length),
       operator_rows: await page.evaluate(() => document.querySelectorAll('#operators tbody tr').length),
-      replay_pixels: await drawnPixels(page, '#replay canvas'),
-      replay_creature_pixels: await creaturePixels(page),
+      replay_pixels: replay.drawn,
+      replay_creature_pixels: replay.creature,
       replay_matches: await page.evaluate(() => document.getElementById('replay').dataset.matches),
       replay_info: await page.evaluate(() => document.getElementById('replay-info').textContent),
       connection: await page.evaluate(() => document.getElementById('connection').textContent),

@@ -74,6 +74,24 @@ def stored_operators(run_dir):
             "SELECT operator, SUM(applied), SUM(fallbacks), SUM(kept) FROM operator_stats GROUP BY operator")}
 
 
+class Serving:
+    """`molecube-master serve` over run dirs, for a `with` block: its URL."""
+
+    def __init__(self, *run_dirs, http="127.0.0.1:0", extra=()):
+        argv = [f"{BIN}/molecube-master", "serve", "--http", http, *extra]
+        for d in run_dirs:
+            argv += ["--run-dir", d]
+        self.process = subprocess.Popen(argv, stdout=subprocess.PIPE, text=True)
+
+    def __enter__(self):
+        return self.process.stdout.readline().strip()
+
+    def __exit__(self, *exc):
+        self.process.terminate()
+        self.code = self.process.wait(timeout=10)
+        self.process.stdout.close()
+
+
 def finished_run(experiment=EXPERIMENT, extra=()):
     run = Run(experiment)
     run.start_master(workers=2, extra=list(extra))
@@ -137,50 +155,50 @@ class Api(unittest.TestCase):
 
     def test_finished_run_exact_numbers_and_refusals(self):
         run = finished_run()
-        server = None
+        serving = Serving(run.run_dir)
         try:
-            server = subprocess.Popen([f"{BIN}/molecube-master", "serve", "--run-dir", run.run_dir,
-                                       "--http", "127.0.0.1:0"], stdout=subprocess.PIPE, text=True)
-            base = server.stdout.readline().strip()
-            self.assertRegex(base, r"^http://127\.0\.0\.1:\d+/$")
-            self.assert_matches_store(base, run.run_dir)
-            _, s, _ = get(base + "api/status")
-            self.assertEqual(s["state"], "finished")
-            self.assertEqual(get(base + "api/runs/0/config")[1]["text"].count('name: "dash"'), 1)
-            status, page, _ = get(base)
-            self.assertEqual(status, 200)
-            self.assertIn("<title>molecube-evo dashboard</title>", page)
-            for path in ("dashboard.js", "vendor/chart.min.js", "vendor/three.min.js"):
-                self.assertEqual(get(base + path)[0], 200, path)
-            # Refusals: 4xx with a message, and the server still serves afterwards.
-            for path, code in (("nothing", 404), ("api/runs/7/status", 404), ("api/runs/x/status", 404),
-                               ("api/runs/0/replay/99", 404), ("api/runs/0/images/..%2Frun.db", 404),
-                               ("api/runs/0/images/nope.png", 404)):
-                status, body, _ = get(base + path)
-                self.assertEqual(status, code, path)
-                self.assertIn("error", body, path)
-            for method in ("POST", "PUT", "DELETE", "PATCH"):
-                status, body, headers = get(base + "api/status", method=method, data=b"x")
-                self.assertEqual(status, 405, method)
-                self.assertEqual(headers.get("Allow"), "GET")
-            status, _, _ = get(base + "api/status", headers={"Range": "bytes=9-1"})
-            self.assertLess(status, 500)
-            self.assertEqual(get(base + "api/status")[0], 200)
-            # The replay: the stored best of the last generation, replayed bit for bit.
-            last = len(stored_generations(run.run_dir)) - 1
-            status, replay, _ = get(base + f"api/runs/0/replay/{last}")
-            self.assertEqual(status, 200)
-            self.assertEqual(replay["format"], "molecube-replay-1")
-            self.assertTrue(replay["matches_stored"], replay["stored_fitness"])
-            self.assertEqual(replay["stored_fitness"], stored_generations(run.run_dir)[last]["best"])
-            self.assertGreater(len(replay["frames"]), 100)
-            self.assertTrue(os.path.exists(os.path.join(run.run_dir, "dashboard", f"replay-{last}.json")))
+            with serving as base:
+                self.check_finished_run(base, run)
+            self.assertEqual(serving.code, 0)  # SIGTERM: a clean stop
         finally:
-            if server:
-                server.terminate()
-                self.assertEqual(server.wait(timeout=10), 0)
-                server.stdout.close()
             run.close()
+
+    def check_finished_run(self, base, run):
+        """The API of `serve` over a finished run: run.db's numbers, the page
+        and its scripts, the refusals, and the replay."""
+        self.assertRegex(base, r"^http://127\.0\.0\.1:\d+/$")
+        self.assert_matches_store(base, run.run_dir)
+        _, s, _ = get(base + "api/status")
+        self.assertEqual(s["state"], "finished")
+        self.assertEqual(get(base + "api/runs/0/config")[1]["text"].count('name: "dash"'), 1)
+        status, page, _ = get(base)
+        self.assertEqual(status, 200)
+        self.assertIn("<title>molecube-evo dashboard</title>", page)
+        for path in ("dashboard.js", "vendor/chart.min.js", "vendor/three.min.js"):
+            self.assertEqual(get(base + path)[0], 200, path)
+        # Refusals: 4xx with a message, and the server still serves afterwards.
+        for path, code in (("nothing", 404), ("api/runs/7/status", 404), ("api/runs/x/status", 404),
+                           ("api/runs/0/replay/99", 404), ("api/runs/0/images/..%2Frun.db", 404),
+                           ("api/runs/0/images/nope.png", 404)):
+            status, body, _ = get(base + path)
+            self.assertEqual(status, code, path)
+            self.assertIn("error", body, path)
+        for method in ("POST", "PUT", "DELETE", "PATCH"):
+            status, body, headers = get(base + "api/status", method=method, data=b"x")
+            self.assertEqual(status, 405, method)
+            self.assertEqual(headers.get("Allow"), "GET")
+        status, _, _ = get(base + "api/status", headers={"Range": "bytes=9-1"})
+        self.assertLess(status, 500)
+        self.assertEqual(get(base + "api/status")[0], 200)
+        # The replay: the stored best of the last generation, replayed bit for bit.
+        last = len(stored_generations(run.run_dir)) - 1
+        status, replay, _ = get(base + f"api/runs/0/replay/{last}")
+        self.assertEqual(status, 200)
+        self.assertEqual(replay["format"], "molecube-replay-1")
+        self.assertTrue(replay["matches_stored"], replay["stored_fitness"])
+        self.assertEqual(replay["stored_fitness"], stored_generations(run.run_dir)[last]["best"])
+        self.assertGreater(len(replay["frames"]), 100)
+        self.assertTrue(os.path.exists(os.path.join(run.run_dir, "dashboard", f"replay-{last}.json")))
 
     def test_remote_needs_flag_and_token(self):
         run = finished_run()
@@ -189,10 +207,7 @@ class Api(unittest.TestCase):
                                       "--http", "0.0.0.0:0"], capture_output=True, text=True, timeout=30)
             self.assertEqual(refused.returncode, 2)
             self.assertIn("--http-remote", refused.stderr + refused.stdout)
-            server = subprocess.Popen([f"{BIN}/molecube-master", "serve", "--run-dir", run.run_dir,
-                                       "--http", "0.0.0.0:0", "--http-remote"], stdout=subprocess.PIPE, text=True)
-            try:
-                url = server.stdout.readline().strip()
+            with Serving(run.run_dir, http="0.0.0.0:0", extra=["--http-remote"]) as url:
                 match = re.match(r"^http://HOST:(\d+)/\?token=([0-9a-f]{32})$", url)
                 self.assertTrue(match, url)
                 base = f"http://127.0.0.1:{match.group(1)}/"
@@ -202,10 +217,6 @@ class Api(unittest.TestCase):
                 self.assertEqual(status, 200)
                 cookie = headers.get("Set-Cookie").split(";")[0]
                 self.assertEqual(get(base + "api/status", headers={"Cookie": cookie})[0], 200)
-            finally:
-                server.terminate()
-                server.wait(timeout=10)
-                server.stdout.close()
         finally:
             run.close()
 
@@ -234,22 +245,13 @@ class Serve(unittest.TestCase):
             shutil.copytree(run.run_dir, os.path.join(campaign, name))
         try:
             for dirs in ([a.run_dir, b.run_dir], [campaign]):
-                argv = [f"{BIN}/molecube-master", "serve", "--http", "127.0.0.1:0"]
-                for d in dirs:
-                    argv += ["--run-dir", d]
-                server = subprocess.Popen(argv, stdout=subprocess.PIPE, text=True)
-                try:
-                    base = server.stdout.readline().strip()
+                with Serving(*dirs) as base:
                     _, runs, _ = get(base + "api/runs")
                     self.assertEqual([r["seed"] for r in runs], [3, 4])
                     for i, run in enumerate((a, b)):
                         _, generations, _ = get(base + f"api/runs/{i}/generations")
                         self.assertEqual([g["best"] for g in generations],
                                          [r["best"] for r in stored_generations(run.run_dir)])
-                finally:
-                    server.terminate()
-                    server.wait(timeout=10)
-                    server.stdout.close()
         finally:
             a.close()
             b.close()
@@ -265,17 +267,10 @@ class Images(unittest.TestCase):
             expected = ["contact-sheet.png", "gen-0000.png", "gen-0002.png", "gen-0004.png"]
             self.assertEqual(sorted(f for f in os.listdir(os.path.join(run.run_dir, "images")) if f.endswith(".png")),
                              expected)
-            server = subprocess.Popen([f"{BIN}/molecube-master", "serve", "--run-dir", run.run_dir,
-                                       "--http", "127.0.0.1:0"], stdout=subprocess.PIPE, text=True)
-            try:
-                base = server.stdout.readline().strip()
+            with Serving(run.run_dir) as base:
                 self.assertEqual(get(base + "api/runs/0/images")[1], expected)
                 status, png, headers = get(base + "api/runs/0/images/gen-0004.png")
                 self.assertEqual((status, headers.get("Content-Type")), (200, "image/png"))
-            finally:
-                server.terminate()
-                server.wait(timeout=10)
-                server.stdout.close()
         finally:
             run.close()
 
