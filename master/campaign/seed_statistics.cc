@@ -73,34 +73,38 @@ std::vector<double> PooledRanks(std::span<const double> pooled, double* tie_term
   return ranks;
 }
 
-// The number of arrangements of m and n distinct values with U = k, for
-// every k in [0, m n]: the largest value is either the first sample's (it
-// beats all n of the second) or the second's.
-std::vector<double> ExactUCounts(int m, int n) {
-  // counts[i][j][k] built up over i and j; only two rows of i kept.
-  const int max_u = m * n;
-  std::vector<std::vector<double>> previous(static_cast<size_t>(n + 1)),
-      current(static_cast<size_t>(n + 1));
-  for (int j = 0; j <= n; ++j)
-    previous[static_cast<size_t>(j)] = std::vector<double>(static_cast<size_t>(max_u + 1), 0.0);
-  for (int j = 0; j <= n; ++j)
-    previous[static_cast<size_t>(j)][0] = 1;  // i = 0: only U = 0
-  for (int i = 1; i <= m; ++i) {
-    for (int j = 0; j <= n; ++j) {
-      std::vector<double>& row = current[static_cast<size_t>(j)];
-      row.assign(static_cast<size_t>(max_u + 1), 0.0);
-      for (int k = 0; k <= max_u; ++k) {
-        double count = 0;
-        if (k >= j)
-          count += previous[static_cast<size_t>(j)][static_cast<size_t>(k - j)];
-        if (j > 0)
-          count += current[static_cast<size_t>(j - 1)][static_cast<size_t>(k)];
-        row[static_cast<size_t>(k)] = count;
-      }
-    }
-    std::swap(previous, current);
+// The exact two-sided p of a rank sum: of all ways to pick m of the pooled
+// values for the first sample, the share whose rank sum lies at least as
+// far from its mean as the observed one. Ties keep their midranks, so the
+// ranks are doubled to be integers; counts[k][s] is the number of ways to
+// pick k of the values seen so far with doubled rank sum s.
+double ExactRankSumP(const std::vector<double>& ranks, size_t m, double observed_sum) {
+  std::vector<int> doubled;
+  int total = 0;
+  for (const double r : ranks) {
+    doubled.push_back(static_cast<int>(std::lround(2 * r)));
+    total += doubled.back();
   }
-  return previous[static_cast<size_t>(n)];
+  std::vector<std::vector<double>> counts(m + 1,
+                                          std::vector<double>(static_cast<size_t>(total) + 1));
+  counts[0][0] = 1;
+  for (const int r : doubled) {
+    for (size_t k = m; k >= 1; --k) {
+      for (int sum = total; sum >= r; --sum)
+        counts[k][static_cast<size_t>(sum)] += counts[k - 1][static_cast<size_t>(sum - r)];
+    }
+  }
+  const double mean = static_cast<double>(m) * static_cast<double>(total) /
+                      static_cast<double>(ranks.size());  // of the doubled sum
+  const double distance = std::fabs(2 * observed_sum - mean) - 1e-9;
+  double all = 0, extreme = 0;
+  for (int sum = 0; sum <= total; ++sum) {
+    const double c = counts[m][static_cast<size_t>(sum)];
+    all += c;
+    if (std::fabs(sum - mean) >= distance)
+      extreme += c;
+  }
+  return std::min(1.0, extreme / all);
 }
 
 }  // namespace
@@ -173,14 +177,8 @@ MannWhitney MannWhitneyU(std::span<const double> a, std::span<const double> b) {
   const double rank_sum = std::accumulate(ranks.begin(), ranks.begin() + static_cast<long>(m), 0.0);
   result.u = rank_sum - static_cast<double>(m * (m + 1)) / 2;
   const double pairs = static_cast<double>(m * n);
-  if (tie_term == 0 && m * n <= 400) {
-    const std::vector<double> counts = ExactUCounts(static_cast<int>(m), static_cast<int>(n));
-    const double total = std::accumulate(counts.begin(), counts.end(), 0.0);
-    const auto u = static_cast<size_t>(std::lround(result.u));
-    const double below =
-        std::accumulate(counts.begin(), counts.begin() + static_cast<long>(u) + 1, 0.0);
-    const double above = std::accumulate(counts.begin() + static_cast<long>(u), counts.end(), 0.0);
-    result.p_value = std::min(1.0, 2 * std::min(below, above) / total);
+  if (m * n <= 400) {
+    result.p_value = ExactRankSumP(ranks, m, rank_sum);
     result.exact = true;
     return result;
   }

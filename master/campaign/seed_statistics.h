@@ -30,9 +30,10 @@ Interval MeanConfidenceInterval(std::span<const double> values, double level = 0
 struct MannWhitney {
   double u = 0;        // U of the first sample: pairs (a, b) with a > b, ties counted 1/2
   double p_value = 1;  // two-sided
-  bool exact = false;  // from the exact distribution (no ties, small samples), else normal
+  bool exact = false;  // from the exact distribution (small samples), else normal
 };
-// Two independent samples: exact p without ties for n1 * n2 <= 400, else
+// Two independent samples. For n1 * n2 <= 400 (up to 20 seeds a side) the
+// exact permutation p of the rank sum, ties kept at their midranks; above,
 // the normal approximation with the tie correction and a continuity
 // correction of 1/2.
 MannWhitney MannWhitneyU(std::span<const double> a, std::span<const double> b);

@@ -56,7 +56,7 @@ class CampaignReport(unittest.TestCase):
             self.assertTrue(os.path.getsize(os.path.join(campaign, name)) > 0, name)
         self.assertIn("Best fitness at generation 2", report.stdout)
         self.assertRegex(report.stdout,
-                         r"narrow vs wide: U = [\d.]+, p = [\d.]+ (exact|normal approximation), A12 = [\d.]+")
+                         r"narrow vs wide: U = [\d.]+, p = [\d.]+ exact, A12 = [\d.]+")
         with open(os.path.join(campaign, "campaign.csv")) as f:
             rows = list(csv.DictReader(f))
         self.assertEqual([(r["config"], int(r["generation"])) for r in rows],

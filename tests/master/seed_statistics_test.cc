@@ -4,8 +4,9 @@
 // 4.302652729911275 for 2 degrees is 1.6e-10 above the closed form's
 // 4.302652729749464); the Mann-Whitney U of a small
 // textbook example worked by hand (ranks 3+5+7+8+9 = 32, U = 32 - 15 = 17;
-// of the 126 arrangements 7 give U <= 3, so p = 14/126), larger ones
-// against SciPy's mannwhitneyu (exact, and asymptotic with ties), and
+// of the 126 arrangements 7 give U <= 3, so p = 14/126) and a tied one,
+// larger ones against SciPy's mannwhitneyu (exact, and asymptotic with
+// ties), and
 // Holm's adjustment worked by hand.
 #include "master/campaign/seed_statistics.h"
 
@@ -71,12 +72,25 @@ TEST(SeedStatistics, MannWhitneyAsSciPyHasIt) {
   EXPECT_EQ(exact.u, 41);
   EXPECT_TRUE(exact.exact);
   EXPECT_NEAR(exact.p_value, 0.5288488601182101, 1e-12);
-  // Ties: the normal approximation with tie and continuity corrections.
-  const std::vector<double> c = {1, 2, 2, 3, 3, 3, 4, 5}, d = {3, 4, 4, 5, 5, 6, 7, 7, 8};
+  // Ties, small: the exact permutation p over midranks. {1, 2} against {2, 3}:
+  // ranks 1, 2.5 | 2.5, 4; of the 6 ways to pick two, the rank sums are
+  // 3.5, 3.5, 5, 5, 6.5, 6.5 around a mean of 5, and the observed 3.5 is
+  // matched or passed by 4 of them: p = 4/6.
+  const MannWhitney small = MannWhitneyU(std::vector<double>{1, 2}, std::vector<double>{2, 3});
+  EXPECT_EQ(small.u, 0.5);
+  EXPECT_TRUE(small.exact);
+  EXPECT_NEAR(small.p_value, 4.0 / 6, 1e-12);
+  // Ties, large (21 x 21 > 400 pairs): the normal approximation with tie and
+  // continuity corrections, as SciPy's asymptotic method.
+  std::vector<double> c, d;
+  for (int i = 0; i < 21; ++i) {
+    c.push_back(i % 7);
+    d.push_back(i * 3 % 7 + 1);
+  }
   const MannWhitney tied = MannWhitneyU(c, d);
-  EXPECT_EQ(tied.u, 7.5);
+  EXPECT_EQ(tied.u, 162);
   EXPECT_FALSE(tied.exact);
-  EXPECT_NEAR(tied.p_value, 0.006373133838085873, 1e-12);
+  EXPECT_NEAR(tied.p_value, 0.14099579292854025, 1e-12);
   // All equal: no evidence.
   EXPECT_EQ(MannWhitneyU(std::vector<double>{2, 2}, std::vector<double>{2, 2, 2}).p_value, 1.0);
 }
