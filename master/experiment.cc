@@ -232,9 +232,6 @@ class MasterRun {
       Finish(outcome);
       PublishEnd("finished");
       return kMasterOk;
-    } catch (const InputError& e) {  // a bad --http
-      spdlog::error("{}", e.what());
-      return kMasterBadInput;
     } catch (const std::exception& e) {
       spdlog::error("{}", e.what());
       PublishEnd("failed");
@@ -246,6 +243,11 @@ class MasterRun {
   // The run dir's lock first (one master per run dir), then the socket's
   // security: a refused setup must leave no run behind.
   void LockAndSecure() {
+    // A bad --http is refused before anything is made.
+    if (!options_.http.empty()) {
+      http_ = ParseHttpAddress(options_.http);
+      CheckHttpAddress(*http_, options_.http_remote);
+    }
     if (!options_.resume) {
       std::error_code ec;
       fs::create_directories(run_dir_, ec);
@@ -365,10 +367,10 @@ class MasterRun {
   // --http: the dashboard over this run dir, with the live figures
   // (docs/dashboard.md). Its URL goes to the log and to RUN_DIR/dashboard.url.
   void StartDashboard() {
-    if (options_.http.empty())
+    if (!http_)
       return;
     DashboardOptions dashboard;
-    dashboard.address = ParseHttpAddress(options_.http);
+    dashboard.address = *http_;
     dashboard.allow_remote = options_.http_remote;
     dashboard.run_dirs = {run_dir_.string()};
     dashboard.live = &live_;
@@ -526,6 +528,7 @@ class MasterRun {
   const std::string bind_;
   std::optional<RunDirLock> lock_;
   std::optional<CurveServerConfig> curve_;
+  std::optional<HttpAddress> http_;  // --http, checked with the other input
   Start run_;
   const SteadyClock clock_;  // before the dispatcher, which holds it
   std::unique_ptr<Dispatcher> dispatcher_;

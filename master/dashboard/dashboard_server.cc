@@ -100,17 +100,20 @@ DashboardServer::~DashboardServer() {
   Stop();
 }
 
+void CheckHttpAddress(const HttpAddress& address, bool allow_remote) {
+  if (!IsLoopbackHost(address.host) && !allow_remote) {
+    throw InputError(fmt::format(
+        "--http {}:{} is beyond loopback: anyone who reaches it could read the run; add "
+        "--http-remote to serve it there, with a token in the URL",
+        address.host, address.port));
+  }
+}
+
 void DashboardServer::Start() {
   const std::string& host = options_.address.host;
-  if (!IsLoopbackHost(host)) {
-    if (!options_.allow_remote) {
-      throw InputError(fmt::format(
-          "--http {}:{} is beyond loopback: anyone who reaches it could read the run; add "
-          "--http-remote to serve it there, with a token in the URL",
-          host, options_.address.port));
-    }
+  CheckHttpAddress(options_.address, options_.allow_remote);
+  if (!IsLoopbackHost(host))
     token_ = NewToken();
-  }
   // The pool: every event stream holds a thread while it is open, so there
   // are always threads left for the page's other requests.
   const int threads = options_.max_streams + 4;

@@ -31,6 +31,8 @@ struct HttpAddress {
 };
 HttpAddress ParseHttpAddress(const std::string& text);
 bool IsLoopbackHost(const std::string& host);
+// Beyond loopback only with allow_remote (--http-remote): else InputError.
+void CheckHttpAddress(const HttpAddress& address, bool allow_remote);
 
 struct DashboardOptions {
   HttpAddress address;
