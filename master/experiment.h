@@ -55,6 +55,10 @@ inline constexpr int kMasterInterrupted = 130;
 
 int RunMaster(const MasterOptions& options);
 
+struct ExperimentConfig;
+// The experiment's figures, one log line (two for MAP-Elites).
+void LogExperiment(const ExperimentConfig& config);
+
 // `molecube-master keygen PREFIX`: writes PREFIX.secret (0600) and PREFIX.public.
 int RunKeygen(const std::string& prefix);
 

@@ -7,6 +7,7 @@
 
 #include "common/logging.h"
 #include "master/campaign/campaign_report.h"
+#include "master/campaign/campaign_run.h"
 #include "master/store/report.h"
 
 namespace molecube {
@@ -109,6 +110,24 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
                    "with --images: every this many generations (default: about 12 "
                    "pictures in all)")
       ->check(CLI::Range(1, 1000000));
+  CampaignOptions campaign;
+  CLI::App* campaign_command = app.add_subcommand(
+      "campaign",
+      "every (config, seed) pair as an ordinary run in RUN_DIR/<config>-seed-<S>/, seeds 1..N,\n"
+      "all on one set of workers; the master's flags (--workers, --bind, --population,\n"
+      "--generations, CURVE, --http, ...) apply to every run. --resume continues a killed\n"
+      "campaign. Example: molecube-master campaign --config experiments/quick.pbtxt --seeds 3\n"
+      "--run-dir runs/quick-campaign (docs/campaigns.md)");
+  campaign_command->fallthrough();  // the master's own flags, after the subcommand too
+  campaign_command->add_option("--config", campaign.config_paths,
+                               "an experiment file (repeat for several configurations)");
+  campaign_command->add_option("--seeds", campaign.seeds, "seeds 1..N of each config")
+      ->check(CLI::Range(1, 100000));
+  campaign_command->add_option("--run-dir", options.run_dir, "the campaign's dir")->required();
+  campaign_command
+      ->add_option("--parallel-runs", campaign.parallel_runs,
+                   "runs evolving at once, filling each other's generation barriers (default 4)")
+      ->check(CLI::Range(1, 10000));
   std::string key_prefix;
   CLI::App* keygen_command = app.add_subcommand(
       "keygen", "make a CURVE key pair: PREFIX.secret (mode 0600) and PREFIX.public");
@@ -134,6 +153,11 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
   }
   if (serve_command->parsed())
     return RunServe(serve);
+  options.log_level = log_level;
+  if (campaign_command->parsed()) {
+    campaign.master = options;
+    return RunCampaign(campaign);
+  }
   if (options.run_dir.empty()) {
     std::cerr << "molecube-master: --run-dir is required; see --help\n";
     return kMasterBadInput;

@@ -144,6 +144,7 @@ set_tests_properties(cluster_ssh PROPERTIES
 molecube_integration_tests(integration_deploy test_deploy_files.py DeployFiles InstallRules)
 molecube_integration_tests(integration_dashboard test_dashboard.py Api Serve Images Browser)
 molecube_integration_tests(integration_campaign test_campaign_report.py CampaignReport)
+molecube_integration_tests(integration_campaign_run test_campaign.py SameAsSolo CampaignInput)
 
 # Container tests (labels "container" and "cluster"; not in the default run,
 # and .ci/run leaves them out of its cluster tests, whose time they would

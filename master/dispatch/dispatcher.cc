@@ -44,27 +44,49 @@ void Dispatcher::RequestStop() {
     (void)!write(fd, &one, sizeof one);
 }
 
+Dispatcher::Run::Run(Dispatcher& dispatcher, int index, std::string id, const SimConfig& sim)
+    : run_id(std::move(id)),
+      sim_proto(SimConfigToProto(sim)),
+      sim_hash(SimConfigHash(sim_proto)),
+      trials(sim.trials),
+      physics(sim),
+      evaluator(dispatcher, index) {}
+
 Dispatcher::Dispatcher(DispatchOptions options, const SimConfig& sim,
                        std::unique_ptr<Transport> transport, const Clock& clock)
     : options_(std::move(options)),
-      sim_proto_(SimConfigToProto(sim)),
-      sim_hash_(SimConfigHash(sim_proto_)),
-      trials_(sim.trials),
       transport_(std::move(transport)),
       clock_(clock),
       scheduler_(options_.scheduler),
-      wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
-      physics_(sim) {
+      wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
   g_wake_fd = wake_fd_;
+  AddRun(options_.run_id, sim);
+  Refresh();
 }
 
-void Dispatcher::set_physics_reference(PhysicsReference reference) {
-  physics_.set_reference(std::move(reference));
+int Dispatcher::AddRun(const std::string& run_id, const SimConfig& sim) {
+  MOLECUBE_CHECK(peers_.empty(), "a run joins the dispatcher before its workers do");
+  const int index = static_cast<int>(runs_.size());
+  runs_.push_back(std::make_unique<Run>(*this, index, run_id, sim));
+  calibration_items_ += runs_.back()->physics.size();
+  return index;
+}
+
+void Dispatcher::set_physics_reference(PhysicsReference reference, int run) {
+  Run& r = *runs_.at(run);
+  calibration_items_ -= r.physics.size();
+  r.physics.set_reference(std::move(reference));
+  calibration_items_ += r.physics.size();
 }
 
 Dispatcher::~Dispatcher() {
   g_wake_fd = -1;
   close(wake_fd_);
+}
+
+void Dispatcher::Wake() {
+  const uint64_t one = 1;
+  (void)!write(wake_fd_, &one, sizeof one);
 }
 
 void Dispatcher::StartLocalWorkers(int count, const LocalWorkerSpec& spec) {
@@ -82,93 +104,208 @@ void Dispatcher::StartLocalWorkers(int count, const LocalWorkerSpec& spec) {
 }
 
 std::vector<EvaluationResult> Dispatcher::Evaluate(std::span<const Genome> genomes) {
-  BatchPlan plan(genomes, trials_, saved_);
-  deduplicated_ += plan.twins();
-  reused_ += plan.reused();
-  std::vector<EvaluationResult> fresh = RunBatch(plan.tasks(), {}, static_cast<bool>(result_sink_));
+  return EvaluateRun(0, genomes);
+}
+
+std::vector<EvaluationResult> Dispatcher::EvaluateRun(int run, std::span<const Genome> genomes) {
+  Run& r = *runs_.at(run);
+  BatchPlan plan(genomes, r.trials, r.saved);
+  r.deduplicated += plan.twins();
+  r.reused += plan.reused();
+  std::vector<EvaluationResult> fresh =
+      RunBatch(run, plan.tasks(), {}, static_cast<bool>(r.result_sink));
   return std::move(plan).Results(std::move(fresh));
 }
 
-void Dispatcher::FlushResults() {
+void Dispatcher::Flush(Batch& batch, std::unique_lock<std::mutex>& lock) {
+  if (batch.fresh.empty())
+    return;
   std::vector<TrialResult> fresh;
-  for (size_t i = 0; i < batch_.results.size(); ++i) {
-    if (batch_.results[i] && !batch_.flushed[i]) {
-      fresh.push_back({batch_.tasks[i].genome, batch_.tasks[i].trial, *batch_.results[i]});
-      batch_.flushed[i] = true;
-    }
-  }
-  if (!fresh.empty())
-    result_sink_(fresh);
+  for (size_t t : batch.fresh)
+    fresh.push_back({batch.tasks[t].genome, batch.tasks[t].trial, *batch.results[t]});
+  batch.fresh.clear();
+  // The sink writes to disk: not while the loop waits for the lock.
+  lock.unlock();
+  runs_[static_cast<size_t>(batch.run)]->result_sink(fresh);
+  lock.lock();
 }
 
-std::vector<EvaluationResult> Dispatcher::RunBatch(const std::vector<TrialTask>& tasks,
+std::vector<EvaluationResult> Dispatcher::RunBatch(int run, const std::vector<TrialTask>& tasks,
                                                    std::vector<std::vector<std::string>> excluded,
                                                    bool keep) {
-  batch_.tasks = tasks;
-  batch_.flushed.assign(tasks.size(), false);
-  batch_.genomes.clear();
-  batch_.genome_of.clear();
+  auto batch = std::make_shared<Batch>();
+  batch->run = run;
+  batch->generation = runs_.at(run)->generation;
+  batch->tasks = tasks;
+  batch->excluded = std::move(excluded);
   for (size_t t = 0; t < tasks.size(); ++t) {
     if (t == 0 || tasks[t].genome != tasks[t - 1].genome)
-      batch_.genomes.push_back(GenomeToProto(*tasks[t].genome));
-    batch_.genome_of.push_back(batch_.genomes.size() - 1);
+      batch->genomes.push_back(GenomeToProto(*tasks[t].genome));
+    batch->genome_of.push_back(batch->genomes.size() - 1);
   }
-  batch_.results.assign(tasks.size(), std::nullopt);
-  batch_.first_id = next_task_id_;
-  next_task_id_ += tasks.size();
-  scheduler_.Begin(batch_.first_id, static_cast<int>(tasks.size()), std::move(excluded));
+  batch->results.assign(tasks.size(), std::nullopt);
+  if (abandoned_)
+    throw Interrupted();
+  Submit(batch);
 
-  const SteadyTime start = clock_.Now();
-  SteadyTime last_flush = start;
-  SteadyTime last_result = start;
-  last_progress_ = start;
-  int last_done = 0;
-  while (!scheduler_.Done()) {
-    if (g_stop)
+  std::unique_lock lock(results_mutex_);
+  if (served_) {
+    // A campaign's run: Serve's thread runs the loop; this one keeps the
+    // results as they come and waits for the last.
+    while (!batch->complete() && !batch->failed && !abandoned_) {
+      results_cv_.wait_for(lock, kFlushInterval, [&] {
+        return batch->complete() || batch->failed || abandoned_;
+      });
+      if (keep)
+        Flush(*batch, lock);
+    }
+    if (!batch->complete())
       throw Interrupted();
-    if (!transport_->healthy()) {
-      throw std::runtime_error("the CURVE authentication handler failed; stopping the run");
+  } else {
+    lock.unlock();
+    SteadyTime last_flush = clock_.Now();
+    last_result_ = last_flush;
+    last_progress_ = last_flush;
+    while (!batch->complete()) {
+      Step();
+      if (keep && clock_.Now() - last_flush >= kFlushInterval) {
+        lock.lock();
+        Flush(*batch, lock);
+        lock.unlock();
+        last_flush = clock_.Now();
+      }
     }
-    SendAssignments();
-    Poll(milliseconds(20));
-    Tick();
-    const SteadyTime now = clock_.Now();
-    if (scheduler_.done_count() != last_done) {
-      last_done = scheduler_.done_count();
-      last_result = now;
-    } else if (now - last_result > std::chrono::seconds(30)) {
-      spdlog::warn(
-          "no result for 30 s: {} of {} task(s) open, {} worker(s) connected{}",
-          scheduler_.task_count() - scheduler_.done_count(), scheduler_.task_count(),
-          scheduler_.distinct_workers(),
-          options_.verify_elites ? " (verification needs a worker other than the first)" : "");
-      last_result = now;
-    }
-    if (keep && now - last_flush >= kFlushInterval) {
-      FlushResults();
-      last_flush = now;
-    }
-    ReportProgress(start);
+    lock.lock();
   }
   if (keep)
-    FlushResults();
+    Flush(*batch, lock);
   std::vector<EvaluationResult> results;
   results.reserve(tasks.size());
-  for (size_t t = 0; t < batch_.results.size(); ++t) {
-    MOLECUBE_CHECK(batch_.results[t].has_value(), "task {} of the batch has no result", t);
-    results.push_back(std::move(*batch_.results[t]));
+  for (size_t t = 0; t < batch->results.size(); ++t) {
+    MOLECUBE_CHECK(batch->results[t].has_value(), "task {} of the batch has no result", t);
+    results.push_back(std::move(*batch->results[t]));
   }
   return results;
 }
 
-void Dispatcher::ReportProgress(SteadyTime start) {
+void Dispatcher::Submit(std::shared_ptr<Batch> batch) {
+  {
+    std::lock_guard lock(inbox_mutex_);
+    inbox_.push_back(std::move(batch));
+  }
+  Wake();
+}
+
+void Dispatcher::TakeSubmissions() {
+  std::vector<std::shared_ptr<Batch>> taken;
+  {
+    std::lock_guard lock(inbox_mutex_);
+    taken.swap(inbox_);
+  }
   const SteadyTime now = clock_.Now();
-  if (!progress_ || now - last_progress_ < kProgressInterval)
+  for (std::shared_ptr<Batch>& batch : taken) {
+    const int count = static_cast<int>(batch->tasks.size());
+    batch->first_id = next_task_id_;
+    batch->start = now;
+    next_task_id_ += static_cast<uint64_t>(count);
+    scheduler_.Add(batch->first_id, count, std::move(batch->excluded));
+    if (count == 0) {  // nothing to simulate: done already
+      results_cv_.notify_all();
+      continue;
+    }
+    open_[batch->first_id] = std::move(batch);
+  }
+}
+
+Dispatcher::Batch* Dispatcher::BatchOf(uint64_t task_id) {
+  auto it = open_.upper_bound(task_id);
+  if (it == open_.begin())
+    return nullptr;
+  --it;
+  Batch* batch = it->second.get();
+  return task_id - batch->first_id < batch->tasks.size() ? batch : nullptr;
+}
+
+void Dispatcher::FailAll() {
+  std::vector<std::shared_ptr<Batch>> waiting;
+  {
+    std::lock_guard lock(inbox_mutex_);
+    waiting.swap(inbox_);
+  }
+  std::lock_guard lock(results_mutex_);
+  abandoned_ = true;
+  for (std::shared_ptr<Batch>& batch : waiting)
+    batch->failed = true;
+  for (auto& [id, batch] : open_)
+    batch->failed = true;
+  results_cv_.notify_all();
+}
+
+void Dispatcher::Serve(const std::function<bool()>& until) {
+  served_ = true;
+  last_result_ = last_progress_ = clock_.Now();
+  try {
+    while (!until())
+      Step();
+  } catch (...) {
+    FailAll();
+    throw;
+  }
+}
+
+void Dispatcher::Step() {
+  if (g_stop)
+    throw Interrupted();
+  if (!transport_->healthy())
+    throw std::runtime_error("the CURVE authentication handler failed; stopping the run");
+  TakeSubmissions();
+  SendAssignments();
+  Poll(milliseconds(20));
+  Tick();
+  const SteadyTime now = clock_.Now();
+  if (simulations_ != last_simulations_ || open_.empty()) {
+    last_simulations_ = simulations_;
+    last_result_ = now;
+  } else if (now - last_result_ > std::chrono::seconds(30)) {
+    spdlog::warn(
+        "no result for 30 s: {} task(s) open, {} worker(s) connected{}", scheduler_.open_count(),
+        scheduler_.distinct_workers(),
+        options_.verify_elites ? " (verification needs a worker other than the first)" : "");
+    last_result_ = now;
+  }
+  ReportProgress();
+  Refresh();
+}
+
+void Dispatcher::Refresh() {
+  DispatchTotals t;
+  t.scheduler = scheduler_.counters();
+  t.transport = transport_->counters();
+  t.local_restarts = local_ ? local_->restarts() : 0;
+  t.suspects = peers_.suspects();
+  t.calibrations = calibrations_;
+  t.other_physics_refused = other_physics_refused_;
+  t.other_physics_admitted = other_physics_admitted_;
+  connected_ = scheduler_.worker_count();
+  std::lock_guard lock(refresh_mutex_);
+  pool_ = t;
+}
+
+void Dispatcher::ReportProgress() {
+  const SteadyTime now = clock_.Now();
+  if (!progress_ || open_.empty() || now - last_progress_ < kProgressInterval)
     return;
   last_progress_ = now;
+  // Over the open batches (one, but in a campaign).
+  int done = 0, total = 0;
+  SteadyTime start = now;
+  for (const auto& [id, batch] : open_) {
+    done += batch->done;
+    total += static_cast<int>(batch->tasks.size());
+    start = std::min(start, batch->start);
+  }
   const double elapsed = Seconds(now - start);
-  progress_({scheduler_.done_count(), scheduler_.task_count(),
-             elapsed > 0 ? scheduler_.done_count() / elapsed : 0.0, scheduler_.worker_count()});
+  progress_({done, total, elapsed > 0 ? done / elapsed : 0.0, scheduler_.worker_count()});
 }
 
 std::vector<EvaluationResult> Dispatcher::Verify(std::span<const Genome> genomes,
@@ -184,13 +321,14 @@ std::vector<EvaluationResult> Dispatcher::Verify(std::span<const Genome> genomes
       batch.push_back({&genomes[request.genome], request.trial});
       excluded.push_back(std::move(request.excluded));
     }
-    const std::vector<EvaluationResult> again = RunBatch(batch, std::move(excluded), false);
-    verifications_ += static_cast<int64_t>(again.size());
+    const std::vector<EvaluationResult> again = RunBatch(0, batch, std::move(excluded), false);
+    runs_[0]->verifications += static_cast<int64_t>(again.size());
     for (const Verification::Strike& strike : verification.Record(again)) {
       Suspect(strike.worker_id, strike.detail);
     }
   }
-  return verification.Results(trials_);
+  Refresh();  // the strikes, for totals()
+  return verification.Results(runs_[0]->trials);
 }
 
 void Dispatcher::Suspect(const std::string& worker_id, const std::string& detail) {
@@ -272,7 +410,7 @@ void Dispatcher::Handle(const Transport::Incoming& in) {
       spdlog::warn("worker {} reports: {}", known ? known->worker_id : PeerName(peer),
                    e.error().reason());
       if (e.error().code() == v1::Error::UNKNOWN_SIM_CONFIG && known) {
-        known->sim_config_sent = false;
+        known->sim_configs_sent.clear();
       }
       return;
     default:
@@ -310,25 +448,31 @@ void Dispatcher::OnHello(const WorkerKey& peer, const v1::Hello& hello) {
       "worker {} {}: {} thread(s), capacity {}; checking its physics ({} calibration "
       "simulations)",
       hello.worker_id(), fresh ? "says hello" : "says hello under a new id", hello.threads(),
-      hello.capacity(), physics_.size());
+      hello.capacity(), calibration_items_);
   tally_.Hello(hello.worker_id(), static_cast<int>(hello.threads()));
   StartCalibration(peer, *peers_.Find(peer));
 }
 
 void Dispatcher::StartCalibration(const WorkerKey& key, PeerRegistry::Peer& peer) {
-  peer.calibration.assign(physics_.size(), std::nullopt);
-  v1::Envelope envelope;
-  v1::TaskBatch* batch = envelope.mutable_task_batch();
-  batch->set_run_id(options_.run_id);
-  batch->set_generation(static_cast<uint32_t>(generation_));
-  batch->set_sim_config_hash(sim_hash_);
-  *batch->mutable_sim_config() = sim_proto_;
-  physics_.AddTasks(batch);
-  if (!transport_->Send(key, envelope)) {
-    Forget(key, "unreachable");
-    return;
+  peer.calibration.assign(calibration_items_, std::nullopt);
+  // One batch per run, under its own sim config; ids in turn.
+  size_t offset = 0;
+  for (const std::unique_ptr<Run>& run : runs_) {
+    run->calibration_offset = offset;
+    v1::Envelope envelope;
+    v1::TaskBatch* batch = envelope.mutable_task_batch();
+    batch->set_run_id(run->run_id);
+    batch->set_generation(static_cast<uint32_t>(run->generation.load()));
+    batch->set_sim_config_hash(run->sim_hash);
+    *batch->mutable_sim_config() = run->sim_proto;
+    run->physics.AddTasks(batch, PhysicsCheck::kFirstTaskId + offset);
+    offset += run->physics.size();
+    if (!transport_->Send(key, envelope)) {
+      Forget(key, "unreachable");
+      return;
+    }
+    peer.sim_configs_sent.insert(run->sim_hash);
   }
-  peer.sim_config_sent = true;
 }
 
 void Dispatcher::OnCalibrationResult(const WorkerKey& key, const v1::TaskResult& r) {
@@ -349,51 +493,67 @@ void Dispatcher::OnCalibrationResult(const WorkerKey& key, const v1::TaskResult&
 }
 
 void Dispatcher::FinishCalibration(const WorkerKey& key, PeerRegistry::Peer& peer) {
-  std::vector<EvaluationResult> got;
-  for (std::optional<EvaluationResult>& c : peer.calibration)
-    got.push_back(std::move(*c));
-  peer.calibration.clear();
-  const PhysicsCheck::Judgement judgement = physics_.Judge(got);
-  switch (judgement.verdict) {
-    case PhysicsCheck::Verdict::kReference:
-      spdlog::info("worker {} sets the run's physics reference ({} calibration simulations)",
-                   peer.worker_id, got.size());
-      if (reference_sink_)
-        reference_sink_(*physics_.reference());
-      Admit(key, peer);
-      return;
-    case PhysicsCheck::Verdict::kSame:
-      spdlog::debug("worker {}: its {} calibration simulations equal the reference bit for bit",
-                    peer.worker_id, got.size());
-      Admit(key, peer);
-      return;
-    case PhysicsCheck::Verdict::kOther:
-      break;
+  std::vector<std::vector<EvaluationResult>> got(runs_.size());  // per run
+  for (size_t r = 0; r < runs_.size(); ++r) {
+    for (size_t i = 0; i < runs_[r]->physics.size(); ++i)
+      got[r].push_back(std::move(*peer.calibration[runs_[r]->calibration_offset + i]));
   }
-  const std::string& reference_worker = physics_.reference()->results.front().worker;
-  const std::string& difference = judgement.difference;
-  if (options_.accept_any_physics) {
+  peer.calibration.clear();
+  // Against the references there are, before any run takes this worker's
+  // bits as its reference: a refused worker sets none.
+  std::string difference, reference_worker;
+  std::vector<bool> other(runs_.size(), false);
+  for (size_t r = 0; r < runs_.size(); ++r) {
+    const std::optional<PhysicsReference>& reference = runs_[r]->physics.reference();
+    if (!reference)
+      continue;
+    std::string d = PhysicsDifference(*reference, got[r]);
+    if (d.empty())
+      continue;
+    other[r] = true;
+    if (difference.empty()) {
+      difference = runs_.size() == 1 ? d : fmt::format("run {}: {}", runs_[r]->run_id, d);
+      reference_worker = reference->results.front().worker;
+    }
+  }
+  if (!difference.empty() && !options_.accept_any_physics) {
+    spdlog::error(
+        "refused worker {}: its simulator gives other bits than the run's physics reference "
+        "(worker {}); --accept-any-physics would admit it, and the run would not be "
+        "reproducible\n{}",
+        peer.worker_id, reference_worker, difference);
+    ++other_physics_refused_;
+    tally_.Refused(peer.worker_id);
+    SendError(key, v1::Error::OTHER_PHYSICS,
+              fmt::format("this worker's simulator gives other bits than the run's (worker {}): {}",
+                          reference_worker, difference.substr(0, difference.find('\n'))));
+    peers_.Remove(key);
+    return;
+  }
+  for (size_t r = 0; r < runs_.size(); ++r) {
+    Run& run = *runs_[r];
+    const PhysicsCheck::Judgement judgement = run.physics.Judge(got[r]);
+    if (judgement.verdict == PhysicsCheck::Verdict::kReference) {
+      spdlog::info(
+          "worker {} sets the {}physics reference ({} calibration simulations)", peer.worker_id,
+          runs_.size() == 1 ? "run's " : fmt::format("run {}'s ", run.run_id), got[r].size());
+      if (run.reference_sink)
+        run.reference_sink(*run.physics.reference());
+    } else if (judgement.verdict == PhysicsCheck::Verdict::kOther && run.other_physics_sink) {
+      run.other_physics_sink(peer.worker_id, judgement.difference);
+    }
+  }
+  if (!difference.empty()) {
     spdlog::warn(
         "worker {} simulates OTHER PHYSICS than the run's reference (worker {}), admitted "
         "(--accept-any-physics): this run is not reproducible\n{}",
         peer.worker_id, reference_worker, difference);
     ++other_physics_admitted_;
-    if (other_physics_sink_)
-      other_physics_sink_(peer.worker_id, difference);
-    Admit(key, peer);
-    return;
+  } else {
+    spdlog::debug("worker {}: its calibration simulations equal the references bit for bit",
+                  peer.worker_id);
   }
-  spdlog::error(
-      "refused worker {}: its simulator gives other bits than the run's physics reference "
-      "(worker {}); --accept-any-physics would admit it, and the run would not be "
-      "reproducible\n{}",
-      peer.worker_id, reference_worker, difference);
-  ++other_physics_refused_;
-  tally_.Refused(peer.worker_id);
-  SendError(key, v1::Error::OTHER_PHYSICS,
-            fmt::format("this worker's simulator gives other bits than the run's (worker {}): {}",
-                        reference_worker, difference.substr(0, difference.find('\n'))));
-  peers_.Remove(key);
+  Admit(key, peer);
 }
 
 void Dispatcher::Admit(const WorkerKey& key, PeerRegistry::Peer& peer) {
@@ -429,8 +589,18 @@ void Dispatcher::OnResults(const WorkerKey& peer, const v1::ResultBatch& batch) 
           result.status = EvalStatus::kInvalid;
           result.reason = "the worker returned no status";
         }
-        batch_.results[r.task_id() - batch_.first_id] = std::move(result);
+        Batch* owner = BatchOf(r.task_id());
+        MOLECUBE_CHECK(owner != nullptr, "accepted task {} belongs to no open batch", r.task_id());
         ++simulations_;
+        ++runs_[static_cast<size_t>(owner->run)]->simulations;
+        const size_t t = r.task_id() - owner->first_id;
+        std::lock_guard lock(results_mutex_);
+        owner->results[t] = std::move(result);
+        owner->fresh.push_back(t);
+        if (++owner->done == static_cast<int>(owner->tasks.size())) {
+          results_cv_.notify_all();
+          open_.erase(owner->first_id);  // the waiter holds it still
+        }
         break;
       }
       case Scheduler::ResultFate::kDuplicate:
@@ -472,28 +642,36 @@ void Dispatcher::Forget(const WorkerKey& peer, const std::string& why) {
 void Dispatcher::SendAssignments() {
   for (Scheduler::Assignment& a : scheduler_.Assign(clock_.Now())) {
     PeerRegistry::Peer& peer = *peers_.Find(a.worker);
-    for (size_t begin = 0; begin < a.tasks.size(); begin += kMaxTasksPerFrame) {
+    // One frame per run of consecutive tasks of a batch, each at most
+    // kMaxTasksPerFrame (a campaign's assignment may span batches).
+    for (size_t begin = 0; begin < a.tasks.size();) {
+      const Batch& owner = *BatchOf(a.tasks[begin].first);
+      const Run& run = *runs_[static_cast<size_t>(owner.run)];
       v1::Envelope envelope;
       v1::TaskBatch* batch = envelope.mutable_task_batch();
-      batch->set_run_id(options_.run_id);
-      batch->set_generation(static_cast<uint32_t>(generation_));
-      batch->set_sim_config_hash(sim_hash_);
-      if (!peer.sim_config_sent)
-        *batch->mutable_sim_config() = sim_proto_;
-      const size_t end = std::min(a.tasks.size(), begin + kMaxTasksPerFrame);
-      for (size_t i = begin; i < end; ++i) {
+      batch->set_run_id(run.run_id);
+      batch->set_generation(static_cast<uint32_t>(owner.generation));
+      batch->set_sim_config_hash(run.sim_hash);
+      if (!peer.sim_configs_sent.contains(run.sim_hash))
+        *batch->mutable_sim_config() = run.sim_proto;
+      size_t end = begin;
+      for (; end < a.tasks.size() && end - begin < kMaxTasksPerFrame; ++end) {
+        const uint64_t id = a.tasks[end].first;
+        if (id < owner.first_id || id - owner.first_id >= owner.tasks.size())
+          break;  // the next batch's
+        const size_t t = id - owner.first_id;
         v1::Task* task = batch->add_tasks();
-        task->set_task_id(a.tasks[i].first);
-        task->set_attempt(a.tasks[i].second);
-        const size_t t = a.tasks[i].first - batch_.first_id;
-        *task->mutable_genome() = batch_.genomes[batch_.genome_of[t]];
-        task->set_trial(static_cast<uint32_t>(batch_.tasks[t].trial));
+        task->set_task_id(id);
+        task->set_attempt(a.tasks[end].second);
+        *task->mutable_genome() = owner.genomes[owner.genome_of[t]];
+        task->set_trial(static_cast<uint32_t>(owner.tasks[t].trial));
       }
       if (!transport_->Send(a.worker, envelope)) {
         Forget(a.worker, "unreachable");
         break;
       }
-      peer.sim_config_sent = true;
+      peer.sim_configs_sent.insert(run.sim_hash);
+      begin = end;
     }
   }
 }
@@ -533,21 +711,20 @@ void Dispatcher::Shutdown(const std::string& reason) {
   const SteadyTime until = clock_.Now() + milliseconds(500);
   while (!peers_.empty() && clock_.Now() < until)
     Poll(milliseconds(50));
+  Refresh();
 }
 
-DispatchTotals Dispatcher::totals() const {
+DispatchTotals Dispatcher::totals(int run) const {
   DispatchTotals t;
-  t.simulations = simulations_;
-  t.deduplicated = deduplicated_;
-  t.scheduler = scheduler_.counters();
-  t.transport = transport_->counters();
-  t.local_restarts = local_ ? local_->restarts() : 0;
-  t.verifications = verifications_;
-  t.reused = reused_;
-  t.suspects = peers_.suspects();
-  t.calibrations = calibrations_;
-  t.other_physics_refused = other_physics_refused_;
-  t.other_physics_admitted = other_physics_admitted_;
+  {
+    std::lock_guard lock(refresh_mutex_);
+    t = pool_;
+  }
+  const Run& r = *runs_.at(run);
+  t.simulations = r.simulations;
+  t.deduplicated = r.deduplicated;
+  t.reused = r.reused;
+  t.verifications = r.verifications;
   return t;
 }
 

@@ -9,13 +9,25 @@
 // (deduplicator.h), what verification concludes (verification.h), and
 // whether a new worker simulates the run's physics (physics_check.h). The
 // dispatcher is the loop that wires them to the transport and the clock.
-// Single-threaded: everything happens in Evaluate's loop.
+//
+// One run (molecube-master): Evaluate drives the loop on the caller's
+// thread. A campaign: several runs share the workers (AddRun), each with
+// its own simulation config, physics reference and sinks; one thread
+// drives the loop (Serve) while each run's thread blocks in its
+// evaluator's Evaluate, so one run's tasks fill the workers while another
+// breeds or checkpoints. Everything but Submit's inbox and a batch's
+// results belongs to the loop's thread.
 #pragma once
 
+#include <atomic>
+#include <condition_variable>
 #include <functional>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 
+#include "common/check.h"
 #include "common/sim_config.h"
 #include "master/dispatch/clock.h"
 #include "master/dispatch/deduplicator.h"
@@ -65,10 +77,15 @@ struct DispatchTotals {
 
 class Dispatcher : public Evaluator {
  public:
-  // `clock` must outlive the dispatcher.
+  // Run 0 is options.run_id with `sim`. `clock` must outlive the dispatcher.
   Dispatcher(DispatchOptions options, const SimConfig& sim, std::unique_ptr<Transport> transport,
              const Clock& clock);
   ~Dispatcher() override;
+
+  // Another run on the same workers (a campaign); returns its index. Before
+  // any worker joins: each joining worker is calibrated for every run.
+  int AddRun(const std::string& run_id, const SimConfig& sim);
+  int run_count() const { return static_cast<int>(runs_.size()); }
 
   const std::string& endpoint() const { return transport_->endpoint(); }
   // Starts `count` local worker processes connected to endpoint().
@@ -79,7 +96,8 @@ class Dispatcher : public Evaluator {
     std::vector<std::string> extra_arguments;  // e.g. {"--synthetic-ms", "50"}
   };
   void StartLocalWorkers(int count, const LocalWorkerSpec& spec);
-  void set_generation(int generation) { generation_ = generation; }
+  // The generation a run's tasks belong to (for the workers' logs).
+  void set_generation(int generation, int run = 0) { runs_.at(run)->generation = generation; }
   // One simulation's result: a trial of a genome.
   struct TrialResult {
     const Genome* genome;
@@ -88,38 +106,45 @@ class Dispatcher : public Evaluator {
   };
   // Trial results as they arrive (every 250 ms, and at the end of each
   // batch), so a crash mid-generation loses at most the last 250 ms: the run
-  // store keeps them.
+  // store keeps them. Called on the thread that evaluates.
   using ResultSink = std::function<void(const std::vector<TrialResult>&)>;
-  void set_result_sink(ResultSink sink) { result_sink_ = std::move(sink); }
+  void set_result_sink(ResultSink sink, int run = 0) {
+    runs_.at(run)->result_sink = std::move(sink);
+  }
   // Trial results saved before a crash: used instead of simulating. Must
   // outlive the dispatcher's use of it.
-  void set_saved_trials(const SavedTrials* saved) { saved_ = saved; }
+  void set_saved_trials(const SavedTrials* saved, int run = 0) { runs_.at(run)->saved = saved; }
+  // Called on the loop's thread, about 4 times a second while batches run.
   void set_progress(std::function<void(const DispatchProgress&)> progress) {
     progress_ = std::move(progress);
   }
-  // The run's physics reference (physics_check.h): the stored one on
+  // A run's physics reference (physics_check.h): the stored one on
   // resume; without one, the first worker to finish the calibration sets
-  // it, and `sink` is told (the run store keeps it).
-  void set_physics_reference(PhysicsReference reference);
-  void set_physics_reference_sink(std::function<void(const PhysicsReference&)> sink) {
-    reference_sink_ = std::move(sink);
+  // it, and `sink` is told (the run store keeps it), on the loop's thread.
+  void set_physics_reference(PhysicsReference reference, int run = 0);
+  void set_physics_reference_sink(std::function<void(const PhysicsReference&)> sink, int run = 0) {
+    runs_.at(run)->reference_sink = std::move(sink);
   }
-  // A worker admitted with other physics (accept_any_physics), for the run store.
+  // A worker admitted with other physics (accept_any_physics), for the run
+  // store; on the loop's thread.
   using OtherPhysicsSink =
       std::function<void(const std::string& worker_id, const std::string& detail)>;
-  void set_other_physics_sink(OtherPhysicsSink sink) { other_physics_sink_ = std::move(sink); }
-  // Set from a signal handler: Evaluate throws Interrupted soon after.
+  void set_other_physics_sink(OtherPhysicsSink sink, int run = 0) {
+    runs_.at(run)->other_physics_sink = std::move(sink);
+  }
+  // Set from a signal handler: Evaluate (and Serve) throw Interrupted soon after.
   static void RequestStop();
   struct Interrupted : std::runtime_error {
     Interrupted() : std::runtime_error("interrupted") {}
   };
 
+  // Run 0's batch, driving the loop on this thread.
   std::vector<EvaluationResult> Evaluate(std::span<const Genome> genomes) override;
   // With verify_elites: each trial of each genome again on a worker other
   // than the one that produced it in `first`, then more until two workers
   // agree; a worker whose
   // result two others contradict gets a strike, and after two it is dropped
-  // and refused for the rest of the run.
+  // and refused for the rest of the run. Run 0, driving the loop.
   std::vector<EvaluationResult> Verify(std::span<const Genome> genomes,
                                        std::span<const EvaluationResult> first) override;
   struct SuspectEvent {
@@ -129,21 +154,96 @@ class Dispatcher : public Evaluator {
   // The strikes since the last call, for the run store.
   std::vector<SuspectEvent> TakeSuspectEvents();
 
+  // A campaign's run `run` as an evaluator, for that run's own thread:
+  // Evaluate submits the batch and waits while Serve drives the loop (it
+  // throws Interrupted when Serve stops first). No verification.
+  Evaluator& evaluator(int run) { return runs_.at(run)->evaluator; }
+  // Drives the loop on this thread until `until()` (asked between steps)
+  // says stop. On an interruption or failure every waiting evaluator is
+  // released with Interrupted, and the exception goes on from here.
+  void Serve(const std::function<bool()>& until);
+  // Wakes Serve's loop at once (something `until` reads has changed).
+  void Wake();
+  // Releases every waiting evaluator with Interrupted, and any that comes
+  // later: the campaign is ending (a run failed).
+  void Abandon() { FailAll(); }
+
   // Tells every worker the run is over and stops local workers.
   void Shutdown(const std::string& reason);
-  DispatchTotals totals() const;
-  int workers() const { return scheduler_.worker_count(); }
-  // Every worker seen in this session, for the dashboard (worker_tally.h).
+  // The pool's counters (as of the loop's last step) with run `run`'s own.
+  DispatchTotals totals(int run = 0) const;
+  // Connected workers, as of the loop's last step.
+  int workers() const { return connected_.load(); }
+  // Every worker seen in this session, for the dashboard (worker_tally.h);
+  // on the loop's thread, or once it has stopped.
   std::vector<WorkerRow> worker_rows() const { return tally_.Rows(); }
 
  private:
+  class RunEvaluator : public Evaluator {
+   public:
+    RunEvaluator(Dispatcher& dispatcher, int run) : dispatcher_(dispatcher), run_(run) {}
+    std::vector<EvaluationResult> Evaluate(std::span<const Genome> genomes) override {
+      MOLECUBE_CHECK(dispatcher_.served_, "a campaign's run evaluates while Serve drives the loop");
+      return dispatcher_.EvaluateRun(run_, genomes);
+    }
+
+   private:
+    Dispatcher& dispatcher_;
+    int run_;
+  };
+  // What belongs to one run: its config, physics check, sinks, counters.
+  struct Run {
+    Run(Dispatcher& dispatcher, int index, std::string id, const SimConfig& sim);
+    std::string run_id;
+    v1::SimConfig sim_proto;
+    uint64_t sim_hash;
+    TrialSpec trials;
+    PhysicsCheck physics;
+    size_t calibration_offset = 0;  // its items' place in a peer's calibration
+    std::atomic<int> generation{0};
+    ResultSink result_sink;
+    const SavedTrials* saved = nullptr;
+    std::function<void(const PhysicsReference&)> reference_sink;
+    OtherPhysicsSink other_physics_sink;
+    std::atomic<int64_t> simulations{0};
+    std::atomic<int64_t> deduplicated{0};
+    std::atomic<int64_t> reused{0};
+    std::atomic<int64_t> verifications{0};
+    RunEvaluator evaluator;
+  };
+  // A batch of simulations in flight, from one run.
+  struct Batch {
+    int run = 0;
+    int generation = 0;
+    std::vector<TrialTask> tasks;
+    std::vector<std::vector<std::string>> excluded;
+    std::vector<v1::Genome> genomes;  // one per genome for all its trials
+    std::vector<size_t> genome_of;    // per task: its genome in `genomes`
+    uint64_t first_id = 0;            // set when the loop takes it in
+    SteadyTime start{};
+    // Under results_mutex_: written by the loop, read by the waiter.
+    std::vector<std::optional<EvaluationResult>> results;
+    std::vector<size_t> fresh;  // accepted, not handed to the result sink yet
+    int done = 0;
+    bool failed = false;
+    bool complete() const { return done == static_cast<int>(tasks.size()); }
+  };
+
+  std::vector<EvaluationResult> EvaluateRun(int run, std::span<const Genome> genomes);
   // Simulates the tasks, one result per task in their order; `excluded`
   // names, per task, the workers it must not go to. keep: hand results to
-  // the result sink as they come.
-  std::vector<EvaluationResult> RunBatch(const std::vector<TrialTask>& tasks,
+  // the run's result sink as they come. Drives the loop unless Serve does.
+  std::vector<EvaluationResult> RunBatch(int run, const std::vector<TrialTask>& tasks,
                                          std::vector<std::vector<std::string>> excluded, bool keep);
-  void FlushResults();
-  void ReportProgress(SteadyTime start);
+  void Submit(std::shared_ptr<Batch> batch);
+  void TakeSubmissions();
+  void FailAll();
+  void Flush(Batch& batch, std::unique_lock<std::mutex>& lock);
+  Batch* BatchOf(uint64_t task_id);
+  // One turn of the loop: send, wait up to 20 ms, receive, tick.
+  void Step();
+  void Refresh();  // the counters other threads read
+  void ReportProgress();
   void Suspect(const std::string& worker_id, const std::string& detail);
   void Poll(std::chrono::milliseconds timeout);
   void Handle(const Transport::Incoming& in);
@@ -160,45 +260,39 @@ class Dispatcher : public Evaluator {
   void SendError(const WorkerKey& peer, v1::Error::Code code, const std::string& reason);
 
   DispatchOptions options_;
-  v1::SimConfig sim_proto_;
-  uint64_t sim_hash_;
-  TrialSpec trials_;
+  std::vector<std::unique_ptr<Run>> runs_;
+  size_t calibration_items_ = 0;  // over every run
   std::unique_ptr<Transport> transport_;
   const Clock& clock_;
   Scheduler scheduler_;
   PeerRegistry peers_;
   WorkerTally tally_;
   std::unique_ptr<LocalWorkers> local_;
-  int generation_ = 0;
   uint64_t next_task_id_ = 1;
-  // The batch in flight: its tasks, their genomes as protos (one per genome
-  // for all its trials), their results.
-  struct InFlight {
-    std::vector<TrialTask> tasks;
-    std::vector<v1::Genome> genomes;
-    std::vector<size_t> genome_of;  // per task: its genome in `genomes`
-    std::vector<std::optional<EvaluationResult>> results;
-    std::vector<bool> flushed;  // handed to the result sink
-    uint64_t first_id = 0;
-  } batch_;
+  // The batches the loop serves, by first task id.
+  std::map<uint64_t, std::shared_ptr<Batch>> open_;
+  std::atomic<bool> served_{false};     // Serve drives the loop (from its first call on)
+  std::atomic<bool> abandoned_{false};  // FailAll: no batch will be served any more
+  std::mutex inbox_mutex_;
+  std::vector<std::shared_ptr<Batch>> inbox_;  // submitted, not taken in yet
+  std::mutex results_mutex_;
+  std::condition_variable results_cv_;
   SteadyTime last_tick_{};
   SteadyTime last_heartbeat_{};
   SteadyTime last_progress_{};
-  int64_t simulations_ = 0;
-  int64_t deduplicated_ = 0;
-  int64_t verifications_ = 0;
-  int64_t reused_ = 0;
+  SteadyTime last_result_{};
+  int64_t simulations_ = 0;  // every run's, for the "no result" warning
+  int64_t last_simulations_ = 0;
   std::function<void(const DispatchProgress&)> progress_;
   int wake_fd_ = -1;
-  ResultSink result_sink_;
-  const SavedTrials* saved_ = nullptr;
   std::vector<SuspectEvent> suspects_;
-  PhysicsCheck physics_;
-  std::function<void(const PhysicsReference&)> reference_sink_;
-  OtherPhysicsSink other_physics_sink_;
   int64_t calibrations_ = 0;
   int64_t other_physics_refused_ = 0;
   int64_t other_physics_admitted_ = 0;
+  // What totals() and workers() read from other threads.
+  mutable std::mutex refresh_mutex_;
+  DispatchTotals pool_;
+  std::atomic<int> connected_{0};
 };
 
 }  // namespace molecube

@@ -25,13 +25,14 @@ class PeerRegistry {
   struct Peer {
     std::string worker_id;
     SteadyTime last_heard;
-    bool sim_config_sent = false;  // the run's sim config went with a task batch
+    std::set<uint64_t> sim_configs_sent;  // hashes of the sim configs it was sent
     int capacity = 0;
     // Until its calibration agrees with the run's physics (physics_check.h)
     // a peer is not in the scheduler: the credit it grants waits here.
     bool admitted = false;
     int pending_credit = 0;
-    std::vector<std::optional<EvaluationResult>> calibration;  // per calibration item
+    // Per calibration item, every run's in turn (a campaign calibrates for each).
+    std::vector<std::optional<EvaluationResult>> calibration;
   };
 
   // Why a hello cannot be admitted, if it cannot: the error to send.

@@ -95,10 +95,10 @@ void PhysicsCheck::set_reference(PhysicsReference reference) {
   reference_ = std::move(reference);
 }
 
-void PhysicsCheck::AddTasks(v1::TaskBatch* batch) const {
+void PhysicsCheck::AddTasks(v1::TaskBatch* batch, uint64_t first_id) const {
   for (size_t i = 0; i < items_.size(); ++i) {
     v1::Task* task = batch->add_tasks();
-    task->set_task_id(kFirstTaskId + i);
+    task->set_task_id(first_id + i);
     task->set_attempt(1);
     *task->mutable_genome() = genomes_[i];
     task->set_trial(static_cast<uint32_t>(items_[i].trial));

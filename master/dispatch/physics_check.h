@@ -57,8 +57,9 @@ class PhysicsCheck {
   void set_reference(PhysicsReference reference);
   const std::optional<PhysicsReference>& reference() const { return reference_; }
   size_t size() const { return items_.size(); }
-  // The calibration tasks, ids kFirstTaskId + item, attempt 1.
-  void AddTasks(v1::TaskBatch* batch) const;
+  // The calibration tasks, ids first_id + item, attempt 1 (first_id at
+  // least kFirstTaskId; a campaign's runs take ranges one after another).
+  void AddTasks(v1::TaskBatch* batch, uint64_t first_id = kFirstTaskId) const;
 
   enum class Verdict {
     kReference,  // the first worker's: it becomes the reference

@@ -13,24 +13,45 @@ constexpr size_t kDurationWindow = 1000;
 constexpr size_t kMinDurations = 20;
 }  // namespace
 
-void Scheduler::Begin(uint64_t first_id, int count,
-                      std::vector<std::vector<std::string>> excluded) {
-  assert(Done());
-  first_id_ = first_id;
-  tasks_.clear();
-  queue_.clear();
-  single_live_.clear();
-  done_count_ = 0;
+void Scheduler::Add(uint64_t first_id, int count, std::vector<std::vector<std::string>> excluded) {
+  assert(first_id >= end_id_);
+  if (tasks_.empty()) {
+    base_id_ = first_id;
+  } else {
+    // Ids between the batches (none in the dispatcher's use) stand in as done.
+    for (uint64_t id = end_id_; id < first_id; ++id) {
+      Task gap;
+      gap.id = id;
+      gap.done = true;
+      gap.queued = false;
+      tasks_.push_back(std::move(gap));
+    }
+  }
   for (int i = 0; i < count; ++i) {
     Task task;
     task.id = first_id + static_cast<uint64_t>(i);
     if (static_cast<size_t>(i) < excluded.size())
       task.excluded = std::move(excluded[static_cast<size_t>(i)]);
     tasks_.push_back(std::move(task));
-    queue_.push_back(i);
+    queue_.push_back(first_id + static_cast<uint64_t>(i));
   }
-  for (auto& [key, worker] : workers_)
-    worker.held = 0;  // nothing of the old batch is live
+  end_id_ = first_id + static_cast<uint64_t>(count);
+  open_count_ += count;
+}
+
+Scheduler::Task* Scheduler::Find(uint64_t id) {
+  if (id < base_id_ || id - base_id_ >= tasks_.size())
+    return nullptr;
+  return &tasks_[id - base_id_];
+}
+
+void Scheduler::Trim() {
+  while (!tasks_.empty() && tasks_.front().done) {
+    tasks_.pop_front();
+    ++base_id_;
+  }
+  if (tasks_.empty())
+    base_id_ = end_id_;
 }
 
 void Scheduler::AddWorker(const WorkerKey& worker, int capacity, std::string worker_id) {
@@ -67,40 +88,40 @@ int Scheduler::Held(const WorkerKey& worker) const {
   return it == workers_.end() ? 0 : it->second.held;
 }
 
-void Scheduler::Unindex(int index) {
-  const Task& task = tasks_[index];
+void Scheduler::Unindex(uint64_t id) {
+  const Task& task = At(id);
   if (task.live.size() == 1)
-    single_live_.erase({task.live[0].sent, index});
+    single_live_.erase({task.live[0].sent, id});
 }
 
-void Scheduler::Index(int index) {
-  const Task& task = tasks_[index];
+void Scheduler::Index(uint64_t id) {
+  const Task& task = At(id);
   if (!task.done && task.live.size() == 1)
-    single_live_.insert({task.live[0].sent, index});
+    single_live_.insert({task.live[0].sent, id});
 }
 
-void Scheduler::AddAttempt(int index, Attempt attempt) {
-  Unindex(index);
-  tasks_[index].live.push_back(std::move(attempt));
-  Index(index);
+void Scheduler::AddAttempt(uint64_t id, Attempt attempt) {
+  Unindex(id);
+  At(id).live.push_back(std::move(attempt));
+  Index(id);
 }
 
-void Scheduler::DropAttempt(int index, size_t live_index) {
-  Task& task = tasks_[index];
+void Scheduler::DropAttempt(uint64_t id, size_t live_index) {
+  Task& task = At(id);
   auto w = workers_.find(task.live[live_index].worker);
   if (w != workers_.end())
     --w->second.held;
-  Unindex(index);
+  Unindex(id);
   task.live.erase(task.live.begin() + static_cast<std::ptrdiff_t>(live_index));
-  Index(index);
+  Index(id);
 }
 
-void Scheduler::RequeueIfOrphaned(int index) {
-  Task& task = tasks_[index];
+void Scheduler::RequeueIfOrphaned(uint64_t id) {
+  Task& task = At(id);
   if (task.done || task.queued || !task.live.empty())
     return;
   task.queued = true;
-  queue_.push_front(index);  // the tail of a generation is what everyone waits for
+  queue_.push_front(id);  // the tail of a generation is what everyone waits for
   ++counters_.requeued;
 }
 
@@ -109,16 +130,15 @@ void Scheduler::RemoveWorker(const WorkerKey& worker, bool lost) {
     return;
   if (lost)
     ++counters_.workers_lost;
-  for (int i = 0; i < static_cast<int>(tasks_.size()); ++i) {
-    Task& task = tasks_[i];
+  for (Task& task : tasks_) {
     if (task.live.empty())
       continue;
-    Unindex(i);
+    Unindex(task.id);
     std::erase_if(task.live, [&](const Attempt& a) {
       return a.worker == worker;
     });
-    Index(i);
-    RequeueIfOrphaned(i);
+    Index(task.id);
+    RequeueIfOrphaned(task.id);
   }
 }
 
@@ -126,28 +146,28 @@ std::chrono::milliseconds Scheduler::Deadline() const {
   return cached_deadline_.count() > 0 ? cached_deadline_ : options_.initial_deadline;
 }
 
-void Scheduler::Dispatch(int index, const WorkerKey& key, SteadyTime now, Assignment* out) {
-  Task& task = tasks_[index];
+void Scheduler::Dispatch(uint64_t id, const WorkerKey& key, SteadyTime now, Assignment* out) {
+  Task& task = At(id);
   Worker& worker = workers_.at(key);
   const uint32_t attempt = task.next_attempt++;
-  AddAttempt(index, {attempt, key, now, now + Deadline()});
+  AddAttempt(id, {attempt, key, now, now + Deadline()});
   --worker.credit;
   ++worker.held;
   ++counters_.dispatched;
   out->tasks.emplace_back(task.id, attempt);
 }
 
-int Scheduler::PickSpeculation(const WorkerKey& worker) const {
+uint64_t Scheduler::PickSpeculation(const WorkerKey& worker) const {
   // The task running longest with a single live attempt elsewhere: the
   // oldest candidate that is not this worker's own (at most its capacity
   // of them come first) nor excluded for it.
   const Worker& w = workers_.at(worker);
-  for (const auto& [sent, index] : single_live_) {
-    const Task& task = tasks_[index];
+  for (const auto& [sent, id] : single_live_) {
+    const Task& task = At(id);
     if (task.live[0].worker != worker && !Excluded(task, w))
-      return index;
+      return id;
   }
-  return -1;
+  return 0;
 }
 
 std::vector<Scheduler::Assignment> Scheduler::Assign(SteadyTime now) {
@@ -158,24 +178,26 @@ std::vector<Scheduler::Assignment> Scheduler::Assign(SteadyTime now) {
     Assignment assignment;
     assignment.worker = key;
     for (auto it = queue_.begin(); worker.credit > 0 && it != queue_.end();) {
-      const int index = *it;
-      if (tasks_[index].done) {
-        tasks_[index].queued = false;
+      Task* task = Find(*it);  // none: done and trimmed
+      if (!task || task->done) {
+        if (task)
+          task->queued = false;
         it = queue_.erase(it);
         continue;
       }
-      if (Excluded(tasks_[index], worker)) {  // left for another worker
+      if (Excluded(*task, worker)) {  // left for another worker
         ++it;
         continue;
       }
-      tasks_[index].queued = false;
+      task->queued = false;
+      const uint64_t id = *it;
       it = queue_.erase(it);
-      Dispatch(index, key, now, &assignment);
+      Dispatch(id, key, now, &assignment);
     }
     // An idle worker at the tail takes a second attempt of a straggler.
     if (options_.speculate && queue_.empty() && worker.held == 0 && worker.credit > 0) {
-      if (const int index = PickSpeculation(key); index >= 0) {
-        Dispatch(index, key, now, &assignment);
+      if (const uint64_t id = PickSpeculation(key); id != 0) {
+        Dispatch(id, key, now, &assignment);
         ++counters_.speculative;
       }
     }
@@ -191,16 +213,16 @@ Scheduler::ResultFate Scheduler::OnResult(const WorkerKey& from, uint64_t task_i
   if (auto w = workers_.find(from); w != workers_.end()) {
     w->second.credit = std::min(w->second.credit + 1, w->second.capacity);
   }
-  if (task_id >= 1 && task_id < first_id_) {
+  if (task_id >= 1 && task_id < base_id_) {
     ++counters_.duplicates;  // an earlier batch's task, done long ago (ids only grow)
     return ResultFate::kDuplicate;
   }
-  if (task_id == 0 || task_id >= first_id_ + tasks_.size()) {
+  if (task_id == 0 || task_id >= base_id_ + tasks_.size()) {
     ++counters_.unknown;  // never dispatched: made up
     return ResultFate::kUnknown;
   }
-  const int index = static_cast<int>(task_id - first_id_);
-  Task& task = tasks_[index];
+  const uint64_t index = task_id;
+  Task& task = At(task_id);
   if (attempt == 0 || attempt >= task.next_attempt) {
     ++counters_.unknown;
     return ResultFate::kUnknown;
@@ -238,19 +260,21 @@ Scheduler::ResultFate Scheduler::OnResult(const WorkerKey& from, uint64_t task_i
   // The first result wins, whichever attempt it answers; the others die.
   Unindex(index);
   task.done = true;
-  ++done_count_;
+  --open_count_;
   while (!task.live.empty())
     DropAttempt(index, task.live.size() - 1);
+  Trim();
   return ResultFate::kAccepted;
 }
 
 std::string Scheduler::InvariantError() const {
-  std::set<std::pair<SteadyTime, int>> expected;
+  std::set<std::pair<SteadyTime, uint64_t>> expected;
   std::map<WorkerKey, int> held;
-  for (int i = 0; i < static_cast<int>(tasks_.size()); ++i) {
-    const Task& task = tasks_[i];
+  int open = 0;
+  for (const Task& task : tasks_) {
+    open += task.done ? 0 : 1;
     if (!task.done && task.live.size() == 1)
-      expected.insert({task.live[0].sent, i});
+      expected.insert({task.live[0].sent, task.id});
     if (task.done && !task.live.empty())
       return fmt::format("task {} is done with live attempts", task.id);
     if (task.live.size() > 2)
@@ -260,6 +284,10 @@ std::string Scheduler::InvariantError() const {
     for (const Attempt& a : task.live)
       ++held[a.worker];
   }
+  if (open != open_count_)
+    return fmt::format("{} task(s) open, the count says {}", open, open_count_);
+  if (!tasks_.empty() && tasks_.front().done)
+    return fmt::format("done task {} left at the front of the table", tasks_.front().id);
   if (expected != single_live_) {
     return fmt::format("the speculation index holds {} task(s), the tasks say {}",
                        single_live_.size(), expected.size());
@@ -272,17 +300,16 @@ std::string Scheduler::InvariantError() const {
 }
 
 void Scheduler::ExpireDeadlines(SteadyTime now) {
-  for (int i = 0; i < static_cast<int>(tasks_.size()); ++i) {
-    Task& task = tasks_[i];
+  for (Task& task : tasks_) {
     if (task.done)
       continue;
     for (size_t j = task.live.size(); j-- > 0;) {
       if (task.live[j].deadline <= now) {
-        DropAttempt(i, j);
+        DropAttempt(task.id, j);
         ++counters_.expired;
       }
     }
-    RequeueIfOrphaned(i);
+    RequeueIfOrphaned(task.id);
   }
 }
 

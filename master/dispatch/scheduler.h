@@ -7,7 +7,10 @@
 // - when the queue is empty, an idle worker may get a second attempt of a
 //   task still running elsewhere (the generation's tail): first result wins;
 // - results are matched by task id and attempt, never by connection; a
-//   result for a task already done is counted and dropped.
+//   result for a task already done is counted and dropped;
+// - several batches may be open at once (a campaign's runs share the
+//   workers): their tasks queue in id order, and a batch's tail is only
+//   speculated on once nothing is queued at all.
 #pragma once
 
 #include <chrono>
@@ -16,7 +19,6 @@
 #include <map>
 #include <set>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
 namespace molecube {
@@ -48,16 +50,16 @@ class Scheduler {
  public:
   explicit Scheduler(SchedulerOptions options = {}) : options_(options) {}
 
-  // A new batch of `count` tasks with ids first_id, first_id + 1, ... . The
-  // previous batch must be Done(), and ids only grow from batch to batch
-  // (so an id below first_id is a late result, not a made-up one). Tasks
-  // are dispatched in id order.
-  // `excluded[i]`, if given, names the workers (by worker id) that may not
-  // run task i: verification wants a different worker than the first.
-  void Begin(uint64_t first_id, int count, std::vector<std::vector<std::string>> excluded = {});
-  bool Done() const { return done_count_ == static_cast<int>(tasks_.size()); }
-  int done_count() const { return done_count_; }
-  int task_count() const { return static_cast<int>(tasks_.size()); }
+  // A batch of `count` tasks with ids first_id, first_id + 1, ..., queued
+  // behind those already open. Ids only grow from batch to batch: first_id
+  // is at least the end of the last batch added (so an id below the open
+  // ones is a late result, not a made-up one). Tasks are dispatched in id
+  // order. `excluded[i]`, if given, names the workers (by worker id) that
+  // may not run task i: verification wants a different worker than the first.
+  void Add(uint64_t first_id, int count, std::vector<std::vector<std::string>> excluded = {});
+  // No task open: every task added so far has its result.
+  bool Done() const { return open_count_ == 0; }
+  int open_count() const { return open_count_; }
 
   void AddWorker(const WorkerKey& worker, int capacity, std::string worker_id = "");
   // Distinct worker ids connected now.
@@ -114,29 +116,38 @@ class Scheduler {
     std::string id;
   };
   bool Excluded(const Task& task, const Worker& worker) const;
+  // The task of an id the scheduler holds, or nullptr.
+  Task* Find(uint64_t id);
+  Task& At(uint64_t id) { return tasks_[id - base_id_]; }
+  const Task& At(uint64_t id) const { return tasks_[id - base_id_]; }
+  // Drops the done tasks at the front, so the table holds the open batches.
+  void Trim();
 
   std::chrono::milliseconds Deadline() const;
   // Every change of a task's live attempts goes through these, which keep
   // single_live_ true.
-  void AddAttempt(int index, Attempt attempt);
-  void DropAttempt(int index, size_t live_index);
-  void Unindex(int index);
-  void Index(int index);
-  void RequeueIfOrphaned(int index);
-  int PickSpeculation(const WorkerKey& worker) const;
-  void Dispatch(int index, const WorkerKey& worker, SteadyTime now, Assignment* out);
+  void AddAttempt(uint64_t id, Attempt attempt);
+  void DropAttempt(uint64_t id, size_t live_index);
+  void Unindex(uint64_t id);
+  void Index(uint64_t id);
+  void RequeueIfOrphaned(uint64_t id);
+  uint64_t PickSpeculation(const WorkerKey& worker) const;  // 0: none
+  void Dispatch(uint64_t id, const WorkerKey& worker, SteadyTime now, Assignment* out);
 
   SchedulerOptions options_;
   SchedulerCounters counters_;
-  std::vector<Task> tasks_;
-  uint64_t first_id_ = 0;
-  std::deque<int> queue_;  // task indices
+  // The tasks of ids base_id_, base_id_ + 1, ...: every open batch's, and
+  // done ones until those before them are done too.
+  std::deque<Task> tasks_;
+  uint64_t base_id_ = 1;
+  uint64_t end_id_ = 1;         // past the last task ever added
+  std::deque<uint64_t> queue_;  // task ids
   // The candidates for a second attempt: tasks not done with exactly one
   // live attempt, by that attempt's send time (then index). PickSpeculation
   // takes the oldest one another worker holds, without scanning the tasks:
   // a dispatch decision costs the same with 100 or 100,000 tasks queued.
-  std::set<std::pair<SteadyTime, int>> single_live_;
-  int done_count_ = 0;
+  std::set<std::pair<SteadyTime, uint64_t>> single_live_;
+  int open_count_ = 0;
   std::map<WorkerKey, Worker> workers_;
   std::vector<double> durations_ms_;  // recent accepted attempts, a ring
   size_t next_duration_ = 0;

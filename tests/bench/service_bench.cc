@@ -160,7 +160,7 @@ void Barrier() {
 // Microseconds per decision.
 std::pair<double, double> SchedulerDecisions(int tasks) {
   Scheduler s;
-  s.Begin(1, tasks);
+  s.Add(1, tasks);
   constexpr int kWorkers = 200;
   std::vector<WorkerKey> keys;
   for (int w = 0; w < kWorkers; ++w) {

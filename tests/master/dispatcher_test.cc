@@ -7,8 +7,13 @@
 // fake clock moves only while the dispatcher waits with nothing to read.
 #include "master/dispatch/dispatcher.h"
 
+#include <atomic>
+#include <set>
+#include <thread>
+
 #include <gtest/gtest.h>
 
+#include "common/hash.h"
 #include "common/proto_codec.h"
 #include "common/random_creature.h"
 #include "common/rng.h"
@@ -247,6 +252,118 @@ TEST(Dispatcher, AcceptAnyPhysicsAdmitsTheOddWorkerAndSaysSo) {
   EXPECT_GT(rig.transport->worker("b").tasks_done, 0);
   EXPECT_EQ(odd, (std::vector<std::string>{"wb"}));
   EXPECT_EQ(rig.dispatcher->totals().other_physics_admitted, 1);
+}
+
+// A campaign: two runs with their own sim configs on one dispatcher, Serve
+// driving the loop on this thread while each run evaluates on its own. Each
+// gets its own results in genome order, its own physics reference, its tasks
+// under its own sim config, and its own counters.
+TEST(Dispatcher, CampaignRunsShareTheWorkers) {
+  SimConfig one_trial;
+  SimConfig three_trials;
+  three_trials.trials.count = 3;
+  three_trials.trials.friction_range = 0.05;
+  Rig rig(one_trial);
+  const int second = rig.dispatcher->AddRun("second", three_trials);
+  ASSERT_EQ(second, 1);
+  int references = 0;
+  for (int run : {0, 1}) {
+    rig.dispatcher->set_physics_reference_sink(
+        [&](const PhysicsReference&) {
+          ++references;
+        },
+        run);
+  }
+  rig.transport->Connect("a", {.id = "wa", .capacity = 3});
+  rig.transport->Connect("b", {.id = "wb", .capacity = 2});
+  const std::vector<Genome> first_genomes = Creatures(20, 11);
+  const std::vector<Genome> second_genomes = Creatures(15, 12);
+  std::vector<EvaluationResult> first_results, second_results;
+  std::atomic<int> finished{0};
+  std::thread first, other;
+  // The runs' threads start once Serve drives the loop, as a campaign's do.
+  rig.dispatcher->Serve([&] {
+    if (!first.joinable()) {
+      first = std::thread([&] {
+        first_results = rig.dispatcher->evaluator(0).Evaluate(first_genomes);
+        (void)rig.dispatcher->evaluator(0).Evaluate(first_genomes);  // a second generation
+        ++finished;
+        rig.dispatcher->Wake();
+      });
+      other = std::thread([&] {
+        second_results = rig.dispatcher->evaluator(second).Evaluate(second_genomes);
+        ++finished;
+        rig.dispatcher->Wake();
+      });
+    }
+    return finished == 2;
+  });
+  first.join();
+  other.join();
+  ASSERT_EQ(first_results.size(), first_genomes.size());
+  ASSERT_EQ(second_results.size(), second_genomes.size());
+  for (size_t i = 0; i < first_genomes.size(); ++i)
+    EXPECT_EQ(first_results[i].fitness, FakeFitness(first_genomes[i], 0)) << "genome " << i;
+  for (size_t i = 0; i < second_genomes.size(); ++i) {
+    const Genome& g = second_genomes[i];
+    EXPECT_DOUBLE_EQ(second_results[i].fitness,
+                     (FakeFitness(g, 0) + FakeFitness(g, 1) + FakeFitness(g, 2)) / 3);
+  }
+  EXPECT_EQ(references, 2);  // each run's from the first worker
+  EXPECT_EQ(rig.dispatcher->totals(0).simulations, 2 * 20);
+  EXPECT_EQ(rig.dispatcher->totals(1).simulations, 15 * 3);
+  // Every batch names its run and that run's sim config, sent with the
+  // first batch of that config on each connection.
+  const uint64_t hashes[] = {SimConfigHash(SimConfigToProto(one_trial)),
+                             SimConfigHash(SimConfigToProto(three_trials))};
+  for (const WorkerKey& key : {"a", "b"}) {
+    std::set<uint64_t> sent_configs;
+    int tasks = 0;
+    for (const v1::Envelope& e : rig.transport->sent_to(key)) {
+      if (e.body_case() != v1::Envelope::kTaskBatch)
+        continue;
+      const v1::TaskBatch& batch = e.task_batch();
+      const int run = batch.run_id() == "test" ? 0 : 1;
+      ASSERT_EQ(batch.run_id(), run == 0 ? "test" : "second");
+      EXPECT_EQ(batch.sim_config_hash(), hashes[run]);
+      EXPECT_EQ(batch.has_sim_config(), !sent_configs.contains(hashes[run]));
+      sent_configs.insert(hashes[run]);
+      for (const v1::Task& task : batch.tasks()) {
+        if (!PhysicsCheck::IsCalibrationTask(task.task_id()))
+          ++tasks;
+        EXPECT_LT(task.trial(), run == 0 ? 1u : 3u);
+      }
+    }
+    EXPECT_EQ(tasks, rig.transport->worker(key).tasks_done);
+  }
+}
+
+// Abandoned (a campaign ends early): a waiting evaluator is released with
+// Interrupted, and so is any that comes later.
+TEST(Dispatcher, AnAbandonedCampaignReleasesItsEvaluators) {
+  Rig rig;
+  rig.transport->Connect("a", {.id = "wa", .answers_tasks = false});
+  std::atomic<bool> interrupted{false}, submitted{false};
+  std::thread waiter;
+  int turns = 0;
+  rig.dispatcher->Serve([&] {
+    if (!waiter.joinable()) {
+      waiter = std::thread([&] {
+        try {
+          submitted = true;
+          (void)rig.dispatcher->evaluator(0).Evaluate(Creatures(3, 13));
+        } catch (const Dispatcher::Interrupted&) {
+          interrupted = true;
+        }
+      });
+    }
+    return submitted && ++turns > 50;
+  });
+  rig.dispatcher->Abandon();
+  waiter.join();
+  EXPECT_TRUE(interrupted);
+  EXPECT_THROW((void)rig.dispatcher->evaluator(0).Evaluate(Creatures(1, 14)),
+               Dispatcher::Interrupted);
 }
 
 }  // namespace

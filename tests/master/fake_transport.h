@@ -16,6 +16,7 @@
 #include "common/proto_codec.h"
 #include "common/wire.h"
 #include "master/dispatch/clock.h"
+#include "master/dispatch/physics_check.h"
 #include "master/dispatch/transport.h"
 
 namespace molecube::testing {
@@ -39,10 +40,11 @@ inline double FakeFitness(const Genome& genome, int trial) {
   return FakeFitness(GenomeToProto(genome), trial);
 }
 
-// A scripted worker. The first task batch it gets is the calibration at
-// hello (physics_check.h): it answers that one honestly whatever the flags
-// below, which apply from the second on, so a faulty worker gets admitted
-// first; only `fitness` (its simulator) applies to the calibration too.
+// A scripted worker. The first task batches it gets are the calibration at
+// hello (physics_check.h; one per run of a campaign): it answers those
+// honestly whatever the flags below, which apply to the run's tasks, so a
+// faulty worker gets admitted first; only `fitness` (its simulator)
+// applies to the calibration too.
 struct FakeWorker {
   std::string id;
   int capacity = 4;
@@ -54,7 +56,6 @@ struct FakeWorker {
     return FakeFitness(g, k);
   };
   int tasks_done = 0;  // tasks of the run's batches answered
-  int batches_seen = 0;
 };
 
 class FakeTransport : public Transport {
@@ -111,7 +112,9 @@ class FakeTransport : public Transport {
   }
   void Answer(const WorkerKey& key, FakeWorker& worker, const v1::Envelope& envelope) {
     const bool calibration =
-        envelope.body_case() == v1::Envelope::kTaskBatch && worker.batches_seen++ == 0;
+        envelope.body_case() == v1::Envelope::kTaskBatch &&
+        envelope.task_batch().tasks_size() > 0 &&
+        PhysicsCheck::IsCalibrationTask(envelope.task_batch().tasks(0).task_id());
     if (!worker.alive && !calibration)
       return;
     switch (envelope.body_case()) {

@@ -27,7 +27,7 @@ int Count(const std::vector<Scheduler::Assignment>& assignments, const WorkerKey
 
 TEST(Scheduler, AWorkerGetsNoMoreThanItsCredit) {
   Scheduler s;
-  s.Begin(1, 10);
+  s.Add(1, 10);
   s.AddWorker("a", 3);
   s.Grant("a", 100);  // asks for more than its capacity
   auto first = s.Assign(T(0));
@@ -43,7 +43,7 @@ TEST(Scheduler, ALostWorkersTasksComeBackWithANewAttempt) {
   SchedulerOptions options;
   options.speculate = false;
   Scheduler s(options);
-  s.Begin(1, 4);
+  s.Add(1, 4);
   s.AddWorker("a", 2);
   s.Grant("a", 2);
   ASSERT_EQ(Count(s.Assign(T(0)), "a"), 2);  // tasks 1, 2
@@ -67,7 +67,7 @@ TEST(Scheduler, TheFirstResultWinsAndLateOnesAreCounted) {
   SchedulerOptions options;
   options.speculate = false;
   Scheduler s(options);
-  s.Begin(1, 1);
+  s.Add(1, 1);
   s.AddWorker("a", 1);
   s.Grant("a", 1);
   s.Assign(T(0));
@@ -85,7 +85,7 @@ TEST(Scheduler, TheFirstResultWinsAndLateOnesAreCounted) {
 
 TEST(Scheduler, ResultsForTasksNeverDispatchedAreUnknown) {
   Scheduler s;
-  s.Begin(100, 2);
+  s.Add(100, 2);
   s.AddWorker("a", 2);
   s.Grant("a", 1);
   s.Assign(T(0));                                            // task 100, attempt 1
@@ -103,7 +103,7 @@ TEST(Scheduler, AnAttemptPastItsDeadlineIsRequeued) {
   options.initial_deadline = milliseconds(1000);
   options.speculate = false;
   Scheduler s(options);
-  s.Begin(1, 1);
+  s.Add(1, 1);
   s.AddWorker("slow", 1);
   s.AddWorker("fast", 1);
   s.Grant("slow", 1);
@@ -124,7 +124,7 @@ TEST(Scheduler, TheDeadlineFollowsMeasuredTaskTimes) {
   options.initial_deadline = milliseconds(100000);
   options.speculate = false;
   Scheduler s(options);
-  s.Begin(1, 101);
+  s.Add(1, 101);
   s.AddWorker("a", 1);
   s.Grant("a", 1);
   int now = 0;
@@ -142,7 +142,7 @@ TEST(Scheduler, TheDeadlineFollowsMeasuredTaskTimes) {
 
 TEST(Scheduler, AnIdleWorkerAtTheTailTakesASecondAttempt) {
   Scheduler s;
-  s.Begin(1, 2);
+  s.Add(1, 2);
   s.AddWorker("a", 2);
   s.Grant("a", 2);
   ASSERT_EQ(Count(s.Assign(T(0)), "a"), 2);
@@ -163,9 +163,37 @@ TEST(Scheduler, AnIdleWorkerAtTheTailTakesASecondAttempt) {
   EXPECT_TRUE(s.Assign(T(30)).empty());
 }
 
+// A campaign's runs share the workers: a second batch queues behind the
+// first while it is open, an idle worker takes the next batch's tasks
+// rather than second attempts of the first's tail, and a result for a task
+// of a batch long done is a duplicate.
+TEST(Scheduler, BatchesOpenTogetherQueueInOrder) {
+  Scheduler s;
+  s.Add(1, 2);
+  s.AddWorker("a", 1);
+  s.Grant("a", 1);
+  ASSERT_EQ(s.Assign(T(0))[0].tasks[0].first, 1u);
+  s.Add(3, 2);  // another run's batch
+  EXPECT_EQ(s.open_count(), 4);
+  s.AddWorker("b", 1);
+  s.Grant("b", 1);
+  ASSERT_EQ(s.Assign(T(1))[0].tasks[0].first, 2u);
+  EXPECT_EQ(s.OnResult("a", 1, 1, T(2)), Fate::kAccepted);
+  // Task 2 is the first batch's straggler, but a's next task is queued.
+  const auto next = s.Assign(T(3));
+  ASSERT_EQ(Count(next, "a"), 1);
+  EXPECT_EQ(next[0].tasks[0], std::make_pair(uint64_t{3}, uint32_t{1}));
+  EXPECT_EQ(s.counters().speculative, 0);
+  EXPECT_EQ(s.OnResult("b", 2, 1, T(4)), Fate::kAccepted);
+  EXPECT_EQ(s.OnResult("a", 1, 1, T(5)), Fate::kDuplicate);  // trimmed already
+  EXPECT_EQ(s.open_count(), 2);
+  EXPECT_EQ(s.InvariantError(), "");
+  EXPECT_FALSE(s.Done());
+}
+
 TEST(Scheduler, AGoodbyeIsNotALoss) {
   Scheduler s;
-  s.Begin(1, 1);
+  s.Add(1, 1);
   s.AddWorker("a", 1);
   s.RemoveWorker("a", /*lost=*/false);
   EXPECT_EQ(s.counters().workers_lost, 0);
@@ -191,7 +219,10 @@ TEST(Scheduler, RandomHistoriesKeepTheBookkeepingTrue) {
       if (below(8) == 0)
         e.push_back("id" + std::to_string(below(5)));
     }
-    s.Begin(1, tasks, excluded);
+    s.Add(1, tasks, excluded);
+    // Up to two more batches join while the first is open (a campaign's
+    // runs), ids following on.
+    int added = tasks, batches_left = below(3);
     struct Sent {
       WorkerKey worker;
       uint64_t task;
@@ -207,6 +238,12 @@ TEST(Scheduler, RandomHistoriesKeepTheBookkeepingTrue) {
     add_worker();
     for (int step = 0; step < 4000 && !s.Done(); ++step) {
       now += below(40);
+      if (batches_left > 0 && below(30) == 0) {
+        const int more = 1 + below(30);
+        s.Add(static_cast<uint64_t>(added) + 1, more);
+        added += more;
+        --batches_left;
+      }
       switch (below(10)) {
         case 0:
           if (s.worker_count() < 5)
@@ -243,7 +280,7 @@ TEST(Scheduler, RandomHistoriesKeepTheBookkeepingTrue) {
       ASSERT_EQ(s.InvariantError(), "") << "history " << history << " step " << step;
     }
     ASSERT_TRUE(s.Done()) << "history " << history;
-    EXPECT_EQ(accepted, tasks) << "history " << history;
+    EXPECT_EQ(accepted, added) << "history " << history;
   }
 }
 

@@ -1,0 +1,40 @@
+// The master's side of the wire, the same for one run and for a campaign:
+// the endpoint (ipc in the dir by default), CURVE by MasterOptions' rules,
+// and the dispatcher with its local workers. `dir` is the run dir, or the
+// campaign's: the keys, the endpoint file and the ipc socket live there.
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "master/dispatch/dispatcher.h"
+#include "master/dispatch/zmq_transport.h"
+#include "master/experiment.h"
+
+namespace molecube {
+
+// --bind, or ipc in `dir` (tcp on loopback when that path is too long for
+// a unix socket).
+std::string BindFor(const MasterOptions& options, const std::filesystem::path& dir);
+
+// The CURVE setup of the master's socket: none on loopback unless asked;
+// required beyond it (or --insecure). Throws InputError with what to do
+// instead. Makes the master's key pair in `dir` when none is given, and the
+// local workers' key when there are local workers.
+std::optional<CurveServerConfig> CurveFor(const MasterOptions& options, const std::string& bind,
+                                          const std::filesystem::path& dir);
+
+// The dispatcher on `bind`, for run `run_id` with `sim` as its run 0; it
+// writes DIR/master.endpoint. Local workers are started separately
+// (StartLocalWorkers), once every run of a campaign has joined.
+std::unique_ptr<Dispatcher> MakeDispatcher(const MasterOptions& options, const std::string& bind,
+                                           const std::optional<CurveServerConfig>& curve,
+                                           const std::filesystem::path& dir,
+                                           const std::string& run_id, const SimConfig& sim,
+                                           const Clock& clock);
+void StartLocalWorkers(Dispatcher& dispatcher, const MasterOptions& options, bool curve,
+                       const std::filesystem::path& dir);
+
+}  // namespace molecube

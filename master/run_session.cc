@@ -1,0 +1,241 @@
+#include "master/run_session.h"
+
+#include <fmt/format.h>
+#include <spdlog/spdlog.h>
+
+#include "common/text_format.h"
+#include "master/evolution/search.h"
+#include "master/summary.h"
+
+namespace molecube {
+
+namespace {
+
+using Steady = std::chrono::steady_clock;
+
+void ApplyOverrides(const RunSource& source, ExperimentConfig* config) {
+  if (source.seed)
+    config->seed = *source.seed;
+  if (source.generations)
+    config->stop.generations = *source.generations;
+  if (source.population)
+    config->population_size = *source.population;
+}
+
+}  // namespace
+
+ExperimentConfig LoadRunConfig(const RunSource& source) {
+  ExperimentConfig config = LoadExperimentConfigFile(source.config_path);
+  ApplyOverrides(source, &config);
+  // The trials draw from the run's seed unless the config names their own;
+  // stored resolved, so a creature file made from the run carries it.
+  if (config.sim.trials.seed == 0)
+    config.sim.trials.seed = config.seed;
+  if (std::string error = ExperimentConfigError(config); !error.empty()) {
+    throw InputError(
+        fmt::format("{} with the command-line overrides: {}", source.config_path, error));
+  }
+  return config;
+}
+
+double TotalWall(const std::vector<GenerationRecord>& history) {
+  double total = 0;
+  for (const GenerationRecord& r : history)
+    total += r.wall_seconds;
+  return total;
+}
+
+RunSession::RunSession(const RunSource& source, MasterHooks hooks)
+    : run_dir_(source.run_dir), hooks_(std::move(hooks)) {
+  if (!source.resume) {
+    config_ = LoadRunConfig(source);
+    store_ = RunStore::Create(source.run_dir, config_,
+                              fmt::format("{}-{}", config_.name, config_.seed));
+  } else {
+    store_ = RunStore::Open(source.run_dir, /*read_only=*/false);
+    const ExperimentConfig& stored = store_->config();
+    config_ = stored;
+    if (!source.config_path.empty()) {
+      config_ = LoadRunConfig(source);
+      if (std::string conflict = ResumeConflict(stored, config_); !conflict.empty()) {
+        throw InputError(
+            fmt::format("cannot resume {}: the config differs from the stored one (only "
+                        "the stop criteria may change): {}",
+                        source.run_dir, conflict));
+      }
+    } else {
+      ApplyOverrides(source, &config_);
+      if (std::string conflict = ResumeConflict(stored, config_); !conflict.empty()) {
+        throw InputError(
+            fmt::format("cannot resume {} with these flags: {}", source.run_dir, conflict));
+      }
+    }
+    store_->UpdateStopCriteria(config_);
+    history_ = store_->Generations();
+    if (const std::optional<int> last = store_->LastGeneration())
+      resume_from_ = store_->LoadGeneration(*last);
+  }
+  store_->set_checkpoint_hook(hooks_.inside_checkpoint);
+  generation_ = resume_from_ ? resume_from_->generation + 1 : 0;
+}
+
+bool RunSession::AlreadyComplete() {
+  if (!resume_from_)
+    return false;
+  const GenerationRecord& last = history_.back();
+  const StopReason done = CheckStop(config_, last.stats, TotalWall(history_));
+  if (done == StopReason::kNotYet) {
+    spdlog::info("resuming {} after generation {}", run_dir_.string(), last.stats.generation);
+    return false;
+  }
+  spdlog::info("{}: the run is already complete (generation {}, stop: {}); nothing to do",
+               run_dir_.string(), last.stats.generation, StopReasonName(done));
+  EvolutionOutcome outcome{*resume_from_, last.stats, done, std::nullopt};
+  if (config_.algorithm == Algorithm::kMapElites) {
+    const Archive archive = ReplayArchive(config_, last.stats.generation, LoadBatch());
+    if (!archive.Occupied().empty())
+      outcome.final_ranked = RankedElites(archive, last.stats.generation);
+    outcome.archive = FiguresOf(archive, config_);
+  }
+  WriteSummary(run_dir_.string(), config_, outcome, history_, DispatchTotals{}, 0.0,
+               store_->OtherPhysicsWorkers());
+  return true;
+}
+
+void RunSession::Attach(Dispatcher& dispatcher, int slot) {
+  dispatcher_ = &dispatcher;
+  slot_ = slot;
+  KeepResults();
+  CheckPhysics();
+}
+
+// Trial results go to the run store as they arrive, and those the previous
+// master saved before it stopped mid-generation are reused.
+void RunSession::KeepResults() {
+  dispatcher_->set_generation(generation_, slot_);
+  dispatcher_->set_result_sink(
+      [this](const std::vector<Dispatcher::TrialResult>& fresh) {
+        std::vector<TrialRecord> records;
+        for (const Dispatcher::TrialResult& r : fresh)
+          records.push_back({r.genome, r.trial, &r.result});
+        {
+          std::lock_guard lock(store_mutex_);
+          store_->SaveResults(records);
+        }
+        spdlog::debug("saved {} trial result(s) of generation {}", fresh.size(), generation_);
+        if (hooks_.results_saved)
+          hooks_.results_saved(generation_);
+      },
+      slot_);
+  if (resume_from_) {
+    for (SavedTrialResult& r : store_->SavedResults())
+      saved_.Add(r.genome, r.trial, std::move(r.result));
+    if (saved_.size() > 0) {
+      spdlog::info("{}: {} trial result(s) saved before the interruption will be reused",
+                   run_dir_.string(), saved_.size());
+    }
+  }
+  dispatcher_->set_saved_trials(&saved_, slot_);
+}
+
+// Workers must simulate the run's physics bit for bit: the stored
+// reference, or the first worker's, kept for later sessions.
+void RunSession::CheckPhysics() {
+  std::vector<SavedTrialResult> stored = store_->PhysicsReference();
+  if (!stored.empty()) {
+    PhysicsReference reference;
+    for (SavedTrialResult& s : stored) {
+      reference.items.push_back({std::move(s.genome), s.trial});
+      reference.results.push_back(std::move(s.result));
+    }
+    dispatcher_->set_physics_reference(std::move(reference), slot_);
+  }
+  dispatcher_->set_physics_reference_sink(
+      [this](const PhysicsReference& reference) {
+        std::vector<TrialRecord> records;
+        for (size_t i = 0; i < reference.items.size(); ++i) {
+          records.push_back(
+              {&reference.items[i].genome, reference.items[i].trial, &reference.results[i]});
+        }
+        std::lock_guard lock(store_mutex_);
+        store_->SavePhysicsReference(records);
+      },
+      slot_);
+  dispatcher_->set_other_physics_sink(
+      [this](const std::string& worker, const std::string& detail) {
+        std::lock_guard lock(store_mutex_);
+        store_->RecordOtherPhysics(worker, detail);
+      },
+      slot_);
+}
+
+std::function<Population(int)> RunSession::LoadBatch() const {
+  return [store = store_.get()](int generation) {
+    return store->LoadGeneration(generation);
+  };
+}
+
+EvolutionOptions RunSession::Settings(bool verify_kept, Checkpointed checkpointed) {
+  checkpointed_ = std::move(checkpointed);
+  generation_start_ = Steady::now();
+  before_ = dispatcher_->totals(slot_);
+  EvolutionOptions evolution;
+  evolution.resume_from = resume_from_;
+  evolution.elapsed_before_s = TotalWall(history_);
+  evolution.verify_kept = verify_kept;
+  evolution.load_generation = LoadBatch();
+  evolution.on_generation = [this](const Population& ranked, const GenerationStats& stats) {
+    Checkpoint(ranked, stats);
+    return true;
+  };
+  return evolution;
+}
+
+// After every generation: its record and the ranked population into
+// run.db, in one transaction.
+void RunSession::Checkpoint(const Population& ranked, const GenerationStats& stats) {
+  const DispatchTotals totals = dispatcher_->totals(slot_);
+  GenerationRecord record;
+  record.stats = stats;
+  record.wall_seconds = std::chrono::duration<double>(Steady::now() - generation_start_).count();
+  record.simulations = totals.simulations - before_.simulations;
+  record.requeued = totals.scheduler.requeued - before_.scheduler.requeued;
+  record.workers = dispatcher_->workers();
+  {
+    std::lock_guard lock(store_mutex_);
+    for (const Dispatcher::SuspectEvent& e : dispatcher_->TakeSuspectEvents())
+      store_->RecordSuspect(ranked.generation, e.worker_id, e.detail);
+    spdlog::debug("checkpoint: writing generation {}", ranked.generation);
+    store_->SaveGeneration(ranked, record);
+  }
+  if (hooks_.checkpoint_done)
+    hooks_.checkpoint_done(ranked.generation);
+  history_.push_back(record);
+  before_ = totals;
+  generation_start_ = Steady::now();
+  generation_ = ranked.generation + 1;
+  dispatcher_->set_generation(generation_, slot_);
+  if (checkpointed_)
+    checkpointed_(stats, record, totals);
+}
+
+void RunSession::Finish(const EvolutionOutcome& outcome, double wall) {
+  const DispatchTotals totals = dispatcher_->totals(slot_);
+  const std::vector<std::string> other_physics = store_->OtherPhysicsWorkers();
+  const nlohmann::json summary =
+      WriteSummary(run_dir_.string(), config_, outcome, history_, totals, wall, other_physics);
+  spdlog::info(
+      "{}: done after {} generation(s) ({}): best fitness {} ({} modules), population "
+      "digest {}",
+      run_dir_.string(), summary["generations"].get<int>(), StopReasonName(outcome.reason),
+      summary["best_fitness"].get<double>(), summary["best_modules"].get<int>(),
+      summary["population_digest"].get<std::string>());
+  if (!other_physics.empty()) {
+    spdlog::warn(
+        "{} is NOT REPRODUCIBLE: {} worker(s) with other physics were admitted "
+        "(--accept-any-physics)",
+        run_dir_.string(), other_physics.size());
+  }
+}
+
+}  // namespace molecube
