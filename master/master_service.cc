@@ -5,8 +5,8 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
-#include "common/text_format.h"
 #include "common/curve_keys.h"
+#include "common/text_format.h"
 #include "master/dispatch/zap_handler.h"
 
 namespace molecube {
@@ -98,10 +98,10 @@ std::unique_ptr<Dispatcher> MakeDispatcher(const MasterOptions& options, const s
   dispatch.verify_elites = options.verify_elites;
   dispatch.accept_any_physics = options.accept_any_physics;
   auto transport = std::make_unique<ZmqTransport>(bind, curve);
-  spdlog::info("master listening on {}{}", transport->endpoint(),
-               curve ? fmt::format(" (CURVE, {} allowed worker key(s))",
-                                   curve->allowed_worker_keys.size())
-                     : "");
+  spdlog::info(
+      "master listening on {}{}", transport->endpoint(),
+      curve ? fmt::format(" (CURVE, {} allowed worker key(s))", curve->allowed_worker_keys.size())
+            : "");
   auto dispatcher = std::make_unique<Dispatcher>(dispatch, sim, std::move(transport), clock);
   std::ofstream(dir / "master.endpoint") << dispatcher->endpoint() << "\n";
   return dispatcher;

@@ -49,8 +49,8 @@ RunSession::RunSession(const RunSource& source, MasterHooks hooks)
     : run_dir_(source.run_dir), hooks_(std::move(hooks)) {
   if (!source.resume) {
     config_ = LoadRunConfig(source);
-    store_ = RunStore::Create(source.run_dir, config_,
-                              fmt::format("{}-{}", config_.name, config_.seed));
+    store_ =
+        RunStore::Create(source.run_dir, config_, fmt::format("{}-{}", config_.name, config_.seed));
   } else {
     store_ = RunStore::Open(source.run_dir, /*read_only=*/false);
     const ExperimentConfig& stored = store_->config();

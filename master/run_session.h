@@ -64,8 +64,8 @@ class RunSession {
 
   // What the evolution loop needs: the resume point, and a checkpoint after
   // every generation; `checkpointed` is then told (on this run's thread).
-  using Checkpointed = std::function<void(const GenerationStats&, const GenerationRecord&,
-                                          const DispatchTotals&)>;
+  using Checkpointed =
+      std::function<void(const GenerationStats&, const GenerationRecord&, const DispatchTotals&)>;
   EvolutionOptions Settings(bool verify_kept, Checkpointed checkpointed);
 
   // summary.json, best.json and the closing log lines. `wall`: this

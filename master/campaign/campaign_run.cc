@@ -122,7 +122,9 @@ class Campaign {
       StartService();
       StartDashboard();
       try {
-        dispatcher_->Serve([this] { return Turn(); });
+        dispatcher_->Serve([this] {
+          return Turn();
+        });
       } catch (const Dispatcher::Interrupted&) {
         ClearLine();
         JoinAll();
@@ -140,8 +142,8 @@ class Campaign {
         JoinAll();
         dispatcher_->Shutdown("the campaign failed");
         StopDashboard();
-        spdlog::error("{}: {}; the other runs are saved up to their last generation",
-                      failed->name, failed->error);
+        spdlog::error("{}: {}; the other runs are saved up to their last generation", failed->name,
+                      failed->error);
         return kMasterFailed;
       }
       JoinAll();
@@ -237,7 +239,8 @@ class Campaign {
                                    manifest_.seeds, options_.seeds));
     }
     if (master_.population && master_.population != manifest_.population)
-      throw InputError(fmt::format("cannot resume {}: the population may not change", dir_.string()));
+      throw InputError(
+          fmt::format("cannot resume {}: the population may not change", dir_.string()));
     if (master_.generations && master_.generations != manifest_.generations) {
       manifest_.generations = master_.generations;  // a stop criterion: it may change
       WriteManifest();
@@ -291,9 +294,9 @@ class Campaign {
     dispatcher_ = MakeDispatcher(master_, bind_, curve_, dir_, first.session->run_id(),
                                  first.session->config().sim, clock_);
     for (Slot* slot : active_) {
-      slot->index = slot == &first ? 0
-                                   : dispatcher_->AddRun(slot->session->run_id(),
-                                                         slot->session->config().sim);
+      slot->index = slot == &first
+                        ? 0
+                        : dispatcher_->AddRun(slot->session->run_id(), slot->session->config().sim);
       slot->session->Attach(*dispatcher_, slot->index);
     }
     StartLocalWorkers(*dispatcher_, master_, curve_.has_value(), dir_);
@@ -337,7 +340,9 @@ class Campaign {
         break;
       if (slot->state == Slot::kPending) {
         slot->state = Slot::kRunning;
-        slot->thread = std::thread([this, slot] { Evolve(*slot); });
+        slot->thread = std::thread([this, slot] {
+          Evolve(*slot);
+        });
         ++running;
       }
     }
@@ -350,13 +355,13 @@ class Campaign {
     RunSession& session = *slot.session;
     const Steady::time_point begun = Steady::now();
     try {
-      const EvolutionOutcome outcome = RunSearch(
-          session.config(), dispatcher_->evaluator(slot.index),
-          session.Settings(false, [this, &slot](const GenerationStats& stats,
-                                                const GenerationRecord& record,
-                                                const DispatchTotals&) {
-            LogGeneration(slot, stats, record);
-          }));
+      const EvolutionOutcome outcome =
+          RunSearch(session.config(), dispatcher_->evaluator(slot.index),
+                    session.Settings(false, [this, &slot](const GenerationStats& stats,
+                                                          const GenerationRecord& record,
+                                                          const DispatchTotals&) {
+                      LogGeneration(slot, stats, record);
+                    }));
       session.Finish(outcome, std::chrono::duration<double>(Steady::now() - begun).count());
       slot.state = Slot::kDone;
     } catch (const Dispatcher::Interrupted&) {
@@ -450,17 +455,17 @@ class Campaign {
       std::fprintf(stderr, "\r\x1b[K");
     drawn_ = false;
     spdlog::info("{} generation {:3}: best {:8.3f}  median {:8.3f}  {} simulated  {:.1f} s  | {}",
-                 slot.name, stats.generation, stats.best, stats.median,
-                 record.simulations, record.wall_seconds, Status());
+                 slot.name, stats.generation, stats.best, stats.median, record.simulations,
+                 record.wall_seconds, Status());
   }
 
   void Finish() {
     const double wall = std::chrono::duration<double>(Steady::now() - start_).count();
     const DispatchTotals pool = dispatcher_->totals(0);
     spdlog::info(
-        "campaign complete: {} runs in {:.1f} s this session; {} requeued task(s), {} worker(s) "
-        "lost",
-        slots_.size(), wall, pool.scheduler.requeued, pool.scheduler.workers_lost);
+        "campaign complete: {}/{} runs done, {:.1f} s this session; {} requeued task(s), {} "
+        "worker(s) lost",
+        slots_.size(), slots_.size(), wall, pool.scheduler.requeued, pool.scheduler.workers_lost);
     spdlog::info("statistics across seeds: molecube-master report --campaign {}", dir_.string());
   }
 

@@ -3,6 +3,7 @@
 add_library(molecube_dispatch STATIC
   deduplicator.cc
   dispatcher.cc
+  dispatcher_peers.cc
   local_workers.cc
   peer_registry.cc
   physics_check.cc

@@ -8,7 +8,8 @@
 // and trusted (peer_registry.h), which simulations a batch needs
 // (deduplicator.h), what verification concludes (verification.h), and
 // whether a new worker simulates the run's physics (physics_check.h). The
-// dispatcher is the loop that wires them to the transport and the clock.
+// dispatcher is the loop that wires them to the transport and the clock
+// (dispatcher_peers.cc: its side of the workers, hello to goodbye).
 //
 // One run (molecube-master): Evaluate drives the loop on the caller's
 // thread. A campaign: several runs share the workers (AddRun), each with

@@ -50,8 +50,9 @@ class Security(unittest.TestCase):
             self.assertEqual(joined, [f"{socket_host()}:{allowed.pid}"], log)
             self.assertEqual(worker_ids_in(os.path.join(run.run_dir, "run.db")),
                              {f"{socket_host()}:{allowed.pid}"})
-            self.assertNotIn(str(stranger.pid), log)
-            self.assertNotIn(str(plain.pid), log)
+            # As worker ids ("host:pid"): a bare pid may be digits of a timestamp.
+            self.assertNotIn(f":{stranger.pid} ", log)
+            self.assertNotIn(f":{plain.pid} ", log)
             self.assertNotIn(f"key {allowed_key}", log, "the allowed key was never refused")
         finally:
             run.close()

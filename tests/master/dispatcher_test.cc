@@ -316,7 +316,7 @@ TEST(Dispatcher, CampaignRunsShareTheWorkers) {
   // first batch of that config on each connection.
   const uint64_t hashes[] = {SimConfigHash(SimConfigToProto(one_trial)),
                              SimConfigHash(SimConfigToProto(three_trials))};
-  for (const WorkerKey& key : {"a", "b"}) {
+  for (const char* key : {"a", "b"}) {
     std::set<uint64_t> sent_configs;
     int tasks = 0;
     for (const v1::Envelope& e : rig.transport->sent_to(key)) {
