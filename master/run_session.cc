@@ -77,6 +77,7 @@ RunSession::RunSession(const RunSource& source, MasterHooks hooks)
   }
   store_->set_checkpoint_hook(hooks_.inside_checkpoint);
   generation_ = resume_from_ ? resume_from_->generation + 1 : 0;
+  generations_done_ = static_cast<int>(history_.size());
 }
 
 bool RunSession::AlreadyComplete() {
@@ -122,7 +123,8 @@ void RunSession::KeepResults() {
           std::lock_guard lock(store_mutex_);
           store_->SaveResults(records);
         }
-        spdlog::debug("saved {} trial result(s) of generation {}", fresh.size(), generation_);
+        spdlog::debug("saved {} trial result(s) of generation {}", fresh.size(),
+                      generation_.load());
         if (hooks_.results_saved)
           hooks_.results_saved(generation_);
       },
@@ -211,6 +213,7 @@ void RunSession::Checkpoint(const Population& ranked, const GenerationStats& sta
   if (hooks_.checkpoint_done)
     hooks_.checkpoint_done(ranked.generation);
   history_.push_back(record);
+  generations_done_ = static_cast<int>(history_.size());
   before_ = totals;
   generation_start_ = Steady::now();
   generation_ = ranked.generation + 1;

@@ -8,6 +8,7 @@
 // the dispatcher's thread saves the physics reference.
 #pragma once
 
+#include <atomic>
 #include <chrono>
 #include <filesystem>
 #include <functional>
@@ -51,8 +52,8 @@ class RunSession {
   const std::filesystem::path& run_dir() const { return run_dir_; }
   // The generation being evaluated (the next one once a checkpoint is in).
   int generation() const { return generation_; }
-  // Generations done, this session and before it.
-  int generations_done() const { return static_cast<int>(history_.size()); }
+  // Generations done, this session and before it; from any thread.
+  int generations_done() const { return generations_done_; }
   const std::vector<GenerationRecord>& history() const { return history_; }
 
   // A resumed run that has met its stop criteria: writes the summary again
@@ -88,7 +89,8 @@ class RunSession {
   SavedTrials saved_;
   Dispatcher* dispatcher_ = nullptr;
   int slot_ = 0;
-  int generation_ = 0;
+  std::atomic<int> generation_{0};
+  std::atomic<int> generations_done_{0};
   Checkpointed checkpointed_;
   std::chrono::steady_clock::time_point generation_start_;
   DispatchTotals before_;
