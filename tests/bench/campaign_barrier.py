@@ -64,8 +64,14 @@ def measure(scratch, workers, generations, seeds):
     start = time.monotonic()
     subprocess.run(argv, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     wall = time.monotonic() - start
+    # The master's Shutdown ends every worker it knew; one that never got to
+    # join (it connected after the end) would wait for --master-timeout.
     for p in pool:
-        p.wait(timeout=60)
+        try:
+            p.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            p.kill()
+            p.wait()
     summaries = []
     for root, _, files in os.walk(run_dir):
         if "summary.json" in files:
