@@ -1,7 +1,6 @@
 #include "master/experiment.h"
 
 #include <chrono>
-#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -34,10 +33,6 @@ namespace {
 namespace fs = std::filesystem;
 using Steady = std::chrono::steady_clock;
 
-void OnSignal(int) {
-  Dispatcher::RequestStop();
-}
-
 // One master process's run, in the order of its steps. Run() returns the
 // exit code; each step throws InputError or StoreError for what the user
 // must fix (exit 2), anything else for what went wrong (exit 1).
@@ -63,8 +58,7 @@ class MasterRun {
     }
     if (run_->AlreadyComplete())
       return kMasterOk;
-    std::signal(SIGINT, OnSignal);
-    std::signal(SIGTERM, OnSignal);
+    StopOnSignals();
     session_start_ = Steady::now();
     try {
       StartService();

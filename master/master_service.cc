@@ -1,5 +1,6 @@
 #include "master/master_service.h"
 
+#include <csignal>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -30,7 +31,16 @@ bool IsLoopbackOrIpc(const std::string& endpoint) {
          endpoint.starts_with("tcp://[::1]:");
 }
 
+void OnSignal(int) {
+  Dispatcher::RequestStop();
+}
+
 }  // namespace
+
+void StopOnSignals() {
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+}
 
 std::string BindFor(const MasterOptions& options, const fs::path& dir) {
   return options.bind.empty() ? DefaultBind(dir) : options.bind;

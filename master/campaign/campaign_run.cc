@@ -2,7 +2,6 @@
 
 #include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -35,10 +34,6 @@ using Steady = std::chrono::steady_clock;
 using nlohmann::json;
 
 constexpr char kManifest[] = "campaign.json";
-
-void OnSignal(int) {
-  Dispatcher::RequestStop();
-}
 
 std::string ReadFile(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -115,8 +110,7 @@ class Campaign {
       spdlog::info("{}: every run of the campaign is complete; nothing to do", dir_.string());
       return kMasterOk;
     }
-    std::signal(SIGINT, OnSignal);
-    std::signal(SIGTERM, OnSignal);
+    StopOnSignals();
     start_ = Steady::now();
     try {
       StartService();
@@ -346,7 +340,7 @@ class Campaign {
         ++running;
       }
     }
-    DrawProgress(running);
+    DrawProgress();
     return running == 0;
   }
 
@@ -428,8 +422,7 @@ class Campaign {
                        slots_.size(), running, rate, eta, dispatcher_->workers());
   }
 
-  void DrawProgress(int running) {
-    (void)running;
+  void DrawProgress() {
     const Steady::time_point now = Steady::now();
     if (!live_line_ || now - last_draw_ < std::chrono::milliseconds(250))
       return;

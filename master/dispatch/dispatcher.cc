@@ -151,9 +151,9 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(int run, const std::vector<Tr
   if (served_) {
     // A campaign's run: Serve's thread runs the loop; this one keeps the
     // results as they come and waits for the last.
-    while (!batch->complete() && !batch->failed && !abandoned_) {
+    while (!batch->complete() && !abandoned_) {
       results_cv_.wait_for(lock, kFlushInterval, [&] {
-        return batch->complete() || batch->failed || abandoned_;
+        return batch->complete() || abandoned_;
       });
       if (keep)
         Flush(*batch, lock);
@@ -226,17 +226,12 @@ Dispatcher::Batch* Dispatcher::BatchOf(uint64_t task_id) {
 }
 
 void Dispatcher::FailAll() {
-  std::vector<std::shared_ptr<Batch>> waiting;
   {
     std::lock_guard lock(inbox_mutex_);
-    waiting.swap(inbox_);
+    inbox_.clear();  // their waiters see abandoned_
   }
   std::lock_guard lock(results_mutex_);
   abandoned_ = true;
-  for (std::shared_ptr<Batch>& batch : waiting)
-    batch->failed = true;
-  for (auto& [id, batch] : open_)
-    batch->failed = true;
   results_cv_.notify_all();
 }
 

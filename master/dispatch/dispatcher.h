@@ -226,7 +226,6 @@ class Dispatcher : public Evaluator {
     std::vector<std::optional<EvaluationResult>> results;
     std::vector<size_t> fresh;  // accepted, not handed to the result sink yet
     int done = 0;
-    bool failed = false;
     bool complete() const { return done == static_cast<int>(tasks.size()); }
   };
 
