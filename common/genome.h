@@ -3,8 +3,13 @@
 // copyable, comparable, no protobuf and no physics in them.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
+#include <initializer_list>
 #include <vector>
+
+#include "common/check.h"
 
 namespace molecube {
 
@@ -22,9 +27,61 @@ struct SineTerm {
   friend bool operator==(const SineTerm&, const SineTerm&) = default;
 };
 
+// The most terms a directive holds (DirectiveSpec's K is in [1, 8]).
+inline constexpr int kMaxSineTerms = 8;
+
+// A directive's terms, held inside the module: a genome copies as one block,
+// with no allocation per module. The master copies a generation's genomes
+// several times over (the batch, the results kept, the checkpoint), and
+// with a vector per module that was most of its time (docs/performance.md,
+// table 6). A vector's interface, as far as the code uses one.
+class SineTerms {
+ public:
+  SineTerms() = default;
+  SineTerms(std::initializer_list<SineTerm> terms) {
+    for (const SineTerm& t : terms)
+      push_back(t);
+  }
+  size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  void push_back(const SineTerm& term) {
+    MOLECUBE_CHECK(size_ < kMaxSineTerms, "a directive holds at most {} terms", kMaxSineTerms);
+    terms_[size_++] = term;
+  }
+  void pop_back() {
+    MOLECUBE_CHECK(size_ > 0, "pop_back of no term");
+    --size_;
+  }
+  void resize(size_t size) {
+    MOLECUBE_CHECK(size <= kMaxSineTerms, "{} terms; at most {}", size, kMaxSineTerms);
+    for (size_t i = size_; i < size; ++i)
+      terms_[i] = SineTerm{};
+    size_ = static_cast<uint8_t>(size);
+  }
+  SineTerm& operator[](size_t i) { return terms_[i]; }
+  const SineTerm& operator[](size_t i) const { return terms_[i]; }
+  SineTerm* begin() { return terms_.data(); }
+  SineTerm* end() { return terms_.data() + size_; }
+  const SineTerm* begin() const { return terms_.data(); }
+  const SineTerm* end() const { return terms_.data() + size_; }
+  friend bool operator==(const SineTerms& a, const SineTerms& b) {
+    if (a.size_ != b.size_)
+      return false;
+    for (int i = 0; i < a.size_; ++i) {
+      if (!(a.terms_[i] == b.terms_[i]))
+        return false;
+    }
+    return true;
+  }
+
+ private:
+  std::array<SineTerm, kMaxSineTerms> terms_{};
+  uint8_t size_ = 0;
+};
+
 // A module's motor program. Empty for a passive module.
 struct Directive {
-  std::vector<SineTerm> terms;
+  SineTerms terms;
   friend bool operator==(const Directive&, const Directive&) = default;
 };
 

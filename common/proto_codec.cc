@@ -6,12 +6,15 @@
 
 namespace molecube {
 
-v1::Genome GenomeToProto(const Genome& genome) {
-  v1::Genome proto;
-  for (uint16_t word : EncodeBody(genome))
-    proto.add_body(word);
+void GenomeToProto(const Genome& genome, v1::Genome* proto) {
+  proto->Clear();
+  const std::vector<uint16_t> body = EncodeBody(genome);
+  proto->mutable_body()->Reserve(static_cast<int>(body.size()));
+  for (uint16_t word : body)
+    proto->add_body(word);
+  proto->mutable_directives()->Reserve(static_cast<int>(genome.modules.size()));
   for (const Module& module : genome.modules) {
-    v1::Directive* directive = proto.add_directives();
+    v1::Directive* directive = proto->add_directives();
     for (const SineTerm& term : module.directive.terms) {
       v1::SineTerm* t = directive->add_terms();
       t->set_amplitude_steps(term.amplitude_steps);
@@ -19,6 +22,11 @@ v1::Genome GenomeToProto(const Genome& genome) {
       t->set_phase_steps(static_cast<uint32_t>(term.phase_steps));
     }
   }
+}
+
+v1::Genome GenomeToProto(const Genome& genome) {
+  v1::Genome proto;
+  GenomeToProto(genome, &proto);
   return proto;
 }
 
@@ -34,7 +42,13 @@ Validity GenomeFromProto(const v1::Genome& proto, int gene_length, Genome* genom
                                 proto.directives_size(), modules)};
   }
   for (int i = 0; i < proto.directives_size(); ++i) {
-    std::vector<SineTerm>& terms = genome->modules[i].directive.terms;
+    if (proto.directives(i).terms_size() > kMaxSineTerms) {
+      genome->modules.clear();
+      return Validity{InvalidReason::kWrongTermCount,
+                      fmt::format("module {}: {} terms (a directive has at most {})", i,
+                                  proto.directives(i).terms_size(), kMaxSineTerms)};
+    }
+    SineTerms& terms = genome->modules[i].directive.terms;
     for (const v1::SineTerm& t : proto.directives(i).terms()) {
       // phase_steps is unsigned on the wire; anything past int32 is out of
       // every range and must not wrap to a valid value.

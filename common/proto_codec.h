@@ -14,6 +14,9 @@
 namespace molecube {
 
 v1::Genome GenomeToProto(const Genome& genome);
+// The same into *proto, cleared first. For the hot paths: a message reused
+// keeps its sub-messages' memory, and one on an arena allocates from it.
+void GenomeToProto(const Genome& genome, v1::Genome* proto);
 // Decodes the body words (body_codec.h, DecodeBody) and attaches one
 // directive per module; a directive count that differs from the module
 // count fails with kDirectiveCountMismatch. Does not apply BodyLimits.

@@ -8,9 +8,15 @@
 
 namespace molecube {
 
-std::string EncodeEnvelope(v1::Envelope envelope) {
-  envelope.set_protocol_version(kProtocolVersion);
-  return envelope.SerializeAsString();
+std::string EncodeEnvelope(const v1::Envelope& envelope) {
+  // Two encodings one after the other parse as one message, the later's
+  // fields winning (protobuf's merge): the version goes after the body,
+  // which is never copied to set it (a frame of tasks is large).
+  v1::Envelope version;
+  version.set_protocol_version(kProtocolVersion);
+  std::string bytes = envelope.SerializeAsString();
+  version.AppendToString(&bytes);
+  return bytes;
 }
 
 bool DecodeEnvelope(std::string_view frame, v1::Envelope* envelope, std::string* error) {

@@ -20,7 +20,7 @@ inline constexpr uint32_t kProtocolVersion = 2;
 inline constexpr size_t kMaxMessageBytes = 4u << 20;
 
 // The envelope with this build's protocol version, serialized.
-std::string EncodeEnvelope(v1::Envelope envelope);
+std::string EncodeEnvelope(const v1::Envelope& envelope);
 
 // Parses one frame. On failure returns false and sets *error to a short
 // reason ("oversized frame of N bytes", "not a molecube.v1.Envelope",

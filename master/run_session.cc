@@ -116,17 +116,25 @@ void RunSession::KeepResults() {
   dispatcher_->set_generation(generation_, slot_);
   dispatcher_->set_result_sink(
       [this](const std::vector<Dispatcher::TrialResult>& fresh) {
-        std::vector<TrialRecord> records;
+        // Copies: the batch's genomes are gone by the time they are written.
+        auto saved = std::make_shared<std::vector<SavedTrialResult>>();
+        saved->reserve(fresh.size());
         for (const Dispatcher::TrialResult& r : fresh)
-          records.push_back({r.genome, r.trial, &r.result});
-        {
-          std::lock_guard lock(store_mutex_);
-          store_->SaveResults(records);
-        }
-        spdlog::debug("saved {} trial result(s) of generation {}", fresh.size(),
-                      generation_.load());
-        if (hooks_.results_saved)
-          hooks_.results_saved(generation_);
+          saved->push_back({*r.genome, r.trial, r.result});
+        const int generation = generation_;
+        writer_.Post([this, saved, generation] {
+          std::vector<TrialRecord> records;
+          records.reserve(saved->size());
+          for (const SavedTrialResult& r : *saved)
+            records.push_back({&r.genome, r.trial, &r.result});
+          {
+            std::lock_guard lock(store_mutex_);
+            store_->SaveResults(records);
+          }
+          spdlog::debug("saved {} trial result(s) of generation {}", saved->size(), generation);
+          if (hooks_.results_saved)
+            hooks_.results_saved(generation);
+        });
       },
       slot_);
   if (resume_from_) {
@@ -194,7 +202,9 @@ EvolutionOptions RunSession::Settings(bool verify_kept, Checkpointed checkpointe
 }
 
 // After every generation: its record and the ranked population into
-// run.db, in one transaction.
+// run.db, in one transaction, written on the store's thread while the next
+// generation is bred and evaluated. At most one checkpoint is in flight:
+// this one waits for the previous.
 void RunSession::Checkpoint(const Population& ranked, const GenerationStats& stats) {
   const DispatchTotals totals = dispatcher_->totals(slot_);
   GenerationRecord record;
@@ -203,15 +213,19 @@ void RunSession::Checkpoint(const Population& ranked, const GenerationStats& sta
   record.simulations = totals.simulations - before_.simulations;
   record.requeued = totals.scheduler.requeued - before_.scheduler.requeued;
   record.workers = dispatcher_->workers();
-  {
-    std::lock_guard lock(store_mutex_);
-    for (const Dispatcher::SuspectEvent& e : dispatcher_->TakeSuspectEvents())
-      store_->RecordSuspect(ranked.generation, e.worker_id, e.detail);
-    spdlog::debug("checkpoint: writing generation {}", ranked.generation);
-    store_->SaveGeneration(ranked, record);
-  }
-  if (hooks_.checkpoint_done)
-    hooks_.checkpoint_done(ranked.generation);
+  writer_.Drain();
+  auto population = std::make_shared<const Population>(ranked);
+  writer_.Post([this, population, record, suspects = dispatcher_->TakeSuspectEvents()] {
+    {
+      std::lock_guard lock(store_mutex_);
+      for (const Dispatcher::SuspectEvent& e : suspects)
+        store_->RecordSuspect(population->generation, e.worker_id, e.detail);
+      spdlog::debug("checkpoint: writing generation {}", population->generation);
+      store_->SaveGeneration(*population, record);
+    }
+    if (hooks_.checkpoint_done)
+      hooks_.checkpoint_done(population->generation);
+  });
   history_.push_back(record);
   generations_done_ = static_cast<int>(history_.size());
   before_ = totals;
@@ -223,6 +237,7 @@ void RunSession::Checkpoint(const Population& ranked, const GenerationStats& sta
 }
 
 void RunSession::Finish(const EvolutionOutcome& outcome, double wall) {
+  writer_.Drain();
   const DispatchTotals totals = dispatcher_->totals(slot_);
   const std::vector<std::string> other_physics = store_->OtherPhysicsWorkers();
   const nlohmann::json summary =

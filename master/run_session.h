@@ -4,8 +4,9 @@
 // physics reference), a checkpoint into RUN_DIR/run.db after every
 // generation, and summary.json at the end. molecube-master has one
 // (experiment.cc); a campaign one per run (campaign/campaign_run.h), each
-// evolving on its own thread, which is why the store sits behind a mutex:
-// the dispatcher's thread saves the physics reference.
+// evolving on its own thread. The store's writes happen on a StoreWriter's
+// thread, and the dispatcher's thread saves the physics reference, which
+// is why the store sits behind a mutex.
 #pragma once
 
 #include <atomic>
@@ -23,6 +24,7 @@
 #include "master/evolution/experiment_config.h"
 #include "master/experiment.h"
 #include "master/store/run_store.h"
+#include "master/store/store_writer.h"
 
 namespace molecube {
 
@@ -82,7 +84,9 @@ class RunSession {
   const std::filesystem::path run_dir_;
   const MasterHooks hooks_;
   std::unique_ptr<RunStore> store_;
-  std::mutex store_mutex_;  // the run's thread and the dispatcher's both write
+  std::mutex store_mutex_;  // the store's thread and the dispatcher's both write
+  // After store_: destroyed first, writing what is queued into the store.
+  StoreWriter writer_;
   ExperimentConfig config_;
   std::optional<Population> resume_from_;
   std::vector<GenerationRecord> history_;

@@ -30,6 +30,7 @@ molecube_test(common_tests molecube_codec
   common/rng_test.cc
   common/trials_test.cc
   common/validity_test.cc
+  common/wire_test.cc
 )
 molecube_test(worker_tests molecube_sim
   worker/face_contacts_test.cc

@@ -137,9 +137,13 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(int run, const std::vector<Tr
   batch->generation = runs_.at(run)->generation;
   batch->tasks = tasks;
   batch->excluded = std::move(excluded);
+  batch->genome_of.reserve(tasks.size());
   for (size_t t = 0; t < tasks.size(); ++t) {
-    if (t == 0 || tasks[t].genome != tasks[t - 1].genome)
-      batch->genomes.push_back(GenomeToProto(*tasks[t].genome));
+    if (t == 0 || tasks[t].genome != tasks[t - 1].genome) {
+      v1::Genome* proto = google::protobuf::Arena::CreateMessage<v1::Genome>(&batch->arena);
+      GenomeToProto(*tasks[t].genome, proto);
+      batch->genomes.push_back(proto);
+    }
     batch->genome_of.push_back(batch->genomes.size() - 1);
   }
   batch->results.assign(tasks.size(), std::nullopt);
@@ -456,8 +460,12 @@ void Dispatcher::SendAssignments() {
     for (size_t begin = 0; begin < a.tasks.size();) {
       const Batch& owner = *BatchOf(a.tasks[begin].first);
       const Run& run = *runs_[static_cast<size_t>(owner.run)];
-      v1::Envelope envelope;
-      v1::TaskBatch* batch = envelope.mutable_task_batch();
+      // The frame's messages live on an arena, and its tasks point at the
+      // batch's genome messages instead of copying them: a generation is
+      // sent without a per-task allocation.
+      google::protobuf::Arena arena;
+      auto* envelope = google::protobuf::Arena::CreateMessage<v1::Envelope>(&arena);
+      v1::TaskBatch* batch = envelope->mutable_task_batch();
       batch->set_run_id(run.run_id);
       batch->set_generation(static_cast<uint32_t>(owner.generation));
       batch->set_sim_config_hash(run.sim_hash);
@@ -472,10 +480,14 @@ void Dispatcher::SendAssignments() {
         v1::Task* task = batch->add_tasks();
         task->set_task_id(id);
         task->set_attempt(a.tasks[end].second);
-        *task->mutable_genome() = owner.genomes[owner.genome_of[t]];
+        task->unsafe_arena_set_allocated_genome(owner.genomes[owner.genome_of[t]]);
         task->set_trial(static_cast<uint32_t>(owner.tasks[t].trial));
       }
-      if (!transport_->Send(a.worker, envelope)) {
+      const bool sent = transport_->Send(a.worker, *envelope);
+      // The genomes stay the batch's.
+      for (v1::Task& task : *batch->mutable_tasks())
+        (void)task.unsafe_arena_release_genome();
+      if (!sent) {
         Forget(a.worker, "unreachable");
         break;
       }

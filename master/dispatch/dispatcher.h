@@ -28,6 +28,8 @@
 #include <mutex>
 #include <string>
 
+#include <google/protobuf/arena.h>
+
 #include "common/check.h"
 #include "common/sim_config.h"
 #include "master/dispatch/clock.h"
@@ -218,9 +220,12 @@ class Dispatcher : public Evaluator {
     int generation = 0;
     std::vector<TrialTask> tasks;
     std::vector<std::vector<std::string>> excluded;
-    std::vector<v1::Genome> genomes;  // one per genome for all its trials
-    std::vector<size_t> genome_of;    // per task: its genome in `genomes`
-    uint64_t first_id = 0;            // set when the loop takes it in
+    // One message per genome for all its trials, on the batch's arena (a
+    // generation's worth of small messages, freed at once).
+    google::protobuf::Arena arena;
+    std::vector<v1::Genome*> genomes;
+    std::vector<size_t> genome_of;  // per task: its genome in `genomes`
+    uint64_t first_id = 0;          // set when the loop takes it in
     SteadyTime start{};
     // Under results_mutex_: written by the loop, read by the waiter.
     std::vector<std::optional<EvaluationResult>> results;

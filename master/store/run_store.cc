@@ -63,13 +63,20 @@ double KeptSpread(const Population& ranked, int kept) {
   return sum / static_cast<double>(n);
 }
 
-IndividualRow ToRow(const Individual& i, int generation, int rank) {
+// The bytes of a genome's message; `scratch` is reused across rows so a
+// checkpoint does not allocate each genome's sub-messages anew.
+std::string GenomeBytes(const Genome& genome, v1::Genome* scratch) {
+  GenomeToProto(genome, scratch);
+  return scratch->SerializeAsString();
+}
+
+IndividualRow ToRow(const Individual& i, int generation, int rank, v1::Genome* scratch) {
   IndividualRow row;
   row.generation = generation;
   row.rank = rank;
   row.id = static_cast<int64_t>(i.id);
   row.born = i.born;
-  row.genome = GenomeToProto(i.genome).SerializeAsString();
+  row.genome = GenomeBytes(i.genome, scratch);
   row.body_hex = BodyToHex(EncodeBody(i.genome));
   row.hash = HashToHex(i.hash);
   row.modules = static_cast<int>(i.genome.modules.size());
@@ -277,10 +284,11 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
   }
   Statement insert_individual(*db_, IndividualTable().InsertSql());
   Statement insert_trial(*db_, IndividualTrialTable().InsertSql());
+  v1::Genome scratch;
   for (size_t rank = 0; rank < ranked.individuals.size(); ++rank) {
     const Individual& i = ranked.individuals[rank];
     IndividualTable().Insert(insert_individual,
-                             ToRow(i, ranked.generation, static_cast<int>(rank)));
+                             ToRow(i, ranked.generation, static_cast<int>(rank), &scratch));
     for (size_t k = 0; k < i.result->trials.size(); ++k) {
       IndividualTrialRow trial;
       trial.generation = ranked.generation;
@@ -300,9 +308,10 @@ void RunStore::SaveGeneration(const Population& ranked, const GenerationRecord& 
 void RunStore::SaveResults(const std::vector<TrialRecord>& results) {
   Transaction t(*db_);
   Statement insert(*db_, SavedResultTable().InsertSql());
+  v1::Genome scratch;
   for (const TrialRecord& r : results) {
     SavedResultRow row;
-    row.genome = GenomeToProto(*r.genome).SerializeAsString();
+    row.genome = GenomeBytes(*r.genome, &scratch);
     row.trial = r.trial;
     row.result = *r.result;
     SavedResultTable().Insert(insert, row);

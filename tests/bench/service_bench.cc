@@ -8,8 +8,14 @@
 //     of 50 ms at the paper's 768 new creatures per generation;
 //  4. the scheduler alone with 100,000 queued tasks and 200 workers: the
 //     cost of a dispatch decision at the head of the batch and at its tail
-//     (second attempts), against 1,000 tasks: it must not grow with the queue.
-// Not a test: run build/tests/bench/service_bench [--skip-physics] [--scheduler-only].
+//     (second attempts), against 1,000 tasks: it must not grow with the queue;
+//  6. the master's own cost per new individual at population 50,000: a
+//     whole run (RunSession, as molecube-master has it: breeding, dispatch,
+//     checkpoints into run.db) on 4 synthetic workers of 0 ms, as the CPU
+//     time of the evolution thread (the generation's critical path) and of
+//     the whole master process (the checkpoint's thread and ZeroMQ's too).
+// Not a test: run build/tests/bench/service_bench [--skip-physics]
+// [--scheduler-only] [--master-only].
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -18,12 +24,15 @@
 #include <thread>
 
 #include <spdlog/spdlog.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "common/random_creature.h"
 #include "master/dispatch/dispatcher.h"
 #include "master/dispatch/scheduler.h"
 #include "master/dispatch/zmq_transport.h"
+#include "master/evolution/search.h"
+#include "master/run_session.h"
 #include "worker/sim/simulator.h"
 
 namespace molecube {
@@ -223,6 +232,80 @@ void SchedulerAtScale() {
   }
 }
 
+double CpuSeconds(clockid_t clock) {
+  timespec t{};
+  clock_gettime(clock, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+void MasterCost() {
+  constexpr int kPopulation = 50000;
+  constexpr int kGenerations = 6;
+  std::printf(
+      "\n6. The master's own cost: experiments/paper.pbtxt at population %d (%d new per "
+      "generation), 4 synthetic workers of 0 ms, checkpoints into run.db\n",
+      kPopulation, kPopulation * 3 / 4);
+  std::printf(
+      "| generation | wall (s) | evolution thread: CPU (s) | us per new individual | whole "
+      "master: CPU (s) | us per new individual |\n|---|---|---|---|---|---|\n");
+  const std::string run_dir = fmt::format("/tmp/molecube-bench-master-{}", getpid());
+  std::filesystem::remove_all(run_dir);
+  std::filesystem::create_directories(run_dir);
+  RunSource source;
+  source.config_path = MOLECUBE_SOURCE_DIR "/experiments/paper.pbtxt";
+  source.run_dir = run_dir;
+  source.population = kPopulation;
+  source.generations = kGenerations;
+  {
+    RunSession session(source, MasterHooks{});
+    const SteadyClock clock;
+    Dispatcher dispatcher(Options("master"), session.config().sim,
+                          std::make_unique<ZmqTransport>(Endpoint("master")), clock);
+    session.Attach(dispatcher, 0);
+    Dispatcher::LocalWorkerSpec spec;
+    spec.executable = MOLECUBE_BIN_DIR "/molecube-worker";
+    spec.threads = 1;
+    spec.log_level = "warn";
+    spec.extra_arguments = {"--synthetic-ms", "0", "--capacity", "64"};
+    dispatcher.StartLocalWorkers(4, spec);
+
+    struct Mark {
+      Clock::time_point wall;
+      double thread_cpu, process_cpu;
+    };
+    auto mark = [] {
+      return Mark{Clock::now(), CpuSeconds(CLOCK_THREAD_CPUTIME_ID),
+                  CpuSeconds(CLOCK_PROCESS_CPUTIME_ID)};
+    };
+    Mark last = mark();
+    double sums[3] = {0, 0, 0};
+    int rows = 0;
+    EvolutionOptions options = session.Settings(
+        false, [&](const GenerationStats& stats, const GenerationRecord&, const DispatchTotals&) {
+          const Mark now = mark();
+          const double wall = std::chrono::duration<double>(now.wall - last.wall).count();
+          const double thread = now.thread_cpu - last.thread_cpu;
+          const double process = now.process_cpu - last.process_cpu;
+          last = now;
+          if (stats.generation == 0)
+            return;  // random creatures, all new, and the workers joining
+          const double n = stats.new_individuals;
+          std::printf("| %d | %.2f | %.2f | %.1f | %.2f | %.1f |\n", stats.generation, wall, thread,
+                      thread / n * 1e6, process, process / n * 1e6);
+          sums[0] += wall;
+          sums[1] += thread / n * 1e6;
+          sums[2] += process / n * 1e6;
+          ++rows;
+        });
+    const EvolutionOutcome outcome = RunSearch(session.config(), dispatcher, std::move(options));
+    session.Finish(outcome, 0);
+    dispatcher.Shutdown("benchmark over");
+    std::printf("| mean | %.2f | | **%.1f** | | %.1f |\n", sums[0] / rows, sums[1] / rows,
+                sums[2] / rows);
+  }
+  std::filesystem::remove_all(run_dir);
+}
+
 }  // namespace
 }  // namespace molecube
 
@@ -230,6 +313,10 @@ int main(int argc, char** argv) {
   spdlog::set_level(spdlog::level::warn);
   const bool skip_physics = argc > 1 && std::strcmp(argv[1], "--skip-physics") == 0;
   const bool scheduler_only = argc > 1 && std::strcmp(argv[1], "--scheduler-only") == 0;
+  if (argc > 1 && std::strcmp(argv[1], "--master-only") == 0) {
+    molecube::MasterCost();
+    return 0;
+  }
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   if (!skip_physics && !scheduler_only)
     molecube::Efficiency(cores);
@@ -238,5 +325,7 @@ int main(int argc, char** argv) {
     molecube::Barrier();
   }
   molecube::SchedulerAtScale();
+  if (!scheduler_only)
+    molecube::MasterCost();
   return 0;
 }

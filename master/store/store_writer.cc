@@ -1,0 +1,78 @@
+#include "master/store/store_writer.h"
+
+#include <utility>
+
+#include <pthread.h>
+#include <spdlog/spdlog.h>
+
+namespace molecube {
+
+StoreWriter::StoreWriter() : thread_([this] { Loop(); }) {}
+
+StoreWriter::~StoreWriter() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  posted_.notify_all();
+  thread_.join();
+  if (failure_ && !failure_reported_) {
+    try {
+      std::rethrow_exception(failure_);
+    } catch (const std::exception& e) {
+      spdlog::error("a run store write failed: {}", e.what());
+    }
+  }
+}
+
+void StoreWriter::Post(std::function<void()> write) {
+  {
+    std::lock_guard lock(mutex_);
+    RethrowFailure();
+    queue_.push_back(std::move(write));
+  }
+  posted_.notify_one();
+}
+
+void StoreWriter::Drain() {
+  std::unique_lock lock(mutex_);
+  idle_.wait(lock, [&] { return (queue_.empty() && !writing_) || failure_; });
+  RethrowFailure();
+}
+
+void StoreWriter::RethrowFailure() {
+  if (failure_) {
+    failure_reported_ = true;
+    std::rethrow_exception(failure_);
+  }
+}
+
+void StoreWriter::Loop() {
+  pthread_setname_np(pthread_self(), "store-writer");  // for top -H, perf and gdb
+  std::unique_lock lock(mutex_);
+  while (true) {
+    posted_.wait(lock, [&] { return !queue_.empty() || stopping_; });
+    if (queue_.empty() || failure_)
+      break;  // stopping, with everything written, or nothing more may be
+    std::function<void()> write = std::move(queue_.front());
+    queue_.pop_front();
+    writing_ = true;
+    lock.unlock();
+    std::exception_ptr failure;
+    try {
+      write();
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    lock.lock();
+    writing_ = false;
+    if (failure) {
+      failure_ = failure;
+      queue_.clear();
+    }
+    idle_.notify_all();
+  }
+  idle_.notify_all();
+}
+
+}  // namespace molecube

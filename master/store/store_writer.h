@@ -1,0 +1,47 @@
+// A run store's writes on a thread of their own, one at a time in the order
+// they were posted, so that generation g's checkpoint is written while
+// generation g+1 is evaluated (docs/performance.md, table 6). A write that
+// throws stops the queue: the writes after it are dropped, since they would
+// land out of order (a generation's results after a checkpoint that is not
+// there), and the error is rethrown to the next Post or Drain.
+#pragma once
+
+#include <condition_variable>
+#include <deque>
+#include <exception>
+#include <functional>
+#include <mutex>
+#include <thread>
+
+namespace molecube {
+
+class StoreWriter {
+ public:
+  StoreWriter();
+  // Writes what is still queued (nothing computed is lost on the way out),
+  // unless a write failed; then joins the thread.
+  ~StoreWriter();
+  StoreWriter(const StoreWriter&) = delete;
+  StoreWriter& operator=(const StoreWriter&) = delete;
+
+  // Queues a write; first rethrows the failure of an earlier one.
+  void Post(std::function<void()> write);
+  // Waits until every posted write is done; rethrows the first failure.
+  void Drain();
+
+ private:
+  void Loop();
+  void RethrowFailure();  // under mutex_
+
+  std::mutex mutex_;
+  std::condition_variable posted_;
+  std::condition_variable idle_;
+  std::deque<std::function<void()>> queue_;
+  bool writing_ = false;
+  bool stopping_ = false;
+  std::exception_ptr failure_;
+  bool failure_reported_ = false;
+  std::thread thread_;  // last: started once the rest is set up
+};
+
+}  // namespace molecube
