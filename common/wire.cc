@@ -9,13 +9,19 @@
 namespace molecube {
 
 std::string EncodeEnvelope(const v1::Envelope& envelope) {
-  // Two encodings one after the other parse as one message, the later's
-  // fields winning (protobuf's merge): the version goes after the body,
-  // which is never copied to set it (a frame of tasks is large).
+  if (envelope.has_protocol_version()) {  // not ours to send: replaced
+    v1::Envelope copy = envelope;
+    copy.set_protocol_version(kProtocolVersion);
+    return copy.SerializeAsString();
+  }
+  // Two encodings one after the other parse as one message (protobuf's
+  // merge), so the version is written first, as the serializer would, and
+  // the body after it without copying the envelope (a frame of tasks is
+  // large).
   v1::Envelope version;
   version.set_protocol_version(kProtocolVersion);
-  std::string bytes = envelope.SerializeAsString();
-  version.AppendToString(&bytes);
+  std::string bytes = version.SerializeAsString();
+  envelope.AppendToString(&bytes);
   return bytes;
 }
 

@@ -7,7 +7,10 @@
 
 namespace molecube {
 
-StoreWriter::StoreWriter() : thread_([this] { Loop(); }) {}
+StoreWriter::StoreWriter()
+    : thread_([this] {
+        Loop();
+      }) {}
 
 StoreWriter::~StoreWriter() {
   {
@@ -36,7 +39,9 @@ void StoreWriter::Post(std::function<void()> write) {
 
 void StoreWriter::Drain() {
   std::unique_lock lock(mutex_);
-  idle_.wait(lock, [&] { return (queue_.empty() && !writing_) || failure_; });
+  idle_.wait(lock, [&] {
+    return (queue_.empty() && !writing_) || failure_;
+  });
   RethrowFailure();
 }
 
@@ -51,7 +56,9 @@ void StoreWriter::Loop() {
   pthread_setname_np(pthread_self(), "store-writer");  // for top -H, perf and gdb
   std::unique_lock lock(mutex_);
   while (true) {
-    posted_.wait(lock, [&] { return !queue_.empty() || stopping_; });
+    posted_.wait(lock, [&] {
+      return !queue_.empty() || stopping_;
+    });
     if (queue_.empty() || failure_)
       break;  // stopping, with everything written, or nothing more may be
     std::function<void()> write = std::move(queue_.front());

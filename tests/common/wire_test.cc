@@ -4,9 +4,9 @@
 // random creatures.
 #include "common/wire.h"
 
-#include <gtest/gtest.h>
 #include <google/protobuf/arena.h>
 #include <google/protobuf/util/message_differencer.h>
+#include <gtest/gtest.h>
 
 #include "common/proto_codec.h"
 #include "common/random_creature.h"
@@ -50,7 +50,6 @@ TEST(Wire, AFrameOfBorrowedGenomesDecodesToTheSameTasks) {
   for (size_t begin = 0; begin < genomes.size(); begin += 64) {
     google::protobuf::Arena arena;
     auto* envelope = google::protobuf::Arena::CreateMessage<v1::Envelope>(&arena);
-    envelope->set_protocol_version(kProtocolVersion + 7);  // ours must win
     v1::TaskBatch* batch = envelope->mutable_task_batch();
     batch->set_run_id("run");
     v1::Envelope expected;
@@ -73,10 +72,24 @@ TEST(Wire, AFrameOfBorrowedGenomesDecodesToTheSameTasks) {
     ASSERT_TRUE(DecodeEnvelope(frame, &decoded, &error)) << error;
     EXPECT_EQ(decoded.protocol_version(), kProtocolVersion);
     ASSERT_TRUE(MessageDifferencer::Equals(decoded, expected)) << decoded.DebugString();
+    // As protobuf's own serializer lays it out: the version (field 1) first,
+    // which peers that peek at the frame's head rely on.
+    ASSERT_EQ(frame, expected.SerializeAsString());
   }
   // The borrowed messages are still the batch's, intact.
   for (size_t g = 0; g < genomes.size(); ++g)
     ASSERT_TRUE(MessageDifferencer::Equals(*protos[g], GenomeToProto(genomes[g])));
+}
+
+TEST(Wire, AnEnvelopeThatNamesAVersionIsSentWithOurs) {
+  v1::Envelope envelope;
+  envelope.set_protocol_version(kProtocolVersion + 7);
+  envelope.mutable_heartbeat();
+  v1::Envelope decoded;
+  std::string error;
+  ASSERT_TRUE(DecodeEnvelope(EncodeEnvelope(envelope), &decoded, &error)) << error;
+  EXPECT_EQ(decoded.protocol_version(), kProtocolVersion);
+  EXPECT_TRUE(decoded.has_heartbeat());
 }
 
 TEST(Wire, AGenomeWithMoreTermsThanADirectiveHoldsIsRefused) {
