@@ -8,13 +8,14 @@ namespace molecube {
 
 void GenomeToProto(const Genome& genome, v1::Genome* proto) {
   proto->Clear();
-  const std::vector<uint16_t> body = EncodeBody(genome);
-  proto->mutable_body()->Reserve(static_cast<int>(body.size()));
-  for (uint16_t word : body)
-    proto->add_body(word);
-  proto->mutable_directives()->Reserve(static_cast<int>(genome.modules.size()));
+  const int modules = static_cast<int>(genome.modules.size());
+  proto->mutable_body()->Reserve(modules);
+  for (const Module& module : genome.modules)
+    proto->add_body(EncodeWord(module));  // EncodeBody's words, without its vector
+  proto->mutable_directives()->Reserve(modules);
   for (const Module& module : genome.modules) {
     v1::Directive* directive = proto->add_directives();
+    directive->mutable_terms()->Reserve(static_cast<int>(module.directive.terms.size()));
     for (const SineTerm& term : module.directive.terms) {
       v1::SineTerm* t = directive->add_terms();
       t->set_amplitude_steps(term.amplitude_steps);

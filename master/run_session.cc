@@ -115,18 +115,18 @@ void RunSession::Attach(Dispatcher& dispatcher, int slot) {
 void RunSession::KeepResults() {
   dispatcher_->set_generation(generation_, slot_);
   dispatcher_->set_result_sink(
-      [this](const std::vector<Dispatcher::TrialResult>& fresh) {
-        // Copies: the batch's genomes are gone by the time they are written.
-        auto saved = std::make_shared<std::vector<SavedTrialResult>>();
-        saved->reserve(fresh.size());
-        for (const Dispatcher::TrialResult& r : fresh)
-          saved->push_back({*r.genome, r.trial, r.result});
+      [this](std::vector<Dispatcher::TrialResult> fresh) {
+        // The genomes' messages, shared with the batch: its genomes may be
+        // gone by the time these are written.
+        auto saved = std::make_shared<std::vector<Dispatcher::TrialResult>>(std::move(fresh));
+        for (Dispatcher::TrialResult& r : *saved)
+          r.genome = nullptr;
         const int generation = generation_;
         writer_.Post([this, saved, generation] {
           std::vector<TrialRecord> records;
           records.reserve(saved->size());
-          for (const SavedTrialResult& r : *saved)
-            records.push_back({&r.genome, r.trial, &r.result});
+          for (const Dispatcher::TrialResult& r : *saved)
+            records.push_back({nullptr, r.trial, &r.result, r.message.get()});
           {
             std::lock_guard lock(store_mutex_);
             store_->SaveResults(records);

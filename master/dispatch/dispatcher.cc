@@ -116,16 +116,22 @@ std::vector<EvaluationResult> Dispatcher::EvaluateRun(int run, std::span<const G
   return std::move(plan).Results(std::move(fresh));
 }
 
-void Dispatcher::Flush(Batch& batch, std::unique_lock<std::mutex>& lock) {
+void Dispatcher::Flush(const std::shared_ptr<Batch>& owner, std::unique_lock<std::mutex>& lock) {
+  Batch& batch = *owner;
   if (batch.fresh.empty())
     return;
   std::vector<TrialResult> fresh;
-  for (size_t t : batch.fresh)
-    fresh.push_back({batch.tasks[t].genome, batch.tasks[t].trial, *batch.results[t]});
+  fresh.reserve(batch.fresh.size());
+  for (size_t t : batch.fresh) {
+    // Shares the batch (and its arena) with whoever keeps the message.
+    std::shared_ptr<const v1::Genome> message(owner, batch.genomes[batch.genome_of[t]]);
+    fresh.push_back(
+        {batch.tasks[t].genome, std::move(message), batch.tasks[t].trial, *batch.results[t]});
+  }
   batch.fresh.clear();
   // The sink writes to disk: not while the loop waits for the lock.
   lock.unlock();
-  runs_[static_cast<size_t>(batch.run)]->result_sink(fresh);
+  runs_[static_cast<size_t>(batch.run)]->result_sink(std::move(fresh));
   lock.lock();
 }
 
@@ -160,7 +166,7 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(int run, const std::vector<Tr
         return batch->complete() || abandoned_;
       });
       if (keep)
-        Flush(*batch, lock);
+        Flush(batch, lock);
     }
     if (!batch->complete())
       throw Interrupted();
@@ -173,7 +179,7 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(int run, const std::vector<Tr
       Step();
       if (keep && clock_.Now() - last_flush >= kFlushInterval) {
         lock.lock();
-        Flush(*batch, lock);
+        Flush(batch, lock);
         lock.unlock();
         last_flush = clock_.Now();
       }
@@ -181,7 +187,7 @@ std::vector<EvaluationResult> Dispatcher::RunBatch(int run, const std::vector<Tr
     lock.lock();
   }
   if (keep)
-    Flush(*batch, lock);
+    Flush(batch, lock);
   std::vector<EvaluationResult> results;
   results.reserve(tasks.size());
   for (size_t t = 0; t < batch->results.size(); ++t) {

@@ -103,14 +103,17 @@ class Dispatcher : public Evaluator {
   void set_generation(int generation, int run = 0) { runs_.at(run)->generation = generation; }
   // One simulation's result: a trial of a genome.
   struct TrialResult {
-    const Genome* genome;
+    const Genome* genome;  // valid during the sink's call
+    // The genome as the workers got it; it keeps its batch's messages alive
+    // for a write that happens later, with no copy of the genome.
+    std::shared_ptr<const v1::Genome> message;
     int trial;
     EvaluationResult result;
   };
   // Trial results as they arrive (every 250 ms, and at the end of each
   // batch), so a crash mid-generation loses at most the last 250 ms: the run
   // store keeps them. Called on the thread that evaluates.
-  using ResultSink = std::function<void(const std::vector<TrialResult>&)>;
+  using ResultSink = std::function<void(std::vector<TrialResult>)>;  // theirs to keep
   void set_result_sink(ResultSink sink, int run = 0) {
     runs_.at(run)->result_sink = std::move(sink);
   }
@@ -243,7 +246,7 @@ class Dispatcher : public Evaluator {
   void Submit(std::shared_ptr<Batch> batch);
   void TakeSubmissions();
   void FailAll();
-  void Flush(Batch& batch, std::unique_lock<std::mutex>& lock);
+  void Flush(const std::shared_ptr<Batch>& batch, std::unique_lock<std::mutex>& lock);
   Batch* BatchOf(uint64_t task_id);
   // One turn of the loop: send, wait up to 20 ms, receive, tick.
   void Step();

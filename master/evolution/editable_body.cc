@@ -1,19 +1,42 @@
 #include "master/evolution/editable_body.h"
 
+#include <algorithm>
 #include <cassert>
-#include <map>
 
 namespace molecube {
 
 EditableBody::EditableBody(const Genome& genome) {
-  const BodyTree tree = BuildTree(genome);
+  // The pre-order walk of BuildTree, writing the links straight into the
+  // nodes: the operators build two bodies per child, and BuildTree's
+  // vectors (one per module) were most of that.
+  const int n = static_cast<int>(genome.modules.size());
   nodes_.resize(genome.modules.size());
-  for (size_t i = 0; i < genome.modules.size(); ++i) {
+  for (int i = 0; i < n; ++i)
     nodes_[i].module = genome.modules[i];
-    nodes_[i].parent = tree.parent[i];
-    nodes_[i].parent_face = tree.parent_face[i];
-    if (tree.parent[i] >= 0)
-      nodes_[tree.parent[i]].child[tree.parent_face[i]] = static_cast<int>(i);
+  if (n == 0)
+    return;
+  struct Frame {
+    int module;
+    int face;  // the next face to look at
+  };
+  std::vector<Frame> stack{{kRoot, 0}};
+  int next = 1;
+  while (!stack.empty()) {
+    Frame& top = stack.back();
+    const uint8_t mask = genome.modules[top.module].child_mask;
+    while (top.face < kFaceCount && !(mask & (1u << top.face)))
+      ++top.face;
+    if (top.face == kFaceCount) {
+      stack.pop_back();
+      continue;
+    }
+    const int child = next++;
+    assert(child < n && "EditableBody needs a genome that passed CheckTree");
+    nodes_[top.module].child[top.face] = child;
+    nodes_[child].parent = top.module;
+    nodes_[child].parent_face = top.face;
+    ++top.face;
+    stack.push_back({child, 0});
   }
 }
 
@@ -57,7 +80,9 @@ std::vector<int> EditableBody::Leaves() const {
 
 Genome EditableBody::ToGenome() const {
   Genome genome;
-  for (int n : AttachedNodes()) {
+  const std::vector<int> attached = AttachedNodes();
+  genome.modules.reserve(attached.size());
+  for (int n : attached) {
     Module m = nodes_[n].module;
     m.child_mask = 0;
     for (int f = 0; f < kFaceCount; ++f) {
@@ -109,20 +134,20 @@ void EditableBody::Attach(int node, int parent, int face) {
 int EditableBody::CopyBranch(const EditableBody& from, int node) {
   std::vector<int> source;
   from.AppendPreOrder(node, &source);
-  std::map<int, int> copy_of;
+  std::vector<int> copy_of(from.nodes_.size(), -1);
   for (int s : source) {
     const int c = static_cast<int>(nodes_.size());
-    copy_of[s] = c;
+    copy_of[static_cast<size_t>(s)] = c;
     Node n;
     n.module = from.nodes_[s].module;
     if (s != node) {
-      n.parent = copy_of.at(from.nodes_[s].parent);  // pre-order: the parent came first
+      n.parent = copy_of[static_cast<size_t>(from.nodes_[s].parent)];  // pre-order: it came first
       n.parent_face = from.nodes_[s].parent_face;
       nodes_[n.parent].child[n.parent_face] = c;
     }
     nodes_.push_back(n);
   }
-  return copy_of.at(node);
+  return copy_of[static_cast<size_t>(node)];
 }
 
 int EditableBody::AddNode(const Module& module) {
@@ -131,19 +156,23 @@ int EditableBody::AddNode(const Module& module) {
 }
 
 std::vector<Slot> EditableBody::FreeSlots(int max_connections) const {
+  // Vectors, not maps: a body has at most a few dozen nodes, and the
+  // operators ask this of tens of thousands of children a generation.
   const std::vector<int> attached = AttachedNodes();
-  std::map<int, Cell> cell_of;
-  std::map<Cell, int> occupied;
+  std::vector<Cell> cell_of(nodes_.size());
+  std::vector<Cell> occupied;
+  occupied.reserve(attached.size());
   for (int n : attached) {  // pre-order: a parent's cell is known first
     Cell c;
     if (n != kRoot) {
-      const Cell& p = cell_of.at(nodes_[n].parent);
+      const Cell& p = cell_of[static_cast<size_t>(nodes_[n].parent)];
       const IntVec3 d = FaceDirection(nodes_[n].parent_face);
       c = {p.x + d[0], p.y + d[1], p.z + d[2]};
     }
-    cell_of[n] = c;
-    occupied[c] = n;
+    cell_of[static_cast<size_t>(n)] = c;
+    occupied.push_back(c);
   }
+  std::sort(occupied.begin(), occupied.end());
   std::vector<Slot> slots;
   for (int n : attached) {
     if (Connections(n) >= max_connections)
@@ -153,9 +182,10 @@ std::vector<Slot> EditableBody::FreeSlots(int max_connections) const {
         continue;
       if (nodes_[n].parent >= 0 && f == OppositeFace(nodes_[n].parent_face))
         continue;
-      const Cell& p = cell_of.at(n);
+      const Cell& p = cell_of[static_cast<size_t>(n)];
       const IntVec3 d = FaceDirection(f);
-      if (!occupied.contains({p.x + d[0], p.y + d[1], p.z + d[2]}))
+      if (!std::binary_search(occupied.begin(), occupied.end(),
+                              Cell{p.x + d[0], p.y + d[1], p.z + d[2]}))
         slots.push_back({n, f});
     }
   }

@@ -46,27 +46,42 @@ void VerifyKeptSet(Population* population, const ExperimentConfig& config, Evalu
   }
 }
 
-}  // namespace
-
-GenerationStats CompleteGeneration(Population* population, const ExperimentConfig& config,
-                                   Evaluator& evaluator, bool verify_kept) {
+// Evaluates the individuals without a result. Their genomes are lent to
+// the evaluator, not copied (a generation's worth), and given back however
+// Evaluate ends.
+void EvaluateNew(Population* population, Evaluator& evaluator) {
   std::vector<Genome> batch;
   std::vector<Individual*> waiting;
   for (Individual& individual : population->individuals) {
     if (individual.result)
       continue;
-    batch.push_back(individual.genome);
+    batch.push_back(std::move(individual.genome));
     waiting.push_back(&individual);
   }
-  if (!batch.empty()) {
-    std::vector<EvaluationResult> results = evaluator.Evaluate(batch);
-    if (results.size() != batch.size()) {
-      throw std::logic_error(fmt::format("the evaluator returned {} results for {} genomes",
-                                         results.size(), batch.size()));
+  if (batch.empty())
+    return;
+  struct GiveBack {
+    std::vector<Genome>& batch;
+    const std::vector<Individual*>& waiting;
+    ~GiveBack() {
+      for (size_t i = 0; i < waiting.size(); ++i)
+        waiting[i]->genome = std::move(batch[i]);
     }
-    for (size_t i = 0; i < results.size(); ++i)
-      waiting[i]->result = std::move(results[i]);
+  } give_back{batch, waiting};
+  std::vector<EvaluationResult> results = evaluator.Evaluate(batch);
+  if (results.size() != batch.size()) {
+    throw std::logic_error(fmt::format("the evaluator returned {} results for {} genomes",
+                                       results.size(), batch.size()));
   }
+  for (size_t i = 0; i < results.size(); ++i)
+    waiting[i]->result = std::move(results[i]);
+}
+
+}  // namespace
+
+GenerationStats CompleteGeneration(Population* population, const ExperimentConfig& config,
+                                   Evaluator& evaluator, bool verify_kept) {
+  EvaluateNew(population, evaluator);
   RankPopulation(population);
   if (verify_kept)
     VerifyKeptSet(population, config, evaluator);

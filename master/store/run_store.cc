@@ -311,7 +311,7 @@ void RunStore::SaveResults(const std::vector<TrialRecord>& results) {
   v1::Genome scratch;
   for (const TrialRecord& r : results) {
     SavedResultRow row;
-    row.genome = GenomeBytes(*r.genome, &scratch);
+    row.genome = r.message ? r.message->SerializeAsString() : GenomeBytes(*r.genome, &scratch);
     row.trial = r.trial;
     row.result = *r.result;
     SavedResultTable().Insert(insert, row);

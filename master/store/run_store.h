@@ -15,6 +15,7 @@
 #include "master/evolution/population.h"
 #include "master/evolution/statistics.h"
 #include "master/store/sqlite.h"
+#include "molecube/v1/genome.pb.h"
 
 namespace molecube {
 
@@ -37,9 +38,11 @@ std::array<OperatorStats, kOperatorCount> OperatorTotals(
 
 // One trial's result, for the results saved mid-generation.
 struct TrialRecord {
-  const Genome* genome;
+  const Genome* genome;  // may be null when `message` is given
   int trial;
   const EvaluationResult* result;
+  // The genome's message, when at hand: stored as is, not encoded again.
+  const v1::Genome* message = nullptr;
 };
 struct SavedTrialResult {
   Genome genome;
