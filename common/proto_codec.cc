@@ -170,7 +170,8 @@ v1::EvaluationResult ResultToProto(const EvaluationResult& r) {
   v1::EvaluationResult p;
   p.set_fitness(r.fitness);
   p.set_status(static_cast<v1::EvaluationStatus>(static_cast<int>(r.status)));
-  p.set_reason(r.reason);
+  if (!r.reason.empty())  // an empty string on the wire costs the master an allocation
+    p.set_reason(r.reason);
   p.set_steps(r.steps);
   p.set_wall_ms(r.wall_ms);
   p.set_dx_modules(r.dx_modules);
