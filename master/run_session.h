@@ -58,6 +58,9 @@ class RunSession {
   int generations_done() const { return generations_done_; }
   const std::vector<GenerationRecord>& history() const { return history_; }
 
+  // The store's writer thread, for where the time goes.
+  const StoreWriter& store_writer() const { return writer_; }
+
   // A resumed run that has met its stop criteria: writes the summary again
   // and says so; true means there is nothing to do.
   bool AlreadyComplete();

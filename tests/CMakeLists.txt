@@ -62,6 +62,7 @@ molecube_test(master_process_tests molecube_master
   master/seed_statistics_test.cc
   master/run_dir_lock_test.cc
   master/run_store_test.cc
+  master/store_writer_test.cc
 )
 
 # The model cannot include protobuf (common/CMakeLists.txt): a file that

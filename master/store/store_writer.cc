@@ -1,8 +1,9 @@
 #include "master/store/store_writer.h"
 
+#include <chrono>
+#include <ctime>
 #include <utility>
 
-#include <pthread.h>
 #include <spdlog/spdlog.h>
 
 namespace molecube {
@@ -10,7 +11,8 @@ namespace molecube {
 StoreWriter::StoreWriter()
     : thread_([this] {
         Loop();
-      }) {}
+      }),
+      native_(thread_.native_handle()) {}
 
 StoreWriter::~StoreWriter() {
   {
@@ -38,11 +40,27 @@ void StoreWriter::Post(std::function<void()> write) {
 }
 
 void StoreWriter::Drain() {
+  const auto start = std::chrono::steady_clock::now();
   std::unique_lock lock(mutex_);
   idle_.wait(lock, [&] {
     return (queue_.empty() && !writing_) || failure_;
   });
+  waited_seconds_ +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   RethrowFailure();
+}
+
+double StoreWriter::cpu_seconds() const {
+  clockid_t clock;
+  timespec t{};
+  if (pthread_getcpuclockid(native_, &clock) != 0 || clock_gettime(clock, &t) != 0)
+    return 0;
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+double StoreWriter::waited_seconds() const {
+  std::lock_guard lock(mutex_);
+  return waited_seconds_;
 }
 
 void StoreWriter::RethrowFailure() {

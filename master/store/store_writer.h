@@ -13,6 +13,8 @@
 #include <mutex>
 #include <thread>
 
+#include <pthread.h>
+
 namespace molecube {
 
 class StoreWriter {
@@ -29,11 +31,16 @@ class StoreWriter {
   // Waits until every posted write is done; rethrows the first failure.
   void Drain();
 
+  // Where the time goes (service_bench, table 6): the CPU seconds of the
+  // writer's thread, and the seconds Drain's callers waited for it.
+  double cpu_seconds() const;
+  double waited_seconds() const;
+
  private:
   void Loop();
   void RethrowFailure();  // under mutex_
 
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable posted_;
   std::condition_variable idle_;
   std::deque<std::function<void()>> queue_;
@@ -41,7 +48,9 @@ class StoreWriter {
   bool stopping_ = false;
   std::exception_ptr failure_;
   bool failure_reported_ = false;
+  double waited_seconds_ = 0;
   std::thread thread_;  // last: started once the rest is set up
+  pthread_t native_;    // thread_'s, for its CPU clock
 };
 
 }  // namespace molecube

@@ -246,8 +246,9 @@ void MasterCost() {
       "generation), 4 synthetic workers of 0 ms, checkpoints into run.db\n",
       kPopulation, kPopulation * 3 / 4);
   std::printf(
-      "| generation | wall (s) | evolution thread: CPU (s) | us per new individual | whole "
-      "master: CPU (s) | us per new individual |\n|---|---|---|---|---|---|\n");
+      "| generation | wall (s) | evolution thread: CPU (s) | us per new individual | store "
+      "thread: CPU (s) | us per new individual | evolution thread waited for the store (s) | "
+      "whole master: CPU (s) | us per new individual |\n|---|---|---|---|---|---|---|---|---|\n");
   const std::string run_dir = fmt::format("/tmp/molecube-bench-master-{}", getpid());
   std::filesystem::remove_all(run_dir);
   std::filesystem::create_directories(run_dir);
@@ -271,37 +272,43 @@ void MasterCost() {
 
     struct Mark {
       Clock::time_point wall;
-      double thread_cpu, process_cpu;
+      double thread_cpu, store_cpu, store_wait, process_cpu;
     };
-    auto mark = [] {
+    auto mark = [&] {
       return Mark{Clock::now(), CpuSeconds(CLOCK_THREAD_CPUTIME_ID),
+                  session.store_writer().cpu_seconds(), session.store_writer().waited_seconds(),
                   CpuSeconds(CLOCK_PROCESS_CPUTIME_ID)};
     };
     Mark last = mark();
-    double sums[3] = {0, 0, 0};
+    double sums[5] = {0, 0, 0, 0, 0};
     int rows = 0;
     EvolutionOptions options = session.Settings(
         false, [&](const GenerationStats& stats, const GenerationRecord&, const DispatchTotals&) {
           const Mark now = mark();
           const double wall = std::chrono::duration<double>(now.wall - last.wall).count();
           const double thread = now.thread_cpu - last.thread_cpu;
+          const double store = now.store_cpu - last.store_cpu;
+          const double waited = now.store_wait - last.store_wait;
           const double process = now.process_cpu - last.process_cpu;
           last = now;
           if (stats.generation == 0)
             return;  // random creatures, all new, and the workers joining
           const double n = stats.new_individuals;
-          std::printf("| %d | %.2f | %.2f | %.1f | %.2f | %.1f |\n", stats.generation, wall, thread,
-                      thread / n * 1e6, process, process / n * 1e6);
+          std::printf("| %d | %.2f | %.2f | %.1f | %.2f | %.1f | %.2f | %.2f | %.1f |\n",
+                      stats.generation, wall, thread, thread / n * 1e6, store, store / n * 1e6,
+                      waited, process, process / n * 1e6);
           sums[0] += wall;
           sums[1] += thread / n * 1e6;
-          sums[2] += process / n * 1e6;
+          sums[2] += store / n * 1e6;
+          sums[3] += waited;
+          sums[4] += process / n * 1e6;
           ++rows;
         });
     const EvolutionOutcome outcome = RunSearch(session.config(), dispatcher, std::move(options));
     session.Finish(outcome, 0);
     dispatcher.Shutdown("benchmark over");
-    std::printf("| mean | %.2f | | **%.1f** | | %.1f |\n", sums[0] / rows, sums[1] / rows,
-                sums[2] / rows);
+    std::printf("| mean | %.2f | | **%.1f** | | %.1f | %.2f | | %.1f |\n", sums[0] / rows,
+                sums[1] / rows, sums[2] / rows, sums[3] / rows, sums[4] / rows);
   }
   std::filesystem::remove_all(run_dir);
 }
