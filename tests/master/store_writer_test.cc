@@ -40,13 +40,17 @@ TEST(StoreWriter, AFailedWriteDropsTheLaterOnesAndIsRethrown) {
   std::atomic<int> written{0};
   std::atomic<bool> queued{false};
   StoreWriter writer;
-  writer.Post([&] { ++written; });
+  writer.Post([&] {
+    ++written;
+  });
   writer.Post([&] {
     while (!queued)  // fails once the next write is queued behind it
       std::this_thread::yield();
     throw std::runtime_error("disk full");
   });
-  writer.Post([&] { ++written; });  // after the failure: out of order if written
+  writer.Post([&] {
+    ++written;
+  });  // after the failure: out of order if written
   queued = true;
   EXPECT_THROW(
       {
@@ -59,7 +63,10 @@ TEST(StoreWriter, AFailedWriteDropsTheLaterOnesAndIsRethrown) {
       },
       std::runtime_error);
   EXPECT_EQ(written, 1);
-  EXPECT_THROW(writer.Post([&] { ++written; }), std::runtime_error);
+  EXPECT_THROW(writer.Post([&] {
+    ++written;
+  }),
+               std::runtime_error);
   EXPECT_EQ(written, 1);
 }
 
@@ -67,9 +74,13 @@ TEST(StoreWriter, WhatIsQueuedIsWrittenOnTheWayOut) {
   std::atomic<int> written{0};
   {
     StoreWriter writer;
-    writer.Post([&] { std::this_thread::sleep_for(std::chrono::milliseconds(20)); });
+    writer.Post([&] {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    });
     for (int i = 0; i < 10; ++i)
-      writer.Post([&] { ++written; });
+      writer.Post([&] {
+        ++written;
+      });
   }
   EXPECT_EQ(written, 10);
 }
