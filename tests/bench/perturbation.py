@@ -8,7 +8,7 @@ trials never drew exactly (and +-8% is outside their ranges).
 
     tests/bench/perturbation.py runs/quick-DATE [--genomes N | --all-ranks] [--bin build/bin]
 
-Reads the run's last generation (molecube-master report --export), writes
+Reads the run's last stored generation (molecube-master report --export), writes
 each distinct genome of its kept set (or, with --all-ranks, of the whole
 generation; at most --genomes of them) to a JSON genome file, and runs
 molecube-sim on it with the run's own simulation config changed by one
@@ -80,13 +80,16 @@ def main():
     parser.add_argument("--all-ranks", action="store_true", help="the whole last generation, not only its kept set")
     parser.add_argument("--bin", default=os.path.join(os.path.dirname(__file__), "..", "..", "build", "bin"))
     args = parser.parse_args()
-    summary_path = os.path.join(args.run_dir, "summary.json")
+    # The last stored generation, from run.db: summary.json is the end of a
+    # session and says nothing of a run that was stopped and is resumed.
+    db_path = os.path.join(args.run_dir, "run.db")
     try:
-        with open(summary_path) as f:
-            summary = json.load(f)
-    except (OSError, ValueError) as e:
-        sys.exit(f"perturbation.py: {summary_path}: {e}")
-    last = summary["generations"] - 1
+        with sqlite3.connect(f"file:{db_path}?mode=ro", uri=True) as db:
+            (last,) = db.execute("SELECT MAX(generation) FROM generation").fetchone()
+    except sqlite3.Error as e:
+        sys.exit(f"perturbation.py: {db_path}: {e}")
+    if last is None:
+        sys.exit(f"perturbation.py: {db_path}: no generation stored yet")
     export = subprocess.run([os.path.join(args.bin, "molecube-master"), "report", "--run-dir", args.run_dir,
                              "--export", str(last)], capture_output=True, text=True)
     if export.returncode != 0:
