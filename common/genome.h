@@ -114,4 +114,38 @@ struct BodyTree {
 // Builds the BodyTree. Precondition: CheckTree(genome) is OK (asserted).
 BodyTree BuildTree(const Genome& genome);
 
+// The pre-order walk of the child masks that BuildTree makes its tree from,
+// for callers that keep the links in their own form (EditableBody):
+// on_child(parent, face, child) for every link in pre-order, and
+// on_leave(module, end) when module's subtree ends just before `end`.
+// Iterative: stack depth does not depend on the body. Same precondition.
+template <typename OnChild, typename OnLeave>
+void WalkTree(const Genome& genome, OnChild on_child, OnLeave on_leave) {
+  const int n = static_cast<int>(genome.modules.size());
+  if (n == 0)
+    return;
+  struct Frame {
+    int module;
+    int face;  // the next face to look at
+  };
+  std::vector<Frame> stack{{0, 0}};
+  int next = 1;
+  while (!stack.empty()) {
+    Frame& top = stack.back();
+    const uint8_t mask = genome.modules[top.module].child_mask;
+    while (top.face < 6 && !(mask & (1u << top.face)))
+      ++top.face;
+    if (top.face == 6) {
+      on_leave(top.module, next);
+      stack.pop_back();
+      continue;
+    }
+    const int child = next++;
+    MOLECUBE_CHECK(child < n, "the child masks need more modules than the genome's {}", n);
+    on_child(top.module, top.face, child);
+    ++top.face;
+    stack.push_back({child, 0});
+  }
+}
+
 }  // namespace molecube

@@ -6,38 +6,19 @@
 namespace molecube {
 
 EditableBody::EditableBody(const Genome& genome) {
-  // The pre-order walk of BuildTree, writing the links straight into the
-  // nodes: the operators build two bodies per child, and BuildTree's
-  // vectors (one per module) were most of that.
-  const int n = static_cast<int>(genome.modules.size());
+  // The links go straight into the nodes: the operators build two bodies
+  // per child, and BuildTree's vectors (one per module) were most of that.
   nodes_.resize(genome.modules.size());
-  for (int i = 0; i < n; ++i)
+  for (size_t i = 0; i < genome.modules.size(); ++i)
     nodes_[i].module = genome.modules[i];
-  if (n == 0)
-    return;
-  struct Frame {
-    int module;
-    int face;  // the next face to look at
-  };
-  std::vector<Frame> stack{{kRoot, 0}};
-  int next = 1;
-  while (!stack.empty()) {
-    Frame& top = stack.back();
-    const uint8_t mask = genome.modules[top.module].child_mask;
-    while (top.face < kFaceCount && !(mask & (1u << top.face)))
-      ++top.face;
-    if (top.face == kFaceCount) {
-      stack.pop_back();
-      continue;
-    }
-    const int child = next++;
-    assert(child < n && "EditableBody needs a genome that passed CheckTree");
-    nodes_[top.module].child[top.face] = child;
-    nodes_[child].parent = top.module;
-    nodes_[child].parent_face = top.face;
-    ++top.face;
-    stack.push_back({child, 0});
-  }
+  WalkTree(
+      genome,
+      [&](int parent, int face, int child) {
+        nodes_[parent].child[face] = child;
+        nodes_[child].parent = parent;
+        nodes_[child].parent_face = face;
+      },
+      [](int, int) {});
 }
 
 void EditableBody::AppendPreOrder(int node, std::vector<int>* out) const {
