@@ -9,6 +9,10 @@ add_library(molecube_model STATIC
   body_codec.cc
   check.cc
   descriptors.cc
+  controller.cc
+  controllers/cpg_genes.cc
+  controllers/neural_genes.cc
+  controllers/sine_genes.cc
   directive.cc
   evaluation.cc
   genome.cc

@@ -1,8 +1,11 @@
-// Motion directives (paper eq. 1): the quantization of their terms and the
-// target velocity they command. Pure functions; thread-safe.
+// The SINE controller's gene (paper eq. 1): a directive of K sine terms per
+// molecube, each three integer steps, and the target velocity it commands.
+// Pure functions; thread-safe. Its place behind the controller seam is
+// common/controllers/sine_genes.cc (genes) and worker/sim/controllers/
+// sine_controller.cc (runtime).
 #pragma once
 
-#include <string>
+#include <initializer_list>
 
 #include "common/genome.h"
 
@@ -21,17 +24,34 @@ struct DirectiveSpec {
   friend bool operator==(const DirectiveSpec&, const DirectiveSpec&) = default;
 };
 
+// One sine term, as integer steps (see DirectiveSpec for the step sizes):
+// alpha = amplitude_steps * amplitude_step, and so on. In a SINE gene, term
+// i is values 3i (amplitude), 3i + 1 (frequency) and 3i + 2 (phase).
+struct SineTerm {
+  int32_t amplitude_steps = 0;
+  int32_t frequency_steps = 0;
+  int32_t phase_steps = 0;
+  friend bool operator==(const SineTerm&, const SineTerm&) = default;
+};
+
+// The most terms a directive holds (DirectiveSpec's K is in [1, 8]).
+inline constexpr int kMaxSineTerms = 8;
+inline constexpr int kSineTermValues = 3;
+
+// The gene of these terms, and back.
+Gene SineGene(std::initializer_list<SineTerm> terms);
+int SineTermCount(const Gene& gene);
+SineTerm SineTermAt(const Gene& gene, int term);
+void AppendSineTerm(const SineTerm& term, Gene* gene);
+
 // The target angular velocity (rad/s) at simulated time t (s) since the
 // motion phase began: v(t) = sum_i alpha_i * sin(omega_i * pi * t / tau + phi_i).
 // The paper counts t and tau in steps of 1/60 s; in seconds the gait does
 // not change with the time step.
-double TargetVelocity(const Directive& directive, const DirectiveSpec& spec, double t_s);
+double TargetVelocity(const Gene& directive, const DirectiveSpec& spec, double t_s);
 
 // The largest |v| a directive can command: K * max amplitude (8 rad/s at the
 // paper's values).
 double MaxTargetVelocity(const DirectiveSpec& spec);
-
-// "" when every term is inside the spec's ranges, else what is out of range.
-std::string DirectiveRangeError(const Directive& directive, const DirectiveSpec& spec);
 
 }  // namespace molecube

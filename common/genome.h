@@ -1,5 +1,5 @@
 // The genome model: a creature's body as a tree of modules in depth-first
-// (pre-order) order, each module with its motion directive. Plain values:
+// (pre-order) order, each module with its controller gene. Plain values:
 // copyable, comparable, no protobuf and no physics in them.
 #pragma once
 
@@ -18,71 +18,62 @@ enum class ModuleType : uint8_t {
   kPassive = 1,   // a plain rigid cube
 };
 
-// One sine term of paper eq. 1, as integer steps (see DirectiveSpec for the
-// step sizes): alpha = amplitude_steps * amplitude_step, and so on.
-struct SineTerm {
-  int32_t amplitude_steps = 0;
-  int32_t frequency_steps = 0;
-  int32_t phase_steps = 0;
-  friend bool operator==(const SineTerm&, const SineTerm&) = default;
+// The controller types (common/controller.h): what drives the motors, one
+// per run, chosen in the sim config. Each reads its own meaning into the
+// modules' genes. Values are the schema's (molecube.v1.ControllerType).
+enum class ControllerType : uint8_t {
+  kSine = 0,    // paper eq. 1: sine directives on a clock
+  kNeural = 1,  // a network per molecube on its sensors and its neighbours' messages
+  kCpg = 2,     // one phase oscillator per molecube, coupled along the tree
 };
 
-// The most terms a directive holds (DirectiveSpec's K is in [1, 8]).
-inline constexpr int kMaxSineTerms = 8;
+// The most values a module's gene holds (the NEURAL gene is the largest,
+// 36; SINE holds 3 per term, at most 24).
+inline constexpr int kMaxGeneValues = 40;
 
-// A directive's terms, held inside the module: a genome copies as one block,
-// with no allocation per module. The master copies a generation's genomes
-// several times over (the batch, the results kept, the checkpoint), and
-// with a vector per module that was most of its time (docs/performance.md,
-// table 6). A vector's interface, as far as the code uses one.
-class SineTerms {
+// A module's controller gene: integer steps whose meaning, count and ranges
+// its controller defines (common/controllers/). Held inside the module, so
+// a genome copies as one block, with no allocation per module: the master
+// copies a generation's genomes several times over (the batch, the results
+// kept, the checkpoint), and with a vector per module that was most of its
+// time (docs/performance.md, table 6). 16-bit steps keep it small; the
+// specs' ranges fit them (SimConfigError). A vector's interface, as far as
+// the code uses one.
+class Gene {
  public:
-  SineTerms() = default;
-  SineTerms(std::initializer_list<SineTerm> terms) {
-    for (const SineTerm& t : terms)
-      push_back(t);
+  Gene() = default;
+  Gene(std::initializer_list<int> values) {
+    for (int v : values)
+      push_back(v);
   }
-  size_t size() const { return size_; }
+  int size() const { return size_; }
   bool empty() const { return size_ == 0; }
-  void push_back(const SineTerm& term) {
-    MOLECUBE_CHECK(size_ < kMaxSineTerms, "a directive holds at most {} terms", kMaxSineTerms);
-    terms_[size_++] = term;
+  void push_back(int value) {
+    MOLECUBE_CHECK(size_ < kMaxGeneValues, "a gene holds at most {} values", kMaxGeneValues);
+    MOLECUBE_CHECK(value >= INT16_MIN && value <= INT16_MAX, "gene value {} is not 16-bit", value);
+    values_[size_++] = static_cast<int16_t>(value);
   }
-  void pop_back() {
-    MOLECUBE_CHECK(size_ > 0, "pop_back of no term");
-    --size_;
+  void clear() { size_ = 0; }
+  int operator[](int i) const { return values_[i]; }
+  void set(int i, int value) {
+    MOLECUBE_CHECK(value >= INT16_MIN && value <= INT16_MAX, "gene value {} is not 16-bit", value);
+    values_[i] = static_cast<int16_t>(value);
   }
-  void resize(size_t size) {
-    MOLECUBE_CHECK(size <= kMaxSineTerms, "{} terms; at most {}", size, kMaxSineTerms);
-    for (size_t i = size_; i < size; ++i)
-      terms_[i] = SineTerm{};
-    size_ = static_cast<uint8_t>(size);
-  }
-  SineTerm& operator[](size_t i) { return terms_[i]; }
-  const SineTerm& operator[](size_t i) const { return terms_[i]; }
-  SineTerm* begin() { return terms_.data(); }
-  SineTerm* end() { return terms_.data() + size_; }
-  const SineTerm* begin() const { return terms_.data(); }
-  const SineTerm* end() const { return terms_.data() + size_; }
-  friend bool operator==(const SineTerms& a, const SineTerms& b) {
+  const int16_t* begin() const { return values_.data(); }
+  const int16_t* end() const { return values_.data() + size_; }
+  friend bool operator==(const Gene& a, const Gene& b) {
     if (a.size_ != b.size_)
       return false;
     for (int i = 0; i < a.size_; ++i) {
-      if (!(a.terms_[i] == b.terms_[i]))
+      if (a.values_[i] != b.values_[i])
         return false;
     }
     return true;
   }
 
  private:
-  std::array<SineTerm, kMaxSineTerms> terms_{};
+  std::array<int16_t, kMaxGeneValues> values_{};
   uint8_t size_ = 0;
-};
-
-// A module's motor program. Empty for a passive module.
-struct Directive {
-  SineTerms terms;
-  friend bool operator==(const Directive&, const Directive&) = default;
 };
 
 struct Module {
@@ -91,7 +82,9 @@ struct Module {
   uint8_t orientation = 0;
   // Bit f set: a child is attached on face f (lattice.h, Face).
   uint8_t child_mask = 0;
-  Directive directive;
+  // The controller's gene (empty for a passive module: passive modules
+  // carry no controller). It travels with its module through every operator.
+  Gene gene;
   friend bool operator==(const Module&, const Module&) = default;
 };
 
@@ -99,6 +92,7 @@ struct Module {
 // order, each followed by its own subtree. modules[0] is the root.
 struct Genome {
   std::vector<Module> modules;
+  ControllerType controller = ControllerType::kSine;  // how to read the genes
   friend bool operator==(const Genome&, const Genome&) = default;
 };
 

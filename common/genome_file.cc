@@ -8,6 +8,7 @@
 
 #include "common/body_codec.h"
 #include "common/config.h"
+#include "common/controller.h"
 #include "common/proto_codec.h"
 #include "common/text_format.h"
 #include "molecube/v1/creature.pb.h"
@@ -48,19 +49,38 @@ Genome ParseGenomeJson(const std::string& text, const std::string& source, int g
     }
     for (uint32_t w : words)
       proto.add_body(w);
-    for (const nlohmann::json& directive : doc.at("directives")) {
-      v1::Directive* d = proto.add_directives();
-      for (const nlohmann::json& term : directive) {
-        if (!term.is_array() || term.size() != 3) {
-          throw InputError(fmt::format(
-              "{}: directive {}: a sine term is [amplitude_steps, frequency_steps, phase_steps], "
-              "got {}",
-              source, proto.directives_size() - 1, term.dump()));
+    if (doc.contains("controller")) {
+      // Any controller but SINE: {"controller": name, "body": hex, "genes": [[steps]]}.
+      const std::string name = doc.at("controller").get<std::string>();
+      const std::optional<ControllerType> type = ParseControllerName(name);
+      if (!type || !v1::ControllerType_IsValid(static_cast<int>(*type))) {
+        throw InputError(
+            fmt::format("{}: controller \"{}\" is not SINE, NEURAL or CPG", source, name));
+      }
+      if (*type != ControllerType::kSine) {
+        proto.set_controller(static_cast<v1::ControllerType>(*type));
+        for (const nlohmann::json& gene : doc.at("genes")) {
+          v1::Gene* g = proto.add_genes();
+          for (const nlohmann::json& value : gene)
+            g->add_values(value.get<int32_t>());
         }
-        v1::SineTerm* t = d->add_terms();
-        t->set_amplitude_steps(term[0].get<int32_t>());
-        t->set_frequency_steps(term[1].get<int32_t>());
-        t->set_phase_steps(term[2].get<uint32_t>());
+      }
+    }
+    if (!proto.has_controller()) {
+      for (const nlohmann::json& directive : doc.at("directives")) {
+        v1::Directive* d = proto.add_directives();
+        for (const nlohmann::json& term : directive) {
+          if (!term.is_array() || term.size() != 3) {
+            throw InputError(
+                fmt::format("{}: directive {}: a sine term is [amplitude_steps, frequency_steps, "
+                            "phase_steps], got {}",
+                            source, proto.directives_size() - 1, term.dump()));
+          }
+          v1::SineTerm* t = d->add_terms();
+          t->set_amplitude_steps(term[0].get<int32_t>());
+          t->set_frequency_steps(term[1].get<int32_t>());
+          t->set_phase_steps(term[2].get<uint32_t>());
+        }
       }
     }
   } catch (const nlohmann::json::exception& e) {
@@ -81,7 +101,7 @@ Genome LoadGenomeFile(const std::string& path, int gene_length) {
 namespace {
 
 // A creature file's first field is `genome` or `sim_config`; a genome
-// file's is `body` or `directives`.
+// file's is `body`, `directives`, `controller` or `genes`.
 bool IsCreatureText(const std::string& text) {
   size_t at = 0;
   while (at < text.size()) {
@@ -149,15 +169,24 @@ std::string GenomeToText(const Genome& genome) {
 }
 
 nlohmann::json GenomeToJson(const Genome& genome) {
+  const std::string body = BodyToHex(EncodeBody(genome));
+  if (genome.controller != ControllerType::kSine) {
+    nlohmann::json genes = nlohmann::json::array();
+    for (const Module& module : genome.modules)
+      genes.push_back(std::vector<int>(module.gene.begin(), module.gene.end()));
+    return {{"controller", ControllerName(genome.controller)}, {"body", body}, {"genes", genes}};
+  }
+  // SINE: the format of every genome file before the other controllers.
   nlohmann::json directives = nlohmann::json::array();
   for (const Module& module : genome.modules) {
     nlohmann::json terms = nlohmann::json::array();
-    for (const SineTerm& t : module.directive.terms) {
+    for (int i = 0; i < SineTermCount(module.gene); ++i) {
+      const SineTerm t = SineTermAt(module.gene, i);
       terms.push_back({t.amplitude_steps, t.frequency_steps, t.phase_steps});
     }
     directives.push_back(terms);
   }
-  return {{"body", BodyToHex(EncodeBody(genome))}, {"directives", directives}};
+  return {{"body", body}, {"directives", directives}};
 }
 
 }  // namespace molecube

@@ -6,6 +6,7 @@
 #include <xxhash.h>
 
 #include "common/body_codec.h"
+#include "common/directive.h"
 
 namespace molecube {
 
@@ -24,13 +25,17 @@ uint64_t HashBytes(std::span<const uint8_t> bytes) {
 }
 
 uint64_t GenomeHash(const Genome& genome) {
-  // The serialization is ours, fixed: word, term count, then each term's
-  // three steps as 32-bit two's complement, all little-endian. Written
-  // into a buffer of its exact size (on the stack for any usual body: the
-  // master hashes every child it breeds).
-  size_t size = 0;
+  // The serialization is ours, fixed. SINE, as since the first run store:
+  // word, term count, then each term's three steps as 32-bit two's
+  // complement, all little-endian, so its hashes (and the runs' digests)
+  // never change. Every other controller: its type byte first, then per
+  // module the word, the gene's size and its values as 16-bit. Written into
+  // a buffer of its exact size (on the stack for any usual body: the master
+  // hashes every child it breeds).
+  const bool sine = genome.controller == ControllerType::kSine;
+  size_t size = sine ? 0 : 1;
   for (const Module& module : genome.modules)
-    size += 4 + 12 * module.directive.terms.size();
+    size += 4 + (sine ? 4 : 2) * static_cast<size_t>(module.gene.size());
   uint8_t on_stack[4096];
   std::vector<uint8_t> on_heap;
   uint8_t* begin = on_stack;
@@ -39,13 +44,18 @@ uint64_t GenomeHash(const Genome& genome) {
     begin = on_heap.data();
   }
   uint8_t* out = begin;
+  if (!sine)
+    PutLittleEndian(&out, static_cast<uint8_t>(genome.controller), 1);
   for (const Module& module : genome.modules) {
     PutLittleEndian(&out, EncodeWord(module), 2);
-    PutLittleEndian(&out, module.directive.terms.size(), 2);
-    for (const SineTerm& t : module.directive.terms) {
-      PutLittleEndian(&out, static_cast<uint32_t>(t.amplitude_steps), 4);
-      PutLittleEndian(&out, static_cast<uint32_t>(t.frequency_steps), 4);
-      PutLittleEndian(&out, static_cast<uint32_t>(t.phase_steps), 4);
+    if (sine) {
+      PutLittleEndian(&out, static_cast<uint64_t>(SineTermCount(module.gene)), 2);
+      for (int v : module.gene)
+        PutLittleEndian(&out, static_cast<uint32_t>(v), 4);
+    } else {
+      PutLittleEndian(&out, static_cast<uint64_t>(module.gene.size()), 2);
+      for (int v : module.gene)
+        PutLittleEndian(&out, static_cast<uint16_t>(v), 2);
     }
   }
   return XXH3_64bits(begin, size);

@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include "common/body_codec.h"
+#include "common/controller.h"
+#include "common/directive.h"
 
 namespace molecube {
 
@@ -12,11 +14,29 @@ void GenomeToProto(const Genome& genome, v1::Genome* proto) {
   proto->mutable_body()->Reserve(modules);
   for (const Module& module : genome.modules)
     proto->add_body(EncodeWord(module));  // EncodeBody's words, without its vector
+  if (genome.controller != ControllerType::kSine) {
+    // The generic form: one packed list of steps per module.
+    const int type = static_cast<int>(genome.controller);
+    MOLECUBE_CHECK(v1::ControllerType_IsValid(type), "controller {} has no schema value", type);
+    proto->set_controller(static_cast<v1::ControllerType>(type));
+    proto->mutable_genes()->Reserve(modules);
+    for (const Module& module : genome.modules) {
+      v1::Gene* gene = proto->add_genes();
+      gene->mutable_values()->Reserve(module.gene.size());
+      for (int v : module.gene)
+        gene->add_values(v);
+    }
+    return;
+  }
+  // SINE keeps its directives: the schema's first form, which every run
+  // store and genome file before the other controllers holds.
   proto->mutable_directives()->Reserve(modules);
   for (const Module& module : genome.modules) {
     v1::Directive* directive = proto->add_directives();
-    directive->mutable_terms()->Reserve(static_cast<int>(module.directive.terms.size()));
-    for (const SineTerm& term : module.directive.terms) {
+    const int terms = SineTermCount(module.gene);
+    directive->mutable_terms()->Reserve(terms);
+    for (int i = 0; i < terms; ++i) {
+      const SineTerm term = SineTermAt(module.gene, i);
       v1::SineTerm* t = directive->add_terms();
       t->set_amplitude_steps(term.amplitude_steps);
       t->set_frequency_steps(term.frequency_steps);
@@ -35,27 +55,73 @@ Validity GenomeFromProto(const v1::Genome& proto, int gene_length, Genome* genom
   const std::span<const uint32_t> words(proto.body().data(), proto.body().size());
   if (Validity body = DecodeBody(words, gene_length, genome); !body.ok())
     return body;
-  if (proto.directives_size() != static_cast<int>(genome->modules.size())) {
-    const size_t modules = genome->modules.size();
+  const size_t modules = genome->modules.size();
+  genome->controller = ControllerType::kSine;
+  auto refuse = [&](InvalidReason reason, std::string detail) {
     genome->modules.clear();
-    return Validity{InvalidReason::kDirectiveCountMismatch,
-                    fmt::format("{} directives for {} modules (one per module, in body order)",
-                                proto.directives_size(), modules)};
+    return Validity{reason, std::move(detail)};
+  };
+  const auto outside_16_bits = [](int64_t v) {
+    return v < INT16_MIN || v > INT16_MAX;
+  };
+  if (proto.has_controller() && proto.controller() != v1::SINE) {
+    genome->controller = static_cast<ControllerType>(proto.controller());
+    if (FindController(genome->controller) == nullptr) {
+      return refuse(InvalidReason::kControllerMismatch,
+                    fmt::format("controller {} is not one this build knows",
+                                static_cast<int>(proto.controller())));
+    }
+    if (proto.directives_size() != 0 || proto.genes_size() != static_cast<int>(modules)) {
+      return refuse(InvalidReason::kDirectiveCountMismatch,
+                    fmt::format("{} genes and {} directives for {} modules of a {} genome (one "
+                                "gene per module, in body order, and no directives)",
+                                proto.genes_size(), proto.directives_size(), modules,
+                                ControllerName(genome->controller)));
+    }
+    for (int i = 0; i < proto.genes_size(); ++i) {
+      const auto& values = proto.genes(i).values();
+      if (values.size() > kMaxGeneValues) {
+        return refuse(InvalidReason::kWrongTermCount,
+                      fmt::format("module {}: {} gene values (a gene holds at most {})", i,
+                                  values.size(), kMaxGeneValues));
+      }
+      Gene& gene = genome->modules[i].gene;
+      for (int v : values) {
+        if (outside_16_bits(v)) {
+          return refuse(
+              InvalidReason::kDirectiveOutOfRange,
+              fmt::format("module {}: gene value {} outside [{}, {}]", i, v, INT16_MIN, INT16_MAX));
+        }
+        gene.push_back(v);
+      }
+    }
+    return {};
+  }
+  if (proto.genes_size() != 0 || proto.directives_size() != static_cast<int>(modules)) {
+    return refuse(InvalidReason::kDirectiveCountMismatch,
+                  fmt::format("{} directives and {} genes for {} modules of a SINE genome (one "
+                              "directive per module, in body order, and no genes)",
+                              proto.directives_size(), proto.genes_size(), modules));
   }
   for (int i = 0; i < proto.directives_size(); ++i) {
     if (proto.directives(i).terms_size() > kMaxSineTerms) {
-      genome->modules.clear();
-      return Validity{InvalidReason::kWrongTermCount,
-                      fmt::format("module {}: {} terms (a directive has at most {})", i,
-                                  proto.directives(i).terms_size(), kMaxSineTerms)};
+      return refuse(InvalidReason::kWrongTermCount,
+                    fmt::format("module {}: {} terms (a directive has at most {})", i,
+                                proto.directives(i).terms_size(), kMaxSineTerms));
     }
-    SineTerms& terms = genome->modules[i].directive.terms;
+    Gene& gene = genome->modules[i].gene;
     for (const v1::SineTerm& t : proto.directives(i).terms()) {
       // phase_steps is unsigned on the wire; anything past int32 is out of
       // every range and must not wrap to a valid value.
-      const int32_t phase =
-          t.phase_steps() > 0x7FFFFFFFu ? -1 : static_cast<int32_t>(t.phase_steps());
-      terms.push_back({t.amplitude_steps(), t.frequency_steps(), phase});
+      const int64_t phase = t.phase_steps();
+      if (outside_16_bits(t.amplitude_steps()) || outside_16_bits(t.frequency_steps()) ||
+          outside_16_bits(phase)) {
+        return refuse(InvalidReason::kDirectiveOutOfRange,
+                      fmt::format("module {}: a sine term ({}, {}, {}) outside the gene's 16 bits",
+                                  i, t.amplitude_steps(), t.frequency_steps(), phase));
+      }
+      AppendSineTerm({t.amplitude_steps(), t.frequency_steps(), static_cast<int32_t>(phase)},
+                     &gene);
     }
   }
   return {};
@@ -103,6 +169,28 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
   t->set_rest_angle_deg(c.trials.rest_angle_deg);
   t->set_aggregate(static_cast<v1::TrialAggregate>(c.trials.aggregate));
   t->set_quantile(c.trials.quantile);
+  // The controller's fields only when not SINE: a SINE config's bytes (and
+  // the files and digests made of them) stay what they were.
+  if (c.controller != ControllerType::kSine) {
+    const int type = static_cast<int>(c.controller);
+    MOLECUBE_CHECK(v1::ControllerType_IsValid(type), "controller {} has no schema value", type);
+    p.set_controller(static_cast<v1::ControllerType>(type));
+    v1::NeuralSpec* n = p.mutable_neural();
+    n->set_weight_step(c.neural.weight_step);
+    n->set_max_weight_steps(static_cast<uint32_t>(c.neural.max_weight_steps));
+    n->set_max_velocity_rad_s(c.neural.max_velocity_rad_s);
+    n->set_clock_period_s(c.neural.clock_period_s);
+    v1::CpgSpec* g = p.mutable_cpg();
+    g->set_amplitude_step(c.cpg.amplitude_step);
+    g->set_max_amplitude_steps(static_cast<uint32_t>(c.cpg.max_amplitude_steps));
+    g->set_frequency_step(c.cpg.frequency_step);
+    g->set_max_frequency_steps(static_cast<uint32_t>(c.cpg.max_frequency_steps));
+    g->set_coupling_step(c.cpg.coupling_step);
+    g->set_max_coupling_steps(static_cast<uint32_t>(c.cpg.max_coupling_steps));
+    g->set_lag_divisions(static_cast<uint32_t>(c.cpg.lag_divisions));
+    g->set_feedback_step(c.cpg.feedback_step);
+    g->set_max_feedback_steps(static_cast<uint32_t>(c.cpg.max_feedback_steps));
+  }
   return p;
 }
 
@@ -163,6 +251,22 @@ SimConfig SimConfigFromProto(const v1::SimConfig& p) {
   c.trials.rest_angle_deg = t.rest_angle_deg();
   c.trials.aggregate = static_cast<TrialAggregate>(t.aggregate());
   c.trials.quantile = t.quantile();
+  c.controller = static_cast<ControllerType>(p.controller());
+  const v1::NeuralSpec& n = p.neural();
+  c.neural.weight_step = n.weight_step();
+  c.neural.max_weight_steps = ToInt(n.max_weight_steps());
+  c.neural.max_velocity_rad_s = n.max_velocity_rad_s();
+  c.neural.clock_period_s = n.clock_period_s();
+  const v1::CpgSpec& g = p.cpg();
+  c.cpg.amplitude_step = g.amplitude_step();
+  c.cpg.max_amplitude_steps = ToInt(g.max_amplitude_steps());
+  c.cpg.frequency_step = g.frequency_step();
+  c.cpg.max_frequency_steps = ToInt(g.max_frequency_steps());
+  c.cpg.coupling_step = g.coupling_step();
+  c.cpg.max_coupling_steps = ToInt(g.max_coupling_steps());
+  c.cpg.lag_divisions = ToInt(g.lag_divisions());
+  c.cpg.feedback_step = g.feedback_step();
+  c.cpg.max_feedback_steps = ToInt(g.max_feedback_steps());
   return c;
 }
 

@@ -94,22 +94,12 @@ Module RandomModule(const RandomCreatureOptions& options, bool is_root, Rng& rng
   }
   m.type = ModuleType::kMolecube;
   m.orientation = static_cast<uint8_t>(rng.UniformInt(0, 3));
-  m.directive = RandomDirective(options.directives, rng);
+  m.gene = RandomGene(options.controller, rng);
   return m;
 }
 
-Directive RandomDirective(const DirectiveSpec& spec, Rng& rng) {
-  Directive directive;
-  for (int i = 0; i < spec.terms_per_directive; ++i) {
-    SineTerm t;
-    t.amplitude_steps =
-        static_cast<int32_t>(rng.UniformInt(-spec.max_amplitude_steps, spec.max_amplitude_steps));
-    t.frequency_steps =
-        static_cast<int32_t>(rng.UniformInt(-spec.max_frequency_steps, spec.max_frequency_steps));
-    t.phase_steps = static_cast<int32_t>(rng.UniformInt(0, spec.phase_divisions - 1));
-    directive.terms.push_back(t);
-  }
-  return directive;
+Gene RandomGene(const ControllerSpec& spec, Rng& rng) {
+  return GenesOf(spec.type).Random(spec, rng);
 }
 
 Genome RandomCreature(int modules, const RandomCreatureOptions& options, Rng& rng) {
@@ -118,6 +108,7 @@ Genome RandomCreature(int modules, const RandomCreatureOptions& options, Rng& rn
                                             modules, options.limits.max_modules));
   }
   Genome genome;
+  genome.controller = options.controller.type;
   // A self-avoiding growth can box itself in; that is rare, so retrying with
   // the same Rng stream stays deterministic and terminates fast.
   for (int attempt = 0; attempt < 1000; ++attempt) {

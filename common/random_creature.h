@@ -1,9 +1,9 @@
 // Random valid creatures: a body grown one module at a time on random free
-// faces, with random directives. The initial population and the
+// faces, with random controller genes. The initial population and the
 // `molecube-sim --random` sizing tool use it. Pure given the Rng.
 #pragma once
 
-#include "common/directive.h"
+#include "common/controller.h"
 #include "common/genome.h"
 #include "common/rng.h"
 #include "common/validity.h"
@@ -12,16 +12,16 @@ namespace molecube {
 
 struct RandomCreatureOptions {
   BodyLimits limits;              // the count is drawn uniformly in [min, max]
-  DirectiveSpec directives;       // random terms within these ranges
+  ControllerSpec controller;      // random genes of this controller, within its ranges
   double passive_fraction = 0.0;  // chance that a module (not the root) is passive
 };
 
-// A random directive with spec.terms_per_directive terms.
-Directive RandomDirective(const DirectiveSpec& spec, Rng& rng);
+// A random molecube gene of the spec's controller.
+Gene RandomGene(const ControllerSpec& spec, Rng& rng);
 
 // One random module without children: passive with chance
 // options.passive_fraction (never the root), else a molecube with a random
-// orientation and directive.
+// orientation and gene.
 Module RandomModule(const RandomCreatureOptions& options, bool is_root, Rng& rng);
 
 // A creature of exactly `modules` modules; CheckGenome(result) is OK for

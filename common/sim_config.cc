@@ -12,6 +12,13 @@ int SimConfig::RestSteps() const {
 int SimConfig::MotionSteps() const {
   return static_cast<int>(std::lround(motion_s / time_step_s));
 }
+ControllerSpec SimConfig::Controller() const {
+  ControllerSpec spec(directives);
+  spec.type = controller;
+  spec.neural = neural;
+  spec.cpg = cpg;
+  return spec;
+}
 
 namespace {
 
@@ -32,7 +39,6 @@ std::string Positive(const char* name, double value, double high) {
 }  // namespace
 
 std::string SimConfigError(const SimConfig& c) {
-  const DirectiveSpec& d = c.directives;
   for (std::string error : {
            Positive("module_size_m", c.module_size_m, 10.0),
            Positive("molecube_mass_kg", c.molecube_mass_kg, 1000.0),
@@ -53,17 +59,15 @@ std::string SimConfigError(const SimConfig& c) {
            Positive("max_speed_m_s", c.max_speed_m_s, 1e6),
            Positive("max_height_modules", c.max_height_modules, 1e6),
            Positive("sink_limit_modules", c.sink_limit_modules, 1e6),
-           OutOfRange("directives.terms_per_directive", d.terms_per_directive, 1, 8),
-           Positive("directives.amplitude_step", d.amplitude_step, 1e3),
-           OutOfRange("directives.max_amplitude_steps", d.max_amplitude_steps, 0, 1000),
-           Positive("directives.frequency_step", d.frequency_step, 1e3),
-           OutOfRange("directives.max_frequency_steps", d.max_frequency_steps, 0, 1000),
-           OutOfRange("directives.phase_divisions", d.phase_divisions, 1, 1 << 20),
-           Positive("directives.tau_s", d.tau_s, 1e6),
        }) {
     if (!error.empty())
       return error;
   }
+  const ControllerGenes* genes = FindController(c.controller);
+  if (genes == nullptr)
+    return fmt::format("controller = {} is not a known controller", static_cast<int>(c.controller));
+  if (std::string error = genes->SpecError(c.Controller()); !error.empty())
+    return error;
   return TrialSpecError(c.trials);
 }
 

@@ -3,6 +3,7 @@
 // The defaults here equal the schema's (a test guards it). A plain value.
 #pragma once
 
+#include "common/controller.h"
 #include "common/directive.h"
 #include "common/trial_spec.h"
 #include "common/validity.h"
@@ -33,13 +34,19 @@ struct SimConfig {
   double max_speed_m_s = 50.0;
   double max_height_modules = 100.0;
   double sink_limit_modules = 0.5;
+  // What drives the motors (common/controller.h), with each controller's
+  // settings; only the chosen one's are used. SINE reads `directives`.
+  ControllerType controller = ControllerType::kSine;
   DirectiveSpec directives;
+  NeuralSpec neural;
+  CpgSpec cpg;
   TrialSpec trials;  // robust fitness: one nominal trial by default
 
   int RestSteps() const;
   int MotionSteps() const;
   // What the simulator accepts: 1..max_modules modules, max_connections.
   BodyLimits Limits() const { return {1, max_modules, max_connections}; }
+  ControllerSpec Controller() const;
   friend bool operator==(const SimConfig&, const SimConfig&) = default;
 };
 

@@ -45,6 +45,8 @@ const char* ReasonName(InvalidReason reason) {
       return "wrong_term_count";
     case InvalidReason::kDirectiveOutOfRange:
       return "directive_out_of_range";
+    case InvalidReason::kControllerMismatch:
+      return "controller_mismatch";
   }
   return "unknown";
 }
@@ -109,7 +111,7 @@ Validity CheckTree(const Genome& genome) {
   return {};
 }
 
-Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const DirectiveSpec& spec) {
+Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const ControllerSpec& spec) {
   if (Validity tree_ok = CheckTree(genome); !tree_ok.ok())
     return tree_ok;
   const int n = static_cast<int>(genome.modules.size());
@@ -154,18 +156,25 @@ Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const Direc
                                  by_cell[i].second, by_cell[i - 1].second, c.x, c.y, c.z));
     }
   }
+  if (genome.controller != spec.type) {
+    return Invalid(InvalidReason::kControllerMismatch,
+                   fmt::format("a {} genome under a {} controller",
+                               ControllerName(genome.controller), ControllerName(spec.type)));
+  }
   for (int i = 0; i < n; ++i) {
     const Module& m = genome.modules[i];
-    const int terms = static_cast<int>(m.directive.terms.size());
-    const int wanted = m.type == ModuleType::kMolecube ? spec.terms_per_directive : 0;
-    if (terms != wanted) {
-      return Invalid(
-          InvalidReason::kWrongTermCount,
-          fmt::format("module {} ({}): {} sine terms, expected {}", i,
-                      m.type == ModuleType::kMolecube ? "molecube" : "passive", terms, wanted));
+    if (m.type == ModuleType::kPassive) {
+      if (!m.gene.empty()) {
+        return Invalid(
+            InvalidReason::kWrongTermCount,
+            fmt::format("module {} (passive): {} gene values, expected none", i, m.gene.size()));
+      }
+      continue;
     }
-    if (std::string error = DirectiveRangeError(m.directive, spec); !error.empty()) {
-      return Invalid(InvalidReason::kDirectiveOutOfRange, fmt::format("module {}: {}", i, error));
+    if (std::string error = GeneError(m.gene, spec); !error.empty()) {
+      const bool size = m.gene.size() != GenesOf(spec.type).GeneSize(spec);
+      return Invalid(size ? InvalidReason::kWrongTermCount : InvalidReason::kDirectiveOutOfRange,
+                     fmt::format("module {} (molecube): {}", i, error));
     }
   }
   return {};

@@ -1,11 +1,11 @@
-// Validity of a genome: every way a body or its directives can be wrong,
+// Validity of a genome: every way a body or its genes can be wrong,
 // each with its own reason and a message that names the module and the rule.
 // Pure functions; thread-safe.
 #pragma once
 
 #include <string>
 
-#include "common/directive.h"
+#include "common/controller.h"
 #include "common/genome.h"
 
 namespace molecube {
@@ -25,9 +25,10 @@ enum class InvalidReason {
   kTooFewModules,           // fewer than min_modules
   kTooManyModules,          // more than max_modules
   kTooManyConnections,      // a module with more than max_connections neighbours
-  kDirectiveCountMismatch,  // not one directive per module
-  kWrongTermCount,          // a molecube without exactly K terms, or a passive with terms
-  kDirectiveOutOfRange,     // a term's steps outside the DirectiveSpec ranges
+  kDirectiveCountMismatch,  // not one gene (directive) per module
+  kWrongTermCount,          // a molecube gene of the wrong size, or a passive with one
+  kDirectiveOutOfRange,     // a gene value outside its controller's range
+  kControllerMismatch,      // the genome's controller is not the config's
 };
 
 // A short stable name, e.g. "cell_collision" (for logs, JSON and tests).
@@ -55,7 +56,8 @@ struct BodyLimits {
 Validity CheckTree(const Genome& genome);
 
 // Everything: CheckTree, no face towards the parent, one module per cell,
-// the count and connection limits, and the directives against the spec.
-Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const DirectiveSpec& spec);
+// the count and connection limits, and the genes against the controller's
+// spec (its type first).
+Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const ControllerSpec& spec);
 
 }  // namespace molecube

@@ -438,8 +438,8 @@ int main(int argc, char** argv) {
     std::cerr << "molecube-view: " << e.what() << "\n";
     return 2;
   }
-  if (const molecube::Validity v =
-          molecube::CheckGenome(subject.genome, subject.config.Limits(), subject.config.directives);
+  if (const molecube::Validity v = molecube::CheckGenome(subject.genome, subject.config.Limits(),
+                                                         subject.config.Controller());
       !v.ok()) {
     std::cerr << "molecube-view: " << subject.label << ": not a valid creature: " << v.Message()
               << "\n";

@@ -2,6 +2,11 @@
 # molecube-sim) and the worker executables.
 add_library(molecube_sim STATIC
   sim/creature_layout.cc
+  sim/controller.cc
+  sim/controllers/cpg_controller.cc
+  sim/controllers/molecube_tree.cc
+  sim/controllers/neural_controller.cc
+  sim/controllers/sine_controller.cc
   sim/creature_solver.cc
   sim/face_contacts.cc
   sim/fitness.cc

@@ -218,7 +218,7 @@ int main(int argc, char** argv) {
     }
     molecube::RandomCreatureOptions options;
     options.limits = config.Limits();
-    options.directives = config.directives;
+    options.controller = config.Controller();
     molecube::Rng rng = molecube::Rng::ForStream(seed, 0);
     std::vector<double> wall_ms;
     nlohmann::json results = nlohmann::json::array();

@@ -25,7 +25,7 @@ std::vector<int> Sample(std::vector<int> items, int k, Rng& rng) {
 }
 
 Child Checked(Genome genome, const OperatorContext& ctx) {
-  if (!CheckGenome(genome, ctx.limits, ctx.directives).ok())
+  if (!CheckGenome(genome, ctx.limits, ctx.controller).ok())
     return std::nullopt;
   return genome;
 }
@@ -48,56 +48,39 @@ int OneToThree(int available, Rng& rng) {
   return static_cast<int>(rng.UniformInt(1, std::min(3, available)));
 }
 
-// `count` distinct molecubes of `a` get a newly drawn directive, each one
-// different from the directive it replaces.
-Child RedrawDirectives(const Genome& a, int count, const std::vector<int>& cubes,
-                       const OperatorContext& ctx, Rng& rng) {
+// `count` distinct molecubes of `a` get a newly drawn gene, each one
+// different from the gene it replaces.
+Child RedrawGenes(const Genome& a, int count, const std::vector<int>& cubes,
+                  const OperatorContext& ctx, Rng& rng) {
   Genome child = a;
   for (int m : Sample(cubes, count, rng)) {
-    Directive& directive = child.modules[m].directive;
+    Gene& gene = child.modules[m].gene;
     bool changed = false;
     for (int attempt = 0; attempt < ctx.attempts && !changed; ++attempt) {
-      Directive drawn = RandomDirective(ctx.directives, rng);
-      if (drawn != directive) {
-        directive = std::move(drawn);
+      const Gene drawn = RandomGene(ctx.controller, rng);
+      if (drawn != gene) {
+        gene = drawn;
         changed = true;
       }
     }
     if (!changed)
-      return std::nullopt;  // a spec with (almost) one possible directive
+      return std::nullopt;  // a spec with (almost) one possible gene
   }
   return Checked(std::move(child), ctx);
 }
 
-// One parameter of a directive: term index and which of its three steps.
-struct Parameter {
-  int term;
-  int field;  // 0 amplitude, 1 frequency, 2 phase
-};
-
-int32_t& StepsOf(SineTerm& term, int field) {
-  return field == 0 ? term.amplitude_steps : field == 1 ? term.frequency_steps : term.phase_steps;
-}
-
-std::pair<int32_t, int32_t> RangeOf(const DirectiveSpec& spec, int field) {
-  if (field == 0)
-    return {-spec.max_amplitude_steps, spec.max_amplitude_steps};
-  if (field == 1)
-    return {-spec.max_frequency_steps, spec.max_frequency_steps};
-  return {0, spec.phase_divisions - 1};
-}
-
-// Parameters whose range holds more than one value, so a step is possible.
-std::vector<Parameter> MovableParameters(const DirectiveSpec& spec) {
-  std::vector<Parameter> params;
-  for (int t = 0; t < spec.terms_per_directive; ++t) {
-    for (int field = 0; field < 3; ++field) {
-      const auto [low, high] = RangeOf(spec, field);
-      if (high > low)
-        params.push_back({t, field});
-    }
+// The gene values whose range holds more than one value, so a step is
+// possible (for SINE, in term order: amplitude, frequency, phase).
+std::vector<int> MovableValues(const ControllerSpec& spec) {
+  const ControllerGenes& genes = GenesOf(spec.type);
+  std::vector<int> values;
+  const int size = genes.GeneSize(spec);
+  for (int i = 0; i < size; ++i) {
+    const ValueRange r = genes.Range(i, spec);
+    if (r.high > r.low)
+      values.push_back(i);
   }
-  return params;
+  return values;
 }
 
 }  // namespace
@@ -149,24 +132,25 @@ Child ChangeMove(const Genome& a, const OperatorContext& ctx, Rng& rng) {
   const std::vector<int> cubes = Molecubes(a);
   if (cubes.empty())
     return std::nullopt;
-  return RedrawDirectives(a, OneToThree(static_cast<int>(cubes.size()), rng), cubes, ctx, rng);
+  return RedrawGenes(a, OneToThree(static_cast<int>(cubes.size()), rng), cubes, ctx, rng);
 }
 
 Child SmoothChangeMove(const Genome& a, const OperatorContext& ctx, Rng& rng) {
   const std::vector<int> cubes = Molecubes(a);
-  const std::vector<Parameter> params = MovableParameters(ctx.directives);
-  if (cubes.empty() || params.empty())
+  const std::vector<int> movable = MovableValues(ctx.controller);
+  if (cubes.empty() || movable.empty())
     return std::nullopt;
+  const ControllerGenes& genes = GenesOf(ctx.controller.type);
   Genome child = a;
   for (int m : Sample(cubes, OneToThree(static_cast<int>(cubes.size()), rng), rng)) {
-    const Parameter p = Pick(params, rng);
-    int32_t& steps = StepsOf(child.modules[m].directive.terms[p.term], p.field);
-    const auto [low, high] = RangeOf(ctx.directives, p.field);
+    const int value = Pick(movable, rng);
+    Gene& gene = child.modules[m].gene;
+    const ValueRange range = genes.Range(value, ctx.controller);
     // One step up or down, whichever stays in range; either when both do.
-    const bool can_down = steps > low;
-    const bool can_up = steps < high;
+    const bool can_down = gene[value] > range.low;
+    const bool can_up = gene[value] < range.high;
     const bool up = can_up && (!can_down || rng.Bernoulli(0.5));
-    steps += up ? 1 : -1;
+    gene.set(value, gene[value] + (up ? 1 : -1));
   }
   return Checked(std::move(child), ctx);
 }
@@ -179,7 +163,7 @@ Child AddLeaf(const Genome& a, const OperatorContext& ctx, Rng& rng) {
   if (slots.empty())
     return std::nullopt;
   const Slot slot = Pick(slots, rng);
-  const RandomCreatureOptions options{ctx.limits, ctx.directives, ctx.passive_fraction};
+  const RandomCreatureOptions options{ctx.limits, ctx.controller, ctx.passive_fraction};
   child.Attach(child.AddNode(RandomModule(options, false, rng)), slot.module, slot.face);
   return Checked(child.ToGenome(), ctx);
 }
@@ -288,7 +272,7 @@ Genome DirectiveFallback(const Genome& a, const OperatorContext& ctx, Rng& rng) 
   const std::vector<int> cubes = Molecubes(a);
   if (cubes.empty())
     return a;
-  Child child = RedrawDirectives(a, 1, cubes, ctx, rng);
+  Child child = RedrawGenes(a, 1, cubes, ctx, rng);
   return child ? *child : a;
 }
 

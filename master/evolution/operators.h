@@ -2,14 +2,14 @@
 // between two creatures and mutation of one. Each is a pure function of its
 // parent(s), the context and an explicit Rng: it returns a valid child, or
 // nullopt when the operation is not achievable (no suitable branch, face or
-// size within ctx.attempts random tries). Directives travel with their
-// modules. Parents must be valid under ctx.limits and ctx.directives.
+// size within ctx.attempts random tries). Controller genes travel with
+// their modules. Parents must be valid under ctx.limits and ctx.controller.
 // Thread-safe (no shared state).
 #pragma once
 
 #include <optional>
 
-#include "common/directive.h"
+#include "common/controller.h"
 #include "common/genome.h"
 #include "common/rng.h"
 #include "common/validity.h"
@@ -19,7 +19,7 @@ namespace molecube {
 
 struct OperatorContext {
   BodyLimits limits;
-  DirectiveSpec directives;
+  ControllerSpec controller;      // the genes every creature carries
   double passive_fraction = 0.0;  // for new modules (add leaf)
   int attempts = 8;               // random tries before "not achievable"
 };
@@ -34,10 +34,11 @@ Child BranchSwap(const Genome& a, const Genome& b, const OperatorContext& ctx, R
 Child AddBranch(const Genome& a, const Genome& b, const OperatorContext& ctx, Rng& rng);
 
 // Mutation.
-// 1-3 distinct molecubes get a newly drawn directive (different from the old one).
+// 1-3 distinct molecubes get a newly drawn gene (different from the old one),
+// drawn as the controller draws its random genes.
 Child ChangeMove(const Genome& a, const OperatorContext& ctx, Rng& rng);
-// 1-3 distinct molecubes get one parameter (amplitude, frequency or phase
-// of one term) moved by exactly one step, staying in range.
+// 1-3 distinct molecubes get one gene value (for SINE: amplitude, frequency
+// or phase of one term) moved by exactly one step, staying in range.
 Child SmoothChangeMove(const Genome& a, const OperatorContext& ctx, Rng& rng);
 // A new random module on a random free face.
 Child AddLeaf(const Genome& a, const OperatorContext& ctx, Rng& rng);
@@ -55,7 +56,7 @@ Child ApplyOperator(OperatorKind op, const Genome& a, const Genome& b, const Ope
                     Rng& rng);
 
 // What replaces an operator that was not achievable: one molecube of `a`
-// gets a newly drawn directive. A creature without molecubes comes back
+// gets a newly drawn gene. A creature without molecubes comes back
 // unchanged.
 Genome DirectiveFallback(const Genome& a, const OperatorContext& ctx, Rng& rng);
 

@@ -36,7 +36,7 @@ TEST(BodyCodec, RoundTripsThousandsOfRandomCreatures) {
     Genome decoded;
     ASSERT_TRUE(DecodeBody(wide, 30, &decoded).ok());
     for (size_t m = 0; m < genome.modules.size(); ++m) {
-      decoded.modules[m].directive = genome.modules[m].directive;
+      decoded.modules[m].gene = genome.modules[m].gene;
     }
     ASSERT_EQ(decoded, genome);
 

@@ -21,7 +21,7 @@ TEST(RandomCreature, ExactSizeAndValid) {
     for (int i = 0; i < 50; ++i) {
       const Genome g = RandomCreature(n, options, rng);
       ASSERT_EQ(static_cast<int>(g.modules.size()), n);
-      ASSERT_TRUE(CheckGenome(g, options.limits, options.directives).ok());
+      ASSERT_TRUE(CheckGenome(g, options.limits, options.controller).ok());
     }
   }
 }

@@ -15,7 +15,7 @@ Module Cube(uint8_t mask, uint8_t orientation = 0) {
   Module m;
   m.orientation = orientation;
   m.child_mask = mask;
-  m.directive.terms = {{8, 4, 0}, {0, 0, 0}};
+  m.gene = SineGene({{8, 4, 0}, {0, 0, 0}});
   return m;
 }
 
@@ -114,10 +114,10 @@ TEST(Validity, TooManyConnections) {
 
 TEST(Validity, WrongTermCount) {
   Genome g = Chain3();
-  g.modules[1].directive.terms.pop_back();
+  g.modules[1].gene = SineGene({SineTermAt(g.modules[1].gene, 0)});
   EXPECT_EQ(Check(g).reason, InvalidReason::kWrongTermCount);
   Genome p{{Passive(0)}};
-  p.modules[0].directive.terms = {{1, 1, 1}};
+  p.modules[0].gene = SineGene({{1, 1, 1}});
   EXPECT_EQ(Check(p).reason, InvalidReason::kWrongTermCount);
 }
 
@@ -125,22 +125,22 @@ TEST(Validity, DirectiveOutOfRange) {
   for (SineTerm bad : {SineTerm{33, 0, 0}, SineTerm{-33, 0, 0}, SineTerm{0, 13, 0},
                        SineTerm{0, -13, 0}, SineTerm{0, 0, 64}, SineTerm{0, 0, -1}}) {
     Genome g = Chain3();
-    g.modules[2].directive.terms[1] = bad;
+    g.modules[2].gene = SineGene({SineTermAt(g.modules[2].gene, 0), bad});
     const Validity v = Check(g);
     EXPECT_EQ(v.reason, InvalidReason::kDirectiveOutOfRange);
     EXPECT_NE(v.detail.find("module 2"), std::string::npos) << v.detail;
   }
   Genome edge = Chain3();
-  edge.modules[0].directive.terms = {{32, 12, 63}, {-32, -12, 0}};
+  edge.modules[0].gene = SineGene({{32, 12, 63}, {-32, -12, 0}});
   EXPECT_TRUE(Check(edge).ok());
 }
 
 TEST(Validity, EveryReasonHasADistinctName) {
   std::set<std::string> names;
-  for (int r = 0; r <= static_cast<int>(InvalidReason::kDirectiveOutOfRange); ++r) {
+  for (int r = 0; r <= static_cast<int>(InvalidReason::kControllerMismatch); ++r) {
     names.insert(ReasonName(static_cast<InvalidReason>(r)));
   }
-  EXPECT_EQ(names.size(), static_cast<size_t>(InvalidReason::kDirectiveOutOfRange) + 1);
+  EXPECT_EQ(names.size(), static_cast<size_t>(InvalidReason::kControllerMismatch) + 1);
 }
 
 }  // namespace

@@ -94,7 +94,7 @@ TEST(Wire, AnEnvelopeThatNamesAVersionIsSentWithOurs) {
 
 TEST(Wire, AGenomeWithMoreTermsThanADirectiveHoldsIsRefused) {
   Genome one{{Module{}}};
-  one.modules[0].directive.terms = {{1, 1, 1}};
+  one.modules[0].gene = SineGene({{1, 1, 1}});
   v1::Genome proto = GenomeToProto(one);
   for (int i = 0; i < kMaxSineTerms; ++i)
     *proto.mutable_directives(0)->add_terms() = proto.directives(0).terms(0);

@@ -24,14 +24,10 @@ OperatorContext PaperContext() {
 }
 
 // A module as the operators must preserve it: everything but the child mask.
-using ModuleKey = std::tuple<int, int, std::vector<std::tuple<int, int, int>>>;
+using ModuleKey = std::tuple<int, int, std::vector<int>>;
 
 ModuleKey KeyOf(const Module& m) {
-  std::vector<std::tuple<int, int, int>> terms;
-  for (const SineTerm& t : m.directive.terms) {
-    terms.emplace_back(t.amplitude_steps, t.frequency_steps, t.phase_steps);
-  }
-  return {static_cast<int>(m.type), m.orientation, terms};
+  return {static_cast<int>(m.type), m.orientation, std::vector<int>(m.gene.begin(), m.gene.end())};
 }
 
 std::vector<ModuleKey> Multiset(const Genome& g) {
@@ -64,7 +60,7 @@ bool SameBody(const Genome& a, const Genome& b) {
 int ChangedDirectives(const Genome& a, const Genome& child) {
   int changed = 0;
   for (size_t i = 0; i < a.modules.size(); ++i) {
-    changed += a.modules[i].directive != child.modules[i].directive ? 1 : 0;
+    changed += a.modules[i].gene != child.modules[i].gene ? 1 : 0;
   }
   return changed;
 }
@@ -76,7 +72,7 @@ using Check = std::function<void(const Genome& a, const Genome& b, const Genome&
 double RunTrials(OperatorKind op, uint64_t seed, const Check& check,
                  const OperatorContext& ctx = PaperContext()) {
   Rng rng(seed);
-  const RandomCreatureOptions options{ctx.limits, ctx.directives, 0.1};
+  const RandomCreatureOptions options{ctx.limits, ctx.controller, 0.1};
   int achieved = 0;
   for (int trial = 0; trial < kTrials; ++trial) {
     const Genome a = RandomCreature(options, rng);
@@ -85,7 +81,7 @@ double RunTrials(OperatorKind op, uint64_t seed, const Check& check,
     if (!child)
       continue;
     ++achieved;
-    const Validity v = CheckGenome(*child, ctx.limits, ctx.directives);
+    const Validity v = CheckGenome(*child, ctx.limits, ctx.controller);
     EXPECT_TRUE(v.ok()) << OperatorName(op) << " trial " << trial << ": " << v.Message();
     check(a, b, *child);
     if (::testing::Test::HasFailure()) {
@@ -144,11 +140,11 @@ TEST(Operators, SwapNeverPairsABranchWithItsAncestor) {
   for (int i = 0; i < 10; ++i) {
     Module m;
     m.child_mask = i < 9 ? 1u << kFront : 0;
-    m.directive.terms.resize(2);
+    m.gene = SineGene({{0, 0, 0}, {0, 0, 0}});
     chain.modules.push_back(m);
   }
   OperatorContext ctx = PaperContext();
-  ASSERT_TRUE(CheckGenome(chain, ctx.limits, ctx.directives).ok());
+  ASSERT_TRUE(CheckGenome(chain, ctx.limits, ctx.controller).ok());
   Rng rng(6);
   for (int i = 0; i < 100; ++i)
     EXPECT_FALSE(SwapBranches(chain, ctx, rng).has_value());
@@ -173,17 +169,13 @@ TEST(Operators, SmoothChangeMoveStepsEachTouchedParameterByOne) {
         ASSERT_LE(changed, 3);
         for (size_t m = 0; m < a.modules.size(); ++m) {
           int touched = 0;
-          const auto& before = a.modules[m].directive.terms;
-          const auto& after = child.modules[m].directive.terms;
-          for (size_t t = 0; t < before.size(); ++t) {
-            for (auto [x, y] : {std::pair{before[t].amplitude_steps, after[t].amplitude_steps},
-                                std::pair{before[t].frequency_steps, after[t].frequency_steps},
-                                std::pair{before[t].phase_steps, after[t].phase_steps}}) {
-              if (x == y)
-                continue;
-              ++touched;
-              ASSERT_EQ(std::abs(x - y), 1);
-            }
+          const Gene& before = a.modules[m].gene;
+          const Gene& after = child.modules[m].gene;
+          for (int v = 0; v < before.size(); ++v) {
+            if (before[v] == after[v])
+              continue;
+            ++touched;
+            ASSERT_EQ(std::abs(before[v] - after[v]), 1);
           }
           ASSERT_LE(touched, 1) << "module " << m;
         }
@@ -196,13 +188,13 @@ TEST(Operators, SmoothChangeMoveStaysInRangeAtTheEdges) {
   ctx.limits = {1, 30, 4};
   Genome single;
   Module m;
-  m.directive.terms = {{32, -12, 63}, {-32, 12, 0}};  // every parameter at an edge
+  m.gene = SineGene({{32, -12, 63}, {-32, 12, 0}});  // every parameter at an edge
   single.modules.push_back(m);
   Rng rng(9);
   for (int i = 0; i < 1000; ++i) {
     const Child child = SmoothChangeMove(single, ctx, rng);
     ASSERT_TRUE(child.has_value());
-    ASSERT_EQ(DirectiveRangeError(child->modules[0].directive, ctx.directives), "");
+    ASSERT_TRUE(CheckGenome(*child, ctx.limits, ctx.controller).ok());
   }
 }
 
@@ -240,7 +232,7 @@ TEST(Operators, NotAchievableAtTheLimits) {
   OperatorContext ctx = PaperContext();
   ctx.limits = {8, 8, 4};
   Rng rng(12);
-  const RandomCreatureOptions options{ctx.limits, ctx.directives, 0.0};
+  const RandomCreatureOptions options{ctx.limits, ctx.controller, 0.0};
   const Genome a = RandomCreature(8, options, rng);
   EXPECT_FALSE(AddLeaf(a, ctx, rng).has_value());
   EXPECT_FALSE(RemoveLeaf(a, ctx, rng).has_value());
@@ -251,7 +243,7 @@ TEST(Operators, NotAchievableAtTheLimits) {
 TEST(Operators, FallbackChangesOneDirectiveOfTheFirstParent) {
   OperatorContext ctx = PaperContext();
   Rng rng(13);
-  const RandomCreatureOptions options{ctx.limits, ctx.directives, 0.0};
+  const RandomCreatureOptions options{ctx.limits, ctx.controller, 0.0};
   for (int i = 0; i < 1000; ++i) {
     const Genome a = RandomCreature(options, rng);
     const Genome child = DirectiveFallback(a, ctx, rng);
@@ -262,7 +254,7 @@ TEST(Operators, FallbackChangesOneDirectiveOfTheFirstParent) {
 
 TEST(Operators, SameRngSameChild) {
   OperatorContext ctx = PaperContext();
-  const RandomCreatureOptions options{ctx.limits, ctx.directives, 0.0};
+  const RandomCreatureOptions options{ctx.limits, ctx.controller, 0.0};
   Rng parents(14);
   const Genome a = RandomCreature(options, parents);
   const Genome b = RandomCreature(options, parents);

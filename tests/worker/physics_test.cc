@@ -28,8 +28,8 @@ Genome Example(const std::string& name) {
 
 Genome WithoutAmplitude(Genome g) {
   for (Module& m : g.modules)
-    for (SineTerm& t : m.directive.terms)
-      t.amplitude_steps = 0;
+    for (int i = 0; i < m.gene.size(); i += kSineTermValues)
+      m.gene.set(i, 0);  // each term's amplitude
   return g;
 }
 
@@ -237,7 +237,7 @@ TEST(Physics, DroppedTreeComesToRestAndNeverGainsEnergy) {
 // centre along +x, turns it about its diagonal (1,1,1)/sqrt(3) with a
 // torque of m g size / sqrt(3).
 Genome MotorRig() {
-  const Directive hold{{{0, 0, 0}, {0, 0, 0}}};
+  const Gene hold = SineGene({{0, 0, 0}, {0, 0, 0}});
   constexpr uint8_t kBack = 1 << 1, kUp = 1 << 2, kLeft = 1 << 4, kRight = 1 << 5;
   return Genome{
       {Module{ModuleType::kPassive, 0, kBack | kUp | kLeft, {}},
@@ -327,9 +327,8 @@ TEST(Physics, ZeroGravityConservesMomentum) {
     for (int step = 0; step < 600; ++step) {
       for (size_t j = 0; j < scene.layout.joints.size(); ++j) {
         scene.world->SetMotorTarget(
-            static_cast<int>(j),
-            TargetVelocity(genome.modules[scene.layout.joints[j].module].directive,
-                           config.directives, step * config.time_step_s));
+            static_cast<int>(j), TargetVelocity(genome.modules[scene.layout.joints[j].module].gene,
+                                                config.directives, step * config.time_step_s));
       }
       scene.world->Step();
       // Scales: the momentum the parts carry one by one.

@@ -67,7 +67,7 @@ TEST(Simulator, LimitsEndOkOrUnstableNeverNaN) {
 
 TEST(Simulator, RestHoldsJointsAndMotionFollowsTheDirective) {
   // One molecube spinning at a constant +2 rad/s (frequency 0, phase pi/2).
-  Genome g{{Module{ModuleType::kMolecube, 0, 0, Directive{{{16, 0, 32}, {0, 0, 0}}}}}};
+  Genome g{{Module{ModuleType::kMolecube, 0, 0, SineGene({{16, 0, 32}, {0, 0, 0}})}}};
   SimConfig config;
   double rest_angle = 0, end_angle = 0;
   const EvaluationResult r = Evaluate(g, config, 0, [&](int step, const CreatureWorld& world) {
@@ -86,7 +86,7 @@ TEST(Simulator, RestHoldsJointsAndMotionFollowsTheDirective) {
 // one molecube driven by v(t) = 1 rad/s * sin(pi t / 1 s + pi/2) turns the
 // same angle by the same time, the integral of v: sin(pi t) / pi.
 TEST(Simulator, DirectiveFollowsSimulatedTimeAtAnyTimeStep) {
-  Genome g{{Module{ModuleType::kMolecube, 0, 0, Directive{{{8, 8, 32}, {0, 0, 0}}}}}};
+  Genome g{{Module{ModuleType::kMolecube, 0, 0, SineGene({{8, 8, 32}, {0, 0, 0}})}}};
   for (double step_s : {1.0 / 60, 1.0 / 120}) {
     SimConfig config;
     config.time_step_s = step_s;
@@ -106,7 +106,7 @@ TEST(Simulator, DirectiveFollowsSimulatedTimeAtAnyTimeStep) {
 
 TEST(Simulator, InvalidGenomeIsAnInvalidResultWithItsReason) {
   Genome g = Example("walker");
-  g.modules[1].directive.terms[0].amplitude_steps = 99;
+  g.modules[1].gene.set(0, 99);  // term 0's amplitude
   const EvaluationResult r = Evaluate(g, SimConfig{});
   EXPECT_EQ(r.status, EvalStatus::kInvalid);
   EXPECT_NE(r.reason.find("directive_out_of_range"), std::string::npos) << r.reason;

@@ -6,9 +6,10 @@
 
 #include <fmt/format.h>
 
-#include "common/directive.h"
+#include "common/controller.h"
 #include "common/trials.h"
 #include "common/validity.h"
+#include "worker/sim/controller.h"
 #include "worker/sim/fitness.h"
 
 namespace molecube::sim {
@@ -104,7 +105,7 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
             .count();
     return r;
   };
-  if (const Validity validity = CheckGenome(genome, nominal.Limits(), nominal.directives);
+  if (const Validity validity = CheckGenome(genome, nominal.Limits(), nominal.Controller());
       !validity.ok()) {
     result.status = EvalStatus::kInvalid;
     result.reason = validity.Message();
@@ -129,25 +130,29 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
   const std::vector<Joint>& joints = creature.layout.joints;
   const int rest_steps = config.RestSteps();
   const int total_steps = rest_steps + config.MotionSteps();
-  const double max_velocity = std::max(1.0, MaxTargetVelocity(config.directives));
+  const double max_velocity =
+      std::max(1.0, GenesOf(config.controller).MaxTargetVelocity(config.Controller()));
+  const std::unique_ptr<Controller> controller = MakeController(genome, creature.layout, config);
+  std::vector<double> targets(joints.size(), 0.0);
   Eigen::Vector3d start = CentreOfMass(creature.layout, world);
 
   for (int step = 0; step < total_steps; ++step) {
     if (step == rest_steps)
       start = CentreOfMass(creature.layout, world);
-    for (size_t j = 0; j < joints.size(); ++j) {
-      double target;
-      if (step < rest_steps) {
+    if (step < rest_steps) {
+      for (size_t j = 0; j < joints.size(); ++j) {
         const double rest_angle =
             perturbation.rest_angles_rad[static_cast<size_t>(joints[j].module)];
-        target = std::clamp(-kHoldGain * (world.JointAngle(static_cast<int>(j)) - rest_angle),
-                            -max_velocity, max_velocity);
-      } else {
-        target = TargetVelocity(genome.modules[joints[j].module].directive, config.directives,
-                                (step - rest_steps) * config.time_step_s);
+        targets[j] = std::clamp(-kHoldGain * (world.JointAngle(static_cast<int>(j)) - rest_angle),
+                                -max_velocity, max_velocity);
       }
-      world.SetMotorTarget(static_cast<int>(j), target);
+    } else {
+      const Sensors sensors(creature.layout, world, config,
+                            (step - rest_steps) * config.time_step_s);
+      controller->Targets(sensors, targets);
     }
+    for (size_t j = 0; j < joints.size(); ++j)
+      world.SetMotorTarget(static_cast<int>(j), targets[j]);
     world.Step();
     result.steps = static_cast<uint32_t>(step + 1);
     if (std::string why = Instability(creature.layout, world, config); !why.empty()) {

@@ -1,8 +1,9 @@
 // Evaluates one genome: checks it, builds a fresh world, runs the rest
 // phase (motors hold angle 0, or the trial's rest angles) and the motion
-// phase (the directives drive the motors), and scores it. Never throws on a genome: an invalid one
-// is an INVALID result, a blown-up simulation an UNSTABLE one. Deterministic: the same genome,
-// config and binary give bitwise equal results. Thread-safe (each call owns its world).
+// phase (the controller drives the motors: worker/sim/controller.h), and scores it. Never throws on
+// a genome: an invalid one is an INVALID result, a blown-up simulation an UNSTABLE one.
+// Deterministic: the same genome, config and binary give bitwise equal results. Thread-safe (each
+// call owns its world).
 #pragma once
 
 #include <functional>

@@ -1,0 +1,71 @@
+#include "worker/sim/controller.h"
+
+#include <map>
+
+#include <Eigen/Geometry>
+
+#include "common/check.h"
+#include "worker/sim/bullet_eigen.h"
+#include "worker/sim/controllers/cpg_controller.h"
+#include "worker/sim/controllers/neural_controller.h"
+#include "worker/sim/controllers/sine_controller.h"
+#include "worker/sim/world_settings.h"
+
+namespace molecube::sim {
+
+namespace {
+
+// The registry. A new controller adds its line here.
+std::map<ControllerType, ControllerFactory>& Registry() {
+  static std::map<ControllerType, ControllerFactory> registry{
+      {ControllerType::kSine, MakeSineController},
+      {ControllerType::kNeural, MakeNeuralController},
+      {ControllerType::kCpg, MakeCpgController},
+  };
+  return registry;
+}
+
+}  // namespace
+
+Sensors::Sensors(const CreatureLayout& layout, const CreatureWorld& world, const SimConfig& config,
+                 double time_s)
+    : layout_(layout), world_(world), time_s_(time_s) {
+  const Eigen::Vector3d g = ToEigen(molecube::sim::Gravity(config));
+  const double norm = g.norm();
+  gravity_world_ = norm > 0 ? Eigen::Vector3d(g / norm) : Eigen::Vector3d::Zero();
+}
+
+double Sensors::JointAngle(int joint) const {
+  return world_.JointAngle(joint);
+}
+
+double Sensors::JointVelocity(int joint) const {
+  const Joint& j = layout_.joints[static_cast<size_t>(joint)];
+  const GroupState minus = world_.Group(j.minus_group);
+  const GroupState plus = world_.Group(j.plus_group);
+  const Eigen::Vector3d axis = minus.pose.linear() * j.axis;
+  return (plus.angular_velocity - minus.angular_velocity).dot(axis);
+}
+
+Eigen::Vector3d Sensors::Gravity(int joint) const {
+  const Joint& j = layout_.joints[static_cast<size_t>(joint)];
+  return world_.Group(j.minus_group).pose.linear().transpose() * gravity_world_;
+}
+
+std::array<double, 2> Sensors::TaskSensors(int) const {
+  return {0.0, 0.0};
+}
+
+std::unique_ptr<Controller> MakeController(const Genome& genome, const CreatureLayout& layout,
+                                           const SimConfig& config) {
+  const auto it = Registry().find(config.controller);
+  MOLECUBE_CHECK(it != Registry().end(), "no runtime registered for controller {}",
+                 static_cast<int>(config.controller));
+  return it->second(genome, layout, config);
+}
+
+void RegisterControllerRuntime(ControllerType type, ControllerFactory factory) {
+  Registry()[type] = std::move(factory);
+}
+
+}  // namespace molecube::sim

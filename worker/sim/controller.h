@@ -1,0 +1,73 @@
+// The controller seam, runtime side: what drives the motors during the
+// motion phase. Each step the simulator loop hands the controller the
+// sensors and takes one target velocity per joint; it knows nothing else of
+// the controller. The gene side (what a gene holds, its ranges, how it is
+// drawn and mutated) is common/controller.h.
+//
+// One file per controller under worker/sim/controllers/, registered in
+// controller.cc; a test can register its own (tests/worker/toy_controller_test.cc).
+#pragma once
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <span>
+
+#include <Eigen/Core>
+
+#include "common/genome.h"
+#include "common/sim_config.h"
+#include "worker/sim/creature_layout.h"
+#include "worker/sim/creature_world.h"
+
+namespace molecube::sim {
+
+// The modules' internal sensors at one step (the paper's: position,
+// orientation, velocities, motor angle and velocity), read from the world
+// on demand, so a controller pays only for what it reads. Every value is a
+// function of the world's state alone: deterministic.
+class Sensors {
+ public:
+  Sensors(const CreatureLayout& layout, const CreatureWorld& world, const SimConfig& config,
+          double time_s);
+  // Simulated time (s) since the motion phase began.
+  double time_s() const { return time_s_; }
+  // The joint's angle (rad) and velocity (rad/s) of its "+" half relative
+  // to its "-" half, about the joint axis.
+  double JointAngle(int joint) const;
+  double JointVelocity(int joint) const;
+  // Gravity's direction (unit) in the axes of the joint's "-" half (world
+  // axes at assembly): what an accelerometer at rest reads.
+  Eigen::Vector3d Gravity(int joint) const;
+  // The task's sensors of the joint's module, e.g. a target's bearing.
+  // The locomotion task has none: zeros.
+  std::array<double, 2> TaskSensors(int joint) const;
+
+ private:
+  const CreatureLayout& layout_;
+  const CreatureWorld& world_;
+  Eigen::Vector3d gravity_world_;  // unit
+  double time_s_;
+};
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  // The target velocity (rad/s) of every joint, in layout.joints order, for
+  // the next step. Called once per motion step, in step order.
+  virtual void Targets(const Sensors& sensors, std::span<double> targets) = 0;
+};
+
+// Builds the controller of a valid genome (its genes are the config's
+// controller's) for its layout.
+using ControllerFactory = std::function<std::unique_ptr<Controller>(
+    const Genome& genome, const CreatureLayout& layout, const SimConfig& config)>;
+
+// The registered runtime of config.controller, for this creature.
+// Precondition: registered, and the genome valid under config.
+std::unique_ptr<Controller> MakeController(const Genome& genome, const CreatureLayout& layout,
+                                           const SimConfig& config);
+// Adds (or replaces) a runtime. Not thread-safe: before any evaluation.
+void RegisterControllerRuntime(ControllerType type, ControllerFactory factory);
+
+}  // namespace molecube::sim

@@ -1,0 +1,85 @@
+// CPG (common/controllers/cpg_genes.h): a phase oscillator per molecube,
+// coupled along the molecube tree, with feedback from its joint angle;
+// explicit Euler on the physics' time step. Every phase starts at 0.
+#include "worker/sim/controllers/cpg_controller.h"
+
+#include <numbers>
+#include <vector>
+
+#include "common/controllers/cpg_genes.h"
+#include "common/portable_math.h"
+#include "worker/sim/controllers/molecube_tree.h"
+
+namespace molecube::sim {
+
+namespace {
+
+struct Oscillator {
+  double amplitude = 0;  // rad/s
+  double omega = 0;      // rad/s
+  double coupling = 0;   // rad/s, of the link to the molecube parent
+  double lag = 0;        // rad, of that link
+  double feedback = 0;   // rad/s
+};
+
+class CpgController final : public Controller {
+ public:
+  CpgController(const Genome& genome, const CreatureLayout& layout, const SimConfig& config)
+      : dt_(config.time_step_s) {
+    const CpgSpec& spec = config.cpg;
+    const MolecubeTree tree = BuildMolecubeTree(genome, layout);
+    parent_ = tree.parent;
+    for (const Joint& joint : layout.joints) {
+      const Gene& gene = genome.modules[static_cast<size_t>(joint.module)].gene;
+      Oscillator o;
+      o.amplitude = gene[kCpgAmplitude] * spec.amplitude_step;
+      o.omega = gene[kCpgFrequency] * spec.frequency_step * std::numbers::pi;
+      o.coupling = gene[kCpgCoupling] * spec.coupling_step;
+      o.lag = gene[kCpgLag] * 2.0 * std::numbers::pi / spec.lag_divisions;
+      o.feedback = gene[kCpgFeedback] * spec.feedback_step;
+      oscillators_.push_back(o);
+    }
+    phase_.assign(oscillators_.size(), 0.0);
+    rate_.assign(oscillators_.size(), 0.0);
+  }
+
+  void Targets(const Sensors& sensors, std::span<double> targets) override {
+    const size_t n = oscillators_.size();
+    for (size_t i = 0; i < n; ++i) {
+      const Oscillator& o = oscillators_[i];
+      targets[i] = o.amplitude * portable::Sin(phase_[i]);
+      rate_[i] = o.omega;
+      if (o.feedback != 0)
+        rate_[i] += o.feedback * portable::Sin(sensors.JointAngle(static_cast<int>(i)) - phase_[i]);
+    }
+    // Each link, once: it pulls the child towards the parent's phase less
+    // the lag, and the parent towards the child's plus the lag.
+    for (size_t i = 0; i < n; ++i) {
+      const int p = parent_[i];
+      if (p < 0)
+        continue;
+      const Oscillator& o = oscillators_[i];
+      const size_t parent = static_cast<size_t>(p);
+      rate_[i] += o.coupling * portable::Sin(phase_[parent] - phase_[i] - o.lag);
+      rate_[parent] += o.coupling * portable::Sin(phase_[i] - phase_[parent] + o.lag);
+    }
+    for (size_t i = 0; i < n; ++i)
+      phase_[i] += dt_ * rate_[i];
+  }
+
+ private:
+  double dt_;
+  std::vector<int> parent_;  // per joint: the molecube parent's joint, or -1
+  std::vector<Oscillator> oscillators_;
+  std::vector<double> phase_;  // rad
+  std::vector<double> rate_;   // rad/s, this step's
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> MakeCpgController(const Genome& genome, const CreatureLayout& layout,
+                                              const SimConfig& config) {
+  return std::make_unique<CpgController>(genome, layout, config);
+}
+
+}  // namespace molecube::sim

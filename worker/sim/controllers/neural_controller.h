@@ -1,0 +1,13 @@
+// The NEURAL controller's runtime (common/controllers/neural_genes.h has its gene).
+#pragma once
+
+#include <memory>
+
+#include "worker/sim/controller.h"
+
+namespace molecube::sim {
+
+std::unique_ptr<Controller> MakeNeuralController(const Genome& genome, const CreatureLayout& layout,
+                                                 const SimConfig& config);
+
+}  // namespace molecube::sim

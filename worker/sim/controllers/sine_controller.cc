@@ -1,0 +1,38 @@
+// SINE: each joint follows its module's directive, paper eq. 1, on the
+// time since the motion phase began. Reads no sensor.
+#include "worker/sim/controllers/sine_controller.h"
+
+#include <vector>
+
+#include "common/directive.h"
+
+namespace molecube::sim {
+
+namespace {
+
+class SineController final : public Controller {
+ public:
+  SineController(const Genome& genome, const CreatureLayout& layout, const SimConfig& config)
+      : spec_(config.directives) {
+    for (const Joint& joint : layout.joints)
+      directives_.push_back(genome.modules[static_cast<size_t>(joint.module)].gene);
+  }
+
+  void Targets(const Sensors& sensors, std::span<double> targets) override {
+    for (size_t j = 0; j < directives_.size(); ++j)
+      targets[j] = TargetVelocity(directives_[j], spec_, sensors.time_s());
+  }
+
+ private:
+  DirectiveSpec spec_;
+  std::vector<Gene> directives_;  // per joint
+};
+
+}  // namespace
+
+std::unique_ptr<Controller> MakeSineController(const Genome& genome, const CreatureLayout& layout,
+                                               const SimConfig& config) {
+  return std::make_unique<SineController>(genome, layout, config);
+}
+
+}  // namespace molecube::sim

@@ -1,0 +1,13 @@
+// The SINE controller's runtime (common/controllers/sine_genes.h has its gene).
+#pragma once
+
+#include <memory>
+
+#include "worker/sim/controller.h"
+
+namespace molecube::sim {
+
+std::unique_ptr<Controller> MakeSineController(const Genome& genome, const CreatureLayout& layout,
+                                               const SimConfig& config);
+
+}  // namespace molecube::sim
