@@ -21,6 +21,7 @@ endif()
 molecube_test(common_tests molecube_codec
   common/body_codec_test.cc
   common/config_test.cc
+  common/controller_test.cc
   common/descriptors_test.cc
   common/portable_math_test.cc
   common/curve_keys_test.cc
@@ -44,6 +45,7 @@ target_link_libraries(worker_tests PRIVATE molecube_codec)
 # The evolution engine links no physics: its tests prove it builds without.
 molecube_test(master_tests molecube_evolution
   master/archive_test.cc
+  master/controller_operators_test.cc
   master/editable_body_test.cc
   master/evolution_test.cc
   master/experiment_config_test.cc

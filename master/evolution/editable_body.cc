@@ -5,7 +5,7 @@
 
 namespace molecube {
 
-EditableBody::EditableBody(const Genome& genome) {
+EditableBody::EditableBody(const Genome& genome) : controller_(genome.controller) {
   // The links go straight into the nodes: the operators build two bodies
   // per child, and BuildTree's vectors (one per module) were most of that.
   nodes_.resize(genome.modules.size());
@@ -61,6 +61,7 @@ std::vector<int> EditableBody::Leaves() const {
 
 Genome EditableBody::ToGenome() const {
   Genome genome;
+  genome.controller = controller_;
   const std::vector<int> attached = AttachedNodes();
   genome.modules.reserve(attached.size());
   for (int n : attached) {
@@ -113,6 +114,8 @@ void EditableBody::Attach(int node, int parent, int face) {
 }
 
 int EditableBody::CopyBranch(const EditableBody& from, int node) {
+  MOLECUBE_CHECK(from.controller_ == controller_, "a branch of a {} body grafted on a {} body",
+                 static_cast<int>(from.controller_), static_cast<int>(controller_));
   std::vector<int> source;
   from.AppendPreOrder(node, &source);
   std::vector<int> copy_of(from.nodes_.size(), -1);

@@ -1,0 +1,237 @@
+// The controller seam, gene side, for each of SINE, NEURAL and CPG, over
+// many random creatures with a fixed seed: random genes are valid and in
+// range, every format (protobuf, text, JSON) gives back the same genome, a
+// genome is refused under another controller, and the schema carries each
+// controller's settings. SINE's wire form and hash are those of every run
+// before the other controllers (the golden tests hold the figures).
+#include "common/controller.h"
+
+#include <set>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "common/config.h"
+#include "common/genome_file.h"
+#include "common/hash.h"
+#include "common/input_error.h"
+#include "common/proto_codec.h"
+#include "common/random_creature.h"
+#include "common/validity.h"
+
+namespace molecube {
+namespace {
+
+constexpr ControllerType kAll[] = {ControllerType::kSine, ControllerType::kNeural,
+                                   ControllerType::kCpg};
+
+ControllerSpec SpecOf(ControllerType type) {
+  ControllerSpec spec;
+  spec.type = type;
+  return spec;
+}
+
+RandomCreatureOptions OptionsOf(ControllerType type) {
+  return {{1, 20, 4}, SpecOf(type), 0.2};
+}
+
+class EachController : public testing::TestWithParam<ControllerType> {};
+
+TEST_P(EachController, RandomGenesAreValidAndInRange) {
+  const ControllerSpec spec = SpecOf(GetParam());
+  const ControllerGenes& genes = GenesOf(spec.type);
+  Rng rng(101);
+  for (int i = 0; i < 500; ++i) {
+    const Genome g = RandomCreature(OptionsOf(spec.type), rng);
+    ASSERT_EQ(g.controller, spec.type);
+    ASSERT_TRUE(CheckGenome(g, {1, 20, 4}, spec).ok());
+    for (const Module& m : g.modules) {
+      if (m.type == ModuleType::kPassive) {
+        ASSERT_TRUE(m.gene.empty());
+        continue;
+      }
+      ASSERT_EQ(m.gene.size(), genes.GeneSize(spec));
+      for (int v = 0; v < m.gene.size(); ++v) {
+        ASSERT_GE(m.gene[v], genes.Range(v, spec).low);
+        ASSERT_LE(m.gene[v], genes.Range(v, spec).high);
+      }
+    }
+  }
+}
+
+TEST_P(EachController, EveryFormatGivesBackTheSameGenome) {
+  Rng rng(102);
+  for (int i = 0; i < 200; ++i) {
+    const Genome g = RandomCreature(OptionsOf(GetParam()), rng);
+    Genome from_proto;
+    ASSERT_TRUE(GenomeFromProto(GenomeToProto(g), 30, &from_proto).ok());
+    ASSERT_EQ(from_proto, g);
+    ASSERT_EQ(ParseGenomeText(GenomeToText(g), "g.pbtxt", 30), g);
+    ASSERT_EQ(ParseGenomeJson(GenomeToJson(g).dump(), "g.json", 30), g);
+    ASSERT_EQ(GenomeHash(from_proto), GenomeHash(g));
+  }
+}
+
+TEST_P(EachController, AGenomeIsRefusedUnderAnotherController) {
+  Rng rng(103);
+  const Genome g = RandomCreature(OptionsOf(GetParam()), rng);
+  for (ControllerType other : kAll) {
+    if (other == GetParam())
+      continue;
+    const Validity v = CheckGenome(g, {1, 20, 4}, SpecOf(other));
+    EXPECT_EQ(v.reason, InvalidReason::kControllerMismatch) << v.Message();
+    EXPECT_NE(v.detail.find(ControllerName(GetParam())), std::string::npos) << v.detail;
+  }
+}
+
+TEST_P(EachController, AValueOutOfRangeIsRefusedWithItsName) {
+  const ControllerSpec spec = SpecOf(GetParam());
+  const ControllerGenes& genes = GenesOf(spec.type);
+  Genome g{{Module{}}, spec.type};
+  Rng rng(104);
+  g.modules[0].gene = genes.Random(spec, rng);
+  for (int v = 0; v < g.modules[0].gene.size(); ++v) {
+    Genome bad = g;
+    bad.modules[0].gene.set(v, genes.Range(v, spec).high + 1);
+    const Validity validity = CheckGenome(bad, {1, 20, 4}, spec);
+    ASSERT_EQ(validity.reason, InvalidReason::kDirectiveOutOfRange) << v;
+    ASSERT_NE(validity.detail.find(genes.ValueName(v, spec)), std::string::npos) << validity.detail;
+  }
+  Genome short_gene = g;
+  short_gene.modules[0].gene = Gene{1};
+  EXPECT_EQ(CheckGenome(short_gene, {1, 20, 4}, spec).reason, InvalidReason::kWrongTermCount);
+}
+
+INSTANTIATE_TEST_SUITE_P(Controllers, EachController, testing::ValuesIn(kAll),
+                         [](const auto& info) {
+                           return ControllerName(info.param);
+                         });
+
+TEST(Controller, NamesParseBack) {
+  for (ControllerType type : kAll)
+    EXPECT_EQ(ParseControllerName(ControllerName(type)), type);
+  EXPECT_EQ(ParseControllerName("sine"), std::nullopt);
+}
+
+TEST(Controller, ASineGenomeKeepsItsDirectivesOnTheWire) {
+  Rng rng(105);
+  const Genome g = RandomCreature(OptionsOf(ControllerType::kSine), rng);
+  const v1::Genome proto = GenomeToProto(g);
+  EXPECT_FALSE(proto.has_controller());
+  EXPECT_EQ(proto.genes_size(), 0);
+  EXPECT_EQ(proto.directives_size(), static_cast<int>(g.modules.size()));
+  EXPECT_FALSE(GenomeToJson(g).contains("controller"));
+  EXPECT_TRUE(GenomeToJson(g).contains("directives"));
+}
+
+TEST(Controller, TheSameBodyHashesApartUnderEachController) {
+  Genome g{{Module{}}};
+  std::set<uint64_t> hashes;
+  for (ControllerType type : kAll) {
+    g.controller = type;
+    g.modules[0].gene = Gene{1, 2, 3, 4, 5, 6};
+    hashes.insert(GenomeHash(g));
+  }
+  EXPECT_EQ(hashes.size(), 3u);
+}
+
+TEST(Controller, MixedOrMiscountedWireFormsAreRefused) {
+  Rng rng(106);
+  const Genome neural = RandomCreature(OptionsOf(ControllerType::kNeural), rng);
+  Genome out;
+
+  v1::Genome with_directives = GenomeToProto(neural);
+  with_directives.add_directives();
+  Validity v = GenomeFromProto(with_directives, 30, &out);
+  EXPECT_EQ(v.reason, InvalidReason::kDirectiveCountMismatch) << v.Message();
+  EXPECT_TRUE(out.modules.empty());
+
+  v1::Genome one_gene_short = GenomeToProto(neural);
+  one_gene_short.mutable_genes()->RemoveLast();
+  EXPECT_EQ(GenomeFromProto(one_gene_short, 30, &out).reason,
+            InvalidReason::kDirectiveCountMismatch);
+
+  v1::Genome wide = GenomeToProto(neural);
+  wide.mutable_genes(0)->set_values(0, 40000);  // past 16 bits
+  v = GenomeFromProto(wide, 30, &out);
+  EXPECT_EQ(v.reason, InvalidReason::kDirectiveOutOfRange) << v.Message();
+  EXPECT_NE(v.detail.find("40000"), std::string::npos) << v.detail;
+
+  const std::string json = R"({"controller": "FUZZY", "body": "0000", "genes": [[]]})";
+  try {
+    ParseGenomeJson(json, "g.json", 30);
+    ADD_FAILURE() << "an unknown controller name was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("FUZZY"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Controller, TheSimConfigCarriesTheControllerAndItsSettings) {
+  const SimConfig neural = ParseSimConfig(
+      "controller: NEURAL\nneural { weight_step: 0.25 clock_period_s: 0 }\n", "n.pbtxt");
+  EXPECT_EQ(neural.controller, ControllerType::kNeural);
+  EXPECT_EQ(neural.neural.weight_step, 0.25);
+  EXPECT_EQ(neural.neural.clock_period_s, 0.0);
+  EXPECT_EQ(SimConfigFromProto(SimConfigToProto(neural)), neural);
+
+  const SimConfig cpg =
+      ParseSimConfig("controller: CPG\ncpg { max_feedback_steps: 0 lag_divisions: 8 }\n", "c");
+  EXPECT_EQ(cpg.controller, ControllerType::kCpg);
+  EXPECT_EQ(SimConfigFromProto(SimConfigToProto(cpg)), cpg);
+  EXPECT_EQ(cpg.Controller().cpg.lag_divisions, 8);
+
+  // SINE writes none of the controller fields: its config bytes are unchanged.
+  const v1::SimConfig sine = SimConfigToProto(SimConfig{});
+  EXPECT_FALSE(sine.has_controller());
+  EXPECT_FALSE(sine.has_neural());
+  EXPECT_FALSE(sine.has_cpg());
+}
+
+TEST(Controller, BadControllerSettingsAreRefusedWithTheFieldNamed) {
+  for (const auto& [text, field] : std::vector<std::pair<std::string, std::string>>{
+           {"controller: NEURAL\nneural { weight_step: 0 }", "neural.weight_step"},
+           {"controller: NEURAL\nneural { max_velocity_rad_s: -1 }", "neural.max_velocity_rad_s"},
+           {"controller: NEURAL\nneural { clock_period_s: -2 }", "neural.clock_period_s"},
+           {"controller: CPG\ncpg { lag_divisions: 0 }", "cpg.lag_divisions"},
+           {"controller: CPG\ncpg { coupling_step: 0 }", "cpg.coupling_step"},
+           {"directives { phase_divisions: 40000 }", "directives.phase_divisions"},
+       }) {
+    try {
+      ParseSimConfig(text, "bad.pbtxt");
+      ADD_FAILURE() << text << " was accepted";
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(Controller, NeuralWeightsAreDrawnNearZeroMoreOften) {
+  const ControllerSpec spec = SpecOf(ControllerType::kNeural);
+  Rng rng(107);
+  int small = 0, large = 0, total = 0;
+  const int m = spec.neural.max_weight_steps;
+  for (int i = 0; i < 2000; ++i) {
+    for (int w : NeuralGenes().Random(spec, rng)) {
+      small += std::abs(w) <= m / 4 ? 1 : 0;
+      large += std::abs(w) > 3 * m / 4 ? 1 : 0;
+      ++total;
+    }
+  }
+  // The mean of two uniform draws, truncated towards 0: the exact odds,
+  // counted over every pair (about 7/16 and 1/16 of a continuous triangle).
+  int64_t pairs = 0, small_pairs = 0, large_pairs = 0;
+  for (int a = -m; a <= m; ++a) {
+    for (int b = -m; b <= m; ++b) {
+      const int w = (a + b) / 2;
+      small_pairs += std::abs(w) <= m / 4 ? 1 : 0;
+      large_pairs += std::abs(w) > 3 * m / 4 ? 1 : 0;
+      ++pairs;
+    }
+  }
+  EXPECT_NEAR(static_cast<double>(small) / total, static_cast<double>(small_pairs) / pairs, 0.01);
+  EXPECT_NEAR(static_cast<double>(large) / total, static_cast<double>(large_pairs) / pairs, 0.01);
+  EXPECT_GT(small, 4 * large);
+}
+
+}  // namespace
+}  // namespace molecube
