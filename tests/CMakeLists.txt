@@ -34,6 +34,7 @@ molecube_test(common_tests molecube_codec
   common/wire_test.cc
 )
 molecube_test(worker_tests molecube_sim
+  worker/controller_test.cc
   worker/face_contacts_test.cc
   worker/hull_distance_test.cc
   worker/physics_test.cc
@@ -41,7 +42,7 @@ molecube_test(worker_tests molecube_sim
   worker/simulator_test.cc
 )
 # The tests read genome and config files: the codec beside the model.
-target_link_libraries(worker_tests PRIVATE molecube_codec)
+target_link_libraries(worker_tests PRIVATE molecube_codec molecube_evolution)  # the toy controller runs the operators
 # The evolution engine links no physics: its tests prove it builds without.
 molecube_test(master_tests molecube_evolution
   master/archive_test.cc

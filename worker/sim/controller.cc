@@ -40,11 +40,7 @@ double Sensors::JointAngle(int joint) const {
 }
 
 double Sensors::JointVelocity(int joint) const {
-  const Joint& j = layout_.joints[static_cast<size_t>(joint)];
-  const GroupState minus = world_.Group(j.minus_group);
-  const GroupState plus = world_.Group(j.plus_group);
-  const Eigen::Vector3d axis = minus.pose.linear() * j.axis;
-  return (plus.angular_velocity - minus.angular_velocity).dot(axis);
+  return world_.JointVelocity(joint);
 }
 
 Eigen::Vector3d Sensors::Gravity(int joint) const {

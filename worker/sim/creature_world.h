@@ -27,6 +27,8 @@ class CreatureWorld {
   virtual void SetMotorTarget(int joint, double velocity) = 0;
   // The angle (rad) of the "+" half relative to the "-" half, 0 at assembly.
   virtual double JointAngle(int joint) const = 0;
+  // The rate of JointAngle (rad/s), from the bodies' velocities.
+  virtual double JointVelocity(int joint) const = 0;
   // One physics step of SimConfig::time_step_s.
   virtual void Step() = 0;
   virtual GroupState Group(int group) const = 0;

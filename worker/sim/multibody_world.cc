@@ -135,6 +135,7 @@ class MultiBodyWorld final : public CreatureWorld {
   }
 
   double JointAngle(int joint) const override { return body_->getJointPos(joint_link_[joint]); }
+  double JointVelocity(int joint) const override { return body_->getJointVel(joint_link_[joint]); }
 
   void Step() override {
     previous_com_ = com_;

@@ -67,6 +67,11 @@ class RigidGroupWorld final : public CreatureWorld {
           ToBullet(groups[joint.minus_group].frame.inverse() * frame),
           /*useReferenceFrameA=*/false);
       hinge->enableAngularMotor(true, 0, max_impulse);
+      // The joint axis in the "-" group's frame, for JointVelocity.
+      joint_rates_.push_back(
+          {&plus, &minus,
+           ToBullet(Eigen::Vector3d(groups[joint.minus_group].frame.linear().transpose() *
+                                    joint.axis))});
       constraints_.push_back(hinge.get());
       hinges_.push_back(std::move(hinge));
     }
@@ -85,6 +90,14 @@ class RigidGroupWorld final : public CreatureWorld {
   }
 
   double JointAngle(int joint) const override { return -hinges_[joint]->getHingeAngle(); }
+
+  // The hinge's angle turns positive (JointAngle) as the "-" half turns
+  // about the layout's axis relative to the "+" half.
+  double JointVelocity(int joint) const override {
+    const JointRate& r = joint_rates_[static_cast<size_t>(joint)];
+    const btVector3 axis = r.minus->getWorldTransform().getBasis() * r.axis_in_minus;
+    return (r.minus->getAngularVelocity() - r.plus->getAngularVelocity()).dot(axis);
+  }
 
   // One step as btDiscreteDynamicsWorld takes it (gravity, contacts at the
   // current poses, the solver, which also integrates the velocities, then
@@ -145,6 +158,12 @@ class RigidGroupWorld final : public CreatureWorld {
   std::vector<std::unique_ptr<btRigidBody>> bodies_;
   std::vector<btRigidBody*> body_pointers_;
   std::vector<std::unique_ptr<btHingeConstraint>> hinges_;
+  struct JointRate {
+    const btRigidBody* plus;
+    const btRigidBody* minus;
+    btVector3 axis_in_minus;
+  };
+  std::vector<JointRate> joint_rates_;
   std::vector<btTypedConstraint*> constraints_;
   std::unique_ptr<GroundContacts> ground_contacts_;
   std::unique_ptr<SelfCollision> self_collision_;
