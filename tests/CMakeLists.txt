@@ -129,6 +129,7 @@ molecube_integration_tests(integration_golden test_golden.py GoldenExamples Gold
 molecube_integration_tests(integration_physics test_physics_check.py OtherPhysics)
 molecube_integration_tests(integration_map_elites test_map_elites.py MapElites)
 molecube_integration_tests(integration_robust test_robust_fitness.py SameTrials Resume VerifyTrials CreatureFile)
+molecube_integration_tests(integration_controllers test_controllers.py Determinism QuickExperiments)
 
 # Cluster tests (label "cluster", not in the default run; .ci/run runs them
 # when it can install Slurm): a real single-node Slurm cluster runs the

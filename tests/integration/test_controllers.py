@@ -1,0 +1,95 @@
+#!/usr/bin/python3
+"""The NEURAL and CPG controllers through the real processes: the same
+digest on 1 and on 3 workers, a resumed run equal to an uninterrupted one,
+--verify-elites, and each shipped experiment (experiments/neural-quick.pbtxt,
+cpg-quick.pbtxt) as a user runs it: it evolves, `report` writes a best.pbtxt
+that names its controller, molecube-sim re-evaluates it to the stored
+fitness bit for bit and molecube-view shows it."""
+import json
+import os
+import subprocess
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(__file__))
+from service_harness import BIN, SMALL_EXPERIMENT, SOURCE, Run, run_to_completion  # noqa: E402
+
+CONTROLLERS = ("NEURAL", "CPG")
+
+
+def experiment(controller):
+    return SMALL_EXPERIMENT + f"sim {{ controller: {controller} motion_s: 6 }}\n"
+
+
+def run_master(run, *extra):
+    run.run_dir = run.path("run")
+    master = run.start("master", [f"{BIN}/molecube-master", "--config", run.config,
+                                  "--run-dir", run.run_dir, "--workers", "2", *extra])
+    assert run.wait(master, timeout=280) == 0, run.log(master)
+    return run.summary()
+
+
+class Determinism(unittest.TestCase):
+    def test_same_digest_on_one_and_on_three_workers(self):
+        for controller in CONTROLLERS:
+            one = run_to_completion([1], experiment(controller))
+            three = run_to_completion([2, 1, 1], experiment(controller))
+            self.assertEqual(one["population_digest"], three["population_digest"], controller)
+            self.assertEqual(one["best_fitness"], three["best_fitness"], controller)
+
+    def test_a_resumed_run_equals_an_uninterrupted_one_and_elites_verify(self):
+        for controller in CONTROLLERS:
+            straight = Run(experiment(controller))
+            resumed = Run(experiment(controller))
+            try:
+                # Verification re-simulates the kept elites on a second worker;
+                # with honest workers it changes nothing.
+                whole = run_master(straight, "--verify-elites")
+                run_master(resumed, "--generations", "2")
+                again = run_master(resumed, "--resume")
+                self.assertEqual(again["population_digest"], whole["population_digest"], controller)
+            finally:
+                straight.close()
+                resumed.close()
+
+
+def sim_json(*args):
+    out = subprocess.run([f"{BIN}/molecube-sim", *args, "--json"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout)
+
+
+class QuickExperiments(unittest.TestCase):
+    def test_each_shipped_experiment_evolves_reports_and_replays(self):
+        for name, controller in (("neural-quick", "NEURAL"), ("cpg-quick", "CPG")):
+            with open(os.path.join(SOURCE, "experiments", f"{name}.pbtxt")) as f:
+                run = Run(f.read())
+            try:
+                summary = run_master(run, "--generations", "3")
+                self.assertEqual(summary["generations"], 3, name)
+                report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir],
+                                        capture_output=True, text=True)
+                self.assertEqual(report.returncode, 0, report.stderr)
+                best = os.path.join(run.run_dir, "best.pbtxt")
+                with open(best) as f:
+                    text = f.read()
+                self.assertIn(f"controller: {controller}", text)
+                self.assertEqual(sim_json(best)["fitness"].hex(), summary["best_fitness"].hex(), name)
+                exported = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,
+                                           "--export", "best"], capture_output=True, text=True)
+                self.assertEqual(exported.returncode, 0, exported.stderr)
+                self.assertIn(f'"controller":"{controller}"', exported.stdout.replace(" ", ""))
+                png = run.path("best.png")
+                view = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24",
+                                       f"{BIN}/molecube-view", best, "--png", png, "--at", "8",
+                                       "--width", "160", "--height", "100"],
+                                      capture_output=True, text=True)
+                self.assertEqual(view.returncode, 0, view.stdout + view.stderr)
+                self.assertIn("the replay matches the stored fitness bit for bit", view.stdout)
+                self.assertGreater(os.path.getsize(png), 1000)
+            finally:
+                run.close()
+
+
+if __name__ == "__main__":
+    unittest.main()
