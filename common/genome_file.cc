@@ -124,6 +124,16 @@ bool IsCreatureText(const std::string& text) {
   return false;
 }
 
+// Text format with repeated numbers on one line (`values: [3, -1, 8]`): a
+// NEURAL gene is 36 of them per module, one line each otherwise.
+std::string ReadableText(const google::protobuf::Message& message) {
+  google::protobuf::TextFormat::Printer printer;
+  printer.SetUseShortRepeatedPrimitives(true);
+  std::string text;
+  printer.PrintToString(message, &text);
+  return text;
+}
+
 }  // namespace
 
 CreatureFile LoadCreatureFile(const std::string& path, int gene_length) {
@@ -157,15 +167,11 @@ std::string CreatureToText(const Genome& genome, const SimConfig& config,
   proto.set_fitness(stored.fitness);
   for (const EvaluationResult& t : stored.trials)
     proto.add_trial_fitness(t.fitness);
-  std::string text;
-  google::protobuf::TextFormat::PrintToString(proto, &text);
-  return text;
+  return ReadableText(proto);
 }
 
 std::string GenomeToText(const Genome& genome) {
-  std::string text;
-  google::protobuf::TextFormat::PrintToString(GenomeToProto(genome), &text);
-  return text;
+  return ReadableText(GenomeToProto(genome));
 }
 
 nlohmann::json GenomeToJson(const Genome& genome) {

@@ -4,6 +4,8 @@
 
 #include <fmt/format.h>
 
+#include "common/range_check.h"
+
 namespace molecube {
 
 int SimConfig::RestSteps() const {
@@ -19,24 +21,6 @@ ControllerSpec SimConfig::Controller() const {
   spec.cpg = cpg;
   return spec;
 }
-
-namespace {
-
-// Range checks read as a table: field name, value, low, high (inclusive
-// unless noted), one line each.
-std::string OutOfRange(const char* name, double value, double low, double high) {
-  if (std::isfinite(value) && value >= low && value <= high)
-    return "";
-  return fmt::format("{} = {} is outside [{}, {}]", name, value, low, high);
-}
-
-std::string Positive(const char* name, double value, double high) {
-  if (std::isfinite(value) && value > 0 && value <= high)
-    return "";
-  return fmt::format("{} = {} is outside (0, {}]", name, value, high);
-}
-
-}  // namespace
 
 std::string SimConfigError(const SimConfig& c) {
   for (std::string error : {

@@ -175,8 +175,10 @@ int main(int argc, char** argv) {
   app.add_option(
       "genome", genome_path,
       "genome file: protobuf text format (molecube.v1.Genome), JSON "
-      "{\"body\": hex, \"directives\": [...]}, or a creature file (molecube.v1.Creature: "
-      "genome and sim config, as report's best.pbtxt)");
+      "{\"body\": hex, \"directives\": [...]} (SINE) or {\"controller\": \"NEURAL\", "
+      "\"body\": hex, \"genes\": [...]}, or a creature file (molecube.v1.Creature: genome "
+      "and sim config, as report's best.pbtxt); the genome's controller must be the sim "
+      "config's");
   app.add_option("--sim-config", sim_config_path,
                  "simulation config (molecube.v1.SimConfig, text format); default: the creature "
                  "file's, else the defaults")

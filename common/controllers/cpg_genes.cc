@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "common/controller.h"
+#include "common/range_check.h"
 
 namespace molecube {
 
@@ -12,18 +13,6 @@ namespace {
 
 const char* const kValueNames[kCpgGeneSize] = {"amplitude_steps", "frequency_steps",
                                                "coupling_steps", "lag_steps", "feedback_steps"};
-
-std::string StepError(const char* name, double step) {
-  if (std::isfinite(step) && step > 0 && step <= 1000)
-    return "";
-  return fmt::format("cpg.{} = {} is outside (0, 1000]", name, step);
-}
-
-std::string CountError(const char* name, int count, int low) {
-  if (count >= low && count <= 10000)
-    return "";
-  return fmt::format("cpg.{} = {} is outside [{}, 10000]", name, count, low);
-}
 
 class Cpg final : public ControllerGenes {
  public:
@@ -52,15 +41,15 @@ class Cpg final : public ControllerGenes {
   std::string SpecError(const ControllerSpec& spec) const override {
     const CpgSpec& c = spec.cpg;
     for (std::string error : {
-             StepError("amplitude_step", c.amplitude_step),
-             CountError("max_amplitude_steps", c.max_amplitude_steps, 0),
-             StepError("frequency_step", c.frequency_step),
-             CountError("max_frequency_steps", c.max_frequency_steps, 0),
-             StepError("coupling_step", c.coupling_step),
-             CountError("max_coupling_steps", c.max_coupling_steps, 0),
-             CountError("lag_divisions", c.lag_divisions, 1),
-             StepError("feedback_step", c.feedback_step),
-             CountError("max_feedback_steps", c.max_feedback_steps, 0),
+             Positive("cpg.amplitude_step", c.amplitude_step, 1000),
+             OutOfRange("cpg.max_amplitude_steps", c.max_amplitude_steps, 0, 10000),
+             Positive("cpg.frequency_step", c.frequency_step, 1000),
+             OutOfRange("cpg.max_frequency_steps", c.max_frequency_steps, 0, 10000),
+             Positive("cpg.coupling_step", c.coupling_step, 1000),
+             OutOfRange("cpg.max_coupling_steps", c.max_coupling_steps, 0, 10000),
+             OutOfRange("cpg.lag_divisions", c.lag_divisions, 1, 10000),
+             Positive("cpg.feedback_step", c.feedback_step, 1000),
+             OutOfRange("cpg.max_feedback_steps", c.max_feedback_steps, 0, 10000),
          }) {
       if (!error.empty())
         return error;

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "common/controller.h"
+#include "common/range_check.h"
 
 namespace molecube {
 
@@ -33,17 +34,15 @@ class Neural final : public ControllerGenes {
 
   std::string SpecError(const ControllerSpec& spec) const override {
     const NeuralSpec& n = spec.neural;
-    if (!(std::isfinite(n.weight_step) && n.weight_step > 0 && n.weight_step <= 100))
-      return fmt::format("neural.weight_step = {} is outside (0, 100]", n.weight_step);
-    if (n.max_weight_steps < 0 || n.max_weight_steps > 10000)
-      return fmt::format("neural.max_weight_steps = {} is outside [0, 10000]", n.max_weight_steps);
-    if (!(std::isfinite(n.max_velocity_rad_s) && n.max_velocity_rad_s > 0 &&
-          n.max_velocity_rad_s <= 1000)) {
-      return fmt::format("neural.max_velocity_rad_s = {} is outside (0, 1000]",
-                         n.max_velocity_rad_s);
+    for (std::string error : {
+             Positive("neural.weight_step", n.weight_step, 100),
+             OutOfRange("neural.max_weight_steps", n.max_weight_steps, 0, 10000),
+             Positive("neural.max_velocity_rad_s", n.max_velocity_rad_s, 1000),
+             OutOfRange("neural.clock_period_s", n.clock_period_s, 0, 1e4),
+         }) {
+      if (!error.empty())
+        return error;
     }
-    if (!(std::isfinite(n.clock_period_s) && n.clock_period_s >= 0 && n.clock_period_s <= 1e4))
-      return fmt::format("neural.clock_period_s = {} is outside [0, 1e4]", n.clock_period_s);
     return "";
   }
 

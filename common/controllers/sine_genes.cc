@@ -4,24 +4,14 @@
 
 #include <fmt/format.h>
 
+#include "common/range_check.h"
+
 namespace molecube {
 
 namespace {
 
 const char* const kFieldNames[kSineTermValues] = {"amplitude_steps", "frequency_steps",
                                                   "phase_steps"};
-
-std::string OutOfRange(const char* name, double value, double low, double high) {
-  if (std::isfinite(value) && value >= low && value <= high)
-    return "";
-  return fmt::format("{} = {} is outside [{}, {}]", name, value, low, high);
-}
-
-std::string Positive(const char* name, double value, double high) {
-  if (std::isfinite(value) && value > 0 && value <= high)
-    return "";
-  return fmt::format("{} = {} is outside (0, {}]", name, value, high);
-}
 
 class Sine final : public ControllerGenes {
  public:

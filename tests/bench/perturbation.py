@@ -73,16 +73,16 @@ def with_field(block, field, change):
     return pattern.sub(lambda m: f"{m.group(1)}{change(float(m.group(2)))!r}", block, count=1)
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("run_dir")
-    parser.add_argument("--genomes", type=int, default=1000, help="at most this many distinct genomes, best first")
-    parser.add_argument("--all-ranks", action="store_true", help="the whole last generation, not only its kept set")
-    parser.add_argument("--bin", default=os.path.join(os.path.dirname(__file__), "..", "..", "build", "bin"))
-    args = parser.parse_args()
+def measure(run_dir, max_genomes=1000, all_ranks=False, bin_dir=None):
+    """Re-evaluates the run's last stored generation under each change.
+    Returns (last generation, ranks or None, genomes, rows, shares): rows
+    are (change, mean fitness, best, median kept share, worst kept share),
+    shares the kept shares of every (genome, friction or torque change)
+    pair, and rows[-2:] are the solver at 40 and 80 iterations."""
+    bin_dir = bin_dir or os.path.join(os.path.dirname(__file__), "..", "..", "build", "bin")
     # The last stored generation, from run.db: summary.json is the end of a
     # session and says nothing of a run that was stopped and is resumed.
-    db_path = os.path.join(args.run_dir, "run.db")
+    db_path = os.path.join(run_dir, "run.db")
     try:
         with sqlite3.connect(f"file:{db_path}?mode=ro", uri=True) as db:
             (last,) = db.execute("SELECT MAX(generation) FROM generation").fetchone()
@@ -90,27 +90,27 @@ def main():
         sys.exit(f"perturbation.py: {db_path}: {e}")
     if last is None:
         sys.exit(f"perturbation.py: {db_path}: no generation stored yet")
-    export = subprocess.run([os.path.join(args.bin, "molecube-master"), "report", "--run-dir", args.run_dir,
+    export = subprocess.run([os.path.join(bin_dir, "molecube-master"), "report", "--run-dir", run_dir,
                              "--export", str(last)], capture_output=True, text=True)
     if export.returncode != 0:
         sys.exit(f"perturbation.py: report --export {last} failed: {export.stderr.strip()}")
     # The distinct genomes by rank (a converged kept set holds many copies
     # of one).
-    ranks = None if args.all_ranks else kept_count(stored_config(args.run_dir))
+    ranks = None if all_ranks else kept_count(stored_config(run_dir))
     genomes, seen = [], set()
     for line in export.stdout.splitlines():
         row = json.loads(line)
         if ranks is not None and row["rank"] >= ranks:
             continue
         key = json.dumps(row["genome"], sort_keys=True)
-        if row["status"] == "OK" and key not in seen and len(genomes) < args.genomes:
+        if row["status"] == "OK" and key not in seen and len(genomes) < max_genomes:
             seen.add(key)
             genomes.append(row["genome"])
 
     # The run's own sim config, with one field changed at a time: the
     # friction and the motor torque by a few percent, and the solver run
     # to convergence (a fitness that lives on solver error does not keep).
-    block = without_trials(sim_block(args.run_dir))
+    block = without_trials(sim_block(run_dir))
     changes = [("nominal", block)]
     for field in ("friction", "motor_max_torque_nm"):
         for factor in (0.98, 1.02, 0.95, 1.05, 0.92, 1.08):
@@ -133,7 +133,7 @@ def main():
                 f.write(text)
             fitness = []
             for path in files:
-                out = subprocess.run([os.path.join(args.bin, "molecube-sim"), path, "--sim-config", cfg, "--json"],
+                out = subprocess.run([os.path.join(bin_dir, "molecube-sim"), path, "--sim-config", cfg, "--json"],
                                      capture_output=True, text=True)
                 if out.returncode != 0:
                     sys.exit(f"perturbation.py: molecube-sim {path}: {out.stderr.strip()}")
@@ -144,6 +144,17 @@ def main():
             if name.startswith(("friction", "motor")):
                 all_shares += kept
             rows.append((name, statistics.mean(fitness), max(fitness), statistics.median(kept), min(kept)))
+    return last, ranks, genomes, rows, all_shares
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("run_dir")
+    parser.add_argument("--genomes", type=int, default=1000, help="at most this many distinct genomes, best first")
+    parser.add_argument("--all-ranks", action="store_true", help="the whole last generation, not only its kept set")
+    parser.add_argument("--bin", default=None, help="where molecube-master and molecube-sim are (default: build/bin)")
+    args = parser.parse_args()
+    last, ranks, genomes, rows, all_shares = measure(args.run_dir, args.genomes, args.all_ranks, args.bin)
     what = "generation" if args.all_ranks else f"kept set ({ranks} ranks)"
     print(f"the {len(genomes)} distinct genomes of the {what} of {args.run_dir}, generation {last}")
     print(f"| change | mean fitness | best | median kept share | worst kept share |")

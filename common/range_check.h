@@ -1,0 +1,27 @@
+// Range checks of config fields that read as a table: field name (as the
+// schema spells it), value, low, high, one line each; "" when in range,
+// else the field, its value and the range, for the user to fix.
+#pragma once
+
+#include <cmath>
+#include <string>
+
+#include <fmt/format.h>
+
+namespace molecube {
+
+// value in [low, high].
+inline std::string OutOfRange(const char* name, double value, double low, double high) {
+  if (std::isfinite(value) && value >= low && value <= high)
+    return "";
+  return fmt::format("{} = {} is outside [{}, {}]", name, value, low, high);
+}
+
+// value in (0, high].
+inline std::string Positive(const char* name, double value, double high) {
+  if (std::isfinite(value) && value > 0 && value <= high)
+    return "";
+  return fmt::format("{} = {} is outside (0, {}]", name, value, high);
+}
+
+}  // namespace molecube
