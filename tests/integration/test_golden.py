@@ -7,7 +7,7 @@ the simulator or of the project's random numbers).
 
 What may legitimately change these figures, and then the new ones go here in
 the same commit, with the reason in its message: a deliberate change of the
-physics (worker/sim/), of the directive or fitness formulas, of a SimConfig
+physics (worker/sim/), of a controller or the fitness formula, of a SimConfig
 default, of the trial draws (common/trials.cc), of the random numbers or the
 operators (common/rng.cc, master/evolution/). Nothing else should: a build
 on another machine of the same Debian release must give the same bits.
@@ -48,6 +48,12 @@ sim {
 """
 GOLDEN_DIGEST = "32ff96d7d01eb3a9"
 GOLDEN_BEST = 3.481736489944571
+# The same run under the other controllers (docs/controllers.md): they
+# change with their own runtime or gene files, not with SINE's.
+GOLDEN_CONTROLLERS = {
+    "NEURAL": ("991379525367ed18", 4.5171397763042815),
+    "CPG": ("840b86adc8c117b5", 2.2753149917178916),
+}
 
 
 def sim(*args):
@@ -88,6 +94,20 @@ class GoldenRun(unittest.TestCase):
                 summary = run.summary()
                 self.assertEqual(summary["population_digest"], GOLDEN_DIGEST, f"{workers} worker(s)")
                 self.assertEqual(summary["best_fitness"], GOLDEN_BEST, f"{workers} worker(s)")
+            finally:
+                run.close()
+
+    def test_the_same_run_under_each_other_controller_gives_its_golden_digest(self):
+        for controller, (digest, best) in GOLDEN_CONTROLLERS.items():
+            run = Run(GOLDEN_EXPERIMENT.replace("sim {\n", f"sim {{\n  controller: {controller}\n"))
+            try:
+                run.run_dir = run.path("run")
+                m = run.start("master", [f"{BIN}/molecube-master", "--config", run.config,
+                                         "--run-dir", run.run_dir, "--workers", "2"])
+                self.assertEqual(run.wait(m), 0, run.log(m))
+                summary = run.summary()
+                self.assertEqual(summary["population_digest"], digest, controller)
+                self.assertEqual(summary["best_fitness"], best, controller)
             finally:
                 run.close()
 
