@@ -158,7 +158,7 @@ Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const Contr
   }
   if (genome.controller != spec.type) {
     return Invalid(InvalidReason::kControllerMismatch,
-                   fmt::format("a {} genome under a {} controller",
+                   fmt::format("a {} genome, but the sim config's controller is {}",
                                ControllerName(genome.controller), ControllerName(spec.type)));
   }
   for (int i = 0; i < n; ++i) {
