@@ -38,18 +38,21 @@ def main():
         config = run.rsplit("-seed-", 1)[0]
         _, _, genomes, rows, shares = measure(path, args.genomes, False, args.bin)
         solver = {name: median for name, _, _, median, _ in rows if name.startswith("solver")}
+        mean = {name: m for name, m, _, _, _ in rows}
         per_config.setdefault(config, []).append(
-            (statistics.median(shares), solver["solver_iterations 40"], solver["solver_iterations 80"]))
+            (statistics.median(shares), solver["solver_iterations 40"], solver["solver_iterations 80"],
+             mean["nominal"], mean["solver_iterations 80"]))
         print(f"{run}: {len(genomes)} genomes, friction/torque {per_config[config][-1][0]:.2f}, "
               f"solver 40 {per_config[config][-1][1]:.2f}, 80 {per_config[config][-1][2]:.2f}",
               file=sys.stderr)
     print(f"campaign {args.run_dir} ({campaign.get('seeds', '?')} seeds), the {args.genomes} best distinct "
           f"genomes of each run's last kept set")
-    print("| configuration | runs | kept under friction or torque 2-8% | solver 40 iterations | solver 80 iterations |")
-    print("|---|---|---|---|---|")
+    print("| configuration | runs | kept under friction or torque 2-8% | kept at solver 40 iterations "
+          "| kept at solver 80 iterations | elites' mean fitness | the same at 80 iterations |")
+    print("|---|---|---|---|---|---|---|")
     for config, values in per_config.items():
         cells = []
-        for k in range(3):
+        for k in range(5):
             column = [v[k] for v in values]
             cells.append(f"{statistics.median(column):.2f} ({min(column):.2f}-{max(column):.2f})")
         print(f"| {config} | {len(values)} | " + " | ".join(cells) + " |")

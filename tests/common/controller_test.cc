@@ -103,8 +103,8 @@ TEST_P(EachController, AValueOutOfRangeIsRefusedWithItsName) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Controllers, EachController, testing::ValuesIn(kAll),
-                         [](const auto& info) {
-                           return ControllerName(info.param);
+                         [](const auto& test) {
+                           return ControllerName(test.param);
                          });
 
 TEST(Controller, NamesParseBack) {

@@ -177,8 +177,8 @@ TEST_P(ControllerOperators, TheFallbackRedrawsOneGene) {
 INSTANTIATE_TEST_SUITE_P(Controllers, ControllerOperators,
                          testing::Values(ControllerType::kSine, ControllerType::kNeural,
                                          ControllerType::kCpg),
-                         [](const auto& info) {
-                           return ControllerName(info.param);
+                         [](const auto& test) {
+                           return ControllerName(test.param);
                          });
 
 }  // namespace
