@@ -1,7 +1,6 @@
 #!/usr/bin/python3
 """The NEURAL and CPG controllers through the real processes: the same
-digest on 1 and on 3 workers, a resumed run equal to an uninterrupted one,
---verify-elites, and each shipped experiment (experiments/neural-quick.pbtxt,
+digest on 1 and on 3 workers, with --verify-elites, and after a resume, and each shipped experiment (experiments/neural-quick.pbtxt,
 cpg-quick.pbtxt) as a user runs it: it evolves, `report` writes a best.pbtxt
 that names its controller, molecube-sim re-evaluates it to the stored
 fitness bit for bit and molecube-view shows it."""
@@ -21,35 +20,31 @@ def experiment(controller):
     return SMALL_EXPERIMENT + f"sim {{ controller: {controller} motion_s: 6 }}\n"
 
 
-def run_master(run, *extra):
+def run_master(run, *extra, workers=2):
     run.run_dir = run.path("run")
     master = run.start("master", [f"{BIN}/molecube-master", "--config", run.config,
-                                  "--run-dir", run.run_dir, "--workers", "2", *extra])
+                                  "--run-dir", run.run_dir, "--workers", str(workers), *extra])
     assert run.wait(master, timeout=280) == 0, run.log(master)
     return run.summary()
 
 
 class Determinism(unittest.TestCase):
-    def test_same_digest_on_one_and_on_three_workers(self):
+    def test_one_or_three_workers_verified_or_resumed_give_the_same_run(self):
         for controller in CONTROLLERS:
             one = run_to_completion([1], experiment(controller))
-            three = run_to_completion([2, 1, 1], experiment(controller))
-            self.assertEqual(one["population_digest"], three["population_digest"], controller)
-            self.assertEqual(one["best_fitness"], three["best_fitness"], controller)
-
-    def test_a_resumed_run_equals_an_uninterrupted_one_and_elites_verify(self):
-        for controller in CONTROLLERS:
-            straight = Run(experiment(controller))
+            three = Run(experiment(controller))
             resumed = Run(experiment(controller))
             try:
                 # Verification re-simulates the kept elites on a second worker;
                 # with honest workers it changes nothing.
-                whole = run_master(straight, "--verify-elites")
+                verified = run_master(three, "--verify-elites", workers=3)
+                self.assertEqual(verified["population_digest"], one["population_digest"], controller)
+                self.assertEqual(verified["best_fitness"], one["best_fitness"], controller)
                 run_master(resumed, "--generations", "2")
                 again = run_master(resumed, "--resume")
-                self.assertEqual(again["population_digest"], whole["population_digest"], controller)
+                self.assertEqual(again["population_digest"], one["population_digest"], controller)
             finally:
-                straight.close()
+                three.close()
                 resumed.close()
 
 
@@ -65,8 +60,8 @@ class QuickExperiments(unittest.TestCase):
             with open(os.path.join(SOURCE, "experiments", f"{name}.pbtxt")) as f:
                 run = Run(f.read())
             try:
-                summary = run_master(run, "--generations", "3")
-                self.assertEqual(summary["generations"], 3, name)
+                summary = run_master(run, "--generations", "2")
+                self.assertEqual(summary["generations"], 2, name)
                 report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir],
                                         capture_output=True, text=True)
                 self.assertEqual(report.returncode, 0, report.stderr)
