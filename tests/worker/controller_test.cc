@@ -123,10 +123,11 @@ std::vector<std::vector<double>> TargetsOf(const Genome& genome, const SimConfig
                                            int steps) {
   const PreparedCreature creature = Prepare(genome, config);
   const std::unique_ptr<Controller> controller = MakeController(genome, creature.layout, config);
+  const Eigen::Vector3d gravity = GravityDirection(config);
   std::vector<std::vector<double>> out;
   for (int s = 0; s < steps; ++s) {
     std::vector<double> targets(creature.layout.joints.size());
-    const Sensors sensors(creature.layout, *creature.world, config, s * config.time_step_s);
+    const Sensors sensors(creature.layout, *creature.world, gravity, s * config.time_step_s);
     controller->Targets(sensors, targets);
     out.push_back(targets);
   }
@@ -230,7 +231,8 @@ TEST(Sensors, ReadTheWorld) {
     const Genome g = Chain(2, ControllerType::kSine, SineGene({{16, 0, 32}, {0, 0, 0}}));
     PreparedCreature creature = Prepare(g, config);
     // At assembly, resting: gravity is straight down in every module's axes.
-    const Sensors at_rest(creature.layout, *creature.world, config, 0);
+    const Eigen::Vector3d gravity = GravityDirection(config);
+    const Sensors at_rest(creature.layout, *creature.world, gravity, 0);
     for (int j = 0; j < 2; ++j) {
       EXPECT_NEAR((at_rest.Gravity(j) - Eigen::Vector3d(0, 0, -1)).norm(), 0.0, 1e-6);
       EXPECT_EQ(at_rest.TaskSensors(j)[0], 0.0);
@@ -242,7 +244,7 @@ TEST(Sensors, ReadTheWorld) {
       creature.world->Step();
     }
     const double before = creature.world->JointAngle(0);
-    const double velocity = Sensors(creature.layout, *creature.world, config, 0).JointVelocity(0);
+    const double velocity = Sensors(creature.layout, *creature.world, gravity, 0).JointVelocity(0);
     creature.world->SetMotorTarget(0, 2.0);
     creature.world->SetMotorTarget(1, -1.0);
     creature.world->Step();

@@ -27,12 +27,14 @@ std::map<ControllerType, ControllerFactory>& Registry() {
 
 }  // namespace
 
-Sensors::Sensors(const CreatureLayout& layout, const CreatureWorld& world, const SimConfig& config,
-                 double time_s)
-    : layout_(layout), world_(world), time_s_(time_s) {
+Sensors::Sensors(const CreatureLayout& layout, const CreatureWorld& world,
+                 const Eigen::Vector3d& gravity_direction, double time_s)
+    : layout_(layout), world_(world), gravity_world_(gravity_direction), time_s_(time_s) {}
+
+Eigen::Vector3d GravityDirection(const SimConfig& config) {
   const Eigen::Vector3d g = ToEigen(molecube::sim::Gravity(config));
   const double norm = g.norm();
-  gravity_world_ = norm > 0 ? Eigen::Vector3d(g / norm) : Eigen::Vector3d::Zero();
+  return norm > 0 ? Eigen::Vector3d(g / norm) : Eigen::Vector3d::Zero();
 }
 
 double Sensors::JointAngle(int joint) const {

@@ -28,8 +28,9 @@ namespace molecube::sim {
 // function of the world's state alone: deterministic.
 class Sensors {
  public:
-  Sensors(const CreatureLayout& layout, const CreatureWorld& world, const SimConfig& config,
-          double time_s);
+  // gravity_direction: GravityDirection(config), computed once per evaluation.
+  Sensors(const CreatureLayout& layout, const CreatureWorld& world,
+          const Eigen::Vector3d& gravity_direction, double time_s);
   // Simulated time (s) since the motion phase began.
   double time_s() const { return time_s_; }
   // The joint's angle (rad) and velocity (rad/s) of its "+" half relative
@@ -49,6 +50,10 @@ class Sensors {
   Eigen::Vector3d gravity_world_;  // unit
   double time_s_;
 };
+
+// Gravity's direction in the world (unit; zero without gravity), the
+// ground's slope included.
+Eigen::Vector3d GravityDirection(const SimConfig& config);
 
 class Controller {
  public:

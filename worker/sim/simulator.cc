@@ -134,6 +134,7 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
       std::max(1.0, GenesOf(config.controller).MaxTargetVelocity(config.Controller()));
   const std::unique_ptr<Controller> controller = MakeController(genome, creature.layout, config);
   std::vector<double> targets(joints.size(), 0.0);
+  const Eigen::Vector3d gravity_direction = GravityDirection(config);
   Eigen::Vector3d start = CentreOfMass(creature.layout, world);
 
   for (int step = 0; step < total_steps; ++step) {
@@ -147,7 +148,7 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
                                 -max_velocity, max_velocity);
       }
     } else {
-      const Sensors sensors(creature.layout, world, config,
+      const Sensors sensors(creature.layout, world, gravity_direction,
                             (step - rest_steps) * config.time_step_s);
       controller->Targets(sensors, targets);
     }
