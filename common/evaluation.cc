@@ -2,6 +2,11 @@
 
 #include <cstring>
 
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "common/input_error.h"
+
 namespace molecube {
 
 const char* StatusName(EvalStatus status) {
@@ -20,12 +25,45 @@ namespace {
 bool SameBits(double a, double b) {
   return std::memcmp(&a, &b, sizeof a) == 0;
 }
+bool SameMetrics(const std::vector<Metric>& a, const std::vector<Metric>& b) {
+  if (a.size() != b.size())
+    return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (a[i].name != b[i].name || !SameBits(a[i].value, b[i].value))
+      return false;
+  return true;
+}
 }  // namespace
 
 bool EvaluationResult::SameOutcome(const EvaluationResult& other) const {
   return SameBits(fitness, other.fitness) && status == other.status && reason == other.reason &&
-         steps == other.steps && SameBits(dx_modules, other.dx_modules) &&
-         SameBits(dy_modules, other.dy_modules);
+         steps == other.steps && SameMetrics(metrics, other.metrics);
+}
+
+const double* EvaluationResult::FindMetric(std::string_view name) const {
+  for (const Metric& m : metrics)
+    if (m.name == name)
+      return &m.value;
+  return nullptr;
+}
+
+nlohmann::json MetricsJson(const std::vector<Metric>& metrics) {
+  nlohmann::json json = nlohmann::json::object();
+  for (const Metric& m : metrics)
+    json[m.name] = m.value;
+  return json;
+}
+
+std::vector<Metric> MetricsFromJson(const nlohmann::json& json, const std::string& where) {
+  if (!json.is_object())
+    throw InputError(fmt::format("{}: the metrics are not a JSON object: {}", where, json.dump()));
+  std::vector<Metric> metrics;
+  for (const auto& [name, value] : json.items()) {
+    if (!value.is_number())
+      throw InputError(fmt::format("{}: metric {} is not a number: {}", where, name, value.dump()));
+    metrics.push_back({name, value.get<double>()});
+  }
+  return metrics;
 }
 
 }  // namespace molecube

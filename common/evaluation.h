@@ -4,7 +4,10 @@
 
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include <nlohmann/json_fwd.hpp>
 
 namespace molecube {
 
@@ -17,14 +20,22 @@ enum class EvalStatus {
 // "OK", "UNSTABLE", "INVALID" (the schema's enum names).
 const char* StatusName(EvalStatus status);
 
+// One figure a task reports beside the fitness (worker/sim/task.h), e.g.
+// locomotion's "dx_modules". Names are the task's; units are in the name.
+struct Metric {
+  std::string name;
+  double value = 0.0;
+  friend bool operator==(const Metric&, const Metric&) = default;
+};
+
 struct EvaluationResult {
-  double fitness = 0.0;  // paper eq. 2, module units; 0 unless OK
+  double fitness = 0.0;  // the task's score (locomotion: paper eq. 2, module units); 0 unless OK
   EvalStatus status = EvalStatus::kInvalid;
-  std::string reason;       // why not OK; "" when OK
-  uint32_t steps = 0;       // physics steps simulated
-  double wall_ms = 0.0;     // not deterministic
-  double dx_modules = 0.0;  // centre-of-mass displacement over the motion phase
-  double dy_modules = 0.0;
+  std::string reason;    // why not OK; "" when OK
+  uint32_t steps = 0;    // physics steps simulated
+  double wall_ms = 0.0;  // not deterministic
+  // The task's figures, sorted by name (as JSON keeps them); none unless OK.
+  std::vector<Metric> metrics;
   std::string worker;  // who simulated it; not deterministic
   // Robust fitness (common/trials.h): an aggregated result keeps its
   // trials' results here, in trial order; a single trial's result has none.
@@ -32,6 +43,16 @@ struct EvaluationResult {
   // Equal physics: everything but the wall time, the worker and the trials
   // (each trial is compared on its own).
   bool SameOutcome(const EvaluationResult& other) const;
+  // The metric of that name, or nullptr.
+  const double* FindMetric(std::string_view name) const;
 };
+
+// The metrics as one JSON object, {"dx_modules": 1.5, ...}, sorted by name:
+// how the run store keeps them and molecube-sim prints them. Doubles are
+// written so that they read back to the same bits.
+nlohmann::json MetricsJson(const std::vector<Metric>& metrics);
+// The inverse (sorted by name); throws InputError naming `where` when it is not an object of
+// numbers.
+std::vector<Metric> MetricsFromJson(const nlohmann::json& json, const std::string& where);
 
 }  // namespace molecube

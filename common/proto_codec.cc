@@ -127,6 +127,37 @@ Validity GenomeFromProto(const v1::Genome& proto, int gene_length, Genome* genom
   return {};
 }
 
+namespace {
+
+v1::TaskSpec TaskSpecToProto(const TaskSpec& t) {
+  v1::TaskSpec p;
+  p.set_type(static_cast<v1::TaskType>(static_cast<int>(t.type)));
+  v1::PushSpec* push = p.mutable_push();
+  push->set_box_width_modules(t.push.box_width_modules);
+  push->set_box_depth_modules(t.push.box_depth_modules);
+  push->set_box_height_modules(t.push.box_height_modules);
+  push->set_box_mass_kg(t.push.box_mass_kg);
+  push->set_box_friction(t.push.box_friction);
+  push->set_gap_modules(t.push.gap_modules);
+  v1::TargetSpec* target = p.mutable_target();
+  target->set_distance_modules(t.target.distance_modules);
+  for (double bearing : t.target.bearings_deg)
+    target->add_bearings_deg(bearing);
+  v1::TerrainSpec* terrain = p.mutable_terrain();
+  terrain->set_kind(static_cast<v1::TerrainKind>(static_cast<int>(t.terrain.kind)));
+  terrain->set_seed(t.terrain.seed);
+  terrain->set_roughness_modules(t.terrain.roughness_modules);
+  terrain->set_cell_modules(t.terrain.cell_modules);
+  terrain->set_extent_modules(t.terrain.extent_modules);
+  terrain->set_step_height_modules(t.terrain.step_height_modules);
+  terrain->set_step_depth_modules(t.terrain.step_depth_modules);
+  terrain->set_step_count(static_cast<uint32_t>(t.terrain.step_count));
+  terrain->set_step_gap_modules(t.terrain.step_gap_modules);
+  return p;
+}
+
+}  // namespace
+
 v1::SimConfig SimConfigToProto(const SimConfig& c) {
   v1::SimConfig p;
   p.set_module_size_m(c.module_size_m);
@@ -191,6 +222,9 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
     g->set_feedback_step(c.cpg.feedback_step);
     g->set_max_feedback_steps(static_cast<uint32_t>(c.cpg.max_feedback_steps));
   }
+  // The task only when not LOCOMOTION, for the same reason.
+  if (c.task.type != TaskType::kLocomotion)
+    *p.mutable_task() = TaskSpecToProto(c.task);
   return p;
 }
 
@@ -200,6 +234,35 @@ namespace {
 int ToInt(uint32_t value) {
   return value > 0x7FFFFFFFu ? 0x7FFFFFFF : static_cast<int>(value);
 }
+}  // namespace
+
+namespace {
+
+TaskSpec TaskSpecFromProto(const v1::TaskSpec& p) {
+  TaskSpec t;
+  t.type = static_cast<TaskType>(p.type());
+  const v1::PushSpec& push = p.push();
+  t.push.box_width_modules = push.box_width_modules();
+  t.push.box_depth_modules = push.box_depth_modules();
+  t.push.box_height_modules = push.box_height_modules();
+  t.push.box_mass_kg = push.box_mass_kg();
+  t.push.box_friction = push.box_friction();
+  t.push.gap_modules = push.gap_modules();
+  t.target.distance_modules = p.target().distance_modules();
+  t.target.bearings_deg.assign(p.target().bearings_deg().begin(), p.target().bearings_deg().end());
+  const v1::TerrainSpec& terrain = p.terrain();
+  t.terrain.kind = static_cast<TerrainKind>(terrain.kind());
+  t.terrain.seed = terrain.seed();
+  t.terrain.roughness_modules = terrain.roughness_modules();
+  t.terrain.cell_modules = terrain.cell_modules();
+  t.terrain.extent_modules = terrain.extent_modules();
+  t.terrain.step_height_modules = terrain.step_height_modules();
+  t.terrain.step_depth_modules = terrain.step_depth_modules();
+  t.terrain.step_count = ToInt(terrain.step_count());
+  t.terrain.step_gap_modules = terrain.step_gap_modules();
+  return t;
+}
+
 }  // namespace
 
 std::string RetiredSimConfigFieldError(const v1::SimConfig& p) {
@@ -267,6 +330,7 @@ SimConfig SimConfigFromProto(const v1::SimConfig& p) {
   c.cpg.lag_divisions = ToInt(g.lag_divisions());
   c.cpg.feedback_step = g.feedback_step();
   c.cpg.max_feedback_steps = ToInt(g.max_feedback_steps());
+  c.task = TaskSpecFromProto(p.task());
   return c;
 }
 
@@ -278,8 +342,11 @@ v1::EvaluationResult ResultToProto(const EvaluationResult& r) {
     p.set_reason(r.reason);
   p.set_steps(r.steps);
   p.set_wall_ms(r.wall_ms);
-  p.set_dx_modules(r.dx_modules);
-  p.set_dy_modules(r.dy_modules);
+  for (const Metric& m : r.metrics) {
+    v1::Metric* metric = p.add_metrics();
+    metric->set_name(m.name);
+    metric->set_value(m.value);
+  }
   if (!r.worker.empty())
     p.set_worker(r.worker);
   return p;
@@ -302,8 +369,8 @@ EvaluationResult ResultFromProto(const v1::EvaluationResult& p) {
   r.reason = p.reason();
   r.steps = p.steps();
   r.wall_ms = p.wall_ms();
-  r.dx_modules = p.dx_modules();
-  r.dy_modules = p.dy_modules();
+  for (const v1::Metric& m : p.metrics())
+    r.metrics.push_back({m.name(), m.value()});
   r.worker = p.worker();
   return r;
 }

@@ -52,7 +52,16 @@ std::string SimConfigError(const SimConfig& c) {
     return fmt::format("controller = {} is not a known controller", static_cast<int>(c.controller));
   if (std::string error = genes->SpecError(c.Controller()); !error.empty())
     return error;
-  return TrialSpecError(c.trials);
+  if (std::string error = TrialSpecError(c.trials); !error.empty())
+    return error;
+  if (std::string error = TaskSpecError(c.task); !error.empty())
+    return error;
+  // Their scenes' contacts are made by the rigid-group world alone.
+  if ((c.task.type == TaskType::kPush || c.task.type == TaskType::kTerrain) &&
+      c.representation != Representation::kRigidGroups) {
+    return fmt::format("task.type = {} needs representation = RIGID_GROUPS", TaskName(c.task.type));
+  }
+  return "";
 }
 
 }  // namespace molecube

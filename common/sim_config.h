@@ -5,6 +5,7 @@
 
 #include "common/controller.h"
 #include "common/directive.h"
+#include "common/task_spec.h"
 #include "common/trial_spec.h"
 #include "common/validity.h"
 
@@ -41,6 +42,7 @@ struct SimConfig {
   NeuralSpec neural;
   CpgSpec cpg;
   TrialSpec trials;  // robust fitness: one nominal trial by default
+  TaskSpec task;     // what the creature is asked to do (common/task_spec.h)
 
   int RestSteps() const;
   int MotionSteps() const;

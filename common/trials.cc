@@ -101,8 +101,7 @@ EvaluationResult AggregateTrials(std::vector<EvaluationResult> trials, const Tri
   EvaluationResult r;
   r.status = EvalStatus::kOk;
   if (!trials.empty()) {
-    r.dx_modules = trials.front().dx_modules;
-    r.dy_modules = trials.front().dy_modules;
+    r.metrics = trials.front().metrics;
     r.worker = trials.front().worker;
   }
   for (const EvalStatus worst : {EvalStatus::kInvalid, EvalStatus::kUnstable}) {

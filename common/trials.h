@@ -43,7 +43,7 @@ nlohmann::json PerturbationJson(const TrialPerturbation& perturbation, int modul
 // The evaluation's result from its trials' (in trial order, one per trial):
 // INVALID if any is, else UNSTABLE if any is (the reason names the trial),
 // else OK with the configured aggregate of the fitnesses. Steps and wall
-// time add up; the displacements are the nominal trial's. `trials` keeps
+// time add up; the metrics are the nominal trial's. `trials` keeps
 // the per-trial results. With one trial, that trial's result.
 EvaluationResult AggregateTrials(std::vector<EvaluationResult> trials, const TrialSpec& spec);
 

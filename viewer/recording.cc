@@ -5,13 +5,29 @@
 
 #include "worker/sim/fitness.h"
 #include "worker/sim/simulator.h"
+#include "worker/sim/tasks/push_task.h"
+#include "worker/sim/tasks/target_task.h"
+#include "worker/sim/tasks/terrain_task.h"
 
 namespace molecube::view {
 
 double Recording::FitnessSoFar(int frame) const {
   if (!InMotion(frame) || frames.empty())
     return 0.0;
-  return sim::LocomotionFitness(start_com, frames[static_cast<size_t>(frame)].com, config);
+  const Frame& f = frames[static_cast<size_t>(frame)];
+  switch (config.task.type) {
+    case TaskType::kLocomotion:
+      break;
+    case TaskType::kPush:
+      if (f.box_poses.empty() || !marker)
+        return 0.0;
+      return sim::PushFitness(*marker, f.box_poses.front().translation(), config);
+    case TaskType::kTarget:
+      return marker ? sim::TargetFitness(start_com, *marker, f.com, config.module_size_m) : 0.0;
+    case TaskType::kTerrain:
+      return sim::TerrainFitness(start_com, f.com, config);
+  }
+  return sim::LocomotionFitness(start_com, f.com, config);
 }
 
 int Recording::FrameAt(double seconds) const {
@@ -23,15 +39,24 @@ Recording Record(const Genome& genome, const SimConfig& config, int trial) {
   Recording recording;
   recording.config = config;
   // The layout Evaluate builds for itself: BuildLayout is deterministic.
-  recording.layout = sim::Prepare(genome, config, trial).layout;
+  sim::PreparedCreature prepared = sim::Prepare(genome, config, trial);
+  recording.layout = std::move(prepared.layout);
+  recording.ground = prepared.ground;
   const int groups = recording.layout.group_count;
-  recording.result =
-      sim::Evaluate(genome, config, trial, [&](int, const sim::CreatureWorld& world) {
+  recording.result = sim::Evaluate(
+      genome, config, trial, [&](int, const sim::CreatureWorld& world, const sim::Task& task) {
         Frame frame;
         frame.group_poses.reserve(static_cast<size_t>(groups));
         for (int g = 0; g < groups; ++g)
           frame.group_poses.push_back(world.Group(g).pose);
         frame.com = sim::CentreOfMass(recording.layout, world);
+        for (int b = 0; b < world.BoxCount(); ++b) {
+          frame.box_poses.push_back(world.Box(b).pose);
+          if (static_cast<int>(recording.box_sizes.size()) <= b)
+            recording.box_sizes.push_back(world.BoxSize(b));
+        }
+        if (!recording.marker)
+          recording.marker = task.Marker();
         recording.frames.push_back(std::move(frame));
       });
   const int rest = config.RestSteps();

@@ -1,8 +1,11 @@
 // One replay: the creature evaluated by the very simulator the workers use
 // (worker/sim), with the pose of every rigid group and the centre of mass
-// recorded after every step. What the viewer shows is what was scored.
+// recorded after every step, with the task's scene (its ground, boxes and
+// marker). What the viewer shows is what was scored.
 #pragma once
 
+#include <memory>
+#include <optional>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -11,12 +14,14 @@
 #include "common/genome.h"
 #include "common/sim_config.h"
 #include "worker/sim/creature_layout.h"
+#include "worker/sim/ground_surface.h"
 
 namespace molecube::view {
 
 struct Frame {
   std::vector<Eigen::Isometry3d> group_poses;  // assembly-time world -> now
   Eigen::Vector3d com;                         // world (m)
+  std::vector<Eigen::Isometry3d> box_poses;    // the task's boxes (box frame -> world)
 };
 
 struct Recording {
@@ -25,10 +30,15 @@ struct Recording {
   std::vector<Frame> frames;  // frames[s]: after step s
   EvaluationResult result;
   Eigen::Vector3d start_com;  // at the end of the rest phase: the fitness origin
+  // The task's scene (worker/sim/task.h): its ground (null: the plane z = 0),
+  // its boxes' edge lengths, and its marked point (Task::Marker).
+  std::shared_ptr<const sim::GroundSurface> ground;
+  std::vector<Eigen::Vector3d> box_sizes;
+  std::optional<Eigen::Vector3d> marker;
 
   double Seconds(int frame) const { return (frame + 1) * config.time_step_s; }
   bool InMotion(int frame) const { return frame + 1 > config.RestSteps(); }
-  // Phi so far (module units): 0 during the rest phase.
+  // The task's fitness so far (module units): 0 during the rest phase.
   double FitnessSoFar(int frame) const;
   // The frame shown at `seconds` into the replay.
   int FrameAt(double seconds) const;

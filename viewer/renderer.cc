@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include <GL/freeglut.h>
 #include <fmt/format.h>
@@ -40,10 +41,121 @@ OrbitCamera Renderer::FramingCamera() const {
   return camera;
 }
 
+double Renderer::OnGround(double x, double y, double above) const {
+  return (recording_.ground ? recording_.ground->Height(x, y) : 0.0) + above;
+}
+
+void Renderer::DrawTerrain(const Eigen::Vector3d& centre, int half_cells) const {
+  const sim::GroundSurface& ground = *recording_.ground;
+  const double size = recording_.config.module_size_m;
+  // Four quads a module length each way, over 40 x 40 modules about the start.
+  const int per_cell = 4;
+  const double step = size / per_cell;
+  const int half = half_cells * per_cell / 2;
+  const double x0 = std::round(centre.x() / size) * size, y0 = std::round(centre.y() / size) * size;
+  glEnable(GL_LIGHTING);
+  glColor3ub(205, 200, 180);
+  glBegin(GL_QUADS);
+  for (int j = -half; j < half; ++j) {
+    for (int i = -half; i < half; ++i) {
+      const double xa = x0 + i * step, xb = xa + step, ya = y0 + j * step, yb = ya + step;
+      const Eigen::Vector3d n = ground.Normal((xa + xb) / 2, (ya + yb) / 2);
+      glNormal3d(n.x(), n.y(), n.z());
+      glVertex3d(xa, ya, ground.Height(xa, ya));
+      glVertex3d(xb, ya, ground.Height(xb, ya));
+      glVertex3d(xb, yb, ground.Height(xb, yb));
+      glVertex3d(xa, yb, ground.Height(xa, yb));
+    }
+  }
+  glEnd();
+  glDisable(GL_LIGHTING);
+  // One line per module length, following the ground.
+  glColor3ub(150, 156, 140);
+  const int lines = half / per_cell;
+  for (int k = -lines; k <= lines; ++k) {
+    const double offset = k * size;
+    glBegin(GL_LINE_STRIP);
+    for (int i = -half; i <= half; ++i)
+      glVertex3d(x0 + i * step, y0 + offset, OnGround(x0 + i * step, y0 + offset, 0.001));
+    glEnd();
+    glBegin(GL_LINE_STRIP);
+    for (int j = -half; j <= half; ++j)
+      glVertex3d(x0 + offset, y0 + j * step, OnGround(x0 + offset, y0 + j * step, 0.001));
+    glEnd();
+  }
+}
+
+void Renderer::DrawScene(int frame) const {
+  const Frame& f = recording_.frames[static_cast<size_t>(frame)];
+  const double size = recording_.config.module_size_m;
+  // Boxes: wood brown, dark edges.
+  for (size_t b = 0; b < f.box_poses.size() && b < recording_.box_sizes.size(); ++b) {
+    const Eigen::Isometry3d& pose = f.box_poses[b];
+    const Eigen::Vector3d half = recording_.box_sizes[b] / 2;
+    auto corner = [&](int i) {
+      return Eigen::Vector3d(pose * Eigen::Vector3d((i & 1) ? half.x() : -half.x(),
+                                                    (i & 2) ? half.y() : -half.y(),
+                                                    (i & 4) ? half.z() : -half.z()));
+    };
+    // Each face: its axis, its side, and its corners in winding order.
+    static constexpr int kFaces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1},
+                                         {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
+    static constexpr double kNormals[6][3] = {{-1, 0, 0}, {1, 0, 0},  {0, -1, 0},
+                                              {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
+    glEnable(GL_LIGHTING);
+    glColor3ub(176, 122, 72);
+    glBegin(GL_QUADS);
+    for (int face = 0; face < 6; ++face) {
+      const Eigen::Vector3d n =
+          pose.linear() * Eigen::Vector3d(kNormals[face][0], kNormals[face][1], kNormals[face][2]);
+      glNormal3d(n.x(), n.y(), n.z());
+      for (int c : kFaces[face]) {
+        const Eigen::Vector3d p = corner(c);
+        glVertex3d(p.x(), p.y(), p.z());
+      }
+    }
+    glEnd();
+    glDisable(GL_LIGHTING);
+    glColor3ub(60, 40, 20);
+    for (const auto& face : kFaces) {
+      glBegin(GL_LINE_LOOP);
+      for (int c : face) {
+        const Eigen::Vector3d p = corner(c);
+        glVertex3d(p.x(), p.y(), p.z());
+      }
+      glEnd();
+    }
+  }
+  if (!recording_.marker)
+    return;
+  // The marker: a red pole with a ring on the ground (TARGET's target, or
+  // where PUSH's box was placed).
+  const Eigen::Vector3d& m = *recording_.marker;
+  const double ground = OnGround(m.x(), m.y(), 0.002);
+  glDisable(GL_LIGHTING);
+  glLineWidth(3);
+  glColor3ub(210, 30, 40);
+  glBegin(GL_LINES);
+  glVertex3d(m.x(), m.y(), ground);
+  glVertex3d(m.x(), m.y(), ground + 3 * size);
+  glEnd();
+  glBegin(GL_LINE_LOOP);
+  for (int i = 0; i < 32; ++i) {
+    const double a = 2 * std::numbers::pi * i / 32;
+    glVertex3d(m.x() + 0.5 * size * std::cos(a), m.y() + 0.5 * size * std::sin(a), ground);
+  }
+  glEnd();
+  glLineWidth(1);
+}
+
 void Renderer::DrawGround() const {
   const double size = recording_.config.module_size_m;
   const Eigen::Vector3d centre = recording_.frames.front().com;
   const int half_cells = 40;  // the grid spans 80 x 80 modules
+  if (recording_.ground) {
+    DrawTerrain(centre, half_cells);
+    return;
+  }
   const double x0 = std::round(centre.x() / size) * size, y0 = std::round(centre.y() / size) * size;
   const double extent = half_cells * size;
   glDisable(GL_LIGHTING);
@@ -79,17 +191,17 @@ void Renderer::DrawPath(int frame) const {
   glLineWidth(3);
   glColor3ub(20, 150, 60);
   glBegin(GL_LINES);
-  glVertex3d(s.x() - arm, s.y(), 0.001);
-  glVertex3d(s.x() + arm, s.y(), 0.001);
-  glVertex3d(s.x(), s.y() - arm, 0.001);
-  glVertex3d(s.x(), s.y() + arm, 0.001);
+  glVertex3d(s.x() - arm, s.y(), OnGround(s.x() - arm, s.y(), 0.001));
+  glVertex3d(s.x() + arm, s.y(), OnGround(s.x() + arm, s.y(), 0.001));
+  glVertex3d(s.x(), s.y() - arm, OnGround(s.x(), s.y() - arm, 0.001));
+  glVertex3d(s.x(), s.y() + arm, OnGround(s.x(), s.y() + arm, 0.001));
   glEnd();
   // The (x, y) path of the centre of mass so far.
   glColor3ub(200, 30, 40);
   glBegin(GL_LINE_STRIP);
   for (int i = 0; i <= frame; ++i) {
     const Eigen::Vector3d& c = recording_.frames[static_cast<size_t>(i)].com;
-    glVertex3d(c.x(), c.y(), 0.0015);
+    glVertex3d(c.x(), c.y(), OnGround(c.x(), c.y(), 0.0015));
   }
   glEnd();
   glLineWidth(1);
@@ -141,7 +253,8 @@ void Renderer::DrawOverlay(int frame, int width, int height, const std::string& 
                                                                    recording_.FitnessSoFar(frame))
                                                      : std::string("-");
   const std::vector<std::string> lines = {
-      fmt::format("t = {:5.2f} s   {}", seconds, recording_.InMotion(frame) ? "motion" : "rest"),
+      fmt::format("{}   t = {:5.2f} s   {}", TaskName(recording_.config.task.type), seconds,
+                  recording_.InMotion(frame) ? "motion" : "rest"),
       fmt::format("fitness so far: {}", phi),
       status,
   };
@@ -184,6 +297,7 @@ void Renderer::Draw(int frame, const OrbitCamera& camera, int width, int height,
   glShadeModel(GL_FLAT);
   DrawGround();
   DrawPath(frame);
+  DrawScene(frame);
   DrawCreature(frame);
   DrawOverlay(frame, width, height, status);
 }

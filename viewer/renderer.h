@@ -1,8 +1,9 @@
 // Draws one frame of a replay with legacy OpenGL (the context comes from
 // freeglut, on a screen or under Xvfb): the ground with a grid in module
-// units, the start position, the path of the centre of mass so far, every
-// part in the colour of its kind, and an overlay with the time, the phase
-// and the current fitness.
+// units (or the task's terrain), the start position, the path of the centre
+// of mass so far, the task's boxes and marker, every part in the colour of
+// its kind, and an overlay with the task, the time, the phase and the
+// current fitness.
 #pragma once
 
 #include <string>
@@ -27,6 +28,12 @@ class Renderer {
 
  private:
   void DrawGround() const;
+  // A task's terrain, shaded, with the grid lines following it.
+  void DrawTerrain(const Eigen::Vector3d& centre, int half_cells) const;
+  // The task's boxes and marker.
+  void DrawScene(int frame) const;
+  // Just above the ground at (x, y), for lines drawn on it.
+  double OnGround(double x, double y, double above) const;
   void DrawPath(int frame) const;
   void DrawCreature(int frame) const;
   void DrawOverlay(int frame, int width, int height, const std::string& status) const;

@@ -8,6 +8,7 @@ add_library(molecube_sim STATIC
   sim/controllers/neural_controller.cc
   sim/controllers/sine_controller.cc
   sim/creature_solver.cc
+  sim/creature_world.cc
   sim/face_contacts.cc
   sim/fitness.cc
   sim/ground_contacts.cc
@@ -19,6 +20,12 @@ add_library(molecube_sim STATIC
   sim/rigid_group_world.cc
   sim/self_collision.cc
   sim/simulator.cc
+  sim/task.cc
+  sim/tasks/locomotion_task.cc
+  sim/tasks/push_task.cc
+  sim/tasks/target_task.cc
+  sim/tasks/terrain_task.cc
+  sim/terrain.cc
   sim/world_settings.cc
 )
 target_link_libraries(molecube_sim PUBLIC molecube_model PkgConfig::BULLET Eigen3::Eigen)

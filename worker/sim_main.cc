@@ -34,34 +34,36 @@ nlohmann::json TrialsJson(const EvaluationResult& r, const molecube::Genome& gen
   const int modules = static_cast<int>(genome.modules.size());
   for (size_t k = 0; k < r.trials.size(); ++k) {
     const EvaluationResult& t = r.trials[k];
-    trials.push_back(
-        {{"trial", k},
-         {"fitness", t.fitness},
-         {"status", molecube::StatusName(t.status)},
-         {"reason", t.reason},
-         {"steps", t.steps},
-         {"dx_modules", t.dx_modules},
-         {"dy_modules", t.dy_modules},
-         {"perturbation",
-          molecube::PerturbationJson(molecube::DrawTrial(config, static_cast<int>(k)), modules)}});
+    nlohmann::json trial = {
+        {"trial", k},
+        {"fitness", t.fitness},
+        {"status", molecube::StatusName(t.status)},
+        {"reason", t.reason},
+        {"steps", t.steps},
+        {"perturbation",
+         molecube::PerturbationJson(molecube::DrawTrial(config, static_cast<int>(k)), modules)}};
+    // The task's metrics (locomotion: dx_modules, dy_modules) as keys of their own.
+    trial.update(molecube::MetricsJson(t.metrics));
+    trials.push_back(std::move(trial));
   }
   return trials;
 }
 
 nlohmann::json ResultJson(const EvaluationResult& r, const molecube::Genome& genome,
                           const molecube::SimConfig& config) {
-  return {{"fitness", r.fitness},
-          {"aggregate", molecube::AggregateName(config.trials.aggregate)},
-          {"spread", molecube::TrialSpread(r)},
-          {"trials", TrialsJson(r, genome, config)},
-          {"status", molecube::StatusName(r.status)},
-          {"reason", r.reason},
-          {"modules", genome.modules.size()},
-          {"steps", r.steps},
-          {"wall_ms", r.wall_ms},
-          {"dx_modules", r.dx_modules},
-          {"dy_modules", r.dy_modules},
-          {"genome_hash", molecube::HashToHex(molecube::GenomeHash(genome))}};
+  nlohmann::json json = {{"fitness", r.fitness},
+                         {"task", molecube::TaskName(config.task.type)},
+                         {"aggregate", molecube::AggregateName(config.trials.aggregate)},
+                         {"spread", molecube::TrialSpread(r)},
+                         {"trials", TrialsJson(r, genome, config)},
+                         {"status", molecube::StatusName(r.status)},
+                         {"reason", r.reason},
+                         {"modules", genome.modules.size()},
+                         {"steps", r.steps},
+                         {"wall_ms", r.wall_ms},
+                         {"genome_hash", molecube::HashToHex(molecube::GenomeHash(genome))}};
+  json.update(molecube::MetricsJson(r.metrics));
+  return json;
 }
 
 std::string ResultLine(const EvaluationResult& r, const molecube::Genome& genome) {

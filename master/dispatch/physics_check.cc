@@ -62,8 +62,16 @@ std::string PhysicsDifference(const PhysicsReference& reference,
       continue;
     std::vector<std::string> figures;
     CompareFigure("fitness", here.fitness, there.fitness, &figures);
-    CompareFigure("dx", here.dx_modules, there.dx_modules, &figures);
-    CompareFigure("dy", here.dy_modules, there.dy_modules, &figures);
+    for (const Metric& m : here.metrics) {
+      if (const double* theirs = there.FindMetric(m.name))
+        CompareFigure(m.name.c_str(), m.value, *theirs, &figures);
+      else
+        figures.push_back(fmt::format("metric {} here, not in the reference", m.name));
+    }
+    for (const Metric& m : there.metrics) {
+      if (here.FindMetric(m.name) == nullptr)
+        figures.push_back(fmt::format("metric {} in the reference, not here", m.name));
+    }
     if (here.status != there.status || here.reason != there.reason) {
       figures.push_back(fmt::format("status {} '{}' here, {} '{}' in the reference",
                                     StatusName(here.status), here.reason, StatusName(there.status),

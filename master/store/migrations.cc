@@ -19,6 +19,12 @@ bool HasTable(const Database& db, const char* table) {
   return q.Step();
 }
 
+bool HasColumn(const Database& db, const char* table, const char* column) {
+  Statement q(db, "SELECT 1 FROM pragma_table_info(?) WHERE name = ?");
+  q.Bind(1, std::string_view(table)).Bind(2, std::string_view(column));
+  return q.Step();
+}
+
 // 1 -> 2, robust fitness: every evaluation of a version-1 run was one
 // nominal trial, so each individual gets that one trial row, and the stored
 // config names its trials' seed (0 resolves to the run's seed).
@@ -80,6 +86,43 @@ void AddPhysicsCheck(Database& db) {
   db.Execute(PhysicsReferenceTable().CreateSql() + OtherPhysicsTable().CreateSql());
 }
 
+// 3 -> 4, tasks: locomotion's dx_modules and dy_modules become the task's
+// metrics, one JSON object per result, in every table that holds results.
+// Done here, not by SQLite's json_object, which prints 15 digits: the
+// values keep their bits.
+void MoveDisplacementsToMetrics(Database& db) {
+  for (const char* table :
+       {"individual", "individual_trial", "saved_result", "physics_reference"}) {
+    // (A table made by an earlier step of this migration has the new columns already.)
+    if (!HasTable(db, table) || !HasColumn(db, table, "dx_modules"))
+      continue;
+    db.Execute(
+        fmt::format("ALTER TABLE {} ADD COLUMN metrics TEXT NOT NULL DEFAULT '{{}}'", table));
+    std::vector<std::pair<int64_t, std::string>> cells;
+    {
+      Statement rows(db,
+                     fmt::format("SELECT rowid, status, dx_modules, dy_modules FROM {}", table));
+      while (rows.Step()) {
+        // An evaluation that did not end OK has no metrics (it stored zeros).
+        if (rows.Text(1) != "OK")
+          continue;
+        cells.emplace_back(
+            rows.Int(0),
+            MetricsJson({{"dx_modules", rows.Real(2)}, {"dy_modules", rows.Real(3)}}).dump());
+      }
+    }
+    Statement update(db, fmt::format("UPDATE {} SET metrics = ? WHERE rowid = ?", table));
+    for (const auto& [rowid, metrics] : cells) {
+      update.Bind(1, metrics).Bind(2, rowid).Run();
+      update.Reset();
+    }
+    db.Execute(
+        fmt::format("ALTER TABLE {} DROP COLUMN dx_modules; ALTER TABLE {} DROP COLUMN "
+                    "dy_modules;",
+                    table, table));
+  }
+}
+
 struct Step {
   int from;
   void (*apply)(Database&);
@@ -87,6 +130,7 @@ struct Step {
 constexpr Step kSteps[] = {
     {1, AddTrials},
     {2, AddPhysicsCheck},
+    {3, MoveDisplacementsToMetrics},
 };
 static_assert(std::size(kSteps) == kSchemaVersion - 1, "one step per schema version");
 

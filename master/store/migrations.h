@@ -13,7 +13,7 @@ namespace molecube {
 
 // 2: robust fitness (trial, individual_trial, individual.fitness_spread,
 //    generation.kept_spread, saved_result.trial).
-inline constexpr int kSchemaVersion = 3;
+inline constexpr int kSchemaVersion = 4;
 
 // run.schema_version. Throws StoreError when there is no run row.
 int SchemaVersion(const Database& db);

@@ -119,9 +119,9 @@ nlohmann::json IndividualJson(const Individual& i, int generation, int rank,
     nlohmann::json trial = {{"trial", k},
                             {"fitness", t.fitness},
                             {"status", StatusName(t.status)},
-                            {"dx_modules", t.dx_modules},
-                            {"dy_modules", t.dy_modules},
                             {"worker", t.worker}};
+    // The task's metrics (locomotion: dx_modules, dy_modules) as keys of their own.
+    trial.update(MetricsJson(t.metrics));
     if (k < perturbations.size())
       trial["perturbation"] = perturbations[k];
     trials.push_back(std::move(trial));

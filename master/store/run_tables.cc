@@ -1,5 +1,9 @@
 #include "master/store/run_tables.h"
 
+#include <nlohmann/json.hpp>
+
+#include "common/evaluation.h"
+
 namespace molecube {
 
 // The column lists read as tables, one column a line; clang-format 14 breaks
@@ -7,6 +11,13 @@ namespace molecube {
 // clang-format off
 
 namespace {
+
+nlohmann::json ParseMetrics(const std::string& text) {
+  nlohmann::json json = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
+  if (json.is_discarded())
+    throw StoreError(fmt::format("run.db: a metrics cell is not JSON: {}", text));
+  return json;
+}
 
 // The evaluation's columns of a row derived from ResultColumns, in the order
 // of the schema.
@@ -24,8 +35,11 @@ template <typename Row>
 std::vector<Column<Row>> SimulationColumns() {
   return {
       IntColumn<Row>("steps", [](auto& r) -> auto& { return r.result.steps; }),
-      RealColumn<Row>("dx_modules", [](auto& r) -> auto& { return r.result.dx_modules; }),
-      RealColumn<Row>("dy_modules", [](auto& r) -> auto& { return r.result.dy_modules; }),
+      // The task's metrics as one JSON object (locomotion: {"dx_modules":
+      // 1.5, "dy_modules": 7.2}); SQLite's json_extract reads them.
+      Column<Row>{"metrics", "TEXT NOT NULL DEFAULT '{}'",
+                  [](Statement& s, int i, const Row& r) { s.Bind(i, MetricsJson(r.result.metrics).dump()); },
+                  [](const Statement& q, int c, Row& r) { r.result.metrics = MetricsFromJson(ParseMetrics(q.Text(c)), "run.db metrics"); }},
       RealColumn<Row>("sim_wall_ms", [](auto& r) -> auto& { return r.result.wall_ms; }),
       TextColumn<Row>("worker", [](auto& r) -> auto& { return r.result.worker; }),
   };

@@ -125,7 +125,7 @@ EvaluationResult Ok(double fitness, uint32_t steps = 10) {
   r.status = EvalStatus::kOk;
   r.fitness = fitness;
   r.steps = steps;
-  r.dx_modules = fitness;
+  r.metrics = {{"dx_modules", fitness}};
   return r;
 }
 
@@ -137,7 +137,7 @@ TEST(Trials, AggregatesByMeanMinOrQuantile) {
   EXPECT_EQ(r.status, EvalStatus::kOk);
   EXPECT_EQ(r.fitness, 2.5);
   EXPECT_EQ(r.steps, 40u);
-  EXPECT_EQ(r.dx_modules, 4);  // the nominal trial's
+  EXPECT_EQ(*r.FindMetric("dx_modules"), 4);  // the nominal trial's
   ASSERT_EQ(r.trials.size(), 4u);
   EXPECT_EQ(r.trials[1].fitness, 1);
   EXPECT_DOUBLE_EQ(TrialSpread(r), std::sqrt(1.25));

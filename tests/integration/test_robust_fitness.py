@@ -33,7 +33,7 @@ stop { generations: 3 }
 """ + SIM
 
 # Every column of a trial row that is a function of seed and config.
-TRIAL_COLUMNS = "generation, rank, trial, fitness, status, reason, steps, dx_modules, dy_modules"
+TRIAL_COLUMNS = "generation, rank, trial, fitness, status, reason, steps, metrics"
 INDIVIDUAL_COLUMNS = "generation, rank, id, hash, fitness, fitness_spread, status, steps"
 
 

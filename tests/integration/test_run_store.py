@@ -28,8 +28,7 @@ stop { generations: 7 }
 # Every column of an individual row that is a function of seed and config
 # (not the wall time, not which worker).
 DETERMINISTIC = ("generation, rank, id, born, hex(genome), body_hex, hash, modules, fitness, "
-                 "status, reason, parent_a, parent_b, operator, fallback, steps, dx_modules, "
-                 "dy_modules")
+                 "status, reason, parent_a, parent_b, operator, fallback, steps, metrics")
 GENERATION_COLUMNS = ("generation, best, mean, median, worst, best_modules, ok, unstable, "
                       "invalid, new_individuals, elites_reused, fallback_kept, module_counts, "
                       "population_digest")

@@ -92,12 +92,13 @@ TEST(ToyController, RegisteredInOneFileItEvolvesAndRuns) {
   Genome spinner{{Module{}}, kToy};
   spinner.modules[0].gene = Gene{3};
   double rest = 0, end = 0;
-  const EvaluationResult r = Evaluate(spinner, config, 0, [&](int step, const CreatureWorld& w) {
-    if (step == config.RestSteps() - 1)
-      rest = w.JointAngle(0);
-    if (step == config.RestSteps() + config.MotionSteps() - 1)
-      end = w.JointAngle(0);
-  });
+  const EvaluationResult r =
+      Evaluate(spinner, config, 0, [&](int step, const CreatureWorld& w, const Task&) {
+        if (step == config.RestSteps() - 1)
+          rest = w.JointAngle(0);
+        if (step == config.RestSteps() + config.MotionSteps() - 1)
+          end = w.JointAngle(0);
+      });
   ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
   EXPECT_NEAR(std::remainder(end - rest - 3.0, 2 * std::numbers::pi), 0.0, 0.15);
 }

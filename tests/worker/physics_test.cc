@@ -377,7 +377,7 @@ TEST(Physics, RandomStillCreaturesStayStill) {
       double final_drift = 0;
       const CreatureLayout layout = BuildLayout(genome, config, 0.001);
       const EvaluationResult r =
-          Evaluate(genome, config, 0, [&](int step, const CreatureWorld& world) {
+          Evaluate(genome, config, 0, [&](int step, const CreatureWorld& world, const Task&) {
             if (step + 1 != config.RestSteps() + config.MotionSteps())
               return;
             for (const Joint& j : layout.joints) {
@@ -388,7 +388,7 @@ TEST(Physics, RandomStillCreaturesStayStill) {
           });
       ASSERT_EQ(r.status, EvalStatus::kOk)
           << modules << " modules, creature " << i << ": " << r.reason;
-      moved.push_back(std::hypot(r.dx_modules, r.dy_modules));
+      moved.push_back(std::hypot(*r.FindMetric("dx_modules"), *r.FindMetric("dy_modules")));
       drift.push_back(final_drift);
     }
     char what[96];

@@ -30,7 +30,7 @@ TEST(Simulator, PassiveBlockDroppedAtRestStaysPut) {
     const EvaluationResult r = Evaluate(Example("passive_block"), config);
     ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
     EXPECT_LT(std::abs(r.fitness), 0.05);
-    EXPECT_LT(std::hypot(r.dx_modules, r.dy_modules), 0.05);
+    EXPECT_LT(std::hypot(*r.FindMetric("dx_modules"), *r.FindMetric("dy_modules")), 0.05);
     EXPECT_EQ(r.steps, 1200u);
   }
 }
@@ -41,7 +41,7 @@ TEST(Simulator, SampleWalkerTravelsForward) {
   const EvaluationResult r = Evaluate(Example("walker"), SimConfig{});
   ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
   EXPECT_GT(r.fitness, 1.0);
-  EXPECT_GT(r.dy_modules, 1.0);
+  EXPECT_GT(*r.FindMetric("dy_modules"), 1.0);
 }
 
 TEST(Simulator, OneGenomeInTwoFreshWorldsGivesBitwiseEqualResults) {
@@ -70,12 +70,13 @@ TEST(Simulator, RestHoldsJointsAndMotionFollowsTheDirective) {
   Genome g{{Module{ModuleType::kMolecube, 0, 0, SineGene({{16, 0, 32}, {0, 0, 0}})}}};
   SimConfig config;
   double rest_angle = 0, end_angle = 0;
-  const EvaluationResult r = Evaluate(g, config, 0, [&](int step, const CreatureWorld& world) {
-    if (step == config.RestSteps() - 1)
-      rest_angle = world.JointAngle(0);
-    if (step == config.RestSteps() + 59)
-      end_angle = world.JointAngle(0);
-  });
+  const EvaluationResult r =
+      Evaluate(g, config, 0, [&](int step, const CreatureWorld& world, const Task&) {
+        if (step == config.RestSteps() - 1)
+          rest_angle = world.JointAngle(0);
+        if (step == config.RestSteps() + 59)
+          end_angle = world.JointAngle(0);
+      });
   ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
   EXPECT_LT(std::abs(rest_angle), 0.01);
   // 1 s at 2 rad/s; the angle wraps at pi, so compare as a rotation.
@@ -93,12 +94,13 @@ TEST(Simulator, DirectiveFollowsSimulatedTimeAtAnyTimeStep) {
     const int at =
         config.RestSteps() + static_cast<int>(std::lround(0.5 / step_s)) - 1;  // 0.5 s in
     double rest_angle = 0, angle = 0;
-    const EvaluationResult r = Evaluate(g, config, 0, [&](int step, const CreatureWorld& world) {
-      if (step == config.RestSteps() - 1)
-        rest_angle = world.JointAngle(0);
-      if (step == at)
-        angle = world.JointAngle(0);
-    });
+    const EvaluationResult r =
+        Evaluate(g, config, 0, [&](int step, const CreatureWorld& world, const Task&) {
+          if (step == config.RestSteps() - 1)
+            rest_angle = world.JointAngle(0);
+          if (step == at)
+            angle = world.JointAngle(0);
+        });
     ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
     EXPECT_NEAR(angle - rest_angle, 1.0 / M_PI, 0.03) << "time step " << step_s;
   }

@@ -28,8 +28,12 @@ std::map<ControllerType, ControllerFactory>& Registry() {
 }  // namespace
 
 Sensors::Sensors(const CreatureLayout& layout, const CreatureWorld& world,
-                 const Eigen::Vector3d& gravity_direction, double time_s)
-    : layout_(layout), world_(world), gravity_world_(gravity_direction), time_s_(time_s) {}
+                 const Eigen::Vector3d& gravity_direction, double time_s, const Task* task)
+    : layout_(layout),
+      world_(world),
+      gravity_world_(gravity_direction),
+      time_s_(time_s),
+      task_(task) {}
 
 Eigen::Vector3d GravityDirection(const SimConfig& config) {
   const Eigen::Vector3d g = ToEigen(molecube::sim::Gravity(config));
@@ -50,8 +54,10 @@ Eigen::Vector3d Sensors::Gravity(int joint) const {
   return world_.Group(j.minus_group).pose.linear().transpose() * gravity_world_;
 }
 
-std::array<double, 2> Sensors::TaskSensors(int) const {
-  return {0.0, 0.0};
+std::array<double, 2> Sensors::TaskSensors(int joint) const {
+  if (task_ == nullptr)
+    return {0.0, 0.0};
+  return task_->Sense(layout_, world_, joint);
 }
 
 std::unique_ptr<Controller> MakeController(const Genome& genome, const CreatureLayout& layout,

@@ -19,6 +19,7 @@
 #include "common/sim_config.h"
 #include "worker/sim/creature_layout.h"
 #include "worker/sim/creature_world.h"
+#include "worker/sim/task.h"
 
 namespace molecube::sim {
 
@@ -28,9 +29,10 @@ namespace molecube::sim {
 // function of the world's state alone: deterministic.
 class Sensors {
  public:
-  // gravity_direction: GravityDirection(config), computed once per evaluation.
+  // gravity_direction: GravityDirection(config), computed once per
+  // evaluation; task: what fills the task sensors (none: zeros).
   Sensors(const CreatureLayout& layout, const CreatureWorld& world,
-          const Eigen::Vector3d& gravity_direction, double time_s);
+          const Eigen::Vector3d& gravity_direction, double time_s, const Task* task = nullptr);
   // Simulated time (s) since the motion phase began.
   double time_s() const { return time_s_; }
   // The joint's angle (rad) and velocity (rad/s) of its "+" half relative
@@ -40,8 +42,8 @@ class Sensors {
   // Gravity's direction (unit) in the axes of the joint's "-" half (world
   // axes at assembly): what an accelerometer at rest reads.
   Eigen::Vector3d Gravity(int joint) const;
-  // The task's sensors of the joint's module, e.g. a target's bearing.
-  // The locomotion task has none: zeros.
+  // The task's sensors of the joint's module (Task::Sense), e.g. TARGET's
+  // bearing. The locomotion task has none: zeros.
   std::array<double, 2> TaskSensors(int joint) const;
 
  private:
@@ -49,6 +51,7 @@ class Sensors {
   const CreatureWorld& world_;
   Eigen::Vector3d gravity_world_;  // unit
   double time_s_;
+  const Task* task_;
 };
 
 // Gravity's direction in the world (unit; zero without gravity), the

@@ -9,6 +9,7 @@
 
 #include "common/sim_config.h"
 #include "worker/sim/creature_layout.h"
+#include "worker/sim/ground_surface.h"
 
 namespace molecube::sim {
 
@@ -17,6 +18,14 @@ struct GroupState {
   Eigen::Vector3d linear_velocity;   // m/s
   Eigen::Vector3d angular_velocity;  // rad/s, world axes
   Eigen::Isometry3d pose;            // group frame -> world; assembly-time world -> now
+};
+
+// A passive box a task adds to the world (PUSH's), resting where it is put.
+struct BoxBody {
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();  // edge lengths along its x, y, z (m)
+  double mass_kg = 1.0;
+  double friction = 0.8;  // the coefficient in force at its contacts
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // its centre and axes, world
 };
 
 class CreatureWorld {
@@ -32,10 +41,24 @@ class CreatureWorld {
   // One physics step of SimConfig::time_step_s.
   virtual void Step() = 0;
   virtual GroupState Group(int group) const = 0;
+  // Adds a box in contact with the ground and the creature; returns its
+  // index. The multibody representation has none: SimConfigError refuses
+  // the tasks that need one there.
+  virtual int AddBox(const BoxBody& box);
+  virtual int BoxCount() const { return 0; }
+  // The box's state (pose: its frame -> world) and edge lengths.
+  virtual GroupState Box(int box) const;
+  virtual Eigen::Vector3d BoxSize(int box) const;
 };
 
+// The creature's centre of mass (world, m).
+Eigen::Vector3d CentreOfMass(const CreatureLayout& layout, const CreatureWorld& world);
+
+// ground: the task's terrain (must outlive the world), or nullptr for the
+// plane z = 0. The multibody representation has only the plane.
 std::unique_ptr<CreatureWorld> BuildRigidGroupWorld(const CreatureLayout& layout,
-                                                    const SimConfig& config);
+                                                    const SimConfig& config,
+                                                    const GroundSurface* ground = nullptr);
 std::unique_ptr<CreatureWorld> BuildMultiBodyWorld(const CreatureLayout& layout,
                                                    const SimConfig& config);
 

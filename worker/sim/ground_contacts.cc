@@ -15,36 +15,88 @@ constexpr int kPointsPerManifold = 4;
 
 GroundContacts::GroundContacts(const CreatureLayout& layout, const std::vector<PartShape>& shapes,
                                const std::vector<const btCollisionObject*>& bodies,
-                               const btCollisionObject* ground, btCollisionDispatcher* dispatcher,
-                               double contact_threshold, double friction)
+                               const btCollisionObject* ground, const GroundSurface* surface,
+                               btCollisionDispatcher* dispatcher, double contact_threshold,
+                               double friction)
     : groups_(bodies.size()),
       ground_(ground),
+      surface_(surface),
       dispatcher_(dispatcher),
       margin_(0),
       threshold_(static_cast<btScalar>(contact_threshold)),
       friction_(static_cast<btScalar>(friction)) {
-  for (size_t g = 0; g < groups_.size(); ++g)
+  for (size_t g = 0; g < groups_.size(); ++g) {
     groups_[g].body = bodies[g];
+    groups_[g].friction = friction_;
+  }
   for (size_t p = 0; p < shapes.size(); ++p) {
     Group& group = groups_[layout.parts[p].group];
     const btConvexHullShape& hull = *shapes[p].shape;
     margin_ = hull.getMargin();  // the same for every part (group_bodies.h)
-    // A part's vertices are far apart (a half edge at least), so Bullet
-    // matches each new point with its own vertex's point of the last step.
-    for (int i = 0; i < hull.getNumPoints(); ++i) {
-      if (i % kPointsPerManifold == 0) {
-        VertexSet set;
-        set.manifold = dispatcher_->getNewManifold(group.body, ground_);
-        set.manifold->setContactBreakingThreshold(threshold_);
-        group.sets.push_back(std::move(set));
-      }
-      const btVector3 v = shapes[p].child * hull.getUnscaledPoints()[i];
-      group.sets.back().vertices.push_back(v);
-      group.reach = std::max(group.reach, v.length());
-    }
+    for (int i = 0; i < hull.getNumPoints(); ++i)
+      AddVertex(group, shapes[p].child * hull.getUnscaledPoints()[i], i);
   }
   for (Group& group : groups_)
     group.reach += margin_;
+}
+
+void GroundContacts::AddVertex(Group& group, const btVector3& v, int index) {
+  // A part's vertices are far apart (a half edge at least), so Bullet
+  // matches each new point with its own vertex's point of the last step.
+  if (index % kPointsPerManifold == 0) {
+    VertexSet set;
+    set.manifold = dispatcher_->getNewManifold(group.body, ground_);
+    set.manifold->setContactBreakingThreshold(threshold_);
+    group.sets.push_back(std::move(set));
+  }
+  group.sets.back().vertices.push_back(v);
+  group.reach = std::max(group.reach, v.length());
+}
+
+void GroundContacts::AddBody(const btCollisionObject* body, const std::vector<btVector3>& vertices,
+                             double friction) {
+  Group& group = groups_.emplace_back();
+  group.body = body;
+  group.friction = static_cast<btScalar>(friction);
+  for (size_t i = 0; i < vertices.size(); ++i)
+    AddVertex(group, vertices[i], static_cast<int>(i));
+  group.reach += margin_;
+}
+
+void GroundContacts::UpdateOnSurface(Group& group) {
+  const btTransform& pose = group.body->getWorldTransform();
+  if (pose.getOrigin().z() - group.reach - surface_->MaxHeight() > threshold_) {
+    for (VertexSet& set : group.sets)
+      if (set.manifold->getNumContacts() > 0)
+        set.manifold->clearManifold();
+    return;
+  }
+  btCollisionObjectWrapper wrap_body(nullptr, nullptr, group.body, pose, -1, -1);
+  btCollisionObjectWrapper wrap_ground(nullptr, nullptr, ground_, ground_->getWorldTransform(), -1,
+                                       -1);
+  for (VertexSet& set : group.sets) {
+    btPersistentManifold& manifold = *set.manifold;
+    btManifoldResult result(&wrap_body, &wrap_ground);
+    result.setPersistentManifold(&manifold);
+    for (const btVector3& v : set.vertices) {
+      const btVector3 world = pose * v;
+      const double height = surface_->Height(world.x(), world.y());
+      const Eigen::Vector3d n = surface_->Normal(world.x(), world.y());
+      // The vertex's distance from the tangent plane at the point below it.
+      const btScalar gap = static_cast<btScalar>((world.z() - height) * n.z());
+      const btScalar distance = gap - margin_;
+      if (distance >= threshold_)
+        continue;
+      const btVector3 normal(static_cast<btScalar>(n.x()), static_cast<btScalar>(n.y()),
+                             static_cast<btScalar>(n.z()));
+      result.addContactPoint(normal, world - normal * gap, distance);
+    }
+    if (manifold.getNumContacts() == 0)
+      continue;
+    result.refreshContactPoints();
+    for (int i = 0; i < manifold.getNumContacts(); ++i)
+      manifold.getContactPoint(i).m_combinedFriction = group.friction;
+  }
 }
 
 GroundContacts::~GroundContacts() {
@@ -57,6 +109,10 @@ void GroundContacts::Update() {
   const btTransform& ground_pose = ground_->getWorldTransform();
   const btVector3 up(0, 0, 1);
   for (Group& group : groups_) {
+    if (surface_ != nullptr) {
+      UpdateOnSurface(group);
+      continue;
+    }
     const btTransform& pose = group.body->getWorldTransform();
     const btScalar height = pose.getOrigin().z();
     if (height - group.reach > threshold_) {
@@ -85,7 +141,7 @@ void GroundContacts::Update() {
         continue;
       result.refreshContactPoints();
       for (int i = 0; i < manifold.getNumContacts(); ++i) {
-        manifold.getContactPoint(i).m_combinedFriction = friction_;
+        manifold.getContactPoint(i).m_combinedFriction = group.friction;
       }
     }
   }

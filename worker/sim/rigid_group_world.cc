@@ -24,7 +24,8 @@ namespace {
 
 class RigidGroupWorld final : public CreatureWorld {
  public:
-  RigidGroupWorld(const CreatureLayout& layout, const SimConfig& config)
+  RigidGroupWorld(const CreatureLayout& layout, const SimConfig& config,
+                  const GroundSurface* surface)
       : config_(config), collision_config_(SmallPools()), dispatcher_(&collision_config_) {
     CreatureSolver::Configure(config, &solver_info_);
     ground_ = MakeGround(config, &ground_shape_);
@@ -48,14 +49,13 @@ class RigidGroupWorld final : public CreatureWorld {
     }
     const std::vector<const btCollisionObject*> body_of_group(body_pointers_.begin(),
                                                               body_pointers_.end());
-    ground_contacts_ =
-        std::make_unique<GroundContacts>(layout, bodies_info_.parts, body_of_group, ground_.get(),
-                                         &dispatcher_, ContactThreshold(config), config.friction);
-    if (config.self_collision) {
-      self_collision_ =
-          std::make_unique<SelfCollision>(layout, bodies_info_.parts, body_of_group, &dispatcher_,
-                                          ContactThreshold(config), config.friction);
-    }
+    ground_contacts_ = std::make_unique<GroundContacts>(layout, bodies_info_.parts, body_of_group,
+                                                        ground_.get(), surface, &dispatcher_,
+                                                        ContactThreshold(config), config.friction);
+    // Without self-collision it has no pairs of its own, only a task's boxes'.
+    self_collision_ = std::make_unique<SelfCollision>(
+        layout, bodies_info_.parts, body_of_group, &dispatcher_, ContactThreshold(config),
+        config.friction, /*creature_pairs=*/config.self_collision);
     const btScalar max_impulse =
         static_cast<btScalar>(config.motor_max_torque_nm * config.time_step_s);
     for (const Joint& joint : layout.joints) {
@@ -78,7 +78,8 @@ class RigidGroupWorld final : public CreatureWorld {
   }
 
   ~RigidGroupWorld() override {
-    // Both release their manifolds to the dispatcher, which outlives them.
+    // Both release their manifolds to the dispatcher, which outlives them,
+    // before the boxes they point at go.
     self_collision_.reset();
     ground_contacts_.reset();
   }
@@ -108,8 +109,7 @@ class RigidGroupWorld final : public CreatureWorld {
     for (btRigidBody* body : body_pointers_)
       body->applyGravity();
     ground_contacts_->Update();
-    if (self_collision_)
-      self_collision_->Update();
+    self_collision_->Update();
     touching_.clear();
     const int manifolds = dispatcher_.getNumManifolds();
     for (int i = 0; i < manifolds; ++i) {
@@ -135,6 +135,50 @@ class RigidGroupWorld final : public CreatureWorld {
     return {ToEigen(body.getCenterOfMassPosition()), ToEigen(body.getLinearVelocity()),
             ToEigen(body.getAngularVelocity()), pose * bodies_info_.groups[group].frame.inverse()};
   }
+
+  // A box is one more body for the solver, with its hull's corners on the
+  // ground and its hull against every part of the creature.
+  int AddBox(const BoxBody& box) override {
+    const double margin = kCollisionMarginFraction * config_.module_size_m;
+    AddedBox& added = boxes_.emplace_back();
+    added.size = box.size;
+    added.shape = std::make_unique<btConvexHullShape>();
+    std::vector<btVector3> corners;
+    for (int i = 0; i < 8; ++i) {
+      const btVector3 corner((i & 1 ? 0.5 : -0.5) * box.size.x() - (i & 1 ? margin : -margin),
+                             (i & 2 ? 0.5 : -0.5) * box.size.y() - (i & 2 ? margin : -margin),
+                             (i & 4 ? 0.5 : -0.5) * box.size.z() - (i & 4 ? margin : -margin));
+      corners.push_back(corner);
+      added.shape->addPoint(corner, /*recalculateLocalAabb=*/i == 7);
+    }
+    added.shape->setMargin(static_cast<btScalar>(margin));
+    added.shape->initializePolyhedralFeatures();
+    const Eigen::Vector3d s2 = box.size.cwiseProduct(box.size);
+    const Eigen::Vector3d inertia =
+        box.mass_kg / 12.0 * Eigen::Vector3d(s2.y() + s2.z(), s2.x() + s2.z(), s2.x() + s2.y());
+    btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(box.mass_kg), nullptr,
+                                                  added.shape.get(), ToBullet(inertia));
+    info.m_startWorldTransform = ToBullet(box.pose);
+    info.m_restitution = static_cast<btScalar>(config_.restitution);
+    added.body = std::make_unique<btRigidBody>(info);
+    added.body->setGravity(Gravity(config_));
+    added.body->setActivationState(DISABLE_DEACTIVATION);
+    body_pointers_.push_back(added.body.get());
+    ground_contacts_->AddBody(added.body.get(), corners, box.friction);
+    self_collision_->AddObstacle(added.body.get(), added.shape.get(), box.friction);
+    return static_cast<int>(boxes_.size()) - 1;
+  }
+
+  int BoxCount() const override { return static_cast<int>(boxes_.size()); }
+
+  GroupState Box(int box) const override {
+    const btRigidBody& body = *boxes_[static_cast<size_t>(box)].body;
+    const Eigen::Isometry3d pose = ToEigen(body.getCenterOfMassTransform());
+    return {pose.translation(), ToEigen(body.getLinearVelocity()),
+            ToEigen(body.getAngularVelocity()), pose};
+  }
+
+  Eigen::Vector3d BoxSize(int box) const override { return boxes_[static_cast<size_t>(box)].size; }
 
  private:
   // The dispatcher here only hands out manifolds: a creature needs one per
@@ -167,14 +211,21 @@ class RigidGroupWorld final : public CreatureWorld {
   std::vector<btTypedConstraint*> constraints_;
   std::unique_ptr<GroundContacts> ground_contacts_;
   std::unique_ptr<SelfCollision> self_collision_;
+  struct AddedBox {
+    Eigen::Vector3d size;
+    std::unique_ptr<btConvexHullShape> shape;
+    std::unique_ptr<btRigidBody> body;
+  };
+  std::vector<AddedBox> boxes_;  // a task's (PUSH's)
   std::vector<btPersistentManifold*> touching_;
 };
 
 }  // namespace
 
 std::unique_ptr<CreatureWorld> BuildRigidGroupWorld(const CreatureLayout& layout,
-                                                    const SimConfig& config) {
-  return std::make_unique<RigidGroupWorld>(layout, config);
+                                                    const SimConfig& config,
+                                                    const GroundSurface* ground) {
+  return std::make_unique<RigidGroupWorld>(layout, config, ground);
 }
 
 }  // namespace molecube::sim

@@ -12,7 +12,7 @@ namespace molecube::sim {
 SelfCollision::SelfCollision(const CreatureLayout& layout, const std::vector<PartShape>& shapes,
                              const std::vector<const btCollisionObject*>& body_of_group,
                              btCollisionDispatcher* dispatcher, double contact_threshold,
-                             double friction)
+                             double friction, bool creature_pairs)
     : world_(shapes.size()),
       dispatcher_(dispatcher),
       threshold_(static_cast<btScalar>(contact_threshold)),
@@ -29,10 +29,11 @@ SelfCollision::SelfCollision(const CreatureLayout& layout, const std::vector<Par
     parts_.push_back({group, shapes[p].shape, shapes[p].child,
                       static_cast<btScalar>(shapes[p].radius), reach + hull.getMargin()});
   }
+  creature_parts_ = parts_.size();
   moved_.resize(parts_.size());
   world_vertices_.resize(parts_.size());
   world_vertices_step_.assign(parts_.size(), -1);
-  for (int a = 0; a < static_cast<int>(layout.parts.size()); ++a) {
+  for (int a = 0; creature_pairs && a < static_cast<int>(layout.parts.size()); ++a) {
     for (int b = a + 1; b < static_cast<int>(layout.parts.size()); ++b) {
       const Part& pa = layout.parts[a];
       const Part& pb = layout.parts[b];
@@ -44,8 +45,37 @@ SelfCollision::SelfCollision(const CreatureLayout& layout, const std::vector<Par
       pair.b = b;
       pair.manifold = dispatcher_->getNewManifold(body_of_group[pa.group], body_of_group[pb.group]);
       pair.manifold->setContactBreakingThreshold(threshold_);
+      pair.friction = friction_;
       pairs_.push_back(pair);
     }
+  }
+}
+
+void SelfCollision::AddObstacle(const btCollisionObject* body, const btConvexHullShape* hull,
+                                double friction) {
+  btScalar reach = 0;
+  for (int i = 0; i < hull->getNumPoints(); ++i)
+    reach = btMax(reach, hull->getUnscaledPoints()[i].length());
+  reach += hull->getMargin();
+  const int body_index = static_cast<int>(bodies_.size());
+  bodies_.push_back({body, body->getWorldTransform()});
+  btTransform identity;
+  identity.setIdentity();
+  const int obstacle = static_cast<int>(parts_.size());
+  parts_.push_back({body_index, hull, identity, reach, reach});
+  world_.emplace_back();
+  moved_.push_back(0);
+  world_vertices_.emplace_back();
+  world_vertices_step_.push_back(-1);
+  for (size_t p = 0; p < creature_parts_; ++p) {
+    Pair pair;
+    pair.a = static_cast<int>(p);
+    pair.b = obstacle;
+    pair.manifold = dispatcher_->getNewManifold(bodies_[parts_[p].body_index].object,
+                                                bodies_[body_index].object);
+    pair.manifold->setContactBreakingThreshold(threshold_);
+    pair.friction = static_cast<btScalar>(friction);
+    pairs_.push_back(pair);
   }
 }
 
@@ -121,7 +151,7 @@ void SelfCollision::Measure(Pair& pair) {
   }
   result.refreshContactPoints();
   for (int i = 0; i < pair.manifold->getNumContacts(); ++i) {
-    pair.manifold->getContactPoint(i).m_combinedFriction = friction_;
+    pair.manifold->getContactPoint(i).m_combinedFriction = pair.friction;
   }
 }
 

@@ -39,12 +39,20 @@ struct CollisionPart {
 class SelfCollision {
  public:
   // shapes are indexed as layout.parts; body_of_group as layout groups.
+  // creature_pairs: false makes no pair between the creature's own parts
+  // (SimConfig::self_collision off), leaving only those of AddObstacle.
   SelfCollision(const CreatureLayout& layout, const std::vector<PartShape>& shapes,
                 const std::vector<const btCollisionObject*>& body_of_group,
-                btCollisionDispatcher* dispatcher, double contact_threshold, double friction);
+                btCollisionDispatcher* dispatcher, double contact_threshold, double friction,
+                bool creature_pairs = true);
   ~SelfCollision();
   SelfCollision(const SelfCollision&) = delete;
   SelfCollision& operator=(const SelfCollision&) = delete;
+
+  // Another body of one convex hull (a task's box), a candidate with every
+  // part of the creature, at `friction`. Its hull's polyhedral features
+  // must be initialised; the body and the hull must outlive this.
+  void AddObstacle(const btCollisionObject* body, const btConvexHullShape* hull, double friction);
 
   // Refreshes every candidate pair's contacts for the bodies' current poses.
   void Update();
@@ -56,6 +64,7 @@ class SelfCollision {
     btVector3 axis{0, 0, 0};  // separating direction of the last GJK; zero when none
     btScalar gap = 0;         // the parts are at least this far apart (m); 0 if unknown
     HullWarmStart warm;       // where the pair's next HullDistance starts
+    btScalar friction = 0;    // the coefficient in force at its contacts
   };
   struct Body {
     const btCollisionObject* object = nullptr;
@@ -75,6 +84,7 @@ class SelfCollision {
   const Eigen::Vector3d* WorldVertices(int part);
 
   std::vector<CollisionPart> parts_;
+  size_t creature_parts_ = 0;  // parts_[0, creature_parts_) are the creature's
   std::vector<Body> bodies_;
   std::vector<btTransform> world_;  // per part, this step
   std::vector<btScalar> moved_;     // per part: how far any of its points can have moved this step

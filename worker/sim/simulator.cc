@@ -10,7 +10,6 @@
 #include "common/trials.h"
 #include "common/validity.h"
 #include "worker/sim/controller.h"
-#include "worker/sim/fitness.h"
 
 namespace molecube::sim {
 
@@ -49,35 +48,22 @@ std::string Instability(const CreatureLayout& layout, const CreatureWorld& world
   return "";
 }
 
-}  // namespace
-
-Eigen::Vector3d CentreOfMass(const CreatureLayout& layout, const CreatureWorld& world) {
-  std::vector<double> mass(layout.group_count, 0.0);
-  for (const Part& part : layout.parts)
-    mass[part.group] += part.mass.mass;
-  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  double total = 0.0;
-  for (int g = 0; g < layout.group_count; ++g) {
-    sum += mass[g] * world.Group(g).com;
-    total += mass[g];
-  }
-  return sum / total;
-}
-
-namespace {
-
 PreparedCreature Build(const Genome& genome, const SimConfig& trial_config,
                        const TrialPerturbation& perturbation) {
   PreparedCreature creature;
-  creature.layout = BuildLayout(genome, trial_config, kLiftFraction * trial_config.module_size_m);
+  creature.task = MakeTask(trial_config, perturbation.trial);
+  creature.layout =
+      BuildLayout(genome, trial_config,
+                  kLiftFraction * trial_config.module_size_m + creature.task->StartLift());
   for (Part& part : creature.layout.parts) {
     const double scale = perturbation.mass_scales[static_cast<size_t>(part.module)];
     part.mass.mass *= scale;
     part.mass.inertia *= scale;
   }
+  creature.ground = creature.task->Ground(creature.layout);
   creature.world = trial_config.representation == Representation::kMultiBody
                        ? BuildMultiBodyWorld(creature.layout, trial_config)
-                       : BuildRigidGroupWorld(creature.layout, trial_config);
+                       : BuildRigidGroupWorld(creature.layout, trial_config, creature.ground.get());
   return creature;
 }
 
@@ -127,6 +113,7 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
   const SimConfig config = TrialConfig(nominal, perturbation);
   PreparedCreature creature = Build(genome, config, perturbation);
   CreatureWorld& world = *creature.world;
+  Task& task = *creature.task;
   const std::vector<Joint>& joints = creature.layout.joints;
   const int rest_steps = config.RestSteps();
   const int total_steps = rest_steps + config.MotionSteps();
@@ -135,11 +122,10 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
   const std::unique_ptr<Controller> controller = MakeController(genome, creature.layout, config);
   std::vector<double> targets(joints.size(), 0.0);
   const Eigen::Vector3d gravity_direction = GravityDirection(config);
-  Eigen::Vector3d start = CentreOfMass(creature.layout, world);
 
   for (int step = 0; step < total_steps; ++step) {
     if (step == rest_steps)
-      start = CentreOfMass(creature.layout, world);
+      task.Begin(creature.layout, world);
     if (step < rest_steps) {
       for (size_t j = 0; j < joints.size(); ++j) {
         const double rest_angle =
@@ -149,28 +135,33 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
       }
     } else {
       const Sensors sensors(creature.layout, world, gravity_direction,
-                            (step - rest_steps) * config.time_step_s);
+                            (step - rest_steps) * config.time_step_s, &task);
       controller->Targets(sensors, targets);
     }
     for (size_t j = 0; j < joints.size(); ++j)
       world.SetMotorTarget(static_cast<int>(j), targets[j]);
     world.Step();
     result.steps = static_cast<uint32_t>(step + 1);
-    if (std::string why = Instability(creature.layout, world, config); !why.empty()) {
+    std::string why = Instability(creature.layout, world, config);
+    if (why.empty() && step >= rest_steps)
+      why = task.Observe(creature.layout, world);
+    if (!why.empty()) {
       result.status = EvalStatus::kUnstable;
       result.reason = fmt::format("step {}: {}", step, why);
       return finish(result);
     }
     if (observer)
-      observer(step, world);
+      observer(step, world, task);
   }
   if (rest_steps == total_steps)
-    start = CentreOfMass(creature.layout, world);
-  const Eigen::Vector3d end = CentreOfMass(creature.layout, world);
+    task.Begin(creature.layout, world);
+  TaskScore score = task.Score(creature.layout, world);
+  std::sort(score.metrics.begin(), score.metrics.end(), [](const Metric& a, const Metric& b) {
+    return a.name < b.name;
+  });
   result.status = EvalStatus::kOk;
-  result.fitness = LocomotionFitness(start, end, config);
-  result.dx_modules = (end.x() - start.x()) / config.module_size_m;
-  result.dy_modules = (end.y() - start.y()) / config.module_size_m;
+  result.fitness = score.fitness;
+  result.metrics = std::move(score.metrics);
   return finish(result);
 }
 

@@ -1,0 +1,37 @@
+#include "worker/sim/creature_world.h"
+
+#include <vector>
+
+#include "common/check.h"
+
+namespace molecube::sim {
+
+Eigen::Vector3d CentreOfMass(const CreatureLayout& layout, const CreatureWorld& world) {
+  std::vector<double> mass(layout.group_count, 0.0);
+  for (const Part& part : layout.parts)
+    mass[part.group] += part.mass.mass;
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double total = 0.0;
+  for (int g = 0; g < layout.group_count; ++g) {
+    sum += mass[g] * world.Group(g).com;
+    total += mass[g];
+  }
+  return sum / total;
+}
+
+int CreatureWorld::AddBox(const BoxBody&) {
+  MOLECUBE_CHECK(false, "this representation has no boxes (SimConfigError refuses the task)");
+  return -1;
+}
+
+GroupState CreatureWorld::Box(int box) const {
+  MOLECUBE_CHECK(false, "box {} of a world without boxes", box);
+  return {};
+}
+
+Eigen::Vector3d CreatureWorld::BoxSize(int box) const {
+  MOLECUBE_CHECK(false, "box {} of a world without boxes", box);
+  return {};
+}
+
+}  // namespace molecube::sim

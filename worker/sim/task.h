@@ -1,0 +1,83 @@
+// The task seam: what the creature is asked to do and the scene it does it
+// in. The simulator (simulator.h) builds the task of the config for each
+// trial; the task lays its ground before the creature is placed, adds its
+// bodies once the creature has settled, observes every motion step and
+// scores the run, with a few named metrics beside the fitness. It knows
+// nothing else of the task.
+//
+// One file pair per task under worker/sim/tasks/, registered in task.cc;
+// the settings are common/task_spec.h's; docs/tasks.md describes each.
+#pragma once
+
+#include <array>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "common/evaluation.h"
+#include "common/sim_config.h"
+#include "worker/sim/creature_layout.h"
+#include "worker/sim/creature_world.h"
+#include "worker/sim/ground_surface.h"
+
+namespace molecube::sim {
+
+struct TaskScore {
+  double fitness = 0.0;
+  std::vector<Metric> metrics;  // any order; the simulator sorts them by name
+};
+
+class Task {
+ public:
+  virtual ~Task() = default;
+
+  // How far above z = 0 the creature's lowest face must start (m) to clear
+  // the task's ground, beyond the usual clearance.
+  virtual double StartLift() const { return 0.0; }
+  // The ground under the creature as assembled; nullptr: the plane z = 0.
+  // Called once, before the world is built.
+  virtual std::shared_ptr<const GroundSurface> Ground(const CreatureLayout& layout) {
+    (void)layout;
+    return nullptr;
+  }
+  // At the end of the rest phase (before the first motion step): note the
+  // start, add the task's bodies to the world.
+  virtual void Begin(const CreatureLayout& layout, CreatureWorld& world) = 0;
+  // After every motion step: "" while the task's bodies are sane, else why
+  // the run is UNSTABLE.
+  virtual std::string Observe(const CreatureLayout& layout, const CreatureWorld& world) {
+    (void)layout;
+    (void)world;
+    return "";
+  }
+  // The task's two sensor values for the joint's module (Sensors::TaskSensors),
+  // during the motion phase; zeros by default.
+  virtual std::array<double, 2> Sense(const CreatureLayout& layout, const CreatureWorld& world,
+                                      int joint) const {
+    (void)layout;
+    (void)world;
+    (void)joint;
+    return {0.0, 0.0};
+  }
+  // At the end of the motion phase.
+  virtual TaskScore Score(const CreatureLayout& layout, const CreatureWorld& world) const = 0;
+  // A point the viewer marks, once begun (world, m): TARGET's target,
+  // PUSH's box's centre where it was placed.
+  virtual std::optional<Eigen::Vector3d> Marker() const { return std::nullopt; }
+};
+
+// Builds the task of config.task for trial `trial` (a task may vary with
+// the trial, as TARGET's bearing does).
+using TaskFactory = std::function<std::unique_ptr<Task>(const SimConfig& config, int trial)>;
+
+// The registered task of config.task.type. Precondition: registered (every
+// TaskType is), and SimConfigError(config) is "".
+std::unique_ptr<Task> MakeTask(const SimConfig& config, int trial);
+// Adds (or replaces) a task. Not thread-safe: before any evaluation.
+void RegisterTask(TaskType type, TaskFactory factory);
+
+}  // namespace molecube::sim

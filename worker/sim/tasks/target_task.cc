@@ -1,0 +1,93 @@
+#include "worker/sim/tasks/target_task.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Geometry>
+
+#include "common/portable_math.h"
+#include "worker/sim/tasks/locomotion_task.h"
+
+namespace molecube::sim {
+
+namespace {
+
+double HorizontalDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::sqrt((a.x() - b.x()) * (a.x() - b.x()) + (a.y() - b.y()) * (a.y() - b.y()));
+}
+
+class TargetTask final : public Task {
+ public:
+  TargetTask(const SimConfig& config, int trial) : config_(config), trial_(trial) {}
+
+  void Begin(const CreatureLayout& layout, CreatureWorld& world) override {
+    start_ = CentreOfMass(layout, world);
+    target_ = TargetPoint(start_, config_.task.target, trial_, config_.module_size_m);
+    begun_ = true;
+  }
+
+  std::array<double, 2> Sense(const CreatureLayout& layout, const CreatureWorld& world,
+                              int joint) const override {
+    const Joint& j = layout.joints[static_cast<size_t>(joint)];
+    const Eigen::Isometry3d pose = world.Group(j.minus_group).pose;
+    const Eigen::Vector3d centre = pose * j.anchor;
+    // The module's forward axis on the ground; its x axis if y stands up.
+    Eigen::Vector3d forward = pose.linear().col(1);
+    forward.z() = 0;
+    if (forward.squaredNorm() < 1e-6) {
+      forward = pose.linear().col(0);
+      forward.z() = 0;
+    }
+    Eigen::Vector3d to_target = target_ - centre;
+    to_target.z() = 0;
+    const double norms = std::sqrt(forward.squaredNorm() * to_target.squaredNorm());
+    if (norms < 1e-12)
+      return {0.0, 0.0};
+    // cos and sin of the angle from forward to the target, turning from
+    // +x towards +y.
+    return {forward.dot(to_target) / norms,
+            (forward.x() * to_target.y() - forward.y() * to_target.x()) / norms};
+  }
+
+  TaskScore Score(const CreatureLayout& layout, const CreatureWorld& world) const override {
+    const Eigen::Vector3d end = CentreOfMass(layout, world);
+    const double s = config_.module_size_m;
+    TaskScore score{TargetFitness(start_, target_, end, s), DisplacementMetrics(start_, end, s)};
+    score.metrics.push_back({"final_distance_modules", HorizontalDistance(target_, end) / s});
+    score.metrics.push_back({"bearing_deg", config_.task.target.BearingDeg(trial_)});
+    return score;
+  }
+
+  std::optional<Eigen::Vector3d> Marker() const override {
+    if (!begun_)
+      return std::nullopt;
+    return Eigen::Vector3d(target_.x(), target_.y(), 0.0);
+  }
+
+ private:
+  const SimConfig config_;
+  const int trial_;
+  bool begun_ = false;
+  Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace
+
+std::unique_ptr<Task> MakeTargetTask(const SimConfig& config, int trial) {
+  return std::make_unique<TargetTask>(config, trial);
+}
+
+Eigen::Vector3d TargetPoint(const Eigen::Vector3d& start, const TargetSpec& spec, int trial,
+                            double module_size_m) {
+  const double bearing = spec.BearingDeg(trial) * std::numbers::pi / 180.0;
+  const double d = spec.distance_modules * module_size_m;
+  return start + Eigen::Vector3d(d * portable::Sin(bearing), d * portable::Cos(bearing), 0.0);
+}
+
+double TargetFitness(const Eigen::Vector3d& start, const Eigen::Vector3d& target,
+                     const Eigen::Vector3d& end, double module_size_m) {
+  return (HorizontalDistance(target, start) - HorizontalDistance(target, end)) / module_size_m;
+}
+
+}  // namespace molecube::sim

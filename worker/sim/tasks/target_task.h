@@ -1,0 +1,28 @@
+// TARGET (targeted locomotion, as ARIEL's and RoboGen's "chasing" task):
+// walk to a target point distance_modules from where the creature settled,
+// at bearing bearings_deg[trial % n] from +y towards +x, so that a run with
+// one trial per bearing rewards steering, not walking straight. Fitness:
+// the distance closed, in module units (distance_modules at the target,
+// negative when the creature walked away). Metrics: final_distance_modules,
+// bearing_deg, and the centre of mass's dx_modules, dy_modules. The task
+// sensors give each molecube the cosine and sine of the target's bearing
+// from the module's forward axis (its "-" half's y axis, on the ground).
+#pragma once
+
+#include <memory>
+
+#include "worker/sim/task.h"
+
+namespace molecube::sim {
+
+std::unique_ptr<Task> MakeTargetTask(const SimConfig& config, int trial);
+
+// The target of trial `trial` for a creature that settled at `start`
+// (world, m; on the ground plane of start).
+Eigen::Vector3d TargetPoint(const Eigen::Vector3d& start, const TargetSpec& spec, int trial,
+                            double module_size_m);
+// The distance closed (module units) from start to end, horizontally.
+double TargetFitness(const Eigen::Vector3d& start, const Eigen::Vector3d& target,
+                     const Eigen::Vector3d& end, double module_size_m);
+
+}  // namespace molecube::sim

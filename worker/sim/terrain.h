@@ -1,0 +1,50 @@
+// The TERRAIN task's grounds (ground_surface.h): a seeded heightfield, as
+// RoboGen's rough terrain and Revolve2's rugged one, and a staircase
+// climbing along +y. Both are functions of their settings alone, so every
+// creature of a run, on any worker, meets the same ground.
+#pragma once
+
+#include <vector>
+
+#include "common/task_spec.h"
+#include "worker/sim/ground_surface.h"
+
+namespace molecube::sim {
+
+// Heights drawn uniformly in [0, roughness] at the nodes of a square grid
+// centred on the origin, interpolated bilinearly; 0 on and beyond the
+// grid's border, so the ground is continuous everywhere.
+class RoughTerrain final : public GroundSurface {
+ public:
+  RoughTerrain(const TerrainSpec& spec, double module_size_m);
+  double Height(double x, double y) const override;
+  Eigen::Vector3d Normal(double x, double y) const override;
+  double MaxHeight() const override { return max_height_; }
+
+ private:
+  // Node (i, j) counts from the grid's corner at (-half, -half) cells.
+  double Node(int i, int j) const;
+  int half_ = 0;     // cells from the origin to the border, each way
+  double cell_ = 0;  // m
+  double max_height_ = 0;
+  std::vector<double> heights_;  // (2 half + 1)^2, row j-major
+};
+
+// step_count steps of step_height, each step_depth deep along +y, the
+// first riser at y = first_riser_y (m). A heightfield holds no vertical
+// face: each riser rises over kRiserRun of a module before its step.
+class Staircase final : public GroundSurface {
+ public:
+  static constexpr double kRiserRun = 0.1;  // module units
+  Staircase(const TerrainSpec& spec, double module_size_m, double first_riser_y);
+  double Height(double x, double y) const override;
+  Eigen::Vector3d Normal(double x, double y) const override;
+  double MaxHeight() const override { return count_ * rise_; }
+  double first_riser_y() const { return first_; }
+
+ private:
+  double first_, rise_, depth_, run_;  // m
+  int count_;
+};
+
+}  // namespace molecube::sim
