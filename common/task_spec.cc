@@ -1,5 +1,7 @@
 #include "common/task_spec.h"
 
+#include <cmath>
+
 #include <fmt/format.h>
 
 #include "common/range_check.h"
@@ -55,15 +57,25 @@ std::string TargetError(const TargetSpec& t) {
 std::string TerrainError(const TerrainSpec& t) {
   if (t.kind != TerrainKind::kRough && t.kind != TerrainKind::kSteps)
     return fmt::format("task.terrain.kind = {} is not ROUGH or STEPS", static_cast<int>(t.kind));
-  return FirstError({
-      OutOfRange("task.terrain.roughness_modules", t.roughness_modules, 0, 5),
-      OutOfRange("task.terrain.cell_modules", t.cell_modules, 0.25, 100),
-      OutOfRange("task.terrain.extent_modules", t.extent_modules, 1, 1000),
-      OutOfRange("task.terrain.step_height_modules", t.step_height_modules, 0, 5),
-      OutOfRange("task.terrain.step_depth_modules", t.step_depth_modules, 0.5, 100),
-      OutOfRange("task.terrain.step_count", t.step_count, 1, 1000),
-      OutOfRange("task.terrain.step_gap_modules", t.step_gap_modules, 0, 100),
-  });
+  if (std::string error = FirstError({
+          OutOfRange("task.terrain.roughness_modules", t.roughness_modules, 0, 5),
+          OutOfRange("task.terrain.cell_modules", t.cell_modules, 0.25, 100),
+          OutOfRange("task.terrain.extent_modules", t.extent_modules, 1, 1000),
+          OutOfRange("task.terrain.step_height_modules", t.step_height_modules, 0, 5),
+          OutOfRange("task.terrain.step_depth_modules", t.step_depth_modules, 0.5, 100),
+          OutOfRange("task.terrain.step_count", t.step_count, 1, 1000),
+          OutOfRange("task.terrain.step_gap_modules", t.step_gap_modules, 0, 100),
+      });
+      !error.empty())
+    return error;
+  // The heightfield is built for every evaluation: its grid stays small.
+  const double nodes = 2 * std::ceil(t.extent_modules / t.cell_modules) + 1;
+  if (t.kind == TerrainKind::kRough && nodes > kMaxTerrainNodesPerSide) {
+    return fmt::format(
+        "task.terrain.extent_modules = {} over cell_modules = {} makes {} nodes a side, above {}",
+        t.extent_modules, t.cell_modules, nodes, kMaxTerrainNodesPerSide);
+  }
+  return "";
 }
 
 }  // namespace

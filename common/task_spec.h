@@ -49,6 +49,9 @@ struct TerrainSpec {
   friend bool operator==(const TerrainSpec&, const TerrainSpec&) = default;
 };
 
+// ROUGH's grid: 2 ceil(extent / cell) + 1 nodes a side at most.
+inline constexpr int kMaxTerrainNodesPerSide = 1001;
+
 struct TaskSpec {
   TaskType type = TaskType::kLocomotion;
   PushSpec push;

@@ -40,6 +40,7 @@ molecube_test(worker_tests molecube_sim
   worker/physics_test.cc
   worker/molecube_shape_test.cc
   worker/simulator_test.cc
+  worker/task_test.cc
 )
 # The tests read genome and config files: the codec beside the model.
 target_link_libraries(worker_tests PRIVATE molecube_codec molecube_evolution)  # the toy controller runs the operators

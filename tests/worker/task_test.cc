@@ -1,0 +1,561 @@
+// The task seam and its tasks: each task's score on a hand-made case with a
+// known answer (a scripted world behind the CreatureWorld seam), the
+// tasks' scenes in the real world (a box that slides as Coulomb says, holds
+// below its friction angle and rests on a creature; terrain that holds a
+// creature up), the terrain's heights at known points, bad settings
+// refused by name, and locomotion's metrics as they always were.
+#include "worker/sim/task.h"
+
+#include <cmath>
+#include <functional>
+#include <map>
+#include <numbers>
+#include <set>
+#include <tuple>
+
+#include <gtest/gtest.h>
+
+#include "common/genome_file.h"
+#include "common/proto_codec.h"
+#include "common/random_creature.h"
+#include "common/rng.h"
+#include "worker/sim/controller.h"
+#include "worker/sim/simulator.h"
+#include "worker/sim/tasks/push_task.h"
+#include "worker/sim/tasks/target_task.h"
+#include "worker/sim/tasks/terrain_task.h"
+#include "worker/sim/terrain.h"
+
+namespace molecube::sim {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Genome Example(const std::string& name) {
+  return LoadGenomeFile(std::string(MOLECUBE_SOURCE_DIR) + "/examples/" + name + ".pbtxt", 30);
+}
+
+double MetricOf(const std::vector<Metric>& metrics, const std::string& name) {
+  for (const Metric& m : metrics)
+    if (m.name == name)
+      return m.value;
+  ADD_FAILURE() << "no metric " << name;
+  return NAN;
+}
+
+// A world whose bodies sit where the test puts them: every group at `com`
+// with the identity pose, and boxes that stay where they were added until
+// moved. For the tasks' scoring logic alone.
+class ScriptedWorld final : public CreatureWorld {
+ public:
+  Eigen::Vector3d com = Eigen::Vector3d::Zero();
+  std::vector<BoxBody> boxes;
+
+  void SetMotorTarget(int, double) override {}
+  double JointAngle(int) const override { return 0; }
+  double JointVelocity(int) const override { return 0; }
+  void Step() override {}
+  GroupState Group(int) const override {
+    return {com, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Isometry3d::Identity()};
+  }
+  int AddBox(const BoxBody& box) override {
+    boxes.push_back(box);
+    return static_cast<int>(boxes.size()) - 1;
+  }
+  int BoxCount() const override { return static_cast<int>(boxes.size()); }
+  GroupState Box(int b) const override {
+    const BoxBody& box = boxes[static_cast<size_t>(b)];
+    return {box.pose.translation(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), box.pose};
+  }
+  Eigen::Vector3d BoxSize(int b) const override { return boxes[static_cast<size_t>(b)].size; }
+};
+
+SimConfig WithTask(TaskType type) {
+  SimConfig config;
+  config.task.type = type;
+  return config;
+}
+
+// --- LOCOMOTION ----------------------------------------------------------
+
+TEST(LocomotionTask, ItsMetricsAreTheDisplacementAndItsFitnessPaperEq2OnRandomCreatures) {
+  const SimConfig config;
+  RandomCreatureOptions options;
+  Rng rng(71);
+  for (int i = 0; i < 24; ++i) {
+    const Genome genome = RandomCreature(2 + i % 7, options, rng);
+    const EvaluationResult r = Evaluate(genome, config);
+    ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
+    ASSERT_EQ(r.metrics.size(), 2u);
+    EXPECT_EQ(r.metrics[0].name, "dx_modules");
+    EXPECT_EQ(r.metrics[1].name, "dy_modules");
+    const double dx = r.metrics[0].value, dy = r.metrics[1].value;
+    EXPECT_EQ(r.fitness, dy - config.lateral_weight * std::abs(dx)) << "creature " << i;
+  }
+}
+
+TEST(LocomotionTask, ALocomotionConfigWritesNoTaskSoItsBytesAreAsBefore) {
+  EXPECT_FALSE(SimConfigToProto(SimConfig{}).has_task());
+  EXPECT_TRUE(SimConfigToProto(WithTask(TaskType::kPush)).has_task());
+}
+
+// --- PUSH ----------------------------------------------------------------
+
+TEST(PushTask, TheBoxGoesAheadOfTheCreatureAndScoresItsDisplacement) {
+  SimConfig config = WithTask(TaskType::kPush);
+  const double s = config.module_size_m;
+  const Genome genome = Example("single");  // one molecube: a cube at the origin
+  const CreatureLayout layout = BuildLayout(genome, config, 0.0);
+  ScriptedWorld world;
+  std::unique_ptr<Task> task = MakeTask(config, 0);
+  task->Begin(layout, world);
+  ASSERT_EQ(world.BoxCount(), 1);
+  // The cube reaches y = s/2; the box's near face is gap_modules beyond.
+  const BoxBody box = world.boxes[0];  // as placed
+  EXPECT_NEAR(box.pose.translation().x(), 0.0, 1e-12);
+  EXPECT_NEAR(box.pose.translation().y(), 0.5 * s + 0.5 * s + 0.5 * s, 1e-12);
+  EXPECT_NEAR(box.pose.translation().z(), 0.5 * s, 1e-12);
+  EXPECT_NEAR(box.size.x(), 2 * s, 1e-12);
+  EXPECT_EQ(box.mass_kg, config.task.push.box_mass_kg);
+  EXPECT_EQ(box.friction, config.task.push.box_friction);
+  // Pushed 2 modules ahead and 0.3 sideways: 2 - 0.5 * 0.3.
+  world.boxes[0].pose.translation() += Eigen::Vector3d(-0.3 * s, 2.0 * s, 0);
+  world.com += Eigen::Vector3d(0, 1.5 * s, 0);
+  const TaskScore score = task->Score(layout, world);
+  EXPECT_NEAR(score.fitness, 1.85, 1e-12);
+  EXPECT_NEAR(MetricOf(score.metrics, "box_dy_modules"), 2.0, 1e-12);
+  EXPECT_NEAR(MetricOf(score.metrics, "box_dx_modules"), -0.3, 1e-12);
+  EXPECT_NEAR(MetricOf(score.metrics, "dy_modules"), 1.5, 1e-12);
+  ASSERT_TRUE(task->Marker().has_value());
+  EXPECT_NEAR((*task->Marker() - box.pose.translation()).norm(), 0.0, 1e-12);
+}
+
+// A box alone on ground tilted by `tilt_deg` (downhill along +y): how far
+// it moved in `seconds` after it was placed at rest.
+double BoxSlide(double tilt_deg, double box_friction, double seconds) {
+  SimConfig config;
+  config.ground_tilt_deg = tilt_deg;
+  const double s = config.module_size_m;
+  PreparedCreature creature = Prepare(Example("passive_block"), config);
+  BoxBody box;
+  box.size = Eigen::Vector3d(s, s, s);
+  box.mass_kg = 0.5;
+  box.friction = box_friction;
+  box.pose.translation() = Eigen::Vector3d(0, 10 * s, s / 2);
+  const int b = creature.world->AddBox(box);
+  const Eigen::Vector3d start = creature.world->Box(b).com;
+  const int steps = static_cast<int>(std::lround(seconds / config.time_step_s));
+  for (int i = 0; i < steps; ++i)
+    creature.world->Step();
+  const Eigen::Vector3d moved = creature.world->Box(b).com - start;
+  return std::hypot(moved.x(), moved.y());
+}
+
+TEST(PushTask, TheBoxSlidesDownASlopeAsCoulombSaysWithItsOwnFriction) {
+  const double g = SimConfig{}.gravity_m_s2;
+  const double mu = 0.2, tilt = 20.0 * kPi / 180;
+  const double a = g * (std::sin(tilt) - mu * std::cos(tilt));  // 1.51 m/s^2
+  // d = a t^2 / 2 from rest: the acceleration from two times.
+  const double d1 = BoxSlide(20.0, mu, 1.0), d2 = BoxSlide(20.0, mu, 2.0);
+  EXPECT_NEAR(2 * d1, a, 0.03 * a);
+  EXPECT_NEAR(2 * d2 / 4, a, 0.03 * a);
+}
+
+TEST(PushTask, TheBoxHoldsOnASlopeBelowItsFrictionAngle) {
+  // 20 degrees, below atan(0.8) = 38.7: static friction holds it.
+  EXPECT_LT(BoxSlide(20.0, 0.8, 3.0), 0.001);
+}
+
+TEST(PushTask, ABoxOnTheCreatureRestsOnItInsteadOfFallingThrough) {
+  SimConfig config;
+  const double s = config.module_size_m;
+  PreparedCreature creature = Prepare(Example("passive_block"), config);  // 2 x 2 x 2 modules
+  double top = 0;
+  for (const Part& p : creature.layout.parts)
+    top = std::max(top, p.module_centre.z() + s / 2);
+  BoxBody box;
+  box.size = Eigen::Vector3d(s, s, s);
+  box.mass_kg = 0.5;
+  box.pose.translation() =
+      Eigen::Vector3d(creature.layout.parts[0].module_centre.x(),
+                      creature.layout.parts[0].module_centre.y(), top + s / 2 + 0.01 * s);
+  const int b = creature.world->AddBox(box);
+  for (int i = 0; i < 120; ++i)
+    creature.world->Step();
+  const Eigen::Vector3d com = CentreOfMass(creature.layout, *creature.world);
+  const double creature_top = com.z() + s;  // the block's centre is a module below its top
+  EXPECT_NEAR(creature.world->Box(b).com.z(), creature_top + s / 2, 0.02 * s);
+}
+
+// --- TARGET --------------------------------------------------------------
+
+TEST(TargetTask, ACreatureThatEndsAtTheTargetClosedTheWholeDistance) {
+  SimConfig config = WithTask(TaskType::kTarget);
+  config.task.target.bearings_deg = {-60, 30, 135};
+  const double s = config.module_size_m;
+  const CreatureLayout layout = BuildLayout(Example("single"), config, 0.0);
+  for (int trial = 0; trial < 6; ++trial) {
+    ScriptedWorld world;
+    world.com = Eigen::Vector3d(0.2, -0.1, 0.05);
+    std::unique_ptr<Task> task = MakeTask(config, trial);
+    task->Begin(layout, world);
+    const double bearing = config.task.target.bearings_deg[static_cast<size_t>(trial % 3)];
+    const Eigen::Vector3d target =
+        world.com +
+        5 * s * Eigen::Vector3d(std::sin(bearing * kPi / 180), std::cos(bearing * kPi / 180), 0);
+    ASSERT_TRUE(task->Marker().has_value());
+    EXPECT_NEAR((task->Marker()->head<2>() - target.head<2>()).norm(), 0, 1e-9);
+    world.com = target;
+    TaskScore score = task->Score(layout, world);
+    EXPECT_NEAR(score.fitness, 5.0, 1e-9) << "trial " << trial;
+    EXPECT_NEAR(MetricOf(score.metrics, "final_distance_modules"), 0, 1e-9);
+    EXPECT_EQ(MetricOf(score.metrics, "bearing_deg"), bearing);
+    // One module straight away from the target: 1 module lost.
+    world.com = Eigen::Vector3d(0.2, -0.1, 0.05) - (target - Eigen::Vector3d(0.2, -0.1, 0.05)) / 5;
+    score = task->Score(layout, world);
+    EXPECT_NEAR(score.fitness, -1.0, 1e-9) << "trial " << trial;
+  }
+}
+
+TEST(TargetTask, EachMoleculeSensesTheTargetsBearingFromItsForwardAxis) {
+  SimConfig config = WithTask(TaskType::kTarget);
+  const CreatureLayout layout = BuildLayout(Example("single"), config, 0.0);
+  const Eigen::Vector3d anchor = layout.joints[0].anchor;
+  // Forward is +y (the identity pose); the target ahead, to the right (+x)
+  // and to the left.
+  for (const auto& [bearing, cos, sin] :
+       std::vector<std::tuple<double, double, double>>{{0, 1, 0}, {90, 0, -1}, {-90, 0, 1}}) {
+    config.task.target.bearings_deg = {bearing};
+    ScriptedWorld world;
+    world.com = anchor;
+    std::unique_ptr<Task> task = MakeTask(config, 0);
+    task->Begin(layout, world);
+    const Sensors sensors(layout, world, Eigen::Vector3d(0, 0, -1), 0.0, task.get());
+    const std::array<double, 2> sensed = sensors.TaskSensors(0);
+    EXPECT_NEAR(sensed[0], cos, 1e-9) << "bearing " << bearing;
+    EXPECT_NEAR(sensed[1], sin, 1e-9) << "bearing " << bearing;
+  }
+  // Locomotion has no task sensors.
+  ScriptedWorld world;
+  std::unique_ptr<Task> task = MakeTask(SimConfig{}, 0);
+  task->Begin(layout, world);
+  const Sensors sensors(layout, world, Eigen::Vector3d(0, 0, -1), 0.0, task.get());
+  EXPECT_EQ(sensors.TaskSensors(0), (std::array<double, 2>{0, 0}));
+}
+
+// --- TERRAIN -------------------------------------------------------------
+
+TEST(Terrain, RoughHeightsAreTheSeedsOnTheNodesBilinearBetweenAndZeroBeyond) {
+  TerrainSpec spec;
+  spec.roughness_modules = 0.25;
+  spec.cell_modules = 1;
+  spec.extent_modules = 5;
+  const double s = 0.1, cell = spec.cell_modules * s;
+  const RoughTerrain terrain(spec, s);
+  EXPECT_GT(terrain.MaxHeight(), 0);
+  EXPECT_LE(terrain.MaxHeight(), 0.25 * s);
+  // The border nodes (5 cells out) and everything beyond are flat at 0.
+  for (double x : {-0.5, 0.5, 0.7, 3.0, -40.0})
+    for (double y : {-0.5, 0.5, 0.0, 2.0})
+      if (std::abs(x) >= 0.5 - 1e-12 || std::abs(y) >= 0.5 - 1e-12) {
+        EXPECT_EQ(terrain.Height(x, y), 0.0) << x << ", " << y;
+      }
+  Rng rng(3);
+  for (int i = 0; i < 500; ++i) {
+    // A node and its cell: the cell's centre is the mean of its corners,
+    // its edges' middles the mean of their two.
+    const int ni = static_cast<int>(rng.UniformInt(-5, 4));
+    const int nj = static_cast<int>(rng.UniformInt(-5, 4));
+    const double x = ni * cell, y = nj * cell;
+    const double h00 = terrain.Height(x, y), h10 = terrain.Height(x + cell, y);
+    const double h01 = terrain.Height(x, y + cell), h11 = terrain.Height(x + cell, y + cell);
+    EXPECT_NEAR(terrain.Height(x + cell / 2, y + cell / 2), (h00 + h10 + h01 + h11) / 4, 1e-12);
+    EXPECT_NEAR(terrain.Height(x + cell / 2, y), (h00 + h10) / 2, 1e-12);
+    for (double h : {h00, h10, h01, h11}) {
+      EXPECT_GE(h, 0);
+      EXPECT_LE(h, 0.25 * s);
+    }
+    // The normal is the gradient's, inside the cell.
+    const double px = x + cell * (0.1 + 0.8 * rng.UniformReal());
+    const double py = y + cell * (0.1 + 0.8 * rng.UniformReal());
+    const double e = 1e-7;
+    const double gx = (terrain.Height(px + e, py) - terrain.Height(px - e, py)) / (2 * e);
+    const double gy = (terrain.Height(px, py + e) - terrain.Height(px, py - e)) / (2 * e);
+    const Eigen::Vector3d expected = Eigen::Vector3d(-gx, -gy, 1).normalized();
+    EXPECT_NEAR((terrain.Normal(px, py) - expected).norm(), 0, 1e-6);
+  }
+  // The seed decides the ground: the same one, the same ground.
+  const RoughTerrain again(spec, s);
+  TerrainSpec other = spec;
+  other.seed = 2;
+  const RoughTerrain different(other, s);
+  EXPECT_EQ(again.Height(0.1, 0.2), terrain.Height(0.1, 0.2));
+  EXPECT_NE(different.Height(0.1, 0.2), terrain.Height(0.1, 0.2));
+}
+
+TEST(Terrain, TheStaircaseHasItsStepsWhereItsSettingsPutThem) {
+  TerrainSpec spec;
+  spec.kind = TerrainKind::kSteps;
+  spec.step_height_modules = 0.25;
+  spec.step_depth_modules = 2;
+  spec.step_count = 3;
+  const double s = 0.1, first = 0.3;
+  const Staircase stairs(spec, s, first);
+  const double rise = 0.025, depth = 0.2, run = Staircase::kRiserRun * s;
+  EXPECT_EQ(stairs.Height(0, first - run - 1e-9), 0.0);             // before the first riser
+  EXPECT_NEAR(stairs.Height(5, first - run / 2), rise / 2, 1e-12);  // half way up it
+  EXPECT_NEAR(stairs.Height(-3, first + depth / 2), rise, 1e-12);   // the first tread
+  EXPECT_NEAR(stairs.Height(0, first + depth + depth / 2), 2 * rise, 1e-12);
+  EXPECT_NEAR(stairs.Height(0, first + 3 * depth + 10), 3 * rise, 1e-12);  // the top, for ever
+  EXPECT_EQ(stairs.MaxHeight(), 3 * rise);
+  EXPECT_EQ(stairs.Normal(0, first + depth / 2), Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d riser = stairs.Normal(0, first - run / 2);
+  EXPECT_NEAR(riser.y() / riser.z(), -rise / run, 1e-12);  // facing the creature
+}
+
+TEST(Terrain, TheStaircaseStartsAheadOfTheCreaturesBoundingBox) {
+  SimConfig config = WithTask(TaskType::kTerrain);
+  config.task.terrain.kind = TerrainKind::kSteps;
+  const CreatureLayout layout = BuildLayout(Example("passive_block"), config, 0.0);
+  double front = -1e9;
+  for (const Part& p : layout.parts)
+    front = std::max(front, p.module_centre.y() + config.module_size_m / 2);
+  const auto ground = MakeTerrain(config.task.terrain, layout, config.module_size_m);
+  const auto& stairs = dynamic_cast<const Staircase&>(*ground);
+  EXPECT_NEAR(stairs.first_riser_y(),
+              front + config.task.terrain.step_gap_modules * config.module_size_m, 1e-12);
+}
+
+// The ground a surface at a constant height makes.
+class RaisedPlane final : public GroundSurface {
+ public:
+  explicit RaisedPlane(double height) : height_(height) {}
+  double Height(double, double) const override { return height_; }
+  Eigen::Vector3d Normal(double, double) const override { return Eigen::Vector3d::UnitZ(); }
+  double MaxHeight() const override { return height_; }
+
+ private:
+  double height_;
+};
+
+TEST(Terrain, ASurfaceHoldsACreatureUpAsThePlaneDoes) {
+  // The same block at rest on the plane and on a surface 0.3 modules up:
+  // 0.3 modules apart, to a small fraction of the contacts' tolerance.
+  SimConfig config;
+  const double s = config.module_size_m, raise = 0.3 * s;
+  const Genome block = Example("passive_block");
+  const CreatureLayout low = BuildLayout(block, config, 0.01 * s);
+  const CreatureLayout high = BuildLayout(block, config, 0.01 * s + raise);
+  const RaisedPlane surface(raise);
+  auto on_plane = BuildRigidGroupWorld(low, config);
+  auto on_surface = BuildRigidGroupWorld(high, config, &surface);
+  for (int i = 0; i < 300; ++i) {
+    on_plane->Step();
+    on_surface->Step();
+  }
+  const Eigen::Vector3d a = CentreOfMass(low, *on_plane), b = CentreOfMass(high, *on_surface);
+  EXPECT_NEAR(b.z() - a.z(), raise, 1e-4 * s);
+  EXPECT_NEAR((b - a).head<2>().norm(), 0, 1e-4 * s);
+}
+
+TEST(Terrain, RandomCreaturesOnRoughGroundAndStairsNeverSinkThroughIt) {
+  RandomCreatureOptions options;
+  Rng rng(17);
+  for (const TerrainKind kind : {TerrainKind::kRough, TerrainKind::kSteps}) {
+    SimConfig config = WithTask(TaskType::kTerrain);
+    config.task.terrain.kind = kind;
+    config.task.terrain.roughness_modules = 0.5;
+    config.task.terrain.step_height_modules = 0.5;
+    config.motion_s = 8;
+    for (int i = 0; i < 12; ++i) {
+      const Genome genome = RandomCreature(3 + i % 6, options, rng);
+      const PreparedCreature prepared = Prepare(genome, config);
+      double deepest = 0;  // how far a part's centre went below the ground under it
+      const EvaluationResult r =
+          Evaluate(genome, config, 0, [&](int, const CreatureWorld& world, const Task&) {
+            for (const Part& p : prepared.layout.parts) {
+              const Eigen::Vector3d c = world.Group(p.group).pose * p.module_centre;
+              deepest = std::max(deepest, prepared.ground->Height(c.x(), c.y()) - c.z());
+            }
+          });
+      ASSERT_EQ(r.status, EvalStatus::kOk) << "creature " << i << ": " << r.reason;
+      // A part's centre is half a module above its lowest face, on flat
+      // ground; on a slope or edge its centre may dip below the height of
+      // the ground under its centre, never by a whole module.
+      EXPECT_LT(deepest, 0.5 * config.module_size_m) << "creature " << i;
+      EXPECT_NO_FATAL_FAILURE(MetricOf(r.metrics, "dz_modules"));
+    }
+  }
+}
+
+TEST(TerrainTask, StepsAddTheHeightGainedToLocomotionsFitness) {
+  SimConfig config = WithTask(TaskType::kTerrain);
+  const Eigen::Vector3d start(0, 0, 0.05), end(0.02, 0.3, 0.1);
+  config.task.terrain.kind = TerrainKind::kRough;
+  EXPECT_NEAR(TerrainFitness(start, end, config), 3.0 - 0.5 * 0.2, 1e-12);
+  config.task.terrain.kind = TerrainKind::kSteps;
+  EXPECT_NEAR(TerrainFitness(start, end, config), 3.0 - 0.5 * 0.2 + 0.5, 1e-12);
+}
+
+// --- Settings ------------------------------------------------------------
+
+TEST(TaskSettings, EachOutOfRangeSettingIsRefusedByItsFieldName) {
+  const std::vector<std::pair<std::string, std::function<void(SimConfig&)>>> cases = {
+      {"task.push.box_width_modules",
+       [](SimConfig& c) {
+         c.task.push.box_width_modules = 0;
+       }},
+      {"task.push.box_depth_modules",
+       [](SimConfig& c) {
+         c.task.push.box_depth_modules = -1;
+       }},
+      {"task.push.box_height_modules",
+       [](SimConfig& c) {
+         c.task.push.box_height_modules = 21;
+       }},
+      {"task.push.box_mass_kg",
+       [](SimConfig& c) {
+         c.task.push.box_mass_kg = -1;
+       }},
+      {"task.push.box_friction",
+       [](SimConfig& c) {
+         c.task.push.box_friction = NAN;
+       }},
+      {"task.push.gap_modules",
+       [](SimConfig& c) {
+         c.task.push.gap_modules = -0.1;
+       }},
+      {"task.target.distance_modules",
+       [](SimConfig& c) {
+         c.task.target.distance_modules = 0;
+       }},
+      {"task.target.bearings_deg[1]",
+       [](SimConfig& c) {
+         c.task.target.bearings_deg = {0, 181};
+       }},
+      {"task.target.bearings_deg has 17",
+       [](SimConfig& c) {
+         c.task.target.bearings_deg.assign(17, 0.0);
+       }},
+      {"task.terrain.roughness_modules",
+       [](SimConfig& c) {
+         c.task.terrain.roughness_modules = 6;
+       }},
+      {"task.terrain.cell_modules",
+       [](SimConfig& c) {
+         c.task.terrain.cell_modules = 0.1;
+       }},
+      {"task.terrain.extent_modules",
+       [](SimConfig& c) {
+         c.task.terrain.extent_modules = 0;
+       }},
+      {"task.terrain.step_height_modules",
+       [](SimConfig& c) {
+         c.task.terrain.step_height_modules = -1;
+       }},
+      {"task.terrain.step_depth_modules",
+       [](SimConfig& c) {
+         c.task.terrain.step_depth_modules = 0.2;
+       }},
+      {"task.terrain.step_count",
+       [](SimConfig& c) {
+         c.task.terrain.step_count = 0;
+       }},
+      {"task.terrain.step_gap_modules",
+       [](SimConfig& c) {
+         c.task.terrain.step_gap_modules = 101;
+       }},
+      {"task.terrain.extent_modules = 1000 over cell_modules = 0.25",
+       [](SimConfig& c) {
+         c.task.terrain.extent_modules = 1000;
+         c.task.terrain.cell_modules = 0.25;
+       }},
+      {"task.terrain.kind",
+       [](SimConfig& c) {
+         c.task.terrain.kind = static_cast<TerrainKind>(7);
+       }},
+  };
+  for (const auto& [field, mutate] : cases) {
+    const std::string task = field.substr(5, field.find('.', 5) - 5);
+    SimConfig config = WithTask(task == "push"     ? TaskType::kPush
+                                : task == "target" ? TaskType::kTarget
+                                                   : TaskType::kTerrain);
+    EXPECT_EQ(SimConfigError(config), "") << field;
+    mutate(config);
+    EXPECT_NE(SimConfigError(config).find(field), std::string::npos)
+        << field << ": " << SimConfigError(config);
+    // An invalid config is an INVALID result naming the field, never a crash.
+    const EvaluationResult r = Evaluate(Example("single"), config);
+    EXPECT_EQ(r.status, EvalStatus::kInvalid);
+    EXPECT_NE(r.reason.find(field), std::string::npos) << r.reason;
+  }
+  // The settings of a task not chosen are not checked.
+  SimConfig locomotion;
+  locomotion.task.push.box_mass_kg = -1;
+  EXPECT_EQ(SimConfigError(locomotion), "");
+}
+
+TEST(TaskSettings, PushAndTerrainNeedTheRigidGroupRepresentation) {
+  for (const TaskType type : {TaskType::kPush, TaskType::kTerrain}) {
+    SimConfig config = WithTask(type);
+    config.representation = Representation::kMultiBody;
+    EXPECT_NE(SimConfigError(config).find("needs representation = RIGID_GROUPS"), std::string::npos)
+        << SimConfigError(config);
+  }
+  SimConfig target = WithTask(TaskType::kTarget);
+  target.representation = Representation::kMultiBody;
+  EXPECT_EQ(SimConfigError(target), "");
+}
+
+TEST(TaskSettings, EveryTaskRoundTripsThroughTheSchema) {
+  SimConfig config = WithTask(TaskType::kTerrain);
+  config.task.push.box_mass_kg = 2.5;
+  config.task.target.bearings_deg = {-10, 20};
+  config.task.terrain.kind = TerrainKind::kSteps;
+  config.task.terrain.seed = 99;
+  config.task.terrain.step_count = 4;
+  for (const TaskType type :
+       {TaskType::kLocomotion, TaskType::kPush, TaskType::kTarget, TaskType::kTerrain}) {
+    config.task.type = type;
+    const SimConfig back = SimConfigFromProto(SimConfigToProto(config));
+    if (type == TaskType::kLocomotion)
+      EXPECT_EQ(back.task, TaskSpec{});  // not written: the defaults come back
+    else
+      EXPECT_EQ(back.task, config.task) << TaskName(type);
+    EXPECT_EQ(ParseTaskName(TaskName(type)), type);
+  }
+  EXPECT_FALSE(ParseTaskName("SWIM").has_value());
+}
+
+// --- The tasks through the simulator -------------------------------------
+
+TEST(Tasks, EveryTaskIsRepeatableBitForBitAndReportsItsMetricsSorted) {
+  const std::map<TaskType, std::set<std::string>> names = {
+      {TaskType::kLocomotion, {"dx_modules", "dy_modules"}},
+      {TaskType::kPush, {"box_dx_modules", "box_dy_modules", "dx_modules", "dy_modules"}},
+      {TaskType::kTarget, {"bearing_deg", "dx_modules", "dy_modules", "final_distance_modules"}},
+      {TaskType::kTerrain, {"dx_modules", "dy_modules", "dz_modules"}},
+  };
+  RandomCreatureOptions options;
+  Rng rng(23);
+  for (const auto& [type, expected] : names) {
+    SimConfig config = WithTask(type);
+    config.motion_s = 6;
+    for (int i = 0; i < 6; ++i) {
+      const Genome genome = RandomCreature(4 + i, options, rng);
+      const EvaluationResult a = Evaluate(genome, config), b = Evaluate(genome, config);
+      ASSERT_EQ(a.status, EvalStatus::kOk) << TaskName(type) << ": " << a.reason;
+      EXPECT_TRUE(a.SameOutcome(b)) << TaskName(type) << " creature " << i;
+      std::set<std::string> got;
+      for (size_t m = 0; m < a.metrics.size(); ++m) {
+        got.insert(a.metrics[m].name);
+        if (m > 0)
+          EXPECT_LT(a.metrics[m - 1].name, a.metrics[m].name);
+      }
+      EXPECT_EQ(got, expected) << TaskName(type);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace molecube::sim
