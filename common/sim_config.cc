@@ -56,6 +56,18 @@ std::string SimConfigError(const SimConfig& c) {
     return error;
   if (std::string error = TaskSpecError(c.task); !error.empty())
     return error;
+  // Trials that differ in nothing would only cost time; TARGET's differ in
+  // their bearings.
+  const bool trials_differ =
+      c.trials.Perturbs() || (c.task.type == TaskType::kTarget &&
+                              c.task.target.BearingDeg(0) != c.task.target.BearingDeg(1));
+  if (c.trials.count > 1 && !trials_differ) {
+    return fmt::format(
+        "trials.count = {} but no perturbation range is set (friction_range, "
+        "torque_range, mass_range, tilt_deg, rest_angle_deg) and the task's trials do not "
+        "differ: every trial would repeat the nominal one",
+        c.trials.count);
+  }
   // Their scenes' contacts are made by the rigid-group world alone.
   if ((c.task.type == TaskType::kPush || c.task.type == TaskType::kTerrain) &&
       c.representation != Representation::kRigidGroups) {

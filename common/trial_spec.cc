@@ -46,13 +46,6 @@ std::string TrialSpecError(const TrialSpec& s) {
     if (!error.empty())
       return error;
   }
-  if (s.count > 1 && !s.Perturbs()) {
-    return fmt::format(
-        "trials.count = {} but no perturbation range is set (friction_range, "
-        "torque_range, mass_range, tilt_deg, rest_angle_deg): every trial would "
-        "repeat the nominal one",
-        s.count);
-  }
   return "";
 }
 

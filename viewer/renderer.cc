@@ -26,6 +26,14 @@ OrbitCamera Renderer::FramingCamera() const {
   for (const Frame& f : recording_.frames) {
     low = low.cwiseMin(f.com);
     high = high.cwiseMax(f.com);
+    for (const Eigen::Isometry3d& box : f.box_poses) {
+      low = low.cwiseMin(box.translation());
+      high = high.cwiseMax(box.translation());
+    }
+  }
+  if (recording_.marker) {
+    low = low.cwiseMin(*recording_.marker);
+    high = high.cwiseMax(*recording_.marker);
   }
   // The body's reach around its centre of mass, from its assembly layout.
   double reach = recording_.config.module_size_m;
@@ -38,6 +46,10 @@ OrbitCamera Renderer::FramingCamera() const {
   camera.target.z() = recording_.config.module_size_m;
   const double span = (high - low).head<2>().norm() + 2 * reach;
   camera.distance_m = std::max(0.5, 0.95 * span);
+  // A box goes ahead of the creature: seen more from the side, the
+  // creature does not hide it.
+  if (!recording_.box_sizes.empty())
+    camera.yaw_deg = -10.0;
   return camera;
 }
 

@@ -495,6 +495,18 @@ TEST(TaskSettings, EachOutOfRangeSettingIsRefusedByItsFieldName) {
   EXPECT_EQ(SimConfigError(locomotion), "");
 }
 
+TEST(TaskSettings, TargetsTrialsNeedNoPerturbationTheirBearingsDiffer) {
+  SimConfig config = WithTask(TaskType::kTarget);
+  config.trials.count = 2;
+  EXPECT_EQ(SimConfigError(config), "");
+  config.task.target.bearings_deg = {30};  // one bearing: the trials would repeat
+  EXPECT_NE(SimConfigError(config).find("every trial would repeat the nominal one"),
+            std::string::npos);
+  SimConfig locomotion;
+  locomotion.trials.count = 2;
+  EXPECT_NE(SimConfigError(locomotion).find("trials.count = 2"), std::string::npos);
+}
+
 TEST(TaskSettings, PushAndTerrainNeedTheRigidGroupRepresentation) {
   for (const TaskType type : {TaskType::kPush, TaskType::kTerrain}) {
     SimConfig config = WithTask(type);

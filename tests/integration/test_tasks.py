@@ -1,0 +1,114 @@
+#!/usr/bin/python3
+"""The tasks (PUSH, TARGET, TERRAIN) through the real processes: the same
+digest on 1 and on 3 workers, each shipped experiment as a user runs it
+(it evolves, `report` writes a best.pbtxt that carries its task,
+molecube-sim re-evaluates it to the stored fitness bit for bit with the
+task's metrics, molecube-view draws it in its scene), and a bad task
+setting refused by name before anything runs."""
+import json
+import os
+import sqlite3
+import subprocess
+import sys
+import unittest
+
+sys.path.insert(0, os.path.dirname(__file__))
+from service_harness import BIN, SMALL_EXPERIMENT, SOURCE, Run, run_to_completion  # noqa: E402
+
+TASKS = {
+    "PUSH": "task { type: PUSH }",
+    "TARGET": "controller: NEURAL task { type: TARGET } trials { count: 2 }",
+    "TERRAIN": "task { type: TERRAIN terrain { kind: STEPS step_height_modules: 0.2 } }",
+}
+# A metric each task reports beside the centre of mass's dx, dy.
+OWN_METRIC = {"PUSH": "box_dy_modules", "TARGET": "final_distance_modules",
+              "TERRAIN": "dz_modules"}
+
+
+def experiment(task):
+    return SMALL_EXPERIMENT + f"sim {{ motion_s: 6 {TASKS[task]} }}\n"
+
+
+def run_master(run, *extra, workers=2):
+    run.run_dir = run.path("run")
+    master = run.start("master", [f"{BIN}/molecube-master", "--config", run.config,
+                                  "--run-dir", run.run_dir, "--workers", str(workers), *extra])
+    assert run.wait(master, timeout=280) == 0, run.log(master)
+    return run.summary()
+
+
+def sim_json(*args):
+    out = subprocess.run([f"{BIN}/molecube-sim", *args, "--json"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout)
+
+
+class Determinism(unittest.TestCase):
+    def test_one_or_three_workers_give_the_same_run(self):
+        for task in TASKS:
+            one = run_to_completion([1], experiment(task))
+            three = Run(experiment(task))
+            try:
+                summary = run_master(three, workers=3)
+                self.assertEqual(summary["population_digest"], one["population_digest"], task)
+                self.assertEqual(summary["best_fitness"], one["best_fitness"], task)
+                # The task's metrics are stored with every result.
+                with sqlite3.connect(os.path.join(three.run_dir, "run.db")) as db:
+                    metrics = db.execute("SELECT metrics FROM individual WHERE rank = 0 "
+                                         "ORDER BY generation DESC LIMIT 1").fetchone()[0]
+                self.assertIn(OWN_METRIC[task], json.loads(metrics), task)
+            finally:
+                three.close()
+
+
+class QuickExperiments(unittest.TestCase):
+    def test_each_shipped_experiment_evolves_reports_and_replays_in_its_scene(self):
+        for name, task in (("push-quick", "PUSH"), ("target-quick", "TARGET"),
+                           ("terrain-quick", "TERRAIN")):
+            with open(os.path.join(SOURCE, "experiments", f"{name}.pbtxt")) as f:
+                run = Run(f.read())
+            try:
+                summary = run_master(run, "--generations", "2")
+                self.assertEqual(summary["generations"], 2, name)
+                report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir],
+                                        capture_output=True, text=True)
+                self.assertEqual(report.returncode, 0, report.stderr)
+                best = os.path.join(run.run_dir, "best.pbtxt")
+                with open(best) as f:
+                    self.assertIn(f"type: {task}", f.read(), name)
+                result = sim_json(best)
+                self.assertEqual(result["task"], task)
+                self.assertEqual(result["fitness"].hex(), summary["best_fitness"].hex(), name)
+                self.assertIn(OWN_METRIC[task], result, name)
+                png = run.path("best.png")
+                view = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24",
+                                       f"{BIN}/molecube-view", best, "--png", png, "--at", "8",
+                                       "--width", "160", "--height", "100"],
+                                      capture_output=True, text=True)
+                self.assertEqual(view.returncode, 0, view.stdout + view.stderr)
+                self.assertIn("the replay matches the stored fitness bit for bit", view.stdout)
+                self.assertGreater(os.path.getsize(png), 1000)
+            finally:
+                run.close()
+
+
+class BadTaskSettings(unittest.TestCase):
+    def test_the_master_refuses_a_bad_task_setting_by_its_name(self):
+        for setting, field in (("task { type: PUSH push { box_mass_kg: -1 } }", "task.push.box_mass_kg"),
+                               ("task { type: TARGET target { bearings_deg: [0, 400] } }",
+                                "task.target.bearings_deg[1]"),
+                               ("representation: MULTIBODY task { type: TERRAIN }",
+                                "needs representation = RIGID_GROUPS")):
+            run = Run(SMALL_EXPERIMENT + f"sim {{ {setting} }}\n")
+            try:
+                run.run_dir = run.path("run")
+                master = run.start("master", [f"{BIN}/molecube-master", "--config", run.config,
+                                              "--run-dir", run.run_dir, "--workers", "1"])
+                self.assertNotEqual(run.wait(master, timeout=60), 0)
+                self.assertIn(field, run.log(master))
+            finally:
+                run.close()
+
+
+if __name__ == "__main__":
+    unittest.main()
