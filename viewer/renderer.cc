@@ -19,7 +19,27 @@ void Colour(const Rgb& c) {
 
 Renderer::Renderer(const Recording& recording)
     : recording_(recording),
-      meshes_(BuildMeshes(recording.layout, recording.config.module_size_m)) {}
+      meshes_(BuildMeshes(recording.layout, recording.config.module_size_m)) {
+  if (recording.ground && !recording.frames.empty()) {
+    // The terrain's heights once, on a grid of an eighth of a module (fine
+    // enough for a staircase's risers, a tenth of a module, to stand up),
+    // 32 x 32 modules about the start.
+    const double size = recording.config.module_size_m;
+    const Eigen::Vector3d centre = recording.frames.front().com;
+    TerrainMesh& m = terrain_;
+    m.per_module = 8;
+    m.step = size / m.per_module;
+    const int half = 16 * m.per_module;
+    m.side = 2 * half + 1;
+    m.x0 = std::round(centre.x() / size) * size - half * m.step;
+    m.y0 = std::round(centre.y() / size) * size - half * m.step;
+    m.heights.resize(static_cast<size_t>(m.side) * m.side);
+    for (int j = 0; j < m.side; ++j)
+      for (int i = 0; i < m.side; ++i)
+        m.heights[static_cast<size_t>(j) * m.side + i] =
+            recording.ground->Height(m.x0 + i * m.step, m.y0 + j * m.step);
+  }
+}
 
 OrbitCamera Renderer::FramingCamera() const {
   Eigen::Vector3d low = recording_.frames.front().com, high = low;
@@ -57,42 +77,42 @@ double Renderer::OnGround(double x, double y, double above) const {
   return (recording_.ground ? recording_.ground->Height(x, y) : 0.0) + above;
 }
 
-void Renderer::DrawTerrain(const Eigen::Vector3d& centre, int half_cells) const {
-  const sim::GroundSurface& ground = *recording_.ground;
-  const double size = recording_.config.module_size_m;
-  // Four quads a module length each way, over 40 x 40 modules about the start.
-  const int per_cell = 4;
-  const double step = size / per_cell;
-  const int half = half_cells * per_cell / 2;
-  const double x0 = std::round(centre.x() / size) * size, y0 = std::round(centre.y() / size) * size;
+void Renderer::DrawTerrain() const {
+  const TerrainMesh& m = terrain_;
+  const int n = m.side;
+  auto at = [&](int i, int j) {
+    return m.heights[static_cast<size_t>(j) * n + i];
+  };
+  const double top = std::max(1e-9, recording_.ground->MaxHeight());
   glEnable(GL_LIGHTING);
-  glColor3ub(205, 200, 180);
   glBegin(GL_QUADS);
-  for (int j = -half; j < half; ++j) {
-    for (int i = -half; i < half; ++i) {
-      const double xa = x0 + i * step, xb = xa + step, ya = y0 + j * step, yb = ya + step;
-      const Eigen::Vector3d n = ground.Normal((xa + xb) / 2, (ya + yb) / 2);
-      glNormal3d(n.x(), n.y(), n.z());
-      glVertex3d(xa, ya, ground.Height(xa, ya));
-      glVertex3d(xb, ya, ground.Height(xb, ya));
-      glVertex3d(xb, yb, ground.Height(xb, yb));
-      glVertex3d(xa, yb, ground.Height(xa, yb));
+  for (int j = 0; j + 1 < n; ++j) {
+    for (int i = 0; i + 1 < n; ++i) {
+      const double xa = m.x0 + i * m.step, xb = xa + m.step;
+      const double ya = m.y0 + j * m.step, yb = ya + m.step;
+      const Eigen::Vector3d normal = recording_.ground->Normal((xa + xb) / 2, (ya + yb) / 2);
+      // Higher ground is lighter, so that steps and bumps read at a glance.
+      const double shade = 0.75 + 0.25 * (at(i, j) + at(i + 1, j + 1)) / (2 * top);
+      glColor3d(0.86 * shade, 0.83 * shade, 0.72 * shade);
+      glNormal3d(normal.x(), normal.y(), normal.z());
+      glVertex3d(xa, ya, at(i, j));
+      glVertex3d(xb, ya, at(i + 1, j));
+      glVertex3d(xb, yb, at(i + 1, j + 1));
+      glVertex3d(xa, yb, at(i, j + 1));
     }
   }
   glEnd();
   glDisable(GL_LIGHTING);
   // One line per module length, following the ground.
   glColor3ub(150, 156, 140);
-  const int lines = half / per_cell;
-  for (int k = -lines; k <= lines; ++k) {
-    const double offset = k * size;
+  for (int k = 0; k < n; k += m.per_module) {
     glBegin(GL_LINE_STRIP);
-    for (int i = -half; i <= half; ++i)
-      glVertex3d(x0 + i * step, y0 + offset, OnGround(x0 + i * step, y0 + offset, 0.001));
+    for (int i = 0; i < n; ++i)
+      glVertex3d(m.x0 + i * m.step, m.y0 + k * m.step, at(i, k) + 0.001);
     glEnd();
     glBegin(GL_LINE_STRIP);
-    for (int j = -half; j <= half; ++j)
-      glVertex3d(x0 + offset, y0 + j * step, OnGround(x0 + offset, y0 + j * step, 0.001));
+    for (int j = 0; j < n; ++j)
+      glVertex3d(m.x0 + k * m.step, m.y0 + j * m.step, at(k, j) + 0.001);
     glEnd();
   }
 }
@@ -165,7 +185,7 @@ void Renderer::DrawGround() const {
   const Eigen::Vector3d centre = recording_.frames.front().com;
   const int half_cells = 40;  // the grid spans 80 x 80 modules
   if (recording_.ground) {
-    DrawTerrain(centre, half_cells);
+    DrawTerrain();
     return;
   }
   const double x0 = std::round(centre.x() / size) * size, y0 = std::round(centre.y() / size) * size;

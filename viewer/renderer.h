@@ -28,8 +28,8 @@ class Renderer {
 
  private:
   void DrawGround() const;
-  // A task's terrain, shaded, with the grid lines following it.
-  void DrawTerrain(const Eigen::Vector3d& centre, int half_cells) const;
+  // A task's terrain, shaded by height, with the grid lines following it.
+  void DrawTerrain() const;
   // The task's boxes and marker.
   void DrawScene(int frame) const;
   // Just above the ground at (x, y), for lines drawn on it.
@@ -40,6 +40,13 @@ class Renderer {
 
   const Recording& recording_;
   std::vector<PartMesh> meshes_;
+  // The task's terrain sampled on a square grid (none on flat ground).
+  struct TerrainMesh {
+    int per_module = 0, side = 0;  // grid points per module length; per side
+    double step = 0, x0 = 0, y0 = 0;
+    std::vector<double> heights;  // side x side, row (y) major
+  };
+  TerrainMesh terrain_;
 };
 
 }  // namespace molecube::view

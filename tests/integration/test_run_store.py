@@ -159,6 +159,16 @@ class OldRunDirs(unittest.TestCase):
                                           "--json"], capture_output=True, text=True)
                     self.assertEqual(sim.returncode, 0, sim.stderr)
                     self.assertTrue(json.loads(sim.stdout)["matches_stored"], f"v{version}")
+                    view = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24",
+                                           f"{BIN}/molecube-view", "--run-dir", run.run_dir,
+                                           "--png", run.path("best.png"), "--at", "1",
+                                           "--width", "96", "--height", "64"],
+                                          capture_output=True, text=True)
+                    self.assertEqual(view.returncode, 0, f"v{version}: {view.stdout}{view.stderr}")
+                    self.assertIn("the replay matches the stored fitness bit for bit", view.stdout,
+                                  f"v{version}")
+                    with open(db, "rb") as f:
+                        self.assertEqual(f.read(), before, f"v{version}: the viewer must not change run.db")
 
                     m = run.start(f"resume-v{version}", master_argv(run, resume=True,
                                                                    extra=["--generations", "3"]))

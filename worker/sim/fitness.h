@@ -1,7 +1,8 @@
 // The fitness of the locomotion task (paper eq. 2, as docs/model.md reads it):
 // forward progress along +y minus the weighted sideways deviation, of the
-// centre of mass, in module units. One file per task's fitness: a new task
-// adds its own beside this one.
+// centre of mass, in module units. LOCOMOTION's score
+// (worker/sim/tasks/locomotion_task.h), and the base of PUSH's (applied to
+// the box) and TERRAIN's. The tasks themselves: worker/sim/task.h.
 #pragma once
 
 #include <Eigen/Core>
