@@ -85,7 +85,7 @@ set_tests_properties(model_cannot_include_protobuf PROPERTIES LABELS unit
 add_test(NAME sim_cli_walker_json
          COMMAND molecube-sim ${PROJECT_SOURCE_DIR}/examples/walker.pbtxt --json)
 set_tests_properties(sim_cli_walker_json PROPERTIES LABELS unit
-  PASS_REGULAR_EXPRESSION "\"fitness\":[0-9].*\"modules\":4.*\"status\":\"OK\",\"steps\":1200,\"trials\":\\[{.*\"trial\":0}\\],\"wall_ms\":")
+  PASS_REGULAR_EXPRESSION "\"dx_modules\":-?[0-9].*\"dy_modules\":[0-9].*\"fitness\":[0-9].*\"modules\":4.*\"status\":\"OK\",\"steps\":1200,\"task\":\"LOCOMOTION\",\"trials\":\\[{\"dx_modules\":.*\"trial\":0}\\],\"wall_ms\":")
 add_test(NAME sim_cli_random COMMAND molecube-sim --random 3 --count 2 --seed 7 --json)
 set_tests_properties(sim_cli_random PROPERTIES LABELS unit PASS_REGULAR_EXPRESSION "\"median_wall_ms\":")
 add_test(NAME sim_cli_missing_file COMMAND molecube-sim /nonexistent/genome.pbtxt)

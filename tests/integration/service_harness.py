@@ -137,6 +137,23 @@ def run_to_completion(workers_threads, experiment=SMALL_EXPERIMENT, local_worker
         run.close()
 
 
+def run_master_to_end(run, *extra, workers=2):
+    """molecube-master on the run's config with local workers, to its end;
+    returns its summary."""
+    run.run_dir = run.path("run")
+    master = run.start("master", [f"{BIN}/molecube-master", "--config", run.config,
+                                  "--run-dir", run.run_dir, "--workers", str(workers), *extra])
+    assert run.wait(master, timeout=280) == 0, run.log(master)
+    return run.summary()
+
+
+def sim_json(*args):
+    """molecube-sim ... --json, parsed."""
+    out = subprocess.run([f"{BIN}/molecube-sim", *args, "--json"], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    return json.loads(out.stdout)
+
+
 def children_of(pid):
     try:
         with open(f"/proc/{pid}/task/{pid}/children") as f:

@@ -4,28 +4,20 @@ digest on 1 and on 3 workers, with --verify-elites, and after a resume, and each
 cpg-quick.pbtxt) as a user runs it: it evolves, `report` writes a best.pbtxt
 that names its controller, molecube-sim re-evaluates it to the stored
 fitness bit for bit and molecube-view shows it."""
-import json
 import os
 import subprocess
 import sys
 import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
-from service_harness import BIN, SMALL_EXPERIMENT, SOURCE, Run, run_to_completion  # noqa: E402
+from service_harness import (BIN, SMALL_EXPERIMENT, SOURCE, Run, run_master_to_end,  # noqa: E402
+                             run_to_completion, sim_json)
 
 CONTROLLERS = ("NEURAL", "CPG")
 
 
 def experiment(controller):
     return SMALL_EXPERIMENT + f"sim {{ controller: {controller} motion_s: 6 }}\n"
-
-
-def run_master(run, *extra, workers=2):
-    run.run_dir = run.path("run")
-    master = run.start("master", [f"{BIN}/molecube-master", "--config", run.config,
-                                  "--run-dir", run.run_dir, "--workers", str(workers), *extra])
-    assert run.wait(master, timeout=280) == 0, run.log(master)
-    return run.summary()
 
 
 class Determinism(unittest.TestCase):
@@ -37,21 +29,15 @@ class Determinism(unittest.TestCase):
             try:
                 # Verification re-simulates the kept elites on a second worker;
                 # with honest workers it changes nothing.
-                verified = run_master(three, "--verify-elites", workers=3)
+                verified = run_master_to_end(three, "--verify-elites", workers=3)
                 self.assertEqual(verified["population_digest"], one["population_digest"], controller)
                 self.assertEqual(verified["best_fitness"], one["best_fitness"], controller)
-                run_master(resumed, "--generations", "2")
-                again = run_master(resumed, "--resume")
+                run_master_to_end(resumed, "--generations", "2")
+                again = run_master_to_end(resumed, "--resume")
                 self.assertEqual(again["population_digest"], one["population_digest"], controller)
             finally:
                 three.close()
                 resumed.close()
-
-
-def sim_json(*args):
-    out = subprocess.run([f"{BIN}/molecube-sim", *args, "--json"], capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr
-    return json.loads(out.stdout)
 
 
 class QuickExperiments(unittest.TestCase):
@@ -60,7 +46,7 @@ class QuickExperiments(unittest.TestCase):
             with open(os.path.join(SOURCE, "experiments", f"{name}.pbtxt")) as f:
                 run = Run(f.read())
             try:
-                summary = run_master(run, "--generations", "2")
+                summary = run_master_to_end(run, "--generations", "2")
                 self.assertEqual(summary["generations"], 2, name)
                 report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir],
                                         capture_output=True, text=True)

@@ -13,7 +13,8 @@ import sys
 import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
-from service_harness import BIN, SMALL_EXPERIMENT, SOURCE, Run, run_to_completion  # noqa: E402
+from service_harness import (BIN, SMALL_EXPERIMENT, SOURCE, Run, run_master_to_end,  # noqa: E402
+                             run_to_completion, sim_json)
 
 TASKS = {
     "PUSH": "task { type: PUSH }",
@@ -29,27 +30,13 @@ def experiment(task):
     return SMALL_EXPERIMENT + f"sim {{ motion_s: 6 {TASKS[task]} }}\n"
 
 
-def run_master(run, *extra, workers=2):
-    run.run_dir = run.path("run")
-    master = run.start("master", [f"{BIN}/molecube-master", "--config", run.config,
-                                  "--run-dir", run.run_dir, "--workers", str(workers), *extra])
-    assert run.wait(master, timeout=280) == 0, run.log(master)
-    return run.summary()
-
-
-def sim_json(*args):
-    out = subprocess.run([f"{BIN}/molecube-sim", *args, "--json"], capture_output=True, text=True)
-    assert out.returncode == 0, out.stderr
-    return json.loads(out.stdout)
-
-
 class Determinism(unittest.TestCase):
     def test_one_or_three_workers_give_the_same_run(self):
         for task in TASKS:
             one = run_to_completion([1], experiment(task))
             three = Run(experiment(task))
             try:
-                summary = run_master(three, workers=3)
+                summary = run_master_to_end(three, workers=3)
                 self.assertEqual(summary["population_digest"], one["population_digest"], task)
                 self.assertEqual(summary["best_fitness"], one["best_fitness"], task)
                 # The task's metrics are stored with every result.
@@ -68,7 +55,7 @@ class QuickExperiments(unittest.TestCase):
             with open(os.path.join(SOURCE, "experiments", f"{name}.pbtxt")) as f:
                 run = Run(f.read())
             try:
-                summary = run_master(run, "--generations", "2")
+                summary = run_master_to_end(run, "--generations", "2")
                 self.assertEqual(summary["generations"], 2, name)
                 report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir],
                                         capture_output=True, text=True)
