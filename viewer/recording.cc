@@ -35,6 +35,26 @@ int Recording::FrameAt(double seconds) const {
   return std::clamp(frame, 0, static_cast<int>(frames.size()) - 1);
 }
 
+TerrainSamples SampleTerrain(const Recording& recording, int per_module, int half_modules) {
+  TerrainSamples m;
+  if (!recording.ground || recording.frames.empty())
+    return m;
+  const double size = recording.config.module_size_m;
+  const Eigen::Vector3d centre = recording.frames.front().com;
+  m.per_module = per_module;
+  m.step = size / per_module;
+  const int half = half_modules * per_module;
+  m.side = 2 * half + 1;
+  m.x0 = std::round(centre.x() / size) * size - half * m.step;
+  m.y0 = std::round(centre.y() / size) * size - half * m.step;
+  m.heights.resize(static_cast<size_t>(m.side) * m.side);
+  for (int j = 0; j < m.side; ++j)
+    for (int i = 0; i < m.side; ++i)
+      m.heights[static_cast<size_t>(j) * m.side + i] =
+          recording.ground->Height(m.x0 + i * m.step, m.y0 + j * m.step);
+  return m;
+}
+
 Recording Record(const Genome& genome, const SimConfig& config, int trial) {
   Recording recording;
   recording.config = config;

@@ -44,6 +44,17 @@ struct Recording {
   int FrameAt(double seconds) const;
 };
 
+// A task's terrain sampled on a square grid about the start, for drawing.
+struct TerrainSamples {
+  int per_module = 0, side = 0;     // grid points per module length; per side
+  double step = 0, x0 = 0, y0 = 0;  // m: spacing, the first point
+  std::vector<double> heights;      // side x side, row (y) major, m
+  double Height(int i, int j) const { return heights[static_cast<size_t>(j) * side + i]; }
+};
+// `per_module` points a module length over 2 half_modules each way; empty
+// on flat ground.
+TerrainSamples SampleTerrain(const Recording& recording, int per_module, int half_modules);
+
 // Trial `trial` of the config's (0: the nominal physics). Precondition: the
 // genome is valid for the config (check first).
 Recording Record(const Genome& genome, const SimConfig& config, int trial = 0);

@@ -19,27 +19,10 @@ void Colour(const Rgb& c) {
 
 Renderer::Renderer(const Recording& recording)
     : recording_(recording),
-      meshes_(BuildMeshes(recording.layout, recording.config.module_size_m)) {
-  if (recording.ground && !recording.frames.empty()) {
-    // The terrain's heights once, on a grid of an eighth of a module (fine
-    // enough for a staircase's risers, a tenth of a module, to stand up),
-    // 32 x 32 modules about the start.
-    const double size = recording.config.module_size_m;
-    const Eigen::Vector3d centre = recording.frames.front().com;
-    TerrainMesh& m = terrain_;
-    m.per_module = 8;
-    m.step = size / m.per_module;
-    const int half = 16 * m.per_module;
-    m.side = 2 * half + 1;
-    m.x0 = std::round(centre.x() / size) * size - half * m.step;
-    m.y0 = std::round(centre.y() / size) * size - half * m.step;
-    m.heights.resize(static_cast<size_t>(m.side) * m.side);
-    for (int j = 0; j < m.side; ++j)
-      for (int i = 0; i < m.side; ++i)
-        m.heights[static_cast<size_t>(j) * m.side + i] =
-            recording.ground->Height(m.x0 + i * m.step, m.y0 + j * m.step);
-  }
-}
+      meshes_(BuildMeshes(recording.layout, recording.config.module_size_m)),
+      // An eighth of a module: fine enough for a staircase's risers (a tenth
+      // of a module) to stand up; 32 x 32 modules about the start.
+      terrain_(SampleTerrain(recording, 8, 16)) {}
 
 OrbitCamera Renderer::FramingCamera() const {
   Eigen::Vector3d low = recording_.frames.front().com, high = low;
@@ -78,10 +61,10 @@ double Renderer::OnGround(double x, double y, double above) const {
 }
 
 void Renderer::DrawTerrain() const {
-  const TerrainMesh& m = terrain_;
+  const TerrainSamples& m = terrain_;
   const int n = m.side;
   auto at = [&](int i, int j) {
-    return m.heights[static_cast<size_t>(j) * n + i];
+    return m.Height(i, j);
   };
   const double top = std::max(1e-9, recording_.ground->MaxHeight());
   glEnable(GL_LIGHTING);

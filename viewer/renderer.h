@@ -40,13 +40,7 @@ class Renderer {
 
   const Recording& recording_;
   std::vector<PartMesh> meshes_;
-  // The task's terrain sampled on a square grid (none on flat ground).
-  struct TerrainMesh {
-    int per_module = 0, side = 0;  // grid points per module length; per side
-    double step = 0, x0 = 0, y0 = 0;
-    std::vector<double> heights;  // side x side, row (y) major
-  };
-  TerrainMesh terrain_;
+  TerrainSamples terrain_;  // the task's terrain; empty on flat ground
 };
 
 }  // namespace molecube::view

@@ -45,6 +45,36 @@ nlohmann::json PoseJson(const Eigen::Isometry3d& pose) {
           InUnits(q.w(), kQuaternionUnit)};
 }
 
+// The task's scene (docs/tasks.md): its name, its boxes' edge lengths, its
+// marker and its terrain (heights on a grid of a quarter module, 32 x 32
+// modules about the start), all in pose units.
+nlohmann::json SceneJson(const Recording& recording) {
+  nlohmann::json boxes = nlohmann::json::array();
+  for (const Eigen::Vector3d& size : recording.box_sizes) {
+    boxes.push_back(
+        {InUnits(size.x(), kPoseUnit), InUnits(size.y(), kPoseUnit), InUnits(size.z(), kPoseUnit)});
+  }
+  nlohmann::json scene = {{"task", TaskName(recording.config.task.type)}, {"box_sizes", boxes}};
+  if (recording.marker) {
+    const Eigen::Vector3d& m = *recording.marker;
+    scene["marker"] = {InUnits(m.x(), kPoseUnit), InUnits(m.y(), kPoseUnit),
+                       InUnits(m.z(), kPoseUnit)};
+  }
+  const TerrainSamples terrain = SampleTerrain(recording, 4, 16);
+  if (terrain.side > 0) {
+    std::vector<int64_t> heights;
+    heights.reserve(terrain.heights.size());
+    for (double h : terrain.heights)
+      heights.push_back(InUnits(h, kPoseUnit));
+    scene["terrain"] = {{"x0", InUnits(terrain.x0, kPoseUnit)},
+                        {"y0", InUnits(terrain.y0, kPoseUnit)},
+                        {"step", InUnits(terrain.step, kPoseUnit)},
+                        {"side", terrain.side},
+                        {"heights", heights}};
+  }
+  return scene;
+}
+
 }  // namespace
 
 nlohmann::json ReplayJson(const Recording& recording, int frames_per_second) {
@@ -58,7 +88,11 @@ nlohmann::json ReplayJson(const Recording& recording, int frames_per_second) {
     nlohmann::json poses = nlohmann::json::array();
     for (const Eigen::Isometry3d& pose : frame.group_poses)
       poses.push_back(PoseJson(pose));
+    nlohmann::json boxes = nlohmann::json::array();
+    for (const Eigen::Isometry3d& pose : frame.box_poses)
+      boxes.push_back(PoseJson(pose));
     frames.push_back({{"t", recording.Seconds(f)},
+                      {"boxes", boxes},
                       {"fitness_so_far", recording.FitnessSoFar(f)},
                       {"com",
                        {InUnits(frame.com.x(), kPoseUnit), InUnits(frame.com.y(), kPoseUnit),
@@ -77,6 +111,7 @@ nlohmann::json ReplayJson(const Recording& recording, int frames_per_second) {
           {"fitness", recording.result.fitness},
           {"status", StatusName(recording.result.status)},
           {"parts", PartsJson(recording)},
+          {"scene", SceneJson(recording)},
           {"frames", frames}};
 }
 

@@ -1,6 +1,8 @@
 // A replay as JSON, for the dashboard's 3D view in the browser (three.js):
 // every part's triangles once, in assembly-time world coordinates with its
-// colour, then each rigid group's pose per frame, sampled at a frame rate.
+// colour, the task's scene (its boxes' sizes, its marker, its terrain's
+// heights), then each rigid group's and box's pose per frame, sampled at a
+// frame rate.
 // Made by `molecube-sim CREATURE --replay-json FILE`, from the very
 // simulation the workers run, so the replay's fitness is the stored one.
 #pragma once

@@ -67,6 +67,18 @@ class QuickExperiments(unittest.TestCase):
                 self.assertEqual(result["task"], task)
                 self.assertEqual(result["fitness"].hex(), summary["best_fitness"].hex(), name)
                 self.assertIn(OWN_METRIC[task], result, name)
+                # The dashboard's replay carries the scene.
+                replay = run.path("replay.json")
+                sim_json(best, "--replay-json", replay)
+                with open(replay) as f:
+                    scene = json.load(f)["scene"]
+                self.assertEqual(scene["task"], task)
+                if task == "PUSH":
+                    self.assertEqual(len(scene["box_sizes"]), 1)
+                if task in ("PUSH", "TARGET"):
+                    self.assertEqual(len(scene["marker"]), 3)
+                if task == "TERRAIN":
+                    self.assertGreater(max(scene["terrain"]["heights"]), 0)
                 png = run.path("best.png")
                 view = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24",
                                        f"{BIN}/molecube-view", best, "--png", png, "--at", "8",

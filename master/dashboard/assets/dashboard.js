@@ -181,9 +181,28 @@ function buildScene(replay) {
   sun.position.set(1, -2, 3);
   scene.add(sun);
   const size = replay.module_size_m;
-  const grid = new THREE.GridHelper(80 * size, 80, 0x999999, 0xcccccc);
-  grid.rotation.x = Math.PI / 2;  // the simulation's z is up
-  scene.add(grid);
+  const task = replay.scene || {};
+  const m = replay.pose_unit_m;
+  if (task.terrain) {
+    scene.add(terrainMesh(task.terrain, m));
+  } else {
+    const grid = new THREE.GridHelper(80 * size, 80, 0x999999, 0xcccccc);
+    grid.rotation.x = Math.PI / 2;  // the simulation's z is up
+    scene.add(grid);
+  }
+  const boxes = (task.box_sizes || []).map(s => {
+    const box = new THREE.Mesh(new THREE.BoxGeometry(s[0] * m, s[1] * m, s[2] * m),
+                               new THREE.MeshLambertMaterial({ color: 0xb07a48 }));
+    scene.add(box);
+    return box;
+  });
+  if (task.marker) {
+    const pole = new THREE.Mesh(new THREE.CylinderGeometry(0.05 * size, 0.05 * size, 3 * size, 12),
+                                new THREE.MeshLambertMaterial({ color: 0xd21e28 }));
+    pole.rotation.x = Math.PI / 2;  // along z
+    pole.position.set(task.marker[0] * m, task.marker[1] * m, task.marker[2] * m + 1.5 * size);
+    scene.add(pole);
+  }
   const groups = [];
   for (let g = 0; g < replay.groups; ++g) {
     const group = new THREE.Group();
@@ -202,7 +221,25 @@ function buildScene(replay) {
   }
   const camera = new THREE.PerspectiveCamera(40, container.clientWidth / container.clientHeight, 0.01, 100);
   camera.up.set(0, 0, 1);
-  return { renderer, scene, camera, groups, size };
+  return { renderer, scene, camera, groups, boxes, size };
+}
+
+// A task's terrain (replay.scene.terrain): its heights on a square grid.
+function terrainMesh(t, m) {
+  const n = t.side, positions = [], index = [];
+  for (let j = 0; j < n; ++j)
+    for (let i = 0; i < n; ++i)
+      positions.push((t.x0 + i * t.step) * m, (t.y0 + j * t.step) * m, t.heights[j * n + i] * m);
+  for (let j = 0; j + 1 < n; ++j)
+    for (let i = 0; i + 1 < n; ++i) {
+      const a = j * n + i;
+      index.push(a, a + 1, a + n + 1, a, a + n + 1, a + n);
+    }
+  const geometry = new THREE.BufferGeometry();
+  geometry.setAttribute('position', new THREE.Float32BufferAttribute(positions, 3));
+  geometry.setIndex(index);
+  geometry.computeVertexNormals();
+  return new THREE.Mesh(geometry, new THREE.MeshLambertMaterial({ color: 0xd8d2b8 }));
 }
 
 function showFrame(view, replay, index) {
@@ -211,6 +248,12 @@ function showFrame(view, replay, index) {
   frame.poses.forEach((p, g) => {
     view.groups[g].position.set(p[0] * m, p[1] * m, p[2] * m);
     view.groups[g].quaternion.set(p[3] * u, p[4] * u, p[5] * u, p[6] * u);
+  });
+  // A task's box comes once the creature has settled.
+  view.boxes.forEach((box, b) => { box.visible = b < (frame.boxes || []).length; });
+  (frame.boxes || []).forEach((p, b) => {
+    view.boxes[b].position.set(p[0] * m, p[1] * m, p[2] * m);
+    view.boxes[b].quaternion.set(p[3] * u, p[4] * u, p[5] * u, p[6] * u);
   });
   const [x, y, z] = frame.com.map(v => v * m);
   view.camera.position.set(x + 8 * view.size, y - 10 * view.size, z + 6 * view.size);
