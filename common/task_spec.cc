@@ -101,17 +101,19 @@ std::optional<TaskType> ParseTaskName(std::string_view name) {
 }
 
 std::string TaskSpecError(const TaskSpec& spec) {
+  if (!ParseTaskName(TaskName(spec.type)))
+    return fmt::format("task.type = {} is not a known task", static_cast<int>(spec.type));
+  // Only the chosen task's settings count; a task without settings has none.
   switch (spec.type) {
-    case TaskType::kLocomotion:
-      return "";
     case TaskType::kPush:
       return PushError(spec.push);
     case TaskType::kTarget:
       return TargetError(spec.target);
     case TaskType::kTerrain:
       return TerrainError(spec.terrain);
+    default:
+      return "";
   }
-  return fmt::format("task.type = {} is not a known task", static_cast<int>(spec.type));
 }
 
 }  // namespace molecube

@@ -489,6 +489,9 @@ TEST(TaskSettings, EachOutOfRangeSettingIsRefusedByItsFieldName) {
     EXPECT_EQ(r.status, EvalStatus::kInvalid);
     EXPECT_NE(r.reason.find(field), std::string::npos) << r.reason;
   }
+  SimConfig unknown;
+  unknown.task.type = static_cast<TaskType>(9);  // what a newer schema might send
+  EXPECT_NE(SimConfigError(unknown).find("task.type = 9 is not a known task"), std::string::npos);
   // The settings of a task not chosen are not checked.
   SimConfig locomotion;
   locomotion.task.push.box_mass_kg = -1;
@@ -561,8 +564,9 @@ TEST(Tasks, EveryTaskIsRepeatableBitForBitAndReportsItsMetricsSorted) {
       std::set<std::string> got;
       for (size_t m = 0; m < a.metrics.size(); ++m) {
         got.insert(a.metrics[m].name);
-        if (m > 0)
+        if (m > 0) {
           EXPECT_LT(a.metrics[m - 1].name, a.metrics[m].name);
+        }
       }
       EXPECT_EQ(got, expected) << TaskName(type);
     }
