@@ -130,6 +130,22 @@ TEST(PushTask, TheBoxGoesAheadOfTheCreatureAndScoresItsDisplacement) {
   EXPECT_NEAR((*task->Marker() - box.pose.translation()).norm(), 0.0, 1e-12);
 }
 
+TEST(PushTask, TheSampleWalkerPushesAWallWideBoxAheadOfIt) {
+  // The walker's directives script it along +y; a box too wide to walk round
+  // must go ahead of it, and score what it went.
+  SimConfig config = WithTask(TaskType::kPush);
+  config.task.push.box_width_modules = 20;
+  config.task.push.box_mass_kg = 0.2;
+  const EvaluationResult r = Evaluate(Example("walker"), config);
+  ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
+  const double box_dy = *r.FindMetric("box_dy_modules");
+  EXPECT_GT(box_dy, 2.0);
+  EXPECT_EQ(r.fitness, box_dy - config.lateral_weight * std::abs(*r.FindMetric("box_dx_modules")));
+  // The creature cannot have passed through it: it stays behind the box's
+  // near face (half a module ahead of it at the start, plus what the box went).
+  EXPECT_LT(*r.FindMetric("dy_modules"), box_dy + 2.0);
+}
+
 // A box alone on ground tilted by `tilt_deg` (downhill along +y): how far
 // it moved in `seconds` after it was placed at rest.
 double BoxSlide(double tilt_deg, double box_friction, double seconds) {
