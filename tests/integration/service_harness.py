@@ -154,6 +154,28 @@ def sim_json(*args):
     return json.loads(out.stdout)
 
 
+def report_best(run):
+    """molecube-master report on the run's dir; the best.pbtxt it wrote."""
+    report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir],
+                            capture_output=True, text=True)
+    assert report.returncode == 0, report.stderr
+    return os.path.join(run.run_dir, "best.pbtxt")
+
+
+def view_png(creature, png, at=8):
+    """molecube-view CREATURE --png PNG under Xvfb, small; its stdout. Fails
+    unless it exits 0, says the replay is the stored fitness bit for bit and
+    wrote an image."""
+    view = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24",
+                           f"{BIN}/molecube-view", creature, "--png", png, "--at", str(at),
+                           "--width", "160", "--height", "100"],
+                          capture_output=True, text=True)
+    assert view.returncode == 0, view.stdout + view.stderr
+    assert "the replay matches the stored fitness bit for bit" in view.stdout, view.stdout
+    assert os.path.getsize(png) > 1000, png
+    return view.stdout
+
+
 def children_of(pid):
     try:
         with open(f"/proc/{pid}/task/{pid}/children") as f:

@@ -8,13 +8,12 @@ setting refused by name before anything runs."""
 import json
 import os
 import sqlite3
-import subprocess
 import sys
 import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
-from service_harness import (BIN, SMALL_EXPERIMENT, SOURCE, Run, run_master_to_end,  # noqa: E402
-                             run_to_completion, sim_json)
+from service_harness import (BIN, SMALL_EXPERIMENT, SOURCE, Run, report_best,  # noqa: E402
+                             run_master_to_end, run_to_completion, sim_json, view_png)
 
 TASKS = {
     "PUSH": "task { type: PUSH }",
@@ -57,10 +56,7 @@ class QuickExperiments(unittest.TestCase):
             try:
                 summary = run_master_to_end(run, "--generations", "2")
                 self.assertEqual(summary["generations"], 2, name)
-                report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir],
-                                        capture_output=True, text=True)
-                self.assertEqual(report.returncode, 0, report.stderr)
-                best = os.path.join(run.run_dir, "best.pbtxt")
+                best = report_best(run)
                 with open(best) as f:
                     self.assertIn(f"type: {task}", f.read(), name)
                 result = sim_json(best)
@@ -79,14 +75,7 @@ class QuickExperiments(unittest.TestCase):
                     self.assertEqual(len(scene["marker"]), 3)
                 if task == "TERRAIN":
                     self.assertGreater(max(scene["terrain"]["heights"]), 0)
-                png = run.path("best.png")
-                view = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24",
-                                       f"{BIN}/molecube-view", best, "--png", png, "--at", "8",
-                                       "--width", "160", "--height", "100"],
-                                      capture_output=True, text=True)
-                self.assertEqual(view.returncode, 0, view.stdout + view.stderr)
-                self.assertIn("the replay matches the stored fitness bit for bit", view.stdout)
-                self.assertGreater(os.path.getsize(png), 1000)
+                view_png(best, run.path("best.png"))
             finally:
                 run.close()
 
