@@ -5,8 +5,9 @@
 // Bullet's compound and convex-plane algorithms cost several times more
 // (docs/simulation.md). On a task's terrain (ground_surface.h) a vertex's
 // distance is measured along the surface's normal below it, the terrain
-// being locally its tangent plane. Every vertex closer than the contact threshold is a
-// contact point, so a face lying flat touches at all its corners at once.
+// being locally its tangent plane. Every vertex closer than the contact
+// threshold is a contact point, so a face lying flat touches at all its
+// corners at once.
 // One persistent manifold per rigid group: Bullet keeps its 4 widest points
 // with the deepest, which is what the solver needs to hold a rigid body up.
 // Owned by its world; Update runs on the world's thread, before each step.
