@@ -225,6 +225,12 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
   // The task only when not LOCOMOTION, for the same reason.
   if (c.task.type != TaskType::kLocomotion)
     *p.mutable_task() = TaskSpecToProto(c.task);
+  if (c.control != ControlSpec{})
+    p.mutable_control()->set_rate_hz(c.control.rate_hz);
+  if (c.motor != MotorSpec{}) {
+    p.mutable_motor()->set_model(static_cast<v1::MotorModel>(c.motor.model));
+    p.mutable_motor()->set_no_load_speed_rad_s(c.motor.no_load_speed_rad_s);
+  }
   return p;
 }
 
@@ -331,6 +337,9 @@ SimConfig SimConfigFromProto(const v1::SimConfig& p) {
   c.cpg.feedback_step = g.feedback_step();
   c.cpg.max_feedback_steps = ToInt(g.max_feedback_steps());
   c.task = TaskSpecFromProto(p.task());
+  c.control.rate_hz = p.control().rate_hz();
+  c.motor.model = static_cast<MotorModel>(p.motor().model());
+  c.motor.no_load_speed_rad_s = p.motor().no_load_speed_rad_s();
   return c;
 }
 

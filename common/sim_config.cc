@@ -1,5 +1,6 @@
 #include "common/sim_config.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <fmt/format.h>
@@ -13,6 +14,9 @@ int SimConfig::RestSteps() const {
 }
 int SimConfig::MotionSteps() const {
   return static_cast<int>(std::lround(motion_s / time_step_s));
+}
+int SimConfig::StepsPerTick() const {
+  return std::max(1, static_cast<int>(std::lround(control.PeriodS() / time_step_s)));
 }
 ControllerSpec SimConfig::Controller() const {
   ControllerSpec spec(directives);
@@ -43,9 +47,20 @@ std::string SimConfigError(const SimConfig& c) {
            Positive("max_speed_m_s", c.max_speed_m_s, 1e6),
            Positive("max_height_modules", c.max_height_modules, 1e6),
            Positive("sink_limit_modules", c.sink_limit_modules, 1e6),
+           OutOfRange("control.rate_hz", c.control.rate_hz, 1.0, 1000.0),
+           Positive("motor.no_load_speed_rad_s", c.motor.no_load_speed_rad_s, 1000.0),
        }) {
     if (!error.empty())
       return error;
+  }
+  // The ticks fall on physics steps, so a finer step moves none of them.
+  const double steps_per_tick = c.control.PeriodS() / c.time_step_s;
+  if (std::abs(steps_per_tick - std::round(steps_per_tick)) > 1e-6 * steps_per_tick ||
+      std::round(steps_per_tick) < 1) {
+    return fmt::format(
+        "time_step_s = {} does not divide the control period 1 / control.rate_hz = {} s: "
+        "the control ticks must fall on physics steps",
+        c.time_step_s, c.control.PeriodS());
   }
   const ControllerGenes* genes = FindController(c.controller);
   if (genes == nullptr)
@@ -68,6 +83,11 @@ std::string SimConfigError(const SimConfig& c) {
         "differ: every trial would repeat the nominal one",
         c.trials.count);
   }
+  if (c.motor.model != MotorModel::kVelocityRow && c.motor.model != MotorModel::kDcServo)
+    return fmt::format("motor.model = {} is not a known motor model",
+                       static_cast<int>(c.motor.model));
+  if (c.motor.model == MotorModel::kDcServo && c.representation != Representation::kRigidGroups)
+    return "motor.model = DC_SERVO needs representation = RIGID_GROUPS";
   // Their scenes' contacts are made by the rigid-group world alone.
   if ((c.task.type == TaskType::kPush || c.task.type == TaskType::kTerrain) &&
       c.representation != Representation::kRigidGroups) {

@@ -13,6 +13,21 @@ namespace molecube {
 
 enum class Representation { kRigidGroups = 0, kMultiBody = 1 };
 
+// The motors (molecube.v1.MotorSpec, whose comments say what each model is).
+enum class MotorModel { kVelocityRow = 0, kDcServo = 1 };
+struct MotorSpec {
+  MotorModel model = MotorModel::kVelocityRow;
+  double no_load_speed_rad_s = 8.0;
+  friend bool operator==(const MotorSpec&, const MotorSpec&) = default;
+};
+
+// The controller's clock (molecube.v1.ControlSpec).
+struct ControlSpec {
+  double rate_hz = 60.0;
+  double PeriodS() const { return 1.0 / rate_hz; }
+  friend bool operator==(const ControlSpec&, const ControlSpec&) = default;
+};
+
 struct SimConfig {
   double module_size_m = 0.1;
   double molecube_mass_kg = 0.625;
@@ -43,9 +58,14 @@ struct SimConfig {
   CpgSpec cpg;
   TrialSpec trials;  // robust fitness: one nominal trial by default
   TaskSpec task;     // what the creature is asked to do (common/task_spec.h)
+  ControlSpec control;
+  MotorSpec motor;
 
   int RestSteps() const;
   int MotionSteps() const;
+  // Physics steps per control tick: the period over time_step_s, rounded
+  // (SimConfigError refuses a step that does not divide the period).
+  int StepsPerTick() const;
   // What the simulator accepts: 1..max_modules modules, max_connections.
   BodyLimits Limits() const { return {1, max_modules, max_connections}; }
   ControllerSpec Controller() const;

@@ -34,11 +34,13 @@ molecube_test(common_tests molecube_codec
   common/wire_test.cc
 )
 molecube_test(worker_tests molecube_sim
+  worker/control_rate_test.cc
   worker/controller_test.cc
   worker/face_contacts_test.cc
   worker/hull_distance_test.cc
   worker/physics_test.cc
   worker/molecube_shape_test.cc
+  worker/motor_test.cc
   worker/simulator_test.cc
   worker/task_test.cc
 )

@@ -6,6 +6,7 @@
 #   build/tests/bench/sim_bench         (the simulation benchmark, ms)
 #   tests/bench/instructions.sh         (instructions per evaluation, cachegrind)
 #   tests/bench/perturbation.py RUN_DIR (a run's best genomes under changed physics)
+#   tests/bench/convergence.py RUN_DIR  (a run's best genomes at a smaller step, more iterations)
 set -euo pipefail
 root_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root_dir/deploy/bootstrap.sh"

@@ -9,9 +9,10 @@
 //                + kappa_i sin(theta_i - phi_i)
 //   target velocity_i = A_i sin(phi_i)
 // with theta_i the joint angle; every phi starts at 0 when the motion phase
-// begins and is integrated with the physics' time step. The gene of i holds
-// A_i, omega_i, and w_i, psi_i of its link to its molecube parent (unused
-// at the root molecube), and kappa_i. Runtime:
+// begins and is integrated at the control rate (control.rate_hz), whatever
+// the physics' step. The gene of i holds A_i, omega_i, and w_i, psi_i of
+// its link to its molecube parent (unused at the root molecube), and
+// kappa_i. Runtime:
 // worker/sim/controllers/cpg_controller.cc.
 #pragma once
 

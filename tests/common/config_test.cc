@@ -65,6 +65,26 @@ TEST(SimConfig, RetiredTauInStepsIsRefusedWithItsReplacement) {
   EXPECT_EQ(ParseSimConfig("directives { tau_s: 0.5 }", "x").directives.tau_s, 0.5);
 }
 
+TEST(SimConfig, ControlAndMotorSettingsAreReadAndBounded) {
+  const SimConfig c = ParseSimConfig(
+      "control { rate_hz: 30 } motor { model: DC_SERVO no_load_speed_rad_s: 2 }", "x");
+  EXPECT_EQ(c.control.rate_hz, 30);
+  EXPECT_EQ(c.motor.model, MotorModel::kDcServo);
+  EXPECT_EQ(c.motor.no_load_speed_rad_s, 2);
+  EXPECT_EQ(SimConfigFromProto(SimConfigToProto(c)), c);
+  EXPECT_NE(ErrorOf("control { rate_hz: 2000 }").find("control.rate_hz = 2000"), std::string::npos);
+  EXPECT_NE(ErrorOf("motor { no_load_speed_rad_s: 0 }").find("motor.no_load_speed_rad_s = 0"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("control { rate_hz: 50 }").find("does not divide the control period"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("motor { model: DC_SERVO } representation: MULTIBODY")
+                .find("needs representation = RIGID_GROUPS"),
+            std::string::npos);
+  // The defaults write nothing: configs made before these settings keep their bytes.
+  EXPECT_FALSE(SimConfigToProto(SimConfig{}).has_control());
+  EXPECT_FALSE(SimConfigToProto(SimConfig{}).has_motor());
+}
+
 TEST(SimConfig, GroundTiltIsReadAndBounded) {
   const SimConfig c = ParseSimConfig("ground_tilt_deg: 2 ground_tilt_azimuth_deg: 30", "x");
   EXPECT_EQ(c.ground_tilt_deg, 2);

@@ -1,6 +1,6 @@
 // The controller seam, runtime side: what drives the motors during the
-// motion phase. Each step the simulator loop hands the controller the
-// sensors and takes one target velocity per joint; it knows nothing else of
+// motion phase. At each control tick the simulator loop hands the
+// controller the sensors and takes one target velocity per joint; it knows nothing else of
 // the controller. The gene side (what a gene holds, its ranges, how it is
 // drawn and mutated) is common/controller.h.
 //
@@ -61,8 +61,9 @@ Eigen::Vector3d GravityDirection(const SimConfig& config);
 class Controller {
  public:
   virtual ~Controller() = default;
-  // The target velocity (rad/s) of every joint, in layout.joints order, for
-  // the next step. Called once per motion step, in step order.
+  // The target velocity (rad/s) of every joint, in layout.joints order,
+  // held until the next tick. Called once per control tick of the motion
+  // phase (SimConfig::control), in tick order, whatever the physics step.
   virtual void Targets(const Sensors& sensors, std::span<double> targets) = 0;
 };
 

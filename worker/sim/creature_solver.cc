@@ -137,19 +137,34 @@ btScalar CreatureSolver::solveGroupCacheFriendlySetup(
   // pass, and start from the last step's impulse.
   const int joint_rows = m_tmpSolverNonContactConstraintPool.size();
   const bool same_rows = static_cast<int>(joint_of_row_.size()) == joint_rows;
+  motors_.clear();
   for (int r = 0; r < joint_rows; ++r) {
     btSolverConstraint& row = m_tmpSolverNonContactConstraintPool[r];
     btSolverBody& a = m_tmpSolverBodyPool[row.m_solverBodyIdA];
     btSolverBody& b = m_tmpSolverBodyPool[row.m_solverBodyIdB];
+    // The velocity part as Bullet's convertJoint computed it (damping 1).
+    const btScalar velocity = RowVelocity(row, a.m_linearVelocity + a.m_externalForceImpulse,
+                                          a.m_angularVelocity + a.m_externalTorqueImpulse,
+                                          b.m_linearVelocity + b.m_externalForceImpulse,
+                                          b.m_angularVelocity + b.m_externalTorqueImpulse);
     if (rows::HoldsBodiesTogether(row)) {  // only these carry a position error
-      // The velocity part as Bullet's convertJoint computed it (damping 1).
-      const btScalar velocity = RowVelocity(row, a.m_linearVelocity + a.m_externalForceImpulse,
-                                            a.m_angularVelocity + a.m_externalTorqueImpulse,
-                                            b.m_linearVelocity + b.m_externalForceImpulse,
-                                            b.m_angularVelocity + b.m_externalTorqueImpulse);
       const btScalar velocity_impulse = -velocity * info.m_damping * row.m_jacDiagABInv;
       row.m_rhsPenetration = row.m_rhs - velocity_impulse;
       row.m_rhs = velocity_impulse;
+    } else if (no_load_speed_ > 0) {
+      // A hinge's motor row (the only other rows here), as a DC servo:
+      // Bullet made rhs = (command - velocity) / K_ii and limits +-T dt.
+      MotorRow& motor = motors_.emplace_back();
+      motor.row = r;
+      motor.start = velocity;
+      motor.command = double(row.m_rhs) / double(row.m_jacDiagABInv) + double(velocity);
+      motor.stall_impulse = row.m_upperLimit;
+      motor.no_load_speed = no_load_speed_;
+      // The sequential iterations before the exact solve keep to the line
+      // at the step's start velocity (the exact solve, at its end).
+      const double slope = motor.stall_impulse / motor.no_load_speed;
+      row.m_lowerLimit = static_cast<btScalar>(-motor.stall_impulse - slope * velocity);
+      row.m_upperLimit = static_cast<btScalar>(motor.stall_impulse - slope * velocity);
     }
     if (same_rows && joint_of_row_[r] == row.m_originalContactPoint) {
       const btScalar start = btMin(btMax(joint_impulse_[r], row.m_lowerLimit), row.m_upperLimit);
@@ -158,7 +173,7 @@ btScalar CreatureSolver::solveGroupCacheFriendlySetup(
     }
   }
 
-  exact_joints_ = joints_.Build(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool);
+  exact_joints_ = joints_.Build(m_tmpSolverNonContactConstraintPool, m_tmpSolverBodyPool, motors_);
 
   // Friction: Bullet 3.24 starts both rows at 0, and a block on a slope
   // below its friction angle crept 15-30 mm in 10 s. The contact point
@@ -221,7 +236,7 @@ btScalar CreatureSolver::solveSingleIteration(
   // instructions.)
   const bool exact_now = exact_joints_ && iteration == info.m_numIterations - 1;
   if (exact_now)
-    residual = joints_.Solve(/*push=*/false);
+    residual = motors_.empty() ? joints_.Solve(/*push=*/false) : joints_.SolveWithMotors();
   for (int r = 0; r < m_tmpSolverNonContactConstraintPool.size(); ++r) {
     btSolverConstraint& row = m_tmpSolverNonContactConstraintPool[r];
     if (exact_now && joints_.Holds(r))
@@ -233,23 +248,28 @@ btScalar CreatureSolver::solveSingleIteration(
   }
   if (iteration >= info.m_numIterations)
     return residual;
+  SolveContacts(&residual);
+  // Bullet stops early only once every row's change is exactly 0 (its
+  // threshold is 0).
+  return residual;
+}
+
+void CreatureSolver::SolveContacts(btScalar* residual) {
   for (int c = 0; c < m_tmpSolverContactConstraintPool.size(); ++c) {
     const btSolverConstraint& row = m_tmpSolverContactConstraintPool[c];
-    solved(Resolve<false>(m_tmpSolverBodyPool[row.m_solverBodyIdA],
-                          m_tmpSolverBodyPool[row.m_solverBodyIdB], row));
+    const btScalar delta = Resolve<false>(m_tmpSolverBodyPool[row.m_solverBodyIdA],
+                                          m_tmpSolverBodyPool[row.m_solverBodyIdB], row);
+    *residual = btMax(*residual, delta * delta);
   }
   for (int c = 0; c < m_tmpSolverContactConstraintPool.size(); ++c) {
     const btSolverConstraint& contact = m_tmpSolverContactConstraintPool[c];
     btSolverConstraint& first = m_tmpSolverContactFrictionConstraintPool[contact.m_frictionIndex];
     btSolverConstraint& second =
         m_tmpSolverContactFrictionConstraintPool[contact.m_frictionIndex + 1];
-    residual = btMax(residual, ResolveFriction(m_tmpSolverBodyPool[first.m_solverBodyIdA],
-                                               m_tmpSolverBodyPool[first.m_solverBodyIdB], first,
-                                               second, contact.m_appliedImpulse));
+    *residual = btMax(*residual, ResolveFriction(m_tmpSolverBodyPool[first.m_solverBodyIdA],
+                                                 m_tmpSolverBodyPool[first.m_solverBodyIdB], first,
+                                                 second, contact.m_appliedImpulse));
   }
-  // Bullet stops early only once every row's change is exactly 0 (its
-  // threshold is 0).
-  return residual;
 }
 
 btScalar CreatureSolver::solveGroupCacheFriendlyFinish(btCollisionObject** bodies, int body_count,

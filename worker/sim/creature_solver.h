@@ -37,6 +37,10 @@ class CreatureSolver final : public btSequentialImpulseConstraintSolver {
  public:
   // The solver settings this solver is written for, from the config.
   static void Configure(const SimConfig& config, btContactSolverInfo* info);
+  // The DC_SERVO motor model (MotorSpec): each hinge's motor row then joins
+  // the exact joint solve, within its torque-speed line. Without this call
+  // the motor rows are Bullet's velocity rows, clamped to their impulse.
+  void UseDcServos(double no_load_speed_rad_s) { no_load_speed_ = no_load_speed_rad_s; }
 
  protected:
   btScalar solveGroupCacheFriendlySetup(btCollisionObject** bodies, int body_count,
@@ -56,8 +60,14 @@ class CreatureSolver final : public btSequentialImpulseConstraintSolver {
                                          const btContactSolverInfo& info) override;
 
  private:
+  // One sequential pass over the contacts, then their friction; raises
+  // *residual to the largest change of impulse, squared.
+  void SolveContacts(btScalar* residual);
+
   JointSystem joints_;
-  bool exact_joints_ = false;  // joints_ holds this step's rows
+  bool exact_joints_ = false;     // joints_ holds this step's rows
+  double no_load_speed_ = 0;      // > 0: DC_SERVO motors
+  std::vector<MotorRow> motors_;  // this step's, with DC_SERVO
   // Each joint row's impulse at the end of the last step, and the
   // constraint it belonged to (a hinge makes the same rows every step).
   std::vector<btScalar> joint_impulse_;

@@ -79,17 +79,23 @@ void JointSystem::Analyse() {
   target_.resize(n);
   push_target_.resize(n);
   rhs_.resize(n);
+  cfm_.resize(n);
 }
 
 bool JointSystem::Build(btAlignedObjectArray<btSolverConstraint>& rows,
-                        btAlignedObjectArray<btSolverBody>& bodies) {
+                        btAlignedObjectArray<btSolverBody>& bodies,
+                        const std::vector<MotorRow>& motors) {
   rows_ = &rows;
   bodies_ = &bodies;
   std::vector<int> holding;
   std::vector<std::pair<int, int>> row_bodies;
   in_system_.assign(rows.size(), 0);
+  size_t next_motor = 0;
   for (int r = 0; r < rows.size(); ++r) {
-    if (!rows::HoldsBodiesTogether(rows[r]) || rows[r].m_cfm != 0)  // no softness either
+    const bool motor = next_motor < motors.size() && motors[next_motor].row == r;
+    if (motor)
+      ++next_motor;
+    else if (!rows::HoldsBodiesTogether(rows[r]) || rows[r].m_cfm != 0)  // no softness either
       continue;
     holding.push_back(r);
     row_bodies.emplace_back(rows[r].m_solverBodyIdA, rows[r].m_solverBodyIdB);
@@ -104,7 +110,7 @@ bool JointSystem::Build(btAlignedObjectArray<btSolverConstraint>& rows,
   }
 
   // Each row's Jacobian on its bodies and how its impulse moves them, then
-  // K's blocks, then a right-looking block Cholesky in place.
+  // K's blocks.
   const int n = static_cast<int>(nodes_.size());
   for (const Node& node : nodes_) {
     for (size_t a = 0; a < node.rows.size(); ++a) {
@@ -114,19 +120,86 @@ bool JointSystem::Build(btAlignedObjectArray<btSolverConstraint>& rows,
   }
   for (Node& node : nodes_) {
     const int size = static_cast<int>(node.rows.size());
-    node.diagonal.resize(size, size);
+    node.k_diagonal.resize(size, size);
     for (int a = 0; a < size; ++a)
       for (int b = 0; b <= a; ++b)
-        node.diagonal(a, b) = node.diagonal(b, a) =
+        node.k_diagonal(a, b) = node.k_diagonal(b, a) =
             Coupling(sides_[node.first + a], sides_[node.first + b]);
+    node.k_lower.resize(node.below.size());
     for (size_t k = 0; k < node.below.size(); ++k) {
       const Node& other = nodes_[node.below[k]];
-      Block& block = node.lower[k];
+      Block& block = node.k_lower[k];
       block.resize(static_cast<int>(other.rows.size()), size);
       for (int a = 0; a < block.rows(); ++a)
         for (int b = 0; b < size; ++b)
           block(a, b) = Coupling(sides_[other.first + a], sides_[node.first + b]);
     }
+  }
+  // Bullet's rhs is the velocity error times its row's 1 / K_ii.
+  for (int j = 0; j < n; ++j) {
+    const int size = static_cast<int>(nodes_[j].rows.size());
+    target_[j].resize(size);
+    push_target_[j].resize(size);
+    cfm_[j].setZero(size);
+    for (int a = 0; a < size; ++a) {
+      const btSolverConstraint& row = rows[nodes_[j].rows[a]];
+      target_[j][a] = double(row.m_rhs) / double(row.m_jacDiagABInv);
+      push_target_[j][a] = double(row.m_rhsPenetration) / double(row.m_jacDiagABInv);
+    }
+  }
+  // The motors: where each sits in the system, and its mode's row.
+  if (modes_.size() != motors.size())
+    modes_.assign(motors.size(), Mode::kTrack);
+  motors_.resize(motors.size());
+  for (size_t m = 0; m < motors.size(); ++m) {
+    Motor& motor = motors_[m];
+    motor.row = motors[m];
+    for (int j = 0; j < n; ++j) {
+      const auto at = std::find(nodes_[j].rows.begin(), nodes_[j].rows.end(), motors[m].row);
+      if (at != nodes_[j].rows.end()) {
+        motor.node = j;
+        motor.slot = static_cast<int>(at - nodes_[j].rows.begin());
+        motor.system_row = nodes_[j].first + motor.slot;
+        break;
+      }
+    }
+  }
+  SetMotorRows();
+  if (!Factor()) {
+    holding_rows_.clear();  // analyse again next time
+    in_system_.assign(rows.size(), 0);
+    return false;
+  }
+  return true;
+}
+
+void JointSystem::SetMotorRows() {
+  for (size_t m = 0; m < motors_.size(); ++m) {
+    const Motor& motor = motors_[m];
+    const MotorRow& row = motor.row;
+    // Full voltage: impulse = T dt (+-1 - w / w0), a row towards +-w0 whose
+    // compliance is w0 / (T dt).
+    double velocity = row.command;
+    double compliance = 0;
+    if (modes_[m] != Mode::kTrack) {
+      velocity = modes_[m] == Mode::kFullForward ? row.no_load_speed : -row.no_load_speed;
+      compliance = row.no_load_speed / row.stall_impulse;
+    }
+    target_[motor.node][motor.slot] = velocity - row.start;
+    push_target_[motor.node][motor.slot] = 0;  // the push pass turns no motor
+    cfm_[motor.node][motor.slot] = compliance;
+  }
+}
+
+bool JointSystem::Factor() {
+  // A right-looking block Cholesky in place.
+  const int n = static_cast<int>(nodes_.size());
+  for (int j = 0; j < n; ++j) {
+    Node& node = nodes_[j];
+    node.diagonal = node.k_diagonal;
+    for (int a = 0; a < node.diagonal.rows(); ++a)
+      node.diagonal(a, a) += cfm_[j][a];
+    node.lower = node.k_lower;
   }
   for (int j = 0; j < n; ++j) {
     Node& node = nodes_[j];
@@ -137,11 +210,8 @@ bool JointSystem::Build(btAlignedObjectArray<btSolverConstraint>& rows,
       double d = l(c, c);
       for (int k = 0; k < c; ++k)
         d -= l(c, k) * l(c, k);
-      if (!(d > 0)) {
-        holding_rows_.clear();  // analyse again next time
-        in_system_.assign(rows.size(), 0);
+      if (!(d > 0))
         return false;
-      }
       d = std::sqrt(d);
       l(c, c) = d;
       for (int r = c + 1; r < size; ++r) {
@@ -187,17 +257,6 @@ bool JointSystem::Build(btAlignedObjectArray<btSolverConstraint>& rows,
       }
     }
   }
-  // Bullet's rhs is the velocity error times its row's 1 / K_ii.
-  for (int j = 0; j < n; ++j) {
-    const int size = static_cast<int>(nodes_[j].rows.size());
-    target_[j].resize(size);
-    push_target_[j].resize(size);
-    for (int a = 0; a < size; ++a) {
-      const btSolverConstraint& row = rows[nodes_[j].rows[a]];
-      target_[j][a] = double(row.m_rhs) / double(row.m_jacDiagABInv);
-      push_target_[j][a] = double(row.m_rhsPenetration) / double(row.m_jacDiagABInv);
-    }
-  }
   return true;
 }
 
@@ -222,6 +281,8 @@ btScalar JointSystem::Solve(bool push) {
                                    body_b.internalGetDeltaLinearVelocity(),
                                    body_b.internalGetDeltaAngularVelocity());
       e[a] = (push ? push_target_[j][a] : target_[j][a]) - double(velocity);
+      if (cfm_[j][a] != 0)  // a soft row: its impulse so far relaxes it
+        e[a] -= cfm_[j][a] * double(push ? row.m_appliedPushImpulse : row.m_appliedImpulse);
     }
   }
   // L y = e, then L^T x = y, in place. The blocks are at most 6 x 6:
@@ -286,6 +347,90 @@ btScalar JointSystem::Solve(bool push) {
     }
   }
   return residual;
+}
+
+}  // namespace molecube::sim
+
+namespace molecube::sim {
+
+btScalar JointSystem::SolveWithMotors() {
+  // Each round switches at least one motor; a switch back and forth is cut
+  // short by the limit, the last solve standing.
+  constexpr int kMaxRounds = 4;
+  btScalar residual = Solve(/*push=*/false);
+  for (int round = 0; round < kMaxRounds; ++round) {
+    const std::vector<Mode> before = modes_;
+    if (!UpdateModes())
+      break;
+    Undo();
+    SetMotorRows();
+    if (!Factor()) {  // (not seen) back to the modes that factored
+      modes_ = before;
+      SetMotorRows();
+      Factor();
+      return Solve(/*push=*/false);
+    }
+    residual = Solve(/*push=*/false);
+  }
+  return residual;
+}
+
+bool JointSystem::UpdateModes() {
+  btAlignedObjectArray<btSolverConstraint>& rows = *rows_;
+  btAlignedObjectArray<btSolverBody>& bodies = *bodies_;
+  bool changed = false;
+  for (size_t m = 0; m < motors_.size(); ++m) {
+    const MotorRow& motor = motors_[m].row;
+    const btSolverConstraint& row = rows[motor.row];
+    btSolverBody& a = bodies[row.m_solverBodyIdA];
+    btSolverBody& b = bodies[row.m_solverBodyIdB];
+    const double impulse = row.m_appliedImpulse;
+    const double end_velocity =
+        motor.start + double(rows::RowVelocity(row, a.internalGetDeltaLinearVelocity(),
+                                               a.internalGetDeltaAngularVelocity(),
+                                               b.internalGetDeltaLinearVelocity(),
+                                               b.internalGetDeltaAngularVelocity()));
+    // The line at the commanded velocity: T dt (+-1 - command / w0).
+    const double slope = motor.stall_impulse / motor.no_load_speed;
+    const double forward = motor.stall_impulse - slope * motor.command;
+    const double reverse = -motor.stall_impulse - slope * motor.command;
+    // Single-precision velocities: a margin of float rounding.
+    const double impulse_margin = 1e-5 * motor.stall_impulse;
+    const double velocity_margin = 1e-5 * (motor.no_load_speed + std::abs(motor.command));
+    Mode next = modes_[m];
+    switch (modes_[m]) {
+      case Mode::kTrack:
+        if (impulse > forward + impulse_margin)
+          next = Mode::kFullForward;
+        else if (impulse < reverse - impulse_margin)
+          next = Mode::kFullReverse;
+        break;
+      case Mode::kFullForward:  // holds while it falls short of the command
+        if (end_velocity > motor.command + velocity_margin)
+          next = Mode::kTrack;
+        break;
+      case Mode::kFullReverse:
+        if (end_velocity < motor.command - velocity_margin)
+          next = Mode::kTrack;
+        break;
+    }
+    changed |= next != modes_[m];
+    modes_[m] = next;
+  }
+  return changed;
+}
+
+void JointSystem::Undo() {
+  btAlignedObjectArray<btSolverConstraint>& rows = *rows_;
+  btAlignedObjectArray<btSolverBody>& bodies = *bodies_;
+  for (size_t j = 0; j < nodes_.size(); ++j) {
+    for (int a = 0; a < rhs_[j].size(); ++a) {
+      btSolverConstraint& row = rows[nodes_[j].rows[a]];
+      const auto delta = static_cast<btScalar>(rhs_[j][a]);
+      row.m_appliedImpulse -= delta;
+      rows::Apply(bodies[row.m_solverBodyIdA], bodies[row.m_solverBodyIdB], row, -delta);
+    }
+  }
 }
 
 }  // namespace molecube::sim

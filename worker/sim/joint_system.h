@@ -11,6 +11,16 @@
 // the factor has (almost) no entries K does not: the pattern is found once,
 // the numbers once a step. Used by CreatureSolver on Bullet's solver
 // pools; one per world.
+//
+// With the DC_SERVO motor model each hinge's motor row joins its node
+// (MotorSpec in common/sim_config.h): the motor then holds the commanded
+// velocity exactly while its torque-speed line allows, and otherwise gives
+// full voltage, a soft row towards +-w0 with compliance w0 / (T dt), so
+// that the torque it applies is the DC line's at the step's end velocity
+// (implicit: stable however small the inertia it drives). Which of the
+// three a motor is in is found by an active set: solve, check each motor's
+// impulse and end velocity against its line, switch the ones that broke
+// it, solve again.
 #pragma once
 
 #include <array>
@@ -21,18 +31,33 @@
 
 namespace molecube::sim {
 
+// A DC_SERVO motor's row, as CreatureSolver finds it in the pool.
+struct MotorRow {
+  int row = 0;               // in the pool
+  double command = 0;        // the commanded row velocity (rad/s)
+  double start = 0;          // the row's velocity that Bullet's rhs is relative to
+  double stall_impulse = 0;  // T dt
+  double no_load_speed = 0;  // w0 (rad/s)
+};
+
 class JointSystem {
  public:
   // Takes the joint rows that have no limits (rhs: velocity part,
   // rhsPenetration: position part, as CreatureSolver splits them) and
   // factors their effective mass. Returns false when the rows are
   // degenerate; the caller then solves them one by one.
+  // motors: the DC_SERVO motors' rows, which join the system; none for
+  // the VELOCITY_ROW model, whose motor rows stay with the caller.
   bool Build(btAlignedObjectArray<btSolverConstraint>& rows,
-             btAlignedObjectArray<btSolverBody>& bodies);
+             btAlignedObjectArray<btSolverBody>& bodies, const std::vector<MotorRow>& motors = {});
   // One exact correction of every row: of the velocities (push = false,
   // accumulating m_appliedImpulse) or of the push velocities (push = true,
   // m_appliedPushImpulse). Returns the largest change of impulse, squared.
   btScalar Solve(bool push);
+  // Solve(false) with the motors' active set: solves, then switches each
+  // motor whose impulse or end velocity broke its torque-speed line and
+  // solves again, until none does (a few rounds at most).
+  btScalar SolveWithMotors();
   // Whether row r of the pool is one of the system's.
   bool Holds(int r) const { return r < static_cast<int>(in_system_.size()) && in_system_[r]; }
 
@@ -45,6 +70,8 @@ class JointSystem {
     std::vector<int> below;    // nodes eliminated later that its factor column reaches (ascending)
     std::vector<Block> lower;  // L(below[k], this), as below
     Block diagonal;            // K(this, this), then its Cholesky factor
+    Block k_diagonal;          // K(this, this), kept for a new factor
+    std::vector<Block> k_lower;  // K(below[k], this)
   };
   // The structure: nodes, their order and the factor's pattern, from the
   // rows' joints and bodies. Kept while the rows stay the same.
@@ -58,6 +85,21 @@ class JointSystem {
   using RowSides = std::array<Side, 2>;
   void SideOf(int row, int side, Side* out) const;
   static double Coupling(const RowSides& a, const RowSides& b);  // K entry of two rows
+  // Cholesky of K, with each row's compliance on the diagonal, into the
+  // nodes' diagonal and lower blocks. False when K is not positive definite.
+  bool Factor();
+  // The motors' targets and compliances from their modes.
+  void SetMotorRows();
+  // Switches the motors whose last solve broke their line; whether any did.
+  bool UpdateModes();
+  // Takes back the impulses of the last Solve(false).
+  void Undo();
+  enum class Mode : char { kTrack, kFullForward, kFullReverse };
+  struct Motor {
+    MotorRow row;
+    int system_row = 0;  // index into sides_, cfm_, ...
+    int node = 0, slot = 0;
+  };
 
   btAlignedObjectArray<btSolverConstraint>* rows_ = nullptr;
   btAlignedObjectArray<btSolverBody>* bodies_ = nullptr;
@@ -66,7 +108,9 @@ class JointSystem {
   std::vector<std::pair<int, int>> row_bodies_;  // their bodies, as Analyse saw them
   std::vector<Node> nodes_;                      // in elimination order
   std::vector<RowSides> sides_;                  // per system row, in node order
-  std::vector<Vector> target_, push_target_, rhs_;
+  std::vector<Vector> target_, push_target_, rhs_, cfm_;
+  std::vector<Motor> motors_;
+  std::vector<Mode> modes_;  // per motor, kept from step to step
 };
 
 }  // namespace molecube::sim

@@ -28,6 +28,8 @@ class RigidGroupWorld final : public CreatureWorld {
                   const GroundSurface* surface)
       : config_(config), collision_config_(SmallPools()), dispatcher_(&collision_config_) {
     CreatureSolver::Configure(config, &solver_info_);
+    if (config.motor.model == MotorModel::kDcServo)
+      solver_.UseDcServos(config.motor.no_load_speed_rad_s);
     ground_ = MakeGround(config, &ground_shape_);
 
     bodies_info_ = BuildCreatureBodies(layout, config);

@@ -123,20 +123,29 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
   std::vector<double> targets(joints.size(), 0.0);
   const Eigen::Vector3d gravity_direction = GravityDirection(config);
 
+  // The controller (and the rest phase's hold) runs at its own ticks, each
+  // phase's first step and every steps_per_tick after it, and the motors
+  // keep its targets in between: a finer physics step moves no tick.
+  const int steps_per_tick = config.StepsPerTick();
+  const double control_period_s = config.control.PeriodS();
   for (int step = 0; step < total_steps; ++step) {
     if (step == rest_steps)
       task.Begin(creature.layout, world);
-    if (step < rest_steps) {
-      for (size_t j = 0; j < joints.size(); ++j) {
-        const double rest_angle =
-            perturbation.rest_angles_rad[static_cast<size_t>(joints[j].module)];
-        targets[j] = std::clamp(-kHoldGain * (world.JointAngle(static_cast<int>(j)) - rest_angle),
-                                -max_velocity, max_velocity);
+    const bool resting = step < rest_steps;
+    const int phase_step = resting ? step : step - rest_steps;
+    if (phase_step % steps_per_tick == 0) {
+      if (resting) {
+        for (size_t j = 0; j < joints.size(); ++j) {
+          const double rest_angle =
+              perturbation.rest_angles_rad[static_cast<size_t>(joints[j].module)];
+          targets[j] = std::clamp(-kHoldGain * (world.JointAngle(static_cast<int>(j)) - rest_angle),
+                                  -max_velocity, max_velocity);
+        }
+      } else {
+        const Sensors sensors(creature.layout, world, gravity_direction,
+                              (phase_step / steps_per_tick) * control_period_s, &task);
+        controller->Targets(sensors, targets);
       }
-    } else {
-      const Sensors sensors(creature.layout, world, gravity_direction,
-                            (step - rest_steps) * config.time_step_s, &task);
-      controller->Targets(sensors, targets);
     }
     for (size_t j = 0; j < joints.size(); ++j)
       world.SetMotorTarget(static_cast<int>(j), targets[j]);

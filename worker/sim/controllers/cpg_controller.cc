@@ -1,6 +1,7 @@
 // CPG (common/controllers/cpg_genes.h): a phase oscillator per molecube,
 // coupled along the molecube tree, with feedback from its joint angle;
-// explicit Euler on the physics' time step. Every phase starts at 0.
+// explicit Euler at the control rate (control.rate_hz), whatever the
+// physics' step. Every phase starts at 0.
 #include "worker/sim/controllers/cpg_controller.h"
 
 #include <numbers>
@@ -25,7 +26,7 @@ struct Oscillator {
 class CpgController final : public Controller {
  public:
   CpgController(const Genome& genome, const CreatureLayout& layout, const SimConfig& config)
-      : dt_(config.time_step_s) {
+      : dt_(config.control.PeriodS()) {
     const CpgSpec& spec = config.cpg;
     const MolecubeTree tree = BuildMolecubeTree(genome, layout);
     parent_ = tree.parent;

@@ -1,0 +1,315 @@
+#!/usr/bin/python3
+"""Asks how much of a run's fitness is the physics and how much the
+integrator: re-evaluates the best genomes of a finished run with a smaller
+physics step and a solver run longer, and prints the share of its fitness
+each genome keeps, beside the share it keeps when the friction moves by one
+part in a million.
+
+    tests/bench/convergence.py runs/quick-DATE [--genomes N] [--min-fitness F] [--jobs J]
+
+The method is Erez, Tassa & Todorov (ICRA 2015, "Simulation tools for
+model-based robotics"): an engine is measured against itself at smaller
+steps, the converged answer standing in for the true one. A gait's fitness
+that survives a step of 1/2 and 1/4 and four times the solver iterations
+is a property of the modelled physics; one that does not lives on the
+integrator's error. But a walking creature is chaotic (contacts make and
+break), so no change leaves its fitness exactly alone: the friction
+multiplied by 1 + 1e-6, a change far below anything physical, gives the
+floor that chaos sets, and a step change is only meaningful against it.
+
+The genomes: the distinct ones (by genome content) of the run's last kept
+set (the kept fraction of its last stored generation, molecube-master report
+--export, in rank order) whose stored fitness is at least --min-fitness, at
+most --genomes of them. Each is evaluated by molecube-sim under the run's
+own sim config, trials and aggregate included, so the nominal evaluation is
+the stored fitness again (a warning says when it is not), and then under
+that config changed in one thing at a time. A genome's share is the changed
+fitness over its nominal one; an evaluation that is not OK (UNSTABLE) counts
+as share 0. The run dir is only read.
+"""
+import argparse
+import concurrent.futures
+import json
+import os
+import re
+import sqlite3
+import statistics
+import subprocess
+import sys
+import tempfile
+import urllib.parse
+from contextlib import closing
+
+
+def fail(message):
+    sys.exit(f"convergence.py: {message}")
+
+
+# ---- the text format of the stored config: enough of it to edit fields ----
+
+# A quoted string, a comment or a brace: what brace matching must see.
+TOKEN = re.compile(r'"(?:[^"\\\n]|\\.)*"|#[^\n]*|[{}]')
+# One field: `name: value` or `name {` (the body follows).
+ENTRY = re.compile(r'(\w+)\s*(?::\s*("(?:[^"\\\n]|\\.)*"|[^\s{}"#]+)|:?\s*\{)')
+
+
+def body_end(text, start):
+    """The index of the brace closing the message whose body starts at start."""
+    depth = 1
+    for m in TOKEN.finditer(text, start):
+        depth += {"{": 1, "}": -1}.get(m.group(), 0)
+        if depth == 0:
+            return m.start()
+    fail("unbalanced braces in the stored config")
+
+
+def find(body, name):
+    """The span of a top-level field of a message body: a scalar's value or a
+    sub-message's body (inside its braces); None when absent."""
+    i = 0
+    while i < len(body):
+        m = ENTRY.match(body, i)
+        if m is None and body[i] == "#":  # a comment: to the end of its line
+            i = body.find("\n", i) + 1 or len(body)
+        elif m is None:  # white space, a separator
+            i += 1
+        elif m.group(2) is not None:
+            if m.group(1) == name:
+                return m.start(2), m.end(2)
+            i = m.end()
+        else:
+            end = body_end(body, m.end())
+            if m.group(1) == name:
+                return m.end(), end
+            i = end + 1
+    return None
+
+
+def value(body, name, default):
+    span = find(body, name)
+    return body[span[0]:span[1]] if span else default
+
+
+def with_value(body, name, new):
+    """The body with the top-level scalar `name` set to new (added if absent)."""
+    span = find(body, name)
+    if span is None:
+        return f"{body.rstrip()}\n{name}: {new}\n"
+    return body[:span[0]] + str(new) + body[span[1]:]
+
+
+def with_sub(body, name, change):
+    """The body with sub-message `name`'s body replaced by change(its body)."""
+    start, end = find(body, name)
+    return body[:start] + change(body[start:end]) + body[end:]
+
+
+# ---- the three kinds of change ----
+
+def friction_variant(block, factor):
+    return with_value(block, "friction", repr(float(value(block, "friction", "0.8")) * factor))
+
+
+def physics_step_variant(block, factor):
+    """The sim block with the step the integrator takes divided by factor (an
+    integer). With a `solver { substeps: N }` sub-message the integrator takes
+    N substeps per time_step_s (N = 1 when the field is absent), so its step
+    is time_step_s / N: N is multiplied by factor and time_step_s, which the
+    controller and the phases count in, is left alone. Without a solver
+    block the step is time_step_s itself (1/60 when absent), divided."""
+    if find(block, "solver") is not None:
+        return with_sub(block, "solver", lambda solver: with_value(
+            solver, "substeps", int(value(solver, "substeps", "1")) * factor))
+    step = float(value(block, "time_step_s", repr(1 / 60)))
+    return with_value(block, "time_step_s", repr(step / factor))
+
+
+def iterations_variant(block, factor):
+    """The sim block with the constraint solver's iterations per step
+    multiplied by factor (an integer): `solver { iterations: N }` when the
+    solver block names them, else the field solver_iterations (20 when
+    absent)."""
+    solver = find(block, "solver")
+    if solver is not None and find(block[solver[0]:solver[1]], "iterations") is not None:
+        return with_sub(block, "solver", lambda solver: with_value(
+            solver, "iterations", int(value(solver, "iterations", "")) * factor))
+    return with_value(block, "solver_iterations", int(value(block, "solver_iterations", "20")) * factor)
+
+
+VARIANTS = [
+    ("friction x (1 + 1e-6)", lambda b: friction_variant(b, 1 + 1e-6)),
+    ("physics step / 2", lambda b: physics_step_variant(b, 2)),
+    ("physics step / 4", lambda b: physics_step_variant(b, 4)),
+    ("iterations x 4", lambda b: iterations_variant(b, 4)),
+]
+
+
+# ---- the run ----
+
+def read_run(run_dir):
+    """(stored config text, last stored generation), from run.db read-only."""
+    if not os.path.isdir(run_dir):
+        fail(f"{run_dir}: no such run dir")
+    db = os.path.join(run_dir, "run.db")
+    if not os.path.isfile(db):
+        fail(f"{db}: no run.db in the run dir")
+    try:
+        uri = "file:" + urllib.parse.quote(os.path.abspath(db)) + "?mode=ro"
+        with closing(sqlite3.connect(uri, uri=True)) as con:
+            config = con.execute("SELECT config FROM run").fetchone()[0]
+            (last,) = con.execute("SELECT MAX(generation) FROM generation").fetchone()
+    except (sqlite3.Error, TypeError) as e:
+        fail(f"{db}: cannot read the run: {e}")
+    if last is None:
+        fail(f"{db}: no generation stored yet")
+    return config, last
+
+
+def kept_genomes(bin_dir, run_dir, config, last):
+    """The export rows of the last kept set's distinct genomes, in rank order,
+    and the kept count (population_size x kept_fraction, as the engine rounds)."""
+    population = int(value(config, "population_size", "0"))
+    kept = int(population * float(value(config, "kept_fraction", "0")) + 0.5)
+    master = os.path.join(bin_dir, "molecube-master")
+    if not os.access(master, os.X_OK):
+        fail(f"{master}: no molecube-master there (build it, or name its dir with --bin)")
+    out = subprocess.run([master, "report", "--run-dir", run_dir, "--export", str(last)],
+                         capture_output=True, text=True)
+    if out.returncode != 0:
+        fail(f"molecube-master report --run-dir {run_dir} --export {last} failed: "
+             f"{(out.stderr or out.stdout).strip()}")
+    rows, seen = [], set()
+    for line in out.stdout.splitlines():
+        row = json.loads(line)
+        key = json.dumps(row["genome"], sort_keys=True)
+        if row["rank"] < kept and key not in seen:
+            seen.add(key)
+            rows.append(row)
+    return rows, kept
+
+
+def sim_block(config, db):
+    span = find(config, "sim")
+    if span is None:
+        fail(f"{db}: the stored config has no sim block")
+    return config[span[0]:span[1]]
+
+
+def evaluate(sim, genome_path, config_path, what):
+    """molecube-sim's JSON result; what names the genome and the change."""
+    out = subprocess.run([sim, genome_path, "--sim-config", config_path, "--json"],
+                         capture_output=True, text=True)
+    if out.returncode != 0:
+        fail(f"{sim} failed (exit {out.returncode}) on {what}: {out.stderr.strip()}")
+    try:
+        return json.loads(out.stdout.strip().splitlines()[-1])
+    except (IndexError, ValueError):
+        fail(f"{sim} printed no JSON result on {what}: {out.stdout.strip()[:200]!r}")
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("run_dir")
+    parser.add_argument("--genomes", type=int, default=16, help="at most this many distinct genomes, best first (16)")
+    parser.add_argument("--min-fitness", type=float, default=0.5,
+                        help="only genomes whose stored fitness is at least this, in module lengths (0.5)")
+    parser.add_argument("--bin", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "build", "bin"),
+                        help="where molecube-master and molecube-sim are (default: build/bin)")
+    parser.add_argument("--jobs", type=int, default=os.cpu_count() or 1,
+                        help="molecube-sim processes at once (default: the CPU count)")
+    args = parser.parse_args()
+    if args.genomes < 1 or args.jobs < 1:
+        parser.error("--genomes and --jobs must be at least 1")
+
+    config, last = read_run(args.run_dir)
+    db = os.path.join(args.run_dir, "run.db")
+    block = sim_block(config, db)
+    rows, kept = kept_genomes(args.bin, args.run_dir, config, last)
+    taken = [r for r in rows if r["status"] == "OK" and r["fitness"] >= args.min_fitness][:args.genomes]
+    if not taken:
+        fail(f"{db}: none of the {len(rows)} distinct genomes of generation {last}'s kept set "
+             f"has a fitness >= {args.min_fitness}")
+    sim = os.path.join(args.bin, "molecube-sim")
+    if not os.access(sim, os.X_OK):
+        fail(f"{sim}: no molecube-sim there (build it, or name its dir with --bin)")
+
+    name = value(config, "name", '"experiment"').strip('"')
+    about = [f"experiment {name}"]
+    if find(block, "controller"):
+        about.append(f"controller {value(block, 'controller', '')}")
+    if find(block, "task"):
+        span = find(block, "task")
+        about.append(f"task {value(block[span[0]:span[1]], 'type', 'LOCOMOTION')}")
+    print(f"convergence of {args.run_dir}: {', '.join(about)}; generation {last}")
+    print(f"took {len(taken)} of the {len(rows)} distinct genomes of the kept set ({kept} ranks), "
+          f"those with a stored fitness >= {args.min_fitness}, at most {args.genomes}")
+
+    configs = [("nominal", block)] + [(label, change(block)) for label, change in VARIANTS]
+    with tempfile.TemporaryDirectory() as tmp:
+        genome_files, config_files = [], []
+        for i, row in enumerate(taken):
+            genome_files.append(os.path.join(tmp, f"genome{i}.json"))
+            with open(genome_files[-1], "w") as f:
+                json.dump(row["genome"], f)
+        for v, (_, text) in enumerate(configs):
+            config_files.append(os.path.join(tmp, f"sim{v}.pbtxt"))
+            with open(config_files[-1], "w") as f:
+                f.write(text)
+        # Every (change, genome) pair at once, keyed: the order they end in is no matter.
+        with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
+            futures = {(v, i): pool.submit(evaluate, sim, genome_files[i], config_files[v],
+                                           f"genome id {row['id']} (rank {row['rank']}) under {configs[v][0]}")
+                       for v in range(len(configs)) for i, row in enumerate(taken)}
+            try:
+                results = {key: future.result() for key, future in futures.items()}
+            except BaseException:
+                pool.shutdown(cancel_futures=True)  # the first failure ends the run
+                raise
+
+    # The nominal evaluation: the stored fitness again, bit for bit.
+    nominal = []
+    for i, row in enumerate(taken):
+        r = results[(0, i)]
+        named = f"genome id {row['id']} (rank {row['rank']}, hash {r.get('genome_hash', '?')})"
+        if r["status"] != "OK" or r["fitness"] != row["fitness"]:
+            print(f"convergence.py: warning: {named} re-evaluates to {r['status']} {r['fitness']!r}, "
+                  f"stored {row['status']} {row['fitness']!r}", file=sys.stderr)
+        if r["status"] != "OK" or r["fitness"] <= 0:
+            print(f"convergence.py: warning: {named} has no share: its nominal fitness is "
+                  f"{r['status']} {r['fitness']!r}", file=sys.stderr)
+            nominal.append(None)
+        else:
+            nominal.append(r["fitness"])
+    fitted = [f for f in nominal if f is not None]
+    if not fitted:
+        fail("no genome has a positive nominal fitness to take shares of")
+    print(f"nominal fitness: champion {results[(0, 0)]['fitness']:.2f}, median {statistics.median(fitted):.2f}, "
+          f"{sum(results[(0, i)]['fitness'] == r['fitness'] for i, r in enumerate(taken))} of {len(taken)} "
+          f"equal to the stored one")
+
+    table, cells = [], []
+    for v, (label, _) in enumerate(configs[1:], start=1):
+        shares, not_ok = {}, {}
+        for i, n in enumerate(nominal):
+            r = results[(v, i)]
+            if r["status"] != "OK":
+                not_ok[r["status"]] = not_ok.get(r["status"], 0) + 1
+            if n is not None:
+                shares[i] = r["fitness"] / n if r["status"] == "OK" else 0.0
+        bad = sum(not_ok.values())
+        if bad:
+            kinds = ", ".join(f"{count} {status}" for status, count in sorted(not_ok.items()))
+            print(f"note: {label}: {bad} of {len(taken)} evaluations not OK ({kinds}), counted as share 0")
+        med = statistics.median(shares.values())
+        champ = f"{shares[0]:.2f}" if 0 in shares else "-"
+        table.append(f"| {label} | {med:.2f} | {champ} | {min(shares.values()):.2f} | {bad} |")
+        cells.append(f"{med:.2f} / {champ}")
+    print("| change | median share | champion share | min share | not OK |")
+    print("|---|---|---|---|---|")
+    print("\n".join(table))
+    print("row for the docs (NAME | floor med / champ | step/2 med / champ | step/4 med / champ | iter x4 med / champ):")
+    print(f"| {name} | {' | '.join(cells)} |")
+
+
+if __name__ == "__main__":
+    main()

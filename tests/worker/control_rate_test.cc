@@ -1,0 +1,177 @@
+// The controller's clock (SimConfig::control): its ticks fall at k / rate_hz
+// of each phase whatever the physics step, so halving or quartering
+// time_step_s moves no tick, and an open-loop controller (SINE, or CPG
+// without feedback) gives the same targets bit for bit.
+#include <cstring>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "common/controllers/cpg_genes.h"
+#include "common/random_creature.h"
+#include "worker/sim/controller.h"
+#include "worker/sim/controllers/cpg_controller.h"
+#include "worker/sim/controllers/neural_controller.h"
+#include "worker/sim/controllers/sine_controller.h"
+#include "worker/sim/simulator.h"
+
+namespace molecube::sim {
+namespace {
+
+// What the registered controller of one type was asked, tick by tick.
+struct Tape {
+  std::vector<double> times;
+  std::vector<std::vector<double>> targets;
+};
+
+// Wraps the runtime of `type` so that each tick is written to the tape; the
+// original runtime comes back when it goes.
+class Recording {
+ public:
+  Recording(ControllerType type, ControllerFactory original, Tape* tape)
+      : type_(type), original_(original) {
+    RegisterControllerRuntime(
+        type, [original, tape](const Genome& genome, const CreatureLayout& layout,
+                               const SimConfig& config) {
+          struct Recorder final : Controller {
+            std::unique_ptr<Controller> inner;
+            Tape* tape = nullptr;
+            void Targets(const Sensors& sensors, std::span<double> targets) override {
+              inner->Targets(sensors, targets);
+              tape->times.push_back(sensors.time_s());
+              tape->targets.emplace_back(targets.begin(), targets.end());
+            }
+          };
+          auto recorder = std::make_unique<Recorder>();
+          recorder->inner = original(genome, layout, config);
+          recorder->tape = tape;
+          return std::unique_ptr<Controller>(std::move(recorder));
+        });
+  }
+  ~Recording() { RegisterControllerRuntime(type_, original_); }
+
+ private:
+  ControllerType type_;
+  ControllerFactory original_;
+};
+
+bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+// The tape of one evaluation at the default step divided by `divisor`.
+Tape Record(const Genome& genome, SimConfig config, int divisor, ControllerFactory runtime) {
+  config.time_step_s /= divisor;
+  Tape tape;
+  {
+    Recording recording(config.controller, runtime, &tape);
+    const EvaluationResult r = Evaluate(genome, config);
+    EXPECT_EQ(r.status, EvalStatus::kOk) << r.reason;
+  }
+  return tape;
+}
+
+SimConfig ShortRun(ControllerType controller) {
+  SimConfig config;
+  config.controller = controller;
+  config.rest_s = 0.5;
+  config.motion_s = 2;
+  return config;
+}
+
+// Random creatures of the controller, with `edit` applied to each gene.
+std::vector<Genome> Creatures(const SimConfig& config, int count, uint64_t seed,
+                              void (*edit)(Gene&) = nullptr) {
+  RandomCreatureOptions options;
+  options.limits = {4, 10, 4};
+  options.controller = config.Controller();
+  options.passive_fraction = 0.2;
+  Rng rng(seed);
+  std::vector<Genome> genomes;
+  for (int i = 0; i < count; ++i) {
+    Genome g = RandomCreature(4 + i % 7, options, rng);
+    for (Module& m : g.modules)
+      if (edit != nullptr && m.type == ModuleType::kMolecube)
+        edit(m.gene);
+    genomes.push_back(g);
+  }
+  return genomes;
+}
+
+// The runtime the registry holds for the type (worker/sim/controller.cc).
+ControllerFactory Runtime(ControllerType type) {
+  switch (type) {
+    case ControllerType::kNeural:
+      return MakeNeuralController;
+    case ControllerType::kCpg:
+      return MakeCpgController;
+    default:
+      return MakeSineController;
+  }
+}
+
+TEST(ControlRate, TicksStayPutWhenThePhysicsStepIsHalvedOrQuartered) {
+  const SimConfig config = ShortRun(ControllerType::kNeural);
+  // NEURAL is closed loop: its targets differ, its ticks must not.
+  for (const Genome& genome : Creatures(config, 6, 11)) {
+    const Tape base = Record(genome, config, 1, Runtime(ControllerType::kNeural));
+    ASSERT_EQ(base.times.size(), 120u);  // 2 s at 60 Hz
+    for (int k = 0; k < 120; ++k)
+      ASSERT_EQ(base.times[k], k * (1.0 / 60)) << "tick " << k;
+    for (int divisor : {2, 4}) {
+      const Tape finer = Record(genome, config, divisor, Runtime(ControllerType::kNeural));
+      EXPECT_TRUE(SameBits(base.times, finer.times)) << "time_step_s / " << divisor;
+    }
+  }
+}
+
+TEST(ControlRate, OpenLoopTargetsAreTheSameBitForBitAtAFinerStep) {
+  const SimConfig sine = ShortRun(ControllerType::kSine);
+  // CPG without feedback is open loop too: it integrates at the control
+  // rate, so its phases see the same steps.
+  const SimConfig cpg = ShortRun(ControllerType::kCpg);
+  auto no_feedback = [](Gene& gene) {
+    gene.set(kCpgFeedback, 0);
+  };
+  for (const auto& [config, genomes] : {std::pair{sine, Creatures(sine, 8, 21)},
+                                        std::pair{cpg, Creatures(cpg, 8, 22, no_feedback)}}) {
+    for (const Genome& genome : genomes) {
+      const Tape base = Record(genome, config, 1, Runtime(config.controller));
+      for (int divisor : {2, 4}) {
+        const Tape finer = Record(genome, config, divisor, Runtime(config.controller));
+        ASSERT_EQ(base.targets.size(), finer.targets.size());
+        for (size_t k = 0; k < base.targets.size(); ++k)
+          ASSERT_TRUE(SameBits(base.targets[k], finer.targets[k]))
+              << "controller " << static_cast<int>(config.controller) << ", time_step_s / "
+              << divisor << ", tick " << k;
+      }
+    }
+  }
+}
+
+TEST(ControlRate, ASlowerRateTicksLessOftenAndHoldsBetweenTicks) {
+  SimConfig config = ShortRun(ControllerType::kSine);
+  config.control.rate_hz = 20;
+  const Genome genome = Creatures(config, 1, 31).front();
+  const Tape tape = Record(genome, config, 1, Runtime(ControllerType::kSine));
+  ASSERT_EQ(tape.times.size(), 40u);  // 2 s at 20 Hz
+  EXPECT_EQ(tape.times[1], 1 / 20.0);
+}
+
+TEST(ControlRate, AStepThatDoesNotDivideThePeriodIsRefusedByName) {
+  SimConfig config;
+  config.time_step_s = 0.007;
+  EXPECT_NE(SimConfigError(config).find("does not divide the control period"), std::string::npos)
+      << SimConfigError(config);
+  config = SimConfig{};
+  config.control.rate_hz = 0.5;
+  EXPECT_NE(SimConfigError(config).find("control.rate_hz = 0.5"), std::string::npos)
+      << SimConfigError(config);
+  config = SimConfig{};
+  config.time_step_s = 1.0 / 240;
+  EXPECT_EQ(SimConfigError(config), "");
+  EXPECT_EQ(config.StepsPerTick(), 4);
+}
+
+}  // namespace
+}  // namespace molecube::sim
