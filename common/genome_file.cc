@@ -1,5 +1,6 @@
 #include "common/genome_file.h"
 
+#include <algorithm>
 #include <cctype>
 
 #include <fmt/format.h>
@@ -9,6 +10,7 @@
 #include "common/body_codec.h"
 #include "common/config.h"
 #include "common/controller.h"
+#include "common/physics_version.h"
 #include "common/proto_codec.h"
 #include "common/text_format.h"
 #include "molecube/v1/creature.pb.h"
@@ -156,18 +158,29 @@ CreatureFile LoadCreatureFile(const std::string& path, int gene_length) {
   if (proto.has_fitness())
     file.fitness = proto.fitness();
   file.trial_fitness.assign(proto.trial_fitness().begin(), proto.trial_fitness().end());
+  if (proto.has_physics_version())
+    file.physics_version = static_cast<int>(std::min<uint32_t>(proto.physics_version(), 1u << 30));
   return file;
 }
 
 std::string CreatureToText(const Genome& genome, const SimConfig& config,
-                           const EvaluationResult& stored) {
+                           const EvaluationResult& stored, int physics_version) {
   v1::Creature proto;
   *proto.mutable_genome() = GenomeToProto(genome);
   *proto.mutable_sim_config() = SimConfigToProto(config);
   proto.set_fitness(stored.fitness);
   for (const EvaluationResult& t : stored.trials)
     proto.add_trial_fitness(t.fitness);
+  proto.set_physics_version(static_cast<uint32_t>(physics_version));
   return ReadableText(proto);
+}
+
+std::string StoredFitnessMismatch(int physics_version) {
+  if (physics_version != kPhysicsVersion) {
+    return fmt::format("it was made under physics version {}, and this build simulates version {}",
+                       physics_version, kPhysicsVersion);
+  }
+  return "another build, or another machine's floating point?";
 }
 
 std::string GenomeToText(const Genome& genome) {

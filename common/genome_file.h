@@ -29,15 +29,20 @@ struct CreatureFile {
   // The stored fitness and each trial's, when the file carries them.
   std::optional<double> fitness;
   std::vector<double> trial_fitness;
+  int physics_version = 1;  // that of the stored fitness (common/physics_version.h)
 };
 // Any genome or creature file. The gene length is the carried config's
 // max_modules, else `gene_length`.
 CreatureFile LoadCreatureFile(const std::string& path, int gene_length);
 
 std::string GenomeToText(const Genome& genome);
-// A creature file's text (molecube.v1.Creature), with the stored result.
+// A creature file's text (molecube.v1.Creature), with the stored result and
+// the physics version it was computed under.
 std::string CreatureToText(const Genome& genome, const SimConfig& config,
-                           const EvaluationResult& stored);
+                           const EvaluationResult& stored, int physics_version);
+// What a stored fitness that a replay did not meet may owe it to: another
+// physics version, or else another build or machine.
+std::string StoredFitnessMismatch(int physics_version);
 nlohmann::json GenomeToJson(const Genome& genome);
 
 }  // namespace molecube

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
 
+#include "common/physics_version.h"
 #include "common/text_format.h"
 #include "master/evolution/search.h"
 #include "master/summary.h"
@@ -52,6 +53,17 @@ RunSession::RunSession(const RunSource& source, MasterHooks hooks)
     store_ =
         RunStore::Create(source.run_dir, config_, fmt::format("{}-{}", config_.name, config_.seed));
   } else {
+    // Checked before Open migrates an older schema in place: a run refused
+    // here stays as the build that made it can resume it.
+    if (const int version = RunStore::PhysicsVersionOf(source.run_dir);
+        version != kPhysicsVersion) {
+      // Its workers would all fail the physics check at hello: say why first.
+      throw InputError(fmt::format(
+          "cannot resume {}: it was made under physics version {}, and this build simulates "
+          "version {} (docs/simulation.md, \"Physics versions\"); report, serve and "
+          "molecube-view still read it, and a new run continues under this physics",
+          source.run_dir, version, kPhysicsVersion));
+    }
     store_ = RunStore::Open(source.run_dir, /*read_only=*/false);
     const ExperimentConfig& stored = store_->config();
     config_ = stored;

@@ -11,6 +11,7 @@
 
 #include "common/build_info.h"
 #include "common/genome_file.h"
+#include "common/physics_version.h"
 
 namespace molecube {
 
@@ -31,6 +32,7 @@ nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcom
       {"experiment", config.name},
       {"seed", config.seed},
       {"build_id", kBuildId},
+      {"physics_version", kPhysicsVersion},
       {"generations", generations},
       {"population_size", config.population_size},
       // Every individual of every generation got a fitness; the kept ones

@@ -12,11 +12,13 @@
 #include <CLI/CLI.hpp>
 #include <GL/freeglut.h>
 #include <fmt/format.h>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include "common/config.h"
 #include "common/genome_file.h"
 #include "common/logging.h"
+#include "common/physics_version.h"
 #include "common/text_format.h"
 #include "common/validity.h"
 #include "master/evolution/map_elites.h"
@@ -38,8 +40,9 @@ constexpr const char* kKeys =
 struct Subject {
   Genome genome;
   SimConfig config;
-  int trial = 0;                         // the one replayed
-  std::optional<double> stored_fitness;  // of that trial
+  int trial = 0;                          // the one replayed
+  std::optional<double> stored_fitness;   // of that trial
+  int physics_version = kPhysicsVersion;  // the stored fitness's
   std::string label;
 };
 
@@ -142,6 +145,11 @@ Subject Load(const Options& o) {
           fmt::format("{} generation {} rank {} (id {})", store->run_id(), g, rank, chosen.id);
     }
     s.genome = chosen.genome;
+    s.physics_version = store->physics_version();
+    if (s.physics_version != kPhysicsVersion) {
+      spdlog::warn("{} was made under physics version {}; this build simulates version {}",
+                   o.run_dir, s.physics_version, kPhysicsVersion);
+    }
     s.trial = CheckTrial(o.trial, s.config, o.run_dir);
     const std::vector<EvaluationResult>& trials = chosen.result->trials;
     s.stored_fitness = static_cast<size_t>(s.trial) < trials.size()
@@ -152,6 +160,7 @@ Subject Load(const Options& o) {
   s.config = o.sim_config_path.empty() ? SimConfig{} : LoadSimConfigFile(o.sim_config_path);
   const CreatureFile file = LoadCreatureFile(o.genome_path, s.config.max_modules);
   s.genome = file.genome;
+  s.physics_version = file.physics_version;
   s.label = o.genome_path;
   if (file.sim_config && o.sim_config_path.empty()) {
     s.config = *file.sim_config;
@@ -183,10 +192,8 @@ bool ReportFitness(const Subject& subject, const Recording& recording) {
     std::cout << "the replay matches the stored fitness bit for bit\n";
     return true;
   }
-  std::cout << fmt::format(
-      "THE REPLAY DIFFERS from the stored fitness {} (another build, or "
-      "another machine's floating point?)\n",
-      *subject.stored_fitness);
+  std::cout << fmt::format("THE REPLAY DIFFERS from the stored fitness {} ({})\n",
+                           *subject.stored_fitness, StoredFitnessMismatch(subject.physics_version));
   return false;
 }
 

@@ -141,15 +141,16 @@ int EvaluateFile(const std::string& genome_path, molecube::SimConfig config, boo
     if (check) {
       out["stored_fitness"] = *file.fitness;
       out["matches_stored"] = matches;
+      out["stored_physics_version"] = file.physics_version;
     }
     std::cout << out.dump() << "\n";
   } else {
     std::cout << genome_path << ": " << ResultLine(result, genome) << "\n";
     if (check) {
       std::cout << (matches ? "the fitness matches the stored one bit for bit\n"
-                            : fmt::format("THE FITNESS DIFFERS from the stored {} (another build, "
-                                          "or another machine's floating point?)\n",
-                                          *file.fitness));
+                            : fmt::format("THE FITNESS DIFFERS from the stored {} ({})\n",
+                                          *file.fitness,
+                                          molecube::StoredFitnessMismatch(file.physics_version)));
     }
   }
   if (result.status == EvalStatus::kInvalid) {

@@ -36,7 +36,8 @@ std::string ReplayCache::Get(const std::string& run_dir, int generation) {
       std::ofstream out(creature, std::ios::trunc);
       out << fmt::format("# {} individual {}, generation {}: the dashboard's replay\n",
                          store->run_id(), best.id, generation)
-          << CreatureToText(best.genome, store->config().sim, *best.result);
+          << CreatureToText(best.genome, store->config().sim, *best.result,
+                            store->physics_version());
     }
     const std::string log = (dir / fmt::format("replay-{}.log", generation)).string();
     spdlog::info("dashboard: recording generation {}'s best ({})", generation, creature.string());

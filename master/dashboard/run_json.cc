@@ -57,6 +57,7 @@ nlohmann::json RunStatusJson(const std::string& run_dir, const LiveSnapshot* liv
       {"run_dir", run_dir},
       {"algorithm", AlgorithmName(config.algorithm)},
       {"seed", config.seed},
+      {"physics_version", store->physics_version()},
       {"population", config.population_size},
       {"generations_planned", config.stop.generations},
       {"generation", history.size()},

@@ -123,6 +123,12 @@ void MoveDisplacementsToMetrics(Database& db) {
   }
 }
 
+// 4 -> 5: the physics version. Every run before the stamps was made under
+// physics version 1 or older: 1.
+void AddPhysicsVersion(Database& db) {
+  db.Execute("ALTER TABLE run ADD COLUMN physics_version INTEGER NOT NULL DEFAULT 1");
+}
+
 struct Step {
   int from;
   void (*apply)(Database&);
@@ -131,6 +137,7 @@ constexpr Step kSteps[] = {
     {1, AddTrials},
     {2, AddPhysicsCheck},
     {3, MoveDisplacementsToMetrics},
+    {4, AddPhysicsVersion},
 };
 static_assert(std::size(kSteps) == kSchemaVersion - 1, "one step per schema version");
 

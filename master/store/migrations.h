@@ -13,7 +13,10 @@ namespace molecube {
 
 // 2: robust fitness (trial, individual_trial, individual.fitness_spread,
 //    generation.kept_spread, saved_result.trial).
-inline constexpr int kSchemaVersion = 4;
+// 3: the physics check at hello (physics_reference, other_physics_worker).
+// 4: tasks: the task's metrics replace dx_modules, dy_modules.
+// 5: run.physics_version (common/physics_version.h); older runs read as 1.
+inline constexpr int kSchemaVersion = 5;
 
 // run.schema_version. Throws StoreError when there is no run row.
 int SchemaVersion(const Database& db);

@@ -13,6 +13,7 @@
 
 #include "common/genome_file.h"
 #include "common/input_error.h"
+#include "common/physics_version.h"
 #include "common/trials.h"
 #include "master/evolution/map_elites.h"
 #include "master/store/archive_report.h"
@@ -240,6 +241,13 @@ int RunReport(const ReportOptions& options) {
     const std::vector<GenerationRecord> history = store->Generations();
     PrintGenerations(history);
     PrintOperators(history);
+    std::cout << fmt::format("\n{}: physics version {}{}\n", store->run_id(),
+                             store->physics_version(),
+                             store->physics_version() == kPhysicsVersion
+                                 ? ""
+                                 : fmt::format(" (this build simulates version {}: a replay or "
+                                               "molecube-sim gives other fitnesses)",
+                                               kPhysicsVersion));
     const fs::path dir(options.run_dir);
     WriteCsv(history, dir / "fitness.csv");
     const bool own_archive = store->config().algorithm == Algorithm::kMapElites;
@@ -281,7 +289,7 @@ int RunReport(const ReportOptions& options) {
                  "# molecube-sim best.pbtxt reproduces it; molecube-view best.pbtxt shows it\n",
                  store->run_id(), b.id, *last, b.result->fitness, StatusName(b.result->status),
                  store->config().sim.trials.count)
-          << CreatureToText(b.genome, store->config().sim, *b.result);
+          << CreatureToText(b.genome, store->config().sim, *b.result, store->physics_version());
     }
     const bool plotted = (!options.plot || Plot(dir, store->run_id())) && archive_plotted;
     std::cout << fmt::format(

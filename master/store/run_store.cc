@@ -12,6 +12,7 @@
 #include "common/body_codec.h"
 #include "common/build_info.h"
 #include "common/hash.h"
+#include "common/physics_version.h"
 #include "common/proto_codec.h"
 #include "common/text_format.h"
 #include "common/trials.h"
@@ -164,6 +165,7 @@ std::unique_ptr<RunStore> RunStore::Create(const std::string& run_dir,
   run.seed = static_cast<int64_t>(config.seed);
   run.build_id = kBuildId;
   run.started_at = NowUtc();
+  run.physics_version = kPhysicsVersion;
   Statement insert_run(*store->db_, RunTable().InsertSql());
   RunTable().Insert(insert_run, run);
   Statement insert_trial(*store->db_, TrialTable().InsertSql());
@@ -175,6 +177,7 @@ std::unique_ptr<RunStore> RunStore::Create(const std::string& run_dir,
   t.Commit();
   store->config_ = config;
   store->run_id_ = run_id;
+  store->physics_version_ = kPhysicsVersion;
   return store;
 }
 
@@ -223,6 +226,19 @@ std::unique_ptr<RunStore> RunStore::Open(const std::string& run_dir, bool read_o
   return store;
 }
 
+int RunStore::PhysicsVersionOf(const std::string& run_dir) {
+  const std::string path = PathIn(run_dir);
+  if (!fs::exists(path))
+    return Open(run_dir, /*read_only=*/true)->physics_version();  // its error, by name
+  Database db(path, SQLITE_OPEN_READONLY);
+  if (SchemaVersion(db) < 5)
+    return 1;
+  Statement q(db, "SELECT physics_version FROM run WHERE id = 1");
+  if (!q.Step())
+    throw StoreError(fmt::format("{}: the run table is empty", path));
+  return static_cast<int>(q.Int(0));
+}
+
 void RunStore::LoadRun() {
   Statement q(*db_, RunTable().SelectSql("WHERE id = 1"));
   if (!q.Step())
@@ -233,6 +249,7 @@ void RunStore::LoadRun() {
                                  run.schema_version, kSchemaVersion));
   }
   run_id_ = run.run_id;
+  physics_version_ = static_cast<int>(run.physics_version);
   config_ = ParseExperimentConfig(run.config, db_->path() + " (run.config)");
 }
 

@@ -63,10 +63,15 @@ class RunStore {
   // Throws StoreError with a clear message for a missing, truncated or
   // corrupt database.
   static std::unique_ptr<RunStore> Open(const std::string& run_dir, bool read_only);
+  // The physics version of the run in run_dir, read without changing the
+  // file (1 for a schema before the stamps). Throws StoreError as Open does.
+  static int PhysicsVersionOf(const std::string& run_dir);
 
   // The stored experiment (as it was run, overrides applied).
   const ExperimentConfig& config() const { return config_; }
   const std::string& run_id() const { return run_id_; }
+  // The physics version the run was made under (common/physics_version.h).
+  int physics_version() const { return physics_version_; }
 
   // Records a changed stop criterion (a resumed run extended): the rest of
   // the config must equal the stored one (ResumeConflict).
@@ -122,6 +127,7 @@ class RunStore {
   std::string run_dir_;
   ExperimentConfig config_;
   std::string run_id_;
+  int physics_version_ = 0;
   std::function<void(int)> checkpoint_hook_;
 };
 

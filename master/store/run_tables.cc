@@ -63,6 +63,7 @@ const Table<RunRow>& RunTable() {
       IntColumn<R>("seed", [](auto& r) -> auto& { return r.seed; }),
       TextColumn<R>("build_id", [](auto& r) -> auto& { return r.build_id; }),
       TextColumn<R>("started_at", [](auto& r) -> auto& { return r.started_at; }),
+      IntColumn<R>("physics_version", [](auto& r) -> auto& { return r.physics_version; }),
   });
   return table;
 }

@@ -21,6 +21,7 @@ struct RunRow {
   int64_t seed = 0;
   std::string build_id;
   std::string started_at;
+  int64_t physics_version = 0;  // common/physics_version.h
 };
 
 struct GenerationRow {

@@ -10,6 +10,7 @@
 
 #include "common/config.h"
 #include "common/genome_file.h"
+#include "common/physics_version.h"
 #include "common/rng.h"
 #include "common/text_format.h"
 
@@ -198,7 +199,8 @@ TEST(Trials, ACreatureFileCarriesItsConfigAndFitness) {
   const std::string path = dir + "/creature.pbtxt";
   {
     std::ofstream out(path);
-    out << "# a comment first, as report writes it\n" << CreatureToText(genome, config, stored);
+    out << "# a comment first, as report writes it\n"
+        << CreatureToText(genome, config, stored, /*physics_version=*/7);
   }
   const CreatureFile file = LoadCreatureFile(path, 30);
   EXPECT_EQ(file.genome, genome);
@@ -206,6 +208,19 @@ TEST(Trials, ACreatureFileCarriesItsConfigAndFitness) {
   EXPECT_EQ(*file.sim_config, config);
   EXPECT_EQ(file.fitness, stored.fitness);
   EXPECT_EQ(file.trial_fitness, (std::vector<double>{1.0 / 3, 0.1, -0.7}));
+  // The physics version it was made under, named when a replay misses it;
+  // a file from before the stamps reads as version 1.
+  EXPECT_EQ(file.physics_version, 7);
+  EXPECT_NE(StoredFitnessMismatch(file.physics_version).find("physics version 7"),
+            std::string::npos);
+  EXPECT_EQ(StoredFitnessMismatch(kPhysicsVersion).find("physics version"), std::string::npos);
+  {
+    std::string text = CreatureToText(genome, config, stored, 7);
+    text.erase(text.find("physics_version: 7"), std::string("physics_version: 7").size());
+    std::ofstream out(path);
+    out << text;
+  }
+  EXPECT_EQ(LoadCreatureFile(path, 30).physics_version, 1);
   // A plain genome file has no config.
   EXPECT_FALSE(
       LoadCreatureFile(std::string(MOLECUBE_SOURCE_DIR) + "/examples/walker.pbtxt", 30).sim_config);

@@ -200,6 +200,40 @@ class OldRunDirs(unittest.TestCase):
             run.close()
 
 
+class OtherPhysicsVersion(unittest.TestCase):
+    def test_a_run_of_another_physics_version_is_read_but_never_resumed(self):
+        run = Run(FIXTURE_EXPERIMENT)
+        try:
+            run.run_dir = run.path("run")
+            os.makedirs(run.run_dir)
+            db = os.path.join(run.run_dir, "run.db")
+            newest = max(int(d[1:]) for d in os.listdir(FIXTURES) if d.startswith("v"))
+            shutil.copy(os.path.join(FIXTURES, f"v{newest}", "run.db"), db)
+            with sqlite3.connect(db) as c:
+                c.execute("UPDATE run SET physics_version = 99")
+            with open(db, "rb") as f:
+                before = f.read()
+            report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,
+                                     "--no-plot"], capture_output=True, text=True)
+            self.assertEqual(report.returncode, 0, report.stderr)
+            self.assertIn("physics version 99 (this build simulates version", report.stdout)
+            # Its creature file says so, and molecube-sim names it when the fitness differs.
+            with open(os.path.join(run.run_dir, "best.pbtxt")) as f:
+                self.assertIn("physics_version: 99", f.read())
+            sim = subprocess.run([f"{BIN}/molecube-sim", os.path.join(run.run_dir, "best.pbtxt"),
+                                  "--json"], capture_output=True, text=True)
+            self.assertEqual(sim.returncode, 0, sim.stderr)
+            self.assertEqual(json.loads(sim.stdout)["stored_physics_version"], 99)
+            m = run.start("resume", master_argv(run, resume=True, extra=["--generations", "3"]))
+            self.assertEqual(run.wait(m), 2, run.log(m))
+            self.assertRegex(run.log(m), r"made under physics version 99, and this build simulates version \d+")
+            self.assertNotIn("refused for other physics", run.log(m))
+            with open(db, "rb") as f:
+                self.assertEqual(f.read(), before, "a refused resume leaves run.db as it was")
+        finally:
+            run.close()
+
+
 class OneMaster(unittest.TestCase):
     def test_a_second_master_on_a_live_run_dir_is_refused_and_the_run_goes_on(self):
         reference = Run(CRASH_EXPERIMENT)
