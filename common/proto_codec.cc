@@ -227,6 +227,8 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
     *p.mutable_task() = TaskSpecToProto(c.task);
   if (c.control != ControlSpec{})
     p.mutable_control()->set_rate_hz(c.control.rate_hz);
+  if (c.solver != SolverSpec{})
+    p.mutable_solver()->set_substeps(static_cast<uint32_t>(c.solver.substeps));
   if (c.motor != MotorSpec{}) {
     p.mutable_motor()->set_model(static_cast<v1::MotorModel>(c.motor.model));
     p.mutable_motor()->set_no_load_speed_rad_s(c.motor.no_load_speed_rad_s);
@@ -339,6 +341,7 @@ SimConfig SimConfigFromProto(const v1::SimConfig& p) {
   c.task = TaskSpecFromProto(p.task());
   c.control.rate_hz = p.control().rate_hz();
   c.motor.model = static_cast<MotorModel>(p.motor().model());
+  c.solver.substeps = ToInt(p.solver().substeps());
   c.motor.no_load_speed_rad_s = p.motor().no_load_speed_rad_s();
   return c;
 }

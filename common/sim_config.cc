@@ -49,6 +49,7 @@ std::string SimConfigError(const SimConfig& c) {
            Positive("sink_limit_modules", c.sink_limit_modules, 1e6),
            OutOfRange("control.rate_hz", c.control.rate_hz, 1.0, 1000.0),
            Positive("motor.no_load_speed_rad_s", c.motor.no_load_speed_rad_s, 1000.0),
+           OutOfRange("solver.substeps", c.solver.substeps, 1, 64),
        }) {
     if (!error.empty())
       return error;
@@ -86,13 +87,14 @@ std::string SimConfigError(const SimConfig& c) {
   if (c.motor.model != MotorModel::kVelocityRow && c.motor.model != MotorModel::kDcServo)
     return fmt::format("motor.model = {} is not a known motor model",
                        static_cast<int>(c.motor.model));
-  if (c.motor.model == MotorModel::kDcServo && c.representation != Representation::kRigidGroups)
-    return "motor.model = DC_SERVO needs representation = RIGID_GROUPS";
-  // Their scenes' contacts are made by the rigid-group world alone.
-  if ((c.task.type == TaskType::kPush || c.task.type == TaskType::kTerrain) &&
-      c.representation != Representation::kRigidGroups) {
-    return fmt::format("task.type = {} needs representation = RIGID_GROUPS", TaskName(c.task.type));
+  if (c.representation == Representation::kMultiBody) {
+    return "representation = MULTIBODY is retired: its still creatures crept, it kept Bullet's "
+           "own unconverged solver and cost 2-3x RIGID_GROUPS (docs/simulation.md, "
+           "\"Representation: measured\"); use RIGID_GROUPS, the default";
   }
+  if (c.representation != Representation::kRigidGroups)
+    return fmt::format("representation = {} is not a known representation",
+                       static_cast<int>(c.representation));
   return "";
 }
 

@@ -21,6 +21,12 @@ struct MotorSpec {
   friend bool operator==(const MotorSpec&, const MotorSpec&) = default;
 };
 
+// The solver's steps (molecube.v1.SolverSpec).
+struct SolverSpec {
+  int substeps = 1;
+  friend bool operator==(const SolverSpec&, const SolverSpec&) = default;
+};
+
 // The controller's clock (molecube.v1.ControlSpec).
 struct ControlSpec {
   double rate_hz = 60.0;
@@ -60,12 +66,15 @@ struct SimConfig {
   TaskSpec task;     // what the creature is asked to do (common/task_spec.h)
   ControlSpec control;
   MotorSpec motor;
+  SolverSpec solver;
 
   int RestSteps() const;
   int MotionSteps() const;
   // Physics steps per control tick: the period over time_step_s, rounded
   // (SimConfigError refuses a step that does not divide the period).
   int StepsPerTick() const;
+  // The step the integrator takes: time_step_s / solver.substeps.
+  double PhysicsStepS() const { return time_step_s / solver.substeps; }
   // What the simulator accepts: 1..max_modules modules, max_connections.
   BodyLimits Limits() const { return {1, max_modules, max_connections}; }
   ControllerSpec Controller() const;

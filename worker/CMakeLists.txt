@@ -16,7 +16,6 @@ add_library(molecube_sim STATIC
   sim/group_bodies.cc
   sim/hull_distance.cc
   sim/molecube_shape.cc
-  sim/multibody_world.cc
   sim/rigid_group_world.cc
   sim/self_collision.cc
   sim/simulator.cc

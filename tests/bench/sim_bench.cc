@@ -1,6 +1,6 @@
 // Simulation cost: ms of one core per 20 s evaluation (world construction
-// included) for random creatures of 8, 16 and 30 modules, in both Bullet
-// representations, with and without self-collision. Not a test: run
+// included) for random creatures of 8, 16 and 30 modules, with and without
+// self-collision. Not a test: run
 //   build/tests/bench/sim_bench
 // The creatures come from a fixed seed, so every run measures the same work.
 #include <vector>
@@ -48,9 +48,6 @@ void RigidGroups(benchmark::State& state) {
 void RigidGroupsNoSelfCollision(benchmark::State& state) {
   Evaluate(state, molecube::Representation::kRigidGroups, false);
 }
-void MultiBody(benchmark::State& state) {
-  Evaluate(state, molecube::Representation::kMultiBody, true);
-}
 
 }  // namespace
 
@@ -61,5 +58,4 @@ BENCHMARK(RigidGroupsNoSelfCollision)
     ->Arg(30)
     ->Unit(benchmark::kMillisecond)
     ->MinTime(2);
-BENCHMARK(MultiBody)->Arg(8)->Arg(16)->Arg(30)->Unit(benchmark::kMillisecond)->MinTime(3);
 BENCHMARK_MAIN();

@@ -77,12 +77,15 @@ TEST(SimConfig, ControlAndMotorSettingsAreReadAndBounded) {
             std::string::npos);
   EXPECT_NE(ErrorOf("control { rate_hz: 50 }").find("does not divide the control period"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("motor { model: DC_SERVO } representation: MULTIBODY")
-                .find("needs representation = RIGID_GROUPS"),
-            std::string::npos);
+  EXPECT_NE(ErrorOf("representation: MULTIBODY").find("MULTIBODY is retired"), std::string::npos);
   // The defaults write nothing: configs made before these settings keep their bytes.
   EXPECT_FALSE(SimConfigToProto(SimConfig{}).has_control());
   EXPECT_FALSE(SimConfigToProto(SimConfig{}).has_motor());
+  EXPECT_FALSE(SimConfigToProto(SimConfig{}).has_solver());
+  const SimConfig sub = ParseSimConfig("solver { substeps: 4 }", "x");
+  EXPECT_EQ(sub.solver.substeps, 4);
+  EXPECT_EQ(sub.PhysicsStepS(), sub.time_step_s / 4);
+  EXPECT_EQ(SimConfigFromProto(SimConfigToProto(sub)), sub);
 }
 
 TEST(SimConfig, GroundTiltIsReadAndBounded) {

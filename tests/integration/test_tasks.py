@@ -86,7 +86,7 @@ class BadTaskSettings(unittest.TestCase):
                                ("task { type: TARGET target { bearings_deg: [0, 400] } }",
                                 "task.target.bearings_deg[1]"),
                                ("representation: MULTIBODY task { type: TERRAIN }",
-                                "needs representation = RIGID_GROUPS")):
+                                "representation = MULTIBODY is retired")):
             run = Run(SMALL_EXPERIMENT + f"sim {{ {setting} }}\n")
             try:
                 run.run_dir = run.path("run")

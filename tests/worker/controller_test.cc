@@ -226,7 +226,7 @@ TEST(CpgController, CoupledOscillatorsLockAtTheirLag) {
 // --- Sensors and the molecube tree.
 
 TEST(Sensors, ReadTheWorld) {
-  for (Representation representation : {Representation::kRigidGroups, Representation::kMultiBody}) {
+  for (Representation representation : {Representation::kRigidGroups}) {
     SimConfig config;
     config.representation = representation;
     const Genome g = Chain(2, ControllerType::kSine, SineGene({{16, 0, 32}, {0, 0, 0}}));

@@ -4,6 +4,7 @@
 // (The physics itself, still creatures included: physics_test.cc.)
 #include "worker/sim/simulator.h"
 
+#include <bit>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -19,14 +20,8 @@ Genome Example(const std::string& name) {
   return LoadGenomeFile(std::string(MOLECUBE_SOURCE_DIR) + "/examples/" + name + ".pbtxt", 30);
 }
 
-SimConfig MultiBody() {
-  SimConfig c;
-  c.representation = Representation::kMultiBody;
-  return c;
-}
-
 TEST(Simulator, PassiveBlockDroppedAtRestStaysPut) {
-  for (const SimConfig& config : {SimConfig{}, MultiBody()}) {
+  for (const SimConfig& config : {SimConfig{}}) {
     const EvaluationResult r = Evaluate(Example("passive_block"), config);
     ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
     EXPECT_LT(std::abs(r.fitness), 0.05);
@@ -48,7 +43,7 @@ TEST(Simulator, OneGenomeInTwoFreshWorldsGivesBitwiseEqualResults) {
   RandomCreatureOptions options;
   Rng rng(5);
   std::vector<Genome> genomes = {Example("walker"), RandomCreature(16, options, rng)};
-  for (const SimConfig& config : {SimConfig{}, MultiBody()}) {
+  for (const SimConfig& config : {SimConfig{}}) {
     for (const Genome& g : genomes) {
       const EvaluationResult a = Evaluate(g, config);
       const EvaluationResult b = Evaluate(g, config);
@@ -58,7 +53,7 @@ TEST(Simulator, OneGenomeInTwoFreshWorldsGivesBitwiseEqualResults) {
 }
 
 TEST(Simulator, LimitsEndOkOrUnstableNeverNaN) {
-  for (const SimConfig& config : {SimConfig{}, MultiBody()}) {
+  for (const SimConfig& config : {SimConfig{}}) {
     const EvaluationResult r = Evaluate(Example("limits"), config);
     EXPECT_TRUE(r.status == EvalStatus::kOk || r.status == EvalStatus::kUnstable) << r.reason;
     EXPECT_TRUE(std::isfinite(r.fitness));
@@ -104,6 +99,50 @@ TEST(Simulator, DirectiveFollowsSimulatedTimeAtAnyTimeStep) {
     ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
     EXPECT_NEAR(angle - rest_angle, 1.0 / M_PI, 0.03) << "time step " << step_s;
   }
+}
+
+// solver.substeps N at time_step_s is N physics steps of time_step_s / N:
+// the same physics as that finer step, bit for bit, with the controller at
+// the same ticks (random SINE and NEURAL creatures, each trial).
+TEST(Simulator, ASubstepIsAPhysicsStepOfItsOwn) {
+  for (const ControllerType controller : {ControllerType::kSine, ControllerType::kNeural}) {
+    SimConfig coarse;
+    coarse.controller = controller;
+    coarse.rest_s = 1;
+    coarse.motion_s = 2;
+    coarse.solver.substeps = 4;
+    coarse.solver_iterations = 5;
+    coarse.trials.count = 2;
+    coarse.trials.friction_range = 0.05;
+    SimConfig fine = coarse;
+    fine.solver.substeps = 1;
+    fine.time_step_s = coarse.time_step_s / 4;
+    EXPECT_EQ(coarse.PhysicsStepS(), fine.PhysicsStepS());
+    RandomCreatureOptions options;
+    options.limits = {4, 10, 4};
+    options.controller = coarse.Controller();
+    Rng rng(91);
+    for (int i = 0; i < 6; ++i) {
+      const Genome genome = RandomCreature(4 + i, options, rng);
+      const EvaluationResult a = EvaluateTrials(genome, coarse);
+      const EvaluationResult b = EvaluateTrials(genome, fine);
+      ASSERT_EQ(a.status, EvalStatus::kOk) << a.reason;
+      EXPECT_EQ(std::bit_cast<uint64_t>(a.fitness), std::bit_cast<uint64_t>(b.fitness))
+          << "creature " << i << ": " << a.fitness << " against " << b.fitness;
+    }
+  }
+  SimConfig many;
+  many.solver.substeps = 65;
+  EXPECT_NE(SimConfigError(many).find("solver.substeps = 65"), std::string::npos);
+}
+
+TEST(Simulator, TheRetiredMultibodyRepresentationIsRefusedWithTheReason) {
+  SimConfig config;
+  config.representation = Representation::kMultiBody;
+  EXPECT_NE(SimConfigError(config).find("MULTIBODY is retired"), std::string::npos);
+  const EvaluationResult r = Evaluate(Example("walker"), config);
+  EXPECT_EQ(r.status, EvalStatus::kInvalid);
+  EXPECT_NE(r.reason.find("MULTIBODY is retired"), std::string::npos) << r.reason;
 }
 
 TEST(Simulator, InvalidGenomeIsAnInvalidResultWithItsReason) {

@@ -526,16 +526,13 @@ TEST(TaskSettings, TargetsTrialsNeedNoPerturbationTheirBearingsDiffer) {
   EXPECT_NE(SimConfigError(locomotion).find("trials.count = 2"), std::string::npos);
 }
 
-TEST(TaskSettings, PushAndTerrainNeedTheRigidGroupRepresentation) {
-  for (const TaskType type : {TaskType::kPush, TaskType::kTerrain}) {
+TEST(TaskSettings, EveryTaskRefusesTheRetiredMultibodyRepresentation) {
+  for (const TaskType type : {TaskType::kPush, TaskType::kTerrain, TaskType::kTarget}) {
     SimConfig config = WithTask(type);
     config.representation = Representation::kMultiBody;
-    EXPECT_NE(SimConfigError(config).find("needs representation = RIGID_GROUPS"), std::string::npos)
+    EXPECT_NE(SimConfigError(config).find("MULTIBODY is retired"), std::string::npos)
         << SimConfigError(config);
   }
-  SimConfig target = WithTask(TaskType::kTarget);
-  target.representation = Representation::kMultiBody;
-  EXPECT_EQ(SimConfigError(target), "");
 }
 
 TEST(TaskSettings, EveryTaskRoundTripsThroughTheSchema) {

@@ -111,7 +111,7 @@ inline btScalar ResolveFriction(btSolverBody& a, btSolverBody& b, btSolverConstr
 }  // namespace
 
 void CreatureSolver::Configure(const SimConfig& config, btContactSolverInfo* info) {
-  info->m_timeStep = static_cast<btScalar>(config.time_step_s);
+  info->m_timeStep = static_cast<btScalar>(config.PhysicsStepS());
   info->m_numIterations = config.solver_iterations;
   info->m_solverMode = kSolverMode;
   info->m_warmstartingFactor = 1;

@@ -1,5 +1,6 @@
 // A creature in a fresh Bullet world on the ground plane, built from its
-// layout, in one of the representations of SimConfig. Owns every Bullet
+// layout: the seam of a representation (today the rigid groups, one body per
+// rigid group and a hinge per molecube). Owns every Bullet
 // object of its world; one world per evaluation, used by one thread.
 #pragma once
 
@@ -38,12 +39,11 @@ class CreatureWorld {
   virtual double JointAngle(int joint) const = 0;
   // The rate of JointAngle (rad/s), from the bodies' velocities.
   virtual double JointVelocity(int joint) const = 0;
-  // One physics step of SimConfig::time_step_s.
+  // SimConfig::time_step_s: solver.substeps physics steps.
   virtual void Step() = 0;
   virtual GroupState Group(int group) const = 0;
   // Adds a box in contact with the ground and the creature; returns its
-  // index. The multibody representation has none: SimConfigError refuses
-  // the tasks that need one there.
+  // index.
   virtual int AddBox(const BoxBody& box);
   virtual int BoxCount() const { return 0; }
   // The box's state (pose: its frame -> world) and edge lengths.
@@ -55,11 +55,9 @@ class CreatureWorld {
 Eigen::Vector3d CentreOfMass(const CreatureLayout& layout, const CreatureWorld& world);
 
 // ground: the task's terrain (must outlive the world), or nullptr for the
-// plane z = 0. The multibody representation has only the plane.
+// plane z = 0.
 std::unique_ptr<CreatureWorld> BuildRigidGroupWorld(const CreatureLayout& layout,
                                                     const SimConfig& config,
                                                     const GroundSurface* ground = nullptr);
-std::unique_ptr<CreatureWorld> BuildMultiBodyWorld(const CreatureLayout& layout,
-                                                   const SimConfig& config);
 
 }  // namespace molecube::sim

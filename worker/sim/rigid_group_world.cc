@@ -59,7 +59,7 @@ class RigidGroupWorld final : public CreatureWorld {
         layout, bodies_info_.parts, body_of_group, &dispatcher_, ContactThreshold(config),
         config.friction, /*creature_pairs=*/config.self_collision);
     const btScalar max_impulse =
-        static_cast<btScalar>(config.motor_max_torque_nm * config.time_step_s);
+        static_cast<btScalar>(config.motor_max_torque_nm * config.PhysicsStepS());
     for (const Joint& joint : layout.joints) {
       const Eigen::Isometry3d frame = JointFrame(joint);
       btRigidBody& plus = *bodies_[joint.plus_group];
@@ -102,11 +102,18 @@ class RigidGroupWorld final : public CreatureWorld {
     return (r.minus->getAngularVelocity() - r.plus->getAngularVelocity()).dot(axis);
   }
 
-  // One step as btDiscreteDynamicsWorld takes it (gravity, contacts at the
-  // current poses, the solver, which also integrates the velocities, then
-  // the positions), without its collision pipeline. Damping is 0 and bodies
-  // never sleep, so those passes are left out too.
+  // time_step_s: solver.substeps physics steps.
   void Step() override {
+    for (int substep = 0; substep < config_.solver.substeps; ++substep)
+      PhysicsStep();
+  }
+
+ private:
+  // One physics step as btDiscreteDynamicsWorld takes it (gravity, contacts
+  // at the current poses, the solver, which also integrates the velocities,
+  // then the positions), without its collision pipeline. Damping is 0 and
+  // bodies never sleep, so those passes are left out too.
+  void PhysicsStep() {
     const btScalar dt = solver_info_.m_timeStep;
     for (btRigidBody* body : body_pointers_)
       body->applyGravity();
@@ -131,6 +138,7 @@ class RigidGroupWorld final : public CreatureWorld {
     }
   }
 
+ public:
   GroupState Group(int group) const override {
     const btRigidBody& body = *bodies_[group];
     const Eigen::Isometry3d pose = ToEigen(body.getCenterOfMassTransform());

@@ -61,9 +61,7 @@ PreparedCreature Build(const Genome& genome, const SimConfig& trial_config,
     part.mass.inertia *= scale;
   }
   creature.ground = creature.task->Ground(creature.layout);
-  creature.world = trial_config.representation == Representation::kMultiBody
-                       ? BuildMultiBodyWorld(creature.layout, trial_config)
-                       : BuildRigidGroupWorld(creature.layout, trial_config, creature.ground.get());
+  creature.world = BuildRigidGroupWorld(creature.layout, trial_config, creature.ground.get());
   return creature;
 }
 

@@ -12,13 +12,6 @@ double ContactThreshold(const SimConfig& config) {
   return 0.02 * config.module_size_m;
 }
 
-void ConfigureSolver(const SimConfig& config, btContactSolverInfo* solver) {
-  solver->m_numIterations = config.solver_iterations;
-  // Split impulse acts only past a penetration of 4 cm (a meter-scale
-  // default): on 10 cm modules it never fires and costs only bookkeeping.
-  solver->m_splitImpulse = false;
-}
-
 btVector3 Gravity(const SimConfig& config) {
   const double tilt = config.ground_tilt_deg * std::numbers::pi / 180;
   const double azimuth = config.ground_tilt_azimuth_deg * std::numbers::pi / 180;
@@ -27,11 +20,6 @@ btVector3 Gravity(const SimConfig& config) {
   return btVector3(static_cast<btScalar>(g * portable::Sin(tilt) * portable::Cos(azimuth)),
                    static_cast<btScalar>(g * portable::Sin(tilt) * portable::Sin(azimuth)),
                    static_cast<btScalar>(-g * portable::Cos(tilt)));
-}
-
-void ConfigureWorld(const SimConfig& config, btDynamicsWorld* world) {
-  world->setGravity(Gravity(config));
-  ConfigureSolver(config, &world->getSolverInfo());
 }
 
 std::unique_ptr<btRigidBody> MakeGround(const SimConfig& config, btStaticPlaneShape* shape) {

@@ -12,25 +12,12 @@
 
 namespace molecube::sim {
 
-// Broadphase filter groups, for the multibody world: Bullet pairs its links
-// only with the ground (self_collision.h handles creature-creature pairs).
-// The rigid-group world runs no broadphase: it makes every contact itself.
-inline constexpr int kGroundFilter = 1;
-inline constexpr int kCreatureFilter = 2;
-inline constexpr int kAllFilters = -1;
-
 // Contact points are kept while the surfaces are closer than this (m).
 double ContactThreshold(const SimConfig& config);
 
 // Gravity in the ground's frame: along -z, tilted by the ground's slope
 // towards its azimuth.
 btVector3 Gravity(const SimConfig& config);
-
-// The solver's iterations and options, for the multibody world (the
-// rigid-group world's are CreatureSolver::Configure).
-void ConfigureSolver(const SimConfig& config, btContactSolverInfo* solver);
-// Gravity and the solver, for a representation that steps a Bullet world.
-void ConfigureWorld(const SimConfig& config, btDynamicsWorld* world);
 
 // The static ground plane z = 0. Bullet multiplies the friction of the two
 // bodies in contact: the ground's is 1, so a contact that Bullet makes has
