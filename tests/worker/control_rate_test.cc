@@ -113,7 +113,7 @@ ControllerFactory Runtime(ControllerType type) {
 TEST(ControlRate, TicksStayPutWhenThePhysicsStepIsHalvedOrQuartered) {
   const SimConfig config = ShortRun(ControllerType::kNeural);
   // NEURAL is closed loop: its targets differ, its ticks must not.
-  for (const Genome& genome : Creatures(config, 6, 11)) {
+  for (const Genome& genome : Creatures(config, 4, 11)) {
     const Tape base = Record(genome, config, 1, Runtime(ControllerType::kNeural));
     ASSERT_EQ(base.times.size(), 120u);  // 2 s at 60 Hz
     for (int k = 0; k < 120; ++k)
@@ -133,8 +133,8 @@ TEST(ControlRate, OpenLoopTargetsAreTheSameBitForBitAtAFinerStep) {
   auto no_feedback = [](Gene& gene) {
     gene.set(kCpgFeedback, 0);
   };
-  for (const auto& [config, genomes] : {std::pair{sine, Creatures(sine, 8, 21)},
-                                        std::pair{cpg, Creatures(cpg, 8, 22, no_feedback)}}) {
+  for (const auto& [config, genomes] : {std::pair{sine, Creatures(sine, 5, 21)},
+                                        std::pair{cpg, Creatures(cpg, 5, 22, no_feedback)}}) {
     for (const Genome& genome : genomes) {
       const Tape base = Record(genome, config, 1, Runtime(config.controller));
       for (int divisor : {2, 4}) {

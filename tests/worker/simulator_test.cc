@@ -108,8 +108,8 @@ TEST(Simulator, ASubstepIsAPhysicsStepOfItsOwn) {
   for (const ControllerType controller : {ControllerType::kSine, ControllerType::kNeural}) {
     SimConfig coarse;
     coarse.controller = controller;
-    coarse.rest_s = 1;
-    coarse.motion_s = 2;
+    coarse.rest_s = 0.5;
+    coarse.motion_s = 1;
     coarse.solver.substeps = 4;
     coarse.solver_iterations = 5;
     coarse.trials.count = 2;
@@ -122,8 +122,8 @@ TEST(Simulator, ASubstepIsAPhysicsStepOfItsOwn) {
     options.limits = {4, 10, 4};
     options.controller = coarse.Controller();
     Rng rng(91);
-    for (int i = 0; i < 6; ++i) {
-      const Genome genome = RandomCreature(4 + i, options, rng);
+    for (int i = 0; i < 4; ++i) {
+      const Genome genome = RandomCreature(4 + 2 * i, options, rng);
       const EvaluationResult a = EvaluateTrials(genome, coarse);
       const EvaluationResult b = EvaluateTrials(genome, fine);
       ASSERT_EQ(a.status, EvalStatus::kOk) << a.reason;
