@@ -90,7 +90,7 @@ class NeuralController final : public Controller {
   NeuralSpec spec_;
   MolecubeTree tree_;
   std::vector<std::array<double, kNeuralGeneSize>> weights_;  // per joint
-  std::vector<double> messages_;                              // sent at the last step
+  std::vector<double> messages_;                              // sent at the last tick
   std::vector<double> next_messages_;
 };
 
