@@ -39,6 +39,20 @@ def rows(db_path, sql):
         return db.execute(sql).fetchall()
 
 
+def fixture_run_dir(run, version, sql=None):
+    """run's run dir holding the run.db of fixture vN, changed by sql; its path."""
+    run.run_dir = run.path("run")
+    os.makedirs(run.run_dir)
+    db = os.path.join(run.run_dir, "run.db")
+    shutil.copy(os.path.join(FIXTURES, f"v{version}", "run.db"), db)
+    if sql:
+        c = sqlite3.connect(db)
+        with c:  # commits
+            c.execute(sql)
+        c.close()  # and checkpoints: the file holds the change from here on
+    return db
+
+
 def master_argv(run, resume=False, extra=(), program="molecube-master"):
     argv = [f"{BIN}/{program}", "--run-dir", run.run_dir, "--workers", "2"]
     argv += ["--resume"] if resume else ["--config", run.config]
@@ -143,10 +157,7 @@ class OldRunDirs(unittest.TestCase):
             for version in versions:
                 run = Run(FIXTURE_EXPERIMENT)
                 try:
-                    run.run_dir = run.path("run")
-                    os.makedirs(run.run_dir)
-                    db = os.path.join(run.run_dir, "run.db")
-                    shutil.copy(os.path.join(FIXTURES, f"v{version}", "run.db"), db)
+                    db = fixture_run_dir(run, version)
                     with open(db, "rb") as f:
                         before = f.read()
                     report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,
@@ -186,12 +197,7 @@ class OldRunDirs(unittest.TestCase):
     def test_a_newer_schema_is_refused_with_both_versions_named(self):
         run = Run(FIXTURE_EXPERIMENT)
         try:
-            run.run_dir = run.path("run")
-            os.makedirs(run.run_dir)
-            db = os.path.join(run.run_dir, "run.db")
-            shutil.copy(os.path.join(FIXTURES, "v1", "run.db"), db)
-            with sqlite3.connect(db) as c:
-                c.execute("UPDATE run SET schema_version = 99")
+            fixture_run_dir(run, 1, "UPDATE run SET schema_version = 99")
             report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir],
                                     capture_output=True, text=True)
             self.assertEqual(report.returncode, 2)
@@ -204,13 +210,8 @@ class OtherPhysicsVersion(unittest.TestCase):
     def test_a_run_of_another_physics_version_is_read_but_never_resumed(self):
         run = Run(FIXTURE_EXPERIMENT)
         try:
-            run.run_dir = run.path("run")
-            os.makedirs(run.run_dir)
-            db = os.path.join(run.run_dir, "run.db")
             newest = max(int(d[1:]) for d in os.listdir(FIXTURES) if d.startswith("v"))
-            shutil.copy(os.path.join(FIXTURES, f"v{newest}", "run.db"), db)
-            with sqlite3.connect(db) as c:
-                c.execute("UPDATE run SET physics_version = 99")
+            db = fixture_run_dir(run, newest, "UPDATE run SET physics_version = 99")
             with open(db, "rb") as f:
                 before = f.read()
             report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,

@@ -142,12 +142,16 @@ btScalar CreatureSolver::solveGroupCacheFriendlySetup(
     btSolverConstraint& row = m_tmpSolverNonContactConstraintPool[r];
     btSolverBody& a = m_tmpSolverBodyPool[row.m_solverBodyIdA];
     btSolverBody& b = m_tmpSolverBodyPool[row.m_solverBodyIdB];
-    // The velocity part as Bullet's convertJoint computed it (damping 1).
-    const btScalar velocity = RowVelocity(row, a.m_linearVelocity + a.m_externalForceImpulse,
-                                          a.m_angularVelocity + a.m_externalTorqueImpulse,
-                                          b.m_linearVelocity + b.m_externalForceImpulse,
-                                          b.m_angularVelocity + b.m_externalTorqueImpulse);
-    if (rows::HoldsBodiesTogether(row)) {  // only these carry a position error
+    const bool holding = rows::HoldsBodiesTogether(row);
+    // The velocity part as Bullet's convertJoint computed it (damping 1):
+    // only the holding rows and the DC servos' motor rows need it.
+    const btScalar velocity = holding || no_load_speed_ > 0
+                                  ? RowVelocity(row, a.m_linearVelocity + a.m_externalForceImpulse,
+                                                a.m_angularVelocity + a.m_externalTorqueImpulse,
+                                                b.m_linearVelocity + b.m_externalForceImpulse,
+                                                b.m_angularVelocity + b.m_externalTorqueImpulse)
+                                  : btScalar(0);
+    if (holding) {  // only these carry a position error
       const btScalar velocity_impulse = -velocity * info.m_damping * row.m_jacDiagABInv;
       row.m_rhsPenetration = row.m_rhs - velocity_impulse;
       row.m_rhs = velocity_impulse;

@@ -359,13 +359,13 @@ btScalar JointSystem::SolveWithMotors() {
   constexpr int kMaxRounds = 4;
   btScalar residual = Solve(/*push=*/false);
   for (int round = 0; round < kMaxRounds; ++round) {
-    const std::vector<Mode> before = modes_;
+    saved_modes_ = modes_;  // (a member: no allocation in the step loop)
     if (!UpdateModes())
       break;
     Undo();
     SetMotorRows();
     if (!Factor()) {  // (not seen) back to the modes that factored
-      modes_ = before;
+      modes_ = saved_modes_;
       SetMotorRows();
       Factor();
       return Solve(/*push=*/false);

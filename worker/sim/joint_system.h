@@ -110,7 +110,8 @@ class JointSystem {
   std::vector<RowSides> sides_;                  // per system row, in node order
   std::vector<Vector> target_, push_target_, rhs_, cfm_;
   std::vector<Motor> motors_;
-  std::vector<Mode> modes_;  // per motor, kept from step to step
+  std::vector<Mode> modes_;        // per motor, kept from step to step
+  std::vector<Mode> saved_modes_;  // SolveWithMotors' modes before a switch
 };
 
 }  // namespace molecube::sim
