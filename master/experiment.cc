@@ -42,11 +42,12 @@ class MasterRun {
       : options_(options), run_dir_(options.run_dir), bind_(BindFor(options, run_dir_)) {}
 
   int Run() {
+    const RunSource source{options_.config_path, options_.run_dir,     options_.resume,
+                           options_.seed,        options_.generations, options_.population};
     try {
+      CheckInput(source);
       LockAndSecure();
-      run_.emplace(RunSource{options_.config_path, options_.run_dir, options_.resume, options_.seed,
-                             options_.generations, options_.population},
-                   options_.hooks);
+      run_.emplace(source, options_.hooks);
       if (options_.verify_elites && run_->config().algorithm == Algorithm::kMapElites) {
         throw InputError(
             "--verify-elites verifies the GA's kept set; it does not work with "
@@ -54,6 +55,7 @@ class MasterRun {
       }
     } catch (const std::exception& e) {  // InputError, StoreError, a held lock
       spdlog::error("{}", e.what());
+      RemoveRunDirMadeHere();
       return kMasterBadInput;
     }
     if (run_->AlreadyComplete())
@@ -89,15 +91,35 @@ class MasterRun {
   }
 
  private:
-  // The run dir's lock first (one master per run dir), then the socket's
-  // security: a refused setup must leave no run behind.
-  void LockAndSecure() {
-    // A bad --http is refused before anything is made.
+  // Every input that can be checked without writing anything: the config
+  // (a new run's), --http and the socket's security flags. A refused
+  // command leaves no run dir behind.
+  void CheckInput(const RunSource& source) {
     if (!options_.http.empty()) {
       http_ = ParseHttpAddress(options_.http);
       CheckHttpAddress(*http_, options_.http_remote);
     }
+    (void)CurveWanted(options_, bind_);
+    if (!options_.resume)
+      (void)LoadRunConfig(source);
+  }
+
+  // What setup refused after it had made the run dir (a store it cannot
+  // create, a lock): the dir goes again, if this process made it.
+  void RemoveRunDirMadeHere() {
+    if (!made_run_dir_)
+      return;
+    run_.reset();
+    lock_.reset();
+    std::error_code ec;
+    fs::remove_all(run_dir_, ec);
+  }
+
+  // The run dir's lock first (one master per run dir), then the socket's
+  // security: a refused setup must leave no run behind.
+  void LockAndSecure() {
     if (!options_.resume) {
+      made_run_dir_ = !fs::exists(run_dir_);
       std::error_code ec;
       fs::create_directories(run_dir_, ec);
       if (ec)
@@ -208,6 +230,7 @@ class MasterRun {
   const MasterOptions& options_;
   const fs::path run_dir_;
   const std::string bind_;
+  bool made_run_dir_ = false;  // the run dir did not exist before this process
   std::optional<RunDirLock> lock_;
   std::optional<CurveServerConfig> curve_;
   std::optional<HttpAddress> http_;  // --http, checked with the other input

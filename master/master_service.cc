@@ -46,19 +46,11 @@ std::string BindFor(const MasterOptions& options, const fs::path& dir) {
   return options.bind.empty() ? DefaultBind(dir) : options.bind;
 }
 
-std::optional<CurveServerConfig> CurveFor(const MasterOptions& options, const std::string& bind,
-                                          const fs::path& dir) {
+bool CurveWanted(const MasterOptions& options, const std::string& bind) {
   const bool beyond_loopback = !IsLoopbackOrIpc(bind);
   const bool asked = !options.curve_secret_path.empty() || !options.allow_keys_path.empty();
-  if (!asked && (!beyond_loopback || options.insecure)) {
-    if (beyond_loopback) {
-      spdlog::warn(
-          "SERVING PLAIN TCP BEYOND LOOPBACK on {} (--insecure): anyone who reaches this "
-          "port can take tasks and send results",
-          bind);
-    }
-    return std::nullopt;
-  }
+  if (!asked && (!beyond_loopback || options.insecure))
+    return false;
   if (options.insecure)
     throw InputError("--insecure contradicts --curve-secret and --allow-keys");
   if (options.allow_keys_path.empty()) {
@@ -67,6 +59,20 @@ std::optional<CurveServerConfig> CurveFor(const MasterOptions& options, const st
         "public "
         "keys (molecube-master keygen NAME makes a key pair), or --insecure to serve plain TCP",
         bind));
+  }
+  return true;
+}
+
+std::optional<CurveServerConfig> CurveFor(const MasterOptions& options, const std::string& bind,
+                                          const fs::path& dir) {
+  if (!CurveWanted(options, bind)) {
+    if (!IsLoopbackOrIpc(bind)) {
+      spdlog::warn(
+          "SERVING PLAIN TCP BEYOND LOOPBACK on {} (--insecure): anyone who reaches this "
+          "port can take tasks and send results",
+          bind);
+    }
+    return std::nullopt;
   }
   CurveServerConfig curve;
   curve.allowed_worker_keys = ReadAllowedKeys(options.allow_keys_path);

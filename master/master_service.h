@@ -19,6 +19,12 @@ namespace molecube {
 // a unix socket).
 std::string BindFor(const MasterOptions& options, const std::filesystem::path& dir);
 
+// Whether the master's socket on `bind` uses CURVE: not on loopback unless
+// asked, always beyond it unless --insecure. Throws InputError for flags
+// that contradict each other or a missing --allow-keys; writes nothing, so
+// it is checked before a run dir is made.
+bool CurveWanted(const MasterOptions& options, const std::string& bind);
+
 // The CURVE setup of the master's socket: none on loopback unless asked;
 // required beyond it (or --insecure). Throws InputError with what to do
 // instead. Makes the master's key pair in `dir` when none is given, and the

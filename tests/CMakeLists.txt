@@ -126,7 +126,7 @@ endfunction()
 molecube_integration_tests(integration test_service.py
   EndToEnd Reproducibility Faults BadPeers MasterGone WorkerProtocol NoChildLeftBehind)
 molecube_integration_tests(integration_store test_run_store.py CrashSafety OneMaster OldRunDirs
-                           OtherPhysicsVersion ResumeRules Report)
+                           OtherPhysicsVersion ResumeRules RefusedInput Report)
 molecube_integration_tests(integration_viewer test_viewer.py Frames Fitness BadInput)
 molecube_integration_tests(integration_security test_security.py Security VerifyElites)
 molecube_integration_tests(integration_golden test_golden.py GoldenExamples GoldenRun)

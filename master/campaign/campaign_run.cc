@@ -171,6 +171,7 @@ class Campaign {
       http_ = ParseHttpAddress(master_.http);
       CheckHttpAddress(*http_, master_.http_remote);
     }
+    (void)CurveWanted(master_, bind_);
   }
 
   // The campaign's dir, its lock and its manifest: written for a new

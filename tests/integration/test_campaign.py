@@ -128,7 +128,7 @@ class CampaignInput(unittest.TestCase):
         ran = subprocess.run([f"{BIN}/molecube-master", "campaign", "--run-dir", run_dir, "--workers", "0",
                               *argv], capture_output=True, text=True, timeout=60)
         self.assertEqual(ran.returncode, 2, ran.stderr)
-        self.assertFalse(os.path.exists(os.path.join(run_dir, "campaign.json")))
+        self.assertFalse(os.path.exists(run_dir), argv)
         return ran.stderr
 
     def test_bad_input_is_refused_before_anything_is_made(self):
@@ -138,6 +138,7 @@ class CampaignInput(unittest.TestCase):
         self.assertIn("no campaign.json", self.refused("--resume"))
         self.assertIn("/nonexistent.pbtxt", self.refused("--config", "/nonexistent.pbtxt", "--seeds", "2"))
         self.assertIn("--verify-elites", self.refused("--config", QUICK, "--seeds", "2", "--verify-elites"))
+        self.assertIn("--allow-keys", self.refused("--config", QUICK, "--seeds", "2", "--bind", "tcp://0.0.0.0:0"))
         twice = self.refused("--config", QUICK, "--config", QUICK, "--seeds", "2")
         self.assertIn("two --config files are named quick", twice)
 

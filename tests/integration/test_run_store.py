@@ -10,6 +10,7 @@ import signal
 import sqlite3
 import subprocess
 import sys
+import tempfile
 import time
 import unittest
 
@@ -331,6 +332,36 @@ class ResumeRules(unittest.TestCase):
                                           self.run.path("nothing"), "--resume"])
         self.assertEqual(rc, 2, log)
         self.assertIn("no such run dir", log)
+
+
+class RefusedInput(unittest.TestCase):
+    """A command the master refuses makes nothing: no run dir, no lock."""
+
+    def refused(self, *argv):
+        scratch = tempfile.mkdtemp(prefix="molecube-refused-")
+        self.addCleanup(shutil.rmtree, scratch, True)
+        run_dir = os.path.join(scratch, "run")
+        config = os.path.join(scratch, "short.pbtxt")
+        with open(config, "w") as f:
+            f.write(SHORT_EXPERIMENT)
+        argv = [a.replace("CONFIG", config) for a in argv]
+        ran = subprocess.run([f"{BIN}/molecube-master", "--run-dir", run_dir, "--workers", "0", *argv],
+                             capture_output=True, text=True, timeout=60)
+        self.assertEqual(ran.returncode, 2, ran.stderr)
+        self.assertFalse(os.path.exists(run_dir), f"{argv} left {os.path.exists(run_dir) and os.listdir(run_dir)}")
+        return ran.stderr
+
+    def test_a_refused_command_leaves_no_run_dir(self):
+        self.assertIn("/nonexistent.pbtxt: cannot open", self.refused("--config", "/nonexistent.pbtxt"))
+        bad = tempfile.NamedTemporaryFile("w", suffix=".pbtxt", delete=False)
+        self.addCleanup(os.unlink, bad.name)
+        bad.write("population_size: 1\n")
+        bad.close()
+        self.assertIn("population_size", self.refused("--config", bad.name))
+        self.assertIn("--allow-keys", self.refused("--config", "CONFIG", "--bind", "tcp://0.0.0.0:0"))
+        self.assertIn("--insecure contradicts",
+                      self.refused("--config", "CONFIG", "--insecure", "--allow-keys", "/nonexistent"))
+        self.assertIn("--http", self.refused("--config", "CONFIG", "--http", "0.0.0.0:0"))
 
 
 class Report(unittest.TestCase):
