@@ -68,6 +68,7 @@ struct ServeOptions {
   std::vector<std::string> run_dirs;
   std::string http = "127.0.0.1:8080";
   bool http_remote = false;
+  std::string replay_cache;  // --replay-cache: "" for the default (ReplayCache::CacheDirFor)
 };
 int RunServe(const ServeOptions& options);
 

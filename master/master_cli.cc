@@ -74,6 +74,9 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
       "tables and a figure of a run (finished or still going): prints the per-generation and\n"
       "per-operator tables; writes RUN_DIR/fitness.csv, fitness.png, fitness.svg, best.pbtxt");
   report_command->add_option("--run-dir", report.run_dir, "the run");
+  report_command->add_option("--out", report.out_dir,
+                             "where the files go (default: the run dir; needed for a run dir "
+                             "you cannot write)");
   std::string campaign_dir;
   report_command
       ->add_option("--campaign", campaign_dir,
@@ -102,6 +105,10 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
                             "ADDR:PORT, :PORT or PORT (default 127.0.0.1:8080)");
   serve_command->add_flag("--http-remote", serve.http_remote,
                           "listen beyond loopback, with a token in the printed URL");
+  serve_command->add_option(
+      "--replay-cache", serve.replay_cache,
+      "where the 3D replays are cached (default: RUN_DIR/dashboard/ when the run dir is "
+      "writable, else $XDG_CACHE_HOME or ~/.cache/molecube-evo/replays/)");
   report_command->add_flag("--images", report.images,
                            "also draw the best creature of every Nth generation (molecube-view, "
                            "headless) into RUN_DIR/images/, with a contact sheet");

@@ -66,6 +66,7 @@ int RunServe(const ServeOptions& options) {
     dashboard.address = ParseHttpAddress(options.http);
     dashboard.allow_remote = options.http_remote;
     dashboard.sim_executable = SiblingExecutable("molecube-sim");
+    dashboard.replay_cache = options.replay_cache;
     server = std::make_unique<DashboardServer>(std::move(dashboard));
     server->Start();
   } catch (const InputError& e) {

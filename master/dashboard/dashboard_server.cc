@@ -94,7 +94,7 @@ bool IsLoopbackHost(const std::string& host) {
 DashboardServer::DashboardServer(DashboardOptions options)
     : options_(std::move(options)),
       server_(std::make_unique<httplib::Server>()),
-      replays_(std::make_unique<ReplayCache>(options_.sim_executable)) {}
+      replays_(std::make_unique<ReplayCache>(options_.sim_executable, options_.replay_cache)) {}
 
 DashboardServer::~DashboardServer() {
   Stop();

@@ -43,7 +43,8 @@ struct DashboardOptions {
   LiveStatus* live = nullptr;  // run_dirs[0] is the master's own run: its live figures
   std::string javascript_dir = "/usr/share/javascript";  // Debian's libjs-chart.js, libjs-three
   std::string sim_executable;                            // the replay helper (molecube-sim)
-  int max_streams = 4;  // open event streams; each holds one of the server's threads
+  std::string replay_cache;  // where replays are cached; "" for ReplayCache's default
+  int max_streams = 4;       // open event streams; each holds one of the server's threads
 };
 
 class DashboardServer {

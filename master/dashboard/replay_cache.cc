@@ -7,8 +7,10 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include "common/genome_file.h"
+#include "common/hash.h"
 #include "common/input_error.h"
 #include "common/run_program.h"
 #include "master/store/run_store.h"
@@ -17,9 +19,49 @@ namespace molecube {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+bool Writable(const fs::path& dir) {
+  return access(dir.c_str(), W_OK) == 0;
+}
+
+// The user's own cache root, or "" when there is none to write.
+fs::path UserCacheRoot() {
+  const char* xdg = std::getenv("XDG_CACHE_HOME");
+  const char* home = std::getenv("HOME");
+  fs::path root;
+  if (xdg && *xdg)
+    root = fs::path(xdg);
+  else if (home && *home)
+    root = fs::path(home) / ".cache";
+  if (!root.empty()) {
+    std::error_code ec;
+    fs::create_directories(root, ec);
+    if (Writable(root))
+      return root / "molecube-evo" / "replays";
+  }
+  return fs::temp_directory_path() / fmt::format("molecube-evo-replays-{}", getuid());
+}
+
+}  // namespace
+
+fs::path ReplayCache::CacheDirFor(const std::string& run_dir) const {
+  const fs::path absolute = fs::weakly_canonical(fs::absolute(run_dir));
+  const std::string name = fmt::format(
+      "{}-{:08x}", absolute.filename().string(),
+      static_cast<uint32_t>(HashBytes(std::span(reinterpret_cast<const uint8_t*>(absolute.c_str()),
+                                                absolute.string().size()))));
+  if (!cache_root_.empty())
+    return fs::path(cache_root_) / name;
+  const fs::path own = fs::path(run_dir) / "dashboard";
+  if (fs::exists(own) ? Writable(own) : Writable(run_dir))
+    return own;
+  return UserCacheRoot() / name;
+}
+
 std::string ReplayCache::Get(const std::string& run_dir, int generation) {
   std::lock_guard lock(mutex_);
-  const fs::path dir = fs::path(run_dir) / "dashboard";
+  const fs::path dir = CacheDirFor(run_dir);
   const fs::path replay = dir / fmt::format("replay-{}.json", generation);
   if (!fs::exists(replay)) {
     const std::unique_ptr<RunStore> store = RunStore::Open(run_dir, /*read_only=*/true);
@@ -30,7 +72,14 @@ std::string ReplayCache::Get(const std::string& run_dir, int generation) {
     }
     const Population ranked = store->LoadGeneration(generation);
     const Individual& best = ranked.individuals.front();
-    fs::create_directories(dir);
+    std::error_code ec;
+    fs::create_directories(dir, ec);
+    if (ec || !Writable(dir)) {
+      throw std::runtime_error(fmt::format(
+          "cannot cache the replay of {} in {}: {} (serve --replay-cache DIR chooses another "
+          "folder)",
+          run_dir, dir.string(), ec ? ec.message() : "not writable"));
+    }
     const fs::path creature = dir / fmt::format("best-{}.pbtxt", generation);
     {
       std::ofstream out(creature, std::ios::trunc);

@@ -45,12 +45,7 @@ std::string StoredState(const fs::path& dir) {
 nlohmann::json RunStatusJson(const std::string& run_dir, const LiveSnapshot* live) {
   const std::unique_ptr<RunStore> store = RunStore::Open(run_dir, /*read_only=*/true);
   const ExperimentConfig& config = store->config();
-  const std::vector<GenerationRecord> history = store->Generations();
-  nlohmann::json best = nullptr;
-  for (const GenerationRecord& r : history) {
-    if (r.stats.ok > 0 && (best.is_null() || r.stats.best > best.get<double>()))
-      best = r.stats.best;
-  }
+  const RunStore::GenerationsSummary done = store->Summary();
   nlohmann::json status = {
       {"experiment", config.name},
       {"run_id", store->run_id()},
@@ -60,10 +55,10 @@ nlohmann::json RunStatusJson(const std::string& run_dir, const LiveSnapshot* liv
       {"physics_version", store->physics_version()},
       {"population", config.population_size},
       {"generations_planned", config.stop.generations},
-      {"generation", history.size()},
-      {"evaluations", static_cast<int64_t>(history.size()) * config.population_size},
-      {"best_fitness", best},
-      {"workers", history.empty() ? 0 : history.back().workers},
+      {"generation", done.count},
+      {"evaluations", static_cast<int64_t>(done.count) * config.population_size},
+      {"best_fitness", done.best ? nlohmann::json(*done.best) : nlohmann::json(nullptr)},
+      {"workers", done.last_workers},
       {"state", live ? live->state : StoredState(run_dir)},
   };
   if (live) {

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include "common/genome_file.h"
 #include "common/input_error.h"
@@ -238,6 +239,14 @@ int RunReport(const ReportOptions& options) {
     if (options.export_what)
       return Export(*store, options, *last);
 
+    const fs::path dir(options.out_dir.empty() ? options.run_dir : options.out_dir);
+    if (std::error_code ec; !fs::create_directories(dir, ec) && ec)
+      throw InputError(fmt::format("--out {}: cannot create it: {}", dir.string(), ec.message()));
+    if (access(dir.c_str(), W_OK) != 0) {
+      throw InputError(fmt::format(
+          "{}: cannot write the report's files here ({}); give --out DIR for them", dir.string(),
+          options.out_dir.empty() ? "the run dir is read-only for this user" : "not writable"));
+    }
     const std::vector<GenerationRecord> history = store->Generations();
     PrintGenerations(history);
     PrintOperators(history);
@@ -248,7 +257,6 @@ int RunReport(const ReportOptions& options) {
                                  : fmt::format(" (this build simulates version {}: a replay or "
                                                "molecube-sim gives other fitnesses)",
                                                kPhysicsVersion));
-    const fs::path dir(options.run_dir);
     WriteCsv(history, dir / "fitness.csv");
     const bool own_archive = store->config().algorithm == Algorithm::kMapElites;
     // The archive's axes: another experiment's (--archive-axes), or the run's own.
@@ -293,12 +301,13 @@ int RunReport(const ReportOptions& options) {
     }
     const bool plotted = (!options.plot || Plot(dir, store->run_id())) && archive_plotted;
     std::cout << fmt::format(
-        "\nwrote {}/fitness.csv{}, best.pbtxt{}\n", options.run_dir,
+        "\nwrote {}/fitness.csv{}, best.pbtxt{}\n", dir.string(),
         options.plot && plotted ? ", fitness.png, fitness.svg" : "",
         map_elites
             ? fmt::format(", archive.csv, qd.csv{}", options.plot && plotted ? ", archive.png" : "")
             : "");
-    const bool drawn = !options.images || WriteImages(options.run_dir, *last, options.image_every);
+    const bool drawn =
+        !options.images || WriteImages(options.run_dir, dir.string(), *last, options.image_every);
     return plotted && drawn ? 0 : 1;
   } catch (const InputError& e) {
     spdlog::error("{}", e.what());

@@ -14,6 +14,9 @@ namespace molecube {
 
 struct ReportOptions {
   std::string run_dir;
+  // Where the files go (fitness.csv, the plots, best.pbtxt, images/): ""
+  // for the run dir. A run dir this user cannot write needs one.
+  std::string out_dir;
   std::optional<std::string> export_what;  // a generation number, "best" or "all"
   std::string format = "json";             // of --export: "json" (lines) or "pbtxt"
   std::optional<uint64_t> lineage;         // an individual id

@@ -31,8 +31,9 @@ std::vector<std::string> ViewCommand(std::vector<std::string> arguments) {
 
 }  // namespace
 
-bool WriteImages(const std::string& run_dir, int last_generation, int every) {
-  const fs::path images = fs::path(run_dir) / "images";
+bool WriteImages(const std::string& run_dir, const std::string& out_dir, int last_generation,
+                 int every) {
+  const fs::path images = fs::path(out_dir) / "images";
   fs::create_directories(images);
   if (access(SiblingExecutable("molecube-view").c_str(), X_OK) != 0) {
     spdlog::error(

@@ -12,6 +12,7 @@ namespace molecube {
 // every <= 0: so that about 12 pictures span the run. A generation whose
 // picture exists is not drawn again. False (with the reason logged) when a
 // picture or the sheet could not be made.
-bool WriteImages(const std::string& run_dir, int last_generation, int every);
+bool WriteImages(const std::string& run_dir, const std::string& out_dir, int last_generation,
+                 int every);
 
 }  // namespace molecube

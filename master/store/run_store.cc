@@ -156,6 +156,7 @@ std::unique_ptr<RunStore> RunStore::Create(const std::string& run_dir,
   db->Execute("PRAGMA journal_mode=WAL");
   db->Execute("PRAGMA synchronous=FULL");
   std::unique_ptr<RunStore> store(new RunStore(std::move(db), run_dir));
+  store->writer_ = true;
   Transaction t(*store->db_);
   store->db_->Execute(SchemaSql());
   RunRow run;
@@ -189,8 +190,8 @@ std::unique_ptr<RunStore> RunStore::Open(const std::string& run_dir, bool read_o
     throw StoreError(
         fmt::format("{}: no run.db here: not a run dir, or its run never started", run_dir));
   }
-  auto db =
-      std::make_unique<Database>(path, read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE);
+  auto db = read_only ? Database::OpenForReading(path)
+                      : std::make_unique<Database>(path, SQLITE_OPEN_READWRITE);
   int version = 0;
   try {
     Statement check(*db, "PRAGMA quick_check");
@@ -220,17 +221,34 @@ std::unique_ptr<RunStore> RunStore::Open(const std::string& run_dir, bool read_o
                     e.what()));
   }
   if (!read_only) {
+    store->writer_ = true;
+    store->db_->Execute("PRAGMA journal_mode=WAL");  // a closed run was left in DELETE mode
     store->db_->Execute("PRAGMA synchronous=FULL");
     store->db_->Execute(LateTablesSql());
   }
   return store;
 }
 
+RunStore::~RunStore() {
+  if (!writer_)
+    return;
+  // The run is closed (finished, interrupted or refused): its run.db becomes
+  // one self-contained file again, with no -wal or -shm beside it, which a
+  // reader can open read-only in a folder it cannot write, and a copy of
+  // the file alone is the whole run. A reader with the file open keeps it
+  // in WAL mode (SQLite refuses the switch while others read): harmless.
+  try {
+    db_->Execute("PRAGMA journal_mode=DELETE");
+  } catch (const StoreError&) {
+  }
+}
+
 int RunStore::PhysicsVersionOf(const std::string& run_dir) {
   const std::string path = PathIn(run_dir);
   if (!fs::exists(path))
     return Open(run_dir, /*read_only=*/true)->physics_version();  // its error, by name
-  Database db(path, SQLITE_OPEN_READONLY);
+  const std::unique_ptr<Database> reader = Database::OpenForReading(path);
+  const Database& db = *reader;
   if (SchemaVersion(db) < 5)
     return 1;
   Statement q(db, "SELECT physics_version FROM run WHERE id = 1");
@@ -431,6 +449,20 @@ Population RunStore::LoadGeneration(int generation) const {
     population.individuals[rank].result->trials = LoadTrials(generation, static_cast<int>(rank));
   }
   return population;
+}
+
+RunStore::GenerationsSummary RunStore::Summary() const {
+  Statement q(*db_,
+              "SELECT COUNT(*), MAX(CASE WHEN ok > 0 THEN best END), "
+              "(SELECT workers FROM generation ORDER BY generation DESC LIMIT 1) FROM generation");
+  GenerationsSummary summary;
+  if (q.Step()) {
+    summary.count = static_cast<int>(q.Int(0));
+    if (!q.IsNull(1))
+      summary.best = q.Real(1);
+    summary.last_workers = static_cast<int>(q.Int(2));
+  }
+  return summary;
 }
 
 std::vector<GenerationRecord> RunStore::Generations() const {

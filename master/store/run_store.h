@@ -1,5 +1,7 @@
 // The run store: one SQLite database per run, RUN_DIR/run.db, in WAL mode
-// so reports can read while the master writes. docs/run-store.md documents
+// while its master has it open, so reports can read while the master
+// writes, and in DELETE mode once closed (one file, readable read-only
+// anywhere). docs/run-store.md documents
 // the schema. A generation is written in one transaction when it completes:
 // that is the checkpoint a resume starts from. Not thread-safe.
 #pragma once
@@ -112,6 +114,14 @@ class RunStore {
   // when a row does not decode or does not match its recorded hash.
   Population LoadGeneration(int generation) const;
   std::vector<GenerationRecord> Generations() const;
+  // What a status line needs of the generations, by one query whatever
+  // their number (the dashboard asks on every event).
+  struct GenerationsSummary {
+    int count = 0;               // completed generations
+    std::optional<double> best;  // the best fitness of any, if any was ok
+    int last_workers = 0;        // workers connected at the last one's end
+  };
+  GenerationsSummary Summary() const;
 
   // One individual (its latest row) by id, for lineage queries.
   std::optional<Individual> FindIndividual(IndividualId id) const;
@@ -120,11 +130,14 @@ class RunStore {
 
   Database& database() { return *db_; }
 
+  ~RunStore();
+
  private:
   RunStore(std::unique_ptr<Database> db, const std::string& run_dir);
   void LoadRun();
   std::unique_ptr<Database> db_;
   std::string run_dir_;
+  bool writer_ = false;  // made or opened for writing: left in DELETE mode when closed
   ExperimentConfig config_;
   std::string run_id_;
   int physics_version_ = 0;

@@ -1,6 +1,10 @@
 #include "master/store/sqlite.h"
 
+#include <cctype>
+#include <filesystem>
+
 #include <fmt/format.h>
+#include <unistd.h>
 
 namespace molecube {
 
@@ -13,6 +17,35 @@ Database::Database(const std::string& path, int flags) : path_(path) {
   }
   sqlite3_busy_timeout(db_, 10000);  // a reader and the writing master share the file
   sqlite3_extended_result_codes(db_, 1);
+}
+
+namespace {
+
+// An SQLite URI's path (https://sqlite.org/uri.html): every byte but the
+// unreserved ones and '/' percent-encoded.
+std::string UriPath(const std::string& path) {
+  std::string out;
+  for (const unsigned char c : path) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '.' || c == '_' || c == '~')
+      out += static_cast<char>(c);
+    else
+      out += fmt::format("%{:02X}", c);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::unique_ptr<Database> Database::OpenForReading(const std::string& path) {
+  namespace fs = std::filesystem;
+  const fs::path file = fs::absolute(path);
+  const bool folder_writable = access(file.parent_path().c_str(), W_OK) == 0;
+  if (folder_writable || fs::exists(file.string() + "-shm"))
+    return std::make_unique<Database>(path, SQLITE_OPEN_READONLY);
+  auto db = std::make_unique<Database>("file:" + UriPath(file.string()) + "?immutable=1",
+                                       SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
+  db->path_ = path;
+  return db;
 }
 
 std::unique_ptr<Database> Database::InMemoryCopyOf(const Database& source) {

@@ -23,6 +23,12 @@ class Database {
  public:
   // flags: SQLITE_OPEN_READONLY or SQLITE_OPEN_READWRITE [| SQLITE_OPEN_CREATE].
   Database(const std::string& path, int flags);
+  // A reader's connection, which never writes the file nor beside it: read
+  // only, and immutable (no locks, no -shm) when nothing can be writing the
+  // file: this user cannot write its folder and no -shm says that a writer
+  // holds it in WAL mode. SQLite cannot open a WAL-mode file read-only in a
+  // folder it cannot write otherwise (docs/run-store.md, "Reading a run dir").
+  static std::unique_ptr<Database> OpenForReading(const std::string& path);
   // A writable copy in memory of `source` (for reading an older schema
   // through a migration without touching the file); path() stays the file's.
   static std::unique_ptr<Database> InMemoryCopyOf(const Database& source);

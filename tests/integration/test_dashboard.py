@@ -15,6 +15,7 @@ import shutil
 import sqlite3
 import subprocess
 import sys
+import tempfile
 import time
 import unittest
 import urllib.error
@@ -255,6 +256,118 @@ class Serve(unittest.TestCase):
         finally:
             a.close()
             b.close()
+
+
+def as_nobody(argv):
+    """argv run as the user nobody, who cannot write what root made (root
+    ignores permission bits, so a test as root proves nothing)."""
+    return ["setpriv", "--reuid=nobody", "--regid=nogroup", "--clear-groups", "--", *argv]
+
+
+def files_of(tree):
+    """Every file under tree with its size and mtime: what a reader must not change."""
+    return {os.path.relpath(os.path.join(d, f), tree): (os.stat(os.path.join(d, f)).st_size,
+                                                        os.stat(os.path.join(d, f)).st_mtime_ns)
+            for d, _, names in os.walk(tree) for f in names}
+
+
+class ReadOnlyRunDir(unittest.TestCase):
+    """A colleague's finished run dir, which this user may read but not write:
+    serve, report and molecube-view --run-dir all work, and change nothing in it."""
+
+    def setUp(self):
+        self.scratch = tempfile.mkdtemp(prefix="molecube-read-only-")
+        self.addCleanup(shutil.rmtree, self.scratch, True)
+        os.chmod(self.scratch, 0o755)
+        # Programs nobody can execute (the build tree may sit under a private home).
+        self.bin = os.path.join(self.scratch, "bin")
+        os.makedirs(self.bin)
+        for program in ("molecube-master", "molecube-sim", "molecube-view"):
+            shutil.copy2(os.path.join(BIN, program), self.bin)
+        self.writable = os.path.join(self.scratch, "mine")
+        os.makedirs(self.writable)
+        os.chmod(self.writable, 0o777)
+
+    def read_only_copy(self, run_dir, name):
+        shared = os.path.join(self.scratch, name)
+        shutil.copytree(run_dir, shared)
+        for d, dirs, names in os.walk(shared):
+            for f in names:
+                os.chmod(os.path.join(d, f), 0o444)
+            os.chmod(d, 0o555)
+        self.addCleanup(lambda: [os.chmod(d, 0o755) for d, _, _ in os.walk(shared)])
+        return shared
+
+    def run_as_nobody(self, *argv, screen=False):
+        program = [os.path.join(self.bin, argv[0]), *argv[1:]]
+        if screen:  # a virtual X server of nobody's own, as molecube-view needs a display
+            program = ["xvfb-run", "-a", "-s", "-screen 0 640x480x24", *program]
+        return subprocess.run(as_nobody(program), capture_output=True, text=True, timeout=120,
+                              env={**os.environ, "HOME": self.writable})
+
+    def test_serve_report_and_view_of_a_run_dir_the_user_cannot_write(self):
+        run = finished_run()
+        try:
+            shared = self.read_only_copy(run.run_dir, "colleague")
+        finally:
+            run.close()
+        before = files_of(shared)
+        refused = self.run_as_nobody("molecube-master", "report", "--run-dir", shared, "--no-plot")
+        self.assertEqual(refused.returncode, 2, refused.stderr)
+        self.assertIn("give --out DIR", refused.stderr)
+        out = os.path.join(self.writable, "report")
+        report = self.run_as_nobody("molecube-master", "report", "--run-dir", shared, "--out", out, "--no-plot")
+        self.assertEqual(report.returncode, 0, report.stderr)
+        self.assertIn("branch_swap", report.stdout)
+        self.assertTrue(os.path.exists(os.path.join(out, "fitness.csv")))
+        self.assertTrue(os.path.exists(os.path.join(out, "best.pbtxt")))
+        png = os.path.join(self.writable, "view.png")
+        view = self.run_as_nobody("molecube-view", "--run-dir", shared, "--png", png, "--width", "160",
+                                  "--height", "100", screen=True)
+        self.assertEqual(view.returncode, 0, view.stderr)
+        self.assertGreater(os.path.getsize(png), 1000)
+        last = len(stored_generations(shared)) - 1
+        # The replay cache: by default the user's cache folder, else --replay-cache.
+        default_cache = os.path.join(self.writable, "xdg-cache")
+        for extra, env, cache in (([], {"XDG_CACHE_HOME": default_cache}, os.path.join(default_cache, "molecube-evo", "replays")),
+                                  (["--replay-cache", os.path.join(self.writable, "chosen")], {},
+                                   os.path.join(self.writable, "chosen"))):
+            serve = subprocess.Popen(as_nobody([os.path.join(self.bin, "molecube-master"), "serve", "--http",
+                                                "127.0.0.1:0", "--run-dir", shared, *extra]),
+                                     stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                                     env={**os.environ, **env})
+            try:
+                base = serve.stdout.readline().strip()
+                self.assertTrue(base.startswith("http://"), serve.stderr.read() if not base else base)
+                status, s, _ = get(base + "api/status")
+                self.assertEqual((status, s["generation"]), (200, last + 1))
+                status, replay, _ = get(base + f"api/runs/0/replay/{last}")
+                self.assertEqual(status, 200, replay)
+                self.assertTrue(replay["matches_stored"], replay["stored_fitness"])
+            finally:
+                serve.terminate()
+                serve.wait(timeout=10)
+                serve.stdout.close()
+                serve.stderr.close()
+            cached = [f for _, _, names in os.walk(cache) for f in names]
+            self.assertIn(f"replay-{last}.json", cached, cache)
+        self.assertEqual(files_of(shared), before)
+
+    def test_an_older_run_dir_left_in_wal_mode_reads_too(self):
+        # Fixture v5 was written before closed runs left WAL mode: a run.db in
+        # WAL mode with no -shm beside it, in a folder nobody may write.
+        shared = os.path.join(self.scratch, "old")
+        os.makedirs(shared)
+        shutil.copy(os.path.join(SOURCE, "tests", "fixtures", "run-store", "v5", "run.db"), shared)
+        shared = self.read_only_copy(shared, "old-read-only")
+        with open(os.path.join(shared, "run.db"), "rb") as f:
+            self.assertEqual(f.read(20)[18:20], b"\x02\x02")  # WAL mode
+        before = files_of(shared)
+        report = self.run_as_nobody("molecube-master", "report", "--run-dir", shared, "--out",
+                                    os.path.join(self.writable, "old"), "--no-plot")
+        self.assertEqual(report.returncode, 0, report.stderr)
+        self.assertIn("physics version 1", report.stdout)
+        self.assertEqual(files_of(shared), before)
 
 
 class Images(unittest.TestCase):

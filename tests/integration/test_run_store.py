@@ -377,6 +377,8 @@ class Report(unittest.TestCase):
                                     capture_output=True, text=True)
             self.assertEqual(report.returncode, 0, report.stderr)
             self.assertIn("branch_swap", report.stdout)
+            # The closed run is one file: nothing beside run.db (a copy of it is the whole run).
+            self.assertEqual(sorted(f for f in os.listdir(run.run_dir) if f.startswith("run.db")), ["run.db"])
 
             db = os.path.join(run.run_dir, "run.db")
             stored = rows(db, "SELECT generation, best, mean, median, worst FROM generation ORDER BY generation")
