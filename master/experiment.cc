@@ -17,6 +17,7 @@
 #include "common/run_program.h"
 #include "common/text_format.h"
 #include "master/dashboard/dashboard_server.h"
+#include "master/dashboard/dashboard_urls.h"
 #include "master/dispatch/dispatcher.h"
 #include "master/dispatch/zap_handler.h"
 #include "master/evolution/experiment_config.h"
@@ -155,8 +156,7 @@ class MasterRun {
     dashboard.sim_executable = SiblingExecutable("molecube-sim");
     dashboard_ = std::make_unique<DashboardServer>(std::move(dashboard));
     dashboard_->Start();
-    std::ofstream(run_dir_ / "dashboard.url") << dashboard_->url() << "\n";
-    spdlog::info("dashboard: {}", dashboard_->url());
+    AnnounceDashboard(*dashboard_, run_dir_ / "dashboard.url");
   }
 
   // The dashboard's live figures, from the dispatcher's progress (its

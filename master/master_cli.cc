@@ -74,9 +74,9 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
       "tables and a figure of a run (finished or still going): prints the per-generation and\n"
       "per-operator tables; writes RUN_DIR/fitness.csv, fitness.png, fitness.svg, best.pbtxt");
   report_command->add_option("--run-dir", report.run_dir, "the run");
-  report_command->add_option("--out", report.out_dir,
+  report_command->add_option("-o,--out", report.out_dir,
                              "where the files go (default: the run dir; needed for a run dir "
-                             "you cannot write)");
+                             "you cannot write, and for --export --format pbtxt)");
   std::string campaign_dir;
   report_command
       ->add_option("--campaign", campaign_dir,
@@ -86,7 +86,11 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
       ->excludes("--run-dir");
   report_command->add_option("--export", report.export_what,
                              "print genomes instead: a generation number, 'best' or 'all'");
-  report_command->add_option("--format", report.format, "of --export: json (lines) or pbtxt")
+  report_command
+      ->add_option("--format", report.format,
+                   "of --export: json (lines on standard output) or pbtxt (a creature "
+                   "file per individual in -o DIR, which molecube-sim and molecube-view "
+                   "take as they are)")
       ->check(CLI::IsMember({"json", "pbtxt"}));
   report_command->add_option("--lineage", report.lineage,
                              "print an individual's ancestry back to generation 0");

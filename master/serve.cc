@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
 
 #include "common/input_error.h"
@@ -79,8 +80,13 @@ int RunServe(const ServeOptions& options) {
     spdlog::error("{}", e.what());
     return kMasterFailed;
   }
-  spdlog::info("dashboard of {} run(s): {}", runs, server->url());
-  std::cout << server->url() << std::endl;
+  // The links go to standard output, the command's own; the log (standard
+  // error, often kept in files others read) never holds the token.
+  spdlog::info("dashboard of {} run(s): {}{}", runs, fmt::join(server->urls(false), " "),
+               server->has_token() ? " (with their token on standard output)" : "");
+  for (const std::string& url : server->urls(true))
+    std::cout << url << "\n";
+  std::cout << std::flush;
   int signal = 0;
   sigwait(&signals, &signal);
   spdlog::info("dashboard stopping ({})", signal == SIGINT ? "SIGINT" : "SIGTERM");

@@ -20,6 +20,7 @@
 #include "common/run_program.h"
 #include "common/text_format.h"
 #include "master/dashboard/dashboard_server.h"
+#include "master/dashboard/dashboard_urls.h"
 #include "master/evolution/search.h"
 #include "master/master_service.h"
 #include "master/run_dir_lock.h"
@@ -309,8 +310,7 @@ class Campaign {
     dashboard.sim_executable = SiblingExecutable("molecube-sim");
     dashboard_ = std::make_unique<DashboardServer>(std::move(dashboard));
     dashboard_->Start();
-    std::ofstream(dir_ / "dashboard.url") << dashboard_->url() << "\n";
-    spdlog::info("dashboard: {}", dashboard_->url());
+    AnnounceDashboard(*dashboard_, dir_ / "dashboard.url");
   }
 
   void StopDashboard() {

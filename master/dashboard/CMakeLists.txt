@@ -15,6 +15,7 @@ add_custom_command(
 
 add_library(molecube_dashboard STATIC
   dashboard_server.cc
+  dashboard_urls.cc
   live_status.cc
   replay_cache.cc
   run_json.cc

@@ -13,6 +13,7 @@
 
 #include "common/input_error.h"
 #include "master/dashboard/dashboard_assets.h"
+#include "master/dashboard/dashboard_urls.h"
 #include "master/dashboard/run_json.h"
 #include "master/store/sqlite.h"
 
@@ -148,11 +149,18 @@ void DashboardServer::Stop() {
     thread_.join();
 }
 
+std::vector<std::string> DashboardServer::urls(bool with_token) const {
+  std::vector<std::string> out;
+  for (const std::string& host : ReachableHosts(options_.address.host)) {
+    const std::string bracketed = host.find(':') != std::string::npos ? "[" + host + "]" : host;
+    out.push_back(fmt::format("http://{}:{}/{}", bracketed, port_,
+                              with_token && !token_.empty() ? "?token=" + token_ : ""));
+  }
+  return out;
+}
+
 std::string DashboardServer::url() const {
-  const std::string& host = options_.address.host;
-  const std::string shown = host == "0.0.0.0" || host == "::" ? "HOST" : host;
-  const std::string bracketed = shown.find(':') != std::string::npos ? "[" + shown + "]" : shown;
-  return fmt::format("http://{}:{}/{}", bracketed, port_, token_.empty() ? "" : "?token=" + token_);
+  return urls(/*with_token=*/true).front();
 }
 
 const std::string& DashboardServer::RunDir(const std::string& index_text) const {

@@ -59,8 +59,12 @@ class DashboardServer {
   void Start();
   // Wakes the event streams and stops; idempotent.
   void Stop();
-  // The page's address, with the token when there is one.
+  // The page's addresses, one per host it can be reached by
+  // (ReachableHosts), with the token when there is one and with_token.
+  std::vector<std::string> urls(bool with_token) const;
+  // The first of them, with the token.
   std::string url() const;
+  bool has_token() const { return !token_.empty(); }
 
  private:
   void Routes();

@@ -34,6 +34,12 @@ bool HeldByLiveMaster(const fs::path& dir) {
   return host == own && pid > 0 && kill(static_cast<pid_t>(pid), 0) == 0;
 }
 
+// The dashboard opens a run dir on every request: the whole file was
+// checked once, when serve (or the master) started.
+std::unique_ptr<RunStore> OpenForRequest(const std::string& run_dir) {
+  return RunStore::Open(run_dir, /*read_only=*/true, RunStore::Check::kSchemaOnly);
+}
+
 std::string StoredState(const fs::path& dir) {
   if (HeldByLiveMaster(dir))
     return "running";
@@ -43,7 +49,7 @@ std::string StoredState(const fs::path& dir) {
 }  // namespace
 
 nlohmann::json RunStatusJson(const std::string& run_dir, const LiveSnapshot* live) {
-  const std::unique_ptr<RunStore> store = RunStore::Open(run_dir, /*read_only=*/true);
+  const std::unique_ptr<RunStore> store = OpenForRequest(run_dir);
   const ExperimentConfig& config = store->config();
   const RunStore::GenerationsSummary done = store->Summary();
   nlohmann::json status = {
@@ -73,7 +79,7 @@ nlohmann::json RunStatusJson(const std::string& run_dir, const LiveSnapshot* liv
 }
 
 nlohmann::json GenerationsJson(const std::string& run_dir) {
-  const std::unique_ptr<RunStore> store = RunStore::Open(run_dir, /*read_only=*/true);
+  const std::unique_ptr<RunStore> store = OpenForRequest(run_dir);
   nlohmann::json rows = nlohmann::json::array();
   for (const GenerationRecord& r : store->Generations()) {
     const GenerationStats& s = r.stats;
@@ -98,7 +104,7 @@ nlohmann::json GenerationsJson(const std::string& run_dir) {
 }
 
 nlohmann::json OperatorsJson(const std::string& run_dir) {
-  const std::unique_ptr<RunStore> store = RunStore::Open(run_dir, /*read_only=*/true);
+  const std::unique_ptr<RunStore> store = OpenForRequest(run_dir);
   const std::array<OperatorStats, kOperatorCount> total = OperatorTotals(store->Generations());
   nlohmann::json rows = nlohmann::json::array();
   for (int i = 0; i < kOperatorCount; ++i) {
@@ -112,7 +118,7 @@ nlohmann::json OperatorsJson(const std::string& run_dir) {
 }
 
 nlohmann::json ConfigJson(const std::string& run_dir) {
-  const std::unique_ptr<RunStore> store = RunStore::Open(run_dir, /*read_only=*/true);
+  const std::unique_ptr<RunStore> store = OpenForRequest(run_dir);
   std::string text;
   google::protobuf::TextFormat::PrintToString(ExperimentConfigToProto(store->config()), &text);
   return {{"text", text}};

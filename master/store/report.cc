@@ -176,21 +176,49 @@ int Export(const RunStore& store, const ReportOptions& options, int last) {
     }
     generations.push_back(g);
   }
+  // pbtxt: creature files, as best.pbtxt is, so that each carries the
+  // simulation config it was evaluated under and its stored fitness.
+  const bool creatures = options.format == "pbtxt";
+  if (creatures && options.out_dir.empty()) {
+    spdlog::error(
+        "--export {} --format pbtxt writes one creature file per individual: give -o DIR for "
+        "them (--format json prints JSON lines instead)",
+        what);
+    return 2;
+  }
+  if (std::error_code ec; creatures && !fs::create_directories(options.out_dir, ec) && ec) {
+    spdlog::error("-o {}: cannot create it: {}", options.out_dir, ec.message());
+    return 2;
+  }
   const std::vector<nlohmann::json> perturbations = Perturbations(store);
+  int written = 0;
   for (int g : generations) {
     const Population p = store.LoadGeneration(g);
     const size_t count = what == "best" ? 1 : p.individuals.size();
     for (size_t rank = 0; rank < count; ++rank) {
       const Individual& i = p.individuals[rank];
-      if (options.format == "pbtxt") {
-        std::cout << fmt::format("# id {} generation {} rank {} fitness {:.17g} {}\n", i.id, g,
-                                 rank, i.result->fitness, StatusName(i.result->status))
-                  << GenomeToText(i.genome) << "\n";
-      } else {
+      if (!creatures) {
         std::cout << IndividualJson(i, g, static_cast<int>(rank), perturbations).dump() << "\n";
+        continue;
       }
+      const fs::path file =
+          fs::path(options.out_dir) / fmt::format("gen-{:04}-rank-{:03}.pbtxt", g, rank);
+      std::ofstream out(file, std::ios::trunc);
+      out << fmt::format(
+                 "# {} individual {}, generation {}, rank {}: fitness {:.17g} ({}), {} trial(s)\n"
+                 "# molecube-sim FILE reproduces it; molecube-view FILE shows it\n",
+                 store.run_id(), i.id, g, rank, i.result->fitness, StatusName(i.result->status),
+                 store.config().sim.trials.count)
+          << CreatureToText(i.genome, store.config().sim, *i.result, store.physics_version());
+      if (!out) {
+        spdlog::error("{}: cannot write it", file.string());
+        return 1;
+      }
+      ++written;
     }
   }
+  if (creatures)
+    std::cout << fmt::format("wrote {} creature file(s) to {}\n", written, options.out_dir);
   return 0;
 }
 

@@ -182,7 +182,8 @@ std::unique_ptr<RunStore> RunStore::Create(const std::string& run_dir,
   return store;
 }
 
-std::unique_ptr<RunStore> RunStore::Open(const std::string& run_dir, bool read_only) {
+std::unique_ptr<RunStore> RunStore::Open(const std::string& run_dir, bool read_only,
+                                         Check check_file) {
   const std::string path = PathIn(run_dir);
   if (!fs::exists(run_dir))
     throw StoreError(fmt::format("{}: no such run dir", run_dir));
@@ -194,9 +195,11 @@ std::unique_ptr<RunStore> RunStore::Open(const std::string& run_dir, bool read_o
                       : std::make_unique<Database>(path, SQLITE_OPEN_READWRITE);
   int version = 0;
   try {
-    Statement check(*db, "PRAGMA quick_check");
-    if (!check.Step() || check.Text(0) != "ok") {
-      throw StoreError(fmt::format("{}: the database is damaged: {}", path, check.Text(0)));
+    if (check_file == Check::kWholeFile) {
+      Statement check(*db, "PRAGMA quick_check");
+      if (!check.Step() || check.Text(0) != "ok") {
+        throw StoreError(fmt::format("{}: the database is damaged: {}", path, check.Text(0)));
+      }
     }
     version = SchemaVersion(*db);
   } catch (const StoreError& e) {

@@ -61,10 +61,16 @@ class RunStore {
   static std::unique_ptr<RunStore> Create(const std::string& run_dir,
                                           const ExperimentConfig& config,
                                           const std::string& run_id);
+  // How much of the file Open checks: all of it (SQLite's quick_check,
+  // which reads every page), or only that it is a run.db of a known schema,
+  // for a reader that opens the file on every request and had it checked
+  // whole once (the dashboard: serve checks each run dir when it starts).
+  enum class Check { kWholeFile, kSchemaOnly };
   // An existing run, for resume (read-write) or a report (read-only).
   // Throws StoreError with a clear message for a missing, truncated or
   // corrupt database.
-  static std::unique_ptr<RunStore> Open(const std::string& run_dir, bool read_only);
+  static std::unique_ptr<RunStore> Open(const std::string& run_dir, bool read_only,
+                                        Check check = Check::kWholeFile);
   // The physics version of the run in run_dir, read without changing the
   // file (1 for a schema before the stamps). Throws StoreError as Open does.
   static int PhysicsVersionOf(const std::string& run_dir);

@@ -12,6 +12,7 @@ import json
 import os
 import re
 import shutil
+import socket
 import sqlite3
 import subprocess
 import sys
@@ -208,16 +209,42 @@ class Api(unittest.TestCase):
                                       "--http", "0.0.0.0:0"], capture_output=True, text=True, timeout=30)
             self.assertEqual(refused.returncode, 2)
             self.assertIn("--http-remote", refused.stderr + refused.stdout)
-            with Serving(run.run_dir, http="0.0.0.0:0", extra=["--http-remote"]) as url:
-                match = re.match(r"^http://HOST:(\d+)/\?token=([0-9a-f]{32})$", url)
+            serving = Serving(run.run_dir, http="0.0.0.0:0", extra=["--http-remote"])
+            with serving as url:
+                # Links to click: this machine's name first, then its addresses, loopback last.
+                match = re.match(r"^http://([^:/]+):(\d+)/\?token=([0-9a-f]{32})$", url)
                 self.assertTrue(match, url)
-                base = f"http://127.0.0.1:{match.group(1)}/"
+                self.assertEqual(match.group(1), socket.gethostname())
+                port, token = match.group(2), match.group(3)
+                links = [url]
+                while not links[-1].startswith("http://127."):
+                    links.append(serving.process.stdout.readline().strip())
+                    self.assertRegex(links[-1], rf"^http://[0-9.]+:{port}/\?token={token}$")
+                base = f"http://127.0.0.1:{port}/"
                 self.assertEqual(get(base + "api/status")[0], 401)
                 self.assertEqual(get(base + "api/status?token=" + "0" * 32)[0], 401)
-                status, _, headers = get(base + "?token=" + match.group(2))
+                status, _, headers = get(base + "?token=" + token)
                 self.assertEqual(status, 200)
                 cookie = headers.get("Set-Cookie").split(";")[0]
                 self.assertEqual(get(base + "api/status", headers={"Cookie": cookie})[0], 200)
+        finally:
+            run.close()
+        # The master's own dashboard: the log names the links without the
+        # token, and the file beside the run, readable by its user only, has them.
+        run = Run(EXPERIMENT)
+        try:
+            run.start_master(workers=2, extra=["--http", "0.0.0.0:0", "--http-remote"])
+            self.assertEqual(run.wait(run.master), 0, run.log(run.master))
+            log = run.log(run.master)
+            url_file = os.path.join(run.run_dir, "dashboard.url")
+            with open(url_file) as f:
+                links = f.read().split()
+            self.assertEqual(os.stat(url_file).st_mode & 0o777, 0o600)
+            token = re.search(r"token=([0-9a-f]{32})", links[0]).group(1)
+            self.assertNotIn(token, log)
+            self.assertIn(f"http://{socket.gethostname()}:", log)
+            self.assertIn(f"readable by you only", log)
+            self.assertTrue(all(link.endswith("?token=" + token) for link in links), links)
         finally:
             run.close()
 

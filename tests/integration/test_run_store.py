@@ -403,6 +403,20 @@ class Report(unittest.TestCase):
             exported = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,
                                        "--export", "1"], capture_output=True, text=True, check=True)
             self.assertEqual(len(exported.stdout.splitlines()), 64)
+            # Creature files: each re-evaluates to its stored fitness, bit for bit, with no other file.
+            report_argv = [f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir, "--export", "1",
+                           "--format", "pbtxt"]
+            refused = subprocess.run(report_argv, capture_output=True, text=True)
+            self.assertEqual(refused.returncode, 2)
+            self.assertIn("give -o DIR", refused.stderr)
+            creatures = run.path("creatures")
+            subprocess.run(report_argv + ["-o", creatures], capture_output=True, text=True, check=True)
+            self.assertEqual(len(os.listdir(creatures)), 64)
+            stored = dict(rows(db, "SELECT rank, fitness FROM individual WHERE generation = 1"))
+            for rank in (0, 17, 63):
+                sim = subprocess.run([f"{BIN}/molecube-sim", os.path.join(creatures, f"gen-0001-rank-{rank:03}.pbtxt"),
+                                      "--json"], capture_output=True, text=True, check=True)
+                self.assertEqual(json.loads(sim.stdout)["fitness"], stored[rank], rank)
             best_id = rows(db, "SELECT id FROM individual WHERE generation = 2 AND rank = 0")[0][0]
             lineage = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,
                                       "--lineage", str(best_id)], capture_output=True, text=True, check=True)
