@@ -152,7 +152,7 @@ class MasterRun {
     dashboard.address = *http_;
     dashboard.allow_remote = options_.http_remote;
     dashboard.run_dirs = {run_dir_.string()};
-    dashboard.live = &live_;
+    dashboard.live = {&live_};
     dashboard.sim_executable = SiblingExecutable("molecube-sim");
     dashboard_ = std::make_unique<DashboardServer>(std::move(dashboard));
     dashboard_->Start();

@@ -1,5 +1,6 @@
 #include "master/campaign/campaign_run.h"
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -88,6 +89,8 @@ struct Slot {
   std::atomic<State> state{kPending};
   std::string error;
   std::thread thread;
+  std::chrono::steady_clock::time_point began{};  // when its thread started
+  LiveStatus live;  // its figures, for the dashboard
 };
 
 class Campaign {
@@ -305,17 +308,92 @@ class Campaign {
     DashboardOptions dashboard;
     dashboard.address = *http_;
     dashboard.allow_remote = master_.http_remote;
-    for (const std::unique_ptr<Slot>& slot : slots_)
+    for (const std::unique_ptr<Slot>& slot : slots_) {
       dashboard.run_dirs.push_back(slot->session->run_dir().string());
+      // The runs complete before this session are served from run.db alone.
+      const bool active = std::find(active_.begin(), active_.end(), slot.get()) != active_.end();
+      dashboard.live.push_back(active ? &slot->live : nullptr);
+    }
+    dashboard.campaign = &campaign_live_;
     dashboard.sim_executable = SiblingExecutable("molecube-sim");
     dashboard_ = std::make_unique<DashboardServer>(std::move(dashboard));
     dashboard_->Start();
     AnnounceDashboard(*dashboard_, dir_ / "dashboard.url");
   }
 
+  // The end, to the page: each run's state and the campaign's, once more.
   void StopDashboard() {
-    if (dashboard_)
-      dashboard_->Stop();
+    if (!dashboard_)
+      return;
+    PublishLive(/*force=*/true);
+    dashboard_->Stop();
+  }
+
+  static const char* StateName(Slot::State state) {
+    switch (state) {
+      case Slot::kPending:
+        return "pending";
+      case Slot::kRunning:
+        return "running";
+      case Slot::kDone:
+        return "finished";
+      case Slot::kInterrupted:
+        return "interrupted";
+      case Slot::kFailed:
+        return "failed";
+    }
+    return "unknown";
+  }
+
+  // Each run's figures and the campaign's, for the dashboard, about four
+  // times a second (each is a copy under its own mutex: the page never
+  // holds up the loop).
+  void PublishLive(bool force = false) {
+    const Steady::time_point now = Steady::now();
+    if (!dashboard_ || (!force && now - last_publish_ < std::chrono::milliseconds(250)))
+      return;
+    last_publish_ = now;
+    const std::vector<WorkerRow> rows = dispatcher_->worker_rows();
+    const int workers = dispatcher_->workers();
+    for (Slot* slot : active_) {
+      LiveSnapshot snapshot;
+      snapshot.state = StateName(slot->state);
+      snapshot.generation = slot->session->generation();
+      snapshot.workers = workers;
+      snapshot.worker_rows = rows;
+      if (slot->state == Slot::kRunning) {
+        const double elapsed = std::chrono::duration<double>(now - slot->began).count();
+        const auto simulations = static_cast<double>(dispatcher_->totals(slot->index).simulations);
+        snapshot.per_second = elapsed > 0 ? simulations / elapsed : 0;
+        if (snapshot.per_second > 0)
+          snapshot.eta_seconds = SimulationsLeft(*slot) / snapshot.per_second;
+      } else if (slot->state == Slot::kDone) {
+        snapshot.eta_seconds = 0;
+      }
+      slot->live.Publish(std::move(snapshot));
+    }
+    LiveSnapshot campaign;
+    int done = done_before_;
+    bool interrupted = false;
+    for (Slot* slot : active_) {
+      done += slot->state == Slot::kDone ? 1 : 0;
+      campaign.running += slot->state == Slot::kRunning ? 1 : 0;
+      interrupted = interrupted || slot->state == Slot::kInterrupted;
+    }
+    campaign.done = done;
+    campaign.total = static_cast<int>(slots_.size());
+    campaign.state = done == campaign.total ? "finished"
+                     : FirstFailed()        ? "failed"
+                     : interrupted          ? "interrupted"
+                                            : "running";
+    campaign.per_second = Rate();
+    campaign.eta_seconds = done == campaign.total ? 0
+                           : campaign.per_second > 0
+                               ? SimulationsLeft() / campaign.per_second
+                               : -1;
+    campaign.workers = workers;
+    campaign.worker_rows = rows;
+    campaign_live_.Publish(std::move(campaign));
   }
 
   // Between the loop's steps: finished runs joined, the next ones started,
@@ -335,6 +413,7 @@ class Campaign {
         break;
       if (slot->state == Slot::kPending) {
         slot->state = Slot::kRunning;
+        slot->began = Steady::now();
         slot->thread = std::thread([this, slot] {
           Evolve(*slot);
         });
@@ -342,6 +421,7 @@ class Campaign {
       }
     }
     DrawProgress();
+    PublishLive();
     return running == 0;
   }
 
@@ -383,22 +463,35 @@ class Campaign {
     }
   }
 
-  // Simulations the unfinished runs still need, by their stop criteria.
+  // Simulations a run still needs, by its stop criteria (0 once done).
+  static double SimulationsLeft(const Slot& slot) {
+    if (slot.state == Slot::kDone)
+      return 0;
+    const ExperimentConfig& config = slot.session->config();
+    const int done = slot.session->generations_done();
+    const int remaining = std::max(0, config.stop.generations - done);
+    const int fresh = config.algorithm == Algorithm::kMapElites
+                          ? config.population_size
+                          : config.population_size - config.KeptCount();
+    const double first = done == 0 ? config.population_size - fresh : 0;
+    return (static_cast<double>(remaining) * fresh + first) * config.sim.trials.count;
+  }
+
+  // ... and all the unfinished runs.
   double SimulationsLeft() const {
     double left = 0;
-    for (Slot* slot : active_) {
-      if (slot->state == Slot::kDone)
-        continue;
-      const ExperimentConfig& config = slot->session->config();
-      const int done = slot->session->generations_done();
-      const int remaining = std::max(0, config.stop.generations - done);
-      const int fresh = config.algorithm == Algorithm::kMapElites
-                            ? config.population_size
-                            : config.population_size - config.KeptCount();
-      const double first = done == 0 ? config.population_size - fresh : 0;
-      left += (static_cast<double>(remaining) * fresh + first) * config.sim.trials.count;
-    }
+    for (const Slot* slot : active_)
+      left += SimulationsLeft(*slot);
     return left;
+  }
+
+  // The campaign's simulations per second, this session.
+  double Rate() const {
+    int64_t simulations = 0;
+    for (Slot* slot : active_)
+      simulations += dispatcher_->totals(slot->index).simulations;
+    const double elapsed = std::chrono::duration<double>(Steady::now() - start_).count();
+    return elapsed > 0 ? static_cast<double>(simulations) / elapsed : 0;
   }
 
   std::string Status() const {
@@ -408,11 +501,7 @@ class Campaign {
       done += slot->state == Slot::kDone ? 1 : 0;
       running += slot->state == Slot::kRunning ? 1 : 0;
     }
-    int64_t simulations = 0;
-    for (Slot* slot : active_)
-      simulations += dispatcher_->totals(slot->index).simulations;
-    const double elapsed = std::chrono::duration<double>(Steady::now() - start_).count();
-    const double rate = elapsed > 0 ? static_cast<double>(simulations) / elapsed : 0;
+    const double rate = Rate();
     std::string eta = "-";
     if (rate > 0) {
       const int seconds = static_cast<int>(SimulationsLeft() / rate);
@@ -476,7 +565,9 @@ class Campaign {
   int done_before_ = 0;
   const SteadyClock clock_;  // before the dispatcher, which holds it
   std::unique_ptr<Dispatcher> dispatcher_;
+  LiveStatus campaign_live_;                    // before dashboard_, which reads it
   std::unique_ptr<DashboardServer> dashboard_;
+  Steady::time_point last_publish_{};
   Steady::time_point start_;
   bool live_line_ = false;
   bool drawn_ = false;

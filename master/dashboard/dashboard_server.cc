@@ -142,8 +142,12 @@ void DashboardServer::Stop() {
   if (stopping_.exchange(true))
     return;
   idle_.Stop();
-  if (options_.live)
-    options_.live->Stop();
+  for (LiveStatus* live : options_.live) {
+    if (live)
+      live->Stop();
+  }
+  if (options_.campaign)
+    options_.campaign->Stop();
   server_->stop();
   if (thread_.joinable())
     thread_.join();
@@ -172,13 +176,17 @@ const std::string& DashboardServer::RunDir(const std::string& index_text) const 
   return options_.run_dirs.at(index);
 }
 
+LiveStatus* DashboardServer::LiveOf(size_t index) const {
+  return index < options_.live.size() ? options_.live[index] : nullptr;
+}
+
 nlohmann::json DashboardServer::AllStatuses() const {
   nlohmann::json runs = nlohmann::json::array();
   for (size_t i = 0; i < options_.run_dirs.size(); ++i) {
-    const LiveSnapshot live = i == 0 && options_.live ? options_.live->Get() : LiveSnapshot{};
+    const LiveStatus* source = LiveOf(i);
+    const LiveSnapshot live = source ? source->Get() : LiveSnapshot{};
     try {
-      nlohmann::json status =
-          RunStatusJson(options_.run_dirs[i], i == 0 && options_.live ? &live : nullptr);
+      nlohmann::json status = RunStatusJson(options_.run_dirs[i], source ? &live : nullptr);
       status["index"] = i;
       runs.push_back(std::move(status));
     } catch (const std::exception& e) {
@@ -269,9 +277,16 @@ void DashboardServer::Routes() {
   });
   s.Get(R"(/api/runs/(\d+)/status)", [this](const Request& req, Response& res) {
     const std::string& dir = RunDir(req.matches[1]);
-    const bool own = req.matches[1] == "0" && options_.live;
-    const LiveSnapshot live = own ? options_.live->Get() : LiveSnapshot{};
-    SendJson(res, RunStatusJson(dir, own ? &live : nullptr));
+    const LiveStatus* source = LiveOf(std::stoul(req.matches[1]));
+    const LiveSnapshot live = source ? source->Get() : LiveSnapshot{};
+    SendJson(res, RunStatusJson(dir, source ? &live : nullptr));
+  });
+  s.Get("/api/campaign", [this](const Request& req, Response& res) {
+    if (!options_.campaign) {
+      SendError(res, 404, fmt::format("{}: these runs are not a live campaign", req.path));
+      return;
+    }
+    SendJson(res, CampaignJson(options_.campaign->Get()));
   });
   s.Get(R"(/api/runs/(\d+)/generations)", [this](const Request& req, Response& res) {
     SendJson(res, GenerationsJson(RunDir(req.matches[1])));
@@ -284,8 +299,8 @@ void DashboardServer::Routes() {
   });
   s.Get(R"(/api/runs/(\d+)/workers)", [this](const Request& req, Response& res) {
     RunDir(req.matches[1]);
-    const bool own = req.matches[1] == "0" && options_.live;
-    SendJson(res, own ? WorkersJson(options_.live->Get().worker_rows) : nlohmann::json::array());
+    const LiveStatus* source = LiveOf(std::stoul(req.matches[1]));
+    SendJson(res, source ? WorkersJson(source->Get().worker_rows) : nlohmann::json::array());
   });
   s.Get(R"(/api/runs/(\d+)/replay/(\d+))", [this](const Request& req, Response& res) {
     const std::string& dir = RunDir(req.matches[1]);
@@ -329,7 +344,9 @@ void DashboardServer::Routes() {
     res.set_chunked_content_provider(
         "text/event-stream",
         [this, version, first](size_t, httplib::DataSink& sink) {
-          LiveStatus& source = options_.live ? *options_.live : idle_;
+          const LiveStatus& source = options_.campaign ? *options_.campaign
+                                     : LiveOf(0)         ? *LiveOf(0)
+                                                         : idle_;
           // At most one event per kMinStreamInterval (each reads every
           // run's run.db), at least one per kStreamInterval; at shutdown the
           // last state (finished, interrupted) still goes out, then the end.
@@ -342,7 +359,10 @@ void DashboardServer::Routes() {
           const uint64_t now = source.Get().version;
           if (running || now != *version) {
             *version = now;
-            const std::string event = "event: status\ndata: " + AllStatuses().dump() + "\n\n";
+            std::string event = "event: status\ndata: " + AllStatuses().dump() + "\n\n";
+            if (options_.campaign)
+              event += "event: campaign\ndata: " + CampaignJson(options_.campaign->Get()).dump() +
+                       "\n\n";
             if (!sink.write(event.data(), event.size()))
               return false;
           }

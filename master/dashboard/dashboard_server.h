@@ -40,7 +40,13 @@ struct DashboardOptions {
   // every request must carry the token (?token=, then a cookie).
   bool allow_remote = false;
   std::vector<std::string> run_dirs;
-  LiveStatus* live = nullptr;  // run_dirs[0] is the master's own run: its live figures
+  // The live figures of the runs this master evolves, by the index of
+  // run_dirs (missing or null: a run served from its run.db alone).
+  std::vector<LiveStatus*> live;
+  // A campaign's own figures (runs done of all, its rate, its ETA, its
+  // workers: CampaignJson), or null. The event stream follows it when set,
+  // else the first run's live figures.
+  LiveStatus* campaign = nullptr;
   std::string javascript_dir = "/usr/share/javascript";  // Debian's libjs-chart.js, libjs-three
   std::string sim_executable;                            // the replay helper (molecube-sim)
   std::string replay_cache;  // where replays are cached; "" for ReplayCache's default
@@ -69,6 +75,8 @@ class DashboardServer {
  private:
   void Routes();
   nlohmann::json AllStatuses() const;
+  // Run `index`'s live figures, or null.
+  LiveStatus* LiveOf(size_t index) const;
   const std::string& RunDir(const std::string& index_text) const;  // throws std::out_of_range
 
   DashboardOptions options_;

@@ -16,11 +16,15 @@
 
 namespace molecube {
 
+// A run's figures; a campaign's (DashboardOptions::campaign) use the same
+// fields for the whole campaign: done and total count runs, `running` the
+// runs evolving now, and the rate and the ETA are the campaign's.
 struct LiveSnapshot {
-  std::string state = "starting";  // starting, running, finished, interrupted, failed
+  std::string state = "starting";  // starting, pending, running, finished, interrupted, failed
   int generation = 0;              // the generation in progress (or the last one, at the end)
   int done = 0;                    // its simulations done, of `total`
   int total = 0;
+  int running = 0;          // a campaign's: runs evolving now
   double per_second = 0;    // simulations per second, this generation
   double eta_seconds = -1;  // until the stop generation; -1: not known yet
   int workers = 0;          // connected

@@ -124,6 +124,17 @@ nlohmann::json ConfigJson(const std::string& run_dir) {
   return {{"text", text}};
 }
 
+nlohmann::json CampaignJson(const LiveSnapshot& campaign) {
+  return {{"state", campaign.state},
+          {"runs_done", campaign.done},
+          {"runs_running", campaign.running},
+          {"runs_total", campaign.total},
+          {"simulations_per_second", campaign.per_second},
+          {"eta_seconds", campaign.eta_seconds < 0 ? nlohmann::json(nullptr)
+                                                   : nlohmann::json(campaign.eta_seconds)},
+          {"workers", campaign.workers}};
+}
+
 nlohmann::json WorkersJson(const std::vector<WorkerRow>& rows) {
   nlohmann::json out = nlohmann::json::array();
   for (const WorkerRow& r : rows) {

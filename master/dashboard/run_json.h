@@ -30,5 +30,9 @@ nlohmann::json OperatorsJson(const std::string& run_dir);
 nlohmann::json ConfigJson(const std::string& run_dir);
 // The worker table (WorkerRow) as JSON objects.
 nlohmann::json WorkersJson(const std::vector<WorkerRow>& rows);
+// A live campaign's figures (LiveSnapshot's campaign reading): state,
+// runs_done, runs_running, runs_total, simulations_per_second, eta_seconds
+// (null while not known), workers.
+nlohmann::json CampaignJson(const LiveSnapshot& campaign);
 
 }  // namespace molecube

@@ -12,6 +12,7 @@ import json
 import os
 import re
 import shutil
+import signal
 import socket
 import sqlite3
 import subprocess
@@ -451,6 +452,50 @@ class Browser(unittest.TestCase):
             self.assertEqual(seen["connection"], "live")
             self.assertEqual(seen["errors"], [])
             self.assertTrue(os.path.getsize(shot) > 10000)
+        finally:
+            run.close()
+
+
+    def test_page_of_a_live_campaign(self):
+        reason = browser_available()
+        if reason:
+            self.fail(reason)
+        run = Run(EXPERIMENT.replace("generations: 3", "generations: 40"))
+        try:
+            run.run_dir = run.path("campaign")
+            master = run.start("campaign", [f"{BIN}/molecube-master", "campaign", "--config", run.config,
+                                            "--seeds", "3", "--parallel-runs", "2", "--run-dir", run.run_dir,
+                                            "--workers", "2", "--http", "127.0.0.1:0"])
+            base = wait_for_file(os.path.join(run.run_dir, "dashboard.url"), master)
+            run.wait_for_log(master, r"generation +2:", timeout=120)
+            status, campaign, _ = get(base + "api/campaign")
+            self.assertEqual((status, campaign["runs_total"], campaign["state"]), (200, 3, "running"))
+            shot = os.path.join(os.path.dirname(os.path.abspath(BIN)), "dashboard-campaign-test.png")
+            checked = subprocess.run(["node", os.path.join(BROWSER_DIR, "campaign_check.js"), base, shot, "6"],
+                                     capture_output=True, text=True, timeout=180, cwd=BROWSER_DIR)
+            self.assertEqual(checked.returncode, 0, checked.stderr)
+            seen = json.loads(checked.stdout.strip().splitlines()[-1])
+            self.assertEqual(seen["errors"], [])
+            later = seen["later"]
+            self.assertFalse(later["campaign_hidden"])
+            self.assertEqual(later["campaign_state"], "running")
+            self.assertRegex(later["campaign_runs"], r"^\d of 3  \(\d running\)$")
+            self.assertRegex(later["campaign_eta"], r"\d+ (s|min)")  # a duration, not a dash
+            self.assertNotEqual(later["campaign_rate"], "–")
+            # One row per run; the running ones with their rate and ETA.
+            self.assertEqual(len(later["runs"]), 3)
+            running = [row for row in later["runs"] if row[2] == "running"]
+            self.assertTrue(running, later["runs"])
+            for row in running:
+                self.assertNotEqual(row[5], "–", row)
+                self.assertRegex(row[6], r"\d+ (s|min)", row)
+            # The generation count advances, and the curves are drawn.
+            generations = lambda rows: sum(int(r[3].split(" / ")[0]) for r in rows if r[3] != "–")
+            self.assertGreater(generations(later["runs"]), generations(seen["first"]["runs"]))
+            self.assertGreater(later["curves"], 0)
+            self.assertGreater(seen["chart_pixels"], 1000)
+            master.send_signal(signal.SIGINT)
+            self.assertEqual(run.wait(master), 130, run.log(master))
         finally:
             run.close()
 

@@ -53,7 +53,9 @@ function showRuns() {
   const body = fillTable('runs', state.runs, [
     r => r.run_dir, r => r.experiment || r.error, r => r.state || '–',
     r => r.generation === undefined ? '–' : r.generation + ' / ' + r.generations_planned,
-    r => number(r.best_fitness, 3)]);
+    r => number(r.best_fitness, 3),
+    r => r.state === 'running' ? number(r.evaluations_per_second, 1) : '–',
+    r => r.state === 'running' ? duration(r.eta_seconds) : '–']);
   [...body.children].forEach((tr, i) => {
     tr.classList.add('clickable');
     tr.classList.toggle('selected', i === state.selected);
@@ -76,6 +78,16 @@ function showStatus(s) {
   $('eta').textContent = s.state === 'running' ? duration(s.eta_seconds) : '–';
   $('worker-count').textContent = s.workers;
   $('replay-generation').max = Math.max(0, s.generation - 1);
+}
+
+// A live campaign's own figures (/api/campaign, and its events).
+function showCampaign(c) {
+  $('campaign-section').hidden = false;
+  $('campaign-state').textContent = c.state;
+  $('campaign-runs').textContent = c.runs_done + ' of ' + c.runs_total + '  (' + c.runs_running + ' running)';
+  $('campaign-rate').textContent = number(c.simulations_per_second, 1);
+  $('campaign-eta').textContent = c.state === 'running' ? duration(c.eta_seconds) : '–';
+  $('campaign-workers').textContent = c.workers;
 }
 
 async function onStatuses(runs) {
@@ -301,6 +313,7 @@ function connect() {
     $('connection').classList.add('live');
     onStatuses(JSON.parse(e.data)).catch(err => { $('connection').textContent = err.message; });
   });
+  events.addEventListener('campaign', e => showCampaign(JSON.parse(e.data)));
   events.onerror = () => {
     $('connection').textContent = 'disconnected: retrying';
     $('connection').classList.remove('live');
@@ -311,6 +324,8 @@ async function main() {
   $('replay-button').onclick = playReplay;
   try {
     state.runs = await getJson('/api/runs');
+    const campaign = await fetch('/api/campaign', { cache: 'no-store' });
+    if (campaign.ok) showCampaign(await campaign.json());
     await refreshCurves();
     await refreshAll();
     const s = state.runs[0];
