@@ -12,5 +12,6 @@ add_library(molecube_evolution STATIC
   population.cc
   selection.cc
   statistics.cc
+  verify_picked.cc
 )
 target_link_libraries(molecube_evolution PUBLIC molecube_model PRIVATE molecube_codec)

@@ -54,14 +54,23 @@ std::vector<int> Archive::BinsOfCell(size_t cell) const {
   return bins;
 }
 
-bool Archive::Offer(const Individual& individual) {
+bool Archive::TakesCell(const Individual& individual, size_t cell) const {
   MOLECUBE_CHECK(individual.result.has_value(), "individual {} offered unevaluated", individual.id);
   if (individual.result->status != EvalStatus::kOk)
     return false;
-  std::optional<Individual>& incumbent = elites_[CellOf(individual.genome)];
-  if (incumbent && !RanksAbove(individual, *incumbent))
+  const std::optional<Individual>& incumbent = elites_[cell];
+  return !incumbent || RanksAbove(individual, *incumbent);
+}
+
+bool Archive::WouldTake(const Individual& individual) const {
+  return TakesCell(individual, CellOf(individual.genome));
+}
+
+bool Archive::Offer(const Individual& individual) {
+  const size_t cell = CellOf(individual.genome);
+  if (!TakesCell(individual, cell))
     return false;
-  incumbent = individual;
+  elites_[cell] = individual;
   return true;
 }
 

@@ -41,6 +41,8 @@ class Archive {
   size_t CellOf(const Genome& genome) const;
   std::vector<int> BinsOfCell(size_t cell) const;
 
+  // Whether an evaluated creature would take its cell if offered now.
+  bool WouldTake(const Individual& individual) const;
   // Offers an evaluated creature; true when it took its cell.
   bool Offer(const Individual& individual);
   const std::optional<Individual>& elite(size_t cell) const { return elites_.at(cell); }
@@ -56,6 +58,8 @@ class Archive {
   std::string Digest() const;
 
  private:
+  bool TakesCell(const Individual& individual, size_t cell) const;
+
   std::vector<ArchiveAxis> axes_;
   std::vector<std::optional<Individual>> elites_;
 };

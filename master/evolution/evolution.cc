@@ -1,49 +1,29 @@
 #include "master/evolution/evolution.h"
 
 #include <chrono>
-#include <set>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
 #include "master/evolution/generation.h"
 #include "master/evolution/selection.h"
+#include "master/evolution/verify_picked.h"
 
 namespace molecube {
 
 namespace {
 
-// Verifies the new results in the kept set until it holds only verified
-// ones: a corrected result can fall out and let an unverified one in.
-void VerifyKeptSet(Population* population, const ExperimentConfig& config, Evaluator& evaluator) {
-  std::set<IndividualId> verified;
+// The kept set's results of this generation (the older ones were verified
+// when they were new).
+std::vector<Individual*> NewInKeptSet(Population& population, const ExperimentConfig& config) {
+  std::vector<Individual*> picked;
   const size_t kept = static_cast<size_t>(config.KeptCount());
-  while (true) {
-    std::vector<Individual*> pending;
-    for (size_t rank = 0; rank < kept && rank < population->individuals.size(); ++rank) {
-      Individual& i = population->individuals[rank];
-      if (i.born == population->generation && !verified.contains(i.id))
-        pending.push_back(&i);
-    }
-    if (pending.empty())
-      return;
-    std::vector<Genome> genomes;
-    std::vector<EvaluationResult> first;
-    for (const Individual* i : pending) {
-      genomes.push_back(i->genome);
-      first.push_back(*i->result);
-    }
-    std::vector<EvaluationResult> trusted = evaluator.Verify(genomes, first);
-    if (trusted.size() != pending.size()) {
-      throw std::logic_error(
-          fmt::format("the evaluator verified {} results of {}", trusted.size(), pending.size()));
-    }
-    for (size_t k = 0; k < pending.size(); ++k) {
-      pending[k]->result = std::move(trusted[k]);
-      verified.insert(pending[k]->id);
-    }
-    RankPopulation(population);
+  for (size_t rank = 0; rank < kept && rank < population.individuals.size(); ++rank) {
+    Individual& i = population.individuals[rank];
+    if (i.born == population.generation)
+      picked.push_back(&i);
   }
+  return picked;
 }
 
 // Evaluates the individuals without a result. Their genomes are lent to
@@ -83,8 +63,11 @@ GenerationStats CompleteGeneration(Population* population, const ExperimentConfi
                                    Evaluator& evaluator, bool verify_kept) {
   EvaluateNew(population, evaluator);
   RankPopulation(population);
-  if (verify_kept)
-    VerifyKeptSet(population, config, evaluator);
+  if (verify_kept) {
+    VerifyPicked(population, evaluator, [&config](Population& p) {
+      return NewInKeptSet(p, config);
+    });
+  }
   return ComputeStats(*population, config);
 }
 

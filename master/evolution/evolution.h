@@ -35,7 +35,8 @@ struct EvolutionOptions {
   std::optional<Population> resume_from;
   // Wall time already spent before a resume, for stop.time_limit_s.
   double elapsed_before_s = 0.0;
-  // Verify every result that enters the kept set (--verify-elites).
+  // Verify every result that enters the kept set (--verify-elites); with
+  // MAP-Elites, every result that would enter the archive.
   bool verify_kept = false;
   // Called after every completed generation, before the next is bred;
   // returning false stops the run (StopReason::kRequested).

@@ -1,12 +1,53 @@
 #include "master/evolution/map_elites.h"
 
 #include <chrono>
+#include <map>
 
 #include "common/check.h"
 #include "master/evolution/generation.h"
 #include "master/evolution/selection.h"
+#include "master/evolution/statistics.h"
+#include "master/evolution/verify_picked.h"
 
 namespace molecube {
+
+namespace {
+
+// The batch's members that would hold a cell once the batch is offered:
+// each cell's best OK member, where it ranks above the cell's elite. Only
+// these can change the archive (it keeps the best offer, whatever the order).
+std::vector<Individual*> Entrants(Population& batch, const Archive& archive) {
+  std::map<size_t, Individual*> best;  // by cell
+  for (Individual& i : batch.individuals) {
+    if (i.result->status != EvalStatus::kOk)
+      continue;
+    Individual*& cell_best = best[archive.CellOf(i.genome)];
+    if (!cell_best || RanksAbove(i, *cell_best))
+      cell_best = &i;
+  }
+  std::vector<Individual*> entrants;
+  for (const auto& [cell, i] : best) {
+    if (archive.WouldTake(*i))
+      entrants.push_back(i);
+  }
+  return entrants;
+}
+
+// Evaluates and ranks the batch; with `verify`, every result that would
+// enter the archive is verified first, until the entrants are all verified
+// (a lie found out may let another member of its cell in).
+GenerationStats CompleteBatch(Population* batch, const Archive& archive,
+                              const ExperimentConfig& config, Evaluator& evaluator, bool verify) {
+  const GenerationStats stats = CompleteGeneration(batch, config, evaluator);
+  if (!verify)
+    return stats;
+  VerifyPicked(batch, evaluator, [&archive](Population& b) {
+    return Entrants(b, archive);
+  });
+  return ComputeStats(*batch, config);
+}
+
+}  // namespace
 
 Population NextBatch(const Archive& archive, const ExperimentConfig& config, int generation) {
   const std::vector<size_t> occupied = archive.Occupied();
@@ -83,8 +124,7 @@ EvolutionOutcome RunMapElites(const ExperimentConfig& config, Evaluator& evaluat
   }
   EvolutionOutcome outcome;
   while (true) {
-    // --verify-elites is the GA's (the master refuses it with MAP-Elites).
-    outcome.last = CompleteGeneration(&batch, config, evaluator, /*verify_kept=*/false);
+    outcome.last = CompleteBatch(&batch, archive, config, evaluator, options.verify_kept);
     for (const Individual& i : batch.individuals)
       archive.Offer(i);
     outcome.reason = AfterGeneration(config, batch, outcome.last, elapsed(), options);

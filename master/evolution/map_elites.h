@@ -4,7 +4,10 @@
 // drawn uniformly from the archive's occupied cells after batch b, from the
 // Rng stream (seed, b + 1) alone. Every evaluated batch is offered to the
 // archive; the archive does not depend on the order of offers (archive.h),
-// so a run is the same on any number of workers.
+// so a run is the same on any number of workers. With --verify-elites
+// (EvolutionOptions::verify_kept) a result enters the archive only once
+// verified: the stored batches hold the verified results, so the archive
+// holds honest fitness and a resume replays it the same.
 //
 // Resumable without archive snapshots: the stored batches are the insertion
 // log, and offering them again rebuilds the archive exactly.

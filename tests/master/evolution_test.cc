@@ -1,6 +1,7 @@
 // The generation loop end to end with a fitness of the test's own: the best
 // never gets worse (elitism), a reachable target is reached, and the stop
-// criteria end the run when they should.
+// criteria end the run when they should; with --verify-elites a liar's
+// results never stay in the kept set.
 #include "master/evolution/evolution.h"
 
 #include <gtest/gtest.h>
@@ -102,6 +103,25 @@ class ShortEvaluator : public Evaluator {
 TEST(Evolution, AnEvaluatorThatLosesResultsIsAnError) {
   ShortEvaluator evaluator;
   EXPECT_THROW(RunEvolution(ShapeConfig(), evaluator), std::logic_error);
+}
+
+TEST(Evolution, AVerifiedKeptSetHoldsOnlyHonestResults) {
+  ExperimentConfig config = ShapeConfig();
+  config.stop.generations = 8;
+  testing::ShapeEvaluator honest(Target());
+  const EvolutionOutcome straight = RunEvolution(config, honest);
+
+  testing::LyingEvaluator pool(honest);
+  EvolutionOptions options;
+  options.verify_kept = true;
+  const EvolutionOutcome verified = RunEvolution(config, pool, options);
+  ASSERT_GT(pool.lies(), 100);
+  EXPECT_EQ(pool.caught(), pool.lies());
+  EXPECT_EQ(PopulationDigest(verified.final_ranked), PopulationDigest(straight.final_ranked));
+  for (int rank = 0; rank < config.KeptCount(); ++rank) {
+    EXPECT_EQ(verified.final_ranked.individuals[static_cast<size_t>(rank)].result->worker,
+              "honest");
+  }
 }
 
 }  // namespace

@@ -1,7 +1,8 @@
 // MAP-Elites with a fitness of the test's own (no physics): the archive
 // fills and its QD score never falls, parents come from the archive, the
 // same seed gives the same archive, and a resume from the stored batches
-// gives the archive of the uninterrupted run.
+// gives the archive of the uninterrupted run; with --verify-elites a liar's
+// results never enter the archive, which is the honest run's.
 #include "master/evolution/map_elites.h"
 
 #include <map>
@@ -101,6 +102,39 @@ TEST(MapElites, AResumeFromTheStoredBatchesGivesTheSameArchive) {
   ExperimentConfig other = config;
   other.seed = 10;
   EXPECT_NE(RunMapElites(other, evaluator, {}).archive->digest, whole.archive->digest);
+}
+
+TEST(MapElites, VerifiedEntrantsKeepALiarOutOfTheArchive) {
+  const ExperimentConfig config = QdConfig();
+  testing::ShapeEvaluator honest(Target());
+  const EvolutionOutcome straight = RunMapElites(config, honest, {});
+
+  testing::LyingEvaluator pool(honest);
+  std::vector<Population> stored;
+  EvolutionOptions options;
+  options.verify_kept = true;
+  options.on_generation = [&](const Population& batch, const GenerationStats&) {
+    stored.push_back(batch);
+    return true;
+  };
+  const EvolutionOutcome verified = RunMapElites(config, pool, options);
+  ASSERT_GT(pool.lies(), 100);
+  // Only the results that would enter the archive were verified, not every
+  // lie nor every result; every lie was among them (it ranks above any
+  // honest result of its cell), and caught.
+  EXPECT_LT(pool.verified(), config.population_size * config.stop.generations);
+  EXPECT_EQ(pool.caught(), pool.lies());
+  EXPECT_GT(pool.rounds(), config.stop.generations);  // a lie caught lets another in
+  EXPECT_EQ(verified.archive->digest, straight.archive->digest);
+  EXPECT_EQ(verified.archive->qd_score, straight.archive->qd_score);
+  EXPECT_EQ(PopulationDigest(verified.final_ranked), PopulationDigest(straight.final_ranked));
+  for (const Individual& elite : verified.final_ranked.individuals)
+    EXPECT_EQ(elite.result->worker, "honest") << elite.id;
+  // The stored batches (the insertion log) replay to the honest archive.
+  const Archive replayed = ReplayArchive(config, config.stop.generations - 1, [&](int g) {
+    return stored[static_cast<size_t>(g)];
+  });
+  EXPECT_EQ(replayed.Digest(), straight.archive->digest);
 }
 
 }  // namespace

@@ -57,4 +57,48 @@ class ShapeEvaluator : public Evaluator {
   std::set<Cell> target_;
 };
 
+// A pool with a liar in it, for --verify-elites: the honest fitness comes
+// from `honest`, but the first result of every genome whose hash is odd
+// comes from worker "liar", which adds 100 to an OK fitness. Verify
+// answers as the dispatcher does once it has arbitrated: the honest result.
+class LyingEvaluator : public Evaluator {
+ public:
+  explicit LyingEvaluator(Evaluator& honest) : honest_(honest) {}
+  std::vector<EvaluationResult> Evaluate(std::span<const Genome> genomes) override {
+    std::vector<EvaluationResult> results = honest_.Evaluate(genomes);
+    for (size_t i = 0; i < genomes.size(); ++i) {
+      const bool lies = (GenomeHash(genomes[i]) & 1) != 0;
+      results[i].worker = lies ? "liar" : "honest";
+      if (lies && results[i].status == EvalStatus::kOk) {
+        results[i].fitness += 100;
+        ++lies_;
+      }
+    }
+    return results;
+  }
+  std::vector<EvaluationResult> Verify(std::span<const Genome> genomes,
+                                       std::span<const EvaluationResult> first) override {
+    verified_ += static_cast<int>(genomes.size());
+    ++rounds_;
+    std::vector<EvaluationResult> trusted = honest_.Evaluate(genomes);
+    for (size_t i = 0; i < genomes.size(); ++i) {
+      if (!trusted[i].SameOutcome(first[i]))
+        ++caught_;
+      trusted[i].worker = "honest";
+    }
+    return trusted;
+  }
+  int lies() const { return lies_; }          // lies told
+  int verified() const { return verified_; }  // results verified
+  int caught() const { return caught_; }      // verified results that were lies
+  int rounds() const { return rounds_; }
+
+ private:
+  Evaluator& honest_;
+  int lies_ = 0;
+  int verified_ = 0;
+  int caught_ = 0;
+  int rounds_ = 0;
+};
+
 }  // namespace molecube::testing
