@@ -227,7 +227,7 @@ void RunSession::Checkpoint(const Population& ranked, const GenerationStats& sta
   record.workers = dispatcher_->workers();
   writer_.Drain();
   auto population = std::make_shared<const Population>(ranked);
-  writer_.Post([this, population, record, suspects = dispatcher_->TakeSuspectEvents()] {
+  writer_.Post([this, population, record, suspects = dispatcher_->TakeSuspectEvents(slot_)] {
     {
       std::lock_guard lock(store_mutex_);
       for (const Dispatcher::SuspectEvent& e : suspects)

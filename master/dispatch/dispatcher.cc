@@ -206,6 +206,8 @@ void Dispatcher::Submit(std::shared_ptr<Batch> batch) {
 }
 
 void Dispatcher::TakeSubmissions() {
+  // Strikes first: a run posts them before it submits the next round.
+  TakeStrikes();
   std::vector<std::shared_ptr<Batch>> taken;
   {
     std::lock_guard lock(inbox_mutex_);
@@ -224,6 +226,16 @@ void Dispatcher::TakeSubmissions() {
     }
     open_[batch->first_id] = std::move(batch);
   }
+}
+
+void Dispatcher::TakeStrikes() {
+  std::vector<SuspectEvent> strikes;
+  {
+    std::lock_guard lock(inbox_mutex_);
+    strikes.swap(strike_inbox_);
+  }
+  for (const SuspectEvent& strike : strikes)
+    Suspect(strike.worker_id, strike.detail);
 }
 
 Dispatcher::Batch* Dispatcher::BatchOf(uint64_t task_id) {
@@ -251,6 +263,9 @@ void Dispatcher::Serve(const std::function<bool()>& until) {
   try {
     while (!until())
       Step();
+    // A run's last strikes come after its last batch: logged and banned too.
+    TakeStrikes();
+    Refresh();
   } catch (...) {
     FailAll();
     throw;
@@ -286,7 +301,6 @@ void Dispatcher::Refresh() {
   t.scheduler = scheduler_.counters();
   t.transport = transport_->counters();
   t.local_restarts = local_ ? local_->restarts() : 0;
-  t.suspects = peers_.suspects();
   t.calibrations = calibrations_;
   t.other_physics_refused = other_physics_refused_;
   t.other_physics_admitted = other_physics_admitted_;
@@ -314,8 +328,14 @@ void Dispatcher::ReportProgress() {
 
 std::vector<EvaluationResult> Dispatcher::Verify(std::span<const Genome> genomes,
                                                  std::span<const EvaluationResult> first) {
+  return VerifyRun(0, genomes, first);
+}
+
+std::vector<EvaluationResult> Dispatcher::VerifyRun(int run, std::span<const Genome> genomes,
+                                                    std::span<const EvaluationResult> first) {
   if (!options_.verify_elites)
     return {first.begin(), first.end()};
+  Run& r = *runs_.at(run);
   Verification verification(genomes, first);
   for (std::vector<Verification::Request> round = verification.NextRound(); !round.empty();
        round = verification.NextRound()) {
@@ -325,14 +345,25 @@ std::vector<EvaluationResult> Dispatcher::Verify(std::span<const Genome> genomes
       batch.push_back({&genomes[request.genome], request.trial});
       excluded.push_back(std::move(request.excluded));
     }
-    const std::vector<EvaluationResult> again = RunBatch(0, batch, std::move(excluded), false);
-    runs_[0]->verifications += static_cast<int64_t>(again.size());
+    const std::vector<EvaluationResult> again = RunBatch(run, batch, std::move(excluded), false);
+    r.verifications += static_cast<int64_t>(again.size());
     for (const Verification::Strike& strike : verification.Record(again)) {
-      Suspect(strike.worker_id, strike.detail);
+      r.suspect_events.push_back({strike.worker_id, strike.detail});
+      r.suspect_workers.insert(strike.worker_id);
+      r.suspects = static_cast<int64_t>(r.suspect_workers.size());
+      if (served_) {
+        // This is the run's thread: the loop's own thread bans, before it
+        // assigns the next round's tasks (submitted after this).
+        std::lock_guard lock(inbox_mutex_);
+        strike_inbox_.push_back({strike.worker_id, strike.detail});
+      } else {
+        Suspect(strike.worker_id, strike.detail);
+      }
     }
   }
-  Refresh();  // the strikes, for totals()
-  return verification.Results(runs_[0]->trials);
+  if (!served_)
+    Refresh();  // the strikes, for totals()
+  return verification.Results(r.trials);
 }
 
 void Dispatcher::Poll(milliseconds timeout) {
@@ -552,6 +583,7 @@ DispatchTotals Dispatcher::totals(int run) const {
   t.deduplicated = r.deduplicated;
   t.reused = r.reused;
   t.verifications = r.verifications;
+  t.suspects = r.suspects;
   return t;
 }
 

@@ -15,9 +15,10 @@
 // thread. A campaign: several runs share the workers (AddRun), each with
 // its own simulation config, physics reference and sinks; one thread
 // drives the loop (Serve) while each run's thread blocks in its
-// evaluator's Evaluate, so one run's tasks fill the workers while another
-// breeds or checkpoints. Everything but Submit's inbox and a batch's
-// results belongs to the loop's thread.
+// evaluator's Evaluate (or Verify), so one run's tasks fill the workers
+// while another breeds or checkpoints. Everything but the inbox (batches,
+// and the strikes a run's verification found) and a batch's results
+// belongs to the loop's thread.
 #pragma once
 
 #include <atomic>
@@ -26,6 +27,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 
 #include <google/protobuf/arena.h>
@@ -72,7 +74,7 @@ struct DispatchTotals {
   TransportCounters transport;
   int local_restarts = 0;
   int64_t verifications = 0;           // simulations run to verify results
-  int64_t suspects = 0;                // workers caught contradicting others
+  int64_t suspects = 0;                // workers this run's verification caught lying
   int64_t calibrations = 0;            // simulations of the calibration set (physics_check.h)
   int64_t other_physics_refused = 0;   // workers refused for other physics
   int64_t other_physics_admitted = 0;  // ... admitted all the same (--accept-any-physics)
@@ -148,21 +150,23 @@ class Dispatcher : public Evaluator {
   std::vector<EvaluationResult> Evaluate(std::span<const Genome> genomes) override;
   // With verify_elites: each trial of each genome again on a worker other
   // than the one that produced it in `first`, then more until two workers
-  // agree; a worker whose
-  // result two others contradict gets a strike, and after two it is dropped
-  // and refused for the rest of the run. Run 0, driving the loop.
+  // agree; a worker whose result two others contradict gets a strike, and
+  // after two it is dropped and refused for the rest of the session (in a
+  // campaign, by every run: strikes count whichever run found them). Run 0,
+  // driving the loop.
   std::vector<EvaluationResult> Verify(std::span<const Genome> genomes,
                                        std::span<const EvaluationResult> first) override;
   struct SuspectEvent {
     std::string worker_id;
     std::string detail;
   };
-  // The strikes since the last call, for the run store.
-  std::vector<SuspectEvent> TakeSuspectEvents();
+  // The strikes run `run`'s verification gave since the last call, for its
+  // run store; on that run's thread (the one that verifies).
+  std::vector<SuspectEvent> TakeSuspectEvents(int run = 0);
 
   // A campaign's run `run` as an evaluator, for that run's own thread:
-  // Evaluate submits the batch and waits while Serve drives the loop (it
-  // throws Interrupted when Serve stops first). No verification.
+  // Evaluate and Verify submit their batches and wait while Serve drives
+  // the loop (they throw Interrupted when Serve stops first).
   Evaluator& evaluator(int run) { return runs_.at(run)->evaluator; }
   // Drives the loop on this thread until `until()` (asked between steps)
   // says stop. On an interruption or failure every waiting evaluator is
@@ -192,6 +196,11 @@ class Dispatcher : public Evaluator {
       MOLECUBE_CHECK(dispatcher_.served_, "a campaign's run evaluates while Serve drives the loop");
       return dispatcher_.EvaluateRun(run_, genomes);
     }
+    std::vector<EvaluationResult> Verify(std::span<const Genome> genomes,
+                                         std::span<const EvaluationResult> first) override {
+      MOLECUBE_CHECK(dispatcher_.served_, "a campaign's run verifies while Serve drives the loop");
+      return dispatcher_.VerifyRun(run_, genomes, first);
+    }
 
    private:
     Dispatcher& dispatcher_;
@@ -215,6 +224,11 @@ class Dispatcher : public Evaluator {
     std::atomic<int64_t> deduplicated{0};
     std::atomic<int64_t> reused{0};
     std::atomic<int64_t> verifications{0};
+    // Its verification's strikes, on the run's thread: not yet in its store,
+    // and the distinct workers (their count read from any thread).
+    std::vector<SuspectEvent> suspect_events;
+    std::set<std::string> suspect_workers;
+    std::atomic<int64_t> suspects{0};
     RunEvaluator evaluator;
   };
   // A batch of simulations in flight, from one run.
@@ -238,6 +252,8 @@ class Dispatcher : public Evaluator {
   };
 
   std::vector<EvaluationResult> EvaluateRun(int run, std::span<const Genome> genomes);
+  std::vector<EvaluationResult> VerifyRun(int run, std::span<const Genome> genomes,
+                                          std::span<const EvaluationResult> first);
   // Simulates the tasks, one result per task in their order; `excluded`
   // names, per task, the workers it must not go to. keep: hand results to
   // the run's result sink as they come. Drives the loop unless Serve does.
@@ -245,6 +261,7 @@ class Dispatcher : public Evaluator {
                                          std::vector<std::vector<std::string>> excluded, bool keep);
   void Submit(std::shared_ptr<Batch> batch);
   void TakeSubmissions();
+  void TakeStrikes();  // from the strike inbox to Suspect
   void FailAll();
   void Flush(const std::shared_ptr<Batch>& batch, std::unique_lock<std::mutex>& lock);
   Batch* BatchOf(uint64_t task_id);
@@ -283,6 +300,8 @@ class Dispatcher : public Evaluator {
   std::atomic<bool> abandoned_{false};  // FailAll: no batch will be served any more
   std::mutex inbox_mutex_;
   std::vector<std::shared_ptr<Batch>> inbox_;  // submitted, not taken in yet
+  // Strikes a campaign's run found on its thread, for the loop's Suspect.
+  std::vector<SuspectEvent> strike_inbox_;
   std::mutex results_mutex_;
   std::condition_variable results_cv_;
   SteadyTime last_tick_{};
@@ -293,7 +312,6 @@ class Dispatcher : public Evaluator {
   int64_t last_simulations_ = 0;
   std::function<void(const DispatchProgress&)> progress_;
   int wake_fd_ = -1;
-  std::vector<SuspectEvent> suspects_;
   int64_t calibrations_ = 0;
   int64_t other_physics_refused_ = 0;
   int64_t other_physics_admitted_ = 0;

@@ -14,7 +14,6 @@ void Dispatcher::Suspect(const std::string& worker_id, const std::string& detail
   const int strikes = peers_.Strike(worker_id);
   tally_.Strike(worker_id);
   spdlog::warn("worker {} is SUSPECT (strike {}): {}", worker_id, strikes, detail);
-  suspects_.push_back({worker_id, detail});
   if (!peers_.banned(worker_id))
     return;
   for (const WorkerKey& key : peers_.KeysOf(worker_id)) {
@@ -25,8 +24,8 @@ void Dispatcher::Suspect(const std::string& worker_id, const std::string& detail
   }
 }
 
-std::vector<Dispatcher::SuspectEvent> Dispatcher::TakeSuspectEvents() {
-  return std::exchange(suspects_, {});
+std::vector<Dispatcher::SuspectEvent> Dispatcher::TakeSuspectEvents(int run) {
+  return std::exchange(runs_.at(run)->suspect_events, {});
 }
 
 void Dispatcher::OnHello(const WorkerKey& peer, const v1::Hello& hello) {

@@ -338,6 +338,61 @@ TEST(Dispatcher, CampaignRunsShareTheWorkers) {
   }
 }
 
+// Verification in a campaign: each run verifies on its own thread while
+// Serve drives the loop; the strikes ban the liar from the pool (on the
+// loop's thread), and each run keeps the strikes its own results gave.
+TEST(Dispatcher, CampaignRunsVerifyAndCatchALiarTogether) {
+  DispatchOptions options;
+  options.verify_elites = true;
+  Rig rig({}, options);
+  const int second = rig.dispatcher->AddRun("second", SimConfig{});
+  rig.transport->Connect("liar", {.id = "w-liar", .capacity = 8, .lie = 100});
+  rig.transport->Connect("h1", {.id = "w-h1", .capacity = 1});
+  rig.transport->Connect("h2", {.id = "w-h2", .capacity = 1});
+  const std::vector<Genome> genomes[] = {Creatures(6, 21), Creatures(6, 22)};
+  std::vector<EvaluationResult> verified[2];
+  std::vector<Dispatcher::SuspectEvent> events[2];
+  std::atomic<int> finished{0};
+  std::thread threads[2];
+  rig.dispatcher->Serve([&] {
+    if (!threads[0].joinable()) {
+      for (int run : {0, second}) {
+        threads[run] = std::thread([&, run] {
+          Evaluator& evaluator = rig.dispatcher->evaluator(run);
+          const std::vector<EvaluationResult> first = evaluator.Evaluate(genomes[run]);
+          verified[run] = evaluator.Verify(genomes[run], first);
+          events[run] = rig.dispatcher->TakeSuspectEvents(run);
+          ++finished;
+          rig.dispatcher->Wake();
+        });
+      }
+    }
+    return finished == 2;
+  });
+  for (std::thread& t : threads)
+    t.join();
+  size_t strikes = 0;
+  for (int run : {0, second}) {
+    ASSERT_EQ(verified[run].size(), genomes[run].size());
+    for (size_t i = 0; i < genomes[run].size(); ++i)
+      EXPECT_EQ(verified[run][i].fitness, FakeFitness(genomes[run][i], 0)) << run << " " << i;
+    for (const auto& e : events[run])
+      EXPECT_EQ(e.worker_id, "w-liar");
+    EXPECT_EQ(rig.dispatcher->totals(run).suspects, events[run].empty() ? 0 : 1);
+    EXPECT_GT(rig.dispatcher->totals(run).verifications, 0);
+    strikes += events[run].size();
+  }
+  EXPECT_GE(strikes, 2u);
+  EXPECT_EQ(rig.dispatcher->workers(), 2);  // the liar is dropped
+  const std::vector<WorkerRow> rows = rig.dispatcher->worker_rows();
+  const auto liar = std::find_if(rows.begin(), rows.end(), [](const WorkerRow& r) {
+    return r.worker_id == "w-liar";
+  });
+  ASSERT_NE(liar, rows.end());
+  EXPECT_EQ(liar->strikes, static_cast<int>(strikes));
+  EXPECT_FALSE(liar->connected);
+}
+
 // Abandoned (a campaign ends early): a waiting evaluator is released with
 // Interrupted, and so is any that comes later.
 TEST(Dispatcher, AnAbandonedCampaignReleasesItsEvaluators) {
