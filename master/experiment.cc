@@ -47,11 +47,6 @@ class MasterRun {
       run_.emplace(RunSource{options_.config_path, options_.run_dir, options_.resume, options_.seed,
                              options_.generations, options_.population},
                    options_.hooks);
-      if (options_.verify_elites && run_->config().algorithm == Algorithm::kMapElites) {
-        throw InputError(
-            "--verify-elites verifies the GA's kept set; it does not work with "
-            "algorithm MAP_ELITES yet");
-      }
     } catch (const std::exception& e) {  // InputError, StoreError, a held lock
       spdlog::error("{}", e.what());
       return kMasterBadInput;

@@ -47,8 +47,9 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
   app.add_flag("--insecure", options.insecure,
                "serve plain, unauthenticated TCP beyond loopback (trusted networks only)");
   app.add_flag("--verify-elites", options.verify_elites,
-               "untrusted workers: every result that would enter the kept set is simulated again "
-               "on another worker; a worker whose results two others contradict is marked suspect "
+               "untrusted workers: every result that would enter the kept set (MAP-Elites: the "
+               "archive; a campaign: each run's) is simulated again on another worker; a worker "
+               "whose results two others contradict is marked suspect "
                "(log, run.db) and dropped at the second time");
   app.add_flag("--accept-any-physics", options.accept_any_physics,
                "admit a worker whose simulator gives other bits than the run's on the calibration "

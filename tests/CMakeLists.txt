@@ -131,7 +131,7 @@ molecube_integration_tests(integration_viewer test_viewer.py Frames Fitness BadI
 molecube_integration_tests(integration_security test_security.py Security VerifyElites)
 molecube_integration_tests(integration_golden test_golden.py GoldenExamples GoldenRun)
 molecube_integration_tests(integration_physics test_physics_check.py OtherPhysics)
-molecube_integration_tests(integration_map_elites test_map_elites.py MapElites)
+molecube_integration_tests(integration_map_elites test_map_elites.py MapElites VerifyElites)
 molecube_integration_tests(integration_robust test_robust_fitness.py SameTrials Resume VerifyTrials CreatureFile)
 molecube_integration_tests(integration_controllers test_controllers.py Determinism QuickExperiments)
 molecube_integration_tests(integration_tasks test_tasks.py Determinism QuickExperiments BadTaskSettings)
@@ -155,7 +155,8 @@ set_tests_properties(cluster_ssh PROPERTIES
 molecube_integration_tests(integration_deploy test_deploy_files.py DeployFiles InstallRules)
 molecube_integration_tests(integration_dashboard test_dashboard.py Api Serve Images Browser)
 molecube_integration_tests(integration_campaign test_campaign_report.py CampaignReport)
-molecube_integration_tests(integration_campaign_run test_campaign.py SameAsSolo CampaignInput)
+molecube_integration_tests(integration_campaign_run test_campaign.py SameAsSolo CampaignInput
+                           VerifyElites)
 
 # Container tests (labels "container" and "cluster"; not in the default run,
 # and .ci/run leaves them out of its cluster tests, whose time they would

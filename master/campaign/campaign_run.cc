@@ -158,11 +158,6 @@ class Campaign {
 
  private:
   void CheckFlags() {
-    if (master_.verify_elites) {
-      throw InputError(
-          "--verify-elites works for one run (molecube-master --config F), not in a campaign "
-          "yet");
-    }
     if (master_.seed)
       throw InputError("a campaign sets each run's seed (1 to --seeds); --seed does not apply");
     if (options_.parallel_runs < 1)
@@ -349,13 +344,13 @@ class Campaign {
     RunSession& session = *slot.session;
     const Steady::time_point begun = Steady::now();
     try {
-      const EvolutionOutcome outcome =
-          RunSearch(session.config(), dispatcher_->evaluator(slot.index),
-                    session.Settings(false, [this, &slot](const GenerationStats& stats,
-                                                          const GenerationRecord& record,
-                                                          const DispatchTotals&) {
-                      LogGeneration(slot, stats, record);
-                    }));
+      const EvolutionOutcome outcome = RunSearch(
+          session.config(), dispatcher_->evaluator(slot.index),
+          session.Settings(master_.verify_elites,
+                           [this, &slot](const GenerationStats& stats,
+                                         const GenerationRecord& record, const DispatchTotals&) {
+                             LogGeneration(slot, stats, record);
+                           }));
       session.Finish(outcome, std::chrono::duration<double>(Steady::now() - begun).count());
       slot.state = Slot::kDone;
     } catch (const Dispatcher::Interrupted&) {

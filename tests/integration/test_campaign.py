@@ -5,10 +5,13 @@ set of local workers. Each seed's run is the run a solo `molecube-master
 and trials in every row (only the worker and timing columns may differ).
 A campaign killed with SIGKILL (master and workers) resumes with
 `--resume` to that same result. Bad campaign input is refused with exit 2
-before anything is made."""
+before anything is made. With --verify-elites every run of a campaign
+verifies its kept set: a lying worker among the pool's is caught and
+dropped, and each run stores the honest results of its solo run."""
 import json
 import os
 import signal
+import socket
 import sqlite3
 import subprocess
 import sys
@@ -17,7 +20,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
-from service_harness import BIN, SOURCE  # noqa: E402
+from service_harness import BIN, SOURCE, Run, free_port  # noqa: E402
 
 QUICK = os.path.join(SOURCE, "experiments", "quick.pbtxt")
 SEEDS = (1, 2, 3)
@@ -137,9 +140,76 @@ class CampaignInput(unittest.TestCase):
         self.assertIn("--seed does not apply", self.refused("--config", QUICK, "--seeds", "2", "--seed", "4"))
         self.assertIn("no campaign.json", self.refused("--resume"))
         self.assertIn("/nonexistent.pbtxt", self.refused("--config", "/nonexistent.pbtxt", "--seeds", "2"))
-        self.assertIn("--verify-elites", self.refused("--config", QUICK, "--seeds", "2", "--verify-elites"))
         twice = self.refused("--config", QUICK, "--config", QUICK, "--seeds", "2")
         self.assertIn("two --config files are named quick", twice)
+
+
+# One trial, short simulations: seconds per run on 2 cores.
+VERIFY_EXPERIMENT = """
+name: "verify"
+seed: 1
+population_size: 16
+min_modules: 3
+max_modules: 8
+stop { generations: 3 }
+sim { motion_s: 5 }
+"""
+# Every column of a stored creature that is a function of seed and config.
+INDIVIDUAL_COLUMNS = "generation, rank, id, hash, fitness, status, steps"
+
+
+def stored(run_dir, sql):
+    with sqlite3.connect(f"file:{run_dir}/run.db?mode=ro", uri=True) as db:
+        return db.execute(sql).fetchall()
+
+
+class VerifyElites(unittest.TestCase):
+    def test_a_liar_in_the_pool_is_caught_and_every_run_stays_honest(self):
+        run = Run(VERIFY_EXPERIMENT)
+        try:
+            solo = {}
+            for seed in (1, 2):
+                solo[seed] = run.path(f"solo-{seed}")
+                ran = subprocess.run([f"{BIN}/molecube-master", "--config", run.config, "--run-dir",
+                                      solo[seed], "--seed", str(seed), "--workers", "2",
+                                      "--log-level", "warn"], capture_output=True, text=True, timeout=120)
+                self.assertEqual(ran.returncode, 0, ran.stderr)
+            run.endpoint = f"tcp://127.0.0.1:{free_port()}"
+            campaign_dir = run.path("campaign")
+            master = run.start("campaign", [
+                f"{BIN}/molecube-master", "campaign", "--config", run.config, "--seeds", "2",
+                "--run-dir", campaign_dir, "--workers", "0", "--bind", run.endpoint,
+                "--verify-elites"])
+            # The liar first, so that both runs' first generations go to it.
+            liar = run.start_lying_worker("liar")
+            run.wait_for_log(master, r"joined")
+            for i in range(2):
+                run.start_worker(f"honest{i}")
+            self.assertEqual(run.wait(master, timeout=240), 0, run.log(master))
+            log = run.log(master)
+            self.assertIn("2/2 runs done", log)
+            liar_id = f"{socket.gethostname()}:{liar.pid}"
+            self.assertIn(f"worker {liar_id} is SUSPECT", log)
+            self.assertIn(f"worker {liar_id} lost: 2 results contradicted by other workers", log)
+            # Each strike is in the run.db of the run whose results caught it.
+            suspects = []
+            verifications = 0
+            sql = f"SELECT {INDIVIDUAL_COLUMNS} FROM individual ORDER BY generation, rank"
+            for seed in (1, 2):
+                run_dir = os.path.join(campaign_dir, f"experiment-seed-{seed}")
+                suspects += [w for (w,) in stored(run_dir, "SELECT worker FROM suspect_worker")]
+                with open(os.path.join(run_dir, "summary.json")) as f:
+                    summary = json.load(f)
+                verifications += summary["session"]["verifications"]
+                self.assertEqual(summary["population_digest"], digest(solo[seed]), run_dir)
+                # Every creature of every generation, not only the final
+                # digest: no lie was kept.
+                self.assertEqual(stored(run_dir, sql), stored(solo[seed], sql), run_dir)
+            self.assertGreaterEqual(len(suspects), 2)
+            self.assertEqual(set(suspects), {liar_id})
+            self.assertGreater(verifications, 0)
+        finally:
+            run.close()
 
 
 if __name__ == "__main__":

@@ -4,9 +4,13 @@ fills an archive, its summary has the archive's figures, the same seed gives
 the same archive on 1 and on 3 workers, `report` writes archive.csv, qd.csv
 and the heatmap, the viewer replays a cell's elite, and a master SIGKILLed mid-run (the test-only build stops
 itself right after a checkpoint, or mid-batch, and is killed there) resumes to
-the archive digest of the uninterrupted run."""
+the archive digest of the uninterrupted run. With --verify-elites a lying
+worker is caught before its results enter the archive, which is then the
+honest run's, cell for cell."""
 import csv
 import os
+import socket
+import sqlite3
 import subprocess
 import sys
 import unittest
@@ -137,6 +141,53 @@ class MapElites(unittest.TestCase):
             self.assertEqual(run.wait(m), 2)
             self.assertIn("map_elites.axes[1].name = 'height' is not a descriptor", run.log(m))
         finally:
+            run.close()
+
+
+# Every column of a stored creature that is a function of seed and config.
+INDIVIDUAL_COLUMNS = "generation, rank, id, hash, fitness, status, steps"
+
+
+def stored(run_dir, sql):
+    with sqlite3.connect(f"file:{run_dir}/run.db?mode=ro", uri=True) as db:
+        return db.execute(sql).fetchall()
+
+
+class VerifyElites(unittest.TestCase):
+    def test_a_liar_is_caught_before_its_results_enter_the_archive(self):
+        honest = finished_run(2)
+        run = Run(QD_EXPERIMENT)
+        try:
+            master = run.start_master(extra=["--verify-elites"])
+            # The liar first: it answers the calibration honestly, is admitted
+            # and gets the first batch's tasks, so its lies offer themselves.
+            liar = run.start_lying_worker("liar")
+            run.wait_for_log(master, r"joined")
+            for i in range(2):
+                run.start_worker(f"honest{i}")
+            self.assertEqual(run.wait(master, timeout=240), 0, run.log(master))
+            log = run.log(master)
+            liar_id = f"{socket.gethostname()}:{liar.pid}"
+            self.assertIn(f"worker {liar_id} is SUSPECT", log)
+            self.assertIn(f"worker {liar_id} lost: 2 results contradicted by other workers", log)
+            self.assertEqual({w for (w,) in stored(run.run_dir, "SELECT worker FROM suspect_worker")},
+                             {liar_id})
+            got, want = run.summary(), honest.summary()
+            self.assertGreater(got["session"]["verifications"], 0)
+            self.assertEqual(got["session"]["suspect_workers"], 1)
+            # The archive holds the honest fitness: the same cells, elites
+            # and QD score as the run without the liar.
+            for key in ("archive_digest", "archive_occupied", "qd_score", "population_digest",
+                        "best_fitness"):
+                self.assertEqual(got[key], want[key], key)
+            # And so does every stored batch (the archive's insertion log, which
+            # a resume replays): no lie was kept, not even outside the archive.
+            sql = f"SELECT {INDIVIDUAL_COLUMNS} FROM individual ORDER BY generation, rank"
+            self.assertEqual(stored(run.run_dir, sql), stored(honest.run_dir, sql))
+            self.assertNotIn(liar_id, {w for (w,) in stored(
+                run.run_dir, "SELECT DISTINCT worker FROM individual WHERE status = 'OK'")})
+        finally:
+            honest.close()
             run.close()
 
 
