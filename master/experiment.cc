@@ -49,11 +49,6 @@ class MasterRun {
       CheckInput(source);
       LockAndSecure();
       run_.emplace(source, options_.hooks);
-      if (options_.verify_elites && run_->config().algorithm == Algorithm::kMapElites) {
-        throw InputError(
-            "--verify-elites verifies the GA's kept set; it does not work with "
-            "algorithm MAP_ELITES yet");
-      }
     } catch (const std::exception& e) {  // InputError, StoreError, a held lock
       spdlog::error("{}", e.what());
       RemoveRunDirMadeHere();
