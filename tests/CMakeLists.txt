@@ -43,6 +43,7 @@ molecube_test(worker_tests molecube_sim
   worker/motor_test.cc
   worker/simulator_test.cc
   worker/task_test.cc
+  worker/terrain_cache_test.cc
 )
 # The tests read genome and config files: the codec beside the model.
 target_link_libraries(worker_tests PRIVATE molecube_codec molecube_evolution)  # the toy controller runs the operators

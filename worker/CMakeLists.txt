@@ -25,6 +25,7 @@ add_library(molecube_sim STATIC
   sim/tasks/target_task.cc
   sim/tasks/terrain_task.cc
   sim/terrain.cc
+  sim/terrain_cache.cc
   sim/world_settings.cc
 )
 target_link_libraries(molecube_sim PUBLIC molecube_model PkgConfig::BULLET Eigen3::Eigen)

@@ -16,6 +16,9 @@ namespace molecube::sim {
 // grid's border, so the ground is continuous everywhere.
 class RoughTerrain final : public GroundSurface {
  public:
+  // Reads seed, roughness_modules, cell_modules, extent_modules: a setting
+  // it comes to read must join terrain_cache.cc's key. Tasks take theirs
+  // from SharedRoughTerrain (terrain_cache.h), built once per process.
   RoughTerrain(const TerrainSpec& spec, double module_size_m);
   double Height(double x, double y) const override;
   Eigen::Vector3d Normal(double x, double y) const override;

@@ -6,6 +6,7 @@
 #include "worker/sim/fitness.h"
 #include "worker/sim/tasks/locomotion_task.h"
 #include "worker/sim/terrain.h"
+#include "worker/sim/terrain_cache.h"
 
 namespace molecube::sim {
 
@@ -47,7 +48,7 @@ std::shared_ptr<const GroundSurface> MakeTerrain(const TerrainSpec& spec,
                                                  const CreatureLayout& layout,
                                                  double module_size_m) {
   if (spec.kind == TerrainKind::kRough)
-    return std::make_shared<RoughTerrain>(spec, module_size_m);
+    return SharedRoughTerrain(spec, module_size_m);  // built once per process and settings
   double front = -std::numeric_limits<double>::infinity();
   for (const Part& part : layout.parts)
     front = std::max(front, part.module_centre.y() + module_size_m / 2);
