@@ -47,6 +47,12 @@ molecube_test(worker_tests molecube_sim
 )
 # The tests read genome and config files: the codec beside the model.
 target_link_libraries(worker_tests PRIVATE molecube_codec molecube_evolution)  # the toy controller runs the operators
+# The replay and the frame it is drawn in (no OpenGL: built without the viewer too).
+molecube_test(viewer_tests molecube_replay
+  viewer/replay_json_test.cc
+  viewer/upright_frame_test.cc
+)
+target_link_libraries(viewer_tests PRIVATE molecube_codec)  # the tests read genome files
 # The evolution engine links no physics: its tests prove it builds without.
 molecube_test(master_tests molecube_evolution
   master/archive_test.cc

@@ -5,7 +5,7 @@
 # The replay itself (the recorded simulation, the parts' meshes, its JSON for
 # the dashboard's browser view) needs no OpenGL: molecube-sim links it too,
 # so it is built also without the viewer (MOLECUBE_VIEWER=OFF).
-add_library(molecube_replay STATIC recording.cc replay_json.cc scene.cc)
+add_library(molecube_replay STATIC recording.cc replay_json.cc scene.cc upright_frame.cc)
 target_link_libraries(molecube_replay PUBLIC molecube_sim nlohmann_json::nlohmann_json)
 
 if(MOLECUBE_VIEWER)

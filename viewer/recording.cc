@@ -58,6 +58,7 @@ TerrainSamples SampleTerrain(const Recording& recording, int per_module, int hal
 Recording Record(const Genome& genome, const SimConfig& config, int trial) {
   Recording recording;
   recording.config = config;
+  recording.trial = trial;
   // The layout Evaluate builds for itself: BuildLayout is deterministic.
   sim::PreparedCreature prepared = sim::Prepare(genome, config, trial);
   recording.layout = std::move(prepared.layout);

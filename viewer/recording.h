@@ -25,7 +25,10 @@ struct Frame {
 };
 
 struct Recording {
+  // The nominal config and the trial replayed: the trial's physics (its
+  // friction, torque, slope) are TrialConfig(config, DrawTrial(config, trial)).
   SimConfig config;
+  int trial = 0;
   sim::CreatureLayout layout;
   std::vector<Frame> frames;  // frames[s]: after step s
   EvaluationResult result;

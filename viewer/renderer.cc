@@ -7,6 +7,8 @@
 #include <GL/freeglut.h>
 #include <fmt/format.h>
 
+#include "viewer/upright_frame.h"
+
 namespace molecube::view {
 
 namespace {
@@ -19,6 +21,7 @@ void Colour(const Rgb& c) {
 
 Renderer::Renderer(const Recording& recording)
     : recording_(recording),
+      upright_(UprightFromWorld(recording)),
       meshes_(BuildMeshes(recording.layout, recording.config.module_size_m)),
       // An eighth of a module: fine enough for a staircase's risers (a tenth
       // of a module) to stand up; 32 x 32 modules about the start.
@@ -45,8 +48,9 @@ OrbitCamera Renderer::FramingCamera() const {
                                 recording_.config.module_size_m);
   }
   OrbitCamera camera;
-  camera.target = (low + high) / 2;
-  camera.target.z() = recording_.config.module_size_m;
+  Eigen::Vector3d middle = (low + high) / 2;
+  middle.z() = recording_.config.module_size_m;
+  camera.target = upright_ * middle;
   const double span = (high - low).head<2>().norm() + 2 * reach;
   camera.distance_m = std::max(0.5, 0.95 * span);
   // A box goes ahead of the creature: seen more from the side, the
@@ -54,6 +58,12 @@ OrbitCamera Renderer::FramingCamera() const {
   if (!recording_.box_sizes.empty())
     camera.yaw_deg = -10.0;
   return camera;
+}
+
+Eigen::Vector3d Renderer::FollowTarget(int frame) const {
+  frame = std::clamp(frame, 0, static_cast<int>(recording_.frames.size()) - 1);
+  const Eigen::Vector3d& com = recording_.frames[static_cast<size_t>(frame)].com;
+  return upright_ * Eigen::Vector3d(com.x(), com.y(), recording_.config.module_size_m);
 }
 
 double Renderer::OnGround(double x, double y, double above) const {
@@ -305,6 +315,9 @@ void Renderer::Draw(int frame, const OrbitCamera& camera, int width, int height,
   const GLfloat ambient[] = {0.35f, 0.35f, 0.35f, 1.0f};
   glLightfv(GL_LIGHT0, GL_POSITION, light);
   glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
+  // The scene below is drawn in the simulation's coordinates; the matrix
+  // turns it upright, after the light, which stays above in the upright frame.
+  glMultMatrixd(upright_.matrix().data());
   glEnable(GL_LIGHT0);
   glEnable(GL_COLOR_MATERIAL);
   glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);

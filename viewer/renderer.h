@@ -3,7 +3,8 @@
 // units (or the task's terrain), the start position, the path of the centre
 // of mass so far, the task's boxes and marker, every part in the colour of
 // its kind, and an overlay with the task, the time, the phase and the
-// current fitness.
+// current fitness. Everything is drawn in the upright frame
+// (viewer/upright_frame.h): on a tilted ground the floor is a slope.
 #pragma once
 
 #include <string>
@@ -25,6 +26,9 @@ class Renderer {
             const std::string& status) const;
   // A camera that frames the whole path and the body.
   OrbitCamera FramingCamera() const;
+  // Where a camera that follows the creature looks at `frame`: a module
+  // above its centre of mass's ground point, in the drawing (upright) frame.
+  Eigen::Vector3d FollowTarget(int frame) const;
 
  private:
   void DrawGround() const;
@@ -39,6 +43,7 @@ class Renderer {
   void DrawOverlay(int frame, int width, int height, const std::string& status) const;
 
   const Recording& recording_;
+  Eigen::Isometry3d upright_;  // the simulation's world -> the drawing frame
   std::vector<PartMesh> meshes_;
   TerrainSamples terrain_;  // the task's terrain; empty on flat ground
 };

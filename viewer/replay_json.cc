@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <cmath>
 
+#include "common/trials.h"
 #include "viewer/scene.h"
+#include "viewer/upright_frame.h"
 
 namespace molecube::view {
 
@@ -75,6 +77,20 @@ nlohmann::json SceneJson(const Recording& recording) {
   return scene;
 }
 
+// The turn that draws the scene upright (viewer/upright_frame.h), as
+// molecube-view draws it: full doubles, as it is one transform, not a frame's.
+nlohmann::json UprightJson(const Recording& recording) {
+  const Eigen::Isometry3d upright = UprightFromWorld(recording);
+  const Eigen::Quaterniond q(upright.rotation());
+  const Eigen::Vector3d& p = upright.translation();
+  const SimConfig trial_config =
+      TrialConfig(recording.config, DrawTrial(recording.config, recording.trial));
+  return {{"quaternion", {q.x(), q.y(), q.z(), q.w()}},
+          {"translation_m", {p.x(), p.y(), p.z()}},
+          {"ground_tilt_deg", trial_config.ground_tilt_deg},
+          {"ground_tilt_azimuth_deg", trial_config.ground_tilt_azimuth_deg}};
+}
+
 }  // namespace
 
 nlohmann::json ReplayJson(const Recording& recording, int frames_per_second) {
@@ -108,10 +124,12 @@ nlohmann::json ReplayJson(const Recording& recording, int frames_per_second) {
           {"rest_seconds", recording.config.RestSteps() * dt},
           {"module_size_m", recording.config.module_size_m},
           {"groups", recording.layout.group_count},
+          {"trial", recording.trial},
           {"fitness", recording.result.fitness},
           {"status", StatusName(recording.result.status)},
           {"parts", PartsJson(recording)},
           {"scene", SceneJson(recording)},
+          {"upright_from_world", UprightJson(recording)},
           {"frames", frames}};
 }
 

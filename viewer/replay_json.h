@@ -2,7 +2,9 @@
 // every part's triangles once, in assembly-time world coordinates with its
 // colour, the task's scene (its boxes' sizes, its marker, its terrain's
 // heights), then each rigid group's and box's pose per frame, sampled at a
-// frame rate.
+// frame rate. All in the simulation's world, with the turn that draws it
+// upright ("upright_from_world", viewer/upright_frame.h): on a tilted
+// ground, the reader applies it to the whole scene to show the slope.
 // Made by `molecube-sim CREATURE --replay-json FILE`, from the very
 // simulation the workers run, so the replay's fitness is the stored one.
 #pragma once

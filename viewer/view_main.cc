@@ -264,10 +264,8 @@ int LastFrame() {
 void Display() {
   Window& w = *g_window;
   const int frame = std::clamp(static_cast<int>(w.position), 0, LastFrame());
-  if (w.follow) {
-    const Eigen::Vector3d com = w.recording->frames[static_cast<size_t>(frame)].com;
-    w.camera.target = {com.x(), com.y(), w.recording->config.module_size_m};
-  }
+  if (w.follow)
+    w.camera.target = w.renderer->FollowTarget(frame);
   const std::string status = fmt::format("{}speed x{}{}", w.paused ? "paused   " : "", w.speed,
                                          w.follow ? "   following" : "");
   w.renderer->Draw(frame, w.camera, w.width, w.height, status);

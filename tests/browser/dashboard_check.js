@@ -2,7 +2,8 @@
 // reports, as one JSON line, what a person would see: the experiment's
 // name, the generation count at load and a few seconds later, whether the
 // fitness chart and the replay canvas have drawn something, the worker
-// table's rows, and the replay's verdict. Takes a screenshot.
+// table's rows, the replay's verdict and the slope its ground is drawn at.
+// Takes a screenshot.
 //   node dashboard_check.js URL SCREENSHOT.png [SECONDS_TO_WATCH] [CLIP_HEIGHT]
 // CLIP_HEIGHT: the screenshot is the page's top this many pixels high
 // (the docs' pictures), else the whole page.
@@ -72,6 +73,8 @@ async function main() {
       replay_creature_pixels: replay.creature,
       replay_matches: await page.evaluate(() => document.getElementById('replay').dataset.matches),
       replay_info: await page.evaluate(() => document.getElementById('replay-info').textContent),
+      // The slope the replay's ground is drawn at (deg from the horizontal).
+      replay_ground_tilt_deg: await page.evaluate(() => document.getElementById('replay').dataset.groundTiltDeg),
       connection: await page.evaluate(() => document.getElementById('connection').textContent),
       errors,
     };

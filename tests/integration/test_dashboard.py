@@ -288,7 +288,9 @@ class Browser(unittest.TestCase):
         reason = browser_available()
         if reason:
             self.fail(reason)
-        run = Run(EXPERIMENT.replace("generations: 3", "generations: 200"))
+        # On a slope: the replay draws its ground tilted (viewer/upright_frame.h).
+        run = Run(EXPERIMENT.replace("generations: 3", "generations: 200") +
+                  "sim { ground_tilt_deg: 4 ground_tilt_azimuth_deg: 60 }\n")
         try:
             run.start_master(workers=2, extra=["--http", "127.0.0.1:0"])
             base = wait_for_file(os.path.join(run.run_dir, "dashboard.url"), run.master)
@@ -308,6 +310,8 @@ class Browser(unittest.TestCase):
             self.assertGreater(seen["replay_creature_pixels"], 500, seen)
             self.assertEqual(seen["replay_matches"], "true", seen)
             self.assertIn("equal bit for bit", seen["replay_info"])
+            self.assertAlmostEqual(float(seen["replay_ground_tilt_deg"]), 4, delta=1e-3)
+            self.assertIn("4.00° slope", seen["replay_info"])
             self.assertEqual(seen["connection"], "live")
             self.assertEqual(seen["errors"], [])
             self.assertTrue(os.path.getsize(shot) > 10000)

@@ -89,6 +89,39 @@ class Frames(unittest.TestCase):
         (x0, y0), (x1, y1) = centres
         self.assertGreater(((x1 - x0) ** 2 + (y1 - y0) ** 2) ** 0.5, 20, centres)
 
+    def test_a_tilted_ground_is_drawn_as_a_slope(self):
+        """The simulator tilts gravity, not the ground; the viewer draws the
+        scene turned so that gravity points down. A short replay, framed
+        close (from -y, looking along +y): on flat ground the ground fills
+        the picture; a ground falling away along +y drops below the top
+        of its right half and shows the sky; one rising shows none. (A
+        viewer that drew every ground flat shows no sky in any.)"""
+        out = tempfile.mkdtemp(prefix="molecube-view-")
+        sky = (219, 232, 247)  # the renderer's clear colour
+
+        def sky_rows(tilt):
+            config = os.path.join(out, f"tilt-{tilt}.pbtxt")
+            with open(config, "w") as f:
+                f.write(f"rest_s: 0.5 motion_s: 1 ground_tilt_deg: {abs(tilt)} "
+                        f"ground_tilt_azimuth_deg: {90 if tilt > 0 else -90}\n")
+            png = os.path.join(out, f"tilt-{tilt}.png")
+            result = view(WALKER, "--sim-config", config, "--png", png, "--at", "0")
+            self.assertEqual(result.returncode, 0, result.stderr)
+            width, height, rows = read_png(png)
+            orange, blue = creature_pixels(rows)
+            self.assertGreater(len(orange) + len(blue), 100, f"no creature on the {tilt} degree slope")
+            # Per column of the right half (clear of the overlay's text), the
+            # rows of sky above the ground, on average.
+            columns = range(width // 2, width, 8)
+            above = [next((y for y in range(height)
+                           if sum(abs(a - b) for a, b in zip(rows[y][x], sky)) > 12), height)
+                     for x in columns]
+            return sum(above) / len(above)
+
+        rising, flat, falling = sky_rows(-10), sky_rows(0), sky_rows(10)
+        self.assertGreater(falling, flat + 30, (rising, flat, falling))
+        self.assertLessEqual(rising, flat, (rising, flat, falling))
+
     def test_an_animation(self):
         out = tempfile.mkdtemp(prefix="molecube-view-")
         gif = os.path.join(out, "walker.gif")

@@ -183,17 +183,35 @@ function buildScene(replay) {
   const size = replay.module_size_m;
   const task = replay.scene || {};
   const m = replay.pose_unit_m;
+  // Everything the simulation placed goes into `world`, in the simulation's
+  // coordinates, turned upright as molecube-view turns it
+  // (viewer/upright_frame.h): the simulator tilts gravity, not the ground,
+  // so only this shows a tilted trial's ground as the slope it is. The
+  // lights and the camera stay in the upright frame. A replay cached before
+  // the turn was written has none: drawn as it was, flat.
+  const world = new THREE.Group();
+  const upright = replay.upright_from_world;
+  if (upright) {
+    world.quaternion.set(...upright.quaternion);
+    world.position.set(...upright.translation_m);
+  }
+  world.updateMatrixWorld();
+  scene.add(world);
+  // The drawn ground's slope, for the page's tests (tests/browser).
+  const up = new THREE.Vector3(0, 0, 1);
+  const groundNormal = up.clone().applyQuaternion(world.quaternion);
+  container.dataset.groundTiltDeg = String(groundNormal.angleTo(up) * 180 / Math.PI);
   if (task.terrain) {
-    scene.add(terrainMesh(task.terrain, m));
+    world.add(terrainMesh(task.terrain, m));
   } else {
     const grid = new THREE.GridHelper(80 * size, 80, 0x999999, 0xcccccc);
     grid.rotation.x = Math.PI / 2;  // the simulation's z is up
-    scene.add(grid);
+    world.add(grid);
   }
   const boxes = (task.box_sizes || []).map(s => {
     const box = new THREE.Mesh(new THREE.BoxGeometry(s[0] * m, s[1] * m, s[2] * m),
                                new THREE.MeshLambertMaterial({ color: 0xb07a48 }));
-    scene.add(box);
+    world.add(box);
     return box;
   });
   if (task.marker) {
@@ -201,13 +219,13 @@ function buildScene(replay) {
                                 new THREE.MeshLambertMaterial({ color: 0xd21e28 }));
     pole.rotation.x = Math.PI / 2;  // along z
     pole.position.set(task.marker[0] * m, task.marker[1] * m, task.marker[2] * m + 1.5 * size);
-    scene.add(pole);
+    world.add(pole);
   }
   const groups = [];
   for (let g = 0; g < replay.groups; ++g) {
     const group = new THREE.Group();
     group.matrixAutoUpdate = true;
-    scene.add(group);
+    world.add(group);
     groups.push(group);
   }
   for (const part of replay.parts) {
@@ -221,7 +239,7 @@ function buildScene(replay) {
   }
   const camera = new THREE.PerspectiveCamera(40, container.clientWidth / container.clientHeight, 0.01, 100);
   camera.up.set(0, 0, 1);
-  return { renderer, scene, camera, groups, boxes, size };
+  return { renderer, scene, world, camera, groups, boxes, size };
 }
 
 // A task's terrain (replay.scene.terrain): its heights on a square grid.
@@ -255,9 +273,9 @@ function showFrame(view, replay, index) {
     view.boxes[b].position.set(p[0] * m, p[1] * m, p[2] * m);
     view.boxes[b].quaternion.set(p[3] * u, p[4] * u, p[5] * u, p[6] * u);
   });
-  const [x, y, z] = frame.com.map(v => v * m);
-  view.camera.position.set(x + 8 * view.size, y - 10 * view.size, z + 6 * view.size);
-  view.camera.lookAt(x, y, z);
+  const com = view.world.localToWorld(new THREE.Vector3(...frame.com.map(v => v * m)));
+  view.camera.position.set(com.x + 8 * view.size, com.y - 10 * view.size, com.z + 6 * view.size);
+  view.camera.lookAt(com);
   view.renderer.render(view.scene, view.camera);
 }
 
@@ -277,7 +295,9 @@ async function playReplay() {
   $('replay-info').textContent =
     'generation ' + generation + "'s best: replayed fitness " + replay.evaluation_fitness +
     ' over ' + replay.trials + ' trial(s) (' + replay.aggregate + '), stored ' + replay.stored_fitness +
-    ': ' + verdict + '; shown: trial 0, fitness ' + replay.fitness.toFixed(3);
+    ': ' + verdict + '; shown: trial 0, fitness ' + replay.fitness.toFixed(3) +
+    (replay.upright_from_world && replay.upright_from_world.ground_tilt_deg > 0
+      ? ', on a ' + replay.upright_from_world.ground_tilt_deg.toFixed(2) + '° slope' : '');
   $('replay').dataset.matches = String(replay.matches_stored);
   const seconds = replay.frames.length ? replay.frames[replay.frames.length - 1].t : 0;
   const start = performance.now();

@@ -1,0 +1,68 @@
+// The replay JSON the dashboard draws: a tilted trial's replay carries the
+// turn molecube-view draws it with (viewer/upright_frame.h), under which
+// the simulator's gravity points straight down and the ground has the
+// trial's slope; a flat one carries the identity.
+#include "viewer/replay_json.h"
+
+#include <cmath>
+#include <numbers>
+
+#include <gtest/gtest.h>
+
+#include "common/genome_file.h"
+#include "common/trials.h"
+#include "viewer/upright_frame.h"
+#include "worker/sim/bullet_eigen.h"
+#include "worker/sim/world_settings.h"
+
+namespace molecube::view {
+namespace {
+
+Recording ShortWalk(const SimConfig& config) {
+  const Genome walker =
+      LoadGenomeFile(std::string(MOLECUBE_SOURCE_DIR) + "/examples/walker.pbtxt", 30);
+  return Record(walker, config, 0);
+}
+
+SimConfig Short() {
+  SimConfig config;
+  config.rest_s = 0.1;
+  config.motion_s = 0.2;
+  return config;
+}
+
+// The JSON's upright_from_world as a transform, as the dashboard reads it.
+Eigen::Isometry3d UprightOf(const nlohmann::json& replay) {
+  const nlohmann::json& u = replay.at("upright_from_world");
+  const std::vector<double> q = u.at("quaternion"), p = u.at("translation_m");
+  Eigen::Isometry3d upright = Eigen::Isometry3d::Identity();
+  upright.linear() = Eigen::Quaterniond(q[3], q[0], q[1], q[2]).toRotationMatrix();
+  upright.translation() = Eigen::Vector3d(p[0], p[1], p[2]);
+  return upright;
+}
+
+TEST(ReplayJson, ATiltedGroundsReplayCarriesTheTurnThatDrawsItAsASlope) {
+  SimConfig config = Short();
+  config.ground_tilt_deg = 12;
+  config.ground_tilt_azimuth_deg = 250;
+  const Recording recording = ShortWalk(config);
+  const nlohmann::json replay = ReplayJson(recording, 30);
+  const Eigen::Isometry3d upright = UprightOf(replay);
+  // The one function molecube-view draws with.
+  EXPECT_TRUE(upright.isApprox(UprightFromWorld(recording), 1e-12));
+  const Eigen::Vector3d down = upright.linear() * sim::ToEigen(sim::Gravity(config)).normalized();
+  EXPECT_NEAR((down - Eigen::Vector3d(0, 0, -1)).norm(), 0, 1e-6);
+  const Eigen::Vector3d normal = upright.linear() * Eigen::Vector3d::UnitZ();
+  EXPECT_NEAR(std::acos(normal.z()) * 180 / std::numbers::pi, 12, 1e-4);
+  EXPECT_NEAR(std::atan2(normal.y(), normal.x()) * 180 / std::numbers::pi + 360, 250, 1e-2);
+  EXPECT_EQ(replay.at("upright_from_world").at("ground_tilt_deg"), 12.0);
+  EXPECT_EQ(replay.at("trial"), 0);
+}
+
+TEST(ReplayJson, AFlatGroundsReplayCarriesTheIdentity) {
+  const nlohmann::json replay = ReplayJson(ShortWalk(Short()), 30);
+  EXPECT_TRUE(UprightOf(replay).isApprox(Eigen::Isometry3d::Identity(), 0));
+}
+
+}  // namespace
+}  // namespace molecube::view
