@@ -90,7 +90,7 @@ struct Slot {
   std::string error;
   std::thread thread;
   std::chrono::steady_clock::time_point began{};  // when its thread started
-  LiveStatus live;  // its figures, for the dashboard
+  LiveStatus live;                                // its figures, for the dashboard
 };
 
 class Campaign {
@@ -382,10 +382,9 @@ class Campaign {
                      : interrupted          ? "interrupted"
                                             : "running";
     campaign.per_second = Rate();
-    campaign.eta_seconds = done == campaign.total ? 0
-                           : campaign.per_second > 0
-                               ? SimulationsLeft() / campaign.per_second
-                               : -1;
+    campaign.eta_seconds = done == campaign.total    ? 0
+                           : campaign.per_second > 0 ? SimulationsLeft() / campaign.per_second
+                                                     : -1;
     campaign.workers = workers;
     campaign.worker_rows = rows;
     campaign_live_.Publish(std::move(campaign));
@@ -560,7 +559,7 @@ class Campaign {
   int done_before_ = 0;
   const SteadyClock clock_;  // before the dispatcher, which holds it
   std::unique_ptr<Dispatcher> dispatcher_;
-  LiveStatus campaign_live_;                    // before dashboard_, which reads it
+  LiveStatus campaign_live_;  // before dashboard_, which reads it
   std::unique_ptr<DashboardServer> dashboard_;
   Steady::time_point last_publish_{};
   Steady::time_point start_;

@@ -281,12 +281,9 @@ void DashboardServer::Routes() {
     const LiveSnapshot live = source ? source->Get() : LiveSnapshot{};
     SendJson(res, RunStatusJson(dir, source ? &live : nullptr));
   });
-  s.Get("/api/campaign", [this](const Request& req, Response& res) {
-    if (!options_.campaign) {
-      SendError(res, 404, fmt::format("{}: these runs are not a live campaign", req.path));
-      return;
-    }
-    SendJson(res, CampaignJson(options_.campaign->Get()));
+  // null when the runs are not a live campaign: the page asks every time.
+  s.Get("/api/campaign", [this](const Request&, Response& res) {
+    SendJson(res, options_.campaign ? CampaignJson(options_.campaign->Get()) : nullptr);
   });
   s.Get(R"(/api/runs/(\d+)/generations)", [this](const Request& req, Response& res) {
     SendJson(res, GenerationsJson(RunDir(req.matches[1])));
@@ -345,8 +342,8 @@ void DashboardServer::Routes() {
         "text/event-stream",
         [this, version, first](size_t, httplib::DataSink& sink) {
           const LiveStatus& source = options_.campaign ? *options_.campaign
-                                     : LiveOf(0)         ? *LiveOf(0)
-                                                         : idle_;
+                                     : LiveOf(0)       ? *LiveOf(0)
+                                                       : idle_;
           // At most one event per kMinStreamInterval (each reads every
           // run's run.db), at least one per kStreamInterval; at shutdown the
           // last state (finished, interrupted) still goes out, then the end.

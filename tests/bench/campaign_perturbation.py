@@ -7,7 +7,10 @@ the elites keep under a friction or torque change of 2-8%, and with the
 solver at 40 and 80 iterations (each run's median share, then the median
 and the range over the seeds).
 
-    tests/bench/campaign_perturbation.py runs/CAMPAIGN [--genomes 4] [--bin build/bin]
+    tests/bench/campaign_perturbation.py runs/CAMPAIGN [--genomes 4] [--one-trial] [--bin build/bin]
+
+Each evaluation is the run's own (its trials and aggregate); --one-trial
+takes the trials out, as the tables measured before the bench kept them.
 """
 import argparse
 import json
@@ -23,6 +26,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("run_dir")
     parser.add_argument("--genomes", type=int, default=4, help="distinct kept genomes per run, best first")
+    parser.add_argument("--one-trial", action="store_true",
+                        help="take each run's trials out: one nominal trial per evaluation")
     parser.add_argument("--bin", default=None)
     args = parser.parse_args()
     try:
@@ -36,7 +41,7 @@ def main():
         if "-seed-" not in run or not os.path.exists(os.path.join(path, "summary.json")):
             continue
         config = run.rsplit("-seed-", 1)[0]
-        _, _, genomes, rows, shares = measure(path, args.genomes, False, args.bin)
+        _, _, genomes, rows, shares = measure(path, args.genomes, False, args.bin, args.one_trial)
         solver = {name: median for name, _, _, median, _ in rows if name.startswith("solver")}
         mean = {name: m for name, m, _, _, _ in rows}
         per_config.setdefault(config, []).append(

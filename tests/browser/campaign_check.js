@@ -7,25 +7,7 @@
 //   node campaign_check.js URL SCREENSHOT.png [SECONDS_TO_WATCH]
 'use strict';
 
-const { chromium } = require('playwright-core');
-
-// Pixels of the chart canvas that differ from its background.
-async function chartPixels(page) {
-  return page.evaluate(() => {
-    const source = document.querySelector('#fitness-chart');
-    const copy = document.createElement('canvas');
-    copy.width = source.width;
-    copy.height = source.height;
-    const ctx = copy.getContext('2d');
-    ctx.drawImage(source, 0, 0);
-    const data = ctx.getImageData(0, 0, copy.width, copy.height).data;
-    let drawn = 0;
-    for (let i = 0; i < data.length; i += 4)
-      if (Math.abs(data[i] - data[0]) + Math.abs(data[i + 1] - data[1]) + Math.abs(data[i + 2] - data[2]) +
-          Math.abs(data[i + 3] - data[3]) > 30) ++drawn;
-    return drawn;
-  });
-}
+const { launch, canvasPixels } = require('./browser_page');
 
 async function seen(page) {
   return page.evaluate(() => ({
@@ -43,13 +25,7 @@ async function seen(page) {
 
 async function main() {
   const [url, screenshot, watch] = process.argv.slice(2);
-  const browser = await chromium.launch({
-    executablePath: '/usr/bin/chromium',
-    headless: true,
-    args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run',
-           '--disable-background-networking', '--disable-component-update', '--disable-sync',
-           '--use-angle=swiftshader', '--enable-unsafe-swiftshader'],
-  });
+  const browser = await launch();
   const errors = [];
   try {
     const page = await browser.newPage({ viewport: { width: 1280, height: 1500 } });
@@ -62,7 +38,7 @@ async function main() {
     const first = await seen(page);
     await page.waitForTimeout(1000 * Number(watch || 8));
     const later = await seen(page);
-    const result = { first, later, chart_pixels: await chartPixels(page),
+    const result = { first, later, chart_pixels: (await canvasPixels(page, '#fitness-chart')).drawn,
                      connection: await page.evaluate(() => document.getElementById('connection').textContent),
                      errors };
     await page.screenshot({ path: screenshot, fullPage: true });

@@ -5,6 +5,7 @@ import os
 import re
 import signal
 import socket
+import sqlite3
 import subprocess
 import tempfile
 import time
@@ -120,6 +121,16 @@ class Run:
                     pass
                 p.kill()
                 p.wait()
+
+
+# Every column of a stored creature that is a function of seed and config.
+INDIVIDUAL_COLUMNS = "generation, rank, id, hash, fitness, status, steps"
+
+
+def stored(run_dir, sql):
+    """The rows of `sql` on run_dir's run.db, opened read-only."""
+    with sqlite3.connect(f"file:{run_dir}/run.db?mode=ro", uri=True) as db:
+        return db.execute(sql).fetchall()
 
 
 def run_to_completion(workers_threads, experiment=SMALL_EXPERIMENT, local_workers=0):

@@ -20,7 +20,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
-from service_harness import BIN, SOURCE, Run, free_port  # noqa: E402
+from service_harness import BIN, INDIVIDUAL_COLUMNS, SOURCE, Run, free_port, stored  # noqa: E402
 
 QUICK = os.path.join(SOURCE, "experiments", "quick.pbtxt")
 SEEDS = (1, 2, 3)
@@ -155,15 +155,6 @@ max_modules: 8
 stop { generations: 3 }
 sim { motion_s: 5 }
 """
-# Every column of a stored creature that is a function of seed and config.
-INDIVIDUAL_COLUMNS = "generation, rank, id, hash, fitness, status, steps"
-
-
-def stored(run_dir, sql):
-    with sqlite3.connect(f"file:{run_dir}/run.db?mode=ro", uri=True) as db:
-        return db.execute(sql).fetchall()
-
-
 class VerifyElites(unittest.TestCase):
     def test_a_liar_in_the_pool_is_caught_and_every_run_stays_honest(self):
         run = Run(VERIFY_EXPERIMENT)

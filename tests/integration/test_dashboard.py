@@ -277,6 +277,7 @@ class Serve(unittest.TestCase):
                 with Serving(*dirs) as base:
                     _, runs, _ = get(base + "api/runs")
                     self.assertEqual([r["seed"] for r in runs], [3, 4])
+                    self.assertEqual(get(base + "api/campaign")[:2], (200, None))  # not a live campaign
                     for i, run in enumerate((a, b)):
                         _, generations, _ = get(base + f"api/runs/{i}/generations")
                         self.assertEqual([g["best"] for g in generations],

@@ -10,13 +10,12 @@ honest run's, cell for cell."""
 import csv
 import os
 import socket
-import sqlite3
 import subprocess
 import sys
 import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
-from service_harness import BIN, Run  # noqa: E402
+from service_harness import BIN, INDIVIDUAL_COLUMNS, Run, stored  # noqa: E402
 
 QD_EXPERIMENT = """
 name: "qd-itest"
@@ -142,15 +141,6 @@ class MapElites(unittest.TestCase):
             self.assertIn("map_elites.axes[1].name = 'height' is not a descriptor", run.log(m))
         finally:
             run.close()
-
-
-# Every column of a stored creature that is a function of seed and config.
-INDIVIDUAL_COLUMNS = "generation, rank, id, hash, fitness, status, steps"
-
-
-def stored(run_dir, sql):
-    with sqlite3.connect(f"file:{run_dir}/run.db?mode=ro", uri=True) as db:
-        return db.execute(sql).fetchall()
 
 
 class VerifyElites(unittest.TestCase):

@@ -344,8 +344,8 @@ async function main() {
   $('replay-button').onclick = playReplay;
   try {
     state.runs = await getJson('/api/runs');
-    const campaign = await fetch('/api/campaign', { cache: 'no-store' });
-    if (campaign.ok) showCampaign(await campaign.json());
+    const campaign = await getJson('/api/campaign');
+    if (campaign) showCampaign(campaign);
     await refreshCurves();
     await refreshAll();
     const s = state.runs[0];
