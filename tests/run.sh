@@ -7,6 +7,7 @@
 #   tests/bench/instructions.sh         (instructions per evaluation, cachegrind)
 #   tests/bench/perturbation.py RUN_DIR (a run's best genomes under changed physics)
 #   tests/bench/convergence.py RUN_DIR  (a run's best genomes at a smaller step, more iterations)
+#   tests/bench/status_query.py         (the dashboard's status on a 10,000-generation run.db)
 set -euo pipefail
 root_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root_dir/deploy/bootstrap.sh"
