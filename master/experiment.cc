@@ -101,9 +101,10 @@ class MasterRun {
   }
 
   // What setup refused after it had made the run dir (a store it cannot
-  // create, a lock): the dir goes again, if this process made it.
+  // create): the dir goes again, if this process made it and holds its
+  // lock. Without the lock another master may have taken the new dir.
   void RemoveRunDirMadeHere() {
-    if (!made_run_dir_)
+    if (!made_run_dir_ || !lock_)
       return;
     run_.reset();
     lock_.reset();
@@ -115,9 +116,12 @@ class MasterRun {
   // security: a refused setup must leave no run behind.
   void LockAndSecure() {
     if (!options_.resume) {
-      made_run_dir_ = !fs::exists(run_dir_);
       std::error_code ec;
-      fs::create_directories(run_dir_, ec);
+      if (run_dir_.has_parent_path())
+        fs::create_directories(run_dir_.parent_path(), ec);
+      made_run_dir_ = !ec && fs::create_directory(run_dir_, ec);  // made by this process's mkdir
+      if (!ec)
+        fs::create_directories(run_dir_, ec);
       if (ec)
         throw InputError(
             fmt::format("cannot create the run dir {}: {}", options_.run_dir, ec.message()));

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "common/genome_file.h"
@@ -40,23 +41,48 @@ fs::path UserCacheRoot() {
     if (Writable(root))
       return root / "molecube-evo" / "replays";
   }
-  return fs::temp_directory_path() / fmt::format("molecube-evo-replays-{}", getuid());
+  return "";
+}
+
+// The temporary folder's molecube-evo-replays-UID: made here with mode
+// 0700, or taken only if it is this user's and no one else's (a name
+// anyone can predict must not let another user plant replays).
+fs::path PrivateTemporaryRoot() {
+  const fs::path root =
+      fs::temp_directory_path() / fmt::format("molecube-evo-replays-{}", getuid());
+  mkdir(root.c_str(), 0700);
+  struct stat info {};
+  if (lstat(root.c_str(), &info) != 0 || !S_ISDIR(info.st_mode) || info.st_uid != getuid() ||
+      (info.st_mode & 0077) != 0) {
+    throw std::runtime_error(fmt::format(
+        "{} is not a private folder of this user: no replay cache (serve --replay-cache DIR "
+        "chooses one)",
+        root.string()));
+  }
+  return root;
 }
 
 }  // namespace
 
 fs::path ReplayCache::CacheDirFor(const std::string& run_dir) const {
+  const fs::path own = fs::path(run_dir) / "dashboard";
+  if (cache_root_.empty() && (fs::exists(own) ? Writable(own) : Writable(run_dir)))
+    return own;  // deleted with the run dir, so it never outlives its run
+  // Elsewhere, the folder is the run's, not only its path's: a run dir
+  // deleted and run again in the same place gets a new one.
+  const std::unique_ptr<RunStore> store =
+      RunStore::Open(run_dir, /*read_only=*/true, RunStore::Check::kSchemaOnly);
   const fs::path absolute = fs::weakly_canonical(fs::absolute(run_dir));
-  const std::string name = fmt::format(
-      "{}-{:08x}", absolute.filename().string(),
-      static_cast<uint32_t>(HashBytes(std::span(reinterpret_cast<const uint8_t*>(absolute.c_str()),
-                                                absolute.string().size()))));
+  const std::string identity =
+      absolute.string() + "\n" + store->run_id() + "\n" + store->started_at();
+  const std::string name =
+      fmt::format("{}-{:08x}", absolute.filename().string(),
+                  static_cast<uint32_t>(HashBytes(std::span(
+                      reinterpret_cast<const uint8_t*>(identity.data()), identity.size()))));
   if (!cache_root_.empty())
     return fs::path(cache_root_) / name;
-  const fs::path own = fs::path(run_dir) / "dashboard";
-  if (fs::exists(own) ? Writable(own) : Writable(run_dir))
-    return own;
-  return UserCacheRoot() / name;
+  const fs::path user = UserCacheRoot();
+  return (user.empty() ? PrivateTemporaryRoot() : user) / name;
 }
 
 std::string ReplayCache::Get(const std::string& run_dir, int generation) {

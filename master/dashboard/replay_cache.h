@@ -21,10 +21,10 @@ class ReplayCache {
   // Where run_dir's replays are cached: in CACHE_ROOT/NAME-HASH with a cache
   // root; else RUN_DIR/dashboard/ when this user can write the run dir;
   // else the user's cache, $XDG_CACHE_HOME (or ~/.cache)
-  // /molecube-evo/replays/NAME-HASH, or the temporary folder's
+  // /molecube-evo/replays/NAME-HASH, or the temporary folder's private
   // molecube-evo-replays-UID/NAME-HASH when there is no writable home. NAME
-  // is the run dir's name, HASH a hash of its absolute path: two runs never
-  // share a folder.
+  // is the run dir's name, HASH a hash of its absolute path, its run id and
+  // when the run was made: a run made again in the same place gets its own.
   std::filesystem::path CacheDirFor(const std::string& run_dir) const;
 
   // The replay JSON of `generation`'s best (made first when not cached).

@@ -7,6 +7,7 @@
 #include <google/protobuf/text_format.h>
 #include <google/protobuf/util/message_differencer.h>
 #include <nlohmann/json.hpp>
+#include <spdlog/spdlog.h>
 #include <unistd.h>
 
 #include "common/body_codec.h"
@@ -178,6 +179,7 @@ std::unique_ptr<RunStore> RunStore::Create(const std::string& run_dir,
   t.Commit();
   store->config_ = config;
   store->run_id_ = run_id;
+  store->started_at_ = run.started_at;
   store->physics_version_ = kPhysicsVersion;
   return store;
 }
@@ -241,8 +243,16 @@ RunStore::~RunStore() {
   // the file alone is the whole run. A reader with the file open keeps it
   // in WAL mode (SQLite refuses the switch while others read): harmless.
   try {
-    db_->Execute("PRAGMA journal_mode=DELETE");
-  } catch (const StoreError&) {
+    Statement switched(*db_, "PRAGMA journal_mode=DELETE");  // answers the mode it is in
+    if (switched.Step() && switched.Text(0) != "delete") {
+      spdlog::warn(
+          "{}: left in WAL mode (a reader had it open): its latest writes are in run.db-wal "
+          "until a master or sqlite3 opens it again; copy it with sqlite3 run.db \".backup "
+          "FILE\"",
+          db_->path());
+    }
+  } catch (const StoreError& e) {
+    spdlog::warn("{}", e.what());
   }
 }
 
@@ -270,6 +280,7 @@ void RunStore::LoadRun() {
                                  run.schema_version, kSchemaVersion));
   }
   run_id_ = run.run_id;
+  started_at_ = run.started_at;
   physics_version_ = static_cast<int>(run.physics_version);
   config_ = ParseExperimentConfig(run.config, db_->path() + " (run.config)");
 }

@@ -78,6 +78,9 @@ class RunStore {
   // The stored experiment (as it was run, overrides applied).
   const ExperimentConfig& config() const { return config_; }
   const std::string& run_id() const { return run_id_; }
+  // When the run was made (ISO 8601, UTC): with the run dir's path, what
+  // tells a run from another made later in the same place.
+  const std::string& started_at() const { return started_at_; }
   // The physics version the run was made under (common/physics_version.h).
   int physics_version() const { return physics_version_; }
 
@@ -146,6 +149,7 @@ class RunStore {
   bool writer_ = false;  // made or opened for writing: left in DELETE mode when closed
   ExperimentConfig config_;
   std::string run_id_;
+  std::string started_at_;
   int physics_version_ = 0;
   std::function<void(int)> checkpoint_hook_;
 };

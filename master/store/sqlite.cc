@@ -42,6 +42,15 @@ std::unique_ptr<Database> Database::OpenForReading(const std::string& path) {
   const bool folder_writable = access(file.parent_path().c_str(), W_OK) == 0;
   if (folder_writable || fs::exists(file.string() + "-shm"))
     return std::make_unique<Database>(path, SQLITE_OPEN_READONLY);
+  // Immutable would ignore a write-ahead log, and with it the latest writes.
+  std::error_code ec;
+  if (fs::file_size(file.string() + "-wal", ec) > 0 && !ec) {
+    throw StoreError(fmt::format(
+        "{}: its run.db-wal holds writes that SQLite can read only in a folder this user may "
+        "write: copy the run dir somewhere writable, or have its owner close the run "
+        "(molecube-master --resume) or copy it with sqlite3 run.db \".backup FILE\"",
+        path));
+  }
   auto db = std::make_unique<Database>("file:" + UriPath(file.string()) + "?immutable=1",
                                        SQLITE_OPEN_READONLY | SQLITE_OPEN_URI);
   db->path_ = path;

@@ -10,6 +10,7 @@ canvas with the creature, whose replayed fitness equals the stored one."""
 import http.client
 import json
 import os
+import pwd
 import re
 import shutil
 import signal
@@ -358,9 +359,14 @@ class ReadOnlyRunDir(unittest.TestCase):
         last = len(stored_generations(shared)) - 1
         # The replay cache: by default the user's cache folder, else --replay-cache.
         default_cache = os.path.join(self.writable, "xdg-cache")
+        # Without a writable home: a private folder of the user's in the temporary folder.
+        private = os.path.join(tempfile.gettempdir(), f"molecube-evo-replays-{pwd.getpwnam('nobody').pw_uid}")
+        shutil.rmtree(private, ignore_errors=True)
+        self.addCleanup(shutil.rmtree, private, True)
         for extra, env, cache in (([], {"XDG_CACHE_HOME": default_cache}, os.path.join(default_cache, "molecube-evo", "replays")),
                                   (["--replay-cache", os.path.join(self.writable, "chosen")], {},
-                                   os.path.join(self.writable, "chosen"))):
+                                   os.path.join(self.writable, "chosen")),
+                                  ([], {"XDG_CACHE_HOME": "", "HOME": "/nonexistent"}, private)):
             serve = subprocess.Popen(as_nobody([os.path.join(self.bin, "molecube-master"), "serve", "--http",
                                                 "127.0.0.1:0", "--run-dir", shared, *extra]),
                                      stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
@@ -380,6 +386,7 @@ class ReadOnlyRunDir(unittest.TestCase):
                 serve.stderr.close()
             cached = [f for _, _, names in os.walk(cache) for f in names]
             self.assertIn(f"replay-{last}.json", cached, cache)
+        self.assertEqual(os.stat(private).st_mode & 0o777, 0o700)
         self.assertEqual(files_of(shared), before)
 
     def test_an_older_run_dir_left_in_wal_mode_reads_too(self):
@@ -397,6 +404,21 @@ class ReadOnlyRunDir(unittest.TestCase):
         self.assertEqual(report.returncode, 0, report.stderr)
         self.assertIn("physics version 1", report.stdout)
         self.assertEqual(files_of(shared), before)
+
+    def test_a_write_ahead_log_it_cannot_read_is_refused_not_hidden(self):
+        # A live run's run.db and run.db-wal copied without the -shm onto a
+        # folder nobody may write: SQLite cannot read the log there, and the
+        # file alone would miss the latest generations. Refused, by name.
+        shared = os.path.join(self.scratch, "wal")
+        os.makedirs(shared)
+        shutil.copy(os.path.join(SOURCE, "tests", "fixtures", "run-store", "v5", "run.db"), shared)
+        with open(os.path.join(shared, "run.db-wal"), "wb") as f:
+            f.write(b"\x37\x7f\x06\x82" + b"\0" * 28)
+        shared = self.read_only_copy(shared, "wal-read-only")
+        report = self.run_as_nobody("molecube-master", "report", "--run-dir", shared, "--out",
+                                    os.path.join(self.writable, "wal"), "--no-plot")
+        self.assertEqual(report.returncode, 2, report.stderr)
+        self.assertIn("run.db-wal holds writes", report.stderr)
 
 
 class Images(unittest.TestCase):
