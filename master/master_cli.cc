@@ -156,7 +156,7 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
     return RunKeygen(key_prefix);
   if (report_command->parsed()) {
     if (!campaign_dir.empty())
-      return RunCampaignReport(campaign_dir, report.plot);
+      return RunCampaignReport(campaign_dir, report.out_dir, report.plot);
     if (report.run_dir.empty()) {
       std::cerr << "molecube-master report: --run-dir (or --campaign) is required; see --help\n";
       return kMasterBadInput;

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
+#include <unistd.h>
 
 #include "common/input_error.h"
 #include "master/campaign/seed_statistics.h"
@@ -202,7 +203,7 @@ std::map<std::string, std::vector<CampaignRun>> LoadCampaign(const std::string& 
   return campaign;
 }
 
-int RunCampaignReport(const std::string& dir, bool plot) {
+int RunCampaignReport(const std::string& dir, const std::string& out_dir, bool plot) {
   std::map<std::string, std::vector<CampaignRun>> campaign;
   try {
     campaign = LoadCampaign(dir);
@@ -219,10 +220,20 @@ int RunCampaignReport(const std::string& dir, bool plot) {
       seeds.push_back(fmt::format("{} ({} generations)", r.seed, r.best.size()));
     std::cout << fmt::format("{}: seeds {}\n", config, fmt::join(seeds, ", "));
   }
-  WriteCsv(campaign, fs::path(dir) / "campaign.csv");
+  const fs::path out(out_dir.empty() ? dir : out_dir);
+  if (std::error_code ec; !fs::create_directories(out, ec) && ec) {
+    spdlog::error("--out {}: cannot create it: {}", out.string(), ec.message());
+    return 2;
+  }
+  if (access(out.c_str(), W_OK) != 0) {
+    spdlog::error("{}: cannot write the report's files here; give --out DIR for them",
+                  out.string());
+    return 2;
+  }
+  WriteCsv(campaign, out / "campaign.csv");
   PrintComparison(campaign);
-  const bool plotted = !plot || Plot(campaign, dir);
-  std::cout << fmt::format("\nwrote {}/campaign.csv{}\n", dir,
+  const bool plotted = !plot || Plot(campaign, out);
+  std::cout << fmt::format("\nwrote {}/campaign.csv{}\n", out.string(),
                            plot && plotted ? ", campaign.png, campaign.svg" : "");
   return plotted ? 0 : 1;
 }

@@ -27,7 +27,9 @@ struct CampaignRun {
 // each group by seed. Throws InputError when there is none.
 std::map<std::string, std::vector<CampaignRun>> LoadCampaign(const std::string& dir);
 
-// Exit code: 0, 1 (the figure could not be drawn), 2 (not a campaign's dir).
-int RunCampaignReport(const std::string& dir, bool plot);
+// Writes campaign.csv and the figure into out_dir ("" for the campaign's dir).
+// Exit code: 0, 1 (the figure could not be drawn), 2 (not a campaign's dir,
+// or out_dir cannot be written).
+int RunCampaignReport(const std::string& dir, const std::string& out_dir, bool plot);
 
 }  // namespace molecube

@@ -76,6 +76,13 @@ class CampaignReport(unittest.TestCase):
             # Student's t with 2 degrees of freedom: half-width 4.3027 s / sqrt(3).
             half = 4.302652729749464 * statistics.stdev(best) / 3 ** 0.5
             self.assertAlmostEqual(high - low, 2 * half, places=9)
+        # --out: the same files elsewhere (a campaign dir its reader cannot write).
+        out = os.path.join(campaign, "elsewhere")
+        again = subprocess.run([f"{BIN}/molecube-master", "report", "--campaign", campaign, "--out", out,
+                                "--no-plot"], capture_output=True, text=True, timeout=120)
+        self.assertEqual(again.returncode, 0, again.stderr)
+        with open(os.path.join(out, "campaign.csv")) as f, open(os.path.join(campaign, "campaign.csv")) as g:
+            self.assertEqual(f.read(), g.read())
 
     def test_not_a_campaign(self):
         empty = tempfile.mkdtemp(prefix="molecube-campaign-")
