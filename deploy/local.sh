@@ -26,7 +26,7 @@ if [[ "$http" != off ]]; then
   # The URL, as soon as the master has written it.
   (for _ in $(seq 300); do
      if [[ -s "$run_dir/dashboard.url" ]]; then
-       echo "Dashboard: $(cat "$run_dir/dashboard.url")  (open it in a browser while the run goes)"
+       echo "Dashboard: $(head -n 1 "$run_dir/dashboard.url")  (open it in a browser while the run goes)"
        break
      fi
      sleep 0.1
