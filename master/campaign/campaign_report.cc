@@ -10,10 +10,10 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <spdlog/spdlog.h>
-#include <unistd.h>
 
 #include "common/input_error.h"
 #include "master/campaign/seed_statistics.h"
+#include "master/store/report.h"
 #include "master/store/run_store.h"
 
 namespace molecube {
@@ -220,14 +220,11 @@ int RunCampaignReport(const std::string& dir, const std::string& out_dir, bool p
       seeds.push_back(fmt::format("{} ({} generations)", r.seed, r.best.size()));
     std::cout << fmt::format("{}: seeds {}\n", config, fmt::join(seeds, ", "));
   }
-  const fs::path out(out_dir.empty() ? dir : out_dir);
-  if (std::error_code ec; !fs::create_directories(out, ec) && ec) {
-    spdlog::error("--out {}: cannot create it: {}", out.string(), ec.message());
-    return 2;
-  }
-  if (access(out.c_str(), W_OK) != 0) {
-    spdlog::error("{}: cannot write the report's files here; give --out DIR for them",
-                  out.string());
+  fs::path out;
+  try {
+    out = ReportOutputDir(dir, out_dir);
+  } catch (const InputError& e) {
+    spdlog::error("{}", e.what());
     return 2;
   }
   WriteCsv(campaign, out / "campaign.csv");

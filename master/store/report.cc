@@ -248,6 +248,18 @@ int Lineage(const RunStore& store, IndividualId id) {
 
 }  // namespace
 
+fs::path ReportOutputDir(const std::string& own_dir, const std::string& out_dir) {
+  const fs::path dir(out_dir.empty() ? own_dir : out_dir);
+  if (std::error_code ec; !fs::create_directories(dir, ec) && ec)
+    throw InputError(fmt::format("--out {}: cannot create it: {}", dir.string(), ec.message()));
+  if (access(dir.c_str(), W_OK) != 0) {
+    throw InputError(
+        fmt::format("{}: cannot write the report's files here ({}); give --out DIR for them",
+                    dir.string(), out_dir.empty() ? "read-only for this user" : "not writable"));
+  }
+  return dir;
+}
+
 int RunReport(const ReportOptions& options) {
   std::unique_ptr<RunStore> store;
   try {
@@ -267,14 +279,7 @@ int RunReport(const ReportOptions& options) {
     if (options.export_what)
       return Export(*store, options, *last);
 
-    const fs::path dir(options.out_dir.empty() ? options.run_dir : options.out_dir);
-    if (std::error_code ec; !fs::create_directories(dir, ec) && ec)
-      throw InputError(fmt::format("--out {}: cannot create it: {}", dir.string(), ec.message()));
-    if (access(dir.c_str(), W_OK) != 0) {
-      throw InputError(fmt::format(
-          "{}: cannot write the report's files here ({}); give --out DIR for them", dir.string(),
-          options.out_dir.empty() ? "the run dir is read-only for this user" : "not writable"));
-    }
+    const fs::path dir = ReportOutputDir(options.run_dir, options.out_dir);
     const std::vector<GenerationRecord> history = store->Generations();
     PrintGenerations(history);
     PrintOperators(history);

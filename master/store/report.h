@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
 #include <string>
 
@@ -33,5 +34,10 @@ struct ReportOptions {
 
 // Exit code: 0, 1 (a plot or a picture could not be drawn), 2 (bad run dir or option).
 int RunReport(const ReportOptions& options);
+
+// Where a report writes its files: out_dir, made if missing, or the run's
+// (or campaign's) own dir when out_dir is "". Throws InputError naming
+// --out when the folder cannot be made or this user cannot write it.
+std::filesystem::path ReportOutputDir(const std::string& own_dir, const std::string& out_dir);
 
 }  // namespace molecube

@@ -39,4 +39,12 @@ function launch() {
   });
 }
 
-module.exports = { launch, canvasPixels };
+// Runs a check's main: an error goes to stderr, with exit 1.
+function runCheck(main) {
+  main().catch(e => {
+    console.error(e.stack || String(e));
+    process.exit(1);
+  });
+}
+
+module.exports = { launch, canvasPixels, runCheck };

@@ -7,7 +7,7 @@
 //   node campaign_check.js URL SCREENSHOT.png [SECONDS_TO_WATCH]
 'use strict';
 
-const { launch, canvasPixels } = require('./browser_page');
+const { launch, canvasPixels, runCheck } = require('./browser_page');
 
 async function seen(page) {
   return page.evaluate(() => ({
@@ -48,7 +48,4 @@ async function main() {
   }
 }
 
-main().catch(e => {
-  console.error(e.stack || String(e));
-  process.exit(1);
-});
+runCheck(main);

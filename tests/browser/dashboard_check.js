@@ -9,7 +9,7 @@
 // (the docs' pictures), else the whole page.
 'use strict';
 
-const { launch, canvasPixels } = require('./browser_page');
+const { launch, canvasPixels, runCheck } = require('./browser_page');
 
 async function main() {
   const [url, screenshot, watch, clipHeight] = process.argv.slice(2);
@@ -57,7 +57,4 @@ async function main() {
   }
 }
 
-main().catch(e => {
-  console.error(e.stack || String(e));
-  process.exit(1);
-});
+runCheck(main);

@@ -133,6 +133,24 @@ def stored(run_dir, sql):
         return db.execute(sql).fetchall()
 
 
+def serve_with_a_liar(test, run, master, honest=2):
+    """--verify-elites against a lying worker: the liar starts first (it
+    answers the calibration honestly, is admitted and takes the first
+    tasks, so its lies offer themselves), then `honest` honest workers.
+    Waits for the master's exit 0, asserts the liar was marked suspect and
+    dropped, and returns the master's log."""
+    liar = run.start_lying_worker("liar")
+    run.wait_for_log(master, r"joined")
+    for i in range(honest):
+        run.start_worker(f"honest{i}")
+    test.assertEqual(run.wait(master, timeout=240), 0, run.log(master))
+    log = run.log(master)
+    liar_id = f"{socket.gethostname()}:{liar.pid}"
+    test.assertIn(f"worker {liar_id} is SUSPECT", log)
+    test.assertIn(f"worker {liar_id} lost: 2 results contradicted by other workers", log)
+    return log, liar_id
+
+
 def run_to_completion(workers_threads, experiment=SMALL_EXPERIMENT, local_workers=0):
     """One undisturbed run with remote workers of the given thread counts;
     returns its summary."""

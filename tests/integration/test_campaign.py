@@ -11,7 +11,6 @@ dropped, and each run stores the honest results of its solo run."""
 import json
 import os
 import signal
-import socket
 import sqlite3
 import subprocess
 import sys
@@ -20,7 +19,7 @@ import time
 import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
-from service_harness import BIN, INDIVIDUAL_COLUMNS, SOURCE, Run, free_port, stored  # noqa: E402
+from service_harness import BIN, INDIVIDUAL_COLUMNS, SOURCE, Run, free_port, serve_with_a_liar, stored  # noqa: E402
 
 QUICK = os.path.join(SOURCE, "experiments", "quick.pbtxt")
 SEEDS = (1, 2, 3)
@@ -173,16 +172,8 @@ class VerifyElites(unittest.TestCase):
                 "--run-dir", campaign_dir, "--workers", "0", "--bind", run.endpoint,
                 "--verify-elites"])
             # The liar first, so that both runs' first generations go to it.
-            liar = run.start_lying_worker("liar")
-            run.wait_for_log(master, r"joined")
-            for i in range(2):
-                run.start_worker(f"honest{i}")
-            self.assertEqual(run.wait(master, timeout=240), 0, run.log(master))
-            log = run.log(master)
+            log, liar_id = serve_with_a_liar(self, run, master)
             self.assertIn("2/2 runs done", log)
-            liar_id = f"{socket.gethostname()}:{liar.pid}"
-            self.assertIn(f"worker {liar_id} is SUSPECT", log)
-            self.assertIn(f"worker {liar_id} lost: 2 results contradicted by other workers", log)
             # Each strike is in the run.db of the run whose results caught it.
             suspects = []
             verifications = 0

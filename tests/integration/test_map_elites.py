@@ -9,13 +9,12 @@ worker is caught before its results enter the archive, which is then the
 honest run's, cell for cell."""
 import csv
 import os
-import socket
 import subprocess
 import sys
 import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
-from service_harness import BIN, INDIVIDUAL_COLUMNS, Run, stored  # noqa: E402
+from service_harness import BIN, INDIVIDUAL_COLUMNS, Run, serve_with_a_liar, stored  # noqa: E402
 
 QD_EXPERIMENT = """
 name: "qd-itest"
@@ -149,17 +148,7 @@ class VerifyElites(unittest.TestCase):
         run = Run(QD_EXPERIMENT)
         try:
             master = run.start_master(extra=["--verify-elites"])
-            # The liar first: it answers the calibration honestly, is admitted
-            # and gets the first batch's tasks, so its lies offer themselves.
-            liar = run.start_lying_worker("liar")
-            run.wait_for_log(master, r"joined")
-            for i in range(2):
-                run.start_worker(f"honest{i}")
-            self.assertEqual(run.wait(master, timeout=240), 0, run.log(master))
-            log = run.log(master)
-            liar_id = f"{socket.gethostname()}:{liar.pid}"
-            self.assertIn(f"worker {liar_id} is SUSPECT", log)
-            self.assertIn(f"worker {liar_id} lost: 2 results contradicted by other workers", log)
+            log, liar_id = serve_with_a_liar(self, run, master)
             self.assertEqual({w for (w,) in stored(run.run_dir, "SELECT worker FROM suspect_worker")},
                              {liar_id})
             got, want = run.summary(), honest.summary()
