@@ -175,8 +175,16 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
   p.set_solver_iterations(static_cast<uint32_t>(c.solver_iterations));
   p.set_lateral_weight(c.lateral_weight);
   p.set_self_collision(c.self_collision);
-  p.set_representation(c.representation == Representation::kMultiBody ? v1::MULTIBODY
-                                                                      : v1::RIGID_GROUPS);
+  switch (c.representation) {
+    case Representation::kMultiBody:
+      p.set_representation(v1::MULTIBODY);
+      break;
+    case Representation::kArticulated:
+      p.set_representation(v1::ARTICULATED);
+      break;
+    default:
+      p.set_representation(v1::RIGID_GROUPS);
+  }
   p.set_max_modules(static_cast<uint32_t>(c.max_modules));
   p.set_max_connections(static_cast<uint32_t>(c.max_connections));
   p.set_max_speed_m_s(c.max_speed_m_s);
@@ -297,8 +305,16 @@ SimConfig SimConfigFromProto(const v1::SimConfig& p) {
   c.solver_iterations = ToInt(p.solver_iterations());
   c.lateral_weight = p.lateral_weight();
   c.self_collision = p.self_collision();
-  c.representation = p.representation() == v1::MULTIBODY ? Representation::kMultiBody
-                                                         : Representation::kRigidGroups;
+  switch (p.representation()) {
+    case v1::MULTIBODY:
+      c.representation = Representation::kMultiBody;
+      break;
+    case v1::ARTICULATED:
+      c.representation = Representation::kArticulated;
+      break;
+    default:
+      c.representation = Representation::kRigidGroups;
+  }
   c.max_modules = ToInt(p.max_modules());
   c.max_connections = ToInt(p.max_connections());
   c.max_speed_m_s = p.max_speed_m_s();

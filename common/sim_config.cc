@@ -26,6 +26,18 @@ ControllerSpec SimConfig::Controller() const {
   return spec;
 }
 
+const char* RepresentationName(Representation representation) {
+  switch (representation) {
+    case Representation::kRigidGroups:
+      return "RIGID_GROUPS";
+    case Representation::kMultiBody:
+      return "MULTIBODY";
+    case Representation::kArticulated:
+      return "ARTICULATED";
+  }
+  return "unknown";
+}
+
 std::string SimConfigError(const SimConfig& c) {
   for (std::string error : {
            Positive("module_size_m", c.module_size_m, 10.0),
@@ -92,7 +104,8 @@ std::string SimConfigError(const SimConfig& c) {
            "own unconverged solver and cost 2-3x RIGID_GROUPS (docs/simulation.md, "
            "\"Representation: measured\"); use RIGID_GROUPS, the default";
   }
-  if (c.representation != Representation::kRigidGroups)
+  if (c.representation != Representation::kRigidGroups &&
+      c.representation != Representation::kArticulated)
     return fmt::format("representation = {} is not a known representation",
                        static_cast<int>(c.representation));
   return "";

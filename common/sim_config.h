@@ -11,7 +11,9 @@
 
 namespace molecube {
 
-enum class Representation { kRigidGroups = 0, kMultiBody = 1 };
+enum class Representation { kRigidGroups = 0, kMultiBody = 1, kArticulated = 2 };
+// The schema's name of a representation ("RIGID_GROUPS", ...).
+const char* RepresentationName(Representation representation);
 
 // The motors (molecube.v1.MotorSpec, whose comments say what each model is).
 enum class MotorModel { kVelocityRow = 0, kDcServo = 1 };

@@ -40,6 +40,7 @@ molecube_test(worker_tests molecube_sim
   worker/hull_distance_test.cc
   worker/physics_test.cc
   worker/molecube_shape_test.cc
+  worker/articulated_tree_test.cc
   worker/motor_test.cc
   worker/simulator_test.cc
   worker/task_test.cc

@@ -7,6 +7,8 @@ add_library(molecube_sim STATIC
   sim/controllers/molecube_tree.cc
   sim/controllers/neural_controller.cc
   sim/controllers/sine_controller.cc
+  sim/articulated_tree.cc
+  sim/articulated_world.cc
   sim/creature_solver.cc
   sim/creature_world.cc
   sim/face_contacts.cc

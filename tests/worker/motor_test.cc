@@ -3,8 +3,10 @@
 // gravity. At full voltage the torque-speed line T (1 - w / w0) gives
 //   w(t) = w0 (1 - exp(-t / tau)),  tau = I w0 / T,
 // and a command below w0 is met as the curve reaches it and then held. The
-// motor is solved with the joints, exactly: the same curve at any number of
-// solver iterations.
+// motor is solved with the joints, exactly (rigid groups), or as a bounded
+// row with the back-EMF implicit in the joint-space mass (the articulated
+// tree): the same curve at any number of solver iterations. Both
+// representations run every test.
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -35,8 +37,10 @@ struct Curve {
 
 // The joint velocity under `command` for `seconds`, with the stall torque
 // chosen so that tau = time_constant_s.
-Curve Drive(double command, double seconds, double time_constant_s, int iterations) {
+Curve Drive(Representation representation, double command, double seconds, double time_constant_s,
+            int iterations) {
   SimConfig config;
+  config.representation = representation;
   config.gravity_m_s2 = 0;
   config.passive_mass_kg = 1000;  // the base: its turn is I / I_base ~ 1e-4 of the half's
   config.self_collision = false;
@@ -54,7 +58,7 @@ Curve Drive(double command, double seconds, double time_constant_s, int iteratio
   curve.inertia =
       joint.axis.dot(inertia * joint.axis) + half.mass * offset.cross(joint.axis).squaredNorm();
   config.motor_max_torque_nm = curve.inertia * config.motor.no_load_speed_rad_s / time_constant_s;
-  const std::unique_ptr<CreatureWorld> world = BuildRigidGroupWorld(layout, config);
+  const std::unique_ptr<CreatureWorld> world = BuildWorld(layout, config);
   const int steps = static_cast<int>(std::lround(seconds / config.time_step_s));
   for (int step = 0; step < steps; ++step) {
     world->SetMotorTarget(0, command);
@@ -72,7 +76,9 @@ double Exact(double command, double t, double w0, double tau) {
   return std::abs(full) < std::abs(command) ? full : command;
 }
 
-TEST(DcServo, FollowsTheTorqueSpeedLineAtAnyIterationCount) {
+class DcServo : public ::testing::TestWithParam<Representation> {};
+
+TEST_P(DcServo, FollowsTheTorqueSpeedLineAtAnyIterationCount) {
   const SimConfig defaults;
   const double w0 = defaults.motor.no_load_speed_rad_s;
   constexpr double kTau = 1.0;  // 60 steps: the curve, not the step, is what is measured
@@ -80,7 +86,7 @@ TEST(DcServo, FollowsTheTorqueSpeedLineAtAnyIterationCount) {
     const double steady = std::min(std::abs(command), w0);
     std::vector<double> first;
     for (const int iterations : {10, 20, 80}) {
-      const Curve curve = Drive(command, 5 * kTau, kTau, iterations);
+      const Curve curve = Drive(GetParam(), command, 5 * kTau, kTau, iterations);
       double worst = 0;
       for (size_t k = 0; k < curve.times.size(); ++k)
         worst = std::max(worst,
@@ -101,15 +107,16 @@ TEST(DcServo, FollowsTheTorqueSpeedLineAtAnyIterationCount) {
   }
 }
 
-TEST(DcServo, AStiffMotorOnASmallInertiaIsStableAndMeetsItsCommandInOneStep) {
+TEST_P(DcServo, AStiffMotorOnASmallInertiaIsStableAndMeetsItsCommandInOneStep) {
   // The molecube's own half and its 4.85 N*m: tau is well under a step. The
   // implicit line must neither ring nor overshoot.
   SimConfig config;
+  config.representation = GetParam();
   config.gravity_m_s2 = 0;
   config.passive_mass_kg = 1000;
   config.motor.model = MotorModel::kDcServo;
   const CreatureLayout layout = BuildLayout(Rig(), config, 1.0);
-  const std::unique_ptr<CreatureWorld> world = BuildRigidGroupWorld(layout, config);
+  const std::unique_ptr<CreatureWorld> world = BuildWorld(layout, config);
   for (int step = 0; step < 60; ++step) {
     const double command = step < 30 ? 3.0 : -3.0;
     world->SetMotorTarget(0, command);
@@ -117,6 +124,13 @@ TEST(DcServo, AStiffMotorOnASmallInertiaIsStableAndMeetsItsCommandInOneStep) {
     EXPECT_NEAR(world->JointVelocity(0), command, 1e-3) << "step " << step;
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Representations, DcServo,
+                         ::testing::Values(Representation::kRigidGroups,
+                                           Representation::kArticulated),
+                         [](const ::testing::TestParamInfo<Representation>& param) {
+                           return std::string(RepresentationName(param.param));
+                         });
 
 }  // namespace
 }  // namespace molecube::sim

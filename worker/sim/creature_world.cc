@@ -19,6 +19,13 @@ Eigen::Vector3d CentreOfMass(const CreatureLayout& layout, const CreatureWorld& 
   return sum / total;
 }
 
+std::unique_ptr<CreatureWorld> BuildWorld(const CreatureLayout& layout, const SimConfig& config,
+                                          const GroundSurface* ground) {
+  if (config.representation == Representation::kArticulated)
+    return BuildArticulatedWorld(layout, config, ground);
+  return BuildRigidGroupWorld(layout, config, ground);
+}
+
 int CreatureWorld::AddBox(const BoxBody&) {
   MOLECUBE_CHECK(false, "this representation has no boxes (SimConfigError refuses the task)");
   return -1;

@@ -59,5 +59,12 @@ Eigen::Vector3d CentreOfMass(const CreatureLayout& layout, const CreatureWorld& 
 std::unique_ptr<CreatureWorld> BuildRigidGroupWorld(const CreatureLayout& layout,
                                                     const SimConfig& config,
                                                     const GroundSurface* ground = nullptr);
+// The same creature in reduced coordinates (articulated_world.cc).
+std::unique_ptr<CreatureWorld> BuildArticulatedWorld(const CreatureLayout& layout,
+                                                     const SimConfig& config,
+                                                     const GroundSurface* ground = nullptr);
+// The world of config.representation.
+std::unique_ptr<CreatureWorld> BuildWorld(const CreatureLayout& layout, const SimConfig& config,
+                                          const GroundSurface* ground = nullptr);
 
 }  // namespace molecube::sim

@@ -26,7 +26,7 @@ class RigidGroupWorld final : public CreatureWorld {
  public:
   RigidGroupWorld(const CreatureLayout& layout, const SimConfig& config,
                   const GroundSurface* surface)
-      : config_(config), collision_config_(SmallPools()), dispatcher_(&collision_config_) {
+      : config_(config), collision_config_(SmallCollisionPools()), dispatcher_(&collision_config_) {
     CreatureSolver::Configure(config, &solver_info_);
     if (config.motor.model == MotorModel::kDcServo)
       solver_.UseDcServos(config.motor.no_load_speed_rad_s);
@@ -152,20 +152,9 @@ class RigidGroupWorld final : public CreatureWorld {
     const double margin = kCollisionMarginFraction * config_.module_size_m;
     AddedBox& added = boxes_.emplace_back();
     added.size = box.size;
-    added.shape = std::make_unique<btConvexHullShape>();
     std::vector<btVector3> corners;
-    for (int i = 0; i < 8; ++i) {
-      const btVector3 corner((i & 1 ? 0.5 : -0.5) * box.size.x() - (i & 1 ? margin : -margin),
-                             (i & 2 ? 0.5 : -0.5) * box.size.y() - (i & 2 ? margin : -margin),
-                             (i & 4 ? 0.5 : -0.5) * box.size.z() - (i & 4 ? margin : -margin));
-      corners.push_back(corner);
-      added.shape->addPoint(corner, /*recalculateLocalAabb=*/i == 7);
-    }
-    added.shape->setMargin(static_cast<btScalar>(margin));
-    added.shape->initializePolyhedralFeatures();
-    const Eigen::Vector3d s2 = box.size.cwiseProduct(box.size);
-    const Eigen::Vector3d inertia =
-        box.mass_kg / 12.0 * Eigen::Vector3d(s2.y() + s2.z(), s2.x() + s2.z(), s2.x() + s2.y());
+    added.shape = BoxHull(box, margin, &corners);
+    const Eigen::Vector3d inertia = BoxInertia(box);
     btRigidBody::btRigidBodyConstructionInfo info(static_cast<btScalar>(box.mass_kg), nullptr,
                                                   added.shape.get(), ToBullet(inertia));
     info.m_startWorldTransform = ToBullet(box.pose);
@@ -191,16 +180,6 @@ class RigidGroupWorld final : public CreatureWorld {
   Eigen::Vector3d BoxSize(int box) const override { return boxes_[static_cast<size_t>(box)].size; }
 
  private:
-  // The dispatcher here only hands out manifolds: a creature needs one per
-  // group and per candidate pair, so Bullet's default pools (4096 each,
-  // megabytes per world) are cut down; it allocates more when they are full.
-  static btDefaultCollisionConstructionInfo SmallPools() {
-    btDefaultCollisionConstructionInfo info;
-    info.m_defaultMaxPersistentManifoldPoolSize = 256;
-    info.m_defaultMaxCollisionAlgorithmPoolSize = 16;
-    return info;
-  }
-
   SimConfig config_;
   btDefaultCollisionConfiguration collision_config_;
   btCollisionDispatcher dispatcher_;

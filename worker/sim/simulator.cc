@@ -61,7 +61,7 @@ PreparedCreature Build(const Genome& genome, const SimConfig& trial_config,
     part.mass.inertia *= scale;
   }
   creature.ground = creature.task->Ground(creature.layout);
-  creature.world = BuildRigidGroupWorld(creature.layout, trial_config, creature.ground.get());
+  creature.world = BuildWorld(creature.layout, trial_config, creature.ground.get());
   return creature;
 }
 

@@ -29,6 +29,34 @@ std::unique_ptr<btRigidBody> MakeGround(const SimConfig& config, btStaticPlaneSh
   return std::make_unique<btRigidBody>(info);
 }
 
+btDefaultCollisionConstructionInfo SmallCollisionPools() {
+  btDefaultCollisionConstructionInfo info;
+  info.m_defaultMaxPersistentManifoldPoolSize = 256;
+  info.m_defaultMaxCollisionAlgorithmPoolSize = 16;
+  return info;
+}
+
+std::unique_ptr<btConvexHullShape> BoxHull(const BoxBody& box, double margin,
+                                           std::vector<btVector3>* corners) {
+  auto hull = std::make_unique<btConvexHullShape>();
+  corners->clear();
+  for (int i = 0; i < 8; ++i) {
+    const btVector3 corner((i & 1 ? 0.5 : -0.5) * box.size.x() - (i & 1 ? margin : -margin),
+                           (i & 2 ? 0.5 : -0.5) * box.size.y() - (i & 2 ? margin : -margin),
+                           (i & 4 ? 0.5 : -0.5) * box.size.z() - (i & 4 ? margin : -margin));
+    corners->push_back(corner);
+    hull->addPoint(corner, /*recalculateLocalAabb=*/i == 7);
+  }
+  hull->setMargin(static_cast<btScalar>(margin));
+  hull->initializePolyhedralFeatures();
+  return hull;
+}
+
+Eigen::Vector3d BoxInertia(const BoxBody& box) {
+  const Eigen::Vector3d s2 = box.size.cwiseProduct(box.size);
+  return box.mass_kg / 12.0 * Eigen::Vector3d(s2.y() + s2.z(), s2.x() + s2.z(), s2.x() + s2.y());
+}
+
 Eigen::Isometry3d JointFrame(const Joint& joint) {
   const Eigen::Vector3d z = joint.axis.normalized();
   // Any x perpendicular to z; the hinge only uses z and the zero angle.

@@ -3,12 +3,14 @@
 #pragma once
 
 #include <memory>
+#include <vector>
 
 #include <Eigen/Geometry>
 #include <btBulletDynamicsCommon.h>
 
 #include "common/sim_config.h"
 #include "worker/sim/creature_layout.h"
+#include "worker/sim/creature_world.h"
 
 namespace molecube::sim {
 
@@ -23,6 +25,20 @@ btVector3 Gravity(const SimConfig& config);
 // bodies in contact: the ground's is 1, so a contact that Bullet makes has
 // the creature's, the config's, coefficient.
 std::unique_ptr<btRigidBody> MakeGround(const SimConfig& config, btStaticPlaneShape* shape);
+
+// A dispatcher that only hands out manifolds: a creature needs one per group
+// and per candidate pair, so Bullet's default pools (4096 each, megabytes
+// per world) are cut down; it allocates more when they are full.
+btDefaultCollisionConstructionInfo SmallCollisionPools();
+
+// A task's box as the collision hull both representations give it: its 8
+// corners, each moved in by the collision margin (group_bodies.h) and
+// rounded by it (put into *corners, box frame), with its polyhedral
+// features ready for face clipping.
+std::unique_ptr<btConvexHullShape> BoxHull(const BoxBody& box, double margin,
+                                           std::vector<btVector3>* corners);
+// A uniform box's principal inertia (kg m^2), along its edges.
+Eigen::Vector3d BoxInertia(const BoxBody& box);
 
 // The joint's frame in the world at assembly: origin at the module centre,
 // z along the axis (from the "-" towards the "+" half).

@@ -1,0 +1,257 @@
+#include "worker/sim/articulated_tree.h"
+
+#include <stdexcept>
+
+namespace molecube::sim {
+
+namespace {
+
+Eigen::Matrix3d WorldInertia(const Eigen::Matrix3d& rotation, const Eigen::Vector3d& principal) {
+  return rotation * principal.asDiagonal() * rotation.transpose();
+}
+
+}  // namespace
+
+int ArticulatedTree::AddRoot(double mass, const Eigen::Vector3d& principal_inertia,
+                             const Eigen::Isometry3d& pose) {
+  Body& body = bodies_.emplace_back();
+  body.mass = mass;
+  body.inertia = principal_inertia;
+  body.dof = DofCount();
+  body.root = BodyCount() - 1;
+  body.pose = pose;
+  for (int k = 0; k < 6; ++k)
+    body.dofs.push_back(body.dof + k);
+  velocity_.conservativeResize(DofCount() + 6);
+  velocity_.tail<6>().setZero();
+  angle_.resize(static_cast<size_t>(DofCount()), 0.0);
+  Update();
+  return BodyCount() - 1;
+}
+
+int ArticulatedTree::AddChild(int parent, double mass, const Eigen::Vector3d& principal_inertia,
+                              const Eigen::Isometry3d& pose, const Eigen::Vector3d& anchor,
+                              const Eigen::Vector3d& axis, double sign) {
+  if (parent < 0 || parent >= BodyCount())
+    throw std::invalid_argument("ArticulatedTree::AddChild: no such parent");
+  const Eigen::Isometry3d parent_pose = bodies_[static_cast<size_t>(parent)].pose;
+  Body body;
+  body.mass = mass;
+  body.inertia = principal_inertia;
+  body.parent = parent;
+  body.root = bodies_[static_cast<size_t>(parent)].root;
+  body.dof = DofCount();
+  body.sign = sign;
+  body.anchor = parent_pose.inverse() * anchor;
+  body.axis = (parent_pose.linear().transpose() * axis).normalized();
+  body.rest = parent_pose.inverse() * pose;
+  // A tree's coordinates are contiguous: its bodies are added together.
+  for (const Body& other : bodies_)
+    if (other.root > body.root)
+      throw std::invalid_argument("ArticulatedTree::AddChild: a tree added after this one");
+  // In centre-of-mass coordinates every body of a tree moves with every
+  // joint of it (a joint moves the centre): each body's Jacobian spans the
+  // tree's coordinates.
+  for (Body& other : bodies_)
+    if (other.root == body.root)
+      other.dofs.push_back(body.dof);
+  body.dofs = bodies_[static_cast<size_t>(parent)].dofs;
+  bodies_.push_back(std::move(body));
+  velocity_.conservativeResize(DofCount() + 1);
+  velocity_(DofCount() - 1) = 0;
+  angle_.resize(static_cast<size_t>(DofCount()), 0.0);
+  Update();
+  return BodyCount() - 1;
+}
+
+void ArticulatedTree::Update() {
+  // Parents come before their children (AddChild needs the parent). The
+  // pass below is in root-body coordinates (the root's linear coordinate
+  // read as its own velocity); ToCentreOfMass then corrects it.
+  for (Body& body : bodies_) {
+    const int k = static_cast<int>(body.dofs.size());
+    body.jacobian.setZero(6, k);
+    if (body.parent < 0) {
+      body.v = velocity_.segment<3>(body.dof);
+      body.w = velocity_.segment<3>(body.dof + 3);
+      body.jacobian.block<3, 3>(0, 0).setIdentity();
+      body.jacobian.block<3, 3>(3, 3).setIdentity();
+      body.bias_linear.setZero();
+      body.bias_angular.setZero();
+      continue;
+    }
+    const Body& parent = bodies_[static_cast<size_t>(body.parent)];
+    const double angle = angle_[static_cast<size_t>(body.dof)];
+    const double rate = body.sign * velocity_(body.dof);
+    const Eigen::Isometry3d turn = Eigen::Translation3d(body.anchor) *
+                                   Eigen::AngleAxisd(body.sign * angle, body.axis) *
+                                   Eigen::Translation3d(-body.anchor);
+    body.pose = parent.pose * turn * body.rest;
+
+    const Eigen::Vector3d x_p = parent.pose.translation();
+    const Eigen::Vector3d x_c = body.pose.translation();
+    const Eigen::Vector3d u = parent.pose.linear() * body.axis;
+    const Eigen::Vector3d r = parent.pose * body.anchor;
+    const Eigen::Vector3d d = x_c - x_p;
+    const Eigen::Vector3d e = x_c - r;
+    body.w = parent.w + rate * u;
+    body.v = parent.v + parent.w.cross(d) + rate * u.cross(e);
+
+    // Columns of the parent's dofs: the same angular part; the linear part
+    // moved from the parent's centre to this one (v + ω × d). Those of
+    // joints that are not its ancestors are 0 in root-body coordinates.
+    const int kp = body.dof - bodies_[static_cast<size_t>(body.root)].dof;
+    for (int c = 0; c < k; ++c) {
+      const Eigen::Vector3d lin = parent.jacobian.block<3, 1>(0, c);
+      const Eigen::Vector3d ang = parent.jacobian.block<3, 1>(3, c);
+      body.jacobian.block<3, 1>(0, c) = lin + ang.cross(d);
+      body.jacobian.block<3, 1>(3, c) = ang;
+    }
+    body.jacobian.block<3, 1>(0, kp) = body.sign * u.cross(e);
+    body.jacobian.block<3, 1>(3, kp) = body.sign * u;
+
+    // Velocity-product accelerations (the accelerations at q̈ = 0): the
+    // derivative of the twist recursion above with the axis turning with
+    // the parent and the pivot moving with it.
+    const Eigen::Vector3d u_dot = parent.w.cross(u);
+    const Eigen::Vector3d v_pivot = parent.v + parent.w.cross(r - x_p);
+    body.bias_angular = parent.bias_angular + rate * u_dot;
+    body.bias_linear = parent.bias_linear + parent.bias_angular.cross(d) +
+                       parent.w.cross(body.v - parent.v) +
+                       rate * (u_dot.cross(e) + u.cross(body.v - v_pivot));
+  }
+  for (size_t b = 0; b < bodies_.size(); ++b)
+    if (bodies_[b].parent < 0)
+      ToCentreOfMass(static_cast<int>(b));
+}
+
+Eigen::Vector3d ArticulatedTree::TreeCentre(int root) const {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  double mass = 0;
+  for (const Body& body : bodies_) {
+    if (body.root != root)
+      continue;
+    sum += body.mass * body.pose.translation();
+    mass += body.mass;
+  }
+  return sum / mass;
+}
+
+void ArticulatedTree::ToCentreOfMass(int root) {
+  const Body& base = bodies_[static_cast<size_t>(root)];
+  const int first = base.dof;
+  // The centre of mass's Jacobian over the tree's coordinates (its columns
+  // for the linear coordinate are the identity: every body's are) and its
+  // velocity-product acceleration, in root-body coordinates.
+  Eigen::Matrix<double, 3, Eigen::Dynamic> centre = Eigen::MatrixXd::Zero(3, DofCount());
+  Eigen::Vector3d centre_bias = Eigen::Vector3d::Zero();
+  double mass = 0;
+  for (const Body& body : bodies_) {
+    if (body.root != root)
+      continue;
+    for (size_t i = 0; i < body.dofs.size(); ++i)
+      centre.col(body.dofs[i]) += body.mass * body.jacobian.block<3, 1>(0, static_cast<Eigen::Index>(i));
+    centre_bias += body.mass * body.bias_linear;
+    mass += body.mass;
+  }
+  centre /= mass;
+  centre_bias /= mass;
+  // v_body = v_root + J' q̇_rest with v_root = v_centre − J_centre q̇_rest.
+  const Eigen::Vector3d v_centre = velocity_.segment<3>(first);
+  Eigen::Vector3d shift = Eigen::Vector3d::Zero();  // J_centre q̇_rest
+  for (int k = first + 3; k < DofCount(); ++k)
+    shift += centre.col(k) * velocity_(k);
+  for (Body& body : bodies_) {
+    if (body.root != root)
+      continue;
+    for (size_t i = 3; i < body.dofs.size(); ++i)
+      body.jacobian.block<3, 1>(0, static_cast<Eigen::Index>(i)) -= centre.col(body.dofs[i]);
+    body.bias_linear -= centre_bias;
+    body.v -= shift;
+  }
+  (void)v_centre;
+}
+
+void ArticulatedTree::MassMatrix(Eigen::MatrixXd* mass) const {
+  mass->setZero(DofCount(), DofCount());
+  for (const Body& body : bodies_) {
+    const Eigen::Matrix3d inertia = WorldInertia(body.pose.linear(), body.inertia);
+    const int k = static_cast<int>(body.dofs.size());
+    Eigen::Matrix<double, 6, Eigen::Dynamic> weighted(6, k);
+    weighted.topRows<3>() = body.mass * body.jacobian.topRows<3>();
+    weighted.bottomRows<3>() = inertia * body.jacobian.bottomRows<3>();
+    const Eigen::MatrixXd block = body.jacobian.transpose() * weighted;
+    for (int i = 0; i < k; ++i)
+      for (int j = 0; j < k; ++j)
+        (*mass)(body.dofs[static_cast<size_t>(i)], body.dofs[static_cast<size_t>(j)]) +=
+            block(i, j);
+  }
+}
+
+void ArticulatedTree::BiasForces(const Eigen::Vector3d& gravity, Eigen::VectorXd* forces) const {
+  forces->setZero(DofCount());
+  for (const Body& body : bodies_) {
+    const Eigen::Matrix3d inertia = WorldInertia(body.pose.linear(), body.inertia);
+    Eigen::Matrix<double, 6, 1> wrench;
+    wrench.head<3>() = body.mass * (gravity - body.bias_linear);
+    wrench.tail<3>() = -body.w.cross(inertia * body.w) - inertia * body.bias_angular;
+    const Eigen::VectorXd generalized = body.jacobian.transpose() * wrench;
+    for (size_t i = 0; i < body.dofs.size(); ++i)
+      (*forces)(body.dofs[i]) += generalized(static_cast<Eigen::Index>(i));
+  }
+}
+
+void ArticulatedTree::AddPointRow(int body_index, const Eigen::Vector3d& point,
+                                  const Eigen::Vector3d& direction, double factor,
+                                  Eigen::VectorXd* row) const {
+  const Body& body = bodies_[static_cast<size_t>(body_index)];
+  // v(point) = v + ω × (point − x): along n, n·v + ((point − x) × n)·ω.
+  const Eigen::Vector3d arm = (point - body.pose.translation()).cross(direction);
+  for (size_t i = 0; i < body.dofs.size(); ++i) {
+    const auto c = static_cast<Eigen::Index>(i);
+    (*row)(body.dofs[i]) += factor * (direction.dot(body.jacobian.block<3, 1>(0, c)) +
+                                      arm.dot(body.jacobian.block<3, 1>(3, c)));
+  }
+}
+
+void ArticulatedTree::JacobianTranspose(int body_index, Eigen::MatrixXd* transposed) const {
+  const Body& body = bodies_[static_cast<size_t>(body_index)];
+  transposed->setZero(DofCount(), 6);
+  for (size_t i = 0; i < body.dofs.size(); ++i)
+    transposed->row(body.dofs[i]) = body.jacobian.col(static_cast<Eigen::Index>(i)).transpose();
+}
+
+void ArticulatedTree::Integrate(double dt, const Eigen::VectorXd& velocity) {
+  std::vector<Eigen::Vector3d> centre_after;  // by root: where its tree's centre goes
+  for (size_t b = 0; b < bodies_.size(); ++b) {
+    const Body& body = bodies_[b];
+    Eigen::Vector3d after = Eigen::Vector3d::Zero();
+    if (body.parent < 0)
+      after = TreeCentre(static_cast<int>(b)) + dt * velocity.segment<3>(body.dof);
+    centre_after.push_back(after);
+  }
+  for (Body& body : bodies_) {
+    if (body.parent < 0) {
+      const Eigen::Vector3d w = velocity.segment<3>(body.dof + 3);
+      const double turn = w.norm() * dt;
+      Eigen::Matrix3d rotation = body.pose.linear();
+      if (turn > 0)
+        rotation = Eigen::AngleAxisd(turn, w.normalized()).toRotationMatrix() * rotation;
+      // Re-orthonormalise through a quaternion: rounding would otherwise
+      // accumulate into shear over thousands of steps.
+      const Eigen::Quaterniond q(rotation);
+      body.pose.linear() = q.normalized().toRotationMatrix();
+    } else {
+      angle_[static_cast<size_t>(body.dof)] += dt * velocity(body.dof);
+    }
+  }
+  // The turned tree, then moved so that its centre of mass is where its
+  // velocity coordinate takes it.
+  Update();
+  for (size_t b = 0; b < bodies_.size(); ++b)
+    if (bodies_[b].parent < 0)
+      bodies_[b].pose.translation() += centre_after[b] - TreeCentre(static_cast<int>(b));
+  Update();
+}
+
+}  // namespace molecube::sim

@@ -1,0 +1,110 @@
+// Rigid bodies in reduced coordinates: trees of bodies joined by revolute
+// joints, each tree's root free in space. The state is the generalized
+// position (each root's pose, each joint's angle) and velocity (each tree's
+// centre-of-mass velocity and its root's angular velocity, world axes, then
+// one rate per joint), so a hinge cannot come apart and no solver row
+// holds it together. With the tree's centre of mass as the coordinate
+// (rather than the root body's), linear momentum is a coordinate times the
+// mass: the joints' motion cannot change it, at any step (with the root
+// body's, a random creature in zero gravity drifted by 2-4% of its parts'
+// momentum). The joint-space equations of motion are
+//   M(q) q̈ = Σ_b J_bᵀ (F_b − 𝕄_b J̇_b q̇ − ω_b × I_b ω_b) + τ,
+// with J_b the body's world twist Jacobian, built recursively from the root
+// (a body's twist depends only on its root's and its ancestors' joints).
+// Plain linear algebra, no Bullet: articulated_world.cc adds the contacts.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+namespace molecube::sim {
+
+class ArticulatedTree {
+ public:
+  // A free body (a new tree's root) at `pose` (its centre of mass and
+  // principal axes, world), at rest; returns its index. Its 6 velocity
+  // coordinates are appended to the generalized velocity.
+  int AddRoot(double mass, const Eigen::Vector3d& principal_inertia, const Eigen::Isometry3d& pose);
+  // A body joined to `parent` by a revolute joint through `anchor` about
+  // `axis` (unit; both world, at the current poses), at `pose` (as above);
+  // the joint's angle is 0 there. Its velocity coordinate is
+  // sign · (ω_child − ω_parent) · axis. Returns the body's index.
+  int AddChild(int parent, double mass, const Eigen::Vector3d& principal_inertia,
+               const Eigen::Isometry3d& pose, const Eigen::Vector3d& anchor,
+               const Eigen::Vector3d& axis, double sign);
+
+  int BodyCount() const { return static_cast<int>(bodies_.size()); }
+  int DofCount() const { return static_cast<int>(velocity_.size()); }
+  // The velocity coordinate of body b's joint to its parent (-1 for a root),
+  // or the first of a root's 6.
+  int Dof(int body) const { return bodies_[static_cast<size_t>(body)].dof; }
+
+  // The generalized velocity (q̇); after changing it, call Update().
+  Eigen::VectorXd& Velocity() { return velocity_; }
+  const Eigen::VectorXd& Velocity() const { return velocity_; }
+  // A joint's angle, by its velocity coordinate.
+  double Angle(int dof) const { return angle_[static_cast<size_t>(dof)]; }
+
+  // Poses, twists, Jacobians and velocity-product accelerations of every
+  // body from the generalized position and velocity.
+  void Update();
+
+  // M(q) (DofCount() square).
+  void MassMatrix(Eigen::MatrixXd* mass) const;
+  // Σ_b J_bᵀ (m_b g, −ω_b × I_b ω_b) − Σ_b J_bᵀ 𝕄_b J̇_b q̇: gravity, the
+  // gyroscopic torques and the velocity-product terms, in joint space.
+  void BiasForces(const Eigen::Vector3d& gravity, Eigen::VectorXd* forces) const;
+  // Adds factor · (the velocity of `point`, fixed on body b, along
+  // `direction`) as a row over the generalized velocity to *row.
+  void AddPointRow(int body, const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
+                   double factor, Eigen::VectorXd* row) const;
+  // Body b's twist Jacobian, transposed: DofCount() x 6 (linear, then
+  // angular velocity at its centre of mass, world).
+  void JacobianTranspose(int body, Eigen::MatrixXd* transposed) const;
+  // Moves the positions on by dt at the generalized velocity `velocity`
+  // (symplectic Euler: the velocity the step ends with), then Update().
+  void Integrate(double dt, const Eigen::VectorXd& velocity);
+
+  double Mass(int body) const { return bodies_[static_cast<size_t>(body)].mass; }
+  const Eigen::Isometry3d& Pose(int body) const { return bodies_[static_cast<size_t>(body)].pose; }
+  const Eigen::Vector3d& LinearVelocity(int body) const {
+    return bodies_[static_cast<size_t>(body)].v;
+  }
+  const Eigen::Vector3d& AngularVelocity(int body) const {
+    return bodies_[static_cast<size_t>(body)].w;
+  }
+
+ private:
+  struct Body {
+    double mass = 0;
+    Eigen::Vector3d inertia = Eigen::Vector3d::Zero();  // principal, body frame
+    int parent = -1;
+    int root = 0;  // its tree's root body
+    int dof = 0;
+    double sign = 1;
+    Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  // joint pivot, parent's frame
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   // unit, parent's frame
+    Eigen::Isometry3d rest = Eigen::Isometry3d::Identity();  // frame in parent's, angle 0
+    // State, from Update().
+    Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+    Eigen::Vector3d v = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();
+    std::vector<int> dofs;  // the coordinates its twist depends on: its root's 6, then joints
+    Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian;  // linear over angular, columns as dofs
+    Eigen::Vector3d bias_linear = Eigen::Vector3d::Zero();   // J̇ q̇, linear part
+    Eigen::Vector3d bias_angular = Eigen::Vector3d::Zero();  // and angular part
+  };
+  // Moves the tree of `root` from root-body coordinates to centre-of-mass
+  // ones: every body's Jacobian and velocity-product acceleration less the
+  // centre of mass's, on the coordinates other than the linear velocity.
+  void ToCentreOfMass(int root);
+  // The tree's centre of mass (world) at the current poses.
+  Eigen::Vector3d TreeCentre(int root) const;
+
+  std::vector<Body> bodies_;
+  Eigen::VectorXd velocity_;
+  std::vector<double> angle_;  // by velocity coordinate; unused for roots'
+};
+
+}  // namespace molecube::sim

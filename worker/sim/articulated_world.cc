@@ -1,0 +1,484 @@
+// CreatureWorld in reduced coordinates (ArticulatedTree): the creature is
+// one tree, rooted at group 0, with a revolute joint per molecube; each
+// box of a task is a tree of one body. Nothing holds the hinges together,
+// since they cannot come apart, and every contact and motor row is solved
+// against the tree's mass, not one body's: a row's effective mass is
+// 1 / (J M⁻¹ Jᵀ), with M the joint-space mass matrix, factorised once per
+// step. The contacts come from GroundContacts and SelfCollision, as in the
+// rigid groups' world, on collision objects that follow the bodies.
+//
+// A step (symplectic Euler, like Bullet's):
+//   1. contacts at the current poses;
+//   2. the free velocity: (M + dt D) q̇* = M q̇ + dt (bias forces), D the
+//      DC servos' back-EMF damping T / ω₀ on their joints (implicit);
+//   3. projected Gauss-Seidel on the motor, contact and friction rows,
+//      each started from its last impulse: a motor tracks its command
+//      within ±T dt; a contact pushes, never pulls; friction lies in the
+//      disc |f| ≤ μ N;
+//   4. penetration removed on push velocities that move the bodies this
+//      step and are forgotten (split impulse);
+//   5. positions integrated at the step's end velocity.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <unordered_map>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <btBulletDynamicsCommon.h>
+
+#include "worker/sim/articulated_tree.h"
+#include "worker/sim/bullet_eigen.h"
+#include "worker/sim/creature_world.h"
+#include "worker/sim/ground_contacts.h"
+#include "worker/sim/group_bodies.h"
+#include "worker/sim/self_collision.h"
+#include "worker/sim/world_settings.h"
+
+namespace molecube::sim {
+
+namespace {
+
+// The share of a penetration the push pass removes per step (Bullet's
+// split-impulse default, m_erp2).
+constexpr double kPenetrationErp = 0.8;
+// Iterations of the push pass (as CreatureSolver's).
+constexpr int kPushIterations = 3;
+// The push pass's compliance, as a share of the two bodies' free inverse
+// masses 1/m_a + 1/m_b. A contact the joints nearly lock (two parts of a
+// jammed mechanism) has J M⁻¹ Jᵀ near 0, and removing its penetration
+// unregularised would take joint velocities without bound: 4 of 24 random
+// 8-module creatures blew up at 80 iterations. With it, such a contact is
+// pushed out at most at the rate a free body would be, and an ordinary one
+// loses a tenth of its push.
+constexpr double kPushCompliance = 0.1;
+// A contact row whose J M⁻¹ Jᵀ is below this share of the bodies' free
+// inverse masses is one the joints lock: its points cannot move apart or
+// slide along it (a contact on a hinge's axis, say), and an impulse there
+// would be huge and act on rounding alone. It is left out.
+constexpr double kLockedShare = 1e-3;
+
+// One solver row over the generalized velocity.
+struct Row {
+  Eigen::VectorXd jacobian;  // J
+  Eigen::VectorXd response;  // (M + dt D)⁻¹ Jᵀ: the velocity change of a unit impulse
+  double inverse_mass = 0;   // 1 / (J · response)
+  double push_inverse_mass = 0;  // the push pass's, regularised (kPushCompliance)
+  double target = 0;         // the velocity J q̇ should reach
+  double push_target = 0;    // the push velocity that removes the penetration
+  double impulse = 0;
+  double push_impulse = 0;
+  double lower = 0, upper = 0;
+};
+
+class ArticulatedWorld final : public CreatureWorld {
+ public:
+  ArticulatedWorld(const CreatureLayout& layout, const SimConfig& config,
+                   const GroundSurface* surface)
+      : config_(config), collision_config_(SmallCollisionPools()), dispatcher_(&collision_config_) {
+    ground_ = MakeGround(config, &ground_shape_);
+    const btVector3 g = Gravity(config);
+    gravity_ = Eigen::Vector3d(g.x(), g.y(), g.z());
+    bodies_info_ = BuildCreatureBodies(layout, config);
+    const std::vector<GroupBody>& groups = bodies_info_.groups;
+
+    body_of_group_.assign(static_cast<size_t>(layout.group_count), -1);
+    for (int g_index : layout.group_order) {
+      const GroupBody& group = groups[static_cast<size_t>(g_index)];
+      const int parent = layout.group_parent[static_cast<size_t>(g_index)];
+      int body = 0;
+      if (parent < 0) {
+        body = tree_.AddRoot(group.mass, group.principal_inertia, group.frame);
+      } else {
+        const Joint& joint =
+            layout.joints[static_cast<size_t>(layout.group_parent_joint[static_cast<size_t>(g_index)])];
+        // The joint's rate is (ω_minus − ω_plus) · axis (JointVelocity).
+        const double sign = joint.minus_group == g_index ? 1.0 : -1.0;
+        body = tree_.AddChild(body_of_group_[static_cast<size_t>(parent)], group.mass,
+                              group.principal_inertia, group.frame, joint.anchor, joint.axis,
+                              sign);
+      }
+      body_of_group_[static_cast<size_t>(g_index)] = body;
+    }
+    for (const Joint& joint : layout.joints) {
+      const int child = layout.group_parent[static_cast<size_t>(joint.minus_group)] ==
+                                joint.plus_group
+                            ? joint.minus_group
+                            : joint.plus_group;
+      joint_dof_.push_back(tree_.Dof(body_of_group_[static_cast<size_t>(child)]));
+    }
+    motor_target_.assign(layout.joints.size(), 0.0);
+    motor_impulse_.assign(layout.joints.size(), 0.0);
+
+    for (size_t g_index = 0; g_index < groups.size(); ++g_index) {
+      auto object = std::make_unique<btCollisionObject>();
+      object->setCollisionShape(groups[g_index].shape.get());
+      objects_.push_back(std::move(object));
+      body_of_object_[objects_.back().get()] = body_of_group_[g_index];
+    }
+    SyncObjects();
+    std::vector<const btCollisionObject*> object_of_group;
+    for (const auto& object : objects_)
+      object_of_group.push_back(object.get());
+    ground_contacts_ = std::make_unique<GroundContacts>(layout, bodies_info_.parts,
+                                                        object_of_group, ground_.get(), surface,
+                                                        &dispatcher_, ContactThreshold(config),
+                                                        config.friction);
+    self_collision_ = std::make_unique<SelfCollision>(
+        layout, bodies_info_.parts, object_of_group, &dispatcher_, ContactThreshold(config),
+        config.friction, /*creature_pairs=*/config.self_collision);
+  }
+
+  ~ArticulatedWorld() override {
+    self_collision_.reset();
+    ground_contacts_.reset();
+  }
+
+  void SetMotorTarget(int joint, double velocity) override {
+    motor_target_[static_cast<size_t>(joint)] = velocity;
+  }
+  double JointAngle(int joint) const override {
+    return tree_.Angle(joint_dof_[static_cast<size_t>(joint)]);
+  }
+  double JointVelocity(int joint) const override {
+    return tree_.Velocity()(joint_dof_[static_cast<size_t>(joint)]);
+  }
+
+  void Step() override {
+    for (int substep = 0; substep < config_.solver.substeps; ++substep)
+      PhysicsStep();
+  }
+
+  GroupState Group(int group) const override {
+    const int body = body_of_group_[static_cast<size_t>(group)];
+    const Eigen::Isometry3d& pose = tree_.Pose(body);
+    return {pose.translation(), tree_.LinearVelocity(body), tree_.AngularVelocity(body),
+            pose * bodies_info_.groups[static_cast<size_t>(group)].frame.inverse()};
+  }
+
+  int AddBox(const BoxBody& box) override {
+    const double margin = kCollisionMarginFraction * config_.module_size_m;
+    AddedBox& added = boxes_.emplace_back();
+    added.size = box.size;
+    std::vector<btVector3> corners;
+    added.shape = BoxHull(box, margin, &corners);
+    const Eigen::Vector3d inertia = BoxInertia(box);
+    added.body = tree_.AddRoot(box.mass_kg, inertia, box.pose);
+    added.object = std::make_unique<btCollisionObject>();
+    added.object->setCollisionShape(added.shape.get());
+    added.object->setWorldTransform(ToBullet(box.pose));
+    body_of_object_[added.object.get()] = added.body;
+    ground_contacts_->AddBody(added.object.get(), corners, box.friction);
+    self_collision_->AddObstacle(added.object.get(), added.shape.get(), box.friction);
+    return static_cast<int>(boxes_.size()) - 1;
+  }
+
+  int BoxCount() const override { return static_cast<int>(boxes_.size()); }
+
+  GroupState Box(int box) const override {
+    const int body = boxes_[static_cast<size_t>(box)].body;
+    const Eigen::Isometry3d& pose = tree_.Pose(body);
+    return {pose.translation(), tree_.LinearVelocity(body), tree_.AngularVelocity(body), pose};
+  }
+
+  Eigen::Vector3d BoxSize(int box) const override { return boxes_[static_cast<size_t>(box)].size; }
+
+ private:
+  void SyncObjects() {
+    for (size_t g = 0; g < objects_.size(); ++g)
+      objects_[g]->setWorldTransform(ToBullet(tree_.Pose(body_of_group_[g])));
+    for (AddedBox& box : boxes_)
+      box.object->setWorldTransform(ToBullet(tree_.Pose(box.body)));
+  }
+
+  // -1 for the ground.
+  int BodyOf(const btCollisionObject* object) const {
+    const auto it = body_of_object_.find(object);
+    return it == body_of_object_.end() ? -1 : it->second;
+  }
+
+  void PhysicsStep() {
+    const double dt = config_.PhysicsStepS();
+    const int n = tree_.DofCount();
+    ground_contacts_->Update();
+    self_collision_->Update();
+
+    tree_.MassMatrix(&mass_);
+    tree_.BiasForces(gravity_, &forces_);
+    Eigen::VectorXd momentum = mass_ * tree_.Velocity() + dt * forces_;
+    const bool dc_servo = config_.motor.model == MotorModel::kDcServo;
+    const double stall_impulse = config_.motor_max_torque_nm * dt;
+    if (dc_servo) {
+      const double damping = config_.motor_max_torque_nm / config_.motor.no_load_speed_rad_s;
+      for (int dof : joint_dof_)
+        mass_(dof, dof) += dt * damping;
+    }
+    factor_.compute(mass_);
+    Eigen::VectorXd velocity = factor_.solve(momentum);
+
+    rows_.clear();
+    ++step_;
+    // Motors: the joint's rate meets the command within ±T dt (for a DC
+    // servo, the part of its torque beyond the implicit back-EMF above).
+    for (size_t j = 0; j < joint_dof_.size(); ++j) {
+      Row& row = NewRow(n);
+      row.jacobian(joint_dof_[j]) = 1;
+      row.target = motor_target_[j];
+      row.lower = -stall_impulse;
+      row.upper = stall_impulse;
+      row.impulse = motor_impulse_[j];
+    }
+    const int motor_rows = static_cast<int>(rows_.size());
+    contacts_.clear();
+    for (int m = 0; m < dispatcher_.getNumManifolds(); ++m) {
+      btPersistentManifold* manifold = dispatcher_.getManifoldByIndexInternal(m);
+      const int a = BodyOf(manifold->getBody0());
+      const int b = BodyOf(manifold->getBody1());
+      for (int p = 0; p < manifold->getNumContacts(); ++p) {
+        btManifoldPoint& point = manifold->getContactPoint(p);
+        const Eigen::Vector3d normal = ToEigen(point.m_normalWorldOnB).normalized();
+        const Eigen::Vector3d on_a = ToEigen(point.getPositionWorldOnA());
+        const Eigen::Vector3d on_b = ToEigen(point.getPositionWorldOnB());
+        Eigen::Vector3d t1, t2;
+        TangentBasis(normal, &t1, &t2);
+        const int first = static_cast<int>(rows_.size());
+        for (const Eigen::Vector3d& direction : {normal, t1, t2}) {
+          Row& row = NewRow(n);
+          row.response.setZero(n);
+          // The row is w_aᵀ V_a − w_bᵀ V_b over the two bodies' twists V, so
+          // its response is G_a w_a − G_b w_b with G = M⁻¹ Jᵀ per body:
+          // 6 solves per body in contact instead of one per row.
+          if (a >= 0) {
+            tree_.AddPointRow(a, on_a, direction, 1.0, &row.jacobian);
+            row.response += BodyResponse(a) * Twist(a, on_a, direction);
+          }
+          if (b >= 0) {
+            tree_.AddPointRow(b, on_b, direction, -1.0, &row.jacobian);
+            row.response -= BodyResponse(b) * Twist(b, on_b, direction);
+          }
+        }
+        Row& normal_row = rows_[static_cast<size_t>(first)];
+        const double distance = point.getDistance();
+        // Speculative while apart: it may close the gap this step, no more.
+        normal_row.target = distance > 0 ? -distance / dt : 0.0;
+        normal_row.push_target = distance < 0 ? -distance * kPenetrationErp / dt : 0.0;
+        normal_row.lower = 0;
+        normal_row.upper = 0;  // unused: contacts have no upper limit
+        normal_row.impulse = point.m_appliedImpulse;
+        rows_[static_cast<size_t>(first) + 1].impulse = point.m_appliedImpulseLateral1;
+        rows_[static_cast<size_t>(first) + 2].impulse = point.m_appliedImpulseLateral2;
+        const double free_inverse_mass = (a >= 0 ? 1.0 / tree_.Mass(a) : 0.0) +
+                                         (b >= 0 ? 1.0 / tree_.Mass(b) : 0.0);
+        contacts_.push_back({&point, first, point.m_combinedFriction,
+                             kPushCompliance * free_inverse_mass});
+      }
+    }
+
+    // Each row's response and effective mass, and the warm start.
+    for (int r = 0; r < motor_rows; ++r)
+      rows_[static_cast<size_t>(r)].response = factor_.solve(rows_[static_cast<size_t>(r)].jacobian);
+    for (Row& row : rows_) {
+      const double w = row.jacobian.dot(row.response);
+      row.inverse_mass = w > 1e-12 ? 1.0 / w : 0.0;
+    }
+    for (Contact& contact : contacts_) {
+      const double locked = kLockedShare * contact.push_compliance / kPushCompliance;
+      for (int k = 0; k < 3; ++k) {
+        Row& row = rows_[static_cast<size_t>(contact.first_row + k)];
+        if (!(row.inverse_mass * locked < 1)) {
+          row.inverse_mass = 0;
+          row.impulse = 0;
+        }
+      }
+      Row& row = rows_[static_cast<size_t>(contact.first_row)];
+      row.push_inverse_mass =
+          row.inverse_mass > 0 ? 1.0 / (1.0 / row.inverse_mass + contact.push_compliance) : 0.0;
+    }
+    for (int r = 0; r < motor_rows; ++r) {
+      Row& row = rows_[static_cast<size_t>(r)];
+      row.impulse = std::clamp(row.impulse, row.lower, row.upper);
+      velocity += row.impulse * row.response;
+    }
+    for (Contact& contact : contacts_) {
+      Row& normal_row = rows_[static_cast<size_t>(contact.first_row)];
+      normal_row.impulse = std::max(normal_row.impulse, 0.0);
+      for (int k = 0; k < 3; ++k) {
+        Row& row = rows_[static_cast<size_t>(contact.first_row + k)];
+        velocity += row.impulse * row.response;
+      }
+    }
+
+    for (int iteration = 0; iteration < config_.solver_iterations; ++iteration) {
+      for (int r = 0; r < motor_rows; ++r) {
+        Row& row = rows_[static_cast<size_t>(r)];
+        const double total = std::clamp(
+            row.impulse + (row.target - row.jacobian.dot(velocity)) * row.inverse_mass, row.lower,
+            row.upper);
+        velocity += (total - row.impulse) * row.response;
+        row.impulse = total;
+      }
+      for (Contact& contact : contacts_) {
+        Row& row = rows_[static_cast<size_t>(contact.first_row)];
+        const double total = std::max(
+            0.0, row.impulse + (row.target - row.jacobian.dot(velocity)) * row.inverse_mass);
+        velocity += (total - row.impulse) * row.response;
+        row.impulse = total;
+      }
+      for (Contact& contact : contacts_)
+        SolveFriction(contact, &velocity);
+    }
+
+    // Push pass: the penetration's removal, on velocities of its own.
+    Eigen::VectorXd push = Eigen::VectorXd::Zero(n);
+    for (int iteration = 0; iteration < kPushIterations; ++iteration) {
+      for (Contact& contact : contacts_) {
+        Row& row = rows_[static_cast<size_t>(contact.first_row)];
+        if (row.push_target == 0 && row.push_impulse == 0)
+          continue;
+        const double total = std::max(
+            0.0,
+            row.push_impulse + (row.push_target - row.jacobian.dot(push)) * row.push_inverse_mass);
+        push += (total - row.push_impulse) * row.response;
+        row.push_impulse = total;
+      }
+    }
+
+    for (size_t j = 0; j < joint_dof_.size(); ++j)
+      motor_impulse_[j] = rows_[j].impulse;
+    for (Contact& contact : contacts_) {
+      contact.point->m_appliedImpulse =
+          static_cast<btScalar>(rows_[static_cast<size_t>(contact.first_row)].impulse);
+      contact.point->m_appliedImpulseLateral1 =
+          static_cast<btScalar>(rows_[static_cast<size_t>(contact.first_row) + 1].impulse);
+      contact.point->m_appliedImpulseLateral2 =
+          static_cast<btScalar>(rows_[static_cast<size_t>(contact.first_row) + 2].impulse);
+    }
+
+    tree_.Velocity() = velocity;
+    tree_.Integrate(dt, velocity + push);
+    SyncObjects();
+  }
+
+  struct Contact {
+    btManifoldPoint* point;
+    int first_row;  // its normal row; the two friction rows follow
+    double friction;
+    double push_compliance;
+  };
+
+  // M⁻¹ J_bᵀ (DofCount() x 6) for this step's factor, made once per step.
+  const Eigen::MatrixXd& BodyResponse(int body) {
+    if (body_response_.size() <= static_cast<size_t>(body)) {
+      body_response_.resize(static_cast<size_t>(body) + 1);
+      body_response_step_.resize(static_cast<size_t>(body) + 1, -1);
+    }
+    if (body_response_step_[static_cast<size_t>(body)] != step_) {
+      tree_.JacobianTranspose(body, &jacobian_transpose_);
+      body_response_[static_cast<size_t>(body)] = factor_.solve(jacobian_transpose_);
+      body_response_step_[static_cast<size_t>(body)] = step_;
+    }
+    return body_response_[static_cast<size_t>(body)];
+  }
+
+  // The twist weights of a point's velocity along a direction: (n, r × n).
+  Eigen::Matrix<double, 6, 1> Twist(int body, const Eigen::Vector3d& point,
+                                    const Eigen::Vector3d& direction) const {
+    Eigen::Matrix<double, 6, 1> w;
+    w.head<3>() = direction;
+    w.tail<3>() = (point - tree_.Pose(body).translation()).cross(direction);
+    return w;
+  }
+
+  Row& NewRow(int n) {
+    Row& row = rows_.emplace_back();
+    row.jacobian.setZero(n);
+    return row;
+  }
+
+  // Both friction rows of a contact, clamped together to the disc of
+  // radius μ N. A contact that slides gets one effective mass for both
+  // (the smaller), so that its friction opposes the sliding velocity
+  // (creature_solver.cc says why).
+  void SolveFriction(const Contact& contact, Eigen::VectorXd* velocity) {
+    Row& first = rows_[static_cast<size_t>(contact.first_row) + 1];
+    Row& second = rows_[static_cast<size_t>(contact.first_row) + 2];
+    const double limit =
+        contact.friction * std::max(rows_[static_cast<size_t>(contact.first_row)].impulse, 0.0);
+    if (!(limit > 0) && first.impulse == 0 && second.impulse == 0)
+      return;
+    const double v1 = first.jacobian.dot(*velocity);
+    const double v2 = second.jacobian.dot(*velocity);
+    double total_1 = first.impulse - v1 * first.inverse_mass;
+    double total_2 = second.impulse - v2 * second.inverse_mass;
+    if (total_1 * total_1 + total_2 * total_2 > limit * limit) {
+      const double mass = std::min(first.inverse_mass, second.inverse_mass);
+      total_1 = first.impulse - v1 * mass;
+      total_2 = second.impulse - v2 * mass;
+      const double length2 = total_1 * total_1 + total_2 * total_2;
+      if (length2 > limit * limit) {
+        const double scale = limit > 0 ? limit / std::sqrt(length2) : 0.0;
+        total_1 *= scale;
+        total_2 *= scale;
+      }
+    }
+    *velocity += (total_1 - first.impulse) * first.response;
+    *velocity += (total_2 - second.impulse) * second.response;
+    first.impulse = total_1;
+    second.impulse = total_2;
+  }
+
+  // Two tangents of a unit normal that depend on the normal alone, so that
+  // a contact's friction impulses carry over from step to step.
+  static void TangentBasis(const Eigen::Vector3d& n, Eigen::Vector3d* t1, Eigen::Vector3d* t2) {
+    const btVector3 normal(static_cast<btScalar>(n.x()), static_cast<btScalar>(n.y()),
+                           static_cast<btScalar>(n.z()));
+    btVector3 a, b;
+    btPlaneSpace1(normal, a, b);
+    *t1 = ToEigen(a).normalized();
+    *t2 = n.cross(*t1).normalized();
+  }
+
+  SimConfig config_;
+  btDefaultCollisionConfiguration collision_config_;
+  btCollisionDispatcher dispatcher_;
+  btStaticPlaneShape ground_shape_{btVector3(0, 0, 1), 0};
+  std::unique_ptr<btRigidBody> ground_;
+  Eigen::Vector3d gravity_;
+  CreatureBodies bodies_info_;
+  ArticulatedTree tree_;
+  std::vector<int> body_of_group_;
+  std::vector<int> joint_dof_;  // by joint
+  std::vector<double> motor_target_;
+  std::vector<double> motor_impulse_;  // each motor row's at the end of the last step
+  std::vector<std::unique_ptr<btCollisionObject>> objects_;  // by group
+  std::unordered_map<const btCollisionObject*, int> body_of_object_;
+  std::unique_ptr<GroundContacts> ground_contacts_;
+  std::unique_ptr<SelfCollision> self_collision_;
+  struct AddedBox {
+    Eigen::Vector3d size;
+    std::unique_ptr<btConvexHullShape> shape;
+    std::unique_ptr<btCollisionObject> object;
+    int body = 0;
+  };
+  std::vector<AddedBox> boxes_;
+  // Per step.
+  Eigen::MatrixXd mass_;
+  Eigen::VectorXd forces_;
+  Eigen::LLT<Eigen::MatrixXd> factor_;
+  std::vector<Row> rows_;
+  std::vector<Contact> contacts_;
+  long step_ = 0;
+  std::vector<Eigen::MatrixXd> body_response_;
+  std::vector<long> body_response_step_;
+  Eigen::MatrixXd jacobian_transpose_;
+};
+
+}  // namespace
+
+std::unique_ptr<CreatureWorld> BuildArticulatedWorld(const CreatureLayout& layout,
+                                                     const SimConfig& config,
+                                                     const GroundSurface* ground) {
+  return std::make_unique<ArticulatedWorld>(layout, config, ground);
+}
+
+}  // namespace molecube::sim
