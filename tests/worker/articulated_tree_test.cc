@@ -3,13 +3,13 @@
 // fixed seed): the mass matrix is the kinetic energy's, the velocity-product
 // accelerations are the twists' derivative at q̈ = 0, the linear coordinate
 // is the centre of mass's velocity, and a free tree keeps its momentum.
+#include "worker/sim/articulated_tree.h"
+
 #include <cmath>
 #include <random>
 #include <vector>
 
 #include <gtest/gtest.h>
-
-#include "worker/sim/articulated_tree.h"
 
 namespace molecube::sim {
 namespace {
@@ -60,7 +60,8 @@ double KineticEnergy(const RandomTree& t) {
   double e = 0;
   for (int b = 0; b < t.tree.BodyCount(); ++b) {
     const Eigen::Matrix3d r = t.tree.Pose(b).linear();
-    const Eigen::Matrix3d inertia = r * t.inertia[static_cast<size_t>(b)].asDiagonal() * r.transpose();
+    const Eigen::Matrix3d inertia =
+        r * t.inertia[static_cast<size_t>(b)].asDiagonal() * r.transpose();
     const Eigen::Vector3d w = t.tree.AngularVelocity(b);
     e += 0.5 * t.mass[static_cast<size_t>(b)] * t.tree.LinearVelocity(b).squaredNorm() +
          0.5 * w.dot(inertia * w);
@@ -79,9 +80,11 @@ Eigen::Vector3d AngularMomentum(const RandomTree& t) {
   Eigen::Vector3d l = Eigen::Vector3d::Zero();
   for (int b = 0; b < t.tree.BodyCount(); ++b) {
     const Eigen::Matrix3d r = t.tree.Pose(b).linear();
-    const Eigen::Matrix3d inertia = r * t.inertia[static_cast<size_t>(b)].asDiagonal() * r.transpose();
+    const Eigen::Matrix3d inertia =
+        r * t.inertia[static_cast<size_t>(b)].asDiagonal() * r.transpose();
     l += inertia * t.tree.AngularVelocity(b) +
-         t.mass[static_cast<size_t>(b)] * t.tree.Pose(b).translation().cross(t.tree.LinearVelocity(b));
+         t.mass[static_cast<size_t>(b)] *
+             t.tree.Pose(b).translation().cross(t.tree.LinearVelocity(b));
   }
   return l;
 }

@@ -150,7 +150,8 @@ void ArticulatedTree::ToCentreOfMass(int root) {
     if (body.root != root)
       continue;
     for (size_t i = 0; i < body.dofs.size(); ++i)
-      centre.col(body.dofs[i]) += body.mass * body.jacobian.block<3, 1>(0, static_cast<Eigen::Index>(i));
+      centre.col(body.dofs[i]) +=
+          body.mass * body.jacobian.block<3, 1>(0, static_cast<Eigen::Index>(i));
     centre_bias += body.mass * body.bias_linear;
     mass += body.mass;
   }

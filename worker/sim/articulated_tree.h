@@ -84,14 +84,14 @@ class ArticulatedTree {
     int root = 0;  // its tree's root body
     int dof = 0;
     double sign = 1;
-    Eigen::Vector3d anchor = Eigen::Vector3d::Zero();  // joint pivot, parent's frame
-    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();   // unit, parent's frame
+    Eigen::Vector3d anchor = Eigen::Vector3d::Zero();        // joint pivot, parent's frame
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();         // unit, parent's frame
     Eigen::Isometry3d rest = Eigen::Isometry3d::Identity();  // frame in parent's, angle 0
     // State, from Update().
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
     Eigen::Vector3d v = Eigen::Vector3d::Zero(), w = Eigen::Vector3d::Zero();
     std::vector<int> dofs;  // the coordinates its twist depends on: its root's 6, then joints
-    Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian;  // linear over angular, columns as dofs
+    Eigen::Matrix<double, 6, Eigen::Dynamic> jacobian;       // linear over angular, columns as dofs
     Eigen::Vector3d bias_linear = Eigen::Vector3d::Zero();   // J̇ q̇, linear part
     Eigen::Vector3d bias_angular = Eigen::Vector3d::Zero();  // and angular part
   };

@@ -21,7 +21,6 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
-#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Cholesky>
@@ -60,12 +59,12 @@ constexpr double kLockedShare = 1e-3;
 
 // One solver row over the generalized velocity.
 struct Row {
-  Eigen::VectorXd jacobian;  // J
-  Eigen::VectorXd response;  // (M + dt D)⁻¹ Jᵀ: the velocity change of a unit impulse
-  double inverse_mass = 0;   // 1 / (J · response)
+  Eigen::VectorXd jacobian;      // J
+  Eigen::VectorXd response;      // (M + dt D)⁻¹ Jᵀ: the velocity change of a unit impulse
+  double inverse_mass = 0;       // 1 / (J · response)
   double push_inverse_mass = 0;  // the push pass's, regularised (kPushCompliance)
-  double target = 0;         // the velocity J q̇ should reach
-  double push_target = 0;    // the push velocity that removes the penetration
+  double target = 0;             // the velocity J q̇ should reach
+  double push_target = 0;        // the push velocity that removes the penetration
   double impulse = 0;
   double push_impulse = 0;
   double lower = 0, upper = 0;
@@ -90,21 +89,20 @@ class ArticulatedWorld final : public CreatureWorld {
       if (parent < 0) {
         body = tree_.AddRoot(group.mass, group.principal_inertia, group.frame);
       } else {
-        const Joint& joint =
-            layout.joints[static_cast<size_t>(layout.group_parent_joint[static_cast<size_t>(g_index)])];
+        const Joint& joint = layout.joints[static_cast<size_t>(
+            layout.group_parent_joint[static_cast<size_t>(g_index)])];
         // The joint's rate is (ω_minus − ω_plus) · axis (JointVelocity).
         const double sign = joint.minus_group == g_index ? 1.0 : -1.0;
         body = tree_.AddChild(body_of_group_[static_cast<size_t>(parent)], group.mass,
-                              group.principal_inertia, group.frame, joint.anchor, joint.axis,
-                              sign);
+                              group.principal_inertia, group.frame, joint.anchor, joint.axis, sign);
       }
       body_of_group_[static_cast<size_t>(g_index)] = body;
     }
     for (const Joint& joint : layout.joints) {
-      const int child = layout.group_parent[static_cast<size_t>(joint.minus_group)] ==
-                                joint.plus_group
-                            ? joint.minus_group
-                            : joint.plus_group;
+      const int child =
+          layout.group_parent[static_cast<size_t>(joint.minus_group)] == joint.plus_group
+              ? joint.minus_group
+              : joint.plus_group;
       joint_dof_.push_back(tree_.Dof(body_of_group_[static_cast<size_t>(child)]));
     }
     motor_target_.assign(layout.joints.size(), 0.0);
@@ -114,16 +112,15 @@ class ArticulatedWorld final : public CreatureWorld {
       auto object = std::make_unique<btCollisionObject>();
       object->setCollisionShape(groups[g_index].shape.get());
       objects_.push_back(std::move(object));
-      body_of_object_[objects_.back().get()] = body_of_group_[g_index];
+      objects_.back()->setUserIndex(body_of_group_[g_index]);
     }
     SyncObjects();
     std::vector<const btCollisionObject*> object_of_group;
     for (const auto& object : objects_)
       object_of_group.push_back(object.get());
-    ground_contacts_ = std::make_unique<GroundContacts>(layout, bodies_info_.parts,
-                                                        object_of_group, ground_.get(), surface,
-                                                        &dispatcher_, ContactThreshold(config),
-                                                        config.friction);
+    ground_contacts_ = std::make_unique<GroundContacts>(layout, bodies_info_.parts, object_of_group,
+                                                        ground_.get(), surface, &dispatcher_,
+                                                        ContactThreshold(config), config.friction);
     self_collision_ = std::make_unique<SelfCollision>(
         layout, bodies_info_.parts, object_of_group, &dispatcher_, ContactThreshold(config),
         config.friction, /*creature_pairs=*/config.self_collision);
@@ -167,7 +164,7 @@ class ArticulatedWorld final : public CreatureWorld {
     added.object = std::make_unique<btCollisionObject>();
     added.object->setCollisionShape(added.shape.get());
     added.object->setWorldTransform(ToBullet(box.pose));
-    body_of_object_[added.object.get()] = added.body;
+    added.object->setUserIndex(added.body);
     ground_contacts_->AddBody(added.object.get(), corners, box.friction);
     self_collision_->AddObstacle(added.object.get(), added.shape.get(), box.friction);
     return static_cast<int>(boxes_.size()) - 1;
@@ -191,11 +188,9 @@ class ArticulatedWorld final : public CreatureWorld {
       box.object->setWorldTransform(ToBullet(tree_.Pose(box.body)));
   }
 
-  // -1 for the ground.
-  int BodyOf(const btCollisionObject* object) const {
-    const auto it = body_of_object_.find(object);
-    return it == body_of_object_.end() ? -1 : it->second;
-  }
+  // The body a collision object follows (its user index), -1 for the ground
+  // (Bullet's default).
+  static int BodyOf(const btCollisionObject* object) { return object->getUserIndex(); }
 
   void PhysicsStep() {
     const double dt = config_.PhysicsStepS();
@@ -216,7 +211,7 @@ class ArticulatedWorld final : public CreatureWorld {
     factor_.compute(mass_);
     Eigen::VectorXd velocity = factor_.solve(momentum);
 
-    rows_.clear();
+    row_count_ = 0;
     ++step_;
     // Motors: the joint's rate meets the command within ±T dt (for a DC
     // servo, the part of its torque beyond the implicit back-EMF above).
@@ -228,7 +223,7 @@ class ArticulatedWorld final : public CreatureWorld {
       row.upper = stall_impulse;
       row.impulse = motor_impulse_[j];
     }
-    const int motor_rows = static_cast<int>(rows_.size());
+    const int motor_rows = static_cast<int>(row_count_);
     contacts_.clear();
     for (int m = 0; m < dispatcher_.getNumManifolds(); ++m) {
       btPersistentManifold* manifold = dispatcher_.getManifoldByIndexInternal(m);
@@ -241,10 +236,9 @@ class ArticulatedWorld final : public CreatureWorld {
         const Eigen::Vector3d on_b = ToEigen(point.getPositionWorldOnB());
         Eigen::Vector3d t1, t2;
         TangentBasis(normal, &t1, &t2);
-        const int first = static_cast<int>(rows_.size());
+        const int first = static_cast<int>(row_count_);
         for (const Eigen::Vector3d& direction : {normal, t1, t2}) {
           Row& row = NewRow(n);
-          row.response.setZero(n);
           // The row is w_aᵀ V_a − w_bᵀ V_b over the two bodies' twists V, so
           // its response is G_a w_a − G_b w_b with G = M⁻¹ Jᵀ per body:
           // 6 solves per body in contact instead of one per row.
@@ -267,17 +261,19 @@ class ArticulatedWorld final : public CreatureWorld {
         normal_row.impulse = point.m_appliedImpulse;
         rows_[static_cast<size_t>(first) + 1].impulse = point.m_appliedImpulseLateral1;
         rows_[static_cast<size_t>(first) + 2].impulse = point.m_appliedImpulseLateral2;
-        const double free_inverse_mass = (a >= 0 ? 1.0 / tree_.Mass(a) : 0.0) +
-                                         (b >= 0 ? 1.0 / tree_.Mass(b) : 0.0);
-        contacts_.push_back({&point, first, point.m_combinedFriction,
-                             kPushCompliance * free_inverse_mass});
+        const double free_inverse_mass =
+            (a >= 0 ? 1.0 / tree_.Mass(a) : 0.0) + (b >= 0 ? 1.0 / tree_.Mass(b) : 0.0);
+        contacts_.push_back(
+            {&point, first, point.m_combinedFriction, kPushCompliance * free_inverse_mass});
       }
     }
 
     // Each row's response and effective mass, and the warm start.
     for (int r = 0; r < motor_rows; ++r)
-      rows_[static_cast<size_t>(r)].response = factor_.solve(rows_[static_cast<size_t>(r)].jacobian);
-    for (Row& row : rows_) {
+      rows_[static_cast<size_t>(r)].response =
+          factor_.solve(rows_[static_cast<size_t>(r)].jacobian);
+    for (size_t r = 0; r < row_count_; ++r) {
+      Row& row = rows_[r];
       const double w = row.jacobian.dot(row.response);
       row.inverse_mass = w > 1e-12 ? 1.0 / w : 0.0;
     }
@@ -311,9 +307,9 @@ class ArticulatedWorld final : public CreatureWorld {
     for (int iteration = 0; iteration < config_.solver_iterations; ++iteration) {
       for (int r = 0; r < motor_rows; ++r) {
         Row& row = rows_[static_cast<size_t>(r)];
-        const double total = std::clamp(
-            row.impulse + (row.target - row.jacobian.dot(velocity)) * row.inverse_mass, row.lower,
-            row.upper);
+        const double total =
+            std::clamp(row.impulse + (row.target - row.jacobian.dot(velocity)) * row.inverse_mass,
+                       row.lower, row.upper);
         velocity += (total - row.impulse) * row.response;
         row.impulse = total;
       }
@@ -335,9 +331,9 @@ class ArticulatedWorld final : public CreatureWorld {
         Row& row = rows_[static_cast<size_t>(contact.first_row)];
         if (row.push_target == 0 && row.push_impulse == 0)
           continue;
-        const double total = std::max(
-            0.0,
-            row.push_impulse + (row.push_target - row.jacobian.dot(push)) * row.push_inverse_mass);
+        const double total =
+            std::max(0.0, row.push_impulse +
+                              (row.push_target - row.jacobian.dot(push)) * row.push_inverse_mass);
         push += (total - row.push_impulse) * row.response;
         row.push_impulse = total;
       }
@@ -389,9 +385,16 @@ class ArticulatedWorld final : public CreatureWorld {
     return w;
   }
 
+  // A cleared row; rows_ keeps its rows (and their vectors' memory) from
+  // step to step, and the step's are its first row_count_.
   Row& NewRow(int n) {
-    Row& row = rows_.emplace_back();
+    if (row_count_ == rows_.size())
+      rows_.emplace_back();
+    Row& row = rows_[row_count_++];
     row.jacobian.setZero(n);
+    row.response.setZero(n);
+    row.target = row.push_target = row.impulse = row.push_impulse = 0;
+    row.lower = row.upper = 0;
     return row;
   }
 
@@ -451,7 +454,6 @@ class ArticulatedWorld final : public CreatureWorld {
   std::vector<double> motor_target_;
   std::vector<double> motor_impulse_;  // each motor row's at the end of the last step
   std::vector<std::unique_ptr<btCollisionObject>> objects_;  // by group
-  std::unordered_map<const btCollisionObject*, int> body_of_object_;
   std::unique_ptr<GroundContacts> ground_contacts_;
   std::unique_ptr<SelfCollision> self_collision_;
   struct AddedBox {
@@ -466,6 +468,7 @@ class ArticulatedWorld final : public CreatureWorld {
   Eigen::VectorXd forces_;
   Eigen::LLT<Eigen::MatrixXd> factor_;
   std::vector<Row> rows_;
+  size_t row_count_ = 0;
   std::vector<Contact> contacts_;
   long step_ = 0;
   std::vector<Eigen::MatrixXd> body_response_;
