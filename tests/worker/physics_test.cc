@@ -215,6 +215,28 @@ TEST_P(Physics, FreeFallTakesSqrtTwoHOverG) {
   EXPECT_NEAR(measured, expected, config.time_step_s);
 }
 
+// A block dropped with restitution e leaves the ground at e times the
+// speed it hit it with, so it rises to e^2 of the height it fell.
+TEST_P(Physics, BlockBouncesToRestitutionSquaredOfItsDrop) {
+  SimConfig config = Config();
+  config.restitution = 0.5;
+  const double height = 0.5;  // m, from the block's lowest face
+  Scene scene(Example("passive_block"), config, height);
+  const double rest_z = scene.Com().z() - height;
+  bool hit = false;
+  double peak = 0;
+  for (int step = 0; step < 120; ++step) {
+    scene.world->Step();
+    const double z = scene.Com().z() - rest_z;
+    hit = hit || z < 0.01;
+    if (hit)
+      peak = std::max(peak, z);
+  }
+  const double expected = config.restitution * config.restitution * height;
+  Report("block dropped 0.5 m at restitution 0.5: rebound", peak, "m", expected, "15%");
+  EXPECT_NEAR(peak, expected, 0.15 * expected);
+}
+
 TEST_P(Physics, DroppedTreeComesToRestAndNeverGainsEnergy) {
   RandomCreatureOptions options;
   options.passive_fraction = 0.3;

@@ -254,7 +254,14 @@ class ArticulatedWorld final : public CreatureWorld {
         Row& normal_row = rows_[static_cast<size_t>(first)];
         const double distance = point.getDistance();
         // Speculative while apart: it may close the gap this step, no more.
+        // A bouncing contact (restitution e) leaves at e times the speed it
+        // came in with at the step's start.
         normal_row.target = distance > 0 ? -distance / dt : 0.0;
+        if (config_.restitution > 0) {
+          const double approach = normal_row.jacobian.dot(tree_.Velocity());
+          if (approach < 0)
+            normal_row.target = std::max(normal_row.target, -config_.restitution * approach);
+        }
         normal_row.push_target = distance < 0 ? -distance * kPenetrationErp / dt : 0.0;
         normal_row.lower = 0;
         normal_row.upper = 0;  // unused: contacts have no upper limit

@@ -123,8 +123,15 @@ class RigidGroupWorld final : public CreatureWorld {
     const int manifolds = dispatcher_.getNumManifolds();
     for (int i = 0; i < manifolds; ++i) {
       btPersistentManifold* manifold = dispatcher_.getManifoldByIndexInternal(i);
-      if (manifold->getNumContacts() > 0)
-        touching_.push_back(manifold);
+      if (manifold->getNumContacts() == 0)
+        continue;
+      touching_.push_back(manifold);
+      // Bullet would multiply the two bodies' coefficients (e^2 for a
+      // creature on the ground): the config's is the one in force.
+      if (config_.restitution > 0)
+        for (int p = 0; p < manifold->getNumContacts(); ++p)
+          manifold->getContactPoint(p).m_combinedRestitution =
+              static_cast<btScalar>(config_.restitution);
     }
     solver_.solveGroup(reinterpret_cast<btCollisionObject**>(body_pointers_.data()),
                        static_cast<int>(body_pointers_.size()), touching_.data(),
