@@ -95,10 +95,24 @@ TEST(ArticulatedTree, MassMatrixGivesTheKineticEnergy) {
     const RandomTree t = MakeTree(rng, 2 + trial % 9);
     Eigen::MatrixXd mass;
     t.tree.MassMatrix(&mass);
-    const Eigen::VectorXd& v = t.tree.Velocity();
+    Eigen::VectorXd v;
+    t.tree.SolveVelocity(&v);
     const double expected = KineticEnergy(t);
     EXPECT_NEAR(0.5 * v.dot(mass * v), expected, 1e-10 * expected) << "trial " << trial;
     EXPECT_TRUE(mass.isApprox(mass.transpose(), 1e-12)) << "trial " << trial;
+  }
+}
+
+TEST(ArticulatedTree, SolveAndStateVelocitiesAreTheSameMotion) {
+  std::mt19937 rng(9);
+  for (int trial = 0; trial < 50; ++trial) {
+    RandomTree t = MakeTree(rng, 2 + trial % 9);
+    Eigen::VectorXd solve, back;
+    t.tree.SolveVelocity(&solve);
+    t.tree.StateVelocity(solve, &back);
+    EXPECT_TRUE(back.isApprox(t.tree.Velocity(), 1e-12)) << "trial " << trial;
+    // The root body's velocity is the solve's linear coordinate.
+    EXPECT_TRUE(t.tree.LinearVelocity(0).isApprox(solve.head<3>(), 1e-12)) << "trial " << trial;
   }
 }
 
@@ -137,9 +151,12 @@ TEST(ArticulatedTree, FreeTreeKeepsItsMomentumAndEnergyStaysBounded) {
     for (int step = 0; step < 2000; ++step) {
       t.tree.MassMatrix(&mass);
       t.tree.BiasForces(Eigen::Vector3d::Zero(), &forces);
-      const Eigen::VectorXd v = t.tree.Velocity() + dt * mass.llt().solve(forces);
-      t.tree.Velocity() = v;
-      t.tree.Integrate(dt, v);
+      Eigen::VectorXd v;
+      t.tree.SolveVelocity(&v);
+      v += dt * mass.llt().solve(forces);
+      t.tree.StateVelocity(v, &t.tree.Velocity());
+      const Eigen::VectorXd state = t.tree.Velocity();
+      t.tree.Integrate(dt, state);
       worst_energy = std::max(worst_energy, std::abs(KineticEnergy(t) - e0));
     }
     EXPECT_LT((Momentum(t) - p0).norm(), 1e-9 * (1 + p0.norm())) << "trial " << trial;

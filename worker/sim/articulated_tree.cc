@@ -20,6 +20,7 @@ int ArticulatedTree::AddRoot(double mass, const Eigen::Vector3d& principal_inert
   body.dof = DofCount();
   body.root = BodyCount() - 1;
   body.pose = pose;
+  trees_.resize(bodies_.size());
   for (int k = 0; k < 6; ++k)
     body.dofs.push_back(body.dof + k);
   velocity_.conservativeResize(DofCount() + 6);
@@ -45,18 +46,10 @@ int ArticulatedTree::AddChild(int parent, double mass, const Eigen::Vector3d& pr
   body.anchor = parent_pose.inverse() * anchor;
   body.axis = (parent_pose.linear().transpose() * axis).normalized();
   body.rest = parent_pose.inverse() * pose;
-  // A tree's coordinates are contiguous: its bodies are added together.
-  for (const Body& other : bodies_)
-    if (other.root > body.root)
-      throw std::invalid_argument("ArticulatedTree::AddChild: a tree added after this one");
-  // In centre-of-mass coordinates every body of a tree moves with every
-  // joint of it (a joint moves the centre): each body's Jacobian spans the
-  // tree's coordinates.
-  for (Body& other : bodies_)
-    if (other.root == body.root)
-      other.dofs.push_back(body.dof);
   body.dofs = bodies_[static_cast<size_t>(parent)].dofs;
+  body.dofs.push_back(body.dof);
   bodies_.push_back(std::move(body));
+  trees_.resize(bodies_.size());
   velocity_.conservativeResize(DofCount() + 1);
   velocity_(DofCount() - 1) = 0;
   angle_.resize(static_cast<size_t>(DofCount()), 0.0);
@@ -67,7 +60,8 @@ int ArticulatedTree::AddChild(int parent, double mass, const Eigen::Vector3d& pr
 void ArticulatedTree::Update() {
   // Parents come before their children (AddChild needs the parent). The
   // pass below is in root-body coordinates (the root's linear coordinate
-  // read as its own velocity); ToCentreOfMass then corrects it.
+  // read as its own velocity); ToCentreOfMass then corrects the velocities
+  // and the velocity-product accelerations.
   for (Body& body : bodies_) {
     const int k = static_cast<int>(body.dofs.size());
     body.jacobian.setZero(6, k);
@@ -98,10 +92,9 @@ void ArticulatedTree::Update() {
     body.v = parent.v + parent.w.cross(d) + rate * u.cross(e);
 
     // Columns of the parent's dofs: the same angular part; the linear part
-    // moved from the parent's centre to this one (v + ω × d). Those of
-    // joints that are not its ancestors are 0 in root-body coordinates.
-    const int kp = body.dof - bodies_[static_cast<size_t>(body.root)].dof;
-    for (int c = 0; c < k; ++c) {
+    // moved from the parent's centre to this one (v + ω × d). Then its own.
+    const int kp = k - 1;
+    for (int c = 0; c < kp; ++c) {
       const Eigen::Vector3d lin = parent.jacobian.block<3, 1>(0, c);
       const Eigen::Vector3d ang = parent.jacobian.block<3, 1>(3, c);
       body.jacobian.block<3, 1>(0, c) = lin + ang.cross(d);
@@ -138,39 +131,51 @@ Eigen::Vector3d ArticulatedTree::TreeCentre(int root) const {
 }
 
 void ArticulatedTree::ToCentreOfMass(int root) {
-  const Body& base = bodies_[static_cast<size_t>(root)];
-  const int first = base.dof;
-  // The centre of mass's Jacobian over the tree's coordinates (its columns
-  // for the linear coordinate are the identity: every body's are) and its
-  // velocity-product acceleration, in root-body coordinates.
-  Eigen::Matrix<double, 3, Eigen::Dynamic> centre = Eigen::MatrixXd::Zero(3, DofCount());
+  Tree& tree = trees_[static_cast<size_t>(root)];
+  const int first = bodies_[static_cast<size_t>(root)].dof;
+  // The centre of mass's Jacobian in root-body coordinates (its columns for
+  // the linear coordinate are the identity: every body's are) and its
+  // velocity-product acceleration.
+  tree.centre.setZero(3, DofCount());
   Eigen::Vector3d centre_bias = Eigen::Vector3d::Zero();
   double mass = 0;
   for (const Body& body : bodies_) {
     if (body.root != root)
       continue;
     for (size_t i = 0; i < body.dofs.size(); ++i)
-      centre.col(body.dofs[i]) +=
+      tree.centre.col(body.dofs[i]) +=
           body.mass * body.jacobian.block<3, 1>(0, static_cast<Eigen::Index>(i));
     centre_bias += body.mass * body.bias_linear;
     mass += body.mass;
   }
-  centre /= mass;
+  tree.centre /= mass;
   centre_bias /= mass;
-  // v_body = v_root + J' q̇_rest with v_root = v_centre − J_centre q̇_rest.
-  const Eigen::Vector3d v_centre = velocity_.segment<3>(first);
-  Eigen::Vector3d shift = Eigen::Vector3d::Zero();  // J_centre q̇_rest
-  for (int k = first + 3; k < DofCount(); ++k)
-    shift += centre.col(k) * velocity_(k);
+  tree.centre.middleCols<3>(first).setZero();  // kept out of the shift below
+  // The root body's velocity is v_centre − J_centre q̇ (over the other
+  // coordinates); the pass above took v_centre for it.
+  tree.shift = tree.centre * velocity_;
   for (Body& body : bodies_) {
     if (body.root != root)
       continue;
-    for (size_t i = 3; i < body.dofs.size(); ++i)
-      body.jacobian.block<3, 1>(0, static_cast<Eigen::Index>(i)) -= centre.col(body.dofs[i]);
+    body.v -= tree.shift;
+    // With the centre's velocity a coordinate, its velocity-product
+    // acceleration is 0, and every body's is the difference.
     body.bias_linear -= centre_bias;
-    body.v -= shift;
   }
-  (void)v_centre;
+}
+
+void ArticulatedTree::SolveVelocity(Eigen::VectorXd* solve) const {
+  *solve = velocity_;
+  for (size_t b = 0; b < bodies_.size(); ++b)
+    if (bodies_[b].parent < 0)
+      solve->segment<3>(bodies_[b].dof) -= trees_[b].shift;
+}
+
+void ArticulatedTree::StateVelocity(const Eigen::VectorXd& solve, Eigen::VectorXd* state) const {
+  *state = solve;
+  for (size_t b = 0; b < bodies_.size(); ++b)
+    if (bodies_[b].parent < 0)
+      state->segment<3>(bodies_[b].dof) += trees_[b].centre * solve;
 }
 
 void ArticulatedTree::MassMatrix(Eigen::MatrixXd* mass) const {

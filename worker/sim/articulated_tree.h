@@ -7,7 +7,15 @@
 // (rather than the root body's), linear momentum is a coordinate times the
 // mass: the joints' motion cannot change it, at any step (with the root
 // body's, a random creature in zero gravity drifted by 2-4% of its parts'
-// momentum). The joint-space equations of motion are
+// momentum).
+//
+// The equations are solved in root-body coordinates, the same but for each
+// root's linear velocity, which is its own body's: there a body's twist
+// depends only on its root's 6 coordinates and its ancestors' joints, so
+// its Jacobian, the rows of its contacts and its share of M are sparse.
+// SolveVelocity and StateVelocity convert between the two at the current
+// positions, and the bias forces carry the centre's term that makes the
+// solve's answer the centre-of-mass coordinates' own. The joint-space equations of motion are
 //   M(q) q̈ = Σ_b J_bᵀ (F_b − 𝕄_b J̇_b q̇ − ω_b × I_b ω_b) + τ,
 // with J_b the body's world twist Jacobian, built recursively from the root
 // (a body's twist depends only on its root's and its ancestors' joints).
@@ -40,8 +48,12 @@ class ArticulatedTree {
   // The velocity coordinate of body b's joint to its parent (-1 for a root),
   // or the first of a root's 6.
   int Dof(int body) const { return bodies_[static_cast<size_t>(body)].dof; }
+  // The coordinates body b's twist depends on in root-body coordinates: its
+  // root's 6, then its ancestors' joints (its Jacobian is 0 elsewhere).
+  const std::vector<int>& Dofs(int body) const { return bodies_[static_cast<size_t>(body)].dofs; }
 
-  // The generalized velocity (q̇); after changing it, call Update().
+  // The generalized velocity (q̇), centre-of-mass coordinates: the state.
+  // After changing it, call Update().
   Eigen::VectorXd& Velocity() { return velocity_; }
   const Eigen::VectorXd& Velocity() const { return velocity_; }
   // A joint's angle, by its velocity coordinate.
@@ -51,6 +63,12 @@ class ArticulatedTree {
   // body from the generalized position and velocity.
   void Update();
 
+  // The state's velocity in root-body coordinates, and back (at the
+  // current positions).
+  void SolveVelocity(Eigen::VectorXd* solve) const;
+  void StateVelocity(const Eigen::VectorXd& solve, Eigen::VectorXd* state) const;
+
+  // In root-body coordinates from here to JacobianTranspose.
   // M(q) (DofCount() square).
   void MassMatrix(Eigen::MatrixXd* mass) const;
   // Σ_b J_bᵀ (m_b g, −ω_b × I_b ω_b) − Σ_b J_bᵀ 𝕄_b J̇_b q̇: gravity, the
@@ -64,7 +82,8 @@ class ArticulatedTree {
   // angular velocity at its centre of mass, world).
   void JacobianTranspose(int body, Eigen::MatrixXd* transposed) const;
   // Moves the positions on by dt at the generalized velocity `velocity`
-  // (symplectic Euler: the velocity the step ends with), then Update().
+  // (state coordinates; symplectic Euler: the velocity the step ends
+  // with), then Update().
   void Integrate(double dt, const Eigen::VectorXd& velocity);
 
   double Mass(int body) const { return bodies_[static_cast<size_t>(body)].mass; }
@@ -95,14 +114,18 @@ class ArticulatedTree {
     Eigen::Vector3d bias_linear = Eigen::Vector3d::Zero();   // J̇ q̇, linear part
     Eigen::Vector3d bias_angular = Eigen::Vector3d::Zero();  // and angular part
   };
-  // Moves the tree of `root` from root-body coordinates to centre-of-mass
-  // ones: every body's Jacobian and velocity-product acceleration less the
-  // centre of mass's, on the coordinates other than the linear velocity.
+  // The tree of `root` in centre-of-mass coordinates: its centre's
+  // Jacobian, each body's velocity and velocity-product acceleration.
   void ToCentreOfMass(int root);
   // The tree's centre of mass (world) at the current poses.
   Eigen::Vector3d TreeCentre(int root) const;
 
+  struct Tree {                                       // by root body; unused for the others
+    Eigen::Matrix<double, 3, Eigen::Dynamic> centre;  // J_centre, 0 on the linear coordinate
+    Eigen::Vector3d shift = Eigen::Vector3d::Zero();  // J_centre q̇: v_centre − v_root
+  };
   std::vector<Body> bodies_;
+  std::vector<Tree> trees_;
   Eigen::VectorXd velocity_;
   std::vector<double> angle_;  // by velocity coordinate; unused for roots'
 };

@@ -59,7 +59,15 @@ constexpr double kLockedShare = 1e-3;
 
 // One solver row over the generalized velocity.
 struct Row {
-  Eigen::VectorXd jacobian;      // J
+  Eigen::VectorXd jacobian;  // J
+  std::vector<int> nonzero;  // the coordinates where J may be nonzero
+  // J · v over the nonzero coordinates only.
+  double Dot(const Eigen::VectorXd& v) const {
+    double sum = 0;
+    for (int k : nonzero)
+      sum += jacobian(k) * v(k);
+    return sum;
+  }
   Eigen::VectorXd response;      // (M + dt D)⁻¹ Jᵀ: the velocity change of a unit impulse
   double inverse_mass = 0;       // 1 / (J · response)
   double push_inverse_mass = 0;  // the push pass's, regularised (kPushCompliance)
@@ -198,9 +206,11 @@ class ArticulatedWorld final : public CreatureWorld {
     ground_contacts_->Update();
     self_collision_->Update();
 
+    // The solve is in root-body coordinates (articulated_tree.h).
+    tree_.SolveVelocity(&start_);
     tree_.MassMatrix(&mass_);
     tree_.BiasForces(gravity_, &forces_);
-    Eigen::VectorXd momentum = mass_ * tree_.Velocity() + dt * forces_;
+    Eigen::VectorXd momentum = mass_ * start_ + dt * forces_;
     const bool dc_servo = config_.motor.model == MotorModel::kDcServo;
     const double stall_impulse = config_.motor_max_torque_nm * dt;
     if (dc_servo) {
@@ -218,6 +228,7 @@ class ArticulatedWorld final : public CreatureWorld {
     for (size_t j = 0; j < joint_dof_.size(); ++j) {
       Row& row = NewRow(n);
       row.jacobian(joint_dof_[j]) = 1;
+      row.nonzero.push_back(joint_dof_[j]);
       row.target = motor_target_[j];
       row.lower = -stall_impulse;
       row.upper = stall_impulse;
@@ -243,10 +254,12 @@ class ArticulatedWorld final : public CreatureWorld {
           // its response is G_a w_a − G_b w_b with G = M⁻¹ Jᵀ per body:
           // 6 solves per body in contact instead of one per row.
           if (a >= 0) {
+            AddNonzero(a, &row);
             tree_.AddPointRow(a, on_a, direction, 1.0, &row.jacobian);
             row.response += BodyResponse(a) * Twist(a, on_a, direction);
           }
           if (b >= 0) {
+            AddNonzero(b, &row);
             tree_.AddPointRow(b, on_b, direction, -1.0, &row.jacobian);
             row.response -= BodyResponse(b) * Twist(b, on_b, direction);
           }
@@ -258,7 +271,7 @@ class ArticulatedWorld final : public CreatureWorld {
         // came in with at the step's start.
         normal_row.target = distance > 0 ? -distance / dt : 0.0;
         if (config_.restitution > 0) {
-          const double approach = normal_row.jacobian.dot(tree_.Velocity());
+          const double approach = normal_row.jacobian.dot(start_);
           if (approach < 0)
             normal_row.target = std::max(normal_row.target, -config_.restitution * approach);
         }
@@ -315,15 +328,15 @@ class ArticulatedWorld final : public CreatureWorld {
       for (int r = 0; r < motor_rows; ++r) {
         Row& row = rows_[static_cast<size_t>(r)];
         const double total =
-            std::clamp(row.impulse + (row.target - row.jacobian.dot(velocity)) * row.inverse_mass,
-                       row.lower, row.upper);
+            std::clamp(row.impulse + (row.target - row.Dot(velocity)) * row.inverse_mass, row.lower,
+                       row.upper);
         velocity += (total - row.impulse) * row.response;
         row.impulse = total;
       }
       for (Contact& contact : contacts_) {
         Row& row = rows_[static_cast<size_t>(contact.first_row)];
-        const double total = std::max(
-            0.0, row.impulse + (row.target - row.jacobian.dot(velocity)) * row.inverse_mass);
+        const double total =
+            std::max(0.0, row.impulse + (row.target - row.Dot(velocity)) * row.inverse_mass);
         velocity += (total - row.impulse) * row.response;
         row.impulse = total;
       }
@@ -338,9 +351,8 @@ class ArticulatedWorld final : public CreatureWorld {
         Row& row = rows_[static_cast<size_t>(contact.first_row)];
         if (row.push_target == 0 && row.push_impulse == 0)
           continue;
-        const double total =
-            std::max(0.0, row.push_impulse +
-                              (row.push_target - row.jacobian.dot(push)) * row.push_inverse_mass);
+        const double total = std::max(
+            0.0, row.push_impulse + (row.push_target - row.Dot(push)) * row.push_inverse_mass);
         push += (total - row.push_impulse) * row.response;
         row.push_impulse = total;
       }
@@ -357,8 +369,9 @@ class ArticulatedWorld final : public CreatureWorld {
           static_cast<btScalar>(rows_[static_cast<size_t>(contact.first_row) + 2].impulse);
     }
 
-    tree_.Velocity() = velocity;
-    tree_.Integrate(dt, velocity + push);
+    tree_.StateVelocity(velocity, &tree_.Velocity());
+    tree_.StateVelocity(velocity + push, &moving_);
+    tree_.Integrate(dt, moving_);
     SyncObjects();
   }
 
@@ -392,6 +405,13 @@ class ArticulatedWorld final : public CreatureWorld {
     return w;
   }
 
+  // Adds body b's coordinates to the row's nonzero ones (once each).
+  void AddNonzero(int body, Row* row) {
+    for (int k : tree_.Dofs(body))
+      if (std::find(row->nonzero.begin(), row->nonzero.end(), k) == row->nonzero.end())
+        row->nonzero.push_back(k);
+  }
+
   // A cleared row; rows_ keeps its rows (and their vectors' memory) from
   // step to step, and the step's are its first row_count_.
   Row& NewRow(int n) {
@@ -400,6 +420,7 @@ class ArticulatedWorld final : public CreatureWorld {
     Row& row = rows_[row_count_++];
     row.jacobian.setZero(n);
     row.response.setZero(n);
+    row.nonzero.clear();
     row.target = row.push_target = row.impulse = row.push_impulse = 0;
     row.lower = row.upper = 0;
     return row;
@@ -416,8 +437,8 @@ class ArticulatedWorld final : public CreatureWorld {
         contact.friction * std::max(rows_[static_cast<size_t>(contact.first_row)].impulse, 0.0);
     if (!(limit > 0) && first.impulse == 0 && second.impulse == 0)
       return;
-    const double v1 = first.jacobian.dot(*velocity);
-    const double v2 = second.jacobian.dot(*velocity);
+    const double v1 = first.Dot(*velocity);
+    const double v2 = second.Dot(*velocity);
     double total_1 = first.impulse - v1 * first.inverse_mass;
     double total_2 = second.impulse - v2 * second.inverse_mass;
     if (total_1 * total_1 + total_2 * total_2 > limit * limit) {
@@ -471,6 +492,8 @@ class ArticulatedWorld final : public CreatureWorld {
   };
   std::vector<AddedBox> boxes_;
   // Per step.
+  Eigen::VectorXd start_;   // the step's start velocity, root-body coordinates
+  Eigen::VectorXd moving_;  // the velocity the positions move at, state coordinates
   Eigen::MatrixXd mass_;
   Eigen::VectorXd forces_;
   Eigen::LLT<Eigen::MatrixXd> factor_;
