@@ -20,8 +20,16 @@ Genome Example(const std::string& name) {
   return LoadGenomeFile(std::string(MOLECUBE_SOURCE_DIR) + "/examples/" + name + ".pbtxt", 30);
 }
 
+// The articulated tree with the DC servo, beside the defaults.
+SimConfig Articulated() {
+  SimConfig c;
+  c.representation = Representation::kArticulated;
+  c.motor.model = MotorModel::kDcServo;
+  return c;
+}
+
 TEST(Simulator, PassiveBlockDroppedAtRestStaysPut) {
-  for (const SimConfig& config : {SimConfig{}}) {
+  for (const SimConfig& config : {SimConfig{}, Articulated()}) {
     const EvaluationResult r = Evaluate(Example("passive_block"), config);
     ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
     EXPECT_LT(std::abs(r.fitness), 0.05);
@@ -43,7 +51,7 @@ TEST(Simulator, OneGenomeInTwoFreshWorldsGivesBitwiseEqualResults) {
   RandomCreatureOptions options;
   Rng rng(5);
   std::vector<Genome> genomes = {Example("walker"), RandomCreature(16, options, rng)};
-  for (const SimConfig& config : {SimConfig{}}) {
+  for (const SimConfig& config : {SimConfig{}, Articulated()}) {
     for (const Genome& g : genomes) {
       const EvaluationResult a = Evaluate(g, config);
       const EvaluationResult b = Evaluate(g, config);
@@ -53,7 +61,7 @@ TEST(Simulator, OneGenomeInTwoFreshWorldsGivesBitwiseEqualResults) {
 }
 
 TEST(Simulator, LimitsEndOkOrUnstableNeverNaN) {
-  for (const SimConfig& config : {SimConfig{}}) {
+  for (const SimConfig& config : {SimConfig{}, Articulated()}) {
     const EvaluationResult r = Evaluate(Example("limits"), config);
     EXPECT_TRUE(r.status == EvalStatus::kOk || r.status == EvalStatus::kUnstable) << r.reason;
     EXPECT_TRUE(std::isfinite(r.fitness));
