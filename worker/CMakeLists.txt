@@ -7,6 +7,7 @@ add_library(molecube_sim STATIC
   sim/controllers/molecube_tree.cc
   sim/controllers/neural_controller.cc
   sim/controllers/sine_controller.cc
+  sim/articulated_solver.cc
   sim/articulated_tree.cc
   sim/articulated_world.cc
   sim/creature_solver.cc

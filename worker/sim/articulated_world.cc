@@ -26,6 +26,7 @@
 #include <Eigen/Cholesky>
 #include <btBulletDynamicsCommon.h>
 
+#include "worker/sim/articulated_solver.h"
 #include "worker/sim/articulated_tree.h"
 #include "worker/sim/bullet_eigen.h"
 #include "worker/sim/creature_world.h"
@@ -41,42 +42,6 @@ namespace {
 // The share of a penetration the push pass removes per step (Bullet's
 // split-impulse default, m_erp2).
 constexpr double kPenetrationErp = 0.8;
-// Iterations of the push pass (as CreatureSolver's).
-constexpr int kPushIterations = 3;
-// The push pass's compliance, as a share of the two bodies' free inverse
-// masses 1/m_a + 1/m_b. A contact the joints nearly lock (two parts of a
-// jammed mechanism) has J M⁻¹ Jᵀ near 0, and removing its penetration
-// unregularised would take joint velocities without bound: 4 of 24 random
-// 8-module creatures blew up at 80 iterations. With it, such a contact is
-// pushed out at most at the rate a free body would be, and an ordinary one
-// loses a tenth of its push.
-constexpr double kPushCompliance = 0.1;
-// A contact row whose J M⁻¹ Jᵀ is below this share of the bodies' free
-// inverse masses is one the joints lock: its points cannot move apart or
-// slide along it (a contact on a hinge's axis, say), and an impulse there
-// would be huge and act on rounding alone. It is left out.
-constexpr double kLockedShare = 1e-3;
-
-// One solver row over the generalized velocity.
-struct Row {
-  Eigen::VectorXd jacobian;  // J
-  std::vector<int> nonzero;  // the coordinates where J may be nonzero
-  // J · v over the nonzero coordinates only.
-  double Dot(const Eigen::VectorXd& v) const {
-    double sum = 0;
-    for (int k : nonzero)
-      sum += jacobian(k) * v(k);
-    return sum;
-  }
-  Eigen::VectorXd response;      // (M + dt D)⁻¹ Jᵀ: the velocity change of a unit impulse
-  double inverse_mass = 0;       // 1 / (J · response)
-  double push_inverse_mass = 0;  // the push pass's, regularised (kPushCompliance)
-  double target = 0;             // the velocity J q̇ should reach
-  double push_target = 0;        // the push velocity that removes the penetration
-  double impulse = 0;
-  double push_impulse = 0;
-  double lower = 0, upper = 0;
-};
 
 class ArticulatedWorld final : public CreatureWorld {
  public:
@@ -221,21 +186,21 @@ class ArticulatedWorld final : public CreatureWorld {
     factor_.compute(mass_);
     Eigen::VectorXd velocity = factor_.solve(momentum);
 
-    row_count_ = 0;
     ++step_;
+    solver_.Begin(n);
     // Motors: the joint's rate meets the command within ±T dt (for a DC
     // servo, the part of its torque beyond the implicit back-EMF above).
     for (size_t j = 0; j < joint_dof_.size(); ++j) {
-      Row& row = NewRow(n);
+      SolverRow& row = solver_.AddMotor();
       row.jacobian(joint_dof_[j]) = 1;
       row.nonzero.push_back(joint_dof_[j]);
+      row.response = factor_.solve(row.jacobian);
       row.target = motor_target_[j];
       row.lower = -stall_impulse;
       row.upper = stall_impulse;
       row.impulse = motor_impulse_[j];
     }
-    const int motor_rows = static_cast<int>(row_count_);
-    contacts_.clear();
+    contact_points_.clear();
     for (int m = 0; m < dispatcher_.getNumManifolds(); ++m) {
       btPersistentManifold* manifold = dispatcher_.getManifoldByIndexInternal(m);
       const int a = BodyOf(manifold->getBody0());
@@ -247,140 +212,62 @@ class ArticulatedWorld final : public CreatureWorld {
         const Eigen::Vector3d on_b = ToEigen(point.getPositionWorldOnB());
         Eigen::Vector3d t1, t2;
         TangentBasis(normal, &t1, &t2);
-        const int first = static_cast<int>(row_count_);
-        for (const Eigen::Vector3d& direction : {normal, t1, t2}) {
-          Row& row = NewRow(n);
+        const double free_inverse_mass =
+            (a >= 0 ? 1.0 / tree_.Mass(a) : 0.0) + (b >= 0 ? 1.0 / tree_.Mass(b) : 0.0);
+        const int contact = solver_.AddContact(point.m_combinedFriction, free_inverse_mass);
+        contact_points_.push_back(&point);
+        const Eigen::Vector3d directions[3] = {normal, t1, t2};
+        for (int k = 0; k < 3; ++k) {
+          SolverRow& row = solver_.ContactRow(contact, k);
           // The row is w_aᵀ V_a − w_bᵀ V_b over the two bodies' twists V, so
-          // its response is G_a w_a − G_b w_b with G = M⁻¹ Jᵀ per body:
+          // its response is G_a w_a − G_b w_b with G = A⁻¹ Jᵀ per body:
           // 6 solves per body in contact instead of one per row.
           if (a >= 0) {
             AddNonzero(a, &row);
-            tree_.AddPointRow(a, on_a, direction, 1.0, &row.jacobian);
-            row.response += BodyResponse(a) * Twist(a, on_a, direction);
+            tree_.AddPointRow(a, on_a, directions[k], 1.0, &row.jacobian);
+            row.response += BodyResponse(a) * Twist(a, on_a, directions[k]);
           }
           if (b >= 0) {
             AddNonzero(b, &row);
-            tree_.AddPointRow(b, on_b, direction, -1.0, &row.jacobian);
-            row.response -= BodyResponse(b) * Twist(b, on_b, direction);
+            tree_.AddPointRow(b, on_b, directions[k], -1.0, &row.jacobian);
+            row.response -= BodyResponse(b) * Twist(b, on_b, directions[k]);
           }
         }
-        Row& normal_row = rows_[static_cast<size_t>(first)];
+        SolverRow& normal_row = solver_.ContactRow(contact, 0);
         const double distance = point.getDistance();
         // Speculative while apart: it may close the gap this step, no more.
         // A bouncing contact (restitution e) leaves at e times the speed it
         // came in with at the step's start.
         normal_row.target = distance > 0 ? -distance / dt : 0.0;
         if (config_.restitution > 0) {
-          const double approach = normal_row.jacobian.dot(start_);
+          const double approach = normal_row.Dot(start_);
           if (approach < 0)
             normal_row.target = std::max(normal_row.target, -config_.restitution * approach);
         }
         normal_row.push_target = distance < 0 ? -distance * kPenetrationErp / dt : 0.0;
-        normal_row.lower = 0;
-        normal_row.upper = 0;  // unused: contacts have no upper limit
         normal_row.impulse = point.m_appliedImpulse;
-        rows_[static_cast<size_t>(first) + 1].impulse = point.m_appliedImpulseLateral1;
-        rows_[static_cast<size_t>(first) + 2].impulse = point.m_appliedImpulseLateral2;
-        const double free_inverse_mass =
-            (a >= 0 ? 1.0 / tree_.Mass(a) : 0.0) + (b >= 0 ? 1.0 / tree_.Mass(b) : 0.0);
-        contacts_.push_back(
-            {&point, first, point.m_combinedFriction, kPushCompliance * free_inverse_mass});
+        solver_.ContactRow(contact, 1).impulse = point.m_appliedImpulseLateral1;
+        solver_.ContactRow(contact, 2).impulse = point.m_appliedImpulseLateral2;
       }
     }
 
-    // Each row's response and effective mass, and the warm start.
-    for (int r = 0; r < motor_rows; ++r)
-      rows_[static_cast<size_t>(r)].response =
-          factor_.solve(rows_[static_cast<size_t>(r)].jacobian);
-    for (size_t r = 0; r < row_count_; ++r) {
-      Row& row = rows_[r];
-      const double w = row.jacobian.dot(row.response);
-      row.inverse_mass = w > 1e-12 ? 1.0 / w : 0.0;
-    }
-    for (Contact& contact : contacts_) {
-      const double locked = kLockedShare * contact.push_compliance / kPushCompliance;
-      for (int k = 0; k < 3; ++k) {
-        Row& row = rows_[static_cast<size_t>(contact.first_row + k)];
-        if (!(row.inverse_mass * locked < 1)) {
-          row.inverse_mass = 0;
-          row.impulse = 0;
-        }
-      }
-      Row& row = rows_[static_cast<size_t>(contact.first_row)];
-      row.push_inverse_mass =
-          row.inverse_mass > 0 ? 1.0 / (1.0 / row.inverse_mass + contact.push_compliance) : 0.0;
-    }
-    for (int r = 0; r < motor_rows; ++r) {
-      Row& row = rows_[static_cast<size_t>(r)];
-      row.impulse = std::clamp(row.impulse, row.lower, row.upper);
-      velocity += row.impulse * row.response;
-    }
-    for (Contact& contact : contacts_) {
-      Row& normal_row = rows_[static_cast<size_t>(contact.first_row)];
-      normal_row.impulse = std::max(normal_row.impulse, 0.0);
-      for (int k = 0; k < 3; ++k) {
-        Row& row = rows_[static_cast<size_t>(contact.first_row + k)];
-        velocity += row.impulse * row.response;
-      }
-    }
-
-    for (int iteration = 0; iteration < config_.solver_iterations; ++iteration) {
-      for (int r = 0; r < motor_rows; ++r) {
-        Row& row = rows_[static_cast<size_t>(r)];
-        const double total =
-            std::clamp(row.impulse + (row.target - row.Dot(velocity)) * row.inverse_mass, row.lower,
-                       row.upper);
-        velocity += (total - row.impulse) * row.response;
-        row.impulse = total;
-      }
-      for (Contact& contact : contacts_) {
-        Row& row = rows_[static_cast<size_t>(contact.first_row)];
-        const double total =
-            std::max(0.0, row.impulse + (row.target - row.Dot(velocity)) * row.inverse_mass);
-        velocity += (total - row.impulse) * row.response;
-        row.impulse = total;
-      }
-      for (Contact& contact : contacts_)
-        SolveFriction(contact, &velocity);
-    }
-
-    // Push pass: the penetration's removal, on velocities of its own.
-    Eigen::VectorXd push = Eigen::VectorXd::Zero(n);
-    for (int iteration = 0; iteration < kPushIterations; ++iteration) {
-      for (Contact& contact : contacts_) {
-        Row& row = rows_[static_cast<size_t>(contact.first_row)];
-        if (row.push_target == 0 && row.push_impulse == 0)
-          continue;
-        const double total = std::max(
-            0.0, row.push_impulse + (row.push_target - row.Dot(push)) * row.push_inverse_mass);
-        push += (total - row.push_impulse) * row.response;
-        row.push_impulse = total;
-      }
-    }
+    solver_.Solve(config_.solver_iterations, &velocity);
+    solver_.Push(&push_);
 
     for (size_t j = 0; j < joint_dof_.size(); ++j)
-      motor_impulse_[j] = rows_[j].impulse;
-    for (Contact& contact : contacts_) {
-      contact.point->m_appliedImpulse =
-          static_cast<btScalar>(rows_[static_cast<size_t>(contact.first_row)].impulse);
-      contact.point->m_appliedImpulseLateral1 =
-          static_cast<btScalar>(rows_[static_cast<size_t>(contact.first_row) + 1].impulse);
-      contact.point->m_appliedImpulseLateral2 =
-          static_cast<btScalar>(rows_[static_cast<size_t>(contact.first_row) + 2].impulse);
+      motor_impulse_[j] = solver_.Motor(static_cast<int>(j)).impulse;
+    for (int c = 0; c < solver_.ContactCount(); ++c) {
+      btManifoldPoint& point = *contact_points_[static_cast<size_t>(c)];
+      point.m_appliedImpulse = static_cast<btScalar>(solver_.ContactRow(c, 0).impulse);
+      point.m_appliedImpulseLateral1 = static_cast<btScalar>(solver_.ContactRow(c, 1).impulse);
+      point.m_appliedImpulseLateral2 = static_cast<btScalar>(solver_.ContactRow(c, 2).impulse);
     }
 
     tree_.StateVelocity(velocity, &tree_.Velocity());
-    tree_.StateVelocity(velocity + push, &moving_);
+    tree_.StateVelocity(velocity + push_, &moving_);
     tree_.Integrate(dt, moving_);
     SyncObjects();
   }
-
-  struct Contact {
-    btManifoldPoint* point;
-    int first_row;  // its normal row; the two friction rows follow
-    double friction;
-    double push_compliance;
-  };
 
   // M⁻¹ J_bᵀ (DofCount() x 6) for this step's factor, made once per step.
   const Eigen::MatrixXd& BodyResponse(int body) {
@@ -406,56 +293,10 @@ class ArticulatedWorld final : public CreatureWorld {
   }
 
   // Adds body b's coordinates to the row's nonzero ones (once each).
-  void AddNonzero(int body, Row* row) {
+  void AddNonzero(int body, SolverRow* row) {
     for (int k : tree_.Dofs(body))
       if (std::find(row->nonzero.begin(), row->nonzero.end(), k) == row->nonzero.end())
         row->nonzero.push_back(k);
-  }
-
-  // A cleared row; rows_ keeps its rows (and their vectors' memory) from
-  // step to step, and the step's are its first row_count_.
-  Row& NewRow(int n) {
-    if (row_count_ == rows_.size())
-      rows_.emplace_back();
-    Row& row = rows_[row_count_++];
-    row.jacobian.setZero(n);
-    row.response.setZero(n);
-    row.nonzero.clear();
-    row.target = row.push_target = row.impulse = row.push_impulse = 0;
-    row.lower = row.upper = 0;
-    return row;
-  }
-
-  // Both friction rows of a contact, clamped together to the disc of
-  // radius μ N. A contact that slides gets one effective mass for both
-  // (the smaller), so that its friction opposes the sliding velocity
-  // (creature_solver.cc says why).
-  void SolveFriction(const Contact& contact, Eigen::VectorXd* velocity) {
-    Row& first = rows_[static_cast<size_t>(contact.first_row) + 1];
-    Row& second = rows_[static_cast<size_t>(contact.first_row) + 2];
-    const double limit =
-        contact.friction * std::max(rows_[static_cast<size_t>(contact.first_row)].impulse, 0.0);
-    if (!(limit > 0) && first.impulse == 0 && second.impulse == 0)
-      return;
-    const double v1 = first.Dot(*velocity);
-    const double v2 = second.Dot(*velocity);
-    double total_1 = first.impulse - v1 * first.inverse_mass;
-    double total_2 = second.impulse - v2 * second.inverse_mass;
-    if (total_1 * total_1 + total_2 * total_2 > limit * limit) {
-      const double mass = std::min(first.inverse_mass, second.inverse_mass);
-      total_1 = first.impulse - v1 * mass;
-      total_2 = second.impulse - v2 * mass;
-      const double length2 = total_1 * total_1 + total_2 * total_2;
-      if (length2 > limit * limit) {
-        const double scale = limit > 0 ? limit / std::sqrt(length2) : 0.0;
-        total_1 *= scale;
-        total_2 *= scale;
-      }
-    }
-    *velocity += (total_1 - first.impulse) * first.response;
-    *velocity += (total_2 - second.impulse) * second.response;
-    first.impulse = total_1;
-    second.impulse = total_2;
   }
 
   // Two tangents of a unit normal that depend on the normal alone, so that
@@ -497,9 +338,9 @@ class ArticulatedWorld final : public CreatureWorld {
   Eigen::MatrixXd mass_;
   Eigen::VectorXd forces_;
   Eigen::LLT<Eigen::MatrixXd> factor_;
-  std::vector<Row> rows_;
-  size_t row_count_ = 0;
-  std::vector<Contact> contacts_;
+  RowSolver solver_;
+  std::vector<btManifoldPoint*> contact_points_;  // by the solver's contact
+  Eigen::VectorXd push_;
   long step_ = 0;
   std::vector<Eigen::MatrixXd> body_response_;
   std::vector<long> body_response_step_;

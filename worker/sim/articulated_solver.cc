@@ -1,0 +1,163 @@
+#include "worker/sim/articulated_solver.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace molecube::sim {
+
+namespace {
+
+// Iterations of the push pass (as CreatureSolver's).
+constexpr int kPushIterations = 3;
+// The push pass's compliance, as a share of the two bodies' free inverse
+// masses 1/m_a + 1/m_b. A contact the joints nearly lock (two parts of a
+// jammed mechanism) has J A⁻¹ Jᵀ near 0, and removing its penetration
+// unregularised would take joint velocities without bound: 4 of 24 random
+// 8-module creatures blew up at 80 iterations. With it, such a contact is
+// pushed out at most at the rate a free body would be, and an ordinary one
+// loses a tenth of its push.
+constexpr double kPushCompliance = 0.1;
+// A contact row whose J A⁻¹ Jᵀ is below this share of the bodies' free
+// inverse masses is one the joints lock: its points cannot move apart or
+// slide along it (a contact on a hinge's axis, say), and an impulse there
+// would be huge and act on rounding alone. It is left out.
+constexpr double kLockedShare = 1e-3;
+
+}  // namespace
+
+void RowSolver::Begin(int n) {
+  n_ = n;
+  row_count_ = 0;
+  motor_rows_ = 0;
+  contacts_.clear();
+}
+
+SolverRow& RowSolver::NewRow() {
+  if (row_count_ == rows_.size())
+    rows_.emplace_back();
+  SolverRow& row = rows_[row_count_++];
+  row.jacobian.setZero(n_);
+  row.response.setZero(n_);
+  row.nonzero.clear();
+  row.target = row.push_target = row.impulse = row.push_impulse = 0;
+  row.lower = row.upper = 0;
+  row.inverse_mass = row.push_inverse_mass = 0;
+  return row;
+}
+
+SolverRow& RowSolver::AddMotor() {
+  ++motor_rows_;
+  return NewRow();
+}
+
+int RowSolver::AddContact(double friction, double free_inverse_mass) {
+  const int first = static_cast<int>(row_count_);
+  for (int k = 0; k < 3; ++k)
+    NewRow();
+  contacts_.push_back({first, friction, kPushCompliance * free_inverse_mass});
+  return static_cast<int>(contacts_.size()) - 1;
+}
+
+void RowSolver::Solve(int iterations, Eigen::VectorXd* velocity) {
+  for (size_t r = 0; r < row_count_; ++r) {
+    SolverRow& row = rows_[r];
+    const double w = row.jacobian.dot(row.response);
+    row.inverse_mass = w > 1e-12 ? 1.0 / w : 0.0;
+  }
+  for (const Contact& contact : contacts_) {
+    const double locked = kLockedShare * contact.push_compliance / kPushCompliance;
+    for (int k = 0; k < 3; ++k) {
+      SolverRow& row = rows_[static_cast<size_t>(contact.first_row + k)];
+      if (!(row.inverse_mass * locked < 1)) {
+        row.inverse_mass = 0;
+        row.impulse = 0;
+      }
+    }
+    SolverRow& row = rows_[static_cast<size_t>(contact.first_row)];
+    row.push_inverse_mass =
+        row.inverse_mass > 0 ? 1.0 / (1.0 / row.inverse_mass + contact.push_compliance) : 0.0;
+  }
+
+  // The warm start, within each row's limits.
+  for (int r = 0; r < motor_rows_; ++r) {
+    SolverRow& row = rows_[static_cast<size_t>(r)];
+    row.impulse = std::clamp(row.impulse, row.lower, row.upper);
+    *velocity += row.impulse * row.response;
+  }
+  for (const Contact& contact : contacts_) {
+    SolverRow& normal_row = rows_[static_cast<size_t>(contact.first_row)];
+    normal_row.impulse = std::max(normal_row.impulse, 0.0);
+    for (int k = 0; k < 3; ++k) {
+      const SolverRow& row = rows_[static_cast<size_t>(contact.first_row + k)];
+      *velocity += row.impulse * row.response;
+    }
+  }
+
+  // Motors, then contacts, then friction, in every iteration.
+  for (int iteration = 0; iteration < iterations; ++iteration) {
+    for (int r = 0; r < motor_rows_; ++r) {
+      SolverRow& row = rows_[static_cast<size_t>(r)];
+      const double total =
+          std::clamp(row.impulse + (row.target - row.Dot(*velocity)) * row.inverse_mass, row.lower,
+                     row.upper);
+      *velocity += (total - row.impulse) * row.response;
+      row.impulse = total;
+    }
+    for (const Contact& contact : contacts_) {
+      SolverRow& row = rows_[static_cast<size_t>(contact.first_row)];
+      const double total =
+          std::max(0.0, row.impulse + (row.target - row.Dot(*velocity)) * row.inverse_mass);
+      *velocity += (total - row.impulse) * row.response;
+      row.impulse = total;
+    }
+    for (const Contact& contact : contacts_)
+      SolveFriction(static_cast<size_t>(contact.first_row), contact.friction, velocity);
+  }
+}
+
+void RowSolver::Push(Eigen::VectorXd* push) {
+  push->setZero(n_);
+  for (int iteration = 0; iteration < kPushIterations; ++iteration) {
+    for (const Contact& contact : contacts_) {
+      SolverRow& row = rows_[static_cast<size_t>(contact.first_row)];
+      if (row.push_target == 0 && row.push_impulse == 0)
+        continue;
+      const double total = std::max(
+          0.0, row.push_impulse + (row.push_target - row.Dot(*push)) * row.push_inverse_mass);
+      *push += (total - row.push_impulse) * row.response;
+      row.push_impulse = total;
+    }
+  }
+}
+
+// Clamped together to the disc of radius μ N. A contact that slides gets
+// one effective mass for both rows (the smaller), so that its friction
+// opposes the sliding velocity (creature_solver.cc says why).
+void RowSolver::SolveFriction(size_t first_row, double friction, Eigen::VectorXd* velocity) {
+  SolverRow& first = rows_[first_row + 1];
+  SolverRow& second = rows_[first_row + 2];
+  const double limit = friction * std::max(rows_[first_row].impulse, 0.0);
+  if (!(limit > 0) && first.impulse == 0 && second.impulse == 0)
+    return;
+  const double v1 = first.Dot(*velocity);
+  const double v2 = second.Dot(*velocity);
+  double total_1 = first.impulse - v1 * first.inverse_mass;
+  double total_2 = second.impulse - v2 * second.inverse_mass;
+  if (total_1 * total_1 + total_2 * total_2 > limit * limit) {
+    const double mass = std::min(first.inverse_mass, second.inverse_mass);
+    total_1 = first.impulse - v1 * mass;
+    total_2 = second.impulse - v2 * mass;
+    const double length2 = total_1 * total_1 + total_2 * total_2;
+    if (length2 > limit * limit) {
+      const double scale = limit > 0 ? limit / std::sqrt(length2) : 0.0;
+      total_1 *= scale;
+      total_2 *= scale;
+    }
+  }
+  *velocity += (total_1 - first.impulse) * first.response;
+  *velocity += (total_2 - second.impulse) * second.response;
+  first.impulse = total_1;
+  second.impulse = total_2;
+}
+
+}  // namespace molecube::sim
