@@ -31,6 +31,14 @@ add_library(molecube_sim STATIC
   sim/terrain_cache.cc
   sim/world_settings.cc
 )
+# The articulated tree's linear algebra is Eigen's templates, which cost
+# 10-30x unoptimised: in a Debug build (the checked build's) these files
+# are compiled with -O1, asserts and sanitizers still on.
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set_source_files_properties(sim/articulated_solver.cc sim/articulated_tree.cc
+                              sim/articulated_world.cc PROPERTIES COMPILE_OPTIONS "-O1")
+endif()
+
 target_link_libraries(molecube_sim PUBLIC molecube_model PkgConfig::BULLET Eigen3::Eigen)
 
 add_executable(molecube-sim sim_main.cc)
