@@ -97,9 +97,8 @@ void RowSolver::Solve(int iterations, Eigen::VectorXd* velocity) {
   for (int iteration = 0; iteration < iterations; ++iteration) {
     for (int r = 0; r < motor_rows_; ++r) {
       SolverRow& row = rows_[static_cast<size_t>(r)];
-      const double total =
-          std::clamp(row.impulse + (row.target - row.Dot(*velocity)) * row.inverse_mass, row.lower,
-                     row.upper);
+      const double total = std::clamp(
+          row.impulse + (row.target - row.Dot(*velocity)) * row.inverse_mass, row.lower, row.upper);
       *velocity += (total - row.impulse) * row.response;
       row.impulse = total;
     }

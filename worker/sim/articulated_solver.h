@@ -24,8 +24,8 @@ struct SolverRow {
   std::vector<int> nonzero;  // the coordinates where J may be nonzero
   Eigen::VectorXd response;  // A⁻¹ Jᵀ: the velocity change of a unit impulse
   double target = 0;         // the velocity J q̇ should reach
-  double push_target = 0;    // contacts' normal rows: the push velocity that removes the penetration
-  double impulse = 0;        // in: the warm start; out: this step's
+  double push_target = 0;  // contacts' normal rows: the push velocity that removes the penetration
+  double impulse = 0;      // in: the warm start; out: this step's
   double lower = 0, upper = 0;  // motors' limits
 
   // J · v over the nonzero coordinates only.
