@@ -251,13 +251,19 @@ void ArticulatedTree::Integrate(double dt, const Eigen::VectorXd& velocity) {
       angle_[static_cast<size_t>(body.dof)] += dt * velocity(body.dof);
     }
   }
-  // The turned tree, then moved so that its centre of mass is where its
-  // velocity coordinate takes it.
+  // The turned tree, then moved as a whole so that its centre of mass is
+  // where its velocity coordinate takes it. Nothing else Update() computes
+  // depends on where the tree is, only on its shape and velocities, so the
+  // move is a translation of every pose.
   Update();
-  for (size_t b = 0; b < bodies_.size(); ++b)
-    if (bodies_[b].parent < 0)
-      bodies_[b].pose.translation() += centre_after[b] - TreeCentre(static_cast<int>(b));
-  Update();
+  for (size_t b = 0; b < bodies_.size(); ++b) {
+    if (bodies_[b].parent >= 0)
+      continue;
+    const Eigen::Vector3d move = centre_after[b] - TreeCentre(static_cast<int>(b));
+    for (Body& body : bodies_)
+      if (body.root == static_cast<int>(b))
+        body.pose.translation() += move;
+  }
 }
 
 }  // namespace molecube::sim
