@@ -29,6 +29,7 @@ add_library(molecube_sim STATIC
   sim/tasks/terrain_task.cc
   sim/terrain.cc
   sim/terrain_cache.cc
+  sim/tree_factor.cc
   sim/world_settings.cc
 )
 # The articulated tree's linear algebra is Eigen's templates, which cost
@@ -36,7 +37,7 @@ add_library(molecube_sim STATIC
 # are compiled with -O1, asserts and sanitizers still on.
 if(CMAKE_BUILD_TYPE STREQUAL "Debug")
   set_source_files_properties(sim/articulated_solver.cc sim/articulated_tree.cc
-                              sim/articulated_world.cc PROPERTIES COMPILE_OPTIONS "-O1")
+                              sim/articulated_world.cc sim/tree_factor.cc PROPERTIES COMPILE_OPTIONS "-O1")
 endif()
 
 target_link_libraries(molecube_sim PUBLIC molecube_model PkgConfig::BULLET Eigen3::Eigen)

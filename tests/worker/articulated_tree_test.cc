@@ -3,13 +3,18 @@
 // fixed seed): the mass matrix is the kinetic energy's, the velocity-product
 // accelerations are the twists' derivative at q̈ = 0, the linear coordinate
 // is the centre of mass's velocity, and a free tree keeps its momentum.
+// And TreeFactor, the mass matrix's factorisation without fill-in, against
+// a dense Cholesky factor of the same matrix.
 #include "worker/sim/articulated_tree.h"
 
 #include <cmath>
 #include <random>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <gtest/gtest.h>
+
+#include "worker/sim/tree_factor.h"
 
 namespace molecube::sim {
 namespace {
@@ -165,6 +170,82 @@ TEST(ArticulatedTree, FreeTreeKeepsItsMomentumAndEnergyStaysBounded) {
     EXPECT_LT(worst_energy, 1e-3 * e0) << "trial " << trial;
     EXPECT_LT((AngularMomentum(t) - l0).norm(), 1e-3 * (scale_l + l0.norm())) << "trial " << trial;
   }
+}
+
+// A random tree and, every other trial, a second one (a free box): two
+// roots in one generalized velocity, as a task's world has.
+RandomTree MakeForest(std::mt19937& rng, int trial) {
+  RandomTree t = MakeTree(rng, 2 + trial % 12);
+  if (trial % 2 == 1) {
+    Eigen::Isometry3d box = Eigen::Isometry3d::Identity();
+    box.translation() = RandomVector(rng, 1.0);
+    t.tree.AddRoot(0.5, {0.004, 0.005, 0.006}, box);
+  }
+  return t;
+}
+
+// The coordinates of body b's rows as the solver takes them: descending.
+std::vector<int> Support(const ArticulatedTree& tree, int body) {
+  return {tree.Dofs(body).rbegin(), tree.Dofs(body).rend()};
+}
+
+TEST(TreeFactor, SolvesLikeADenseCholeskyFactor) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 60; ++trial) {
+    const RandomTree t = MakeForest(rng, trial);
+    Eigen::MatrixXd mass;
+    t.tree.MassMatrix(&mass);
+    TreeFactor factor;
+    factor.Compute(mass, t.tree.DofParents());
+    const Eigen::VectorXd b = Eigen::VectorXd::Random(t.tree.DofCount());
+    Eigen::VectorXd x = b;
+    factor.Solve(&x);
+    const Eigen::VectorXd expected = mass.llt().solve(b);
+    EXPECT_TRUE(x.isApprox(expected, 1e-9)) << "trial " << trial;
+  }
+}
+
+// What the solver relies on: for rows J and K on two bodies' coordinates,
+// y = L⁻ᵀ Jᵀ computed on J's coordinates alone gives yᵀ D⁻¹ z = J M⁻¹ Kᵀ,
+// and L⁻¹ D⁻¹ y = M⁻¹ Jᵀ. With any fill-in, y would be nonzero elsewhere,
+// the restricted half solve would miss those terms, and both would fail.
+TEST(TreeFactor, HalfSolvesOnABodysPathGiveTheEffectiveMasses) {
+  std::mt19937 rng(12);
+  for (int trial = 0; trial < 60; ++trial) {
+    const RandomTree t = MakeForest(rng, trial);
+    const int n = t.tree.DofCount();
+    Eigen::MatrixXd mass;
+    t.tree.MassMatrix(&mass);
+    TreeFactor factor;
+    factor.Compute(mass, t.tree.DofParents());
+    const Eigen::LLT<Eigen::MatrixXd> dense(mass);
+    std::uniform_int_distribution<int> pick(0, t.tree.BodyCount() - 1);
+    const int a = pick(rng), b = pick(rng);
+    Eigen::VectorXd j = Eigen::VectorXd::Zero(n), k = Eigen::VectorXd::Zero(n);
+    for (int c : t.tree.Dofs(a))
+      j(c) = std::uniform_real_distribution<double>(-1, 1)(rng);
+    for (int c : t.tree.Dofs(b))
+      k(c) = std::uniform_real_distribution<double>(-1, 1)(rng);
+    Eigen::VectorXd y = j, z = k;
+    factor.TransposeSolve(Support(t.tree, a), &y);
+    factor.TransposeSolve(Support(t.tree, b), &z);
+    Eigen::VectorXd scaled(n);
+    for (int c = 0; c < n; ++c)
+      scaled(c) = y(c) / factor.Diagonal(c);
+    const double jj = j.dot(dense.solve(j)), jk = j.dot(dense.solve(k));
+    EXPECT_NEAR(y.dot(scaled), jj, 1e-9 * std::abs(jj)) << "trial " << trial;
+    EXPECT_NEAR(scaled.dot(z), jk, 1e-9 * (std::abs(jk) + jj)) << "trial " << trial;
+    factor.LowerSolve(&scaled);
+    EXPECT_TRUE(scaled.isApprox(dense.solve(j), 1e-9)) << "trial " << trial;
+  }
+}
+
+TEST(TreeFactor, RefusesAMatrixThatIsNotPositiveDefinite) {
+  Eigen::MatrixXd mass = Eigen::MatrixXd::Identity(3, 3);
+  mass(1, 1) = -1;
+  TreeFactor factor;
+  EXPECT_THROW(factor.Compute(mass, {-1, 0, 1}), std::runtime_error);
+  EXPECT_THROW(factor.Compute(mass, {-1, 0}), std::invalid_argument);
 }
 
 }  // namespace

@@ -36,12 +36,11 @@ SolverRow& RowSolver::NewRow() {
   if (row_count_ == rows_.size())
     rows_.emplace_back();
   SolverRow& row = rows_[row_count_++];
-  row.jacobian.setZero(n_);
-  row.response.setZero(n_);
-  row.nonzero.clear();
+  row.support.clear();
+  row.jacobian.clear();
   row.target = row.push_target = row.impulse = row.push_impulse = 0;
   row.lower = row.upper = 0;
-  row.inverse_mass = row.push_inverse_mass = 0;
+  row.inverse_mass = row.push_inverse_mass = row.free_velocity = 0;
   return row;
 }
 
@@ -58,11 +57,27 @@ int RowSolver::AddContact(double friction, double free_inverse_mass) {
   return static_cast<int>(contacts_.size()) - 1;
 }
 
-void RowSolver::Solve(int iterations, Eigen::VectorXd* velocity) {
+void RowSolver::Solve(const TreeFactor& factor, int iterations, Eigen::VectorXd* velocity) {
+  factor_ = &factor;
+  work_.setZero(n_);
   for (size_t r = 0; r < row_count_; ++r) {
     SolverRow& row = rows_[r];
-    const double w = row.jacobian.dot(row.response);
+    const size_t size = row.support.size();
+    for (size_t k = 0; k < size; ++k)
+      work_(row.support[k]) = row.jacobian[k];
+    factor.TransposeSolve(row.support, &work_);
+    row.y.resize(size);
+    row.scaled.resize(size);
+    double w = 0;
+    for (size_t k = 0; k < size; ++k) {
+      const int c = row.support[k];
+      row.y[k] = work_(c);
+      row.scaled[k] = work_(c) / factor.Diagonal(c);
+      w += row.y[k] * row.scaled[k];
+      work_(c) = 0;
+    }
     row.inverse_mass = w > 1e-12 ? 1.0 / w : 0.0;
+    row.free_velocity = row.Dot(*velocity);
   }
   for (const Contact& contact : contacts_) {
     const double locked = kLockedShare * contact.push_compliance / kPushCompliance;
@@ -79,17 +94,18 @@ void RowSolver::Solve(int iterations, Eigen::VectorXd* velocity) {
   }
 
   // The warm start, within each row's limits.
+  s_.setZero(n_);
   for (int r = 0; r < motor_rows_; ++r) {
     SolverRow& row = rows_[static_cast<size_t>(r)];
     row.impulse = std::clamp(row.impulse, row.lower, row.upper);
-    *velocity += row.impulse * row.response;
+    Apply(row, row.impulse, &s_);
   }
   for (const Contact& contact : contacts_) {
     SolverRow& normal_row = rows_[static_cast<size_t>(contact.first_row)];
     normal_row.impulse = std::max(normal_row.impulse, 0.0);
     for (int k = 0; k < 3; ++k) {
       const SolverRow& row = rows_[static_cast<size_t>(contact.first_row + k)];
-      *velocity += row.impulse * row.response;
+      Apply(row, row.impulse, &s_);
     }
   }
 
@@ -97,49 +113,54 @@ void RowSolver::Solve(int iterations, Eigen::VectorXd* velocity) {
   for (int iteration = 0; iteration < iterations; ++iteration) {
     for (int r = 0; r < motor_rows_; ++r) {
       SolverRow& row = rows_[static_cast<size_t>(r)];
-      const double total = std::clamp(
-          row.impulse + (row.target - row.Dot(*velocity)) * row.inverse_mass, row.lower, row.upper);
-      *velocity += (total - row.impulse) * row.response;
+      const double v = row.free_velocity + Velocity(row, s_);
+      const double total =
+          std::clamp(row.impulse + (row.target - v) * row.inverse_mass, row.lower, row.upper);
+      Apply(row, total - row.impulse, &s_);
       row.impulse = total;
     }
     for (const Contact& contact : contacts_) {
       SolverRow& row = rows_[static_cast<size_t>(contact.first_row)];
-      const double total =
-          std::max(0.0, row.impulse + (row.target - row.Dot(*velocity)) * row.inverse_mass);
-      *velocity += (total - row.impulse) * row.response;
+      const double v = row.free_velocity + Velocity(row, s_);
+      const double total = std::max(0.0, row.impulse + (row.target - v) * row.inverse_mass);
+      Apply(row, total - row.impulse, &s_);
       row.impulse = total;
     }
     for (const Contact& contact : contacts_)
-      SolveFriction(static_cast<size_t>(contact.first_row), contact.friction, velocity);
+      SolveFriction(static_cast<size_t>(contact.first_row), contact.friction);
   }
+  factor.LowerSolve(&s_);
+  *velocity += s_;
 }
 
 void RowSolver::Push(Eigen::VectorXd* push) {
-  push->setZero(n_);
+  s_.setZero(n_);
   for (int iteration = 0; iteration < kPushIterations; ++iteration) {
     for (const Contact& contact : contacts_) {
       SolverRow& row = rows_[static_cast<size_t>(contact.first_row)];
       if (row.push_target == 0 && row.push_impulse == 0)
         continue;
       const double total = std::max(
-          0.0, row.push_impulse + (row.push_target - row.Dot(*push)) * row.push_inverse_mass);
-      *push += (total - row.push_impulse) * row.response;
+          0.0, row.push_impulse + (row.push_target - Velocity(row, s_)) * row.push_inverse_mass);
+      Apply(row, total - row.push_impulse, &s_);
       row.push_impulse = total;
     }
   }
+  factor_->LowerSolve(&s_);
+  *push = s_;
 }
 
 // Clamped together to the disc of radius μ N. A contact that slides gets
 // one effective mass for both rows (the smaller), so that its friction
 // opposes the sliding velocity (creature_solver.cc says why).
-void RowSolver::SolveFriction(size_t first_row, double friction, Eigen::VectorXd* velocity) {
+void RowSolver::SolveFriction(size_t first_row, double friction) {
   SolverRow& first = rows_[first_row + 1];
   SolverRow& second = rows_[first_row + 2];
   const double limit = friction * std::max(rows_[first_row].impulse, 0.0);
   if (!(limit > 0) && first.impulse == 0 && second.impulse == 0)
     return;
-  const double v1 = first.Dot(*velocity);
-  const double v2 = second.Dot(*velocity);
+  const double v1 = first.free_velocity + Velocity(first, s_);
+  const double v2 = second.free_velocity + Velocity(second, s_);
   double total_1 = first.impulse - v1 * first.inverse_mass;
   double total_2 = second.impulse - v2 * second.inverse_mass;
   if (total_1 * total_1 + total_2 * total_2 > limit * limit) {
@@ -153,8 +174,8 @@ void RowSolver::SolveFriction(size_t first_row, double friction, Eigen::VectorXd
       total_2 *= scale;
     }
   }
-  *velocity += (total_1 - first.impulse) * first.response;
-  *velocity += (total_2 - second.impulse) * second.response;
+  Apply(first, total_1 - first.impulse, &s_);
+  Apply(second, total_2 - second.impulse, &s_);
   first.impulse = total_1;
   second.impulse = total_2;
 }

@@ -1,44 +1,56 @@
 // The articulated world's constraint solver: projected Gauss-Seidel over
 // rows of a generalized velocity, each row solved against its own effective
-// mass 1 / (J A⁻¹ Jᵀ), A the joint-space mass matrix the world factorised
-// (so a contact sees the tree's mass, not one body's). Rows are motors
-// (both limits), then contacts: a normal row that pushes and never pulls,
-// and two friction rows clamped together to Coulomb's disc. Every row starts
-// from the impulse the caller gives it (the last step's). Penetration is
-// removed in a push pass of its own, on velocities that move the bodies
-// this step and are then forgotten (split impulse).
+// mass 1 / (J M⁻¹ Jᵀ), M the joint-space mass matrix (so a contact sees the
+// tree's mass, not one body's). Rows are motors (both limits), then
+// contacts: a normal row that pushes and never pulls, and two friction rows
+// clamped together to Coulomb's disc. Every row starts from the impulse the
+// caller gives it (the last step's). Penetration is removed in a push pass
+// of its own, on velocities that move the bodies this step and are then
+// forgotten (split impulse).
 //
-// The caller fills each row's Jacobian, response (A⁻¹ Jᵀ), targets and
-// warm-start impulse; this class owns the iterations. Rows and their
-// vectors' memory are kept from step to step.
+// With M = Lᵀ D L (tree_factor.h) and y = L⁻ᵀ Jᵀ for each row, the velocity
+// is v = v_free + L⁻¹ s with s = D⁻¹ Σ y λ, and a row's velocity is
+// J v_free + yᵀ s: both the row's read of s and its impulse's update of s
+// span only the row's own coordinates (a body's path to the root), not all
+// n of the tree. L⁻¹ s is taken once, at the end.
+//
+// The caller fills each row's support, Jacobian, targets and warm-start
+// impulse; this class owns the iterations. Rows and their vectors' memory
+// are kept from step to step.
 #pragma once
 
 #include <vector>
 
 #include <Eigen/Core>
 
+#include "worker/sim/tree_factor.h"
+
 namespace molecube::sim {
 
 struct SolverRow {
-  Eigen::VectorXd jacobian;  // J
-  std::vector<int> nonzero;  // the coordinates where J may be nonzero
-  Eigen::VectorXd response;  // A⁻¹ Jᵀ: the velocity change of a unit impulse
-  double target = 0;         // the velocity J q̇ should reach
+  // The coordinates where J may be nonzero, closed under the tree's
+  // parents, in descending order: one body's Dofs(), or two bodies' merged.
+  std::vector<int> support;
+  std::vector<double> jacobian;  // J on the support
+  double target = 0;             // the velocity J q̇ should reach
   double push_target = 0;  // contacts' normal rows: the push velocity that removes the penetration
   double impulse = 0;      // in: the warm start; out: this step's
   double lower = 0, upper = 0;  // motors' limits
 
-  // J · v over the nonzero coordinates only.
+  // J · v.
   double Dot(const Eigen::VectorXd& v) const {
     double sum = 0;
-    for (int k : nonzero)
-      sum += jacobian(k) * v(k);
+    for (size_t k = 0; k < support.size(); ++k)
+      sum += jacobian[k] * v(support[k]);
     return sum;
   }
 
  private:
   friend class RowSolver;
-  double inverse_mass = 0;       // 1 / (J · response); 0 for a row left out
+  std::vector<double> y;         // L⁻ᵀ Jᵀ on the support
+  std::vector<double> scaled;    // D⁻¹ y
+  double free_velocity = 0;      // J v_free
+  double inverse_mass = 0;       // 1 / (yᵀ D⁻¹ y); 0 for a row left out
   double push_inverse_mass = 0;  // the push pass's, regularised (kPushCompliance)
   double push_impulse = 0;
 };
@@ -61,16 +73,30 @@ class RowSolver {
   int MotorCount() const { return motor_rows_; }
   int ContactCount() const { return static_cast<int>(contacts_.size()); }
 
-  // Once every row is filled: effective masses, the rows the joints lock
-  // left out, the warm starts added to *velocity, then `iterations` passes.
-  void Solve(int iterations, Eigen::VectorXd* velocity);
-  // The push velocities that remove the contacts' penetrations.
+  // Once every row is filled: effective masses from `factor` (this step's
+  // M), the rows the joints lock left out, the warm starts, then
+  // `iterations` passes. *velocity is the free velocity on entry, the
+  // step's end velocity on return.
+  void Solve(const TreeFactor& factor, int iterations, Eigen::VectorXd* velocity);
+  // The push velocities that remove the contacts' penetrations (after Solve).
   void Push(Eigen::VectorXd* push);
 
  private:
   SolverRow& NewRow();
   // Both friction rows of the contact whose normal row is first_row.
-  void SolveFriction(size_t first_row, double friction, Eigen::VectorXd* velocity);
+  void SolveFriction(size_t first_row, double friction);
+  // J v of a row, with *s the impulses' D⁻¹ Σ y λ so far.
+  static double Velocity(const SolverRow& row, const Eigen::VectorXd& s) {
+    double sum = 0;
+    for (size_t k = 0; k < row.support.size(); ++k)
+      sum += row.y[k] * s(row.support[k]);
+    return sum;
+  }
+  // Adds a row's impulse change to *s.
+  static void Apply(const SolverRow& row, double change, Eigen::VectorXd* s) {
+    for (size_t k = 0; k < row.support.size(); ++k)
+      (*s)(row.support[k]) += change * row.scaled[k];
+  }
 
   struct Contact {
     int first_row;
@@ -78,6 +104,9 @@ class RowSolver {
     double push_compliance;
   };
   int n_ = 0;
+  const TreeFactor* factor_ = nullptr;  // Solve's, for Push
+  Eigen::VectorXd s_;                   // D⁻¹ Σ y λ (Solve), then the push's (Push)
+  Eigen::VectorXd work_;                // zero between rows
   std::vector<SolverRow> rows_;
   size_t row_count_ = 0;  // this step's rows are rows_[0, row_count_)
   int motor_rows_ = 0;

@@ -21,8 +21,10 @@ int ArticulatedTree::AddRoot(double mass, const Eigen::Vector3d& principal_inert
   body.root = BodyCount() - 1;
   body.pose = pose;
   trees_.resize(bodies_.size());
-  for (int k = 0; k < 6; ++k)
+  for (int k = 0; k < 6; ++k) {
     body.dofs.push_back(body.dof + k);
+    dof_parent_.push_back(k == 0 ? -1 : body.dof + k - 1);
+  }
   velocity_.conservativeResize(DofCount() + 6);
   velocity_.tail<6>().setZero();
   angle_.resize(static_cast<size_t>(DofCount()), 0.0);
@@ -47,6 +49,7 @@ int ArticulatedTree::AddChild(int parent, double mass, const Eigen::Vector3d& pr
   body.axis = (parent_pose.linear().transpose() * axis).normalized();
   body.rest = parent_pose.inverse() * pose;
   body.dofs = bodies_[static_cast<size_t>(parent)].dofs;
+  dof_parent_.push_back(body.dofs.back());
   body.dofs.push_back(body.dof);
   bodies_.push_back(std::move(body));
   trees_.resize(bodies_.size());

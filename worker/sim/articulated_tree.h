@@ -51,6 +51,10 @@ class ArticulatedTree {
   // The coordinates body b's twist depends on in root-body coordinates: its
   // root's 6, then its ancestors' joints (its Jacobian is 0 elsewhere).
   const std::vector<int>& Dofs(int body) const { return bodies_[static_cast<size_t>(body)].dofs; }
+  // Each coordinate's parent in root-body coordinates (the one before it on
+  // its way to the root, -1 for a root's first): the pattern of the mass
+  // matrix (tree_factor.h).
+  const std::vector<int>& DofParents() const { return dof_parent_; }
 
   // The generalized velocity (q̇), centre-of-mass coordinates: the state.
   // After changing it, call Update().
@@ -128,6 +132,7 @@ class ArticulatedTree {
   std::vector<Tree> trees_;
   Eigen::VectorXd velocity_;
   std::vector<double> angle_;  // by velocity coordinate; unused for roots'
+  std::vector<int> dof_parent_;
 };
 
 }  // namespace molecube::sim

@@ -10,7 +10,8 @@
 // A step (symplectic Euler, like Bullet's):
 //   1. contacts at the current poses;
 //   2. the free velocity: (M + dt D) q̇* = M q̇ + dt (bias forces), D the
-//      DC servos' back-EMF damping T / ω₀ on their joints (implicit);
+//      DC servos' back-EMF damping T / ω₀ on their joints (implicit), with
+//      M factorised without fill-in (tree_factor.h);
 //   3. projected Gauss-Seidel on the motor, contact and friction rows,
 //      each started from its last impulse: a motor tracks its command
 //      within ±T dt; a contact pushes, never pulls; friction lies in the
@@ -20,10 +21,10 @@
 //   5. positions integrated at the step's end velocity.
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <vector>
 
-#include <Eigen/Cholesky>
 #include <btBulletDynamicsCommon.h>
 
 #include "worker/sim/articulated_solver.h"
@@ -33,6 +34,7 @@
 #include "worker/sim/ground_contacts.h"
 #include "worker/sim/group_bodies.h"
 #include "worker/sim/self_collision.h"
+#include "worker/sim/tree_factor.h"
 #include "worker/sim/world_settings.h"
 
 namespace molecube::sim {
@@ -76,7 +78,8 @@ class ArticulatedWorld final : public CreatureWorld {
           layout.group_parent[static_cast<size_t>(joint.minus_group)] == joint.plus_group
               ? joint.minus_group
               : joint.plus_group;
-      joint_dof_.push_back(tree_.Dof(body_of_group_[static_cast<size_t>(child)]));
+      joint_body_.push_back(body_of_group_[static_cast<size_t>(child)]);
+      joint_dof_.push_back(tree_.Dof(joint_body_.back()));
     }
     motor_target_.assign(layout.joints.size(), 0.0);
     motor_impulse_.assign(layout.joints.size(), 0.0);
@@ -171,30 +174,33 @@ class ArticulatedWorld final : public CreatureWorld {
     ground_contacts_->Update();
     self_collision_->Update();
 
-    // The solve is in root-body coordinates (articulated_tree.h).
+    // The solve is in root-body coordinates (articulated_tree.h):
+    // (M + dt D) q̇* = M q̇ + dt f, as q̇* = q̇ + (M + dt D)⁻¹ dt (f − D q̇).
     tree_.SolveVelocity(&start_);
     tree_.MassMatrix(&mass_);
     tree_.BiasForces(gravity_, &forces_);
-    Eigen::VectorXd momentum = mass_ * start_ + dt * forces_;
+    Eigen::VectorXd velocity = dt * forces_;
     const bool dc_servo = config_.motor.model == MotorModel::kDcServo;
     const double stall_impulse = config_.motor_max_torque_nm * dt;
     if (dc_servo) {
       const double damping = config_.motor_max_torque_nm / config_.motor.no_load_speed_rad_s;
-      for (int dof : joint_dof_)
+      for (int dof : joint_dof_) {
         mass_(dof, dof) += dt * damping;
+        velocity(dof) -= dt * damping * start_(dof);
+      }
     }
-    factor_.compute(mass_);
-    Eigen::VectorXd velocity = factor_.solve(momentum);
+    factor_.Compute(mass_, tree_.DofParents());
+    factor_.Solve(&velocity);
+    velocity += start_;
 
-    ++step_;
     solver_.Begin(n);
+    row_scratch_.setZero(n);
     // Motors: the joint's rate meets the command within ±T dt (for a DC
     // servo, the part of its torque beyond the implicit back-EMF above).
     for (size_t j = 0; j < joint_dof_.size(); ++j) {
       SolverRow& row = solver_.AddMotor();
-      row.jacobian(joint_dof_[j]) = 1;
-      row.nonzero.push_back(joint_dof_[j]);
-      row.response = factor_.solve(row.jacobian);
+      row_scratch_(joint_dof_[j]) = 1;
+      SetRow(tree_.Dofs(joint_body_[j]), {}, &row);
       row.target = motor_target_[j];
       row.lower = -stall_impulse;
       row.upper = stall_impulse;
@@ -218,20 +224,13 @@ class ArticulatedWorld final : public CreatureWorld {
         contact_points_.push_back(&point);
         const Eigen::Vector3d directions[3] = {normal, t1, t2};
         for (int k = 0; k < 3; ++k) {
-          SolverRow& row = solver_.ContactRow(contact, k);
-          // The row is w_aᵀ V_a − w_bᵀ V_b over the two bodies' twists V, so
-          // its response is G_a w_a − G_b w_b with G = A⁻¹ Jᵀ per body:
-          // 6 solves per body in contact instead of one per row.
-          if (a >= 0) {
-            AddNonzero(a, &row);
-            tree_.AddPointRow(a, on_a, directions[k], 1.0, &row.jacobian);
-            row.response += BodyResponse(a) * Twist(a, on_a, directions[k]);
-          }
-          if (b >= 0) {
-            AddNonzero(b, &row);
-            tree_.AddPointRow(b, on_b, directions[k], -1.0, &row.jacobian);
-            row.response -= BodyResponse(b) * Twist(b, on_b, directions[k]);
-          }
+          // The point's velocity on a less that on b, along the direction.
+          if (a >= 0)
+            tree_.AddPointRow(a, on_a, directions[k], 1.0, &row_scratch_);
+          if (b >= 0)
+            tree_.AddPointRow(b, on_b, directions[k], -1.0, &row_scratch_);
+          SetRow(a >= 0 ? tree_.Dofs(a) : kNoDofs, b >= 0 ? tree_.Dofs(b) : kNoDofs,
+                 &solver_.ContactRow(contact, k));
         }
         SolverRow& normal_row = solver_.ContactRow(contact, 0);
         const double distance = point.getDistance();
@@ -251,7 +250,7 @@ class ArticulatedWorld final : public CreatureWorld {
       }
     }
 
-    solver_.Solve(config_.solver_iterations, &velocity);
+    solver_.Solve(factor_, config_.solver_iterations, &velocity);
     solver_.Push(&push_);
 
     for (size_t j = 0; j < joint_dof_.size(); ++j)
@@ -269,35 +268,21 @@ class ArticulatedWorld final : public CreatureWorld {
     SyncObjects();
   }
 
-  // M⁻¹ J_bᵀ (DofCount() x 6) for this step's factor, made once per step.
-  const Eigen::MatrixXd& BodyResponse(int body) {
-    if (body_response_.size() <= static_cast<size_t>(body)) {
-      body_response_.resize(static_cast<size_t>(body) + 1);
-      body_response_step_.resize(static_cast<size_t>(body) + 1, -1);
+  // A row over the coordinates of one body (`first`) or two, with its
+  // Jacobian taken from row_scratch_, which is left zero. Dofs() lists are
+  // ascending; the solver wants their union descending.
+  void SetRow(const std::vector<int>& first, const std::vector<int>& second, SolverRow* row) {
+    row->support.resize(first.size() + second.size());
+    const auto end = std::set_union(first.rbegin(), first.rend(), second.rbegin(), second.rend(),
+                                    row->support.begin(), std::greater<int>());
+    row->support.erase(end, row->support.end());
+    row->jacobian.resize(row->support.size());
+    for (size_t k = 0; k < row->support.size(); ++k) {
+      row->jacobian[k] = row_scratch_(row->support[k]);
+      row_scratch_(row->support[k]) = 0;
     }
-    if (body_response_step_[static_cast<size_t>(body)] != step_) {
-      tree_.JacobianTranspose(body, &jacobian_transpose_);
-      body_response_[static_cast<size_t>(body)] = factor_.solve(jacobian_transpose_);
-      body_response_step_[static_cast<size_t>(body)] = step_;
-    }
-    return body_response_[static_cast<size_t>(body)];
   }
-
-  // The twist weights of a point's velocity along a direction: (n, r × n).
-  Eigen::Matrix<double, 6, 1> Twist(int body, const Eigen::Vector3d& point,
-                                    const Eigen::Vector3d& direction) const {
-    Eigen::Matrix<double, 6, 1> w;
-    w.head<3>() = direction;
-    w.tail<3>() = (point - tree_.Pose(body).translation()).cross(direction);
-    return w;
-  }
-
-  // Adds body b's coordinates to the row's nonzero ones (once each).
-  void AddNonzero(int body, SolverRow* row) {
-    for (int k : tree_.Dofs(body))
-      if (std::find(row->nonzero.begin(), row->nonzero.end(), k) == row->nonzero.end())
-        row->nonzero.push_back(k);
-  }
+  static inline const std::vector<int> kNoDofs;
 
   // Two tangents of a unit normal that depend on the normal alone, so that
   // a contact's friction impulses carry over from step to step.
@@ -319,7 +304,8 @@ class ArticulatedWorld final : public CreatureWorld {
   CreatureBodies bodies_info_;
   ArticulatedTree tree_;
   std::vector<int> body_of_group_;
-  std::vector<int> joint_dof_;  // by joint
+  std::vector<int> joint_dof_;   // by joint
+  std::vector<int> joint_body_;  // by joint: the body its dof turns
   std::vector<double> motor_target_;
   std::vector<double> motor_impulse_;  // each motor row's at the end of the last step
   std::vector<std::unique_ptr<btCollisionObject>> objects_;  // by group
@@ -337,14 +323,11 @@ class ArticulatedWorld final : public CreatureWorld {
   Eigen::VectorXd moving_;  // the velocity the positions move at, state coordinates
   Eigen::MatrixXd mass_;
   Eigen::VectorXd forces_;
-  Eigen::LLT<Eigen::MatrixXd> factor_;
+  TreeFactor factor_;
+  Eigen::VectorXd row_scratch_;  // a row's Jacobian while it is built; zero between rows
   RowSolver solver_;
   std::vector<btManifoldPoint*> contact_points_;  // by the solver's contact
   Eigen::VectorXd push_;
-  long step_ = 0;
-  std::vector<Eigen::MatrixXd> body_response_;
-  std::vector<long> body_response_step_;
-  Eigen::MatrixXd jacobian_transpose_;
 };
 
 }  // namespace
