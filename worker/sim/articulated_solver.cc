@@ -17,6 +17,7 @@ constexpr int kPushIterations = 3;
 // pushed out at most at the rate a free body would be, and an ordinary one
 // loses a tenth of its push.
 constexpr double kPushCompliance = 0.1;
+
 // A contact row whose J A⁻¹ Jᵀ is below this share of the bodies' free
 // inverse masses is one the joints lock: its points cannot move apart or
 // slide along it (a contact on a hinge's axis, say), and an impulse there
@@ -57,40 +58,63 @@ int RowSolver::AddContact(double friction, double free_inverse_mass) {
   return static_cast<int>(contacts_.size()) - 1;
 }
 
+void RowSolver::Prepare(const TreeFactor& factor, SolverRow* row,
+                        const Eigen::VectorXd& free_velocity) {
+  row->y.resize(row->support.size());
+  row->scaled.resize(row->support.size());
+  double w = 0;
+  for (size_t k = 0; k < row->support.size(); ++k) {
+    row->scaled[k] = row->y[k] / factor.Diagonal(row->support[k]);
+    w += row->y[k] * row->scaled[k];
+  }
+  row->inverse_mass = w > 1e-12 ? 1.0 / w : 0.0;
+  row->free_velocity = row->Dot(free_velocity);
+}
+
 void RowSolver::Solve(const TreeFactor& factor, int iterations, Eigen::VectorXd* velocity) {
   factor_ = &factor;
-  work_.setZero(n_);
-  for (size_t r = 0; r < row_count_; ++r) {
-    SolverRow& row = rows_[r];
-    const size_t size = row.support.size();
-    for (size_t k = 0; k < size; ++k)
-      work_(row.support[k]) = row.jacobian[k];
+  // y = L⁻ᵀ Jᵀ for each row: a motor's alone, a contact's three rows (one
+  // support) at once.
+  work_.setZero(n_, 3);
+  for (int r = 0; r < motor_rows_; ++r) {
+    SolverRow& row = rows_[static_cast<size_t>(r)];
+    for (size_t k = 0; k < row.support.size(); ++k)
+      work_(row.support[k], 0) = row.jacobian[k];
     factor.TransposeSolve(row.support, &work_);
-    row.y.resize(size);
-    row.scaled.resize(size);
-    double w = 0;
-    for (size_t k = 0; k < size; ++k) {
-      const int c = row.support[k];
-      row.y[k] = work_(c);
-      row.scaled[k] = work_(c) / factor.Diagonal(c);
-      w += row.y[k] * row.scaled[k];
-      work_(c) = 0;
+    row.y.resize(row.support.size());
+    for (size_t k = 0; k < row.support.size(); ++k) {
+      row.y[k] = work_(row.support[k], 0);
+      work_(row.support[k], 0) = 0;
     }
-    row.inverse_mass = w > 1e-12 ? 1.0 / w : 0.0;
-    row.free_velocity = row.Dot(*velocity);
+    Prepare(factor, &row, *velocity);
   }
-  for (const Contact& contact : contacts_) {
+  for (Contact& contact : contacts_) {
+    SolverRow* rows = &rows_[static_cast<size_t>(contact.first_row)];
+    const std::vector<int>& support = rows[0].support;
+    for (int c = 0; c < 3; ++c)
+      for (size_t k = 0; k < support.size(); ++k)
+        work_(support[k], c) = rows[c].jacobian[k];
+    factor.TransposeSolve(support, &work_);
+    for (int c = 0; c < 3; ++c) {
+      rows[c].y.resize(support.size());
+      for (size_t k = 0; k < support.size(); ++k)
+        rows[c].y[k] = work_(support[k], c);
+    }
+    for (size_t k = 0; k < support.size(); ++k)
+      work_.row(support[k]).setZero();
+    for (int c = 0; c < 3; ++c)
+      Prepare(factor, &rows[c], *velocity);
+
     const double locked = kLockedShare * contact.push_compliance / kPushCompliance;
-    for (int k = 0; k < 3; ++k) {
-      SolverRow& row = rows_[static_cast<size_t>(contact.first_row + k)];
-      if (!(row.inverse_mass * locked < 1)) {
-        row.inverse_mass = 0;
-        row.impulse = 0;
+    for (int c = 0; c < 3; ++c) {
+      if (!(rows[c].inverse_mass * locked < 1)) {
+        rows[c].inverse_mass = 0;
+        rows[c].impulse = 0;
       }
     }
-    SolverRow& row = rows_[static_cast<size_t>(contact.first_row)];
-    row.push_inverse_mass =
-        row.inverse_mass > 0 ? 1.0 / (1.0 / row.inverse_mass + contact.push_compliance) : 0.0;
+    rows[0].push_inverse_mass =
+        rows[0].inverse_mass > 0 ? 1.0 / (1.0 / rows[0].inverse_mass + contact.push_compliance)
+                                 : 0.0;
   }
 
   // The warm start, within each row's limits.
@@ -109,7 +133,9 @@ void RowSolver::Solve(const TreeFactor& factor, int iterations, Eigen::VectorXd*
     }
   }
 
-  // Motors, then contacts, then friction, in every iteration.
+  // Motors, then the contacts' normal rows, then their friction rows (all
+  // normals first: solving each contact's friction right after its normal
+  // made 6 of 288 random creatures unstable against 1).
   for (int iteration = 0; iteration < iterations; ++iteration) {
     for (int r = 0; r < motor_rows_; ++r) {
       SolverRow& row = rows_[static_cast<size_t>(r)];
@@ -127,10 +153,49 @@ void RowSolver::Solve(const TreeFactor& factor, int iterations, Eigen::VectorXd*
       row.impulse = total;
     }
     for (const Contact& contact : contacts_)
-      SolveFriction(static_cast<size_t>(contact.first_row), contact.friction);
+      SolveFriction(contact);
   }
   factor.LowerSolve(&s_);
   *velocity += s_;
+}
+
+// Both friction rows of a contact, in one pass over their support to read
+// the velocities and one to apply the impulses, clamped together to the
+// disc of radius μ N. A contact that slides gets one effective mass for both
+// rows (the smaller), so that its friction opposes the sliding velocity
+// (creature_solver.cc says why).
+void RowSolver::SolveFriction(const Contact& contact) {
+  const SolverRow& normal = rows_[static_cast<size_t>(contact.first_row)];
+  SolverRow& first = rows_[static_cast<size_t>(contact.first_row + 1)];
+  SolverRow& second = rows_[static_cast<size_t>(contact.first_row + 2)];
+  const double limit = contact.friction * normal.impulse;
+  if (!(limit > 0) && first.impulse == 0 && second.impulse == 0)
+    return;
+  const std::vector<int>& support = first.support;
+  double v1 = first.free_velocity, v2 = second.free_velocity;
+  for (size_t k = 0; k < support.size(); ++k) {
+    const double s = s_(support[k]);
+    v1 += first.y[k] * s;
+    v2 += second.y[k] * s;
+  }
+  double total_1 = first.impulse - v1 * first.inverse_mass;
+  double total_2 = second.impulse - v2 * second.inverse_mass;
+  if (total_1 * total_1 + total_2 * total_2 > limit * limit) {
+    const double mass = std::min(first.inverse_mass, second.inverse_mass);
+    total_1 = first.impulse - v1 * mass;
+    total_2 = second.impulse - v2 * mass;
+    const double length2 = total_1 * total_1 + total_2 * total_2;
+    if (length2 > limit * limit) {
+      const double scale = limit > 0 ? limit / std::sqrt(length2) : 0.0;
+      total_1 *= scale;
+      total_2 *= scale;
+    }
+  }
+  const double change_1 = total_1 - first.impulse, change_2 = total_2 - second.impulse;
+  first.impulse = total_1;
+  second.impulse = total_2;
+  for (size_t k = 0; k < support.size(); ++k)
+    s_(support[k]) += change_1 * first.scaled[k] + change_2 * second.scaled[k];
 }
 
 void RowSolver::Push(Eigen::VectorXd* push) {
@@ -148,36 +213,6 @@ void RowSolver::Push(Eigen::VectorXd* push) {
   }
   factor_->LowerSolve(&s_);
   *push = s_;
-}
-
-// Clamped together to the disc of radius μ N. A contact that slides gets
-// one effective mass for both rows (the smaller), so that its friction
-// opposes the sliding velocity (creature_solver.cc says why).
-void RowSolver::SolveFriction(size_t first_row, double friction) {
-  SolverRow& first = rows_[first_row + 1];
-  SolverRow& second = rows_[first_row + 2];
-  const double limit = friction * std::max(rows_[first_row].impulse, 0.0);
-  if (!(limit > 0) && first.impulse == 0 && second.impulse == 0)
-    return;
-  const double v1 = first.free_velocity + Velocity(first, s_);
-  const double v2 = second.free_velocity + Velocity(second, s_);
-  double total_1 = first.impulse - v1 * first.inverse_mass;
-  double total_2 = second.impulse - v2 * second.inverse_mass;
-  if (total_1 * total_1 + total_2 * total_2 > limit * limit) {
-    const double mass = std::min(first.inverse_mass, second.inverse_mass);
-    total_1 = first.impulse - v1 * mass;
-    total_2 = second.impulse - v2 * mass;
-    const double length2 = total_1 * total_1 + total_2 * total_2;
-    if (length2 > limit * limit) {
-      const double scale = limit > 0 ? limit / std::sqrt(length2) : 0.0;
-      total_1 *= scale;
-      total_2 *= scale;
-    }
-  }
-  Apply(first, total_1 - first.impulse, &s_);
-  Apply(second, total_2 - second.impulse, &s_);
-  first.impulse = total_1;
-  second.impulse = total_2;
 }
 
 }  // namespace molecube::sim

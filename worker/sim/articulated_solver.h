@@ -83,8 +83,15 @@ class RowSolver {
 
  private:
   SolverRow& NewRow();
-  // Both friction rows of the contact whose normal row is first_row.
-  void SolveFriction(size_t first_row, double friction);
+  struct Contact {
+    int first_row;
+    double friction;
+    double push_compliance;
+  };
+  // A row's D⁻¹ y, effective mass and J v_free, once y is in place.
+  static void Prepare(const TreeFactor& factor, SolverRow* row,
+                      const Eigen::VectorXd& free_velocity);
+  void SolveFriction(const Contact& contact);
   // J v of a row, with *s the impulses' D⁻¹ Σ y λ so far.
   static double Velocity(const SolverRow& row, const Eigen::VectorXd& s) {
     double sum = 0;
@@ -98,15 +105,10 @@ class RowSolver {
       (*s)(row.support[k]) += change * row.scaled[k];
   }
 
-  struct Contact {
-    int first_row;
-    double friction;
-    double push_compliance;
-  };
   int n_ = 0;
   const TreeFactor* factor_ = nullptr;  // Solve's, for Push
   Eigen::VectorXd s_;                   // D⁻¹ Σ y λ (Solve), then the push's (Push)
-  Eigen::VectorXd work_;                // zero between rows
+  Eigen::Matrix<double, Eigen::Dynamic, 3> work_;  // zero between rows
   std::vector<SolverRow> rows_;
   size_t row_count_ = 0;  // this step's rows are rows_[0, row_count_)
   int motor_rows_ = 0;

@@ -37,12 +37,6 @@ void TreeFactor::Solve(Eigen::VectorXd* x) const {
   LowerSolve(x);
 }
 
-void TreeFactor::TransposeSolve(const std::vector<int>& support, Eigen::VectorXd* x) const {
-  for (int i : support)
-    for (int j = parent_[static_cast<size_t>(i)]; j >= 0; j = parent_[static_cast<size_t>(j)])
-      (*x)(j) -= lower_(i, j) * (*x)(i);
-}
-
 void TreeFactor::LowerSolve(Eigen::VectorXd* x) const {
   const int n = Size();
   for (int i = 0; i < n; ++i) {

@@ -32,9 +32,15 @@ class TreeFactor {
   // x ← M⁻¹ x.
   void Solve(Eigen::VectorXd* x) const;
   // x ← L⁻ᵀ x for x nonzero only on `support` (coordinates closed under
-  // parents, in descending order), where the result is nonzero too. x is
-  // a dense n-vector; only its support is touched.
-  void TransposeSolve(const std::vector<int>& support, Eigen::VectorXd* x) const;
+  // parents, in descending order), where the result is nonzero too. x has
+  // n rows (a vector, or several columns solved at once); only the
+  // support's rows are touched.
+  template <typename Matrix>
+  void TransposeSolve(const std::vector<int>& support, Matrix* x) const {
+    for (int i : support)
+      for (int j = parent_[static_cast<size_t>(i)]; j >= 0; j = parent_[static_cast<size_t>(j)])
+        x->row(j) -= lower_(i, j) * x->row(i);
+  }
   // x ← L⁻¹ x (dense).
   void LowerSolve(Eigen::VectorXd* x) const;
 
