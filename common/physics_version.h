@@ -13,6 +13,10 @@ namespace molecube {
 
 // 1: the physics of every run dir made before the versions were stamped
 //    (run.db schema 4 and older read as 1).
-inline constexpr int kPhysicsVersion = 1;
+// 2: a controller reads each joint's velocity as its encoder gives it at
+//    the control tick (the angle's change since the last tick over the
+//    time between), not the instantaneous velocity: NEURAL's fitness
+//    changes (worker/sim/controller.h, Sensors::JointVelocity).
+inline constexpr int kPhysicsVersion = 2;
 
 }  // namespace molecube

@@ -51,7 +51,7 @@ GOLDEN_BEST = 3.481736489944571
 # The same run under the other controllers (docs/controllers.md): they
 # change with their own runtime or gene files, not with SINE's.
 GOLDEN_CONTROLLERS = {
-    "NEURAL": ("991379525367ed18", 4.5171397763042815),
+    "NEURAL": ("eb45b2a44bfb073b", 4.062773481040466),
     "CPG": ("840b86adc8c117b5", 2.2753149917178916),
 }
 

@@ -1,7 +1,10 @@
 // The controller's clock (SimConfig::control): its ticks fall at k / rate_hz
 // of each phase whatever the physics step, so halving or quartering
 // time_step_s moves no tick, and an open-loop controller (SINE, or CPG
-// without feedback) gives the same targets bit for bit.
+// without feedback) gives the same targets bit for bit. And what a
+// controller reads as a joint's velocity: its encoder's, the angle's change
+// over the last control period.
+#include <cmath>
 #include <cstring>
 #include <vector>
 
@@ -22,6 +25,7 @@ namespace {
 struct Tape {
   std::vector<double> times;
   std::vector<std::vector<double>> targets;
+  std::vector<std::vector<double>> angles, velocities;  // as the sensors read them
 };
 
 // Wraps the runtime of `type` so that each tick is written to the tape; the
@@ -40,6 +44,13 @@ class Recording {
               inner->Targets(sensors, targets);
               tape->times.push_back(sensors.time_s());
               tape->targets.emplace_back(targets.begin(), targets.end());
+              std::vector<double> angles, velocities;
+              for (size_t j = 0; j < targets.size(); ++j) {
+                angles.push_back(sensors.JointAngle(static_cast<int>(j)));
+                velocities.push_back(sensors.JointVelocity(static_cast<int>(j)));
+              }
+              tape->angles.push_back(angles);
+              tape->velocities.push_back(velocities);
             }
           };
           auto recorder = std::make_unique<Recorder>();
@@ -144,6 +155,32 @@ TEST(ControlRate, OpenLoopTargetsAreTheSameBitForBitAtAFinerStep) {
           ASSERT_TRUE(SameBits(base.targets[k], finer.targets[k]))
               << "controller " << static_cast<int>(config.controller) << ", time_step_s / "
               << divisor << ", tick " << k;
+      }
+    }
+  }
+}
+
+// The instantaneous velocity jumps at every impact, and which side of one a
+// tick samples depends on the physics step: NEURAL's evolved gaits did not
+// converge in the step until the controller read the encoder's velocity.
+TEST(ControlRate, AJointsVelocityIsItsAnglesChangeOverTheLastPeriod) {
+  for (ControllerType type : {ControllerType::kNeural, ControllerType::kSine}) {
+    const SimConfig config = ShortRun(type);
+    for (const Genome& genome : Creatures(config, 4, 41)) {
+      for (int divisor : {1, 4}) {
+        const Tape tape = Record(genome, config, divisor, Runtime(type));
+        ASSERT_EQ(tape.times.size(), 120u);
+        double largest = 0;
+        for (size_t k = 1; k < tape.times.size(); ++k) {
+          for (size_t j = 0; j < tape.angles[k].size(); ++j) {
+            const double expected =
+                std::remainder(tape.angles[k][j] - tape.angles[k - 1][j], 2 * M_PI) * 60;
+            EXPECT_NEAR(tape.velocities[k][j], expected, 1e-9 * (1 + std::abs(expected)))
+                << "tick " << k << ", joint " << j << ", time_step_s / " << divisor;
+            largest = std::max(largest, std::abs(expected));
+          }
+        }
+        EXPECT_GT(largest, 0.1) << "the creatures move";
       }
     }
   }

@@ -112,9 +112,9 @@ void RowSolver::Solve(const TreeFactor& factor, int iterations, Eigen::VectorXd*
         rows[c].impulse = 0;
       }
     }
-    rows[0].push_inverse_mass =
-        rows[0].inverse_mass > 0 ? 1.0 / (1.0 / rows[0].inverse_mass + contact.push_compliance)
-                                 : 0.0;
+    rows[0].push_inverse_mass = rows[0].inverse_mass > 0
+                                    ? 1.0 / (1.0 / rows[0].inverse_mass + contact.push_compliance)
+                                    : 0.0;
   }
 
   // The warm start, within each row's limits.

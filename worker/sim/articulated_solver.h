@@ -106,8 +106,8 @@ class RowSolver {
   }
 
   int n_ = 0;
-  const TreeFactor* factor_ = nullptr;  // Solve's, for Push
-  Eigen::VectorXd s_;                   // D⁻¹ Σ y λ (Solve), then the push's (Push)
+  const TreeFactor* factor_ = nullptr;             // Solve's, for Push
+  Eigen::VectorXd s_;                              // D⁻¹ Σ y λ (Solve), then the push's (Push)
   Eigen::Matrix<double, Eigen::Dynamic, 3> work_;  // zero between rows
   std::vector<SolverRow> rows_;
   size_t row_count_ = 0;  // this step's rows are rows_[0, row_count_)

@@ -28,12 +28,14 @@ std::map<ControllerType, ControllerFactory>& Registry() {
 }  // namespace
 
 Sensors::Sensors(const CreatureLayout& layout, const CreatureWorld& world,
-                 const Eigen::Vector3d& gravity_direction, double time_s, const Task* task)
+                 const Eigen::Vector3d& gravity_direction, double time_s, const Task* task,
+                 std::span<const double> tick_velocities)
     : layout_(layout),
       world_(world),
       gravity_world_(gravity_direction),
       time_s_(time_s),
-      task_(task) {}
+      task_(task),
+      tick_velocities_(tick_velocities) {}
 
 Eigen::Vector3d GravityDirection(const SimConfig& config) {
   const Eigen::Vector3d g = ToEigen(molecube::sim::Gravity(config));
@@ -46,6 +48,8 @@ double Sensors::JointAngle(int joint) const {
 }
 
 double Sensors::JointVelocity(int joint) const {
+  if (!tick_velocities_.empty())
+    return tick_velocities_[static_cast<size_t>(joint)];
   return world_.JointVelocity(joint);
 }
 

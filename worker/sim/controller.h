@@ -30,13 +30,23 @@ namespace molecube::sim {
 class Sensors {
  public:
   // gravity_direction: GravityDirection(config), computed once per
-  // evaluation; task: what fills the task sensors (none: zeros).
+  // evaluation; task: what fills the task sensors (none: zeros);
+  // tick_velocities: each joint's velocity as its encoder gives it at this
+  // tick (the simulator's, see JointVelocity; empty: the world's own).
   Sensors(const CreatureLayout& layout, const CreatureWorld& world,
-          const Eigen::Vector3d& gravity_direction, double time_s, const Task* task = nullptr);
+          const Eigen::Vector3d& gravity_direction, double time_s, const Task* task = nullptr,
+          std::span<const double> tick_velocities = {});
   // Simulated time (s) since the motion phase began.
   double time_s() const { return time_s_; }
   // The joint's angle (rad) and velocity (rad/s) of its "+" half relative
-  // to its "-" half, about the joint axis.
+  // to its "-" half, about the joint axis. In an evaluation the velocity is
+  // the angle's change since the last control tick over the time between:
+  // what a controller that reads its encoder at its own ticks knows. The
+  // instantaneous velocity jumps at every impact, and which side of one a
+  // tick samples depends on the physics step, so a controller fed with it
+  // is fed the integrator's choices (NEURAL's evolved gaits did not
+  // converge in the step); the mean over the period converges with the
+  // trajectory.
   double JointAngle(int joint) const;
   double JointVelocity(int joint) const;
   // Gravity's direction (unit) in the axes of the joint's "-" half (world
@@ -52,6 +62,7 @@ class Sensors {
   Eigen::Vector3d gravity_world_;  // unit
   double time_s_;
   const Task* task_;
+  std::span<const double> tick_velocities_;
 };
 
 // Gravity's direction in the world (unit; zero without gravity), the

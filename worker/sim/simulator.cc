@@ -126,12 +126,27 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
   // keep its targets in between: a finer physics step moves no tick.
   const int steps_per_tick = config.StepsPerTick();
   const double control_period_s = config.control.PeriodS();
+  // Each joint's angle at the last tick and its encoder velocity since
+  // (Sensors::JointVelocity).
+  std::vector<double> tick_angles(joints.size()), tick_velocities(joints.size(), 0.0);
+  for (size_t j = 0; j < joints.size(); ++j)
+    tick_angles[j] = world.JointAngle(static_cast<int>(j));
+  int tick_step = 0;
   for (int step = 0; step < total_steps; ++step) {
     if (step == rest_steps)
       task.Begin(creature.layout, world);
     const bool resting = step < rest_steps;
     const int phase_step = resting ? step : step - rest_steps;
     if (phase_step % steps_per_tick == 0) {
+      const double elapsed_s = (step - tick_step) * config.time_step_s;
+      for (size_t j = 0; j < joints.size(); ++j) {
+        const double angle = world.JointAngle(static_cast<int>(j));
+        // remainder: the angle may be reported within one turn.
+        tick_velocities[j] =
+            elapsed_s > 0 ? std::remainder(angle - tick_angles[j], 2 * M_PI) / elapsed_s : 0.0;
+        tick_angles[j] = angle;
+      }
+      tick_step = step;
       if (resting) {
         for (size_t j = 0; j < joints.size(); ++j) {
           const double rest_angle =
@@ -141,7 +156,8 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
         }
       } else {
         const Sensors sensors(creature.layout, world, gravity_direction,
-                              (phase_step / steps_per_tick) * control_period_s, &task);
+                              (phase_step / steps_per_tick) * control_period_s, &task,
+                              tick_velocities);
         controller->Targets(sensors, targets);
       }
     }
