@@ -185,15 +185,22 @@ void ArticulatedTree::MassMatrix(Eigen::MatrixXd* mass) const {
   mass->setZero(DofCount(), DofCount());
   for (const Body& body : bodies_) {
     const Eigen::Matrix3d inertia = WorldInertia(body.pose.linear(), body.inertia);
-    const int k = static_cast<int>(body.dofs.size());
-    Eigen::Matrix<double, 6, Eigen::Dynamic> weighted(6, k);
-    weighted.topRows<3>() = body.mass * body.jacobian.topRows<3>();
-    weighted.bottomRows<3>() = inertia * body.jacobian.bottomRows<3>();
-    const Eigen::MatrixXd block = body.jacobian.transpose() * weighted;
-    for (int i = 0; i < k; ++i)
-      for (int j = 0; j < k; ++j)
-        (*mass)(body.dofs[static_cast<size_t>(i)], body.dofs[static_cast<size_t>(j)]) +=
-            block(i, j);
+    const size_t k = body.dofs.size();
+    // Σ J_iᵀ 𝕄 J_j over the body's pairs of coordinates, the lower triangle
+    // (and its mirror): the coordinates are ancestors of one another.
+    for (size_t i = 0; i < k; ++i) {
+      const auto ci = static_cast<Eigen::Index>(i);
+      const Eigen::Vector3d linear = body.mass * body.jacobian.block<3, 1>(0, ci);
+      const Eigen::Vector3d angular = inertia * body.jacobian.block<3, 1>(3, ci);
+      for (size_t j = 0; j <= i; ++j) {
+        const auto cj = static_cast<Eigen::Index>(j);
+        const double term = linear.dot(body.jacobian.block<3, 1>(0, cj)) +
+                            angular.dot(body.jacobian.block<3, 1>(3, cj));
+        (*mass)(body.dofs[i], body.dofs[j]) += term;
+        if (j != i)
+          (*mass)(body.dofs[j], body.dofs[i]) += term;
+      }
+    }
   }
 }
 
@@ -201,33 +208,30 @@ void ArticulatedTree::BiasForces(const Eigen::Vector3d& gravity, Eigen::VectorXd
   forces->setZero(DofCount());
   for (const Body& body : bodies_) {
     const Eigen::Matrix3d inertia = WorldInertia(body.pose.linear(), body.inertia);
-    Eigen::Matrix<double, 6, 1> wrench;
-    wrench.head<3>() = body.mass * (gravity - body.bias_linear);
-    wrench.tail<3>() = -body.w.cross(inertia * body.w) - inertia * body.bias_angular;
-    const Eigen::VectorXd generalized = body.jacobian.transpose() * wrench;
-    for (size_t i = 0; i < body.dofs.size(); ++i)
-      (*forces)(body.dofs[i]) += generalized(static_cast<Eigen::Index>(i));
+    const Eigen::Vector3d force = body.mass * (gravity - body.bias_linear);
+    const Eigen::Vector3d torque = -body.w.cross(inertia * body.w) - inertia * body.bias_angular;
+    for (size_t i = 0; i < body.dofs.size(); ++i) {
+      const auto c = static_cast<Eigen::Index>(i);
+      (*forces)(body.dofs[i]) +=
+          force.dot(body.jacobian.block<3, 1>(0, c)) + torque.dot(body.jacobian.block<3, 1>(3, c));
+    }
   }
 }
 
-void ArticulatedTree::AddPointRow(int body_index, const Eigen::Vector3d& point,
-                                  const Eigen::Vector3d& direction, double factor,
-                                  Eigen::VectorXd* row) const {
+void ArticulatedTree::AddPointRows(int body_index, const Eigen::Vector3d& point,
+                                   const Eigen::Matrix3d& directions, double factor,
+                                   Eigen::Matrix<double, Eigen::Dynamic, 3>* rows) const {
   const Body& body = bodies_[static_cast<size_t>(body_index)];
   // v(point) = v + ω × (point − x): along n, n·v + ((point − x) × n)·ω.
-  const Eigen::Vector3d arm = (point - body.pose.translation()).cross(direction);
+  const Eigen::Vector3d r = point - body.pose.translation();
+  Eigen::Matrix3d arms;
+  for (int c = 0; c < 3; ++c)
+    arms.col(c) = r.cross(directions.col(c));
   for (size_t i = 0; i < body.dofs.size(); ++i) {
-    const auto c = static_cast<Eigen::Index>(i);
-    (*row)(body.dofs[i]) += factor * (direction.dot(body.jacobian.block<3, 1>(0, c)) +
-                                      arm.dot(body.jacobian.block<3, 1>(3, c)));
+    const auto k = static_cast<Eigen::Index>(i);
+    rows->row(body.dofs[i]) += factor * (body.jacobian.block<3, 1>(0, k).transpose() * directions +
+                                         body.jacobian.block<3, 1>(3, k).transpose() * arms);
   }
-}
-
-void ArticulatedTree::JacobianTranspose(int body_index, Eigen::MatrixXd* transposed) const {
-  const Body& body = bodies_[static_cast<size_t>(body_index)];
-  transposed->setZero(DofCount(), 6);
-  for (size_t i = 0; i < body.dofs.size(); ++i)
-    transposed->row(body.dofs[i]) = body.jacobian.col(static_cast<Eigen::Index>(i)).transpose();
 }
 
 void ArticulatedTree::Integrate(double dt, const Eigen::VectorXd& velocity) {

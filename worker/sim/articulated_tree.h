@@ -72,19 +72,18 @@ class ArticulatedTree {
   void SolveVelocity(Eigen::VectorXd* solve) const;
   void StateVelocity(const Eigen::VectorXd& solve, Eigen::VectorXd* state) const;
 
-  // In root-body coordinates from here to JacobianTranspose.
+  // In root-body coordinates from here to AddPointRows.
   // M(q) (DofCount() square).
   void MassMatrix(Eigen::MatrixXd* mass) const;
   // Σ_b J_bᵀ (m_b g, −ω_b × I_b ω_b) − Σ_b J_bᵀ 𝕄_b J̇_b q̇: gravity, the
   // gyroscopic torques and the velocity-product terms, in joint space.
   void BiasForces(const Eigen::Vector3d& gravity, Eigen::VectorXd* forces) const;
-  // Adds factor · (the velocity of `point`, fixed on body b, along
-  // `direction`) as a row over the generalized velocity to *row.
-  void AddPointRow(int body, const Eigen::Vector3d& point, const Eigen::Vector3d& direction,
-                   double factor, Eigen::VectorXd* row) const;
-  // Body b's twist Jacobian, transposed: DofCount() x 6 (linear, then
-  // angular velocity at its centre of mass, world).
-  void JacobianTranspose(int body, Eigen::MatrixXd* transposed) const;
+  // Adds factor · (the velocity of `point`, fixed on body b, along each
+  // column of `directions`) as rows over the generalized velocity to the
+  // columns of *rows (DofCount() x 3): a contact's normal and friction
+  // rows in one pass over the body's coordinates.
+  void AddPointRows(int body, const Eigen::Vector3d& point, const Eigen::Matrix3d& directions,
+                    double factor, Eigen::Matrix<double, Eigen::Dynamic, 3>* rows) const;
   // Moves the positions on by dt at the generalized velocity `velocity`
   // (state coordinates; symplectic Euler: the velocity the step ends
   // with), then Update().

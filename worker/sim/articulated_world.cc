@@ -194,13 +194,13 @@ class ArticulatedWorld final : public CreatureWorld {
     velocity += start_;
 
     solver_.Begin(n);
-    row_scratch_.setZero(n);
+    row_scratch_.setZero(n, 3);
     // Motors: the joint's rate meets the command within ±T dt (for a DC
     // servo, the part of its torque beyond the implicit back-EMF above).
     for (size_t j = 0; j < joint_dof_.size(); ++j) {
       SolverRow& row = solver_.AddMotor();
-      row_scratch_(joint_dof_[j]) = 1;
-      SetRow(tree_.Dofs(joint_body_[j]), {}, &row);
+      row_scratch_(joint_dof_[j], 0) = 1;
+      SetRow(tree_.Dofs(joint_body_[j]), {}, 0, &row);
       row.target = motor_target_[j];
       row.lower = -stall_impulse;
       row.upper = stall_impulse;
@@ -222,16 +222,16 @@ class ArticulatedWorld final : public CreatureWorld {
             (a >= 0 ? 1.0 / tree_.Mass(a) : 0.0) + (b >= 0 ? 1.0 / tree_.Mass(b) : 0.0);
         const int contact = solver_.AddContact(point.m_combinedFriction, free_inverse_mass);
         contact_points_.push_back(&point);
-        const Eigen::Vector3d directions[3] = {normal, t1, t2};
-        for (int k = 0; k < 3; ++k) {
-          // The point's velocity on a less that on b, along the direction.
-          if (a >= 0)
-            tree_.AddPointRow(a, on_a, directions[k], 1.0, &row_scratch_);
-          if (b >= 0)
-            tree_.AddPointRow(b, on_b, directions[k], -1.0, &row_scratch_);
-          SetRow(a >= 0 ? tree_.Dofs(a) : kNoDofs, b >= 0 ? tree_.Dofs(b) : kNoDofs,
+        Eigen::Matrix3d directions;
+        directions << normal, t1, t2;
+        // The point's velocity on a less that on b, along each direction.
+        if (a >= 0)
+          tree_.AddPointRows(a, on_a, directions, 1.0, &row_scratch_);
+        if (b >= 0)
+          tree_.AddPointRows(b, on_b, directions, -1.0, &row_scratch_);
+        for (int k = 0; k < 3; ++k)
+          SetRow(a >= 0 ? tree_.Dofs(a) : kNoDofs, b >= 0 ? tree_.Dofs(b) : kNoDofs, k,
                  &solver_.ContactRow(contact, k));
-        }
         SolverRow& normal_row = solver_.ContactRow(contact, 0);
         const double distance = point.getDistance();
         // Speculative while apart: it may close the gap this step, no more.
@@ -269,17 +269,19 @@ class ArticulatedWorld final : public CreatureWorld {
   }
 
   // A row over the coordinates of one body (`first`) or two, with its
-  // Jacobian taken from row_scratch_, which is left zero. Dofs() lists are
-  // ascending; the solver wants their union descending.
-  void SetRow(const std::vector<int>& first, const std::vector<int>& second, SolverRow* row) {
+  // Jacobian taken from column `column` of row_scratch_, which is left
+  // zero. Dofs() lists are ascending; the solver wants their union
+  // descending.
+  void SetRow(const std::vector<int>& first, const std::vector<int>& second, int column,
+              SolverRow* row) {
     row->support.resize(first.size() + second.size());
     const auto end = std::set_union(first.rbegin(), first.rend(), second.rbegin(), second.rend(),
                                     row->support.begin(), std::greater<int>());
     row->support.erase(end, row->support.end());
     row->jacobian.resize(row->support.size());
     for (size_t k = 0; k < row->support.size(); ++k) {
-      row->jacobian[k] = row_scratch_(row->support[k]);
-      row_scratch_(row->support[k]) = 0;
+      row->jacobian[k] = row_scratch_(row->support[k], column);
+      row_scratch_(row->support[k], column) = 0;
     }
   }
   static inline const std::vector<int> kNoDofs;
@@ -324,7 +326,9 @@ class ArticulatedWorld final : public CreatureWorld {
   Eigen::MatrixXd mass_;
   Eigen::VectorXd forces_;
   TreeFactor factor_;
-  Eigen::VectorXd row_scratch_;  // a row's Jacobian while it is built; zero between rows
+  // A contact's three rows' Jacobians while they are built (columns); zero
+  // between contacts.
+  Eigen::Matrix<double, Eigen::Dynamic, 3> row_scratch_;
   RowSolver solver_;
   std::vector<btManifoldPoint*> contact_points_;  // by the solver's contact
   Eigen::VectorXd push_;
