@@ -200,7 +200,8 @@ class ArticulatedWorld final : public CreatureWorld {
     for (size_t j = 0; j < joint_dof_.size(); ++j) {
       SolverRow& row = solver_.AddMotor();
       row_scratch_(joint_dof_[j], 0) = 1;
-      SetRow(tree_.Dofs(joint_body_[j]), {}, 0, &row);
+      Support(tree_.Dofs(joint_body_[j]), kNoDofs, &support_);
+      SetRow(support_, 0, &row);
       row.target = motor_target_[j];
       row.lower = -stall_impulse;
       row.upper = stall_impulse;
@@ -229,9 +230,9 @@ class ArticulatedWorld final : public CreatureWorld {
           tree_.AddPointRows(a, on_a, directions, 1.0, &row_scratch_);
         if (b >= 0)
           tree_.AddPointRows(b, on_b, directions, -1.0, &row_scratch_);
+        Support(a >= 0 ? tree_.Dofs(a) : kNoDofs, b >= 0 ? tree_.Dofs(b) : kNoDofs, &support_);
         for (int k = 0; k < 3; ++k)
-          SetRow(a >= 0 ? tree_.Dofs(a) : kNoDofs, b >= 0 ? tree_.Dofs(b) : kNoDofs, k,
-                 &solver_.ContactRow(contact, k));
+          SetRow(support_, k, &solver_.ContactRow(contact, k));
         SolverRow& normal_row = solver_.ContactRow(contact, 0);
         const double distance = point.getDistance();
         // Speculative while apart: it may close the gap this step, no more.
@@ -268,20 +269,23 @@ class ArticulatedWorld final : public CreatureWorld {
     SyncObjects();
   }
 
-  // A row over the coordinates of one body (`first`) or two, with its
-  // Jacobian taken from column `column` of row_scratch_, which is left
-  // zero. Dofs() lists are ascending; the solver wants their union
-  // descending.
-  void SetRow(const std::vector<int>& first, const std::vector<int>& second, int column,
-              SolverRow* row) {
-    row->support.resize(first.size() + second.size());
+  // The coordinates of a row over one body (`first`) or two: Dofs() lists
+  // are ascending, the solver wants their union descending.
+  static void Support(const std::vector<int>& first, const std::vector<int>& second,
+                      std::vector<int>* support) {
+    support->resize(first.size() + second.size());
     const auto end = std::set_union(first.rbegin(), first.rend(), second.rbegin(), second.rend(),
-                                    row->support.begin(), std::greater<int>());
-    row->support.erase(end, row->support.end());
-    row->jacobian.resize(row->support.size());
-    for (size_t k = 0; k < row->support.size(); ++k) {
-      row->jacobian[k] = row_scratch_(row->support[k], column);
-      row_scratch_(row->support[k], column) = 0;
+                                    support->begin(), std::greater<int>());
+    support->erase(end, support->end());
+  }
+  // A row on `support`, its Jacobian taken from column `column` of
+  // row_scratch_, which is left zero there.
+  void SetRow(const std::vector<int>& support, int column, SolverRow* row) {
+    row->support = support;
+    row->jacobian.resize(support.size());
+    for (size_t k = 0; k < support.size(); ++k) {
+      row->jacobian[k] = row_scratch_(support[k], column);
+      row_scratch_(support[k], column) = 0;
     }
   }
   static inline const std::vector<int> kNoDofs;
@@ -329,6 +333,7 @@ class ArticulatedWorld final : public CreatureWorld {
   // A contact's three rows' Jacobians while they are built (columns); zero
   // between contacts.
   Eigen::Matrix<double, Eigen::Dynamic, 3> row_scratch_;
+  std::vector<int> support_;  // the row being built's
   RowSolver solver_;
   std::vector<btManifoldPoint*> contact_points_;  // by the solver's contact
   Eigen::VectorXd push_;
