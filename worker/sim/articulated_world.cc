@@ -1,5 +1,5 @@
 // CreatureWorld in reduced coordinates (ArticulatedTree): the creature is
-// one tree, rooted at group 0, with a revolute joint per molecube; each
+// one tree, rooted at its central group, with a revolute joint per molecube; each
 // box of a task is a tree of one body. Nothing holds the hinges together,
 // since they cannot come apart, and every contact and motor row is solved
 // against the tree's mass, not one body's: a row's effective mass is
@@ -45,6 +45,59 @@ namespace {
 // split-impulse default, m_erp2).
 constexpr double kPenetrationErp = 0.8;
 
+// The creature's groups as a tree hung from `root`: breadth first, each
+// group's parent and the joint to it (-1 at the root).
+struct Rooting {
+  std::vector<int> order, parent, parent_joint;
+  long depth_sum = 0;  // Σ over the groups of their joints to the root
+};
+
+Rooting RootedAt(const CreatureLayout& layout, int root) {
+  const auto count = static_cast<size_t>(layout.group_count);
+  std::vector<std::vector<std::pair<int, int>>> links(count);  // (group, joint)
+  for (size_t j = 0; j < layout.joints.size(); ++j) {
+    const Joint& joint = layout.joints[j];
+    links[static_cast<size_t>(joint.minus_group)].emplace_back(joint.plus_group,
+                                                               static_cast<int>(j));
+    links[static_cast<size_t>(joint.plus_group)].emplace_back(joint.minus_group,
+                                                              static_cast<int>(j));
+  }
+  Rooting rooting;
+  rooting.parent.assign(count, -1);
+  rooting.parent_joint.assign(count, -1);
+  std::vector<int> depth(count, -1);
+  depth[static_cast<size_t>(root)] = 0;
+  rooting.order.push_back(root);
+  for (size_t next = 0; next < rooting.order.size(); ++next) {
+    const int g = rooting.order[next];
+    for (const auto& [other, joint] : links[static_cast<size_t>(g)]) {
+      if (depth[static_cast<size_t>(other)] >= 0)
+        continue;
+      depth[static_cast<size_t>(other)] = depth[static_cast<size_t>(g)] + 1;
+      rooting.parent[static_cast<size_t>(other)] = g;
+      rooting.parent_joint[static_cast<size_t>(other)] = joint;
+      rooting.depth_sum += depth[static_cast<size_t>(other)];
+      rooting.order.push_back(other);
+    }
+  }
+  return rooting;
+}
+
+// Rooted at the group with the smallest sum of depths (the lowest index
+// among equals). The dynamics do not depend on the root (every row's
+// J M⁻¹ Jᵀ is the same in any coordinates), but a row's coordinates are its
+// body's path to the root, and every part of the solve costs their number:
+// from the centre the paths are shortest.
+Rooting CentreRooting(const CreatureLayout& layout) {
+  Rooting best = RootedAt(layout, 0);
+  for (int g = 1; g < layout.group_count; ++g) {
+    Rooting candidate = RootedAt(layout, g);
+    if (candidate.depth_sum < best.depth_sum)
+      best = std::move(candidate);
+  }
+  return best;
+}
+
 class ArticulatedWorld final : public CreatureWorld {
  public:
   ArticulatedWorld(const CreatureLayout& layout, const SimConfig& config,
@@ -57,15 +110,16 @@ class ArticulatedWorld final : public CreatureWorld {
     const std::vector<GroupBody>& groups = bodies_info_.groups;
 
     body_of_group_.assign(static_cast<size_t>(layout.group_count), -1);
-    for (int g_index : layout.group_order) {
+    const Rooting rooting = CentreRooting(layout);
+    for (int g_index : rooting.order) {
       const GroupBody& group = groups[static_cast<size_t>(g_index)];
-      const int parent = layout.group_parent[static_cast<size_t>(g_index)];
+      const int parent = rooting.parent[static_cast<size_t>(g_index)];
       int body = 0;
       if (parent < 0) {
         body = tree_.AddRoot(group.mass, group.principal_inertia, group.frame);
       } else {
-        const Joint& joint = layout.joints[static_cast<size_t>(
-            layout.group_parent_joint[static_cast<size_t>(g_index)])];
+        const Joint& joint =
+            layout.joints[static_cast<size_t>(rooting.parent_joint[static_cast<size_t>(g_index)])];
         // The joint's rate is (ω_minus − ω_plus) · axis (JointVelocity).
         const double sign = joint.minus_group == g_index ? 1.0 : -1.0;
         body = tree_.AddChild(body_of_group_[static_cast<size_t>(parent)], group.mass,
@@ -74,10 +128,9 @@ class ArticulatedWorld final : public CreatureWorld {
       body_of_group_[static_cast<size_t>(g_index)] = body;
     }
     for (const Joint& joint : layout.joints) {
-      const int child =
-          layout.group_parent[static_cast<size_t>(joint.minus_group)] == joint.plus_group
-              ? joint.minus_group
-              : joint.plus_group;
+      const int child = rooting.parent[static_cast<size_t>(joint.minus_group)] == joint.plus_group
+                            ? joint.minus_group
+                            : joint.plus_group;
       joint_body_.push_back(body_of_group_[static_cast<size_t>(child)]);
       joint_dof_.push_back(tree_.Dof(joint_body_.back()));
     }
