@@ -38,7 +38,7 @@ SolverRow& RowSolver::NewRow() {
     rows_.emplace_back();
   SolverRow& row = rows_[row_count_++];
   row.support.clear();
-  row.jacobian.clear();
+  row.y.clear();
   row.target = row.push_target = row.impulse = row.push_impulse = 0;
   row.lower = row.upper = 0;
   row.inverse_mass = row.push_inverse_mass = row.free_velocity = 0;
@@ -58,9 +58,7 @@ int RowSolver::AddContact(double friction, double free_inverse_mass) {
   return static_cast<int>(contacts_.size()) - 1;
 }
 
-void RowSolver::Prepare(const TreeFactor& factor, SolverRow* row,
-                        const Eigen::VectorXd& free_velocity) {
-  row->y.resize(row->support.size());
+void RowSolver::Prepare(const TreeFactor& factor, SolverRow* row) {
   row->scaled.resize(row->support.size());
   double w = 0;
   for (size_t k = 0; k < row->support.size(); ++k) {
@@ -68,43 +66,16 @@ void RowSolver::Prepare(const TreeFactor& factor, SolverRow* row,
     w += row->y[k] * row->scaled[k];
   }
   row->inverse_mass = w > 1e-12 ? 1.0 / w : 0.0;
-  row->free_velocity = row->Dot(free_velocity);
 }
 
 void RowSolver::Solve(const TreeFactor& factor, int iterations, Eigen::VectorXd* velocity) {
   factor_ = &factor;
-  // y = L⁻ᵀ Jᵀ for each row: a motor's alone, a contact's three rows (one
-  // support) at once.
-  work_.setZero(n_, 3);
-  for (int r = 0; r < motor_rows_; ++r) {
-    SolverRow& row = rows_[static_cast<size_t>(r)];
-    for (size_t k = 0; k < row.support.size(); ++k)
-      work_(row.support[k], 0) = row.jacobian[k];
-    factor.TransposeSolve(row.support, &work_);
-    row.y.resize(row.support.size());
-    for (size_t k = 0; k < row.support.size(); ++k) {
-      row.y[k] = work_(row.support[k], 0);
-      work_(row.support[k], 0) = 0;
-    }
-    Prepare(factor, &row, *velocity);
-  }
+  for (int r = 0; r < motor_rows_; ++r)
+    Prepare(factor, &rows_[static_cast<size_t>(r)]);
   for (Contact& contact : contacts_) {
     SolverRow* rows = &rows_[static_cast<size_t>(contact.first_row)];
-    const std::vector<int>& support = rows[0].support;
     for (int c = 0; c < 3; ++c)
-      for (size_t k = 0; k < support.size(); ++k)
-        work_(support[k], c) = rows[c].jacobian[k];
-    factor.TransposeSolve(support, &work_);
-    for (int c = 0; c < 3; ++c) {
-      rows[c].y.resize(support.size());
-      for (size_t k = 0; k < support.size(); ++k)
-        rows[c].y[k] = work_(support[k], c);
-    }
-    for (size_t k = 0; k < support.size(); ++k)
-      work_.row(support[k]).setZero();
-    for (int c = 0; c < 3; ++c)
-      Prepare(factor, &rows[c], *velocity);
-
+      Prepare(factor, &rows[c]);
     const double locked = kLockedShare * contact.push_compliance / kPushCompliance;
     for (int c = 0; c < 3; ++c) {
       if (!(rows[c].inverse_mass * locked < 1)) {

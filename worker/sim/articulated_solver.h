@@ -14,7 +14,7 @@
 // span only the row's own coordinates (a body's path to the root), not all
 // n of the tree. L⁻¹ s is taken once, at the end.
 //
-// The caller fills each row's support, Jacobian, targets and warm-start
+// The caller fills each row's support, y, J v_free, targets and warm-start
 // impulse; this class owns the iterations. Rows and their vectors' memory
 // are kept from step to step.
 #pragma once
@@ -31,25 +31,16 @@ struct SolverRow {
   // The coordinates where J may be nonzero, closed under the tree's
   // parents, in descending order: one body's Dofs(), or two bodies' merged.
   std::vector<int> support;
-  std::vector<double> jacobian;  // J on the support
-  double target = 0;             // the velocity J q̇ should reach
+  std::vector<double> y;     // L⁻ᵀ Jᵀ on the support (M = Lᵀ D L, tree_factor.h)
+  double free_velocity = 0;  // J v_free
+  double target = 0;         // the velocity J q̇ should reach
   double push_target = 0;  // contacts' normal rows: the push velocity that removes the penetration
   double impulse = 0;      // in: the warm start; out: this step's
   double lower = 0, upper = 0;  // motors' limits
 
-  // J · v.
-  double Dot(const Eigen::VectorXd& v) const {
-    double sum = 0;
-    for (size_t k = 0; k < support.size(); ++k)
-      sum += jacobian[k] * v(support[k]);
-    return sum;
-  }
-
  private:
   friend class RowSolver;
-  std::vector<double> y;         // L⁻ᵀ Jᵀ on the support
   std::vector<double> scaled;    // D⁻¹ y
-  double free_velocity = 0;      // J v_free
   double inverse_mass = 0;       // 1 / (yᵀ D⁻¹ y); 0 for a row left out
   double push_inverse_mass = 0;  // the push pass's, regularised (kPushCompliance)
   double push_impulse = 0;
@@ -88,9 +79,8 @@ class RowSolver {
     double friction;
     double push_compliance;
   };
-  // A row's D⁻¹ y, effective mass and J v_free, once y is in place.
-  static void Prepare(const TreeFactor& factor, SolverRow* row,
-                      const Eigen::VectorXd& free_velocity);
+  // A row's D⁻¹ y and effective mass.
+  static void Prepare(const TreeFactor& factor, SolverRow* row);
   void SolveFriction(const Contact& contact);
   // J v of a row, with *s the impulses' D⁻¹ Σ y λ so far.
   static double Velocity(const SolverRow& row, const Eigen::VectorXd& s) {
@@ -106,9 +96,8 @@ class RowSolver {
   }
 
   int n_ = 0;
-  const TreeFactor* factor_ = nullptr;             // Solve's, for Push
-  Eigen::VectorXd s_;                              // D⁻¹ Σ y λ (Solve), then the push's (Push)
-  Eigen::Matrix<double, Eigen::Dynamic, 3> work_;  // zero between rows
+  const TreeFactor* factor_ = nullptr;  // Solve's, for Push
+  Eigen::VectorXd s_;                   // D⁻¹ Σ y λ (Solve), then the push's (Push)
   std::vector<SolverRow> rows_;
   size_t row_count_ = 0;  // this step's rows are rows_[0, row_count_)
   int motor_rows_ = 0;

@@ -218,22 +218,6 @@ void ArticulatedTree::BiasForces(const Eigen::Vector3d& gravity, Eigen::VectorXd
   }
 }
 
-void ArticulatedTree::AddPointRows(int body_index, const Eigen::Vector3d& point,
-                                   const Eigen::Matrix3d& directions, double factor,
-                                   Eigen::Matrix<double, Eigen::Dynamic, 3>* rows) const {
-  const Body& body = bodies_[static_cast<size_t>(body_index)];
-  // v(point) = v + ω × (point − x): along n, n·v + ((point − x) × n)·ω.
-  const Eigen::Vector3d r = point - body.pose.translation();
-  Eigen::Matrix3d arms;
-  for (int c = 0; c < 3; ++c)
-    arms.col(c) = r.cross(directions.col(c));
-  for (size_t i = 0; i < body.dofs.size(); ++i) {
-    const auto k = static_cast<Eigen::Index>(i);
-    rows->row(body.dofs[i]) += factor * (body.jacobian.block<3, 1>(0, k).transpose() * directions +
-                                         body.jacobian.block<3, 1>(3, k).transpose() * arms);
-  }
-}
-
 void ArticulatedTree::Integrate(double dt, const Eigen::VectorXd& velocity) {
   std::vector<Eigen::Vector3d> centre_after;  // by root: where its tree's centre goes
   for (size_t b = 0; b < bodies_.size(); ++b) {

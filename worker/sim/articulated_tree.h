@@ -72,18 +72,17 @@ class ArticulatedTree {
   void SolveVelocity(Eigen::VectorXd* solve) const;
   void StateVelocity(const Eigen::VectorXd& solve, Eigen::VectorXd* state) const;
 
-  // In root-body coordinates from here to AddPointRows.
+  // In root-body coordinates from here to Jacobian.
   // M(q) (DofCount() square).
   void MassMatrix(Eigen::MatrixXd* mass) const;
   // Σ_b J_bᵀ (m_b g, −ω_b × I_b ω_b) − Σ_b J_bᵀ 𝕄_b J̇_b q̇: gravity, the
   // gyroscopic torques and the velocity-product terms, in joint space.
   void BiasForces(const Eigen::Vector3d& gravity, Eigen::VectorXd* forces) const;
-  // Adds factor · (the velocity of `point`, fixed on body b, along each
-  // column of `directions`) as rows over the generalized velocity to the
-  // columns of *rows (DofCount() x 3): a contact's normal and friction
-  // rows in one pass over the body's coordinates.
-  void AddPointRows(int body, const Eigen::Vector3d& point, const Eigen::Matrix3d& directions,
-                    double factor, Eigen::Matrix<double, Eigen::Dynamic, 3>* rows) const;
+  // Body b's twist Jacobian: its centre of mass's velocity over its angular
+  // velocity (world), one column per coordinate of Dofs(b).
+  const Eigen::Matrix<double, 6, Eigen::Dynamic>& Jacobian(int body) const {
+    return bodies_[static_cast<size_t>(body)].jacobian;
+  }
   // Moves the positions on by dt at the generalized velocity `velocity`
   // (state coordinates; symplectic Euler: the velocity the step ends
   // with), then Update().

@@ -246,15 +246,23 @@ class ArticulatedWorld final : public CreatureWorld {
     factor_.Solve(&velocity);
     velocity += start_;
 
+    ++step_;
     solver_.Begin(n);
     row_scratch_.setZero(n, 3);
+    body_scratch_.setZero(n, 6);
     // Motors: the joint's rate meets the command within ±T dt (for a DC
     // servo, the part of its torque beyond the implicit back-EMF above).
     for (size_t j = 0; j < joint_dof_.size(); ++j) {
       SolverRow& row = solver_.AddMotor();
+      Support(tree_.Dofs(joint_body_[j]), kNoDofs, &row.support);
       row_scratch_(joint_dof_[j], 0) = 1;
-      Support(tree_.Dofs(joint_body_[j]), kNoDofs, &support_);
-      SetRow(support_, 0, &row);
+      factor_.TransposeSolve(row.support, &row_scratch_);
+      row.y.resize(row.support.size());
+      for (size_t k = 0; k < row.support.size(); ++k) {
+        row.y[k] = row_scratch_(row.support[k], 0);
+        row_scratch_(row.support[k], 0) = 0;
+      }
+      row.free_velocity = velocity(joint_dof_[j]);
       row.target = motor_target_[j];
       row.lower = -stall_impulse;
       row.upper = stall_impulse;
@@ -278,25 +286,33 @@ class ArticulatedWorld final : public CreatureWorld {
         contact_points_.push_back(&point);
         Eigen::Matrix3d directions;
         directions << normal, t1, t2;
-        // The point's velocity on a less that on b, along each direction.
+        // The rows are the point's velocity on a less that on b along each
+        // direction: over a body's twist V, wᵀ V with w = (n, r × n). So
+        // y = L⁻ᵀ Jᵀ = Y_a w_a − Y_b w_b, and J v = w_aᵀ V_a − w_bᵀ V_b.
+        Eigen::Vector3d free = Eigen::Vector3d::Zero(), approach = Eigen::Vector3d::Zero();
         if (a >= 0)
-          tree_.AddPointRows(a, on_a, directions, 1.0, &row_scratch_);
+          AddContactRows(a, on_a, directions, 1.0, velocity, &free, &approach);
         if (b >= 0)
-          tree_.AddPointRows(b, on_b, directions, -1.0, &row_scratch_);
+          AddContactRows(b, on_b, directions, -1.0, velocity, &free, &approach);
         Support(a >= 0 ? tree_.Dofs(a) : kNoDofs, b >= 0 ? tree_.Dofs(b) : kNoDofs, &support_);
-        for (int k = 0; k < 3; ++k)
-          SetRow(support_, k, &solver_.ContactRow(contact, k));
+        for (int k = 0; k < 3; ++k) {
+          SolverRow& row = solver_.ContactRow(contact, k);
+          row.support = support_;
+          row.y.resize(support_.size());
+          for (size_t c = 0; c < support_.size(); ++c) {
+            row.y[c] = row_scratch_(support_[c], k);
+            row_scratch_(support_[c], k) = 0;
+          }
+          row.free_velocity = free(k);
+        }
         SolverRow& normal_row = solver_.ContactRow(contact, 0);
         const double distance = point.getDistance();
         // Speculative while apart: it may close the gap this step, no more.
         // A bouncing contact (restitution e) leaves at e times the speed it
         // came in with at the step's start.
         normal_row.target = distance > 0 ? -distance / dt : 0.0;
-        if (config_.restitution > 0) {
-          const double approach = normal_row.Dot(start_);
-          if (approach < 0)
-            normal_row.target = std::max(normal_row.target, -config_.restitution * approach);
-        }
+        if (config_.restitution > 0 && approach(0) < 0)
+          normal_row.target = std::max(normal_row.target, -config_.restitution * approach(0));
         normal_row.push_target = distance < 0 ? -distance * kPenetrationErp / dt : 0.0;
         normal_row.impulse = point.m_appliedImpulse;
         solver_.ContactRow(contact, 1).impulse = point.m_appliedImpulseLateral1;
@@ -331,15 +347,59 @@ class ArticulatedWorld final : public CreatureWorld {
                                     support->begin(), std::greater<int>());
     support->erase(end, support->end());
   }
-  // A row on `support`, its Jacobian taken from column `column` of
-  // row_scratch_, which is left zero there.
-  void SetRow(const std::vector<int>& support, int column, SolverRow* row) {
-    row->support = support;
-    row->jacobian.resize(support.size());
-    for (size_t k = 0; k < support.size(); ++k) {
-      row->jacobian[k] = row_scratch_(support[k], column);
-      row_scratch_(support[k], column) = 0;
+
+  // What a body's contact rows need, once per step for each body in
+  // contact: Y = L⁻ᵀ J_bᵀ (a row per coordinate of Dofs(b), a column per
+  // twist component) and its twists at the free and the start velocity.
+  struct BodyTerms {
+    long step = -1;
+    Eigen::Matrix<double, Eigen::Dynamic, 6> y;
+    Eigen::Matrix<double, 6, 1> free, start;
+  };
+  const BodyTerms& Terms(int body, const Eigen::VectorXd& free_velocity) {
+    if (terms_.size() <= static_cast<size_t>(body))
+      terms_.resize(static_cast<size_t>(body) + 1);
+    BodyTerms& terms = terms_[static_cast<size_t>(body)];
+    if (terms.step == step_)
+      return terms;
+    terms.step = step_;
+    const std::vector<int>& dofs = tree_.Dofs(body);
+    const Eigen::Matrix<double, 6, Eigen::Dynamic>& jacobian = tree_.Jacobian(body);
+    terms.free.setZero();
+    terms.start.setZero();
+    for (size_t i = 0; i < dofs.size(); ++i) {
+      const auto c = static_cast<Eigen::Index>(i);
+      body_scratch_.row(dofs[i]) = jacobian.col(c).transpose();
+      terms.free += jacobian.col(c) * free_velocity(dofs[i]);
+      terms.start += jacobian.col(c) * start_(dofs[i]);
     }
+    Support(dofs, kNoDofs, &support_);
+    factor_.TransposeSolve(support_, &body_scratch_);
+    terms.y.resize(static_cast<Eigen::Index>(dofs.size()), 6);
+    for (size_t i = 0; i < dofs.size(); ++i) {
+      terms.y.row(static_cast<Eigen::Index>(i)) = body_scratch_.row(dofs[i]);
+      body_scratch_.row(dofs[i]).setZero();
+    }
+    return terms;
+  }
+
+  // Adds factor · (body b's share of a contact's three rows at `point`,
+  // one per column of `directions`) to the columns of row_scratch_ (y), to
+  // *free (J v_free) and to *approach (J q̇ at the step's start).
+  void AddContactRows(int body, const Eigen::Vector3d& point, const Eigen::Matrix3d& directions,
+                      double factor, const Eigen::VectorXd& free_velocity, Eigen::Vector3d* free,
+                      Eigen::Vector3d* approach) {
+    const BodyTerms& terms = Terms(body, free_velocity);
+    Eigen::Matrix<double, 6, 3> weights;
+    weights.topRows<3>() = factor * directions;
+    const Eigen::Vector3d r = point - tree_.Pose(body).translation();
+    for (int c = 0; c < 3; ++c)
+      weights.block<3, 1>(3, c) = factor * r.cross(directions.col(c));
+    *free += weights.transpose() * terms.free;
+    *approach += weights.transpose() * terms.start;
+    const std::vector<int>& dofs = tree_.Dofs(body);
+    for (size_t i = 0; i < dofs.size(); ++i)
+      row_scratch_.row(dofs[i]) += terms.y.row(static_cast<Eigen::Index>(i)) * weights;
   }
   static inline const std::vector<int> kNoDofs;
 
@@ -383,10 +443,13 @@ class ArticulatedWorld final : public CreatureWorld {
   Eigen::MatrixXd mass_;
   Eigen::VectorXd forces_;
   TreeFactor factor_;
-  // A contact's three rows' Jacobians while they are built (columns); zero
+  // A contact's three rows' y while they are built (columns); zero
   // between contacts.
   Eigen::Matrix<double, Eigen::Dynamic, 3> row_scratch_;
-  std::vector<int> support_;  // the row being built's
+  Eigen::Matrix<double, Eigen::Dynamic, 6> body_scratch_;  // zero between bodies
+  std::vector<int> support_;                               // the row being built's
+  std::vector<BodyTerms> terms_;                           // by body
+  long step_ = 0;
   RowSolver solver_;
   std::vector<btManifoldPoint*> contact_points_;  // by the solver's contact
   Eigen::VectorXd push_;
