@@ -16,7 +16,9 @@ namespace molecube {
 // 2: a controller reads each joint's velocity as its encoder gives it at
 //    the control tick (the angle's change since the last tick over the
 //    time between), not the instantaneous velocity: NEURAL's fitness
-//    changes (worker/sim/controller.h, Sensors::JointVelocity).
+//    changes (worker/sim/controller.h, Sensors::JointVelocity); and
+//    TERRAIN's rough ground is a quadratic B-spline over its nodes, not
+//    bilinear facets (worker/sim/terrain.h).
 inline constexpr int kPhysicsVersion = 2;
 
 }  // namespace molecube

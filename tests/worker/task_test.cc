@@ -261,7 +261,7 @@ TEST(TargetTask, EachMoleculeSensesTheTargetsBearingFromItsForwardAxis) {
 
 // --- TERRAIN -------------------------------------------------------------
 
-TEST(Terrain, RoughHeightsAreTheSeedsOnTheNodesBilinearBetweenAndZeroBeyond) {
+TEST(Terrain, RoughGroundIsSmoothWithinItsRoughnessAndZeroBeyond) {
   TerrainSpec spec;
   spec.roughness_modules = 0.25;
   spec.cell_modules = 1;
@@ -270,36 +270,45 @@ TEST(Terrain, RoughHeightsAreTheSeedsOnTheNodesBilinearBetweenAndZeroBeyond) {
   const RoughTerrain terrain(spec, s);
   EXPECT_GT(terrain.MaxHeight(), 0);
   EXPECT_LE(terrain.MaxHeight(), 0.25 * s);
-  // The border nodes (5 cells out) and everything beyond are flat at 0.
-  for (double x : {-0.5, 0.5, 0.7, 3.0, -40.0})
-    for (double y : {-0.5, 0.5, 0.0, 2.0})
-      if (std::abs(x) >= 0.5 - 1e-12 || std::abs(y) >= 0.5 - 1e-12) {
+  // The border nodes (5 cells out) are 0, and a node's share reaches a
+  // cell and a half from it: from 5.5 cells out the ground is flat at 0.
+  for (double x : {-0.55, 0.55, 0.7, 3.0, -40.0})
+    for (double y : {-0.55, 0.55, 0.0, 2.0})
+      if (std::abs(x) >= 0.55 - 1e-12 || std::abs(y) >= 0.55 - 1e-12) {
         EXPECT_EQ(terrain.Height(x, y), 0.0) << x << ", " << y;
       }
   Rng rng(3);
   for (int i = 0; i < 500; ++i) {
-    // A node and its cell: the cell's centre is the mean of its corners,
-    // its edges' middles the mean of their two.
-    const int ni = static_cast<int>(rng.UniformInt(-5, 4));
-    const int nj = static_cast<int>(rng.UniformInt(-5, 4));
-    const double x = ni * cell, y = nj * cell;
-    const double h00 = terrain.Height(x, y), h10 = terrain.Height(x + cell, y);
-    const double h01 = terrain.Height(x, y + cell), h11 = terrain.Height(x + cell, y + cell);
-    EXPECT_NEAR(terrain.Height(x + cell / 2, y + cell / 2), (h00 + h10 + h01 + h11) / 4, 1e-12);
-    EXPECT_NEAR(terrain.Height(x + cell / 2, y), (h00 + h10) / 2, 1e-12);
-    for (double h : {h00, h10, h01, h11}) {
-      EXPECT_GE(h, 0);
-      EXPECT_LE(h, 0.25 * s);
-    }
-    // The normal is the gradient's, inside the cell.
-    const double px = x + cell * (0.1 + 0.8 * rng.UniformReal());
-    const double py = y + cell * (0.1 + 0.8 * rng.UniformReal());
+    const double px = (rng.UniformReal() - 0.5) * 10 * cell;
+    const double py = (rng.UniformReal() - 0.5) * 10 * cell;
+    const double h = terrain.Height(px, py);
+    EXPECT_GE(h, 0);
+    EXPECT_LE(h, terrain.MaxHeight() + 1e-15);
+    // The normal is the gradient's.
     const double e = 1e-7;
     const double gx = (terrain.Height(px + e, py) - terrain.Height(px - e, py)) / (2 * e);
     const double gy = (terrain.Height(px, py + e) - terrain.Height(px, py - e)) / (2 * e);
     const Eigen::Vector3d expected = Eigen::Vector3d(-gx, -gy, 1).normalized();
     EXPECT_NEAR((terrain.Normal(px, py) - expected).norm(), 0, 1e-6);
+    // Height and normal are continuous across the grid's lines and the
+    // spline's segment ends between them, where a piecewise surface would
+    // crease (bilinear facets turned the normal by up to 28° at the lines).
+    for (double offset : {0.0, 0.5}) {
+      const double edge_x = (std::floor(px / cell) + offset) * cell;
+      const double d = 1e-9;
+      EXPECT_NEAR(terrain.Height(edge_x - d, py), terrain.Height(edge_x + d, py), 1e-9);
+      const double turn = (terrain.Normal(edge_x - d, py) - terrain.Normal(edge_x + d, py)).norm();
+      EXPECT_LT(turn, 1e-6) << "at x = " << edge_x << ", y = " << py;
+    }
   }
+  // A ground worth the name: its slopes reach several degrees.
+  double steepest = 0;
+  for (int i = 0; i < 500; ++i) {
+    const double px = (rng.UniformReal() - 0.5) * 8 * cell;
+    const double py = (rng.UniformReal() - 0.5) * 8 * cell;
+    steepest = std::max(steepest, std::acos(terrain.Normal(px, py).z()));
+  }
+  EXPECT_GT(steepest, 5 * M_PI / 180);
   // The seed decides the ground: the same one, the same ground.
   const RoughTerrain again(spec, s);
   TerrainSpec other = spec;

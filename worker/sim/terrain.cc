@@ -31,37 +31,60 @@ double RoughTerrain::Node(int i, int j) const {
 }
 
 namespace {
-// Where (x, y) falls: the cell's corner node and the fractions across it.
-struct CellPoint {
+// Where (x, y) falls on the quadratic B-spline: the node nearest it, (i, j),
+// and the weights of nodes i - 1, i, i + 1 (and j's) there, with their
+// derivatives along x (and y) per unit of the grid.
+struct SplinePoint {
   int i, j;
-  double fx, fy;
+  double wx[3], wy[3], dx[3], dy[3];
 };
-CellPoint Locate(double x, double y, double cell, int half) {
-  const double u = x / cell + half;
-  const double v = y / cell + half;
+void Weights(double t, double* w, double* d) {
+  w[0] = 0.5 * (1 - t) * (1 - t);
+  w[1] = 0.5 + t * (1 - t);
+  w[2] = 0.5 * t * t;
+  d[0] = t - 1;
+  d[1] = 1 - 2 * t;
+  d[2] = t;
+}
+SplinePoint Locate(double x, double y, double cell, int half) {
+  const double u = x / cell + half + 0.5;
+  const double v = y / cell + half + 0.5;
   const double fi = std::floor(u);
   const double fj = std::floor(v);
   // Far outside the grid the ground is flat; clamping keeps the ints sane.
   const double limit = 4.0 * half + 4.0;
-  return {static_cast<int>(std::clamp(fi, -limit, limit)),
-          static_cast<int>(std::clamp(fj, -limit, limit)), u - fi, v - fj};
+  SplinePoint p{static_cast<int>(std::clamp(fi, -limit, limit)),
+                static_cast<int>(std::clamp(fj, -limit, limit)),
+                {},
+                {},
+                {},
+                {}};
+  Weights(u - fi, p.wx, p.dx);
+  Weights(v - fj, p.wy, p.dy);
+  return p;
 }
 }  // namespace
 
 double RoughTerrain::Height(double x, double y) const {
-  const CellPoint p = Locate(x, y, cell_, half_);
-  const double h00 = Node(p.i, p.j), h10 = Node(p.i + 1, p.j);
-  const double h01 = Node(p.i, p.j + 1), h11 = Node(p.i + 1, p.j + 1);
-  return (h00 * (1 - p.fx) + h10 * p.fx) * (1 - p.fy) + (h01 * (1 - p.fx) + h11 * p.fx) * p.fy;
+  const SplinePoint p = Locate(x, y, cell_, half_);
+  double h = 0;
+  for (int b = 0; b < 3; ++b)
+    for (int a = 0; a < 3; ++a)
+      h += p.wx[a] * p.wy[b] * Node(p.i - 1 + a, p.j - 1 + b);
+  return h;
 }
 
 Eigen::Vector3d RoughTerrain::Normal(double x, double y) const {
-  const CellPoint p = Locate(x, y, cell_, half_);
-  const double h00 = Node(p.i, p.j), h10 = Node(p.i + 1, p.j);
-  const double h01 = Node(p.i, p.j + 1), h11 = Node(p.i + 1, p.j + 1);
-  const double dx = ((h10 - h00) * (1 - p.fy) + (h11 - h01) * p.fy) / cell_;
-  const double dy = ((h01 - h00) * (1 - p.fx) + (h11 - h10) * p.fx) / cell_;
-  return Eigen::Vector3d(-dx, -dy, 1.0).normalized();
+  const SplinePoint p = Locate(x, y, cell_, half_);
+  double dx = 0, dy = 0;
+  for (int b = 0; b < 3; ++b) {
+    for (int a = 0; a < 3; ++a) {
+      const double h = Node(p.i - 1 + a, p.j - 1 + b);
+      dx += p.dx[a] * p.wy[b] * h;
+      dy += p.wx[a] * p.dy[b] * h;
+    }
+  }
+  return Eigen::Vector3d(-dx / cell_, -dy / cell_, 1.0).normalized();
 }
 
 Staircase::Staircase(const TerrainSpec& spec, double module_size_m, double first_riser_y)

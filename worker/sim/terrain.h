@@ -12,8 +12,12 @@
 namespace molecube::sim {
 
 // Heights drawn uniformly in [0, roughness] at the nodes of a square grid
-// centred on the origin, interpolated bilinearly; 0 on and beyond the
-// grid's border, so the ground is continuous everywhere.
+// centred on the origin, smoothed by a uniform quadratic B-spline over
+// them; 0 from half a cell beyond the grid's border. The ground and its normal are
+// continuous everywhere (bilinear facets turned the normal under a sliding
+// contact by up to 28° in one step at the shipped roughness, and made the
+// evolved gaits chaotic), and every height is a weighted mean of nodes, so
+// it stays within [0, roughness].
 class RoughTerrain final : public GroundSurface {
  public:
   // Reads seed, roughness_modules, cell_modules, extent_modules: a setting
