@@ -146,54 +146,51 @@ sim { motion_s: 4 }
 
 
 class OldRunDirs(unittest.TestCase):
-    def test_every_schema_version_opens_and_resumes_to_the_fresh_run(self):
-        fresh = Run(FIXTURE_EXPERIMENT.replace("generations: 2", "generations: 3"))
-        try:
-            fresh.run_dir = fresh.path("run")
-            m = fresh.start("fresh", master_argv(fresh))
-            self.assertEqual(fresh.wait(m), 0, fresh.log(m))
-            versions = sorted(int(d[1:]) for d in os.listdir(FIXTURES) if d.startswith("v"))
-            self.assertEqual(versions[0], 1)
-            self.assertEqual(versions, list(range(1, versions[-1] + 1)), "a fixture per version")
-            for version in versions:
-                run = Run(FIXTURE_EXPERIMENT)
-                try:
-                    db = fixture_run_dir(run, version)
-                    with open(db, "rb") as f:
-                        before = f.read()
-                    report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,
-                                             "--no-plot"], capture_output=True, text=True)
-                    self.assertEqual(report.returncode, 0, f"v{version}: {report.stderr}")
-                    self.assertRegex(report.stdout, r"\n +1 ")
-                    with open(db, "rb") as f:
-                        self.assertEqual(f.read(), before, f"v{version}: report must not change run.db")
-                    sim = subprocess.run([f"{BIN}/molecube-sim", os.path.join(run.run_dir, "best.pbtxt"),
-                                          "--json"], capture_output=True, text=True)
-                    self.assertEqual(sim.returncode, 0, sim.stderr)
-                    self.assertTrue(json.loads(sim.stdout)["matches_stored"], f"v{version}")
-                    view = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24",
-                                           f"{BIN}/molecube-view", "--run-dir", run.run_dir,
-                                           "--png", run.path("best.png"), "--at", "1",
-                                           "--width", "96", "--height", "64"],
-                                          capture_output=True, text=True)
-                    self.assertEqual(view.returncode, 0, f"v{version}: {view.stdout}{view.stderr}")
-                    self.assertIn("the replay matches the stored fitness bit for bit", view.stdout,
-                                  f"v{version}")
-                    with open(db, "rb") as f:
-                        self.assertEqual(f.read(), before, f"v{version}: the viewer must not change run.db")
+    # Every fixture was made under physics version 1 (a schema before 5
+    # reads as 1), so under a later physics none resumes: --resume is
+    # refused with the version named, before run.db is touched. The
+    # migrations themselves, on copies of every fixture, are
+    # tests/master/run_store_test.cc's (Migrations.*).
+    def test_every_schema_version_opens_and_its_resume_names_its_physics(self):
+        versions = sorted(int(d[1:]) for d in os.listdir(FIXTURES) if d.startswith("v"))
+        self.assertEqual(versions[0], 1)
+        self.assertEqual(versions, list(range(1, versions[-1] + 1)), "a fixture per version")
+        for version in versions:
+            run = Run(FIXTURE_EXPERIMENT)
+            try:
+                db = fixture_run_dir(run, version)
+                with open(db, "rb") as f:
+                    before = f.read()
+                report = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,
+                                         "--no-plot"], capture_output=True, text=True)
+                self.assertEqual(report.returncode, 0, f"v{version}: {report.stderr}")
+                self.assertRegex(report.stdout, r"\n +1 ")
+                with open(db, "rb") as f:
+                    self.assertEqual(f.read(), before, f"v{version}: report must not change run.db")
+                # SINE on the default solver: its physics did not change.
+                sim = subprocess.run([f"{BIN}/molecube-sim", os.path.join(run.run_dir, "best.pbtxt"),
+                                      "--json"], capture_output=True, text=True)
+                self.assertEqual(sim.returncode, 0, sim.stderr)
+                self.assertTrue(json.loads(sim.stdout)["matches_stored"], f"v{version}")
+                view = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24",
+                                       f"{BIN}/molecube-view", "--run-dir", run.run_dir,
+                                       "--png", run.path("best.png"), "--at", "1",
+                                       "--width", "96", "--height", "64"],
+                                      capture_output=True, text=True)
+                self.assertEqual(view.returncode, 0, f"v{version}: {view.stdout}{view.stderr}")
+                self.assertIn("the replay matches the stored fitness bit for bit", view.stdout,
+                              f"v{version}")
+                with open(db, "rb") as f:
+                    self.assertEqual(f.read(), before, f"v{version}: the viewer must not change run.db")
 
-                    m = run.start(f"resume-v{version}", master_argv(run, resume=True,
-                                                                   extra=["--generations", "3"]))
-                    self.assertEqual(run.wait(m), 0, run.log(m))
-                    self.assertEqual(rows(db, "SELECT schema_version FROM run")[0][0], versions[-1])
-                    self.assertEqual(run.summary()["population_digest"], fresh.summary()["population_digest"],
-                                     f"v{version}")
-                    sql = f"SELECT {DETERMINISTIC} FROM individual ORDER BY generation, rank"
-                    self.assertEqual(rows(db, sql), rows(os.path.join(fresh.run_dir, "run.db"), sql))
-                finally:
-                    run.close()
-        finally:
-            fresh.close()
+                m = run.start(f"resume-v{version}", master_argv(run, resume=True,
+                                                               extra=["--generations", "3"]))
+                self.assertEqual(run.wait(m), 2, run.log(m))
+                self.assertIn("made under physics version 1", run.log(m), f"v{version}")
+                with open(db, "rb") as f:
+                    self.assertEqual(f.read(), before, f"v{version}: a refused resume must not change run.db")
+            finally:
+                run.close()
 
     def test_a_newer_schema_is_refused_with_both_versions_named(self):
         run = Run(FIXTURE_EXPERIMENT)

@@ -8,6 +8,7 @@
 #include "worker/sim/articulated_tree.h"
 
 #include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -196,7 +197,7 @@ TEST(TreeFactor, SolvesLikeADenseCholeskyFactor) {
     Eigen::MatrixXd mass;
     t.tree.MassMatrix(&mass);
     TreeFactor factor;
-    factor.Compute(mass, t.tree.DofParents());
+    ASSERT_TRUE(factor.Compute(mass, t.tree.DofParents()));
     const Eigen::VectorXd b = Eigen::VectorXd::Random(t.tree.DofCount());
     Eigen::VectorXd x = b;
     factor.Solve(&x);
@@ -217,7 +218,7 @@ TEST(TreeFactor, HalfSolvesOnABodysPathGiveTheEffectiveMasses) {
     Eigen::MatrixXd mass;
     t.tree.MassMatrix(&mass);
     TreeFactor factor;
-    factor.Compute(mass, t.tree.DofParents());
+    ASSERT_TRUE(factor.Compute(mass, t.tree.DofParents()));
     const Eigen::LLT<Eigen::MatrixXd> dense(mass);
     std::uniform_int_distribution<int> pick(0, t.tree.BodyCount() - 1);
     const int a = pick(rng), b = pick(rng);
@@ -240,12 +241,17 @@ TEST(TreeFactor, HalfSolvesOnABodysPathGiveTheEffectiveMasses) {
   }
 }
 
+// A diverged state's matrix (a negative or NaN pivot) is refused, for the
+// world to report the state, and a programming error (sizes) throws.
 TEST(TreeFactor, RefusesAMatrixThatIsNotPositiveDefinite) {
   Eigen::MatrixXd mass = Eigen::MatrixXd::Identity(3, 3);
-  mass(1, 1) = -1;
   TreeFactor factor;
-  EXPECT_THROW(factor.Compute(mass, {-1, 0, 1}), std::runtime_error);
-  EXPECT_THROW(factor.Compute(mass, {-1, 0}), std::invalid_argument);
+  EXPECT_TRUE(factor.Compute(mass, {-1, 0, 1}));
+  mass(1, 1) = -1;
+  EXPECT_FALSE(factor.Compute(mass, {-1, 0, 1}));
+  mass(1, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(factor.Compute(mass, {-1, 0, 1}));
+  EXPECT_THROW((void)factor.Compute(mass, {-1, 0}), std::invalid_argument);
 }
 
 }  // namespace

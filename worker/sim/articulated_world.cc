@@ -22,6 +22,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -242,7 +243,13 @@ class ArticulatedWorld final : public CreatureWorld {
         velocity(dof) -= dt * damping * start_(dof);
       }
     }
-    factor_.Compute(mass_, tree_.DofParents());
+    if (!factor_.Compute(mass_, tree_.DofParents())) {
+      // A diverged state (non-finite poses or velocities): left for the
+      // simulator's stability check to report, not solved.
+      tree_.Velocity().setConstant(std::numeric_limits<double>::quiet_NaN());
+      tree_.Update();
+      return;
+    }
     factor_.Solve(&velocity);
     velocity += start_;
 

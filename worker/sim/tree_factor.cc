@@ -4,7 +4,7 @@
 
 namespace molecube::sim {
 
-void TreeFactor::Compute(const Eigen::MatrixXd& mass, const std::vector<int>& parent) {
+bool TreeFactor::Compute(const Eigen::MatrixXd& mass, const std::vector<int>& parent) {
   const int n = static_cast<int>(parent.size());
   if (mass.rows() != n || mass.cols() != n)
     throw std::invalid_argument(
@@ -16,7 +16,7 @@ void TreeFactor::Compute(const Eigen::MatrixXd& mass, const std::vector<int>& pa
   for (int k = n - 1; k >= 0; --k) {
     const double pivot = lower_(k, k);
     if (!(pivot > 0))
-      throw std::runtime_error("TreeFactor::Compute: the mass matrix is not positive definite");
+      return false;
     for (int i = parent_[static_cast<size_t>(k)]; i >= 0; i = parent_[static_cast<size_t>(i)]) {
       const double a = lower_(k, i) / pivot;
       for (int j = i; j >= 0; j = parent_[static_cast<size_t>(j)])
@@ -25,6 +25,7 @@ void TreeFactor::Compute(const Eigen::MatrixXd& mass, const std::vector<int>& pa
     }
   }
   diagonal_ = lower_.diagonal();
+  return true;
 }
 
 void TreeFactor::Solve(Eigen::VectorXd* x) const {

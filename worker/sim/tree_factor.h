@@ -21,10 +21,13 @@ namespace molecube::sim {
 
 class TreeFactor {
  public:
-  // Factorises `mass` (symmetric positive definite, n x n, with the pattern
-  // above for parent[k], the parent coordinate of k, -1 at a root; a
-  // parent comes before its child). Only the lower triangle is read.
-  void Compute(const Eigen::MatrixXd& mass, const std::vector<int>& parent);
+  // Factorises `mass` (symmetric, n x n, with the pattern above for
+  // parent[k], the parent coordinate of k, -1 at a root; a parent comes
+  // before its child). Only the lower triangle is read. False when a pivot
+  // is not positive (or not a number): the matrix is not positive
+  // definite, which a finite state's mass matrix always is, so the state
+  // has diverged; the factor is then not to be used.
+  [[nodiscard]] bool Compute(const Eigen::MatrixXd& mass, const std::vector<int>& parent);
 
   int Size() const { return static_cast<int>(parent_.size()); }
   double Diagonal(int k) const { return diagonal_(k); }
