@@ -53,16 +53,11 @@ struct Rooting {
   long depth_sum = 0;  // Σ over the groups of their joints to the root
 };
 
-Rooting RootedAt(const CreatureLayout& layout, int root) {
-  const auto count = static_cast<size_t>(layout.group_count);
-  std::vector<std::vector<std::pair<int, int>>> links(count);  // (group, joint)
-  for (size_t j = 0; j < layout.joints.size(); ++j) {
-    const Joint& joint = layout.joints[j];
-    links[static_cast<size_t>(joint.minus_group)].emplace_back(joint.plus_group,
-                                                               static_cast<int>(j));
-    links[static_cast<size_t>(joint.plus_group)].emplace_back(joint.minus_group,
-                                                              static_cast<int>(j));
-  }
+// Each group's neighbours: (group, the joint between).
+using Links = std::vector<std::vector<std::pair<int, int>>>;
+
+Rooting RootedAt(const Links& links, int root) {
+  const size_t count = links.size();
   Rooting rooting;
   rooting.parent.assign(count, -1);
   rooting.parent_joint.assign(count, -1);
@@ -90,9 +85,17 @@ Rooting RootedAt(const CreatureLayout& layout, int root) {
 // body's path to the root, and every part of the solve costs their number:
 // from the centre the paths are shortest.
 Rooting CentreRooting(const CreatureLayout& layout) {
-  Rooting best = RootedAt(layout, 0);
+  Links links(static_cast<size_t>(layout.group_count));
+  for (size_t j = 0; j < layout.joints.size(); ++j) {
+    const Joint& joint = layout.joints[j];
+    links[static_cast<size_t>(joint.minus_group)].emplace_back(joint.plus_group,
+                                                               static_cast<int>(j));
+    links[static_cast<size_t>(joint.plus_group)].emplace_back(joint.minus_group,
+                                                              static_cast<int>(j));
+  }
+  Rooting best = RootedAt(links, 0);
   for (int g = 1; g < layout.group_count; ++g) {
-    Rooting candidate = RootedAt(layout, g);
+    Rooting candidate = RootedAt(links, g);
     if (candidate.depth_sum < best.depth_sum)
       best = std::move(candidate);
   }
@@ -135,6 +138,7 @@ class ArticulatedWorld final : public CreatureWorld {
       joint_body_.push_back(body_of_group_[static_cast<size_t>(child)]);
       joint_dof_.push_back(tree_.Dof(joint_body_.back()));
     }
+    AddPaths();
     motor_target_.assign(layout.joints.size(), 0.0);
     motor_impulse_.assign(layout.joints.size(), 0.0);
 
@@ -191,6 +195,7 @@ class ArticulatedWorld final : public CreatureWorld {
     added.shape = BoxHull(box, margin, &corners);
     const Eigen::Vector3d inertia = BoxInertia(box);
     added.body = tree_.AddRoot(box.mass_kg, inertia, box.pose);
+    AddPaths();
     added.object = std::make_unique<btCollisionObject>();
     added.object->setCollisionShape(added.shape.get());
     added.object->setWorldTransform(ToBullet(box.pose));
@@ -261,14 +266,9 @@ class ArticulatedWorld final : public CreatureWorld {
     // servo, the part of its torque beyond the implicit back-EMF above).
     for (size_t j = 0; j < joint_dof_.size(); ++j) {
       SolverRow& row = solver_.AddMotor();
-      Support(tree_.Dofs(joint_body_[j]), kNoDofs, &row.support);
       row_scratch_(joint_dof_[j], 0) = 1;
-      factor_.TransposeSolve(row.support, &row_scratch_);
-      row.y.resize(row.support.size());
-      for (size_t k = 0; k < row.support.size(); ++k) {
-        row.y[k] = row_scratch_(row.support[k], 0);
-        row_scratch_(row.support[k], 0) = 0;
-      }
+      factor_.TransposeSolve(Path(joint_body_[j]), &row_scratch_);
+      TakeRow(Path(joint_body_[j]), 0, &row);
       row.free_velocity = velocity(joint_dof_[j]);
       row.target = motor_target_[j];
       row.lower = -stall_impulse;
@@ -301,15 +301,10 @@ class ArticulatedWorld final : public CreatureWorld {
           AddContactRows(a, on_a, directions, 1.0, velocity, &free, &approach);
         if (b >= 0)
           AddContactRows(b, on_b, directions, -1.0, velocity, &free, &approach);
-        Support(a >= 0 ? tree_.Dofs(a) : kNoDofs, b >= 0 ? tree_.Dofs(b) : kNoDofs, &support_);
+        Support(a >= 0 ? Path(a) : kNoDofs, b >= 0 ? Path(b) : kNoDofs, &support_);
         for (int k = 0; k < 3; ++k) {
           SolverRow& row = solver_.ContactRow(contact, k);
-          row.support = support_;
-          row.y.resize(support_.size());
-          for (size_t c = 0; c < support_.size(); ++c) {
-            row.y[c] = row_scratch_(support_[c], k);
-            row_scratch_(support_[c], k) = 0;
-          }
+          TakeRow(support_, k, &row);
           row.free_velocity = free(k);
         }
         SolverRow& normal_row = solver_.ContactRow(contact, 0);
@@ -345,14 +340,30 @@ class ArticulatedWorld final : public CreatureWorld {
     SyncObjects();
   }
 
-  // The coordinates of a row over one body (`first`) or two: Dofs() lists
-  // are ascending, the solver wants their union descending.
+  // Body b's coordinates as the solver takes a row's: its Dofs(), which
+  // are ascending, in descending order (AddPaths makes them with the bodies).
+  const std::vector<int>& Path(int body) const { return paths_[static_cast<size_t>(body)]; }
+  void AddPaths() {
+    for (int b = static_cast<int>(paths_.size()); b < tree_.BodyCount(); ++b)
+      paths_.emplace_back(tree_.Dofs(b).rbegin(), tree_.Dofs(b).rend());
+  }
+  // The coordinates of a row over two bodies: the union of their paths.
   static void Support(const std::vector<int>& first, const std::vector<int>& second,
                       std::vector<int>* support) {
     support->resize(first.size() + second.size());
-    const auto end = std::set_union(first.rbegin(), first.rend(), second.rbegin(), second.rend(),
+    const auto end = std::set_union(first.begin(), first.end(), second.begin(), second.end(),
                                     support->begin(), std::greater<int>());
     support->erase(end, support->end());
+  }
+  // A row on `support`, its y taken from column `column` of row_scratch_,
+  // which is left zero there.
+  void TakeRow(const std::vector<int>& support, int column, SolverRow* row) {
+    row->support = support;
+    row->y.resize(support.size());
+    for (size_t k = 0; k < support.size(); ++k) {
+      row->y[k] = row_scratch_(support[k], column);
+      row_scratch_(support[k], column) = 0;
+    }
   }
 
   // What a body's contact rows need, once per step for each body in
@@ -380,8 +391,7 @@ class ArticulatedWorld final : public CreatureWorld {
       terms.free += jacobian.col(c) * free_velocity(dofs[i]);
       terms.start += jacobian.col(c) * start_(dofs[i]);
     }
-    Support(dofs, kNoDofs, &support_);
-    factor_.TransposeSolve(support_, &body_scratch_);
+    factor_.TransposeSolve(Path(body), &body_scratch_);
     terms.y.resize(static_cast<Eigen::Index>(dofs.size()), 6);
     for (size_t i = 0; i < dofs.size(); ++i) {
       terms.y.row(static_cast<Eigen::Index>(i)) = body_scratch_.row(dofs[i]);
@@ -456,6 +466,7 @@ class ArticulatedWorld final : public CreatureWorld {
   Eigen::Matrix<double, Eigen::Dynamic, 6> body_scratch_;  // zero between bodies
   std::vector<int> support_;                               // the row being built's
   std::vector<BodyTerms> terms_;                           // by body
+  std::vector<std::vector<int>> paths_;                    // by body (Path)
   long step_ = 0;
   RowSolver solver_;
   std::vector<btManifoldPoint*> contact_points_;  // by the solver's contact
