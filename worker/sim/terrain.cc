@@ -53,12 +53,9 @@ SplinePoint Locate(double x, double y, double cell, int half) {
   const double fj = std::floor(v);
   // Far outside the grid the ground is flat; clamping keeps the ints sane.
   const double limit = 4.0 * half + 4.0;
-  SplinePoint p{static_cast<int>(std::clamp(fi, -limit, limit)),
-                static_cast<int>(std::clamp(fj, -limit, limit)),
-                {},
-                {},
-                {},
-                {}};
+  SplinePoint p;
+  p.i = static_cast<int>(std::clamp(fi, -limit, limit));
+  p.j = static_cast<int>(std::clamp(fj, -limit, limit));
   Weights(u - fi, p.wx, p.dx);
   Weights(v - fj, p.wy, p.dy);
   return p;
