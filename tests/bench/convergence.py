@@ -12,7 +12,9 @@ model-based robotics"): an engine is measured against itself at smaller
 steps, the converged answer standing in for the true one. A gait's fitness
 that survives a step of 1/2 and 1/4 and four times the solver iterations
 is a property of the modelled physics; one that does not lives on the
-integrator's error. But a walking creature is chaotic (contacts make and
+integrator's error. The physics step is the one the integrator takes (with
+substeps, the substep); a last change halves time_step_s itself, which an
+articulated world's collision and rows follow. But a walking creature is chaotic (contacts make and
 break), so no change leaves its fitness exactly alone: the friction
 multiplied by 1 + 1e-6, a change far below anything physical, gives the
 floor that chaos sets, and a step change is only meaningful against it.
@@ -124,6 +126,16 @@ def physics_step_variant(block, factor):
     return with_value(block, "time_step_s", repr(step / factor))
 
 
+def whole_step_variant(block, factor):
+    """The sim block with time_step_s divided by factor (an integer) and the
+    substeps left alone: every part of the step at factor times its rate,
+    the collision and the rows an articulated world builds once per step
+    included. The controller's ticks do not move: its rate is a field of its
+    own (control { rate_hz }, 60 Hz when absent)."""
+    step = float(value(block, "time_step_s", repr(1 / 60)))
+    return with_value(block, "time_step_s", repr(step / factor))
+
+
 def iterations_variant(block, factor):
     """The sim block with the constraint solver's iterations per step
     multiplied by factor (an integer): `solver { iterations: N }` when the
@@ -141,6 +153,7 @@ VARIANTS = [
     ("physics step / 2", lambda b: physics_step_variant(b, 2)),
     ("physics step / 4", lambda b: physics_step_variant(b, 4)),
     ("iterations x 4", lambda b: iterations_variant(b, 4)),
+    ("time step / 2 (collision too)", lambda b: whole_step_variant(b, 2)),
 ]
 
 
@@ -307,7 +320,7 @@ def main():
     print("| change | median share | champion share | min share | not OK |")
     print("|---|---|---|---|---|")
     print("\n".join(table))
-    print("row for the docs (NAME | floor med / champ | step/2 med / champ | step/4 med / champ | iter x4 med / champ):")
+    print("row for the docs (NAME | floor med / champ | step/2 med / champ | step/4 med / champ | iter x4 med / champ | time step/2 med / champ):")
     print(f"| {name} | {' | '.join(cells)} |")
 
 

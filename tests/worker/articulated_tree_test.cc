@@ -238,6 +238,13 @@ TEST(TreeFactor, HalfSolvesOnABodysPathGiveTheEffectiveMasses) {
     EXPECT_NEAR(scaled.dot(z), jk, 1e-9 * (std::abs(jk) + jj)) << "trial " << trial;
     factor.LowerSolve(&scaled);
     EXPECT_TRUE(scaled.isApprox(dense.solve(j), 1e-9)) << "trial " << trial;
+    // And a row's J v is yᵀ (L v), for any v: how the substeps read the
+    // step's rows at a new velocity.
+    const Eigen::VectorXd v = Eigen::VectorXd::Random(n);
+    Eigen::VectorXd lv = v;
+    factor.LowerMultiply(&lv);
+    EXPECT_NEAR(y.dot(lv), j.dot(v), 1e-9 * (std::abs(j.dot(v)) + j.norm() * v.norm()))
+        << "trial " << trial;
   }
 }
 

@@ -1,10 +1,11 @@
 
 // The physics validation suite: each test measures one figure of a world
 // against its analytic value, prints both, and holds it to the tolerance
-// written beside it. Every test runs once per representation (the rigid
-// groups, then the articulated tree: Representations/Physics.X/RIGID_GROUPS
-// and /ARTICULATED), to the same tolerances. docs/simulation.md quotes the
-// figures.
+// written beside it. Every test runs once per world (the rigid groups, the
+// articulated tree, and the articulated tree in 2 substeps of 10
+// iterations, which holds its contacts and rows over the step:
+// Worlds/Physics.X/RIGID_GROUPS, /ARTICULATED and /ARTICULATED_2_SUBSTEPS),
+// to the same tolerances. docs/simulation.md quotes the figures.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -50,14 +51,26 @@ double Quantile(std::vector<double> v, double q) {
   return v[low] + (at - static_cast<double>(low)) * (v[high] - v[low]);
 }
 
-// The suite, per representation.
-class Physics : public ::testing::TestWithParam<Representation> {
- protected:
-  static SimConfig Config() {
+// A world the suite runs on: a representation and its solver's steps.
+struct World {
+  const char* name;
+  Representation representation;
+  int substeps;
+  int iterations;
+  SimConfig Config() const {
     SimConfig c;
-    c.representation = GetParam();
+    c.representation = representation;
+    c.solver.substeps = substeps;
+    c.solver_iterations = iterations;
     return c;
   }
+  friend void PrintTo(const World& world, std::ostream* out) { *out << world.name; }
+};
+
+// The suite, per world.
+class Physics : public ::testing::TestWithParam<World> {
+ protected:
+  static SimConfig Config() { return GetParam().Config(); }
 };
 
 // A creature in a fresh world of c.representation, with the mass properties
@@ -133,10 +146,8 @@ struct Scene {
 struct Slide {
   double along = 0, across = 0, acceleration = 0;
 };
-Slide SlideOnIncline(Representation representation, double tilt_deg, double azimuth_deg,
-                     double seconds) {
-  SimConfig config;
-  config.representation = representation;
+Slide SlideOnIncline(const SimConfig& base, double tilt_deg, double azimuth_deg, double seconds) {
+  SimConfig config = base;
   config.ground_tilt_deg = tilt_deg;
   config.ground_tilt_azimuth_deg = azimuth_deg;
   Scene scene(Example("passive_block"), config, 0.0005);
@@ -169,7 +180,7 @@ TEST_P(Physics, BlockOnInclineHoldsBelowTheFrictionAngle) {
   const double mu = SimConfig{}.friction;
   const double angle = std::atan(mu) * 180 / kPi;
   for (double azimuth : kAzimuths) {
-    const Slide s = SlideOnIncline(GetParam(), 0.9 * angle, azimuth, 10);
+    const Slide s = SlideOnIncline(Config(), 0.9 * angle, azimuth, 10);
     char what[96];
     std::snprintf(what, sizeof what, "block at 0.9 atan(mu) = %.1f deg, azimuth %.0f: slid",
                   0.9 * angle, azimuth);
@@ -184,7 +195,7 @@ TEST_P(Physics, BlockOnInclineSlidesAboveTheFrictionAngleDownTheFallLine) {
   const double tilt = std::atan(1.15 * mu);  // 42.6 degrees: below the block's tipping angle
   const double expected = g * (std::sin(tilt) - mu * std::cos(tilt));
   for (double azimuth : kAzimuths) {
-    const Slide s = SlideOnIncline(GetParam(), tilt * 180 / kPi, azimuth, 3);
+    const Slide s = SlideOnIncline(Config(), tilt * 180 / kPi, azimuth, 3);
     char what[96];
     std::snprintf(what, sizeof what, "block at %.1f deg, azimuth %.0f: acceleration",
                   tilt * 180 / kPi, azimuth);
@@ -284,14 +295,14 @@ Genome MotorRig() {
 
 // Both motors commanded to hold (velocity 0) with the given torque limit:
 // the first joint's angle after `seconds`, and its angular acceleration
-// over the first 3 steps.
+// over 3 steps once the rig has landed (it starts 0.5 mm up, and the
+// landing's impulse swings the load in whichever step it falls).
 struct Hold {
   double angle = 0, acceleration = 0, inertia = 0;
+  double gravity_torque = 0;  // about the axis on what it carries, over those 3 steps
 };
-Hold HoldLoad(Representation representation, double torque_limit, double seconds,
-              double command = 0) {
-  SimConfig config;
-  config.representation = representation;
+Hold HoldLoad(const SimConfig& base, double torque_limit, double seconds, double command = 0) {
+  SimConfig config = base;
   config.motor_max_torque_nm = torque_limit;
   config.passive_mass_kg = 10;    // the base stays put
   config.self_collision = false;  // the load sweeps a cone that passes through the base
@@ -301,25 +312,39 @@ Hold HoldLoad(Representation representation, double torque_limit, double seconds
   // The load's inertia about the joint axis: every group the first joint
   // carries (its plus group and the groups past it).
   const Eigen::Vector3d axis = joint.axis;
+  std::vector<int> carried;
   for (int g = 0; g < scene.layout.group_count; ++g) {
-    bool carried = false;
+    bool is_carried = false;
     for (int up = g; up >= 0; up = scene.layout.group_parent[up])
-      carried |= up == joint.plus_group;
-    if (!carried)
+      is_carried |= up == joint.plus_group;
+    if (!is_carried)
       continue;
+    carried.push_back(g);
     const Eigen::Vector3d r = scene.world->Group(g).com - joint.anchor;
     h.inertia += axis.dot(scene.Inertia(g) * axis) +
                  scene.bodies.groups[g].mass * r.cross(axis).squaredNorm();
   }
+  // Gravity's torque about the axis on the carried groups, where they are
+  // now (the base stays put, so the axis does too).
+  const auto gravity_torque = [&] {
+    double torque = 0;
+    for (int g : carried) {
+      const Eigen::Vector3d r = scene.world->Group(g).com - joint.anchor;
+      const Eigen::Vector3d weight(0, 0, -scene.bodies.groups[g].mass * config.gravity_m_s2);
+      torque += r.cross(weight).dot(axis);
+    }
+    return std::abs(torque);
+  };
   const int steps = static_cast<int>(std::lround(seconds / config.time_step_s));
   for (int step = 0; step < steps; ++step) {
     scene.HoldStill();
     scene.world->SetMotorTarget(0, command);
     scene.world->Step();
-    if (step == 2) {
+    if (step == 2 || step == 5) {
       const Eigen::Vector3d w = scene.world->Group(joint.plus_group).angular_velocity -
                                 scene.world->Group(joint.minus_group).angular_velocity;
-      h.acceleration = w.dot(axis) / (3 * config.time_step_s);
+      h.acceleration += (step == 2 ? -1 : 1) * w.dot(axis) / (3 * config.time_step_s);
+      h.gravity_torque += gravity_torque() / 2;
     }
   }
   h.angle = scene.world->JointAngle(0);
@@ -331,21 +356,21 @@ TEST_P(Physics, MotorHoldsAndLiftsALoadBelowItsTorqueLimitAndGivesWayAboveIt) {
   const double load =
       config.molecube_mass_kg * config.gravity_m_s2 * config.module_size_m / std::sqrt(3.0);
   // Stronger than the load: it holds the angle.
-  const Hold strong = HoldLoad(GetParam(), 1.2 * load, 10);
+  const Hold strong = HoldLoad(Config(), 1.2 * load, 10);
   Report("motor at 1.2 x the load's torque: joint angle after 10 s", strong.angle, "rad", 0,
          "< 0.01");
   EXPECT_LT(std::abs(strong.angle), 0.01);
   // Stronger than the load at any angle (its largest torque about the
   // diagonal is m g size 2/3, 1.15x the one at assembly): it lifts the
   // load against gravity (negative angles) at its command.
-  const Hold lift = HoldLoad(GetParam(), 1.2 * load, 0.5, -1.0);
+  const Hold lift = HoldLoad(Config(), 1.2 * load, 0.5, -1.0);
   Report("motor at 1.2 x the load's torque, commanded -1 rad/s: angle after 0.5 s", lift.angle,
          "rad", -0.5, "5%");
   EXPECT_NEAR(lift.angle, -0.5, 0.025);
-  // Weaker: the load turns the joint with what the motor leaves of its
-  // torque, alpha = (load - limit) / inertia.
-  const Hold weak = HoldLoad(GetParam(), 0.5 * load, 0.1);
-  const double expected = 0.5 * load / weak.inertia;
+  // Weaker: the load turns the joint with what the motor leaves of
+  // gravity's torque, alpha = (torque - limit) / inertia.
+  const Hold weak = HoldLoad(Config(), 0.5 * load, 0.1);
+  const double expected = (weak.gravity_torque - 0.5 * load) / weak.inertia;
   Report("motor at 0.5 x the load's torque: angular acceleration", weak.acceleration, "rad/s^2",
          expected, "5%");
   EXPECT_NEAR(weak.acceleration, expected, 0.05 * expected);
@@ -451,12 +476,14 @@ TEST_P(Physics, RandomStillCreaturesStayStill) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Representations, Physics,
-                         ::testing::Values(Representation::kRigidGroups,
-                                           Representation::kArticulated),
-                         [](const ::testing::TestParamInfo<Representation>& param) {
-                           return std::string(RepresentationName(param.param));
-                         });
+INSTANTIATE_TEST_SUITE_P(
+    Worlds, Physics,
+    ::testing::Values(World{"RIGID_GROUPS", Representation::kRigidGroups, 1, 20},
+                      World{"ARTICULATED", Representation::kArticulated, 1, 20},
+                      World{"ARTICULATED_2_SUBSTEPS", Representation::kArticulated, 2, 10}),
+    [](const ::testing::TestParamInfo<World>& param) {
+      return std::string(param.param.name);
+    });
 
 }  // namespace
 }  // namespace molecube::sim

@@ -58,7 +58,7 @@ int RowSolver::AddContact(double friction, double free_inverse_mass) {
   return static_cast<int>(contacts_.size()) - 1;
 }
 
-void RowSolver::Prepare(const TreeFactor& factor, SolverRow* row) {
+void RowSolver::PrepareRow(const TreeFactor& factor, SolverRow* row) {
   row->scaled.resize(row->support.size());
   double w = 0;
   for (size_t k = 0; k < row->support.size(); ++k) {
@@ -68,14 +68,14 @@ void RowSolver::Prepare(const TreeFactor& factor, SolverRow* row) {
   row->inverse_mass = w > 1e-12 ? 1.0 / w : 0.0;
 }
 
-void RowSolver::Solve(const TreeFactor& factor, int iterations, Eigen::VectorXd* velocity) {
+void RowSolver::Prepare(const TreeFactor& factor) {
   factor_ = &factor;
   for (int r = 0; r < motor_rows_; ++r)
-    Prepare(factor, &rows_[static_cast<size_t>(r)]);
+    PrepareRow(factor, &rows_[static_cast<size_t>(r)]);
   for (Contact& contact : contacts_) {
     SolverRow* rows = &rows_[static_cast<size_t>(contact.first_row)];
     for (int c = 0; c < 3; ++c)
-      Prepare(factor, &rows[c]);
+      PrepareRow(factor, &rows[c]);
     const double locked = kLockedShare * contact.push_compliance / kPushCompliance;
     for (int c = 0; c < 3; ++c) {
       if (!(rows[c].inverse_mass * locked < 1)) {
@@ -87,7 +87,9 @@ void RowSolver::Solve(const TreeFactor& factor, int iterations, Eigen::VectorXd*
                                     ? 1.0 / (1.0 / rows[0].inverse_mass + contact.push_compliance)
                                     : 0.0;
   }
+}
 
+void RowSolver::Solve(int iterations, Eigen::VectorXd* velocity) {
   // The warm start, within each row's limits.
   s_.setZero(n_);
   for (int r = 0; r < motor_rows_; ++r) {
@@ -126,7 +128,7 @@ void RowSolver::Solve(const TreeFactor& factor, int iterations, Eigen::VectorXd*
     for (const Contact& contact : contacts_)
       SolveFriction(contact);
   }
-  factor.LowerSolve(&s_);
+  factor_->LowerSolve(&s_);
   *velocity += s_;
 }
 
@@ -170,7 +172,11 @@ void RowSolver::SolveFriction(const Contact& contact) {
 }
 
 void RowSolver::Push(Eigen::VectorXd* push) {
+  // Each pass starts from nothing: the push moves the bodies once and is
+  // forgotten, so no impulse of it carries over to the next substep.
   s_.setZero(n_);
+  for (const Contact& contact : contacts_)
+    rows_[static_cast<size_t>(contact.first_row)].push_impulse = 0;
   for (int iteration = 0; iteration < kPushIterations; ++iteration) {
     for (const Contact& contact : contacts_) {
       SolverRow& row = rows_[static_cast<size_t>(contact.first_row)];

@@ -3,10 +3,10 @@
 // mass 1 / (J M⁻¹ Jᵀ), M the joint-space mass matrix (so a contact sees the
 // tree's mass, not one body's). Rows are motors (both limits), then
 // contacts: a normal row that pushes and never pulls, and two friction rows
-// clamped together to Coulomb's disc. Every row starts from the impulse the
-// caller gives it (the last step's). Penetration is removed in a push pass
-// of its own, on velocities that move the bodies this step and are then
-// forgotten (split impulse).
+// clamped together to Coulomb's disc. Every row starts from the impulse it
+// holds (the last solve's, or the caller's warm start). Penetration is
+// removed in a push pass of its own, on velocities that move the bodies
+// this step and are then forgotten (split impulse).
 //
 // With M = Lᵀ D L (tree_factor.h) and y = L⁻ᵀ Jᵀ for each row, the velocity
 // is v = v_free + L⁻¹ s with s = D⁻¹ Σ y λ, and a row's velocity is
@@ -14,9 +14,10 @@
 // span only the row's own coordinates (a body's path to the root), not all
 // n of the tree. L⁻¹ s is taken once, at the end.
 //
-// The caller fills each row's support, y, J v_free, targets and warm-start
-// impulse; this class owns the iterations. Rows and their vectors' memory
-// are kept from step to step.
+// The caller fills each row's support, y, limits and warm-start impulse,
+// then Prepare()s the rows once; before each Solve (one per substep) it
+// sets their J v_free and targets. This class owns the iterations. Rows and
+// their vectors' memory are kept from step to step.
 #pragma once
 
 #include <vector>
@@ -35,7 +36,7 @@ struct SolverRow {
   double free_velocity = 0;  // J v_free
   double target = 0;         // the velocity J q̇ should reach
   double push_target = 0;  // contacts' normal rows: the push velocity that removes the penetration
-  double impulse = 0;      // in: the warm start; out: this step's
+  double impulse = 0;      // in: the warm start; out: the last Solve's
   double lower = 0, upper = 0;  // motors' limits
 
  private:
@@ -65,10 +66,12 @@ class RowSolver {
   int ContactCount() const { return static_cast<int>(contacts_.size()); }
 
   // Once every row is filled: effective masses from `factor` (this step's
-  // M), the rows the joints lock left out, the warm starts, then
-  // `iterations` passes. *velocity is the free velocity on entry, the
-  // step's end velocity on return.
-  void Solve(const TreeFactor& factor, int iterations, Eigen::VectorXd* velocity);
+  // M, which must outlive the solves), and the rows the joints lock left
+  // out.
+  void Prepare(const TreeFactor& factor);
+  // From each row's impulse (within its limits), `iterations` passes.
+  // *velocity is the free velocity on entry, the end velocity on return.
+  void Solve(int iterations, Eigen::VectorXd* velocity);
   // The push velocities that remove the contacts' penetrations (after Solve).
   void Push(Eigen::VectorXd* push);
 
@@ -80,15 +83,20 @@ class RowSolver {
     double push_compliance;
   };
   // A row's D⁻¹ y and effective mass.
-  static void Prepare(const TreeFactor& factor, SolverRow* row);
+  static void PrepareRow(const TreeFactor& factor, SolverRow* row);
   void SolveFriction(const Contact& contact);
-  // J v of a row, with *s the impulses' D⁻¹ Σ y λ so far.
-  static double Velocity(const SolverRow& row, const Eigen::VectorXd& s) {
+
+ public:
+  // yᵀ x over a row's support: J v of a row for x = L v (tree_factor.h),
+  // its change for x = s, the impulses' D⁻¹ Σ y λ so far.
+  static double Velocity(const SolverRow& row, const Eigen::VectorXd& x) {
     double sum = 0;
     for (size_t k = 0; k < row.support.size(); ++k)
-      sum += row.y[k] * s(row.support[k]);
+      sum += row.y[k] * x(row.support[k]);
     return sum;
   }
+
+ private:
   // Adds a row's impulse change to *s.
   static void Apply(const SolverRow& row, double change, Eigen::VectorXd* s) {
     for (size_t k = 0; k < row.support.size(); ++k)
@@ -96,7 +104,7 @@ class RowSolver {
   }
 
   int n_ = 0;
-  const TreeFactor* factor_ = nullptr;  // Solve's, for Push
+  const TreeFactor* factor_ = nullptr;  // Prepare's
   Eigen::VectorXd s_;                   // D⁻¹ Σ y λ (Solve), then the push's (Push)
   std::vector<SolverRow> rows_;
   size_t row_count_ = 0;  // this step's rows are rows_[0, row_count_)

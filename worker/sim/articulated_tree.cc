@@ -181,6 +181,26 @@ void ArticulatedTree::StateVelocity(const Eigen::VectorXd& solve, Eigen::VectorX
       state->segment<3>(bodies_[b].dof) += trees_[b].centre * solve;
 }
 
+void ArticulatedTree::CurrentVelocityMap(VelocityMap* map) const {
+  map->root_dofs_.clear();
+  size_t roots = 0;
+  for (size_t b = 0; b < bodies_.size(); ++b) {
+    if (bodies_[b].parent >= 0)
+      continue;
+    map->root_dofs_.push_back(bodies_[b].dof);
+    if (map->centres_.size() <= roots)
+      map->centres_.emplace_back();
+    map->centres_[roots++] = trees_[b].centre;
+  }
+}
+
+void ArticulatedTree::VelocityMap::ToState(const Eigen::VectorXd& solve,
+                                           Eigen::VectorXd* state) const {
+  *state = solve;
+  for (size_t r = 0; r < root_dofs_.size(); ++r)
+    state->segment<3>(root_dofs_[r]) += centres_[r] * solve;
+}
+
 void ArticulatedTree::MassMatrix(Eigen::MatrixXd* mass) const {
   mass->setZero(DofCount(), DofCount());
   for (const Body& body : bodies_) {

@@ -71,6 +71,21 @@ class ArticulatedTree {
   // current positions).
   void SolveVelocity(Eigen::VectorXd* solve) const;
   void StateVelocity(const Eigen::VectorXd& solve, Eigen::VectorXd* state) const;
+  // StateVelocity's map at the positions it was taken at, kept to convert
+  // with after they have moved. A velocity change M⁻¹ Jᵀ λ of internal
+  // forces, M and J taken there, leaves every tree's linear momentum
+  // exactly alone only through that map: the centre of mass's Jacobian is
+  // the one M was made with.
+  class VelocityMap {
+   public:
+    void ToState(const Eigen::VectorXd& solve, Eigen::VectorXd* state) const;
+
+   private:
+    friend class ArticulatedTree;
+    std::vector<int> root_dofs_;
+    std::vector<Eigen::Matrix<double, 3, Eigen::Dynamic>> centres_;  // by root, as root_dofs_
+  };
+  void CurrentVelocityMap(VelocityMap* map) const;
 
   // In root-body coordinates from here to Jacobian.
   // M(q) (DofCount() square).

@@ -7,18 +7,30 @@
 // step. The contacts come from GroundContacts and SelfCollision, as in the
 // rigid groups' world, on collision objects that follow the bodies.
 //
-// A step (symplectic Euler, like Bullet's):
-//   1. contacts at the current poses;
-//   2. the free velocity: (M + dt D) q̇* = M q̇ + dt (bias forces), D the
-//      DC servos' back-EMF damping T / ω₀ on their joints (implicit), with
-//      M factorised without fill-in (tree_factor.h);
-//   3. projected Gauss-Seidel on the motor, contact and friction rows,
-//      each started from its last impulse: a motor tracks its command
-//      within ±T dt; a contact pushes, never pulls; friction lies in the
-//      disc |f| ≤ μ N;
-//   4. penetration removed on push velocities that move the bodies this
-//      step and are forgotten (split impulse);
-//   5. positions integrated at the step's end velocity.
+// A step of time_step_s:
+//   1. contacts at the current poses (collision once per step);
+//   2. M and the bias forces f (gravity, gyroscopic and velocity-product
+//      terms), M + h D factorised without fill-in (tree_factor.h), with D
+//      the DC servos' back-EMF damping T / ω₀ on their joints (implicit)
+//      and h the substep;
+//   3. the motor, contact and friction rows: y = L⁻ᵀ Jᵀ and their
+//      effective masses;
+// then, in each of the solver's substeps (symplectic Euler, like Bullet's):
+//   4. the free velocity q̇* = q̇ + (M + h D)⁻¹ h (f − D q̇);
+//   5. each contact's distance now, from how far its two points have
+//      moved along its normal since the collision;
+//   6. projected Gauss-Seidel on the rows, each started from its last
+//      impulse: a motor tracks its command within ±T h; a contact pushes,
+//      never pulls; friction lies in the disc |f| ≤ μ N;
+//   7. penetration removed on push velocities that move the bodies this
+//      substep and are forgotten (split impulse);
+//   8. positions integrated at the substep's end velocity.
+// The substeps share one linearisation, the step's start's (M, f, the
+// rows' directions and lever arms, which contacts exist), as Box2D v3's
+// soft step shares its contact set and masses: what they refine is the
+// contacts' and motors' impulses, the contacts' distances and the
+// positions. docs/simulation.md measures both halvings, the substep's and
+// the whole step's.
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -175,10 +187,7 @@ class ArticulatedWorld final : public CreatureWorld {
     return tree_.Velocity()(joint_dof_[static_cast<size_t>(joint)]);
   }
 
-  void Step() override {
-    for (int substep = 0; substep < config_.solver.substeps; ++substep)
-      PhysicsStep();
-  }
+  void Step() override { StepOnce(); }
 
   GroupState Group(int group) const override {
     const int body = body_of_group_[static_cast<size_t>(group)];
@@ -216,6 +225,17 @@ class ArticulatedWorld final : public CreatureWorld {
   Eigen::Vector3d BoxSize(int box) const override { return boxes_[static_cast<size_t>(box)].size; }
 
  private:
+  // This step's contacts, by the solver's contact index: where each point
+  // sits on its two bodies, so that a substep knows their distance.
+  struct ContactPoint {
+    btManifoldPoint* point = nullptr;
+    int a = -1, b = -1;                // bodies; -1 for the ground
+    Eigen::Vector3d normal;            // world, on b
+    Eigen::Vector3d local_a, local_b;  // in the body's frame (world for the ground)
+    double distance = 0;               // the collision's, at the step's start
+    double gap = 0;                    // Gap() at the step's start
+  };
+
   void SyncObjects() {
     for (size_t g = 0; g < objects_.size(); ++g)
       objects_[g]->setWorldTransform(ToBullet(tree_.Pose(body_of_group_[g])));
@@ -227,26 +247,27 @@ class ArticulatedWorld final : public CreatureWorld {
   // (Bullet's default).
   static int BodyOf(const btCollisionObject* object) { return object->getUserIndex(); }
 
-  void PhysicsStep() {
-    const double dt = config_.PhysicsStepS();
+  // One step of time_step_s: contacts, M and the rows once, at the
+  // step's start, then `substeps` substeps of the integrator, each with its
+  // own free velocity, solve and positions (Substep).
+  void StepOnce() {
+    const double h = config_.PhysicsStepS();
     const int n = tree_.DofCount();
     ground_contacts_->Update();
     self_collision_->Update();
 
-    // The solve is in root-body coordinates (articulated_tree.h):
-    // (M + dt D) q̇* = M q̇ + dt f, as q̇* = q̇ + (M + dt D)⁻¹ dt (f − D q̇).
+    // The solve is in root-body coordinates (articulated_tree.h), and
+    // every substep's on the step's M, bias forces and rows: one
+    // linearisation, whose velocities the substeps convert to the state
+    // with the map it was made with (so that the contacts between a
+    // tree's own bodies keep its linear momentum exactly).
     tree_.SolveVelocity(&start_);
+    tree_.CurrentVelocityMap(&velocity_map_);
     tree_.MassMatrix(&mass_);
     tree_.BiasForces(gravity_, &forces_);
-    Eigen::VectorXd velocity = dt * forces_;
-    const bool dc_servo = config_.motor.model == MotorModel::kDcServo;
-    const double stall_impulse = config_.motor_max_torque_nm * dt;
-    if (dc_servo) {
-      const double damping = config_.motor_max_torque_nm / config_.motor.no_load_speed_rad_s;
-      for (int dof : joint_dof_) {
-        mass_(dof, dof) += dt * damping;
-        velocity(dof) -= dt * damping * start_(dof);
-      }
+    if (config_.motor.model == MotorModel::kDcServo) {
+      for (int dof : joint_dof_)
+        mass_(dof, dof) += h * ServoDamping();
     }
     if (!factor_.Compute(mass_, tree_.DofParents())) {
       // A diverged state (non-finite poses or velocities): left for the
@@ -255,89 +276,148 @@ class ArticulatedWorld final : public CreatureWorld {
       tree_.Update();
       return;
     }
-    factor_.Solve(&velocity);
-    velocity += start_;
 
     ++step_;
     solver_.Begin(n);
     row_scratch_.setZero(n, 3);
     body_scratch_.setZero(n, 6);
-    // Motors: the joint's rate meets the command within ±T dt (for a DC
-    // servo, the part of its torque beyond the implicit back-EMF above).
+    // Motors: the joint's rate meets the command within ±T h (for a DC
+    // servo, the part of its torque beyond its implicit back-EMF).
+    const double stall_impulse = config_.motor_max_torque_nm * h;
     for (size_t j = 0; j < joint_dof_.size(); ++j) {
       SolverRow& row = solver_.AddMotor();
       row_scratch_(joint_dof_[j], 0) = 1;
       factor_.TransposeSolve(Path(joint_body_[j]), &row_scratch_);
       TakeRow(Path(joint_body_[j]), 0, &row);
-      row.free_velocity = velocity(joint_dof_[j]);
-      row.target = motor_target_[j];
       row.lower = -stall_impulse;
       row.upper = stall_impulse;
       row.impulse = motor_impulse_[j];
     }
-    contact_points_.clear();
+    contacts_.clear();
     for (int m = 0; m < dispatcher_.getNumManifolds(); ++m) {
       btPersistentManifold* manifold = dispatcher_.getManifoldByIndexInternal(m);
       const int a = BodyOf(manifold->getBody0());
       const int b = BodyOf(manifold->getBody1());
       for (int p = 0; p < manifold->getNumContacts(); ++p) {
         btManifoldPoint& point = manifold->getContactPoint(p);
-        const Eigen::Vector3d normal = ToEigen(point.m_normalWorldOnB).normalized();
+        ContactPoint& contact = contacts_.emplace_back();
+        contact.point = &point;
+        contact.a = a;
+        contact.b = b;
+        contact.normal = ToEigen(point.m_normalWorldOnB).normalized();
+        contact.distance = point.getDistance();
         const Eigen::Vector3d on_a = ToEigen(point.getPositionWorldOnA());
         const Eigen::Vector3d on_b = ToEigen(point.getPositionWorldOnB());
+        contact.local_a = a >= 0 ? Eigen::Vector3d(tree_.Pose(a).inverse() * on_a) : on_a;
+        contact.local_b = b >= 0 ? Eigen::Vector3d(tree_.Pose(b).inverse() * on_b) : on_b;
+        contact.gap = Gap(contact);
         Eigen::Vector3d t1, t2;
-        TangentBasis(normal, &t1, &t2);
+        TangentBasis(contact.normal, &t1, &t2);
         const double free_inverse_mass =
             (a >= 0 ? 1.0 / tree_.Mass(a) : 0.0) + (b >= 0 ? 1.0 / tree_.Mass(b) : 0.0);
-        const int contact = solver_.AddContact(point.m_combinedFriction, free_inverse_mass);
-        contact_points_.push_back(&point);
+        const int row = solver_.AddContact(point.m_combinedFriction, free_inverse_mass);
         Eigen::Matrix3d directions;
-        directions << normal, t1, t2;
+        directions << contact.normal, t1, t2;
         // The rows are the point's velocity on a less that on b along each
         // direction: over a body's twist V, wᵀ V with w = (n, r × n). So
-        // y = L⁻ᵀ Jᵀ = Y_a w_a − Y_b w_b, and J v = w_aᵀ V_a − w_bᵀ V_b.
-        Eigen::Vector3d free = Eigen::Vector3d::Zero(), approach = Eigen::Vector3d::Zero();
+        // y = L⁻ᵀ Jᵀ = Y_a w_a − Y_b w_b.
         if (a >= 0)
-          AddContactRows(a, on_a, directions, 1.0, velocity, &free, &approach);
+          AddContactRows(a, on_a, directions, 1.0);
         if (b >= 0)
-          AddContactRows(b, on_b, directions, -1.0, velocity, &free, &approach);
+          AddContactRows(b, on_b, directions, -1.0);
         Support(a >= 0 ? Path(a) : kNoDofs, b >= 0 ? Path(b) : kNoDofs, &support_);
-        for (int k = 0; k < 3; ++k) {
-          SolverRow& row = solver_.ContactRow(contact, k);
-          TakeRow(support_, k, &row);
-          row.free_velocity = free(k);
-        }
-        SolverRow& normal_row = solver_.ContactRow(contact, 0);
-        const double distance = point.getDistance();
-        // Speculative while apart: it may close the gap this step, no more.
-        // A bouncing contact (restitution e) leaves at e times the speed it
-        // came in with at the step's start.
-        normal_row.target = distance > 0 ? -distance / dt : 0.0;
-        if (config_.restitution > 0 && approach(0) < 0)
-          normal_row.target = std::max(normal_row.target, -config_.restitution * approach(0));
-        normal_row.push_target = distance < 0 ? -distance * kPenetrationErp / dt : 0.0;
-        normal_row.impulse = point.m_appliedImpulse;
-        solver_.ContactRow(contact, 1).impulse = point.m_appliedImpulseLateral1;
-        solver_.ContactRow(contact, 2).impulse = point.m_appliedImpulseLateral2;
+        for (int k = 0; k < 3; ++k)
+          TakeRow(support_, k, &solver_.ContactRow(row, k));
+        solver_.ContactRow(row, 0).impulse = point.m_appliedImpulse;
+        solver_.ContactRow(row, 1).impulse = point.m_appliedImpulseLateral1;
+        solver_.ContactRow(row, 2).impulse = point.m_appliedImpulseLateral2;
       }
     }
+    solver_.Prepare(factor_);
 
-    solver_.Solve(factor_, config_.solver_iterations, &velocity);
-    solver_.Push(&push_);
+    for (int substep = 0; substep < config_.solver.substeps; ++substep)
+      Substep(h);
 
     for (size_t j = 0; j < joint_dof_.size(); ++j)
       motor_impulse_[j] = solver_.Motor(static_cast<int>(j)).impulse;
-    for (int c = 0; c < solver_.ContactCount(); ++c) {
-      btManifoldPoint& point = *contact_points_[static_cast<size_t>(c)];
-      point.m_appliedImpulse = static_cast<btScalar>(solver_.ContactRow(c, 0).impulse);
-      point.m_appliedImpulseLateral1 = static_cast<btScalar>(solver_.ContactRow(c, 1).impulse);
-      point.m_appliedImpulseLateral2 = static_cast<btScalar>(solver_.ContactRow(c, 2).impulse);
+    for (size_t c = 0; c < contacts_.size(); ++c) {
+      btManifoldPoint& point = *contacts_[c].point;
+      const int row = static_cast<int>(c);
+      point.m_appliedImpulse = static_cast<btScalar>(solver_.ContactRow(row, 0).impulse);
+      point.m_appliedImpulseLateral1 = static_cast<btScalar>(solver_.ContactRow(row, 1).impulse);
+      point.m_appliedImpulseLateral2 = static_cast<btScalar>(solver_.ContactRow(row, 2).impulse);
+    }
+    SyncObjects();
+  }
+
+  // One substep of h from start_ (the velocity, root-body coordinates,
+  // which it moves on), on the step's M, bias forces f and rows:
+  // symplectic Euler, (M + h D) q̇* = M q̇ + h f, as
+  // q̇* = q̇ + (M + h D)⁻¹ h (f − D q̇), then the rows solved at their
+  // distances now, then the positions.
+  void Substep(double h) {
+    Eigen::VectorXd velocity = h * forces_;
+    if (config_.motor.model == MotorModel::kDcServo) {
+      for (int dof : joint_dof_)
+        velocity(dof) -= h * ServoDamping() * start_(dof);
+    }
+    factor_.Solve(&velocity);
+    velocity += start_;
+
+    for (size_t j = 0; j < joint_dof_.size(); ++j) {
+      SolverRow& row = solver_.Motor(static_cast<int>(j));
+      row.free_velocity = velocity(joint_dof_[j]);
+      row.target = motor_target_[j];
+    }
+    lowered_ = velocity;
+    factor_.LowerMultiply(&lowered_);
+    if (config_.restitution > 0) {
+      lowered_start_ = start_;
+      factor_.LowerMultiply(&lowered_start_);
+    }
+    for (size_t c = 0; c < contacts_.size(); ++c) {
+      const int contact = static_cast<int>(c);
+      for (int k = 0; k < 3; ++k) {
+        SolverRow& row = solver_.ContactRow(contact, k);
+        row.free_velocity = RowSolver::Velocity(row, lowered_);
+      }
+      SolverRow& normal_row = solver_.ContactRow(contact, 0);
+      // The distance now: the collision's, less how far the two points
+      // have closed along the normal since.
+      const double distance = contacts_[c].distance + (Gap(contacts_[c]) - contacts_[c].gap);
+      // Speculative while apart: it may close the gap this substep, no
+      // more. A bouncing contact (restitution e) leaves at e times the
+      // speed it came in with at the substep's start.
+      normal_row.target = distance > 0 ? -distance / h : 0.0;
+      if (config_.restitution > 0) {
+        const double approach = RowSolver::Velocity(normal_row, lowered_start_);
+        if (approach < 0)
+          normal_row.target = std::max(normal_row.target, -config_.restitution * approach);
+      }
+      normal_row.push_target = distance < 0 ? -distance * kPenetrationErp / h : 0.0;
     }
 
-    tree_.StateVelocity(velocity, &tree_.Velocity());
-    tree_.StateVelocity(velocity + push_, &moving_);
-    tree_.Integrate(dt, moving_);
-    SyncObjects();
+    solver_.Solve(config_.solver_iterations, &velocity);
+    solver_.Push(&push_);
+    start_ = velocity;
+    velocity_map_.ToState(velocity, &tree_.Velocity());
+    velocity_map_.ToState(velocity + push_, &moving_);
+    tree_.Integrate(h, moving_);
+  }
+
+  // How far a contact's point on a lies beyond its point on b along the
+  // normal, at the current poses (the ground's point stays where it was).
+  double Gap(const ContactPoint& contact) const {
+    const Eigen::Vector3d on_a =
+        contact.a >= 0 ? Eigen::Vector3d(tree_.Pose(contact.a) * contact.local_a) : contact.local_a;
+    const Eigen::Vector3d on_b =
+        contact.b >= 0 ? Eigen::Vector3d(tree_.Pose(contact.b) * contact.local_b) : contact.local_b;
+    return (on_a - on_b).dot(contact.normal);
+  }
+
+  // A DC servo's back-EMF damping, T / ω₀ (N·m·s/rad).
+  double ServoDamping() const {
+    return config_.motor_max_torque_nm / config_.motor.no_load_speed_rad_s;
   }
 
   // Body b's coordinates as the solver takes a row's: its Dofs(), which
@@ -368,13 +448,12 @@ class ArticulatedWorld final : public CreatureWorld {
 
   // What a body's contact rows need, once per step for each body in
   // contact: Y = L⁻ᵀ J_bᵀ (a row per coordinate of Dofs(b), a column per
-  // twist component) and its twists at the free and the start velocity.
+  // twist component).
   struct BodyTerms {
     long step = -1;
     Eigen::Matrix<double, Eigen::Dynamic, 6> y;
-    Eigen::Matrix<double, 6, 1> free, start;
   };
-  const BodyTerms& Terms(int body, const Eigen::VectorXd& free_velocity) {
+  const BodyTerms& Terms(int body) {
     if (terms_.size() <= static_cast<size_t>(body))
       terms_.resize(static_cast<size_t>(body) + 1);
     BodyTerms& terms = terms_[static_cast<size_t>(body)];
@@ -383,14 +462,8 @@ class ArticulatedWorld final : public CreatureWorld {
     terms.step = step_;
     const std::vector<int>& dofs = tree_.Dofs(body);
     const Eigen::Matrix<double, 6, Eigen::Dynamic>& jacobian = tree_.Jacobian(body);
-    terms.free.setZero();
-    terms.start.setZero();
-    for (size_t i = 0; i < dofs.size(); ++i) {
-      const auto c = static_cast<Eigen::Index>(i);
-      body_scratch_.row(dofs[i]) = jacobian.col(c).transpose();
-      terms.free += jacobian.col(c) * free_velocity(dofs[i]);
-      terms.start += jacobian.col(c) * start_(dofs[i]);
-    }
+    for (size_t i = 0; i < dofs.size(); ++i)
+      body_scratch_.row(dofs[i]) = jacobian.col(static_cast<Eigen::Index>(i)).transpose();
     factor_.TransposeSolve(Path(body), &body_scratch_);
     terms.y.resize(static_cast<Eigen::Index>(dofs.size()), 6);
     for (size_t i = 0; i < dofs.size(); ++i) {
@@ -401,19 +474,15 @@ class ArticulatedWorld final : public CreatureWorld {
   }
 
   // Adds factor · (body b's share of a contact's three rows at `point`,
-  // one per column of `directions`) to the columns of row_scratch_ (y), to
-  // *free (J v_free) and to *approach (J q̇ at the step's start).
+  // one per column of `directions`) to the columns of row_scratch_ (y).
   void AddContactRows(int body, const Eigen::Vector3d& point, const Eigen::Matrix3d& directions,
-                      double factor, const Eigen::VectorXd& free_velocity, Eigen::Vector3d* free,
-                      Eigen::Vector3d* approach) {
-    const BodyTerms& terms = Terms(body, free_velocity);
+                      double factor) {
+    const BodyTerms& terms = Terms(body);
     Eigen::Matrix<double, 6, 3> weights;
     weights.topRows<3>() = factor * directions;
     const Eigen::Vector3d r = point - tree_.Pose(body).translation();
     for (int c = 0; c < 3; ++c)
       weights.block<3, 1>(3, c) = factor * r.cross(directions.col(c));
-    *free += weights.transpose() * terms.free;
-    *approach += weights.transpose() * terms.start;
     const std::vector<int>& dofs = tree_.Dofs(body);
     for (size_t i = 0; i < dofs.size(); ++i)
       row_scratch_.row(dofs[i]) += terms.y.row(static_cast<Eigen::Index>(i)) * weights;
@@ -455,7 +524,8 @@ class ArticulatedWorld final : public CreatureWorld {
   };
   std::vector<AddedBox> boxes_;
   // Per step.
-  Eigen::VectorXd start_;   // the step's start velocity, root-body coordinates
+  Eigen::VectorXd start_;  // the substep's start velocity, root-body coordinates
+  ArticulatedTree::VelocityMap velocity_map_;  // the step's start's
   Eigen::VectorXd moving_;  // the velocity the positions move at, state coordinates
   Eigen::MatrixXd mass_;
   Eigen::VectorXd forces_;
@@ -469,7 +539,8 @@ class ArticulatedWorld final : public CreatureWorld {
   std::vector<std::vector<int>> paths_;                    // by body (Path)
   long step_ = 0;
   RowSolver solver_;
-  std::vector<btManifoldPoint*> contact_points_;  // by the solver's contact
+  std::vector<ContactPoint> contacts_;
+  Eigen::VectorXd lowered_, lowered_start_;  // L q̇*, L q̇ (rows' J v as yᵀ (L v))
   Eigen::VectorXd push_;
 };
 

@@ -48,4 +48,15 @@ void TreeFactor::LowerSolve(Eigen::VectorXd* x) const {
   }
 }
 
+void TreeFactor::LowerMultiply(Eigen::VectorXd* x) const {
+  // From the leaves up: row i reads only its ancestors, which come before
+  // it and are still untouched.
+  for (int i = Size() - 1; i >= 0; --i) {
+    double sum = (*x)(i);
+    for (int j = parent_[static_cast<size_t>(i)]; j >= 0; j = parent_[static_cast<size_t>(j)])
+      sum += lower_(i, j) * (*x)(j);
+    (*x)(i) = sum;
+  }
+}
+
 }  // namespace molecube::sim

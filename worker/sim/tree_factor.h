@@ -46,6 +46,8 @@ class TreeFactor {
   }
   // x ← L⁻¹ x (dense).
   void LowerSolve(Eigen::VectorXd* x) const;
+  // x ← L x (dense): with y = L⁻ᵀ Jᵀ, a row's J v is yᵀ (L v).
+  void LowerMultiply(Eigen::VectorXd* x) const;
 
  private:
   Eigen::MatrixXd lower_;  // L below the diagonal (row k, column: an ancestor of k)
