@@ -240,6 +240,12 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
   if (c.motor != MotorSpec{}) {
     p.mutable_motor()->set_model(static_cast<v1::MotorModel>(c.motor.model));
     p.mutable_motor()->set_no_load_speed_rad_s(c.motor.no_load_speed_rad_s);
+    // The position loop's fields only when set: a config from before them
+    // keeps its bytes (and its hash).
+    if (c.motor.position_gain_per_s != MotorSpec{}.position_gain_per_s)
+      p.mutable_motor()->set_position_gain_per_s(c.motor.position_gain_per_s);
+    if (c.motor.max_lag_rad != MotorSpec{}.max_lag_rad)
+      p.mutable_motor()->set_max_lag_rad(c.motor.max_lag_rad);
   }
   return p;
 }
@@ -359,6 +365,8 @@ SimConfig SimConfigFromProto(const v1::SimConfig& p) {
   c.motor.model = static_cast<MotorModel>(p.motor().model());
   c.solver.substeps = ToInt(p.solver().substeps());
   c.motor.no_load_speed_rad_s = p.motor().no_load_speed_rad_s();
+  c.motor.position_gain_per_s = p.motor().position_gain_per_s();
+  c.motor.max_lag_rad = p.motor().max_lag_rad();
   return c;
 }
 

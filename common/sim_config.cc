@@ -61,6 +61,8 @@ std::string SimConfigError(const SimConfig& c) {
            Positive("sink_limit_modules", c.sink_limit_modules, 1e6),
            OutOfRange("control.rate_hz", c.control.rate_hz, 1.0, 1000.0),
            Positive("motor.no_load_speed_rad_s", c.motor.no_load_speed_rad_s, 1000.0),
+           OutOfRange("motor.position_gain_per_s", c.motor.position_gain_per_s, 0.0, 1000.0),
+           Positive("motor.max_lag_rad", c.motor.max_lag_rad, 3.14159),
            OutOfRange("solver.substeps", c.solver.substeps, 1, 64),
        }) {
     if (!error.empty())

@@ -20,6 +20,11 @@ enum class MotorModel { kVelocityRow = 0, kDcServo = 1 };
 struct MotorSpec {
   MotorModel model = MotorModel::kVelocityRow;
   double no_load_speed_rad_s = 8.0;
+  // The servo's position loop (worker/sim/servo_loop.h): 0, a velocity
+  // servo; else (1/s) it also turns its angle's lag behind the integral of
+  // its commands back at this rate, the lag held within ±max_lag_rad.
+  double position_gain_per_s = 0.0;
+  double max_lag_rad = 0.5;
   friend bool operator==(const MotorSpec&, const MotorSpec&) = default;
 };
 

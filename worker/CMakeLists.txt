@@ -21,6 +21,7 @@ add_library(molecube_sim STATIC
   sim/molecube_shape.cc
   sim/rigid_group_world.cc
   sim/self_collision.cc
+  sim/servo_loop.cc
   sim/simulator.cc
   sim/task.cc
   sim/tasks/locomotion_task.cc

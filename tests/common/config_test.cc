@@ -75,6 +75,17 @@ TEST(SimConfig, ControlAndMotorSettingsAreReadAndBounded) {
   EXPECT_NE(ErrorOf("control { rate_hz: 2000 }").find("control.rate_hz = 2000"), std::string::npos);
   EXPECT_NE(ErrorOf("motor { no_load_speed_rad_s: 0 }").find("motor.no_load_speed_rad_s = 0"),
             std::string::npos);
+  const SimConfig loop = ParseSimConfig("motor { position_gain_per_s: 10 max_lag_rad: 0.25 }", "x");
+  EXPECT_EQ(loop.motor.position_gain_per_s, 10);
+  EXPECT_EQ(loop.motor.max_lag_rad, 0.25);
+  EXPECT_EQ(SimConfigFromProto(SimConfigToProto(loop)), loop);
+  EXPECT_NE(ErrorOf("motor { position_gain_per_s: -1 }").find("motor.position_gain_per_s = -1"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf("motor { max_lag_rad: 0 }").find("motor.max_lag_rad = 0"), std::string::npos);
+  // A motor block from before the loop keeps its bytes.
+  EXPECT_FALSE(SimConfigToProto(ParseSimConfig("motor { model: DC_SERVO }", "x"))
+                   .motor()
+                   .has_position_gain_per_s());
   EXPECT_NE(ErrorOf("control { rate_hz: 50 }").find("does not divide the control period"),
             std::string::npos);
   EXPECT_NE(ErrorOf("representation: MULTIBODY").find("MULTIBODY is retired"), std::string::npos);

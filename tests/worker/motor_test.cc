@@ -7,6 +7,7 @@
 // row with the back-EMF implicit in the joint-space mass (the articulated
 // tree): the same curve at any number of solver iterations. Both
 // representations run every test.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <vector>
@@ -17,6 +18,7 @@
 #include "worker/sim/creature_layout.h"
 #include "worker/sim/creature_world.h"
 #include "worker/sim/group_bodies.h"
+#include "worker/sim/servo_loop.h"
 
 namespace molecube::sim {
 namespace {
@@ -122,6 +124,49 @@ TEST_P(DcServo, AStiffMotorOnASmallInertiaIsStableAndMeetsItsCommandInOneStep) {
     world->SetMotorTarget(0, command);
     world->Step();
     EXPECT_NEAR(world->JointVelocity(0), command, 1e-3) << "step " << step;
+  }
+}
+
+// The position loop (servo_loop.h) on the rig: a command of twice w0 for
+// 0.25 s leaves the joint behind the command's integral (0.5 rad), since
+// the line caps it at w0; then a command of 0. A velocity servo stops
+// where it got to; with the loop the joint makes the lag up, and ends at
+// the integral of its commands. Every joint is driven through the loop as
+// the simulator drives it, once per step.
+TEST_P(DcServo, ThePositionLoopMakesUpWhatTheLineLeftBehind) {
+  for (const double gain : {0.0, 10.0}) {
+    SimConfig config;
+    config.representation = GetParam();
+    config.gravity_m_s2 = 0;
+    config.passive_mass_kg = 1000;
+    config.self_collision = false;
+    config.motor.model = MotorModel::kDcServo;
+    config.motor.no_load_speed_rad_s = 1;
+    config.motor.position_gain_per_s = gain;
+    const CreatureLayout layout = BuildLayout(Rig(), config, 1.0);
+    const std::unique_ptr<CreatureWorld> world = BuildWorld(layout, config);
+    ServoLoop servo(config.motor);
+    servo.Start({world->JointAngle(0)});
+    const double start = world->JointAngle(0);
+    double integral = 0, worst_lag = 0;
+    for (int step = 0; step < 120; ++step) {
+      const double command = step < 15 ? 2.0 : 0.0;
+      world->SetMotorTarget(0, servo.Target(0, command, world->JointAngle(0), config.time_step_s));
+      world->Step();
+      integral += command * config.time_step_s;
+      worst_lag = std::max(worst_lag, integral - (world->JointAngle(0) - start));
+    }
+    const double end = world->JointAngle(0) - start;
+    std::printf(
+        "[figure] DC servo at w0 = 1 rad/s, 2 rad/s for 0.25 s, position gain %4.1f/s: angle "
+        "after 2 s %.4f rad (the commands' integral 0.5; largest lag %.3f rad)\n",
+        gain, end, worst_lag);
+    if (gain == 0) {
+      EXPECT_LT(end, 0.4) << "the velocity servo keeps its lag";
+    } else {
+      EXPECT_NEAR(end, integral, 0.005) << "the loop makes its lag up";
+      EXPECT_GT(worst_lag, 0.1) << "the line did leave the joint behind";
+    }
   }
 }
 

@@ -10,6 +10,7 @@
 #include "common/trials.h"
 #include "common/validity.h"
 #include "worker/sim/controller.h"
+#include "worker/sim/servo_loop.h"
 
 namespace molecube::sim {
 
@@ -132,9 +133,15 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
   for (size_t j = 0; j < joints.size(); ++j)
     tick_angles[j] = world.JointAngle(static_cast<int>(j));
   int tick_step = 0;
+  ServoLoop servo(config.motor);
   for (int step = 0; step < total_steps; ++step) {
-    if (step == rest_steps)
+    if (step == rest_steps) {
       task.Begin(creature.layout, world);
+      std::vector<double> angles(joints.size());
+      for (size_t j = 0; j < joints.size(); ++j)
+        angles[j] = world.JointAngle(static_cast<int>(j));
+      servo.Start(angles);
+    }
     const bool resting = step < rest_steps;
     const int phase_step = resting ? step : step - rest_steps;
     if (phase_step % steps_per_tick == 0) {
@@ -161,8 +168,15 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
         controller->Targets(sensors, targets);
       }
     }
-    for (size_t j = 0; j < joints.size(); ++j)
-      world.SetMotorTarget(static_cast<int>(j), targets[j]);
+    // In motion the servos' position loops make up their lag behind the
+    // commands (servo_loop.h); the rest phase's hold is a position loop
+    // of its own.
+    for (size_t j = 0; j < joints.size(); ++j) {
+      const int joint = static_cast<int>(j);
+      world.SetMotorTarget(joint, resting ? targets[j]
+                                          : servo.Target(joint, targets[j], world.JointAngle(joint),
+                                                         config.time_step_s));
+    }
     world.Step();
     result.steps = static_cast<uint32_t>(step + 1);
     std::string why = Instability(creature.layout, world, config);
