@@ -175,10 +175,9 @@ void ArticulatedTree::SolveVelocity(Eigen::VectorXd* solve) const {
 }
 
 void ArticulatedTree::StateVelocity(const Eigen::VectorXd& solve, Eigen::VectorXd* state) const {
-  *state = solve;
-  for (size_t b = 0; b < bodies_.size(); ++b)
-    if (bodies_[b].parent < 0)
-      state->segment<3>(bodies_[b].dof) += trees_[b].centre * solve;
+  VelocityMap map;
+  CurrentVelocityMap(&map);
+  map.ToState(solve, state);
 }
 
 void ArticulatedTree::CurrentVelocityMap(VelocityMap* map) const {
