@@ -177,7 +177,9 @@ Subject Load(const Options& o) {
   return s;
 }
 
-// Prints what the replay scored; false when it differs from the stored fitness.
+// Prints what the replay scored; false when it differs from the stored
+// fitness under the same physics version (under another, the version says
+// why, and the exit code is 0, as molecube-sim's is).
 bool ReportFitness(const Subject& subject, const Recording& recording) {
   const EvaluationResult& r = recording.result;
   const std::string trial =
@@ -194,7 +196,7 @@ bool ReportFitness(const Subject& subject, const Recording& recording) {
   }
   std::cout << fmt::format("THE REPLAY DIFFERS from the stored fitness {} ({})\n",
                            *subject.stored_fitness, StoredFitnessMismatch(subject.physics_version));
-  return false;
+  return subject.physics_version != kPhysicsVersion;
 }
 
 void OpenContext(int* argc, char** argv, int width, int height, const std::string& title) {

@@ -31,6 +31,9 @@ min_modules: 4
 max_modules: 8
 stop { generations: 3 }
 """ + SIM
+# Resume's: generation 1 long enough (288 trials) that the workers are
+# frozen while it runs, not after it is saved whole.
+RESUME_EXPERIMENT = ROBUST_EXPERIMENT.replace("population_size: 32", "population_size: 96")
 
 # Every column of a trial row that is a function of seed and config.
 TRIAL_COLUMNS = "generation, rank, trial, fitness, status, reason, steps, metrics"
@@ -49,8 +52,8 @@ def run_master(run, name, workers, resume=False, extra=()):
     return run.start(name, argv + list(extra))
 
 
-def finished(workers):
-    run = Run(ROBUST_EXPERIMENT)
+def finished(workers, experiment=ROBUST_EXPERIMENT):
+    run = Run(experiment)
     run.run_dir = run.path("run")
     m = run_master(run, "master", workers)
     assert run.wait(m, timeout=240) == 0, run.log(m)
@@ -110,8 +113,8 @@ class SameTrials(unittest.TestCase):
 
 class Resume(unittest.TestCase):
     def test_a_master_killed_mid_generation_reuses_the_saved_trials(self):
-        reference = finished(2)
-        crashed = Run(ROBUST_EXPERIMENT)
+        reference = finished(2, RESUME_EXPERIMENT)
+        crashed = Run(RESUME_EXPERIMENT)
         try:
             # Remote workers, so that they can be frozen mid-generation: the
             # master dies with some trials of generation 1 saved, not all.
