@@ -19,12 +19,6 @@ namespace molecube {
 //    changes (worker/sim/controller.h, Sensors::JointVelocity); and
 //    TERRAIN's rough ground is a quadratic B-spline over its nodes, not
 //    bilinear facets (worker/sim/terrain.h).
-// 3: the default physics is the articulated tree (reduced coordinates,
-//    worker/sim/articulated_world.h) in two substeps of 10 iterations per
-//    time_step_s, driven by the Dynamixel AX-12A's DC line (1.5 N*m
-//    stall, 6.2 rad/s no load) under a velocity loop with a position loop
-//    of 10/s; it was the rigid groups' hinge rows and velocity motors of
-//    4.85 N*m in one step of 20 (docs/simulation.md, "The default physics").
-inline constexpr int kPhysicsVersion = 3;
+inline constexpr int kPhysicsVersion = 2;
 
 }  // namespace molecube
