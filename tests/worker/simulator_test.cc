@@ -28,6 +28,30 @@ SimConfig Articulated() {
   return c;
 }
 
+// tests/fixtures/creatures/jammed-29.json: the best of the first generation
+// of experiments/paper.pbtxt under the articulated tree in two substeps of
+// 10 with the AX-12A's servo. One of its joints wedges between its
+// neighbours' faces from about 7 s on; with its contacts' impulses fully
+// warm-started, friction and normal raised each other through the jam from
+// 1 to 4900 N*s, and at 18.5 s it let go: the creature launched itself 0.8
+// m up and flew 7.8 m (fitness 73.2). It must stay where a jammed creature
+// stays.
+TEST(Simulator, AJammedCreatureDoesNotLaunchItself) {
+  SimConfig config = Articulated();
+  config.motor.no_load_speed_rad_s = 6.2;
+  config.motor.position_gain_per_s = 10;
+  config.motor_max_torque_nm = 1.5;
+  config.solver.substeps = 2;
+  config.solver_iterations = 10;
+  const Genome genome = LoadGenomeFile(
+      std::string(MOLECUBE_SOURCE_DIR) + "/tests/fixtures/creatures/jammed-29.json", 30);
+  ASSERT_EQ(genome.modules.size(), 29u);
+  const EvaluationResult r = Evaluate(genome, config);
+  ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
+  EXPECT_LT(std::hypot(*r.FindMetric("dx_modules"), *r.FindMetric("dy_modules")), 5.0)
+      << "fitness " << r.fitness;
+}
+
 TEST(Simulator, PassiveBlockDroppedAtRestStaysPut) {
   for (const SimConfig& config : {SimConfig{}, Articulated()}) {
     const EvaluationResult r = Evaluate(Example("passive_block"), config);

@@ -58,6 +58,18 @@ namespace {
 // split-impulse default, m_erp2).
 constexpr double kPenetrationErp = 0.8;
 
+// The share of its last impulse a contact between two bodies of the world
+// (a creature's own, or a creature and a box) starts its next step's solve
+// from; the ground's keep all of theirs. Such a contact acts on the few
+// joints between its two bodies, so a jam of several (a joint wedged
+// between two of its neighbours' faces) leaves its normal and friction rows
+// an internal impulse the velocities do not see, and friction and normal
+// raise each other through it step by step: a 29-module creature jammed so
+// grew one from 1 to 4900 N*s over 600 steps (its weight is 1.5 N*s per
+// substep), and it launched itself when the jam let go. Bullet's solver
+// warm-starts every contact at 0.85; 0.9 holds that jam to 1-2 N*s.
+constexpr double kBodyContactWarmStart = 0.97;
+
 // The creature's groups as a tree hung from `root`: breadth first, each
 // group's parent and the joint to it (-1 at the root).
 struct Rooting {
@@ -328,9 +340,10 @@ class ArticulatedWorld final : public CreatureWorld {
         Support(a >= 0 ? Path(a) : kNoDofs, b >= 0 ? Path(b) : kNoDofs, &support_);
         for (int k = 0; k < 3; ++k)
           TakeRow(support_, k, &solver_.ContactRow(row, k));
-        solver_.ContactRow(row, 0).impulse = point.m_appliedImpulse;
-        solver_.ContactRow(row, 1).impulse = point.m_appliedImpulseLateral1;
-        solver_.ContactRow(row, 2).impulse = point.m_appliedImpulseLateral2;
+        const double warm = a >= 0 && b >= 0 ? kBodyContactWarmStart : 1.0;
+        solver_.ContactRow(row, 0).impulse = warm * point.m_appliedImpulse;
+        solver_.ContactRow(row, 1).impulse = warm * point.m_appliedImpulseLateral1;
+        solver_.ContactRow(row, 2).impulse = warm * point.m_appliedImpulseLateral2;
       }
     }
     solver_.Prepare(factor_);
