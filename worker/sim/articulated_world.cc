@@ -66,8 +66,10 @@ constexpr double kPenetrationErp = 0.8;
 // an internal impulse the velocities do not see, and friction and normal
 // raise each other through it step by step: a 29-module creature jammed so
 // grew one from 1 to 4900 N*s over 600 steps (its weight is 1.5 N*s per
-// substep), and it launched itself when the jam let go. Bullet's solver
-// warm-starts every contact at 0.85; 0.9 holds that jam to 1-2 N*s.
+// substep), and it launched itself when the jam let go. 0.97 holds that
+// jam to 1-2 N*s; 0.9 did too, but then resting contacts lost their hold
+// (the validation suite's dropped trees did not come to rest). Bullet's
+// solver warm-starts every contact at 0.85.
 constexpr double kBodyContactWarmStart = 0.97;
 
 // The creature's groups as a tree hung from `root`: breadth first, each
