@@ -19,6 +19,14 @@ namespace molecube {
 //    changes (worker/sim/controller.h, Sensors::JointVelocity); and
 //    TERRAIN's rough ground is a quadratic B-spline over its nodes, not
 //    bilinear facets (worker/sim/terrain.h).
-inline constexpr int kPhysicsVersion = 2;
+// 3: the default physics is the articulated tree (reduced coordinates,
+//    worker/sim/articulated_world.h) in two substeps of 10 iterations per
+//    time_step_s, driven by the Dynamixel AX-12A's DC line (1.5 N*m
+//    stall, 6.2 rad/s no load) under a velocity loop with a position loop
+//    of 10/s; it was the rigid groups' hinge rows and velocity motors of
+//    4.85 N*m in one step of 20 (docs/simulation.md, "The default physics");
+//    a contact between two of the world's bodies warm-starts from no more
+//    than 10x the world's weight over a substep (worker/sim/articulated_world.cc).
+inline constexpr int kPhysicsVersion = 3;
 
 }  // namespace molecube

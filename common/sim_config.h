@@ -18,19 +18,19 @@ const char* RepresentationName(Representation representation);
 // The motors (molecube.v1.MotorSpec, whose comments say what each model is).
 enum class MotorModel { kVelocityRow = 0, kDcServo = 1 };
 struct MotorSpec {
-  MotorModel model = MotorModel::kVelocityRow;
-  double no_load_speed_rad_s = 8.0;
+  MotorModel model = MotorModel::kDcServo;
+  double no_load_speed_rad_s = 6.2;
   // The servo's position loop (worker/sim/servo_loop.h): 0, a velocity
   // servo; else (1/s) it also turns its angle's lag behind the integral of
   // its commands back at this rate, the lag held within ±max_lag_rad.
-  double position_gain_per_s = 0.0;
+  double position_gain_per_s = 10.0;
   double max_lag_rad = 0.5;
   friend bool operator==(const MotorSpec&, const MotorSpec&) = default;
 };
 
 // The solver's steps (molecube.v1.SolverSpec).
 struct SolverSpec {
-  int substeps = 1;
+  int substeps = 2;
   friend bool operator==(const SolverSpec&, const SolverSpec&) = default;
 };
 
@@ -45,7 +45,7 @@ struct SimConfig {
   double module_size_m = 0.1;
   double molecube_mass_kg = 0.625;
   double passive_mass_kg = 0.4;
-  double motor_max_torque_nm = 4.85;
+  double motor_max_torque_nm = 1.5;
   double friction = 0.8;
   double restitution = 0.0;
   double gravity_m_s2 = 9.81;
@@ -54,10 +54,10 @@ struct SimConfig {
   double time_step_s = 1.0 / 60.0;
   double rest_s = 5.0;
   double motion_s = 15.0;
-  int solver_iterations = 20;
+  int solver_iterations = 10;
   double lateral_weight = 0.5;
   bool self_collision = true;
-  Representation representation = Representation::kRigidGroups;
+  Representation representation = Representation::kArticulated;
   int max_modules = 30;
   int max_connections = 4;
   double max_speed_m_s = 50.0;

@@ -11,7 +11,15 @@ physics (worker/sim/), of a controller or the fitness formula, of a SimConfig
 default, of the trial draws (common/trials.cc), of the random numbers or the
 operators (common/rng.cc, master/evolution/). Nothing else should: a build
 on another machine of the same Debian release must give the same bits.
-The run's config is this test's own, so retuning experiments/ leaves it be."""
+The run's config is this test's own, so retuning experiments/ leaves it be.
+
+Physics version 3 changed every figure here: the default physics became the
+articulated tree in two substeps of 10 iterations, driven by the AX-12A's
+DC line (1.5 N*m, 6.2 rad/s) with a position loop of 10/s, and a contact
+between two bodies warm-started from no more than 10x the world's weight
+(docs/simulation.md, "The default physics"). The passive block, alone on
+the ground, now moves by 1e-14 modules (the tree's floating base in
+floating point) where the rigid body stayed at 0 exactly."""
 import json
 import os
 import subprocess
@@ -23,15 +31,15 @@ from service_harness import BIN, SOURCE, Run  # noqa: E402
 
 # fitness as float.hex(), so that equality is bitwise.
 EXAMPLES = {
-    "walker": "0x1.5d7ae1e142c88p+3",         # 10.921250286066666
-    "single": "-0x1.c4554da600000p-3",        # -0.22086582815973088
-    "passive_block": "0x0.0p+0",
-    "limits": "0x1.46ca427176e4dp+0",         # 1.2765237357151762
+    "walker": "0x1.97d2efa2b6acep+2",         # 6.372249516391731
+    "single": "-0x1.91cf453a39300p-8",        # -0.0061311286937992815
+    "passive_block": "-0x1.6b70000000000p-44",  # -8.069933610244107e-14
+    "limits": "0x1.1dfb779b2fe8dp-7",         # 0.00872748699327921
 }
 ROBUST_SIM = ("motion_s: 8\n"
               "trials { count: 3 seed: 5 friction_range: 0.05 torque_range: 0.05 mass_range: 0.05 "
               "tilt_deg: 1 rest_angle_deg: 2 }\n")
-ROBUST_WALKER = (1.3681852133396992, [3.2321800198608486, 0.738607235933392, 0.13376838422485715])
+ROBUST_WALKER = (2.2138736545245297, [3.571627001238752, 0.3630104296553971, 2.70698353267944])
 
 GOLDEN_EXPERIMENT = """
 name: "golden"
@@ -46,13 +54,13 @@ sim {
   trials { count: 2 friction_range: 0.05 torque_range: 0.05 mass_range: 0.05 tilt_deg: 1 rest_angle_deg: 2 }
 }
 """
-GOLDEN_DIGEST = "32ff96d7d01eb3a9"
-GOLDEN_BEST = 3.481736489944571
+GOLDEN_DIGEST = "6a53cc003b16e6ef"
+GOLDEN_BEST = 2.3834625434736667
 # The same run under the other controllers (docs/controllers.md): they
 # change with their own runtime or gene files, not with SINE's.
 GOLDEN_CONTROLLERS = {
-    "NEURAL": ("eb45b2a44bfb073b", 4.062773481040466),
-    "CPG": ("840b86adc8c117b5", 2.2753149917178916),
+    "NEURAL": ("ebead3e9c291deae", 3.8019642788346),
+    "CPG": ("4725e6abf2c5ae4b", 3.219060600882831),
 }
 
 

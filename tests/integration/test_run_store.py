@@ -167,19 +167,20 @@ class OldRunDirs(unittest.TestCase):
                 self.assertRegex(report.stdout, r"\n +1 ")
                 with open(db, "rb") as f:
                     self.assertEqual(f.read(), before, f"v{version}: report must not change run.db")
-                # SINE on the default solver: its physics did not change.
+                # Its creature is simulated under this build's physics (3: the
+                # articulated tree and the servo), and says whose it was.
                 sim = subprocess.run([f"{BIN}/molecube-sim", os.path.join(run.run_dir, "best.pbtxt"),
                                       "--json"], capture_output=True, text=True)
                 self.assertEqual(sim.returncode, 0, sim.stderr)
-                self.assertTrue(json.loads(sim.stdout)["matches_stored"], f"v{version}")
+                self.assertFalse(json.loads(sim.stdout)["matches_stored"], f"v{version}")
+                self.assertEqual(json.loads(sim.stdout)["stored_physics_version"], 1, f"v{version}")
                 view = subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24",
                                        f"{BIN}/molecube-view", "--run-dir", run.run_dir,
                                        "--png", run.path("best.png"), "--at", "1",
                                        "--width", "96", "--height", "64"],
                                       capture_output=True, text=True)
                 self.assertEqual(view.returncode, 0, f"v{version}: {view.stdout}{view.stderr}")
-                self.assertIn("the replay matches the stored fitness bit for bit", view.stdout,
-                              f"v{version}")
+                self.assertIn("it was made under physics version 1", view.stdout, f"v{version}")
                 with open(db, "rb") as f:
                     self.assertEqual(f.read(), before, f"v{version}: the viewer must not change run.db")
 

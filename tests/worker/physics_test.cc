@@ -4,7 +4,7 @@
 // written beside it. Every test runs once per world (the rigid groups, the
 // articulated tree, and the articulated tree in 2 substeps of 10
 // iterations, which holds its contacts and rows over the step:
-// Worlds/Physics.X/RIGID_GROUPS, /ARTICULATED and /ARTICULATED_2_SUBSTEPS),
+// Worlds/Physics.X/RIGID_GROUPS, /ARTICULATED and /DEFAULT),
 // to the same tolerances. docs/simulation.md quotes the figures.
 #include <algorithm>
 #include <cmath>
@@ -51,17 +51,25 @@ double Quantile(std::vector<double> v, double q) {
   return v[low] + (at - static_cast<double>(low)) * (v[high] - v[low]);
 }
 
-// A world the suite runs on: a representation and its solver's steps.
+// A world the suite runs on: a representation, its solver's steps and its
+// motor. DEFAULT is SimConfig's own; the others are the worlds the default
+// was chosen from, with the velocity-row motor of 4.85 N*m they were
+// measured with.
 struct World {
   const char* name;
   Representation representation;
   int substeps;
   int iterations;
+  bool velocity_row_motor;
   SimConfig Config() const {
     SimConfig c;
     c.representation = representation;
     c.solver.substeps = substeps;
     c.solver_iterations = iterations;
+    if (velocity_row_motor) {
+      c.motor = MotorSpec{.model = MotorModel::kVelocityRow, .position_gain_per_s = 0};
+      c.motor_max_torque_nm = 4.85;
+    }
     return c;
   }
   friend void PrintTo(const World& world, std::ostream* out) { *out << world.name; }
@@ -300,6 +308,7 @@ Genome MotorRig() {
 struct Hold {
   double angle = 0, acceleration = 0, inertia = 0;
   double gravity_torque = 0;  // about the axis on what it carries, over those 3 steps
+  double speed = 0;           // the joint's mean |velocity| at those steps
 };
 Hold HoldLoad(const SimConfig& base, double torque_limit, double seconds, double command = 0) {
   SimConfig config = base;
@@ -345,6 +354,7 @@ Hold HoldLoad(const SimConfig& base, double torque_limit, double seconds, double
                                 scene.world->Group(joint.minus_group).angular_velocity;
       h.acceleration += (step == 2 ? -1 : 1) * w.dot(axis) / (3 * config.time_step_s);
       h.gravity_torque += gravity_torque() / 2;
+      h.speed += std::abs(w.dot(axis)) / 2;
     }
   }
   h.angle = scene.world->JointAngle(0);
@@ -368,9 +378,13 @@ TEST_P(Physics, MotorHoldsAndLiftsALoadBelowItsTorqueLimitAndGivesWayAboveIt) {
          "rad", -0.5, "5%");
   EXPECT_NEAR(lift.angle, -0.5, 0.025);
   // Weaker: the load turns the joint with what the motor leaves of
-  // gravity's torque, alpha = (torque - limit) / inertia.
+  // gravity's torque, alpha = (torque - limit) / inertia. A DC motor
+  // driven backwards at w resists with its line's T (1 + w / w0).
   const Hold weak = HoldLoad(Config(), 0.5 * load, 0.1);
-  const double expected = (weak.gravity_torque - 0.5 * load) / weak.inertia;
+  const double resisting = Config().motor.model == MotorModel::kDcServo
+                               ? 0.5 * load * (1 + weak.speed / Config().motor.no_load_speed_rad_s)
+                               : 0.5 * load;
+  const double expected = (weak.gravity_torque - resisting) / weak.inertia;
   Report("motor at 0.5 x the load's torque: angular acceleration", weak.acceleration, "rad/s^2",
          expected, "5%");
   EXPECT_NEAR(weak.acceleration, expected, 0.05 * expected);
@@ -478,9 +492,10 @@ TEST_P(Physics, RandomStillCreaturesStayStill) {
 
 INSTANTIATE_TEST_SUITE_P(
     Worlds, Physics,
-    ::testing::Values(World{"RIGID_GROUPS", Representation::kRigidGroups, 1, 20},
-                      World{"ARTICULATED", Representation::kArticulated, 1, 20},
-                      World{"ARTICULATED_2_SUBSTEPS", Representation::kArticulated, 2, 10}),
+    ::testing::Values(World{"RIGID_GROUPS", Representation::kRigidGroups, 1, 20, true},
+                      World{"ARTICULATED", Representation::kArticulated, 1, 20, true},
+                      World{"DEFAULT", SimConfig{}.representation, SimConfig{}.solver.substeps,
+                            SimConfig{}.solver_iterations, false}),
     [](const ::testing::TestParamInfo<World>& param) {
       return std::string(param.param.name);
     });

@@ -56,7 +56,7 @@ TEST(ServoLoop, TurnsAtTheCommandPlusTheGainTimesTheLagHeldWithinItsBound) {
 TEST(ServoLoop, WithNoGainIsTheCommandBitForBit) {
   std::mt19937 rng(42);
   std::uniform_real_distribution<double> value(-8, 8);
-  ServoLoop servo(MotorSpec{});
+  ServoLoop servo(MotorSpec{.position_gain_per_s = 0});
   servo.Start({0.0, 1.0});
   for (int step = 0; step < 1000; ++step) {
     const double c = value(rng);

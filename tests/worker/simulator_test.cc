@@ -139,6 +139,10 @@ TEST(Simulator, DirectiveFollowsSimulatedTimeAtAnyTimeStep) {
 TEST(Simulator, ASubstepIsAPhysicsStepOfItsOwn) {
   for (const ControllerType controller : {ControllerType::kSine, ControllerType::kNeural}) {
     SimConfig coarse;
+    // The rigid groups: the articulated tree holds its rows over the step,
+    // and the servo's position loop runs once per time_step_s.
+    coarse.representation = Representation::kRigidGroups;
+    coarse.motor.position_gain_per_s = 0;
     coarse.controller = controller;
     coarse.rest_s = 0.5;
     coarse.motion_s = 1;

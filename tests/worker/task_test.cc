@@ -141,9 +141,13 @@ TEST(PushTask, TheSampleWalkerPushesAWallWideBoxAheadOfIt) {
   const double box_dy = *r.FindMetric("box_dy_modules");
   EXPECT_GT(box_dy, 2.0);
   EXPECT_EQ(r.fitness, box_dy - config.lateral_weight * std::abs(*r.FindMetric("box_dx_modules")));
-  // The creature cannot have passed through it: it stays behind the box's
-  // near face (half a module ahead of it at the start, plus what the box went).
-  EXPECT_LT(*r.FindMetric("dy_modules"), box_dy + 2.0);
+  // The creature cannot have passed through it. Behind the box's near face
+  // (half a module ahead of the chain's front at the start, plus what the
+  // box went), a chain turned across the box has its centre of mass at most
+  // box_dy + 2 ahead (its front half of 2 modules and the gap, less the half
+  // module of its thickness); the box yaws a little where the chain pushes
+  // it off centre. Through the box, it would be a module deeper still.
+  EXPECT_LT(*r.FindMetric("dy_modules"), box_dy + 2.5);
 }
 
 // A box alone on ground tilted by `tilt_deg` (downhill along +y): how far

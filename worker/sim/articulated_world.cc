@@ -58,19 +58,24 @@ namespace {
 // split-impulse default, m_erp2).
 constexpr double kPenetrationErp = 0.8;
 
-// The share of its last impulse a contact between two bodies of the world
-// (a creature's own, or a creature and a box) starts its next step's solve
-// from; the ground's keep all of theirs. Such a contact acts on the few
+// A contact between two bodies of the world (a creature's own, or a
+// creature and a box) starts its next step's solve from its last impulse,
+// as the ground's do, but from no more than this many times the weight of
+// everything in the world over a substep. Such a contact acts on the few
 // joints between its two bodies, so a jam of several (a joint wedged
 // between two of its neighbours' faces) leaves its normal and friction rows
 // an internal impulse the velocities do not see, and friction and normal
 // raise each other through it step by step: a 29-module creature jammed so
 // grew one from 1 to 4900 N*s over 600 steps (its weight is 1.5 N*s per
-// substep), and it launched itself when the jam let go. 0.97 holds that
-// jam to 1-2 N*s; 0.9 did too, but then resting contacts lost their hold
-// (the validation suite's dropped trees did not come to rest). Bullet's
-// solver warm-starts every contact at 0.85.
-constexpr double kBodyContactWarmStart = 0.97;
+// substep), and it launched itself when the jam let go. Over 220 evolved
+// creatures (the last generations of the quick files' and the paper's
+// runs) the largest impulse between two bodies was a median 9x the weight
+// (22x at the 90th percentile), so the cap leaves most contacts' solves as
+// they were, and it holds that jam to 12x. Starting every body contact from
+// 0.97 of its impulse held the jam too, but a resting contact then gave a
+// little each step, and a 30-module still creature of the validation suite
+// crept 3 modules on it; a cap of 1x clipped contacts a motor presses.
+constexpr double kBodyContactWarmStartCap = 10.0;
 
 // The creature's groups as a tree hung from `root`: breadth first, each
 // group's parent and the joint to it (-1 at the root).
@@ -298,6 +303,10 @@ class ArticulatedWorld final : public CreatureWorld {
     // Motors: the joint's rate meets the command within ±T h (for a DC
     // servo, the part of its torque beyond its implicit back-EMF).
     const double stall_impulse = config_.motor_max_torque_nm * h;
+    double world_mass = 0;
+    for (int body = 0; body < tree_.BodyCount(); ++body)
+      world_mass += tree_.Mass(body);
+    const double body_contact_cap = kBodyContactWarmStartCap * world_mass * gravity_.norm() * h;
     for (size_t j = 0; j < joint_dof_.size(); ++j) {
       SolverRow& row = solver_.AddMotor();
       row_scratch_(joint_dof_[j], 0) = 1;
@@ -342,7 +351,9 @@ class ArticulatedWorld final : public CreatureWorld {
         Support(a >= 0 ? Path(a) : kNoDofs, b >= 0 ? Path(b) : kNoDofs, &support_);
         for (int k = 0; k < 3; ++k)
           TakeRow(support_, k, &solver_.ContactRow(row, k));
-        const double warm = a >= 0 && b >= 0 ? kBodyContactWarmStart : 1.0;
+        double warm = 1.0;
+        if (a >= 0 && b >= 0 && point.m_appliedImpulse > body_contact_cap)
+          warm = body_contact_cap / point.m_appliedImpulse;
         solver_.ContactRow(row, 0).impulse = warm * point.m_appliedImpulse;
         solver_.ContactRow(row, 1).impulse = warm * point.m_appliedImpulseLateral1;
         solver_.ContactRow(row, 2).impulse = warm * point.m_appliedImpulseLateral2;
