@@ -170,6 +170,8 @@ class ArticulatedWorld final : public CreatureWorld {
       joint_dof_.push_back(tree_.Dof(joint_body_.back()));
     }
     AddPaths();
+    for (int body = 0; body < tree_.BodyCount(); ++body)
+      world_mass_ += tree_.Mass(body);
     motor_target_.assign(layout.joints.size(), 0.0);
     motor_impulse_.assign(layout.joints.size(), 0.0);
 
@@ -223,6 +225,7 @@ class ArticulatedWorld final : public CreatureWorld {
     added.shape = BoxHull(box, margin, &corners);
     const Eigen::Vector3d inertia = BoxInertia(box);
     added.body = tree_.AddRoot(box.mass_kg, inertia, box.pose);
+    world_mass_ += box.mass_kg;
     AddPaths();
     added.object = std::make_unique<btCollisionObject>();
     added.object->setCollisionShape(added.shape.get());
@@ -303,10 +306,7 @@ class ArticulatedWorld final : public CreatureWorld {
     // Motors: the joint's rate meets the command within ±T h (for a DC
     // servo, the part of its torque beyond its implicit back-EMF).
     const double stall_impulse = config_.motor_max_torque_nm * h;
-    double world_mass = 0;
-    for (int body = 0; body < tree_.BodyCount(); ++body)
-      world_mass += tree_.Mass(body);
-    const double body_contact_cap = kBodyContactWarmStartCap * world_mass * gravity_.norm() * h;
+    const double body_contact_cap = kBodyContactWarmStartCap * world_mass_ * gravity_.norm() * h;
     for (size_t j = 0; j < joint_dof_.size(); ++j) {
       SolverRow& row = solver_.AddMotor();
       row_scratch_(joint_dof_[j], 0) = 1;
@@ -564,6 +564,7 @@ class ArticulatedWorld final : public CreatureWorld {
   std::vector<BodyTerms> terms_;                           // by body
   std::vector<std::vector<int>> paths_;                    // by body (Path)
   long step_ = 0;
+  double world_mass_ = 0;  // every body's, boxes included: the warm-start cap's scale
   RowSolver solver_;
   std::vector<ContactPoint> contacts_;
   Eigen::VectorXd lowered_, lowered_start_;  // L q̇*, L q̇ (rows' J v as yᵀ (L v))
