@@ -51,6 +51,7 @@ molecube_test(worker_tests molecube_sim
 target_link_libraries(worker_tests PRIVATE molecube_codec molecube_evolution)  # the toy controller runs the operators
 # The replay and the frame it is drawn in (no OpenGL: built without the viewer too).
 molecube_test(viewer_tests molecube_replay
+  viewer/recording_test.cc
   viewer/replay_json_test.cc
   viewer/upright_frame_test.cc
 )

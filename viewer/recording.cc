@@ -5,29 +5,14 @@
 
 #include "worker/sim/fitness.h"
 #include "worker/sim/simulator.h"
-#include "worker/sim/tasks/push_task.h"
-#include "worker/sim/tasks/target_task.h"
-#include "worker/sim/tasks/terrain_task.h"
 
 namespace molecube::view {
 
 double Recording::FitnessSoFar(int frame) const {
-  if (!InMotion(frame) || frames.empty())
+  if (frames.empty())
     return 0.0;
-  const Frame& f = frames[static_cast<size_t>(frame)];
-  switch (config.task.type) {
-    case TaskType::kLocomotion:
-      break;
-    case TaskType::kPush:
-      if (f.box_poses.empty() || !marker)
-        return 0.0;
-      return sim::PushFitness(*marker, f.box_poses.front().translation(), config);
-    case TaskType::kTarget:
-      return marker ? sim::TargetFitness(start_com, *marker, f.com, config.module_size_m) : 0.0;
-    case TaskType::kTerrain:
-      return sim::TerrainFitness(start_com, f.com, config);
-  }
-  return sim::LocomotionFitness(start_com, f.com, config);
+  return frames[static_cast<size_t>(std::clamp(frame, 0, static_cast<int>(frames.size()) - 1))]
+      .fitness_so_far;
 }
 
 int Recording::FrameAt(double seconds) const {
@@ -64,8 +49,9 @@ Recording Record(const Genome& genome, const SimConfig& config, int trial) {
   recording.layout = std::move(prepared.layout);
   recording.ground = prepared.ground;
   const int groups = recording.layout.group_count;
+  const int rest_steps = config.RestSteps();
   recording.result = sim::Evaluate(
-      genome, config, trial, [&](int, const sim::CreatureWorld& world, const sim::Task& task) {
+      genome, config, trial, [&](int step, const sim::CreatureWorld& world, const sim::Task& task) {
         Frame frame;
         frame.group_poses.reserve(static_cast<size_t>(groups));
         for (int g = 0; g < groups; ++g)
@@ -76,14 +62,16 @@ Recording Record(const Genome& genome, const SimConfig& config, int trial) {
           if (static_cast<int>(recording.box_sizes.size()) <= b)
             recording.box_sizes.push_back(world.BoxSize(b));
         }
-        if (!recording.marker)
-          recording.marker = task.Marker();
+        if (step >= rest_steps) {
+          frame.fitness_so_far = task.ScoreSoFar(recording.layout, world);
+          if (!recording.marker)
+            recording.marker = task.Marker();
+        }
         recording.frames.push_back(std::move(frame));
       });
-  const int rest = config.RestSteps();
   recording.start_com = recording.frames.empty() ? Eigen::Vector3d::Zero()
-                        : rest > 0 && rest <= static_cast<int>(recording.frames.size())
-                            ? recording.frames[static_cast<size_t>(rest - 1)].com
+                        : rest_steps > 0 && rest_steps <= static_cast<int>(recording.frames.size())
+                            ? recording.frames[static_cast<size_t>(rest_steps - 1)].com
                             : recording.frames.front().com;
   return recording;
 }

@@ -22,6 +22,7 @@ struct Frame {
   std::vector<Eigen::Isometry3d> group_poses;  // assembly-time world -> now
   Eigen::Vector3d com;                         // world (m)
   std::vector<Eigen::Isometry3d> box_poses;    // the task's boxes (box frame -> world)
+  double fitness_so_far = 0.0;                 // Task::ScoreSoFar; 0 while resting
 };
 
 struct Recording {
@@ -41,7 +42,8 @@ struct Recording {
 
   double Seconds(int frame) const { return (frame + 1) * config.time_step_s; }
   bool InMotion(int frame) const { return frame + 1 > config.RestSteps(); }
-  // The task's fitness so far (module units): 0 during the rest phase.
+  // The task's fitness so far (module units, Task::ScoreSoFar): 0 during
+  // the rest phase; the last frame's is the trial's fitness.
   double FitnessSoFar(int frame) const;
   // The frame shown at `seconds` into the replay.
   int FrameAt(double seconds) const;

@@ -65,6 +65,13 @@ class Task {
   }
   // At the end of the motion phase.
   virtual TaskScore Score(const CreatureLayout& layout, const CreatureWorld& world) const = 0;
+  // The fitness were the motion to end now, after any motion step: the
+  // viewer's running score, so that no fitness is written twice. Default:
+  // Score's, for a task that scores the world as it is at the end (all the
+  // built-in ones); a task that accumulates over the motion overrides it.
+  virtual double ScoreSoFar(const CreatureLayout& layout, const CreatureWorld& world) const {
+    return Score(layout, world).fitness;
+  }
   // A point the viewer marks, once begun (world, m): TARGET's target,
   // PUSH's box's centre where it was placed.
   virtual std::optional<Eigen::Vector3d> Marker() const { return std::nullopt; }
