@@ -67,7 +67,7 @@ add_subdirectory(proto)
 add_subdirectory(common)
 add_subdirectory(worker)
 add_subdirectory(master)
-add_subdirectory(viewer)  # the replay library always; molecube-view with MOLECUBE_VIEWER
+add_subdirectory(viewer)  # molecube-view, with MOLECUBE_VIEWER
 if(MOLECUBE_TESTS)
   add_subdirectory(tests)
 endif()

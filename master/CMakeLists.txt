@@ -7,7 +7,7 @@ add_subdirectory(dashboard)
 add_subdirectory(campaign)
 
 add_library(molecube_master STATIC experiment.cc master_cli.cc master_service.cc progress.cc
-            run_dir_lock.cc run_session.cc serve.cc summary.cc campaign/campaign_run.cc)
+            run_dir_lock.cc run_session.cc serve.cc summary.cc campaign_run.cc)
 target_link_libraries(molecube_master PUBLIC molecube_dispatch molecube_store molecube_dashboard
                       molecube_campaign PRIVATE CLI11::CLI11)
 

@@ -7,7 +7,7 @@
 
 #include "common/logging.h"
 #include "master/campaign/campaign_report.h"
-#include "master/campaign/campaign_run.h"
+#include "master/campaign_run.h"
 #include "master/store/report.h"
 
 namespace molecube {

@@ -3,7 +3,7 @@
 // results kept as they come, those saved before a crash reused, the
 // physics reference), a checkpoint into RUN_DIR/run.db after every
 // generation, and summary.json at the end. molecube-master has one
-// (experiment.cc); a campaign one per run (campaign/campaign_run.h), each
+// (experiment.cc); a campaign one per run (campaign_run.h), each
 // evolving on its own thread. The store's writes happen on a StoreWriter's
 // thread, and the dispatcher's thread saves the physics reference, which
 // is why the store sits behind a mutex.

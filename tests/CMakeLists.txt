@@ -50,12 +50,12 @@ molecube_test(worker_tests molecube_sim
 # The tests read genome and config files: the codec beside the model.
 target_link_libraries(worker_tests PRIVATE molecube_codec molecube_evolution)  # the toy controller runs the operators
 # The replay and the frame it is drawn in (no OpenGL: built without the viewer too).
-molecube_test(viewer_tests molecube_replay
-  viewer/recording_test.cc
-  viewer/replay_json_test.cc
-  viewer/upright_frame_test.cc
+molecube_test(replay_tests molecube_sim
+  worker/replay/recording_test.cc
+  worker/replay/replay_json_test.cc
+  worker/replay/upright_frame_test.cc
 )
-target_link_libraries(viewer_tests PRIVATE molecube_codec)  # the tests read genome files
+target_link_libraries(replay_tests PRIVATE molecube_codec)  # the tests read genome files
 # The evolution engine links no physics: its tests prove it builds without.
 molecube_test(master_tests molecube_evolution
   master/archive_test.cc
@@ -90,6 +90,13 @@ add_test(NAME model_cannot_include_protobuf
   COMMAND_EXPAND_LISTS)
 set_tests_properties(model_cannot_include_protobuf PROPERTIES LABELS unit
   PASS_REGULAR_EXPRESSION "molecube/v1/genome.pb.h: No such file")
+
+# The layers point one way (tools/check_layers.py): no part includes or
+# links one above it, and the check fails on a copy that does.
+add_test(NAME tools_check_layers
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/tools/test_check_layers.py)
+set_tests_properties(tools_check_layers PROPERTIES LABELS unit
+  ENVIRONMENT "MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 
 # molecube-sim as a user runs it: the JSON keys, the sizing mode, and the
 # message for a file that is not there (the exit code is checked by

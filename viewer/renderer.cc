@@ -7,7 +7,7 @@
 #include <GL/freeglut.h>
 #include <fmt/format.h>
 
-#include "viewer/upright_frame.h"
+#include "worker/sim/replay/upright_frame.h"
 
 namespace molecube::view {
 
@@ -21,11 +21,11 @@ void Colour(const Rgb& c) {
 
 Renderer::Renderer(const Recording& recording)
     : recording_(recording),
-      upright_(UprightFromWorld(recording)),
-      meshes_(BuildMeshes(recording.layout, recording.config.module_size_m)),
+      upright_(replay::UprightFromWorld(recording)),
+      meshes_(replay::BuildMeshes(recording.layout, recording.config.module_size_m)),
       // An eighth of a module: fine enough for a staircase's risers (a tenth
       // of a module) to stand up; 32 x 32 modules about the start.
-      terrain_(SampleTerrain(recording, 8, 16)) {}
+      terrain_(replay::SampleTerrain(recording, 8, 16)) {}
 
 OrbitCamera Renderer::FramingCamera() const {
   Eigen::Vector3d low = recording_.frames.front().com, high = low;

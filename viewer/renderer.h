@@ -4,17 +4,24 @@
 // of mass so far, the task's boxes and marker, every part in the colour of
 // its kind, and an overlay with the task, the time, the phase and the
 // current fitness. Everything is drawn in the upright frame
-// (viewer/upright_frame.h): on a tilted ground the floor is a slope.
+// (worker/sim/replay/upright_frame.h): on a tilted ground the floor is a slope.
 #pragma once
 
 #include <string>
 #include <vector>
 
 #include "viewer/camera.h"
-#include "viewer/recording.h"
-#include "viewer/scene.h"
+#include "worker/sim/replay/recording.h"
+#include "worker/sim/replay/scene.h"
 
 namespace molecube::view {
+
+using replay::Frame;
+using replay::PartMesh;
+using replay::Recording;
+using replay::Rgb;
+using replay::TerrainSamples;
+using replay::Triangle;
 
 class Renderer {
  public:

@@ -7,7 +7,6 @@
 #include <iostream>
 #include <memory>
 #include <optional>
-#include <sstream>
 
 #include <CLI/CLI.hpp>
 #include <GL/freeglut.h>
@@ -21,11 +20,10 @@
 #include "common/physics_version.h"
 #include "common/text_format.h"
 #include "common/validity.h"
-#include "master/evolution/map_elites.h"
-#include "master/store/run_store.h"
+#include "master/store/run_creatures.h"
 #include "viewer/image_output.h"
-#include "viewer/recording.h"
 #include "viewer/renderer.h"
+#include "worker/sim/replay/recording.h"
 
 namespace molecube::view {
 namespace {
@@ -69,92 +67,24 @@ int CheckTrial(int trial, const SimConfig& config, const std::string& source) {
   return trial;
 }
 
-// The elite of a MAP-Elites run's cell named by its bins ("3,2"), from the
-// archive rebuilt from the stored batches.
-Individual CellElite(const RunStore& store, int last, const std::string& cell,
-                     const std::string& run_dir) {
-  const ExperimentConfig& config = store.config();
-  if (config.algorithm != Algorithm::kMapElites) {
-    throw InputError(fmt::format("--cell: {} is not a MAP-Elites run (algorithm {})", run_dir,
-                                 AlgorithmName(config.algorithm)));
-  }
-  const std::vector<ArchiveAxis>& axes = config.map_elites.axes;
-  std::vector<int> bins;
-  std::stringstream in(cell);
-  for (std::string part; std::getline(in, part, ',');) {
-    char* end = nullptr;
-    const long bin = std::strtol(part.c_str(), &end, 10);
-    const size_t k = bins.size();
-    if (part.empty() || *end != '\0' || k >= axes.size() || bin < 0 || bin >= axes[k].bins) {
-      std::string ranges;
-      for (const ArchiveAxis& a : axes) {
-        ranges += fmt::format("{}{} in 0-{}", ranges.empty() ? "" : ", ",
-                              DescriptorName(a.descriptor), a.bins - 1);
-      }
-      throw InputError(fmt::format("--cell {}: give one bin per axis, {}", cell, ranges));
-    }
-    bins.push_back(static_cast<int>(bin));
-  }
-  if (bins.size() != axes.size())
-    throw InputError(fmt::format("--cell {}: the archive has {} axes", cell, axes.size()));
-  const Archive archive = ReplayArchive(config, last, [&](int g) {
-    return store.LoadGeneration(g);
-  });
-  size_t index = 0;
-  for (size_t k = 0; k < axes.size(); ++k)
-    index = index * static_cast<size_t>(axes[k].bins) + bins[k];
-  const std::optional<Individual>& elite = archive.elite(index);
-  if (!elite)
-    throw InputError(fmt::format("--cell {}: no creature was found for this cell", cell));
-  return *elite;
-}
-
 // Throws InputError or StoreError with what was wrong.
 Subject Load(const Options& o) {
   Subject s;
   if (!o.run_dir.empty()) {
-    const std::unique_ptr<RunStore> store = RunStore::Open(o.run_dir, /*read_only=*/true);
-    s.config = store->config().sim;
-    const std::optional<int> last = store->LastGeneration();
-    if (!last)
-      throw InputError(fmt::format("{}: no generation is complete yet", o.run_dir));
-    Individual chosen;
-    if (!o.cell.empty()) {
-      chosen = CellElite(*store, *last, o.cell, o.run_dir);
-      s.label = fmt::format("{} cell {} (id {})", store->run_id(), o.cell, chosen.id);
-    } else if (o.id) {
-      std::optional<Individual> found = store->FindIndividual(*o.id);
-      if (!found)
-        throw InputError(fmt::format("{}: no individual with id {}", o.run_dir, *o.id));
-      chosen = *found;
-      s.label = fmt::format("{} individual {}", store->run_id(), *o.id);
-    } else {
-      const int g = o.generation.value_or(*last);
-      if (g < 0 || g > *last) {
-        throw InputError(
-            fmt::format("{}: generation {} is not complete (0-{} are)", o.run_dir, g, *last));
-      }
-      const Population p = store->LoadGeneration(g);
-      const int rank = o.rank.value_or(0);
-      if (rank < 0 || rank >= static_cast<int>(p.individuals.size())) {
-        throw InputError(fmt::format("{}: rank {} of generation {}: ranks are 0-{}", o.run_dir,
-                                     rank, g, p.individuals.size() - 1));
-      }
-      chosen = p.individuals[static_cast<size_t>(rank)];
-      s.label =
-          fmt::format("{} generation {} rank {} (id {})", store->run_id(), g, rank, chosen.id);
-    }
-    s.genome = chosen.genome;
-    s.physics_version = store->physics_version();
+    const RunCreature found = LoadRunCreature(o.run_dir, {o.generation, o.rank, o.id, o.cell});
+    s.config = found.sim;
+    s.genome = found.individual.genome;
+    s.label = found.label;
+    s.physics_version = found.physics_version;
     if (s.physics_version != kPhysicsVersion) {
       spdlog::warn("{} was made under physics version {}; this build simulates version {}",
                    o.run_dir, s.physics_version, kPhysicsVersion);
     }
     s.trial = CheckTrial(o.trial, s.config, o.run_dir);
-    const std::vector<EvaluationResult>& trials = chosen.result->trials;
+    const std::vector<EvaluationResult>& trials = found.individual.result->trials;
     s.stored_fitness = static_cast<size_t>(s.trial) < trials.size()
                            ? trials[static_cast<size_t>(s.trial)].fitness
-                           : chosen.result->fitness;
+                           : found.individual.result->fitness;
     return s;
   }
   s.config = o.sim_config_path.empty() ? SimConfig{} : LoadSimConfigFile(o.sim_config_path);
@@ -457,7 +387,8 @@ int main(int argc, char** argv) {
                  "run it under Xvfb: xvfb-run -a molecube-view ...\n";
     return 2;
   }
-  const Recording recording = Record(subject.genome, subject.config, subject.trial);
+  const Recording recording =
+      molecube::replay::Record(subject.genome, subject.config, subject.trial);
   try {
     OpenContext(&argc, argv, o.width, o.height, "molecube-view: " + subject.label);
     const bool headless =

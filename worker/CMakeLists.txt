@@ -1,5 +1,6 @@
 # worker: the Bullet simulator (a library shared with the viewer and
-# molecube-sim) and the worker executables.
+# molecube-sim, the replay recording and its scene included: they need no
+# OpenGL) and the worker executables.
 add_library(molecube_sim STATIC
   sim/creature_layout.cc
   sim/controller.cc
@@ -19,6 +20,10 @@ add_library(molecube_sim STATIC
   sim/group_bodies.cc
   sim/hull_distance.cc
   sim/molecube_shape.cc
+  sim/replay/recording.cc
+  sim/replay/replay_json.cc
+  sim/replay/scene.cc
+  sim/replay/upright_frame.cc
   sim/rigid_group_world.cc
   sim/self_collision.cc
   sim/servo_loop.cc
@@ -44,7 +49,7 @@ endif()
 target_link_libraries(molecube_sim PUBLIC molecube_model PkgConfig::BULLET Eigen3::Eigen)
 
 add_executable(molecube-sim sim_main.cc)
-target_link_libraries(molecube-sim PRIVATE molecube_replay molecube_codec CLI11::CLI11)  # viewer/: --replay-json
+target_link_libraries(molecube-sim PRIVATE molecube_sim molecube_codec CLI11::CLI11)
 
 # The worker process: the ZeroMQ transport, the service loop, main.
 add_library(molecube_worker STATIC service.cc transport.cc worker_cli.cc)

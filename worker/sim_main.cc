@@ -19,8 +19,8 @@
 #include "common/random_creature.h"
 #include "common/text_format.h"
 #include "common/trials.h"
-#include "viewer/recording.h"
-#include "viewer/replay_json.h"
+#include "worker/sim/replay/recording.h"
+#include "worker/sim/replay/replay_json.h"
 #include "worker/sim/simulator.h"
 
 namespace {
@@ -96,8 +96,8 @@ double Median(std::vector<double> values) {
 void WriteReplay(const std::string& path, const molecube::Genome& genome,
                  const molecube::SimConfig& config, const EvaluationResult& result,
                  std::optional<double> stored) {
-  const molecube::view::Recording recording = molecube::view::Record(genome, config, 0);
-  nlohmann::json replay = molecube::view::ReplayJson(recording, 30);
+  const molecube::replay::Recording recording = molecube::replay::Record(genome, config, 0);
+  nlohmann::json replay = molecube::replay::ReplayJson(recording, 30);
   const double trial0 = result.trials.empty() ? result.fitness : result.trials.front().fitness;
   replay["matches_trial"] =
       std::bit_cast<uint64_t>(recording.result.fitness) == std::bit_cast<uint64_t>(trial0);

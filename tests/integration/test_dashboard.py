@@ -452,7 +452,7 @@ class Browser(unittest.TestCase):
         reason = browser_available()
         if reason:
             self.fail(reason)
-        # On a slope: the replay draws its ground tilted (viewer/upright_frame.h).
+        # On a slope: the replay draws its ground tilted (worker/sim/replay/upright_frame.h).
         run = Run(EXPERIMENT.replace("generations: 3", "generations: 200") +
                   "sim { ground_tilt_deg: 4 ground_tilt_azimuth_deg: 60 }\n")
         try:

@@ -8,9 +8,9 @@
 #include <Eigen/Geometry>
 
 #include "common/sim_config.h"
-#include "viewer/recording.h"
+#include "worker/sim/replay/recording.h"
 
-namespace molecube::view {
+namespace molecube::replay {
 
 // The rigid turn of the simulation's world that takes the gravity the
 // simulator uses under `config` (a trial's: TrialConfig) to -z, about
@@ -24,4 +24,4 @@ Eigen::Isometry3d UprightFromWorld(const SimConfig& config, const Eigen::Vector3
 // (hence the dashboard) both draw with.
 Eigen::Isometry3d UprightFromWorld(const Recording& recording);
 
-}  // namespace molecube::view
+}  // namespace molecube::replay

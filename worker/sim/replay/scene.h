@@ -10,7 +10,7 @@
 
 #include "worker/sim/creature_layout.h"
 
-namespace molecube::view {
+namespace molecube::replay {
 
 using Rgb = std::array<unsigned char, 3>;
 
@@ -33,4 +33,4 @@ struct PartMesh {
 
 std::vector<PartMesh> BuildMeshes(const sim::CreatureLayout& layout, double module_size);
 
-}  // namespace molecube::view
+}  // namespace molecube::replay

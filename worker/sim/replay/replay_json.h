@@ -3,7 +3,7 @@
 // colour, the task's scene (its boxes' sizes, its marker, its terrain's
 // heights), then each rigid group's and box's pose per frame, sampled at a
 // frame rate. All in the simulation's world, with the turn that draws it
-// upright ("upright_from_world", viewer/upright_frame.h): on a tilted
+// upright ("upright_from_world", worker/sim/replay/upright_frame.h): on a tilted
 // ground, the reader applies it to the whole scene to show the slope.
 // Made by `molecube-sim CREATURE --replay-json FILE`, from the very
 // simulation the workers run, so the replay's fitness is the stored one.
@@ -11,9 +11,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "viewer/recording.h"
+#include "worker/sim/replay/recording.h"
 
-namespace molecube::view {
+namespace molecube::replay {
 
 // The format's name, in the JSON's "format" field: a reader checks it.
 inline constexpr const char* kReplayFormat = "molecube-replay-1";
@@ -25,4 +25,4 @@ inline constexpr const char* kReplayFormat = "molecube-replay-1";
 // which keeps a 20 s replay small.
 nlohmann::json ReplayJson(const Recording& recording, int frames_per_second);
 
-}  // namespace molecube::view
+}  // namespace molecube::replay

@@ -3,7 +3,7 @@
 // ground z = 0 becomes a plane at the slope's angle from the horizontal,
 // falling towards the slope's azimuth by tan(tilt) a metre, as the trials
 // define it (common/trials.cc); a trial's slope is the recording's.
-#include "viewer/upright_frame.h"
+#include "worker/sim/replay/upright_frame.h"
 
 #include <cmath>
 #include <numbers>
@@ -16,7 +16,7 @@
 #include "worker/sim/bullet_eigen.h"
 #include "worker/sim/world_settings.h"
 
-namespace molecube::view {
+namespace molecube::replay {
 namespace {
 
 constexpr double kDegree = std::numbers::pi / 180;
@@ -104,4 +104,4 @@ TEST(UprightFrame, ARecordedTrialIsDrawnOnItsSlope) {
 }
 
 }  // namespace
-}  // namespace molecube::view
+}  // namespace molecube::replay

@@ -2,14 +2,14 @@
 // so it cannot drift from the fitness: for random creatures under every
 // task, it is 0 while the creature rests and the trial's fitness, bit for
 // bit, at the last frame.
-#include "viewer/recording.h"
+#include "worker/sim/replay/recording.h"
 
 #include <gtest/gtest.h>
 
 #include "common/random_creature.h"
 #include "common/rng.h"
 
-namespace molecube::view {
+namespace molecube::replay {
 namespace {
 
 class RecordingScore : public ::testing::TestWithParam<TaskType> {};
@@ -54,4 +54,4 @@ INSTANTIATE_TEST_SUITE_P(EveryTask, RecordingScore,
                          });
 
 }  // namespace
-}  // namespace molecube::view
+}  // namespace molecube::replay

@@ -1,4 +1,4 @@
-#include "viewer/recording.h"
+#include "worker/sim/replay/recording.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include "worker/sim/fitness.h"
 #include "worker/sim/simulator.h"
 
-namespace molecube::view {
+namespace molecube::replay {
 
 double Recording::FitnessSoFar(int frame) const {
   if (frames.empty())
@@ -76,4 +76,4 @@ Recording Record(const Genome& genome, const SimConfig& config, int trial) {
   return recording;
 }
 
-}  // namespace molecube::view
+}  // namespace molecube::replay

@@ -1,11 +1,11 @@
-#include "viewer/scene.h"
+#include "worker/sim/replay/scene.h"
 
 #include <Eigen/Geometry>
 #include <LinearMath/btConvexHullComputer.h>
 
 #include "worker/sim/molecube_shape.h"
 
-namespace molecube::view {
+namespace molecube::replay {
 
 namespace {
 
@@ -70,4 +70,4 @@ std::vector<PartMesh> BuildMeshes(const sim::CreatureLayout& layout, double modu
   return meshes;
 }
 
-}  // namespace molecube::view
+}  // namespace molecube::replay

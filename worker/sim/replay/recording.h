@@ -16,7 +16,7 @@
 #include "worker/sim/creature_layout.h"
 #include "worker/sim/ground_surface.h"
 
-namespace molecube::view {
+namespace molecube::replay {
 
 struct Frame {
   std::vector<Eigen::Isometry3d> group_poses;  // assembly-time world -> now
@@ -64,4 +64,4 @@ TerrainSamples SampleTerrain(const Recording& recording, int per_module, int hal
 // genome is valid for the config (check first).
 Recording Record(const Genome& genome, const SimConfig& config, int trial = 0);
 
-}  // namespace molecube::view
+}  // namespace molecube::replay

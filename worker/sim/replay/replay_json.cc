@@ -1,13 +1,13 @@
-#include "viewer/replay_json.h"
+#include "worker/sim/replay/replay_json.h"
 
 #include <algorithm>
 #include <cmath>
 
 #include "common/trials.h"
-#include "viewer/scene.h"
-#include "viewer/upright_frame.h"
+#include "worker/sim/replay/scene.h"
+#include "worker/sim/replay/upright_frame.h"
 
-namespace molecube::view {
+namespace molecube::replay {
 
 namespace {
 
@@ -77,7 +77,7 @@ nlohmann::json SceneJson(const Recording& recording) {
   return scene;
 }
 
-// The turn that draws the scene upright (viewer/upright_frame.h), as
+// The turn that draws the scene upright (worker/sim/replay/upright_frame.h), as
 // molecube-view draws it: full doubles, as it is one transform, not a frame's.
 nlohmann::json UprightJson(const Recording& recording) {
   const Eigen::Isometry3d upright = UprightFromWorld(recording);
@@ -133,4 +133,4 @@ nlohmann::json ReplayJson(const Recording& recording, int frames_per_second) {
           {"frames", frames}};
 }
 
-}  // namespace molecube::view
+}  // namespace molecube::replay

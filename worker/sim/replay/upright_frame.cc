@@ -1,10 +1,10 @@
-#include "viewer/upright_frame.h"
+#include "worker/sim/replay/upright_frame.h"
 
 #include "common/trials.h"
 #include "worker/sim/bullet_eigen.h"
 #include "worker/sim/world_settings.h"
 
-namespace molecube::view {
+namespace molecube::replay {
 
 Eigen::Isometry3d UprightFromWorld(const SimConfig& config, const Eigen::Vector3d& pivot) {
   // The picture turns the whole world, ground, creature, boxes, marker and
@@ -31,4 +31,4 @@ Eigen::Isometry3d UprightFromWorld(const Recording& recording) {
   return UprightFromWorld(trial_config, pivot);
 }
 
-}  // namespace molecube::view
+}  // namespace molecube::replay

@@ -1,8 +1,8 @@
 // The replay JSON the dashboard draws: a tilted trial's replay carries the
-// turn molecube-view draws it with (viewer/upright_frame.h), under which
+// turn molecube-view draws it with (worker/sim/replay/upright_frame.h), under which
 // the simulator's gravity points straight down and the ground has the
 // trial's slope; a flat one carries the identity.
-#include "viewer/replay_json.h"
+#include "worker/sim/replay/replay_json.h"
 
 #include <cmath>
 #include <numbers>
@@ -11,11 +11,11 @@
 
 #include "common/genome_file.h"
 #include "common/trials.h"
-#include "viewer/upright_frame.h"
 #include "worker/sim/bullet_eigen.h"
+#include "worker/sim/replay/upright_frame.h"
 #include "worker/sim/world_settings.h"
 
-namespace molecube::view {
+namespace molecube::replay {
 namespace {
 
 Recording ShortWalk(const SimConfig& config) {
@@ -65,4 +65,4 @@ TEST(ReplayJson, AFlatGroundsReplayCarriesTheIdentity) {
 }
 
 }  // namespace
-}  // namespace molecube::view
+}  // namespace molecube::replay

@@ -1,4 +1,4 @@
-#include "master/campaign/campaign_run.h"
+#include "master/campaign_run.h"
 
 #include <algorithm>
 #include <atomic>
