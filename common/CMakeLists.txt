@@ -48,8 +48,19 @@ add_library(molecube_codec STATIC
   config.cc
   curve_keys.cc
   genome_file.cc
+  legacy_kind_names.cc
   proto_codec.cc
   text_format.cc
   wire.cc
 )
 target_link_libraries(molecube_codec PUBLIC molecube_model molecube_proto)
+
+# The task kinds' settings (common/task_spec.h): one file pair each under
+# tasks/, found by the glob, so that a new task edits no list here. Each
+# registers itself from a namespace-scope object that nothing references,
+# which a static link would drop: the library is linked whole wherever the
+# codec is, so every program has every kind (tests/common/kinds_test.cc).
+file(GLOB task_kind_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tasks/*.cc)
+add_library(molecube_task_kinds STATIC ${task_kind_sources})
+target_link_libraries(molecube_task_kinds PUBLIC molecube_model molecube_proto)
+target_link_libraries(molecube_codec PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,molecube_task_kinds>")

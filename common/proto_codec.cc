@@ -1,10 +1,15 @@
 #include "common/proto_codec.h"
 
+#include <cctype>
+
 #include <fmt/format.h>
 
 #include "common/body_codec.h"
+#include "common/check.h"
 #include "common/controller.h"
 #include "common/directive.h"
+#include "common/task_spec.h"
+#include "common/tasks/locomotion_spec.h"
 
 namespace molecube {
 
@@ -129,30 +134,25 @@ Validity GenomeFromProto(const v1::Genome& proto, int gene_length, Genome* genom
 
 namespace {
 
-v1::TaskSpec TaskSpecToProto(const TaskSpec& t) {
+// The field of TaskSpec that holds the settings of the task of this name
+// (its name in lower case), or nullptr.
+const google::protobuf::FieldDescriptor* TaskSettingsField(const std::string& name) {
+  std::string field = name;
+  for (char& ch : field)
+    ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  return v1::TaskSpec::descriptor()->FindFieldByName(field);
+}
+
+v1::TaskSpec TaskSpecToProto(const TaskChoice& task) {
   v1::TaskSpec p;
-  p.set_type(static_cast<v1::TaskType>(static_cast<int>(t.type)));
-  v1::PushSpec* push = p.mutable_push();
-  push->set_box_width_modules(t.push.box_width_modules);
-  push->set_box_depth_modules(t.push.box_depth_modules);
-  push->set_box_height_modules(t.push.box_height_modules);
-  push->set_box_mass_kg(t.push.box_mass_kg);
-  push->set_box_friction(t.push.box_friction);
-  push->set_gap_modules(t.push.gap_modules);
-  v1::TargetSpec* target = p.mutable_target();
-  target->set_distance_modules(t.target.distance_modules);
-  for (double bearing : t.target.bearings_deg)
-    target->add_bearings_deg(bearing);
-  v1::TerrainSpec* terrain = p.mutable_terrain();
-  terrain->set_kind(static_cast<v1::TerrainKind>(static_cast<int>(t.terrain.kind)));
-  terrain->set_seed(t.terrain.seed);
-  terrain->set_roughness_modules(t.terrain.roughness_modules);
-  terrain->set_cell_modules(t.terrain.cell_modules);
-  terrain->set_extent_modules(t.terrain.extent_modules);
-  terrain->set_step_height_modules(t.terrain.step_height_modules);
-  terrain->set_step_depth_modules(t.terrain.step_depth_modules);
-  terrain->set_step_count(static_cast<uint32_t>(t.terrain.step_count));
-  terrain->set_step_gap_modules(t.terrain.step_gap_modules);
+  p.set_type(task.kind());
+  const TaskKind* kind = FindTaskKind(task.kind());
+  MOLECUBE_CHECK(kind != nullptr, "task {} is not registered", task.kind());
+  if (kind->to_proto != nullptr) {
+    const google::protobuf::FieldDescriptor* field = TaskSettingsField(kind->name);
+    MOLECUBE_CHECK(field != nullptr, "molecube.v1.TaskSpec has no field for task {}", kind->name);
+    kind->to_proto(task, p.GetReflection()->MutableMessage(&p, field));
+  }
   return p;
 }
 
@@ -231,7 +231,7 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
     g->set_max_feedback_steps(static_cast<uint32_t>(c.cpg.max_feedback_steps));
   }
   // The task only when not LOCOMOTION, for the same reason.
-  if (c.task.type != TaskType::kLocomotion)
+  if (c.task.kind() != LocomotionSpec::kKind)
     *p.mutable_task() = TaskSpecToProto(c.task);
   if (c.control != ControlSpec{})
     p.mutable_control()->set_rate_hz(c.control.rate_hz);
@@ -260,29 +260,19 @@ int ToInt(uint32_t value) {
 
 namespace {
 
-TaskSpec TaskSpecFromProto(const v1::TaskSpec& p) {
-  TaskSpec t;
-  t.type = static_cast<TaskType>(p.type());
-  const v1::PushSpec& push = p.push();
-  t.push.box_width_modules = push.box_width_modules();
-  t.push.box_depth_modules = push.box_depth_modules();
-  t.push.box_height_modules = push.box_height_modules();
-  t.push.box_mass_kg = push.box_mass_kg();
-  t.push.box_friction = push.box_friction();
-  t.push.gap_modules = push.gap_modules();
-  t.target.distance_modules = p.target().distance_modules();
-  t.target.bearings_deg.assign(p.target().bearings_deg().begin(), p.target().bearings_deg().end());
-  const v1::TerrainSpec& terrain = p.terrain();
-  t.terrain.kind = static_cast<TerrainKind>(terrain.kind());
-  t.terrain.seed = terrain.seed();
-  t.terrain.roughness_modules = terrain.roughness_modules();
-  t.terrain.cell_modules = terrain.cell_modules();
-  t.terrain.extent_modules = terrain.extent_modules();
-  t.terrain.step_height_modules = terrain.step_height_modules();
-  t.terrain.step_depth_modules = terrain.step_depth_modules();
-  t.terrain.step_count = ToInt(terrain.step_count());
-  t.terrain.step_gap_modules = terrain.step_gap_modules();
-  return t;
+// The task a TaskSpec names, with the settings of its field (the
+// schema's defaults where a field is not set); an unregistered name is
+// kept for SimConfigError to refuse by name. Other tasks' settings are not
+// read: files before this codec wrote every task's.
+TaskChoice TaskSpecFromProto(const v1::TaskSpec& p) {
+  const TaskKind* kind = FindTaskKind(p.type());
+  if (kind == nullptr)
+    return TaskChoice::Unregistered(p.type());
+  if (kind->from_proto == nullptr)
+    return kind->defaults();
+  const google::protobuf::FieldDescriptor* field = TaskSettingsField(kind->name);
+  MOLECUBE_CHECK(field != nullptr, "molecube.v1.TaskSpec has no field for task {}", kind->name);
+  return kind->from_proto(p.GetReflection()->GetMessage(p, field));
 }
 
 }  // namespace

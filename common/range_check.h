@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <initializer_list>
 #include <string>
 
 #include <fmt/format.h>
@@ -22,6 +23,14 @@ inline std::string Positive(const char* name, double value, double high) {
   if (std::isfinite(value) && value > 0 && value <= high)
     return "";
   return fmt::format("{} = {} is outside (0, {}]", name, value, high);
+}
+
+// The first non-empty error of the list, or "".
+inline std::string FirstError(std::initializer_list<std::string> errors) {
+  for (const std::string& error : errors)
+    if (!error.empty())
+      return error;
+  return "";
 }
 
 }  // namespace molecube

@@ -88,9 +88,7 @@ std::string SimConfigError(const SimConfig& c) {
     return error;
   // Trials that differ in nothing would only cost time; TARGET's differ in
   // their bearings.
-  const bool trials_differ =
-      c.trials.Perturbs() || (c.task.type == TaskType::kTarget &&
-                              c.task.target.BearingDeg(0) != c.task.target.BearingDeg(1));
+  const bool trials_differ = c.trials.Perturbs() || TaskTrialsDiffer(c.task);
   if (c.trials.count > 1 && !trials_differ) {
     return fmt::format(
         "trials.count = {} but no perturbation range is set (friction_range, "

@@ -69,8 +69,8 @@ struct SimConfig {
   DirectiveSpec directives;
   NeuralSpec neural;
   CpgSpec cpg;
-  TrialSpec trials;  // robust fitness: one nominal trial by default
-  TaskSpec task;     // what the creature is asked to do (common/task_spec.h)
+  TrialSpec trials;                 // robust fitness: one nominal trial by default
+  TaskChoice task = DefaultTask();  // what the creature is asked to do (common/task_spec.h)
   ControlSpec control;
   MotorSpec motor;
   SolverSpec solver;

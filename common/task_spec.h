@@ -1,72 +1,69 @@
-// What the creature is asked to do, and each task's settings: the C++
-// mirror of molecube.v1.TaskSpec, whose comments give every field's unit
-// and range (the defaults here equal the schema's). The runtime side, the
-// scene and the score, is worker/sim/task.h; docs/tasks.md describes each.
+// The task seam, settings side: what the model, the codecs and the range
+// checks know of a task. A task kind registers its name, its settings
+// struct (with the schema's defaults), their range check and their codec
+// from its own file pair under common/tasks/; the runtime side, the scene
+// and the score, registers under the same name in worker/sim/task.h.
+// Nothing else names a task: a config holds a TaskChoice, the kind's name
+// and its settings, and docs/tasks.md describes each.
 #pragma once
 
-#include <cstdint>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "common/kind_choice.h"
+
+namespace google::protobuf {
+class Message;
+}
+
 namespace molecube {
 
-// The values are the schema's (molecube.v1.TaskType).
-enum class TaskType { kLocomotion = 0, kPush = 1, kTarget = 2, kTerrain = 3 };
+struct TaskSeam;
+// The task of a config and its settings: TaskChoice::Of(PushSpec{}).
+using TaskChoice = KindChoice<TaskSeam>;
 
-struct PushSpec {
-  double box_width_modules = 2.0;
-  double box_depth_modules = 1.0;
-  double box_height_modules = 1.0;
-  double box_mass_kg = 0.5;
-  double box_friction = 0.8;
-  double gap_modules = 0.5;
-  friend bool operator==(const PushSpec&, const PushSpec&) = default;
+// What a task kind registers (RegisterTaskKind) beside its runtime.
+struct TaskKind {
+  // As a config names it (task.type), upper case: "PUSH". Its settings, if
+  // any, are the field of molecube.v1.TaskSpec of this name in lower case.
+  std::string name;
+  // The settings as the schema's defaults.
+  TaskChoice (*defaults)() = nullptr;
+  // "" when the settings are in range, else the first field that is not,
+  // named as the config spells it ("task.push.box_mass_kg = -1 is outside
+  // (0, 1000]"). Null: nothing to check.
+  std::string (*error)(const TaskChoice& task) = nullptr;
+  // Whether the task's trials differ from each other with no perturbation
+  // of the physics (TARGET's bearings do). Null: they do not.
+  bool (*trials_differ)(const TaskChoice& task) = nullptr;
+  // The settings from their message (the TaskSpec field of the kind's
+  // name), and into it. Null for a task without settings.
+  TaskChoice (*from_proto)(const google::protobuf::Message& settings) = nullptr;
+  void (*to_proto)(const TaskChoice& task, google::protobuf::Message* settings) = nullptr;
 };
 
-struct TargetSpec {
-  double distance_modules = 5.0;
-  std::vector<double> bearings_deg;  // empty: kDefaultBearingsDeg
-  // The bearing of trial `trial` (degrees from +y towards +x).
-  double BearingDeg(int trial) const;
-  friend bool operator==(const TargetSpec&, const TargetSpec&) = default;
-};
-inline constexpr double kDefaultBearingsDeg[] = {-60.0, 60.0};
+// Adds a task kind; returns true, for a registrar at namespace scope:
+//   const bool kRegistered = RegisterTaskKind({...});
+// Its file is linked whole (common/CMakeLists.txt), so the registrar runs
+// before main in every program. Not thread-safe: before main, or in a test
+// before any thread uses the registry.
+bool RegisterTaskKind(const TaskKind& kind);
+// The registered kind of this name, or nullptr.
+const TaskKind* FindTaskKind(std::string_view name);
+// Every registered kind's name, sorted: "LOCOMOTION, PUSH, ...".
+std::vector<std::string> TaskKindNames();
 
-enum class TerrainKind { kRough = 0, kSteps = 1 };
+// The default task: LOCOMOTION.
+TaskChoice DefaultTask();
+// The task of this name with its default settings; an unregistered name
+// gives a choice of that name with no settings, which TaskSpecError refuses.
+TaskChoice TaskOfName(std::string_view name);
 
-struct TerrainSpec {
-  TerrainKind kind = TerrainKind::kRough;
-  uint64_t seed = 1;
-  double roughness_modules = 0.25;
-  double cell_modules = 1.0;
-  double extent_modules = 40.0;
-  double step_height_modules = 0.25;
-  double step_depth_modules = 2.0;
-  int step_count = 10;
-  double step_gap_modules = 0.5;
-  friend bool operator==(const TerrainSpec&, const TerrainSpec&) = default;
-};
-
-// ROUGH's grid: 2 ceil(extent / cell) + 1 nodes a side at most.
-inline constexpr int kMaxTerrainNodesPerSide = 1001;
-
-struct TaskSpec {
-  TaskType type = TaskType::kLocomotion;
-  PushSpec push;
-  TargetSpec target;
-  TerrainSpec terrain;
-  friend bool operator==(const TaskSpec&, const TaskSpec&) = default;
-};
-
-// "LOCOMOTION", "PUSH", "TARGET", "TERRAIN" (the schema's names).
-const char* TaskName(TaskType type);
-std::optional<TaskType> ParseTaskName(std::string_view name);
-
-// "" when the chosen task's settings are within their ranges, else the
-// first that is not, by its field name in the config ("task.push.box_mass_kg
-// = -1 is outside (0, 1000]").
-std::string TaskSpecError(const TaskSpec& spec);
+// "" when the task is registered and its settings are in range, else why
+// not, naming the field.
+std::string TaskSpecError(const TaskChoice& task);
+// Whether the task's trials differ without a perturbation (TaskKind).
+bool TaskTrialsDiffer(const TaskChoice& task);
 
 }  // namespace molecube

@@ -9,6 +9,8 @@
 #include <google/protobuf/io/tokenizer.h>
 #include <google/protobuf/text_format.h>
 
+#include "common/legacy_kind_names.h"
+
 namespace molecube {
 
 std::string ReadFile(const std::string& path) {
@@ -47,7 +49,7 @@ void ParseTextFormat(const std::string& text, const std::string& source,
   CollectErrors errors(source);
   google::protobuf::TextFormat::Parser parser;
   parser.RecordErrorsTo(&errors);
-  if (!parser.ParseFromString(text, message)) {
+  if (!parser.ParseFromString(QuoteLegacyKindNames(text), message)) {
     throw InputError(errors.first().empty()
                          ? fmt::format("{}: not a valid {} in protobuf text format", source,
                                        message->GetTypeName())

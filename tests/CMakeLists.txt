@@ -27,6 +27,7 @@ molecube_test(common_tests molecube_codec
   common/curve_keys_test.cc
   common/genome_file_test.cc
   common/lattice_test.cc
+  common/legacy_kind_names_test.cc
   common/random_creature_test.cc
   common/rng_test.cc
   common/trials_test.cc

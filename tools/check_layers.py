@@ -50,7 +50,10 @@ TARGETS = {
     "molecube_proto": "proto",
     "molecube_model": "common",
     "molecube_codec": "common",
+    "molecube_task_kinds": "common",
     "molecube_sim": "worker/sim",
+    "molecube_sim_core": "worker/sim",
+    "molecube_sim_tasks": "worker/sim",
     "molecube_worker": "worker",
     "molecube-sim": "worker",
     "molecube-worker": "worker",
@@ -130,7 +133,10 @@ def check_links(root):
                     continue
                 user = TARGETS[words[0]]
                 line = text.count("\n", 0, m.start()) + 1
-                for word in words[1:]:
+                # Plain names, and names inside generator expressions
+                # ("$<LINK_LIBRARY:WHOLE_ARCHIVE,molecube_sim_tasks>").
+                used_names = [n for w in words[1:] for n in re.findall(r"molecube[\w-]*", w)]
+                for word in used_names:
                     used = TARGETS.get(word)
                     if used is None or used == user or used in linkable[user]:
                         continue

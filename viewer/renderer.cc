@@ -278,7 +278,7 @@ void Renderer::DrawOverlay(int frame, int width, int height, const std::string& 
                                                                    recording_.FitnessSoFar(frame))
                                                      : std::string("-");
   const std::vector<std::string> lines = {
-      fmt::format("{}   t = {:5.2f} s   {}", TaskName(recording_.config.task.type), seconds,
+      fmt::format("{}   t = {:5.2f} s   {}", recording_.config.task.kind(), seconds,
                   recording_.InMotion(frame) ? "motion" : "rest"),
       fmt::format("fitness so far: {}", phi),
       status,

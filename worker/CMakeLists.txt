@@ -1,7 +1,7 @@
 # worker: the Bullet simulator (a library shared with the viewer and
 # molecube-sim, the replay recording and its scene included: they need no
 # OpenGL) and the worker executables.
-add_library(molecube_sim STATIC
+add_library(molecube_sim_core STATIC
   sim/creature_layout.cc
   sim/controller.cc
   sim/controllers/cpg_controller.cc
@@ -29,10 +29,6 @@ add_library(molecube_sim STATIC
   sim/servo_loop.cc
   sim/simulator.cc
   sim/task.cc
-  sim/tasks/locomotion_task.cc
-  sim/tasks/push_task.cc
-  sim/tasks/target_task.cc
-  sim/tasks/terrain_task.cc
   sim/terrain.cc
   sim/terrain_cache.cc
   sim/tree_factor.cc
@@ -46,7 +42,19 @@ if(CMAKE_BUILD_TYPE STREQUAL "Debug")
                               sim/articulated_world.cc sim/tree_factor.cc PROPERTIES COMPILE_OPTIONS "-O1")
 endif()
 
-target_link_libraries(molecube_sim PUBLIC molecube_model PkgConfig::BULLET Eigen3::Eigen)
+target_link_libraries(molecube_sim_core PUBLIC molecube_codec PkgConfig::BULLET Eigen3::Eigen)
+
+# The tasks (worker/sim/task.h): one file pair each under sim/tasks/, found
+# by the glob, so that a new task edits no list here. Each registers itself
+# by name from an object nothing references, which a static link would
+# drop: molecube_sim, what everything links, is the core with the tasks
+# linked whole (as the task kinds' settings are, common/CMakeLists.txt).
+file(GLOB task_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/tasks/*.cc)
+add_library(molecube_sim_tasks STATIC ${task_sources})
+target_link_libraries(molecube_sim_tasks PUBLIC molecube_sim_core)
+add_library(molecube_sim INTERFACE)
+target_link_libraries(molecube_sim INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,molecube_sim_tasks>"
+                                             molecube_sim_core)
 
 add_executable(molecube-sim sim_main.cc)
 target_link_libraries(molecube-sim PRIVATE molecube_sim molecube_codec CLI11::CLI11)

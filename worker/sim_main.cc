@@ -52,7 +52,7 @@ nlohmann::json TrialsJson(const EvaluationResult& r, const molecube::Genome& gen
 nlohmann::json ResultJson(const EvaluationResult& r, const molecube::Genome& genome,
                           const molecube::SimConfig& config) {
   nlohmann::json json = {{"fitness", r.fitness},
-                         {"task", molecube::TaskName(config.task.type)},
+                         {"task", config.task.kind()},
                          {"aggregate", molecube::AggregateName(config.trials.aggregate)},
                          {"spread", molecube::TrialSpread(r)},
                          {"trials", TrialsJson(r, genome, config)},

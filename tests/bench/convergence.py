@@ -252,7 +252,8 @@ def main():
         about.append(f"controller {value(block, 'controller', '')}")
     if find(block, "task"):
         span = find(block, "task")
-        about.append(f"task {value(block[span[0]:span[1]], 'type', 'LOCOMOTION')}")
+        task = value(block[span[0]:span[1]], 'type', 'LOCOMOTION').strip('"')
+        about.append(f"task {task}")
     print(f"convergence of {args.run_dir}: {', '.join(about)}; generation {last}")
     print(f"took {len(taken)} of the {len(rows)} distinct genomes of the kept set ({kept} ranks), "
           f"those with a stored fitness >= {args.min_fitness}, at most {args.genomes}")

@@ -16,9 +16,9 @@ import tempfile
 
 TASKS = {
     "LOCOMOTION": "",
-    "PUSH": "task { type: PUSH }",
-    "TARGET": "task { type: TARGET }",
-    "TERRAIN ROUGH": "task { type: TERRAIN }",
+    "PUSH": "task { type: \"PUSH\" }",
+    "TARGET": "task { type: \"TARGET\" }",
+    "TERRAIN ROUGH": "task { type: \"TERRAIN\" }",
     "TERRAIN STEPS": "task { type: TERRAIN terrain { kind: STEPS } }",
 }
 

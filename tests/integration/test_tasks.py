@@ -16,9 +16,9 @@ from service_harness import (BIN, SMALL_EXPERIMENT, SOURCE, Run, report_best,  #
                              run_master_to_end, run_to_completion, sim_json, view_png)
 
 TASKS = {
-    "PUSH": "task { type: PUSH }",
-    "TARGET": "controller: NEURAL task { type: TARGET } trials { count: 2 }",
-    "TERRAIN": "task { type: TERRAIN terrain { kind: STEPS step_height_modules: 0.2 } }",
+    "PUSH": "task { type: \"PUSH\" }",
+    "TARGET": "controller: NEURAL task { type: \"TARGET\" } trials { count: 2 }",
+    "TERRAIN": "task { type: \"TERRAIN\" terrain { kind: STEPS step_height_modules: 0.2 } }",
 }
 # A metric each task reports beside the centre of mass's dx, dy.
 OWN_METRIC = {"PUSH": "box_dy_modules", "TARGET": "final_distance_modules",
@@ -58,7 +58,7 @@ class QuickExperiments(unittest.TestCase):
                 self.assertEqual(summary["generations"], 2, name)
                 best = report_best(run)
                 with open(best) as f:
-                    self.assertIn(f"type: {task}", f.read(), name)
+                    self.assertIn(f"type: \"{task}\"", f.read(), name)
                 result = sim_json(best)
                 self.assertEqual(result["task"], task)
                 self.assertEqual(result["fitness"].hex(), summary["best_fitness"].hex(), name)

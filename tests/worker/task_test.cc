@@ -6,6 +6,7 @@
 // refused by name, and locomotion's metrics as they always were.
 #include "worker/sim/task.h"
 
+#include <cctype>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -21,6 +22,7 @@
 #include "common/rng.h"
 #include "worker/sim/controller.h"
 #include "worker/sim/simulator.h"
+#include "worker/sim/tasks/locomotion_task.h"
 #include "worker/sim/tasks/push_task.h"
 #include "worker/sim/tasks/target_task.h"
 #include "worker/sim/tasks/terrain_task.h"
@@ -70,9 +72,9 @@ class ScriptedWorld final : public CreatureWorld {
   Eigen::Vector3d BoxSize(int b) const override { return boxes[static_cast<size_t>(b)].size; }
 };
 
-SimConfig WithTask(TaskType type) {
+SimConfig WithTask(const std::string& name) {
   SimConfig config;
-  config.task.type = type;
+  config.task = TaskOfName(name);
   return config;
 }
 
@@ -96,13 +98,13 @@ TEST(LocomotionTask, ItsMetricsAreTheDisplacementAndItsFitnessPaperEq2OnRandomCr
 
 TEST(LocomotionTask, ALocomotionConfigWritesNoTaskSoItsBytesAreAsBefore) {
   EXPECT_FALSE(SimConfigToProto(SimConfig{}).has_task());
-  EXPECT_TRUE(SimConfigToProto(WithTask(TaskType::kPush)).has_task());
+  EXPECT_TRUE(SimConfigToProto(WithTask("PUSH")).has_task());
 }
 
 // --- PUSH ----------------------------------------------------------------
 
 TEST(PushTask, TheBoxGoesAheadOfTheCreatureAndScoresItsDisplacement) {
-  SimConfig config = WithTask(TaskType::kPush);
+  SimConfig config = WithTask("PUSH");
   const double s = config.module_size_m;
   const Genome genome = Example("single");  // one molecube: a cube at the origin
   const CreatureLayout layout = BuildLayout(genome, config, 0.0);
@@ -116,8 +118,8 @@ TEST(PushTask, TheBoxGoesAheadOfTheCreatureAndScoresItsDisplacement) {
   EXPECT_NEAR(box.pose.translation().y(), 0.5 * s + 0.5 * s + 0.5 * s, 1e-12);
   EXPECT_NEAR(box.pose.translation().z(), 0.5 * s, 1e-12);
   EXPECT_NEAR(box.size.x(), 2 * s, 1e-12);
-  EXPECT_EQ(box.mass_kg, config.task.push.box_mass_kg);
-  EXPECT_EQ(box.friction, config.task.push.box_friction);
+  EXPECT_EQ(box.mass_kg, config.task.Get<PushSpec>().box_mass_kg);
+  EXPECT_EQ(box.friction, config.task.Get<PushSpec>().box_friction);
   // Pushed 2 modules ahead and 0.3 sideways: 2 - 0.5 * 0.3.
   world.boxes[0].pose.translation() += Eigen::Vector3d(-0.3 * s, 2.0 * s, 0);
   world.com += Eigen::Vector3d(0, 1.5 * s, 0);
@@ -133,9 +135,9 @@ TEST(PushTask, TheBoxGoesAheadOfTheCreatureAndScoresItsDisplacement) {
 TEST(PushTask, TheSampleWalkerPushesAWallWideBoxAheadOfIt) {
   // The walker's directives script it along +y; a box too wide to walk round
   // must go ahead of it, and score what it went.
-  SimConfig config = WithTask(TaskType::kPush);
-  config.task.push.box_width_modules = 20;
-  config.task.push.box_mass_kg = 0.2;
+  SimConfig config = WithTask("PUSH");
+  config.task.Get<PushSpec>().box_width_modules = 20;
+  config.task.Get<PushSpec>().box_mass_kg = 0.2;
   const EvaluationResult r = Evaluate(Example("walker"), config);
   ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
   const double box_dy = *r.FindMetric("box_dy_modules");
@@ -210,8 +212,8 @@ TEST(PushTask, ABoxOnTheCreatureRestsOnItInsteadOfFallingThrough) {
 // --- TARGET --------------------------------------------------------------
 
 TEST(TargetTask, ACreatureThatEndsAtTheTargetClosedTheWholeDistance) {
-  SimConfig config = WithTask(TaskType::kTarget);
-  config.task.target.bearings_deg = {-60, 30, 135};
+  SimConfig config = WithTask("TARGET");
+  config.task.Get<TargetSpec>().bearings_deg = {-60, 30, 135};
   const double s = config.module_size_m;
   const CreatureLayout layout = BuildLayout(Example("single"), config, 0.0);
   for (int trial = 0; trial < 6; ++trial) {
@@ -219,7 +221,8 @@ TEST(TargetTask, ACreatureThatEndsAtTheTargetClosedTheWholeDistance) {
     world.com = Eigen::Vector3d(0.2, -0.1, 0.05);
     std::unique_ptr<Task> task = MakeTask(config, trial);
     task->Begin(layout, world);
-    const double bearing = config.task.target.bearings_deg[static_cast<size_t>(trial % 3)];
+    const double bearing =
+        config.task.Get<TargetSpec>().bearings_deg[static_cast<size_t>(trial % 3)];
     const Eigen::Vector3d target =
         world.com +
         5 * s * Eigen::Vector3d(std::sin(bearing * kPi / 180), std::cos(bearing * kPi / 180), 0);
@@ -238,14 +241,14 @@ TEST(TargetTask, ACreatureThatEndsAtTheTargetClosedTheWholeDistance) {
 }
 
 TEST(TargetTask, EachMoleculeSensesTheTargetsBearingFromItsForwardAxis) {
-  SimConfig config = WithTask(TaskType::kTarget);
+  SimConfig config = WithTask("TARGET");
   const CreatureLayout layout = BuildLayout(Example("single"), config, 0.0);
   const Eigen::Vector3d anchor = layout.joints[0].anchor;
   // Forward is +y (the identity pose); the target ahead, to the right (+x)
   // and to the left.
   for (const auto& [bearing, cos, sin] :
        std::vector<std::tuple<double, double, double>>{{0, 1, 0}, {90, 0, -1}, {-90, 0, 1}}) {
-    config.task.target.bearings_deg = {bearing};
+    config.task.Get<TargetSpec>().bearings_deg = {bearing};
     ScriptedWorld world;
     world.com = anchor;
     std::unique_ptr<Task> task = MakeTask(config, 0);
@@ -343,16 +346,17 @@ TEST(Terrain, TheStaircaseHasItsStepsWhereItsSettingsPutThem) {
 }
 
 TEST(Terrain, TheStaircaseStartsAheadOfTheCreaturesBoundingBox) {
-  SimConfig config = WithTask(TaskType::kTerrain);
-  config.task.terrain.kind = TerrainKind::kSteps;
+  SimConfig config = WithTask("TERRAIN");
+  config.task.Get<TerrainSpec>().kind = TerrainKind::kSteps;
   const CreatureLayout layout = BuildLayout(Example("passive_block"), config, 0.0);
   double front = -1e9;
   for (const Part& p : layout.parts)
     front = std::max(front, p.module_centre.y() + config.module_size_m / 2);
-  const auto ground = MakeTerrain(config.task.terrain, layout, config.module_size_m);
+  const auto ground = MakeTerrain(config.task.Get<TerrainSpec>(), layout, config.module_size_m);
   const auto& stairs = dynamic_cast<const Staircase&>(*ground);
   EXPECT_NEAR(stairs.first_riser_y(),
-              front + config.task.terrain.step_gap_modules * config.module_size_m, 1e-12);
+              front + config.task.Get<TerrainSpec>().step_gap_modules * config.module_size_m,
+              1e-12);
 }
 
 // The ground a surface at a constant height makes.
@@ -391,10 +395,10 @@ TEST(Terrain, RandomCreaturesOnRoughGroundAndStairsNeverSinkThroughIt) {
   RandomCreatureOptions options;
   Rng rng(17);
   for (const TerrainKind kind : {TerrainKind::kRough, TerrainKind::kSteps}) {
-    SimConfig config = WithTask(TaskType::kTerrain);
-    config.task.terrain.kind = kind;
-    config.task.terrain.roughness_modules = 0.5;
-    config.task.terrain.step_height_modules = 0.5;
+    SimConfig config = WithTask("TERRAIN");
+    config.task.Get<TerrainSpec>().kind = kind;
+    config.task.Get<TerrainSpec>().roughness_modules = 0.5;
+    config.task.Get<TerrainSpec>().step_height_modules = 0.5;
     config.motion_s = 8;
     for (int i = 0; i < 12; ++i) {
       const Genome genome = RandomCreature(3 + i % 6, options, rng);
@@ -418,11 +422,11 @@ TEST(Terrain, RandomCreaturesOnRoughGroundAndStairsNeverSinkThroughIt) {
 }
 
 TEST(TerrainTask, StepsAddTheHeightGainedToLocomotionsFitness) {
-  SimConfig config = WithTask(TaskType::kTerrain);
+  SimConfig config = WithTask("TERRAIN");
   const Eigen::Vector3d start(0, 0, 0.05), end(0.02, 0.3, 0.1);
-  config.task.terrain.kind = TerrainKind::kRough;
+  config.task.Get<TerrainSpec>().kind = TerrainKind::kRough;
   EXPECT_NEAR(TerrainFitness(start, end, config), 3.0 - 0.5 * 0.2, 1e-12);
-  config.task.terrain.kind = TerrainKind::kSteps;
+  config.task.Get<TerrainSpec>().kind = TerrainKind::kSteps;
   EXPECT_NEAR(TerrainFitness(start, end, config), 3.0 - 0.5 * 0.2 + 0.5, 1e-12);
 }
 
@@ -432,83 +436,84 @@ TEST(TaskSettings, EachOutOfRangeSettingIsRefusedByItsFieldName) {
   const std::vector<std::pair<std::string, std::function<void(SimConfig&)>>> cases = {
       {"task.push.box_width_modules",
        [](SimConfig& c) {
-         c.task.push.box_width_modules = 0;
+         c.task.Get<PushSpec>().box_width_modules = 0;
        }},
       {"task.push.box_depth_modules",
        [](SimConfig& c) {
-         c.task.push.box_depth_modules = -1;
+         c.task.Get<PushSpec>().box_depth_modules = -1;
        }},
       {"task.push.box_height_modules",
        [](SimConfig& c) {
-         c.task.push.box_height_modules = 21;
+         c.task.Get<PushSpec>().box_height_modules = 21;
        }},
       {"task.push.box_mass_kg",
        [](SimConfig& c) {
-         c.task.push.box_mass_kg = -1;
+         c.task.Get<PushSpec>().box_mass_kg = -1;
        }},
       {"task.push.box_friction",
        [](SimConfig& c) {
-         c.task.push.box_friction = NAN;
+         c.task.Get<PushSpec>().box_friction = NAN;
        }},
       {"task.push.gap_modules",
        [](SimConfig& c) {
-         c.task.push.gap_modules = -0.1;
+         c.task.Get<PushSpec>().gap_modules = -0.1;
        }},
       {"task.target.distance_modules",
        [](SimConfig& c) {
-         c.task.target.distance_modules = 0;
+         c.task.Get<TargetSpec>().distance_modules = 0;
        }},
       {"task.target.bearings_deg[1]",
        [](SimConfig& c) {
-         c.task.target.bearings_deg = {0, 181};
+         c.task.Get<TargetSpec>().bearings_deg = {0, 181};
        }},
       {"task.target.bearings_deg has 17",
        [](SimConfig& c) {
-         c.task.target.bearings_deg.assign(17, 0.0);
+         c.task.Get<TargetSpec>().bearings_deg.assign(17, 0.0);
        }},
       {"task.terrain.roughness_modules",
        [](SimConfig& c) {
-         c.task.terrain.roughness_modules = 6;
+         c.task.Get<TerrainSpec>().roughness_modules = 6;
        }},
       {"task.terrain.cell_modules",
        [](SimConfig& c) {
-         c.task.terrain.cell_modules = 0.1;
+         c.task.Get<TerrainSpec>().cell_modules = 0.1;
        }},
       {"task.terrain.extent_modules",
        [](SimConfig& c) {
-         c.task.terrain.extent_modules = 0;
+         c.task.Get<TerrainSpec>().extent_modules = 0;
        }},
       {"task.terrain.step_height_modules",
        [](SimConfig& c) {
-         c.task.terrain.step_height_modules = -1;
+         c.task.Get<TerrainSpec>().step_height_modules = -1;
        }},
       {"task.terrain.step_depth_modules",
        [](SimConfig& c) {
-         c.task.terrain.step_depth_modules = 0.2;
+         c.task.Get<TerrainSpec>().step_depth_modules = 0.2;
        }},
       {"task.terrain.step_count",
        [](SimConfig& c) {
-         c.task.terrain.step_count = 0;
+         c.task.Get<TerrainSpec>().step_count = 0;
        }},
       {"task.terrain.step_gap_modules",
        [](SimConfig& c) {
-         c.task.terrain.step_gap_modules = 101;
+         c.task.Get<TerrainSpec>().step_gap_modules = 101;
        }},
       {"task.terrain.extent_modules = 1000 over cell_modules = 0.25",
        [](SimConfig& c) {
-         c.task.terrain.extent_modules = 1000;
-         c.task.terrain.cell_modules = 0.25;
+         c.task.Get<TerrainSpec>().extent_modules = 1000;
+         c.task.Get<TerrainSpec>().cell_modules = 0.25;
        }},
       {"task.terrain.kind",
        [](SimConfig& c) {
-         c.task.terrain.kind = static_cast<TerrainKind>(7);
+         c.task.Get<TerrainSpec>().kind = static_cast<TerrainKind>(7);
        }},
   };
   for (const auto& [field, mutate] : cases) {
     const std::string task = field.substr(5, field.find('.', 5) - 5);
-    SimConfig config = WithTask(task == "push"     ? TaskType::kPush
-                                : task == "target" ? TaskType::kTarget
-                                                   : TaskType::kTerrain);
+    std::string name = task;
+    for (char& ch : name)
+      ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+    SimConfig config = WithTask(name);
     EXPECT_EQ(SimConfigError(config), "") << field;
     mutate(config);
     EXPECT_NE(SimConfigError(config).find(field), std::string::npos)
@@ -519,19 +524,19 @@ TEST(TaskSettings, EachOutOfRangeSettingIsRefusedByItsFieldName) {
     EXPECT_NE(r.reason.find(field), std::string::npos) << r.reason;
   }
   SimConfig unknown;
-  unknown.task.type = static_cast<TaskType>(9);  // what a newer schema might send
-  EXPECT_NE(SimConfigError(unknown).find("task.type = 9 is not a known task"), std::string::npos);
-  // The settings of a task not chosen are not checked.
-  SimConfig locomotion;
-  locomotion.task.push.box_mass_kg = -1;
-  EXPECT_EQ(SimConfigError(locomotion), "");
+  unknown.task = TaskOfName("SWIM");  // what a file might name
+  EXPECT_NE(
+      SimConfigError(unknown).find(
+          "task.type = \"SWIM\" is not a registered task (LOCOMOTION, PUSH, TARGET, TERRAIN)"),
+      std::string::npos)
+      << SimConfigError(unknown);
 }
 
 TEST(TaskSettings, TargetsTrialsNeedNoPerturbationTheirBearingsDiffer) {
-  SimConfig config = WithTask(TaskType::kTarget);
+  SimConfig config = WithTask("TARGET");
   config.trials.count = 2;
   EXPECT_EQ(SimConfigError(config), "");
-  config.task.target.bearings_deg = {30};  // one bearing: the trials would repeat
+  config.task.Get<TargetSpec>().bearings_deg = {30};  // one bearing: the trials would repeat
   EXPECT_NE(SimConfigError(config).find("every trial would repeat the nominal one"),
             std::string::npos);
   SimConfig locomotion;
@@ -540,8 +545,8 @@ TEST(TaskSettings, TargetsTrialsNeedNoPerturbationTheirBearingsDiffer) {
 }
 
 TEST(TaskSettings, EveryTaskRefusesTheRetiredMultibodyRepresentation) {
-  for (const TaskType type : {TaskType::kPush, TaskType::kTerrain, TaskType::kTarget}) {
-    SimConfig config = WithTask(type);
+  for (const char* name : {"PUSH", "TERRAIN", "TARGET"}) {
+    SimConfig config = WithTask(name);
     config.representation = Representation::kMultiBody;
     EXPECT_NE(SimConfigError(config).find("MULTIBODY is retired"), std::string::npos)
         << SimConfigError(config);
@@ -549,33 +554,49 @@ TEST(TaskSettings, EveryTaskRefusesTheRetiredMultibodyRepresentation) {
 }
 
 TEST(TaskSettings, EveryTaskRoundTripsThroughTheSchema) {
-  SimConfig config = WithTask(TaskType::kTerrain);
-  config.task.push.box_mass_kg = 2.5;
-  config.task.target.bearings_deg = {-10, 20};
-  config.task.terrain.kind = TerrainKind::kSteps;
-  config.task.terrain.seed = 99;
-  config.task.terrain.step_count = 4;
-  for (const TaskType type :
-       {TaskType::kLocomotion, TaskType::kPush, TaskType::kTarget, TaskType::kTerrain}) {
-    config.task.type = type;
-    const SimConfig back = SimConfigFromProto(SimConfigToProto(config));
-    if (type == TaskType::kLocomotion)
-      EXPECT_EQ(back.task, TaskSpec{});  // not written: the defaults come back
-    else
-      EXPECT_EQ(back.task, config.task) << TaskName(type);
-    EXPECT_EQ(ParseTaskName(TaskName(type)), type);
+  PushSpec push;
+  push.box_mass_kg = 2.5;
+  TargetSpec target;
+  target.bearings_deg = {-10, 20};
+  TerrainSpec terrain;
+  terrain.kind = TerrainKind::kSteps;
+  terrain.seed = 99;
+  terrain.step_count = 4;
+  for (const TaskChoice& task : {TaskChoice::Of(LocomotionSpec{}), TaskChoice::Of(push),
+                                 TaskChoice::Of(target), TaskChoice::Of(terrain)}) {
+    SimConfig config;
+    config.task = task;
+    const v1::SimConfig proto = SimConfigToProto(config);
+    EXPECT_EQ(SimConfigFromProto(proto).task, task) << task.kind();
+    // Only the chosen task's settings are written.
+    const int settings =
+        proto.task().has_push() + proto.task().has_target() + proto.task().has_terrain();
+    EXPECT_EQ(settings, task.kind() == "LOCOMOTION" ? 0 : 1) << task.kind();
   }
-  EXPECT_FALSE(ParseTaskName("SWIM").has_value());
+  EXPECT_EQ(TaskKindNames(), (std::vector<std::string>{"LOCOMOTION", "PUSH", "TARGET", "TERRAIN"}));
+  EXPECT_EQ(FindTaskKind("SWIM"), nullptr);
 }
 
 // --- The tasks through the simulator -------------------------------------
 
+// The kinds register themselves from objects nothing references; they are
+// linked whole (common/ and worker/CMakeLists.txt), so a program has them
+// all: each settings kind, and the runtime of each.
+TEST(Tasks, EveryBuiltInTaskIsRegisteredWithItsRuntime) {
+  EXPECT_EQ(TaskKindNames(), (std::vector<std::string>{"LOCOMOTION", "PUSH", "TARGET", "TERRAIN"}));
+  for (const std::string& name : TaskKindNames()) {
+    SimConfig config;
+    config.task = TaskOfName(name);
+    EXPECT_NE(MakeTask(config, 0), nullptr) << name;
+  }
+}
+
 TEST(Tasks, EveryTaskIsRepeatableBitForBitAndReportsItsMetricsSorted) {
-  const std::map<TaskType, std::set<std::string>> names = {
-      {TaskType::kLocomotion, {"dx_modules", "dy_modules"}},
-      {TaskType::kPush, {"box_dx_modules", "box_dy_modules", "dx_modules", "dy_modules"}},
-      {TaskType::kTarget, {"bearing_deg", "dx_modules", "dy_modules", "final_distance_modules"}},
-      {TaskType::kTerrain, {"dx_modules", "dy_modules", "dz_modules"}},
+  const std::map<std::string, std::set<std::string>> names = {
+      {"LOCOMOTION", {"dx_modules", "dy_modules"}},
+      {"PUSH", {"box_dx_modules", "box_dy_modules", "dx_modules", "dy_modules"}},
+      {"TARGET", {"bearing_deg", "dx_modules", "dy_modules", "final_distance_modules"}},
+      {"TERRAIN", {"dx_modules", "dy_modules", "dz_modules"}},
   };
   RandomCreatureOptions options;
   Rng rng(23);
@@ -585,8 +606,8 @@ TEST(Tasks, EveryTaskIsRepeatableBitForBitAndReportsItsMetricsSorted) {
     for (int i = 0; i < 6; ++i) {
       const Genome genome = RandomCreature(4 + i, options, rng);
       const EvaluationResult a = Evaluate(genome, config), b = Evaluate(genome, config);
-      ASSERT_EQ(a.status, EvalStatus::kOk) << TaskName(type) << ": " << a.reason;
-      EXPECT_TRUE(a.SameOutcome(b)) << TaskName(type) << " creature " << i;
+      ASSERT_EQ(a.status, EvalStatus::kOk) << type << ": " << a.reason;
+      EXPECT_TRUE(a.SameOutcome(b)) << type << " creature " << i;
       std::set<std::string> got;
       for (size_t m = 0; m < a.metrics.size(); ++m) {
         got.insert(a.metrics[m].name);
@@ -594,7 +615,7 @@ TEST(Tasks, EveryTaskIsRepeatableBitForBitAndReportsItsMetricsSorted) {
           EXPECT_LT(a.metrics[m - 1].name, a.metrics[m].name);
         }
       }
-      EXPECT_EQ(got, expected) << TaskName(type);
+      EXPECT_EQ(got, expected) << type;
     }
   }
 }

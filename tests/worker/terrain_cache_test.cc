@@ -22,10 +22,10 @@ constexpr uint64_t kSeed = 0x7e44a1ce'0000'0000ULL;
 
 SimConfig RoughTask(uint64_t seed) {
   SimConfig config;
-  config.task.type = TaskType::kTerrain;
-  config.task.terrain.kind = TerrainKind::kRough;
-  config.task.terrain.seed = seed;
-  config.task.terrain.roughness_modules = 0.5;
+  config.task = TaskOfName("TERRAIN");
+  config.task.Get<TerrainSpec>().kind = TerrainKind::kRough;
+  config.task.Get<TerrainSpec>().seed = seed;
+  config.task.Get<TerrainSpec>().roughness_modules = 0.5;
   config.rest_s = 0.5;
   config.motion_s = 1.5;
   return config;
@@ -64,7 +64,7 @@ TEST(TerrainCache, EvaluationsWithTheSameSettingsBuildTheTerrainOnce) {
 }
 
 TEST(TerrainCache, EverySettingOfTheHeightfieldIsPartOfItsKey) {
-  const TerrainSpec base = RoughTask(kSeed + 3).task.terrain;
+  const TerrainSpec base = RoughTask(kSeed + 3).task.Get<TerrainSpec>();
   const double size = 0.1;
   const std::vector<std::pair<TerrainSpec, double>> variants = [&] {
     std::vector<std::pair<TerrainSpec, double>> v(5, {base, size});
@@ -101,7 +101,7 @@ TEST(TerrainCache, EverySettingOfTheHeightfieldIsPartOfItsKey) {
 }
 
 TEST(TerrainCache, KeepsTheMostRecentlyUsedWithinItsBound) {
-  const TerrainSpec base = RoughTask(kSeed + 100).task.terrain;
+  const TerrainSpec base = RoughTask(kSeed + 100).task.Get<TerrainSpec>();
   auto with_seed = [&](uint64_t seed) {
     TerrainSpec spec = base;
     spec.seed = seed;
@@ -121,7 +121,7 @@ TEST(TerrainCache, KeepsTheMostRecentlyUsedWithinItsBound) {
 }
 
 TEST(TerrainCache, ThreadsAskingAtOnceShareOneBuild) {
-  const TerrainSpec spec = RoughTask(kSeed + 300).task.terrain;
+  const TerrainSpec spec = RoughTask(kSeed + 300).task.Get<TerrainSpec>();
   const int64_t before = RoughTerrainBuilds();
   std::vector<std::shared_ptr<const RoughTerrain>> got(8);
   std::vector<std::thread> threads;

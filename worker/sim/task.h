@@ -5,8 +5,9 @@
 // scores the run, with a few named metrics beside the fitness. It knows
 // nothing else of the task.
 //
-// One file pair per task under worker/sim/tasks/, registered in task.cc;
-// the settings are common/task_spec.h's; docs/tasks.md describes each.
+// One file pair per task under worker/sim/tasks/, each registering itself
+// by its kind's name; its settings register in common/tasks/
+// (common/task_spec.h); docs/tasks.md describes each.
 #pragma once
 
 #include <array>
@@ -81,10 +82,14 @@ class Task {
 // the trial, as TARGET's bearing does).
 using TaskFactory = std::function<std::unique_ptr<Task>(const SimConfig& config, int trial)>;
 
-// The registered task of config.task.type. Precondition: registered (every
-// TaskType is), and SimConfigError(config) is "".
+// The registered task of config.task's kind. Precondition: SimConfigError
+// (config) is "" and the kind's runtime is registered (every kind whose
+// settings register in common/tasks/ has its runtime in tasks/).
 std::unique_ptr<Task> MakeTask(const SimConfig& config, int trial);
-// Adds (or replaces) a task. Not thread-safe: before any evaluation.
-void RegisterTask(TaskType type, TaskFactory factory);
+// Adds (or replaces) the runtime of the task kind of this name (its
+// settings' TaskKind::name); returns true, for a registrar at namespace
+// scope in the task's file, which worker/CMakeLists.txt links whole. Not
+// thread-safe: before main, or in a test before any evaluation.
+bool RegisterTask(const std::string& name, TaskFactory factory);
 
 }  // namespace molecube::sim

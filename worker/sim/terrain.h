@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "common/task_spec.h"
+#include "common/tasks/terrain_spec.h"
 #include "worker/sim/ground_surface.h"
 
 namespace molecube::sim {

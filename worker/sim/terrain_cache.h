@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <memory>
 
-#include "common/task_spec.h"
+#include "common/tasks/terrain_spec.h"
 #include "worker/sim/terrain.h"
 
 namespace molecube::sim {

@@ -12,13 +12,13 @@
 namespace molecube::replay {
 namespace {
 
-class RecordingScore : public ::testing::TestWithParam<TaskType> {};
+class RecordingScore : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(RecordingScore, IsZeroAtRestAndTheFitnessAtTheEnd) {
   SimConfig config;
   config.rest_s = 0.5;
   config.motion_s = 2.0;
-  config.task.type = GetParam();
+  config.task = TaskOfName(GetParam());
   config.trials.count = 2;  // trial 1 perturbed: TARGET's bearing and the slope change
   config.trials.friction_range = 0.05;
   config.trials.tilt_deg = 1;
@@ -46,11 +46,12 @@ TEST_P(RecordingScore, IsZeroAtRestAndTheFitnessAtTheEnd) {
   EXPECT_GE(scored, 4) << "too few stable creatures to check";
 }
 
+// Every built-in task (Tasks.EveryBuiltInTaskIsRegistered keeps the list
+// whole).
 INSTANTIATE_TEST_SUITE_P(EveryTask, RecordingScore,
-                         ::testing::Values(TaskType::kLocomotion, TaskType::kPush,
-                                           TaskType::kTarget, TaskType::kTerrain),
-                         [](const ::testing::TestParamInfo<TaskType>& p) {
-                           return std::string(TaskName(p.param));
+                         ::testing::Values("LOCOMOTION", "PUSH", "TARGET", "TERRAIN"),
+                         [](const ::testing::TestParamInfo<std::string>& p) {
+                           return p.param;
                          });
 
 }  // namespace

@@ -56,7 +56,7 @@ nlohmann::json SceneJson(const Recording& recording) {
     boxes.push_back(
         {InUnits(size.x(), kPoseUnit), InUnits(size.y(), kPoseUnit), InUnits(size.z(), kPoseUnit)});
   }
-  nlohmann::json scene = {{"task", TaskName(recording.config.task.type)}, {"box_sizes", boxes}};
+  nlohmann::json scene = {{"task", recording.config.task.kind()}, {"box_sizes", boxes}};
   if (recording.marker) {
     const Eigen::Vector3d& m = *recording.marker;
     scene["marker"] = {InUnits(m.x(), kPoseUnit), InUnits(m.y(), kPoseUnit),

@@ -27,11 +27,12 @@ class LocomotionTask final : public Task {
   Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
 };
 
-}  // namespace
+const bool kRegistered =
+    RegisterTask(LocomotionSpec::kKind, [](const SimConfig& config, int) -> std::unique_ptr<Task> {
+      return std::make_unique<LocomotionTask>(config);
+    });
 
-std::unique_ptr<Task> MakeLocomotionTask(const SimConfig& config, int) {
-  return std::make_unique<LocomotionTask>(config);
-}
+}  // namespace
 
 std::vector<Metric> DisplacementMetrics(const Eigen::Vector3d& start, const Eigen::Vector3d& end,
                                         double module_size_m, const char* prefix) {

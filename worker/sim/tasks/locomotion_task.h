@@ -6,11 +6,10 @@
 
 #include <memory>
 
+#include "common/tasks/locomotion_spec.h"
 #include "worker/sim/task.h"
 
 namespace molecube::sim {
-
-std::unique_ptr<Task> MakeLocomotionTask(const SimConfig& config, int trial);
 
 // The metrics of a displacement from start to end (world, m): dx_modules,
 // dy_modules. TERRAIN and PUSH report the creature's too.

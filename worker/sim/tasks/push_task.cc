@@ -79,7 +79,7 @@ BoxBody PlaceBox(const CreatureLayout& layout, const CreatureWorld& world,
       max_y = std::max(max_y, w.y());
     }
   }
-  const PushSpec& p = config.task.push;
+  const PushSpec& p = config.task.Get<PushSpec>();
   BoxBody box;
   box.size = Eigen::Vector3d(p.box_width_modules, p.box_depth_modules, p.box_height_modules) * s;
   box.mass_kg = p.box_mass_kg;
@@ -94,8 +94,13 @@ double PushFitness(const Eigen::Vector3d& start, const Eigen::Vector3d& end,
   return LocomotionFitness(start, end, config);
 }
 
-std::unique_ptr<Task> MakePushTask(const SimConfig& config, int) {
-  return std::make_unique<PushTask>(config);
-}
+namespace {
+
+const bool kRegistered =
+    RegisterTask(PushSpec::kKind, [](const SimConfig& config, int) -> std::unique_ptr<Task> {
+      return std::make_unique<PushTask>(config);
+    });
+
+}  // namespace
 
 }  // namespace molecube::sim

@@ -11,11 +11,10 @@
 
 #include <memory>
 
+#include "common/tasks/push_spec.h"
 #include "worker/sim/task.h"
 
 namespace molecube::sim {
-
-std::unique_ptr<Task> MakePushTask(const SimConfig& config, int trial);
 
 // Where the box goes for the creature as it is now in `world`.
 BoxBody PlaceBox(const CreatureLayout& layout, const CreatureWorld& world, const SimConfig& config);

@@ -22,7 +22,7 @@ class TargetTask final : public Task {
 
   void Begin(const CreatureLayout& layout, CreatureWorld& world) override {
     start_ = CentreOfMass(layout, world);
-    target_ = TargetPoint(start_, config_.task.target, trial_, config_.module_size_m);
+    target_ = TargetPoint(start_, config_.task.Get<TargetSpec>(), trial_, config_.module_size_m);
     begun_ = true;
   }
 
@@ -54,7 +54,7 @@ class TargetTask final : public Task {
     const double s = config_.module_size_m;
     TaskScore score{TargetFitness(start_, target_, end, s), DisplacementMetrics(start_, end, s)};
     score.metrics.push_back({"final_distance_modules", HorizontalDistance(target_, end) / s});
-    score.metrics.push_back({"bearing_deg", config_.task.target.BearingDeg(trial_)});
+    score.metrics.push_back({"bearing_deg", config_.task.Get<TargetSpec>().BearingDeg(trial_)});
     return score;
   }
 
@@ -72,11 +72,12 @@ class TargetTask final : public Task {
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
 };
 
-}  // namespace
+const bool kRegistered = RegisterTask(
+    TargetSpec::kKind, [](const SimConfig& config, int trial) -> std::unique_ptr<Task> {
+      return std::make_unique<TargetTask>(config, trial);
+    });
 
-std::unique_ptr<Task> MakeTargetTask(const SimConfig& config, int trial) {
-  return std::make_unique<TargetTask>(config, trial);
-}
+}  // namespace
 
 Eigen::Vector3d TargetPoint(const Eigen::Vector3d& start, const TargetSpec& spec, int trial,
                             double module_size_m) {

@@ -11,11 +11,10 @@
 
 #include <memory>
 
+#include "common/tasks/target_spec.h"
 #include "worker/sim/task.h"
 
 namespace molecube::sim {
-
-std::unique_ptr<Task> MakeTargetTask(const SimConfig& config, int trial);
 
 // The target of trial `trial` for a creature that settled at `start`
 // (world, m; on the ground plane of start).

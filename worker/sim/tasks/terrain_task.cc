@@ -17,12 +17,12 @@ class TerrainTask final : public Task {
   explicit TerrainTask(const SimConfig& config) : config_(config) {}
 
   double StartLift() const override {
-    const TerrainSpec& t = config_.task.terrain;
+    const TerrainSpec& t = config_.task.Get<TerrainSpec>();
     return t.kind == TerrainKind::kRough ? t.roughness_modules * config_.module_size_m : 0.0;
   }
 
   std::shared_ptr<const GroundSurface> Ground(const CreatureLayout& layout) override {
-    return MakeTerrain(config_.task.terrain, layout, config_.module_size_m);
+    return MakeTerrain(config_.task.Get<TerrainSpec>(), layout, config_.module_size_m);
   }
 
   void Begin(const CreatureLayout& layout, CreatureWorld& world) override {
@@ -59,13 +59,18 @@ std::shared_ptr<const GroundSurface> MakeTerrain(const TerrainSpec& spec,
 double TerrainFitness(const Eigen::Vector3d& start, const Eigen::Vector3d& end,
                       const SimConfig& config) {
   double fitness = LocomotionFitness(start, end, config);
-  if (config.task.terrain.kind == TerrainKind::kSteps)
+  if (config.task.Get<TerrainSpec>().kind == TerrainKind::kSteps)
     fitness += (end.z() - start.z()) / config.module_size_m;
   return fitness;
 }
 
-std::unique_ptr<Task> MakeTerrainTask(const SimConfig& config, int) {
-  return std::make_unique<TerrainTask>(config);
-}
+namespace {
+
+const bool kRegistered =
+    RegisterTask(TerrainSpec::kKind, [](const SimConfig& config, int) -> std::unique_ptr<Task> {
+      return std::make_unique<TerrainTask>(config);
+    });
+
+}  // namespace
 
 }  // namespace molecube::sim

@@ -8,11 +8,10 @@
 
 #include <memory>
 
+#include "common/tasks/terrain_spec.h"
 #include "worker/sim/task.h"
 
 namespace molecube::sim {
-
-std::unique_ptr<Task> MakeTerrainTask(const SimConfig& config, int trial);
 
 // The task's ground for a creature as assembled (the staircase starts ahead
 // of its bounding box).
