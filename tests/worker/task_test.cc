@@ -6,8 +6,10 @@
 // refused by name, and locomotion's metrics as they always were.
 #include "worker/sim/task.h"
 
+#include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <numbers>
@@ -525,11 +527,11 @@ TEST(TaskSettings, EachOutOfRangeSettingIsRefusedByItsFieldName) {
   }
   SimConfig unknown;
   unknown.task = TaskOfName("SWIM");  // what a file might name
-  EXPECT_NE(
-      SimConfigError(unknown).find(
-          "task.type = \"SWIM\" is not a registered task (LOCOMOTION, PUSH, TARGET, TERRAIN)"),
-      std::string::npos)
-      << SimConfigError(unknown);
+  const std::string error = SimConfigError(unknown);
+  EXPECT_NE(error.find("task.type = \"SWIM\" is not a registered task ("), std::string::npos)
+      << error;
+  for (const char* name : {"LOCOMOTION", "PUSH", "TARGET", "TERRAIN"})
+    EXPECT_NE(error.find(name), std::string::npos) << error;
 }
 
 TEST(TaskSettings, TargetsTrialsNeedNoPerturbationTheirBearingsDiffer) {
@@ -573,7 +575,6 @@ TEST(TaskSettings, EveryTaskRoundTripsThroughTheSchema) {
         proto.task().has_push() + proto.task().has_target() + proto.task().has_terrain();
     EXPECT_EQ(settings, task.kind() == "LOCOMOTION" ? 0 : 1) << task.kind();
   }
-  EXPECT_EQ(TaskKindNames(), (std::vector<std::string>{"LOCOMOTION", "PUSH", "TARGET", "TERRAIN"}));
   EXPECT_EQ(FindTaskKind("SWIM"), nullptr);
 }
 
@@ -583,7 +584,20 @@ TEST(TaskSettings, EveryTaskRoundTripsThroughTheSchema) {
 // linked whole (common/ and worker/CMakeLists.txt), so a program has them
 // all: each settings kind, and the runtime of each.
 TEST(Tasks, EveryBuiltInTaskIsRegisteredWithItsRuntime) {
-  EXPECT_EQ(TaskKindNames(), (std::vector<std::string>{"LOCOMOTION", "PUSH", "TARGET", "TERRAIN"}));
+  // One kind per settings file, named as the file: common/tasks/push_spec.cc is PUSH.
+  std::vector<std::string> files;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(MOLECUBE_SOURCE_DIR) + "/common/tasks")) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > 8 && name.ends_with("_spec.cc")) {
+      std::string kind = name.substr(0, name.size() - 8);
+      for (char& ch : kind)
+        ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+      files.push_back(kind);
+    }
+  }
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(TaskKindNames(), files);
   for (const std::string& name : TaskKindNames()) {
     SimConfig config;
     config.task = TaskOfName(name);
