@@ -152,7 +152,8 @@ molecube_integration_tests(integration_physics test_physics_check.py OtherPhysic
 molecube_integration_tests(integration_map_elites test_map_elites.py MapElites VerifyElites)
 molecube_integration_tests(integration_robust test_robust_fitness.py SameTrials Resume VerifyTrials CreatureFile)
 molecube_integration_tests(integration_controllers test_controllers.py Determinism QuickExperiments)
-molecube_integration_tests(integration_tasks test_tasks.py Determinism QuickExperiments BadTaskSettings)
+molecube_integration_tests(integration_tasks test_tasks.py Determinism QuickExperiments ToyTask
+                           BadTaskSettings)
 
 # Cluster tests (label "cluster", not in the default run; .ci/run runs them
 # when it can install Slurm): a real single-node Slurm cluster runs the

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The tasks (PUSH, TARGET, TERRAIN) through the real processes: the same
+"""The tasks (PUSH, TARGET, TERRAIN, DISTANCE) through the real processes: the same
 digest on 1 and on 3 workers, each shipped experiment as a user runs it
 (it evolves, `report` writes a best.pbtxt that carries its task,
 molecube-sim re-evaluates it to the stored fitness bit for bit with the
@@ -19,10 +19,12 @@ TASKS = {
     "PUSH": "task { type: \"PUSH\" }",
     "TARGET": "controller: NEURAL task { type: \"TARGET\" } trials { count: 2 }",
     "TERRAIN": "task { type: \"TERRAIN\" terrain { kind: STEPS step_height_modules: 0.2 } }",
+    # The smallest task with settings (docs/tasks.md): it touched only its own files.
+    "DISTANCE": "task { type: \"DISTANCE\" distance { height_weight: 0.5 } }",
 }
 # A metric each task reports beside the centre of mass's dx, dy.
 OWN_METRIC = {"PUSH": "box_dy_modules", "TARGET": "final_distance_modules",
-              "TERRAIN": "dz_modules"}
+              "TERRAIN": "dz_modules", "DISTANCE": "dz_modules"}
 
 
 def experiment(task):
@@ -80,13 +82,47 @@ class QuickExperiments(unittest.TestCase):
                 run.close()
 
 
+class ToyTask(unittest.TestCase):
+    def test_a_task_added_in_its_own_files_runs_and_its_run_dir_round_trips(self):
+        run = Run(experiment("DISTANCE"))
+        try:
+            summary = run_master_to_end(run, workers=2)
+            best = report_best(run)
+            with open(best) as f:
+                text = f.read()
+            self.assertIn('type: "DISTANCE"', text)
+            self.assertIn("height_weight: 0.5", text)
+            result = sim_json(best)
+            self.assertEqual(result["task"], "DISTANCE")
+            self.assertEqual(result["fitness"].hex(), summary["best_fitness"].hex())
+            # The fitness is the metrics' horizontal distance plus half the rise.
+            dx, dy, dz = result["dx_modules"], result["dy_modules"], result["dz_modules"]
+            self.assertEqual(len(result["trials"]), 1)
+            self.assertAlmostEqual(result["fitness"], (dx * dx + dy * dy) ** 0.5 + 0.5 * dz,
+                                   places=9)
+        finally:
+            run.close()
+        # Stopped after a generation and resumed from its run dir, it is the same run.
+        resumed = Run(experiment("DISTANCE"))
+        try:
+            run_master_to_end(resumed, "--generations", "1")
+            again = run_master_to_end(resumed, "--resume")
+            self.assertEqual(again["population_digest"], summary["population_digest"])
+        finally:
+            resumed.close()
+
+
 class BadTaskSettings(unittest.TestCase):
     def test_the_master_refuses_a_bad_task_setting_by_its_name(self):
         for setting, field in (("task { type: PUSH push { box_mass_kg: -1 } }", "task.push.box_mass_kg"),
                                ("task { type: TARGET target { bearings_deg: [0, 400] } }",
                                 "task.target.bearings_deg[1]"),
                                ("representation: MULTIBODY task { type: TERRAIN }",
-                                "representation = MULTIBODY is retired")):
+                                "representation = MULTIBODY is retired"),
+                               ('task { type: "DISTANCE" distance { height_weight: 11 } }',
+                                "task.distance.height_weight = 11 is outside [-10, 10]"),
+                               ('task { type: "SWIM" }',
+                                'task.type = "SWIM" is not a registered task')):
             run = Run(SMALL_EXPERIMENT + f"sim {{ {setting} }}\n")
             try:
                 run.run_dir = run.path("run")
