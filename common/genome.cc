@@ -1,6 +1,6 @@
 #include "common/genome.h"
 
-#include <cassert>
+#include "common/check.h"
 
 namespace molecube {
 
@@ -23,7 +23,9 @@ BodyTree BuildTree(const Genome& genome) {
       [&](int module, int end) {
         tree.subtree_end[module] = end;
       });
-  assert(visited == n && "BuildTree needs a genome that passed CheckTree");
+  MOLECUBE_CHECK(visited == n,
+                 "BuildTree needs a genome that passed CheckTree: {} of {} modules reached",
+                 visited, n);
   return tree;
 }
 

@@ -1,10 +1,11 @@
 #include "master/dispatch/scheduler.h"
 
 #include <algorithm>
-#include <cassert>
 #include <set>
 
 #include <fmt/format.h>
+
+#include "common/check.h"
 
 namespace molecube {
 
@@ -14,7 +15,7 @@ constexpr size_t kMinDurations = 20;
 }  // namespace
 
 void Scheduler::Add(uint64_t first_id, int count, std::vector<std::vector<std::string>> excluded) {
-  assert(first_id >= end_id_);
+  MOLECUBE_CHECK(first_id >= end_id_, "task ids must grow: {} after {}", first_id, end_id_);
   if (tasks_.empty()) {
     base_id_ = first_id;
   } else {

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 
+#include "common/check.h"
 #include "common/proto_codec.h"
 #include "common/text_format.h"
 #include "master/evolution/experiment_config_codec.h"
@@ -17,7 +18,7 @@ namespace {
 const google::protobuf::FieldDescriptor* RateField(OperatorKind op) {
   const auto* field =
       v1::OperatorRates::descriptor()->FindFieldByName(std::string(OperatorName(op)));
-  assert(field != nullptr && "OperatorRates has a field for every OperatorKind");
+  MOLECUBE_CHECK(field != nullptr, "OperatorRates has no field for operator {}", OperatorName(op));
   return field;
 }
 

@@ -1,7 +1,6 @@
 #include "master/evolution/generation.h"
 
-#include <cassert>
-
+#include "common/check.h"
 #include "common/hash.h"
 #include "common/random_creature.h"
 #include "master/evolution/selection.h"
@@ -89,7 +88,9 @@ Population RandomPopulation(const ExperimentConfig& config, int generation) {
 }
 
 Population NextGeneration(const Population& ranked, const ExperimentConfig& config) {
-  assert(static_cast<int>(ranked.individuals.size()) == config.population_size);
+  MOLECUBE_CHECK(static_cast<int>(ranked.individuals.size()) == config.population_size,
+                 "a ranked generation of {} individuals, where the population is {}",
+                 ranked.individuals.size(), config.population_size);
   const int generation = ranked.generation + 1;
   const int kept = config.KeptCount();
   Rng rng = Rng::ForStream(config.seed, static_cast<uint64_t>(generation));

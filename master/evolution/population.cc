@@ -1,8 +1,8 @@
 #include "master/evolution/population.h"
 
 #include <bit>
-#include <cassert>
 
+#include "common/check.h"
 #include "common/hash.h"
 
 namespace molecube {
@@ -22,7 +22,8 @@ std::string PopulationDigest(const Population& ranked) {
       bytes.push_back(static_cast<uint8_t>(value >> (8 * i)));
   };
   for (const Individual& individual : ranked.individuals) {
-    assert(individual.result.has_value());
+    MOLECUBE_CHECK(individual.result.has_value(), "individual {} has no result to digest",
+                   individual.id);
     put(individual.hash);
     put(std::bit_cast<uint64_t>(individual.result->fitness));
     put(static_cast<uint64_t>(individual.result->status));

@@ -1,12 +1,14 @@
 #include "master/evolution/selection.h"
 
 #include <algorithm>
-#include <cassert>
+
+#include "common/check.h"
 
 namespace molecube {
 
 bool RanksAbove(const Individual& a, const Individual& b) {
-  assert(a.result && b.result);
+  MOLECUBE_CHECK(a.result && b.result, "ranking individuals {} and {}: one has no result", a.id,
+                 b.id);
   // EvalStatus orders OK < UNSTABLE < INVALID: a lower status ranks higher.
   if (a.result->status != b.result->status)
     return a.result->status < b.result->status;
@@ -23,7 +25,7 @@ void RankPopulation(Population* population) {
 }
 
 int SelectParent(int kept, const ExperimentConfig& config, Rng& rng) {
-  assert(kept >= 1);
+  MOLECUBE_CHECK(kept >= 1, "keeping {} of a population", kept);
   if (config.parent_selection == ParentSelection::kUniform) {
     return static_cast<int>(rng.UniformInt(0, kept - 1));
   }

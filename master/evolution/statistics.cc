@@ -1,7 +1,8 @@
 #include "master/evolution/statistics.h"
 
-#include <cassert>
 #include <vector>
+
+#include "common/check.h"
 
 namespace molecube {
 
@@ -13,7 +14,8 @@ GenerationStats ComputeStats(const Population& ranked, const ExperimentConfig& c
   std::vector<double> fitness;  // in rank order, so best first
   for (int rank = 0; rank < stats.population; ++rank) {
     const Individual& individual = ranked.individuals[rank];
-    assert(individual.result.has_value());
+    MOLECUBE_CHECK(individual.result.has_value(), "individual {} has no result for the statistics",
+                   individual.id);
     switch (individual.result->status) {
       case EvalStatus::kOk:
         ++stats.ok;

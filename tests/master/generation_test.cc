@@ -270,3 +270,24 @@ TEST(Generation, KeptCreaturesAreNotEvaluatedAgain) {
 
 }  // namespace
 }  // namespace molecube
+
+namespace molecube {
+namespace {
+
+// Results that would be stored wrong stop the run in every build, not only
+// in the checked one (common/check.h): a ranking, a digest or statistics
+// over an individual with no result is a broken invariant.
+TEST(GenerationDeathTest, AnIndividualWithoutAResultStopsTheRunInEveryBuild) {
+  Individual scored, unscored;
+  scored.id = 1;
+  scored.result = EvaluationResult{};
+  unscored.id = 2;
+  EXPECT_DEATH(RanksAbove(scored, unscored),
+               "check failed.*individuals 1 and 2: one has no result");
+  Population ranked;
+  ranked.individuals = {scored, unscored};
+  EXPECT_DEATH(PopulationDigest(ranked), "check failed.*individual 2 has no result to digest");
+}
+
+}  // namespace
+}  // namespace molecube

@@ -1,8 +1,9 @@
 #include "worker/sim/creature_layout.h"
 
 #include <algorithm>
-#include <cassert>
 #include <numeric>
+
+#include "common/check.h"
 
 namespace molecube::sim {
 
@@ -91,7 +92,8 @@ CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double
       continue;
     const Part& minus = layout.parts[layout.parts_of_module[i][0]];
     const Part& plus = layout.parts[layout.parts_of_module[i][1]];
-    assert(minus.group != plus.group && "a molecube's halves weld together only through a loop");
+    MOLECUBE_CHECK(minus.group != plus.group,
+                   "a molecube's halves weld together only through a loop");
     layout.joints.push_back(
         {i, plus.group, minus.group, minus.module_centre, UnitAxis(genome.modules[i].orientation)});
   }
@@ -119,7 +121,8 @@ CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double
       layout.group_order.push_back(other);
     }
   }
-  assert(static_cast<int>(layout.group_order.size()) == layout.group_count);
+  MOLECUBE_CHECK(static_cast<int>(layout.group_order.size()) == layout.group_count,
+                 "{} groups ordered of {}", layout.group_order.size(), layout.group_count);
 
   layout.joined.assign(n, std::vector<bool>(n, false));
   for (int i = 0; i < n; ++i) {
