@@ -21,6 +21,7 @@ add_library(molecube_model STATIC
   logging.cc
   portable_math.cc
   random_creature.cc
+  representation.cc
   rng.cc
   run_program.cc
   sim_config.cc
@@ -55,12 +56,16 @@ add_library(molecube_codec STATIC
 )
 target_link_libraries(molecube_codec PUBLIC molecube_model molecube_proto)
 
-# The task kinds' settings (common/task_spec.h): one file pair each under
-# tasks/, found by the glob, so that a new task edits no list here. Each
-# registers itself from a namespace-scope object that nothing references,
-# which a static link would drop: the library is linked whole wherever the
-# codec is, so every program has every kind (tests/common/kinds_test.cc).
-file(GLOB task_kind_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tasks/*.cc)
-add_library(molecube_task_kinds STATIC ${task_kind_sources})
-target_link_libraries(molecube_task_kinds PUBLIC molecube_model molecube_proto)
-target_link_libraries(molecube_codec PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,molecube_task_kinds>")
+# The seams' kinds, settings side (common/task_spec.h,
+# common/representation.h): one file pair each under tasks/ and
+# representations/, found by the glob, so that a new kind edits no list
+# here. Each registers itself from a namespace-scope object that nothing
+# references, which a static link would drop: the library is linked whole
+# wherever the codec is, so every program has every kind (the registry
+# tests, e.g. Tasks.EveryBuiltInTaskIsRegisteredWithItsRuntime, fail
+# otherwise).
+file(GLOB kind_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tasks/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/representations/*.cc)
+add_library(molecube_kinds STATIC ${kind_sources})
+target_link_libraries(molecube_kinds PUBLIC molecube_model molecube_proto)
+target_link_libraries(molecube_codec PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,molecube_kinds>")

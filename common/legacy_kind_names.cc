@@ -13,7 +13,8 @@ struct LegacyField {
   std::string_view names[4];  // unused ones empty
 };
 constexpr LegacyField kLegacyFields[] = {
-    {"type", {"LOCOMOTION", "PUSH", "TARGET", "TERRAIN"}},  // TaskSpec.type
+    {"type", {"LOCOMOTION", "PUSH", "TARGET", "TERRAIN"}},             // TaskSpec.type
+    {"representation", {"RIGID_GROUPS", "MULTIBODY", "ARTICULATED"}},  // SimConfig's
 };
 
 bool IsIdentifierChar(char c) {

@@ -8,6 +8,7 @@
 #include "common/check.h"
 #include "common/controller.h"
 #include "common/directive.h"
+#include "common/representation.h"
 #include "common/task_spec.h"
 #include "common/tasks/locomotion_spec.h"
 
@@ -134,25 +135,50 @@ Validity GenomeFromProto(const v1::Genome& proto, int gene_length, Genome* genom
 
 namespace {
 
-// The field of TaskSpec that holds the settings of the task of this name
-// (its name in lower case), or nullptr.
-const google::protobuf::FieldDescriptor* TaskSettingsField(const std::string& name) {
+// The field of `message` that holds the settings of the kind of this name
+// (its name in lower case: TaskSpec.push for PUSH), or nullptr.
+const google::protobuf::FieldDescriptor* SettingsField(const google::protobuf::Descriptor* message,
+                                                       const std::string& name) {
   std::string field = name;
   for (char& ch : field)
     ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  return v1::TaskSpec::descriptor()->FindFieldByName(field);
+  return message->FindFieldByName(field);
+}
+
+// Writes a kind's settings into their field of `message`, when it has any.
+template <class Kind, class Choice>
+void SettingsToProto(const Kind* kind, const Choice& choice, google::protobuf::Message* message) {
+  if (kind == nullptr || kind->to_proto == nullptr)
+    return;  // unregistered (SimConfigError refuses it) or without settings
+  const google::protobuf::FieldDescriptor* field =
+      SettingsField(message->GetDescriptor(), kind->name);
+  MOLECUBE_CHECK(field != nullptr, "{} has no field for the settings of {}",
+                 message->GetDescriptor()->full_name(), kind->name);
+  kind->to_proto(choice, message->GetReflection()->MutableMessage(message, field));
+}
+
+// The choice a message names: the kind's settings from their field (the
+// schema's defaults where a field is not set), or for an unregistered name
+// a choice of that name for SimConfigError to refuse by name. Other kinds'
+// settings are not read: files before these codecs wrote every task's.
+template <class Kind, class Choice>
+Choice SettingsFromProto(const Kind* kind, const std::string& name,
+                         const google::protobuf::Message& message) {
+  if (kind == nullptr)
+    return Choice::Unregistered(name);
+  if (kind->from_proto == nullptr)
+    return kind->defaults();
+  const google::protobuf::FieldDescriptor* field =
+      SettingsField(message.GetDescriptor(), kind->name);
+  MOLECUBE_CHECK(field != nullptr, "{} has no field for the settings of {}",
+                 message.GetDescriptor()->full_name(), kind->name);
+  return kind->from_proto(message.GetReflection()->GetMessage(message, field));
 }
 
 v1::TaskSpec TaskSpecToProto(const TaskChoice& task) {
   v1::TaskSpec p;
   p.set_type(task.kind());
-  const TaskKind* kind = FindTaskKind(task.kind());
-  MOLECUBE_CHECK(kind != nullptr, "task {} is not registered", task.kind());
-  if (kind->to_proto != nullptr) {
-    const google::protobuf::FieldDescriptor* field = TaskSettingsField(kind->name);
-    MOLECUBE_CHECK(field != nullptr, "molecube.v1.TaskSpec has no field for task {}", kind->name);
-    kind->to_proto(task, p.GetReflection()->MutableMessage(&p, field));
-  }
+  SettingsToProto(FindTaskKind(task.kind()), task, &p);
   return p;
 }
 
@@ -175,16 +201,8 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
   p.set_solver_iterations(static_cast<uint32_t>(c.solver_iterations));
   p.set_lateral_weight(c.lateral_weight);
   p.set_self_collision(c.self_collision);
-  switch (c.representation) {
-    case Representation::kMultiBody:
-      p.set_representation(v1::MULTIBODY);
-      break;
-    case Representation::kArticulated:
-      p.set_representation(v1::ARTICULATED);
-      break;
-    default:
-      p.set_representation(v1::RIGID_GROUPS);
-  }
+  p.set_representation(c.representation.kind());
+  SettingsToProto(FindRepresentationKind(c.representation.kind()), c.representation, &p);
   p.set_max_modules(static_cast<uint32_t>(c.max_modules));
   p.set_max_connections(static_cast<uint32_t>(c.max_connections));
   p.set_max_speed_m_s(c.max_speed_m_s);
@@ -260,19 +278,8 @@ int ToInt(uint32_t value) {
 
 namespace {
 
-// The task a TaskSpec names, with the settings of its field (the
-// schema's defaults where a field is not set); an unregistered name is
-// kept for SimConfigError to refuse by name. Other tasks' settings are not
-// read: files before this codec wrote every task's.
 TaskChoice TaskSpecFromProto(const v1::TaskSpec& p) {
-  const TaskKind* kind = FindTaskKind(p.type());
-  if (kind == nullptr)
-    return TaskChoice::Unregistered(p.type());
-  if (kind->from_proto == nullptr)
-    return kind->defaults();
-  const google::protobuf::FieldDescriptor* field = TaskSettingsField(kind->name);
-  MOLECUBE_CHECK(field != nullptr, "molecube.v1.TaskSpec has no field for task {}", kind->name);
-  return kind->from_proto(p.GetReflection()->GetMessage(p, field));
+  return SettingsFromProto<TaskKind, TaskChoice>(FindTaskKind(p.type()), p.type(), p);
 }
 
 }  // namespace
@@ -301,16 +308,8 @@ SimConfig SimConfigFromProto(const v1::SimConfig& p) {
   c.solver_iterations = ToInt(p.solver_iterations());
   c.lateral_weight = p.lateral_weight();
   c.self_collision = p.self_collision();
-  switch (p.representation()) {
-    case v1::MULTIBODY:
-      c.representation = Representation::kMultiBody;
-      break;
-    case v1::ARTICULATED:
-      c.representation = Representation::kArticulated;
-      break;
-    default:
-      c.representation = Representation::kRigidGroups;
-  }
+  c.representation = SettingsFromProto<RepresentationKind, RepresentationChoice>(
+      FindRepresentationKind(p.representation()), p.representation(), p);
   c.max_modules = ToInt(p.max_modules());
   c.max_connections = ToInt(p.max_connections());
   c.max_speed_m_s = p.max_speed_m_s();

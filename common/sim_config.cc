@@ -26,18 +26,6 @@ ControllerSpec SimConfig::Controller() const {
   return spec;
 }
 
-const char* RepresentationName(Representation representation) {
-  switch (representation) {
-    case Representation::kRigidGroups:
-      return "RIGID_GROUPS";
-    case Representation::kMultiBody:
-      return "MULTIBODY";
-    case Representation::kArticulated:
-      return "ARTICULATED";
-  }
-  return "unknown";
-}
-
 std::string SimConfigError(const SimConfig& c) {
   for (std::string error : {
            Positive("module_size_m", c.module_size_m, 10.0),
@@ -99,15 +87,8 @@ std::string SimConfigError(const SimConfig& c) {
   if (c.motor.model != MotorModel::kVelocityRow && c.motor.model != MotorModel::kDcServo)
     return fmt::format("motor.model = {} is not a known motor model",
                        static_cast<int>(c.motor.model));
-  if (c.representation == Representation::kMultiBody) {
-    return "representation = MULTIBODY is retired: its still creatures crept, it kept Bullet's "
-           "own unconverged solver and cost 2-3x RIGID_GROUPS (docs/simulation.md, "
-           "\"Representation: measured\"); use RIGID_GROUPS, the default";
-  }
-  if (c.representation != Representation::kRigidGroups &&
-      c.representation != Representation::kArticulated)
-    return fmt::format("representation = {} is not a known representation",
-                       static_cast<int>(c.representation));
+  if (std::string error = RepresentationError(c.representation); !error.empty())
+    return error;
   return "";
 }
 

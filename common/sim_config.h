@@ -5,15 +5,12 @@
 
 #include "common/controller.h"
 #include "common/directive.h"
+#include "common/representation.h"
 #include "common/task_spec.h"
 #include "common/trial_spec.h"
 #include "common/validity.h"
 
 namespace molecube {
-
-enum class Representation { kRigidGroups = 0, kMultiBody = 1, kArticulated = 2 };
-// The schema's name of a representation ("RIGID_GROUPS", ...).
-const char* RepresentationName(Representation representation);
 
 // The motors (molecube.v1.MotorSpec, whose comments say what each model is).
 enum class MotorModel { kVelocityRow = 0, kDcServo = 1 };
@@ -57,7 +54,7 @@ struct SimConfig {
   int solver_iterations = 10;
   double lateral_weight = 0.5;
   bool self_collision = true;
-  Representation representation = Representation::kArticulated;
+  RepresentationChoice representation = DefaultRepresentation();  // common/representation.h
   int max_modules = 30;
   int max_connections = 4;
   double max_speed_m_s = 50.0;

@@ -1,42 +1,29 @@
 #include "common/task_spec.h"
 
-#include <map>
-
 #include <fmt/format.h>
 
 #include "common/check.h"
+#include "common/kind_registry.h"
 #include "common/tasks/locomotion_spec.h"
 
 namespace molecube {
 
 namespace {
-
-// By name, so that every listing is in one order whatever the order the
-// registrars ran in.
-std::map<std::string, TaskKind, std::less<>>& Registry() {
-  static std::map<std::string, TaskKind, std::less<>> registry;
-  return registry;
-}
-
+using Registry = KindRegistry<TaskKind>;
 }  // namespace
 
 bool RegisterTaskKind(const TaskKind& kind) {
   MOLECUBE_CHECK(!kind.name.empty() && kind.defaults != nullptr,
                  "a task kind needs a name and its defaults");
-  Registry()[kind.name] = kind;
-  return true;
+  return Registry::Register(kind);
 }
 
 const TaskKind* FindTaskKind(std::string_view name) {
-  const auto it = Registry().find(name);
-  return it == Registry().end() ? nullptr : &it->second;
+  return Registry::Find(name);
 }
 
 std::vector<std::string> TaskKindNames() {
-  std::vector<std::string> names;
-  for (const auto& [name, kind] : Registry())
-    names.push_back(name);
-  return names;
+  return Registry::Names();
 }
 
 TaskChoice DefaultTask() {

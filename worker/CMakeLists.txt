@@ -10,7 +10,6 @@ add_library(molecube_sim_core STATIC
   sim/controllers/sine_controller.cc
   sim/articulated_solver.cc
   sim/articulated_tree.cc
-  sim/articulated_world.cc
   sim/creature_solver.cc
   sim/creature_world.cc
   sim/face_contacts.cc
@@ -24,7 +23,6 @@ add_library(molecube_sim_core STATIC
   sim/replay/replay_json.cc
   sim/replay/scene.cc
   sim/replay/upright_frame.cc
-  sim/rigid_group_world.cc
   sim/self_collision.cc
   sim/servo_loop.cc
   sim/simulator.cc
@@ -39,21 +37,26 @@ add_library(molecube_sim_core STATIC
 # are compiled with -O1, asserts and sanitizers still on.
 if(CMAKE_BUILD_TYPE STREQUAL "Debug")
   set_source_files_properties(sim/articulated_solver.cc sim/articulated_tree.cc
-                              sim/articulated_world.cc sim/tree_factor.cc PROPERTIES COMPILE_OPTIONS "-O1")
+                              sim/representations/articulated_world.cc sim/tree_factor.cc
+                              PROPERTIES COMPILE_OPTIONS "-O1")
 endif()
 
 target_link_libraries(molecube_sim_core PUBLIC molecube_codec PkgConfig::BULLET Eigen3::Eigen)
 
-# The tasks (worker/sim/task.h): one file pair each under sim/tasks/, found
-# by the glob, so that a new task edits no list here. Each registers itself
-# by name from an object nothing references, which a static link would
-# drop: molecube_sim, what everything links, is the core with the tasks
-# linked whole (as the task kinds' settings are, common/CMakeLists.txt).
-file(GLOB task_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/tasks/*.cc)
-add_library(molecube_sim_tasks STATIC ${task_sources})
-target_link_libraries(molecube_sim_tasks PUBLIC molecube_sim_core)
+# The tasks (worker/sim/task.h) and the representations' worlds
+# (worker/sim/creature_world.h): one file (pair) each under sim/tasks/ and
+# sim/representations/, found by the glob, so that a new kind edits no
+# list here. Each registers itself by name from an object nothing
+# references, which a static link would drop: molecube_sim, what
+# everything links, is the core with these kinds linked whole (as their
+# settings are, common/CMakeLists.txt; a cycle of whole archives would
+# define every symbol twice).
+file(GLOB kind_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/tasks/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/sim/representations/*.cc)
+add_library(molecube_sim_kinds STATIC ${kind_sources})
+target_link_libraries(molecube_sim_kinds PUBLIC molecube_sim_core)
 add_library(molecube_sim INTERFACE)
-target_link_libraries(molecube_sim INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,molecube_sim_tasks>"
+target_link_libraries(molecube_sim INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,molecube_sim_kinds>"
                                              molecube_sim_core)
 
 add_executable(molecube-sim sim_main.cc)

@@ -8,6 +8,8 @@
 #include <benchmark/benchmark.h>
 
 #include "common/random_creature.h"
+#include "common/representations/articulated_spec.h"
+#include "common/representations/rigid_groups_spec.h"
 #include "worker/sim/simulator.h"
 
 namespace {
@@ -24,7 +26,7 @@ std::vector<Genome> Creatures(int modules) {
   return genomes;
 }
 
-void Evaluate(benchmark::State& state, molecube::Representation representation,
+void Evaluate(benchmark::State& state, molecube::RepresentationChoice representation,
               bool self_collision) {
   const std::vector<Genome> genomes = Creatures(static_cast<int>(state.range(0)));
   SimConfig config;
@@ -43,10 +45,10 @@ void Evaluate(benchmark::State& state, molecube::Representation representation,
 }
 
 void RigidGroups(benchmark::State& state) {
-  Evaluate(state, molecube::Representation::kRigidGroups, true);
+  Evaluate(state, molecube::RepresentationChoice::Of(molecube::RigidGroupsSpec{}), true);
 }
 void RigidGroupsNoSelfCollision(benchmark::State& state) {
-  Evaluate(state, molecube::Representation::kRigidGroups, false);
+  Evaluate(state, molecube::RepresentationChoice::Of(molecube::RigidGroupsSpec{}), false);
 }
 
 }  // namespace

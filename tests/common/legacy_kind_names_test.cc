@@ -21,6 +21,9 @@ TEST(LegacyKindNames, QuotesTheOldNamesOfTheirOwnFieldOnly) {
   EXPECT_EQ(QuoteLegacyKindNames("task { type: PUSH }"), "task { type: \"PUSH\" }");
   EXPECT_EQ(QuoteLegacyKindNames("type:TERRAIN\n"), "type:\"TERRAIN\"\n");
   EXPECT_EQ(QuoteLegacyKindNames("type :\n  TARGET"), "type :\n  \"TARGET\"");
+  EXPECT_EQ(QuoteLegacyKindNames("representation: RIGID_GROUPS"),
+            "representation: \"RIGID_GROUPS\"");
+  EXPECT_EQ(QuoteLegacyKindNames("representation: PUSH"), "representation: PUSH");  // not its name
   for (const std::string unchanged : {
            "type: \"PUSH\"",               // already a string
            "type: SWIM",                   // never a legacy name: refused later, by name
@@ -112,6 +115,9 @@ task {
       ParseSimConfig("task { type: TARGET target { bearings_deg: [10, 20] } }", "x");
   EXPECT_EQ(t.task.Get<TargetSpec>().bearings_deg, (std::vector<double>{10, 20}));
   EXPECT_EQ(ParseSimConfig("task { type: LOCOMOTION }", "x"), SimConfig{});
+  EXPECT_EQ(ParseSimConfig("representation: ARTICULATED", "x"), SimConfig{});
+  EXPECT_EQ(ParseSimConfig("representation: RIGID_GROUPS", "x").representation.kind(),
+            "RIGID_GROUPS");
 }
 
 }  // namespace

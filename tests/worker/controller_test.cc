@@ -15,6 +15,8 @@
 #include "common/lattice.h"
 #include "common/portable_math.h"
 #include "common/random_creature.h"
+#include "common/representations/articulated_spec.h"
+#include "common/representations/rigid_groups_spec.h"
 #include "common/validity.h"
 #include "master/evolution/operators.h"
 #include "worker/sim/controllers/molecube_tree.h"
@@ -226,7 +228,7 @@ TEST(CpgController, CoupledOscillatorsLockAtTheirLag) {
 // --- Sensors and the molecube tree.
 
 TEST(Sensors, ReadTheWorld) {
-  for (Representation representation : {Representation::kRigidGroups}) {
+  for (RepresentationChoice representation : {RepresentationChoice::Of(RigidGroupsSpec{})}) {
     SimConfig config;
     config.representation = representation;
     const Genome g = Chain(2, ControllerType::kSine, SineGene({{16, 0, 32}, {0, 0, 0}}));

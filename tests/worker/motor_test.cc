@@ -15,6 +15,8 @@
 #include <gtest/gtest.h>
 
 #include "common/directive.h"
+#include "common/representations/articulated_spec.h"
+#include "common/representations/rigid_groups_spec.h"
 #include "worker/sim/creature_layout.h"
 #include "worker/sim/creature_world.h"
 #include "worker/sim/group_bodies.h"
@@ -39,8 +41,8 @@ struct Curve {
 
 // The joint velocity under `command` for `seconds`, with the stall torque
 // chosen so that tau = time_constant_s.
-Curve Drive(Representation representation, double command, double seconds, double time_constant_s,
-            int iterations) {
+Curve Drive(RepresentationChoice representation, double command, double seconds,
+            double time_constant_s, int iterations) {
   SimConfig config;
   config.representation = representation;
   config.gravity_m_s2 = 0;
@@ -78,7 +80,7 @@ double Exact(double command, double t, double w0, double tau) {
   return std::abs(full) < std::abs(command) ? full : command;
 }
 
-class DcServo : public ::testing::TestWithParam<Representation> {};
+class DcServo : public ::testing::TestWithParam<RepresentationChoice> {};
 
 TEST_P(DcServo, FollowsTheTorqueSpeedLineAtAnyIterationCount) {
   const SimConfig defaults;
@@ -171,10 +173,10 @@ TEST_P(DcServo, ThePositionLoopMakesUpWhatTheLineLeftBehind) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Representations, DcServo,
-                         ::testing::Values(Representation::kRigidGroups,
-                                           Representation::kArticulated),
-                         [](const ::testing::TestParamInfo<Representation>& param) {
-                           return std::string(RepresentationName(param.param));
+                         ::testing::Values(RepresentationChoice::Of(RigidGroupsSpec{}),
+                                           RepresentationChoice::Of(ArticulatedSpec{})),
+                         [](const ::testing::TestParamInfo<RepresentationChoice>& param) {
+                           return param.param.kind();
                          });
 
 }  // namespace

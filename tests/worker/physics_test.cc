@@ -16,6 +16,8 @@
 
 #include "common/genome_file.h"
 #include "common/random_creature.h"
+#include "common/representations/articulated_spec.h"
+#include "common/representations/rigid_groups_spec.h"
 #include "worker/sim/creature_layout.h"
 #include "worker/sim/creature_world.h"
 #include "worker/sim/group_bodies.h"
@@ -57,7 +59,7 @@ double Quantile(std::vector<double> v, double q) {
 // measured with.
 struct World {
   const char* name;
-  Representation representation;
+  RepresentationChoice representation;
   int substeps;
   int iterations;
   bool velocity_row_motor;
@@ -492,10 +494,11 @@ TEST_P(Physics, RandomStillCreaturesStayStill) {
 
 INSTANTIATE_TEST_SUITE_P(
     Worlds, Physics,
-    ::testing::Values(World{"RIGID_GROUPS", Representation::kRigidGroups, 1, 20, true},
-                      World{"ARTICULATED", Representation::kArticulated, 1, 20, true},
-                      World{"DEFAULT", SimConfig{}.representation, SimConfig{}.solver.substeps,
-                            SimConfig{}.solver_iterations, false}),
+    ::testing::Values(
+        World{"RIGID_GROUPS", RepresentationChoice::Of(RigidGroupsSpec{}), 1, 20, true},
+        World{"ARTICULATED", RepresentationChoice::Of(ArticulatedSpec{}), 1, 20, true},
+        World{"DEFAULT", SimConfig{}.representation, SimConfig{}.solver.substeps,
+              SimConfig{}.solver_iterations, false}),
     [](const ::testing::TestParamInfo<World>& param) {
       return std::string(param.param.name);
     });

@@ -4,13 +4,18 @@
 // (The physics itself, still creatures included: physics_test.cc.)
 #include "worker/sim/simulator.h"
 
+#include <algorithm>
 #include <bit>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
 
 #include <gtest/gtest.h>
 
 #include "common/genome_file.h"
 #include "common/random_creature.h"
+#include "common/representations/articulated_spec.h"
+#include "common/representations/rigid_groups_spec.h"
 #include "common/trials.h"
 
 namespace molecube::sim {
@@ -23,7 +28,7 @@ Genome Example(const std::string& name) {
 // The articulated tree with the DC servo, beside the defaults.
 SimConfig Articulated() {
   SimConfig c;
-  c.representation = Representation::kArticulated;
+  c.representation = RepresentationChoice::Of(ArticulatedSpec{});
   c.motor.model = MotorModel::kDcServo;
   return c;
 }
@@ -141,7 +146,7 @@ TEST(Simulator, ASubstepIsAPhysicsStepOfItsOwn) {
     SimConfig coarse;
     // The rigid groups: the articulated tree holds its rows over the step,
     // and the servo's position loop runs once per time_step_s.
-    coarse.representation = Representation::kRigidGroups;
+    coarse.representation = RepresentationChoice::Of(RigidGroupsSpec{});
     coarse.motor.position_gain_per_s = 0;
     coarse.controller = controller;
     coarse.rest_s = 0.5;
@@ -174,11 +179,50 @@ TEST(Simulator, ASubstepIsAPhysicsStepOfItsOwn) {
 
 TEST(Simulator, TheRetiredMultibodyRepresentationIsRefusedWithTheReason) {
   SimConfig config;
-  config.representation = Representation::kMultiBody;
+  config.representation = RepresentationOfName("MULTIBODY");
   EXPECT_NE(SimConfigError(config).find("MULTIBODY is retired"), std::string::npos);
   const EvaluationResult r = Evaluate(Example("walker"), config);
   EXPECT_EQ(r.status, EvalStatus::kInvalid);
   EXPECT_NE(r.reason.find("MULTIBODY is retired"), std::string::npos) << r.reason;
+}
+
+// The representations register themselves, settings and world, from files
+// that are linked whole: one kind per settings file of
+// common/representations/ (rigid_groups_spec.cc is RIGID_GROUPS), each
+// with its world, and the walker scores the same under a choice made by
+// name as under the default.
+TEST(Simulator, EveryRepresentationIsRegisteredWithItsWorld) {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(MOLECUBE_SOURCE_DIR) +
+                                                               "/common/representations")) {
+    const std::string name = entry.path().filename().string();
+    if (name.size() > 8 && name.ends_with("_spec.cc")) {
+      std::string kind = name.substr(0, name.size() - 8);
+      for (char& ch : kind)
+        ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+      files.push_back(kind);
+    }
+  }
+  std::sort(files.begin(), files.end());
+  EXPECT_EQ(RepresentationKindNames(), files);
+  SimConfig config;
+  config.rest_s = 0.5;
+  config.motion_s = 1.0;
+  for (const std::string& name : RepresentationKindNames()) {
+    config.representation = RepresentationOfName(name);
+    EXPECT_EQ(SimConfigError(config), "") << name;
+    EXPECT_EQ(Evaluate(Example("walker"), config).status, EvalStatus::kOk) << name;
+  }
+  config.representation = RepresentationOfName(SimConfig{}.representation.kind());
+  EXPECT_EQ(config.representation, SimConfig{}.representation);
+  SimConfig unknown;
+  unknown.representation = RepresentationOfName("MUJOCO");
+  const std::string error = SimConfigError(unknown);
+  EXPECT_NE(error.find("representation = \"MUJOCO\" is not a registered representation ("),
+            std::string::npos)
+      << error;
+  for (const char* name : {"ARTICULATED", "RIGID_GROUPS"})
+    EXPECT_NE(error.find(name), std::string::npos) << error;
 }
 
 TEST(Simulator, InvalidGenomeIsAnInvalidResultWithItsReason) {

@@ -21,6 +21,8 @@
 #include "common/genome_file.h"
 #include "common/proto_codec.h"
 #include "common/random_creature.h"
+#include "common/representations/articulated_spec.h"
+#include "common/representations/rigid_groups_spec.h"
 #include "common/rng.h"
 #include "worker/sim/controller.h"
 #include "worker/sim/simulator.h"
@@ -549,7 +551,7 @@ TEST(TaskSettings, TargetsTrialsNeedNoPerturbationTheirBearingsDiffer) {
 TEST(TaskSettings, EveryTaskRefusesTheRetiredMultibodyRepresentation) {
   for (const char* name : {"PUSH", "TERRAIN", "TARGET"}) {
     SimConfig config = WithTask(name);
-    config.representation = Representation::kMultiBody;
+    config.representation = RepresentationOfName("MULTIBODY");
     EXPECT_NE(SimConfigError(config).find("MULTIBODY is retired"), std::string::npos)
         << SimConfigError(config);
   }

@@ -1,5 +1,7 @@
 #include "worker/sim/creature_world.h"
 
+#include <map>
+#include <string>
 #include <vector>
 
 #include "common/check.h"
@@ -19,11 +21,26 @@ Eigen::Vector3d CentreOfMass(const CreatureLayout& layout, const CreatureWorld& 
   return sum / total;
 }
 
+namespace {
+
+std::map<std::string, WorldFactory, std::less<>>& Worlds() {
+  static std::map<std::string, WorldFactory, std::less<>> worlds;
+  return worlds;
+}
+
+}  // namespace
+
 std::unique_ptr<CreatureWorld> BuildWorld(const CreatureLayout& layout, const SimConfig& config,
                                           const GroundSurface* ground) {
-  if (config.representation == Representation::kArticulated)
-    return BuildArticulatedWorld(layout, config, ground);
-  return BuildRigidGroupWorld(layout, config, ground);
+  const auto it = Worlds().find(config.representation.kind());
+  MOLECUBE_CHECK(it != Worlds().end(), "no world is registered for representation {}",
+                 config.representation.kind());
+  return it->second(layout, config, ground);
+}
+
+bool RegisterWorld(const std::string& name, WorldFactory factory) {
+  Worlds()[name] = factory;
+  return true;
 }
 
 int CreatureWorld::AddBox(const BoxBody&) {

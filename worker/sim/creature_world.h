@@ -59,12 +59,22 @@ Eigen::Vector3d CentreOfMass(const CreatureLayout& layout, const CreatureWorld& 
 std::unique_ptr<CreatureWorld> BuildRigidGroupWorld(const CreatureLayout& layout,
                                                     const SimConfig& config,
                                                     const GroundSurface* ground = nullptr);
-// The same creature in reduced coordinates (articulated_world.cc).
+// The same creature in reduced coordinates (representations/articulated_world.cc).
 std::unique_ptr<CreatureWorld> BuildArticulatedWorld(const CreatureLayout& layout,
                                                      const SimConfig& config,
                                                      const GroundSurface* ground = nullptr);
-// The world of config.representation.
+// The world of config.representation. Precondition: SimConfigError(config)
+// is "" and the kind's world is registered (each kind of
+// common/representations/ has its world in representations/).
 std::unique_ptr<CreatureWorld> BuildWorld(const CreatureLayout& layout, const SimConfig& config,
                                           const GroundSurface* ground = nullptr);
+
+using WorldFactory = std::unique_ptr<CreatureWorld> (*)(const CreatureLayout& layout,
+                                                        const SimConfig& config,
+                                                        const GroundSurface* ground);
+// Adds (or replaces) the world of the representation kind of this name;
+// returns true, for a registrar at namespace scope in the world's file,
+// which worker/CMakeLists.txt links whole. Not thread-safe: before main.
+bool RegisterWorld(const std::string& name, WorldFactory factory);
 
 }  // namespace molecube::sim

@@ -40,6 +40,7 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include "common/representations/articulated_spec.h"
 #include "worker/sim/articulated_solver.h"
 #include "worker/sim/articulated_tree.h"
 #include "worker/sim/bullet_eigen.h"
@@ -578,5 +579,9 @@ std::unique_ptr<CreatureWorld> BuildArticulatedWorld(const CreatureLayout& layou
                                                      const GroundSurface* ground) {
   return std::make_unique<ArticulatedWorld>(layout, config, ground);
 }
+
+namespace {
+const bool kRegistered = RegisterWorld(ArticulatedSpec::kKind, BuildArticulatedWorld);
+}  // namespace
 
 }  // namespace molecube::sim

@@ -10,6 +10,7 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include "common/representations/rigid_groups_spec.h"
 #include "worker/sim/bullet_eigen.h"
 #include "worker/sim/creature_solver.h"
 #include "worker/sim/creature_world.h"
@@ -223,5 +224,9 @@ std::unique_ptr<CreatureWorld> BuildRigidGroupWorld(const CreatureLayout& layout
                                                     const GroundSurface* ground) {
   return std::make_unique<RigidGroupWorld>(layout, config, ground);
 }
+
+namespace {
+const bool kRegistered = RegisterWorld(RigidGroupsSpec::kKind, BuildRigidGroupWorld);
+}  // namespace
 
 }  // namespace molecube::sim
