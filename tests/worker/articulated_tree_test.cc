@@ -4,17 +4,21 @@
 // accelerations are the twists' derivative at q̈ = 0, the linear coordinate
 // is the centre of mass's velocity, and a free tree keeps its momentum.
 // And TreeFactor, the mass matrix's factorisation without fill-in, against
-// a dense Cholesky factor of the same matrix.
+// a dense Cholesky factor of the same matrix, and RowSolver's iterations
+// against the dense solve of the same rows.
 #include "worker/sim/articulated_tree.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
 #include <vector>
 
 #include <Eigen/Cholesky>
+#include <Eigen/SVD>
 #include <gtest/gtest.h>
 
+#include "worker/sim/articulated_solver.h"
 #include "worker/sim/tree_factor.h"
 
 namespace molecube::sim {
@@ -259,6 +263,108 @@ TEST(TreeFactor, RefusesAMatrixThatIsNotPositiveDefinite) {
   mass(1, 1) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_FALSE(factor.Compute(mass, {-1, 0, 1}));
   EXPECT_THROW((void)factor.Compute(mass, {-1, 0}), std::invalid_argument);
+}
+
+// A motor row of the solver on body b's coordinates with a random J: its
+// y = L⁻ᵀ Jᵀ on the support, as the world fills it. Returns J (dense).
+Eigen::VectorXd FillRow(const ArticulatedTree& tree, const TreeFactor& factor, int body,
+                        std::mt19937& rng, SolverRow* row) {
+  const int n = tree.DofCount();
+  Eigen::VectorXd j = Eigen::VectorXd::Zero(n);
+  for (int c : tree.Dofs(body))
+    j(c) = std::uniform_real_distribution<double>(-1, 1)(rng);
+  row->support = Support(tree, body);
+  Eigen::VectorXd y = j;
+  factor.TransposeSolve(row->support, &y);
+  row->y.clear();
+  for (int c : row->support)
+    row->y.push_back(y(c));
+  return j;
+}
+
+// RowSolver's Gauss-Seidel against the dense solve of the same rows: with
+// limits it never meets, each row's J v reaches its target, and the end
+// velocity is v_free + M⁻¹ Jᵀ λ with (J M⁻¹ Jᵀ) λ = target - J v_free.
+TEST(RowSolver, UnclampedRowsReachTheirTargetsAsTheDenseSolveDoes) {
+  std::mt19937 rng(13);
+  int compared = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const RandomTree t = MakeForest(rng, trial);
+    const int n = t.tree.DofCount();
+    Eigen::MatrixXd mass;
+    t.tree.MassMatrix(&mass);
+    TreeFactor factor;
+    ASSERT_TRUE(factor.Compute(mass, t.tree.DofParents()));
+    const int rows = 1 + trial % std::min(4, t.tree.BodyCount());
+    const Eigen::VectorXd free = Eigen::VectorXd::Random(n);
+    RowSolver solver;
+    solver.Begin(n);
+    Eigen::MatrixXd jacobian(rows, n);
+    Eigen::VectorXd target(rows);
+    std::uniform_int_distribution<int> pick(0, t.tree.BodyCount() - 1);
+    for (int r = 0; r < rows; ++r) {
+      SolverRow& row = solver.AddMotor();
+      jacobian.row(r) = FillRow(t.tree, factor, pick(rng), rng, &row).transpose();
+      target(r) = std::uniform_real_distribution<double>(-2, 2)(rng);
+      row.free_velocity = jacobian.row(r).dot(free);
+      row.target = target(r);
+      row.lower = -1e9;
+      row.upper = 1e9;
+    }
+    solver.Prepare(factor);
+    Eigen::VectorXd v = free;
+    solver.Solve(2000, &v);
+    const Eigen::LLT<Eigen::MatrixXd> dense(mass);
+    const Eigen::MatrixXd minv_jt = dense.solve(jacobian.transpose());
+    const Eigen::MatrixXd k = jacobian * minv_jt;
+    // Rows on one body may be (nearly) dependent: compare where K is well posed.
+    const Eigen::JacobiSVD<Eigen::MatrixXd> svd(k);
+    if (svd.singularValues().minCoeff() < 1e-3 * svd.singularValues().maxCoeff())
+      continue;
+    ++compared;
+    const Eigen::VectorXd lambda = k.ldlt().solve(target - jacobian * free);
+    const Eigen::VectorXd expected = free + minv_jt * lambda;
+    for (int r = 0; r < rows; ++r) {
+      EXPECT_NEAR(jacobian.row(r).dot(v), target(r), 1e-6 * (1 + std::abs(target(r))))
+          << "trial " << trial << " row " << r;
+      EXPECT_NEAR(solver.Motor(r).impulse, lambda(r), 1e-5 * (1 + std::abs(lambda(r))))
+          << "trial " << trial << " row " << r;
+    }
+    EXPECT_TRUE(v.isApprox(expected, 1e-6)) << "trial " << trial;
+  }
+  EXPECT_GE(compared, 30) << "too few well-posed row sets";
+}
+
+// A single row clamped by its limits stops at the limit: its impulse is
+// the unclamped one clamped, and the velocity moves by that much.
+TEST(RowSolver, AClampedRowStopsAtItsLimit) {
+  std::mt19937 rng(14);
+  for (int trial = 0; trial < 40; ++trial) {
+    const RandomTree t = MakeForest(rng, trial);
+    const int n = t.tree.DofCount();
+    Eigen::MatrixXd mass;
+    t.tree.MassMatrix(&mass);
+    TreeFactor factor;
+    ASSERT_TRUE(factor.Compute(mass, t.tree.DofParents()));
+    const Eigen::VectorXd free = Eigen::VectorXd::Random(n);
+    RowSolver solver;
+    solver.Begin(n);
+    SolverRow& row = solver.AddMotor();
+    std::uniform_int_distribution<int> pick(0, t.tree.BodyCount() - 1);
+    const Eigen::VectorXd j = FillRow(t.tree, factor, pick(rng), rng, &row);
+    const Eigen::LLT<Eigen::MatrixXd> dense(mass);
+    const double k = j.dot(dense.solve(j));
+    row.free_velocity = j.dot(free);
+    row.target = row.free_velocity + (trial % 2 == 0 ? 1.0 : -1.0) * k;  // needs an impulse of ±1
+    row.lower = -0.25;
+    row.upper = 0.5;
+    solver.Prepare(factor);
+    Eigen::VectorXd v = free;
+    solver.Solve(10, &v);
+    const double lambda = trial % 2 == 0 ? 0.5 : -0.25;
+    EXPECT_NEAR(solver.Motor(0).impulse, lambda, 1e-12) << "trial " << trial;
+    EXPECT_TRUE(v.isApprox(free + dense.solve(j) * lambda, 1e-9)) << "trial " << trial;
+  }
 }
 
 }  // namespace

@@ -44,7 +44,7 @@ bool RegisterWorld(const std::string& name, WorldFactory factory) {
 }
 
 int CreatureWorld::AddBox(const BoxBody&) {
-  MOLECUBE_CHECK(false, "this representation has no boxes (SimConfigError refuses the task)");
+  MOLECUBE_CHECK(false, "this world holds no boxes (every registered representation's does)");
   return -1;
 }
 
