@@ -4,11 +4,8 @@
 // (The physics itself, still creatures included: physics_test.cc.)
 #include "worker/sim/simulator.h"
 
-#include <algorithm>
 #include <bit>
-#include <cctype>
 #include <cmath>
-#include <filesystem>
 
 #include <gtest/gtest.h>
 
@@ -17,6 +14,7 @@
 #include "common/representations/articulated_spec.h"
 #include "common/representations/rigid_groups_spec.h"
 #include "common/trials.h"
+#include "tests/worker/kind_files.h"
 
 namespace molecube::sim {
 namespace {
@@ -189,22 +187,10 @@ TEST(Simulator, TheRetiredMultibodyRepresentationIsRefusedWithTheReason) {
 // The representations register themselves, settings and world, from files
 // that are linked whole: one kind per settings file of
 // common/representations/ (rigid_groups_spec.cc is RIGID_GROUPS), each
-// with its world, and the walker scores the same under a choice made by
-// name as under the default.
+// with its world, in which the walker runs; a choice made by name equals
+// the default's.
 TEST(Simulator, EveryRepresentationIsRegisteredWithItsWorld) {
-  std::vector<std::string> files;
-  for (const auto& entry : std::filesystem::directory_iterator(std::string(MOLECUBE_SOURCE_DIR) +
-                                                               "/common/representations")) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() > 8 && name.ends_with("_spec.cc")) {
-      std::string kind = name.substr(0, name.size() - 8);
-      for (char& ch : kind)
-        ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-      files.push_back(kind);
-    }
-  }
-  std::sort(files.begin(), files.end());
-  EXPECT_EQ(RepresentationKindNames(), files);
+  EXPECT_EQ(RepresentationKindNames(), KindsOfSettingsFiles("common/representations"));
   SimConfig config;
   config.rest_s = 0.5;
   config.motion_s = 1.0;

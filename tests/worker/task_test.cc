@@ -9,7 +9,6 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <filesystem>
 #include <functional>
 #include <map>
 #include <numbers>
@@ -24,6 +23,7 @@
 #include "common/representations/articulated_spec.h"
 #include "common/representations/rigid_groups_spec.h"
 #include "common/rng.h"
+#include "tests/worker/kind_files.h"
 #include "worker/sim/controller.h"
 #include "worker/sim/simulator.h"
 #include "worker/sim/tasks/locomotion_task.h"
@@ -586,20 +586,7 @@ TEST(TaskSettings, EveryTaskRoundTripsThroughTheSchema) {
 // linked whole (common/ and worker/CMakeLists.txt), so a program has them
 // all: each settings kind, and the runtime of each.
 TEST(Tasks, EveryBuiltInTaskIsRegisteredWithItsRuntime) {
-  // One kind per settings file, named as the file: common/tasks/push_spec.cc is PUSH.
-  std::vector<std::string> files;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(std::string(MOLECUBE_SOURCE_DIR) + "/common/tasks")) {
-    const std::string name = entry.path().filename().string();
-    if (name.size() > 8 && name.ends_with("_spec.cc")) {
-      std::string kind = name.substr(0, name.size() - 8);
-      for (char& ch : kind)
-        ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
-      files.push_back(kind);
-    }
-  }
-  std::sort(files.begin(), files.end());
-  EXPECT_EQ(TaskKindNames(), files);
+  EXPECT_EQ(TaskKindNames(), KindsOfSettingsFiles("common/tasks"));
   for (const std::string& name : TaskKindNames()) {
     SimConfig config;
     config.task = TaskOfName(name);
