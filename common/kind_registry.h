@@ -1,7 +1,8 @@
 // The registry of one seam's kinds, by name: what each seam's
-// Register/Find/Names functions keep (common/task_spec.h,
-// common/representation.h). Kinds register themselves before main from
-// objects in files that are linked whole (common/CMakeLists.txt); the map
+// Register/Find/Names functions keep, for the settings side
+// (common/task_spec.h, common/representation.h) and the runtime side
+// (worker/sim/task.cc, worker/sim/creature_world.cc). Kinds register themselves before main from
+// objects in files that are linked whole (common/ and worker/CMakeLists.txt); the map
 // is sorted by name, so every listing is in one order whatever order the
 // registrars ran in. Not thread-safe: registration ends before main.
 #pragma once

@@ -8,6 +8,7 @@
 #include "common/check.h"
 #include "common/controller.h"
 #include "common/directive.h"
+#include "common/range_check.h"
 #include "common/representation.h"
 #include "common/task_spec.h"
 #include "common/tasks/locomotion_spec.h"
@@ -267,14 +268,6 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
   }
   return p;
 }
-
-namespace {
-// Unsigned schema fields land in int members; a huge value saturates so the
-// range check reports it instead of wrapping to something plausible.
-int ToInt(uint32_t value) {
-  return value > 0x7FFFFFFFu ? 0x7FFFFFFF : static_cast<int>(value);
-}
-}  // namespace
 
 namespace {
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdint>
 #include <initializer_list>
 #include <string>
 
@@ -23,6 +24,13 @@ inline std::string Positive(const char* name, double value, double high) {
   if (std::isfinite(value) && value > 0 && value <= high)
     return "";
   return fmt::format("{} = {} is outside (0, {}]", name, value, high);
+}
+
+// Unsigned schema fields land in int members: a huge value saturates, so
+// that the range check reports it instead of wrapping to something
+// plausible. For the codecs.
+inline int ToInt(uint32_t value) {
+  return value > 0x7FFFFFFFu ? 0x7FFFFFFF : static_cast<int>(value);
 }
 
 // The first non-empty error of the list, or "".

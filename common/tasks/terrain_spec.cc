@@ -11,11 +11,6 @@
 namespace molecube {
 namespace {
 
-// A count the range check reports instead of wrapping to something plausible.
-int ToInt(uint32_t value) {
-  return value > 0x7FFFFFFFu ? 0x7FFFFFFF : static_cast<int>(value);
-}
-
 std::string Error(const TaskChoice& task) {
   const TerrainSpec& t = task.Get<TerrainSpec>();
   if (t.kind != TerrainKind::kRough && t.kind != TerrainKind::kSteps)

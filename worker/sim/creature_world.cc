@@ -1,10 +1,10 @@
 #include "worker/sim/creature_world.h"
 
-#include <map>
 #include <string>
 #include <vector>
 
 #include "common/check.h"
+#include "common/kind_registry.h"
 
 namespace molecube::sim {
 
@@ -23,24 +23,24 @@ Eigen::Vector3d CentreOfMass(const CreatureLayout& layout, const CreatureWorld& 
 
 namespace {
 
-std::map<std::string, WorldFactory, std::less<>>& Worlds() {
-  static std::map<std::string, WorldFactory, std::less<>> worlds;
-  return worlds;
-}
+struct World {
+  std::string name;
+  WorldFactory factory;
+};
+using Registry = KindRegistry<World>;
 
 }  // namespace
 
 std::unique_ptr<CreatureWorld> BuildWorld(const CreatureLayout& layout, const SimConfig& config,
                                           const GroundSurface* ground) {
-  const auto it = Worlds().find(config.representation.kind());
-  MOLECUBE_CHECK(it != Worlds().end(), "no world is registered for representation {}",
+  const World* world = Registry::Find(config.representation.kind());
+  MOLECUBE_CHECK(world != nullptr, "no world is registered for representation {}",
                  config.representation.kind());
-  return it->second(layout, config, ground);
+  return world->factory(layout, config, ground);
 }
 
 bool RegisterWorld(const std::string& name, WorldFactory factory) {
-  Worlds()[name] = factory;
-  return true;
+  return Registry::Register({name, factory});
 }
 
 int CreatureWorld::AddBox(const BoxBody&) {

@@ -1,30 +1,28 @@
 #include "worker/sim/task.h"
 
-#include <map>
-
 #include "common/check.h"
+#include "common/kind_registry.h"
 
 namespace molecube::sim {
 
 namespace {
 
-std::map<std::string, TaskFactory, std::less<>>& Registry() {
-  static std::map<std::string, TaskFactory, std::less<>> registry;
-  return registry;
-}
+struct TaskRuntime {
+  std::string name;
+  TaskFactory factory;
+};
+using Registry = KindRegistry<TaskRuntime>;
 
 }  // namespace
 
 std::unique_ptr<Task> MakeTask(const SimConfig& config, int trial) {
-  const auto it = Registry().find(config.task.kind());
-  MOLECUBE_CHECK(it != Registry().end(), "no runtime is registered for task {}",
-                 config.task.kind());
-  return it->second(config, trial);
+  const TaskRuntime* runtime = Registry::Find(config.task.kind());
+  MOLECUBE_CHECK(runtime != nullptr, "no runtime is registered for task {}", config.task.kind());
+  return runtime->factory(config, trial);
 }
 
 bool RegisterTask(const std::string& name, TaskFactory factory) {
-  Registry()[name] = std::move(factory);
-  return true;
+  return Registry::Register({name, std::move(factory)});
 }
 
 }  // namespace molecube::sim
