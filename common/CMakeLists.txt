@@ -10,9 +10,6 @@ add_library(molecube_model STATIC
   check.cc
   descriptors.cc
   controller.cc
-  controllers/cpg_genes.cc
-  controllers/neural_genes.cc
-  controllers/sine_genes.cc
   directive.cc
   evaluation.cc
   genome.cc
@@ -56,15 +53,16 @@ add_library(molecube_codec STATIC
 )
 target_link_libraries(molecube_codec PUBLIC molecube_model molecube_proto)
 
-# The seams' kinds, settings side (common/task_spec.h,
-# common/representation.h): one file pair each under tasks/ and
-# representations/, found by the glob, so that a new kind edits no list
+# The seams' kinds, settings side (common/task_spec.h, common/controller.h,
+# common/representation.h): one file pair each under tasks/, controllers/
+# and representations/, found by the glob, so that a new kind edits no list
 # here. Each registers itself from a namespace-scope object that nothing
 # references, which a static link would drop: the library is linked whole
 # wherever the codec is, so every program has every kind (the registry
 # tests, e.g. Tasks.EveryBuiltInTaskIsRegisteredWithItsRuntime, fail
 # otherwise).
 file(GLOB kind_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tasks/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/controllers/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/representations/*.cc)
 add_library(molecube_kinds STATIC ${kind_sources})
 target_link_libraries(molecube_kinds PUBLIC molecube_model molecube_proto)

@@ -1,30 +1,18 @@
 #include "common/controller.h"
 
-#include <map>
-
 #include <fmt/format.h>
 
-#include "common/controllers/cpg_genes.h"
-#include "common/controllers/neural_genes.h"
-#include "common/controllers/sine_genes.h"
+#include "common/check.h"
+#include "common/directive.h"
+#include "common/kind_registry.h"
 
 namespace molecube {
 
 namespace {
-
-// The registry. A new controller adds its line here.
-std::map<ControllerType, const ControllerGenes*>& Registry() {
-  static std::map<ControllerType, const ControllerGenes*> registry{
-      {ControllerType::kSine, &SineGenes()},
-      {ControllerType::kNeural, &NeuralGenes()},
-      {ControllerType::kCpg, &CpgGenes()},
-  };
-  return registry;
-}
-
+using Registry = KindRegistry<ControllerKind>;
 }  // namespace
 
-Gene ControllerGenes::Random(const ControllerSpec& spec, Rng& rng) const {
+Gene ControllerGenes::Random(const ControllerChoice& spec, Rng& rng) const {
   Gene gene;
   const int size = GeneSize(spec);
   for (int i = 0; i < size; ++i) {
@@ -34,37 +22,66 @@ Gene ControllerGenes::Random(const ControllerSpec& spec, Rng& rng) const {
   return gene;
 }
 
-const ControllerGenes* FindController(ControllerType type) {
-  const auto it = Registry().find(type);
-  return it == Registry().end() ? nullptr : it->second;
-}
-
-const ControllerGenes& GenesOf(ControllerType type) {
-  const ControllerGenes* genes = FindController(type);
-  MOLECUBE_CHECK(genes != nullptr, "controller {} is not registered", static_cast<int>(type));
-  return *genes;
-}
-
-void RegisterController(ControllerType type, const ControllerGenes* genes) {
-  Registry()[type] = genes;
-}
-
-std::string ControllerName(ControllerType type) {
-  if (const ControllerGenes* genes = FindController(type))
-    return genes->Name();
-  return fmt::format("controller {}", static_cast<int>(type));
-}
-
-std::optional<ControllerType> ParseControllerName(std::string_view name) {
-  for (const auto& [type, genes] : Registry()) {
-    if (name == genes->Name())
-      return type;
+bool RegisterControllerKind(const ControllerKind& kind) {
+  MOLECUBE_CHECK(!kind.name.empty() && kind.genes != nullptr && kind.defaults != nullptr,
+                 "a controller kind needs a name, its genes and its defaults");
+  for (const std::string& name : Registry::Names()) {
+    const ControllerKind* other = Registry::Find(name);
+    MOLECUBE_CHECK(name == kind.name || other->hash_id != kind.hash_id,
+                   "controllers {} and {} share the hash id {}", name, kind.name,
+                   int{kind.hash_id});
   }
-  return std::nullopt;
+  return Registry::Register(kind);
 }
 
-std::string GeneError(const Gene& gene, const ControllerSpec& spec) {
-  const ControllerGenes& genes = GenesOf(spec.type);
+void UnregisterControllerKind(std::string_view name) {
+  Registry::Unregister(name);
+}
+
+const ControllerKind* FindControllerKind(std::string_view name) {
+  return Registry::Find(name);
+}
+
+const ControllerKind* FindControllerKindById(uint8_t hash_id) {
+  for (const std::string& name : Registry::Names()) {
+    const ControllerKind* kind = Registry::Find(name);
+    if (kind->hash_id == hash_id)
+      return kind;
+  }
+  return nullptr;
+}
+
+std::vector<std::string> ControllerKindNames() {
+  return Registry::Names();
+}
+
+ControllerChoice DefaultController() {
+  return ControllerChoice::Of(DirectiveSpec{});
+}
+
+ControllerChoice ControllerOfName(std::string_view name) {
+  if (const ControllerKind* kind = FindControllerKind(name))
+    return kind->defaults();
+  return ControllerChoice::Unregistered(std::string(name));
+}
+
+std::string ControllerSpecError(const ControllerChoice& spec) {
+  const ControllerKind* kind = FindControllerKind(spec.kind());
+  if (kind == nullptr) {
+    return fmt::format("controller = \"{}\" is not a registered controller ({})", spec.kind(),
+                       fmt::join(ControllerKindNames(), ", "));
+  }
+  return kind->genes->SpecError(spec);
+}
+
+const ControllerGenes& GenesOf(std::string_view name) {
+  const ControllerKind* kind = FindControllerKind(name);
+  MOLECUBE_CHECK(kind != nullptr, "controller {} is not registered", name);
+  return *kind->genes;
+}
+
+std::string GeneError(const Gene& gene, const ControllerChoice& spec) {
+  const ControllerGenes& genes = GenesOf(spec);
   const int wanted = genes.GeneSize(spec);
   if (gene.size() != wanted)
     return fmt::format("{} gene values, expected {}", gene.size(), wanted);

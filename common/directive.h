@@ -14,13 +14,14 @@ namespace molecube {
 // Step sizes and ranges of the directive genes; defaults are the paper's.
 // Mirrors molecube.v1.DirectiveSpec (proto_codec.h converts).
 struct DirectiveSpec {
-  int terms_per_directive = 2;    // K
-  double amplitude_step = 0.125;  // rad/s per step
-  int max_amplitude_steps = 32;   // |amplitude_steps| <= this: alpha in [-4, 4]
-  double frequency_step = 0.125;  // per step
-  int max_frequency_steps = 12;   // |frequency_steps| <= this: omega in [-1.5, 1.5]
-  int phase_divisions = 64;       // phi = phase_steps * pi / phase_divisions, steps in [0, 64)
-  double tau_s = 1.0;             // the paper's tau: 60 steps of its 60 Hz clock
+  static constexpr const char* kKind = "SINE";  // SINE's settings (common/controller.h)
+  int terms_per_directive = 2;                  // K
+  double amplitude_step = 0.125;                // rad/s per step
+  int max_amplitude_steps = 32;                 // |amplitude_steps| <= this: alpha in [-4, 4]
+  double frequency_step = 0.125;                // per step
+  int max_frequency_steps = 12;                 // |frequency_steps| <= this: omega in [-1.5, 1.5]
+  int phase_divisions = 64;  // phi = phase_steps * pi / phase_divisions, steps in [0, 64)
+  double tau_s = 1.0;        // the paper's tau: 60 steps of its 60 Hz clock
   friend bool operator==(const DirectiveSpec&, const DirectiveSpec&) = default;
 };
 

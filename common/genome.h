@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <initializer_list>
+#include <string>
 #include <vector>
 
 #include "common/check.h"
@@ -16,15 +17,6 @@ namespace molecube {
 enum class ModuleType : uint8_t {
   kMolecube = 0,  // two halves rotating about a body diagonal, one motor
   kPassive = 1,   // a plain rigid cube
-};
-
-// The controller types (common/controller.h): what drives the motors, one
-// per run, chosen in the sim config. Each reads its own meaning into the
-// modules' genes. Values are the schema's (molecube.v1.ControllerType).
-enum class ControllerType : uint8_t {
-  kSine = 0,    // paper eq. 1: sine directives on a clock
-  kNeural = 1,  // a network per molecube on its sensors and its neighbours' messages
-  kCpg = 2,     // one phase oscillator per molecube, coupled along the tree
 };
 
 // The most values a module's gene holds (the NEURAL gene is the largest,
@@ -92,7 +84,9 @@ struct Module {
 // order, each followed by its own subtree. modules[0] is the root.
 struct Genome {
   std::vector<Module> modules;
-  ControllerType controller = ControllerType::kSine;  // how to read the genes
+  // The controller kind the genes are for, by its registered name
+  // (common/controller.h); the paper's, SINE, by default.
+  std::string controller = "SINE";
   friend bool operator==(const Genome&, const Genome&) = default;
 };
 

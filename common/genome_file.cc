@@ -51,24 +51,18 @@ Genome ParseGenomeJson(const std::string& text, const std::string& source, int g
     }
     for (uint32_t w : words)
       proto.add_body(w);
-    if (doc.contains("controller")) {
-      // Any controller but SINE: {"controller": name, "body": hex, "genes": [[steps]]}.
-      const std::string name = doc.at("controller").get<std::string>();
-      const std::optional<ControllerType> type = ParseControllerName(name);
-      if (!type || !v1::ControllerType_IsValid(static_cast<int>(*type))) {
-        throw InputError(
-            fmt::format("{}: controller \"{}\" is not SINE, NEURAL or CPG", source, name));
-      }
-      if (*type != ControllerType::kSine) {
-        proto.set_controller(static_cast<v1::ControllerType>(*type));
-        for (const nlohmann::json& gene : doc.at("genes")) {
-          v1::Gene* g = proto.add_genes();
-          for (const nlohmann::json& value : gene)
-            g->add_values(value.get<int32_t>());
-        }
+    // The proto's form in JSON: SINE's {"body": hex, "directives": [[[a, f, p]]]},
+    // any other kind's {"controller": name, "body": hex, "genes": [[steps]]}.
+    if (doc.contains("controller"))
+      proto.set_controller(doc.at("controller").get<std::string>());
+    if (doc.contains("genes")) {
+      for (const nlohmann::json& gene : doc.at("genes")) {
+        v1::Gene* g = proto.add_genes();
+        for (const nlohmann::json& value : gene)
+          g->add_values(value.get<int32_t>());
       }
     }
-    if (!proto.has_controller()) {
+    if (doc.contains("directives") || !doc.contains("genes")) {
       for (const nlohmann::json& directive : doc.at("directives")) {
         v1::Directive* d = proto.add_directives();
         for (const nlohmann::json& term : directive) {
@@ -188,21 +182,21 @@ std::string GenomeToText(const Genome& genome) {
 }
 
 nlohmann::json GenomeToJson(const Genome& genome) {
+  // The proto's form (the kind's, GenomeToProto), in JSON.
+  const v1::Genome proto = GenomeToProto(genome);
   const std::string body = BodyToHex(EncodeBody(genome));
-  if (genome.controller != ControllerType::kSine) {
+  if (proto.has_controller()) {
     nlohmann::json genes = nlohmann::json::array();
-    for (const Module& module : genome.modules)
-      genes.push_back(std::vector<int>(module.gene.begin(), module.gene.end()));
-    return {{"controller", ControllerName(genome.controller)}, {"body", body}, {"genes", genes}};
+    for (const v1::Gene& gene : proto.genes())
+      genes.push_back(std::vector<int>(gene.values().begin(), gene.values().end()));
+    return {{"controller", proto.controller()}, {"body", body}, {"genes", genes}};
   }
-  // SINE: the format of every genome file before the other controllers.
+  // SINE's: the format of every genome file before the other controllers.
   nlohmann::json directives = nlohmann::json::array();
-  for (const Module& module : genome.modules) {
+  for (const v1::Directive& directive : proto.directives()) {
     nlohmann::json terms = nlohmann::json::array();
-    for (int i = 0; i < SineTermCount(module.gene); ++i) {
-      const SineTerm t = SineTermAt(module.gene, i);
-      terms.push_back({t.amplitude_steps, t.frequency_steps, t.phase_steps});
-    }
+    for (const v1::SineTerm& t : directive.terms())
+      terms.push_back({t.amplitude_steps(), t.frequency_steps(), t.phase_steps()});
     directives.push_back(terms);
   }
   return {{"body", body}, {"directives", directives}};

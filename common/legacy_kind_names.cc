@@ -15,6 +15,7 @@ struct LegacyField {
 constexpr LegacyField kLegacyFields[] = {
     {"type", {"LOCOMOTION", "PUSH", "TARGET", "TERRAIN"}},             // TaskSpec.type
     {"representation", {"RIGID_GROUPS", "MULTIBODY", "ARTICULATED"}},  // SimConfig's
+    {"controller", {"SINE", "NEURAL", "CPG"}},                         // SimConfig's, Genome's
 };
 
 bool IsIdentifierChar(char c) {

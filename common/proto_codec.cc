@@ -21,34 +21,20 @@ void GenomeToProto(const Genome& genome, v1::Genome* proto) {
   proto->mutable_body()->Reserve(modules);
   for (const Module& module : genome.modules)
     proto->add_body(EncodeWord(module));  // EncodeBody's words, without its vector
-  if (genome.controller != ControllerType::kSine) {
-    // The generic form: one packed list of steps per module.
-    const int type = static_cast<int>(genome.controller);
-    MOLECUBE_CHECK(v1::ControllerType_IsValid(type), "controller {} has no schema value", type);
-    proto->set_controller(static_cast<v1::ControllerType>(type));
-    proto->mutable_genes()->Reserve(modules);
-    for (const Module& module : genome.modules) {
-      v1::Gene* gene = proto->add_genes();
-      gene->mutable_values()->Reserve(module.gene.size());
-      for (int v : module.gene)
-        gene->add_values(v);
-    }
+  const ControllerKind* kind = FindControllerKind(genome.controller);
+  MOLECUBE_CHECK(kind != nullptr, "controller {} is not registered", genome.controller);
+  if (kind->genes_to_proto != nullptr) {
+    kind->genes_to_proto(genome, proto);
     return;
   }
-  // SINE keeps its directives: the schema's first form, which every run
-  // store and genome file before the other controllers holds.
-  proto->mutable_directives()->Reserve(modules);
+  // The generic form: the kind's name and one packed list of steps per module.
+  proto->set_controller(genome.controller);
+  proto->mutable_genes()->Reserve(modules);
   for (const Module& module : genome.modules) {
-    v1::Directive* directive = proto->add_directives();
-    const int terms = SineTermCount(module.gene);
-    directive->mutable_terms()->Reserve(terms);
-    for (int i = 0; i < terms; ++i) {
-      const SineTerm term = SineTermAt(module.gene, i);
-      v1::SineTerm* t = directive->add_terms();
-      t->set_amplitude_steps(term.amplitude_steps);
-      t->set_frequency_steps(term.frequency_steps);
-      t->set_phase_steps(static_cast<uint32_t>(term.phase_steps));
-    }
+    v1::Gene* gene = proto->add_genes();
+    gene->mutable_values()->Reserve(module.gene.size());
+    for (int v : module.gene)
+      gene->add_values(v);
   }
 }
 
@@ -58,89 +44,86 @@ v1::Genome GenomeToProto(const Genome& genome) {
   return proto;
 }
 
-Validity GenomeFromProto(const v1::Genome& proto, int gene_length, Genome* genome) {
-  const std::span<const uint32_t> words(proto.body().data(), proto.body().size());
-  if (Validity body = DecodeBody(words, gene_length, genome); !body.ok())
-    return body;
+namespace {
+
+// The generic form of the genes (GenomeToProto): one list per module.
+Validity GenesFromProto(const v1::Genome& proto, Genome* genome) {
   const size_t modules = genome->modules.size();
-  genome->controller = ControllerType::kSine;
-  auto refuse = [&](InvalidReason reason, std::string detail) {
-    genome->modules.clear();
-    return Validity{reason, std::move(detail)};
-  };
-  const auto outside_16_bits = [](int64_t v) {
-    return v < INT16_MIN || v > INT16_MAX;
-  };
-  if (proto.has_controller() && proto.controller() != v1::SINE) {
-    genome->controller = static_cast<ControllerType>(proto.controller());
-    if (FindController(genome->controller) == nullptr) {
-      return refuse(InvalidReason::kControllerMismatch,
-                    fmt::format("controller {} is not one this build knows",
-                                static_cast<int>(proto.controller())));
-    }
-    if (proto.directives_size() != 0 || proto.genes_size() != static_cast<int>(modules)) {
-      return refuse(InvalidReason::kDirectiveCountMismatch,
-                    fmt::format("{} genes and {} directives for {} modules of a {} genome (one "
-                                "gene per module, in body order, and no directives)",
-                                proto.genes_size(), proto.directives_size(), modules,
-                                ControllerName(genome->controller)));
-    }
-    for (int i = 0; i < proto.genes_size(); ++i) {
-      const auto& values = proto.genes(i).values();
-      if (values.size() > kMaxGeneValues) {
-        return refuse(InvalidReason::kWrongTermCount,
-                      fmt::format("module {}: {} gene values (a gene holds at most {})", i,
-                                  values.size(), kMaxGeneValues));
-      }
-      Gene& gene = genome->modules[i].gene;
-      for (int v : values) {
-        if (outside_16_bits(v)) {
-          return refuse(
-              InvalidReason::kDirectiveOutOfRange,
-              fmt::format("module {}: gene value {} outside [{}, {}]", i, v, INT16_MIN, INT16_MAX));
-        }
-        gene.push_back(v);
-      }
-    }
-    return {};
+  if (proto.directives_size() != 0 || proto.genes_size() != static_cast<int>(modules)) {
+    return {InvalidReason::kDirectiveCountMismatch,
+            fmt::format("{} genes and {} directives for {} modules of a {} genome (one "
+                        "gene per module, in body order, and no directives)",
+                        proto.genes_size(), proto.directives_size(), modules, genome->controller)};
   }
-  if (proto.genes_size() != 0 || proto.directives_size() != static_cast<int>(modules)) {
-    return refuse(InvalidReason::kDirectiveCountMismatch,
-                  fmt::format("{} directives and {} genes for {} modules of a SINE genome (one "
-                              "directive per module, in body order, and no genes)",
-                              proto.directives_size(), proto.genes_size(), modules));
-  }
-  for (int i = 0; i < proto.directives_size(); ++i) {
-    if (proto.directives(i).terms_size() > kMaxSineTerms) {
-      return refuse(InvalidReason::kWrongTermCount,
-                    fmt::format("module {}: {} terms (a directive has at most {})", i,
-                                proto.directives(i).terms_size(), kMaxSineTerms));
+  for (int i = 0; i < proto.genes_size(); ++i) {
+    const auto& values = proto.genes(i).values();
+    if (values.size() > kMaxGeneValues) {
+      return {InvalidReason::kWrongTermCount,
+              fmt::format("module {}: {} gene values (a gene holds at most {})", i, values.size(),
+                          kMaxGeneValues)};
     }
     Gene& gene = genome->modules[i].gene;
-    for (const v1::SineTerm& t : proto.directives(i).terms()) {
-      // phase_steps is unsigned on the wire; anything past int32 is out of
-      // every range and must not wrap to a valid value.
-      const int64_t phase = t.phase_steps();
-      if (outside_16_bits(t.amplitude_steps()) || outside_16_bits(t.frequency_steps()) ||
-          outside_16_bits(phase)) {
-        return refuse(InvalidReason::kDirectiveOutOfRange,
-                      fmt::format("module {}: a sine term ({}, {}, {}) outside the gene's 16 bits",
-                                  i, t.amplitude_steps(), t.frequency_steps(), phase));
+    for (int v : values) {
+      if (v < INT16_MIN || v > INT16_MAX) {
+        return {
+            InvalidReason::kDirectiveOutOfRange,
+            fmt::format("module {}: gene value {} outside [{}, {}]", i, v, INT16_MIN, INT16_MAX)};
       }
-      AppendSineTerm({t.amplitude_steps(), t.frequency_steps(), static_cast<int32_t>(phase)},
-                     &gene);
+      gene.push_back(v);
     }
   }
   return {};
 }
 
+// The kind a message names: its name, or in a store from before the names
+// the closed enum's value, which is the kind's hash id; SINE when neither.
+const ControllerKind* GenomeControllerKind(const v1::Genome& proto, std::string* named) {
+  if (!proto.has_controller() && proto.has_legacy_controller()) {
+    *named = fmt::format("{} (by its number)", proto.legacy_controller());
+    return proto.legacy_controller() > UINT8_MAX
+               ? nullptr
+               : FindControllerKindById(static_cast<uint8_t>(proto.legacy_controller()));
+  }
+  *named = proto.controller();
+  return FindControllerKind(proto.controller());
+}
+
+}  // namespace
+
+Validity GenomeFromProto(const v1::Genome& proto, int gene_length, Genome* genome) {
+  const std::span<const uint32_t> words(proto.body().data(), proto.body().size());
+  if (Validity body = DecodeBody(words, gene_length, genome); !body.ok())
+    return body;
+  std::string named;
+  const ControllerKind* kind = GenomeControllerKind(proto, &named);
+  Validity genes;
+  if (kind == nullptr) {
+    genes = {InvalidReason::kControllerMismatch,
+             fmt::format("controller {} is not one this build knows ({})", named,
+                         fmt::join(ControllerKindNames(), ", "))};
+  } else {
+    genome->controller = kind->name;
+    genes = kind->genes_from_proto != nullptr ? kind->genes_from_proto(proto, genome)
+                                              : GenesFromProto(proto, genome);
+  }
+  if (!genes.ok())
+    genome->modules.clear();
+  return genes;
+}
+
 namespace {
 
-// The field of `message` that holds the settings of the kind of this name
-// (its name in lower case: TaskSpec.push for PUSH), or nullptr.
+// The field of `message` that holds the settings of a kind: its name in
+// lower case (TaskSpec.push for PUSH), unless it names another
+// (ControllerKind::settings_field), or nullptr.
+template <class Kind>
 const google::protobuf::FieldDescriptor* SettingsField(const google::protobuf::Descriptor* message,
-                                                       const std::string& name) {
-  std::string field = name;
+                                                       const Kind& kind) {
+  std::string field = kind.name;
+  if constexpr (requires { kind.settings_field; }) {
+    if (!kind.settings_field.empty())
+      field = kind.settings_field;
+  }
   for (char& ch : field)
     ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
   return message->FindFieldByName(field);
@@ -151,8 +134,7 @@ template <class Kind, class Choice>
 void SettingsToProto(const Kind* kind, const Choice& choice, google::protobuf::Message* message) {
   if (kind == nullptr || kind->to_proto == nullptr)
     return;  // unregistered (SimConfigError refuses it) or without settings
-  const google::protobuf::FieldDescriptor* field =
-      SettingsField(message->GetDescriptor(), kind->name);
+  const google::protobuf::FieldDescriptor* field = SettingsField(message->GetDescriptor(), *kind);
   MOLECUBE_CHECK(field != nullptr, "{} has no field for the settings of {}",
                  message->GetDescriptor()->full_name(), kind->name);
   kind->to_proto(choice, message->GetReflection()->MutableMessage(message, field));
@@ -169,8 +151,7 @@ Choice SettingsFromProto(const Kind* kind, const std::string& name,
     return Choice::Unregistered(name);
   if (kind->from_proto == nullptr)
     return kind->defaults();
-  const google::protobuf::FieldDescriptor* field =
-      SettingsField(message.GetDescriptor(), kind->name);
+  const google::protobuf::FieldDescriptor* field = SettingsField(message.GetDescriptor(), *kind);
   MOLECUBE_CHECK(field != nullptr, "{} has no field for the settings of {}",
                  message.GetDescriptor()->full_name(), kind->name);
   return kind->from_proto(message.GetReflection()->GetMessage(message, field));
@@ -209,14 +190,6 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
   p.set_max_speed_m_s(c.max_speed_m_s);
   p.set_max_height_modules(c.max_height_modules);
   p.set_sink_limit_modules(c.sink_limit_modules);
-  v1::DirectiveSpec* d = p.mutable_directives();
-  d->set_terms_per_directive(static_cast<uint32_t>(c.directives.terms_per_directive));
-  d->set_amplitude_step(c.directives.amplitude_step);
-  d->set_max_amplitude_steps(static_cast<uint32_t>(c.directives.max_amplitude_steps));
-  d->set_frequency_step(c.directives.frequency_step);
-  d->set_max_frequency_steps(static_cast<uint32_t>(c.directives.max_frequency_steps));
-  d->set_phase_divisions(static_cast<uint32_t>(c.directives.phase_divisions));
-  d->set_tau_s(c.directives.tau_s);
   v1::TrialSpec* t = p.mutable_trials();
   t->set_count(static_cast<uint32_t>(c.trials.count));
   t->set_seed(c.trials.seed);
@@ -227,28 +200,11 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
   t->set_rest_angle_deg(c.trials.rest_angle_deg);
   t->set_aggregate(static_cast<v1::TrialAggregate>(c.trials.aggregate));
   t->set_quantile(c.trials.quantile);
-  // The controller's fields only when not SINE: a SINE config's bytes (and
+  // The controller's name only when not SINE: a SINE config's bytes (and
   // the files and digests made of them) stay what they were.
-  if (c.controller != ControllerType::kSine) {
-    const int type = static_cast<int>(c.controller);
-    MOLECUBE_CHECK(v1::ControllerType_IsValid(type), "controller {} has no schema value", type);
-    p.set_controller(static_cast<v1::ControllerType>(type));
-    v1::NeuralSpec* n = p.mutable_neural();
-    n->set_weight_step(c.neural.weight_step);
-    n->set_max_weight_steps(static_cast<uint32_t>(c.neural.max_weight_steps));
-    n->set_max_velocity_rad_s(c.neural.max_velocity_rad_s);
-    n->set_clock_period_s(c.neural.clock_period_s);
-    v1::CpgSpec* g = p.mutable_cpg();
-    g->set_amplitude_step(c.cpg.amplitude_step);
-    g->set_max_amplitude_steps(static_cast<uint32_t>(c.cpg.max_amplitude_steps));
-    g->set_frequency_step(c.cpg.frequency_step);
-    g->set_max_frequency_steps(static_cast<uint32_t>(c.cpg.max_frequency_steps));
-    g->set_coupling_step(c.cpg.coupling_step);
-    g->set_max_coupling_steps(static_cast<uint32_t>(c.cpg.max_coupling_steps));
-    g->set_lag_divisions(static_cast<uint32_t>(c.cpg.lag_divisions));
-    g->set_feedback_step(c.cpg.feedback_step);
-    g->set_max_feedback_steps(static_cast<uint32_t>(c.cpg.max_feedback_steps));
-  }
+  if (c.controller.kind() != DirectiveSpec::kKind)
+    p.set_controller(c.controller.kind());
+  SettingsToProto(FindControllerKind(c.controller.kind()), c.controller, &p);
   // The task only when not LOCOMOTION, for the same reason.
   if (c.task.kind() != LocomotionSpec::kKind)
     *p.mutable_task() = TaskSpecToProto(c.task);
@@ -308,14 +264,6 @@ SimConfig SimConfigFromProto(const v1::SimConfig& p) {
   c.max_speed_m_s = p.max_speed_m_s();
   c.max_height_modules = p.max_height_modules();
   c.sink_limit_modules = p.sink_limit_modules();
-  const v1::DirectiveSpec& d = p.directives();
-  c.directives.terms_per_directive = ToInt(d.terms_per_directive());
-  c.directives.amplitude_step = d.amplitude_step();
-  c.directives.max_amplitude_steps = ToInt(d.max_amplitude_steps());
-  c.directives.frequency_step = d.frequency_step();
-  c.directives.max_frequency_steps = ToInt(d.max_frequency_steps());
-  c.directives.phase_divisions = ToInt(d.phase_divisions());
-  c.directives.tau_s = d.tau_s();
   const v1::TrialSpec& t = p.trials();
   c.trials.count = ToInt(t.count());
   c.trials.seed = t.seed();
@@ -326,22 +274,8 @@ SimConfig SimConfigFromProto(const v1::SimConfig& p) {
   c.trials.rest_angle_deg = t.rest_angle_deg();
   c.trials.aggregate = static_cast<TrialAggregate>(t.aggregate());
   c.trials.quantile = t.quantile();
-  c.controller = static_cast<ControllerType>(p.controller());
-  const v1::NeuralSpec& n = p.neural();
-  c.neural.weight_step = n.weight_step();
-  c.neural.max_weight_steps = ToInt(n.max_weight_steps());
-  c.neural.max_velocity_rad_s = n.max_velocity_rad_s();
-  c.neural.clock_period_s = n.clock_period_s();
-  const v1::CpgSpec& g = p.cpg();
-  c.cpg.amplitude_step = g.amplitude_step();
-  c.cpg.max_amplitude_steps = ToInt(g.max_amplitude_steps());
-  c.cpg.frequency_step = g.frequency_step();
-  c.cpg.max_frequency_steps = ToInt(g.max_frequency_steps());
-  c.cpg.coupling_step = g.coupling_step();
-  c.cpg.max_coupling_steps = ToInt(g.max_coupling_steps());
-  c.cpg.lag_divisions = ToInt(g.lag_divisions());
-  c.cpg.feedback_step = g.feedback_step();
-  c.cpg.max_feedback_steps = ToInt(g.max_feedback_steps());
+  c.controller = SettingsFromProto<ControllerKind, ControllerChoice>(
+      FindControllerKind(p.controller()), p.controller(), p);
   c.task = TaskSpecFromProto(p.task());
   c.control.rate_hz = p.control().rate_hz();
   c.motor.model = static_cast<MotorModel>(p.motor().model());

@@ -98,8 +98,8 @@ Module RandomModule(const RandomCreatureOptions& options, bool is_root, Rng& rng
   return m;
 }
 
-Gene RandomGene(const ControllerSpec& spec, Rng& rng) {
-  return GenesOf(spec.type).Random(spec, rng);
+Gene RandomGene(const ControllerChoice& spec, Rng& rng) {
+  return GenesOf(spec).Random(spec, rng);
 }
 
 Genome RandomCreature(int modules, const RandomCreatureOptions& options, Rng& rng) {
@@ -108,7 +108,7 @@ Genome RandomCreature(int modules, const RandomCreatureOptions& options, Rng& rn
                                             modules, options.limits.max_modules));
   }
   Genome genome;
-  genome.controller = options.controller.type;
+  genome.controller = options.controller.kind();
   // A self-avoiding growth can box itself in; that is rare, so retrying with
   // the same Rng stream stays deterministic and terminates fast.
   for (int attempt = 0; attempt < 1000; ++attempt) {

@@ -11,13 +11,14 @@
 namespace molecube {
 
 struct RandomCreatureOptions {
-  BodyLimits limits;              // the count is drawn uniformly in [min, max]
-  ControllerSpec controller;      // random genes of this controller, within its ranges
+  BodyLimits limits;  // the count is drawn uniformly in [min, max]
+  ControllerChoice controller =
+      DefaultController();        // random genes of this controller, within its ranges
   double passive_fraction = 0.0;  // chance that a module (not the root) is passive
 };
 
 // A random molecube gene of the spec's controller.
-Gene RandomGene(const ControllerSpec& spec, Rng& rng);
+Gene RandomGene(const ControllerChoice& spec, Rng& rng);
 
 // One random module without children: passive with chance
 // options.passive_fraction (never the root), else a molecube with a random

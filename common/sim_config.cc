@@ -18,13 +18,6 @@ int SimConfig::MotionSteps() const {
 int SimConfig::StepsPerTick() const {
   return std::max(1, static_cast<int>(std::lround(control.PeriodS() / time_step_s)));
 }
-ControllerSpec SimConfig::Controller() const {
-  ControllerSpec spec(directives);
-  spec.type = controller;
-  spec.neural = neural;
-  spec.cpg = cpg;
-  return spec;
-}
 
 std::string SimConfigError(const SimConfig& c) {
   for (std::string error : {
@@ -65,10 +58,7 @@ std::string SimConfigError(const SimConfig& c) {
         "the control ticks must fall on physics steps",
         c.time_step_s, c.control.PeriodS());
   }
-  const ControllerGenes* genes = FindController(c.controller);
-  if (genes == nullptr)
-    return fmt::format("controller = {} is not a known controller", static_cast<int>(c.controller));
-  if (std::string error = genes->SpecError(c.Controller()); !error.empty())
+  if (std::string error = ControllerSpecError(c.controller); !error.empty())
     return error;
   if (std::string error = TrialSpecError(c.trials); !error.empty())
     return error;

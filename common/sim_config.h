@@ -60,12 +60,8 @@ struct SimConfig {
   double max_speed_m_s = 50.0;
   double max_height_modules = 100.0;
   double sink_limit_modules = 0.5;
-  // What drives the motors (common/controller.h), with each controller's
-  // settings; only the chosen one's are used. SINE reads `directives`.
-  ControllerType controller = ControllerType::kSine;
-  DirectiveSpec directives;
-  NeuralSpec neural;
-  CpgSpec cpg;
+  // What drives the motors, with its settings (common/controller.h).
+  ControllerChoice controller = DefaultController();
   TrialSpec trials;                 // robust fitness: one nominal trial by default
   TaskChoice task = DefaultTask();  // what the creature is asked to do (common/task_spec.h)
   ControlSpec control;
@@ -81,7 +77,6 @@ struct SimConfig {
   double PhysicsStepS() const { return time_step_s / solver.substeps; }
   // What the simulator accepts: 1..max_modules modules, max_connections.
   BodyLimits Limits() const { return {1, max_modules, max_connections}; }
-  ControllerSpec Controller() const;
   friend bool operator==(const SimConfig&, const SimConfig&) = default;
 };
 

@@ -111,7 +111,7 @@ Validity CheckTree(const Genome& genome) {
   return {};
 }
 
-Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const ControllerSpec& spec) {
+Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const ControllerChoice& spec) {
   if (Validity tree_ok = CheckTree(genome); !tree_ok.ok())
     return tree_ok;
   const int n = static_cast<int>(genome.modules.size());
@@ -156,10 +156,10 @@ Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const Contr
                                  by_cell[i].second, by_cell[i - 1].second, c.x, c.y, c.z));
     }
   }
-  if (genome.controller != spec.type) {
+  if (genome.controller != spec.kind()) {
     return Invalid(InvalidReason::kControllerMismatch,
                    fmt::format("a {} genome, but the sim config's controller is {}",
-                               ControllerName(genome.controller), ControllerName(spec.type)));
+                               genome.controller, spec.kind()));
   }
   for (int i = 0; i < n; ++i) {
     const Module& m = genome.modules[i];
@@ -172,7 +172,7 @@ Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const Contr
       continue;
     }
     if (std::string error = GeneError(m.gene, spec); !error.empty()) {
-      const bool size = m.gene.size() != GenesOf(spec.type).GeneSize(spec);
+      const bool size = m.gene.size() != GenesOf(spec).GeneSize(spec);
       return Invalid(size ? InvalidReason::kWrongTermCount : InvalidReason::kDirectiveOutOfRange,
                      fmt::format("module {} (molecube): {}", i, error));
     }

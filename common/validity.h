@@ -57,7 +57,7 @@ Validity CheckTree(const Genome& genome);
 
 // Everything: CheckTree, no face towards the parent, one module per cell,
 // the count and connection limits, and the genes against the controller's
-// spec (its type first).
-Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const ControllerSpec& spec);
+// spec (its kind first).
+Validity CheckGenome(const Genome& genome, const BodyLimits& limits, const ControllerChoice& spec);
 
 }  // namespace molecube

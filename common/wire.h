@@ -13,7 +13,7 @@
 
 namespace molecube {
 
-inline constexpr uint32_t kProtocolVersion = 2;
+inline constexpr uint32_t kProtocolVersion = 3;
 
 // The largest frame either side accepts (a task batch of a few hundred
 // genomes is ~100 KiB). Larger frames are logged and dropped.

@@ -375,8 +375,8 @@ int main(int argc, char** argv) {
     std::cerr << "molecube-view: " << e.what() << "\n";
     return 2;
   }
-  if (const molecube::Validity v = molecube::CheckGenome(subject.genome, subject.config.Limits(),
-                                                         subject.config.Controller());
+  if (const molecube::Validity v =
+          molecube::CheckGenome(subject.genome, subject.config.Limits(), subject.config.controller);
       !v.ok()) {
     std::cerr << "molecube-view: " << subject.label << ": not a valid creature: " << v.Message()
               << "\n";

@@ -4,10 +4,7 @@
 add_library(molecube_sim_core STATIC
   sim/creature_layout.cc
   sim/controller.cc
-  sim/controllers/cpg_controller.cc
   sim/controllers/molecube_tree.cc
-  sim/controllers/neural_controller.cc
-  sim/controllers/sine_controller.cc
   sim/articulated_solver.cc
   sim/articulated_tree.cc
   sim/creature_solver.cc
@@ -43,15 +40,17 @@ endif()
 
 target_link_libraries(molecube_sim_core PUBLIC molecube_codec PkgConfig::BULLET Eigen3::Eigen)
 
-# The tasks (worker/sim/task.h) and the representations' worlds
-# (worker/sim/creature_world.h): one file (pair) each under sim/tasks/ and
-# sim/representations/, found by the glob, so that a new kind edits no
+# The tasks (worker/sim/task.h), the controllers' runtimes
+# (worker/sim/controller.h) and the representations' worlds
+# (worker/sim/creature_world.h): one file (pair) each under sim/tasks/,
+# sim/controllers/ and sim/representations/, found by the glob, so that a new kind edits no
 # list here. Each registers itself by name from an object nothing
 # references, which a static link would drop: molecube_sim, what
 # everything links, is the core with these kinds linked whole (as their
 # settings are, common/CMakeLists.txt; a cycle of whole archives would
 # define every symbol twice).
 file(GLOB kind_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/tasks/*.cc
+     ${CMAKE_CURRENT_SOURCE_DIR}/sim/controllers/*_controller.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/sim/representations/*.cc)
 add_library(molecube_sim_kinds STATIC ${kind_sources})
 target_link_libraries(molecube_sim_kinds PUBLIC molecube_sim_core)

@@ -223,7 +223,7 @@ int main(int argc, char** argv) {
     }
     molecube::RandomCreatureOptions options;
     options.limits = config.Limits();
-    options.controller = config.Controller();
+    options.controller = config.controller;
     molecube::Rng rng = molecube::Rng::ForStream(seed, 0);
     std::vector<double> wall_ms;
     nlohmann::json results = nlohmann::json::array();

@@ -6,9 +6,9 @@
 
 #include "common/controller.h"
 #include "common/range_check.h"
+#include "molecube/v1/sim_config.pb.h"
 
 namespace molecube {
-
 namespace {
 
 const char* const kValueNames[kCpgGeneSize] = {"amplitude_steps", "frequency_steps",
@@ -16,12 +16,10 @@ const char* const kValueNames[kCpgGeneSize] = {"amplitude_steps", "frequency_ste
 
 class Cpg final : public ControllerGenes {
  public:
-  const char* Name() const override { return "CPG"; }
+  int GeneSize(const ControllerChoice&) const override { return kCpgGeneSize; }
 
-  int GeneSize(const ControllerSpec&) const override { return kCpgGeneSize; }
-
-  ValueRange Range(int i, const ControllerSpec& spec) const override {
-    const CpgSpec& c = spec.cpg;
+  ValueRange Range(int i, const ControllerChoice& spec) const override {
+    const CpgSpec& c = spec.Get<CpgSpec>();
     switch (i) {
       case kCpgAmplitude:
         return {-c.max_amplitude_steps, c.max_amplitude_steps};
@@ -36,10 +34,10 @@ class Cpg final : public ControllerGenes {
     }
   }
 
-  std::string ValueName(int i, const ControllerSpec&) const override { return kValueNames[i]; }
+  std::string ValueName(int i, const ControllerChoice&) const override { return kValueNames[i]; }
 
-  std::string SpecError(const ControllerSpec& spec) const override {
-    const CpgSpec& c = spec.cpg;
+  std::string SpecError(const ControllerChoice& spec) const override {
+    const CpgSpec& c = spec.Get<CpgSpec>();
     for (std::string error : {
              Positive("cpg.amplitude_step", c.amplitude_step, 1000),
              OutOfRange("cpg.max_amplitude_steps", c.max_amplitude_steps, 0, 10000),
@@ -57,16 +55,52 @@ class Cpg final : public ControllerGenes {
     return "";
   }
 
-  double MaxTargetVelocity(const ControllerSpec& spec) const override {
-    return spec.cpg.max_amplitude_steps * spec.cpg.amplitude_step;
+  double MaxTargetVelocity(const ControllerChoice& spec) const override {
+    return spec.Get<CpgSpec>().max_amplitude_steps * spec.Get<CpgSpec>().amplitude_step;
   }
 };
+const Cpg kCpg;
 
-}  // namespace
-
-const ControllerGenes& CpgGenes() {
-  static const Cpg cpg;
-  return cpg;
+ControllerChoice FromProto(const google::protobuf::Message& message) {
+  const auto& m = static_cast<const v1::CpgSpec&>(message);
+  CpgSpec c;
+  c.amplitude_step = m.amplitude_step();
+  c.max_amplitude_steps = ToInt(m.max_amplitude_steps());
+  c.frequency_step = m.frequency_step();
+  c.max_frequency_steps = ToInt(m.max_frequency_steps());
+  c.coupling_step = m.coupling_step();
+  c.max_coupling_steps = ToInt(m.max_coupling_steps());
+  c.lag_divisions = ToInt(m.lag_divisions());
+  c.feedback_step = m.feedback_step();
+  c.max_feedback_steps = ToInt(m.max_feedback_steps());
+  return ControllerChoice::Of(c);
 }
 
+void ToProto(const ControllerChoice& spec, google::protobuf::Message* message) {
+  const CpgSpec& c = spec.Get<CpgSpec>();
+  auto* m = static_cast<v1::CpgSpec*>(message);
+  m->set_amplitude_step(c.amplitude_step);
+  m->set_max_amplitude_steps(static_cast<uint32_t>(c.max_amplitude_steps));
+  m->set_frequency_step(c.frequency_step);
+  m->set_max_frequency_steps(static_cast<uint32_t>(c.max_frequency_steps));
+  m->set_coupling_step(c.coupling_step);
+  m->set_max_coupling_steps(static_cast<uint32_t>(c.max_coupling_steps));
+  m->set_lag_divisions(static_cast<uint32_t>(c.lag_divisions));
+  m->set_feedback_step(c.feedback_step);
+  m->set_max_feedback_steps(static_cast<uint32_t>(c.max_feedback_steps));
+}
+
+const bool kRegistered = RegisterControllerKind({
+    .name = CpgSpec::kKind,
+    .hash_id = 2,  // the value it had in the schema's closed enum
+    .genes = &kCpg,
+    .defaults =
+        [] {
+          return ControllerChoice::Of(CpgSpec{});
+        },
+    .from_proto = FromProto,
+    .to_proto = ToProto,
+});
+
+}  // namespace
 }  // namespace molecube

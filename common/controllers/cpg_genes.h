@@ -18,8 +18,6 @@
 
 namespace molecube {
 
-class ControllerGenes;
-
 // A molecube's CPG gene values, in order.
 enum CpgValue : int {
   kCpgAmplitude = 0,  // A = amplitude_steps * amplitude_step (rad/s)
@@ -33,6 +31,7 @@ enum CpgValue : int {
 // Mirrors molecube.v1.CpgSpec. Amplitude and frequency default to the
 // paper's directive ranges.
 struct CpgSpec {
+  static constexpr const char* kKind = "CPG";
   double amplitude_step = 0.125;
   int max_amplitude_steps = 32;  // A in [-4, 4] rad/s
   double frequency_step = 0.125;
@@ -44,7 +43,5 @@ struct CpgSpec {
   int max_feedback_steps = 8;  // kappa in [-2, 2] rad/s; 0: no feedback
   friend bool operator==(const CpgSpec&, const CpgSpec&) = default;
 };
-
-const ControllerGenes& CpgGenes();
 
 }  // namespace molecube

@@ -6,9 +6,9 @@
 
 #include "common/controller.h"
 #include "common/range_check.h"
+#include "molecube/v1/sim_config.pb.h"
 
 namespace molecube {
-
 namespace {
 
 const char* const kInputNames[kNeuralInputs] = {
@@ -18,22 +18,20 @@ const char* const kInputNames[kNeuralInputs] = {
 
 class Neural final : public ControllerGenes {
  public:
-  const char* Name() const override { return "NEURAL"; }
+  int GeneSize(const ControllerChoice&) const override { return kNeuralGeneSize; }
 
-  int GeneSize(const ControllerSpec&) const override { return kNeuralGeneSize; }
-
-  ValueRange Range(int, const ControllerSpec& spec) const override {
-    return {-spec.neural.max_weight_steps, spec.neural.max_weight_steps};
+  ValueRange Range(int, const ControllerChoice& spec) const override {
+    return {-spec.Get<NeuralSpec>().max_weight_steps, spec.Get<NeuralSpec>().max_weight_steps};
   }
 
-  std::string ValueName(int i, const ControllerSpec&) const override {
+  std::string ValueName(int i, const ControllerChoice&) const override {
     return fmt::format("weight {} ({} <- {})", i,
                        i / kNeuralInputs == kNeuralMotorOutput ? "motor" : "message",
                        kInputNames[i % kNeuralInputs]);
   }
 
-  std::string SpecError(const ControllerSpec& spec) const override {
-    const NeuralSpec& n = spec.neural;
+  std::string SpecError(const ControllerChoice& spec) const override {
+    const NeuralSpec& n = spec.Get<NeuralSpec>();
     for (std::string error : {
              Positive("neural.weight_step", n.weight_step, 100),
              OutOfRange("neural.max_weight_steps", n.max_weight_steps, 0, 10000),
@@ -46,15 +44,15 @@ class Neural final : public ControllerGenes {
     return "";
   }
 
-  double MaxTargetVelocity(const ControllerSpec& spec) const override {
-    return spec.neural.max_velocity_rad_s;
+  double MaxTargetVelocity(const ControllerChoice& spec) const override {
+    return spec.Get<NeuralSpec>().max_velocity_rad_s;
   }
 
   // Small weights more often than large ones: each the mean of two uniform
   // draws (a triangular distribution over the range), so a random network
   // starts near its linear regime instead of saturated.
-  Gene Random(const ControllerSpec& spec, Rng& rng) const override {
-    const int m = spec.neural.max_weight_steps;
+  Gene Random(const ControllerChoice& spec, Rng& rng) const override {
+    const int m = spec.Get<NeuralSpec>().max_weight_steps;
     Gene gene;
     for (int i = 0; i < kNeuralGeneSize; ++i) {
       const int64_t a = rng.UniformInt(-m, m);
@@ -64,12 +62,38 @@ class Neural final : public ControllerGenes {
     return gene;
   }
 };
+const Neural kNeural;
 
-}  // namespace
-
-const ControllerGenes& NeuralGenes() {
-  static const Neural neural;
-  return neural;
+ControllerChoice FromProto(const google::protobuf::Message& message) {
+  const auto& m = static_cast<const v1::NeuralSpec&>(message);
+  NeuralSpec n;
+  n.weight_step = m.weight_step();
+  n.max_weight_steps = ToInt(m.max_weight_steps());
+  n.max_velocity_rad_s = m.max_velocity_rad_s();
+  n.clock_period_s = m.clock_period_s();
+  return ControllerChoice::Of(n);
 }
 
+void ToProto(const ControllerChoice& spec, google::protobuf::Message* message) {
+  const NeuralSpec& n = spec.Get<NeuralSpec>();
+  auto* m = static_cast<v1::NeuralSpec*>(message);
+  m->set_weight_step(n.weight_step);
+  m->set_max_weight_steps(static_cast<uint32_t>(n.max_weight_steps));
+  m->set_max_velocity_rad_s(n.max_velocity_rad_s);
+  m->set_clock_period_s(n.clock_period_s);
+}
+
+const bool kRegistered = RegisterControllerKind({
+    .name = NeuralSpec::kKind,
+    .hash_id = 1,  // the value it had in the schema's closed enum
+    .genes = &kNeural,
+    .defaults =
+        [] {
+          return ControllerChoice::Of(NeuralSpec{});
+        },
+    .from_proto = FromProto,
+    .to_proto = ToProto,
+});
+
+}  // namespace
 }  // namespace molecube

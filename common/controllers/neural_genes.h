@@ -16,8 +16,6 @@
 
 namespace molecube {
 
-class ControllerGenes;
-
 // A molecube network's inputs, in gene order.
 enum NeuralInput : int {
   kNeuralBias = 0,       // 1
@@ -47,13 +45,12 @@ inline constexpr int kNeuralGeneSize = int{kNeuralInputs} * int{kNeuralOutputs};
 
 // Mirrors molecube.v1.NeuralSpec.
 struct NeuralSpec {
+  static constexpr const char* kKind = "NEURAL";
   double weight_step = 0.125;       // a weight is weight_steps * weight_step
   int max_weight_steps = 32;        // |weight_steps| <= this: weights in [-4, 4]
   double max_velocity_rad_s = 8.0;  // the motor output's scale (SINE's paper maximum)
   double clock_period_s = 2.0;      // the shared clock's period; 0: no clock
   friend bool operator==(const NeuralSpec&, const NeuralSpec&) = default;
 };
-
-const ControllerGenes& NeuralGenes();
 
 }  // namespace molecube

@@ -36,7 +36,7 @@ std::vector<CalibrationItem> CalibrationSet(const SimConfig& sim) {
   Rng rng(kCalibrationSeed);
   RandomCreatureOptions options;
   options.limits = sim.Limits();
-  options.controller = sim.Controller();
+  options.controller = sim.controller;
   options.passive_fraction = 0.2;
   std::vector<CalibrationItem> items;
   for (int size : kCalibrationSizes) {

@@ -115,7 +115,7 @@ void EditableBody::Attach(int node, int parent, int face) {
 
 int EditableBody::CopyBranch(const EditableBody& from, int node) {
   MOLECUBE_CHECK(from.controller_ == controller_, "a branch of a {} body grafted on a {} body",
-                 static_cast<int>(from.controller_), static_cast<int>(controller_));
+                 from.controller_, controller_);
   std::vector<int> source;
   from.AppendPreOrder(node, &source);
   std::vector<int> copy_of(from.nodes_.size(), -1);

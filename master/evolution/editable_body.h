@@ -73,7 +73,7 @@ class EditableBody {
   };
   void AppendPreOrder(int node, std::vector<int>* out) const;
   std::vector<Node> nodes_;
-  ControllerType controller_;  // whose genes the modules carry; ToGenome keeps it
+  std::string controller_;  // whose genes the modules carry; ToGenome keeps it
 };
 
 }  // namespace molecube

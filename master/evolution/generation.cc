@@ -62,7 +62,7 @@ Individual MakeChild(OperatorKind op, const Individual& parent, const Individual
 }
 
 OperatorContext OperatorContextOf(const ExperimentConfig& config) {
-  return {config.Limits(), config.sim.Controller(), config.passive_fraction,
+  return {config.Limits(), config.sim.controller, config.passive_fraction,
           config.operator_attempts};
 }
 
@@ -72,7 +72,7 @@ Population InitialPopulation(const ExperimentConfig& config) {
 
 Population RandomPopulation(const ExperimentConfig& config, int generation) {
   Rng rng = Rng::ForStream(config.seed, static_cast<uint64_t>(generation));
-  const RandomCreatureOptions options{config.Limits(), config.sim.Controller(),
+  const RandomCreatureOptions options{config.Limits(), config.sim.controller,
                                       config.passive_fraction};
   Population population;
   population.generation = generation;

@@ -71,8 +71,8 @@ Child RedrawGenes(const Genome& a, int count, const std::vector<int>& cubes,
 
 // The gene values whose range holds more than one value, so a step is
 // possible (for SINE, in term order: amplitude, frequency, phase).
-std::vector<int> MovableValues(const ControllerSpec& spec) {
-  const ControllerGenes& genes = GenesOf(spec.type);
+std::vector<int> MovableValues(const ControllerChoice& spec) {
+  const ControllerGenes& genes = GenesOf(spec);
   std::vector<int> values;
   const int size = genes.GeneSize(spec);
   for (int i = 0; i < size; ++i) {
@@ -140,7 +140,7 @@ Child SmoothChangeMove(const Genome& a, const OperatorContext& ctx, Rng& rng) {
   const std::vector<int> movable = MovableValues(ctx.controller);
   if (cubes.empty() || movable.empty())
     return std::nullopt;
-  const ControllerGenes& genes = GenesOf(ctx.controller.type);
+  const ControllerGenes& genes = GenesOf(ctx.controller);
   Genome child = a;
   for (int m : Sample(cubes, OneToThree(static_cast<int>(cubes.size()), rng), rng)) {
     const int value = Pick(movable, rng);

@@ -19,9 +19,9 @@ namespace molecube {
 
 struct OperatorContext {
   BodyLimits limits;
-  ControllerSpec controller;      // the genes every creature carries
-  double passive_fraction = 0.0;  // for new modules (add leaf)
-  int attempts = 8;               // random tries before "not achievable"
+  ControllerChoice controller = DefaultController();  // the genes every creature carries
+  double passive_fraction = 0.0;                      // for new modules (add leaf)
+  int attempts = 8;                                   // random tries before "not achievable"
 };
 
 using Child = std::optional<Genome>;

@@ -249,7 +249,8 @@ def main():
     name = value(config, "name", '"experiment"').strip('"')
     about = [f"experiment {name}"]
     if find(block, "controller"):
-        about.append(f"controller {value(block, 'controller', '')}")
+        controller = value(block, 'controller', '').strip('"')
+        about.append(f"controller {controller}")
     if find(block, "task"):
         span = find(block, "task")
         task = value(block[span[0]:span[1]], 'type', 'LOCOMOTION').strip('"')

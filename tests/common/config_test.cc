@@ -29,13 +29,13 @@ TEST(SimConfig, PapersPhases) {
   const SimConfig c;
   EXPECT_EQ(c.RestSteps(), 300);
   EXPECT_EQ(c.MotionSteps(), 900);
-  EXPECT_DOUBLE_EQ(MaxTargetVelocity(c.directives), 8.0);
+  EXPECT_DOUBLE_EQ(MaxTargetVelocity(c.controller.Get<DirectiveSpec>()), 8.0);
 }
 
 TEST(SimConfig, FieldsAreRead) {
   const SimConfig c = ParseSimConfig("friction: 0.5\ndirectives { terms_per_directive: 1 }\n", "x");
   EXPECT_EQ(c.friction, 0.5);
-  EXPECT_EQ(c.directives.terms_per_directive, 1);
+  EXPECT_EQ(c.controller.Get<DirectiveSpec>().terms_per_directive, 1);
 }
 
 TEST(SimConfig, SyntaxErrorNamesLineAndColumn) {
@@ -62,7 +62,8 @@ TEST(SimConfig, RetiredTauInStepsIsRefusedWithItsReplacement) {
   EXPECT_NE(e.find("cfg.pbtxt"), std::string::npos) << e;
   EXPECT_NE(e.find("tau_steps is retired"), std::string::npos) << e;
   EXPECT_NE(e.find("tau_s"), std::string::npos) << e;
-  EXPECT_EQ(ParseSimConfig("directives { tau_s: 0.5 }", "x").directives.tau_s, 0.5);
+  EXPECT_EQ(ParseSimConfig("directives { tau_s: 0.5 }", "x").controller.Get<DirectiveSpec>().tau_s,
+            0.5);
 }
 
 TEST(SimConfig, ControlAndMotorSettingsAreReadAndBounded) {

@@ -12,38 +12,39 @@
 #include <nlohmann/json.hpp>
 
 #include "common/config.h"
+#include "common/controllers/cpg_genes.h"
+#include "common/controllers/neural_genes.h"
 #include "common/genome_file.h"
 #include "common/hash.h"
 #include "common/input_error.h"
 #include "common/proto_codec.h"
 #include "common/random_creature.h"
 #include "common/validity.h"
+#include "molecube/v1/genome.pb.h"
+#include "tests/worker/kind_files.h"
 
 namespace molecube {
 namespace {
 
-constexpr ControllerType kAll[] = {ControllerType::kSine, ControllerType::kNeural,
-                                   ControllerType::kCpg};
+const std::vector<std::string> kAll = {"SINE", "NEURAL", "CPG"};
 
-ControllerSpec SpecOf(ControllerType type) {
-  ControllerSpec spec;
-  spec.type = type;
-  return spec;
+ControllerChoice SpecOf(const std::string& name) {
+  return ControllerOfName(name);
 }
 
-RandomCreatureOptions OptionsOf(ControllerType type) {
-  return {{1, 20, 4}, SpecOf(type), 0.2};
+RandomCreatureOptions OptionsOf(const std::string& name) {
+  return {{1, 20, 4}, SpecOf(name), 0.2};
 }
 
-class EachController : public testing::TestWithParam<ControllerType> {};
+class EachController : public testing::TestWithParam<std::string> {};
 
 TEST_P(EachController, RandomGenesAreValidAndInRange) {
-  const ControllerSpec spec = SpecOf(GetParam());
-  const ControllerGenes& genes = GenesOf(spec.type);
+  const ControllerChoice spec = SpecOf(GetParam());
+  const ControllerGenes& genes = GenesOf(spec);
   Rng rng(101);
   for (int i = 0; i < 500; ++i) {
-    const Genome g = RandomCreature(OptionsOf(spec.type), rng);
-    ASSERT_EQ(g.controller, spec.type);
+    const Genome g = RandomCreature(OptionsOf(GetParam()), rng);
+    ASSERT_EQ(g.controller, GetParam());
     ASSERT_TRUE(CheckGenome(g, {1, 20, 4}, spec).ok());
     for (const Module& m : g.modules) {
       if (m.type == ModuleType::kPassive) {
@@ -75,19 +76,19 @@ TEST_P(EachController, EveryFormatGivesBackTheSameGenome) {
 TEST_P(EachController, AGenomeIsRefusedUnderAnotherController) {
   Rng rng(103);
   const Genome g = RandomCreature(OptionsOf(GetParam()), rng);
-  for (ControllerType other : kAll) {
+  for (const std::string& other : kAll) {
     if (other == GetParam())
       continue;
     const Validity v = CheckGenome(g, {1, 20, 4}, SpecOf(other));
     EXPECT_EQ(v.reason, InvalidReason::kControllerMismatch) << v.Message();
-    EXPECT_NE(v.detail.find(ControllerName(GetParam())), std::string::npos) << v.detail;
+    EXPECT_NE(v.detail.find(GetParam()), std::string::npos) << v.detail;
   }
 }
 
 TEST_P(EachController, AValueOutOfRangeIsRefusedWithItsName) {
-  const ControllerSpec spec = SpecOf(GetParam());
-  const ControllerGenes& genes = GenesOf(spec.type);
-  Genome g{{Module{}}, spec.type};
+  const ControllerChoice spec = SpecOf(GetParam());
+  const ControllerGenes& genes = GenesOf(spec);
+  Genome g{{Module{}}, GetParam()};
   Rng rng(104);
   g.modules[0].gene = genes.Random(spec, rng);
   for (int v = 0; v < g.modules[0].gene.size(); ++v) {
@@ -104,18 +105,59 @@ TEST_P(EachController, AValueOutOfRangeIsRefusedWithItsName) {
 
 INSTANTIATE_TEST_SUITE_P(Controllers, EachController, testing::ValuesIn(kAll),
                          [](const auto& test) {
-                           return ControllerName(test.param);
+                           return test.param;
                          });
 
-TEST(Controller, NamesParseBack) {
-  for (ControllerType type : kAll)
-    EXPECT_EQ(ParseControllerName(ControllerName(type)), type);
-  EXPECT_EQ(ParseControllerName("sine"), std::nullopt);
+// Every kind under common/controllers/ registered, with the hash id it had
+// as the schema's enum value: the static link kept them all.
+TEST(Controller, EveryBuiltInControllerIsRegisteredWithItsHashId) {
+  EXPECT_EQ(ControllerKindNames(), KindsOfSettingsFiles("common/controllers", "_genes.cc"));
+  EXPECT_EQ(FindControllerKind("SINE")->hash_id, 0);
+  EXPECT_EQ(FindControllerKind("NEURAL")->hash_id, 1);
+  EXPECT_EQ(FindControllerKind("CPG")->hash_id, 2);
+  for (const std::string& name : ControllerKindNames())
+    EXPECT_EQ(FindControllerKindById(FindControllerKind(name)->hash_id)->name, name);
+  EXPECT_EQ(FindControllerKind("sine"), nullptr);
+  EXPECT_EQ(ControllerOfName("FUZZY").kind(), "FUZZY");
+  EXPECT_NE(ControllerSpecError(ControllerOfName("FUZZY")).find("CPG, NEURAL, SINE"),
+            std::string::npos);
+}
+
+// Run stores from before the names hold the closed enum's number (field 3):
+// they decode to the same genome, with the same hash.
+TEST(Controller, AStoredGenomeFromBeforeTheNamesDecodes) {
+  Rng rng(108);
+  for (const std::string& name : {std::string("NEURAL"), std::string("CPG")}) {
+    for (int i = 0; i < 50; ++i) {
+      const Genome g = RandomCreature(OptionsOf(name), rng);
+      v1::Genome old = GenomeToProto(g);
+      old.clear_controller();
+      old.set_legacy_controller(FindControllerKind(name)->hash_id);
+      Genome back;
+      ASSERT_TRUE(GenomeFromProto(old, 30, &back).ok());
+      ASSERT_EQ(back, g);
+      ASSERT_EQ(GenomeHash(back), GenomeHash(g));
+    }
+  }
+  v1::Genome unknown;
+  unknown.add_body(0);
+  unknown.set_legacy_controller(77);
+  Genome out;
+  const Validity v = GenomeFromProto(unknown, 30, &out);
+  EXPECT_EQ(v.reason, InvalidReason::kControllerMismatch);
+  EXPECT_NE(v.detail.find("77"), std::string::npos) << v.detail;
+  // Text files spelled the enum's identifiers unquoted.
+  const Genome g = RandomCreature(OptionsOf("CPG"), rng);
+  std::string text = GenomeToText(g);
+  const size_t at = text.find("\"CPG\"");
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, 5, "CPG");
+  EXPECT_EQ(ParseGenomeText(text, "old.pbtxt", 30), g);
 }
 
 TEST(Controller, ASineGenomeKeepsItsDirectivesOnTheWire) {
   Rng rng(105);
-  const Genome g = RandomCreature(OptionsOf(ControllerType::kSine), rng);
+  const Genome g = RandomCreature(OptionsOf("SINE"), rng);
   const v1::Genome proto = GenomeToProto(g);
   EXPECT_FALSE(proto.has_controller());
   EXPECT_EQ(proto.genes_size(), 0);
@@ -127,8 +169,8 @@ TEST(Controller, ASineGenomeKeepsItsDirectivesOnTheWire) {
 TEST(Controller, TheSameBodyHashesApartUnderEachController) {
   Genome g{{Module{}}};
   std::set<uint64_t> hashes;
-  for (ControllerType type : kAll) {
-    g.controller = type;
+  for (const std::string& name : kAll) {
+    g.controller = name;
     g.modules[0].gene = Gene{1, 2, 3, 4, 5, 6};
     hashes.insert(GenomeHash(g));
   }
@@ -137,7 +179,7 @@ TEST(Controller, TheSameBodyHashesApartUnderEachController) {
 
 TEST(Controller, MixedOrMiscountedWireFormsAreRefused) {
   Rng rng(106);
-  const Genome neural = RandomCreature(OptionsOf(ControllerType::kNeural), rng);
+  const Genome neural = RandomCreature(OptionsOf("NEURAL"), rng);
   Genome out;
 
   v1::Genome with_directives = GenomeToProto(neural);
@@ -169,20 +211,29 @@ TEST(Controller, MixedOrMiscountedWireFormsAreRefused) {
 TEST(Controller, TheSimConfigCarriesTheControllerAndItsSettings) {
   const SimConfig neural = ParseSimConfig(
       "controller: NEURAL\nneural { weight_step: 0.25 clock_period_s: 0 }\n", "n.pbtxt");
-  EXPECT_EQ(neural.controller, ControllerType::kNeural);
-  EXPECT_EQ(neural.neural.weight_step, 0.25);
-  EXPECT_EQ(neural.neural.clock_period_s, 0.0);
+  EXPECT_EQ(neural.controller.kind(), "NEURAL");
+  EXPECT_EQ(neural.controller.Get<NeuralSpec>().weight_step, 0.25);
+  EXPECT_EQ(neural.controller.Get<NeuralSpec>().clock_period_s, 0.0);
   EXPECT_EQ(SimConfigFromProto(SimConfigToProto(neural)), neural);
 
   const SimConfig cpg =
       ParseSimConfig("controller: CPG\ncpg { max_feedback_steps: 0 lag_divisions: 8 }\n", "c");
-  EXPECT_EQ(cpg.controller, ControllerType::kCpg);
+  EXPECT_EQ(cpg.controller.kind(), "CPG");
   EXPECT_EQ(SimConfigFromProto(SimConfigToProto(cpg)), cpg);
-  EXPECT_EQ(cpg.Controller().cpg.lag_divisions, 8);
+  EXPECT_EQ(cpg.controller.Get<CpgSpec>().lag_divisions, 8);
+  EXPECT_EQ(ParseSimConfig("controller: \"CPG\"\n", "c"), ParseSimConfig("controller: CPG\n", "c"));
 
-  // SINE writes none of the controller fields: its config bytes are unchanged.
+  // Only the chosen controller's settings are written.
+  const v1::SimConfig neural_proto = SimConfigToProto(neural);
+  EXPECT_EQ(neural_proto.controller(), "NEURAL");
+  EXPECT_TRUE(neural_proto.has_neural());
+  EXPECT_FALSE(neural_proto.has_cpg());
+  EXPECT_FALSE(neural_proto.has_directives());
+
+  // SINE writes its directives and no name: its config bytes are unchanged.
   const v1::SimConfig sine = SimConfigToProto(SimConfig{});
   EXPECT_FALSE(sine.has_controller());
+  EXPECT_TRUE(sine.has_directives());
   EXPECT_FALSE(sine.has_neural());
   EXPECT_FALSE(sine.has_cpg());
 }
@@ -195,6 +246,7 @@ TEST(Controller, BadControllerSettingsAreRefusedWithTheFieldNamed) {
            {"controller: CPG\ncpg { lag_divisions: 0 }", "cpg.lag_divisions"},
            {"controller: CPG\ncpg { coupling_step: 0 }", "cpg.coupling_step"},
            {"directives { phase_divisions: 40000 }", "directives.phase_divisions"},
+           {"controller: \"FUZZY\"", "controller = \"FUZZY\""},
        }) {
     try {
       ParseSimConfig(text, "bad.pbtxt");
@@ -206,12 +258,12 @@ TEST(Controller, BadControllerSettingsAreRefusedWithTheFieldNamed) {
 }
 
 TEST(Controller, NeuralWeightsAreDrawnNearZeroMoreOften) {
-  const ControllerSpec spec = SpecOf(ControllerType::kNeural);
+  const ControllerChoice spec = SpecOf("NEURAL");
   Rng rng(107);
   int small = 0, large = 0, total = 0;
-  const int m = spec.neural.max_weight_steps;
+  const int m = spec.Get<NeuralSpec>().max_weight_steps;
   for (int i = 0; i < 2000; ++i) {
-    for (int w : NeuralGenes().Random(spec, rng)) {
+    for (int w : GenesOf(spec).Random(spec, rng)) {
       small += std::abs(w) <= m / 4 ? 1 : 0;
       large += std::abs(w) > 3 * m / 4 ? 1 : 0;
       ++total;

@@ -27,7 +27,7 @@ TEST(GenomeFile, ExamplesLoadAndAreValid) {
   for (const char* name : {"single", "passive_block", "walker", "limits"}) {
     const Genome g =
         LoadGenomeFile(std::string(MOLECUBE_SOURCE_DIR) + "/examples/" + name + ".pbtxt", 30);
-    EXPECT_TRUE(CheckGenome(g, {1, 30, 4}, DirectiveSpec{}).ok()) << name;
+    EXPECT_TRUE(CheckGenome(g, {1, 30, 4}, DefaultController()).ok()) << name;
   }
 }
 

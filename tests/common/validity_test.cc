@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/directive.h"
 #include "common/random_creature.h"
 
 namespace molecube {
@@ -27,7 +28,7 @@ Module Passive(uint8_t mask) {
 }
 
 Validity Check(const Genome& g, BodyLimits limits = {1, 30, 4}) {
-  return CheckGenome(g, limits, DirectiveSpec{});
+  return CheckGenome(g, limits, DefaultController());
 }
 
 // A chain root -> front -> front.

@@ -13,7 +13,7 @@ import time
 BIN = os.environ.get("MOLECUBE_BIN", "build/bin")
 SOURCE = os.environ.get("MOLECUBE_SOURCE_DIR", ".")
 # common/wire.h kProtocolVersion, for the tests that speak the wire format by hand.
-PROTOCOL_VERSION = 2
+PROTOCOL_VERSION = 3
 
 # Small enough for seconds per run on 2 cores, large enough that every
 # generation has work for several workers.

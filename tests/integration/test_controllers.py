@@ -51,7 +51,7 @@ class QuickExperiments(unittest.TestCase):
                 best = report_best(run)
                 with open(best) as f:
                     text = f.read()
-                self.assertIn(f"controller: {controller}", text)
+                self.assertIn(f'controller: "{controller}"', text)
                 self.assertEqual(sim_json(best)["fitness"].hex(), summary["best_fitness"].hex(), name)
                 exported = subprocess.run([f"{BIN}/molecube-master", "report", "--run-dir", run.run_dir,
                                            "--export", "best"], capture_output=True, text=True)

@@ -34,16 +34,16 @@ std::vector<ModuleKey> Keys(const Genome& g) {
   return keys;
 }
 
-OperatorContext ContextOf(ControllerType type) {
+OperatorContext ContextOf(const std::string& type) {
   OperatorContext ctx;
   ctx.limits = {4, 16, 4};
-  ctx.controller.type = type;
+  ctx.controller = ControllerOfName(type);
   ctx.passive_fraction = 0.2;
   return ctx;
 }
 
-void ExpectGenesInRange(const Genome& g, const ControllerSpec& spec) {
-  const ControllerGenes& genes = GenesOf(spec.type);
+void ExpectGenesInRange(const Genome& g, const ControllerChoice& spec) {
+  const ControllerGenes& genes = GenesOf(spec);
   for (const Module& m : g.modules) {
     for (int v = 0; v < m.gene.size(); ++v) {
       ASSERT_GE(m.gene[v], genes.Range(v, spec).low);
@@ -52,7 +52,7 @@ void ExpectGenesInRange(const Genome& g, const ControllerSpec& spec) {
   }
 }
 
-class ControllerOperators : public testing::TestWithParam<ControllerType> {
+class ControllerOperators : public testing::TestWithParam<std::string> {
  protected:
   // Runs op on kTrials random pairs and checks each child; returns the
   // share of trials that produced one.
@@ -174,11 +174,9 @@ TEST_P(ControllerOperators, TheFallbackRedrawsOneGene) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Controllers, ControllerOperators,
-                         testing::Values(ControllerType::kSine, ControllerType::kNeural,
-                                         ControllerType::kCpg),
+INSTANTIATE_TEST_SUITE_P(Controllers, ControllerOperators, testing::Values("SINE", "NEURAL", "CPG"),
                          [](const auto& test) {
-                           return ControllerName(test.param);
+                           return test.param;
                          });
 
 }  // namespace

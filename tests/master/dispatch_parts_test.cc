@@ -224,11 +224,12 @@ TEST(PhysicsCheck, TheCalibrationSetIsValidAndFixedForRandomSimConfigs) {
     SimConfig sim;
     sim.max_modules = static_cast<int>(rng.UniformInt(1, 40));
     sim.trials.count = static_cast<int>(rng.UniformInt(1, 8));
-    sim.directives.max_amplitude_steps = static_cast<int>(rng.UniformInt(1, 8));
+    sim.controller.Get<DirectiveSpec>().max_amplitude_steps =
+        static_cast<int>(rng.UniformInt(1, 8));
     const std::vector<CalibrationItem> items = CalibrationSet(sim);
     ASSERT_EQ(items.size(), sim.trials.count > 1 ? 6u : 3u);
     for (const CalibrationItem& item : items) {
-      EXPECT_TRUE(CheckGenome(item.genome, sim.Limits(), sim.directives).ok()) << "round " << round;
+      EXPECT_TRUE(CheckGenome(item.genome, sim.Limits(), sim.controller).ok()) << "round " << round;
       EXPECT_LT(item.trial, sim.trials.count);
     }
     const std::vector<CalibrationItem> again = CalibrationSet(sim);

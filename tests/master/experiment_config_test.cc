@@ -40,7 +40,7 @@ TEST(ExperimentConfig, DefaultsAreThePapers) {
   EXPECT_EQ(c.parent_selection, ParentSelection::kUniform);
   EXPECT_EQ(c.sim.rest_s, 5.0);
   EXPECT_EQ(c.sim.motion_s, 15.0);
-  EXPECT_EQ(c.sim.directives.terms_per_directive, 2);
+  EXPECT_EQ(c.sim.controller.Get<DirectiveSpec>().terms_per_directive, 2);
   EXPECT_EQ(ExperimentConfigError(c), "");
 }
 

@@ -39,7 +39,7 @@ TEST(Generation, InitialPopulationIsValidAndSized) {
   const Population p = InitialPopulation(config);
   ASSERT_EQ(p.individuals.size(), 64u);
   for (const Individual& i : p.individuals) {
-    EXPECT_TRUE(CheckGenome(i.genome, config.Limits(), config.sim.directives).ok());
+    EXPECT_TRUE(CheckGenome(i.genome, config.Limits(), config.sim.controller).ok());
     EXPECT_FALSE(i.result.has_value());
     EXPECT_FALSE(i.origin.op.has_value());
     EXPECT_EQ(i.born, 0);
@@ -76,7 +76,7 @@ TEST(Generation, KeptCreaturesCarryOverUnchangedWithTheirResults) {
     }
     EXPECT_EQ(child.origin.parent_b.has_value(),
               IsCrossover(*child.origin.op) && !child.origin.fallback);
-    EXPECT_TRUE(CheckGenome(child.genome, config.Limits(), config.sim.directives).ok());
+    EXPECT_TRUE(CheckGenome(child.genome, config.Limits(), config.sim.controller).ok());
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/directive.h"
 #include "common/lattice.h"
 #include "common/random_creature.h"
 

@@ -13,9 +13,6 @@
 #include "common/controllers/cpg_genes.h"
 #include "common/random_creature.h"
 #include "worker/sim/controller.h"
-#include "worker/sim/controllers/cpg_controller.h"
-#include "worker/sim/controllers/neural_controller.h"
-#include "worker/sim/controllers/sine_controller.h"
 #include "worker/sim/simulator.h"
 
 namespace molecube::sim {
@@ -32,7 +29,7 @@ struct Tape {
 // original runtime comes back when it goes.
 class Recording {
  public:
-  Recording(ControllerType type, ControllerFactory original, Tape* tape)
+  Recording(std::string type, ControllerFactory original, Tape* tape)
       : type_(type), original_(original) {
     RegisterControllerRuntime(
         type, [original, tape](const Genome& genome, const CreatureLayout& layout,
@@ -62,7 +59,7 @@ class Recording {
   ~Recording() { RegisterControllerRuntime(type_, original_); }
 
  private:
-  ControllerType type_;
+  std::string type_;
   ControllerFactory original_;
 };
 
@@ -75,16 +72,16 @@ Tape Record(const Genome& genome, SimConfig config, int divisor, ControllerFacto
   config.time_step_s /= divisor;
   Tape tape;
   {
-    Recording recording(config.controller, runtime, &tape);
+    Recording recording(config.controller.kind(), runtime, &tape);
     const EvaluationResult r = Evaluate(genome, config);
     EXPECT_EQ(r.status, EvalStatus::kOk) << r.reason;
   }
   return tape;
 }
 
-SimConfig ShortRun(ControllerType controller) {
+SimConfig ShortRun(const std::string& controller) {
   SimConfig config;
-  config.controller = controller;
+  config.controller = ControllerOfName(controller);
   config.rest_s = 0.5;
   config.motion_s = 2;
   return config;
@@ -95,7 +92,7 @@ std::vector<Genome> Creatures(const SimConfig& config, int count, uint64_t seed,
                               void (*edit)(Gene&) = nullptr) {
   RandomCreatureOptions options;
   options.limits = {4, 10, 4};
-  options.controller = config.Controller();
+  options.controller = config.controller;
   options.passive_fraction = 0.2;
   Rng rng(seed);
   std::vector<Genome> genomes;
@@ -109,52 +106,45 @@ std::vector<Genome> Creatures(const SimConfig& config, int count, uint64_t seed,
   return genomes;
 }
 
-// The runtime the registry holds for the type (worker/sim/controller.cc).
-ControllerFactory Runtime(ControllerType type) {
-  switch (type) {
-    case ControllerType::kNeural:
-      return MakeNeuralController;
-    case ControllerType::kCpg:
-      return MakeCpgController;
-    default:
-      return MakeSineController;
-  }
+// The runtime the registry holds for the controller (worker/sim/controller.h).
+ControllerFactory Runtime(const std::string& name) {
+  return *FindControllerRuntime(name);
 }
 
 TEST(ControlRate, TicksStayPutWhenThePhysicsStepIsHalvedOrQuartered) {
-  const SimConfig config = ShortRun(ControllerType::kNeural);
+  const SimConfig config = ShortRun("NEURAL");
   // NEURAL is closed loop: its targets differ, its ticks must not.
   for (const Genome& genome : Creatures(config, 4, 11)) {
-    const Tape base = Record(genome, config, 1, Runtime(ControllerType::kNeural));
+    const Tape base = Record(genome, config, 1, Runtime("NEURAL"));
     ASSERT_EQ(base.times.size(), 120u);  // 2 s at 60 Hz
     for (int k = 0; k < 120; ++k)
       ASSERT_EQ(base.times[k], k * (1.0 / 60)) << "tick " << k;
     for (int divisor : {2, 4}) {
-      const Tape finer = Record(genome, config, divisor, Runtime(ControllerType::kNeural));
+      const Tape finer = Record(genome, config, divisor, Runtime("NEURAL"));
       EXPECT_TRUE(SameBits(base.times, finer.times)) << "time_step_s / " << divisor;
     }
   }
 }
 
 TEST(ControlRate, OpenLoopTargetsAreTheSameBitForBitAtAFinerStep) {
-  const SimConfig sine = ShortRun(ControllerType::kSine);
+  const SimConfig sine = ShortRun("SINE");
   // CPG without feedback is open loop too: it integrates at the control
   // rate, so its phases see the same steps.
-  const SimConfig cpg = ShortRun(ControllerType::kCpg);
+  const SimConfig cpg = ShortRun("CPG");
   auto no_feedback = [](Gene& gene) {
     gene.set(kCpgFeedback, 0);
   };
   for (const auto& [config, genomes] : {std::pair{sine, Creatures(sine, 5, 21)},
                                         std::pair{cpg, Creatures(cpg, 5, 22, no_feedback)}}) {
     for (const Genome& genome : genomes) {
-      const Tape base = Record(genome, config, 1, Runtime(config.controller));
+      const Tape base = Record(genome, config, 1, Runtime(config.controller.kind()));
       for (int divisor : {2, 4}) {
-        const Tape finer = Record(genome, config, divisor, Runtime(config.controller));
+        const Tape finer = Record(genome, config, divisor, Runtime(config.controller.kind()));
         ASSERT_EQ(base.targets.size(), finer.targets.size());
         for (size_t k = 0; k < base.targets.size(); ++k)
           ASSERT_TRUE(SameBits(base.targets[k], finer.targets[k]))
-              << "controller " << static_cast<int>(config.controller) << ", time_step_s / "
-              << divisor << ", tick " << k;
+              << "controller " << config.controller.kind() << ", time_step_s / " << divisor
+              << ", tick " << k;
       }
     }
   }
@@ -164,7 +154,7 @@ TEST(ControlRate, OpenLoopTargetsAreTheSameBitForBitAtAFinerStep) {
 // tick samples depends on the physics step: NEURAL's evolved gaits did not
 // converge in the step until the controller read the encoder's velocity.
 TEST(ControlRate, AJointsVelocityIsItsAnglesChangeOverTheLastPeriod) {
-  for (ControllerType type : {ControllerType::kNeural, ControllerType::kSine}) {
+  for (const std::string type : {"NEURAL", "SINE"}) {
     const SimConfig config = ShortRun(type);
     for (const Genome& genome : Creatures(config, 4, 41)) {
       for (int divisor : {1, 4}) {
@@ -187,10 +177,10 @@ TEST(ControlRate, AJointsVelocityIsItsAnglesChangeOverTheLastPeriod) {
 }
 
 TEST(ControlRate, ASlowerRateTicksLessOftenAndHoldsBetweenTicks) {
-  SimConfig config = ShortRun(ControllerType::kSine);
+  SimConfig config = ShortRun("SINE");
   config.control.rate_hz = 20;
   const Genome genome = Creatures(config, 1, 31).front();
-  const Tape tape = Record(genome, config, 1, Runtime(ControllerType::kSine));
+  const Tape tape = Record(genome, config, 1, Runtime("SINE"));
   ASSERT_EQ(tape.times.size(), 40u);  // 2 s at 20 Hz
   EXPECT_EQ(tape.times[1], 1 / 20.0);
 }

@@ -11,6 +11,9 @@
 #include <gtest/gtest.h>
 
 #include "common/controller.h"
+#include "common/controllers/cpg_genes.h"
+#include "common/controllers/neural_genes.h"
+#include "common/directive.h"
 #include "common/hash.h"
 #include "common/lattice.h"
 #include "common/portable_math.h"
@@ -19,6 +22,7 @@
 #include "common/representations/rigid_groups_spec.h"
 #include "common/validity.h"
 #include "master/evolution/operators.h"
+#include "tests/worker/kind_files.h"
 #include "worker/sim/controllers/molecube_tree.h"
 #include "worker/sim/simulator.h"
 
@@ -27,16 +31,18 @@ namespace {
 
 // --- A fourth controller, in this file alone: every joint turns at a
 // constant velocity, its gene's one value in rad/s.
-constexpr auto kToy = static_cast<ControllerType>(200);
+struct ToySpec {
+  static constexpr const char* kKind = "TOY";
+  friend bool operator==(const ToySpec&, const ToySpec&) = default;
+};
 
 class ToyGenes final : public ControllerGenes {
  public:
-  const char* Name() const override { return "TOY"; }
-  int GeneSize(const ControllerSpec&) const override { return 1; }
-  ValueRange Range(int, const ControllerSpec&) const override { return {-4, 4}; }
-  std::string ValueName(int, const ControllerSpec&) const override { return "velocity"; }
-  std::string SpecError(const ControllerSpec&) const override { return ""; }
-  double MaxTargetVelocity(const ControllerSpec&) const override { return 4; }
+  int GeneSize(const ControllerChoice&) const override { return 1; }
+  ValueRange Range(int, const ControllerChoice&) const override { return {-4, 4}; }
+  std::string ValueName(int, const ControllerChoice&) const override { return "velocity"; }
+  std::string SpecError(const ControllerChoice&) const override { return ""; }
+  double MaxTargetVelocity(const ControllerChoice&) const override { return 4; }
 };
 
 class ToyController final : public Controller {
@@ -57,8 +63,11 @@ class ToyController final : public Controller {
 const ToyGenes kToyGenes;
 
 void RegisterToy() {
-  RegisterController(kToy, &kToyGenes);
-  RegisterControllerRuntime(kToy,
+  RegisterControllerKind(
+      {.name = ToySpec::kKind, .hash_id = 200, .genes = &kToyGenes, .defaults = [] {
+         return ControllerChoice::Of(ToySpec{});
+       }});
+  RegisterControllerRuntime(ToySpec::kKind,
                             [](const Genome& g, const CreatureLayout& layout, const SimConfig&) {
                               return std::make_unique<ToyController>(g, layout);
                             });
@@ -67,23 +76,23 @@ void RegisterToy() {
 TEST(ToyController, RegisteredInOneFileItEvolvesAndRuns) {
   RegisterToy();
   SimConfig config;
-  config.controller = kToy;
+  config.controller = ControllerChoice::Of(ToySpec{});
   config.motion_s = 1.0;
   ASSERT_EQ(SimConfigError(config), "");
 
   // Random creatures and every operator work through the seam.
-  const RandomCreatureOptions options{{2, 8, 4}, config.Controller(), 0.2};
+  const RandomCreatureOptions options{{2, 8, 4}, config.controller, 0.2};
   OperatorContext ctx;
   ctx.limits = options.limits;
-  ctx.controller = config.Controller();
+  ctx.controller = config.controller;
   Rng rng(5);
   for (int i = 0; i < 50; ++i) {
     const Genome a = RandomCreature(options, rng);
     const Genome b = RandomCreature(options, rng);
-    ASSERT_TRUE(CheckGenome(a, options.limits, config.Controller()).ok());
+    ASSERT_TRUE(CheckGenome(a, options.limits, config.controller).ok());
     for (int op = 0; op < kOperatorCount; ++op) {
       if (const Child child = ApplyOperator(OperatorAt(op), a, b, ctx, rng)) {
-        ASSERT_TRUE(CheckGenome(*child, options.limits, config.Controller()).ok())
+        ASSERT_TRUE(CheckGenome(*child, options.limits, config.controller).ok())
             << OperatorName(OperatorAt(op));
       }
     }
@@ -91,7 +100,7 @@ TEST(ToyController, RegisteredInOneFileItEvolvesAndRuns) {
   }
 
   // One molecube at +3 rad/s turns 3 rad in its second of motion.
-  Genome spinner{{Module{}}, kToy};
+  Genome spinner{{Module{}}, ToySpec::kKind};
   spinner.modules[0].gene = Gene{3};
   double rest = 0, end = 0;
   const EvaluationResult r =
@@ -105,10 +114,21 @@ TEST(ToyController, RegisteredInOneFileItEvolvesAndRuns) {
   EXPECT_NEAR(std::remainder(end - rest - 3.0, 2 * std::numbers::pi), 0.0, 0.15);
 }
 
+// Every controller kind has its runtime, each from its own file: the static
+// link kept them all.
+TEST(Controllers, EveryBuiltInControllerIsRegisteredWithItsRuntime) {
+  const std::vector<std::string> kinds = KindsOfSettingsFiles("common/controllers", "_genes.cc");
+  EXPECT_EQ(KindsOfSettingsFiles("worker/sim/controllers", "_controller.cc"), kinds);
+  for (const std::string& kind : kinds) {
+    EXPECT_NE(FindControllerKind(kind), nullptr) << kind;
+    EXPECT_NE(FindControllerRuntime(kind), nullptr) << kind;
+  }
+}
+
 // --- Hand-made cases of the built-in controllers.
 
 // A chain of molecubes along +y (each on its parent's front face).
-Genome Chain(int n, ControllerType type, const Gene& gene) {
+Genome Chain(int n, const std::string& type, const Gene& gene) {
   Genome g;
   g.controller = type;
   for (int i = 0; i < n; ++i) {
@@ -151,25 +171,24 @@ constexpr int kMessage = int{kNeuralMessageOutput} * int{kNeuralInputs};
 
 TEST(NeuralController, TheMotorIsTheSoftsignOfItsWeightedInputs) {
   SimConfig config;
-  config.controller = ControllerType::kNeural;
+  config.controller = ControllerOfName("NEURAL");
   // Bias weight 8 steps = 1.0; the joint is at angle 0, so cos = 1 adds
   // weight 4 steps = 0.5: the motor sum is 1.5, softsign 0.6, times 8 rad/s.
-  const Genome g = Chain(1, ControllerType::kNeural,
-                         NeuralGene({{kMotor + kNeuralBias, 8}, {kMotor + kNeuralCosAngle, 4}}));
+  const Genome g =
+      Chain(1, "NEURAL", NeuralGene({{kMotor + kNeuralBias, 8}, {kMotor + kNeuralCosAngle, 4}}));
   const auto targets = TargetsOf(g, config, 1);
   EXPECT_DOUBLE_EQ(targets[0][0], 8.0 * 1.5 / 2.5);
 }
 
 TEST(NeuralController, AMessageReachesTheChildOneStepLater) {
   SimConfig config;
-  config.controller = ControllerType::kNeural;
-  config.neural.clock_period_s = 0;
+  config.controller = ControllerOfName("NEURAL");
+  config.controller.Get<NeuralSpec>().clock_period_s = 0;
   // Every module: message = softsign(1.0 * bias) = 0.5; motor = 1.0 * the
   // parent's last message. The root has no parent: its motor stays 0. The
   // child hears 0 at the first step, then 0.5: 8 * softsign(0.5) = 8/3.
-  const Genome g =
-      Chain(2, ControllerType::kNeural,
-            NeuralGene({{kMessage + kNeuralBias, 8}, {kMotor + kNeuralParentMessage, 8}}));
+  const Genome g = Chain(
+      2, "NEURAL", NeuralGene({{kMessage + kNeuralBias, 8}, {kMotor + kNeuralParentMessage, 8}}));
   const auto targets = TargetsOf(g, config, 3);
   EXPECT_EQ(targets[0][0], 0.0);
   EXPECT_EQ(targets[0][1], 0.0);
@@ -180,9 +199,9 @@ TEST(NeuralController, AMessageReachesTheChildOneStepLater) {
 
 TEST(NeuralController, TheClockDrivesAGaitWithNoOtherInput) {
   SimConfig config;
-  config.controller = ControllerType::kNeural;
-  config.neural.clock_period_s = 2.0;
-  const Genome g = Chain(1, ControllerType::kNeural, NeuralGene({{kMotor + kNeuralClockSin, 8}}));
+  config.controller = ControllerOfName("NEURAL");
+  config.controller.Get<NeuralSpec>().clock_period_s = 2.0;
+  const Genome g = Chain(1, "NEURAL", NeuralGene({{kMotor + kNeuralClockSin, 8}}));
   const auto targets = TargetsOf(g, config, 61);
   for (int s : {0, 15, 30, 45, 60}) {
     const double t = s * config.time_step_s;  // as the loop computes it
@@ -193,11 +212,11 @@ TEST(NeuralController, TheClockDrivesAGaitWithNoOtherInput) {
 
 TEST(CpgController, AnUncoupledOscillatorRunsAtItsFrequency) {
   SimConfig config;
-  config.controller = ControllerType::kCpg;
+  config.controller = ControllerOfName("CPG");
   Gene osc;
   for (int v : {16, 8, 0, 0, 0})  // A = 2 rad/s, omega = pi rad/s, no coupling, no feedback
     osc.push_back(v);
-  const Genome g = Chain(1, ControllerType::kCpg, osc);
+  const Genome g = Chain(1, "CPG", osc);
   const auto targets = TargetsOf(g, config, 31);
   // Euler with a constant rate is exact: phi(s) = s dt pi.
   for (int s : {0, 10, 30}) {
@@ -209,13 +228,13 @@ TEST(CpgController, AnUncoupledOscillatorRunsAtItsFrequency) {
 
 TEST(CpgController, CoupledOscillatorsLockAtTheirLag) {
   SimConfig config;
-  config.controller = ControllerType::kCpg;
+  config.controller = ControllerOfName("CPG");
   // Same frequency, coupling 2 rad/s, lag 4 of 16 divisions = pi/2: the
   // child settles a quarter period behind its parent.
   Gene osc;
   for (int v : {16, 8, 8, 4, 0})
     osc.push_back(v);
-  const Genome g = Chain(2, ControllerType::kCpg, osc);
+  const Genome g = Chain(2, "CPG", osc);
   const auto targets = TargetsOf(g, config, 1200);
   // At the end, child(t) = parent(t - a quarter period): compare with the
   // parent's target 30 steps (1/4 of 2 s at 60 Hz) earlier.
@@ -231,7 +250,7 @@ TEST(Sensors, ReadTheWorld) {
   for (RepresentationChoice representation : {RepresentationChoice::Of(RigidGroupsSpec{})}) {
     SimConfig config;
     config.representation = representation;
-    const Genome g = Chain(2, ControllerType::kSine, SineGene({{16, 0, 32}, {0, 0, 0}}));
+    const Genome g = Chain(2, "SINE", SineGene({{16, 0, 32}, {0, 0, 0}}));
     PreparedCreature creature = Prepare(g, config);
     // At assembly, resting: gravity is straight down in every module's axes.
     const Eigen::Vector3d gravity = GravityDirection(config);
@@ -270,7 +289,7 @@ TEST(MolecubeTree, LooksThroughPassiveModules) {
   leaf.gene = root.gene;
   g.modules = {root, passive, leaf, leaf};
   SimConfig config;
-  ASSERT_TRUE(CheckGenome(g, config.Limits(), config.Controller()).ok());
+  ASSERT_TRUE(CheckGenome(g, config.Limits(), config.controller).ok());
   const PreparedCreature creature = Prepare(g, config);
   const MolecubeTree tree = BuildMolecubeTree(g, creature.layout);
   ASSERT_EQ(tree.parent.size(), 3u);  // joints: modules 0, 2, 3
@@ -283,18 +302,18 @@ TEST(MolecubeTree, LooksThroughPassiveModules) {
 }
 
 TEST(Controllers, NeuralAndCpgEvaluationsAreBitwiseRepeatable) {
-  for (ControllerType type : {ControllerType::kNeural, ControllerType::kCpg}) {
+  for (const std::string type : {"NEURAL", "CPG"}) {
     SimConfig config;
-    config.controller = type;
+    config.controller = ControllerOfName(type);
     config.motion_s = 4;
-    const RandomCreatureOptions options{{3, 10, 4}, config.Controller(), 0.2};
+    const RandomCreatureOptions options{{3, 10, 4}, config.controller, 0.2};
     Rng rng(9);
     for (int i = 0; i < 6; ++i) {
       const Genome g = RandomCreature(options, rng);
       const EvaluationResult first = Evaluate(g, config);
       const EvaluationResult second = Evaluate(g, config);
       ASSERT_EQ(first.status, EvalStatus::kOk) << first.reason;
-      ASSERT_TRUE(first.SameOutcome(second)) << ControllerName(type) << " creature " << i;
+      ASSERT_TRUE(first.SameOutcome(second)) << type << " creature " << i;
     }
   }
 }

@@ -12,13 +12,14 @@
 
 namespace molecube {
 
-// dir: relative to the source tree ("common/tasks"). Sorted.
-inline std::vector<std::string> KindsOfSettingsFiles(const std::string& dir) {
+// dir: relative to the source tree ("common/tasks"); suffix: what ends the
+// name of a kind's file there. Sorted.
+inline std::vector<std::string> KindsOfSettingsFiles(const std::string& dir,
+                                                     const std::string& suffix = "_spec.cc") {
   std::vector<std::string> kinds;
   for (const auto& entry :
        std::filesystem::directory_iterator(std::string(MOLECUBE_SOURCE_DIR) + "/" + dir)) {
     const std::string name = entry.path().filename().string();
-    const std::string suffix = "_spec.cc";
     if (name.size() <= suffix.size() || !name.ends_with(suffix))
       continue;
     std::string kind = name.substr(0, name.size() - suffix.size());

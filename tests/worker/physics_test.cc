@@ -407,8 +407,9 @@ TEST_P(Physics, ZeroGravityConservesMomentum) {
     for (int step = 0; step < 600; ++step) {
       for (size_t j = 0; j < scene.layout.joints.size(); ++j) {
         scene.world->SetMotorTarget(
-            static_cast<int>(j), TargetVelocity(genome.modules[scene.layout.joints[j].module].gene,
-                                                config.directives, step * config.time_step_s));
+            static_cast<int>(j),
+            TargetVelocity(genome.modules[scene.layout.joints[j].module].gene,
+                           config.controller.Get<DirectiveSpec>(), step * config.time_step_s));
       }
       scene.world->Step();
       // Scales: the momentum the parts carry one by one.

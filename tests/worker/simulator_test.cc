@@ -140,13 +140,13 @@ TEST(Simulator, DirectiveFollowsSimulatedTimeAtAnyTimeStep) {
 // the same physics as that finer step, bit for bit, with the controller at
 // the same ticks (random SINE and NEURAL creatures, each trial).
 TEST(Simulator, ASubstepIsAPhysicsStepOfItsOwn) {
-  for (const ControllerType controller : {ControllerType::kSine, ControllerType::kNeural}) {
+  for (const char* controller : {"SINE", "NEURAL"}) {
     SimConfig coarse;
     // The rigid groups: the articulated tree holds its rows over the step,
     // and the servo's position loop runs once per time_step_s.
     coarse.representation = RepresentationChoice::Of(RigidGroupsSpec{});
     coarse.motor.position_gain_per_s = 0;
-    coarse.controller = controller;
+    coarse.controller = ControllerOfName(controller);
     coarse.rest_s = 0.5;
     coarse.motion_s = 1;
     coarse.solver.substeps = 4;
@@ -159,7 +159,7 @@ TEST(Simulator, ASubstepIsAPhysicsStepOfItsOwn) {
     EXPECT_EQ(coarse.PhysicsStepS(), fine.PhysicsStepS());
     RandomCreatureOptions options;
     options.limits = {4, 10, 4};
-    options.controller = coarse.Controller();
+    options.controller = coarse.controller;
     Rng rng(91);
     for (int i = 0; i < 4; ++i) {
       const Genome genome = RandomCreature(4 + 2 * i, options, rng);

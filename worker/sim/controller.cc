@@ -1,29 +1,21 @@
 #include "worker/sim/controller.h"
 
-#include <map>
-
 #include <Eigen/Geometry>
 
 #include "common/check.h"
+#include "common/kind_registry.h"
 #include "worker/sim/bullet_eigen.h"
-#include "worker/sim/controllers/cpg_controller.h"
-#include "worker/sim/controllers/neural_controller.h"
-#include "worker/sim/controllers/sine_controller.h"
 #include "worker/sim/world_settings.h"
 
 namespace molecube::sim {
 
 namespace {
 
-// The registry. A new controller adds its line here.
-std::map<ControllerType, ControllerFactory>& Registry() {
-  static std::map<ControllerType, ControllerFactory> registry{
-      {ControllerType::kSine, MakeSineController},
-      {ControllerType::kNeural, MakeNeuralController},
-      {ControllerType::kCpg, MakeCpgController},
-  };
-  return registry;
-}
+struct Runtime {
+  std::string name;
+  ControllerFactory make;
+};
+using Registry = KindRegistry<Runtime>;
 
 }  // namespace
 
@@ -66,14 +58,23 @@ std::array<double, 2> Sensors::TaskSensors(int joint) const {
 
 std::unique_ptr<Controller> MakeController(const Genome& genome, const CreatureLayout& layout,
                                            const SimConfig& config) {
-  const auto it = Registry().find(config.controller);
-  MOLECUBE_CHECK(it != Registry().end(), "no runtime registered for controller {}",
-                 static_cast<int>(config.controller));
-  return it->second(genome, layout, config);
+  const Runtime* runtime = Registry::Find(config.controller.kind());
+  MOLECUBE_CHECK(runtime != nullptr, "no runtime registered for controller {}",
+                 config.controller.kind());
+  return runtime->make(genome, layout, config);
 }
 
-void RegisterControllerRuntime(ControllerType type, ControllerFactory factory) {
-  Registry()[type] = std::move(factory);
+bool RegisterControllerRuntime(std::string_view name, ControllerFactory factory) {
+  return Registry::Register({std::string(name), std::move(factory)});
+}
+
+const ControllerFactory* FindControllerRuntime(std::string_view name) {
+  const Runtime* runtime = Registry::Find(name);
+  return runtime == nullptr ? nullptr : &runtime->make;
+}
+
+std::vector<std::string> ControllerRuntimeNames() {
+  return Registry::Names();
 }
 
 }  // namespace molecube::sim

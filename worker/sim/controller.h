@@ -4,14 +4,18 @@
 // the controller. The gene side (what a gene holds, its ranges, how it is
 // drawn and mutated) is common/controller.h.
 //
-// One file per controller under worker/sim/controllers/, registered in
-// controller.cc; a test can register its own (tests/worker/toy_controller_test.cc).
+// One file per controller under worker/sim/controllers/, which registers
+// its runtime under its kind's name (RegisterControllerRuntime); a test can
+// register its own (tests/worker/controller_test.cc).
 #pragma once
 
 #include <array>
 #include <functional>
 #include <memory>
 #include <span>
+#include <string>
+#include <string_view>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -87,7 +91,14 @@ using ControllerFactory = std::function<std::unique_ptr<Controller>(
 // Precondition: registered, and the genome valid under config.
 std::unique_ptr<Controller> MakeController(const Genome& genome, const CreatureLayout& layout,
                                            const SimConfig& config);
-// Adds (or replaces) a runtime. Not thread-safe: before any evaluation.
-void RegisterControllerRuntime(ControllerType type, ControllerFactory factory);
+// Adds (or replaces) the runtime of the controller kind of this name;
+// returns true, for a registrar at namespace scope in a file linked whole
+// (worker/CMakeLists.txt). Not thread-safe: before main, or in a test
+// before any evaluation.
+bool RegisterControllerRuntime(std::string_view name, ControllerFactory factory);
+// The registered runtime of this name, or nullptr.
+const ControllerFactory* FindControllerRuntime(std::string_view name);
+// Every registered runtime's name, sorted.
+std::vector<std::string> ControllerRuntimeNames();
 
 }  // namespace molecube::sim

@@ -90,7 +90,7 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
             .count();
     return r;
   };
-  if (const Validity validity = CheckGenome(genome, nominal.Limits(), nominal.Controller());
+  if (const Validity validity = CheckGenome(genome, nominal.Limits(), nominal.controller);
       !validity.ok()) {
     result.status = EvalStatus::kInvalid;
     result.reason = validity.Message();
@@ -117,7 +117,7 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
   const int rest_steps = config.RestSteps();
   const int total_steps = rest_steps + config.MotionSteps();
   const double max_velocity =
-      std::max(1.0, GenesOf(config.controller).MaxTargetVelocity(config.Controller()));
+      std::max(1.0, GenesOf(config.controller).MaxTargetVelocity(config.controller));
   const std::unique_ptr<Controller> controller = MakeController(genome, creature.layout, config);
   std::vector<double> targets(joints.size(), 0.0);
   const Eigen::Vector3d gravity_direction = GravityDirection(config);

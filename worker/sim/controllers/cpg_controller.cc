@@ -2,13 +2,13 @@
 // coupled along the molecube tree, with feedback from its joint angle;
 // explicit Euler at the control rate (control.rate_hz), whatever the
 // physics' step. Every phase starts at 0.
-#include "worker/sim/controllers/cpg_controller.h"
 
 #include <numbers>
 #include <vector>
 
 #include "common/controllers/cpg_genes.h"
 #include "common/portable_math.h"
+#include "worker/sim/controller.h"
 #include "worker/sim/controllers/molecube_tree.h"
 
 namespace molecube::sim {
@@ -27,7 +27,7 @@ class CpgController final : public Controller {
  public:
   CpgController(const Genome& genome, const CreatureLayout& layout, const SimConfig& config)
       : dt_(config.control.PeriodS()) {
-    const CpgSpec& spec = config.cpg;
+    const CpgSpec& spec = config.controller.Get<CpgSpec>();
     const MolecubeTree tree = BuildMolecubeTree(genome, layout);
     parent_ = tree.parent;
     for (const Joint& joint : layout.joints) {
@@ -76,11 +76,12 @@ class CpgController final : public Controller {
   std::vector<double> rate_;   // rad/s, this step's
 };
 
-}  // namespace
-
 std::unique_ptr<Controller> MakeCpgController(const Genome& genome, const CreatureLayout& layout,
                                               const SimConfig& config) {
   return std::make_unique<CpgController>(genome, layout, config);
 }
 
+const bool kRegistered = RegisterControllerRuntime(CpgSpec::kKind, MakeCpgController);
+
+}  // namespace
 }  // namespace molecube::sim

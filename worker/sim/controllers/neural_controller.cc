@@ -3,7 +3,6 @@
 // own message. The activation is softsign, x / (1 + |x|), not tanh: it uses
 // only +, * and /, which give the same bits on every CPU (tanh's last bits
 // may differ between glibc's variants; common/portable_math.h).
-#include "worker/sim/controllers/neural_controller.h"
 
 #include <cmath>
 #include <numbers>
@@ -11,6 +10,7 @@
 
 #include "common/controllers/neural_genes.h"
 #include "common/portable_math.h"
+#include "worker/sim/controller.h"
 #include "worker/sim/controllers/molecube_tree.h"
 
 namespace molecube::sim {
@@ -24,7 +24,7 @@ double Softsign(double x) {
 class NeuralController final : public Controller {
  public:
   NeuralController(const Genome& genome, const CreatureLayout& layout, const SimConfig& config)
-      : spec_(config.neural), tree_(BuildMolecubeTree(genome, layout)) {
+      : spec_(config.controller.Get<NeuralSpec>()), tree_(BuildMolecubeTree(genome, layout)) {
     const size_t joints = layout.joints.size();
     weights_.resize(joints);
     for (size_t j = 0; j < joints; ++j) {
@@ -94,11 +94,12 @@ class NeuralController final : public Controller {
   std::vector<double> next_messages_;
 };
 
-}  // namespace
-
 std::unique_ptr<Controller> MakeNeuralController(const Genome& genome, const CreatureLayout& layout,
                                                  const SimConfig& config) {
   return std::make_unique<NeuralController>(genome, layout, config);
 }
 
+const bool kRegistered = RegisterControllerRuntime(NeuralSpec::kKind, MakeNeuralController);
+
+}  // namespace
 }  // namespace molecube::sim

@@ -1,10 +1,10 @@
 // SINE: each joint follows its module's directive, paper eq. 1, on the
 // time since the motion phase began. Reads no sensor.
-#include "worker/sim/controllers/sine_controller.h"
 
 #include <vector>
 
 #include "common/directive.h"
+#include "worker/sim/controller.h"
 
 namespace molecube::sim {
 
@@ -13,7 +13,7 @@ namespace {
 class SineController final : public Controller {
  public:
   SineController(const Genome& genome, const CreatureLayout& layout, const SimConfig& config)
-      : spec_(config.directives) {
+      : spec_(config.controller.Get<DirectiveSpec>()) {
     for (const Joint& joint : layout.joints)
       directives_.push_back(genome.modules[static_cast<size_t>(joint.module)].gene);
   }
@@ -28,11 +28,12 @@ class SineController final : public Controller {
   std::vector<Gene> directives_;  // per joint
 };
 
-}  // namespace
-
 std::unique_ptr<Controller> MakeSineController(const Genome& genome, const CreatureLayout& layout,
                                                const SimConfig& config) {
   return std::make_unique<SineController>(genome, layout, config);
 }
 
+const bool kRegistered = RegisterControllerRuntime(DirectiveSpec::kKind, MakeSineController);
+
+}  // namespace
 }  // namespace molecube::sim
