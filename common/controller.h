@@ -75,7 +75,7 @@ struct ControllerKind {
   // The settings as the schema's defaults.
   ControllerChoice (*defaults)() = nullptr;
   // The SimConfig field that holds the settings; "": the name in lower case.
-  std::string settings_field;
+  std::string settings_field = "";
   // The settings from their message, and into it. Null for a controller
   // without settings.
   ControllerChoice (*from_proto)(const google::protobuf::Message& settings) = nullptr;
