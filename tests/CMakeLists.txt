@@ -151,7 +151,8 @@ molecube_integration_tests(integration_golden test_golden.py GoldenExamples Gold
 molecube_integration_tests(integration_physics test_physics_check.py OtherPhysics)
 molecube_integration_tests(integration_map_elites test_map_elites.py MapElites VerifyElites)
 molecube_integration_tests(integration_robust test_robust_fitness.py SameTrials Resume VerifyTrials CreatureFile)
-molecube_integration_tests(integration_controllers test_controllers.py Determinism QuickExperiments)
+molecube_integration_tests(integration_controllers test_controllers.py Determinism QuickExperiments
+                           ToyController)
 molecube_integration_tests(integration_tasks test_tasks.py Determinism QuickExperiments ToyTask
                            BadTaskSettings)
 

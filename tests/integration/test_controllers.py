@@ -62,5 +62,46 @@ class QuickExperiments(unittest.TestCase):
                 run.close()
 
 
+class ToyController(unittest.TestCase):
+    """SPIN, the smallest controller with settings (docs/controllers.md): it
+    touched only its own files, yet crosses the wire, evolves on real
+    workers, and its run dir round-trips."""
+
+    def test_a_controller_added_in_its_own_files_runs_and_its_run_dir_round_trips(self):
+        config = SMALL_EXPERIMENT + 'sim { controller: "SPIN" spin { velocity_step: 0.25 } motion_s: 4 }\n'
+        one = run_to_completion([1], config)
+        run = Run(config)
+        try:
+            summary = run_master_to_end(run, workers=2)
+            self.assertEqual(summary["population_digest"], one["population_digest"])
+            best = report_best(run)
+            with open(best) as f:
+                text = f.read()
+            self.assertIn('controller: "SPIN"', text)
+            self.assertIn("velocity_step: 0.25", text)
+            self.assertEqual(sim_json(best)["fitness"].hex(), summary["best_fitness"].hex())
+        finally:
+            run.close()
+        # Stopped after a generation and resumed from its run dir, it is the same run.
+        resumed = Run(config)
+        try:
+            run_master_to_end(resumed, "--generations", "1")
+            again = run_master_to_end(resumed, "--resume")
+            self.assertEqual(again["population_digest"], summary["population_digest"])
+        finally:
+            resumed.close()
+
+    def test_a_bad_setting_is_refused_by_its_name(self):
+        run = Run(SMALL_EXPERIMENT + 'sim { controller: "SPIN" spin { velocity_step: -1 } }\n')
+        try:
+            run.run_dir = run.path("run")
+            master = run.start("master", [f"{BIN}/molecube-master", "--config", run.config,
+                                          "--run-dir", run.run_dir, "--workers", "1"])
+            self.assertNotEqual(run.wait(master, timeout=60), 0)
+            self.assertIn("spin.velocity_step", run.log(master))
+        finally:
+            run.close()
+
+
 if __name__ == "__main__":
     unittest.main()
