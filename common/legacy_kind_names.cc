@@ -16,6 +16,7 @@ constexpr LegacyField kLegacyFields[] = {
     {"type", {"LOCOMOTION", "PUSH", "TARGET", "TERRAIN"}},             // TaskSpec.type
     {"representation", {"RIGID_GROUPS", "MULTIBODY", "ARTICULATED"}},  // SimConfig's
     {"controller", {"SINE", "NEURAL", "CPG"}},                         // SimConfig's, Genome's
+    {"algorithm", {"GENERATIONAL", "MAP_ELITES"}},                     // ExperimentConfig's
 };
 
 bool IsIdentifierChar(char c) {

@@ -464,9 +464,7 @@ class Campaign {
     const ExperimentConfig& config = slot.session->config();
     const int done = slot.session->generations_done();
     const int remaining = std::max(0, config.stop.generations - done);
-    const int fresh = config.algorithm == Algorithm::kMapElites
-                          ? config.population_size
-                          : config.population_size - config.KeptCount();
+    const int fresh = AlgorithmOf(config).FreshPerGeneration(config);
     const double first = done == 0 ? config.population_size - fresh : 0;
     return (static_cast<double>(remaining) * fresh + first) * config.sim.trials.count;
   }

@@ -245,15 +245,8 @@ class MasterRun {
 }  // namespace
 
 void LogExperiment(const ExperimentConfig& config) {
-  if (config.algorithm == Algorithm::kMapElites) {
-    std::vector<std::string> axes;
-    for (const ArchiveAxis& a : config.map_elites.axes) {
-      axes.push_back(fmt::format("{} ({} bins over [{}, {}])", DescriptorName(a.descriptor), a.bins,
-                                 a.min, a.max));
-    }
-    spdlog::info("MAP-Elites: batches of {} bred from an archive over {}", config.population_size,
-                 fmt::join(axes, " x "));
-  }
+  if (const std::string about = AlgorithmOf(config).Describe(config); !about.empty())
+    spdlog::info("{}", about);
   spdlog::info(
       "experiment '{}': population {}, {} kept, {}-{} modules, up to {} generations, "
       "seed {}, {}",

@@ -103,13 +103,8 @@ bool RunSession::AlreadyComplete() {
   }
   spdlog::info("{}: the run is already complete (generation {}, stop: {}); nothing to do",
                run_dir_.string(), last.stats.generation, StopReasonName(done));
-  EvolutionOutcome outcome{*resume_from_, last.stats, done, std::nullopt};
-  if (config_.algorithm == Algorithm::kMapElites) {
-    const Archive archive = ReplayArchive(config_, last.stats.generation, LoadBatch());
-    if (!archive.Occupied().empty())
-      outcome.final_ranked = RankedElites(archive, last.stats.generation);
-    outcome.archive = FiguresOf(archive, config_);
-  }
+  const EvolutionOutcome outcome =
+      AlgorithmOf(config_).Ended(config_, *resume_from_, last.stats, done, LoadBatch());
   WriteSummary(run_dir_.string(), config_, outcome, history_, DispatchTotals{}, 0.0,
                store_->OtherPhysicsWorkers());
   return true;

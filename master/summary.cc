@@ -46,7 +46,7 @@ nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcom
       {"best_genome", GenomeToJson(best.genome)},
       {"population_digest", PopulationDigest(outcome.final_ranked)},
       {"stop_reason", StopReasonName(outcome.reason)},
-      {"algorithm", AlgorithmName(config.algorithm)},
+      {"algorithm", config.algorithm.kind()},
       // The generations' wall time, summed over every session of the run.
       {"wall_seconds", wall},
       {"requeued_tasks", requeued},
@@ -79,7 +79,7 @@ nlohmann::json SummaryJson(const ExperimentConfig& config, const EvolutionOutcom
     summary["archive_occupied"] = outcome.archive->occupied;
     summary["archive_coverage"] = outcome.archive->coverage;
     summary["qd_score"] = outcome.archive->qd_score;
-    summary["qd_offset"] = config.map_elites.qd_offset;
+    summary["qd_offset"] = outcome.archive->qd_offset;
     summary["archive_digest"] = outcome.archive->digest;
   }
   return summary;

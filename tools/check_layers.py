@@ -58,6 +58,8 @@ TARGETS = {
     "molecube-sim": "worker",
     "molecube-worker": "worker",
     "molecube_evolution": "master/evolution",
+    "molecube_evolution_core": "master/evolution",
+    "molecube_algorithms": "master/evolution",
     "molecube_store": "master/store",
     "molecube_dispatch": "master/dispatch",
     "molecube_campaign": "master/campaign",

@@ -56,7 +56,7 @@ nlohmann::json RunStatusJson(const std::string& run_dir, const LiveSnapshot* liv
       {"experiment", config.name},
       {"run_id", store->run_id()},
       {"run_dir", run_dir},
-      {"algorithm", AlgorithmName(config.algorithm)},
+      {"algorithm", config.algorithm.kind()},
       {"seed", config.seed},
       {"physics_version", store->physics_version()},
       {"population", config.population_size},

@@ -113,20 +113,25 @@ StopReason AfterGeneration(const ExperimentConfig& config, const Population& ran
 
 EvolutionOutcome RunEvolution(const ExperimentConfig& config, Evaluator& evaluator,
                               EvolutionOptions options) {
+  return RunGenerations(config, evaluator, std::move(options), NextGeneration);
+}
+
+EvolutionOutcome RunGenerations(const ExperimentConfig& config, Evaluator& evaluator,
+                                EvolutionOptions options, NextPopulation next) {
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] {
     return options.elapsed_before_s +
            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   EvolutionOutcome outcome;
-  Population population = options.resume_from ? NextGeneration(*options.resume_from, config)
-                                              : InitialPopulation(config);
+  Population population =
+      options.resume_from ? next(*options.resume_from, config) : InitialPopulation(config);
   while (true) {
     outcome.last = CompleteGeneration(&population, config, evaluator, options.verify_kept);
     outcome.reason = AfterGeneration(config, population, outcome.last, elapsed(), options);
     if (outcome.reason != StopReason::kNotYet)
       break;
-    population = NextGeneration(population, config);
+    population = next(population, config);
   }
   outcome.final_ranked = std::move(population);
   return outcome;

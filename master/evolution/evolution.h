@@ -52,7 +52,8 @@ struct ArchiveFigures {
   size_t occupied = 0;
   double coverage = 0;  // occupied / cells
   double qd_score = 0;  // sum of (fitness - qd_offset) over occupied cells
-  std::string digest;   // Archive::Digest
+  double qd_offset = 0;
+  std::string digest;  // Archive::Digest
 };
 
 struct EvolutionOutcome {
@@ -70,6 +71,15 @@ StopReason AfterGeneration(const ExperimentConfig& config, const Population& ran
                            const GenerationStats& stats, double elapsed_s,
                            const EvolutionOptions& options);
 
+// The loop of an algorithm whose generation g + 1 is made from the ranked
+// generation g alone: generation 0 (InitialPopulation), or next(resumed),
+// then complete, stop or next, until AfterGeneration ends it. The outcome's
+// final_ranked is the last generation.
+using NextPopulation = Population (*)(const Population& ranked, const ExperimentConfig& config);
+EvolutionOutcome RunGenerations(const ExperimentConfig& config, Evaluator& evaluator,
+                                EvolutionOptions options, NextPopulation next);
+
+// The paper's GA: RunGenerations with NextGeneration (generation.h).
 EvolutionOutcome RunEvolution(const ExperimentConfig& config, Evaluator& evaluator,
                               EvolutionOptions options = {});
 

@@ -5,9 +5,11 @@
 #include <fmt/format.h>
 
 #include "common/check.h"
+#include "common/kind_codec.h"
 #include "common/proto_codec.h"
 #include "common/text_format.h"
 #include "master/evolution/experiment_config_codec.h"
+#include "master/evolution/search.h"
 
 namespace molecube {
 
@@ -40,10 +42,6 @@ std::array<double, kOperatorCount> ExperimentConfig::PaperRates() {
   return rates;
 }
 
-const char* AlgorithmName(Algorithm algorithm) {
-  return algorithm == Algorithm::kMapElites ? "MAP_ELITES" : "GENERATIONAL";
-}
-
 int ExperimentConfig::KeptCount() const {
   return static_cast<int>(std::lround(population_size * kept_fraction));
 }
@@ -71,18 +69,8 @@ v1::ExperimentConfig ExperimentConfigToProto(const ExperimentConfig& c) {
     stop->set_target_fitness(*c.stop.target_fitness);
   stop->set_time_limit_s(c.stop.time_limit_s);
   *p.mutable_sim() = SimConfigToProto(c.sim);
-  p.set_algorithm(static_cast<v1::Algorithm>(c.algorithm));
-  if (c.algorithm == Algorithm::kMapElites) {
-    v1::MapElites* me = p.mutable_map_elites();
-    for (const ArchiveAxis& axis : c.map_elites.axes) {
-      v1::ArchiveAxis* a = me->add_axes();
-      a->set_name(std::string(DescriptorName(axis.descriptor)));
-      a->set_bins(static_cast<uint32_t>(axis.bins));
-      a->set_min(axis.min);
-      a->set_max(axis.max);
-    }
-    me->set_qd_offset(c.map_elites.qd_offset);
-  }
+  p.set_algorithm(c.algorithm.kind());
+  SettingsToProto(FindAlgorithmKind(c.algorithm.kind()), c.algorithm, &p);
   return p;
 }
 
@@ -111,47 +99,12 @@ ExperimentConfig ExperimentConfigFromProto(const v1::ExperimentConfig& p) {
     c.stop.target_fitness = p.stop().target_fitness();
   c.stop.time_limit_s = p.stop().time_limit_s();
   c.sim = SimConfigFromProto(p.sim());
-  c.algorithm = p.algorithm() == v1::MAP_ELITES ? Algorithm::kMapElites : Algorithm::kGenerational;
-  c.map_elites.qd_offset = p.map_elites().qd_offset();
-  for (const v1::ArchiveAxis& a : p.map_elites().axes()) {
-    ArchiveAxis axis;
-    // ParseExperimentConfig has refused an unknown name already.
-    axis.descriptor = DescriptorByName(a.name()).value_or(Descriptor::kModuleCount);
-    axis.bins = to_int(a.bins());
-    axis.min = a.min();
-    axis.max = a.max();
-    c.map_elites.axes.push_back(axis);
-  }
+  c.algorithm = SettingsFromProto<AlgorithmKind, AlgorithmChoice>(FindAlgorithmKind(p.algorithm()),
+                                                                  p.algorithm(), p);
   return c;
 }
 
-namespace {
-
-std::string MapElitesError(const MapElitesConfig& me) {
-  if (me.axes.empty() || me.axes.size() > 3) {
-    return fmt::format("map_elites has {} axes; MAP_ELITES needs 1 to 3", me.axes.size());
-  }
-  int64_t cells = 1;
-  for (size_t i = 0; i < me.axes.size(); ++i) {
-    const ArchiveAxis& a = me.axes[i];
-    if (a.bins < 1 || a.bins > 1000) {
-      return fmt::format("map_elites.axes[{}].bins = {} is outside [1, 1000]", i, a.bins);
-    }
-    if (!std::isfinite(a.min) || !std::isfinite(a.max) || !(a.min < a.max)) {
-      return fmt::format("map_elites.axes[{}] ({}): min = {} must be below max = {}, both finite",
-                         i, DescriptorName(a.descriptor), a.min, a.max);
-    }
-    cells *= a.bins;
-  }
-  if (cells > 100000) {
-    return fmt::format("map_elites: {} cells; at most 100000", cells);
-  }
-  if (!std::isfinite(me.qd_offset))
-    return fmt::format("map_elites.qd_offset = {} is not a finite number", me.qd_offset);
-  return "";
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::string ExperimentConfigError(const ExperimentConfig& c) {
   if (std::string e = SimConfigError(c.sim); !e.empty())
@@ -213,12 +166,8 @@ std::string ExperimentConfigError(const ExperimentConfig& c) {
     return fmt::format("tournament_size = {} is outside [1, {}] (the kept count)",
                        c.tournament_size, kept);
   }
-  if (c.algorithm == Algorithm::kMapElites) {
-    if (std::string e = MapElitesError(c.map_elites); !e.empty())
-      return e;
-  } else if (!c.map_elites.axes.empty()) {
-    return "map_elites is set but algorithm is GENERATIONAL: set algorithm: MAP_ELITES";
-  }
+  if (std::string e = AlgorithmError(c); !e.empty())
+    return e;
   if (c.stop.target_fitness && !std::isfinite(*c.stop.target_fitness)) {
     return fmt::format("stop.target_fitness = {} is not a finite number", *c.stop.target_fitness);
   }
@@ -228,19 +177,25 @@ std::string ExperimentConfigError(const ExperimentConfig& c) {
 ExperimentConfig ParseExperimentConfig(const std::string& text, const std::string& source) {
   v1::ExperimentConfig proto;
   ParseTextFormat(text, source, &proto);
-  for (int i = 0; i < proto.map_elites().axes_size(); ++i) {
-    const std::string& name = proto.map_elites().axes(i).name();
-    if (!DescriptorByName(name)) {
-      throw InputError(
-          fmt::format("{}: map_elites.axes[{}].name = '{}' is not a descriptor (module_count, "
-                      "limb_count, longest_limb, branching, proportion, symmetry)",
-                      source, i, name));
+  // Another kind's settings would be ignored: refused, naming both.
+  for (const std::string& name : AlgorithmKindNames()) {
+    const AlgorithmKind* other = FindAlgorithmKind(name);
+    const google::protobuf::FieldDescriptor* field = SettingsField(proto.GetDescriptor(), *other);
+    if (name != proto.algorithm() && field != nullptr &&
+        proto.GetReflection()->HasField(proto, field)) {
+      throw InputError(fmt::format("{}: {} is set but algorithm is {}: set algorithm: \"{}\"",
+                                   source, field->name(), proto.algorithm(), name));
     }
   }
   if (std::string error = RetiredSimConfigFieldError(proto.sim()); !error.empty()) {
     throw InputError(fmt::format("{}: sim.{}", source, error));
   }
-  ExperimentConfig config = ExperimentConfigFromProto(proto);
+  ExperimentConfig config;
+  try {
+    config = ExperimentConfigFromProto(proto);  // a kind's codec may refuse its settings
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{}: {}", source, e.what()));
+  }
   if (std::string error = ExperimentConfigError(config); !error.empty()) {
     throw InputError(fmt::format("{}: {}", source, error));
   }

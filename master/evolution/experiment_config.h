@@ -12,16 +12,17 @@
 
 #include "common/sim_config.h"
 #include "common/validity.h"
+#include "master/evolution/algorithm_choice.h"
 #include "master/evolution/archive.h"
 #include "master/evolution/operator_kind.h"
 
 namespace molecube {
 
 enum class ParentSelection { kUniform = 0, kTournament = 1 };
-enum class Algorithm { kGenerational = 0, kMapElites = 1 };
-const char* AlgorithmName(Algorithm algorithm);  // "GENERATIONAL", "MAP_ELITES"
-
+// MAP_ELITES's settings (master/evolution/algorithms/map_elites_search.cc):
+// the archive's grid.
 struct MapElitesConfig {
+  static constexpr const char* kKind = "MAP_ELITES";
   std::vector<ArchiveAxis> axes;
   double qd_offset = -10;
   friend bool operator==(const MapElitesConfig&, const MapElitesConfig&) = default;
@@ -49,8 +50,8 @@ struct ExperimentConfig {
   int operator_attempts = 8;
   StopCriteria stop;
   SimConfig sim;
-  Algorithm algorithm = Algorithm::kGenerational;
-  MapElitesConfig map_elites;  // with kMapElites
+  // The search algorithm and its settings (master/evolution/search.h).
+  AlgorithmChoice algorithm = DefaultAlgorithm();
 
   // round(population_size * kept_fraction): 256 of 1024.
   int KeptCount() const;

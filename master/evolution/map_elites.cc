@@ -78,7 +78,7 @@ Population NextBatch(const Archive& archive, const ExperimentConfig& config, int
 
 Archive ReplayArchive(const ExperimentConfig& config, int last,
                       const std::function<Population(int generation)>& load_batch) {
-  Archive archive(config.map_elites.axes);
+  Archive archive(config.algorithm.Get<MapElitesConfig>().axes);
   for (int g = 0; g <= last; ++g) {
     for (const Individual& i : load_batch(g).individuals)
       archive.Offer(i);
@@ -91,7 +91,8 @@ ArchiveFigures FiguresOf(const Archive& archive, const ExperimentConfig& config)
   f.cells = archive.cell_count();
   f.occupied = archive.Occupied().size();
   f.coverage = archive.Coverage();
-  f.qd_score = archive.QdScore(config.map_elites.qd_offset);
+  f.qd_offset = config.algorithm.Get<MapElitesConfig>().qd_offset;
+  f.qd_score = archive.QdScore(f.qd_offset);
   f.digest = archive.Digest();
   return f;
 }
@@ -112,7 +113,7 @@ EvolutionOutcome RunMapElites(const ExperimentConfig& config, Evaluator& evaluat
     return options.elapsed_before_s +
            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
-  Archive archive(config.map_elites.axes);
+  Archive archive(config.algorithm.Get<MapElitesConfig>().axes);
   Population batch;
   if (options.resume_from) {
     MOLECUBE_CHECK(static_cast<bool>(options.load_generation),

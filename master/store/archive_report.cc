@@ -111,7 +111,7 @@ bool PlotHeatmap(const Archive& archive, const fs::path& dir, const std::string&
 }  // namespace
 
 ArchiveHistory ReplayArchiveHistory(const RunStore& store, int last, const ExperimentConfig& grid) {
-  ArchiveHistory h{Archive(grid.map_elites.axes), {}};
+  ArchiveHistory h{Archive(grid.algorithm.Get<MapElitesConfig>().axes), {}};
   for (int g = 0; g <= last; ++g) {
     // A GA generation holds its kept creatures again: offering them twice
     // changes nothing.
@@ -124,10 +124,10 @@ ArchiveHistory ReplayArchiveHistory(const RunStore& store, int last, const Exper
 
 bool WriteArchiveReport(const ArchiveHistory& h, const RunStore& store,
                         const ExperimentConfig& grid, const fs::path& dir, bool plot) {
-  const bool own = store.config().algorithm == Algorithm::kMapElites;
+  const bool own = store.config().algorithm == grid.algorithm;
   std::cout << fmt::format("\n{} ({} cells; QD score offset {}):\n",
                            own ? "MAP-Elites archive" : "the run's creatures binned as an archive",
-                           h.archive.cell_count(), grid.map_elites.qd_offset)
+                           h.archive.cell_count(), grid.algorithm.Get<MapElitesConfig>().qd_offset)
             << fmt::format("{:>5} {:>8} {:>9} {:>11}\n", "batch", "occupied", "coverage",
                            "qd_score");
   for (size_t b = 0; b < h.per_batch.size(); ++b) {

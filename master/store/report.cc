@@ -17,6 +17,7 @@
 #include "common/physics_version.h"
 #include "common/trials.h"
 #include "master/evolution/map_elites.h"
+#include "master/evolution/search.h"
 #include "master/store/archive_report.h"
 #include "master/store/report_images.h"
 #include "master/store/run_store.h"
@@ -291,33 +292,32 @@ int RunReport(const ReportOptions& options) {
                                                "molecube-sim gives other fitnesses)",
                                                kPhysicsVersion));
     WriteCsv(history, dir / "fitness.csv");
-    const bool own_archive = store->config().algorithm == Algorithm::kMapElites;
-    // The archive's axes: another experiment's (--archive-axes), or the run's own.
+    // The archive's axes: another experiment's (--archive-axes), or the
+    // run's own when its algorithm keeps an archive.
     std::optional<ExperimentConfig> grid;
     if (!options.archive_axes.empty()) {
       grid = LoadExperimentConfigFile(options.archive_axes);
-      if (grid->algorithm != Algorithm::kMapElites) {
+      if (!grid->algorithm.Holds<MapElitesConfig>()) {
         throw InputError(
             fmt::format("--archive-axes {}: it has no map_elites axes (algorithm "
                         "is not MAP_ELITES)",
                         options.archive_axes));
       }
-    } else if (own_archive) {
+    } else if (store->config().algorithm.Holds<MapElitesConfig>()) {
       grid = store->config();
     }
-    // One replay of the stored batches serves the report and the best.
     std::optional<ArchiveHistory> archive;
     if (grid)
       archive = ReplayArchiveHistory(*store, *last, *grid);
-    // MAP-Elites: the best is the archive's, not the last batch's.
-    Population best;
-    if (!own_archive) {
-      best = store->LoadGeneration(*last);
-    } else if (grid->map_elites.axes == store->config().map_elites.axes) {
-      best = RankedElites(archive->archive, *last);
-    } else {
-      best = RankedElites(ReplayArchiveHistory(*store, *last, store->config()).archive, *last);
-    }
+    // The best as the run's algorithm ranks it at its end (MAP-Elites: its
+    // archive's elites, not the last batch).
+    const Population best = AlgorithmOf(store->config())
+                                .Ended(store->config(), store->LoadGeneration(*last),
+                                       history.back().stats, StopReason::kNotYet,
+                                       [&](int g) {
+                                         return store->LoadGeneration(g);
+                                       })
+                                .final_ranked;
     const bool map_elites = grid.has_value();
     const bool archive_plotted =
         !map_elites || WriteArchiveReport(*archive, *store, *grid, dir, options.plot);

@@ -43,11 +43,12 @@ std::vector<int> ParseCell(const std::string& cell, const std::vector<ArchiveAxi
 Individual CellElite(const RunStore& store, int last, const std::string& cell,
                      const std::string& run_dir) {
   const ExperimentConfig& config = store.config();
-  if (config.algorithm != Algorithm::kMapElites) {
-    throw InputError(fmt::format("cell {}: {} is not a MAP-Elites run (algorithm {})", cell,
-                                 run_dir, AlgorithmName(config.algorithm)));
+  const MapElitesConfig* grid = config.algorithm.Find<MapElitesConfig>();
+  if (grid == nullptr) {
+    throw InputError(fmt::format("cell {}: {} keeps no archive of cells (algorithm {})", cell,
+                                 run_dir, config.algorithm.kind()));
   }
-  const std::vector<ArchiveAxis>& axes = config.map_elites.axes;
+  const std::vector<ArchiveAxis>& axes = grid->axes;
   const std::vector<int> bins = ParseCell(cell, axes);
   const Archive archive = ReplayArchive(config, last, [&](int g) {
     return store.LoadGeneration(g);

@@ -1,9 +1,12 @@
 // Experiment config files: the schema's defaults are the paper's, the
 // shipped experiments load, and every refused case says why.
+#include <filesystem>
+
 #include <gtest/gtest.h>
 
 #include "common/text_format.h"
 #include "master/evolution/experiment_config_codec.h"
+#include "master/evolution/search.h"
 
 namespace molecube {
 namespace {
@@ -130,10 +133,11 @@ TEST(ExperimentConfig, OtherRangesAreNamed) {
 TEST(ExperimentConfig, MapElitesSettingsAreCheckedAndRoundTrip) {
   const ExperimentConfig qd =
       LoadExperimentConfigFile(MOLECUBE_SOURCE_DIR "/experiments/qd-quick.pbtxt");
-  EXPECT_EQ(qd.algorithm, Algorithm::kMapElites);
-  ASSERT_EQ(qd.map_elites.axes.size(), 2u);
-  EXPECT_EQ(qd.map_elites.axes[0].descriptor, Descriptor::kModuleCount);
-  EXPECT_EQ(qd.map_elites.axes[1].descriptor, Descriptor::kLongestLimb);
+  EXPECT_EQ(qd.algorithm.kind(), "MAP_ELITES");
+  const MapElitesConfig& grid = qd.algorithm.Get<MapElitesConfig>();
+  ASSERT_EQ(grid.axes.size(), 2u);
+  EXPECT_EQ(grid.axes[0].descriptor, Descriptor::kModuleCount);
+  EXPECT_EQ(grid.axes[1].descriptor, Descriptor::kLongestLimb);
   EXPECT_EQ(ExperimentConfigFromProto(ExperimentConfigToProto(qd)), qd);
   const std::string me = "algorithm: MAP_ELITES\n";
   EXPECT_CONTAINS(ErrorOf(me), "map_elites has 0 axes; MAP_ELITES needs 1 to 3");
@@ -144,7 +148,26 @@ TEST(ExperimentConfig, MapElitesSettingsAreCheckedAndRoundTrip) {
   EXPECT_CONTAINS(ErrorOf(me + "map_elites { axes { name: \"symmetry\" min: 1 max: 1 } }"),
                   "map_elites.axes[0] (symmetry): min = 1 must be below max = 1");
   EXPECT_CONTAINS(ErrorOf("map_elites { axes { name: \"symmetry\" } }"),
-                  "set algorithm: MAP_ELITES");
+                  "map_elites is set but algorithm is GENERATIONAL: set algorithm: \"MAP_ELITES\"");
+  // The unquoted names of the closed enum still read; an unknown name is
+  // refused, naming the field and the known ones.
+  EXPECT_EQ(ParseExperimentConfig("algorithm: GENERATIONAL", "x").algorithm, DefaultAlgorithm());
+  EXPECT_CONTAINS(ErrorOf("algorithm: \"CMA_ES\""),
+                  "algorithm = \"CMA_ES\" is not a registered search algorithm (GENERATIONAL, ");
+}
+
+// Every kind under master/evolution/algorithms/ registered: the static link
+// kept them all.
+TEST(ExperimentConfig, EveryBuiltInAlgorithmIsRegistered) {
+  std::vector<std::string> files;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(MOLECUBE_SOURCE_DIR) +
+                                                               "/master/evolution/algorithms"))
+    files.push_back(entry.path().stem().string());
+  EXPECT_EQ(AlgorithmKindNames().size(), files.size());
+  for (const std::string& name : AlgorithmKindNames())
+    EXPECT_NE(FindAlgorithmKind(name)->algorithm, nullptr) << name;
+  EXPECT_NE(FindAlgorithmKind("GENERATIONAL"), nullptr);
+  EXPECT_NE(FindAlgorithmKind("MAP_ELITES"), nullptr);
 }
 
 }  // namespace

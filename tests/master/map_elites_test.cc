@@ -25,13 +25,14 @@ std::set<Cell> Target() {
 
 ExperimentConfig QdConfig() {
   ExperimentConfig c;
-  c.algorithm = Algorithm::kMapElites;
+  MapElitesConfig grid;
+  grid.axes = {{Descriptor::kModuleCount, 11, 2, 13}, {Descriptor::kLimbCount, 4, 1, 5}};
+  c.algorithm = AlgorithmChoice::Of(grid);
   c.population_size = 48;
   c.min_modules = 2;
   c.max_modules = 12;
   c.seed = 9;
   c.stop.generations = 12;
-  c.map_elites.axes = {{Descriptor::kModuleCount, 11, 2, 13}, {Descriptor::kLimbCount, 4, 1, 5}};
   return c;
 }
 
