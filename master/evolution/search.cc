@@ -48,8 +48,7 @@ std::string AlgorithmError(const ExperimentConfig& config) {
 
 const SearchAlgorithm& AlgorithmOf(const ExperimentConfig& config) {
   const AlgorithmKind* kind = FindAlgorithmKind(config.algorithm.kind());
-  MOLECUBE_CHECK(kind != nullptr, "search algorithm {} is not registered",
-                 config.algorithm.kind());
+  MOLECUBE_CHECK(kind != nullptr, "search algorithm {} is not registered", config.algorithm.kind());
   return *kind->algorithm;
 }
 
