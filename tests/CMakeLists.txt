@@ -153,6 +153,7 @@ molecube_integration_tests(integration_map_elites test_map_elites.py MapElites V
 molecube_integration_tests(integration_robust test_robust_fitness.py SameTrials Resume VerifyTrials CreatureFile)
 molecube_integration_tests(integration_controllers test_controllers.py Determinism QuickExperiments
                            ToyController)
+molecube_integration_tests(integration_algorithms test_algorithms.py ToyAlgorithm UnknownAlgorithm)
 molecube_integration_tests(integration_tasks test_tasks.py Determinism QuickExperiments ToyTask
                            BadTaskSettings)
 
