@@ -57,6 +57,7 @@ struct Options {
   double fps = 30;
   int width = 960, height = 600;
   double speed = 1.0;
+  std::string log_level = "warn";
 };
 
 int CheckTrial(int trial, const SimConfig& config, const std::string& source) {
@@ -306,70 +307,60 @@ int Interactive(const Options& o, const Subject& subject, const Recording& recor
   return w.matches ? 0 : 1;
 }
 
-}  // namespace
-}  // namespace molecube::view
-
-int main(int argc, char** argv) {
-  using namespace molecube::view;
-  CLI::App app{fmt::format(
-      "molecube-view: replays a creature in 3D with the simulator the workers use, and prints\n"
-      "the fitness it saw (compared bit for bit with the stored one for a run's creature).\n"
-      "Orange and blue: the two halves of each molecube; grey: passive cubes; green cross: the\n"
-      "start position; red: the path of the centre of mass. The grid is in module lengths.\n"
-      "Headless (--png, --frames, --gif, --mp4): no window; needs an X display, e.g. xvfb-run "
-      "-a.\n{}",
-      kKeys)};
-  Options o;
-  std::string log_level = "warn";
-  app.add_option("GENOME", o.genome_path,
+// The flags, into o.
+void AddOptions(CLI::App& app, Options* o) {
+  app.add_option("GENOME", o->genome_path,
                  "a genome file (protobuf text or JSON) or a creature file (genome and sim config, "
                  "as report's best.pbtxt)");
   app.add_option(
-      "--sim-config", o.sim_config_path,
+      "--sim-config", o->sim_config_path,
       "with GENOME: the simulation config (default: the creature file's, else the defaults)");
   app.add_option(
-      "--trial", o.trial,
+      "--trial", o->trial,
       "replay this trial of a robust evaluation (0, the default, is the nominal physics)");
-  app.add_option("--run-dir", o.run_dir,
+  app.add_option("--run-dir", o->run_dir,
                  "a run: shows the best of its last generation unless told");
-  app.add_option("--rank", o.rank, "with --run-dir: this rank (0 = best)");
-  app.add_option("--generation", o.generation,
+  app.add_option("--rank", o->rank, "with --run-dir: this rank (0 = best)");
+  app.add_option("--generation", o->generation,
                  "with --run-dir: of this generation (default: the last)");
-  app.add_option("--id", o.id, "with --run-dir: the individual with this id");
-  app.add_option("--cell", o.cell,
+  app.add_option("--id", o->id, "with --run-dir: the individual with this id");
+  app.add_option("--cell", o->cell,
                  "with --run-dir of a MAP-Elites run: the elite of the cell with these bins, "
                  "one per axis, e.g. 3,2 (report's archive.csv lists them)");
-  app.add_option("--png", o.png, "headless: render one frame into this PNG file");
-  app.add_option("--at", o.at, "with --png: the time of the frame (s; default: the end)");
-  app.add_option("--frames", o.frames_dir,
+  app.add_option("--png", o->png, "headless: render one frame into this PNG file");
+  app.add_option("--at", o->at, "with --png: the time of the frame (s; default: the end)");
+  app.add_option("--frames", o->frames_dir,
                  "headless: every frame into this folder (frame_00000.png ...)");
-  app.add_option("--fps", o.fps, "frames per second of --frames, --gif, --mp4")
+  app.add_option("--fps", o->fps, "frames per second of --frames, --gif, --mp4")
       ->check(CLI::Range(1.0, 240.0));
-  app.add_option("--gif", o.gif, "headless: an animated GIF (ImageMagick)");
-  app.add_option("--mp4", o.mp4, "headless: an MP4 video (ffmpeg, if installed)");
-  app.add_option("--width", o.width, "image width (pixels)")->check(CLI::Range(64, 8192));
-  app.add_option("--height", o.height, "image height (pixels)")->check(CLI::Range(64, 8192));
-  app.add_option("--speed", o.speed, "window: replay speed (1 = real time)")
+  app.add_option("--gif", o->gif, "headless: an animated GIF (ImageMagick)");
+  app.add_option("--mp4", o->mp4, "headless: an MP4 video (ffmpeg, if installed)");
+  app.add_option("--width", o->width, "image width (pixels)")->check(CLI::Range(64, 8192));
+  app.add_option("--height", o->height, "image height (pixels)")->check(CLI::Range(64, 8192));
+  app.add_option("--speed", o->speed, "window: replay speed (1 = real time)")
       ->check(CLI::Range(1.0 / 16, 16.0));
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error or off");
-  CLI11_PARSE(app, argc, argv);
+  app.add_option("--log-level", o->log_level, "trace, debug, info, warn, error or off");
+}
 
-  if (o.genome_path.empty() == o.run_dir.empty()) {
-    std::cerr << "molecube-view: give a GENOME file or --run-dir DIR (see --help)\n";
-    return 2;
-  }
-  if (o.run_dir.empty() && (o.rank || o.id || o.generation || !o.cell.empty())) {
-    std::cerr << "molecube-view: --rank, --id, --cell and --generation need --run-dir\n";
-    return 2;
-  }
-  if ((o.id || !o.cell.empty()) && (o.rank || o.generation || (o.id && !o.cell.empty()))) {
-    std::cerr << "molecube-view: --id and --cell each name one individual; give one, without "
-                 "--rank and --generation\n";
+// "" when the flags name one creature, else why not.
+std::string FlagsError(const Options& o) {
+  if (o.genome_path.empty() == o.run_dir.empty())
+    return "give a GENOME file or --run-dir DIR (see --help)";
+  if (o.run_dir.empty() && (o.rank || o.id || o.generation || !o.cell.empty()))
+    return "--rank, --id, --cell and --generation need --run-dir";
+  if ((o.id || !o.cell.empty()) && (o.rank || o.generation || (o.id && !o.cell.empty())))
+    return "--id and --cell each name one individual; give one, without --rank and --generation";
+  return "";
+}
+
+int Run(int& argc, char** argv, const Options& o) {
+  if (const std::string error = FlagsError(o); !error.empty()) {
+    std::cerr << "molecube-view: " << error << "\n";
     return 2;
   }
   Subject subject;
   try {
-    molecube::SetUpLogging(log_level);
+    molecube::SetUpLogging(o.log_level);
     subject = Load(o);
   } catch (const std::exception& e) {
     std::cerr << "molecube-view: " << e.what() << "\n";
@@ -398,4 +389,24 @@ int main(int argc, char** argv) {
     std::cerr << "molecube-view: " << e.what() << "\n";
     return 1;
   }
+}
+
+}  // namespace
+}  // namespace molecube::view
+
+int main(int argc, char** argv) {
+  CLI::App app{fmt::format(
+      "molecube-view: replays a creature in 3D with the simulator the workers use, and prints\n"
+      "the fitness it saw (compared bit for bit with the stored one for a run's creature).\n"
+      "Orange and blue: the two halves of each molecube; grey: passive cubes; green cross: the\n"
+      "start position; red: the path of the centre of mass. The grid is in module lengths.\n"
+      "Headless (--png, --frames, --gif, --mp4): no window; needs an X display, e.g. xvfb-run "
+      "-a.\n"
+      "Exit codes: 0 shown (and the fitness matches); 1 the fitness differs, the creature is\n"
+      "not valid, or a runtime failure; 2 bad input (a file, a flag) or no X display.\n{}",
+      molecube::view::kKeys)};
+  molecube::view::Options options;
+  molecube::view::AddOptions(app, &options);
+  CLI11_PARSE(app, argc, argv);
+  return molecube::view::Run(argc, argv, options);
 }

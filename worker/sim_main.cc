@@ -162,6 +162,99 @@ int EvaluateFile(const std::string& genome_path, molecube::SimConfig config, boo
   return 0;
 }
 
+struct SimOptions {
+  std::string genome_path, sim_config_path, log_level, replay_path;
+  bool json = false;
+  std::optional<int> random_modules;
+  int count = 10;
+  uint64_t seed = 1;
+};
+
+void AddOptions(CLI::App& app, SimOptions* o) {
+  app.add_option(
+      "genome", o->genome_path,
+      "genome file: protobuf text format (molecube.v1.Genome), JSON "
+      "{\"body\": hex, \"directives\": [...]} (SINE) or {\"controller\": \"NEURAL\", "
+      "\"body\": hex, \"genes\": [...]}, or a creature file (molecube.v1.Creature: genome "
+      "and sim config, as report's best.pbtxt); the genome's controller must be the sim "
+      "config's");
+  app.add_option("--sim-config", o->sim_config_path,
+                 "simulation config (molecube.v1.SimConfig, text format); default: the creature "
+                 "file's, else the defaults")
+      ->check(CLI::ExistingFile);
+  app.add_flag("--json", o->json, "print one JSON object instead of text");
+  app.add_option("--replay-json", o->replay_path,
+                 "also record the nominal trial into this file as a replay for the dashboard's "
+                 "browser view (every part's triangles, each group's pose at 30 frames/s)");
+  app.add_option("--random", o->random_modules,
+                 "evaluate random valid creatures of exactly this many modules")
+      ->check(CLI::Range(1, 64));
+  app.add_option("--count", o->count, "with --random: how many creatures")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--seed", o->seed, "with --random: the seed of the creatures");
+  app.add_option("--log-level", o->log_level, "trace, debug, info, warn, error, off");
+}
+
+// --random N: random valid creatures of N modules, timed.
+int EvaluateRandom(const SimOptions& o, const molecube::SimConfig& config) {
+  const int modules = *o.random_modules;
+  if (modules > config.max_modules) {
+    throw molecube::InputError(fmt::format("--random {} is above max_modules {} of the sim config",
+                                           modules, config.max_modules));
+  }
+  molecube::RandomCreatureOptions options;
+  options.limits = config.Limits();
+  options.controller = config.controller;
+  molecube::Rng rng = molecube::Rng::ForStream(o.seed, 0);
+  std::vector<double> wall_ms;
+  nlohmann::json results = nlohmann::json::array();
+  for (int i = 0; i < o.count; ++i) {
+    const molecube::Genome genome = molecube::RandomCreature(modules, options, rng);
+    const EvaluationResult result = molecube::sim::EvaluateTrials(genome, config);
+    wall_ms.push_back(result.wall_ms);
+    if (o.json) {
+      results.push_back(ResultJson(result, genome, config));
+    } else {
+      std::cout << fmt::format("creature {:>3}: ", i) << ResultLine(result, genome) << "\n";
+    }
+  }
+  if (o.json) {
+    std::cout << nlohmann::json{{"modules", modules},
+                                {"count", o.count},
+                                {"seed", o.seed},
+                                {"results", results},
+                                {"median_wall_ms", Median(wall_ms)}}
+                     .dump()
+              << "\n";
+  } else {
+    std::cout << fmt::format("median_wall_ms {:.1f} ({} creatures of {} modules, one core)\n",
+                             Median(wall_ms), o.count, modules);
+  }
+  return 0;
+}
+
+int Run(const SimOptions& o) {
+  try {
+    molecube::SetUpLogging(o.log_level);
+    const molecube::SimConfig config = o.sim_config_path.empty()
+                                           ? molecube::SimConfig{}
+                                           : molecube::LoadSimConfigFile(o.sim_config_path);
+    if (o.random_modules.has_value() == !o.genome_path.empty())
+      throw molecube::InputError("give either a GENOME file or --random N (see --help)");
+    if (!o.replay_path.empty() && o.genome_path.empty())
+      throw molecube::InputError("--replay-json records a GENOME file's creature, not --random");
+    if (!o.genome_path.empty())
+      return EvaluateFile(o.genome_path, config, !o.sim_config_path.empty(), o.json, o.replay_path);
+    return EvaluateRandom(o, config);
+  } catch (const molecube::InputError& e) {
+    std::cerr << "molecube-sim: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {  // not the input's fault: a runtime failure
+    std::cerr << "molecube-sim: " << e.what() << "\n";
+    return 1;
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -169,92 +262,11 @@ int main(int argc, char** argv) {
       "Evaluates molecube creatures in this process: builds each in Bullet, rests 5 s, moves\n"
       "15 s, and prints fitness (paper eq. 2, module units), status, modules, steps, wall time.\n"
       "With robust fitness (sim config trials.count > 1) every trial runs and the fitness is\n"
-      "their aggregate."};
-  std::string genome_path, sim_config_path, log_level, replay_path;
-  bool json = false;
-  std::optional<int> random_modules;
-  int count = 10;
-  uint64_t seed = 1;
-  app.add_option(
-      "genome", genome_path,
-      "genome file: protobuf text format (molecube.v1.Genome), JSON "
-      "{\"body\": hex, \"directives\": [...]} (SINE) or {\"controller\": \"NEURAL\", "
-      "\"body\": hex, \"genes\": [...]}, or a creature file (molecube.v1.Creature: genome "
-      "and sim config, as report's best.pbtxt); the genome's controller must be the sim "
-      "config's");
-  app.add_option("--sim-config", sim_config_path,
-                 "simulation config (molecube.v1.SimConfig, text format); default: the creature "
-                 "file's, else the defaults")
-      ->check(CLI::ExistingFile);
-  app.add_flag("--json", json, "print one JSON object instead of text");
-  app.add_option("--replay-json", replay_path,
-                 "also record the nominal trial into this file as a replay for the dashboard's "
-                 "browser view (every part's triangles, each group's pose at 30 frames/s)");
-  app.add_option("--random", random_modules,
-                 "evaluate random valid creatures of exactly this many modules")
-      ->check(CLI::Range(1, 64));
-  app.add_option("--count", count, "with --random: how many creatures")
-      ->check(CLI::Range(1, 1000000));
-  app.add_option("--seed", seed, "with --random: the seed of the creatures");
-  app.add_option("--log-level", log_level, "trace, debug, info, warn, error, off");
+      "their aggregate.\n"
+      "Exit codes: 0 evaluated; 1 an invalid genome, or a runtime failure; 2 bad input (a\n"
+      "file, a flag or a config)."};
+  SimOptions options;
+  AddOptions(app, &options);
   CLI11_PARSE(app, argc, argv);
-
-  try {
-    molecube::SetUpLogging(log_level);
-    molecube::SimConfig config = sim_config_path.empty()
-                                     ? molecube::SimConfig{}
-                                     : molecube::LoadSimConfigFile(sim_config_path);
-    if (random_modules.has_value() == !genome_path.empty()) {
-      std::cerr << "molecube-sim: give either a GENOME file or --random N (see --help)\n";
-      return 2;
-    }
-    if (!replay_path.empty() && genome_path.empty()) {
-      std::cerr << "molecube-sim: --replay-json records a GENOME file's creature, not --random\n";
-      return 2;
-    }
-    if (!genome_path.empty())
-      return EvaluateFile(genome_path, config, !sim_config_path.empty(), json, replay_path);
-
-    if (*random_modules > config.max_modules) {
-      std::cerr << fmt::format(
-          "molecube-sim: --random {} is above max_modules {} of the sim config\n", *random_modules,
-          config.max_modules);
-      return 2;
-    }
-    molecube::RandomCreatureOptions options;
-    options.limits = config.Limits();
-    options.controller = config.controller;
-    molecube::Rng rng = molecube::Rng::ForStream(seed, 0);
-    std::vector<double> wall_ms;
-    nlohmann::json results = nlohmann::json::array();
-    for (int i = 0; i < count; ++i) {
-      const molecube::Genome genome = molecube::RandomCreature(*random_modules, options, rng);
-      const EvaluationResult result = molecube::sim::EvaluateTrials(genome, config);
-      wall_ms.push_back(result.wall_ms);
-      if (json) {
-        results.push_back(ResultJson(result, genome, config));
-      } else {
-        std::cout << fmt::format("creature {:>3}: ", i) << ResultLine(result, genome) << "\n";
-      }
-    }
-    if (json) {
-      std::cout << nlohmann::json{{"modules", *random_modules},
-                                  {"count", count},
-                                  {"seed", seed},
-                                  {"results", results},
-                                  {"median_wall_ms", Median(wall_ms)}}
-                       .dump()
-                << "\n";
-    } else {
-      std::cout << fmt::format("median_wall_ms {:.1f} ({} creatures of {} modules, one core)\n",
-                               Median(wall_ms), count, *random_modules);
-    }
-    return 0;
-  } catch (const molecube::InputError& e) {
-    std::cerr << "molecube-sim: " << e.what() << "\n";
-    return 2;
-  } catch (const std::exception& e) {
-    std::cerr << "molecube-sim: " << e.what() << "\n";
-    return 2;
-  }
+  return Run(options);
 }
