@@ -197,6 +197,13 @@ nlohmann::json DashboardServer::AllStatuses() const {
 }
 
 void DashboardServer::Routes() {
+  GuardRoutes();
+  PageRoutes();
+  ApiRoutes();
+  EventRoutes();
+}
+
+void DashboardServer::GuardRoutes() {
   httplib::Server& s = *server_;
   // Every request: the token first, when there is one.
   s.set_pre_routing_handler([this](const Request& req, Response& res) {
@@ -241,7 +248,10 @@ void DashboardServer::Routes() {
   s.Delete(".*", refuse);
   s.Patch(".*", refuse);
   s.Options(".*", refuse);
+}
 
+void DashboardServer::PageRoutes() {
+  httplib::Server& s = *server_;
   for (const DashboardAsset& asset : DashboardAssets()) {
     s.Get(std::string(asset.path), [&asset](const Request&, Response& res) {
       res.set_content(std::string(asset.body), std::string(asset.content_type));
@@ -267,7 +277,10 @@ void DashboardServer::Routes() {
       res.set_content(ReadFile(on_disk), "application/javascript");
     });
   }
+}
 
+void DashboardServer::ApiRoutes() {
+  httplib::Server& s = *server_;
   s.Get("/api/status", [this](const Request&, Response& res) {
     nlohmann::json runs = AllStatuses();
     SendJson(res, runs.empty() ? nlohmann::json::object() : runs.front());
@@ -327,6 +340,10 @@ void DashboardServer::Routes() {
           }
           res.set_content(ReadFile(file), "image/png");
         });
+}
+
+void DashboardServer::EventRoutes() {
+  httplib::Server& s = *server_;
   // Server-Sent Events: every run's status whenever the live run publishes
   // (at least every 2 s), bounded in number, ended at shutdown.
   s.Get("/api/events", [this](const Request&, Response& res) {

@@ -73,7 +73,13 @@ class DashboardServer {
   bool has_token() const { return !token_.empty(); }
 
  private:
+  // Every route, in four groups: the guards (the token, errors, the
+  // refused methods), the page and its scripts, the JSON API, the events.
   void Routes();
+  void GuardRoutes();
+  void PageRoutes();
+  void ApiRoutes();
+  void EventRoutes();
   nlohmann::json AllStatuses() const;
   // Run `index`'s live figures, or null.
   LiveStatus* LiveOf(size_t index) const;

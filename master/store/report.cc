@@ -261,6 +261,72 @@ fs::path ReportOutputDir(const std::string& own_dir, const std::string& out_dir)
   return dir;
 }
 
+// The report of a run with `last` complete generations: the tables,
+// fitness.csv, the archive's files when it keeps one, best.pbtxt, the
+// plots and the images.
+int WriteReport(RunStore& store, const ReportOptions& options, int last) {
+  const fs::path dir = ReportOutputDir(options.run_dir, options.out_dir);
+  const std::vector<GenerationRecord> history = store.Generations();
+  PrintGenerations(history);
+  PrintOperators(history);
+  std::cout << fmt::format("\n{}: physics version {}{}\n", store.run_id(), store.physics_version(),
+                           store.physics_version() == kPhysicsVersion
+                               ? ""
+                               : fmt::format(" (this build simulates version {}: a replay or "
+                                             "molecube-sim gives other fitnesses)",
+                                             kPhysicsVersion));
+  WriteCsv(history, dir / "fitness.csv");
+  // The archive's axes: another experiment's (--archive-axes), or the
+  // run's own when its algorithm keeps an archive.
+  std::optional<ExperimentConfig> grid;
+  if (!options.archive_axes.empty()) {
+    grid = LoadExperimentConfigFile(options.archive_axes);
+    if (!grid->algorithm.Holds<MapElitesConfig>()) {
+      throw InputError(
+          fmt::format("--archive-axes {}: it has no map_elites axes (algorithm "
+                      "is not MAP_ELITES)",
+                      options.archive_axes));
+    }
+  } else if (store.config().algorithm.Holds<MapElitesConfig>()) {
+    grid = store.config();
+  }
+  std::optional<ArchiveHistory> archive;
+  if (grid)
+    archive = ReplayArchiveHistory(store, last, *grid);
+  // The best as the run's algorithm ranks it at its end (MAP-Elites: its
+  // archive's elites, not the last batch).
+  const Population best = AlgorithmOf(store.config())
+                              .Ended(store.config(), store.LoadGeneration(last),
+                                     history.back().stats, StopReason::kNotYet,
+                                     [&](int g) {
+                                       return store.LoadGeneration(g);
+                                     })
+                              .final_ranked;
+  const bool map_elites = grid.has_value();
+  const bool archive_plotted =
+      !map_elites || WriteArchiveReport(*archive, store, *grid, dir, options.plot);
+  {
+    std::ofstream out(dir / "best.pbtxt", std::ios::trunc);
+    const Individual& b = best.individuals.front();
+    // A creature file: molecube-sim and molecube-view need nothing else.
+    out << fmt::format(
+               "# {} individual {}, generation {}: fitness {:.17g} ({}), {} trial(s)\n"
+               "# molecube-sim best.pbtxt reproduces it; molecube-view best.pbtxt shows it\n",
+               store.run_id(), b.id, last, b.result->fitness, StatusName(b.result->status),
+               store.config().sim.trials.count)
+        << CreatureToText(b.genome, store.config().sim, *b.result, store.physics_version());
+  }
+  const bool plotted = (!options.plot || Plot(dir, store.run_id())) && archive_plotted;
+  std::cout << fmt::format("\nwrote {}/fitness.csv{}, best.pbtxt{}\n", dir.string(),
+                           options.plot && plotted ? ", fitness.png, fitness.svg" : "",
+                           map_elites ? fmt::format(", archive.csv, qd.csv{}",
+                                                    options.plot && plotted ? ", archive.png" : "")
+                                      : "");
+  const bool drawn =
+      !options.images || WriteImages(options.run_dir, dir.string(), last, options.image_every);
+  return plotted && drawn ? 0 : 1;
+}
+
 int RunReport(const ReportOptions& options) {
   std::unique_ptr<RunStore> store;
   try {
@@ -280,68 +346,7 @@ int RunReport(const ReportOptions& options) {
     if (options.export_what)
       return Export(*store, options, *last);
 
-    const fs::path dir = ReportOutputDir(options.run_dir, options.out_dir);
-    const std::vector<GenerationRecord> history = store->Generations();
-    PrintGenerations(history);
-    PrintOperators(history);
-    std::cout << fmt::format("\n{}: physics version {}{}\n", store->run_id(),
-                             store->physics_version(),
-                             store->physics_version() == kPhysicsVersion
-                                 ? ""
-                                 : fmt::format(" (this build simulates version {}: a replay or "
-                                               "molecube-sim gives other fitnesses)",
-                                               kPhysicsVersion));
-    WriteCsv(history, dir / "fitness.csv");
-    // The archive's axes: another experiment's (--archive-axes), or the
-    // run's own when its algorithm keeps an archive.
-    std::optional<ExperimentConfig> grid;
-    if (!options.archive_axes.empty()) {
-      grid = LoadExperimentConfigFile(options.archive_axes);
-      if (!grid->algorithm.Holds<MapElitesConfig>()) {
-        throw InputError(
-            fmt::format("--archive-axes {}: it has no map_elites axes (algorithm "
-                        "is not MAP_ELITES)",
-                        options.archive_axes));
-      }
-    } else if (store->config().algorithm.Holds<MapElitesConfig>()) {
-      grid = store->config();
-    }
-    std::optional<ArchiveHistory> archive;
-    if (grid)
-      archive = ReplayArchiveHistory(*store, *last, *grid);
-    // The best as the run's algorithm ranks it at its end (MAP-Elites: its
-    // archive's elites, not the last batch).
-    const Population best = AlgorithmOf(store->config())
-                                .Ended(store->config(), store->LoadGeneration(*last),
-                                       history.back().stats, StopReason::kNotYet,
-                                       [&](int g) {
-                                         return store->LoadGeneration(g);
-                                       })
-                                .final_ranked;
-    const bool map_elites = grid.has_value();
-    const bool archive_plotted =
-        !map_elites || WriteArchiveReport(*archive, *store, *grid, dir, options.plot);
-    {
-      std::ofstream out(dir / "best.pbtxt", std::ios::trunc);
-      const Individual& b = best.individuals.front();
-      // A creature file: molecube-sim and molecube-view need nothing else.
-      out << fmt::format(
-                 "# {} individual {}, generation {}: fitness {:.17g} ({}), {} trial(s)\n"
-                 "# molecube-sim best.pbtxt reproduces it; molecube-view best.pbtxt shows it\n",
-                 store->run_id(), b.id, *last, b.result->fitness, StatusName(b.result->status),
-                 store->config().sim.trials.count)
-          << CreatureToText(b.genome, store->config().sim, *b.result, store->physics_version());
-    }
-    const bool plotted = (!options.plot || Plot(dir, store->run_id())) && archive_plotted;
-    std::cout << fmt::format(
-        "\nwrote {}/fitness.csv{}, best.pbtxt{}\n", dir.string(),
-        options.plot && plotted ? ", fitness.png, fitness.svg" : "",
-        map_elites
-            ? fmt::format(", archive.csv, qd.csv{}", options.plot && plotted ? ", archive.png" : "")
-            : "");
-    const bool drawn =
-        !options.images || WriteImages(options.run_dir, dir.string(), *last, options.image_every);
-    return plotted && drawn ? 0 : 1;
+    return WriteReport(*store, options, *last);
   } catch (const InputError& e) {
     spdlog::error("{}", e.what());
     return 2;
