@@ -66,6 +66,79 @@ PreparedCreature Build(const Genome& genome, const SimConfig& trial_config,
   return creature;
 }
 
+// Why an evaluation cannot run (a bad genome, config or trial), or "".
+std::string WhyNotEvaluable(const Genome& genome, const SimConfig& nominal, int trial) {
+  if (const Validity validity = CheckGenome(genome, nominal.Limits(), nominal.controller);
+      !validity.ok()) {
+    return validity.Message();
+  }
+  if (const std::string error = SimConfigError(nominal); !error.empty())
+    return "sim config: " + error;
+  if (trial < 0 || trial >= nominal.trials.count) {
+    return fmt::format("trial {} is outside [0, {}) of the sim config's trials.count", trial,
+                       nominal.trials.count);
+  }
+  return "";
+}
+
+// Each joint's encoder as the controller reads it at its ticks: the angle
+// at the last tick, and the velocity since (Sensors::JointVelocity).
+struct Encoders {
+  Encoders(const CreatureWorld& world, size_t joints) : angles(joints), velocities(joints, 0.0) {
+    for (size_t j = 0; j < joints; ++j)
+      angles[j] = world.JointAngle(static_cast<int>(j));
+  }
+  // At the tick of `step`.
+  void Read(const CreatureWorld& world, int step, double time_step_s) {
+    const double elapsed_s = (step - tick_step) * time_step_s;
+    for (size_t j = 0; j < angles.size(); ++j) {
+      const double angle = world.JointAngle(static_cast<int>(j));
+      // remainder: the angle may be reported within one turn.
+      velocities[j] = elapsed_s > 0 ? std::remainder(angle - angles[j], 2 * M_PI) / elapsed_s : 0.0;
+      angles[j] = angle;
+    }
+    tick_step = step;
+  }
+  std::vector<double> angles, velocities;
+  int tick_step = 0;
+};
+
+// The rest phase's hold: each joint turned towards its trial's rest angle.
+void HoldTargets(const CreatureWorld& world, const std::vector<Joint>& joints,
+                 const TrialPerturbation& perturbation, double max_velocity,
+                 std::vector<double>& targets) {
+  for (size_t j = 0; j < joints.size(); ++j) {
+    const double rest_angle = perturbation.rest_angles_rad[static_cast<size_t>(joints[j].module)];
+    targets[j] = std::clamp(-kHoldGain * (world.JointAngle(static_cast<int>(j)) - rest_angle),
+                            -max_velocity, max_velocity);
+  }
+}
+
+// Sets each motor's target for the next step. In motion the servos'
+// position loops make up their lag behind the commands (servo_loop.h); the
+// rest phase's hold is a position loop of its own.
+void DriveMotors(bool resting, const std::vector<double>& targets, double time_step_s,
+                 ServoLoop& servo, CreatureWorld& world) {
+  for (size_t j = 0; j < targets.size(); ++j) {
+    const int joint = static_cast<int>(j);
+    world.SetMotorTarget(
+        joint, resting ? targets[j]
+                       : servo.Target(joint, targets[j], world.JointAngle(joint), time_step_s));
+  }
+}
+
+// The task's score of the world as it ends, its metrics sorted by name.
+void Score(const Task& task, const CreatureLayout& layout, const CreatureWorld& world,
+           EvaluationResult* result) {
+  TaskScore score = task.Score(layout, world);
+  std::sort(score.metrics.begin(), score.metrics.end(), [](const Metric& a, const Metric& b) {
+    return a.name < b.name;
+  });
+  result->status = EvalStatus::kOk;
+  result->fitness = score.fitness;
+  result->metrics = std::move(score.metrics);
+}
+
 }  // namespace
 
 PreparedCreature Prepare(const Genome& genome, const SimConfig& config, int trial) {
@@ -90,21 +163,9 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
             .count();
     return r;
   };
-  if (const Validity validity = CheckGenome(genome, nominal.Limits(), nominal.controller);
-      !validity.ok()) {
+  if (std::string why = WhyNotEvaluable(genome, nominal, trial); !why.empty()) {
     result.status = EvalStatus::kInvalid;
-    result.reason = validity.Message();
-    return finish(result);
-  }
-  if (const std::string error = SimConfigError(nominal); !error.empty()) {
-    result.status = EvalStatus::kInvalid;
-    result.reason = "sim config: " + error;
-    return finish(result);
-  }
-  if (trial < 0 || trial >= nominal.trials.count) {
-    result.status = EvalStatus::kInvalid;
-    result.reason = fmt::format("trial {} is outside [0, {}) of the sim config's trials.count",
-                                trial, nominal.trials.count);
+    result.reason = std::move(why);
     return finish(result);
   }
 
@@ -127,12 +188,7 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
   // keep its targets in between: a finer physics step moves no tick.
   const int steps_per_tick = config.StepsPerTick();
   const double control_period_s = config.control.PeriodS();
-  // Each joint's angle at the last tick and its encoder velocity since
-  // (Sensors::JointVelocity).
-  std::vector<double> tick_angles(joints.size()), tick_velocities(joints.size(), 0.0);
-  for (size_t j = 0; j < joints.size(); ++j)
-    tick_angles[j] = world.JointAngle(static_cast<int>(j));
-  int tick_step = 0;
+  Encoders encoders(world, joints.size());
   ServoLoop servo(config.motor);
   for (int step = 0; step < total_steps; ++step) {
     if (step == rest_steps) {
@@ -145,38 +201,17 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
     const bool resting = step < rest_steps;
     const int phase_step = resting ? step : step - rest_steps;
     if (phase_step % steps_per_tick == 0) {
-      const double elapsed_s = (step - tick_step) * config.time_step_s;
-      for (size_t j = 0; j < joints.size(); ++j) {
-        const double angle = world.JointAngle(static_cast<int>(j));
-        // remainder: the angle may be reported within one turn.
-        tick_velocities[j] =
-            elapsed_s > 0 ? std::remainder(angle - tick_angles[j], 2 * M_PI) / elapsed_s : 0.0;
-        tick_angles[j] = angle;
-      }
-      tick_step = step;
+      encoders.Read(world, step, config.time_step_s);
       if (resting) {
-        for (size_t j = 0; j < joints.size(); ++j) {
-          const double rest_angle =
-              perturbation.rest_angles_rad[static_cast<size_t>(joints[j].module)];
-          targets[j] = std::clamp(-kHoldGain * (world.JointAngle(static_cast<int>(j)) - rest_angle),
-                                  -max_velocity, max_velocity);
-        }
+        HoldTargets(world, joints, perturbation, max_velocity, targets);
       } else {
         const Sensors sensors(creature.layout, world, gravity_direction,
                               (phase_step / steps_per_tick) * control_period_s, &task,
-                              tick_velocities);
+                              encoders.velocities);
         controller->Targets(sensors, targets);
       }
     }
-    // In motion the servos' position loops make up their lag behind the
-    // commands (servo_loop.h); the rest phase's hold is a position loop
-    // of its own.
-    for (size_t j = 0; j < joints.size(); ++j) {
-      const int joint = static_cast<int>(j);
-      world.SetMotorTarget(joint, resting ? targets[j]
-                                          : servo.Target(joint, targets[j], world.JointAngle(joint),
-                                                         config.time_step_s));
-    }
+    DriveMotors(resting, targets, config.time_step_s, servo, world);
     world.Step();
     result.steps = static_cast<uint32_t>(step + 1);
     std::string why = Instability(creature.layout, world, config);
@@ -192,13 +227,7 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
   }
   if (rest_steps == total_steps)
     task.Begin(creature.layout, world);
-  TaskScore score = task.Score(creature.layout, world);
-  std::sort(score.metrics.begin(), score.metrics.end(), [](const Metric& a, const Metric& b) {
-    return a.name < b.name;
-  });
-  result.status = EvalStatus::kOk;
-  result.fitness = score.fitness;
-  result.metrics = std::move(score.metrics);
+  Score(task, creature.layout, world, &result);
   return finish(result);
 }
 
