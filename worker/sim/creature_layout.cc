@@ -36,18 +36,16 @@ int PartCarryingFace(const Genome& genome, const CreatureLayout& layout, int mod
   return layout.parts_of_module[module][half == Half::kPlus ? 1 : 0];
 }
 
-}  // namespace
-
-CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double lift) {
+// Each module's parts (a passive cube, or a molecube's two halves) at its
+// cell, lifted so that the lowest cell's bottom is `lift` above the ground.
+void AddParts(const Genome& genome, const std::vector<Cell>& cells, const SimConfig& config,
+              double lift, CreatureLayout* out) {
+  CreatureLayout& layout = *out;
   const int n = static_cast<int>(genome.modules.size());
   const double s = config.module_size_m;
-  const BodyTree tree = BuildTree(genome);
-  const std::vector<Cell> cells = ComputeCells(genome, tree);
   int min_z = 0;
   for (const Cell& c : cells)
     min_z = std::min(min_z, c.z);
-
-  CreatureLayout layout;
   layout.parts_of_module.resize(n);
   for (const Module& m : genome.modules)
     layout.orientation_of_module.push_back(m.orientation);
@@ -69,9 +67,13 @@ CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double
       }
     }
   }
+}
 
-  // Weld each child to the half of its parent that carries the face, by the
-  // child's half that carries the opposite face.
+// Welds each child to the half of its parent that carries the face, by the
+// child's half that carries the opposite face, and numbers the rigid groups.
+void GroupParts(const Genome& genome, const BodyTree& tree, CreatureLayout* out) {
+  CreatureLayout& layout = *out;
+  const int n = static_cast<int>(genome.modules.size());
   UnionFind welds(static_cast<int>(layout.parts.size()));
   for (int c = 1; c < n; ++c) {
     const int face = tree.parent_face[c];
@@ -86,7 +88,12 @@ CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double
       group_of_root[root] = layout.group_count++;
     part.group = group_of_root[root];
   }
+}
 
+// One joint per molecube, between the groups of its two halves.
+void AddJoints(const Genome& genome, CreatureLayout* out) {
+  CreatureLayout& layout = *out;
+  const int n = static_cast<int>(genome.modules.size());
   for (int i = 0; i < n; ++i) {
     if (genome.modules[i].type != ModuleType::kMolecube)
       continue;
@@ -97,8 +104,11 @@ CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double
     layout.joints.push_back(
         {i, plus.group, minus.group, minus.module_centre, UnitAxis(genome.modules[i].orientation)});
   }
+}
 
-  // The group tree, breadth-first from group 0.
+// The group tree, breadth-first from group 0.
+void OrderGroups(CreatureLayout* out) {
+  CreatureLayout& layout = *out;
   layout.group_parent.assign(layout.group_count, -1);
   layout.group_parent_joint.assign(layout.group_count, -1);
   std::vector<bool> seen(layout.group_count, false);
@@ -123,7 +133,18 @@ CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double
   }
   MOLECUBE_CHECK(static_cast<int>(layout.group_order.size()) == layout.group_count,
                  "{} groups ordered of {}", layout.group_order.size(), layout.group_count);
+}
 
+}  // namespace
+
+CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double lift) {
+  const int n = static_cast<int>(genome.modules.size());
+  const BodyTree tree = BuildTree(genome);
+  CreatureLayout layout;
+  AddParts(genome, ComputeCells(genome, tree), config, lift, &layout);
+  GroupParts(genome, tree, &layout);
+  AddJoints(genome, &layout);
+  OrderGroups(&layout);
   layout.joined.assign(n, std::vector<bool>(n, false));
   for (int i = 0; i < n; ++i) {
     layout.joined[i][i] = true;

@@ -278,7 +278,24 @@ class ArticulatedWorld final : public CreatureWorld {
     const int n = tree_.DofCount();
     ground_contacts_->Update();
     self_collision_->Update();
+    if (!Linearise(h))
+      return;
+    ++step_;
+    solver_.Begin(n);
+    row_scratch_.setZero(n, 3);
+    body_scratch_.setZero(n, 6);
+    AddMotorRows(h);
+    AddContacts(h);
+    solver_.Prepare(factor_);
+    for (int substep = 0; substep < config_.solver.substeps; ++substep)
+      Substep(h);
+    KeepImpulses();
+    SyncObjects();
+  }
 
+  // The step's mass matrix M (with a DC servo's implicit damping), its
+  // factor and the bias forces; false for a diverged state.
+  bool Linearise(double h) {
     // The solve is in root-body coordinates (articulated_tree.h), and
     // every substep's on the step's M, bias forces and rows: one
     // linearisation, whose velocities the substeps convert to the state
@@ -297,17 +314,16 @@ class ArticulatedWorld final : public CreatureWorld {
       // simulator's stability check to report, not solved.
       tree_.Velocity().setConstant(std::numeric_limits<double>::quiet_NaN());
       tree_.Update();
-      return;
+      return false;
     }
+    return true;
+  }
 
-    ++step_;
-    solver_.Begin(n);
-    row_scratch_.setZero(n, 3);
-    body_scratch_.setZero(n, 6);
+  // One row per motor, warm-started with its last impulse.
+  void AddMotorRows(double h) {
     // Motors: the joint's rate meets the command within ±T h (for a DC
     // servo, the part of its torque beyond its implicit back-EMF).
     const double stall_impulse = config_.motor_max_torque_nm * h;
-    const double body_contact_cap = kBodyContactWarmStartCap * world_mass_ * gravity_.norm() * h;
     for (size_t j = 0; j < joint_dof_.size(); ++j) {
       SolverRow& row = solver_.AddMotor();
       row_scratch_(joint_dof_[j], 0) = 1;
@@ -317,6 +333,12 @@ class ArticulatedWorld final : public CreatureWorld {
       row.upper = stall_impulse;
       row.impulse = motor_impulse_[j];
     }
+  }
+
+  // Three rows (normal, two tangents) per contact point of the step's
+  // manifolds, warm-started with the point's impulses.
+  void AddContacts(double h) {
+    const double body_contact_cap = kBodyContactWarmStartCap * world_mass_ * gravity_.norm() * h;
     contacts_.clear();
     for (int m = 0; m < dispatcher_.getNumManifolds(); ++m) {
       btPersistentManifold* manifold = dispatcher_.getManifoldByIndexInternal(m);
@@ -360,11 +382,10 @@ class ArticulatedWorld final : public CreatureWorld {
         solver_.ContactRow(row, 2).impulse = warm * point.m_appliedImpulseLateral2;
       }
     }
-    solver_.Prepare(factor_);
+  }
 
-    for (int substep = 0; substep < config_.solver.substeps; ++substep)
-      Substep(h);
-
+  // The impulses, kept to warm-start the next step.
+  void KeepImpulses() {
     for (size_t j = 0; j < joint_dof_.size(); ++j)
       motor_impulse_[j] = solver_.Motor(static_cast<int>(j)).impulse;
     for (size_t c = 0; c < contacts_.size(); ++c) {
@@ -374,7 +395,6 @@ class ArticulatedWorld final : public CreatureWorld {
       point.m_appliedImpulseLateral1 = static_cast<btScalar>(solver_.ContactRow(row, 1).impulse);
       point.m_appliedImpulseLateral2 = static_cast<btScalar>(solver_.ContactRow(row, 2).impulse);
     }
-    SyncObjects();
   }
 
   // One substep of h from start_ (the velocity, root-body coordinates,
