@@ -87,6 +87,22 @@ bool JointSystem::Build(btAlignedObjectArray<btSolverConstraint>& rows,
                         const std::vector<MotorRow>& motors) {
   rows_ = &rows;
   bodies_ = &bodies;
+  if (!TakeRows(motors))
+    return false;
+  FillCoupling();
+  SetTargets();
+  PlaceMotors(motors);
+  SetMotorRows();
+  if (!Factor()) {
+    holding_rows_.clear();  // analyse again next time
+    in_system_.assign(rows.size(), 0);
+    return false;
+  }
+  return true;
+}
+
+bool JointSystem::TakeRows(const std::vector<MotorRow>& motors) {
+  const btAlignedObjectArray<btSolverConstraint>& rows = *rows_;
   std::vector<int> holding;
   std::vector<std::pair<int, int>> row_bodies;
   in_system_.assign(rows.size(), 0);
@@ -108,10 +124,10 @@ bool JointSystem::Build(btAlignedObjectArray<btSolverConstraint>& rows,
     row_bodies_ = row_bodies;
     Analyse();
   }
+  return true;
+}
 
-  // Each row's Jacobian on its bodies and how its impulse moves them, then
-  // K's blocks.
-  const int n = static_cast<int>(nodes_.size());
+void JointSystem::FillCoupling() {
   for (const Node& node : nodes_) {
     for (size_t a = 0; a < node.rows.size(); ++a) {
       SideOf(node.rows[a], 0, &sides_[node.first + a][0]);
@@ -135,6 +151,11 @@ bool JointSystem::Build(btAlignedObjectArray<btSolverConstraint>& rows,
           block(a, b) = Coupling(sides_[other.first + a], sides_[node.first + b]);
     }
   }
+}
+
+void JointSystem::SetTargets() {
+  const btAlignedObjectArray<btSolverConstraint>& rows = *rows_;
+  const int n = static_cast<int>(nodes_.size());
   // Bullet's rhs is the velocity error times its row's 1 / K_ii.
   for (int j = 0; j < n; ++j) {
     const int size = static_cast<int>(nodes_[j].rows.size());
@@ -147,6 +168,10 @@ bool JointSystem::Build(btAlignedObjectArray<btSolverConstraint>& rows,
       push_target_[j][a] = double(row.m_rhsPenetration) / double(row.m_jacDiagABInv);
     }
   }
+}
+
+void JointSystem::PlaceMotors(const std::vector<MotorRow>& motors) {
+  const int n = static_cast<int>(nodes_.size());
   // The motors: where each sits in the system, and its mode's row.
   if (modes_.size() != motors.size())
     modes_.assign(motors.size(), Mode::kTrack);
@@ -164,13 +189,6 @@ bool JointSystem::Build(btAlignedObjectArray<btSolverConstraint>& rows,
       }
     }
   }
-  SetMotorRows();
-  if (!Factor()) {
-    holding_rows_.clear();  // analyse again next time
-    in_system_.assign(rows.size(), 0);
-    return false;
-  }
-  return true;
 }
 
 void JointSystem::SetMotorRows() {
@@ -261,7 +279,13 @@ bool JointSystem::Factor() {
 }
 
 btScalar JointSystem::Solve(bool push) {
-  btAlignedObjectArray<btSolverConstraint>& rows = *rows_;
+  VelocityErrors(push);
+  SolveFactored();
+  return ApplyImpulses(push);
+}
+
+void JointSystem::VelocityErrors(bool push) {
+  const btAlignedObjectArray<btSolverConstraint>& rows = *rows_;
   btAlignedObjectArray<btSolverBody>& bodies = *bodies_;
   const int n = static_cast<int>(nodes_.size());
   // The velocity error of every row.
@@ -285,6 +309,10 @@ btScalar JointSystem::Solve(bool push) {
         e[a] -= cfm_[j][a] * double(push ? row.m_appliedPushImpulse : row.m_appliedImpulse);
     }
   }
+}
+
+void JointSystem::SolveFactored() {
+  const int n = static_cast<int>(nodes_.size());
   // L y = e, then L^T x = y, in place. The blocks are at most 6 x 6:
   // plain loops, which cost a fraction of Eigen's general solvers here.
   for (int j = 0; j < n; ++j) {
@@ -329,6 +357,12 @@ btScalar JointSystem::Solve(bool push) {
       x[a] = v / node.diagonal(a, a);
     }
   }
+}
+
+btScalar JointSystem::ApplyImpulses(bool push) {
+  btAlignedObjectArray<btSolverConstraint>& rows = *rows_;
+  btAlignedObjectArray<btSolverBody>& bodies = *bodies_;
+  const int n = static_cast<int>(nodes_.size());
   btScalar residual = 0;
   for (int j = 0; j < n; ++j) {
     for (int a = 0; a < rhs_[j].size(); ++a) {

@@ -73,6 +73,17 @@ class JointSystem {
     Block k_diagonal;          // K(this, this), kept for a new factor
     std::vector<Block> k_lower;  // K(below[k], this)
   };
+  // Build's stages. The rows that join the system (those that hold bodies
+  // together, stiff, and the DC_SERVO motors'), analysed again when they
+  // change; false when there is none.
+  bool TakeRows(const std::vector<MotorRow>& motors);
+  // Each row's Jacobian on its bodies and how its impulse moves them, then
+  // K's blocks.
+  void FillCoupling();
+  // Each row's velocity and push targets.
+  void SetTargets();
+  // Where each motor's row sits in the system.
+  void PlaceMotors(const std::vector<MotorRow>& motors);
   // The structure: nodes, their order and the factor's pattern, from the
   // rows' joints and bodies. Kept while the rows stay the same.
   void Analyse();
@@ -85,6 +96,12 @@ class JointSystem {
   using RowSides = std::array<Side, 2>;
   void SideOf(int row, int side, Side* out) const;
   static double Coupling(const RowSides& a, const RowSides& b);  // K entry of two rows
+  // Solve's stages: each row's velocity error (push: of the push
+  // velocities) into rhs_; K x = rhs_ in place through the factor; the
+  // impulses x applied, returning the largest squared.
+  void VelocityErrors(bool push);
+  void SolveFactored();
+  btScalar ApplyImpulses(bool push);
   // Cholesky of K, with each row's compliance on the diagonal, into the
   // nodes' diagonal and lower blocks. False when K is not positive definite.
   bool Factor();
