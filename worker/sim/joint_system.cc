@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
+#include "common/check.h"
 #include "worker/sim/solver_rows.h"
 
 namespace molecube::sim {
@@ -34,6 +36,24 @@ double JointSystem::Coupling(const RowSides& a, const RowSides& b) {
   return sum;
 }
 
+bool JointSystem::HasLoop(const std::vector<std::vector<int>>& joint_rows) const {
+  std::map<int, int> root;  // body -> its union-find parent
+  const auto find = [&root](int body) {
+    while (root.try_emplace(body, body).first->second != body)
+      body = root[body] = root[root[body]];
+    return body;
+  };
+  for (const std::vector<int>& joint : joint_rows) {
+    const btSolverConstraint& row = (*rows_)[joint.front()];
+    const int a = find(row.m_solverBodyIdA);
+    const int b = find(row.m_solverBodyIdB);
+    if (a == b)
+      return true;
+    root[a] = b;
+  }
+  return false;
+}
+
 void JointSystem::Analyse() {
   const btAlignedObjectArray<btSolverConstraint>& rows = *rows_;
   // One node per constraint, in reverse pool order: the pool follows the
@@ -62,13 +82,22 @@ void JointSystem::Analyse() {
     }
   }
   // Eliminating a node joins its later neighbours (the factor's fill).
+  int fill = 0;
   for (int i = 0; i < n; ++i) {
     const std::vector<int> next(later[i].begin(), later[i].end());
     for (size_t a = 0; a < next.size(); ++a)
       for (size_t b = a + 1; b < next.size(); ++b)
-        later[next[a]].insert(next[b]);
+        fill += later[next[a]].insert(next[b]).second ? 1 : 0;
     nodes_[i].below = next;
   }
+#ifndef NDEBUG
+  // The order's assumption, checked: without a loop of joints, the reverse
+  // pool order eliminates a joint after every joint beyond it, which adds
+  // no block to K's pattern. A fill there means the pool's order changed.
+  MOLECUBE_CHECK(fill == 0 || HasLoop(joint_rows),
+                 "the joint rows are not in depth-first pool order: the factor fills {} blocks",
+                 fill);
+#endif
   int first = 0;
   for (Node& node : nodes_) {
     node.lower.resize(node.below.size());

@@ -87,6 +87,9 @@ class JointSystem {
   // The structure: nodes, their order and the factor's pattern, from the
   // rows' joints and bodies. Kept while the rows stay the same.
   void Analyse();
+  // Whether the joints (each joint's rows, by its first) close a loop of
+  // bodies.
+  bool HasLoop(const std::vector<std::vector<int>>& joint_rows) const;
   // One side of a row: the body (-1 for the fixed ground), the row's
   // Jacobian on it, and how a unit impulse of the row moves it.
   struct Side {
