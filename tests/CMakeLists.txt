@@ -42,6 +42,7 @@ molecube_test(worker_tests molecube_sim
   worker/physics_test.cc
   worker/molecube_shape_test.cc
   worker/articulated_tree_test.cc
+  worker/joint_system_test.cc
   worker/motor_test.cc
   worker/servo_loop_test.cc
   worker/simulator_test.cc

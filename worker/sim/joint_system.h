@@ -21,6 +21,20 @@
 // three a motor is in is found by an active set: solve, check each motor's
 // impulse and end velocity against its line, switch the ones that broke
 // it, solve again.
+//
+// The maths. m rows, row i with Jacobian J_i on its two bodies (J is m x 6b)
+// and target b_i (Bullet's rhs / jacDiagABInv; the push solve has its own).
+// One solve finds the impulses λ that bring the velocities v to the
+// targets:
+//   J (v + M^-1 J^T λ) = b   <=>   (K + C) λ = e,   K = J M^-1 J^T,   e = b - J v - C λ0
+// with C the soft rows' compliance (a DC_SERVO motor at full voltage) and
+// λ0 their impulse so far. K(i, j) is non-zero only when rows i and j
+// share a body, so its blocks (one node per joint) follow the tree.
+// Factor: K + C = L L^T by blocks, the joints eliminated leaves first, which
+// on a tree adds no block to K's pattern (debug builds check it). Solve:
+// L y = e forward, then L^T λ = y backward, per node, in place; λ is then
+// applied to the bodies. tests/worker/joint_system_test.cc holds it to a
+// dense LDLT of K over random trees.
 #pragma once
 
 #include <array>
