@@ -44,24 +44,27 @@ struct Pool {
     // body before it.
     std::vector<int> path = {0};
     for (int i = 1; i < n; ++i) {
-      path.resize(1 + static_cast<size_t>(rng.UniformInt(0, static_cast<int64_t>(path.size()) - 1)));
+      path.resize(1 +
+                  static_cast<size_t>(rng.UniformInt(0, static_cast<int64_t>(path.size()) - 1)));
       parent[static_cast<size_t>(i)] = path.back();
       path.push_back(i);
     }
-    bodies.resize(n);
     for (int i = 0; i < n; ++i) {
       shapes.push_back(std::make_unique<btBoxShape>(btVector3(0.05f, 0.05f, 0.05f)));
       originals.push_back(std::make_unique<btRigidBody>(1.0f, nullptr, shapes.back().get()));
-      btSolverBody& b = bodies[i];
-      b.m_originalBody = originals.back().get();
+      btSolverBody b;  // every field set: Bullet's struct leaves them to its solver
+      b.m_worldTransform.setIdentity();
       const auto inverse_mass = static_cast<btScalar>(Uniform(rng, 0.5, 4));
-      b.internalSetInvMass(btVector3(inverse_mass, inverse_mass, inverse_mass));
+      b.m_invMass = btVector3(inverse_mass, inverse_mass, inverse_mass);
       b.m_linearFactor = btVector3(1, 1, 1);
       b.m_angularFactor = btVector3(1, 1, 1);
-      b.internalGetDeltaLinearVelocity().setZero();
-      b.internalGetDeltaAngularVelocity().setZero();
-      b.internalGetPushVelocity().setZero();
-      b.internalGetTurnVelocity().setZero();
+      for (btVector3* zero :
+           {&b.m_deltaLinearVelocity, &b.m_deltaAngularVelocity, &b.m_pushVelocity,
+            &b.m_turnVelocity, &b.m_linearVelocity, &b.m_angularVelocity, &b.m_externalForceImpulse,
+            &b.m_externalTorqueImpulse})
+        zero->setZero();
+      b.m_originalBody = originals.back().get();
+      bodies.push_back(b);
       inverse_inertia.push_back(btVector3(static_cast<btScalar>(Uniform(rng, 50, 400)),
                                           static_cast<btScalar>(Uniform(rng, 50, 400)),
                                           static_cast<btScalar>(Uniform(rng, 50, 400))));
@@ -71,7 +74,8 @@ struct Pool {
       for (int k = 0; k < 5; ++k) {
         btSolverConstraint& row = rows.expandNonInitializing();
         row = btSolverConstraint();
-        const btVector3 normal = (k < 3 ? RandomVector(rng, 1) : btVector3(0, 0, 0)).safeNormalize();
+        const btVector3 normal =
+            (k < 3 ? RandomVector(rng, 1) : btVector3(0, 0, 0)).safeNormalize();
         const btVector3 axis = RandomVector(rng, 1).safeNormalize();
         const btVector3 arm_a = RandomVector(rng, 0.05), arm_b = RandomVector(rng, 0.05);
         // Linear rows hold the pivot (n, r x n), angular ones an axis (0, a).
@@ -79,7 +83,8 @@ struct Pool {
         row.m_contactNormal2 = -normal;
         row.m_relpos1CrossNormal = k < 3 ? arm_a.cross(normal) : axis;
         row.m_relpos2CrossNormal = k < 3 ? -arm_b.cross(normal) : -axis;
-        row.m_angularComponentA = row.m_relpos1CrossNormal * inverse_inertia[static_cast<size_t>(p)];
+        row.m_angularComponentA =
+            row.m_relpos1CrossNormal * inverse_inertia[static_cast<size_t>(p)];
         row.m_angularComponentB =
             row.m_relpos2CrossNormal * inverse_inertia[static_cast<size_t>(child)];
         row.m_solverBodyIdA = p;
@@ -102,9 +107,9 @@ struct Pool {
     const btSolverConstraint& row = rows[r];
     btSolverBody& a = bodies[row.m_solverBodyIdA];
     btSolverBody& b = bodies[row.m_solverBodyIdB];
-    return rows::RowVelocity(row, a.internalGetDeltaLinearVelocity(),
-                             a.internalGetDeltaAngularVelocity(), b.internalGetDeltaLinearVelocity(),
-                             b.internalGetDeltaAngularVelocity());
+    return rows::RowVelocity(
+        row, a.internalGetDeltaLinearVelocity(), a.internalGetDeltaAngularVelocity(),
+        b.internalGetDeltaLinearVelocity(), b.internalGetDeltaAngularVelocity());
   }
   double Target(int r) const { return double(rows[r].m_rhs) / double(rows[r].m_jacDiagABInv); }
 
@@ -177,9 +182,9 @@ TEST(JointSystem, ThePushSolveMeetsThePushTargets) {
       const btSolverConstraint& row = pool.rows[r];
       btSolverBody& a = pool.bodies[row.m_solverBodyIdA];
       btSolverBody& b = pool.bodies[row.m_solverBodyIdB];
-      const double push = rows::RowVelocity(row, a.internalGetPushVelocity(),
-                                            a.internalGetTurnVelocity(),
-                                            b.internalGetPushVelocity(), b.internalGetTurnVelocity());
+      const double push =
+          rows::RowVelocity(row, a.internalGetPushVelocity(), a.internalGetTurnVelocity(),
+                            b.internalGetPushVelocity(), b.internalGetTurnVelocity());
       const double wanted = double(row.m_rhsPenetration) / double(row.m_jacDiagABInv);
       ASSERT_NEAR(push, wanted, 2e-3 * (1 + std::abs(wanted))) << "tree " << tree << ", row " << r;
       ASSERT_EQ(double(row.m_appliedImpulse), 0.0);
