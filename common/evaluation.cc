@@ -1,5 +1,7 @@
 #include "common/evaluation.h"
 
+#include <bit>
+#include <cstdint>
 #include <cstring>
 
 #include <fmt/format.h>
@@ -22,8 +24,9 @@ const char* StatusName(EvalStatus status) {
 }
 
 namespace {
+// Bit for bit, on purpose: -0 is not 0, and a NaN is the NaN it was.
 bool SameBits(double a, double b) {
-  return std::memcmp(&a, &b, sizeof a) == 0;
+  return std::bit_cast<uint64_t>(a) == std::bit_cast<uint64_t>(b);
 }
 bool SameMetrics(const std::vector<Metric>& a, const std::vector<Metric>& b) {
   if (a.size() != b.size())

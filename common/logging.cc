@@ -46,6 +46,7 @@ void SetLiveLineDrawn(bool drawn) {
 void SetUpLogging(const std::string& level) {
   std::string wanted = level;
   if (wanted.empty()) {
+    // NOLINTNEXTLINE(concurrency-mt-unsafe): nothing calls setenv
     const char* env = std::getenv("MOLECUBE_LOG");
     wanted = env != nullptr ? env : "info";
   }

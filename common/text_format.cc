@@ -4,6 +4,7 @@
 #include <cstring>
 #include <fstream>
 #include <sstream>
+#include <system_error>
 
 #include <fmt/format.h>
 #include <google/protobuf/io/tokenizer.h>
@@ -16,11 +17,13 @@ namespace molecube {
 std::string ReadFile(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in)
-    throw InputError(fmt::format("{}: cannot open: {}", path, std::strerror(errno)));
+    throw InputError(
+        fmt::format("{}: cannot open: {}", path, std::generic_category().message(errno)));
   std::ostringstream content;
   content << in.rdbuf();
   if (in.bad())
-    throw InputError(fmt::format("{}: read failed: {}", path, std::strerror(errno)));
+    throw InputError(
+        fmt::format("{}: read failed: {}", path, std::generic_category().message(errno)));
   return content.str();
 }
 

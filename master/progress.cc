@@ -1,5 +1,6 @@
 #include "master/progress.h"
 
+#include <cmath>
 #include <cstdio>
 
 #include <fmt/format.h>
@@ -14,7 +15,7 @@ namespace {
 std::string HoursMinutesSeconds(double seconds) {
   if (!(seconds >= 0) || seconds > 1e7)
     return "--:--";
-  const long s = static_cast<long>(seconds + 0.5);
+  const long s = std::lround(seconds);
   return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
                    : fmt::format("{}:{:02}", s / 60, s % 60);
 }
@@ -65,7 +66,7 @@ void Progress::GenerationDone(const GenerationStats& s, const DispatchTotals& to
   simulations_before_ = totals.simulations;
   requeued_before_ = totals.scheduler.requeued;
   if (wall_seconds > 0 && simulations > 0)
-    rate_ = simulations / wall_seconds;
+    rate_ = static_cast<double>(simulations) / wall_seconds;
   spdlog::info(
       "generation {:>3}: best {:8.3f}  mean {:8.3f}  median {:8.3f}  best has {} modules  "
       "{} simulated  {} kept  {} requeued  {} unstable  {} invalid  {:.1f} s",

@@ -4,6 +4,7 @@
 #include <cstring>
 #include <ctime>
 #include <filesystem>
+#include <system_error>
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -32,7 +33,8 @@ RunDirLock::RunDirLock(const std::string& run_dir) {
   // CLOEXEC: the local workers must not inherit (and so hold) the lock.
   fd_ = open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0)
-    throw InputError(fmt::format("cannot open {}: {}", path, std::strerror(errno)));
+    throw InputError(
+        fmt::format("cannot open {}: {}", path, std::generic_category().message(errno)));
   if (flock(fd_, LOCK_EX | LOCK_NB) != 0) {
     const int error = errno;
     const std::string holder = error == EWOULDBLOCK ? Holder(fd_) : "";
@@ -44,7 +46,8 @@ RunDirLock::RunDirLock(const std::string& run_dir) {
                       "wait for it to end, or stop it first",
                       run_dir, holder));
     }
-    throw InputError(fmt::format("cannot lock {}: {}", path, std::strerror(error)));
+    throw InputError(
+        fmt::format("cannot lock {}: {}", path, std::generic_category().message(error)));
   }
   char host[256] = {};
   gethostname(host, sizeof host - 1);

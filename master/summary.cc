@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
+#include <system_error>
 
 #include <fmt/format.h>
 
@@ -106,10 +107,11 @@ void WriteJsonFile(const std::string& path, const nlohmann::json& json) {
     out.flush();
     if (!out)
       throw std::runtime_error(
-          fmt::format("{}: write failed: {}", temporary, std::strerror(errno)));
+          fmt::format("{}: write failed: {}", temporary, std::generic_category().message(errno)));
   }
   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    throw std::runtime_error(fmt::format("{}: rename failed: {}", path, std::strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("{}: rename failed: {}", path, std::generic_category().message(errno)));
   }
 }
 

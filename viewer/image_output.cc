@@ -7,6 +7,7 @@
 #include <cstring>
 #include <memory>
 #include <stdexcept>
+#include <system_error>
 
 #include <GL/gl.h>
 #include <fmt/format.h>
@@ -33,7 +34,8 @@ void WritePng(const std::string& path, const std::vector<unsigned char>& rgb, in
               int height) {
   std::unique_ptr<FILE, int (*)(FILE*)> file(std::fopen(path.c_str(), "wb"), std::fclose);
   if (!file)
-    throw std::runtime_error(fmt::format("{}: cannot write: {}", path, std::strerror(errno)));
+    throw std::runtime_error(
+        fmt::format("{}: cannot write: {}", path, std::generic_category().message(errno)));
   png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
   png_infop info = png ? png_create_info_struct(png) : nullptr;
   if (!png || !info || setjmp(png_jmpbuf(png))) {
@@ -55,9 +57,11 @@ void WritePng(const std::string& path, const std::vector<unsigned char>& rgb, in
 namespace {
 
 void RunTool(const std::string& command, const char* tool, const char* package) {
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): the viewer's one thread
   if (std::system(fmt::format("command -v {} >/dev/null 2>&1", tool).c_str()) != 0) {
     throw std::runtime_error(fmt::format("{} is not installed (Debian package {})", tool, package));
   }
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): the viewer's one thread
   if (const int rc = std::system(command.c_str()); rc != 0) {
     throw std::runtime_error(fmt::format("{} failed (exit {}): {}", tool, rc, command));
   }

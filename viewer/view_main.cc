@@ -373,6 +373,7 @@ int Run(int& argc, char** argv, const Options& o) {
               << "\n";
     return 1;
   }
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): no setenv
   if (std::getenv("DISPLAY") == nullptr) {
     std::cerr << "molecube-view: no X display (DISPLAY is not set); for images without a screen "
                  "run it under Xvfb: xvfb-run -a molecube-view ...\n";
@@ -394,6 +395,7 @@ int Run(int& argc, char** argv, const Options& o) {
 }  // namespace
 }  // namespace molecube::view
 
+// NOLINTNEXTLINE(bugprone-exception-escape): only a broken std::cerr in a handler throws
 int main(int argc, char** argv) {
   CLI::App app{fmt::format(
       "molecube-view: replays a creature in 3D with the simulator the workers use, and prints\n"
@@ -405,8 +407,16 @@ int main(int argc, char** argv) {
       "Exit codes: 0 shown (and the fitness matches); 1 the fitness differs, the creature is\n"
       "not valid, or a runtime failure; 2 bad input (a file, a flag) or no X display.\n{}",
       molecube::view::kKeys)};
-  molecube::view::Options options;
-  molecube::view::AddOptions(app, &options);
-  CLI11_PARSE(app, argc, argv);
-  return molecube::view::Run(argc, argv, options);
+  try {
+    molecube::view::Options options;
+    molecube::view::AddOptions(app, &options);
+    CLI11_PARSE(app, argc, argv);
+    return molecube::view::Run(argc, argv, options);
+  } catch (const std::exception& e) {
+    std::cerr << "molecube-view: " << e.what() << "\n";
+    return 1;
+  } catch (...) {
+    std::cerr << "molecube-view: an unexpected failure\n";
+    return 1;
+  }
 }

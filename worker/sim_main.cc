@@ -257,6 +257,7 @@ int Run(const SimOptions& o) {
 
 }  // namespace
 
+// NOLINTNEXTLINE(bugprone-exception-escape): only a broken std::cerr in the handler throws
 int main(int argc, char** argv) {
   CLI::App app{
       "Evaluates molecube creatures in this process: builds each in Bullet, rests 5 s, moves\n"
@@ -265,8 +266,13 @@ int main(int argc, char** argv) {
       "their aggregate.\n"
       "Exit codes: 0 evaluated; 1 an invalid genome, or a runtime failure; 2 bad input (a\n"
       "file, a flag or a config)."};
-  SimOptions options;
-  AddOptions(app, &options);
-  CLI11_PARSE(app, argc, argv);
-  return Run(options);
+  try {
+    SimOptions options;
+    AddOptions(app, &options);
+    CLI11_PARSE(app, argc, argv);
+    return Run(options);
+  } catch (...) {  // Run reports its own; this is the parser's, or memory
+    std::cerr << "molecube-sim: an unexpected failure\n";
+    return 1;
+  }
 }

@@ -104,6 +104,7 @@ bool Plot(const std::map<std::string, std::vector<CampaignRun>>& campaign, const
         << "set terminal svg size 900,560 dynamic\nset output 'campaign.svg'\neval plot_all\n";
   }
   const std::string command = fmt::format("cd '{}' && gnuplot campaign.gp 2>&1", dir.string());
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): one thread runs the report
   if (const int rc = std::system(command.c_str()); rc != 0) {
     spdlog::error(
         "gnuplot failed (exit {}) drawing {}/campaign.png; deploy/bootstrap.sh "

@@ -42,7 +42,9 @@ double RegularizedBeta(double x, double a, double b) {
     return 0;
   if (x >= 1)
     return 1;
-  const double front = std::exp(std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) +
+  // lgamma_r: std::lgamma writes the sign into a global (signgam).
+  int sign = 0;
+  const double front = std::exp(lgamma_r(a + b, &sign) - lgamma_r(a, &sign) - lgamma_r(b, &sign) +
                                 a * std::log(x) + b * std::log1p(-x));
   if (x < (a + 1) / (a + b + 2))
     return front * BetaContinuedFraction(x, a, b) / a;
@@ -63,7 +65,8 @@ std::vector<double> PooledRanks(std::span<const double> pooled, double* tie_term
     size_t end = start;
     while (end < order.size() && pooled[order[end]] == pooled[order[start]])
       ++end;
-    const double rank = (start + 1 + end) / 2.0;  // the mean of ranks start+1 .. end
+    const double rank =
+        static_cast<double>(start + 1 + end) / 2.0;  // the mean of ranks start+1 .. end
     for (size_t k = start; k < end; ++k)
       ranks[order[k]] = rank;
     const double t = static_cast<double>(end - start);

@@ -119,10 +119,11 @@ void DashboardServer::Start() {
   // are always threads left for the page's other requests.
   const int threads = options_.max_streams + 4;
   server_->new_task_queue = [threads] {
-    return new httplib::ThreadPool(threads);
+    // NOLINTNEXTLINE(cppcoreguidelines-owning-memory): httplib takes and deletes it
+    return new httplib::ThreadPool(static_cast<size_t>(threads));
   };
   server_->set_keep_alive_max_count(100);
-  server_->set_payload_max_length(64 * 1024);
+  server_->set_payload_max_length(size_t{64} * 1024);
   Routes();
   port_ = options_.address.port == 0
               ? server_->bind_to_any_port(host)

@@ -28,7 +28,9 @@ bool Writable(const fs::path& dir) {
 
 // The user's own cache root, or "" when there is none to write.
 fs::path UserCacheRoot() {
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): no setenv
   const char* xdg = std::getenv("XDG_CACHE_HOME");
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): no setenv
   const char* home = std::getenv("HOME");
   fs::path root;
   if (xdg && *xdg)

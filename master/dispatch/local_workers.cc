@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <stdexcept>
+#include <system_error>
 #include <thread>
 
 #include <fmt/format.h>
@@ -24,8 +25,8 @@ constexpr auto kQuickDeath = std::chrono::seconds(2);
 LocalWorkers::LocalWorkers(std::string executable, std::vector<std::string> arguments, int count)
     : executable_(std::move(executable)), arguments_(std::move(arguments)) {
   if (access(executable_.c_str(), X_OK) != 0) {
-    throw std::runtime_error(
-        fmt::format("cannot run local workers: {}: {}", executable_, std::strerror(errno)));
+    throw std::runtime_error(fmt::format("cannot run local workers: {}: {}", executable_,
+                                         std::generic_category().message(errno)));
   }
   for (int i = 0; i < count; ++i) {
     Child child;
@@ -48,7 +49,7 @@ pid_t LocalWorkers::Spawn() {
   const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0)
-    throw std::runtime_error(fmt::format("fork: {}", std::strerror(errno)));
+    throw std::runtime_error(fmt::format("fork: {}", std::generic_category().message(errno)));
   if (pid == 0) {
     // Die with the master, even if it is SIGKILLed; and do not miss a
     // master that died before this line.

@@ -71,7 +71,7 @@ Genome EditableBody::ToGenome() const {
       if (nodes_[n].child[f] >= 0)
         m.child_mask |= static_cast<uint8_t>(1u << f);
     }
-    genome.modules.push_back(std::move(m));
+    genome.modules.push_back(m);
   }
   return genome;
 }

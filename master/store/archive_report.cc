@@ -68,7 +68,9 @@ bool PlotHeatmap(const Archive& archive, const fs::path& dir, const std::string&
                            std::numeric_limits<double>::quiet_NaN());
   for (size_t cell : archive.Occupied()) {
     const std::vector<int> bins = archive.BinsOfCell(cell);
-    double& b = best[static_cast<size_t>((bins.size() > 1 ? bins[1] : 0) * x.bins + bins[0])];
+    double& b =
+        best[static_cast<size_t>(bins.size() > 1 ? bins[1] : 0) * static_cast<size_t>(x.bins) +
+             static_cast<size_t>(bins[0])];
     const double f = archive.elite(cell)->result->fitness;
     if (std::isnan(b) || f > b)
       b = f;
@@ -77,7 +79,8 @@ bool PlotHeatmap(const Archive& archive, const fs::path& dir, const std::string&
     std::ofstream data(dir / "archive.dat", std::ios::trunc);
     for (int j = 0; j < y.bins; ++j) {
       for (int i = 0; i < x.bins; ++i) {
-        const double b = best[static_cast<size_t>(j * x.bins + i)];
+        const double b =
+            best[static_cast<size_t>(j) * static_cast<size_t>(x.bins) + static_cast<size_t>(i)];
         data << (i ? " " : "") << (std::isnan(b) ? std::string("NaN") : fmt::format("{:.6g}", b));
       }
       data << "\n";
@@ -101,6 +104,7 @@ bool PlotHeatmap(const Archive& archive, const fs::path& dir, const std::string&
               x.min, wx, y.min, wy);
   }
   const std::string command = fmt::format("cd '{}' && gnuplot archive.gp 2>&1", dir.string());
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): one thread runs the report
   if (const int rc = std::system(command.c_str()); rc != 0) {
     spdlog::error("gnuplot failed (exit {}) drawing {}/archive.png", rc, dir.string());
     return false;

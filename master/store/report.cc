@@ -103,6 +103,7 @@ bool Plot(const fs::path& dir, const std::string& title) {
         << "set terminal svg size 900,560 dynamic\nset output 'fitness.svg'\neval plot_all\n";
   }
   const std::string command = fmt::format("cd '{}' && gnuplot fitness.gp 2>&1", dir.string());
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): one thread runs the report
   const int rc = std::system(command.c_str());
   if (rc != 0) {
     spdlog::error(

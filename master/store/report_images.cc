@@ -21,6 +21,7 @@ constexpr int kPicturesPerRun = 12;
 // molecube-view's argv, under xvfb-run when there is no X display.
 std::vector<std::string> ViewCommand(std::vector<std::string> arguments) {
   std::vector<std::string> argv;
+  // NOLINTNEXTLINE(concurrency-mt-unsafe): no setenv
   const char* display = std::getenv("DISPLAY");
   if (display == nullptr || *display == '\0')
     argv = {"xvfb-run", "-a", "-s", "-screen 0 1280x1024x24"};

@@ -101,7 +101,7 @@ void RowSolver::Solve(int iterations, Eigen::VectorXd* velocity) {
     SolverRow& normal_row = rows_[static_cast<size_t>(contact.first_row)];
     normal_row.impulse = std::max(normal_row.impulse, 0.0);
     for (int k = 0; k < 3; ++k) {
-      const SolverRow& row = rows_[static_cast<size_t>(contact.first_row + k)];
+      const SolverRow& row = rows_[static_cast<size_t>(contact.first_row) + static_cast<size_t>(k)];
       Apply(row, row.impulse, &s_);
     }
   }
@@ -139,8 +139,8 @@ void RowSolver::Solve(int iterations, Eigen::VectorXd* velocity) {
 // (creature_solver.cc says why).
 void RowSolver::SolveFriction(const Contact& contact) {
   const SolverRow& normal = rows_[static_cast<size_t>(contact.first_row)];
-  SolverRow& first = rows_[static_cast<size_t>(contact.first_row + 1)];
-  SolverRow& second = rows_[static_cast<size_t>(contact.first_row + 2)];
+  SolverRow& first = rows_[static_cast<size_t>(contact.first_row) + 1];
+  SolverRow& second = rows_[static_cast<size_t>(contact.first_row) + 2];
   const double limit = contact.friction * normal.impulse;
   if (!(limit > 0) && first.impulse == 0 && second.impulse == 0)
     return;

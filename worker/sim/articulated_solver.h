@@ -60,7 +60,8 @@ class RowSolver {
   SolverRow& Motor(int m) { return rows_[static_cast<size_t>(m)]; }
   // Contact c's row k: 0 the normal, 1 and 2 the friction directions.
   SolverRow& ContactRow(int c, int k) {
-    return rows_[static_cast<size_t>(contacts_[static_cast<size_t>(c)].first_row + k)];
+    return rows_[static_cast<size_t>(contacts_[static_cast<size_t>(c)].first_row) +
+                 static_cast<size_t>(k)];
   }
   int MotorCount() const { return motor_rows_; }
   int ContactCount() const { return static_cast<int>(contacts_.size()); }

@@ -1,6 +1,7 @@
 #include "worker/sim/hull_distance.h"
 
 #include <cmath>
+#include <limits>
 
 #include <Eigen/Geometry>
 
@@ -28,6 +29,7 @@ struct Vertex {
 
 // Up to 4 vertices with the barycentric weights of the point closest to
 // the origin; only vertices with a positive weight are kept.
+// NOLINTNEXTLINE(bugprone-reserved-identifier): clang-tidy 14 flags the implicit copy of v[4]
 struct Simplex {
   Vertex v[4];
   double weight[4] = {0, 0, 0, 0};
@@ -120,7 +122,7 @@ Simplex Tetrahedron(const Vertex& a, const Vertex& b, const Vertex& c, const Ver
       {&a, &b, &c, &d}, {&a, &c, &d, &b}, {&a, &d, &b, &c}, {&b, &d, &c, &a}};
   *inside = true;
   Simplex best;
-  double best_distance2 = INFINITY;
+  double best_distance2 = std::numeric_limits<double>::infinity();
   for (const auto& face : faces) {
     const Vector3d& p = face[0]->w;
     const Vector3d normal = (face[1]->w - p).cross(face[2]->w - p);
@@ -163,7 +165,8 @@ HullDistanceResult HullDistance(const Eigen::Vector3d* a, int a_count, const Eig
   // The Minkowski vertex farthest along d: a's farthest minus b's nearest.
   auto support = [&](const Vector3d& d) {
     Vertex v;
-    double high = -INFINITY, low = INFINITY;
+    double high = -std::numeric_limits<double>::infinity();
+    double low = std::numeric_limits<double>::infinity();
     for (int i = 0; i < a_count; ++i) {
       const double x = d.dot(a[i]);
       if (x > high)

@@ -205,9 +205,9 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
       if (resting) {
         HoldTargets(world, joints, perturbation, max_velocity, targets);
       } else {
-        const Sensors sensors(creature.layout, world, gravity_direction,
-                              (phase_step / steps_per_tick) * control_period_s, &task,
-                              encoders.velocities);
+        const int tick = phase_step / steps_per_tick;  // of the motion phase
+        const Sensors sensors(creature.layout, world, gravity_direction, tick * control_period_s,
+                              &task, encoders.velocities);
         controller->Targets(sensors, targets);
       }
     }

@@ -41,9 +41,10 @@ std::unique_ptr<btConvexHullShape> BoxHull(const BoxBody& box, double margin,
   auto hull = std::make_unique<btConvexHullShape>();
   corners->clear();
   for (int i = 0; i < 8; ++i) {
-    const btVector3 corner((i & 1 ? 0.5 : -0.5) * box.size.x() - (i & 1 ? margin : -margin),
-                           (i & 2 ? 0.5 : -0.5) * box.size.y() - (i & 2 ? margin : -margin),
-                           (i & 4 ? 0.5 : -0.5) * box.size.z() - (i & 4 ? margin : -margin));
+    const auto at = [&](int bit, double size) {
+      return static_cast<btScalar>((i & bit ? 0.5 : -0.5) * size - (i & bit ? margin : -margin));
+    };
+    const btVector3 corner(at(1, box.size.x()), at(2, box.size.y()), at(4, box.size.z()));
     corners->push_back(corner);
     hull->addPoint(corner, /*recalculateLocalAabb=*/i == 7);
   }

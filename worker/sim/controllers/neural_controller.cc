@@ -66,14 +66,15 @@ class NeuralController final : public Controller {
         double sum = 0.0;
         for (int c : children)
           sum += messages_[static_cast<size_t>(c)];
-        x[static_cast<size_t>(kNeuralChildMessage0 + face)] =
+        x[size_t{kNeuralChildMessage0} + static_cast<size_t>(face)] =
             children.empty() ? 0.0 : sum / static_cast<double>(children.size());
       }
       x[kNeuralTaskSensor0] = task[0];
       x[kNeuralTaskSensor1] = task[1];
       // Output o's weights are the gene's o-th run of kNeuralInputs values.
-      const double* motor_w = weights_[j].data() + int{kNeuralMotorOutput} * int{kNeuralInputs};
-      const double* message_w = weights_[j].data() + int{kNeuralMessageOutput} * int{kNeuralInputs};
+      const double* motor_w = weights_[j].data() + ptrdiff_t{kNeuralMotorOutput} * kNeuralInputs;
+      const double* message_w =
+          weights_[j].data() + ptrdiff_t{kNeuralMessageOutput} * kNeuralInputs;
       double motor = 0.0;
       double message = 0.0;
       for (size_t i = 0; i < x.size(); ++i) {
