@@ -34,10 +34,6 @@ bool RegisterControllerKind(const ControllerKind& kind) {
   return Registry::Register(kind);
 }
 
-void UnregisterControllerKind(std::string_view name) {
-  Registry::Unregister(name);
-}
-
 const ControllerKind* FindControllerKind(std::string_view name) {
   return Registry::Find(name);
 }

@@ -97,8 +97,6 @@ struct ControllerKind {
 // programming error (checked). Not thread-safe: before main, or in a test
 // before any thread uses the registry.
 bool RegisterControllerKind(const ControllerKind& kind);
-// Removes a kind (a test's own, when it ends).
-void UnregisterControllerKind(std::string_view name);
 // The registered kind of this name, or nullptr.
 const ControllerKind* FindControllerKind(std::string_view name);
 // The registered kind of this hash id, or nullptr (stores from before the

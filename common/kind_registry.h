@@ -21,11 +21,6 @@ class KindRegistry {
     Map()[kind.name] = kind;
     return true;
   }
-  static void Unregister(std::string_view name) {
-    const auto it = Map().find(name);
-    if (it != Map().end())
-      Map().erase(it);
-  }
   static const Kind* Find(std::string_view name) {
     const auto it = Map().find(name);
     return it == Map().end() ? nullptr : &it->second;

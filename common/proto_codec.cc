@@ -1,18 +1,14 @@
 #include "common/proto_codec.h"
 
-#include <cctype>
-
 #include <fmt/format.h>
 
 #include "common/body_codec.h"
 #include "common/check.h"
 #include "common/controller.h"
-#include "common/directive.h"
 #include "common/kind_codec.h"
 #include "common/range_check.h"
 #include "common/representation.h"
 #include "common/task_spec.h"
-#include "common/tasks/locomotion_spec.h"
 
 namespace molecube {
 
@@ -159,11 +155,11 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
   t->set_quantile(c.trials.quantile);
   // The controller's name only when not SINE: a SINE config's bytes (and
   // the files and digests made of them) stay what they were.
-  if (c.controller.kind() != DirectiveSpec::kKind)
+  if (c.controller.kind() != DefaultController().kind())
     p.set_controller(c.controller.kind());
   SettingsToProto(FindControllerKind(c.controller.kind()), c.controller, &p);
   // The task only when not LOCOMOTION, for the same reason.
-  if (c.task.kind() != LocomotionSpec::kKind)
+  if (c.task.kind() != DefaultTask().kind())
     *p.mutable_task() = TaskSpecToProto(c.task);
   if (c.control != ControlSpec{})
     p.mutable_control()->set_rate_hz(c.control.rate_hz);

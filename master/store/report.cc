@@ -295,14 +295,19 @@ int WriteReport(RunStore& store, const ReportOptions& options, int last) {
   if (grid)
     archive = ReplayArchiveHistory(store, last, *grid);
   // The best as the run's algorithm ranks it at its end (MAP-Elites: its
-  // archive's elites, not the last batch).
-  const Population best = AlgorithmOf(store.config())
-                              .Ended(store.config(), store.LoadGeneration(last),
-                                     history.back().stats, StopReason::kNotYet,
-                                     [&](int g) {
-                                       return store.LoadGeneration(g);
-                                     })
-                              .final_ranked;
+  // archive's elites, not the last batch). When the archive just replayed
+  // is the run's own, its elites are that end: one replay of the stored
+  // batches, not two.
+  const bool own_archive =
+      grid && grid->algorithm == store.config().algorithm && !archive->archive.Occupied().empty();
+  const Population best = own_archive ? RankedElites(archive->archive, last)
+                                      : AlgorithmOf(store.config())
+                                            .Ended(store.config(), store.LoadGeneration(last),
+                                                   history.back().stats, StopReason::kNotYet,
+                                                   [&](int g) {
+                                                     return store.LoadGeneration(g);
+                                                   })
+                                            .final_ranked;
   const bool map_elites = grid.has_value();
   const bool archive_plotted =
       !map_elites || WriteArchiveReport(*archive, store, *grid, dir, options.plot);

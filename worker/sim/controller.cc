@@ -73,8 +73,4 @@ const ControllerFactory* FindControllerRuntime(std::string_view name) {
   return runtime == nullptr ? nullptr : &runtime->make;
 }
 
-std::vector<std::string> ControllerRuntimeNames() {
-  return Registry::Names();
-}
-
 }  // namespace molecube::sim

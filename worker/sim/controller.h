@@ -98,7 +98,5 @@ std::unique_ptr<Controller> MakeController(const Genome& genome, const CreatureL
 bool RegisterControllerRuntime(std::string_view name, ControllerFactory factory);
 // The registered runtime of this name, or nullptr.
 const ControllerFactory* FindControllerRuntime(std::string_view name);
-// Every registered runtime's name, sorted.
-std::vector<std::string> ControllerRuntimeNames();
 
 }  // namespace molecube::sim
