@@ -176,6 +176,17 @@ def run_master_to_end(run, *extra, workers=2):
     return run.summary()
 
 
+def resumed_digest(experiment, stop_after=1):
+    """The population digest of a run of `experiment` stopped after
+    `stop_after` generations and resumed from its run dir to its end."""
+    run = Run(experiment)
+    try:
+        run_master_to_end(run, "--generations", str(stop_after))
+        return run_master_to_end(run, "--resume")["population_digest"]
+    finally:
+        run.close()
+
+
 def sim_json(*args):
     """molecube-sim ... --json, parsed."""
     out = subprocess.run([f"{BIN}/molecube-sim", *args, "--json"], capture_output=True, text=True)

@@ -11,7 +11,7 @@ import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
 from service_harness import (BIN, SMALL_EXPERIMENT, Run, report_best,  # noqa: E402
-                             run_master_to_end, run_to_completion, sim_json)
+                             resumed_digest, run_master_to_end, run_to_completion, sim_json)
 
 RANDOM_SEARCH = SMALL_EXPERIMENT + 'algorithm: "RANDOM_SEARCH"\n'
 
@@ -32,13 +32,7 @@ class ToyAlgorithm(unittest.TestCase):
         ga = run_to_completion([1], SMALL_EXPERIMENT)
         self.assertNotEqual(ga["population_digest"], one["population_digest"])
         # Stopped after a generation and resumed from its run dir, it is the same run.
-        resumed = Run(RANDOM_SEARCH)
-        try:
-            run_master_to_end(resumed, "--generations", "1")
-            again = run_master_to_end(resumed, "--resume")
-            self.assertEqual(again["population_digest"], summary["population_digest"])
-        finally:
-            resumed.close()
+        self.assertEqual(resumed_digest(RANDOM_SEARCH), summary["population_digest"])
 
 
 class UnknownAlgorithm(unittest.TestCase):

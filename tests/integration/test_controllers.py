@@ -11,7 +11,8 @@ import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
 from service_harness import (BIN, SMALL_EXPERIMENT, SOURCE, Run, report_best,  # noqa: E402
-                             run_master_to_end, run_to_completion, sim_json, view_png)
+                             resumed_digest, run_master_to_end, run_to_completion, sim_json,
+                             view_png)
 
 CONTROLLERS = ("NEURAL", "CPG")
 
@@ -83,13 +84,7 @@ class ToyController(unittest.TestCase):
         finally:
             run.close()
         # Stopped after a generation and resumed from its run dir, it is the same run.
-        resumed = Run(config)
-        try:
-            run_master_to_end(resumed, "--generations", "1")
-            again = run_master_to_end(resumed, "--resume")
-            self.assertEqual(again["population_digest"], summary["population_digest"])
-        finally:
-            resumed.close()
+        self.assertEqual(resumed_digest(config), summary["population_digest"])
 
     def test_a_bad_setting_is_refused_by_its_name(self):
         run = Run(SMALL_EXPERIMENT + 'sim { controller: "SPIN" spin { velocity_step: -1 } }\n')

@@ -13,7 +13,8 @@ import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
 from service_harness import (BIN, SMALL_EXPERIMENT, SOURCE, Run, report_best,  # noqa: E402
-                             run_master_to_end, run_to_completion, sim_json, view_png)
+                             resumed_digest, run_master_to_end, run_to_completion, sim_json,
+                             view_png)
 
 TASKS = {
     "PUSH": "task { type: \"PUSH\" }",
@@ -103,13 +104,7 @@ class ToyTask(unittest.TestCase):
         finally:
             run.close()
         # Stopped after a generation and resumed from its run dir, it is the same run.
-        resumed = Run(experiment("DISTANCE"))
-        try:
-            run_master_to_end(resumed, "--generations", "1")
-            again = run_master_to_end(resumed, "--resume")
-            self.assertEqual(again["population_digest"], summary["population_digest"])
-        finally:
-            resumed.close()
+        self.assertEqual(resumed_digest(experiment("DISTANCE")), summary["population_digest"])
 
 
 class BadTaskSettings(unittest.TestCase):
