@@ -8,7 +8,6 @@
 #include <fstream>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <set>
 #include <thread>
@@ -18,6 +17,7 @@
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
+#include "common/mutex.h"
 #include "common/run_program.h"
 #include "common/text_format.h"
 #include "master/dashboard/dashboard_server.h"
@@ -114,7 +114,7 @@ class Campaign {
       spdlog::info("{}: every run of the campaign is complete; nothing to do", dir_.string());
       return kMasterOk;
     }
-    StopOnSignals();
+    StopOnSignals(stop_);
     start_ = Steady::now();
     try {
       StartService();
@@ -286,7 +286,7 @@ class Campaign {
     curve_ = CurveFor(master_, bind_, dir_);
     Slot& first = *active_.front();
     dispatcher_ = MakeDispatcher(master_, bind_, curve_, dir_, first.session->run_id(),
-                                 first.session->config().sim, clock_);
+                                 first.session->config().sim, clock_, stop_);
     for (Slot* slot : active_) {
       slot->index = slot == &first
                         ? 0
@@ -509,14 +509,14 @@ class Campaign {
     if (!live_line_ || now - last_draw_ < std::chrono::milliseconds(250))
       return;
     last_draw_ = now;
-    std::lock_guard lock(output_mutex_);
+    MutexLock lock(output_mutex_);
     std::fprintf(stderr, "\r\x1b[Kcampaign: %s", Status().c_str());
     std::fflush(stderr);
     drawn_ = true;
   }
 
   void ClearLine() {
-    std::lock_guard lock(output_mutex_);
+    MutexLock lock(output_mutex_);
     if (drawn_)
       std::fprintf(stderr, "\r\x1b[K");
     drawn_ = false;
@@ -525,7 +525,7 @@ class Campaign {
   // A run's generation, one log line with the campaign's progress.
   void LogGeneration(const Slot& slot, const GenerationStats& stats,
                      const GenerationRecord& record) {
-    std::lock_guard lock(output_mutex_);
+    MutexLock lock(output_mutex_);
     if (drawn_)
       std::fprintf(stderr, "\r\x1b[K");
     drawn_ = false;
@@ -555,16 +555,17 @@ class Campaign {
   std::vector<std::unique_ptr<Slot>> slots_;
   std::vector<Slot*> active_;  // the runs not complete at the start
   int done_before_ = 0;
-  const SteadyClock clock_;  // before the dispatcher, which holds it
+  const SteadyClock clock_;  // before the dispatcher, which holds it and the token
+  StopToken stop_;           // SIGINT and SIGTERM request it
   std::unique_ptr<Dispatcher> dispatcher_;
   LiveStatus campaign_live_;  // before dashboard_, which reads it
   std::unique_ptr<DashboardServer> dashboard_;
   Steady::time_point last_publish_{};
   Steady::time_point start_;
   bool live_line_ = false;
-  bool drawn_ = false;
+  Mutex output_mutex_;  // the progress line and the log lines share stderr
+  bool drawn_ MOLECUBE_GUARDED_BY(output_mutex_) = false;
   Steady::time_point last_draw_{};
-  std::mutex output_mutex_;
 };
 
 }  // namespace

@@ -56,7 +56,7 @@ class MasterRun {
     }
     if (run_->AlreadyComplete())
       return kMasterOk;
-    StopOnSignals();
+    StopOnSignals(stop_);
     session_start_ = Steady::now();
     try {
       StartService();
@@ -137,7 +137,7 @@ class MasterRun {
   // The socket, the dispatcher, the run's slot in it and the local workers.
   void StartService() {
     dispatcher_ = MakeDispatcher(options_, bind_, curve_, run_dir_, run_->run_id(),
-                                 run_->config().sim, clock_);
+                                 run_->config().sim, clock_, stop_);
     run_->Attach(*dispatcher_, 0);
     StartLocalWorkers(*dispatcher_, options_, curve_.has_value(), run_dir_);
   }
@@ -234,7 +234,8 @@ class MasterRun {
   std::optional<CurveServerConfig> curve_;
   std::optional<HttpAddress> http_;  // --http, checked with the other input
   std::optional<RunSession> run_;
-  const SteadyClock clock_;  // before the dispatcher, which holds it
+  const SteadyClock clock_;  // before the dispatcher, which holds it and the token
+  StopToken stop_;           // SIGINT and SIGTERM request it
   std::unique_ptr<Dispatcher> dispatcher_;
   std::unique_ptr<Progress> progress_;
   LiveStatus live_;

@@ -1,6 +1,5 @@
 #include "master/master_service.h"
 
-#include <csignal>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -31,16 +30,7 @@ bool IsLoopbackOrIpc(const std::string& endpoint) {
          endpoint.starts_with("tcp://[::1]:");
 }
 
-void OnSignal(int) {
-  Dispatcher::RequestStop();
-}
-
 }  // namespace
-
-void StopOnSignals() {
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
-}
 
 std::string BindFor(const MasterOptions& options, const fs::path& dir) {
   return options.bind.empty() ? DefaultBind(dir) : options.bind;
@@ -106,13 +96,15 @@ std::optional<CurveServerConfig> CurveFor(const MasterOptions& options, const st
 std::unique_ptr<Dispatcher> MakeDispatcher(const MasterOptions& options, const std::string& bind,
                                            const std::optional<CurveServerConfig>& curve,
                                            const fs::path& dir, const std::string& run_id,
-                                           const SimConfig& sim, const Clock& clock) {
+                                           const SimConfig& sim, const Clock& clock,
+                                           StopToken& stop) {
   DispatchOptions dispatch;
   dispatch.run_id = run_id;
   dispatch.heartbeat = std::chrono::milliseconds(options.heartbeat_ms);
   dispatch.liveness = std::chrono::milliseconds(options.liveness_ms);
   dispatch.verify_elites = options.verify_elites;
   dispatch.accept_any_physics = options.accept_any_physics;
+  dispatch.stop = &stop;
   auto transport = std::make_unique<ZmqTransport>(bind, curve);
   spdlog::info(
       "master listening on {}{}", transport->endpoint(),

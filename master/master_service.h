@@ -39,12 +39,8 @@ std::unique_ptr<Dispatcher> MakeDispatcher(const MasterOptions& options, const s
                                            const std::optional<CurveServerConfig>& curve,
                                            const std::filesystem::path& dir,
                                            const std::string& run_id, const SimConfig& sim,
-                                           const Clock& clock);
+                                           const Clock& clock, StopToken& stop);
 void StartLocalWorkers(Dispatcher& dispatcher, const MasterOptions& options, bool curve,
                        const std::filesystem::path& dir);
-
-// SIGINT and SIGTERM stop the dispatcher (Dispatcher::RequestStop): the
-// loop throws Interrupted soon after, and what is saved stays saved.
-void StopOnSignals();
 
 }  // namespace molecube

@@ -135,7 +135,7 @@ void RunSession::KeepResults() {
           for (const Dispatcher::TrialResult& r : *saved)
             records.push_back({nullptr, r.trial, &r.result, r.message.get()});
           {
-            std::lock_guard lock(store_mutex_);
+            MutexLock lock(store_mutex_);
             store_->SaveResults(records);
           }
           spdlog::debug("saved {} trial result(s) of generation {}", saved->size(), generation);
@@ -174,13 +174,13 @@ void RunSession::CheckPhysics() {
           records.push_back(
               {&reference.items[i].genome, reference.items[i].trial, &reference.results[i]});
         }
-        std::lock_guard lock(store_mutex_);
+        MutexLock lock(store_mutex_);
         store_->SavePhysicsReference(records);
       },
       slot_);
   dispatcher_->set_other_physics_sink(
       [this](const std::string& worker, const std::string& detail) {
-        std::lock_guard lock(store_mutex_);
+        MutexLock lock(store_mutex_);
         store_->RecordOtherPhysics(worker, detail);
       },
       slot_);
@@ -224,7 +224,7 @@ void RunSession::Checkpoint(const Population& ranked, const GenerationStats& sta
   auto population = std::make_shared<const Population>(ranked);
   writer_.Post([this, population, record, suspects = dispatcher_->TakeSuspectEvents(slot_)] {
     {
-      std::lock_guard lock(store_mutex_);
+      MutexLock lock(store_mutex_);
       for (const Dispatcher::SuspectEvent& e : suspects)
         store_->RecordSuspect(population->generation, e.worker_id, e.detail);
       spdlog::debug("checkpoint: writing generation {}", population->generation);

@@ -14,11 +14,11 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "common/mutex.h"
 #include "master/dispatch/dispatcher.h"
 #include "master/evolution/evolution.h"
 #include "master/evolution/experiment_config.h"
@@ -87,7 +87,9 @@ class RunSession {
   const std::filesystem::path run_dir_;
   const MasterHooks hooks_;
   std::unique_ptr<RunStore> store_;
-  std::mutex store_mutex_;  // the store's thread and the dispatcher's both write
+  // The store's thread and the dispatcher's both write; the setup and the
+  // end, with no writer running, read store_ alone.
+  Mutex store_mutex_;
   // After store_: destroyed first, writing what is queued into the store.
   StoreWriter writer_;
   ExperimentConfig config_;

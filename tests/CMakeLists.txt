@@ -51,6 +51,8 @@ molecube_test(worker_tests molecube_sim
 )
 # The tests read genome and config files: the codec beside the model.
 target_link_libraries(worker_tests PRIVATE molecube_codec molecube_evolution)  # the toy controller runs the operators
+# The worker service over a fake master (tests/worker/fake_master.h).
+molecube_test(worker_service_tests molecube_worker worker/service_test.cc)
 # The replay and the frame it is drawn in (no OpenGL: built without the viewer too).
 molecube_test(replay_tests molecube_sim
   worker/replay/recording_test.cc

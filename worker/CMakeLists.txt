@@ -62,7 +62,15 @@ add_executable(molecube-sim sim_main.cc)
 target_link_libraries(molecube-sim PRIVATE molecube_sim molecube_codec CLI11::CLI11)
 
 # The worker process: the ZeroMQ transport, the service loop, main.
-add_library(molecube_worker STATIC service.cc transport.cc worker_cli.cc)
+add_library(molecube_worker STATIC
+  job_queue.cc
+  run_worker.cc
+  service.cc
+  synthetic_evaluator.cc
+  task_evaluator.cc
+  worker_cli.cc
+  zmq_worker_transport.cc
+)
 target_link_libraries(molecube_worker PUBLIC molecube_sim molecube_codec PkgConfig::ZMQ PRIVATE CLI11::CLI11)
 
 add_executable(molecube-worker worker_main.cc)

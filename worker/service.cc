@@ -1,17 +1,8 @@
 #include "worker/service.h"
 
-#include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cstdio>
-#include <cstdlib>
-#include <deque>
 #include <fstream>
-#include <map>
-#include <memory>
-#include <mutex>
-#include <thread>
-#include <vector>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -19,111 +10,84 @@
 #include <unistd.h>
 
 #include "common/build_info.h"
-#include "common/curve_keys.h"
 #include "common/hash.h"
 #include "common/proto_codec.h"
-#include "common/text_format.h"
 #include "common/wire.h"
-#include "worker/sim/simulator.h"
-#include "worker/transport.h"
 
 namespace molecube {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
-
-std::atomic<bool> g_stop_requested{false};
-std::atomic<int> g_wake_fd{-1};
-
-void Wake(int fd) {
-  const uint64_t one = 1;
-  if (fd >= 0)
-    (void)!write(fd, &one, sizeof one);
+std::string ThisWorkersId() {
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  return fmt::format("{}:{}", host, getpid());
 }
 
-struct Job {
-  uint64_t task_id = 0;
-  uint32_t attempt = 0;
-  v1::Genome genome;
-  uint32_t trial = 0;  // of the config's trials
-  std::shared_ptr<const SimConfig> config;
-  std::string config_error;  // the config itself was out of range
-};
+}  // namespace
 
-// What the simulation threads and the I/O thread share.
-class JobQueue {
- public:
-  explicit JobQueue(int wake_fd) : wake_fd_(wake_fd) {}
-
-  void Push(std::vector<Job> jobs) {
-    {
-      std::lock_guard lock(mu_);
-      for (Job& j : jobs)
-        queue_.push_back(std::move(j));
-    }
-    cv_.notify_all();
-  }
-  // Blocks until a job or the end; nullopt at the end.
-  std::optional<Job> Pop() {
-    std::unique_lock lock(mu_);
-    cv_.wait(lock, [&] {
-      return closed_ || !queue_.empty();
+WorkerService::WorkerService(const WorkerOptions& options, WorkerTransport& transport,
+                             const Clock& clock, TaskEvaluator evaluate, StopToken* stop)
+    : options_(options),
+      capacity_(options.capacity > 0 ? options.capacity : options.threads + 1),
+      worker_id_(ThisWorkersId()),
+      transport_(transport),
+      clock_(clock),
+      evaluate_(std::move(evaluate)),
+      stop_(stop),
+      wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
+      jobs_(wake_fd_) {
+  if (wake_fd_ < 0)
+    throw std::system_error(errno, std::generic_category(), "eventfd");
+  if (stop_ != nullptr)
+    stop_->set_wake_fd(wake_fd_);
+  for (int i = 0; i < options_.threads; ++i) {
+    threads_.emplace_back([this] {
+      SimulationLoop();
     });
-    if (queue_.empty())
-      return std::nullopt;
-    Job job = std::move(queue_.front());
-    queue_.pop_front();
-    ++running_;
-    return job;
   }
-  void Done(v1::TaskResult result) {
-    {
-      std::lock_guard lock(mu_);
-      --running_;
-      done_.push_back(std::move(result));
-    }
-    Wake(wake_fd_);
-  }
-  std::vector<v1::TaskResult> TakeDone() {
-    std::lock_guard lock(mu_);
-    return std::exchange(done_, {});
-  }
-  // Jobs not started, removed from the queue (handed back on stop).
-  std::vector<Job> TakeQueued() {
-    std::lock_guard lock(mu_);
-    std::vector<Job> jobs(std::make_move_iterator(queue_.begin()),
-                          std::make_move_iterator(queue_.end()));
-    queue_.clear();
-    return jobs;
-  }
-  int Held() {
-    std::lock_guard lock(mu_);
-    return static_cast<int>(queue_.size() + done_.size()) + running_;
-  }
-  int Running() {
-    std::lock_guard lock(mu_);
-    return running_;
-  }
-  void Close() {
-    {
-      std::lock_guard lock(mu_);
-      closed_ = true;
-    }
-    cv_.notify_all();
-  }
+}
 
- private:
-  int wake_fd_;
-  std::mutex mu_;
-  std::condition_variable cv_;
-  std::deque<Job> queue_;
-  std::vector<v1::TaskResult> done_;
-  int running_ = 0;
-  bool closed_ = false;
-};
+WorkerService::~WorkerService() {
+  jobs_.Close();
+  for (std::thread& t : threads_)
+    t.join();
+  if (stop_ != nullptr)
+    stop_->set_wake_fd(-1);
+  close(wake_fd_);
+}
 
-EvaluationResult EvaluateJob(const Job& job, const WorkerOptions& options) {
+int WorkerService::Run() {
+  spdlog::info("worker {} ({}), {} threads, capacity {}: connecting to {}{}", worker_id_, kBuildId,
+               options_.threads, capacity_, options_.endpoint,
+               options_.curve_secret_file.empty() ? "" : " with CURVE");
+  while (true) {
+    transport_.Wait(std::chrono::milliseconds(std::min(options_.heartbeat_ms, 200)), wake_fd_);
+    uint64_t drained;
+    (void)!read(wake_fd_, &drained, sizeof drained);
+    WatchConnection();
+    while (std::optional<v1::Envelope> envelope = transport_.Receive()) {
+      if (std::optional<int> exit = Handle(*envelope))
+        return *exit;
+    }
+    FlushResults();
+    const bool stop_requested = shutdown_by_master_ || (stop_ != nullptr && stop_->requested());
+    if (stop_requested && !stopping_)
+      BeginStop();
+    if (stopping_ && jobs_.Running() == 0)
+      return FinishStop();
+    // Not before the first hello: a heartbeat queued ahead of it would
+    // reach the master first and be answered "say hello first".
+    if (connections_greeted_ > 0 &&
+        clock_.Now() - last_heartbeat_ >= std::chrono::milliseconds(options_.heartbeat_ms)) {
+      SendHeartbeat();
+    }
+    if (std::optional<int> exit = CheckMaster())
+      return *exit;
+  }
+}
+
+EvaluationResult WorkerService::EvaluateJob(const Job& job) const {
   EvaluationResult result;
   if (!job.config_error.empty()) {
     result.status = EvalStatus::kInvalid;
@@ -137,335 +101,205 @@ EvaluationResult EvaluateJob(const Job& job, const WorkerOptions& options) {
     result.reason = decoded.Message();
     return result;
   }
-  if (options.synthetic_ms) {
-    // A deterministic pseudo-fitness for load tests of a deployment.
-    const auto start = Clock::now();
-    std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(*options.synthetic_ms));
-    result.status = EvalStatus::kOk;
-    result.fitness = static_cast<double>(GenomeHash(genome) >> 11) * 0x1.0p-53 * 10.0 +
-                     0.125 * static_cast<double>(job.trial);
-    result.wall_ms = std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-    return result;
-  }
-  try {
-    return sim::Evaluate(genome, *job.config,
-                         static_cast<int>(std::min<uint32_t>(job.trial, 1u << 20)));
-  } catch (const std::exception& e) {
-    // The simulator does not throw on genomes; this is a bug worth a line.
-    spdlog::error("task {}: the simulator threw: {}", job.task_id, e.what());
-    result.status = EvalStatus::kUnstable;
-    result.reason = fmt::format("simulator error: {}", e.what());
-    return result;
+  return evaluate_(genome, *job.config, static_cast<int>(std::min<uint32_t>(job.trial, 1u << 20)));
+}
+
+void WorkerService::SimulationLoop() {
+  while (std::optional<Job> job = jobs_.Pop()) {
+    v1::TaskResult result;
+    result.set_task_id(job->task_id);
+    result.set_attempt(job->attempt);
+    EvaluationResult evaluated = EvaluateJob(*job);
+    evaluated.worker = worker_id_;
+    // Test hook: a dishonest worker, for the --verify-elites tests.
+    if (options_.result_filter)
+      options_.result_filter(job->task_id, evaluated);
+    *result.mutable_result() = ResultToProto(evaluated);
+    jobs_.Done(std::move(result));
   }
 }
 
-std::string WorkerId() {
-  char host[256] = {};
-  gethostname(host, sizeof host - 1);
-  return fmt::format("{}:{}", host, getpid());
+// Hello on every new connection; a word when one is lost.
+void WorkerService::WatchConnection() {
+  if (transport_.connections() > connections_greeted_) {
+    if (connections_greeted_ > 0)
+      spdlog::info("reconnected to the master at {}; saying hello again", options_.endpoint);
+    connections_greeted_ = transport_.connections();
+    SayHello();
+  }
+  if (was_connected_ && !transport_.connected()) {
+    spdlog::warn("lost the connection to the master at {}; reconnecting (1 s rising to 32 s apart)",
+                 options_.endpoint);
+  }
+  was_connected_ = transport_.connected();
 }
 
-class Service {
- public:
-  explicit Service(const WorkerOptions& options)
-      : options_(options),
-        capacity_(options.capacity > 0 ? options.capacity : options.threads + 1),
-        wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
-        jobs_(wake_fd_),
-        transport_(options.endpoint, std::chrono::milliseconds(options.heartbeat_ms),
-                   std::chrono::milliseconds(options.liveness_ms), CurveOf(options)) {}
+void WorkerService::SayHello() {
+  v1::Envelope hello;
+  v1::Hello* h = hello.mutable_hello();
+  h->set_worker_id(worker_id_);
+  h->set_protocol_version(kProtocolVersion);
+  h->set_build_id(kBuildId);
+  h->set_threads(static_cast<uint32_t>(options_.threads));
+  h->set_capacity(static_cast<uint32_t>(capacity_));
+  transport_.Send(hello);
+  GrantFreeCredit();
+}
 
-  // Throws InputError for an unreadable or malformed key file.
-  static std::optional<WorkerTransport::Curve> CurveOf(const WorkerOptions& options) {
-    if (options.curve_secret_file.empty() && options.master_key_file.empty())
+void WorkerService::GrantFreeCredit() {
+  const int free = stopping_ ? 0 : capacity_ - jobs_.Held();
+  if (free <= 0)
+    return;
+  v1::Envelope request;
+  request.mutable_work_request()->set_credit(static_cast<uint32_t>(free));
+  transport_.Send(request);
+}
+
+std::optional<int> WorkerService::Handle(const v1::Envelope& envelope) {
+  if (envelope.protocol_version() != kProtocolVersion) {
+    spdlog::error("the master at {} speaks protocol version {}; this worker speaks {}",
+                  options_.endpoint, envelope.protocol_version(), kProtocolVersion);
+    return kWorkerWrongVersion;
+  }
+  switch (envelope.body_case()) {
+    case v1::Envelope::kTaskBatch:
+      AcceptTasks(envelope.task_batch());
       return std::nullopt;
-    if (options.curve_secret_file.empty() || options.master_key_file.empty()) {
-      throw InputError(
-          "CURVE needs both --curve-secret (this worker's key pair) and --master-key "
-          "(the master's public key)");
-    }
-    const CurveKeyPair own = ReadSecretKeyFile(options.curve_secret_file);
-    return WorkerTransport::Curve{own.public_key, own.secret_key,
-                                  ReadPublicKeyFile(options.master_key_file)};
+    case v1::Envelope::kHeartbeat:
+      return std::nullopt;
+    case v1::Envelope::kError:
+      return HandleError(envelope.error());
+    case v1::Envelope::kShutdown:
+      spdlog::info("worker {}: the master ends the run: {}", worker_id_,
+                   envelope.shutdown().reason());
+      shutdown_by_master_ = true;
+      return std::nullopt;
+    default:
+      spdlog::warn("dropped an unexpected message (body {}) from the master",
+                   static_cast<int>(envelope.body_case()));
+      return std::nullopt;
   }
+}
 
-  ~Service() {
-    jobs_.Close();
-    for (std::thread& t : threads_)
-      t.join();
-    g_wake_fd = -1;
-    close(wake_fd_);
-  }
-
-  int Run() {
-    g_wake_fd = wake_fd_;
-    for (int i = 0; i < options_.threads; ++i) {
-      threads_.emplace_back([this] {
-        SimulationLoop();
-      });
-    }
-    spdlog::info("worker {} ({}), {} threads, capacity {}: connecting to {}{}", worker_id_,
-                 kBuildId, options_.threads, capacity_, options_.endpoint,
-                 options_.curve_secret_file.empty() ? "" : " with CURVE");
-    while (true) {
-      transport_.Wait(std::chrono::milliseconds(std::min(options_.heartbeat_ms, 200)), wake_fd_);
-      uint64_t drained;
-      (void)!read(wake_fd_, &drained, sizeof drained);
-      WatchConnection();
-      while (std::optional<v1::Envelope> envelope = transport_.Receive()) {
-        if (std::optional<int> exit = Handle(*envelope))
-          return *exit;
-      }
-      FlushResults();
-      if (g_stop_requested && !stopping_)
-        BeginStop();
-      if (stopping_ && jobs_.Running() == 0)
-        return FinishStop();
-      // Not before the first hello: a heartbeat queued ahead of it would
-      // reach the master first and be answered "say hello first".
-      if (connections_greeted_ > 0 &&
-          Clock::now() - last_heartbeat_ >= std::chrono::milliseconds(options_.heartbeat_ms)) {
-        SendHeartbeat();
-      }
-      if (std::optional<int> exit = CheckMaster(Clock::now()))
-        return *exit;
-    }
-  }
-
- private:
-  void SimulationLoop() {
-    while (std::optional<Job> job = jobs_.Pop()) {
-      v1::TaskResult result;
-      result.set_task_id(job->task_id);
-      result.set_attempt(job->attempt);
-      EvaluationResult evaluated = EvaluateJob(*job, options_);
-      evaluated.worker = worker_id_;
-      // Test hook: a dishonest worker, for the --verify-elites tests.
-      if (options_.result_filter)
-        options_.result_filter(job->task_id, evaluated);
-      *result.mutable_result() = ResultToProto(evaluated);
-      jobs_.Done(std::move(result));
-    }
-  }
-
-  // Hello on every new connection; a word when one is lost.
-  void WatchConnection() {
-    if (transport_.connections() > connections_greeted_) {
-      if (connections_greeted_ > 0) {
-        spdlog::info("reconnected to the master at {}; saying hello again", options_.endpoint);
-      }
-      connections_greeted_ = transport_.connections();
-      SayHello();
-    }
-    if (was_connected_ && !transport_.connected()) {
-      spdlog::warn(
-          "lost the connection to the master at {}; reconnecting (1 s rising to 32 s "
-          "apart)",
-          options_.endpoint);
-    }
-    was_connected_ = transport_.connected();
-  }
-
-  void SayHello() {
-    v1::Envelope hello;
-    v1::Hello* h = hello.mutable_hello();
-    h->set_worker_id(worker_id_);
-    h->set_protocol_version(kProtocolVersion);
-    h->set_build_id(kBuildId);
-    h->set_threads(static_cast<uint32_t>(options_.threads));
-    h->set_capacity(static_cast<uint32_t>(capacity_));
-    transport_.Send(hello);
-    GrantFreeCredit();
-  }
-
-  void GrantFreeCredit() {
-    const int free = stopping_ ? 0 : capacity_ - jobs_.Held();
-    if (free <= 0)
-      return;
-    v1::Envelope request;
-    request.mutable_work_request()->set_credit(static_cast<uint32_t>(free));
-    transport_.Send(request);
-  }
-
-  std::optional<int> Handle(const v1::Envelope& envelope) {
-    if (envelope.protocol_version() != kProtocolVersion) {
-      spdlog::error("the master at {} speaks protocol version {}; this worker speaks {}",
-                    options_.endpoint, envelope.protocol_version(), kProtocolVersion);
+std::optional<int> WorkerService::HandleError(const v1::Error& error) {
+  switch (error.code()) {
+    case v1::Error::WRONG_VERSION:
+      spdlog::error("the master refused this worker: {}", error.reason());
       return kWorkerWrongVersion;
-    }
-    switch (envelope.body_case()) {
-      case v1::Envelope::kTaskBatch:
-        AcceptTasks(envelope.task_batch());
-        return std::nullopt;
-      case v1::Envelope::kHeartbeat:
-        return std::nullopt;
-      case v1::Envelope::kError:
-        return HandleError(envelope.error());
-      case v1::Envelope::kShutdown:
-        spdlog::info("worker {}: the master ends the run: {}", worker_id_,
-                     envelope.shutdown().reason());
-        g_stop_requested = true;
-        return std::nullopt;
-      default:
-        spdlog::warn("dropped an unexpected message (body {}) from the master",
-                     static_cast<int>(envelope.body_case()));
-        return std::nullopt;
-    }
-  }
-
-  std::optional<int> HandleError(const v1::Error& error) {
-    switch (error.code()) {
-      case v1::Error::WRONG_VERSION:
-        spdlog::error("the master refused this worker: {}", error.reason());
-        return kWorkerWrongVersion;
-      case v1::Error::OTHER_PHYSICS:
-        spdlog::error("the master refused this worker: {}", error.reason());
-        return kWorkerOtherPhysics;
-      case v1::Error::UNKNOWN_WORKER:
-        spdlog::info("the master does not know this connection ({}); saying hello again",
-                     error.reason());
-        SayHello();
-        return std::nullopt;
-      default:
-        spdlog::warn("the master reports: {}", error.reason());
-        return std::nullopt;
-    }
-  }
-
-  void AcceptTasks(const v1::TaskBatch& batch) {
-    if (batch.has_sim_config()) {
-      auto config = std::make_shared<SimConfig>(SimConfigFromProto(batch.sim_config()));
-      if (options_.sim_config_filter)
-        options_.sim_config_filter(*config);
-      configs_[batch.sim_config_hash()] = {config, SimConfigError(*config)};
-    }
-    auto found = configs_.find(batch.sim_config_hash());
-    if (found == configs_.end()) {
-      v1::Envelope error;
-      error.mutable_error()->set_code(v1::Error::UNKNOWN_SIM_CONFIG);
-      error.mutable_error()->set_reason(fmt::format("sim config {} was never sent to this worker",
-                                                    HashToHex(batch.sim_config_hash())));
-      transport_.Send(error);
-      return;
-    }
-    std::vector<Job> jobs;
-    for (const v1::Task& task : batch.tasks()) {
-      Job job;
-      job.task_id = task.task_id();
-      job.attempt = task.attempt();
-      job.genome = task.genome();
-      job.trial = task.trial();
-      job.config = found->second.config;
-      job.config_error = found->second.error;
-      jobs.push_back(std::move(job));
-    }
-    if (stopping_) {
-      for (Job& j : jobs)
-        returned_.push_back(std::move(j));
-      return;
-    }
-    jobs_.Push(std::move(jobs));
-  }
-
-  void FlushResults() {
-    std::vector<v1::TaskResult> done = jobs_.TakeDone();
-    if (done.empty())
-      return;
-    v1::Envelope envelope;
-    for (v1::TaskResult& r : done)
-      *envelope.mutable_result_batch()->add_results() = std::move(r);
-    transport_.Send(envelope);
-  }
-
-  void WriteHealth() {
-    if (options_.health_file.empty())
-      return;
-    const std::string temporary = options_.health_file + ".tmp";
-    {
-      std::ofstream out(temporary, std::ios::trunc);
-      out << (transport_.connected() ? "connected" : "disconnected") << " "
-          << std::chrono::duration_cast<std::chrono::seconds>(
-                 std::chrono::system_clock::now().time_since_epoch())
-                 .count()
-          << " " << options_.endpoint << "\n";
-    }
-    std::rename(temporary.c_str(), options_.health_file.c_str());
-  }
-
-  void SendHeartbeat() {
-    WriteHealth();
-    v1::Envelope heartbeat;
-    heartbeat.mutable_heartbeat()->set_tasks_held(static_cast<uint32_t>(jobs_.Held()));
-    transport_.Send(heartbeat);
-    last_heartbeat_ = Clock::now();
-  }
-
-  void BeginStop() {
-    stopping_ = true;
-    for (Job& j : jobs_.TakeQueued())
-      returned_.push_back(std::move(j));
-    spdlog::info("stopping: {} running task(s) finish, {} queued handed back", jobs_.Running(),
-                 returned_.size());
-  }
-
-  int FinishStop() {
-    FlushResults();
-    v1::Envelope bye;
-    bye.mutable_shutdown()->set_reason("worker stopping");
-    for (const Job& j : returned_) {
-      bye.mutable_shutdown()->add_returned_task_ids(j.task_id);
-      bye.mutable_shutdown()->add_returned_attempts(j.attempt);
-    }
-    transport_.Send(bye);
-    transport_.Close(std::chrono::milliseconds(1000));  // let the goodbye out
-    spdlog::info("worker {} stopped", worker_id_);
-    return kWorkerOk;
-  }
-
-  std::optional<int> CheckMaster(Clock::time_point now) {
-    if (transport_.connected())
+    case v1::Error::OTHER_PHYSICS:
+      spdlog::error("the master refused this worker: {}", error.reason());
+      return kWorkerOtherPhysics;
+    case v1::Error::UNKNOWN_WORKER:
+      spdlog::info("the master does not know this connection ({}); saying hello again",
+                   error.reason());
+      SayHello();
       return std::nullopt;
-    const double down = std::chrono::duration<double>(now - transport_.down_since()).count();
-    if (down > options_.master_timeout_s) {
-      spdlog::error(
-          "no connection to the master at {} for {:.0f} s (--master-timeout {}): "
-          "giving up",
-          options_.endpoint, down, options_.master_timeout_s);
-      return kWorkerMasterGone;
-    }
-    return std::nullopt;
+    default:
+      spdlog::warn("the master reports: {}", error.reason());
+      return std::nullopt;
   }
-
-  struct KnownConfig {
-    std::shared_ptr<const SimConfig> config;
-    std::string error;
-  };
-
-  const WorkerOptions options_;
-  const int capacity_;
-  const std::string worker_id_ = WorkerId();
-  const int wake_fd_;
-  JobQueue jobs_;
-  WorkerTransport transport_;
-  std::vector<std::thread> threads_;
-  std::map<uint64_t, KnownConfig> configs_;
-  std::vector<Job> returned_;
-  bool stopping_ = false;
-  Clock::time_point last_heartbeat_{};
-  int connections_greeted_ = 0;
-  bool was_connected_ = false;
-};
-
-}  // namespace
-
-void RequestWorkerStop() {
-  g_stop_requested = true;
-  Wake(g_wake_fd.load());
 }
 
-int RunWorker(const WorkerOptions& options) {
-  Service service(options);
-  return service.Run();
+void WorkerService::AcceptTasks(const v1::TaskBatch& batch) {
+  if (batch.has_sim_config()) {
+    auto config = std::make_shared<SimConfig>(SimConfigFromProto(batch.sim_config()));
+    if (options_.sim_config_filter)
+      options_.sim_config_filter(*config);
+    configs_[batch.sim_config_hash()] = {config, SimConfigError(*config)};
+  }
+  auto found = configs_.find(batch.sim_config_hash());
+  if (found == configs_.end()) {
+    v1::Envelope error;
+    error.mutable_error()->set_code(v1::Error::UNKNOWN_SIM_CONFIG);
+    error.mutable_error()->set_reason(fmt::format("sim config {} was never sent to this worker",
+                                                  HashToHex(batch.sim_config_hash())));
+    transport_.Send(error);
+    return;
+  }
+  std::vector<Job> jobs;
+  for (const v1::Task& task : batch.tasks()) {
+    Job job;
+    job.task_id = task.task_id();
+    job.attempt = task.attempt();
+    job.genome = task.genome();
+    job.trial = task.trial();
+    job.config = found->second.config;
+    job.config_error = found->second.error;
+    jobs.push_back(std::move(job));
+  }
+  if (stopping_) {
+    for (Job& j : jobs)
+      returned_.push_back(std::move(j));
+    return;
+  }
+  jobs_.Push(std::move(jobs));
+}
+
+void WorkerService::FlushResults() {
+  std::vector<v1::TaskResult> done = jobs_.TakeDone();
+  if (done.empty())
+    return;
+  v1::Envelope envelope;
+  for (v1::TaskResult& r : done)
+    *envelope.mutable_result_batch()->add_results() = std::move(r);
+  transport_.Send(envelope);
+}
+
+void WorkerService::WriteHealth() {
+  if (options_.health_file.empty())
+    return;
+  const std::string temporary = options_.health_file + ".tmp";
+  {
+    std::ofstream out(temporary, std::ios::trunc);
+    out << (transport_.connected() ? "connected" : "disconnected") << " "
+        << std::chrono::duration_cast<std::chrono::seconds>(
+               std::chrono::system_clock::now().time_since_epoch())
+               .count()
+        << " " << options_.endpoint << "\n";
+  }
+  std::rename(temporary.c_str(), options_.health_file.c_str());
+}
+
+void WorkerService::SendHeartbeat() {
+  WriteHealth();
+  v1::Envelope heartbeat;
+  heartbeat.mutable_heartbeat()->set_tasks_held(static_cast<uint32_t>(jobs_.Held()));
+  transport_.Send(heartbeat);
+  last_heartbeat_ = clock_.Now();
+}
+
+void WorkerService::BeginStop() {
+  stopping_ = true;
+  for (Job& j : jobs_.TakeQueued())
+    returned_.push_back(std::move(j));
+  spdlog::info("stopping: {} running task(s) finish, {} queued handed back", jobs_.Running(),
+               returned_.size());
+}
+
+int WorkerService::FinishStop() {
+  FlushResults();
+  v1::Envelope bye;
+  bye.mutable_shutdown()->set_reason("worker stopping");
+  for (const Job& j : returned_) {
+    bye.mutable_shutdown()->add_returned_task_ids(j.task_id);
+    bye.mutable_shutdown()->add_returned_attempts(j.attempt);
+  }
+  transport_.Send(bye);
+  transport_.Close(std::chrono::milliseconds(1000));  // let the goodbye out
+  spdlog::info("worker {} stopped", worker_id_);
+  return kWorkerOk;
+}
+
+std::optional<int> WorkerService::CheckMaster() {
+  if (transport_.connected())
+    return std::nullopt;
+  const double down = std::chrono::duration<double>(clock_.Now() - transport_.down_since()).count();
+  if (down > options_.master_timeout_s) {
+    spdlog::error("no connection to the master at {} for {:.0f} s (--master-timeout {}): giving up",
+                  options_.endpoint, down, options_.master_timeout_s);
+    return kWorkerMasterGone;
+  }
+  return std::nullopt;
 }
 
 }  // namespace molecube

@@ -1,6 +1,5 @@
 #include "worker/worker_cli.h"
 
-#include <csignal>
 #include <iostream>
 #include <thread>
 
@@ -12,14 +11,6 @@
 #include "worker/service.h"
 
 namespace molecube {
-
-namespace {
-
-void OnSignal(int) {
-  RequestWorkerStop();
-}
-
-}  // namespace
 
 int WorkerMain(int argc, char** argv, WorkerHooks hooks) {
   CLI::App app{
@@ -74,10 +65,10 @@ int WorkerMain(int argc, char** argv, WorkerHooks hooks) {
     std::cerr << "molecube-worker: " << e.what() << "\n";
     return 2;
   }
-  std::signal(SIGTERM, OnSignal);
-  std::signal(SIGINT, OnSignal);
+  static StopToken stop;  // the process's: the signal handlers reach it
+  StopOnSignals(stop);
   try {
-    return RunWorker(options);
+    return RunWorker(options, &stop);
   } catch (const InputError& e) {
     spdlog::critical("molecube-worker: {}", e.what());
     return 2;

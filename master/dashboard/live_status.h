@@ -6,12 +6,11 @@
 #pragma once
 
 #include <chrono>
-#include <condition_variable>
 #include <cstdint>
-#include <mutex>
 #include <string>
 #include <vector>
 
+#include "common/mutex.h"
 #include "master/dispatch/worker_tally.h"
 
 namespace molecube {
@@ -45,10 +44,10 @@ class LiveStatus {
   void Stop();
 
  private:
-  mutable std::mutex mutex_;
-  mutable std::condition_variable changed_;
-  LiveSnapshot snapshot_;
-  bool stopped_ = false;
+  mutable Mutex mutex_;
+  mutable CondVar changed_;
+  LiveSnapshot snapshot_ MOLECUBE_GUARDED_BY(mutex_);
+  bool stopped_ MOLECUBE_GUARDED_BY(mutex_) = false;
 };
 
 }  // namespace molecube

@@ -88,7 +88,7 @@ fs::path ReplayCache::CacheDirFor(const std::string& run_dir) const {
 }
 
 std::string ReplayCache::Get(const std::string& run_dir, int generation) {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(mutex_);
   const fs::path dir = CacheDirFor(run_dir);
   const fs::path replay = dir / fmt::format("replay-{}.json", generation);
   if (!fs::exists(replay)) {

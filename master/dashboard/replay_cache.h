@@ -6,8 +6,9 @@
 #pragma once
 
 #include <filesystem>
-#include <mutex>
 #include <string>
+
+#include "common/mutex.h"
 
 namespace molecube {
 
@@ -35,7 +36,7 @@ class ReplayCache {
  private:
   std::string sim_;
   std::string cache_root_;
-  std::mutex mutex_;  // one helper at a time: replays are made rarely, never twice at once
+  Mutex mutex_;  // one helper at a time: replays are made rarely, never twice at once
 };
 
 }  // namespace molecube

@@ -20,9 +20,6 @@ namespace {
 
 using std::chrono::milliseconds;
 
-std::atomic<bool> g_stop{false};
-std::atomic<int> g_wake_fd{-1};
-
 // Large credits are served in several frames, each well under the size limit.
 constexpr int kMaxTasksPerFrame = 128;
 constexpr milliseconds kTickInterval{100};
@@ -35,13 +32,6 @@ double Seconds(SteadyTime::duration d) {
 }
 
 }  // namespace
-
-void Dispatcher::RequestStop() {
-  g_stop = true;
-  const uint64_t one = 1;
-  if (const int fd = g_wake_fd.load(); fd >= 0)
-    (void)!write(fd, &one, sizeof one);
-}
 
 Dispatcher::Run::Run(Dispatcher& dispatcher, int index, std::string id, const SimConfig& sim)
     : run_id(std::move(id)),
@@ -58,7 +48,8 @@ Dispatcher::Dispatcher(DispatchOptions options, const SimConfig& sim,
       clock_(clock),
       scheduler_(options_.scheduler),
       wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
-  g_wake_fd = wake_fd_;
+  if (options_.stop != nullptr)
+    options_.stop->set_wake_fd(wake_fd_);
   AddRun(options_.run_id, sim);
   Refresh();
 }
@@ -79,13 +70,13 @@ void Dispatcher::set_physics_reference(PhysicsReference reference, int run) {
 }
 
 Dispatcher::~Dispatcher() {
-  g_wake_fd = -1;
+  if (options_.stop != nullptr)
+    options_.stop->set_wake_fd(-1);
   close(wake_fd_);
 }
 
 void Dispatcher::Wake() {
-  const uint64_t one = 1;
-  (void)!write(wake_fd_, &one, sizeof one);
+  WakeFd(wake_fd_);
 }
 
 void Dispatcher::StartLocalWorkers(int count, const LocalWorkerSpec& spec) {
@@ -273,7 +264,7 @@ void Dispatcher::Serve(const std::function<bool()>& until) {
 }
 
 void Dispatcher::Step() {
-  if (g_stop)
+  if (options_.stop != nullptr && options_.stop->requested())
     throw Interrupted();
   if (!transport_->healthy())
     throw std::runtime_error("the CURVE authentication handler failed; stopping the run");

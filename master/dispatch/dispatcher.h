@@ -34,7 +34,8 @@
 
 #include "common/check.h"
 #include "common/sim_config.h"
-#include "master/dispatch/clock.h"
+#include "common/stop_token.h"
+#include "common/clock.h"
 #include "master/dispatch/deduplicator.h"
 #include "master/dispatch/local_workers.h"
 #include "master/dispatch/peer_registry.h"
@@ -56,6 +57,10 @@ struct DispatchOptions {
   // --accept-any-physics: a worker whose calibration differs from the run's
   // physics reference is admitted (with a warning) instead of refused.
   bool accept_any_physics = false;
+  // A request (SIGINT, SIGTERM: the process owns the token) makes Evaluate,
+  // Verify and Serve throw Interrupted soon after. Null: nothing stops the
+  // loop from outside. Must outlive the dispatcher.
+  StopToken* stop = nullptr;
 };
 
 // What a progress display needs, while a batch runs.
@@ -140,8 +145,7 @@ class Dispatcher : public Evaluator {
   void set_other_physics_sink(OtherPhysicsSink sink, int run = 0) {
     runs_.at(run)->other_physics_sink = std::move(sink);
   }
-  // Set from a signal handler: Evaluate (and Serve) throw Interrupted soon after.
-  static void RequestStop();
+  // Thrown when DispatchOptions::stop is requested.
   struct Interrupted : std::runtime_error {
     Interrupted() : std::runtime_error("interrupted") {}
   };

@@ -21,10 +21,11 @@
 #include <string>
 #include <vector>
 
+#include "common/clock.h"
+
 namespace molecube {
 
 using WorkerKey = std::string;  // the transport's name of a connection
-using SteadyTime = std::chrono::steady_clock::time_point;
 
 struct SchedulerOptions {
   // The deadline of an attempt before enough results are in to measure:

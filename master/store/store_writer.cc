@@ -16,11 +16,12 @@ StoreWriter::StoreWriter()
 
 StoreWriter::~StoreWriter() {
   {
-    std::lock_guard lock(mutex_);
+    MutexLock lock(mutex_);
     stopping_ = true;
   }
-  posted_.notify_all();
+  posted_.NotifyAll();
   thread_.join();
+  MutexLock lock(mutex_);
   if (failure_ && !failure_reported_) {
     try {
       std::rethrow_exception(failure_);
@@ -32,19 +33,18 @@ StoreWriter::~StoreWriter() {
 
 void StoreWriter::Post(std::function<void()> write) {
   {
-    std::lock_guard lock(mutex_);
+    MutexLock lock(mutex_);
     RethrowFailure();
     queue_.push_back(std::move(write));
   }
-  posted_.notify_one();
+  posted_.NotifyOne();
 }
 
 void StoreWriter::Drain() {
   const auto start = std::chrono::steady_clock::now();
-  std::unique_lock lock(mutex_);
-  idle_.wait(lock, [&] {
-    return (queue_.empty() && !writing_) || failure_;
-  });
+  MutexLock lock(mutex_);
+  while (!(queue_.empty() && !writing_) && !failure_)
+    idle_.Wait(lock);
   waited_seconds_ +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   RethrowFailure();
@@ -59,7 +59,7 @@ double StoreWriter::cpu_seconds() const {
 }
 
 double StoreWriter::waited_seconds() const {
-  std::lock_guard lock(mutex_);
+  MutexLock lock(mutex_);
   return waited_seconds_;
 }
 
@@ -72,32 +72,31 @@ void StoreWriter::RethrowFailure() {
 
 void StoreWriter::Loop() {
   pthread_setname_np(pthread_self(), "store-writer");  // for top -H, perf and gdb
-  std::unique_lock lock(mutex_);
+  MutexLock lock(mutex_);
   while (true) {
-    posted_.wait(lock, [&] {
-      return !queue_.empty() || stopping_;
-    });
+    while (queue_.empty() && !stopping_)
+      posted_.Wait(lock);
     if (queue_.empty() || failure_)
       break;  // stopping, with everything written, or nothing more may be
     std::function<void()> write = std::move(queue_.front());
     queue_.pop_front();
     writing_ = true;
-    lock.unlock();
+    lock.Unlock();
     std::exception_ptr failure;
     try {
       write();
     } catch (...) {
       failure = std::current_exception();
     }
-    lock.lock();
+    lock.Lock();
     writing_ = false;
     if (failure) {
       failure_ = failure;
       queue_.clear();
     }
-    idle_.notify_all();
+    idle_.NotifyAll();
   }
-  idle_.notify_all();
+  idle_.NotifyAll();
 }
 
 }  // namespace molecube

@@ -6,14 +6,14 @@
 // there), and the error is rethrown to the next Post or Drain.
 #pragma once
 
-#include <condition_variable>
 #include <deque>
 #include <exception>
 #include <functional>
-#include <mutex>
 #include <thread>
 
 #include <pthread.h>
+
+#include "common/mutex.h"
 
 namespace molecube {
 
@@ -38,17 +38,17 @@ class StoreWriter {
 
  private:
   void Loop();
-  void RethrowFailure();  // under mutex_
+  void RethrowFailure() MOLECUBE_REQUIRES(mutex_);
 
-  mutable std::mutex mutex_;
-  std::condition_variable posted_;
-  std::condition_variable idle_;
-  std::deque<std::function<void()>> queue_;
-  bool writing_ = false;
-  bool stopping_ = false;
-  std::exception_ptr failure_;
-  bool failure_reported_ = false;
-  double waited_seconds_ = 0;
+  mutable Mutex mutex_;
+  CondVar posted_;
+  CondVar idle_;
+  std::deque<std::function<void()>> queue_ MOLECUBE_GUARDED_BY(mutex_);
+  bool writing_ MOLECUBE_GUARDED_BY(mutex_) = false;
+  bool stopping_ MOLECUBE_GUARDED_BY(mutex_) = false;
+  std::exception_ptr failure_ MOLECUBE_GUARDED_BY(mutex_);
+  bool failure_reported_ MOLECUBE_GUARDED_BY(mutex_) = false;
+  double waited_seconds_ MOLECUBE_GUARDED_BY(mutex_) = 0;
   std::thread thread_;  // last: started once the rest is set up
   pthread_t native_;    // thread_'s, for its CPU clock
 };

@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
+#include "common/clock.h"
 #include "common/evaluation.h"
 #include "common/genome.h"
 #include "common/proto_codec.h"
 #include "common/wire.h"
-#include "master/dispatch/clock.h"
 #include "master/dispatch/physics_check.h"
 #include "master/dispatch/transport.h"
 

@@ -3,7 +3,8 @@
 #include <algorithm>
 #include <bit>
 #include <list>
-#include <mutex>
+
+#include "common/mutex.h"
 
 namespace molecube::sim {
 
@@ -32,9 +33,9 @@ struct Entry {
 // stateless in what matters: a heightfield is a pure function of its key,
 // so a hit gives exactly what a build would.
 struct Cache {
-  std::mutex mutex;
-  std::list<Entry> entries;  // guarded by mutex
-  int64_t builds = 0;        // guarded by mutex
+  Mutex mutex;
+  std::list<Entry> entries MOLECUBE_GUARDED_BY(mutex);
+  int64_t builds MOLECUBE_GUARDED_BY(mutex) = 0;
 };
 
 Cache& TheCache() {
@@ -51,7 +52,7 @@ std::shared_ptr<const RoughTerrain> SharedRoughTerrain(const TerrainSpec& spec,
   // Built under the lock: a build takes 0.1 ms at the defaults (80 ms at
   // the largest grid, 1001 x 1001) and happens once per settings, and two
   // threads that need the same new terrain then build it once.
-  std::lock_guard lock(cache.mutex);
+  MutexLock lock(cache.mutex);
   const auto hit = std::find_if(cache.entries.begin(), cache.entries.end(), [&](const Entry& e) {
     return e.key == key;
   });
@@ -68,7 +69,7 @@ std::shared_ptr<const RoughTerrain> SharedRoughTerrain(const TerrainSpec& spec,
 
 int64_t RoughTerrainBuilds() {
   Cache& cache = TheCache();
-  std::lock_guard lock(cache.mutex);
+  MutexLock lock(cache.mutex);
   return cache.builds;
 }
 

@@ -1,4 +1,4 @@
-#include "worker/transport.h"
+#include "worker/zmq_worker_transport.h"
 
 #include <spdlog/spdlog.h>
 #include <zmq.hpp>
@@ -7,13 +7,11 @@
 
 namespace molecube {
 
-using Clock = std::chrono::steady_clock;
-
-class WorkerTransport::Monitor : public zmq::monitor_t {
+class ZmqWorkerTransport::Monitor : public zmq::monitor_t {
  public:
   int connections = 0;
   bool connected = false;
-  Clock::time_point down_since = Clock::now();
+  SteadyTime down_since = std::chrono::steady_clock::now();
 
  private:
   void on_event_connected(const zmq_event_t&, const char*) override {
@@ -22,13 +20,13 @@ class WorkerTransport::Monitor : public zmq::monitor_t {
   }
   void on_event_disconnected(const zmq_event_t&, const char*) override {
     connected = false;
-    down_since = Clock::now();
+    down_since = std::chrono::steady_clock::now();
   }
 };
 
-WorkerTransport::WorkerTransport(std::string endpoint, std::chrono::milliseconds heartbeat,
-                                 std::chrono::milliseconds timeout,
-                                 const std::optional<Curve>& curve)
+ZmqWorkerTransport::ZmqWorkerTransport(std::string endpoint, std::chrono::milliseconds heartbeat,
+                                       std::chrono::milliseconds timeout,
+                                       const std::optional<Curve>& curve)
     : endpoint_(std::move(endpoint)), context_(std::make_unique<zmq::context_t>(1)) {
   socket_ = std::make_unique<zmq::socket_t>(*context_, zmq::socket_type::dealer);
   if (curve) {
@@ -52,23 +50,23 @@ WorkerTransport::WorkerTransport(std::string endpoint, std::chrono::milliseconds
   socket_->connect(endpoint_);
 }
 
-WorkerTransport::~WorkerTransport() {
+ZmqWorkerTransport::~ZmqWorkerTransport() {
   monitor_.reset();
   socket_.reset();
   context_->close();
 }
 
-int WorkerTransport::connections() const {
+int ZmqWorkerTransport::connections() const {
   return monitor_->connections;
 }
-bool WorkerTransport::connected() const {
+bool ZmqWorkerTransport::connected() const {
   return monitor_->connected;
 }
-Clock::time_point WorkerTransport::down_since() const {
+SteadyTime ZmqWorkerTransport::down_since() const {
   return monitor_->down_since;
 }
 
-void WorkerTransport::Close(std::chrono::milliseconds linger) {
+void ZmqWorkerTransport::Close(std::chrono::milliseconds linger) {
   if (!socket_)
     return;
   socket_->set(zmq::sockopt::linger, static_cast<int>(linger.count()));
@@ -76,7 +74,7 @@ void WorkerTransport::Close(std::chrono::milliseconds linger) {
   socket_->close();
 }
 
-bool WorkerTransport::Send(const v1::Envelope& envelope) {
+bool ZmqWorkerTransport::Send(const v1::Envelope& envelope) {
   const std::string bytes = EncodeEnvelope(envelope);
   try {
     return socket_->send(zmq::buffer(bytes), zmq::send_flags::dontwait).has_value();
@@ -86,7 +84,7 @@ bool WorkerTransport::Send(const v1::Envelope& envelope) {
   }
 }
 
-void WorkerTransport::Wait(std::chrono::milliseconds timeout, int wake_fd) {
+void ZmqWorkerTransport::Wait(std::chrono::milliseconds timeout, int wake_fd) {
   zmq::pollitem_t items[] = {{socket_->handle(), 0, ZMQ_POLLIN, 0},
                              {nullptr, wake_fd, ZMQ_POLLIN, 0}};
   try {
@@ -99,7 +97,7 @@ void WorkerTransport::Wait(std::chrono::milliseconds timeout, int wake_fd) {
   }
 }
 
-std::optional<v1::Envelope> WorkerTransport::Receive() {
+std::optional<v1::Envelope> ZmqWorkerTransport::Receive() {
   while (true) {
     zmq::message_t frame;
     if (!socket_->recv(frame, zmq::recv_flags::dontwait))
