@@ -7,8 +7,8 @@
 #        [--with-cluster-tests] (also Slurm, munge, nftables and sshd, for the cluster tests,
 #        and podman, runc and debootstrap, for the container tests)
 #        [--with-fuzzing] (also clang and its libFuzzer runtime, for tests/fuzz)
-#        [--developer] (also clang-format, clang-tidy and ctags: tools/check-format.sh,
-#        tools/clang-tidy.sh, tools/longest.py; .ci/run checks the format)
+#        [--developer] (also clang-format, clang-tidy, clang and ctags: tools/check-format.sh,
+#        tools/clang-tidy.sh, tools/thread-safety.sh, tools/longest.py; .ci/run runs them)
 #        [--headless] (master, worker and molecube-sim only: no viewer, no tests, fewer packages)
 #        [--package] (after the build, the Debian packages into build/packages: cpack)
 #        [--runtime] (only the runtime libraries the programs need, no compiler; never builds:
@@ -83,7 +83,7 @@ if [ "$with_slurm" = 1 ]; then
   packages+=(podman runc debootstrap netavark aardvark-dns iptables catatonit python3-yaml)
 fi
 if [ "$with_developer" = 1 ]; then
-  packages+=(clang-format clang-tidy universal-ctags)
+  packages+=(clang-format clang-tidy clang universal-ctags)
 fi
 if [ "$with_fuzzing" = 1 ]; then
   packages+=(clang libclang-rt-14-dev)

@@ -1,4 +1,4 @@
-# master: the evolution engine (no network, no physics), the dispatcher,
+# master: the evolution engine (no network, no physics), the worker pool,
 # and the master process. Never links Bullet.
 add_subdirectory(evolution)
 add_subdirectory(dispatch)
@@ -6,7 +6,7 @@ add_subdirectory(store)
 add_subdirectory(dashboard)
 add_subdirectory(campaign)
 
-add_library(molecube_master STATIC experiment.cc master_cli.cc master_service.cc progress.cc
+add_library(molecube_master STATIC experiment.cc master_cli.cc master_service.cc process_host.cc progress.cc
             run_dir_lock.cc run_session.cc serve.cc summary.cc campaign_run.cc)
 target_link_libraries(molecube_master PUBLIC molecube_dispatch molecube_store molecube_dashboard
                       molecube_campaign PRIVATE CLI11::CLI11)

@@ -23,7 +23,7 @@
 #include "master/dashboard/dashboard_server.h"
 #include "master/dashboard/dashboard_urls.h"
 #include "master/evolution/search.h"
-#include "master/master_service.h"
+#include "master/process_host.h"
 #include "master/run_dir_lock.h"
 #include "master/run_session.h"
 
@@ -84,7 +84,7 @@ struct Slot {
   std::string name;  // its folder
   std::unique_ptr<RunSession> session;
   std::optional<RunDirLock> lock;
-  int index = -1;  // in the dispatcher
+  int index = -1;  // in the worker pool
   enum State { kPending, kRunning, kDone, kInterrupted, kFailed };
   std::atomic<State> state{kPending};
   std::string error;
@@ -99,64 +99,45 @@ class Campaign {
       : options_(options),
         master_(options.master),
         dir_(options.master.run_dir),
-        bind_(BindFor(options.master, dir_)) {}
+        host_(options.master, dir_) {}
 
   int Run() {
     try {
       CheckFlags();
       Prepare();
       OpenRuns();
-    } catch (const std::exception& e) {  // InputError, StoreError, a held lock
-      spdlog::error("{}", e.what());
-      return kMasterBadInput;
+    } catch (...) {  // InputError, StoreError, a held lock: all of it input
+      return ExitCodeOf(std::current_exception(), kMasterBadInput);
     }
     if (active_.empty()) {
       spdlog::info("{}: every run of the campaign is complete; nothing to do", dir_.string());
       return kMasterOk;
     }
-    StopOnSignals(stop_);
+    host_.HandleSignals();
     start_ = Steady::now();
     try {
       StartService();
       StartDashboard();
-      try {
-        dispatcher_->Serve([this] {
-          return Turn();
-        });
-      } catch (const Dispatcher::Interrupted&) {
-        ClearLine();
-        JoinAll();
-        spdlog::warn(
-            "interrupted; every completed generation of every run is saved: continue with "
-            "molecube-master campaign --run-dir {} --resume",
-            dir_.string());
-        dispatcher_->Shutdown("the master was interrupted");
-        StopDashboard();
-        return kMasterInterrupted;
-      }
+      host_.pool()->Serve([this] {
+        return Turn();
+      });
       ClearLine();
       if (Slot* failed = FirstFailed()) {
-        dispatcher_->Abandon();
+        host_.pool()->Abandon();
         JoinAll();
-        dispatcher_->Shutdown("the campaign failed");
+        host_.pool()->Shutdown("the campaign failed");
         StopDashboard();
         spdlog::error("{}: {}; the other runs are saved up to their last generation", failed->name,
                       failed->error);
         return kMasterFailed;
       }
       JoinAll();
-      dispatcher_->Shutdown("the campaign is complete");
+      host_.pool()->Shutdown("the campaign is complete");
       StopDashboard();
       Finish();
       return kMasterOk;
-    } catch (const std::exception& e) {
-      ClearLine();
-      if (dispatcher_)
-        dispatcher_->Abandon();
-      JoinAll();
-      spdlog::error("{}", e.what());
-      StopDashboard();
-      return kMasterFailed;
+    } catch (...) {
+      return End(std::current_exception());
     }
   }
 
@@ -166,11 +147,7 @@ class Campaign {
       throw InputError("a campaign sets each run's seed (1 to --seeds); --seed does not apply");
     if (options_.parallel_runs < 1)
       throw InputError("--parallel-runs must be at least 1");
-    if (!master_.http.empty()) {
-      http_ = ParseHttpAddress(master_.http);
-      CheckHttpAddress(*http_, master_.http_remote);
-    }
-    (void)CurveWanted(master_, bind_);
+    host_.CheckFlags();
   }
 
   // The campaign's dir, its lock and its manifest: written for a new
@@ -209,7 +186,7 @@ class Campaign {
         throw InputError(
             fmt::format("cannot create the campaign dir {}: {}", dir_.string(), ec.message()));
       }
-      lock_.emplace(dir_.string());
+      host_.Lock();
       for (const auto& [name, text] : texts)
         std::ofstream(dir_ / "configs" / (name + ".pbtxt"), std::ios::trunc) << text;
       WriteManifest();
@@ -219,7 +196,7 @@ class Campaign {
       throw InputError(fmt::format("cannot resume {}: no {} there (not a campaign's dir)",
                                    dir_.string(), kManifest));
     }
-    lock_.emplace(dir_.string());
+    host_.Lock();
     manifest_ = Manifest::Read(manifest_path);
     std::vector<std::string> names;
     for (const std::string& path : options_.config_paths)
@@ -280,29 +257,42 @@ class Campaign {
                  done_before_);
   }
 
-  // One dispatcher for every run left, then the workers: each is
+  // One worker pool for every run left, then the workers: each is
   // calibrated for every run as it joins.
-  void StartService() {
-    curve_ = CurveFor(master_, bind_, dir_);
-    Slot& first = *active_.front();
-    dispatcher_ = MakeDispatcher(master_, bind_, curve_, dir_, first.session->run_id(),
-                                 first.session->config().sim, clock_, stop_);
-    for (Slot* slot : active_) {
-      slot->index = slot == &first
-                        ? 0
-                        : dispatcher_->AddRun(slot->session->run_id(), slot->session->config().sim);
-      slot->session->Attach(*dispatcher_, slot->index);
+  // The session stopped early (the pool released every run's thread):
+  // interrupted, with what is saved kept, or failed.
+  int End(const std::exception_ptr& failure) {
+    ClearLine();
+    if (host_.pool())
+      host_.pool()->Abandon();
+    JoinAll();
+    const int code = ExitCodeOf(failure);
+    if (code == kMasterInterrupted) {
+      spdlog::warn(
+          "interrupted; every completed generation of every run is saved: continue with "
+          "molecube-master campaign --run-dir {} --resume",
+          dir_.string());
+      host_.pool()->Shutdown("the master was interrupted");
     }
-    StartLocalWorkers(*dispatcher_, master_, curve_.has_value(), dir_);
+    StopDashboard();
+    return code;
+  }
+
+  void StartService() {
+    host_.Secure();
+    Slot& first = *active_.front();
+    WorkerPool& pool = host_.StartPool(first.session->run_id(), first.session->config().sim);
+    for (Slot* slot : active_) {
+      slot->index =
+          slot == &first ? 0 : pool.AddRun(slot->session->run_id(), slot->session->config().sim);
+      slot->session->Attach(pool, slot->index);
+    }
+    host_.StartLocalWorkers();
     live_line_ = isatty(STDERR_FILENO) != 0;
   }
 
   void StartDashboard() {
-    if (!http_)
-      return;
     DashboardOptions dashboard;
-    dashboard.address = *http_;
-    dashboard.allow_remote = master_.http_remote;
     for (const std::unique_ptr<Slot>& slot : slots_) {
       dashboard.run_dirs.push_back(slot->session->run_dir().string());
       // The runs complete before this session are served from run.db alone.
@@ -310,18 +300,15 @@ class Campaign {
       dashboard.live.push_back(active ? &slot->live : nullptr);
     }
     dashboard.campaign = &campaign_live_;
-    dashboard.sim_executable = SiblingExecutable("molecube-sim");
-    dashboard_ = std::make_unique<DashboardServer>(std::move(dashboard));
-    dashboard_->Start();
-    AnnounceDashboard(*dashboard_, dir_ / "dashboard.url");
+    host_.StartDashboard(std::move(dashboard), dir_ / "dashboard.url");
   }
 
   // The end, to the page: each run's state and the campaign's, once more.
   void StopDashboard() {
-    if (!dashboard_)
+    if (!host_.has_dashboard())
       return;
     PublishLive(/*force=*/true);
-    dashboard_->Stop();
+    host_.StopDashboard();
   }
 
   static const char* StateName(Slot::State state) {
@@ -345,11 +332,11 @@ class Campaign {
   // holds up the loop).
   void PublishLive(bool force = false) {
     const Steady::time_point now = Steady::now();
-    if (!dashboard_ || (!force && now - last_publish_ < std::chrono::milliseconds(250)))
+    if (!host_.has_dashboard() || (!force && now - last_publish_ < std::chrono::milliseconds(250)))
       return;
     last_publish_ = now;
-    const std::vector<WorkerRow> rows = dispatcher_->worker_rows();
-    const int workers = dispatcher_->workers();
+    const std::vector<WorkerRow> rows = host_.pool()->worker_rows();
+    const int workers = host_.pool()->workers();
     for (Slot* slot : active_) {
       LiveSnapshot snapshot;
       snapshot.state = StateName(slot->state);
@@ -358,7 +345,7 @@ class Campaign {
       snapshot.worker_rows = rows;
       if (slot->state == Slot::kRunning) {
         const double elapsed = std::chrono::duration<double>(now - slot->began).count();
-        const auto simulations = static_cast<double>(dispatcher_->totals(slot->index).simulations);
+        const auto simulations = static_cast<double>(host_.pool()->totals(slot->index).simulations);
         snapshot.per_second = elapsed > 0 ? simulations / elapsed : 0;
         if (snapshot.per_second > 0)
           snapshot.eta_seconds = SimulationsLeft(*slot) / snapshot.per_second;
@@ -419,13 +406,13 @@ class Campaign {
     return running == 0;
   }
 
-  // A run's thread: the evolution loop against its slot in the dispatcher.
+  // A run's thread: the evolution loop through its queue to the worker pool.
   void Evolve(Slot& slot) {
     RunSession& session = *slot.session;
     const Steady::time_point begun = Steady::now();
     try {
       const EvolutionOutcome outcome = RunSearch(
-          session.config(), dispatcher_->evaluator(slot.index),
+          session.config(), session.queue(),
           session.Settings(master_.verify_elites,
                            [this, &slot](const GenerationStats& stats,
                                          const GenerationRecord& record, const DispatchTotals&) {
@@ -433,13 +420,13 @@ class Campaign {
                            }));
       session.Finish(outcome, std::chrono::duration<double>(Steady::now() - begun).count());
       slot.state = Slot::kDone;
-    } catch (const Dispatcher::Interrupted&) {
+    } catch (const Interrupted&) {
       slot.state = Slot::kInterrupted;
     } catch (const std::exception& e) {
       slot.error = e.what();
       slot.state = Slot::kFailed;
     }
-    dispatcher_->Wake();
+    host_.pool()->Wake();
   }
 
   Slot* FirstFailed() {
@@ -481,7 +468,7 @@ class Campaign {
   double Rate() const {
     int64_t simulations = 0;
     for (Slot* slot : active_)
-      simulations += dispatcher_->totals(slot->index).simulations;
+      simulations += host_.pool()->totals(slot->index).simulations;
     const double elapsed = std::chrono::duration<double>(Steady::now() - start_).count();
     return elapsed > 0 ? static_cast<double>(simulations) / elapsed : 0;
   }
@@ -501,7 +488,7 @@ class Campaign {
                             : fmt::format("{}m{:02}s", seconds / 60, seconds % 60);
     }
     return fmt::format("{}/{} runs done, {} running | {:.1f} sims/s | ETA {} | {} worker(s)", done,
-                       slots_.size(), running, rate, eta, dispatcher_->workers());
+                       slots_.size(), running, rate, eta, host_.pool()->workers());
   }
 
   void DrawProgress() {
@@ -536,7 +523,7 @@ class Campaign {
 
   void Finish() {
     const double wall = std::chrono::duration<double>(Steady::now() - start_).count();
-    const DispatchTotals pool = dispatcher_->totals(0);
+    const DispatchTotals pool = host_.pool()->totals(0);
     spdlog::info(
         "campaign complete: {}/{} runs done, {:.1f} s this session; {} requeued task(s), {} "
         "worker(s) lost",
@@ -547,19 +534,12 @@ class Campaign {
   const CampaignOptions& options_;
   const MasterOptions& master_;
   const fs::path dir_;
-  const std::string bind_;
-  std::optional<RunDirLock> lock_;
-  std::optional<HttpAddress> http_;
-  std::optional<CurveServerConfig> curve_;
   Manifest manifest_;
   std::vector<std::unique_ptr<Slot>> slots_;
   std::vector<Slot*> active_;  // the runs not complete at the start
   int done_before_ = 0;
-  const SteadyClock clock_;  // before the dispatcher, which holds it and the token
-  StopToken stop_;           // SIGINT and SIGTERM request it
-  std::unique_ptr<Dispatcher> dispatcher_;
-  LiveStatus campaign_live_;  // before dashboard_, which reads it
-  std::unique_ptr<DashboardServer> dashboard_;
+  LiveStatus campaign_live_;  // before the host: its dashboard reads it, and the slots'
+  ProcessHost host_;          // after the slots: its pool is gone before their queues
   Steady::time_point last_publish_{};
   Steady::time_point start_;
   bool live_line_ = false;

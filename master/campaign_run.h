@@ -1,7 +1,7 @@
 // `molecube-master campaign`: every (config, seed) pair as an ordinary run
 // in CAMPAIGN_DIR/<config>-seed-<S>/ (the run a solo `molecube-master
 // --config F --seed S` would make: the same genomes, fitness, parents and
-// digest), all sharing one dispatcher and one set of workers. Up to
+// digest), all sharing one worker pool. Up to
 // --parallel-runs runs evolve at once, each on its own thread, so one run's
 // tasks keep the workers busy while another waits at its generation
 // barrier, breeds or checkpoints. The campaign's definition (the config

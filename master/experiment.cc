@@ -18,11 +18,11 @@
 #include "common/text_format.h"
 #include "master/dashboard/dashboard_server.h"
 #include "master/dashboard/dashboard_urls.h"
-#include "master/dispatch/dispatcher.h"
+#include "master/dispatch/worker_pool.h"
 #include "master/dispatch/zap_handler.h"
 #include "master/evolution/experiment_config.h"
 #include "master/evolution/search.h"
-#include "master/master_service.h"
+#include "master/process_host.h"
 #include "master/progress.h"
 #include "master/run_dir_lock.h"
 #include "master/run_session.h"
@@ -34,13 +34,14 @@ namespace {
 namespace fs = std::filesystem;
 using Steady = std::chrono::steady_clock;
 
-// One master process's run, in the order of its steps. Run() returns the
-// exit code; each step throws InputError or StoreError for what the user
-// must fix (exit 2), anything else for what went wrong (exit 1).
+// One master process's run, in the order of its steps, over a process
+// host (process_host.h). Run() returns the exit code; each step throws
+// InputError or StoreError for what the user must fix (exit 2), Interrupted
+// for a stop request (130), anything else for what went wrong (exit 1).
 class MasterRun {
  public:
   explicit MasterRun(const MasterOptions& options)
-      : options_(options), run_dir_(options.run_dir), bind_(BindFor(options, run_dir_)) {}
+      : options_(options), run_dir_(options.run_dir), host_(options, run_dir_) {}
 
   int Run() {
     const RunSource source{options_.config_path, options_.run_dir,     options_.resume,
@@ -49,53 +50,55 @@ class MasterRun {
       CheckInput(source);
       LockAndSecure();
       run_.emplace(source, options_.hooks);
-    } catch (const std::exception& e) {  // InputError, StoreError, a held lock
-      spdlog::error("{}", e.what());
+    } catch (...) {  // InputError, StoreError, a held lock: all of it input
+      const int code = ExitCodeOf(std::current_exception(), kMasterBadInput);
       RemoveRunDirMadeHere();
-      return kMasterBadInput;
+      return code;
     }
     if (run_->AlreadyComplete())
       return kMasterOk;
-    StopOnSignals(stop_);
+    host_.HandleSignals();
     session_start_ = Steady::now();
     try {
       StartService();
       StartDashboard();
       LogExperiment(run_->config());
-      EvolutionOutcome outcome;
-      try {
-        outcome = RunSearch(run_->config(), *dispatcher_, EvolutionSettings());
-      } catch (const Dispatcher::Interrupted&) {
-        progress_->Clear();
-        spdlog::warn(
-            "interrupted during generation {}; every completed generation is saved: "
-            "continue with --resume",
-            run_->generation());
-        dispatcher_->Shutdown("the master was interrupted");
-        PublishEnd("interrupted");
-        return kMasterInterrupted;
-      }
-      dispatcher_->Shutdown("the run is complete");
+      const EvolutionOutcome outcome = Evolve();
+      host_.pool()->Shutdown("the run is complete");
       Finish(outcome);
       PublishEnd("finished");
       return kMasterOk;
-    } catch (const std::exception& e) {
-      spdlog::error("{}", e.what());
-      PublishEnd("failed");
-      return kMasterFailed;
+    } catch (...) {
+      return End(std::current_exception());
     }
   }
 
  private:
+  // A session that stopped early: interrupted (what is saved stays saved),
+  // or failed.
+  int End(const std::exception_ptr& failure) {
+    const int code = ExitCodeOf(failure);
+    if (code != kMasterInterrupted) {
+      PublishEnd("failed");
+      return code;
+    }
+    if (progress_)
+      progress_->Clear();
+    spdlog::warn(
+        "interrupted during generation {}; every completed generation is saved: continue with "
+        "--resume",
+        run_->generation());
+    if (host_.pool())
+      host_.pool()->Shutdown("the master was interrupted");
+    PublishEnd("interrupted");
+    return code;
+  }
+
   // Every input that can be checked without writing anything: the config
   // (a new run's), --http and the socket's security flags. A refused
   // command leaves no run dir behind.
   void CheckInput(const RunSource& source) {
-    if (!options_.http.empty()) {
-      http_ = ParseHttpAddress(options_.http);
-      CheckHttpAddress(*http_, options_.http_remote);
-    }
-    (void)CurveWanted(options_, bind_);
+    host_.CheckFlags();
     if (!options_.resume)
       (void)LoadRunConfig(source);
   }
@@ -104,10 +107,9 @@ class MasterRun {
   // create): the dir goes again, if this process made it and holds its
   // lock. Without the lock another master may have taken the new dir.
   void RemoveRunDirMadeHere() {
-    if (!made_run_dir_ || !lock_)
+    if (!made_run_dir_ || !host_.locked())
       return;
     run_.reset();
-    lock_.reset();
     std::error_code ec;
     fs::remove_all(run_dir_, ec);
   }
@@ -128,40 +130,40 @@ class MasterRun {
     }
     // A missing run dir to resume is RunSession's to report.
     if (fs::is_directory(run_dir_))
-      lock_.emplace(options_.run_dir);
-    curve_ = CurveFor(options_, bind_, run_dir_);
-    if (curve_)
-      curve_->fail_after_requests = options_.hooks.zap_fail_after;
+      host_.Lock();
+    host_.Secure();
   }
 
-  // The socket, the dispatcher, the run's slot in it and the local workers.
+  // The socket, the worker pool, the run's slot in it and the local workers.
   void StartService() {
-    dispatcher_ = MakeDispatcher(options_, bind_, curve_, run_dir_, run_->run_id(),
-                                 run_->config().sim, clock_, stop_);
-    run_->Attach(*dispatcher_, 0);
-    StartLocalWorkers(*dispatcher_, options_, curve_.has_value(), run_dir_);
+    run_->Attach(host_.StartPool(run_->run_id(), run_->config().sim), 0);
+    host_.StartLocalWorkers();
+  }
+
+  // The search on a thread of its own, through the run's queue, while this
+  // thread drives the pool's loop (ServeWhile), as a campaign's runs do.
+  EvolutionOutcome Evolve() {
+    const EvolutionOptions settings = EvolutionSettings();
+    EvolutionOutcome outcome;
+    ServeWhile(*host_.pool(), [&] {
+      outcome = RunSearch(run_->config(), run_->queue(), settings);
+    });
+    return outcome;
   }
 
   // --http: the dashboard over this run dir, with the live figures
   // (docs/dashboard.md). Its URL goes to the log and to RUN_DIR/dashboard.url.
   void StartDashboard() {
-    if (!http_)
-      return;
     DashboardOptions dashboard;
-    dashboard.address = *http_;
-    dashboard.allow_remote = options_.http_remote;
     dashboard.run_dirs = {run_dir_.string()};
     dashboard.live = {&live_};
-    dashboard.sim_executable = SiblingExecutable("molecube-sim");
-    dashboard_ = std::make_unique<DashboardServer>(std::move(dashboard));
-    dashboard_->Start();
-    AnnounceDashboard(*dashboard_, run_dir_ / "dashboard.url");
+    host_.StartDashboard(std::move(dashboard), run_dir_ / "dashboard.url");
   }
 
-  // The dashboard's live figures, from the dispatcher's progress (its
+  // The dashboard's live figures, from the pool's progress (its loop's
   // thread; a copy under a mutex, so the loop never waits on a reader).
   void PublishProgress(const DispatchProgress& p) {
-    if (!dashboard_)
+    if (!host_.has_dashboard())
       return;
     LiveSnapshot snapshot;
     snapshot.state = "running";
@@ -170,7 +172,7 @@ class MasterRun {
     snapshot.total = p.total;
     snapshot.per_second = p.per_second;
     snapshot.workers = p.workers;
-    snapshot.worker_rows = dispatcher_->worker_rows();
+    snapshot.worker_rows = host_.pool()->worker_rows();
     const int left = run_->config().stop.generations - run_->generation() - 1;  // after this one
     if (p.per_second > 0 && left >= 0)
       snapshot.eta_seconds =
@@ -179,14 +181,15 @@ class MasterRun {
   }
 
   void PublishEnd(const std::string& state) {
-    if (!dashboard_)
+    if (!host_.has_dashboard())
       return;
     LiveSnapshot snapshot = live_.Get();
     snapshot.state = state;
     snapshot.eta_seconds = state == "finished" ? 0 : -1;
-    snapshot.worker_rows = dispatcher_ ? dispatcher_->worker_rows() : snapshot.worker_rows;
+    if (host_.pool())
+      snapshot.worker_rows = host_.pool()->worker_rows();
     live_.Publish(std::move(snapshot));
-    dashboard_->Stop();
+    host_.StopDashboard();
   }
 
   EvolutionOptions EvolutionSettings() {
@@ -194,7 +197,7 @@ class MasterRun {
     progress_ = std::make_unique<Progress>(isatty(STDERR_FILENO) != 0, config.stop.generations,
                                            config.population_size, config.KeptCount(),
                                            config.sim.trials.count);
-    dispatcher_->set_progress([this](const DispatchProgress& p) {
+    host_.pool()->set_progress([this](const DispatchProgress& p) {
       progress_->Update(run_->generation(), p);
       PublishProgress(p);
     });
@@ -202,12 +205,12 @@ class MasterRun {
         options_.verify_elites, [this](const GenerationStats& stats, const GenerationRecord& record,
                                        const DispatchTotals& t) {
           progress_->GenerationDone(stats, t, record.wall_seconds);
-          if (dashboard_) {  // the stored generation, to the page (the rate stays the last one)
+          if (host_.has_dashboard()) {  // the stored generation, to the page (the rate stays)
             LiveSnapshot snapshot = live_.Get();
             snapshot.generation = run_->generation();
             snapshot.done = 0;
-            snapshot.workers = dispatcher_->workers();
-            snapshot.worker_rows = dispatcher_->worker_rows();
+            snapshot.workers = host_.pool()->workers();
+            snapshot.worker_rows = host_.pool()->worker_rows();
             live_.Publish(std::move(snapshot));
           }
         });
@@ -216,7 +219,7 @@ class MasterRun {
   void Finish(const EvolutionOutcome& outcome) {
     const double wall = std::chrono::duration<double>(Steady::now() - session_start_).count();
     run_->Finish(outcome, wall);
-    const DispatchTotals totals = dispatcher_->totals();
+    const DispatchTotals totals = run_->queue().totals();
     spdlog::info(
         "this session: {} simulations, {} requeued task(s), {} dropped late result(s), "
         "{} dropped bad message(s), {} worker(s) lost, {} refused for other physics, {:.1f} s",
@@ -228,18 +231,11 @@ class MasterRun {
 
   const MasterOptions& options_;
   const fs::path run_dir_;
-  const std::string bind_;
   bool made_run_dir_ = false;  // the run dir did not exist before this process
-  std::optional<RunDirLock> lock_;
-  std::optional<CurveServerConfig> curve_;
-  std::optional<HttpAddress> http_;  // --http, checked with the other input
   std::optional<RunSession> run_;
-  const SteadyClock clock_;  // before the dispatcher, which holds it and the token
-  StopToken stop_;           // SIGINT and SIGTERM request it
-  std::unique_ptr<Dispatcher> dispatcher_;
   std::unique_ptr<Progress> progress_;
-  LiveStatus live_;
-  std::unique_ptr<DashboardServer> dashboard_;  // after live_: stopped before it goes
+  LiveStatus live_;   // before the host: its dashboard reads it
+  ProcessHost host_;  // after the run: its pool is gone before the run's queue
   Steady::time_point session_start_;
 };
 

@@ -1,6 +1,6 @@
 // The master process's run: load and check the experiment (or the stored
-// one, to resume), bind, start the local workers, run the generation loop
-// with the dispatcher as evaluator, checkpoint every generation into
+// one, to resume), bind, start the local workers, run the search through
+// the run's queue to the worker pool, checkpoint every generation into
 // RUN_DIR/run.db, show progress, and write RUN_DIR/summary.json and
 // best.json at the end.
 #pragma once

@@ -125,7 +125,9 @@ void AddServeCommand(CLI::App& app, Commands* c) {
   c->serve_command = app.add_subcommand(
       "serve",
       "the dashboard over finished or running runs, read-only from their run.db, until Ctrl-C;\n"
-      "several --run-dir side by side (a campaign's dir stands for every run in it)");
+      "several --run-dir side by side (a campaign's dir stands for every run in it).\n"
+      "Exit codes: 0 stopped by Ctrl-C or SIGTERM (its normal end); 1 the address cannot be\n"
+      "bound; 2 bad input (a flag, a run dir without run.db)");
   c->serve_command->add_option("--run-dir", c->serve.run_dirs, "a run dir (repeat for more)")
       ->required();
   c->serve_command->add_option("--http", c->serve.http,

@@ -93,7 +93,7 @@ std::optional<CurveServerConfig> CurveFor(const MasterOptions& options, const st
   return curve;
 }
 
-std::unique_ptr<Dispatcher> MakeDispatcher(const MasterOptions& options, const std::string& bind,
+std::unique_ptr<WorkerPool> MakeWorkerPool(const MasterOptions& options, const std::string& bind,
                                            const std::optional<CurveServerConfig>& curve,
                                            const fs::path& dir, const std::string& run_id,
                                            const SimConfig& sim, const Clock& clock,
@@ -110,20 +110,20 @@ std::unique_ptr<Dispatcher> MakeDispatcher(const MasterOptions& options, const s
       "master listening on {}{}", transport->endpoint(),
       curve ? fmt::format(" (CURVE, {} allowed worker key(s))", curve->allowed_worker_keys.size())
             : "");
-  auto dispatcher = std::make_unique<Dispatcher>(dispatch, sim, std::move(transport), clock);
-  std::ofstream(dir / "master.endpoint") << dispatcher->endpoint() << "\n";
-  return dispatcher;
+  auto pool = std::make_unique<WorkerPool>(dispatch, sim, std::move(transport), clock);
+  std::ofstream(dir / "master.endpoint") << pool->endpoint() << "\n";
+  return pool;
 }
 
-void StartLocalWorkers(Dispatcher& dispatcher, const MasterOptions& options, bool curve,
+void StartLocalWorkers(WorkerPool& pool, const MasterOptions& options, bool curve,
                        const fs::path& dir) {
-  Dispatcher::LocalWorkerSpec local;
+  LocalWorkerSpec local;
   local.log_level = options.log_level;
   if (curve && options.workers > 0) {
     local.extra_arguments = {"--curve-secret", (dir / "local-worker.secret").string(),
                              "--master-key", (dir / "master.public").string()};
   }
-  dispatcher.StartLocalWorkers(options.workers, local);
+  pool.StartLocalWorkers(options.workers, local);
 }
 
 }  // namespace molecube

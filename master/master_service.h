@@ -1,6 +1,6 @@
 // The master's side of the wire, the same for one run and for a campaign:
 // the endpoint (ipc in the dir by default), CURVE by MasterOptions' rules,
-// and the dispatcher with its local workers. `dir` is the run dir, or the
+// and the worker pool with its local workers. `dir` is the run dir, or the
 // campaign's: the keys, the endpoint file and the ipc socket live there.
 #pragma once
 
@@ -9,7 +9,7 @@
 #include <optional>
 #include <string>
 
-#include "master/dispatch/dispatcher.h"
+#include "master/dispatch/worker_pool.h"
 #include "master/dispatch/zmq_transport.h"
 #include "master/experiment.h"
 
@@ -32,15 +32,15 @@ bool CurveWanted(const MasterOptions& options, const std::string& bind);
 std::optional<CurveServerConfig> CurveFor(const MasterOptions& options, const std::string& bind,
                                           const std::filesystem::path& dir);
 
-// The dispatcher on `bind`, for run `run_id` with `sim` as its run 0; it
+// The worker pool on `bind`, for run `run_id` with `sim` as its run 0; it
 // writes DIR/master.endpoint. Local workers are started separately
 // (StartLocalWorkers), once every run of a campaign has joined.
-std::unique_ptr<Dispatcher> MakeDispatcher(const MasterOptions& options, const std::string& bind,
+std::unique_ptr<WorkerPool> MakeWorkerPool(const MasterOptions& options, const std::string& bind,
                                            const std::optional<CurveServerConfig>& curve,
                                            const std::filesystem::path& dir,
                                            const std::string& run_id, const SimConfig& sim,
                                            const Clock& clock, StopToken& stop);
-void StartLocalWorkers(Dispatcher& dispatcher, const MasterOptions& options, bool curve,
+void StartLocalWorkers(WorkerPool& pool, const MasterOptions& options, bool curve,
                        const std::filesystem::path& dir);
 
 }  // namespace molecube

@@ -32,6 +32,7 @@ Progress::Progress(bool live, int generations, int population, int kept, int tri
 void Progress::Update(int generation, const DispatchProgress& now) {
   if (!live_)
     return;
+  MutexLock lock(mutex_);
   const double rate = now.per_second > 0 ? now.per_second : rate_;
   const int left_in_generation = now.total - now.done;
   const int generations_after = std::max(0, generations_ - generation - 1);
@@ -49,6 +50,11 @@ void Progress::Update(int generation, const DispatchProgress& now) {
 }
 
 void Progress::Clear() {
+  MutexLock lock(mutex_);
+  ClearLocked();
+}
+
+void Progress::ClearLocked() {
   if (!drawn_)
     return;
   std::fprintf(stderr, "\r\x1b[K");
@@ -59,7 +65,8 @@ void Progress::Clear() {
 
 void Progress::GenerationDone(const GenerationStats& s, const DispatchTotals& totals,
                               double wall_seconds) {
-  Clear();
+  MutexLock lock(mutex_);
+  ClearLocked();
   best_ = s.ok > 0 ? std::optional<double>(s.best) : best_;
   const int64_t simulations = totals.simulations - simulations_before_;
   const int64_t requeued = totals.scheduler.requeued - requeued_before_;

@@ -110,9 +110,10 @@ bool RunSession::AlreadyComplete() {
   return true;
 }
 
-void RunSession::Attach(Dispatcher& dispatcher, int slot) {
-  dispatcher_ = &dispatcher;
+void RunSession::Attach(WorkerPool& pool, int slot) {
+  pool_ = &pool;
   slot_ = slot;
+  queue_ = std::make_unique<RunQueue>(pool, slot, config_.sim.trials);
   KeepResults();
   CheckPhysics();
 }
@@ -120,30 +121,28 @@ void RunSession::Attach(Dispatcher& dispatcher, int slot) {
 // Trial results go to the run store as they arrive, and those the previous
 // master saved before it stopped mid-generation are reused.
 void RunSession::KeepResults() {
-  dispatcher_->set_generation(generation_, slot_);
-  dispatcher_->set_result_sink(
-      [this](std::vector<Dispatcher::TrialResult> fresh) {
-        // The genomes' messages, shared with the batch: its genomes may be
-        // gone by the time these are written.
-        auto saved = std::make_shared<std::vector<Dispatcher::TrialResult>>(std::move(fresh));
-        for (Dispatcher::TrialResult& r : *saved)
-          r.genome = nullptr;
-        const int generation = generation_;
-        writer_.Post([this, saved, generation] {
-          std::vector<TrialRecord> records;
-          records.reserve(saved->size());
-          for (const Dispatcher::TrialResult& r : *saved)
-            records.push_back({nullptr, r.trial, &r.result, r.message.get()});
-          {
-            MutexLock lock(store_mutex_);
-            store_->SaveResults(records);
-          }
-          spdlog::debug("saved {} trial result(s) of generation {}", saved->size(), generation);
-          if (hooks_.results_saved)
-            hooks_.results_saved(generation);
-        });
-      },
-      slot_);
+  queue_->set_generation(generation_);
+  queue_->set_result_sink([this](std::vector<RunQueue::TrialResult> fresh) {
+    // The genomes' messages, shared with the batch: its genomes may be
+    // gone by the time these are written.
+    auto saved = std::make_shared<std::vector<RunQueue::TrialResult>>(std::move(fresh));
+    for (RunQueue::TrialResult& r : *saved)
+      r.genome = nullptr;
+    const int generation = generation_;
+    writer_.Post([this, saved, generation] {
+      std::vector<TrialRecord> records;
+      records.reserve(saved->size());
+      for (const RunQueue::TrialResult& r : *saved)
+        records.push_back({nullptr, r.trial, &r.result, r.message.get()});
+      {
+        MutexLock lock(store_mutex_);
+        store_->SaveResults(records);
+      }
+      spdlog::debug("saved {} trial result(s) of generation {}", saved->size(), generation);
+      if (hooks_.results_saved)
+        hooks_.results_saved(generation);
+    });
+  });
   if (resume_from_) {
     for (SavedTrialResult& r : store_->SavedResults())
       saved_.Add(r.genome, r.trial, std::move(r.result));
@@ -152,7 +151,7 @@ void RunSession::KeepResults() {
                    run_dir_.string(), saved_.size());
     }
   }
-  dispatcher_->set_saved_trials(&saved_, slot_);
+  queue_->set_saved_trials(&saved_);
 }
 
 // Workers must simulate the run's physics bit for bit: the stored
@@ -165,9 +164,9 @@ void RunSession::CheckPhysics() {
       reference.items.push_back({std::move(s.genome), s.trial});
       reference.results.push_back(std::move(s.result));
     }
-    dispatcher_->set_physics_reference(std::move(reference), slot_);
+    pool_->set_physics_reference(std::move(reference), slot_);
   }
-  dispatcher_->set_physics_reference_sink(
+  pool_->set_physics_reference_sink(
       [this](const PhysicsReference& reference) {
         std::vector<TrialRecord> records;
         for (size_t i = 0; i < reference.items.size(); ++i) {
@@ -178,7 +177,7 @@ void RunSession::CheckPhysics() {
         store_->SavePhysicsReference(records);
       },
       slot_);
-  dispatcher_->set_other_physics_sink(
+  pool_->set_other_physics_sink(
       [this](const std::string& worker, const std::string& detail) {
         MutexLock lock(store_mutex_);
         store_->RecordOtherPhysics(worker, detail);
@@ -195,7 +194,7 @@ std::function<Population(int)> RunSession::LoadBatch() const {
 EvolutionOptions RunSession::Settings(bool verify_kept, Checkpointed checkpointed) {
   checkpointed_ = std::move(checkpointed);
   generation_start_ = Steady::now();
-  before_ = dispatcher_->totals(slot_);
+  before_ = queue_->totals();
   EvolutionOptions evolution;
   evolution.resume_from = resume_from_;
   evolution.elapsed_before_s = TotalWall(history_);
@@ -213,19 +212,19 @@ EvolutionOptions RunSession::Settings(bool verify_kept, Checkpointed checkpointe
 // generation is bred and evaluated. At most one checkpoint is in flight:
 // this one waits for the previous.
 void RunSession::Checkpoint(const Population& ranked, const GenerationStats& stats) {
-  const DispatchTotals totals = dispatcher_->totals(slot_);
+  const DispatchTotals totals = queue_->totals();
   GenerationRecord record;
   record.stats = stats;
   record.wall_seconds = std::chrono::duration<double>(Steady::now() - generation_start_).count();
   record.simulations = totals.simulations - before_.simulations;
   record.requeued = totals.scheduler.requeued - before_.scheduler.requeued;
-  record.workers = dispatcher_->workers();
+  record.workers = queue_->workers();
   writer_.Drain();
   auto population = std::make_shared<const Population>(ranked);
-  writer_.Post([this, population, record, suspects = dispatcher_->TakeSuspectEvents(slot_)] {
+  writer_.Post([this, population, record, suspects = queue_->TakeSuspectEvents()] {
     {
       MutexLock lock(store_mutex_);
-      for (const Dispatcher::SuspectEvent& e : suspects)
+      for (const SuspectEvent& e : suspects)
         store_->RecordSuspect(population->generation, e.worker_id, e.detail);
       spdlog::debug("checkpoint: writing generation {}", population->generation);
       store_->SaveGeneration(*population, record);
@@ -238,14 +237,14 @@ void RunSession::Checkpoint(const Population& ranked, const GenerationStats& sta
   before_ = totals;
   generation_start_ = Steady::now();
   generation_ = ranked.generation + 1;
-  dispatcher_->set_generation(generation_, slot_);
+  queue_->set_generation(generation_);
   if (checkpointed_)
     checkpointed_(stats, record, totals);
 }
 
 void RunSession::Finish(const EvolutionOutcome& outcome, double wall) {
   writer_.Drain();
-  const DispatchTotals totals = dispatcher_->totals(slot_);
+  const DispatchTotals totals = queue_->totals();
   const std::vector<std::string> other_physics = store_->OtherPhysicsWorkers();
   const nlohmann::json summary =
       WriteSummary(run_dir_.string(), config_, outcome, history_, totals, wall, other_physics);

@@ -1,11 +1,11 @@
 // One run dir's life inside a master: the experiment loaded and checked (or
-// the stored one, to resume), its store, its slot in the dispatcher (trial
+// the stored one, to resume), its store, its queue to the worker pool (trial
 // results kept as they come, those saved before a crash reused, the
 // physics reference), a checkpoint into RUN_DIR/run.db after every
 // generation, and summary.json at the end. molecube-master has one
 // (experiment.cc); a campaign one per run (campaign_run.h), each
 // evolving on its own thread. The store's writes happen on a StoreWriter's
-// thread, and the dispatcher's thread saves the physics reference, which
+// thread, and the pool's loop thread saves the physics reference, which
 // is why the store sits behind a mutex.
 #pragma once
 
@@ -19,7 +19,8 @@
 #include <vector>
 
 #include "common/mutex.h"
-#include "master/dispatch/dispatcher.h"
+#include "master/dispatch/run_queue.h"
+#include "master/dispatch/worker_pool.h"
 #include "master/evolution/evolution.h"
 #include "master/evolution/experiment_config.h"
 #include "master/experiment.h"
@@ -65,8 +66,11 @@ class RunSession {
   // and says so; true means there is nothing to do.
   bool AlreadyComplete();
 
-  // Ties the run to its slot in the dispatcher. Before any worker joins.
-  void Attach(Dispatcher& dispatcher, int slot);
+  // Ties the run to its slot in the pool (WorkerPool::AddRun), with a queue
+  // of its own. Before any worker joins.
+  void Attach(WorkerPool& pool, int slot);
+  // The run's evaluator, once attached: its thread's way to the workers.
+  RunQueue& queue() { return *queue_; }
 
   // What the evolution loop needs: the resume point, and a checkpoint after
   // every generation; `checkpointed` is then told (on this run's thread).
@@ -87,7 +91,7 @@ class RunSession {
   const std::filesystem::path run_dir_;
   const MasterHooks hooks_;
   std::unique_ptr<RunStore> store_;
-  // The store's thread and the dispatcher's both write; the setup and the
+  // The store's thread and the pool's loop thread both write; the setup and the
   // end, with no writer running, read store_ alone.
   Mutex store_mutex_;
   // After store_: destroyed first, writing what is queued into the store.
@@ -96,7 +100,8 @@ class RunSession {
   std::optional<Population> resume_from_;
   std::vector<GenerationRecord> history_;
   SavedTrials saved_;
-  Dispatcher* dispatcher_ = nullptr;
+  WorkerPool* pool_ = nullptr;
+  std::unique_ptr<RunQueue> queue_;
   int slot_ = 0;
   std::atomic<int> generation_{0};
   std::atomic<int> generations_done_{0};

@@ -1,6 +1,5 @@
 // `molecube-master serve`: the dashboard over finished or running run dirs,
 // from their run.db alone, until SIGINT or SIGTERM.
-#include <csignal>
 #include <filesystem>
 #include <iostream>
 
@@ -12,6 +11,7 @@
 #include "common/run_program.h"
 #include "master/dashboard/dashboard_server.h"
 #include "master/experiment.h"
+#include "master/process_host.h"
 #include "master/store/run_store.h"
 
 namespace molecube {
@@ -49,48 +49,35 @@ std::vector<std::string> ExpandRunDirs(const std::vector<std::string>& given) {
 }  // namespace
 
 int RunServe(const ServeOptions& options) {
-  sigset_t signals;
-  sigemptyset(&signals);
-  sigaddset(&signals, SIGINT);
-  sigaddset(&signals, SIGTERM);
-  // Blocked before the server's threads start, so that they inherit the
-  // mask and only sigwait below takes the signal.
-  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-  std::unique_ptr<DashboardServer> server;
+  MasterOptions master;  // no run: the dashboard's flags and the signals only
+  master.http = options.http;
+  master.http_remote = options.http_remote;
+  ProcessHost host(master, {});
+  host.HandleSignals();
   size_t runs = 0;
   try {
+    host.CheckFlags();
     DashboardOptions dashboard;
     dashboard.run_dirs = ExpandRunDirs(options.run_dirs);
     runs = dashboard.run_dirs.size();
     for (const std::string& dir : dashboard.run_dirs)
       RunStore::Open(dir, /*read_only=*/true);  // a broken run.db is refused now, by name
-    dashboard.address = ParseHttpAddress(options.http);
-    dashboard.allow_remote = options.http_remote;
-    dashboard.sim_executable = SiblingExecutable("molecube-sim");
     dashboard.replay_cache = options.replay_cache;
-    server = std::make_unique<DashboardServer>(std::move(dashboard));
-    server->Start();
-  } catch (const InputError& e) {
-    spdlog::error("{}", e.what());
-    return kMasterBadInput;
-  } catch (const StoreError& e) {
-    spdlog::error("{}", e.what());
-    return kMasterBadInput;
-  } catch (const std::exception& e) {  // the address cannot be bound
-    spdlog::error("{}", e.what());
-    return kMasterFailed;
+    host.StartDashboard(std::move(dashboard), {});
+  } catch (...) {  // bad input (2), or an address that cannot be bound (1)
+    return ExitCodeOf(std::current_exception());
   }
   // The links go to standard output, the command's own; the log (standard
   // error, often kept in files others read) never holds the token.
-  spdlog::info("dashboard of {} run(s): {}{}", runs, fmt::join(server->urls(false), " "),
-               server->has_token() ? " (with their token on standard output)" : "");
-  for (const std::string& url : server->urls(true))
+  const DashboardServer& server = *host.dashboard();
+  spdlog::info("dashboard of {} run(s): {}{}", runs, fmt::join(server.urls(false), " "),
+               server.has_token() ? " (with their token on standard output)" : "");
+  for (const std::string& url : server.urls(true))
     std::cout << url << "\n";
   std::cout << std::flush;
-  int signal = 0;
-  sigwait(&signals, &signal);
-  spdlog::info("dashboard stopping ({})", signal == SIGINT ? "SIGINT" : "SIGTERM");
-  server->Stop();
+  host.WaitForStop();
+  spdlog::info("dashboard stopping (SIGINT or SIGTERM)");
+  host.StopDashboard();
   return kMasterOk;
 }
 

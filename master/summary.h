@@ -8,7 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "master/dispatch/dispatcher.h"
+#include "master/dispatch/worker_pool.h"
 #include "master/evolution/evolution.h"
 #include "master/evolution/experiment_config.h"
 #include "master/store/run_store.h"

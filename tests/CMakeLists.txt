@@ -74,11 +74,12 @@ molecube_test(master_tests molecube_evolution
 target_link_libraries(master_tests PRIVATE molecube_codec)
 molecube_test(dispatch_tests molecube_dispatch
   master/dispatch_parts_test.cc
-  master/dispatcher_test.cc
+  master/worker_pool_test.cc
   master/scheduler_test.cc
 )
 molecube_test(master_process_tests molecube_master
   master/dashboard_test.cc
+  master/process_host_test.cc
   master/seed_statistics_test.cc
   master/run_dir_lock_test.cc
   master/run_store_test.cc

@@ -29,7 +29,10 @@ if [ ! -f "$build_dir/compile_commands.json" ]; then
   exit 2
 fi
 if [ ${#files[@]} -eq 0 ]; then
-  mapfile -t files < <(git ls-files 'common/*.cc' 'master/*.cc' 'worker/*.cc' 'viewer/*.cc')
+  # Tracked and new files, as the working tree has them.
+  mapfile -t files < <(git ls-files --cached --others --exclude-standard \
+    'common/*.cc' 'master/*.cc' 'worker/*.cc' 'viewer/*.cc' | sort -u |
+    while read -r f; do [ -f "$f" ] && echo "$f"; done)
 fi
 start=$SECONDS
 # One clang command per file, from the build's own flags: the include dirs

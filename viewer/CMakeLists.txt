@@ -11,6 +11,10 @@ if(MOLECUBE_VIEWER)
   target_link_libraries(molecube_viewer PUBLIC molecube_sim GLUT::GLUT OpenGL::GL OpenGL::GLU
                                                PNG::PNG)
 
+  # molecube-view's command line, a library under its main.
+  add_library(molecube_view_cli STATIC view_cli.cc)
+  target_link_libraries(molecube_view_cli PUBLIC molecube_viewer molecube_store
+                                          PRIVATE CLI11::CLI11)
   add_executable(molecube-view view_main.cc)
-  target_link_libraries(molecube-view PRIVATE molecube_viewer molecube_store CLI11::CLI11)
+  target_link_libraries(molecube-view PRIVATE molecube_view_cli)
 endif()

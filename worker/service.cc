@@ -63,7 +63,7 @@ int WorkerService::Run() {
                options_.curve_secret_file.empty() ? "" : " with CURVE");
   while (true) {
     transport_.Wait(std::chrono::milliseconds(std::min(options_.heartbeat_ms, 200)), wake_fd_);
-    uint64_t drained;
+    uint64_t drained = 0;
     (void)!read(wake_fd_, &drained, sizeof drained);
     WatchConnection();
     while (std::optional<v1::Envelope> envelope = transport_.Receive()) {

@@ -1,14 +1,16 @@
 # Dispatch: the scheduler (pure bookkeeping), the ZeroMQ transport, local
-# worker processes, and the dispatcher that drives them.
+# worker processes, the worker pool whose loop drives them, and the runs'
+# queues that submit to it.
 add_library(molecube_dispatch STATIC
   deduplicator.cc
-  dispatcher.cc
-  dispatcher_peers.cc
   local_workers.cc
   peer_registry.cc
   physics_check.cc
+  run_queue.cc
   scheduler.cc
   verification.cc
+  worker_pool.cc
+  worker_pool_peers.cc
   worker_tally.cc
   zmq_transport.cc
   zap_handler.cc

@@ -15,6 +15,14 @@
 
 namespace molecube {
 
+// What the pool starts local workers with (WorkerPool::StartLocalWorkers).
+struct LocalWorkerSpec {
+  std::string executable;  // "": molecube-worker beside this executable
+  int threads = 1;
+  std::string log_level = "info";
+  std::vector<std::string> extra_arguments;  // e.g. {"--synthetic-ms", "50"}
+};
+
 class LocalWorkers {
  public:
   // `arguments` follow the executable name, e.g. {"--connect", endpoint}.

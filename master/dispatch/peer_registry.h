@@ -1,4 +1,4 @@
-// Who the dispatcher is talking to: the connected workers (by transport
+// Who the worker pool is talking to: the connected workers (by transport
 // key), when each was last heard, and the verdicts against worker ids that
 // outlive a connection (strikes from verification, bans). Pure bookkeeping:
 // the caller passes `now` and acts on what it returns.

@@ -43,7 +43,7 @@ std::string PhysicsDifference(const PhysicsReference& reference,
                               std::span<const EvaluationResult> got);
 
 // A run's check: its calibration set, as tasks, and its reference once
-// there is one. Pure logic; the dispatcher sends the tasks, collects a
+// there is one. Pure logic; the worker pool sends the tasks, collects a
 // worker's results and acts on the verdict.
 class PhysicsCheck {
  public:

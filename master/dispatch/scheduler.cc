@@ -19,7 +19,7 @@ void Scheduler::Add(uint64_t first_id, int count, std::vector<std::vector<std::s
   if (tasks_.empty()) {
     base_id_ = first_id;
   } else {
-    // Ids between the batches (none in the dispatcher's use) stand in as done.
+    // Ids between the batches (none in the pool's use) stand in as done.
     for (uint64_t id = end_id_; id < first_id; ++id) {
       Task gap;
       gap.id = id;

@@ -1,9 +1,9 @@
-// The master's end of the wire, as the dispatcher sees it: envelopes to and
+// The master's end of the wire, as the worker pool sees it: envelopes to and
 // from workers named by a WorkerKey. The real one is ZmqTransport
 // (zmq_transport.h); unit tests put an in-process fake behind this interface
-// (tests/master/fake_transport.h), so the dispatcher's logic is tested
+// (tests/master/fake_transport.h), so the pool's logic is tested
 // without sockets. Frames that are not one well-formed envelope of our
-// version never reach the dispatcher: the transport drops them (counted).
+// version never reach the pool: the transport drops them (counted).
 #pragma once
 
 #include <chrono>

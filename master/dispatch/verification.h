@@ -2,7 +2,7 @@
 // again on a worker other than the ones that gave it so far, round after
 // round, until two workers agree on its outcome (bit for bit); every worker
 // whose result disagrees with the agreed one gets a strike. A trial no two
-// of kMaxOpinions workers agree on makes its genome UNSTABLE. The dispatcher
+// of kMaxOpinions workers agree on makes its genome UNSTABLE. The run queue
 // runs each round's requests as a batch; nothing here knows of workers
 // beyond their ids.
 #pragma once

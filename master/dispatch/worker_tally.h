@@ -2,7 +2,7 @@
 // the dashboard's worker table: its host and threads, results accepted,
 // how often it was lost (dropped without a goodbye), strikes from
 // verification, and whether it is connected now. Pure bookkeeping, kept by
-// the dispatcher's thread; a copy of Rows() is what leaves it.
+// the worker pool's loop thread; a copy of Rows() is what leaves it.
 #pragma once
 
 #include <cstdint>

@@ -4,7 +4,7 @@
 // ROUTER binds, answers on its own thread, and logs every refused key with
 // the peer's address. The ROUTER sets ZMQ_ZAP_ENFORCE_DOMAIN, so without a
 // running handler libzmq admits nobody; a handler that fails marks itself
-// failed, and the dispatcher ends the run. With transport.cc, the only
+// failed, and the worker pool ends the run. With transport.cc, the only
 // ZeroMQ files of the master.
 #pragma once
 

@@ -1,7 +1,7 @@
 // The real transport: one ZeroMQ ROUTER that workers connect to, with CURVE
 // encryption and an allow-list of worker keys when configured
 // (zap_handler.h). With zap_handler.cc, the only ZeroMQ files of the master.
-// Not thread-safe: the dispatcher's loop owns it.
+// Not thread-safe: the worker pool's loop owns it.
 #pragma once
 
 #include <memory>

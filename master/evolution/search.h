@@ -1,7 +1,7 @@
 // The search-algorithm seam: the experiment's `algorithm` names the loop
 // that breeds and keeps creatures, and every loop uses the same operators
-// (operators.h, generation.h MakeChild), the same evaluator (the
-// dispatcher), the same checkpoint hook and resume. A kind registers its
+// (operators.h, generation.h MakeChild), the same evaluator (a
+// run's queue to the worker pool), the same checkpoint hook and resume. A kind registers its
 // name, its settings (a struct with the schema's defaults, their range
 // check and codec) and its runtime from one file under
 // master/evolution/algorithms/:

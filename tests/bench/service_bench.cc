@@ -28,8 +28,9 @@
 #include <unistd.h>
 
 #include "common/random_creature.h"
-#include "master/dispatch/dispatcher.h"
+#include "master/dispatch/run_queue.h"
 #include "master/dispatch/scheduler.h"
+#include "master/dispatch/worker_pool.h"
 #include "master/dispatch/zmq_transport.h"
 #include "master/evolution/search.h"
 #include "master/run_session.h"
@@ -82,27 +83,33 @@ DispatchOptions Options(const char* name) {
 
 struct Service {
   Service(const char* name, int workers, int threads, std::vector<std::string> extra)
-      : dispatcher(Options(name), SimConfig{}, std::make_unique<ZmqTransport>(Endpoint(name)),
-                   clock) {
-    Dispatcher::LocalWorkerSpec spec;
+      : pool(Options(name), SimConfig{}, std::make_unique<ZmqTransport>(Endpoint(name)), clock),
+        queue(pool, 0, SimConfig{}.trials) {
+    LocalWorkerSpec spec;
     spec.executable = MOLECUBE_BIN_DIR "/molecube-worker";
     spec.threads = threads;
     spec.log_level = "warn";
     spec.extra_arguments = std::move(extra);
-    dispatcher.StartLocalWorkers(workers, spec);
+    pool.StartLocalWorkers(workers, spec);
     // Warm up: every worker connected before anything is timed.
     const std::vector<Genome> warm = Creatures(workers, 1, 2, 99);
-    while (dispatcher.workers() < workers)
-      (void)dispatcher.Evaluate(warm);
+    while (pool.workers() < workers)
+      Evaluate(warm);
   }
-  ~Service() { dispatcher.Shutdown("benchmark over"); }
+  ~Service() { pool.Shutdown("benchmark over"); }
+  void Evaluate(const std::vector<Genome>& genomes) {
+    ServeWhile(pool, [&] {
+      (void)queue.Evaluate(genomes);
+    });
+  }
   double Time(const std::vector<Genome>& genomes) {
     const auto start = Clock::now();
-    (void)dispatcher.Evaluate(genomes);
+    Evaluate(genomes);
     return Since(start);
   }
-  const SteadyClock clock;  // before the dispatcher, which holds it
-  Dispatcher dispatcher;
+  const SteadyClock clock;  // before the pool, which holds it
+  WorkerPool pool;
+  RunQueue queue;
 };
 
 void Efficiency(int cores) {
@@ -260,15 +267,15 @@ void MasterCost() {
   {
     RunSession session(source, MasterHooks{});
     const SteadyClock clock;
-    Dispatcher dispatcher(Options("master"), session.config().sim,
-                          std::make_unique<ZmqTransport>(Endpoint("master")), clock);
-    session.Attach(dispatcher, 0);
-    Dispatcher::LocalWorkerSpec spec;
+    WorkerPool pool(Options("master"), session.config().sim,
+                    std::make_unique<ZmqTransport>(Endpoint("master")), clock);
+    session.Attach(pool, 0);
+    LocalWorkerSpec spec;
     spec.executable = MOLECUBE_BIN_DIR "/molecube-worker";
     spec.threads = 1;
     spec.log_level = "warn";
     spec.extra_arguments = {"--synthetic-ms", "0", "--capacity", "64"};
-    dispatcher.StartLocalWorkers(4, spec);
+    pool.StartLocalWorkers(4, spec);
 
     struct Mark {
       Clock::time_point wall;
@@ -304,9 +311,12 @@ void MasterCost() {
           sums[4] += process / n * 1e6;
           ++rows;
         });
-    const EvolutionOutcome outcome = RunSearch(session.config(), dispatcher, std::move(options));
+    EvolutionOutcome outcome;
+    ServeWhile(pool, [&] {
+      outcome = RunSearch(session.config(), session.queue(), std::move(options));
+    });
     session.Finish(outcome, 0);
-    dispatcher.Shutdown("benchmark over");
+    pool.Shutdown("benchmark over");
     std::printf("| mean | %.2f | | **%.1f** | | %.1f | %.2f | | %.1f |\n", sums[0] / rows,
                 sums[1] / rows, sums[2] / rows, sums[3] / rows, sums[4] / rows);
   }

@@ -9,6 +9,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "common/clock.h"
@@ -91,9 +92,19 @@ class FakeTransport : public Transport {
   }
   // Nothing to read: the time the dispatcher would have waited passes.
   void Wait(std::chrono::milliseconds timeout, int) override {
+    if (hold_) {
+      if (!hold_()) {
+        std::this_thread::sleep_for(std::chrono::microseconds(50));  // real time, not the clock's
+        return;
+      }
+      hold_ = nullptr;
+    }
     if (inbox_.empty())
       clock_.Advance(timeout);
   }
+  // The clock stands still, whatever the loop waits, until `ready()` says
+  // otherwise once (asked on the loop's thread).
+  void HoldClockUntil(std::function<bool()> ready) { hold_ = std::move(ready); }
   std::optional<Incoming> Receive() override {
     if (inbox_.empty())
       return std::nullopt;
@@ -156,6 +167,7 @@ class FakeTransport : public Transport {
   }
 
   FakeClock& clock_;
+  std::function<bool()> hold_;
   std::string endpoint_ = "fake://master";
   std::map<WorkerKey, FakeWorker> workers_;
   std::map<WorkerKey, std::vector<v1::Envelope>> sent_;

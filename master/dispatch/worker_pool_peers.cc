@@ -1,4 +1,4 @@
-// The dispatcher's side of the workers: a hello, the calibration of the
+// The pool's side of the workers: a hello, the calibration of the
 // worker's physics for every run (physics_check.h), its admission to the
 // scheduler, and its going: a goodbye, a loss, or a ban after strikes.
 #include <fmt/format.h>
@@ -6,11 +6,11 @@
 
 #include "common/build_info.h"
 #include "common/proto_codec.h"
-#include "master/dispatch/dispatcher.h"
+#include "master/dispatch/worker_pool.h"
 
 namespace molecube {
 
-void Dispatcher::Suspect(const std::string& worker_id, const std::string& detail) {
+void WorkerPool::Suspect(const std::string& worker_id, const std::string& detail) {
   const int strikes = peers_.Strike(worker_id);
   tally_.Strike(worker_id);
   spdlog::warn("worker {} is SUSPECT (strike {}): {}", worker_id, strikes, detail);
@@ -24,11 +24,7 @@ void Dispatcher::Suspect(const std::string& worker_id, const std::string& detail
   }
 }
 
-std::vector<Dispatcher::SuspectEvent> Dispatcher::TakeSuspectEvents(int run) {
-  return std::exchange(runs_.at(run)->suspect_events, {});
-}
-
-void Dispatcher::OnHello(const WorkerKey& peer, const v1::Hello& hello) {
+void WorkerPool::OnHello(const WorkerKey& peer, const v1::Hello& hello) {
   if (std::optional<PeerRegistry::Refusal> refusal = peers_.CheckHello(hello)) {
     spdlog::warn("refused the hello of worker {} (peer {}): {}", hello.worker_id(), PeerName(peer),
                  refusal->reason);
@@ -60,7 +56,7 @@ void Dispatcher::OnHello(const WorkerKey& peer, const v1::Hello& hello) {
   StartCalibration(peer, *peers_.Find(peer));
 }
 
-void Dispatcher::StartCalibration(const WorkerKey& key, PeerRegistry::Peer& peer) {
+void WorkerPool::StartCalibration(const WorkerKey& key, PeerRegistry::Peer& peer) {
   peer.calibration.assign(calibration_items_, std::nullopt);
   // One batch per run, under its own sim config; ids in turn.
   size_t offset = 0;
@@ -82,7 +78,7 @@ void Dispatcher::StartCalibration(const WorkerKey& key, PeerRegistry::Peer& peer
   }
 }
 
-void Dispatcher::OnCalibrationResult(const WorkerKey& key, const v1::TaskResult& r) {
+void WorkerPool::OnCalibrationResult(const WorkerKey& key, const v1::TaskResult& r) {
   PeerRegistry::Peer* peer = peers_.Find(key);
   const uint64_t index = r.task_id() - PhysicsCheck::kFirstTaskId;
   if (!peer || peer->admitted || index >= peer->calibration.size() || peer->calibration[index]) {
@@ -99,7 +95,7 @@ void Dispatcher::OnCalibrationResult(const WorkerKey& key, const v1::TaskResult&
   FinishCalibration(key, *peer);
 }
 
-void Dispatcher::FinishCalibration(const WorkerKey& key, PeerRegistry::Peer& peer) {
+void WorkerPool::FinishCalibration(const WorkerKey& key, PeerRegistry::Peer& peer) {
   std::vector<std::vector<EvaluationResult>> got(runs_.size());  // per run
   for (size_t r = 0; r < runs_.size(); ++r) {
     for (size_t i = 0; i < runs_[r]->physics.size(); ++i)
@@ -163,7 +159,7 @@ void Dispatcher::FinishCalibration(const WorkerKey& key, PeerRegistry::Peer& pee
   Admit(key, peer);
 }
 
-void Dispatcher::Admit(const WorkerKey& key, PeerRegistry::Peer& peer) {
+void WorkerPool::Admit(const WorkerKey& key, PeerRegistry::Peer& peer) {
   peer.admitted = true;
   scheduler_.AddWorker(key, peer.capacity, peer.worker_id);
   scheduler_.Grant(key, peer.pending_credit);
@@ -172,7 +168,7 @@ void Dispatcher::Admit(const WorkerKey& key, PeerRegistry::Peer& peer) {
   tally_.Admitted(peer.worker_id);
 }
 
-void Dispatcher::OnGoodbye(const WorkerKey& peer, const v1::Shutdown& bye) {
+void WorkerPool::OnGoodbye(const WorkerKey& peer, const v1::Shutdown& bye) {
   const PeerRegistry::Peer* known = peers_.Find(peer);
   if (!known)
     return;
@@ -183,7 +179,7 @@ void Dispatcher::OnGoodbye(const WorkerKey& peer, const v1::Shutdown& bye) {
   peers_.Remove(peer);
 }
 
-void Dispatcher::Forget(const WorkerKey& peer, const std::string& why) {
+void WorkerPool::Forget(const WorkerKey& peer, const std::string& why) {
   const PeerRegistry::Peer* known = peers_.Find(peer);
   if (!known)
     return;

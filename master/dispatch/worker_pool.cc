@@ -1,7 +1,7 @@
-#include "master/dispatch/dispatcher.h"
+#include "master/dispatch/worker_pool.h"
 
-#include <atomic>
 #include <cmath>
+#include <thread>
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
@@ -12,7 +12,6 @@
 #include "common/hash.h"
 #include "common/proto_codec.h"
 #include "common/wire.h"
-#include "master/dispatch/verification.h"
 
 namespace molecube {
 
@@ -24,24 +23,29 @@ using std::chrono::milliseconds;
 constexpr int kMaxTasksPerFrame = 128;
 constexpr milliseconds kTickInterval{100};
 constexpr milliseconds kProgressInterval{250};
-// Results go to the run store this often, so a crash loses at most this much.
-constexpr milliseconds kFlushInterval{250};
 
 double Seconds(SteadyTime::duration d) {
   return std::chrono::duration<double>(d).count();
 }
 
+// The pool will not serve the batch: its waiter throws Interrupted.
+void Release(Batch& batch) {
+  {
+    MutexLock lock(batch.mutex);
+    batch.abandoned = true;
+  }
+  batch.changed.NotifyAll();
+}
+
 }  // namespace
 
-Dispatcher::Run::Run(Dispatcher& dispatcher, int index, std::string id, const SimConfig& sim)
+WorkerPool::Run::Run(std::string id, const SimConfig& sim)
     : run_id(std::move(id)),
       sim_proto(SimConfigToProto(sim)),
       sim_hash(SimConfigHash(sim_proto)),
-      trials(sim.trials),
-      physics(sim),
-      evaluator(dispatcher, index) {}
+      physics(sim) {}
 
-Dispatcher::Dispatcher(DispatchOptions options, const SimConfig& sim,
+WorkerPool::WorkerPool(DispatchOptions options, const SimConfig& sim,
                        std::unique_ptr<Transport> transport, const Clock& clock)
     : options_(std::move(options)),
       transport_(std::move(transport)),
@@ -54,32 +58,32 @@ Dispatcher::Dispatcher(DispatchOptions options, const SimConfig& sim,
   Refresh();
 }
 
-int Dispatcher::AddRun(const std::string& run_id, const SimConfig& sim) {
-  MOLECUBE_CHECK(peers_.empty(), "a run joins the dispatcher before its workers do");
+WorkerPool::~WorkerPool() {
+  if (options_.stop != nullptr)
+    options_.stop->set_wake_fd(-1);
+  close(wake_fd_);
+}
+
+int WorkerPool::AddRun(const std::string& run_id, const SimConfig& sim) {
+  MOLECUBE_CHECK(peers_.empty(), "a run joins the pool before its workers do");
   const int index = static_cast<int>(runs_.size());
-  runs_.push_back(std::make_unique<Run>(*this, index, run_id, sim));
+  runs_.push_back(std::make_unique<Run>(run_id, sim));
   calibration_items_ += runs_.back()->physics.size();
   return index;
 }
 
-void Dispatcher::set_physics_reference(PhysicsReference reference, int run) {
+void WorkerPool::set_physics_reference(PhysicsReference reference, int run) {
   Run& r = *runs_.at(run);
   calibration_items_ -= r.physics.size();
   r.physics.set_reference(std::move(reference));
   calibration_items_ += r.physics.size();
 }
 
-Dispatcher::~Dispatcher() {
-  if (options_.stop != nullptr)
-    options_.stop->set_wake_fd(-1);
-  close(wake_fd_);
-}
-
-void Dispatcher::Wake() {
+void WorkerPool::Wake() {
   WakeFd(wake_fd_);
 }
 
-void Dispatcher::StartLocalWorkers(int count, const LocalWorkerSpec& spec) {
+void WorkerPool::StartLocalWorkers(int count, const LocalWorkerSpec& spec) {
   if (count <= 0)
     return;
   std::vector<std::string> arguments{"--connect",        transport_->endpoint(),
@@ -93,143 +97,63 @@ void Dispatcher::StartLocalWorkers(int count, const LocalWorkerSpec& spec) {
   spdlog::info("started {} local worker(s) of {} thread(s)", count, spec.threads);
 }
 
-std::vector<EvaluationResult> Dispatcher::Evaluate(std::span<const Genome> genomes) {
-  return EvaluateRun(0, genomes);
-}
-
-std::vector<EvaluationResult> Dispatcher::EvaluateRun(int run, std::span<const Genome> genomes) {
-  Run& r = *runs_.at(run);
-  BatchPlan plan(genomes, r.trials, r.saved);
-  r.deduplicated += plan.twins();
-  r.reused += plan.reused();
-  std::vector<EvaluationResult> fresh =
-      RunBatch(run, plan.tasks(), {}, static_cast<bool>(r.result_sink));
-  return std::move(plan).Results(std::move(fresh));
-}
-
-void Dispatcher::Flush(const std::shared_ptr<Batch>& owner, std::unique_lock<std::mutex>& lock) {
-  Batch& batch = *owner;
-  if (batch.fresh.empty())
-    return;
-  std::vector<TrialResult> fresh;
-  fresh.reserve(batch.fresh.size());
-  for (size_t t : batch.fresh) {
-    // Shares the batch (and its arena) with whoever keeps the message.
-    std::shared_ptr<const v1::Genome> message(owner, batch.genomes[batch.genome_of[t]]);
-    fresh.push_back(
-        {batch.tasks[t].genome, std::move(message), batch.tasks[t].trial, *batch.results[t]});
-  }
-  batch.fresh.clear();
-  // The sink writes to disk: not while the loop waits for the lock.
-  lock.unlock();
-  runs_[static_cast<size_t>(batch.run)]->result_sink(std::move(fresh));
-  lock.lock();
-}
-
-std::vector<EvaluationResult> Dispatcher::RunBatch(int run, const std::vector<TrialTask>& tasks,
-                                                   std::vector<std::vector<std::string>> excluded,
-                                                   bool keep) {
-  auto batch = std::make_shared<Batch>();
-  batch->run = run;
-  batch->generation = runs_.at(run)->generation;
-  batch->tasks = tasks;
-  batch->excluded = std::move(excluded);
-  batch->genome_of.reserve(tasks.size());
-  for (size_t t = 0; t < tasks.size(); ++t) {
-    if (t == 0 || tasks[t].genome != tasks[t - 1].genome) {
-      v1::Genome* proto = google::protobuf::Arena::CreateMessage<v1::Genome>(&batch->arena);
-      GenomeToProto(*tasks[t].genome, proto);
-      batch->genomes.push_back(proto);
-    }
-    batch->genome_of.push_back(batch->genomes.size() - 1);
-  }
-  batch->results.assign(tasks.size(), std::nullopt);
-  if (abandoned_)
-    throw Interrupted();
-  Submit(batch);
-
-  std::unique_lock lock(results_mutex_);
-  if (served_) {
-    // A campaign's run: Serve's thread runs the loop; this one keeps the
-    // results as they come and waits for the last.
-    while (!batch->complete() && !abandoned_) {
-      results_cv_.wait_for(lock, kFlushInterval, [&] {
-        return batch->complete() || abandoned_;
-      });
-      if (keep)
-        Flush(batch, lock);
-    }
-    if (!batch->complete())
-      throw Interrupted();
-  } else {
-    lock.unlock();
-    SteadyTime last_flush = clock_.Now();
-    last_result_ = last_flush;
-    last_progress_ = last_flush;
-    while (!batch->complete()) {
-      Step();
-      if (keep && clock_.Now() - last_flush >= kFlushInterval) {
-        lock.lock();
-        Flush(batch, lock);
-        lock.unlock();
-        last_flush = clock_.Now();
-      }
-    }
-    lock.lock();
-  }
-  if (keep)
-    Flush(batch, lock);
-  std::vector<EvaluationResult> results;
-  results.reserve(tasks.size());
-  for (size_t t = 0; t < batch->results.size(); ++t) {
-    MOLECUBE_CHECK(batch->results[t].has_value(), "task {} of the batch has no result", t);
-    results.push_back(std::move(*batch->results[t]));
-  }
-  return results;
-}
-
-void Dispatcher::Submit(std::shared_ptr<Batch> batch) {
+void WorkerPool::Submit(std::shared_ptr<Batch> batch) {
   {
-    std::lock_guard lock(inbox_mutex_);
+    MutexLock lock(inbox_mutex_);
+    if (abandoned_)
+      throw Interrupted();
     inbox_.push_back(std::move(batch));
+    ++submitted_;
   }
   Wake();
 }
 
-void Dispatcher::TakeSubmissions() {
+void WorkerPool::PostStrikes(std::vector<SuspectEvent> strikes) {
+  if (strikes.empty())
+    return;
+  {
+    MutexLock lock(inbox_mutex_);
+    for (SuspectEvent& s : strikes)
+      strike_inbox_.push_back(std::move(s));
+  }
+  Wake();
+}
+
+void WorkerPool::TakeSubmissions() {
   // Strikes first: a run posts them before it submits the next round.
   TakeStrikes();
   std::vector<std::shared_ptr<Batch>> taken;
   {
-    std::lock_guard lock(inbox_mutex_);
+    MutexLock lock(inbox_mutex_);
     taken.swap(inbox_);
   }
   const SteadyTime now = clock_.Now();
   for (std::shared_ptr<Batch>& batch : taken) {
     const int count = static_cast<int>(batch->tasks.size());
+    batch->generation = runs_[static_cast<size_t>(batch->run)]->generation;
     batch->first_id = next_task_id_;
     batch->start = now;
     next_task_id_ += static_cast<uint64_t>(count);
     scheduler_.Add(batch->first_id, count, std::move(batch->excluded));
-    if (count == 0) {  // nothing to simulate: done already
-      results_cv_.notify_all();
+    if (count == 0) {  // nothing to simulate: complete already
+      batch->changed.NotifyAll();
       continue;
     }
     open_[batch->first_id] = std::move(batch);
   }
 }
 
-void Dispatcher::TakeStrikes() {
+void WorkerPool::TakeStrikes() {
   std::vector<SuspectEvent> strikes;
   {
-    std::lock_guard lock(inbox_mutex_);
+    MutexLock lock(inbox_mutex_);
     strikes.swap(strike_inbox_);
   }
   for (const SuspectEvent& strike : strikes)
     Suspect(strike.worker_id, strike.detail);
 }
 
-Dispatcher::Batch* Dispatcher::BatchOf(uint64_t task_id) {
+Batch* WorkerPool::BatchOf(uint64_t task_id) {
   auto it = open_.upper_bound(task_id);
   if (it == open_.begin())
     return nullptr;
@@ -238,18 +162,22 @@ Dispatcher::Batch* Dispatcher::BatchOf(uint64_t task_id) {
   return task_id - batch->first_id < batch->tasks.size() ? batch : nullptr;
 }
 
-void Dispatcher::FailAll() {
+void WorkerPool::Abandon() {
+  std::vector<std::shared_ptr<Batch>> waiting;
   {
-    std::lock_guard lock(inbox_mutex_);
-    inbox_.clear();  // their waiters see abandoned_
+    MutexLock lock(inbox_mutex_);
+    abandoned_ = true;
+    waiting.swap(inbox_);
   }
-  std::lock_guard lock(results_mutex_);
-  abandoned_ = true;
-  results_cv_.notify_all();
+  for (const std::shared_ptr<Batch>& batch : waiting)
+    Release(*batch);
+  // The open batches stay open: results still in flight (Shutdown polls for
+  // the goodbyes) land in them, with no one waiting.
+  for (const auto& [id, batch] : open_)
+    Release(*batch);
 }
 
-void Dispatcher::Serve(const std::function<bool()>& until) {
-  served_ = true;
+void WorkerPool::Serve(const std::function<bool()>& until) {
   last_result_ = last_progress_ = clock_.Now();
   try {
     while (!until())
@@ -258,12 +186,38 @@ void Dispatcher::Serve(const std::function<bool()>& until) {
     TakeStrikes();
     Refresh();
   } catch (...) {
-    FailAll();
+    Abandon();
+    Refresh();
     throw;
   }
 }
 
-void Dispatcher::Step() {
+void ServeWhile(WorkerPool& pool, const std::function<void()>& run) {
+  std::exception_ptr failure;
+  std::atomic<bool> finished{false};
+  std::thread thread([&] {
+    try {
+      run();
+    } catch (...) {
+      failure = std::current_exception();
+    }
+    finished = true;
+    pool.Wake();
+  });
+  try {
+    pool.Serve([&] {
+      return finished.load();
+    });
+  } catch (...) {
+    thread.join();
+    throw;
+  }
+  thread.join();
+  if (failure)
+    std::rethrow_exception(failure);
+}
+
+void WorkerPool::Step() {
   if (options_.stop != nullptr && options_.stop->requested())
     throw Interrupted();
   if (!transport_->healthy())
@@ -272,6 +226,12 @@ void Dispatcher::Step() {
   SendAssignments();
   Poll(milliseconds(20));
   Tick();
+  WatchForNoResults();
+  ReportProgress();
+  Refresh();
+}
+
+void WorkerPool::WatchForNoResults() {
   const SteadyTime now = clock_.Now();
   if (simulations_ != last_simulations_ || open_.empty()) {
     last_simulations_ = simulations_;
@@ -283,11 +243,9 @@ void Dispatcher::Step() {
         options_.verify_elites ? " (verification needs a worker other than the first)" : "");
     last_result_ = now;
   }
-  ReportProgress();
-  Refresh();
 }
 
-void Dispatcher::Refresh() {
+void WorkerPool::Refresh() {
   DispatchTotals t;
   t.scheduler = scheduler_.counters();
   t.transport = transport_->counters();
@@ -296,20 +254,42 @@ void Dispatcher::Refresh() {
   t.other_physics_refused = other_physics_refused_;
   t.other_physics_admitted = other_physics_admitted_;
   connected_ = scheduler_.worker_count();
-  std::lock_guard lock(refresh_mutex_);
-  pool_ = t;
+  std::vector<WorkerRow> rows = tally_.Rows();
+  MutexLock lock(figures_mutex_);
+  figures_ = t;
+  rows_ = std::move(rows);
 }
 
-void Dispatcher::ReportProgress() {
+DispatchTotals WorkerPool::totals(int run) const {
+  DispatchTotals t;
+  {
+    MutexLock lock(figures_mutex_);
+    t = figures_;
+  }
+  t.simulations = runs_.at(run)->simulations;
+  return t;
+}
+
+std::vector<WorkerRow> WorkerPool::worker_rows() const {
+  MutexLock lock(figures_mutex_);
+  return rows_;
+}
+
+void WorkerPool::ReportProgress() {
   const SteadyTime now = clock_.Now();
-  if (!progress_ || open_.empty() || now - last_progress_ < kProgressInterval)
+  if (now - last_progress_ < kProgressInterval)
+    return;
+  if (!progress_ || open_.empty())
     return;
   last_progress_ = now;
   // Over the open batches (one, but in a campaign).
   int done = 0, total = 0;
   SteadyTime start = now;
   for (const auto& [id, batch] : open_) {
-    done += batch->done;
+    {
+      MutexLock lock(batch->mutex);
+      done += batch->done;
+    }
     total += static_cast<int>(batch->tasks.size());
     start = std::min(start, batch->start);
   }
@@ -317,49 +297,9 @@ void Dispatcher::ReportProgress() {
   progress_({done, total, elapsed > 0 ? done / elapsed : 0.0, scheduler_.worker_count()});
 }
 
-std::vector<EvaluationResult> Dispatcher::Verify(std::span<const Genome> genomes,
-                                                 std::span<const EvaluationResult> first) {
-  return VerifyRun(0, genomes, first);
-}
-
-std::vector<EvaluationResult> Dispatcher::VerifyRun(int run, std::span<const Genome> genomes,
-                                                    std::span<const EvaluationResult> first) {
-  if (!options_.verify_elites)
-    return {first.begin(), first.end()};
-  Run& r = *runs_.at(run);
-  Verification verification(genomes, first);
-  for (std::vector<Verification::Request> round = verification.NextRound(); !round.empty();
-       round = verification.NextRound()) {
-    std::vector<TrialTask> batch;
-    std::vector<std::vector<std::string>> excluded;
-    for (Verification::Request& request : round) {
-      batch.push_back({&genomes[request.genome], request.trial});
-      excluded.push_back(std::move(request.excluded));
-    }
-    const std::vector<EvaluationResult> again = RunBatch(run, batch, std::move(excluded), false);
-    r.verifications += static_cast<int64_t>(again.size());
-    for (const Verification::Strike& strike : verification.Record(again)) {
-      r.suspect_events.push_back({strike.worker_id, strike.detail});
-      r.suspect_workers.insert(strike.worker_id);
-      r.suspects = static_cast<int64_t>(r.suspect_workers.size());
-      if (served_) {
-        // This is the run's thread: the loop's own thread bans, before it
-        // assigns the next round's tasks (submitted after this).
-        std::lock_guard lock(inbox_mutex_);
-        strike_inbox_.push_back({strike.worker_id, strike.detail});
-      } else {
-        Suspect(strike.worker_id, strike.detail);
-      }
-    }
-  }
-  if (!served_)
-    Refresh();  // the strikes, for totals()
-  return verification.Results(r.trials);
-}
-
-void Dispatcher::Poll(milliseconds timeout) {
+void WorkerPool::Poll(milliseconds timeout) {
   transport_->Wait(timeout, wake_fd_);
-  uint64_t drained;
+  uint64_t drained = 0;
   (void)!read(wake_fd_, &drained, sizeof drained);
   // Bounded, so heartbeats and deadlines are served under any load.
   for (int i = 0; i < 10000; ++i) {
@@ -370,14 +310,14 @@ void Dispatcher::Poll(milliseconds timeout) {
   }
 }
 
-void Dispatcher::SendError(const WorkerKey& peer, v1::Error::Code code, const std::string& reason) {
+void WorkerPool::SendError(const WorkerKey& peer, v1::Error::Code code, const std::string& reason) {
   v1::Envelope envelope;
   envelope.mutable_error()->set_code(code);
   envelope.mutable_error()->set_reason(reason);
   transport_->Send(peer, envelope);
 }
 
-void Dispatcher::Handle(const Transport::Incoming& in) {
+void WorkerPool::Handle(const Transport::Incoming& in) {
   const WorkerKey& peer = in.peer;
   const v1::Envelope& e = in.envelope;
   PeerRegistry::Peer* known = peers_.Find(peer);
@@ -428,7 +368,7 @@ void Dispatcher::Handle(const Transport::Incoming& in) {
   }
 }
 
-void Dispatcher::OnResults(const WorkerKey& peer, const v1::ResultBatch& batch) {
+void WorkerPool::OnResults(const WorkerKey& peer, const v1::ResultBatch& batch) {
   const SteadyTime now = clock_.Now();
   for (const v1::TaskResult& r : batch.results()) {
     if (PhysicsCheck::IsCalibrationTask(r.task_id())) {
@@ -436,36 +376,9 @@ void Dispatcher::OnResults(const WorkerKey& peer, const v1::ResultBatch& batch) 
       continue;
     }
     switch (scheduler_.OnResult(peer, r.task_id(), r.attempt(), now)) {
-      case Scheduler::ResultFate::kAccepted: {
-        EvaluationResult result = ResultFromProto(r.result());
-        // Who produced it, as far as the master knows: the connection's worker.
-        if (const PeerRegistry::Peer* known = peers_.Find(peer)) {
-          result.worker = known->worker_id;
-          tally_.Done(known->worker_id);
-        }
-        if (result.status == EvalStatus::kOk && !std::isfinite(result.fitness)) {
-          result.status = EvalStatus::kUnstable;
-          result.reason = "the worker returned a non-finite fitness";
-        }
-        if (result.status != EvalStatus::kOk && result.status != EvalStatus::kUnstable &&
-            result.status != EvalStatus::kInvalid) {
-          result.status = EvalStatus::kInvalid;
-          result.reason = "the worker returned no status";
-        }
-        Batch* owner = BatchOf(r.task_id());
-        MOLECUBE_CHECK(owner != nullptr, "accepted task {} belongs to no open batch", r.task_id());
-        ++simulations_;
-        ++runs_[static_cast<size_t>(owner->run)]->simulations;
-        const size_t t = r.task_id() - owner->first_id;
-        std::lock_guard lock(results_mutex_);
-        owner->results[t] = std::move(result);
-        owner->fresh.push_back(t);
-        if (++owner->done == static_cast<int>(owner->tasks.size())) {
-          results_cv_.notify_all();
-          open_.erase(owner->first_id);  // the waiter holds it still
-        }
+      case Scheduler::ResultFate::kAccepted:
+        Accept(peer, r);
         break;
-      }
       case Scheduler::ResultFate::kDuplicate:
         spdlog::debug("dropped a late or duplicate result for task {} attempt {}", r.task_id(),
                       r.attempt());
@@ -480,7 +393,43 @@ void Dispatcher::OnResults(const WorkerKey& peer, const v1::ResultBatch& batch) 
   }
 }
 
-void Dispatcher::SendAssignments() {
+// A result the scheduler accepted, cleaned and put into its batch.
+void WorkerPool::Accept(const WorkerKey& peer, const v1::TaskResult& r) {
+  EvaluationResult result = ResultFromProto(r.result());
+  // Who produced it, as far as the master knows: the connection's worker.
+  if (const PeerRegistry::Peer* known = peers_.Find(peer)) {
+    result.worker = known->worker_id;
+    tally_.Done(known->worker_id);
+  }
+  if (result.status == EvalStatus::kOk && !std::isfinite(result.fitness)) {
+    result.status = EvalStatus::kUnstable;
+    result.reason = "the worker returned a non-finite fitness";
+  }
+  if (result.status != EvalStatus::kOk && result.status != EvalStatus::kUnstable &&
+      result.status != EvalStatus::kInvalid) {
+    result.status = EvalStatus::kInvalid;
+    result.reason = "the worker returned no status";
+  }
+  Batch* owner = BatchOf(r.task_id());
+  MOLECUBE_CHECK(owner != nullptr, "accepted task {} belongs to no open batch", r.task_id());
+  ++simulations_;
+  ++runs_[static_cast<size_t>(owner->run)]->simulations;
+  const size_t t = r.task_id() - owner->first_id;
+  bool complete = false;
+  {
+    MutexLock lock(owner->mutex);
+    owner->results[t] = std::move(result);
+    owner->fresh.push_back(t);
+    ++owner->done;
+    complete = owner->complete();
+  }
+  if (complete) {
+    owner->changed.NotifyAll();
+    open_.erase(owner->first_id);  // the waiter holds it still
+  }
+}
+
+void WorkerPool::SendAssignments() {
   for (Scheduler::Assignment& a : scheduler_.Assign(clock_.Now())) {
     PeerRegistry::Peer& peer = *peers_.Find(a.worker);
     // One frame per run of consecutive tasks of a batch, each at most
@@ -525,7 +474,7 @@ void Dispatcher::SendAssignments() {
   }
 }
 
-void Dispatcher::Tick() {
+void WorkerPool::Tick() {
   const SteadyTime now = clock_.Now();
   if (now - last_heartbeat_ >= options_.heartbeat) {
     last_heartbeat_ = now;
@@ -549,7 +498,7 @@ void Dispatcher::Tick() {
     local_->Supervise();
 }
 
-void Dispatcher::Shutdown(const std::string& reason) {
+void WorkerPool::Shutdown(const std::string& reason) {
   v1::Envelope bye;
   bye.mutable_shutdown()->set_reason(reason);
   for (const auto& [key, peer] : peers_.peers())
@@ -561,21 +510,6 @@ void Dispatcher::Shutdown(const std::string& reason) {
   while (!peers_.empty() && clock_.Now() < until)
     Poll(milliseconds(50));
   Refresh();
-}
-
-DispatchTotals Dispatcher::totals(int run) const {
-  DispatchTotals t;
-  {
-    std::lock_guard lock(refresh_mutex_);
-    t = pool_;
-  }
-  const Run& r = *runs_.at(run);
-  t.simulations = r.simulations;
-  t.deduplicated = r.deduplicated;
-  t.reused = r.reused;
-  t.verifications = r.verifications;
-  t.suspects = r.suspects;
-  return t;
 }
 
 }  // namespace molecube
