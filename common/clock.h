@@ -1,4 +1,4 @@
-// Time behind a seam: the master's dispatcher and the worker's service read
+// Time behind a seam: the master's worker pool and the worker's service read
 // heartbeats, liveness, deadlines and progress from Clock::Now(), so unit
 // tests drive them with a fake clock (tests/master/fake_transport.h,
 // tests/worker/fake_master.h) instead of sleeping.

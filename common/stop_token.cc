@@ -1,8 +1,11 @@
 #include "common/stop_token.h"
 
+#include <cerrno>
 #include <csignal>
 #include <cstdint>
+#include <system_error>
 
+#include <sys/eventfd.h>
 #include <unistd.h>
 
 namespace molecube {
@@ -17,6 +20,13 @@ void OnSignal(int) {
     token->Request();
 }
 
+int NewEventFd() {
+  const int fd = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (fd < 0)
+    throw std::system_error(errno, std::generic_category(), "eventfd for a stop token");
+  return fd;
+}
+
 }  // namespace
 
 void WakeFd(int fd) noexcept {
@@ -25,15 +35,29 @@ void WakeFd(int fd) noexcept {
     (void)!write(fd, &one, sizeof one);
 }
 
-void StopToken::Request() noexcept {
-  requested_.store(true);
-  WakeFd(wake_fd_.load());
+StopToken::StopToken() : wake_fd_(NewEventFd()) {}
+
+StopToken::~StopToken() {
+  close(wake_fd_);
 }
 
-void StopOnSignals(StopToken& token) {
-  g_signalled_token.store(&token);
+void StopToken::Request() noexcept {
+  requested_.store(true);
+  WakeFd(wake_fd_);
+}
+
+void StopToken::Drain() const noexcept {
+  uint64_t drained = 0;
+  (void)!read(wake_fd_, &drained, sizeof drained);
+}
+
+StopOnSignals::StopOnSignals(StopToken& token) : previous_(g_signalled_token.exchange(&token)) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
+}
+
+StopOnSignals::~StopOnSignals() {
+  g_signalled_token.store(previous_);
 }
 
 }  // namespace molecube

@@ -257,8 +257,6 @@ class Campaign {
                  done_before_);
   }
 
-  // One worker pool for every run left, then the workers: each is
-  // calibrated for every run as it joins.
   // The session stopped early (the pool released every run's thread):
   // interrupted, with what is saved kept, or failed.
   int End(const std::exception_ptr& failure) {
@@ -272,12 +270,16 @@ class Campaign {
           "interrupted; every completed generation of every run is saved: continue with "
           "molecube-master campaign --run-dir {} --resume",
           dir_.string());
-      host_.pool()->Shutdown("the master was interrupted");
     }
+    if (host_.pool())
+      host_.pool()->Shutdown(code == kMasterInterrupted ? "the master was interrupted"
+                                                        : "the master failed");
     StopDashboard();
     return code;
   }
 
+  // One worker pool for every run left, then the workers: each is
+  // calibrated for every run as it joins.
   void StartService() {
     host_.Secure();
     Slot& first = *active_.front();
@@ -424,6 +426,9 @@ class Campaign {
       slot.state = Slot::kInterrupted;
     } catch (const std::exception& e) {
       slot.error = e.what();
+      slot.state = Slot::kFailed;
+    } catch (...) {
+      slot.error = "an unknown failure (not a std::exception)";
       slot.state = Slot::kFailed;
     }
     host_.pool()->Wake();

@@ -50,13 +50,13 @@ class MasterRun {
       CheckInput(source);
       LockAndSecure();
       run_.emplace(source, options_.hooks);
+      if (run_->AlreadyComplete())
+        return kMasterOk;
     } catch (...) {  // InputError, StoreError, a held lock: all of it input
       const int code = ExitCodeOf(std::current_exception(), kMasterBadInput);
       RemoveRunDirMadeHere();
       return code;
     }
-    if (run_->AlreadyComplete())
-      return kMasterOk;
     host_.HandleSignals();
     session_start_ = Steady::now();
     try {
@@ -79,6 +79,8 @@ class MasterRun {
   int End(const std::exception_ptr& failure) {
     const int code = ExitCodeOf(failure);
     if (code != kMasterInterrupted) {
+      if (host_.pool())
+        host_.pool()->Shutdown("the master failed");
       PublishEnd("failed");
       return code;
     }

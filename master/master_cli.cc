@@ -5,6 +5,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/command_line.h"
 #include "common/logging.h"
 #include "master/campaign/campaign_report.h"
 #include "master/campaign_run.h"
@@ -84,7 +85,8 @@ void AddReportCommand(CLI::App& app, Commands* c) {
   c->report_command = app.add_subcommand(
       "report",
       "tables and a figure of a run (finished or still going): prints the per-generation and\n"
-      "per-operator tables; writes RUN_DIR/fitness.csv, fitness.png, fitness.svg, best.pbtxt");
+      "per-operator tables; writes RUN_DIR/fitness.csv, fitness.png, fitness.svg, best.pbtxt.\n"
+      "Exit codes: 0 written; 1 a runtime failure (the plot); 2 bad input (a flag, a run dir)");
   c->report_command->add_option("--run-dir", c->report.run_dir, "the run");
   c->report_command->add_option("-o,--out", c->report.out_dir,
                                 "where the files go (default: the run dir; needed for a run dir "
@@ -147,7 +149,9 @@ void AddCampaignCommand(CLI::App& app, Commands* c) {
       "all on one set of workers; the master's flags (--workers, --bind, --population,\n"
       "--generations, CURVE, --http, ...) apply to every run. --resume continues a killed\n"
       "campaign. Example: molecube-master campaign --config experiments/quick.pbtxt --seeds 3\n"
-      "--run-dir runs/quick-campaign (docs/campaigns.md)");
+      "--run-dir runs/quick-campaign (docs/campaigns.md).\n"
+      "Exit codes: 0 every run complete; 1 a run or the master failed (the other runs are saved);\n"
+      "2 bad input (a config, a flag, a campaign dir); 130 stopped by Ctrl-C or SIGTERM");
   c->campaign_command->fallthrough();  // the master's own flags, after the subcommand too
   c->campaign_command->add_option("--config", c->campaign.config_paths,
                                   "an experiment file (repeat for several configurations)");
@@ -163,7 +167,9 @@ void AddCampaignCommand(CLI::App& app, Commands* c) {
 
 void AddKeygenCommand(CLI::App& app, Commands* c) {
   c->keygen_command = app.add_subcommand(
-      "keygen", "make a CURVE key pair: PREFIX.secret (mode 0600) and PREFIX.public");
+      "keygen",
+      "make a CURVE key pair: PREFIX.secret (mode 0600) and PREFIX.public.\n"
+      "Exit codes: 0 written; 2 bad input (a flag, a file that cannot be written)");
   c->keygen_command->add_option("PREFIX", c->key_prefix, "e.g. keys/worker-node17")->required();
 }
 
@@ -226,7 +232,8 @@ int MasterMain(int argc, char** argv, const MasterHooks& hooks) {
   AddServeCommand(app, &commands);
   AddCampaignCommand(app, &commands);
   AddKeygenCommand(app, &commands);
-  CLI11_PARSE(app, argc, argv);
+  if (const std::optional<int> exit = ParseFlags(app, argc, argv))
+    return *exit;
   return RunCommand(commands, hooks);
 }
 

@@ -2,8 +2,6 @@
 
 #include <poll.h>
 #include <spdlog/spdlog.h>
-#include <sys/eventfd.h>
-#include <unistd.h>
 
 #include "common/input_error.h"
 #include "common/run_program.h"
@@ -26,6 +24,9 @@ int ExitCodeOf(const std::exception_ptr& failure, int otherwise) {
     return kMasterBadInput;
   } catch (const std::exception& e) {
     spdlog::error("{}", e.what());
+    return otherwise;
+  } catch (...) {
+    spdlog::error("an unknown failure (not a std::exception)");
     return otherwise;
   }
 }
@@ -57,16 +58,11 @@ void ProcessHost::Secure() {
 }
 
 void ProcessHost::WaitForStop() {
-  const int fd = eventfd(0, EFD_CLOEXEC);
-  if (fd < 0)
-    throw std::system_error(errno, std::generic_category(), "eventfd");
-  stop_.set_wake_fd(fd);
   while (!stop_.requested()) {
-    pollfd wake{fd, POLLIN, 0};
-    poll(&wake, 1, 1000);  // a signal interrupts it too
+    pollfd wake{stop_.wake_fd(), POLLIN, 0};
+    poll(&wake, 1, 1000);
+    stop_.Drain();
   }
-  stop_.set_wake_fd(-1);
-  close(fd);
 }
 
 WorkerPool& ProcessHost::StartPool(const std::string& run_id, const SimConfig& sim) {

@@ -49,7 +49,7 @@ class ProcessHost {
   // CURVE's keys (made in the dir when none are given); after Lock.
   void Secure();
   // SIGINT and SIGTERM request a stop from now on.
-  void HandleSignals() { StopOnSignals(stop_); }
+  void HandleSignals() { signals_.emplace(stop_); }
   StopToken& stop() { return stop_; }
   // Blocks until a stop is requested (`serve`).
   void WaitForStop();
@@ -77,7 +77,8 @@ class ProcessHost {
   std::optional<RunDirLock> lock_;
   std::optional<CurveServerConfig> curve_;
   StopToken stop_;
-  const SteadyClock clock_;  // before the pool, which holds it and the token
+  std::optional<StopOnSignals> signals_;  // after stop_: gone first
+  const SteadyClock clock_;               // before the pool, which holds it and the token
   std::unique_ptr<WorkerPool> pool_;
   std::unique_ptr<DashboardServer> dashboard_;  // after the pool: stopped before it goes
 };

@@ -105,6 +105,7 @@ bool RunSession::AlreadyComplete() {
                run_dir_.string(), last.stats.generation, StopReasonName(done));
   const EvolutionOutcome outcome =
       AlgorithmOf(config_).Ended(config_, *resume_from_, last.stats, done, LoadBatch());
+  MutexLock lock(store_mutex_);
   WriteSummary(run_dir_.string(), config_, outcome, history_, DispatchTotals{}, 0.0,
                store_->OtherPhysicsWorkers());
   return true;
@@ -144,7 +145,12 @@ void RunSession::KeepResults() {
     });
   });
   if (resume_from_) {
-    for (SavedTrialResult& r : store_->SavedResults())
+    std::vector<SavedTrialResult> saved;
+    {
+      MutexLock lock(store_mutex_);
+      saved = store_->SavedResults();
+    }
+    for (SavedTrialResult& r : saved)
       saved_.Add(r.genome, r.trial, std::move(r.result));
     if (saved_.size() > 0) {
       spdlog::info("{}: {} trial result(s) saved before the interruption will be reused",
@@ -157,7 +163,11 @@ void RunSession::KeepResults() {
 // Workers must simulate the run's physics bit for bit: the stored
 // reference, or the first worker's, kept for later sessions.
 void RunSession::CheckPhysics() {
-  std::vector<SavedTrialResult> stored = store_->PhysicsReference();
+  std::vector<SavedTrialResult> stored;
+  {
+    MutexLock lock(store_mutex_);
+    stored = store_->PhysicsReference();
+  }
   if (!stored.empty()) {
     PhysicsReference reference;
     for (SavedTrialResult& s : stored) {
@@ -186,8 +196,9 @@ void RunSession::CheckPhysics() {
 }
 
 std::function<Population(int)> RunSession::LoadBatch() const {
-  return [store = store_.get()](int generation) {
-    return store->LoadGeneration(generation);
+  return [this](int generation) {
+    MutexLock lock(store_mutex_);
+    return store_->LoadGeneration(generation);
   };
 }
 
@@ -245,7 +256,11 @@ void RunSession::Checkpoint(const Population& ranked, const GenerationStats& sta
 void RunSession::Finish(const EvolutionOutcome& outcome, double wall) {
   writer_.Drain();
   const DispatchTotals totals = queue_->totals();
-  const std::vector<std::string> other_physics = store_->OtherPhysicsWorkers();
+  std::vector<std::string> other_physics;
+  {
+    MutexLock lock(store_mutex_);
+    other_physics = store_->OtherPhysicsWorkers();
+  }
   const nlohmann::json summary =
       WriteSummary(run_dir_.string(), config_, outcome, history_, totals, wall, other_physics);
   spdlog::info(

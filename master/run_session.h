@@ -51,7 +51,8 @@ class RunSession {
   RunSession(const RunSource& source, MasterHooks hooks);
 
   const ExperimentConfig& config() const { return config_; }
-  const std::string& run_id() const { return store_->run_id(); }
+  // Fixed when the store opens: read without the lock.
+  const std::string& run_id() const MOLECUBE_NO_THREAD_SAFETY_ANALYSIS { return store_->run_id(); }
   const std::filesystem::path& run_dir() const { return run_dir_; }
   // The generation being evaluated (the next one once a checkpoint is in).
   int generation() const { return generation_; }
@@ -90,10 +91,11 @@ class RunSession {
 
   const std::filesystem::path run_dir_;
   const MasterHooks hooks_;
-  std::unique_ptr<RunStore> store_;
-  // The store's thread and the pool's loop thread both write; the setup and the
-  // end, with no writer running, read store_ alone.
-  Mutex store_mutex_;
+  // The store's writer thread, the pool's loop thread (the physics
+  // reference) and the run's own thread (a resume's loads, the summary)
+  // all use it: every call holds the mutex.
+  mutable Mutex store_mutex_;
+  std::unique_ptr<RunStore> store_ MOLECUBE_PT_GUARDED_BY(store_mutex_);
   // After store_: destroyed first, writing what is queued into the store.
   StoreWriter writer_;
   ExperimentConfig config_;

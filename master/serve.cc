@@ -56,6 +56,8 @@ int RunServe(const ServeOptions& options) {
   host.HandleSignals();
   size_t runs = 0;
   try {
+    if (options.http.empty())
+      throw InputError("--http: give ADDR:PORT, :PORT or PORT for the dashboard");
     host.CheckFlags();
     DashboardOptions dashboard;
     dashboard.run_dirs = ExpandRunDirs(options.run_dirs);
@@ -75,7 +77,12 @@ int RunServe(const ServeOptions& options) {
   for (const std::string& url : server.urls(true))
     std::cout << url << "\n";
   std::cout << std::flush;
-  host.WaitForStop();
+  try {
+    host.WaitForStop();
+  } catch (...) {
+    host.StopDashboard();
+    return ExitCodeOf(std::current_exception());
+  }
   spdlog::info("dashboard stopping (SIGINT or SIGTERM)");
   host.StopDashboard();
   return kMasterOk;

@@ -30,6 +30,7 @@ molecube_test(common_tests molecube_codec
   common/legacy_kind_names_test.cc
   common/random_creature_test.cc
   common/rng_test.cc
+  common/stop_token_test.cc
   common/trials_test.cc
   common/validity_test.cc
   common/wire_test.cc

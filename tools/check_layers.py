@@ -56,7 +56,7 @@ TARGETS = {
     "molecube_sim_kinds": "worker/sim",
     "molecube_worker": "worker",
     "molecube-sim": "worker",
-    "molecube_sim_cli": "worker",
+    "molecube_sim_command": "worker",
     "molecube-worker": "worker",
     "molecube_evolution": "master/evolution",
     "molecube_evolution_core": "master/evolution",
@@ -69,7 +69,7 @@ TARGETS = {
     "molecube-master": "master",
     "molecube_viewer": "viewer",
     "molecube-view": "viewer",
-    "molecube_view_cli": "viewer",
+    "molecube_view_command": "viewer",
 }
 # A part whose read-only API is one header may be linked for it.
 LINKABLE_FOR = {"master/store/run_creatures.h": "master/store"}

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Compiles every translation unit of common/ master/ worker/ viewer/ with
+# Compiles every translation unit of common/ master/ worker/ viewer/ and of
+# the C++ tests (their fakes lock too) with
 # clang and -Werror=thread-safety (syntax only: the analysis runs in the
 # front end, so no object is written and nothing is linked). The shared
 # state of the threaded parts says which mutex guards it (common/mutex.h);
@@ -7,7 +8,8 @@
 # Needs a build dir with compile_commands.json (CMake writes it; the
 # generated protobuf headers must exist, so build first) and clang
 # (deploy/bootstrap.sh --developer).
-# Usage: tools/thread-safety.sh [--build-dir DIR] [FILE ...]   (default: every .cc file)
+# Usage: tools/thread-safety.sh [--build-dir DIR] [FILE ...]   (default: every .cc file
+#        that the build compiles)
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 build_dir=build
@@ -28,25 +30,30 @@ if [ ! -f "$build_dir/compile_commands.json" ]; then
   echo "thread-safety.sh: no $build_dir/compile_commands.json: configure and build first" >&2
   exit 2
 fi
+named=1
 if [ ${#files[@]} -eq 0 ]; then
+  named=0
   # Tracked and new files, as the working tree has them.
   mapfile -t files < <(git ls-files --cached --others --exclude-standard \
-    'common/*.cc' 'master/*.cc' 'worker/*.cc' 'viewer/*.cc' | sort -u |
+    'common/*.cc' 'master/*.cc' 'worker/*.cc' 'viewer/*.cc' 'tests/*.cc' | sort -u |
     while read -r f; do [ -f "$f" ] && echo "$f"; done)
 fi
 start=$SECONDS
 # One clang command per file, from the build's own flags: the include dirs
 # and definitions, without the GCC-only options and the output.
-/usr/bin/python3 - "$build_dir/compile_commands.json" "$PWD" "${files[@]}" > "$build_dir/thread-safety.commands" <<'PY'
+MOLECUBE_TS_NAMED=$named /usr/bin/python3 - "$build_dir/compile_commands.json" "$PWD" "${files[@]}" > "$build_dir/thread-safety.commands" <<'PY'
 import json, os, shlex, sys
 entries = json.load(open(sys.argv[1]))
 root = sys.argv[2]
 wanted = {os.path.join(root, f) for f in sys.argv[3:]}
 by_file = {os.path.realpath(e["file"]): e for e in entries}
+named = os.environ.get("MOLECUBE_TS_NAMED") == "1"
 missing = sorted(f for f in wanted if os.path.realpath(f) not in by_file)
-if missing:
+if missing and named:
     sys.exit("thread-safety.sh: not in compile_commands.json (configure again?): " + " ".join(missing))
 for path in sorted(wanted):
+    if os.path.realpath(path) not in by_file:
+        continue  # not built in this build (the fuzz targets, say)
     e = by_file[os.path.realpath(path)]
     args = e["arguments"] if "arguments" in e else shlex.split(e["command"])
     kept, skip = [], False

@@ -11,10 +11,10 @@ if(MOLECUBE_VIEWER)
   target_link_libraries(molecube_viewer PUBLIC molecube_sim GLUT::GLUT OpenGL::GL OpenGL::GLU
                                                PNG::PNG)
 
-  # molecube-view's command line, a library under its main.
-  add_library(molecube_view_cli STATIC view_cli.cc)
-  target_link_libraries(molecube_view_cli PUBLIC molecube_viewer molecube_store
-                                          PRIVATE CLI11::CLI11)
+  # molecube-view's work, a library under its command line (view_main.cc).
+  add_library(molecube_view_command STATIC view_command.cc)
+  target_link_libraries(molecube_view_command PUBLIC molecube_viewer molecube_store
+                                              PRIVATE CLI11::CLI11)
   add_executable(molecube-view view_main.cc)
-  target_link_libraries(molecube-view PRIVATE molecube_view_cli)
+  target_link_libraries(molecube-view PRIVATE molecube_view_command CLI11::CLI11)
 endif()

@@ -58,11 +58,12 @@ add_library(molecube_sim INTERFACE)
 target_link_libraries(molecube_sim INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,molecube_sim_kinds>"
                                              molecube_sim_core)
 
-# molecube-sim's command line, a library under its main.
-add_library(molecube_sim_cli STATIC sim_cli.cc)
-target_link_libraries(molecube_sim_cli PUBLIC molecube_sim molecube_codec PRIVATE CLI11::CLI11)
+# molecube-sim's work, a library under its command line (sim_main.cc).
+add_library(molecube_sim_command STATIC sim_command.cc)
+target_link_libraries(molecube_sim_command PUBLIC molecube_sim molecube_codec
+                                           PRIVATE CLI11::CLI11)
 add_executable(molecube-sim sim_main.cc)
-target_link_libraries(molecube-sim PRIVATE molecube_sim_cli)
+target_link_libraries(molecube-sim PRIVATE molecube_sim_command CLI11::CLI11)
 
 # The worker process: the ZeroMQ transport, the service loop, main.
 add_library(molecube_worker STATIC

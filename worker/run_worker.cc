@@ -27,9 +27,10 @@ std::optional<ZmqWorkerTransport::Curve> CurveOf(const WorkerOptions& options) {
 }  // namespace
 
 int RunWorker(const WorkerOptions& options, StopToken* stop) {
-  ZmqWorkerTransport transport(options.endpoint, std::chrono::milliseconds(options.heartbeat_ms),
-                               std::chrono::milliseconds(options.liveness_ms), CurveOf(options));
   const SteadyClock clock;
+  ZmqWorkerTransport transport(options.endpoint, std::chrono::milliseconds(options.heartbeat_ms),
+                               std::chrono::milliseconds(options.liveness_ms), CurveOf(options),
+                               clock);
   WorkerService service(
       options, transport, clock,
       options.synthetic_ms ? SyntheticEvaluator(*options.synthetic_ms) : SimulatorEvaluator(),

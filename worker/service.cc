@@ -6,7 +6,6 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <sys/eventfd.h>
 #include <unistd.h>
 
 #include "common/build_info.h"
@@ -34,13 +33,9 @@ WorkerService::WorkerService(const WorkerOptions& options, WorkerTransport& tran
       transport_(transport),
       clock_(clock),
       evaluate_(std::move(evaluate)),
-      stop_(stop),
-      wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)),
-      jobs_(wake_fd_) {
-  if (wake_fd_ < 0)
-    throw std::system_error(errno, std::generic_category(), "eventfd");
-  if (stop_ != nullptr)
-    stop_->set_wake_fd(wake_fd_);
+      own_stop_(stop == nullptr ? std::make_unique<StopToken>() : nullptr),
+      stop_(stop != nullptr ? *stop : *own_stop_),
+      jobs_(stop_.wake_fd()) {
   for (int i = 0; i < options_.threads; ++i) {
     threads_.emplace_back([this] {
       SimulationLoop();
@@ -52,9 +47,6 @@ WorkerService::~WorkerService() {
   jobs_.Close();
   for (std::thread& t : threads_)
     t.join();
-  if (stop_ != nullptr)
-    stop_->set_wake_fd(-1);
-  close(wake_fd_);
 }
 
 int WorkerService::Run() {
@@ -62,16 +54,16 @@ int WorkerService::Run() {
                options_.threads, capacity_, options_.endpoint,
                options_.curve_secret_file.empty() ? "" : " with CURVE");
   while (true) {
-    transport_.Wait(std::chrono::milliseconds(std::min(options_.heartbeat_ms, 200)), wake_fd_);
-    uint64_t drained = 0;
-    (void)!read(wake_fd_, &drained, sizeof drained);
+    transport_.Wait(std::chrono::milliseconds(std::min(options_.heartbeat_ms, 200)),
+                    stop_.wake_fd());
+    stop_.Drain();
     WatchConnection();
     while (std::optional<v1::Envelope> envelope = transport_.Receive()) {
       if (std::optional<int> exit = Handle(*envelope))
         return *exit;
     }
     FlushResults();
-    const bool stop_requested = shutdown_by_master_ || (stop_ != nullptr && stop_->requested());
+    const bool stop_requested = shutdown_by_master_ || stop_.requested();
     if (stop_requested && !stopping_)
       BeginStop();
     if (stopping_ && jobs_.Running() == 0)
@@ -109,11 +101,20 @@ void WorkerService::SimulationLoop() {
     v1::TaskResult result;
     result.set_task_id(job->task_id);
     result.set_attempt(job->attempt);
-    EvaluationResult evaluated = EvaluateJob(*job);
-    evaluated.worker = worker_id_;
-    // Test hook: a dishonest worker, for the --verify-elites tests.
-    if (options_.result_filter)
-      options_.result_filter(job->task_id, evaluated);
+    EvaluationResult evaluated;
+    try {
+      evaluated = EvaluateJob(*job);
+      evaluated.worker = worker_id_;
+      // Test hook: a dishonest worker, for the --verify-elites tests.
+      if (options_.result_filter)
+        options_.result_filter(job->task_id, evaluated);
+    } catch (const std::exception& e) {  // a bug worth a line; the task still gets its answer
+      spdlog::error("task {}: {}", job->task_id, e.what());
+      evaluated = EvaluationResult{};
+      evaluated.status = EvalStatus::kUnstable;
+      evaluated.reason = fmt::format("worker error: {}", e.what());
+      evaluated.worker = worker_id_;
+    }
     *result.mutable_result() = ResultToProto(evaluated);
     jobs_.Done(std::move(result));
   }

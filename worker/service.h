@@ -102,8 +102,10 @@ class WorkerService {
   WorkerTransport& transport_;
   const Clock& clock_;
   const TaskEvaluator evaluate_;
-  StopToken* const stop_;
-  const int wake_fd_;  // written by a finished job and by a stop request
+  // `stop`, or a token of its own that nothing requests; the I/O thread
+  // waits on its wake fd (a finished job and a stop request write it).
+  const std::unique_ptr<StopToken> own_stop_;
+  StopToken& stop_;
   JobQueue jobs_;
   std::vector<std::thread> threads_;
   // The rest belongs to the I/O thread (Run).

@@ -9,9 +9,11 @@ namespace molecube {
 
 class ZmqWorkerTransport::Monitor : public zmq::monitor_t {
  public:
+  explicit Monitor(const Clock& clock) : clock_(clock), down_since(clock.Now()) {}
+  const Clock& clock_;
   int connections = 0;
   bool connected = false;
-  SteadyTime down_since = std::chrono::steady_clock::now();
+  SteadyTime down_since;
 
  private:
   void on_event_connected(const zmq_event_t&, const char*) override {
@@ -20,13 +22,13 @@ class ZmqWorkerTransport::Monitor : public zmq::monitor_t {
   }
   void on_event_disconnected(const zmq_event_t&, const char*) override {
     connected = false;
-    down_since = std::chrono::steady_clock::now();
+    down_since = clock_.Now();
   }
 };
 
 ZmqWorkerTransport::ZmqWorkerTransport(std::string endpoint, std::chrono::milliseconds heartbeat,
                                        std::chrono::milliseconds timeout,
-                                       const std::optional<Curve>& curve)
+                                       const std::optional<Curve>& curve, const Clock& clock)
     : endpoint_(std::move(endpoint)), context_(std::make_unique<zmq::context_t>(1)) {
   socket_ = std::make_unique<zmq::socket_t>(*context_, zmq::socket_type::dealer);
   if (curve) {
@@ -44,7 +46,7 @@ ZmqWorkerTransport::ZmqWorkerTransport(std::string endpoint, std::chrono::millis
   socket_->set(zmq::sockopt::heartbeat_timeout, static_cast<int>(timeout.count()));
   socket_->set(zmq::sockopt::sndhwm, 10000);
   socket_->set(zmq::sockopt::rcvhwm, 10000);
-  monitor_ = std::make_unique<Monitor>();
+  monitor_ = std::make_unique<Monitor>(clock);
   monitor_->init(*socket_, "inproc://worker-connection-monitor",
                  ZMQ_EVENT_CONNECTED | ZMQ_EVENT_DISCONNECTED);
   socket_->connect(endpoint_);

@@ -29,9 +29,11 @@ class ZmqWorkerTransport : public WorkerTransport {
   };
   // Connects (asynchronously: see connections()). `heartbeat` is the
   // connection heartbeat interval, `timeout` how long without traffic
-  // before the connection counts as dead.
+  // before the connection counts as dead. down_since() is by `clock`
+  // (the service's), which must outlive the transport.
   ZmqWorkerTransport(std::string endpoint, std::chrono::milliseconds heartbeat,
-                     std::chrono::milliseconds timeout, const std::optional<Curve>& curve);
+                     std::chrono::milliseconds timeout, const std::optional<Curve>& curve,
+                     const Clock& clock);
   ~ZmqWorkerTransport() override;
 
   int connections() const override;

@@ -5,8 +5,6 @@
 
 #include <fmt/format.h>
 #include <spdlog/spdlog.h>
-#include <sys/eventfd.h>
-#include <unistd.h>
 
 #include "common/check.h"
 #include "common/hash.h"
@@ -51,18 +49,13 @@ WorkerPool::WorkerPool(DispatchOptions options, const SimConfig& sim,
       transport_(std::move(transport)),
       clock_(clock),
       scheduler_(options_.scheduler),
-      wake_fd_(eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC)) {
-  if (options_.stop != nullptr)
-    options_.stop->set_wake_fd(wake_fd_);
+      own_stop_(options_.stop == nullptr ? std::make_unique<StopToken>() : nullptr),
+      stop_(options_.stop != nullptr ? *options_.stop : *own_stop_) {
   AddRun(options_.run_id, sim);
   Refresh();
 }
 
-WorkerPool::~WorkerPool() {
-  if (options_.stop != nullptr)
-    options_.stop->set_wake_fd(-1);
-  close(wake_fd_);
-}
+WorkerPool::~WorkerPool() = default;
 
 int WorkerPool::AddRun(const std::string& run_id, const SimConfig& sim) {
   MOLECUBE_CHECK(peers_.empty(), "a run joins the pool before its workers do");
@@ -80,7 +73,7 @@ void WorkerPool::set_physics_reference(PhysicsReference reference, int run) {
 }
 
 void WorkerPool::Wake() {
-  WakeFd(wake_fd_);
+  WakeFd(stop_.wake_fd());
 }
 
 void WorkerPool::StartLocalWorkers(int count, const LocalWorkerSpec& spec) {
@@ -218,7 +211,7 @@ void ServeWhile(WorkerPool& pool, const std::function<void()>& run) {
 }
 
 void WorkerPool::Step() {
-  if (options_.stop != nullptr && options_.stop->requested())
+  if (stop_.requested())
     throw Interrupted();
   if (!transport_->healthy())
     throw std::runtime_error("the CURVE authentication handler failed; stopping the run");
@@ -298,9 +291,8 @@ void WorkerPool::ReportProgress() {
 }
 
 void WorkerPool::Poll(milliseconds timeout) {
-  transport_->Wait(timeout, wake_fd_);
-  uint64_t drained = 0;
-  (void)!read(wake_fd_, &drained, sizeof drained);
+  transport_->Wait(timeout, stop_.wake_fd());
+  stop_.Drain();
   // Bounded, so heartbeats and deadlines are served under any load.
   for (int i = 0; i < 10000; ++i) {
     std::optional<Transport::Incoming> in = transport_->Receive();

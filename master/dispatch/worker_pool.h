@@ -51,7 +51,8 @@ struct DispatchOptions {
   bool accept_any_physics = false;
   // A request (SIGINT, SIGTERM: the process owns the token) makes Serve
   // throw Interrupted soon after, and releases every waiting run. Null:
-  // nothing stops the loop from outside. Must outlive the pool.
+  // nothing stops the loop from outside. Must outlive the pool, which
+  // waits on its wake fd.
   StopToken* stop = nullptr;
 };
 
@@ -129,6 +130,7 @@ class WorkerPool {
   void Wake();
   // Releases every waiting run with Interrupted, and any that submits
   // later: the pool serves no more (a run failed, or the loop stopped).
+  // On the loop's thread, or when no Serve runs (it reads the open batches).
   void Abandon() MOLECUBE_EXCLUDES(inbox_mutex_);
   // The pool's counters with run `run`'s simulations, and the connected
   // workers, as of the loop's last step.
@@ -205,7 +207,10 @@ class WorkerPool {
   int64_t simulations_ = 0;  // every run's, for the "no result" warning
   int64_t last_simulations_ = 0;
   std::function<void(const DispatchProgress&)> progress_;
-  int wake_fd_ = -1;
+  // options_.stop, or a token of its own that nothing requests; the loop
+  // waits on its wake fd (a submission, Wake and a stop request write it).
+  std::unique_ptr<StopToken> own_stop_;
+  StopToken& stop_;
   int64_t calibrations_ = 0;
   int64_t other_physics_refused_ = 0;
   int64_t other_physics_admitted_ = 0;

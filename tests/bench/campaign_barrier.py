@@ -3,7 +3,7 @@
 workers (molecube-worker --synthetic-ms 50, one thread each) are kept by one
 run of the paper's population (1024, 256 kept: 768 new creatures a
 generation), and by a campaign of 4 seeds of it on the same workers. The
-real master (breeding, checkpoints into run.db, the dispatcher), remote
+real master (breeding, checkpoints into run.db, the worker pool), remote
 workers over loopback TCP. Busy share = simulations x 50 ms / (workers x
 the master's wall time), start-up included (the workers are connected
 before the master starts).

@@ -1,5 +1,5 @@
 // The encodings on the master's hot path: a frame of tasks built the way the
-// dispatcher builds it (on an arena, its tasks borrowing genome messages that
+// worker pool builds it (on an arena, its tasks borrowing genome messages that
 // are reused) must decode to exactly the message it stands for, on many
 // random creatures.
 #include "common/wire.h"

@@ -1,7 +1,7 @@
 // molecube-test-lying-worker: molecube-worker that adds 100 to every OK
 // fitness of the run's tasks, for the --verify-elites tests. A cunning
 // liar: it answers the calibration at hello (task ids from 2^62,
-// master/dispatch/dispatcher.cc) honestly, so the physics check admits it
+// master/dispatch/physics_check.h) honestly, so the physics check admits it
 // and verification has to catch it. Test-only: built into build/bin and
 // never installed; takes molecube-worker's flags.
 #include "worker/worker_cli.h"

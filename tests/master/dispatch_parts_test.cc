@@ -1,4 +1,4 @@
-// The dispatcher's parts on their own: the batch plan (twins, saved
+// The worker pool's and the run queue's parts on their own: the batch plan (twins, saved
 // trials), verification's arbitration and rounds, the peer registry's
 // liveness, hellos, strikes and bans, the physics check's calibration set
 // and verdicts. Pure logic: no transport at all.

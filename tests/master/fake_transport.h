@@ -1,6 +1,6 @@
-// In-process fakes behind the dispatcher's seams, for unit tests of its
+// In-process fakes behind the worker pool's seams, for unit tests of its
 // logic without sockets or sleeps: a clock that moves only when told to (or
-// when the dispatcher waits with nothing to read), and a transport whose
+// when the pool waits with nothing to read), and a transport whose
 // peers are scripted workers that answer at once. The real processes over
 // real sockets are the integration tests' (tests/integration/).
 #pragma once
@@ -90,7 +90,7 @@ class FakeTransport : public Transport {
     Answer(key, it->second, envelope);
     return true;
   }
-  // Nothing to read: the time the dispatcher would have waited passes.
+  // Nothing to read: the time the pool would have waited passes.
   void Wait(std::chrono::milliseconds timeout, int) override {
     if (hold_) {
       if (!hold_()) {

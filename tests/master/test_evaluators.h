@@ -60,7 +60,7 @@ class ShapeEvaluator : public Evaluator {
 // A pool with a liar in it, for --verify-elites: the honest fitness comes
 // from `honest`, but the first result of every genome whose hash is odd
 // comes from worker "liar", which adds 100 to an OK fitness. Verify
-// answers as the dispatcher does once it has arbitrated: the honest result.
+// answers as a run's queue does once it has arbitrated: the honest result.
 class LyingEvaluator : public Evaluator {
  public:
   explicit LyingEvaluator(Evaluator& honest) : honest_(honest) {}

@@ -198,15 +198,18 @@ TEST(WorkerService, HeartbeatsEveryIntervalOfItsClockAndNotBeforeHello) {
   EXPECT_EQ(worker.master.Count(Body::kHeartbeat), after_first + 1);
 }
 
-// The master's calibration and every generation's batch alike: each task's
-// result must be the simulator's own, bit for bit, under the config sent.
-TEST(WorkerService, ABatchGetsTheSimulatorsResultsBitForBit) {
+// The master's calibration at hello and every generation's batch alike:
+// each task's result must be the simulator's own, bit for bit, under the
+// config sent. Calibration tasks have ids of their own range, from 2^62
+// (master/dispatch/physics_check.h); the worker answers them as any task.
+TEST(WorkerService, ACalibrationAndABatchGetTheSimulatorsResultsBitForBit) {
   Running worker(Options(/*threads=*/2));
   worker.master.Connect();
   worker.Hello();
   const SimConfig sim = ShortSim();
   const std::vector<Genome> genomes = Creatures(3, 11);
-  worker.master.Deliver(TaskBatch(genomes, {0, 2}, &sim, HashOf(sim), /*first_id=*/100));
+  constexpr uint64_t kCalibrationIds = uint64_t{1} << 62;
+  worker.master.Deliver(TaskBatch(genomes, {0, 2}, &sim, HashOf(sim), kCalibrationIds));
   std::map<uint64_t, v1::TaskResult> results;
   while (results.size() < 6) {
     const std::optional<v1::Envelope> batch = worker.master.Next(Body::kResultBatch);
@@ -214,7 +217,7 @@ TEST(WorkerService, ABatchGetsTheSimulatorsResultsBitForBit) {
     for (const v1::TaskResult& r : batch->result_batch().results())
       EXPECT_TRUE(results.emplace(r.task_id(), r).second) << "task " << r.task_id() << " twice";
   }
-  uint64_t id = 100;
+  uint64_t id = kCalibrationIds;
   for (const Genome& genome : genomes) {
     for (int trial : {0, 2}) {
       ASSERT_TRUE(results.count(id)) << "no result for task " << id;
@@ -264,9 +267,11 @@ TEST(WorkerService, AGenomeThatDoesNotDecodeGetsAnInvalidResultNotACrash) {
   EXPECT_FALSE(r.reason.empty());
 }
 
-// libzmq drops a connection whose heartbeats stop and reconnects: the
-// master on the other end may be a new one, so the worker introduces itself.
-TEST(WorkerService, AConnectionLostAndMadeAgainGetsANewHello) {
+// Heartbeats lost: libzmq (ZMQ_HEARTBEAT_TIMEOUT, --liveness-ms) drops a
+// connection whose heartbeats stop, which the transport reports as down,
+// and reconnects. The master on the other end may be a new one, so the
+// worker introduces itself again; it does not give up within the timeout.
+TEST(WorkerService, HeartbeatsLostThenAReconnectGetANewHello) {
   Running worker(Options(/*threads=*/1, /*capacity=*/2));
   worker.master.Connect();
   worker.Hello();

@@ -1,4 +1,4 @@
-#include "worker/sim_cli.h"
+#include "worker/sim_command.h"
 
 #include <algorithm>
 #include <bit>
@@ -162,15 +162,9 @@ int EvaluateFile(const std::string& genome_path, molecube::SimConfig config, boo
   return 0;
 }
 
-struct SimOptions {
-  std::string genome_path, sim_config_path, log_level, replay_path;
-  bool json = false;
-  std::optional<int> random_modules;
-  int count = 10;
-  uint64_t seed = 1;
-};
+}  // namespace
 
-void AddOptions(CLI::App& app, SimOptions* o) {
+void molecube::AddSimOptions(CLI::App& app, SimOptions* o) {
   app.add_option(
       "genome", o->genome_path,
       "genome file: protobuf text format (molecube.v1.Genome), JSON "
@@ -195,8 +189,10 @@ void AddOptions(CLI::App& app, SimOptions* o) {
   app.add_option("--log-level", o->log_level, "trace, debug, info, warn, error, off");
 }
 
+namespace {
+
 // --random N: random valid creatures of N modules, timed.
-int EvaluateRandom(const SimOptions& o, const molecube::SimConfig& config) {
+int EvaluateRandom(const molecube::SimOptions& o, const molecube::SimConfig& config) {
   const int modules = *o.random_modules;
   if (modules > config.max_modules) {
     throw molecube::InputError(fmt::format("--random {} is above max_modules {} of the sim config",
@@ -233,7 +229,9 @@ int EvaluateRandom(const SimOptions& o, const molecube::SimConfig& config) {
   return 0;
 }
 
-int Run(const SimOptions& o) {
+}  // namespace
+
+int molecube::RunSim(const SimOptions& o) {
   try {
     molecube::SetUpLogging(o.log_level);
     const molecube::SimConfig config = o.sim_config_path.empty()
@@ -251,28 +249,6 @@ int Run(const SimOptions& o) {
     return 2;
   } catch (const std::exception& e) {  // not the input's fault: a runtime failure
     std::cerr << "molecube-sim: " << e.what() << "\n";
-    return 1;
-  }
-}
-
-}  // namespace
-
-// NOLINTNEXTLINE(bugprone-exception-escape): only a broken std::cerr in the handler throws
-int molecube::SimMain(int argc, char** argv) {
-  CLI::App app{
-      "Evaluates molecube creatures in this process: builds each in Bullet, rests 5 s, moves\n"
-      "15 s, and prints fitness (paper eq. 2, module units), status, modules, steps, wall time.\n"
-      "With robust fitness (sim config trials.count > 1) every trial runs and the fitness is\n"
-      "their aggregate.\n"
-      "Exit codes: 0 evaluated; 1 an invalid genome, or a runtime failure; 2 bad input (a\n"
-      "file, a flag or a config)."};
-  try {
-    SimOptions options;
-    AddOptions(app, &options);
-    CLI11_PARSE(app, argc, argv);
-    return Run(options);
-  } catch (...) {  // Run reports its own; this is the parser's, or memory
-    std::cerr << "molecube-sim: an unexpected failure\n";
     return 1;
   }
 }

@@ -1,4 +1,4 @@
-#include "viewer/view_cli.h"
+#include "viewer/view_command.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -29,11 +29,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kKeys =
-    "Keys: space pause/play, . step (paused), , step back, r restart, + faster, - slower,\n"
-    "f follow the creature on/off, q or Esc quit. Mouse: drag to orbit, wheel or right-drag\n"
-    "to zoom.";
-
 struct Subject {
   Genome genome;
   SimConfig config;
@@ -41,22 +36,6 @@ struct Subject {
   std::optional<double> stored_fitness;   // of that trial
   int physics_version = kPhysicsVersion;  // the stored fitness's
   std::string label;
-};
-
-struct Options {
-  std::string genome_path;
-  std::string sim_config_path;
-  std::string run_dir;
-  std::optional<int> rank, generation;
-  std::optional<uint64_t> id;
-  std::string cell;  // MAP-Elites: "I,J": the elite of the cell with these bins
-  int trial = 0;
-  std::string png, frames_dir, gif, mp4;
-  std::optional<double> at;
-  double fps = 30;
-  int width = 960, height = 600;
-  double speed = 1.0;
-  std::string log_level = "warn";
 };
 
 int CheckTrial(int trial, const SimConfig& config, const std::string& source) {
@@ -307,6 +286,8 @@ int Interactive(const Options& o, const Subject& subject, const Recording& recor
 }
 
 // The flags, into o.
+}  // namespace
+
 void AddOptions(CLI::App& app, Options* o) {
   app.add_option("GENOME", o->genome_path,
                  "a genome file (protobuf text or JSON) or a creature file (genome and sim config, "
@@ -341,6 +322,8 @@ void AddOptions(CLI::App& app, Options* o) {
   app.add_option("--log-level", o->log_level, "trace, debug, info, warn, error or off");
 }
 
+namespace {
+
 // "" when the flags name one creature, else why not.
 std::string FlagsError(const Options& o) {
   if (o.genome_path.empty() == o.run_dir.empty())
@@ -351,6 +334,8 @@ std::string FlagsError(const Options& o) {
     return "--id and --cell each name one individual; give one, without --rank and --generation";
   return "";
 }
+
+}  // namespace
 
 int Run(int& argc, char** argv, const Options& o) {
   if (const std::string error = FlagsError(o); !error.empty()) {
@@ -391,31 +376,4 @@ int Run(int& argc, char** argv, const Options& o) {
   }
 }
 
-}  // namespace
 }  // namespace molecube::view
-
-// NOLINTNEXTLINE(bugprone-exception-escape): only a broken std::cerr in a handler throws
-int molecube::view::ViewMain(int argc, char** argv) {
-  CLI::App app{fmt::format(
-      "molecube-view: replays a creature in 3D with the simulator the workers use, and prints\n"
-      "the fitness it saw (compared bit for bit with the stored one for a run's creature).\n"
-      "Orange and blue: the two halves of each molecube; grey: passive cubes; green cross: the\n"
-      "start position; red: the path of the centre of mass. The grid is in module lengths.\n"
-      "Headless (--png, --frames, --gif, --mp4): no window; needs an X display, e.g. xvfb-run "
-      "-a.\n"
-      "Exit codes: 0 shown (and the fitness matches); 1 the fitness differs, the creature is\n"
-      "not valid, or a runtime failure; 2 bad input (a file, a flag) or no X display.\n{}",
-      molecube::view::kKeys)};
-  try {
-    molecube::view::Options options;
-    molecube::view::AddOptions(app, &options);
-    CLI11_PARSE(app, argc, argv);
-    return molecube::view::Run(argc, argv, options);
-  } catch (const std::exception& e) {
-    std::cerr << "molecube-view: " << e.what() << "\n";
-    return 1;
-  } catch (...) {
-    std::cerr << "molecube-view: an unexpected failure\n";
-    return 1;
-  }
-}
