@@ -179,6 +179,7 @@ set_tests_properties(cluster_ssh PROPERTIES
   LABELS cluster TIMEOUT 300 RUN_SERIAL TRUE SKIP_RETURN_CODE 77
   ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 molecube_integration_tests(integration_deploy test_deploy_files.py DeployFiles InstallRules)
+molecube_integration_tests(integration_cli test_exit_codes.py ExitCodes)
 molecube_integration_tests(integration_dashboard test_dashboard.py Api Serve ReadOnlyRunDir Images Browser)
 molecube_integration_tests(integration_campaign test_campaign_report.py CampaignReport)
 molecube_integration_tests(integration_campaign_run test_campaign.py SameAsSolo CampaignInput

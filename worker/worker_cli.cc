@@ -58,10 +58,11 @@ int WorkerMain(int argc, char** argv, WorkerHooks hooks) {
       "Connects to the master's endpoint, simulates the genomes it is sent in Bullet in\n"
       "--threads threads, and returns their fitness. Stateless: start and stop as many as\n"
       "you like, on any host that reaches the master. SIGTERM or Ctrl-C: running tasks\n"
-      "finish, queued ones are handed back, exit 0. Exit 3: no connection to the master\n"
-      "for --master-timeout seconds; exit 4: the master speaks another protocol version;\n"
-      "exit 5: the master found that this host's simulator gives other bits (docs/protocol.md);\n"
-      "exit 2: bad input (a flag, a key file); exit 1: a runtime failure."};
+      "finish, queued ones are handed back.\n"
+      "Exit codes (docs/protocol.md): 0 told to stop (by the master, SIGTERM or Ctrl-C);\n"
+      "1 a runtime failure; 2 bad input (a flag, a key file); 3 no connection to the master\n"
+      "for --master-timeout seconds; 4 the master speaks another protocol version; 5 the\n"
+      "master found that this host's simulator gives other bits."};
   WorkerOptions options;
   options.threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::string log_level = "info";
