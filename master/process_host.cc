@@ -34,11 +34,6 @@ int ExitCodeOf(const std::exception_ptr& failure, int otherwise) {
 ProcessHost::ProcessHost(const MasterOptions& options, std::filesystem::path dir)
     : options_(options), dir_(std::move(dir)), bind_(BindFor(options, dir_)) {}
 
-ProcessHost::~ProcessHost() {
-  dashboard_.reset();
-  pool_.reset();
-}
-
 void ProcessHost::CheckFlags() {
   if (!options_.http.empty()) {
     http_ = ParseHttpAddress(options_.http);

@@ -36,7 +36,9 @@ class ProcessHost {
   // `dir`: where the lock, the keys, the endpoint file and the ipc socket
   // go (the run dir, or the campaign's dir).
   ProcessHost(const MasterOptions& options, std::filesystem::path dir);
-  ~ProcessHost();  // the dashboard stops first, then the pool, then the lock goes
+  // The members' order stops the dashboard first, then the pool, and the
+  // lock goes last.
+  ~ProcessHost() = default;
   ProcessHost(const ProcessHost&) = delete;
   ProcessHost& operator=(const ProcessHost&) = delete;
 

@@ -178,9 +178,11 @@ void WorkerPool::Serve(const std::function<bool()>& until) {
     // A run's last strikes come after its last batch: logged and banned too.
     TakeStrikes();
     Refresh();
+    RefreshRows();
   } catch (...) {
     Abandon();
     Refresh();
+    RefreshRows();
     throw;
   }
 }
@@ -222,6 +224,11 @@ void WorkerPool::Step() {
   WatchForNoResults();
   ReportProgress();
   Refresh();
+  // The worker table is a copy of a row per worker: four times a second.
+  if (const SteadyTime now = clock_.Now(); now - last_rows_ >= kProgressInterval) {
+    last_rows_ = now;
+    RefreshRows();
+  }
 }
 
 void WorkerPool::WatchForNoResults() {
@@ -247,9 +254,13 @@ void WorkerPool::Refresh() {
   t.other_physics_refused = other_physics_refused_;
   t.other_physics_admitted = other_physics_admitted_;
   connected_ = scheduler_.worker_count();
-  std::vector<WorkerRow> rows = tally_.Rows();
   MutexLock lock(figures_mutex_);
   figures_ = t;
+}
+
+void WorkerPool::RefreshRows() {
+  std::vector<WorkerRow> rows = tally_.Rows();
+  MutexLock lock(figures_mutex_);
   rows_ = std::move(rows);
 }
 
@@ -502,6 +513,7 @@ void WorkerPool::Shutdown(const std::string& reason) {
   while (!peers_.empty() && clock_.Now() < until)
     Poll(milliseconds(50));
   Refresh();
+  RefreshRows();
 }
 
 }  // namespace molecube

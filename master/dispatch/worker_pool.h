@@ -137,7 +137,7 @@ class WorkerPool {
   DispatchTotals totals(int run) const MOLECUBE_EXCLUDES(figures_mutex_);
   int workers() const { return connected_.load(); }
   // Every worker seen in this session, for the dashboard (worker_tally.h),
-  // as of the loop's last step.
+  // as of a quarter second ago at most, and exact once Serve returns.
   std::vector<WorkerRow> worker_rows() const MOLECUBE_EXCLUDES(figures_mutex_);
 
   // --- the loop's thread ---
@@ -170,7 +170,8 @@ class WorkerPool {
   // One turn of the loop: send, wait up to 20 ms, receive, tick.
   void Step();
   void WatchForNoResults();
-  void Refresh() MOLECUBE_EXCLUDES(figures_mutex_);  // the figures other threads read
+  void Refresh() MOLECUBE_EXCLUDES(figures_mutex_);      // the counters other threads read
+  void RefreshRows() MOLECUBE_EXCLUDES(figures_mutex_);  // ... and the worker table
   void ReportProgress();
   void Suspect(const std::string& worker_id, const std::string& detail);
   void Poll(std::chrono::milliseconds timeout);
@@ -203,6 +204,7 @@ class WorkerPool {
   SteadyTime last_tick_{};
   SteadyTime last_heartbeat_{};
   SteadyTime last_progress_{};
+  SteadyTime last_rows_{};
   SteadyTime last_result_{};
   int64_t simulations_ = 0;  // every run's, for the "no result" warning
   int64_t last_simulations_ = 0;

@@ -19,17 +19,9 @@
 #include "common/wire.h"
 #include "master/dispatch/physics_check.h"
 #include "master/dispatch/transport.h"
+#include "tests/common/fake_clock.h"
 
 namespace molecube::testing {
-
-class FakeClock : public Clock {
- public:
-  SteadyTime Now() const override { return now_; }
-  void Advance(std::chrono::milliseconds d) { now_ += d; }
-
- private:
-  SteadyTime now_ = SteadyTime{} + std::chrono::hours(1);
-};
 
 // What a fake worker returns for a trial of a genome: a figure of the
 // genome's hash, so that twins agree and distinct genomes do not.

@@ -1,4 +1,5 @@
-// Random valid genomes of 2-6 modules for the master's tests, from a seed.
+// Random valid genomes of 2-6 modules for the tests of the master and of
+// the worker's service, from a seed.
 #pragma once
 
 #include <cstdint>

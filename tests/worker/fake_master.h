@@ -6,7 +6,6 @@
 // are thread-safe.
 #pragma once
 
-#include <atomic>
 #include <chrono>
 #include <deque>
 #include <functional>
@@ -22,23 +21,10 @@
 #include "common/mutex.h"
 #include "common/stop_token.h"
 #include "common/wire.h"
+#include "tests/common/fake_clock.h"
 #include "worker/transport.h"
 
 namespace molecube::testing {
-
-// Now() is a fixed start plus what the test advanced.
-class FakeClock : public Clock {
- public:
-  SteadyTime Now() const override {
-    return SteadyTime{} + std::chrono::hours(1) + std::chrono::nanoseconds(offset_ns_.load());
-  }
-  void Advance(std::chrono::milliseconds by) {
-    offset_ns_ += std::chrono::duration_cast<std::chrono::nanoseconds>(by).count();
-  }
-
- private:
-  std::atomic<int64_t> offset_ns_{0};
-};
 
 class FakeMaster : public WorkerTransport {
  public:

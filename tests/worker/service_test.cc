@@ -11,8 +11,8 @@
 #include <gtest/gtest.h>
 
 #include "common/proto_codec.h"
-#include "common/random_creature.h"
 #include "common/wire.h"
+#include "tests/master/random_genomes.h"
 #include "tests/worker/fake_master.h"
 #include "worker/sim/simulator.h"
 #include "worker/synthetic_evaluator.h"
@@ -73,14 +73,7 @@ uint64_t HashOf(const SimConfig& sim) {
 }
 
 std::vector<Genome> Creatures(int count, uint64_t seed) {
-  Rng rng(seed);
-  RandomCreatureOptions options;
-  options.limits.min_modules = 2;
-  options.limits.max_modules = 5;
-  std::vector<Genome> genomes;
-  for (int i = 0; i < count; ++i)
-    genomes.push_back(RandomCreature(options, rng));
-  return genomes;
+  return testing::RandomGenomes(count, seed);
 }
 
 // Holds every evaluation until opened; counts the ones that started.
