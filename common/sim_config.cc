@@ -91,6 +91,12 @@ std::string SimConfigError(const SimConfig& c) {
         "(SINE, NEURAL and CPG do: docs/reconfiguration.md)",
         c.controller.kind());
   }
+  if (!c.connectors.enabled && TaskNeedsConnectors(c.task)) {
+    return fmt::format(
+        "task.type = \"{}\" needs connectors: its creatures weld to each other, so set "
+        "connectors {{ enabled: true }} (docs/reconfiguration.md)",
+        c.task.kind());
+  }
   if (c.connectors.enabled && c.representation.kind() != DefaultRepresentation().kind()) {
     return fmt::format(
         "connectors.enabled needs representation {}: the welds are rows of its solver, and {} "

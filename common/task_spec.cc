@@ -50,4 +50,9 @@ bool TaskTrialsDiffer(const TaskChoice& task) {
   return kind != nullptr && kind->trials_differ != nullptr && kind->trials_differ(task);
 }
 
+bool TaskNeedsConnectors(const TaskChoice& task) {
+  const TaskKind* kind = FindTaskKind(task.kind());
+  return kind != nullptr && kind->needs_connectors;
+}
+
 }  // namespace molecube

@@ -37,6 +37,9 @@ struct TaskKind {
   // Whether the task's trials differ from each other with no perturbation
   // of the physics (TARGET's bearings do). Null: they do not.
   bool (*trials_differ)(const TaskChoice& task) = nullptr;
+  // Whether the task means nothing without connectors (SimConfig::
+  // connectors.enabled): ASSEMBLE's creatures must be able to weld.
+  bool needs_connectors = false;
   // The settings from their message (the TaskSpec field of the kind's
   // name), and into it. Null for a task without settings.
   TaskChoice (*from_proto)(const google::protobuf::Message& settings) = nullptr;
@@ -65,5 +68,7 @@ TaskChoice TaskOfName(std::string_view name);
 std::string TaskSpecError(const TaskChoice& task);
 // Whether the task's trials differ without a perturbation (TaskKind).
 bool TaskTrialsDiffer(const TaskChoice& task);
+// Whether the task's kind needs connectors (TaskKind::needs_connectors).
+bool TaskNeedsConnectors(const TaskChoice& task);
 
 }  // namespace molecube

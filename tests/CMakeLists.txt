@@ -47,6 +47,7 @@ molecube_test(worker_tests molecube_sim
   worker/joint_system_test.cc
   worker/motor_test.cc
   worker/servo_loop_test.cc
+  worker/scene_test.cc
   worker/simulator_test.cc
   worker/task_test.cc
   worker/terrain_cache_test.cc

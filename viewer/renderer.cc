@@ -265,6 +265,74 @@ void Renderer::DrawCreature(int frame) const {
   }
 }
 
+void Renderer::DrawWelds(int frame) const {
+  const Frame& f = recording_.frames[static_cast<size_t>(frame)];
+  if (f.welded_faces.empty())
+    return;
+  glDisable(GL_LIGHTING);
+  Colour(replay::kWeldColour);
+  // Just outside the face, so that the part's own face does not hide it.
+  const double lift = 0.01 * recording_.config.module_size_m;
+  for (const WeldFace& face : f.welded_faces) {
+    const replay::FaceSquare square = replay::ConnectorSquare(
+        recording_.layout, recording_.box_sizes, face, recording_.config.module_size_m);
+    const Eigen::Isometry3d& pose = square.group >= 0
+                                        ? f.group_poses[static_cast<size_t>(square.group)]
+                                        : f.box_poses[static_cast<size_t>(square.box)];
+    glBegin(GL_QUADS);
+    for (const Eigen::Vector3d& corner : square.corners) {
+      const Eigen::Vector3d p = pose * (corner + lift * square.normal);
+      glVertex3d(p.x(), p.y(), p.z());
+    }
+    glEnd();
+  }
+}
+
+void Renderer::DrawWeldTimeline(int frame, int width) const {
+  const double motion_s = recording_.config.motion_s;
+  if (!recording_.config.connectors.enabled || motion_s <= 0)
+    return;
+  const int left = 12, right = width - 12, y = 16;
+  auto x_at = [&](double t_s) {
+    return left +
+           static_cast<int>(std::lround((right - left) * std::clamp(t_s / motion_s, 0.0, 1.0)));
+  };
+  glLineWidth(2);
+  glColor3ub(120, 120, 120);
+  glBegin(GL_LINES);
+  glVertex2i(left, y);
+  glVertex2i(right, y);
+  for (const WeldRecord& w : recording_.result.welds) {
+    if (w.trial != recording_.trial)
+      continue;
+    switch (w.cause) {
+      case WeldRecord::Cause::kCapture:
+        glColor3ub(40, 170, 60);
+        break;
+      case WeldRecord::Cause::kRelease:
+        glColor3ub(40, 90, 220);
+        break;
+      default:
+        glColor3ub(210, 40, 40);
+        break;
+    }
+    glVertex2i(x_at(w.time_s), y - 7);
+    glVertex2i(x_at(w.time_s), y + 7);
+  }
+  glEnd();
+  if (recording_.InMotion(frame)) {
+    const double t_s =
+        recording_.Seconds(frame) - recording_.config.RestSteps() * recording_.config.time_step_s;
+    glColor3ub(20, 20, 20);
+    glBegin(GL_TRIANGLES);
+    glVertex2i(x_at(t_s), y + 2);
+    glVertex2i(x_at(t_s) - 6, y + 12);
+    glVertex2i(x_at(t_s) + 6, y + 12);
+    glEnd();
+  }
+  glLineWidth(1);
+}
+
 void Renderer::DrawOverlay(int frame, int width, int height, const std::string& status) const {
   glDisable(GL_LIGHTING);
   glDisable(GL_DEPTH_TEST);
@@ -281,6 +349,9 @@ void Renderer::DrawOverlay(int frame, int width, int height, const std::string& 
       fmt::format("{}   t = {:5.2f} s   {}", recording_.config.task.kind(), seconds,
                   recording_.InMotion(frame) ? "motion" : "rest"),
       fmt::format("fitness so far: {}", phi),
+      recording_.frames[static_cast<size_t>(frame)].stage.empty()
+          ? std::string()
+          : "stage: " + recording_.frames[static_cast<size_t>(frame)].stage,
       status,
   };
   glColor3ub(20, 20, 20);
@@ -293,6 +364,7 @@ void Renderer::DrawOverlay(int frame, int width, int height, const std::string& 
                      reinterpret_cast<const unsigned char*>(line.c_str()));
     y -= 24;
   }
+  DrawWeldTimeline(frame, width);
   glEnable(GL_DEPTH_TEST);
 }
 
@@ -327,6 +399,7 @@ void Renderer::Draw(int frame, const OrbitCamera& camera, int width, int height,
   DrawPath(frame);
   DrawScene(frame);
   DrawCreature(frame);
+  DrawWelds(frame);
   DrawOverlay(frame, width, height, status);
 }
 

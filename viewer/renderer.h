@@ -2,8 +2,9 @@
 // freeglut, on a screen or under Xvfb): the ground with a grid in module
 // units (or the task's terrain), the start position, the path of the centre
 // of mass so far, the task's boxes and marker, every part in the colour of
-// its kind, and an overlay with the task, the time, the phase and the
-// current fitness. Everything is drawn in the upright frame
+// its kind, the welded faces (with connectors), and an overlay with the
+// task, the time, the phase, the current fitness, the task's stage and the
+// welds' events in time. Everything is drawn in the upright frame
 // (worker/sim/replay/upright_frame.h): on a tilted ground the floor is a slope.
 #pragma once
 
@@ -47,7 +48,13 @@ class Renderer {
   double OnGround(double x, double y, double above) const;
   void DrawPath(int frame) const;
   void DrawCreature(int frame) const;
+  // With connectors: every welded face, in the weld colour.
+  void DrawWelds(int frame) const;
   void DrawOverlay(int frame, int width, int height, const std::string& status) const;
+  // With connectors: the motion phase as a bar along the bottom, a tick at
+  // each capture (green), release (blue) and break (red) of the replayed
+  // trial, and a cursor at the frame's time.
+  void DrawWeldTimeline(int frame, int width) const;
 
   const Recording& recording_;
   Eigen::Isometry3d upright_;  // the simulation's world -> the drawing frame

@@ -21,6 +21,7 @@ add_library(molecube_sim_core STATIC
   sim/replay/replay_json.cc
   sim/replay/scene.cc
   sim/replay/upright_frame.cc
+  sim/scene_layout.cc
   sim/self_collision.cc
   sim/servo_loop.cc
   sim/simulator.cc
@@ -28,6 +29,7 @@ add_library(molecube_sim_core STATIC
   sim/terrain.cc
   sim/terrain_cache.cc
   sim/tree_factor.cc
+  sim/weld_parts.cc
   sim/world_settings.cc
 )
 # The articulated tree's linear algebra is Eigen's templates, which cost

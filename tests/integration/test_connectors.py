@@ -1,25 +1,36 @@
 #!/usr/bin/python3
-"""Connectors (docs/reconfiguration.md) through the real processes, on a
-small PUSH run whose box a latching molecube can weld to: the same digest
-on 1 and on 3 workers, and after a SIGKILL mid-generation and a resume;
-the weld events stored in run.db with every result; and molecube-sim
-re-evaluating the best creature to the stored fitness bit for bit, its
-events included."""
+"""Connectors and assembly (docs/reconfiguration.md) through the real
+processes, on a shrunk copy of experiments/assemble-quick.pbtxt (two copies
+of each creature that can find each other and weld): the same digest on 1
+and on 3 workers, and after a SIGKILL mid-generation and a resume; the weld
+events stored in run.db with every result; and molecube-sim re-evaluating
+the best creature to the stored fitness bit for bit, its events included,
+its replay carrying the welded faces and the stages, and molecube-view
+drawing it."""
 import json
 import os
+import re
 import sqlite3
 import sys
 import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
-from service_harness import (BIN, SMALL_EXPERIMENT, Run, report_best, run_master_to_end,  # noqa: E402
-                             run_to_completion, sim_json)
+from service_harness import (BIN, SOURCE, Run, report_best, run_master_to_end,  # noqa: E402
+                             run_to_completion, sim_json, view_png)
 
-# A cube of a box, close enough ahead of the creature that a latching face
-# can reach it (each molecube's latch window is in its genes).
-CONNECTORS = ("sim { motion_s: 4 connectors { enabled: true } "
-              "task { type: \"PUSH\" push { box_width_modules: 1 gap_modules: 0.1 } } }\n")
-EXPERIMENT = SMALL_EXPERIMENT + CONNECTORS
+
+def shrunk_assemble_quick():
+    """experiments/assemble-quick.pbtxt with CI's budget: a smaller
+    population, fewer generations, a shorter motion; its scene, connectors
+    and trials as they are."""
+    with open(os.path.join(SOURCE, "experiments", "assemble-quick.pbtxt")) as f:
+        text = f.read()
+    text = re.sub(r"population_size: \d+", "population_size: 32", text)
+    text = re.sub(r"stop \{ generations: \d+ \}", "stop { generations: 3 }", text)
+    return text.replace("sim {", "sim {\n  motion_s: 8", 1)
+
+
+EXPERIMENT = shrunk_assemble_quick()
 
 
 def stored_welds(run_dir, where="rank = 0 ORDER BY generation DESC LIMIT 1"):
@@ -53,10 +64,11 @@ class Determinism(unittest.TestCase):
             three.close()
             killed.close()
 
-        # Every result carries its events; some of the run's creatures latch
-        # the box, and their counts agree with their events.
+        # Every trial's result carries its events; some of the run's
+        # creatures weld to their copies, and the counts agree with the events.
         with sqlite3.connect(os.path.join(three.run_dir, "run.db")) as db:
-            rows = db.execute("SELECT welds, metrics FROM individual WHERE status = 'OK'").fetchall()
+            rows = db.execute("SELECT welds, metrics FROM individual_trial "
+                              "WHERE status = 'OK'").fetchall()
         captured = 0
         for welds_text, metrics_text in rows:
             welds, metrics = json.loads(welds_text), json.loads(metrics_text)
@@ -65,7 +77,7 @@ class Determinism(unittest.TestCase):
                 self.assertEqual(sum(w["cause"] == cause for w in welds), metrics[metric])
             self.assertIn("welds_at_end", metrics)
             captured += metrics["captures"] > 0
-        self.assertGreater(captured, 0, "no creature of the run ever latched the box")
+        self.assertGreater(captured, 0, "no creature of the run ever welded to its copy")
 
 
 class CreatureFile(unittest.TestCase):
@@ -82,11 +94,30 @@ class CreatureFile(unittest.TestCase):
             self.assertEqual(result["welds"], welds)
             self.assertEqual(result["captures"], metrics["captures"])
             self.assertEqual(result["welds_at_end"], metrics["welds_at_end"])
-            # The replay carries them too.
-            replay = run.path("replay.json")
-            sim_json(best, "--replay-json", replay)
-            with open(replay) as f:
-                self.assertEqual(json.load(f)["welds"], welds)
+            self.assertEqual(result["task"], "ASSEMBLE")
+            self.assertIn("pairs_welded_max", result)
+            # The replay carries them too, with the scene's two copies, the
+            # faces welded in each frame and the task's stage.
+            replay_path = run.path("replay.json")
+            sim_json(best, "--replay-json", replay_path)
+            with open(replay_path) as f:
+                replay = json.load(f)
+            self.assertEqual(replay["welds"], welds)
+            self.assertEqual(replay["motion_seconds"], 8)
+            frames = replay["frames"]
+            self.assertTrue(all("welded" in frame for frame in frames))
+            stages = {frame["stage"].split(":")[0].split(",")[0] for frame in frames
+                      if "stage" in frame}
+            self.assertIn("approach", stages)
+            trial0 = [w for w in welds if w["trial"] == 0]
+            if any(w["cause"] == "capture" for w in trial0):
+                self.assertIn("welded", stages)
+                shown = max(len(frame["welded"]) for frame in frames)
+                self.assertGreaterEqual(shown, 2)  # both faces of a weld
+                for face in replay["connector_faces"]:
+                    self.assertEqual(len(face["corners"]), 12)
+                    self.assertTrue("group" in face or "box" in face)
+            view_png(best, run.path("best.png"))
         finally:
             run.close()
 

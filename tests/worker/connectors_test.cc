@@ -468,6 +468,37 @@ TEST(Connectors, AHungBlockHoldsBelowTheBreakForceAndFallsAbove) {
   }
 }
 
+// The same block as above's heaviest, on top of the bridge's latching
+// molecube instead of below it: its weight presses the two faces together,
+// which carry it as a contact would (RowSolver::AddWeld's press), so the
+// weld holds what would break it from below.
+TEST(Connectors, APressedWeldCarriesWhatWouldBreakItPulled) {
+  const double limit = WithConnectors().connectors.break_force_n;
+  const double mass = 1.4 * limit / kG;
+  Bridge bridge(mass);
+  const double s = bridge.scene.config.module_size_m;
+  // Moved from below the molecube to just above it.
+  BoxBody box;
+  box.size = Eigen::Vector3d::Constant(s);
+  box.mass_kg = mass;
+  box.pose = At(bridge.scene.PartOf(1).module_centre + Eigen::Vector3d(0, 0, s + 1e-3 * s));
+  bridge.scene.boxes.push_back(box);
+  const int top = bridge.scene.world->AddBox(box);
+  const double start = bridge.scene.world->Box(top).com.z();
+  bridge.scene.Step(120);  // 2 s
+  int captured_top = 0;
+  for (const WeldState& weld : bridge.scene.world->Welds())
+    captured_top += weld.other.block == top;
+  ASSERT_EQ(captured_top, 1);
+  const double drop = start - bridge.scene.world->Box(top).com.z();
+  Report("block of 1.4 x limit / g on a weld, pressing: its drop over 2 s (m)", drop, "m", 0,
+         "< 1 mm");
+  EXPECT_LT(std::abs(drop), 1e-3);
+  // The one below, as heavy, broke its weld; the one on top did not.
+  EXPECT_EQ(bridge.scene.Count(WeldCause::kBreak), 1);
+  EXPECT_EQ(bridge.scene.world->WeldEvents().back().other.block, bridge.block);
+}
+
 TEST(Connectors, AReleasedWeldLetsTheBlockFallFreely) {
   const double mass = 1.0;
   Bridge bridge(mass);

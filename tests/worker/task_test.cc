@@ -586,8 +586,14 @@ TEST(TaskSettings, EveryTaskRoundTripsThroughTheSchema) {
 // linked whole (common/ and worker/CMakeLists.txt), so a program has them
 // all: each settings kind, and the runtime of each.
 TEST(Tasks, EveryBuiltInTaskIsRegisteredWithItsRuntime) {
-  EXPECT_EQ(TaskKindNames(), KindsOfSettingsFiles("common/tasks"));
+  // Tests of this binary register kinds of their own, named TEST_*.
+  std::vector<std::string> built_in;
   for (const std::string& name : TaskKindNames()) {
+    if (!name.starts_with("TEST_"))
+      built_in.push_back(name);
+  }
+  EXPECT_EQ(built_in, KindsOfSettingsFiles("common/tasks"));
+  for (const std::string& name : built_in) {
     SimConfig config;
     config.task = TaskOfName(name);
     EXPECT_NE(MakeTask(config, 0), nullptr) << name;

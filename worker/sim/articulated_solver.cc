@@ -62,7 +62,7 @@ int RowSolver::AddContact(double friction, double free_inverse_mass) {
 }
 
 int RowSolver::AddWeld(double free_inverse_mass, double force_limit, double torque_limit,
-                       double arm) {
+                       double arm, const Eigen::Vector3d& press, double tip_lever) {
   const int first = static_cast<int>(row_count_);
   for (int k = 0; k < 6; ++k)
     NewRow();
@@ -71,7 +71,13 @@ int RowSolver::AddWeld(double free_inverse_mass, double force_limit, double torq
   weld.free_inverse_mass = free_inverse_mass;
   weld.force_limit = force_limit;
   weld.torque_limit = torque_limit / arm;
+  weld.press = press;
+  weld.tip = tip_lever / arm;
   return static_cast<int>(welds_.size()) - 1;
+}
+
+Eigen::Vector3d RowSolver::Loaded(const Eigen::Vector3d& impulse, const Eigen::Vector3d& press) {
+  return impulse - std::max(0.0, impulse.dot(press)) * press;
 }
 
 // K = Y D⁻¹ Yᵀ over the weld's six rows (which share one support), and its
@@ -124,13 +130,28 @@ void RowSolver::SolveWeld(Weld& weld, bool push) {
   Eigen::Matrix<double, 6, 1> total = impulse + (push ? weld.push_inverse : weld.inverse) * error;
   if (!push) {
     // A weld holds within its limits, no more: at a limit it is breaking.
+    // What presses its faces together they carry, and they resist being
+    // tipped over their edges in proportion (AddWeld).
     weld.at_limit = false;
-    for (auto [first, limit] : {std::pair{0, weld.force_limit}, std::pair{3, weld.torque_limit}}) {
-      const double length = total.segment<3>(first).norm();
-      if (length > limit) {
-        total.segment<3>(first) *= limit / length;
-        weld.at_limit = true;
-      }
+    const Eigen::Vector3d linear = total.head<3>();
+    const Eigen::Vector3d pressed = linear - Loaded(linear, weld.press);
+    const Eigen::Vector3d loaded = linear - pressed;
+    if (const double length = loaded.norm(); length > weld.force_limit) {
+      total.head<3>() = loaded * (weld.force_limit / length) + pressed;
+      weld.at_limit = true;
+    }
+    const Eigen::Vector3d torque = total.segment<3>(3);
+    const Eigen::Vector3d twist = torque.dot(weld.press) * weld.press;
+    const Eigen::Vector3d tip = torque - twist;
+    const double tip_limit = weld.torque_limit + weld.tip * pressed.norm();
+    const double tip_length = tip.norm(), twist_length = twist.norm();
+    if (tip_length > tip_limit || twist_length > weld.torque_limit) {
+      total.segment<3>(3) =
+          (tip_length > tip_limit ? Eigen::Vector3d(tip * (tip_limit / tip_length)) : tip) +
+          (twist_length > weld.torque_limit
+               ? Eigen::Vector3d(twist * (weld.torque_limit / twist_length))
+               : twist);
+      weld.at_limit = true;
     }
   }
   for (int i = 0; i < 6; ++i) {

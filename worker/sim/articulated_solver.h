@@ -66,8 +66,20 @@ class RowSolver {
   // `arm` (m) times the relative angular velocity about them, so that all
   // six share the linear rows' units. Each triple's impulse is held within
   // a ball: force_limit (N*s) for the linear, torque_limit / arm for the
-  // angular. free_inverse_mass as AddContact's. Returns the weld's index.
-  int AddWeld(double free_inverse_mass, double force_limit, double torque_limit, double arm);
+  // angular. free_inverse_mass as AddContact's. press (unit, or zero): the
+  // direction of a linear impulse on the first body that the two faces
+  // carry themselves, pressed together as a contact would be, whatever its
+  // size: the force ball bounds only the rest (pull and shear). Pressed
+  // with an impulse P, the faces also resist being tipped (a torque across
+  // press) by P times tip_lever (m, half a face's side) beyond the torque
+  // limit, as a box pressed on a table does before it lifts an edge; their
+  // twist (about press) the torque limit bounds alone. Returns the weld's
+  // index.
+  int AddWeld(double free_inverse_mass, double force_limit, double torque_limit, double arm,
+              const Eigen::Vector3d& press = Eigen::Vector3d::Zero(), double tip_lever = 0);
+  // The part of a weld's linear impulse its force limit bounds: all but
+  // what presses its faces together along `press` (AddWeld).
+  static Eigen::Vector3d Loaded(const Eigen::Vector3d& impulse, const Eigen::Vector3d& press);
   SolverRow& WeldRow(int w, int k) {
     return rows_[static_cast<size_t>(welds_[static_cast<size_t>(w)].first_row) +
                  static_cast<size_t>(k)];
@@ -108,6 +120,8 @@ class RowSolver {
     int first_row = 0;
     double free_inverse_mass = 0;
     double force_limit = 0, torque_limit = 0;  // the two balls' radii, the rows' units
+    Eigen::Vector3d press = Eigen::Vector3d::Zero();
+    double tip = 0;  // tip_lever / arm
     Eigen::Matrix<double, 6, 6> inverse, push_inverse;
     bool at_limit = false;
   };

@@ -199,6 +199,10 @@ void Connectors::Error(const Weld& weld, const Poses& poses, Eigen::Vector3d* dr
   *turn = error.angle() * error.axis();
 }
 
+Eigen::Vector3d Connectors::LatchingNormal(const Weld& weld, const Poses& poses) const {
+  return poses(weld.body_a).linear() * faces_[static_cast<size_t>(weld.latching)].normal;
+}
+
 bool Connectors::Welded(int body_a, int body_b) const {
   for (const Weld& weld : welds_) {
     if ((weld.body_a == body_a && weld.body_b == body_b) ||

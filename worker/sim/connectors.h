@@ -96,6 +96,9 @@ class Connectors {
   // vector (world) from b's pose of capture to a's now.
   void Error(const Weld& weld, const Poses& poses, Eigen::Vector3d* drift,
              Eigen::Vector3d* turn) const;
+  // The latching face's outward normal (world, unit) now: towards the other
+  // body, whose face it presses when the two are pushed together.
+  Eigen::Vector3d LatchingNormal(const Weld& weld, const Poses& poses) const;
   // Whether two bodies are welded (to each other, by any weld).
   bool Welded(int body_a, int body_b) const;
   // After the step's solve: breaks weld w, which carried its limit.

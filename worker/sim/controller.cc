@@ -36,42 +36,51 @@ Eigen::Vector3d GravityDirection(const SimConfig& config) {
 }
 
 double Sensors::JointAngle(int joint) const {
-  return world_.JointAngle(joint);
+  return world_.JointAngle(first_joint_ + joint);
 }
 
 double Sensors::JointVelocity(int joint) const {
   if (!tick_velocities_.empty())
-    return tick_velocities_[static_cast<size_t>(joint)];
-  return world_.JointVelocity(joint);
+    return tick_velocities_[static_cast<size_t>(first_joint_ + joint)];
+  return world_.JointVelocity(first_joint_ + joint);
 }
 
 Eigen::Vector3d Sensors::Gravity(int joint) const {
-  const Joint& j = layout_.joints[static_cast<size_t>(joint)];
+  const Joint& j = layout_.joints[static_cast<size_t>(first_joint_ + joint)];
   return world_.Group(j.minus_group).pose.linear().transpose() * gravity_world_;
 }
 
 std::array<double, 2> Sensors::TaskSensors(int joint) const {
   if (task_ == nullptr)
     return {0.0, 0.0};
-  return task_->Sense(layout_, world_, joint);
+  return task_->Sense(layout_, world_, first_joint_ + joint);
 }
 
-void Sensors::SenseConnectors() const {
-  if (!sensed_)
-    world_.SenseConnectors(&touching_, &latched_);
-  sensed_ = true;
+const Sensors::ConnectorReadings& Sensors::SenseConnectors() const {
+  if (!readings_->sensed)
+    world_.SenseConnectors(&readings_->touching, &readings_->latched);
+  readings_->sensed = true;
+  return *readings_;
 }
 
 bool Sensors::Touching(int joint) const {
-  SenseConnectors();
-  const size_t module = static_cast<size_t>(layout_.joints[static_cast<size_t>(joint)].module);
-  return module < touching_.size() && touching_[module] != 0;
+  const std::vector<uint8_t>& touching = SenseConnectors().touching;
+  const auto module =
+      static_cast<size_t>(layout_.joints[static_cast<size_t>(first_joint_ + joint)].module);
+  return module < touching.size() && touching[module] != 0;
 }
 
 bool Sensors::Latched(int joint) const {
-  SenseConnectors();
-  const size_t module = static_cast<size_t>(layout_.joints[static_cast<size_t>(joint)].module);
-  return module < latched_.size() && latched_[module] != 0;
+  const std::vector<uint8_t>& latched = SenseConnectors().latched;
+  const auto module =
+      static_cast<size_t>(layout_.joints[static_cast<size_t>(first_joint_ + joint)].module);
+  return module < latched.size() && latched[module] != 0;
+}
+
+Sensors Sensors::OfCreature(const CreatureRange& creature) const {
+  Sensors view = *this;
+  view.first_joint_ = creature.first_joint;
+  return view;
 }
 
 std::unique_ptr<Controller> MakeController(const Genome& genome, const CreatureLayout& layout,

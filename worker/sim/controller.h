@@ -67,6 +67,9 @@ class Sensors {
   // them. Read from the world once per tick, at the first call.
   bool Touching(int joint) const;
   bool Latched(int joint) const;
+  // The same sensors as one creature of a scene sees them (scene_layout.h):
+  // its joints numbered from 0, as its own controller numbers them.
+  Sensors OfCreature(const CreatureRange& creature) const;
 
  private:
   const CreatureLayout& layout_;
@@ -75,9 +78,14 @@ class Sensors {
   double time_s_;
   const Task* task_;
   std::span<const double> tick_velocities_;
-  void SenseConnectors() const;
-  mutable bool sensed_ = false;
-  mutable std::vector<uint8_t> touching_, latched_;  // by module
+  int first_joint_ = 0;  // of the creature, in the layout's numbering
+  // The connector sensors, read once per tick and shared by its creatures.
+  struct ConnectorReadings {
+    bool sensed = false;
+    std::vector<uint8_t> touching, latched;  // by module
+  };
+  const ConnectorReadings& SenseConnectors() const;
+  std::shared_ptr<ConnectorReadings> readings_ = std::make_shared<ConnectorReadings>();
 };
 
 // Gravity's direction in the world (unit; zero without gravity), the

@@ -177,7 +177,22 @@ CreatureLayout BuildLayout(const Genome& genome, const SimConfig& config, double
     if (tree.parent[i] >= 0)
       layout.joined[i][tree.parent[i]] = layout.joined[tree.parent[i]][i] = true;
   }
+  layout.creatures.push_back({.first_module = 0,
+                              .module_count = n,
+                              .first_joint = 0,
+                              .joint_count = static_cast<int>(layout.joints.size()),
+                              .first_group = 0,
+                              .group_count = layout.group_count});
   return layout;
+}
+
+int CreatureOfModule(const CreatureLayout& layout, int module) {
+  for (size_t c = 0; c < layout.creatures.size(); ++c) {
+    if (layout.creatures[c].HasModule(module))
+      return static_cast<int>(c);
+  }
+  MOLECUBE_CHECK(false, "module {} belongs to no creature of the layout", module);
+  return -1;
 }
 
 }  // namespace molecube::sim

@@ -23,6 +23,10 @@ struct Part {
   int group = 0;
   Eigen::Vector3d module_centre;  // world position at assembly (m)
   MassProperties mass;            // centroid and inertia in world axes at assembly
+  // The module's lattice axes in the world at assembly: the identity, but
+  // for a creature a scene turns (scene_layout.h). Its shape's vertices
+  // (molecube_shape.h, in lattice axes) sit at module_centre + axes * v.
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
 };
 
 struct Joint {
@@ -44,6 +48,17 @@ struct FreeFace {
   bool latches = false;    // a molecube's face latches; a passive cube's is latched onto
 };
 
+// One creature of a scene (scene_layout.h): its modules, joints and groups
+// are these consecutive ranges of the layout's.
+struct CreatureRange {
+  int first_module = 0, module_count = 0;
+  int first_joint = 0, joint_count = 0;
+  int first_group = 0, group_count = 0;
+  bool HasModule(int module) const {
+    return module >= first_module && module < first_module + module_count;
+  }
+};
+
 struct CreatureLayout {
   std::vector<Part> parts;
   std::vector<std::vector<int>> parts_of_module;  // 1 (passive) or 2 (minus, plus)
@@ -61,7 +76,14 @@ struct CreatureLayout {
   std::vector<std::vector<bool>> joined;
   // Every module's free faces, by module then face.
   std::vector<FreeFace> free_faces;
+  // The scene's creatures, in order (one for a lone creature): a task's
+  // scene of several (Task::SceneGenomes) numbers each one's modules,
+  // parts, groups and joints after those of the creatures before it.
+  std::vector<CreatureRange> creatures;
 };
+
+// The creature (index into layout.creatures) that holds the module.
+int CreatureOfModule(const CreatureLayout& layout, int module);
 
 // Places the creature so that its lowest face is `lift` above z = 0,
 // centred on the origin in x and y. Precondition: CheckGenome is OK.

@@ -146,6 +146,7 @@ CreatureBodies BuildCreatureBodies(const CreatureLayout& layout, const SimConfig
     }
     const auto [shape, radius] = found->second;
     Eigen::Isometry3d placement = Eigen::Isometry3d::Identity();
+    placement.linear() = part.axes;
     placement.translation() = part.module_centre;
     const btTransform child = ToBullet(group.frame.inverse() * placement);
     group.shape->addChildShape(child, shape);

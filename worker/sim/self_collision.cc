@@ -33,12 +33,22 @@ SelfCollision::SelfCollision(const CreatureLayout& layout, const std::vector<Par
   moved_.resize(parts_.size());
   world_vertices_.resize(parts_.size());
   world_vertices_step_.assign(parts_.size(), -1);
-  for (int a = 0; creature_pairs && a < static_cast<int>(layout.parts.size()); ++a) {
+  // A scene's creatures (scene_layout.h) always collide with each other.
+  std::vector<int> creature_of_module(layout.parts_of_module.size(), 0);
+  for (size_t c = 0; c < layout.creatures.size(); ++c) {
+    const CreatureRange& range = layout.creatures[c];
+    for (int m = 0; m < range.module_count; ++m)
+      creature_of_module[static_cast<size_t>(range.first_module + m)] = static_cast<int>(c);
+  }
+  for (int a = 0; a < static_cast<int>(layout.parts.size()); ++a) {
     for (int b = a + 1; b < static_cast<int>(layout.parts.size()); ++b) {
       const Part& pa = layout.parts[a];
       const Part& pb = layout.parts[b];
       // Parts of one group never move relative to each other.
       if (pa.group == pb.group || layout.joined[pa.module][pb.module])
+        continue;
+      if (!creature_pairs && creature_of_module[static_cast<size_t>(pa.module)] ==
+                                 creature_of_module[static_cast<size_t>(pb.module)])
         continue;
       Pair pair;
       pair.a = a;

@@ -39,8 +39,9 @@ struct CollisionPart {
 class SelfCollision {
  public:
   // shapes are indexed as layout.parts; body_of_group as layout groups.
-  // creature_pairs: false makes no pair between the creature's own parts
-  // (SimConfig::self_collision off), leaving only those of AddObstacle.
+  // creature_pairs: false makes no pair between a creature's own parts
+  // (SimConfig::self_collision off), leaving those between a scene's
+  // creatures (CreatureLayout::creatures) and those of AddObstacle.
   SelfCollision(const CreatureLayout& layout, const std::vector<PartShape>& shapes,
                 const std::vector<const btCollisionObject*>& body_of_group,
                 btCollisionDispatcher* dispatcher, double contact_threshold, double friction,

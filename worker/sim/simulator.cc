@@ -10,7 +10,9 @@
 #include "common/trials.h"
 #include "common/validity.h"
 #include "worker/sim/controller.h"
+#include "worker/sim/scene_layout.h"
 #include "worker/sim/servo_loop.h"
+#include "worker/sim/weld_parts.h"
 
 namespace molecube::sim {
 
@@ -53,17 +55,51 @@ PreparedCreature Build(const Genome& genome, const SimConfig& trial_config,
                        const TrialPerturbation& perturbation) {
   PreparedCreature creature;
   creature.task = MakeTask(trial_config, perturbation.trial);
-  creature.layout =
-      BuildLayout(genome, trial_config,
-                  kLiftFraction * trial_config.module_size_m + creature.task->StartLift());
-  for (Part& part : creature.layout.parts) {
-    const double scale = perturbation.mass_scales[static_cast<size_t>(part.module)];
-    part.mass.mass *= scale;
-    part.mass.inertia *= scale;
+  creature.genomes = creature.task->SceneGenomes(genome);
+  const double lift = kLiftFraction * trial_config.module_size_m + creature.task->StartLift();
+  std::vector<CreatureLayout> layouts;
+  for (const Genome& one : creature.genomes) {
+    CreatureLayout& layout = layouts.emplace_back(BuildLayout(one, trial_config, lift));
+    // A scene's creatures are one robot's copies under the trial's physics:
+    // each module of each gets its module's mass scale.
+    for (Part& part : layout.parts) {
+      const double scale = perturbation.mass_scales[static_cast<size_t>(part.module)];
+      part.mass.mass *= scale;
+      part.mass.inertia *= scale;
+    }
+  }
+  if (layouts.size() == 1) {
+    creature.layout = std::move(layouts.front());
+  } else {
+    creature.layout = CombineLayouts(layouts, creature.task->Place(layouts));
+    creature.own_layouts = std::move(layouts);
   }
   creature.ground = creature.task->Ground(creature.layout);
   creature.world = BuildWorld(creature.layout, trial_config, creature.ground.get());
   return creature;
+}
+
+// Each creature's own controller, for its own layout.
+std::vector<std::unique_ptr<Controller>> MakeControllers(const PreparedCreature& creature,
+                                                         const SimConfig& config) {
+  std::vector<std::unique_ptr<Controller>> controllers;
+  for (size_t c = 0; c < creature.genomes.size(); ++c)
+    controllers.push_back(MakeController(creature.genomes[c], creature.OwnLayout(c), config));
+  return controllers;
+}
+
+// Every joint's rest angle in the trial: its module's, in its own creature.
+std::vector<double> RestAngles(const CreatureLayout& layout,
+                               const TrialPerturbation& perturbation) {
+  std::vector<double> angles;
+  for (const CreatureRange& creature : layout.creatures) {
+    for (int j = 0; j < creature.joint_count; ++j) {
+      const int module = layout.joints[static_cast<size_t>(creature.first_joint + j)].module;
+      angles.push_back(
+          perturbation.rest_angles_rad[static_cast<size_t>(module - creature.first_module)]);
+    }
+  }
+  return angles;
 }
 
 // Why an evaluation cannot run (a bad genome, config or trial), or "".
@@ -104,12 +140,10 @@ struct Encoders {
 };
 
 // The rest phase's hold: each joint turned towards its trial's rest angle.
-void HoldTargets(const CreatureWorld& world, const std::vector<Joint>& joints,
-                 const TrialPerturbation& perturbation, double max_velocity,
-                 std::vector<double>& targets) {
-  for (size_t j = 0; j < joints.size(); ++j) {
-    const double rest_angle = perturbation.rest_angles_rad[static_cast<size_t>(joints[j].module)];
-    targets[j] = std::clamp(-kHoldGain * (world.JointAngle(static_cast<int>(j)) - rest_angle),
+void HoldTargets(const CreatureWorld& world, const std::vector<double>& rest_angles,
+                 double max_velocity, std::vector<double>& targets) {
+  for (size_t j = 0; j < rest_angles.size(); ++j) {
+    targets[j] = std::clamp(-kHoldGain * (world.JointAngle(static_cast<int>(j)) - rest_angles[j]),
                             -max_velocity, max_velocity);
   }
 }
@@ -129,8 +163,8 @@ void DriveMotors(bool resting, const std::vector<double>& targets, double time_s
 
 // The world's connector events as the result's (docs/reconfiguration.md),
 // with their counts and the pairs of parts welded at the end as metrics.
-void RecordWelds(const CreatureWorld& world, const SimConfig& config, int trial,
-                 std::vector<Metric>* metrics, std::vector<WeldRecord>* welds) {
+void RecordWelds(const CreatureLayout& layout, const CreatureWorld& world, const SimConfig& config,
+                 int trial, std::vector<Metric>* metrics, std::vector<WeldRecord>* welds) {
   const int rest_steps = config.RestSteps();
   int counts[3] = {0, 0, 0};
   for (const WeldEvent& event : world.WeldEvents()) {
@@ -144,29 +178,41 @@ void RecordWelds(const CreatureWorld& world, const SimConfig& config, int trial,
     w.torque_nm = event.torque_nm;
     ++counts[static_cast<int>(event.cause) - 1];  // causes number from 1
   }
-  // The parts: the creature, and each block. Distinct pairs of them welded
-  // now (a weld within the creature, closing a loop, joins no two parts).
-  std::vector<int> blocks;
-  for (const WeldState& weld : world.Welds()) {
-    for (const FaceRef& face : {weld.latching, weld.other})
-      if (face.block >= 0)
-        blocks.push_back(face.block);
-  }
-  std::sort(blocks.begin(), blocks.end());
-  blocks.erase(std::unique(blocks.begin(), blocks.end()), blocks.end());
+  metrics->push_back(
+      {"welds_at_end", static_cast<double>(WeldedPartPairs(layout, world.Welds()).size())});
   metrics->push_back({"captures", static_cast<double>(counts[0])});
   metrics->push_back({"releases", static_cast<double>(counts[1])});
   metrics->push_back({"breaks", static_cast<double>(counts[2])});
-  metrics->push_back({"welds_at_end", static_cast<double>(blocks.size())});
 }
 
-// With connectors: the controller's latch commands at this tick, to the
-// world's molecubes (held until the next tick).
-void DriveLatches(Controller& controller, const Sensors& sensors, const std::vector<Joint>& joints,
-                  std::vector<uint8_t>& latches, CreatureWorld& world) {
-  controller.Latches(sensors, latches);
-  for (size_t j = 0; j < joints.size(); ++j)
-    world.SetLatch(joints[j].module, latches[j] != 0);
+// Every creature's controller at this tick: the motors' targets and, with
+// connectors, the latch commands to the world's molecubes (held until the
+// next tick).
+void Drive(const std::vector<std::unique_ptr<Controller>>& controllers,
+           const CreatureLayout& layout, const Sensors& sensors, bool connectors,
+           std::vector<double>& targets, std::vector<uint8_t>& latches, CreatureWorld& world) {
+  const bool scene = controllers.size() > 1;
+  for (size_t c = 0; c < controllers.size(); ++c) {
+    const CreatureRange& creature = layout.creatures[c];
+    const auto first = static_cast<size_t>(creature.first_joint);
+    const auto count = static_cast<size_t>(creature.joint_count);
+    const std::span<double> own_targets = std::span(targets).subspan(first, count);
+    const std::span<uint8_t> own_latches = std::span(latches).subspan(first, count);
+    if (!scene) {
+      controllers[c]->Targets(sensors, own_targets);
+      if (connectors)
+        controllers[c]->Latches(sensors, own_latches);
+      continue;
+    }
+    const Sensors own = sensors.OfCreature(creature);
+    controllers[c]->Targets(own, own_targets);
+    if (connectors)
+      controllers[c]->Latches(own, own_latches);
+  }
+  if (!connectors)
+    return;
+  for (size_t j = 0; j < latches.size(); ++j)
+    world.SetLatch(layout.joints[j].module, latches[j] != 0);
 }
 
 // The task's score of the world as it ends, its metrics sorted by name.
@@ -174,7 +220,7 @@ void Score(const Task& task, const CreatureLayout& layout, const CreatureWorld& 
            const SimConfig& config, int trial, EvaluationResult* result) {
   TaskScore score = task.Score(layout, world);
   if (config.connectors.enabled)
-    RecordWelds(world, config, trial, &score.metrics, &result->welds);
+    RecordWelds(layout, world, config, trial, &score.metrics, &result->welds);
   std::sort(score.metrics.begin(), score.metrics.end(), [](const Metric& a, const Metric& b) {
     return a.name < b.name;
   });
@@ -223,7 +269,8 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
   const int total_steps = rest_steps + config.MotionSteps();
   const double max_velocity =
       std::max(1.0, GenesOf(config.controller).MaxTargetVelocity(config.controller));
-  const std::unique_ptr<Controller> controller = MakeController(genome, creature.layout, config);
+  const std::vector<std::unique_ptr<Controller>> controllers = MakeControllers(creature, config);
+  const std::vector<double> rest_angles = RestAngles(creature.layout, perturbation);
   std::vector<double> targets(joints.size(), 0.0);
   const Eigen::Vector3d gravity_direction = GravityDirection(config);
 
@@ -248,14 +295,13 @@ EvaluationResult Evaluate(const Genome& genome, const SimConfig& nominal, int tr
     if (phase_step % steps_per_tick == 0) {
       encoders.Read(world, step, config.time_step_s);
       if (resting) {
-        HoldTargets(world, joints, perturbation, max_velocity, targets);
+        HoldTargets(world, rest_angles, max_velocity, targets);
       } else {
         const int tick = phase_step / steps_per_tick;  // of the motion phase
         const Sensors sensors(creature.layout, world, gravity_direction, tick * control_period_s,
                               &task, encoders.velocities);
-        controller->Targets(sensors, targets);
-        if (config.connectors.enabled)
-          DriveLatches(*controller, sensors, joints, latches, world);
+        Drive(controllers, creature.layout, sensors, config.connectors.enabled, targets, latches,
+              world);
       }
     }
     DriveMotors(resting, targets, config.time_step_s, servo, world);

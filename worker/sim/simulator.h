@@ -35,7 +35,14 @@ EvaluationResult EvaluateTrials(const Genome& genome, const SimConfig& config);
 // bodies come at the end of the rest phase (Task::Begin). Precondition: the
 // genome is valid.
 struct PreparedCreature {
+  // The scene's creatures (Task::SceneGenomes): one, or several as one
+  // layout (scene_layout.h), with each one's own layout beside it.
+  std::vector<Genome> genomes;
   CreatureLayout layout;
+  std::vector<CreatureLayout> own_layouts;  // empty for a lone creature
+  const CreatureLayout& OwnLayout(size_t creature) const {
+    return own_layouts.empty() ? layout : own_layouts[creature];
+  }
   std::shared_ptr<const GroundSurface> ground;  // the task's; null: the plane z = 0
   std::unique_ptr<CreatureWorld> world;         // (goes before the ground it points at)
   std::unique_ptr<Task> task;

@@ -18,8 +18,10 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "common/evaluation.h"
+#include "common/genome.h"
 #include "common/sim_config.h"
 #include "worker/sim/creature_layout.h"
 #include "worker/sim/creature_world.h"
@@ -44,6 +46,17 @@ class Task {
   virtual std::shared_ptr<const GroundSurface> Ground(const CreatureLayout& layout) {
     (void)layout;
     return nullptr;
+  }
+  // The creatures of the task's scene, in order: the genome under test
+  // alone (the default), or several, copies of it or genomes the config
+  // gives. Called once, before any layout is built.
+  virtual std::vector<Genome> SceneGenomes(const Genome& tested) const { return {tested}; }
+  // Where each of the scene's creatures stands, one pose per layout (each
+  // as BuildLayout places a lone creature: centred on the origin, its
+  // lowest face at the start height), for a scene of two or more; a rigid
+  // transform of the world, which must keep each creature above the ground.
+  virtual std::vector<Eigen::Isometry3d> Place(const std::vector<CreatureLayout>& layouts) const {
+    return std::vector<Eigen::Isometry3d>(layouts.size(), Eigen::Isometry3d::Identity());
   }
   // At the end of the rest phase (before the first motion step): note the
   // start, add the task's bodies to the world.
@@ -73,6 +86,9 @@ class Task {
   virtual double ScoreSoFar(const CreatureLayout& layout, const CreatureWorld& world) const {
     return Score(layout, world).fitness;
   }
+  // The stage the task is in now, after any motion step, for the viewer's
+  // overlay: "" for a task of one stage (all but ASSEMBLE).
+  virtual std::string Stage() const { return ""; }
   // A point the viewer marks, once begun (world, m): TARGET's target,
   // PUSH's box's centre where it was placed.
   virtual std::optional<Eigen::Vector3d> Marker() const { return std::nullopt; }

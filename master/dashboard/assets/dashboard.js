@@ -249,9 +249,22 @@ function buildScene(replay) {
     const material = new THREE.MeshLambertMaterial({ color: new THREE.Color(r / 255, g / 255, b / 255) });
     groups[part.group].add(new THREE.Mesh(geometry, material));
   }
+  // With connectors: each face that is ever welded, a green square on its
+  // group or box, shown while its weld holds.
+  const welded = (replay.connector_faces || []).map(face => {
+    const geometry = new THREE.BufferGeometry();
+    const c = face.corners.map(v => v * replay.position_unit_m);
+    const quad = [0, 1, 2, 0, 2, 3].flatMap(i => c.slice(3 * i, 3 * i + 3));
+    geometry.setAttribute('position', new THREE.Float32BufferAttribute(quad, 3));
+    const square = new THREE.Mesh(geometry, new THREE.MeshBasicMaterial(
+      { color: 0x46c83c, side: THREE.DoubleSide }));
+    square.visible = false;
+    (face.group !== undefined ? groups[face.group] : boxes[face.box]).add(square);
+    return square;
+  });
   const camera = new THREE.PerspectiveCamera(40, container.clientWidth / container.clientHeight, 0.01, 100);
   camera.up.set(0, 0, 1);
-  return { renderer, scene, world, camera, groups, boxes, size };
+  return { renderer, scene, world, camera, groups, boxes, size, welded };
 }
 
 // A task's terrain (replay.scene.terrain): its heights on a square grid.
@@ -285,10 +298,38 @@ function showFrame(view, replay, index) {
     view.boxes[b].position.set(p[0] * m, p[1] * m, p[2] * m);
     view.boxes[b].quaternion.set(p[3] * u, p[4] * u, p[5] * u, p[6] * u);
   });
+  const shown = new Set(frame.welded || []);
+  view.welded.forEach((square, i) => { square.visible = shown.has(i); });
+  $('replay').dataset.welded = String(shown.size);
+  $('replay-stage').textContent = frame.stage ? 'stage: ' + frame.stage : '';
+  const cursor = $('replay-timeline').querySelector('.cursor');
+  if (cursor) {
+    const motion = frame.t - replay.rest_seconds;
+    cursor.style.left = (100 * Math.min(1, Math.max(0, motion / replay.motion_seconds))) + '%';
+  }
   const com = view.world.localToWorld(new THREE.Vector3(...frame.com.map(v => v * m)));
   view.camera.position.set(com.x + 8 * view.size, com.y - 10 * view.size, com.z + 6 * view.size);
   view.camera.lookAt(com);
   view.renderer.render(view.scene, view.camera);
+}
+
+// With connectors: the motion phase as a bar, with a mark at each capture,
+// release and break of the replayed trial, and a cursor at the frame's time.
+function showTimeline(replay) {
+  const timeline = $('replay-timeline');
+  timeline.replaceChildren();
+  timeline.hidden = !replay.motion_seconds;
+  if (timeline.hidden) return;
+  for (const w of (replay.welds || []).filter(w => w.trial === replay.trial)) {
+    const mark = document.createElement('span');
+    mark.className = w.cause;
+    mark.title = w.cause + ' at ' + w.time_s.toFixed(2) + ' s';
+    mark.style.left = (100 * w.time_s / replay.motion_seconds) + '%';
+    timeline.appendChild(mark);
+  }
+  const cursor = document.createElement('span');
+  cursor.className = 'cursor';
+  timeline.appendChild(cursor);
 }
 
 async function playReplay() {
@@ -311,6 +352,7 @@ async function playReplay() {
     (replay.upright_from_world && replay.upright_from_world.ground_tilt_deg > 0
       ? ', on a ' + replay.upright_from_world.ground_tilt_deg.toFixed(2) + '° slope' : '');
   $('replay').dataset.matches = String(replay.matches_stored);
+  showTimeline(replay);
   const seconds = replay.frames.length ? replay.frames[replay.frames.length - 1].t : 0;
   const start = performance.now();
   const step = () => {

@@ -62,8 +62,11 @@ Recording Record(const Genome& genome, const SimConfig& config, int trial) {
           if (static_cast<int>(recording.box_sizes.size()) <= b)
             recording.box_sizes.push_back(world.BoxSize(b));
         }
+        for (const sim::WeldState& weld : world.Welds())
+          frame.welded_faces.insert(frame.welded_faces.end(), {weld.latching, weld.other});
         if (step >= rest_steps) {
           frame.fitness_so_far = task.ScoreSoFar(recording.layout, world);
+          frame.stage = task.Stage();
           if (!recording.marker)
             recording.marker = task.Marker();
         }

@@ -6,6 +6,7 @@
 
 #include <memory>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -23,6 +24,9 @@ struct Frame {
   Eigen::Vector3d com;                         // world (m)
   std::vector<Eigen::Isometry3d> box_poses;    // the task's boxes (box frame -> world)
   double fitness_so_far = 0.0;                 // Task::ScoreSoFar; 0 while resting
+  // With connectors: both faces of every weld that holds (docs/reconfiguration.md).
+  std::vector<WeldFace> welded_faces;
+  std::string stage;  // Task::Stage; "" while resting and for a task of one stage
 };
 
 struct Recording {

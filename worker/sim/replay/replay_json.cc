@@ -91,6 +91,34 @@ nlohmann::json UprightJson(const Recording& recording) {
           {"ground_tilt_azimuth_deg", trial_config.ground_tilt_azimuth_deg}};
 }
 
+// Every face that is ever welded in the recording, once: its body (a
+// group, or a box) and its square's corners in that body's frame, in
+// position units (scene.h's FaceSquare); and the index of each face.
+struct ConnectorFaces {
+  nlohmann::json squares = nlohmann::json::array();
+  std::vector<std::pair<WeldFace, int>> index;
+  int Of(const Recording& recording, const WeldFace& face) {
+    for (const auto& [known, i] : index) {
+      if (known.module == face.module && known.face == face.face && known.block == face.block)
+        return i;
+    }
+    const FaceSquare square = ConnectorSquare(recording.layout, recording.box_sizes, face,
+                                              recording.config.module_size_m);
+    std::vector<int64_t> corners;
+    for (const Eigen::Vector3d& corner : square.corners) {
+      // Just outside the face, so that the part's own face does not hide it.
+      const Eigen::Vector3d p = corner + 0.01 * recording.config.module_size_m * square.normal;
+      for (int axis = 0; axis < 3; ++axis)
+        corners.push_back(InUnits(p[axis], kPositionUnit));
+    }
+    nlohmann::json entry = {{"corners", corners}};
+    entry[square.group >= 0 ? "group" : "box"] = square.group >= 0 ? square.group : square.box;
+    squares.push_back(entry);
+    index.emplace_back(face, static_cast<int>(index.size()));
+    return index.back().second;
+  }
+};
+
 }  // namespace
 
 nlohmann::json ReplayJson(const Recording& recording, int frames_per_second) {
@@ -99,6 +127,8 @@ nlohmann::json ReplayJson(const Recording& recording, int frames_per_second) {
       std::max(1, static_cast<int>(std::lround(1.0 / (std::max(1, frames_per_second) * dt))));
   nlohmann::json frames = nlohmann::json::array();
   const int count = static_cast<int>(recording.frames.size());
+  const bool connectors = recording.config.connectors.enabled;
+  ConnectorFaces faces;
   for (int f = every - 1; f < count; f += every) {
     const Frame& frame = recording.frames[static_cast<size_t>(f)];
     nlohmann::json poses = nlohmann::json::array();
@@ -114,6 +144,14 @@ nlohmann::json ReplayJson(const Recording& recording, int frames_per_second) {
                        {InUnits(frame.com.x(), kPoseUnit), InUnits(frame.com.y(), kPoseUnit),
                         InUnits(frame.com.z(), kPoseUnit)}},
                       {"poses", poses}});
+    if (connectors) {
+      std::vector<int> welded;
+      for (const WeldFace& face : frame.welded_faces)
+        welded.push_back(faces.Of(recording, face));
+      frames.back()["welded"] = welded;
+    }
+    if (!frame.stage.empty())
+      frames.back()["stage"] = frame.stage;
   }
   nlohmann::json replay = {{"format", kReplayFormat},
                            {"position_unit_m", kPositionUnit},
@@ -133,8 +171,12 @@ nlohmann::json ReplayJson(const Recording& recording, int frames_per_second) {
                            {"frames", frames}};
   // With connectors: the trial's captures, releases and breaks, their
   // times in seconds of the motion phase (docs/reconfiguration.md).
-  if (recording.config.connectors.enabled)
+  // Each frame's welded faces index connector_faces.
+  if (connectors) {
     replay["welds"] = WeldsJson(recording.result.welds);
+    replay["connector_faces"] = faces.squares;
+    replay["motion_seconds"] = recording.config.motion_s;
+  }
   return replay;
 }
 

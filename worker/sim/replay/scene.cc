@@ -1,8 +1,12 @@
 #include "worker/sim/replay/scene.h"
 
+#include <algorithm>
+
 #include <Eigen/Geometry>
 #include <LinearMath/btConvexHullComputer.h>
 
+#include "common/check.h"
+#include "common/lattice.h"
 #include "worker/sim/molecube_shape.h"
 
 namespace molecube::replay {
@@ -58,7 +62,7 @@ std::vector<PartMesh> BuildMeshes(const sim::CreatureLayout& layout, double modu
                                 part.kind == sim::PartKind::kPlusHalf ? Half::kPlus : Half::kMinus,
                                 module_size);
     for (Eigen::Vector3d& v : vertices)
-      v += part.module_centre;
+      v = part.module_centre + part.axes * v;
     PartMesh mesh;
     mesh.group = part.group;
     mesh.colour = part.kind == sim::PartKind::kPassiveCube ? kPassiveColour
@@ -68,6 +72,44 @@ std::vector<PartMesh> BuildMeshes(const sim::CreatureLayout& layout, double modu
     meshes.push_back(std::move(mesh));
   }
   return meshes;
+}
+
+FaceSquare ConnectorSquare(const sim::CreatureLayout& layout,
+                           const std::vector<Eigen::Vector3d>& box_sizes, const WeldFace& face,
+                           double module_size) {
+  // The square's half side: 0.4 of a module, inside the face's edges.
+  constexpr double kHalfSide = 0.4;
+  const IntVec3 d = FaceDirection(face.face);
+  const Eigen::Vector3d lattice_normal(d[0], d[1], d[2]);
+  // The two lattice axes across the face.
+  const Eigen::Vector3d u =
+      lattice_normal.x() != 0 ? Eigen::Vector3d::UnitY() : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d v = lattice_normal.cross(u);
+  FaceSquare square;
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d centre, half_extent = Eigen::Vector3d::Constant(module_size / 2);
+  if (face.block >= 0) {
+    square.box = face.block;
+    half_extent = box_sizes.at(static_cast<size_t>(face.block)) / 2;
+    centre = lattice_normal.cwiseProduct(half_extent);
+  } else {
+    const auto found = std::find_if(layout.free_faces.begin(), layout.free_faces.end(),
+                                    [&](const sim::FreeFace& f) {
+                                      return f.module == face.module && f.face == face.face;
+                                    });
+    MOLECUBE_CHECK(found != layout.free_faces.end(), "module {} has no free face {}", face.module,
+                   face.face);
+    square.group = found->group;
+    centre = found->centre;
+    const sim::Part& part = layout.parts[static_cast<size_t>(
+        layout.parts_of_module[static_cast<size_t>(face.module)][0])];
+    axes = part.axes;
+  }
+  const Eigen::Vector3d a = axes * u * (2 * kHalfSide * u.cwiseAbs().dot(half_extent));
+  const Eigen::Vector3d b = axes * v * (2 * kHalfSide * v.cwiseAbs().dot(half_extent));
+  square.normal = axes * lattice_normal;
+  square.corners = {centre - a - b, centre + a - b, centre + a + b, centre - a + b};
+  return square;
 }
 
 }  // namespace molecube::replay

@@ -8,6 +8,7 @@
 
 #include <Eigen/Core>
 
+#include "common/evaluation.h"
 #include "worker/sim/creature_layout.h"
 
 namespace molecube::replay {
@@ -31,6 +32,23 @@ struct PartMesh {
   std::vector<std::vector<Eigen::Vector3d>> faces;  // the hull's polygons, for outlines
 };
 
+inline constexpr Rgb kWeldColour{70, 200, 60};  // green: a welded face
+
 std::vector<PartMesh> BuildMeshes(const sim::CreatureLayout& layout, double module_size);
+
+// A connector face for drawing (docs/reconfiguration.md): a square a little
+// inside the face's edges, in its body's frame, the frame its pose maps to
+// the world (a group's: assembly-time world coordinates; a box's: its own).
+struct FaceSquare {
+  int group = -1;                          // the creature's rigid group that carries it, or -1
+  int box = -1;                            // else the task's box
+  std::array<Eigen::Vector3d, 4> corners;  // in order around the square
+  Eigen::Vector3d normal;                  // outward
+};
+// box_sizes: the task's boxes' edge lengths (m). Precondition: the face is
+// a free face of the layout's modules, or a face of one of the boxes.
+FaceSquare ConnectorSquare(const sim::CreatureLayout& layout,
+                           const std::vector<Eigen::Vector3d>& box_sizes, const WeldFace& face,
+                           double module_size);
 
 }  // namespace molecube::replay

@@ -1,6 +1,7 @@
 // CreatureWorld in reduced coordinates (ArticulatedTree): the creature is
-// one tree, rooted at its central group, with a revolute joint per molecube; each
-// box of a task is a tree of one body. Nothing holds the hinges together,
+// one tree, rooted at its central group, with a revolute joint per molecube
+// (a scene of several creatures is one tree each); each box of a task is a
+// tree of one body. Nothing holds the hinges together,
 // since they cannot come apart, and every contact and motor row is solved
 // against the tree's mass, not one body's: a row's effective mass is
 // 1 / (J M⁻¹ Jᵀ), with M the joint-space mass matrix, factorised once per
@@ -119,13 +120,15 @@ Rooting RootedAt(const Links& links, int root) {
   return rooting;
 }
 
-// Rooted at the group with the smallest sum of depths (the lowest index
-// among equals). The dynamics do not depend on the root (every row's
-// J M⁻¹ Jᵀ is the same in any coordinates), but a row's coordinates are its
-// body's path to the root, and every part of the solve costs their number:
-// from the centre the paths are shortest.
+// Each tree of the layout (one per creature of a scene) rooted at its group
+// with the smallest sum of depths (the lowest index among equals), the
+// trees in the order of their lowest groups. The dynamics do not depend on
+// the root (every row's J M⁻¹ Jᵀ is the same in any coordinates), but a
+// row's coordinates are its body's path to the root, and every part of the
+// solve costs their number: from the centre the paths are shortest.
 Rooting CentreRooting(const CreatureLayout& layout) {
-  Links links(static_cast<size_t>(layout.group_count));
+  const auto count = static_cast<size_t>(layout.group_count);
+  Links links(count);
   for (size_t j = 0; j < layout.joints.size(); ++j) {
     const Joint& joint = layout.joints[j];
     links[static_cast<size_t>(joint.minus_group)].emplace_back(joint.plus_group,
@@ -133,13 +136,33 @@ Rooting CentreRooting(const CreatureLayout& layout) {
     links[static_cast<size_t>(joint.plus_group)].emplace_back(joint.minus_group,
                                                               static_cast<int>(j));
   }
-  Rooting best = RootedAt(links, 0);
-  for (int g = 1; g < layout.group_count; ++g) {
-    Rooting candidate = RootedAt(links, g);
-    if (candidate.depth_sum < best.depth_sum)
-      best = std::move(candidate);
+  Rooting forest;
+  forest.parent.assign(count, -1);
+  forest.parent_joint.assign(count, -1);
+  std::vector<bool> rooted(count, false);
+  for (size_t first = 0; first < count; ++first) {
+    if (rooted[first])
+      continue;
+    Rooting best = RootedAt(links, static_cast<int>(first));
+    std::vector<int> tree = best.order;
+    std::sort(tree.begin(), tree.end());
+    for (int g : tree) {
+      if (g == static_cast<int>(first))
+        continue;
+      Rooting candidate = RootedAt(links, g);
+      if (candidate.depth_sum < best.depth_sum)
+        best = std::move(candidate);
+    }
+    for (int g : best.order) {
+      const auto k = static_cast<size_t>(g);
+      rooted[k] = true;
+      forest.order.push_back(g);
+      forest.parent[k] = best.parent[k];
+      forest.parent_joint[k] = best.parent_joint[k];
+    }
+    forest.depth_sum += best.depth_sum;
   }
-  return best;
+  return forest;
 }
 
 class ArticulatedWorld final : public CreatureWorld {
@@ -159,7 +182,7 @@ class ArticulatedWorld final : public CreatureWorld {
       const GroupBody& group = groups[static_cast<size_t>(g_index)];
       const int parent = rooting.parent[static_cast<size_t>(g_index)];
       int body = 0;
-      if (parent < 0) {
+      if (parent < 0) {  // a creature's root
         body = tree_.AddRoot(group.mass, group.principal_inertia, group.frame);
       } else {
         const Joint& joint =
@@ -368,8 +391,12 @@ class ArticulatedWorld final : public CreatureWorld {
     angular << Eigen::Matrix3d::Zero(), arm * Eigen::Matrix3d::Identity();
     for (const Connectors::Weld& weld : connectors_->welds()) {
       const int a = weld.body_a, b = weld.body_b;
+      // Pressed together, the faces carry the load themselves (the impulse
+      // on the latching body away from the other), and resist tipping at
+      // half a module's lever.
       const int w = solver_.AddWeld(1.0 / tree_.Mass(a) + 1.0 / tree_.Mass(b),
-                                    spec.break_force_n * h, spec.break_torque_nm * h, arm);
+                                    spec.break_force_n * h, spec.break_torque_nm * h, arm,
+                                    -connectors_->LatchingNormal(weld, Poses()), arm / 2);
       Support(Path(a), Path(b), &support_);
       for (int half = 0; half < 2; ++half) {
         const Eigen::Matrix<double, 6, 3>& weights = half == 0 ? linear : angular;
@@ -416,8 +443,11 @@ class ArticulatedWorld final : public CreatureWorld {
             solver_.WeldRow(static_cast<int>(w), k).impulse * (k < 3 ? 1.0 : config_.module_size_m);
         welds[w].impulse[static_cast<size_t>(k)] = impulse(k);
       }
-      if (solver_.WeldAtLimit(static_cast<int>(w)))
-        connectors_->Break(steps_, w, impulse.head<3>().norm() / h, impulse.tail<3>().norm() / h);
+      if (solver_.WeldAtLimit(static_cast<int>(w))) {
+        const Eigen::Vector3d press = -connectors_->LatchingNormal(welds[w], Poses());
+        connectors_->Break(steps_, w, RowSolver::Loaded(impulse.head<3>(), press).norm() / h,
+                           impulse.tail<3>().norm() / h);
+      }
     }
   }
 

@@ -73,7 +73,7 @@ BoxBody PlaceBox(const CreatureLayout& layout, const CreatureWorld& world,
     const Eigen::Isometry3d pose = world.Group(part.group).pose;
     const int orientation = layout.orientation_of_module[static_cast<size_t>(part.module)];
     for (const Eigen::Vector3d& v : ShrunkPartVertices(part.kind, orientation, s, 0.0)) {
-      const Eigen::Vector3d w = pose * (part.module_centre + v);
+      const Eigen::Vector3d w = pose * (part.module_centre + part.axes * v);
       min_x = std::min(min_x, w.x());
       max_x = std::max(max_x, w.x());
       max_y = std::max(max_y, w.y());
