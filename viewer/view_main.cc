@@ -18,6 +18,8 @@ int main(int argc, char** argv) {
       "the fitness it saw (compared bit for bit with the stored one for a run's creature).\n"
       "Orange and blue: the two halves of each molecube; grey: passive cubes; green cross: the\n"
       "start position; red: the path of the centre of mass. The grid is in module lengths.\n"
+      "With connectors: green squares are welded faces, and the bar along the bottom marks\n"
+      "each capture (green), release (blue) and break (red) in the motion phase.\n"
       "Headless (--png, --frames, --gif, --mp4): no window; needs an X display, e.g. xvfb-run "
       "-a.\n"
       "Exit codes: 0 shown (and the fitness matches); 1 the fitness differs, the creature is\n"

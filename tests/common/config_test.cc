@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include "common/proto_codec.h"
+#include "common/tasks/assemble_spec.h"
 #include "common/text_format.h"
 
 namespace molecube {
@@ -91,6 +92,41 @@ TEST(SimConfig, ConnectorsAreOffByDefaultReadBoundedAndOnlyArticulated) {
       ErrorOf("representation: \"RIGID_GROUPS\" connectors { enabled: true }");
   EXPECT_NE(rigid.find("connectors.enabled needs representation ARTICULATED"), std::string::npos)
       << rigid;
+}
+
+TEST(SimConfig, AssembleIsReadBoundedAndNeedsConnectors) {
+  const SimConfig c = ParseSimConfig(
+      "connectors { enabled: true } task { type: \"ASSEMBLE\" assemble { copies: 3 "
+      "gap_modules: 1.5 weld_weight: 20 hold_weight: 5 } }",
+      "x");
+  const AssembleSpec& a = c.task.Get<AssembleSpec>();
+  EXPECT_EQ(a.copies, 3);
+  EXPECT_EQ(a.gap_modules, 1.5);
+  EXPECT_EQ(a.weld_weight, 20);
+  EXPECT_EQ(a.hold_weight, 5);
+  EXPECT_EQ(SimConfigFromProto(SimConfigToProto(c)), c);
+  EXPECT_EQ(SimConfigError(c), "");
+  const AssembleSpec defaults =
+      ParseSimConfig("connectors { enabled: true } task { type: \"ASSEMBLE\" }", "x")
+          .task.Get<AssembleSpec>();
+  EXPECT_EQ(defaults, AssembleSpec{});
+  EXPECT_EQ(defaults.copies, 2);
+  // Without connectors nothing could weld: refused, saying what to set.
+  const std::string off = ErrorOf("task { type: \"ASSEMBLE\" }");
+  EXPECT_NE(off.find("needs connectors"), std::string::npos) << off;
+  EXPECT_NE(off.find("connectors { enabled: true }"), std::string::npos) << off;
+  for (const auto& [field, bad] : {std::pair{"copies", "1"},
+                                   {"copies", "9"},
+                                   {"gap_modules", "-1"},
+                                   {"weld_weight", "0.5"},
+                                   {"hold_weight", "-1"}}) {
+    const std::string text = fmt::format(
+        "connectors {{ enabled: true }} task {{ type: \"ASSEMBLE\" assemble {{ {}: {} }} }}", field,
+        bad);
+    EXPECT_NE(ErrorOf(text).find(fmt::format("task.assemble.{} = {}", field, bad)),
+              std::string::npos)
+        << ErrorOf(text);
+  }
 }
 
 TEST(SimConfig, ControlAndMotorSettingsAreReadAndBounded) {

@@ -10,6 +10,7 @@
 #include <cctype>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <numbers>
 #include <set>
@@ -17,14 +18,17 @@
 
 #include <gtest/gtest.h>
 
+#include "common/directive.h"
 #include "common/genome_file.h"
 #include "common/proto_codec.h"
 #include "common/random_creature.h"
 #include "common/representations/articulated_spec.h"
 #include "common/representations/rigid_groups_spec.h"
 #include "common/rng.h"
+#include "common/tasks/assemble_spec.h"
 #include "tests/worker/kind_files.h"
 #include "worker/sim/controller.h"
+#include "worker/sim/group_bodies.h"
 #include "worker/sim/simulator.h"
 #include "worker/sim/tasks/locomotion_task.h"
 #include "worker/sim/tasks/push_task.h"
@@ -585,6 +589,144 @@ TEST(TaskSettings, EveryTaskRoundTripsThroughTheSchema) {
 // The kinds register themselves from objects nothing references; they are
 // linked whole (common/ and worker/CMakeLists.txt), so a program has them
 // all: each settings kind, and the runtime of each.
+// The metric of this name in a result.
+double MetricOf(const EvaluationResult& result, const std::string& name) {
+  for (const Metric& m : result.metrics) {
+    if (m.name == name)
+      return m.value;
+  }
+  ADD_FAILURE() << "no metric " << name;
+  return 0;
+}
+
+SimConfig AssembleConfig() {
+  SimConfig config = WithTask("ASSEMBLE");
+  config.connectors.enabled = true;
+  config.motion_s = 8;
+  return config;
+}
+
+TEST(Assemble, TwoCopiesStartFaceToFaceTheirPartsTheGapApart) {
+  const SimConfig config = AssembleConfig();
+  const double s = config.module_size_m;
+  RandomCreatureOptions options;
+  options.limits = config.Limits();
+  Rng rng(41);
+  for (int i = 0; i < 12; ++i) {
+    const Genome genome = RandomCreature(2 + i % 9, options, rng);
+    const PreparedCreature scene = Prepare(genome, config);
+    ASSERT_EQ(scene.layout.creatures.size(), 2U);
+    ASSERT_EQ(scene.genomes.size(), 2U);
+    std::vector<std::vector<Eigen::Vector3d>> corners(2);
+    for (const Part& part : scene.layout.parts) {
+      const int c = CreatureOfModule(scene.layout, part.module);
+      const int orientation = scene.layout.orientation_of_module[static_cast<size_t>(part.module)];
+      for (const Eigen::Vector3d& v : ShrunkPartVertices(part.kind, orientation, s, 0.0))
+        corners[static_cast<size_t>(c)].push_back(part.module_centre + part.axes * v);
+    }
+    double nearest = std::numeric_limits<double>::infinity();
+    Eigen::Vector2d mean[2] = {Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero()};
+    for (int c = 0; c < 2; ++c) {
+      for (const Eigen::Vector3d& p : corners[static_cast<size_t>(c)])
+        mean[c] += p.head<2>() / static_cast<double>(corners[static_cast<size_t>(c)].size());
+    }
+    for (const Eigen::Vector3d& a : corners[0]) {
+      for (const Eigen::Vector3d& b : corners[1])
+        nearest = std::min(nearest, (a - b).head<2>().norm());
+    }
+    // At least the gap between the footprints (circles about each copy's
+    // axis), which the parts themselves leave more of.
+    EXPECT_GE(nearest, 2 * s - 1e-9) << "creature " << i;
+    // The second stands ahead (+y) of the first, turned to face it.
+    EXPECT_GT(mean[1].y(), mean[0].y());
+    EXPECT_NEAR(scene.layout.joints.size(), 2 * scene.OwnLayout(0).joints.size(), 0);
+    for (size_t j = 0; j < scene.OwnLayout(1).joints.size(); ++j) {
+      const Eigen::Vector3d& own = scene.OwnLayout(1).joints[j].axis;
+      const Eigen::Vector3d& turned =
+          scene.layout.joints[scene.OwnLayout(0).joints.size() + j].axis;
+      EXPECT_LT((turned - Eigen::Vector3d(-own.x(), -own.y(), own.z())).norm(), 1e-12);
+    }
+  }
+}
+
+TEST(Assemble, ItsFitnessIsItsStagesRepeatableBitForBit) {
+  SimConfig config = AssembleConfig();
+  // Footprints touching, so that random creatures weld often enough.
+  AssembleSpec spec;
+  spec.gap_modules = 0;
+  config.task = TaskChoice::Of(spec);
+  RandomCreatureOptions options;
+  options.limits = config.Limits();
+  Rng rng(5);
+  int welded = 0;
+  for (int i = 0; i < 24; ++i) {
+    const Genome genome = RandomCreature(3 + i % 6, options, rng);
+    const EvaluationResult a = Evaluate(genome, config), b = Evaluate(genome, config);
+    ASSERT_EQ(a.status, EvalStatus::kOk) << a.reason;
+    EXPECT_TRUE(a.SameOutcome(b)) << "creature " << i;
+    const double approach = MetricOf(a, "approach"), pairs = MetricOf(a, "pairs_welded_max");
+    const double held = MetricOf(a, "group_held_s"), forward = MetricOf(a, "group_forward_modules");
+    EXPECT_DOUBLE_EQ(a.fitness, approach + spec.weld_weight * pairs +
+                                    spec.hold_weight * held / config.motion_s + forward);
+    EXPECT_GE(forward, 0);
+    EXPECT_LE(held, config.motion_s);
+    if (pairs == 0) {
+      EXPECT_LT(approach, 1);
+      EXPECT_GE(approach, 0);
+      EXPECT_EQ(MetricOf(a, "group_formed_s"), -1);
+      EXPECT_EQ(held, 0);
+    } else {
+      ++welded;
+      EXPECT_EQ(pairs, 1);  // two copies make one pair
+      EXPECT_EQ(approach, 1);
+      EXPECT_EQ(MetricOf(a, "group_copies"), 2);
+      EXPECT_GE(MetricOf(a, "captures"), 1);
+      // The robot formed at its first capture, as its event says.
+      double first_capture = config.motion_s;
+      for (const WeldRecord& w : a.welds) {
+        if (w.cause == WeldRecord::Cause::kCapture)
+          first_capture = std::min(first_capture, w.time_s);
+      }
+      EXPECT_NEAR(MetricOf(a, "group_formed_s"), first_capture, 1e-9);
+    }
+    EXPECT_LE(MetricOf(a, "welds_at_end"), pairs);
+  }
+  std::printf("[figure] %d of 24 random creatures welded to their copy\n", welded);
+}
+
+// A still chain of five molecubes along y, latching from the first tick:
+// two copies stand nose to nose, their front faces 0.1 module apart with the
+// footprints touching, and weld at once, and hold for the whole motion.
+TEST(Assemble, TwoStillChainsWeldAtOnceAndHoldToTheEnd) {
+  SimConfig config = AssembleConfig();
+  AssembleSpec spec;
+  spec.gap_modules = 0;
+  config.task = TaskChoice::Of(spec);
+  Gene still = SineGene({{0, 0, 0}, {0, 0, 0}});
+  still.push_back(0);                      // the latch window opens at once
+  still.push_back(kLatchWindowSteps - 1);  // and stays open
+  Genome chain;
+  for (int i = 0; i < 5; ++i)
+    chain.modules.push_back(
+        Module{ModuleType::kMolecube, 0, static_cast<uint8_t>(i < 4 ? 1 << kFront : 0), still});
+  const EvaluationResult r = Evaluate(chain, config);
+  ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
+  ASSERT_GE(r.welds.size(), 1U);
+  EXPECT_EQ(r.welds[0].cause, WeldRecord::Cause::kCapture);
+  EXPECT_EQ(r.welds[0].time_s, 0.0);
+  // Copy 0's front face welds to copy 1's (its modules numbered after).
+  EXPECT_EQ(r.welds[0].latching.face, kFront);
+  EXPECT_EQ(r.welds[0].other.face, kFront);
+  EXPECT_LT(r.welds[0].latching.module, 5);
+  EXPECT_GE(r.welds[0].other.module, 5);
+  EXPECT_EQ(MetricOf(r, "pairs_welded_max"), 1);
+  EXPECT_EQ(MetricOf(r, "welds_at_end"), 1);
+  EXPECT_EQ(MetricOf(r, "group_formed_s"), 0);
+  EXPECT_NEAR(MetricOf(r, "group_held_s"), config.motion_s, 1e-9);
+  // Still: it walks nowhere, so its fitness is the weld's and the hold's.
+  EXPECT_NEAR(r.fitness, 1 + spec.weld_weight + spec.hold_weight, 0.01);
+}
+
 TEST(Tasks, EveryBuiltInTaskIsRegisteredWithItsRuntime) {
   // Tests of this binary register kinds of their own, named TEST_*.
   std::vector<std::string> built_in;

@@ -68,6 +68,12 @@ std::vector<PartMesh> BuildMeshes(const sim::CreatureLayout& layout, double modu
     mesh.colour = part.kind == sim::PartKind::kPassiveCube ? kPassiveColour
                   : part.kind == sim::PartKind::kPlusHalf  ? kPlusHalfColour
                                                            : kMinusHalfColour;
+    // A scene's creatures alternate between full and pale colours, so that
+    // two copies side by side can be told apart.
+    if (layout.creatures.size() > 1 && CreatureOfModule(layout, part.module) % 2 == 1) {
+      for (unsigned char& c : mesh.colour)
+        c = static_cast<unsigned char>(c + (255 - c) * kPaleShare);
+    }
     BuildHull(vertices, &mesh);
     meshes.push_back(std::move(mesh));
   }
@@ -77,8 +83,9 @@ std::vector<PartMesh> BuildMeshes(const sim::CreatureLayout& layout, double modu
 FaceSquare ConnectorSquare(const sim::CreatureLayout& layout,
                            const std::vector<Eigen::Vector3d>& box_sizes, const WeldFace& face,
                            double module_size) {
-  // The square's half side: 0.4 of a module, inside the face's edges.
-  constexpr double kHalfSide = 0.4;
+  // The square's half side: 0.6 of a module, beyond the face's edges, so
+  // that between two welded faces pressed together it shows as a rim.
+  constexpr double kHalfSide = 0.6;
   const IntVec3 d = FaceDirection(face.face);
   const Eigen::Vector3d lattice_normal(d[0], d[1], d[2]);
   // The two lattice axes across the face.

@@ -33,12 +33,15 @@ struct PartMesh {
 };
 
 inline constexpr Rgb kWeldColour{70, 200, 60};  // green: a welded face
+// How far towards white the odd creatures of a scene are drawn.
+inline constexpr double kPaleShare = 0.45;
 
 std::vector<PartMesh> BuildMeshes(const sim::CreatureLayout& layout, double module_size);
 
 // A connector face for drawing (docs/reconfiguration.md): a square a little
-// inside the face's edges, in its body's frame, the frame its pose maps to
-// the world (a group's: assembly-time world coordinates; a box's: its own).
+// larger than the face (a weld's two faces touch: the square's rim is what
+// shows), in its body's frame, the frame its pose maps to the world (a group's: assembly-time world
+// coordinates; a box's: its own).
 struct FaceSquare {
   int group = -1;                          // the creature's rigid group that carries it, or -1
   int box = -1;                            // else the task's box
