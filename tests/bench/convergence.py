@@ -27,7 +27,9 @@ own sim config, trials and aggregate included, so the nominal evaluation is
 the stored fitness again (a warning says when it is not), and then under
 that config changed in one thing at a time. A genome's share is the changed
 fitness over its nominal one; an evaluation that is not OK (UNSTABLE) counts
-as share 0. The run dir is only read.
+as share 0. With connectors on, a second table gives the share of the
+genomes' trials that weld and that end welded under each config. The run
+dir is only read.
 """
 import argparse
 import concurrent.futures
@@ -112,18 +114,23 @@ def friction_variant(block, factor):
     return with_value(block, "friction", repr(float(value(block, "friction", "0.8")) * factor))
 
 
+# The schema's default substeps per time_step_s (SolverSpec.substeps,
+# proto/molecube/v1/sim_config.proto): a stored config leaves out a solver
+# block that holds the defaults.
+DEFAULT_SUBSTEPS = 2
+
+
 def physics_step_variant(block, factor):
     """The sim block with the step the integrator takes divided by factor (an
-    integer). With a `solver { substeps: N }` sub-message the integrator takes
-    N substeps per time_step_s (N = 1 when the field is absent), so its step
-    is time_step_s / N: N is multiplied by factor and time_step_s, which the
-    controller and the phases count in, is left alone. Without a solver
-    block the step is time_step_s itself (1/60 when absent), divided."""
+    integer). The integrator takes `solver { substeps: N }` substeps per
+    time_step_s (N = DEFAULT_SUBSTEPS when the field or the block is absent),
+    so its step is time_step_s / N: N is multiplied by factor and
+    time_step_s, which the controller, the collision and the phases count
+    in, is left alone."""
     if find(block, "solver") is not None:
         return with_sub(block, "solver", lambda solver: with_value(
-            solver, "substeps", int(value(solver, "substeps", "1")) * factor))
-    step = float(value(block, "time_step_s", repr(1 / 60)))
-    return with_value(block, "time_step_s", repr(step / factor))
+            solver, "substeps", int(value(solver, "substeps", str(DEFAULT_SUBSTEPS))) * factor))
+    return f"{block.rstrip()}\nsolver {{ substeps: {DEFAULT_SUBSTEPS * factor} }}\n"
 
 
 def whole_step_variant(block, factor):
@@ -324,6 +331,33 @@ def main():
     print("\n".join(table))
     print("row for the docs (NAME | floor med / champ | step/2 med / champ | step/4 med / champ | iter x4 med / champ | time step/2 med / champ):")
     print(f"| {name} | {' | '.join(cells)} |")
+    welds_table(configs, taken, results)
+
+
+def welds_table(configs, taken, results):
+    """With connectors: the share of the genomes' trials that weld at all
+    and that end the motion welded (their metrics captures and
+    welds_at_end), under each config. A weld is a threshold event, which
+    the fitness's aggregate over the trials (MIN, say) turns into a cliff:
+    this says how often it happens, trial by trial."""
+    def trials(r):
+        return r.get("trials") or [r]
+    if not all("welds_at_end" in t for r in results.values() if r["status"] == "OK"
+               for t in trials(r)):
+        return
+    print("trials that weld, and that end welded (genomes x trials):")
+    print("| config | weld | end welded |")
+    print("|---|---|---|")
+    for v, (label, _) in enumerate(configs):
+        welded = ended = count = 0
+        for i in range(len(taken)):
+            r = results[(v, i)]
+            for t in trials(r):
+                count += 1
+                ok = r["status"] == "OK"
+                welded += ok and t.get("captures", 0) > 0
+                ended += ok and t.get("welds_at_end", 0) >= 1
+        print(f"| {label} | {welded}/{count} | {ended}/{count} |")
 
 
 if __name__ == "__main__":
