@@ -183,7 +183,8 @@ set_tests_properties(cluster_ssh PROPERTIES
   ENVIRONMENT "MOLECUBE_BIN=${CMAKE_BINARY_DIR}/bin;MOLECUBE_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 molecube_integration_tests(integration_deploy test_deploy_files.py DeployFiles InstallRules)
 molecube_integration_tests(integration_cli test_exit_codes.py ExitCodes)
-molecube_integration_tests(integration_dashboard test_dashboard.py Api Serve ReadOnlyRunDir Images Browser)
+molecube_integration_tests(integration_dashboard test_dashboard.py Api Serve ReadOnlyRunDir Images Browser
+                           BrowserAssembly)
 molecube_integration_tests(integration_campaign test_campaign_report.py CampaignReport)
 molecube_integration_tests(integration_campaign_run test_campaign.py SameAsSolo CampaignInput
                            VerifyElites)

@@ -2,7 +2,8 @@
 // reports, as one JSON line, what a person would see: the experiment's
 // name, the generation count at load and a few seconds later, whether the
 // fitness chart and the replay canvas have drawn something, the worker
-// table's rows, the replay's verdict and the slope its ground is drawn at.
+// table's rows, the replay's verdict and the slope its ground is drawn at,
+// and with connectors its welded frames, stages and timeline.
 // Takes a screenshot.
 //   node dashboard_check.js URL SCREENSHOT.png [SECONDS_TO_WATCH] [CLIP_HEIGHT]
 // CLIP_HEIGHT: the screenshot is the page's top this many pixels high
@@ -45,6 +46,13 @@ async function main() {
       replay_info: await page.evaluate(() => document.getElementById('replay-info').textContent),
       // The slope the replay's ground is drawn at (deg from the horizontal).
       replay_ground_tilt_deg: await page.evaluate(() => document.getElementById('replay').dataset.groundTiltDeg),
+      // With connectors: the frames with a welded face and with a stage, and
+      // the event marks on the timeline (its cursor left out).
+      replay_welded_frames: await page.evaluate(() => document.getElementById('replay').dataset.weldedFrames),
+      replay_stage_frames: await page.evaluate(() => document.getElementById('replay').dataset.stageFrames),
+      timeline_hidden: await page.evaluate(() => document.getElementById('replay-timeline').hidden),
+      timeline_marks: await page.evaluate(
+        () => document.querySelectorAll('#replay-timeline span:not(.cursor)').length),
       connection: await page.evaluate(() => document.getElementById('connection').textContent),
       errors,
     };

@@ -447,6 +447,45 @@ def browser_available():
     return None
 
 
+def assemble_quick_start():
+    """experiments/assemble-quick.pbtxt's first 3 generations: its best of
+    generation 2 welds its copies in every trial (docs/reconfiguration.md)."""
+    with open(os.path.join(SOURCE, "experiments", "assemble-quick.pbtxt")) as f:
+        return re.sub(r"stop \{ generations: \d+ \}", "stop { generations: 3 }", f.read())
+
+
+class BrowserAssembly(unittest.TestCase):
+    def test_the_replay_of_an_assembly_run_shows_its_welds_stages_and_events(self):
+        reason = browser_available()
+        if reason:
+            self.fail(reason)
+        run = finished_run(assemble_quick_start())
+        try:
+            with Serving(run.run_dir) as base:
+                _, replay, _ = get(base + "api/runs/0/replay/2")
+                shot = os.path.join(os.path.dirname(os.path.abspath(BIN)), "dashboard-assembly-test.png")
+                checked = subprocess.run(["node", os.path.join(BROWSER_DIR, "dashboard_check.js"), base,
+                                          shot, "1"], capture_output=True, text=True, timeout=180,
+                                         cwd=BROWSER_DIR)
+            self.assertEqual(checked.returncode, 0, checked.stderr)
+            seen = json.loads(checked.stdout.strip().splitlines()[-1])
+            self.assertEqual(seen["errors"], [])
+            self.assertEqual(seen["replay_matches"], "true", seen)
+            self.assertGreater(seen["replay_creature_pixels"], 500, seen)
+            # Its stages, in every frame of the motion; its events on the timeline.
+            motion_frames = sum(frame["t"] > replay["rest_seconds"] for frame in replay["frames"])
+            self.assertEqual(int(seen["replay_stage_frames"]), motion_frames, seen)
+            self.assertFalse(seen["timeline_hidden"], seen)
+            trial = [w for w in replay["welds"] if w["trial"] == replay["trial"]]
+            self.assertEqual(seen["timeline_marks"], len(trial), seen)
+            welded = sum(bool(frame["welded"]) for frame in replay["frames"])
+            self.assertEqual(int(seen["replay_welded_frames"]), welded, seen)
+            self.assertTrue(any(w["cause"] == "capture" for w in trial), trial)
+            self.assertGreater(welded, 0, seen)
+        finally:
+            run.close()
+
+
 class Browser(unittest.TestCase):
     def test_page_of_a_live_run(self):
         reason = browser_available()

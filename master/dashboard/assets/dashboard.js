@@ -352,6 +352,10 @@ async function playReplay() {
     (replay.upright_from_world && replay.upright_from_world.ground_tilt_deg > 0
       ? ', on a ' + replay.upright_from_world.ground_tilt_deg.toFixed(2) + '° slope' : '');
   $('replay').dataset.matches = String(replay.matches_stored);
+  // What the replay holds for the page's tests (tests/browser): frames with
+  // a welded face, frames with a stage.
+  $('replay').dataset.weldedFrames = String(replay.frames.filter(f => (f.welded || []).length).length);
+  $('replay').dataset.stageFrames = String(replay.frames.filter(f => f.stage).length);
   showTimeline(replay);
   const seconds = replay.frames.length ? replay.frames[replay.frames.length - 1].t : 0;
   const start = performance.now();
