@@ -41,12 +41,12 @@ double Sensors::JointAngle(int joint) const {
 
 double Sensors::JointVelocity(int joint) const {
   if (!tick_velocities_.empty())
-    return tick_velocities_[static_cast<size_t>(first_joint_ + joint)];
+    return tick_velocities_[JointIndex(joint)];
   return world_.JointVelocity(first_joint_ + joint);
 }
 
 Eigen::Vector3d Sensors::Gravity(int joint) const {
-  const Joint& j = layout_.joints[static_cast<size_t>(first_joint_ + joint)];
+  const Joint& j = layout_.joints[JointIndex(joint)];
   return world_.Group(j.minus_group).pose.linear().transpose() * gravity_world_;
 }
 
@@ -65,15 +65,13 @@ const Sensors::ConnectorReadings& Sensors::SenseConnectors() const {
 
 bool Sensors::Touching(int joint) const {
   const std::vector<uint8_t>& touching = SenseConnectors().touching;
-  const auto module =
-      static_cast<size_t>(layout_.joints[static_cast<size_t>(first_joint_ + joint)].module);
+  const auto module = static_cast<size_t>(layout_.joints[JointIndex(joint)].module);
   return module < touching.size() && touching[module] != 0;
 }
 
 bool Sensors::Latched(int joint) const {
   const std::vector<uint8_t>& latched = SenseConnectors().latched;
-  const auto module =
-      static_cast<size_t>(layout_.joints[static_cast<size_t>(first_joint_ + joint)].module);
+  const auto module = static_cast<size_t>(layout_.joints[JointIndex(joint)].module);
   return module < latched.size() && latched[module] != 0;
 }
 

@@ -79,6 +79,10 @@ class Sensors {
   const Task* task_;
   std::span<const double> tick_velocities_;
   int first_joint_ = 0;  // of the creature, in the layout's numbering
+  // The layout's index of the creature's joint.
+  size_t JointIndex(int joint) const {
+    return static_cast<size_t>(first_joint_) + static_cast<size_t>(joint);
+  }
   // The connector sensors, read once per tick and shared by its creatures.
   struct ConnectorReadings {
     bool sensed = false;

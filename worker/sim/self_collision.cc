@@ -38,7 +38,8 @@ SelfCollision::SelfCollision(const CreatureLayout& layout, const std::vector<Par
   for (size_t c = 0; c < layout.creatures.size(); ++c) {
     const CreatureRange& range = layout.creatures[c];
     for (int m = 0; m < range.module_count; ++m)
-      creature_of_module[static_cast<size_t>(range.first_module + m)] = static_cast<int>(c);
+      creature_of_module[static_cast<size_t>(range.first_module) + static_cast<size_t>(m)] =
+          static_cast<int>(c);
   }
   for (int a = 0; a < static_cast<int>(layout.parts.size()); ++a) {
     for (int b = a + 1; b < static_cast<int>(layout.parts.size()); ++b) {

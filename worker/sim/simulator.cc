@@ -92,12 +92,11 @@ std::vector<std::unique_ptr<Controller>> MakeControllers(const PreparedCreature&
 std::vector<double> RestAngles(const CreatureLayout& layout,
                                const TrialPerturbation& perturbation) {
   std::vector<double> angles;
-  for (const CreatureRange& creature : layout.creatures) {
-    for (int j = 0; j < creature.joint_count; ++j) {
-      const int module = layout.joints[static_cast<size_t>(creature.first_joint + j)].module;
-      angles.push_back(
-          perturbation.rest_angles_rad[static_cast<size_t>(module - creature.first_module)]);
-    }
+  for (const Joint& joint : layout.joints) {
+    const CreatureRange& creature =
+        layout.creatures[static_cast<size_t>(CreatureOfModule(layout, joint.module))];
+    angles.push_back(perturbation.rest_angles_rad[static_cast<size_t>(joint.module) -
+                                                  static_cast<size_t>(creature.first_module)]);
   }
   return angles;
 }
