@@ -589,14 +589,11 @@ TEST(TaskSettings, EveryTaskRoundTripsThroughTheSchema) {
 // The kinds register themselves from objects nothing references; they are
 // linked whole (common/ and worker/CMakeLists.txt), so a program has them
 // all: each settings kind, and the runtime of each.
-// The metric of this name in a result.
+// The metric of this name in a result (0 and a failure if it has none).
 double MetricOf(const EvaluationResult& result, const std::string& name) {
-  for (const Metric& m : result.metrics) {
-    if (m.name == name)
-      return m.value;
-  }
-  ADD_FAILURE() << "no metric " << name;
-  return 0;
+  const double* value = result.FindMetric(name);
+  EXPECT_NE(value, nullptr) << "no metric " << name;
+  return value != nullptr ? *value : 0;
 }
 
 SimConfig AssembleConfig() {

@@ -57,6 +57,8 @@ std::array<double, 2> Sensors::TaskSensors(int joint) const {
 }
 
 const Sensors::ConnectorReadings& Sensors::SenseConnectors() const {
+  if (!readings_)
+    readings_ = std::make_shared<ConnectorReadings>();
   if (!readings_->sensed)
     world_.SenseConnectors(&readings_->touching, &readings_->latched);
   readings_->sensed = true;
@@ -76,6 +78,8 @@ bool Sensors::Latched(int joint) const {
 }
 
 Sensors Sensors::OfCreature(const CreatureRange& creature) const {
+  if (!readings_)  // made now, so that every creature's view shares it
+    readings_ = std::make_shared<ConnectorReadings>();
   Sensors view = *this;
   view.first_joint_ = creature.first_joint;
   return view;

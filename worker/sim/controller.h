@@ -83,13 +83,15 @@ class Sensors {
   size_t JointIndex(int joint) const {
     return static_cast<size_t>(first_joint_) + static_cast<size_t>(joint);
   }
-  // The connector sensors, read once per tick and shared by its creatures.
+  // The connector sensors, read once per tick at the first call and shared
+  // by the tick's creatures; made only when needed, so that a run without
+  // connectors allocates nothing per tick.
   struct ConnectorReadings {
     bool sensed = false;
     std::vector<uint8_t> touching, latched;  // by module
   };
   const ConnectorReadings& SenseConnectors() const;
-  std::shared_ptr<ConnectorReadings> readings_ = std::make_shared<ConnectorReadings>();
+  mutable std::shared_ptr<ConnectorReadings> readings_;
 };
 
 // Gravity's direction in the world (unit; zero without gravity), the

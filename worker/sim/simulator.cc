@@ -190,23 +190,15 @@ void RecordWelds(const CreatureLayout& layout, const CreatureWorld& world, const
 void Drive(const std::vector<std::unique_ptr<Controller>>& controllers,
            const CreatureLayout& layout, const Sensors& sensors, bool connectors,
            std::vector<double>& targets, std::vector<uint8_t>& latches, CreatureWorld& world) {
-  const bool scene = controllers.size() > 1;
   for (size_t c = 0; c < controllers.size(); ++c) {
     const CreatureRange& creature = layout.creatures[c];
     const auto first = static_cast<size_t>(creature.first_joint);
     const auto count = static_cast<size_t>(creature.joint_count);
-    const std::span<double> own_targets = std::span(targets).subspan(first, count);
-    const std::span<uint8_t> own_latches = std::span(latches).subspan(first, count);
-    if (!scene) {
-      controllers[c]->Targets(sensors, own_targets);
-      if (connectors)
-        controllers[c]->Latches(sensors, own_latches);
-      continue;
-    }
-    const Sensors own = sensors.OfCreature(creature);
-    controllers[c]->Targets(own, own_targets);
+    // A lone creature's view is the sensors themselves (its first joint is 0).
+    const Sensors own = controllers.size() > 1 ? sensors.OfCreature(creature) : sensors;
+    controllers[c]->Targets(own, std::span(targets).subspan(first, count));
     if (connectors)
-      controllers[c]->Latches(own, own_latches);
+      controllers[c]->Latches(own, std::span(latches).subspan(first, count));
   }
   if (!connectors)
     return;

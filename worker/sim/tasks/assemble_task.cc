@@ -75,6 +75,13 @@ class AssembleTask final : public Task {
     group_mass_.assign(static_cast<size_t>(layout.group_count), 0.0);
     for (const Part& part : layout.parts)
       group_mass_[static_cast<size_t>(part.group)] += part.mass.mass;
+    creature_mass_.clear();
+    for (const CreatureRange& creature : layout.creatures) {
+      double mass = 0;
+      for (int g = creature.first_group; g < creature.first_group + creature.group_count; ++g)
+        mass += group_mass_[static_cast<size_t>(g)];
+      creature_mass_.push_back(mass);
+    }
     start_gap_ = NearestPairDistance(layout, world);
     closest_gap_ = start_gap_;
   }
@@ -167,11 +174,8 @@ class AssembleTask final : public Task {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     double mass = 0;
     for (int c : group_) {
-      const CreatureRange& creature = layout.creatures[static_cast<size_t>(c)];
-      double m = 0;
-      for (int g = creature.first_group; g < creature.first_group + creature.group_count; ++g)
-        m += group_mass_[static_cast<size_t>(g)];
-      sum += m * CreatureCentre(creature, world);
+      const double m = creature_mass_[static_cast<size_t>(c)];
+      sum += m * CreatureCentre(layout.creatures[static_cast<size_t>(c)], world);
       mass += m;
     }
     return sum / mass;
@@ -192,7 +196,8 @@ class AssembleTask final : public Task {
 
   const SimConfig config_;
   const AssembleSpec spec_;
-  std::vector<double> group_mass_;  // by rigid group of the layout
+  std::vector<double> group_mass_;     // by rigid group of the layout
+  std::vector<double> creature_mass_;  // by creature of the scene
   double start_gap_ = 1, closest_gap_ = 1;
   long steps_ = 0;  // motion steps observed
   int pairs_max_ = 0;
