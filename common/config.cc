@@ -17,6 +17,9 @@ SimConfig CheckedSimConfig(const v1::SimConfig& proto, const std::string& source
   if (std::string error = RetiredSimConfigFieldError(proto); !error.empty()) {
     throw InputError(fmt::format("{}: {}", source, error));
   }
+  if (std::string error = PartnerDecodeError(proto); !error.empty()) {
+    throw InputError(fmt::format("{}: {}", source, error));
+  }
   SimConfig config = SimConfigFromProto(proto);
   if (std::string error = SimConfigError(config); !error.empty()) {
     throw InputError(fmt::format("{}: {}", source, error));

@@ -186,6 +186,8 @@ v1::SimConfig SimConfigToProto(const SimConfig& c) {
     k->set_break_force_n(c.connectors.break_force_n);
     k->set_break_torque_nm(c.connectors.break_torque_nm);
   }
+  for (const Genome& partner : c.partners)
+    GenomeToProto(partner, p.add_partners());
   return p;
 }
 
@@ -202,6 +204,18 @@ std::string RetiredSimConfigFieldError(const v1::SimConfig& p) {
     return "";
   return "directives.tau_steps is retired: tau is now directives.tau_s, in seconds "
          "(tau_s = tau_steps * time_step_s; the paper's 60 steps at 60 Hz are tau_s: 1)";
+}
+
+std::string PartnerDecodeError(const v1::SimConfig& p) {
+  for (int i = 0; i < p.partners_size(); ++i) {
+    Genome genome;
+    if (const Validity v =
+            GenomeFromProto(p.partners(i), static_cast<int>(p.max_modules()), &genome);
+        !v.ok()) {
+      return fmt::format("partners[{}]: {}", i, v.Message());
+    }
+  }
+  return "";
 }
 
 SimConfig SimConfigFromProto(const v1::SimConfig& p) {
@@ -254,6 +268,14 @@ SimConfig SimConfigFromProto(const v1::SimConfig& p) {
   c.connectors.capture_offset_modules = k.capture_offset_modules();
   c.connectors.break_force_n = k.break_force_n();
   c.connectors.break_torque_nm = k.break_torque_nm();
+  // A partner that does not decode stays in its place with no modules, so
+  // SimConfigError names it (PartnerDecodeError says why, where a message
+  // is at hand).
+  for (const v1::Genome& partner : p.partners()) {
+    Genome& genome = c.partners.emplace_back();
+    if (!GenomeFromProto(partner, c.max_modules, &genome).ok())
+      genome.modules.clear();
+  }
   return c;
 }
 

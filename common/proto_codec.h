@@ -27,6 +27,10 @@ v1::SimConfig SimConfigToProto(const SimConfig& config);
 SimConfig SimConfigFromProto(const v1::SimConfig& proto);
 // "" unless the message sets a retired field, else which and what replaces it.
 std::string RetiredSimConfigFieldError(const v1::SimConfig& proto);
+// "" unless a genome of partners does not decode, else which and why
+// ("partners[1]: ..."). SimConfigFromProto keeps such a partner with no
+// modules, which SimConfigError refuses less precisely.
+std::string PartnerDecodeError(const v1::SimConfig& proto);
 
 v1::EvaluationResult ResultToProto(const EvaluationResult& result);
 EvaluationResult ResultFromProto(const v1::EvaluationResult& proto);

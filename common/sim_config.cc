@@ -103,6 +103,16 @@ std::string SimConfigError(const SimConfig& c) {
         "has none",
         DefaultRepresentation().kind(), c.representation.kind());
   }
+  if (std::string error = TaskSceneError(c.task, static_cast<int>(c.partners.size()));
+      !error.empty()) {
+    return error;
+  }
+  // Each partner as a genome under test would be: it is one of the scene's
+  // creatures, driven by the config's controller.
+  for (size_t i = 0; i < c.partners.size(); ++i) {
+    if (const Validity v = CheckGenome(c.partners[i], c.Limits(), c.controller); !v.ok())
+      return fmt::format("partners[{}]: {}", i, v.Message());
+  }
   return "";
 }
 

@@ -3,8 +3,11 @@
 // The defaults here equal the schema's (a test guards it). A plain value.
 #pragma once
 
+#include <vector>
+
 #include "common/controller.h"
 #include "common/directive.h"
+#include "common/genome.h"
 #include "common/representation.h"
 #include "common/task_spec.h"
 #include "common/trial_spec.h"
@@ -81,6 +84,9 @@ struct SimConfig {
   MotorSpec motor;
   SolverSpec solver;
   ConnectorSpec connectors;
+  // Genomes given in the config, which a scene of several creatures stands
+  // beside the copies of the genome under test (Task::SceneGenomes).
+  std::vector<Genome> partners;
 
   int RestSteps() const;
   int MotionSteps() const;

@@ -50,6 +50,25 @@ bool TaskTrialsDiffer(const TaskChoice& task) {
   return kind != nullptr && kind->trials_differ != nullptr && kind->trials_differ(task);
 }
 
+std::string TaskSceneError(const TaskChoice& task, int partners) {
+  const TaskKind* kind = FindTaskKind(task.kind());
+  if (kind == nullptr)
+    return "";  // TaskSpecError names it
+  if (kind->scene_error != nullptr)
+    return kind->scene_error(task, partners);
+  if (partners == 0)
+    return "";
+  std::vector<std::string> several;
+  for (const std::string& name : TaskKindNames()) {
+    if (FindTaskKind(name)->scene_error != nullptr)
+      several.push_back(name);
+  }
+  return fmt::format(
+      "partners: {} genomes are given, but task.type = \"{}\" stands one creature, the genome "
+      "under test; partners need a task whose scene holds several ({})",
+      partners, task.kind(), fmt::join(several, ", "));
+}
+
 bool TaskNeedsConnectors(const TaskChoice& task) {
   const TaskKind* kind = FindTaskKind(task.kind());
   return kind != nullptr && kind->needs_connectors;

@@ -40,6 +40,11 @@ struct TaskKind {
   // Whether the task means nothing without connectors (SimConfig::
   // connectors.enabled): ASSEMBLE's creatures must be able to weld.
   bool needs_connectors = false;
+  // For a task whose scene holds several creatures (Task::SceneGenomes):
+  // "" when its settings and this many partners (SimConfig::partners) make
+  // a scene it can stand, else why not, naming the fields. Null: the scene
+  // is the genome under test alone, and partners are refused.
+  std::string (*scene_error)(const TaskChoice& task, int partners) = nullptr;
   // The settings from their message (the TaskSpec field of the kind's
   // name), and into it. Null for a task without settings.
   TaskChoice (*from_proto)(const google::protobuf::Message& settings) = nullptr;
@@ -68,6 +73,9 @@ TaskChoice TaskOfName(std::string_view name);
 std::string TaskSpecError(const TaskChoice& task);
 // Whether the task's trials differ without a perturbation (TaskKind).
 bool TaskTrialsDiffer(const TaskChoice& task);
+// "" when the task's scene can hold the config's partners (TaskKind::
+// scene_error), else why not, naming the fields.
+std::string TaskSceneError(const TaskChoice& task, int partners);
 // Whether the task's kind needs connectors (TaskKind::needs_connectors).
 bool TaskNeedsConnectors(const TaskChoice& task);
 

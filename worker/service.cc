@@ -206,7 +206,10 @@ void WorkerService::AcceptTasks(const v1::TaskBatch& batch) {
     auto config = std::make_shared<SimConfig>(SimConfigFromProto(batch.sim_config()));
     if (options_.sim_config_filter)
       options_.sim_config_filter(*config);
-    configs_[batch.sim_config_hash()] = {config, SimConfigError(*config)};
+    std::string error = PartnerDecodeError(batch.sim_config());
+    if (error.empty())
+      error = SimConfigError(*config);
+    configs_[batch.sim_config_hash()] = {config, error};
   }
   auto found = configs_.find(batch.sim_config_hash());
   if (found == configs_.end()) {

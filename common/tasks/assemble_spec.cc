@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdint>
 
+#include <fmt/format.h>
+
 #include "common/range_check.h"
 #include "common/task_spec.h"
 #include "molecube/v1/sim_config.pb.h"
@@ -10,20 +12,35 @@
 namespace molecube {
 namespace {
 
+// The most creatures a scene holds: copies and partners.
+constexpr int kMaxCreatures = 8;
+
 std::string Error(const TaskChoice& task) {
   const AssembleSpec& a = task.Get<AssembleSpec>();
   return FirstError({
-      OutOfRange("task.assemble.copies", a.copies, 2, 8),
+      OutOfRange("task.assemble.copies", a.copies, 1, kMaxCreatures),
       OutOfRange("task.assemble.gap_modules", a.gap_modules, 0, 20),
       OutOfRange("task.assemble.weld_weight", a.weld_weight, 1, 1000),
       OutOfRange("task.assemble.hold_weight", a.hold_weight, 0, 1000),
   });
 }
 
+// Copies of the genome under test, then the partners: two at least, to
+// assemble anything.
+std::string SceneError(const TaskChoice& task, int partners) {
+  const int copies = task.Get<AssembleSpec>().copies;
+  if (copies + partners >= 2 && copies + partners <= kMaxCreatures)
+    return "";
+  return fmt::format(
+      "task.assemble.copies = {} and {} partners make a scene of {} creatures, outside [2, {}]: "
+      "ASSEMBLE stands the copies of the genome under test, then the partners",
+      copies, partners, copies + partners, kMaxCreatures);
+}
+
 TaskChoice FromProto(const google::protobuf::Message& message) {
   const auto& m = static_cast<const v1::AssembleSpec&>(message);
   AssembleSpec a;
-  // Clamped into int's range; Error names a count out of [2, 8].
+  // Clamped into int's range; Error names a count out of [1, 8].
   a.copies = static_cast<int>(std::min<uint32_t>(m.copies(), 1000));
   a.gap_modules = m.gap_modules();
   a.weld_weight = m.weld_weight();
@@ -48,6 +65,7 @@ const bool kRegistered = RegisterTaskKind({
         },
     .error = Error,
     .needs_connectors = true,
+    .scene_error = SceneError,
     .from_proto = FromProto,
     .to_proto = ToProto,
 });

@@ -190,6 +190,9 @@ ExperimentConfig ParseExperimentConfig(const std::string& text, const std::strin
   if (std::string error = RetiredSimConfigFieldError(proto.sim()); !error.empty()) {
     throw InputError(fmt::format("{}: sim.{}", source, error));
   }
+  if (std::string error = PartnerDecodeError(proto.sim()); !error.empty()) {
+    throw InputError(fmt::format("{}: sim.{}", source, error));
+  }
   ExperimentConfig config;
   try {
     config = ExperimentConfigFromProto(proto);  // a kind's codec may refuse its settings

@@ -5,7 +5,10 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "common/genome_file.h"
 #include "common/proto_codec.h"
+#include "common/random_creature.h"
+#include "common/rng.h"
 #include "common/tasks/assemble_spec.h"
 #include "common/text_format.h"
 
@@ -115,7 +118,7 @@ TEST(SimConfig, AssembleIsReadBoundedAndNeedsConnectors) {
   const std::string off = ErrorOf("task { type: \"ASSEMBLE\" }");
   EXPECT_NE(off.find("needs connectors"), std::string::npos) << off;
   EXPECT_NE(off.find("connectors { enabled: true }"), std::string::npos) << off;
-  for (const auto& [field, bad] : {std::pair{"copies", "1"},
+  for (const auto& [field, bad] : {std::pair{"copies", "0"},
                                    {"copies", "9"},
                                    {"gap_modules", "-1"},
                                    {"weld_weight", "0.5"},
@@ -127,6 +130,77 @@ TEST(SimConfig, AssembleIsReadBoundedAndNeedsConnectors) {
               std::string::npos)
         << ErrorOf(text);
   }
+}
+
+// The text of a config of ASSEMBLE with connectors, these copies and these
+// partners.
+std::string AssembleWithPartners(int copies, const std::vector<Genome>& partners) {
+  std::string text = fmt::format(
+      "connectors {{ enabled: true }} task {{ type: \"ASSEMBLE\" assemble {{ copies: {} }} }}\n",
+      copies);
+  for (const Genome& partner : partners)
+    text += "partners {\n" + GenomeToText(partner) + "}\n";
+  return text;
+}
+
+TEST(SimConfig, PartnersRoundTripThroughTheFormatsAndStandBesideTheCopies) {
+  SimConfig defaults;
+  defaults.connectors.enabled = true;
+  RandomCreatureOptions options;
+  options.limits = defaults.Limits();
+  Rng rng(17);
+  for (int i = 0; i < 40; ++i) {
+    const int copies = 1 + i % 3;
+    std::vector<Genome> partners;
+    const int count = 1 + static_cast<int>(rng.UniformInt(0, 8 - copies - 1));
+    for (int k = 0; k < count; ++k)
+      partners.push_back(RandomCreature(options, rng));
+    const SimConfig c = ParseSimConfig(AssembleWithPartners(copies, partners), "x");
+    ASSERT_EQ(SimConfigError(c), "") << "config " << i;
+    EXPECT_EQ(c.partners, partners) << "config " << i;
+    EXPECT_EQ(SimConfigFromProto(SimConfigToProto(c)), c) << "config " << i;
+  }
+  // None: nothing written, so a config's bytes (and hash) are what they were.
+  EXPECT_EQ(SimConfigToProto(SimConfig{}).partners_size(), 0);
+}
+
+TEST(SimConfig, BadPartnersAreRefusedNamingWhichAndWhy) {
+  SimConfig defaults;
+  defaults.connectors.enabled = true;
+  RandomCreatureOptions options;
+  options.limits = defaults.Limits();
+  Rng rng(3);
+  const Genome partner = RandomCreature(4, options, rng);
+  // One copy and one partner make two creatures; alone, one copy is refused.
+  EXPECT_EQ(ErrorOf(AssembleWithPartners(1, {partner})), "");
+  const std::string alone = ErrorOf(AssembleWithPartners(1, {}));
+  EXPECT_NE(alone.find("task.assemble.copies = 1 and 0 partners make a scene of 1 creatures"),
+            std::string::npos)
+      << alone;
+  const std::string crowd = ErrorOf(AssembleWithPartners(2, std::vector<Genome>(7, partner)));
+  EXPECT_NE(crowd.find("scene of 9 creatures, outside [2, 8]"), std::string::npos) << crowd;
+  // A task that stands one creature has no place for them.
+  const std::string one =
+      ErrorOf("connectors { enabled: true } partners {\n" + GenomeToText(partner) + "}\n");
+  EXPECT_NE(one.find("partners: 1 genomes are given, but task.type = \"LOCOMOTION\" stands one "
+                     "creature"),
+            std::string::npos)
+      << one;
+  EXPECT_NE(one.find("ASSEMBLE"), std::string::npos) << one;
+  // A partner bigger than the config allows, or without the latch genes
+  // that connectors need, is named by its place.
+  const std::string too_big = ErrorOf(
+      "max_modules: 3 " + AssembleWithPartners(1, {RandomCreature(2, options, rng), partner}));
+  EXPECT_NE(too_big.find("cfg.pbtxt: partners[1]: "), std::string::npos) << too_big;
+  const std::string no_latches =
+      ErrorOf("task { type: \"ASSEMBLE\" } connectors { enabled: true } partners {\n" +
+              GenomeToText(RandomCreature(3, RandomCreatureOptions{}, rng)) + "}\n");
+  EXPECT_NE(no_latches.find("partners[0]: "), std::string::npos) << no_latches;
+  // A body that does not decode is named with the decoder's reason.
+  const std::string broken = ErrorOf(
+      "connectors { enabled: true } task { type: \"ASSEMBLE\" assemble { copies: 1 } } "
+      "partners { body: 4294967295 }");
+  EXPECT_NE(broken.find("cfg.pbtxt: partners[0]: "), std::string::npos) << broken;
 }
 
 TEST(SimConfig, ControlAndMotorSettingsAreReadAndBounded) {

@@ -6,11 +6,13 @@ and on 3 workers, and after a SIGKILL mid-generation and a resume; the weld
 events stored in run.db with every result; and molecube-sim re-evaluating
 the best creature to the stored fitness bit for bit, its events included,
 its replay carrying the welded faces and the stages, and molecube-view
-drawing it."""
+drawing it; and a run whose scene holds that champion as a partner given
+in the config, reproduced the same way."""
 import json
 import os
 import re
 import sqlite3
+import subprocess
 import sys
 import unittest
 
@@ -80,12 +82,27 @@ class Determinism(unittest.TestCase):
         self.assertGreater(captured, 0, "no creature of the run ever welded to its copy")
 
 
+def partner_block(creature):
+    """The genome of a creature file as a `partners { ... }` block, by the
+    command docs/reconfiguration.md gives."""
+    out = subprocess.run(["awk", PARTNER_AWK, creature], capture_output=True, text=True,
+                         check=True)
+    assert out.stdout.startswith("partners {"), out.stdout
+    return out.stdout
+
+
+# docs/reconfiguration.md, "Partners": the same program, character for character.
+PARTNER_AWK = ('/^genome \\{/{f=1; print "partners {"; next} '
+               'f&&/^\\}/{f=0; print "}"; next} f')
+
+
 class CreatureFile(unittest.TestCase):
     def test_molecube_sim_reproduces_the_stored_fitness_and_events(self):
         run = Run(EXPERIMENT)
         try:
             summary = run_master_to_end(run)
             best = report_best(run)
+            self.partner_run(best)
             with open(best) as f:
                 self.assertIn("connectors", f.read())
             result = sim_json(best)
@@ -118,6 +135,27 @@ class CreatureFile(unittest.TestCase):
                     self.assertEqual(len(face["corners"]), 12)
                     self.assertTrue("group" in face or "box" in face)
             view_png(best, run.path("best.png"))
+        finally:
+            run.close()
+
+    def partner_run(self, champion):
+        """One copy of each creature beside the champion given in the config:
+        the partner travels to the workers, is stored in best.pbtxt, and
+        molecube-sim reproduces the stored fitness from that file."""
+        text = EXPERIMENT.replace("copies: 2", "copies: 1", 1)
+        text = re.sub(r"population_size: \d+", "population_size: 16", text)
+        text = re.sub(r"stop \{ generations: \d+ \}", "stop { generations: 2 }", text)
+        text = text.replace("sim {", "sim {\n" + partner_block(champion), 1)
+        run = Run(text)
+        try:
+            summary = run_master_to_end(run, workers=2)
+            best = report_best(run)
+            with open(best) as f:
+                self.assertIn("partners {", f.read())
+            result = sim_json(best)
+            self.assertEqual(result["fitness"].hex(), summary["best_fitness"].hex())
+            welds, _ = stored_welds(run.run_dir)
+            self.assertEqual(result["welds"], welds)
         finally:
             run.close()
 

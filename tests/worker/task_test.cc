@@ -16,8 +16,10 @@
 #include <set>
 #include <tuple>
 
+#include <google/protobuf/text_format.h>
 #include <gtest/gtest.h>
 
+#include "common/config.h"
 #include "common/directive.h"
 #include "common/genome_file.h"
 #include "common/proto_codec.h"
@@ -646,9 +648,24 @@ TEST(Assemble, TwoCopiesStartFaceToFaceTheirPartsTheGapApart) {
   }
 }
 
+// A still chain of molecubes along their front faces (y), latching from
+// start to start + length latch steps of the motion (length 0: never).
+Genome StillChain(int modules, int start, int length) {
+  Gene still = SineGene({{0, 0, 0}, {0, 0, 0}});
+  still.push_back(start);
+  still.push_back(length);
+  Genome chain;
+  for (int i = 0; i < modules; ++i)
+    chain.modules.push_back(Module{ModuleType::kMolecube, 0,
+                                   static_cast<uint8_t>(i + 1 < modules ? 1 << kFront : 0), still});
+  return chain;
+}
+
 TEST(Assemble, ItsFitnessIsItsStagesRepeatableBitForBit) {
   SimConfig config = AssembleConfig();
-  // Footprints touching, so that random creatures weld often enough.
+  // Footprints touching. Random creatures seldom find each other in 8 s,
+  // so every other one is a still chain, nose to nose with its copy, whose
+  // latch opens at a random time (or never) and stays open a random while.
   AssembleSpec spec;
   spec.gap_modules = 0;
   config.task = TaskChoice::Of(spec);
@@ -657,7 +674,11 @@ TEST(Assemble, ItsFitnessIsItsStagesRepeatableBitForBit) {
   Rng rng(5);
   int welded = 0;
   for (int i = 0; i < 24; ++i) {
-    const Genome genome = RandomCreature(3 + i % 6, options, rng);
+    const Genome genome =
+        i % 2 == 0 ? RandomCreature(3 + i % 6, options, rng)
+                   : StillChain(static_cast<int>(rng.UniformInt(2, 6)),
+                                static_cast<int>(rng.UniformInt(0, 40)),
+                                static_cast<int>(rng.UniformInt(0, kLatchWindowSteps - 1)));
     const EvaluationResult a = Evaluate(genome, config), b = Evaluate(genome, config);
     ASSERT_EQ(a.status, EvalStatus::kOk) << a.reason;
     EXPECT_TRUE(a.SameOutcome(b)) << "creature " << i;
@@ -688,7 +709,8 @@ TEST(Assemble, ItsFitnessIsItsStagesRepeatableBitForBit) {
     }
     EXPECT_LE(MetricOf(a, "welds_at_end"), pairs);
   }
-  std::printf("[figure] %d of 24 random creatures welded to their copy\n", welded);
+  std::printf("[figure] %d of 24 creatures welded to their copy\n", welded);
+  EXPECT_GE(welded, 6);  // the welded stages are exercised
 }
 
 // A still chain of five molecubes along y, latching from the first tick:
@@ -699,13 +721,7 @@ TEST(Assemble, TwoStillChainsWeldAtOnceAndHoldToTheEnd) {
   AssembleSpec spec;
   spec.gap_modules = 0;
   config.task = TaskChoice::Of(spec);
-  Gene still = SineGene({{0, 0, 0}, {0, 0, 0}});
-  still.push_back(0);                      // the latch window opens at once
-  still.push_back(kLatchWindowSteps - 1);  // and stays open
-  Genome chain;
-  for (int i = 0; i < 5; ++i)
-    chain.modules.push_back(
-        Module{ModuleType::kMolecube, 0, static_cast<uint8_t>(i < 4 ? 1 << kFront : 0), still});
+  const Genome chain = StillChain(5, 0, kLatchWindowSteps - 1);  // latching from the first tick
   const EvaluationResult r = Evaluate(chain, config);
   ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
   ASSERT_GE(r.welds.size(), 1U);
@@ -722,6 +738,88 @@ TEST(Assemble, TwoStillChainsWeldAtOnceAndHoldToTheEnd) {
   EXPECT_NEAR(MetricOf(r, "group_held_s"), config.motion_s, 1e-9);
   // Still: it walks nowhere, so its fitness is the weld's and the hold's.
   EXPECT_NEAR(r.fitness, 1 + spec.weld_weight + spec.hold_weight, 0.01);
+}
+
+TEST(Assemble, APartnerGivenInTheConfigStandsAfterTheCopiesAsItsOwnGenome) {
+  RandomCreatureOptions options;
+  options.limits = AssembleConfig().Limits();
+  Rng rng(23);
+  for (int i = 0; i < 10; ++i) {
+    SimConfig config = AssembleConfig();
+    AssembleSpec spec;
+    spec.copies = 1 + i % 2;
+    config.task = TaskChoice::Of(spec);
+    const Genome tested = RandomCreature(2 + i % 5, options, rng);
+    config.partners = {RandomCreature(3 + i % 7, options, rng)};
+    ASSERT_EQ(SimConfigError(config), "");
+    const PreparedCreature scene = Prepare(tested, config);
+    ASSERT_EQ(scene.genomes.size(), static_cast<size_t>(spec.copies) + 1);
+    EXPECT_EQ(scene.genomes.back(), config.partners[0]);
+    const CreatureRange& partner = scene.layout.creatures.back();
+    EXPECT_EQ(partner.module_count, static_cast<int>(config.partners[0].modules.size()));
+    EXPECT_EQ(scene.layout.creatures.front().module_count, static_cast<int>(tested.modules.size()));
+    EXPECT_EQ(partner.first_module, spec.copies * static_cast<int>(tested.modules.size()));
+    const EvaluationResult a = Evaluate(tested, config), b = Evaluate(tested, config);
+    ASSERT_EQ(a.status, EvalStatus::kOk) << a.reason;
+    EXPECT_TRUE(a.SameOutcome(b)) << "scene " << i;
+  }
+}
+
+TEST(Assemble, ACopyGivenAsAPartnerMakesTheSameSceneBitForBit) {
+  // Two copies, or one and the same genome given in the config's text: the
+  // same scene, the same fitness and events to the bit.
+  SimConfig copies = AssembleConfig();
+  AssembleSpec spec;
+  spec.gap_modules = 0;
+  copies.task = TaskChoice::Of(spec);
+  RandomCreatureOptions options;
+  options.limits = copies.Limits();
+  Rng rng(29);
+  int welded = 0;
+  for (int i = 0; i < 8; ++i) {
+    // Random creatures, and still chains that weld at a random time.
+    const Genome genome =
+        i % 2 == 0 ? RandomCreature(3 + i % 6, options, rng)
+                   : StillChain(static_cast<int>(rng.UniformInt(2, 6)),
+                                static_cast<int>(rng.UniformInt(0, 20)), kLatchWindowSteps - 1);
+    SimConfig given = copies;
+    AssembleSpec one = spec;
+    one.copies = 1;
+    given.task = TaskChoice::Of(one);
+    given.partners = {genome};
+    std::string text;
+    ASSERT_TRUE(google::protobuf::TextFormat::PrintToString(SimConfigToProto(given), &text));
+    given = ParseSimConfig(text, "given");
+    const EvaluationResult a = Evaluate(genome, copies), b = Evaluate(genome, given);
+    ASSERT_EQ(a.status, EvalStatus::kOk) << a.reason;
+    EXPECT_TRUE(a.SameOutcome(b)) << "creature " << i;
+    EXPECT_EQ(a.welds.size(), b.welds.size()) << "creature " << i;
+    welded += a.welds.empty() ? 0 : 1;
+  }
+  EXPECT_GE(welded, 4);
+}
+
+TEST(Assemble, AStillChainWeldsToAPartnerThatDoesNotLatchButTwoThatDoNotNever) {
+  SimConfig config = AssembleConfig();
+  AssembleSpec spec;
+  spec.gap_modules = 0;
+  spec.copies = 1;
+  config.task = TaskChoice::Of(spec);
+  // The partner never latches: the copy under test latches onto it.
+  config.partners = {StillChain(5, 0, 0)};
+  const EvaluationResult latched = Evaluate(StillChain(5, 0, kLatchWindowSteps - 1), config);
+  ASSERT_EQ(latched.status, EvalStatus::kOk) << latched.reason;
+  ASSERT_GE(latched.welds.size(), 1U);
+  EXPECT_LT(latched.welds[0].latching.module, 5);  // the copy under test latches
+  EXPECT_GE(latched.welds[0].other.module, 5);     // onto the partner
+  EXPECT_EQ(MetricOf(latched, "pairs_welded_max"), 1);
+  EXPECT_EQ(MetricOf(latched, "welds_at_end"), 1);
+  // Neither latches: the same bodies face to face, and nothing welds.
+  const EvaluationResult neither = Evaluate(StillChain(5, 0, 0), config);
+  ASSERT_EQ(neither.status, EvalStatus::kOk) << neither.reason;
+  EXPECT_TRUE(neither.welds.empty());
+  EXPECT_EQ(MetricOf(neither, "pairs_welded_max"), 0);
+  EXPECT_LT(neither.fitness, 1);
 }
 
 TEST(Tasks, EveryBuiltInTaskIsRegisteredWithItsRuntime) {

@@ -60,8 +60,8 @@ PreparedCreature Build(const Genome& genome, const SimConfig& trial_config,
   std::vector<CreatureLayout> layouts;
   for (const Genome& one : creature.genomes) {
     CreatureLayout& layout = layouts.emplace_back(BuildLayout(one, trial_config, lift));
-    // A scene's creatures are one robot's copies under the trial's physics:
-    // each module of each gets its module's mass scale.
+    // A scene's creatures share the trial's physics: module k of each
+    // (copy or partner) gets module k's mass scale.
     for (Part& part : layout.parts) {
       const double scale = perturbation.mass_scales[static_cast<size_t>(part.module)];
       part.mass.mass *= scale;

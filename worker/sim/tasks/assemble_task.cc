@@ -1,22 +1,24 @@
-// ASSEMBLE: copies of the creature under test, standing apart, find each
-// other and weld into one robot, which then holds together and walks
+// ASSEMBLE: copies of the creature under test, and any partners the config
+// gives (SimConfig::partners), standing apart, find each other and weld
+// into one robot, which then holds together and walks
 // (docs/reconfiguration.md, molecube.v1.AssembleSpec). The fitness has
 // stages, each worth more than any progress in the one before it:
-//   1. approach, while no two copies have welded: the share of the
-//      distance between the two nearest copies' centres of mass that they
+//   1. approach, while no two creatures have welded: the share of the
+//      distance between the two nearest ones' centres of mass that they
 //      closed, at best (0 to 1; 1 once they weld);
-//   2. weld: weld_weight for each distinct pair of copies welded at once,
-//      the most there ever were (welding, letting go and welding again
-//      earns nothing more); the largest welded group then (most copies, the
-//      first among equals) is the robot;
+//   2. weld: weld_weight for each distinct pair of creatures welded at
+//      once, the most there ever were (welding, letting go and welding again
+//      earns nothing more); the largest welded group then (most
+//      creatures, the first among equals) is the robot;
 //   3. hold: hold_weight times the share of the motion phase that robot
-//      was whole (its copies welded together, directly or through each
+//      was whole (its creatures welded together, directly or through each
 //      other), from the step it formed in: a weld let go of at once builds
 //      nothing, and one that ends the motion holding builds the most;
 //   4. walk: how far (paper eq. 2, module units, at least 0) the robot's
 //      centre of mass moved from where it formed to where it last was whole.
-// Metrics: approach, pairs_welded_max, group_copies, group_formed_s (-1 if
-// none), group_held_s, group_forward_modules, and the connectors' counts
+// Metrics: approach, pairs_welded_max, group_copies (the robot's
+// creatures, copies or partners), group_formed_s (-1 if none),
+// group_held_s, group_forward_modules, and the connectors' counts
 // (captures, releases, breaks, welds_at_end).
 #include <algorithm>
 #include <cmath>
@@ -42,8 +44,11 @@ class AssembleTask final : public Task {
   explicit AssembleTask(const SimConfig& config)
       : config_(config), spec_(config.task.Get<AssembleSpec>()) {}
 
+  // The copies of the genome under test, then the config's partners.
   std::vector<Genome> SceneGenomes(const Genome& tested) const override {
-    return std::vector<Genome>(static_cast<size_t>(spec_.copies), tested);
+    std::vector<Genome> genomes(static_cast<size_t>(spec_.copies), tested);
+    genomes.insert(genomes.end(), config_.partners.begin(), config_.partners.end());
+    return genomes;
   }
 
   // On a circle about the origin, each facing its centre, neighbours'
@@ -152,7 +157,7 @@ class AssembleTask final : public Task {
                          100 * std::max(0.0, (start_gap_ - closest_gap_) / start_gap_));
     }
     if (whole_now_) {
-      return fmt::format("welded: {} copies as one robot, held {:.1f} s, walked {:+.2f} modules",
+      return fmt::format("welded: {} creatures as one robot, held {:.1f} s, walked {:+.2f} modules",
                          group_.size(), held_s,
                          LocomotionFitness(group_start_, group_end_, config_));
     }
@@ -181,7 +186,7 @@ class AssembleTask final : public Task {
     return sum / mass;
   }
 
-  // The smallest horizontal distance between two copies' centres of mass.
+  // The smallest horizontal distance between two creatures' centres of mass.
   double NearestPairDistance(const CreatureLayout& layout, const CreatureWorld& world) const {
     std::vector<Eigen::Vector3d> centres;
     for (const CreatureRange& creature : layout.creatures)
@@ -201,7 +206,7 @@ class AssembleTask final : public Task {
   double start_gap_ = 1, closest_gap_ = 1;
   long steps_ = 0;  // motion steps observed
   int pairs_max_ = 0;
-  std::vector<int> group_;  // the largest welded group's copies when pairs_max_ first held
+  std::vector<int> group_;  // the largest welded group's creatures when pairs_max_ first held
   long group_formed_step_ = 0;
   bool whole_now_ = false;
   long held_steps_ = 0;  // motion steps the group was whole, from the one it formed in on
