@@ -143,11 +143,17 @@ std::string AssembleWithPartners(int copies, const std::vector<Genome>& partners
   return text;
 }
 
-TEST(SimConfig, PartnersRoundTripThroughTheFormatsAndStandBesideTheCopies) {
-  SimConfig defaults;
-  defaults.connectors.enabled = true;
+// Random creatures with latch genes, valid under the default limits.
+RandomCreatureOptions LatchingCreatures() {
+  SimConfig latching;
+  latching.connectors.enabled = true;
   RandomCreatureOptions options;
-  options.limits = defaults.Limits();
+  options.limits = latching.Limits();
+  return options;
+}
+
+TEST(SimConfig, PartnersRoundTripThroughTheFormatsAndStandBesideTheCopies) {
+  const RandomCreatureOptions options = LatchingCreatures();
   Rng rng(17);
   for (int i = 0; i < 40; ++i) {
     const int copies = 1 + i % 3;
@@ -165,10 +171,7 @@ TEST(SimConfig, PartnersRoundTripThroughTheFormatsAndStandBesideTheCopies) {
 }
 
 TEST(SimConfig, BadPartnersAreRefusedNamingWhichAndWhy) {
-  SimConfig defaults;
-  defaults.connectors.enabled = true;
-  RandomCreatureOptions options;
-  options.limits = defaults.Limits();
+  const RandomCreatureOptions options = LatchingCreatures();
   Rng rng(3);
   const Genome partner = RandomCreature(4, options, rng);
   // One copy and one partner make two creatures; alone, one copy is refused.

@@ -598,11 +598,21 @@ double MetricOf(const EvaluationResult& result, const std::string& name) {
   return value != nullptr ? *value : 0;
 }
 
-SimConfig AssembleConfig() {
+// ASSEMBLE with connectors, these settings and 8 s of motion.
+SimConfig AssembleConfig(const AssembleSpec& spec = {}) {
   SimConfig config = WithTask("ASSEMBLE");
+  config.task = TaskChoice::Of(spec);
   config.connectors.enabled = true;
   config.motion_s = 8;
   return config;
+}
+
+// These copies with their footprints touching (gap 0).
+AssembleSpec Touching(int copies) {
+  AssembleSpec spec;
+  spec.copies = copies;
+  spec.gap_modules = 0;
+  return spec;
 }
 
 TEST(Assemble, TwoCopiesStartFaceToFaceTheirPartsTheGapApart) {
@@ -661,24 +671,34 @@ Genome StillChain(int modules, int start, int length) {
   return chain;
 }
 
+// Scene i of a property test: a random creature for even i; for odd i a
+// still chain of 4 to 6 (nose to nose with its copy at gap 0: a shorter
+// chain's noses stand beyond the capture distance), whose latch
+// opens at a random step below latest_start and stays open `length` steps
+// (-1: a random length, 0 included, so that some never latch).
+Genome RandomOrStillChain(int i, const RandomCreatureOptions& options, int latest_start, int length,
+                          Rng& rng) {
+  if (i % 2 == 0)
+    return RandomCreature(3 + i % 6, options, rng);
+  const auto modules = static_cast<int>(rng.UniformInt(4, 6));
+  const auto start = static_cast<int>(rng.UniformInt(0, latest_start));
+  return StillChain(
+      modules, start,
+      length >= 0 ? length : static_cast<int>(rng.UniformInt(0, kLatchWindowSteps - 1)));
+}
+
 TEST(Assemble, ItsFitnessIsItsStagesRepeatableBitForBit) {
-  SimConfig config = AssembleConfig();
   // Footprints touching. Random creatures seldom find each other in 8 s,
   // so every other one is a still chain, nose to nose with its copy, whose
   // latch opens at a random time (or never) and stays open a random while.
-  AssembleSpec spec;
-  spec.gap_modules = 0;
-  config.task = TaskChoice::Of(spec);
+  const AssembleSpec spec = Touching(2);
+  const SimConfig config = AssembleConfig(spec);
   RandomCreatureOptions options;
   options.limits = config.Limits();
   Rng rng(5);
   int welded = 0;
   for (int i = 0; i < 24; ++i) {
-    const Genome genome =
-        i % 2 == 0 ? RandomCreature(3 + i % 6, options, rng)
-                   : StillChain(static_cast<int>(rng.UniformInt(2, 6)),
-                                static_cast<int>(rng.UniformInt(0, 40)),
-                                static_cast<int>(rng.UniformInt(0, kLatchWindowSteps - 1)));
+    const Genome genome = RandomOrStillChain(i, options, 40, -1, rng);
     const EvaluationResult a = Evaluate(genome, config), b = Evaluate(genome, config);
     ASSERT_EQ(a.status, EvalStatus::kOk) << a.reason;
     EXPECT_TRUE(a.SameOutcome(b)) << "creature " << i;
@@ -717,10 +737,8 @@ TEST(Assemble, ItsFitnessIsItsStagesRepeatableBitForBit) {
 // two copies stand nose to nose, their front faces 0.1 module apart with the
 // footprints touching, and weld at once, and hold for the whole motion.
 TEST(Assemble, TwoStillChainsWeldAtOnceAndHoldToTheEnd) {
-  SimConfig config = AssembleConfig();
-  AssembleSpec spec;
-  spec.gap_modules = 0;
-  config.task = TaskChoice::Of(spec);
+  const AssembleSpec spec = Touching(2);
+  const SimConfig config = AssembleConfig(spec);
   const Genome chain = StillChain(5, 0, kLatchWindowSteps - 1);  // latching from the first tick
   const EvaluationResult r = Evaluate(chain, config);
   ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
@@ -745,10 +763,9 @@ TEST(Assemble, APartnerGivenInTheConfigStandsAfterTheCopiesAsItsOwnGenome) {
   options.limits = AssembleConfig().Limits();
   Rng rng(23);
   for (int i = 0; i < 10; ++i) {
-    SimConfig config = AssembleConfig();
     AssembleSpec spec;
     spec.copies = 1 + i % 2;
-    config.task = TaskChoice::Of(spec);
+    SimConfig config = AssembleConfig(spec);
     const Genome tested = RandomCreature(2 + i % 5, options, rng);
     config.partners = {RandomCreature(3 + i % 7, options, rng)};
     ASSERT_EQ(SimConfigError(config), "");
@@ -768,24 +785,15 @@ TEST(Assemble, APartnerGivenInTheConfigStandsAfterTheCopiesAsItsOwnGenome) {
 TEST(Assemble, ACopyGivenAsAPartnerMakesTheSameSceneBitForBit) {
   // Two copies, or one and the same genome given in the config's text: the
   // same scene, the same fitness and events to the bit.
-  SimConfig copies = AssembleConfig();
-  AssembleSpec spec;
-  spec.gap_modules = 0;
-  copies.task = TaskChoice::Of(spec);
+  const SimConfig copies = AssembleConfig(Touching(2));
   RandomCreatureOptions options;
   options.limits = copies.Limits();
   Rng rng(29);
   int welded = 0;
   for (int i = 0; i < 8; ++i) {
     // Random creatures, and still chains that weld at a random time.
-    const Genome genome =
-        i % 2 == 0 ? RandomCreature(3 + i % 6, options, rng)
-                   : StillChain(static_cast<int>(rng.UniformInt(2, 6)),
-                                static_cast<int>(rng.UniformInt(0, 20)), kLatchWindowSteps - 1);
-    SimConfig given = copies;
-    AssembleSpec one = spec;
-    one.copies = 1;
-    given.task = TaskChoice::Of(one);
+    const Genome genome = RandomOrStillChain(i, options, 20, kLatchWindowSteps - 1, rng);
+    SimConfig given = AssembleConfig(Touching(1));
     given.partners = {genome};
     std::string text;
     ASSERT_TRUE(google::protobuf::TextFormat::PrintToString(SimConfigToProto(given), &text));
@@ -800,11 +808,7 @@ TEST(Assemble, ACopyGivenAsAPartnerMakesTheSameSceneBitForBit) {
 }
 
 TEST(Assemble, AStillChainWeldsToAPartnerThatDoesNotLatchButTwoThatDoNotNever) {
-  SimConfig config = AssembleConfig();
-  AssembleSpec spec;
-  spec.gap_modules = 0;
-  spec.copies = 1;
-  config.task = TaskChoice::Of(spec);
+  SimConfig config = AssembleConfig(Touching(1));
   // The partner never latches: the copy under test latches onto it.
   config.partners = {StillChain(5, 0, 0)};
   const EvaluationResult latched = Evaluate(StillChain(5, 0, kLatchWindowSteps - 1), config);
