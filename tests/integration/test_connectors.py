@@ -78,7 +78,7 @@ class Determinism(unittest.TestCase):
                                   ("break", "breaks")):
                 self.assertEqual(sum(w["cause"] == cause for w in welds), metrics[metric])
             self.assertIn("welds_at_end", metrics)
-            captured += metrics["captures"] > 0
+            captured += metrics["pairs_welded_max"] > 0
         self.assertGreater(captured, 0, "no creature of the run ever welded to its copy")
 
 
@@ -91,9 +91,11 @@ def partner_block(creature):
     return out.stdout
 
 
-# docs/reconfiguration.md, "Partners": the same program, character for character.
+# docs/reconfiguration.md, "Partners": the same programs, character for character.
 PARTNER_AWK = ('/^genome \\{/{f=1; print "partners {"; next} '
                'f&&/^\\}/{f=0; print "}"; next} f')
+PARTNER_SED = ('s/^name: "assemble-quick"/name: "assemble-partner"/; s/copies: 2/copies: 1/; '
+               '/^sim {/r partner.txt')
 
 
 class CreatureFile(unittest.TestCase):
@@ -139,15 +141,29 @@ class CreatureFile(unittest.TestCase):
             run.close()
 
     def partner_run(self, champion):
-        """One copy of each creature beside the champion given in the config:
-        the partner travels to the workers, is stored in best.pbtxt, and
-        molecube-sim reproduces the stored fitness from that file."""
-        text = EXPERIMENT.replace("copies: 2", "copies: 1", 1)
-        text = re.sub(r"population_size: \d+", "population_size: 16", text)
-        text = re.sub(r"stop \{ generations: \d+ \}", "stop { generations: 2 }", text)
-        text = text.replace("sim {", "sim {\n" + partner_block(champion), 1)
-        run = Run(text)
+        """One copy of each creature beside the champion given in the config,
+        by the commands of docs/reconfiguration.md: the partner travels to the
+        workers and welds to copies, is stored in best.pbtxt, molecube-sim
+        reproduces the stored fitness from that file, and a resume with the
+        partner left out is refused."""
+        run = Run(EXPERIMENT)
         try:
+            partner = run.path("partner.txt")
+            with open(partner, "w") as f:
+                f.write(partner_block(champion))
+            shrunk = run.path("shrunk.pbtxt")
+            with open(shrunk, "w") as f:
+                # Footprints touching, so that copies of 2 generations reach
+                # the partner.
+                f.write(EXPERIMENT.replace("population_size: 32", "population_size: 16")
+                        .replace("stop { generations: 3 }", "stop { generations: 2 }")
+                        .replace("gap_modules: 2 ", "gap_modules: 0 "))
+            with_partner = subprocess.run(["sed", PARTNER_SED.replace("partner.txt", partner),
+                                           shrunk], capture_output=True, text=True, check=True)
+            self.assertIn("copies: 1", with_partner.stdout)
+            with open(run.config, "w") as f:
+                f.write(with_partner.stdout)
+            self.assertEqual(with_partner.stdout.count("partners {"), 1)
             summary = run_master_to_end(run, workers=2)
             best = report_best(run)
             with open(best) as f:
@@ -156,6 +172,26 @@ class CreatureFile(unittest.TestCase):
             self.assertEqual(result["fitness"].hex(), summary["best_fitness"].hex())
             welds, _ = stored_welds(run.run_dir)
             self.assertEqual(result["welds"], welds)
+
+            # Some copy welded to the partner: a capture between a module
+            # of the copy (below its module count) and one of the partner.
+            with sqlite3.connect(os.path.join(run.run_dir, "run.db")) as db:
+                rows = db.execute("SELECT modules, welds FROM individual").fetchall()
+            across = sum(1 for modules, text in rows for w in json.loads(text)
+                         if w["cause"] == "capture"
+                         and (w["latching"]["module"] < modules) != (w["other"]["module"] < modules))
+            self.assertGreater(across, 0, "no copy ever welded to the partner")
+
+            # The partners are part of the run's config: with another, no resume.
+            with open(run.config, "w") as f:
+                f.write(with_partner.stdout.replace("partners {", partner_block(champion)
+                                                    + "partners {", 1))
+            refused = subprocess.run([f"{BIN}/molecube-master", "--config", run.config,
+                                      "--run-dir", run.run_dir, "--resume", "--generations", "3"],
+                                     capture_output=True, text=True)
+            self.assertNotEqual(refused.returncode, 0)
+            self.assertIn("differs from the stored one", refused.stderr)
+            self.assertIn("partners", refused.stderr)
         finally:
             run.close()
 

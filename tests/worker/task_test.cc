@@ -28,6 +28,7 @@
 #include "common/representations/rigid_groups_spec.h"
 #include "common/rng.h"
 #include "common/tasks/assemble_spec.h"
+#include "common/trials.h"
 #include "tests/worker/kind_files.h"
 #include "worker/sim/controller.h"
 #include "worker/sim/group_bodies.h"
@@ -782,6 +783,32 @@ TEST(Assemble, APartnerGivenInTheConfigStandsAfterTheCopiesAsItsOwnGenome) {
   }
 }
 
+TEST(Assemble, APartnerGetsTheTrialsPerturbationAsACopyDoes) {
+  SimConfig config = AssembleConfig(Touching(1));
+  config.trials.count = 3;
+  config.trials.mass_range = 0.2;
+  RandomCreatureOptions options;
+  options.limits = config.Limits();
+  Rng rng(31);
+  const Genome tested = RandomCreature(4, options, rng);
+  config.partners = {RandomCreature(7, options, rng)};
+  const PreparedCreature nominal = Prepare(tested, config, 0);
+  for (int trial = 1; trial < 3; ++trial) {
+    const PreparedCreature perturbed = Prepare(tested, config, trial);
+    const TrialPerturbation p = DrawTrial(config, trial);
+    ASSERT_EQ(perturbed.layout.parts.size(), nominal.layout.parts.size());
+    for (size_t i = 0; i < nominal.layout.parts.size(); ++i) {
+      const Part& part = nominal.layout.parts[i];
+      const CreatureRange& creature =
+          nominal.layout
+              .creatures[static_cast<size_t>(CreatureOfModule(nominal.layout, part.module))];
+      const double scale = p.mass_scales[static_cast<size_t>(part.module - creature.first_module)];
+      EXPECT_EQ(perturbed.layout.parts[i].mass.mass, part.mass.mass * scale)
+          << "trial " << trial << ", part " << i;
+    }
+  }
+}
+
 TEST(Assemble, ACopyGivenAsAPartnerMakesTheSameSceneBitForBit) {
   // Two copies, or one and the same genome given in the config's text: the
   // same scene, the same fitness and events to the bit.
@@ -807,7 +834,7 @@ TEST(Assemble, ACopyGivenAsAPartnerMakesTheSameSceneBitForBit) {
   EXPECT_GE(welded, 4);
 }
 
-TEST(Assemble, AStillChainWeldsToAPartnerThatDoesNotLatchButTwoThatDoNotNever) {
+TEST(Assemble, ACopyAndAPartnerWeldWhicheverLatchesAndNeverIfNeitherDoes) {
   SimConfig config = AssembleConfig(Touching(1));
   // The partner never latches: the copy under test latches onto it.
   config.partners = {StillChain(5, 0, 0)};
@@ -818,7 +845,15 @@ TEST(Assemble, AStillChainWeldsToAPartnerThatDoesNotLatchButTwoThatDoNotNever) {
   EXPECT_GE(latched.welds[0].other.module, 5);     // onto the partner
   EXPECT_EQ(MetricOf(latched, "pairs_welded_max"), 1);
   EXPECT_EQ(MetricOf(latched, "welds_at_end"), 1);
+  // Only the partner latches: it runs its own genes, and welds onto the copy.
+  config.partners = {StillChain(5, 0, kLatchWindowSteps - 1)};
+  const EvaluationResult partner_latched = Evaluate(StillChain(5, 0, 0), config);
+  ASSERT_EQ(partner_latched.status, EvalStatus::kOk) << partner_latched.reason;
+  ASSERT_GE(partner_latched.welds.size(), 1U);
+  EXPECT_GE(partner_latched.welds[0].latching.module, 5);  // the partner latches
+  EXPECT_LT(partner_latched.welds[0].other.module, 5);     // onto the copy under test
   // Neither latches: the same bodies face to face, and nothing welds.
+  config.partners = {StillChain(5, 0, 0)};
   const EvaluationResult neither = Evaluate(StillChain(5, 0, 0), config);
   ASSERT_EQ(neither.status, EvalStatus::kOk) << neither.reason;
   EXPECT_TRUE(neither.welds.empty());
