@@ -196,5 +196,63 @@ TEST(Scene, ACreatureFarFromTheOtherMovesAsItDoesAlone) {
   EXPECT_LT(worst_turned_landing, 1e-4);  // a tenth of a millimetre: 0.1% of a module
 }
 
+// A scene task for the test: a copy of the genome under test standing
+// above it, 1.5 modules higher than a lone creature starts.
+constexpr const char* kStackedKind = "TEST_STACKED";
+
+struct StackedSettings {
+  static constexpr const char* kKind = kStackedKind;
+  friend bool operator==(const StackedSettings&, const StackedSettings&) = default;
+};
+
+class StackedTask final : public Task {
+ public:
+  explicit StackedTask(const SimConfig& config) : config_(config) {}
+  std::vector<Genome> SceneGenomes(const Genome& tested) const override { return {tested, tested}; }
+  std::vector<Eigen::Isometry3d> Place(const std::vector<CreatureLayout>&) const override {
+    return {Eigen::Isometry3d::Identity(),
+            Turned(0, Eigen::Vector3d(0, 0, 1.5 * config_.module_size_m))};
+  }
+  void Begin(const CreatureLayout&, CreatureWorld&) override {}
+  TaskScore Score(const CreatureLayout&, const CreatureWorld&) const override { return {}; }
+
+ private:
+  const SimConfig config_;
+};
+
+const bool kStackedRegistered =
+    RegisterTaskKind({.name = kStackedKind,
+                      .defaults =
+                          [] {
+                            return TaskChoice::Of(StackedSettings{});
+                          }}) &&
+    RegisterTask(kStackedKind, [](const SimConfig& config, int) -> std::unique_ptr<Task> {
+      return std::make_unique<StackedTask>(config);
+    });
+
+TEST(Scene, CreaturesCollideWithEachOtherWhateverSelfCollisionSays) {
+  ASSERT_TRUE(kStackedRegistered);
+  // One molecube dropped onto another: it lands on it and stays there,
+  // its centre a module above the lower one's, self-collision on or off.
+  SimConfig config;
+  config.task = TaskOfName(kStackedKind);
+  config.rest_s = 2.0;
+  config.motion_s = 0.1;
+  Rng rng(11);
+  const Genome cube = RandomCreature(1, RandomCreatureOptions{}, rng);
+  for (const bool self_collision : {true, false}) {
+    config.self_collision = self_collision;
+    const auto steps = Trajectory(cube, config);
+    ASSERT_FALSE(steps.empty());
+    const double s = config.module_size_m;
+    const Eigen::Vector3d lower = steps.back()[0], upper = steps.back()[1];
+    std::printf(
+        "[figure] self_collision %s: the upper cube's centre %.4f modules above the lower's\n",
+        self_collision ? "on" : "off", (upper.z() - lower.z()) / s);
+    EXPECT_NEAR((upper.z() - lower.z()) / s, 1.0, 0.05) << "self_collision " << self_collision;
+    EXPECT_NEAR(lower.z() / s, 0.5, 0.05);
+  }
+}
+
 }  // namespace
 }  // namespace molecube::sim
