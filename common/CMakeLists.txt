@@ -22,6 +22,7 @@ add_library(molecube_model STATIC
   rng.cc
   run_program.cc
   sim_config.cc
+  stage_spec.cc
   stop_token.cc
   task_spec.cc
   trial_spec.cc

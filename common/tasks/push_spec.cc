@@ -2,6 +2,7 @@
 
 #include "common/range_check.h"
 #include "common/task_spec.h"
+#include "common/tasks/stage_codec.h"
 #include "molecube/v1/sim_config.pb.h"
 
 namespace molecube {
@@ -16,6 +17,7 @@ std::string Error(const TaskChoice& task) {
       Positive("task.push.box_mass_kg", p.box_mass_kg, 1000),
       OutOfRange("task.push.box_friction", p.box_friction, 0, 10),
       OutOfRange("task.push.gap_modules", p.gap_modules, 0, 100),
+      StagesError("task.push", PushSpec::kKind, p.stages, {kReachBox, kPushBox}),
   });
 }
 
@@ -28,6 +30,7 @@ TaskChoice FromProto(const google::protobuf::Message& message) {
   p.box_mass_kg = m.box_mass_kg();
   p.box_friction = m.box_friction();
   p.gap_modules = m.gap_modules();
+  p.stages = StagesFromProto(m.stages());
   return TaskChoice::Of(p);
 }
 
@@ -40,6 +43,7 @@ void ToProto(const TaskChoice& task, google::protobuf::Message* message) {
   m->set_box_mass_kg(p.box_mass_kg);
   m->set_box_friction(p.box_friction);
   m->set_gap_modules(p.gap_modules);
+  StagesToProto(p.stages, m->mutable_stages());
 }
 
 const bool kRegistered = RegisterTaskKind({

@@ -3,6 +3,10 @@
 // The task itself is worker/sim/tasks/push_task.h.
 #pragma once
 
+#include <vector>
+
+#include "common/stage_spec.h"
+
 namespace molecube {
 
 struct PushSpec {
@@ -13,7 +17,14 @@ struct PushSpec {
   double box_mass_kg = 0.5;
   double box_friction = 0.8;
   double gap_modules = 0.5;
+  // Stages of kReachBox and kPushBox (docs/tasks.md); none: the box's eq. 2.
+  std::vector<StageSpec> stages;
   friend bool operator==(const PushSpec&, const PushSpec&) = default;
 };
+
+// PUSH's stage kinds: the creature's centre of mass to the box's, then the
+// box pushed (paper eq. 2 on it).
+inline constexpr const char* kReachBox = "REACH_BOX";
+inline constexpr const char* kPushBox = "PUSH_BOX";
 
 }  // namespace molecube

@@ -6,6 +6,7 @@
 
 #include "common/range_check.h"
 #include "common/task_spec.h"
+#include "common/tasks/stage_codec.h"
 #include "molecube/v1/sim_config.pb.h"
 
 namespace molecube {
@@ -31,7 +32,7 @@ std::string Error(const TaskChoice& task) {
     if (std::string error = OutOfRange(name.c_str(), t.bearings_deg[i], -180, 180); !error.empty())
       return error;
   }
-  return "";
+  return StagesError("task.target", TargetSpec::kKind, t.stages, {kReachTarget});
 }
 
 // Each trial walks to its own bearing.
@@ -45,6 +46,7 @@ TaskChoice FromProto(const google::protobuf::Message& message) {
   TargetSpec t;
   t.distance_modules = m.distance_modules();
   t.bearings_deg.assign(m.bearings_deg().begin(), m.bearings_deg().end());
+  t.stages = StagesFromProto(m.stages());
   return TaskChoice::Of(t);
 }
 
@@ -54,6 +56,7 @@ void ToProto(const TaskChoice& task, google::protobuf::Message* message) {
   m->set_distance_modules(t.distance_modules);
   for (double bearing : t.bearings_deg)
     m->add_bearings_deg(bearing);
+  StagesToProto(t.stages, m->mutable_stages());
 }
 
 const bool kRegistered = RegisterTaskKind({

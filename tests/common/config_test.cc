@@ -10,6 +10,8 @@
 #include "common/random_creature.h"
 #include "common/rng.h"
 #include "common/tasks/assemble_spec.h"
+#include "common/tasks/push_spec.h"
+#include "common/tasks/target_spec.h"
 #include "common/text_format.h"
 
 namespace molecube {
@@ -204,6 +206,44 @@ TEST(SimConfig, BadPartnersAreRefusedNamingWhichAndWhy) {
       "connectors { enabled: true } task { type: \"ASSEMBLE\" assemble { copies: 1 } } "
       "partners { body: 4294967295 }");
   EXPECT_NE(broken.find("cfg.pbtxt: partners[0]: "), std::string::npos) << broken;
+}
+
+TEST(SimConfig, StagesAreReadRoundTripAndBadOnesAreNamed) {
+  const SimConfig c = ParseSimConfig(
+      "task { type: \"PUSH\" push { stages { kind: \"REACH_BOX\" weight: 2 goal_modules: 1.5 } "
+      "stages { kind: \"PUSH_BOX\" } } }",
+      "x");
+  const std::vector<StageSpec>& stages = c.task.Get<PushSpec>().stages;
+  ASSERT_EQ(stages.size(), 2U);
+  EXPECT_EQ(stages[0], (StageSpec{"REACH_BOX", 2.0, 1.5}));
+  EXPECT_EQ(stages[1], (StageSpec{"PUSH_BOX", 1.0, 1.0}));
+  EXPECT_EQ(SimConfigFromProto(SimConfigToProto(c)), c);
+  // None by default, and then nothing is written.
+  EXPECT_TRUE(ParseSimConfig("task { type: \"PUSH\" }", "x").task.Get<PushSpec>().stages.empty());
+  EXPECT_EQ(
+      SimConfigToProto(ParseSimConfig("task { type: \"PUSH\" }", "x")).task().push().stages_size(),
+      0);
+  const std::string fly = ErrorOf("task { type: \"PUSH\" push { stages { kind: \"FLY\" } } }");
+  EXPECT_NE(fly.find("task.push.stages[0].kind = \"FLY\" is not a stage of PUSH (REACH_BOX, "
+                     "PUSH_BOX)"),
+            std::string::npos)
+      << fly;
+  const std::string other =
+      ErrorOf("task { type: \"TARGET\" target { stages { kind: \"REACH_BOX\" } } }");
+  EXPECT_NE(other.find("task.target.stages[0].kind = \"REACH_BOX\" is not a stage of TARGET "
+                       "(REACH_TARGET)"),
+            std::string::npos)
+      << other;
+  const std::string weight = ErrorOf(
+      "task { type: \"PUSH\" push { stages { kind: \"REACH_BOX\" } stages { kind: \"PUSH_BOX\" "
+      "weight: 0 } } }");
+  EXPECT_NE(weight.find("task.push.stages[1].weight = 0 is outside (0, 1000]"), std::string::npos)
+      << weight;
+  const std::string goal = ErrorOf(
+      "task { type: \"TARGET\" target { stages { kind: \"REACH_TARGET\" goal_modules: -1 } } }");
+  EXPECT_NE(goal.find("task.target.stages[0].goal_modules = -1 is outside (0, 1000]"),
+            std::string::npos)
+      << goal;
 }
 
 TEST(SimConfig, ControlAndMotorSettingsAreReadAndBounded) {

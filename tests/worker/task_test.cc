@@ -7,6 +7,7 @@
 #include "worker/sim/task.h"
 
 #include <algorithm>
+#include <bit>
 #include <cctype>
 #include <cmath>
 #include <functional>
@@ -28,6 +29,8 @@
 #include "common/representations/rigid_groups_spec.h"
 #include "common/rng.h"
 #include "common/tasks/assemble_spec.h"
+#include "common/tasks/push_spec.h"
+#include "common/tasks/target_spec.h"
 #include "common/trials.h"
 #include "tests/worker/kind_files.h"
 #include "worker/sim/controller.h"
@@ -54,6 +57,13 @@ double MetricOf(const std::vector<Metric>& metrics, const std::string& name) {
       return m.value;
   ADD_FAILURE() << "no metric " << name;
   return NAN;
+}
+
+// The metric of this name in a result (0 and a failure if it has none).
+double MetricOf(const EvaluationResult& result, const std::string& name) {
+  const double* value = result.FindMetric(name);
+  EXPECT_NE(value, nullptr) << "no metric " << name;
+  return value != nullptr ? *value : 0;
 }
 
 // A world whose bodies sit where the test puts them: every group at `com`
@@ -221,6 +231,70 @@ TEST(PushTask, ABoxOnTheCreatureRestsOnItInsteadOfFallingThrough) {
 }
 
 // --- TARGET --------------------------------------------------------------
+
+// --- Tasks made of stages (docs/tasks.md, "Stages") ------------------------
+
+// The task's config with these stages in its settings.
+template <class Spec>
+SimConfig WithStages(const std::string& task, std::vector<StageSpec> stages) {
+  SimConfig config = WithTask(task);
+  Spec spec = config.task.Get<Spec>();
+  spec.stages = std::move(stages);
+  config.task = TaskChoice::Of(spec);
+  EXPECT_EQ(SimConfigError(config), "");
+  return config;
+}
+
+TEST(Stages, PushAndTargetAsOneStageTasksGiveTheirFitnessToTheBit) {
+  const SimConfig push = WithTask("PUSH"), target = WithTask("TARGET");
+  const SimConfig push_staged = WithStages<PushSpec>("PUSH", {{kPushBox, 1.0, 1.0}});
+  const SimConfig target_staged = WithStages<TargetSpec>("TARGET", {{kReachTarget, 1.0, 1.0}});
+  RandomCreatureOptions options;
+  options.limits = push.Limits();
+  Rng rng(24);
+  for (int i = 0; i < 24; ++i) {
+    const Genome genome = RandomCreature(3 + i % 8, options, rng);
+    for (const auto& [plain, staged] :
+         {std::pair{&push, &push_staged}, {&target, &target_staged}}) {
+      const EvaluationResult a = Evaluate(genome, *plain), b = Evaluate(genome, *staged);
+      ASSERT_EQ(a.status, EvalStatus::kOk) << a.reason;
+      EXPECT_EQ(std::bit_cast<uint64_t>(a.fitness), std::bit_cast<uint64_t>(b.fitness))
+          << plain->task.kind() << ", creature " << i << ": " << a.fitness << " vs " << b.fitness;
+      EXPECT_EQ(MetricOf(b, "stages_completed"), 0);
+      EXPECT_EQ(MetricOf(b, "stage_progress"), a.fitness);
+    }
+  }
+}
+
+TEST(Stages, ReachTheBoxThenPushItScoresTheStagesItReached) {
+  // Reach the box (within 1 module of its footprint), worth 2; then push it.
+  const SimConfig config =
+      WithStages<PushSpec>("PUSH", {{kReachBox, 2.0, 1.0}, {kPushBox, 1.0, 1.0}});
+  RandomCreatureOptions options;
+  options.limits = config.Limits();
+  Rng rng(25);
+  int reached = 0;
+  for (int i = 0; i < 16; ++i) {
+    const Genome genome = RandomCreature(3 + i % 8, options, rng);
+    const EvaluationResult r = Evaluate(genome, config);
+    ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
+    const double completed = MetricOf(r, "stages_completed"),
+                 progress = MetricOf(r, "stage_progress");
+    if (completed == 0) {
+      EXPECT_GE(progress, 0);
+      EXPECT_LE(progress, 1);
+      EXPECT_DOUBLE_EQ(r.fitness, 2 * progress);
+    } else {
+      ++reached;
+      EXPECT_EQ(completed, 1);
+      // The open stage: the box's eq. 2, as PUSH alone scores it.
+      EXPECT_DOUBLE_EQ(progress, Evaluate(genome, WithTask("PUSH")).fitness);
+      EXPECT_DOUBLE_EQ(r.fitness, 2 + progress);
+    }
+  }
+  std::printf("[figure] %d of 16 random creatures reached the box\n", reached);
+  EXPECT_GE(reached, 1);
+}
 
 TEST(TargetTask, ACreatureThatEndsAtTheTargetClosedTheWholeDistance) {
   SimConfig config = WithTask("TARGET");
@@ -567,8 +641,10 @@ TEST(TaskSettings, EveryTaskRefusesTheRetiredMultibodyRepresentation) {
 TEST(TaskSettings, EveryTaskRoundTripsThroughTheSchema) {
   PushSpec push;
   push.box_mass_kg = 2.5;
+  push.stages = {{kReachBox, 2.0, 1.5}, {kPushBox, 0.5, 3.0}};
   TargetSpec target;
   target.bearings_deg = {-10, 20};
+  target.stages = {{kReachTarget, 3.0, 0.5}};
   TerrainSpec terrain;
   terrain.kind = TerrainKind::kSteps;
   terrain.seed = 99;
@@ -592,12 +668,6 @@ TEST(TaskSettings, EveryTaskRoundTripsThroughTheSchema) {
 // The kinds register themselves from objects nothing references; they are
 // linked whole (common/ and worker/CMakeLists.txt), so a program has them
 // all: each settings kind, and the runtime of each.
-// The metric of this name in a result (0 and a failure if it has none).
-double MetricOf(const EvaluationResult& result, const std::string& name) {
-  const double* value = result.FindMetric(name);
-  EXPECT_NE(value, nullptr) << "no metric " << name;
-  return value != nullptr ? *value : 0;
-}
 
 // ASSEMBLE with connectors, these settings and 8 s of motion.
 SimConfig AssembleConfig(const AssembleSpec& spec = {}) {

@@ -3,30 +3,51 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 
 #include "worker/sim/fitness.h"
 #include "worker/sim/group_bodies.h"
+#include "worker/sim/stage_track.h"
 #include "worker/sim/tasks/locomotion_task.h"
 
 namespace molecube::sim {
 
 namespace {
 
+// The horizontal distance (m) from a point to a box of this size standing
+// in this state: 0 over its footprint.
+double DistanceToBox(const Eigen::Vector3d& point, const GroupState& box,
+                     const Eigen::Vector3d& size) {
+  Eigen::Vector3d local = box.pose.linear().transpose() * (point - box.com);
+  const Eigen::Vector3d half = size / 2;
+  Eigen::Vector3d outside = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 2; ++i)
+    outside[i] = std::max(0.0, std::abs(local[i]) - half[i]);
+  return outside.head<2>().norm();
+}
+
 class PushTask final : public Task {
  public:
-  explicit PushTask(const SimConfig& config) : config_(config) {}
+  explicit PushTask(const SimConfig& config) : config_(config), spec_(config.task.Get<PushSpec>()) {
+    if (!spec_.stages.empty())
+      stages_.emplace(spec_.stages);
+  }
 
   void Begin(const CreatureLayout& layout, CreatureWorld& world) override {
     start_ = CentreOfMass(layout, world);
     const BoxBody box = PlaceBox(layout, world, config_);
     box_start_ = box.pose.translation();
+    box_size_ = box.size;
     box_ = world.AddBox(box);
+    reach_start_ = DistanceToBox(start_, world.Box(box_), box_size_);
   }
 
-  std::string Observe(const CreatureLayout&, const CreatureWorld& world) override {
+  std::string Observe(const CreatureLayout& layout, const CreatureWorld& world) override {
+    if (stages_)
+      ObserveStage(layout, world);
     const GroupState s = world.Box(box_);
     if (!s.com.allFinite() || !s.linear_velocity.allFinite())
       return "the box: position or velocity is not finite";
@@ -42,10 +63,18 @@ class PushTask final : public Task {
   TaskScore Score(const CreatureLayout& layout, const CreatureWorld& world) const override {
     const double s = config_.module_size_m;
     const Eigen::Vector3d box_end = world.Box(box_).com;
-    TaskScore score{PushFitness(box_start_, box_end, config_),
-                    DisplacementMetrics(start_, CentreOfMass(layout, world), s)};
+    const double pushed = PushFitness(box_start_, box_end, config_);
+    TaskScore score{pushed, DisplacementMetrics(start_, CentreOfMass(layout, world), s)};
     for (Metric& m : DisplacementMetrics(box_start_, box_end, s, "box_"))
       score.metrics.push_back(std::move(m));
+    if (stages_) {
+      // The open stage's measure at the end of the motion, as the task's
+      // own fitness is taken.
+      const double open = stages_->stage().kind == kPushBox ? pushed : ReachMeasure(layout, world);
+      score.fitness = stages_->Fitness(open);
+      for (Metric& m : stages_->Metrics(open))
+        score.metrics.push_back(std::move(m));
+    }
     return score;
   }
 
@@ -56,10 +85,41 @@ class PushTask final : public Task {
   }
 
  private:
+  // REACH_BOX: the distance from the creature's centre of mass to the box
+  // closed (module units); PUSH_BOX: the box pushed, the fitness above.
+  // Closed, each ends at its goal_modules, its share the way there.
+  void ObserveStage(const CreatureLayout& layout, const CreatureWorld& world) {
+    const StageSpec& stage = stages_->stage();
+    const double s = config_.module_size_m;
+    if (stage.kind == kPushBox) {
+      const double pushed = PushFitness(box_start_, world.Box(box_).com, config_);
+      stages_->Observe(stages_->open() ? pushed : pushed / stage.goal_modules,
+                       pushed >= stage.goal_modules);
+      return;
+    }
+    const double distance = DistanceToBox(CentreOfMass(layout, world), world.Box(box_), box_size_);
+    if (stages_->open()) {
+      stages_->Observe(ReachMeasure(layout, world), false);
+      return;
+    }
+    const double way = reach_start_ - stage.goal_modules * s;
+    stages_->Observe(way > 0 ? (reach_start_ - distance) / way : 1.0,
+                     distance <= stage.goal_modules * s);
+  }
+
+  double ReachMeasure(const CreatureLayout& layout, const CreatureWorld& world) const {
+    return (reach_start_ - DistanceToBox(CentreOfMass(layout, world), world.Box(box_), box_size_)) /
+           config_.module_size_m;
+  }
+
   const SimConfig config_;
+  const PushSpec spec_;
+  std::optional<StageTrack> stages_;  // when the settings list stages
   int box_ = -1;
   Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d box_start_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d box_size_ = Eigen::Vector3d::Ones();
+  double reach_start_ = 0.0;  // the creature's distance to the box at the start (m)
 };
 
 }  // namespace

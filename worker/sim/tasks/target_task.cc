@@ -2,10 +2,13 @@
 
 #include <cmath>
 #include <numbers>
+#include <optional>
+#include <vector>
 
 #include <Eigen/Geometry>
 
 #include "common/portable_math.h"
+#include "worker/sim/stage_track.h"
 #include "worker/sim/tasks/locomotion_task.h"
 
 namespace molecube::sim {
@@ -18,12 +21,35 @@ double HorizontalDistance(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 
 class TargetTask final : public Task {
  public:
-  TargetTask(const SimConfig& config, int trial) : config_(config), trial_(trial) {}
+  TargetTask(const SimConfig& config, int trial) : config_(config), trial_(trial) {
+    if (const std::vector<StageSpec>& stages = config.task.Get<TargetSpec>().stages;
+        !stages.empty())
+      stages_.emplace(stages);
+  }
 
   void Begin(const CreatureLayout& layout, CreatureWorld& world) override {
     start_ = CentreOfMass(layout, world);
     target_ = TargetPoint(start_, config_.task.Get<TargetSpec>(), trial_, config_.module_size_m);
     begun_ = true;
+  }
+
+  // REACH_TARGET, the only stage kind: the distance closed (module units),
+  // the task's own fitness; closed, it ends within goal_modules of the
+  // target, its share the way there.
+  std::string Observe(const CreatureLayout& layout, const CreatureWorld& world) override {
+    if (!stages_)
+      return "";
+    const double s = config_.module_size_m;
+    const Eigen::Vector3d now = CentreOfMass(layout, world);
+    if (stages_->open()) {
+      stages_->Observe(TargetFitness(start_, target_, now, s), false);
+      return "";
+    }
+    const double goal = stages_->stage().goal_modules * s;
+    const double start = HorizontalDistance(target_, start_),
+                 left = HorizontalDistance(target_, now);
+    stages_->Observe(start > goal ? (start - left) / (start - goal) : 1.0, left <= goal);
+    return "";
   }
 
   std::array<double, 2> Sense(const CreatureLayout& layout, const CreatureWorld& world,
@@ -55,6 +81,11 @@ class TargetTask final : public Task {
     TaskScore score{TargetFitness(start_, target_, end, s), DisplacementMetrics(start_, end, s)};
     score.metrics.push_back({"final_distance_modules", HorizontalDistance(target_, end) / s});
     score.metrics.push_back({"bearing_deg", config_.task.Get<TargetSpec>().BearingDeg(trial_)});
+    if (stages_) {
+      score.fitness = stages_->Fitness(score.fitness);
+      for (Metric& m : stages_->Metrics(TargetFitness(start_, target_, end, s)))
+        score.metrics.push_back(std::move(m));
+    }
     return score;
   }
 
@@ -67,6 +98,7 @@ class TargetTask final : public Task {
  private:
   const SimConfig config_;
   const int trial_;
+  std::optional<StageTrack> stages_;  // when the settings list stages
   bool begun_ = false;
   Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
