@@ -17,8 +17,9 @@ std::string StagesError(const std::string& field, const std::string& task,
   for (size_t i = 0; i < stages.size(); ++i) {
     const StageSpec& stage = stages[i];
     const std::string name = fmt::format("{}.stages[{}]", field, i);
-    if (std::none_of(kinds.begin(), kinds.end(),
-                     [&](const char* kind) { return stage.kind == kind; })) {
+    if (std::none_of(kinds.begin(), kinds.end(), [&](const char* kind) {
+          return stage.kind == kind;
+        })) {
       return fmt::format("{}.kind = \"{}\" is not a stage of {} ({})", name, stage.kind, task,
                          fmt::join(kinds, ", "));
     }

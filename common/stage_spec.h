@@ -16,9 +16,9 @@
 namespace molecube {
 
 struct StageSpec {
-  std::string kind;             // as the config spells it: "REACH_BOX"
-  double weight = 1.0;          // what completing it is worth, or the open stage's scale
-  double goal_modules = 1.0;    // where it ends, per kind (docs/tasks.md)
+  std::string kind;           // as the config spells it: "REACH_BOX"
+  double weight = 1.0;        // what completing it is worth, or the open stage's scale
+  double goal_modules = 1.0;  // where it ends, per kind (docs/tasks.md)
   friend bool operator==(const StageSpec&, const StageSpec&) = default;
 };
 

@@ -25,6 +25,7 @@ add_library(molecube_sim_core STATIC
   sim/self_collision.cc
   sim/servo_loop.cc
   sim/simulator.cc
+  sim/slot_assignment.cc
   sim/stage_track.cc
   sim/task.cc
   sim/terrain.cc

@@ -56,8 +56,7 @@ TEST(StageTrack, StagesAdvanceInOrderOneAtATimeAndTheFitnessIsTheirSum) {
       }
       const double current = track.open() ? 0.0 : best;
       EXPECT_NEAR(track.Fitness(0.0),
-                  completed + stages[static_cast<size_t>(track.current())].weight * current,
-                  1e-12);
+                  completed + stages[static_cast<size_t>(track.current())].weight * current, 1e-12);
     }
   }
 }
