@@ -90,7 +90,8 @@ TEST(SlotAssignment, IsTheCheapestOfEveryAssignment) {
     }
     EXPECT_NEAR(AssignmentCost(cost, assigned), BruteForceLeast(cost), 1e-9) << "matrix " << i;
     EXPECT_EQ(OptimalSlots(cost), assigned);  // deterministic
-    greedy_worse += AssignmentCost(cost, Greedy(cost)) > AssignmentCost(cost, assigned) + 1e-9;
+    if (AssignmentCost(cost, Greedy(cost)) > AssignmentCost(cost, assigned) + 1e-9)
+      ++greedy_worse;
   }
   std::printf("[figure] greedy matching costs more in %d of 400 random cases\n", greedy_worse);
 }

@@ -71,8 +71,7 @@ std::vector<int> OptimalSlots(const std::vector<std::vector<double>>& cost) {
   return slots;
 }
 
-double AssignmentCost(const std::vector<std::vector<double>>& cost,
-                      const std::vector<int>& slots) {
+double AssignmentCost(const std::vector<std::vector<double>>& cost, const std::vector<int>& slots) {
   double sum = 0.0;
   for (size_t b = 0; b < slots.size(); ++b)
     sum += cost[b][static_cast<size_t>(slots[b])];
