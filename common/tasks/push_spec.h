@@ -22,7 +22,7 @@ struct PushSpec {
   friend bool operator==(const PushSpec&, const PushSpec&) = default;
 };
 
-// PUSH's stage kinds: the creature's centre of mass to the box's, then the
+// PUSH's stage kinds: the creature's nearest part to the box, then the
 // box pushed (paper eq. 2 on it).
 inline constexpr const char* kReachBox = "REACH_BOX";
 inline constexpr const char* kPushBox = "PUSH_BOX";

@@ -267,9 +267,10 @@ TEST(Stages, PushAndTargetAsOneStageTasksGiveTheirFitnessToTheBit) {
 }
 
 TEST(Stages, ReachTheBoxThenPushItScoresTheStagesItReached) {
-  // Reach the box (within 1 module of its footprint), worth 2; then push it.
+  // Reach the box (a part within 0.1 module of its footprint), worth 2; then
+  // push it.
   const SimConfig config =
-      WithStages<PushSpec>("PUSH", {{kReachBox, 2.0, 1.0}, {kPushBox, 1.0, 1.0}});
+      WithStages<PushSpec>("PUSH", {{kReachBox, 2.0, 0.1}, {kPushBox, 1.0, 1.0}});
   RandomCreatureOptions options;
   options.limits = config.Limits();
   Rng rng(25);

@@ -29,6 +29,21 @@ double DistanceToBox(const Eigen::Vector3d& point, const GroupState& box,
   return outside.head<2>().norm();
 }
 
+// The horizontal distance (m) from the creature's nearest part corner to
+// the box's footprint: 0 once a part is over it or touches it.
+double CreatureToBox(const CreatureLayout& layout, const CreatureWorld& world,
+                     const GroupState& box, const Eigen::Vector3d& size, double module_size_m) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const Part& part : layout.parts) {
+    const Eigen::Isometry3d pose = world.Group(part.group).pose;
+    const int orientation = layout.orientation_of_module[static_cast<size_t>(part.module)];
+    for (const Eigen::Vector3d& v : ShrunkPartVertices(part.kind, orientation, module_size_m, 0.0))
+      nearest =
+          std::min(nearest, DistanceToBox(pose * (part.module_centre + part.axes * v), box, size));
+  }
+  return nearest;
+}
+
 class PushTask final : public Task {
  public:
   explicit PushTask(const SimConfig& config) : config_(config), spec_(config.task.Get<PushSpec>()) {
@@ -42,7 +57,7 @@ class PushTask final : public Task {
     box_start_ = box.pose.translation();
     box_size_ = box.size;
     box_ = world.AddBox(box);
-    reach_start_ = DistanceToBox(start_, world.Box(box_), box_size_);
+    reach_start_ = CreatureToBox(layout, world, world.Box(box_), box_size_, config_.module_size_m);
   }
 
   std::string Observe(const CreatureLayout& layout, const CreatureWorld& world) override {
@@ -85,8 +100,9 @@ class PushTask final : public Task {
   }
 
  private:
-  // REACH_BOX: the distance from the creature's centre of mass to the box
-  // closed (module units); PUSH_BOX: the box pushed, the fitness above.
+  // REACH_BOX: the distance from the creature's nearest part to the box's
+  // footprint closed (module units); PUSH_BOX: the box pushed, the fitness
+  // above.
   // Closed, each ends at its goal_modules, its share the way there.
   void ObserveStage(const CreatureLayout& layout, const CreatureWorld& world) {
     const StageSpec& stage = stages_->stage();
@@ -97,7 +113,8 @@ class PushTask final : public Task {
                        pushed >= stage.goal_modules);
       return;
     }
-    const double distance = DistanceToBox(CentreOfMass(layout, world), world.Box(box_), box_size_);
+    const double distance =
+        CreatureToBox(layout, world, world.Box(box_), box_size_, config_.module_size_m);
     if (stages_->open()) {
       stages_->Observe(ReachMeasure(layout, world), false);
       return;
@@ -108,7 +125,8 @@ class PushTask final : public Task {
   }
 
   double ReachMeasure(const CreatureLayout& layout, const CreatureWorld& world) const {
-    return (reach_start_ - DistanceToBox(CentreOfMass(layout, world), world.Box(box_), box_size_)) /
+    return (reach_start_ -
+            CreatureToBox(layout, world, world.Box(box_), box_size_, config_.module_size_m)) /
            config_.module_size_m;
   }
 
@@ -119,7 +137,7 @@ class PushTask final : public Task {
   Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d box_start_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d box_size_ = Eigen::Vector3d::Ones();
-  double reach_start_ = 0.0;  // the creature's distance to the box at the start (m)
+  double reach_start_ = 0.0;  // the creature's nearest part to the box at the start (m)
 };
 
 }  // namespace
