@@ -22,8 +22,8 @@ struct PushSpec {
   friend bool operator==(const PushSpec&, const PushSpec&) = default;
 };
 
-// PUSH's stage kinds: the creature's nearest part to the box, then the
-// box pushed (paper eq. 2 on it).
+// PUSH's stage kinds: the nearest corner of the creature's parts to the
+// box, then the box pushed (paper eq. 2 on it).
 inline constexpr const char* kReachBox = "REACH_BOX";
 inline constexpr const char* kPushBox = "PUSH_BOX";
 

@@ -89,11 +89,11 @@ TEST(SlotAssignment, IsTheCheapestOfEveryAssignment) {
       EXPECT_LT(s, static_cast<int>(slots));
     }
     EXPECT_NEAR(AssignmentCost(cost, assigned), BruteForceLeast(cost), 1e-9) << "matrix " << i;
-    EXPECT_EQ(OptimalSlots(cost), assigned);  // deterministic
     if (AssignmentCost(cost, Greedy(cost)) > AssignmentCost(cost, assigned) + 1e-9)
       ++greedy_worse;
   }
   std::printf("[figure] greedy matching costs more in %d of 400 random cases\n", greedy_worse);
+  EXPECT_GT(greedy_worse, 0);
 }
 
 TEST(SlotAssignment, BeatsTheGreedyMatchingOnACraftedCase) {

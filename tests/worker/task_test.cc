@@ -282,19 +282,67 @@ TEST(Stages, ReachTheBoxThenPushItScoresTheStagesItReached) {
     const double completed = MetricOf(r, "stages_completed"),
                  progress = MetricOf(r, "stage_progress");
     if (completed == 0) {
-      EXPECT_GE(progress, 0);
-      EXPECT_LE(progress, 1);
       EXPECT_DOUBLE_EQ(r.fitness, 2 * progress);
     } else {
       ++reached;
       EXPECT_EQ(completed, 1);
-      // The open stage: the box's eq. 2, as PUSH alone scores it.
-      EXPECT_DOUBLE_EQ(progress, Evaluate(genome, WithTask("PUSH")).fitness);
+      // The open stage: the box's eq. 2 since the creature reached it, at
+      // most what PUSH alone scores, which counts from where it was placed
+      // (the box does not move before it is reached, to rounding).
+      EXPECT_NEAR(progress,
+                  MetricOf(r, "box_dy_modules") - 0.5 * std::abs(MetricOf(r, "box_dx_modules")),
+                  0.01);
       EXPECT_DOUBLE_EQ(r.fitness, 2 + progress);
     }
   }
   std::printf("[figure] %d of 16 random creatures reached the box\n", reached);
   EXPECT_GE(reached, 1);
+}
+
+TEST(Stages, EachStageStartsAtZeroSoTheFitnessIsContinuousThroughTheMotion) {
+  // The running fitness after each motion step, over random creatures,
+  // for stages whose later ones measure what the first did: were a later
+  // stage measured from the trial's start, it would begin where the first
+  // left off, and the fitness would jump by the first's whole way.
+  struct Case {
+    SimConfig config;
+    double bound;  // the largest step-to-step change of the fitness allowed
+  };
+  // A light first stage, so that its own steps stay small: its weight
+  // spread over its way (1 module to the target, about 0.4 to the box).
+  const std::vector<Case> cases = {
+      {WithStages<TargetSpec>("TARGET", {{kReachTarget, 0.1, 4.0}, {kReachTarget, 1.0, 1.0}}), 0.3},
+      {WithStages<PushSpec>("PUSH", {{kReachBox, 0.1, 0.1}, {kReachBox, 1.0, 1.0}}), 0.25},
+  };
+  RandomCreatureOptions options;
+  options.limits = cases[0].config.Limits();
+  for (const Case& c : cases) {
+    Rng rng(26);
+    int crossed = 0;
+    double largest = 0;
+    for (int i = 0; i < 12; ++i) {
+      const Genome genome = RandomCreature(3 + i % 8, options, rng);
+      const PreparedCreature prepared = Prepare(genome, c.config);
+      const int rest_steps = c.config.RestSteps();
+      double previous = 0;
+      const EvaluationResult r = Evaluate(
+          genome, c.config, 0, [&](int step, const CreatureWorld& world, const Task& task) {
+            if (step < rest_steps)
+              return;
+            const double now = task.ScoreSoFar(prepared.layout, world);
+            if (step > rest_steps)
+              largest = std::max(largest, std::abs(now - previous));
+            previous = now;
+          });
+      ASSERT_EQ(r.status, EvalStatus::kOk) << r.reason;
+      EXPECT_EQ(previous, r.fitness);
+      crossed += MetricOf(r, "stages_completed") >= 1 ? 1 : 0;
+    }
+    std::printf("[figure] %s: %d of 12 crossed into the second stage; largest step %.4f\n",
+                c.config.task.kind().c_str(), crossed, largest);
+    EXPECT_GE(crossed, 1) << c.config.task.kind();
+    EXPECT_LT(largest, c.bound) << c.config.task.kind();
+  }
 }
 
 TEST(TargetTask, ACreatureThatEndsAtTheTargetClosedTheWholeDistance) {

@@ -1,5 +1,6 @@
 #include "worker/sim/slot_assignment.h"
 
+#include <cmath>
 #include <limits>
 
 #include "common/check.h"
@@ -24,6 +25,9 @@ std::vector<int> OptimalSlots(const std::vector<std::vector<double>>& cost) {
   for (size_t r = 1; r <= rows; ++r) {
     MOLECUBE_CHECK(cost[r - 1].size() == cols, "row {} has {} costs, not {}", r - 1,
                    cost[r - 1].size(), cols);
+    // An infinite or NaN cost would leave no column to move to.
+    for (const double c : cost[r - 1])
+      MOLECUBE_CHECK(std::isfinite(c), "row {} has a cost of {}", r - 1, c);
     row_of[0] = r;
     size_t col = 0;
     std::vector<double> least(cols + 1, inf);

@@ -3,8 +3,7 @@
 // the Hungarian method (Kuhn 1955, Munkres 1957) in O(n^3) for n blocks
 // and slots. Greedy nearest-first matching can cost arbitrarily more: a
 // block that takes its nearest slot may leave another block only a far
-// one. Pure; deterministic on ties (the first optimal assignment found by
-// rows in order).
+// one. Pure and deterministic.
 #pragma once
 
 #include <vector>

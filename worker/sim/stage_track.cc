@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <utility>
 
+#include <fmt/format.h>
+
 #include "common/check.h"
 
 namespace molecube::sim {
@@ -32,6 +34,14 @@ double StageTrack::Fitness(double open_measure) const {
   for (int s = 0; s < current_; ++s)
     completed += stages_[static_cast<size_t>(s)].weight;
   return completed + current;
+}
+
+std::string StageTrack::Describe() const {
+  const std::string which =
+      fmt::format("stage {} of {}, {}", current_ + 1, stages_.size(), stage().kind);
+  if (open())
+    return fmt::format("{}: {:+.2f}", which, open_measure_);
+  return fmt::format("{}: {:.0f}%", which, 100 * share_);
 }
 
 std::vector<Metric> StageTrack::Metrics(double open_measure) const {

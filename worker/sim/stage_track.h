@@ -3,9 +3,12 @@
 // the stage it is in after each motion step and says whether its condition
 // holds; the track keeps the best progress of that stage and moves on to
 // the next when it ends, at most one stage per step, so no stage is ever
-// skipped. Pure logic: the task owns the world.
+// skipped. Each task measures a stage from where things stood when it
+// began, so that its progress starts at 0 and the fitness is continuous
+// there. Pure logic: the task owns the world.
 #pragma once
 
+#include <string>
 #include <vector>
 
 #include "common/evaluation.h"
@@ -33,8 +36,9 @@ class StageTrack {
   // progress: its best share for a closed stage, or for the open stage
   // `open_measure`, its measure at the end (what its task's fitness is).
   double Fitness(double open_measure) const;
-  // The open stage's measure as last observed (0 before it is reached).
-  double open_measure() const { return open_measure_; }
+  // For the viewer's overlay: "stage 2 of 3, PUSH_BOX: +0.42" (the open
+  // stage's last measure), or "stage 1 of 3, REACH_BOX: 35%".
+  std::string Describe() const;
 
   // stages_completed, stage_progress (the current one's share, or the open
   // one's measure).

@@ -87,7 +87,8 @@ class Task {
     return Score(layout, world).fitness;
   }
   // The stage the task is in now, after any motion step, for the viewer's
-  // overlay: "" for a task of one stage (all but ASSEMBLE).
+  // overlay: "" for a task of one stage (ASSEMBLE has several; PUSH and
+  // TARGET when their settings list stages).
   virtual std::string Stage() const { return ""; }
   // A point the viewer marks, once begun (world, m): TARGET's target,
   // PUSH's box's centre where it was placed.

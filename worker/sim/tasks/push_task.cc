@@ -17,20 +17,21 @@ namespace molecube::sim {
 
 namespace {
 
-// The horizontal distance (m) from a point to a box of this size standing
-// in this state: 0 over its footprint.
+// The distance (m) from a point to a box of this size in this state: 0 on
+// or inside it, however the box has turned.
 double DistanceToBox(const Eigen::Vector3d& point, const GroupState& box,
                      const Eigen::Vector3d& size) {
-  Eigen::Vector3d local = box.pose.linear().transpose() * (point - box.com);
+  const Eigen::Vector3d local = box.pose.linear().transpose() * (point - box.com);
   const Eigen::Vector3d half = size / 2;
   Eigen::Vector3d outside = Eigen::Vector3d::Zero();
-  for (int i = 0; i < 2; ++i)
+  for (int i = 0; i < 3; ++i)
     outside[i] = std::max(0.0, std::abs(local[i]) - half[i]);
-  return outside.head<2>().norm();
+  return outside.norm();
 }
 
-// The horizontal distance (m) from the creature's nearest part corner to
-// the box's footprint: 0 once a part is over it or touches it.
+// The distance (m) from the nearest corner of the creature's parts to the
+// box: 0 once a corner touches it. A part's edge or face can touch the
+// box a little before its corners come within the distance.
 double CreatureToBox(const CreatureLayout& layout, const CreatureWorld& world,
                      const GroupState& box, const Eigen::Vector3d& size, double module_size_m) {
   double nearest = std::numeric_limits<double>::infinity();
@@ -57,7 +58,10 @@ class PushTask final : public Task {
     box_start_ = box.pose.translation();
     box_size_ = box.size;
     box_ = world.AddBox(box);
-    reach_start_ = CreatureToBox(layout, world, world.Box(box_), box_size_, config_.module_size_m);
+    // The first stage begins where the box was placed: a one-stage
+    // PUSH_BOX is PUSH's own fitness to the bit.
+    stage_box_ = box_start_;
+    stage_reach_ = CreatureToBox(layout, world, world.Box(box_), box_size_, config_.module_size_m);
   }
 
   std::string Observe(const CreatureLayout& layout, const CreatureWorld& world) override {
@@ -85,13 +89,15 @@ class PushTask final : public Task {
     if (stages_) {
       // The open stage's measure at the end of the motion, as the task's
       // own fitness is taken.
-      const double open = stages_->stage().kind == kPushBox ? pushed : ReachMeasure(layout, world);
+      const double open = StageMeasure(layout, world);
       score.fitness = stages_->Fitness(open);
       for (Metric& m : stages_->Metrics(open))
         score.metrics.push_back(std::move(m));
     }
     return score;
   }
+
+  std::string Stage() const override { return stages_ ? stages_->Describe() : ""; }
 
   std::optional<Eigen::Vector3d> Marker() const override {
     if (box_ < 0)
@@ -100,34 +106,39 @@ class PushTask final : public Task {
   }
 
  private:
-  // REACH_BOX: the distance from the creature's nearest part to the box's
-  // footprint closed (module units); PUSH_BOX: the box pushed, the fitness
-  // above.
-  // Closed, each ends at its goal_modules, its share the way there.
+  // REACH_BOX: the distance from the creature's nearest part corner to the
+  // box closed (module units); PUSH_BOX: the box pushed (paper eq. 2). Each
+  // from where things stood when the stage began, so that a stage starts
+  // at 0 and the fitness is continuous where it begins. Closed, each ends
+  // at its goal_modules, its share the way there.
   void ObserveStage(const CreatureLayout& layout, const CreatureWorld& world) {
     const StageSpec& stage = stages_->stage();
-    const double s = config_.module_size_m;
-    if (stage.kind == kPushBox) {
-      const double pushed = PushFitness(box_start_, world.Box(box_).com, config_);
-      stages_->Observe(stages_->open() ? pushed : pushed / stage.goal_modules,
-                       pushed >= stage.goal_modules);
-      return;
-    }
-    const double distance =
-        CreatureToBox(layout, world, world.Box(box_), box_size_, config_.module_size_m);
+    const double measure = StageMeasure(layout, world);
+    const int before = stages_->current();
     if (stages_->open()) {
-      stages_->Observe(ReachMeasure(layout, world), false);
-      return;
+      stages_->Observe(measure, false);
+    } else if (stage.kind == kPushBox) {
+      stages_->Observe(measure / stage.goal_modules, measure >= stage.goal_modules);
+    } else {
+      const double way = stage_reach_ / config_.module_size_m - stage.goal_modules;
+      stages_->Observe(way > 0 ? measure / way : 1.0, measure >= way);
     }
-    const double way = reach_start_ - stage.goal_modules * s;
-    stages_->Observe(way > 0 ? (reach_start_ - distance) / way : 1.0,
-                     distance <= stage.goal_modules * s);
+    if (stages_->current() != before)
+      MarkStageStart(layout, world);
   }
 
-  double ReachMeasure(const CreatureLayout& layout, const CreatureWorld& world) const {
-    return (reach_start_ -
+  // The current stage's measure (module units) since it began.
+  double StageMeasure(const CreatureLayout& layout, const CreatureWorld& world) const {
+    if (stages_->stage().kind == kPushBox)
+      return PushFitness(stage_box_, world.Box(box_).com, config_);
+    return (stage_reach_ -
             CreatureToBox(layout, world, world.Box(box_), box_size_, config_.module_size_m)) /
            config_.module_size_m;
+  }
+
+  void MarkStageStart(const CreatureLayout& layout, const CreatureWorld& world) {
+    stage_box_ = world.Box(box_).com;
+    stage_reach_ = CreatureToBox(layout, world, world.Box(box_), box_size_, config_.module_size_m);
   }
 
   const SimConfig config_;
@@ -137,7 +148,10 @@ class PushTask final : public Task {
   Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d box_start_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d box_size_ = Eigen::Vector3d::Ones();
-  double reach_start_ = 0.0;  // the creature's nearest part to the box at the start (m)
+  // Where the current stage began: the box's centre, and the creature's
+  // nearest part's distance to the box (m).
+  Eigen::Vector3d stage_box_ = Eigen::Vector3d::Zero();
+  double stage_reach_ = 0.0;
 };
 
 }  // namespace

@@ -30,27 +30,35 @@ class TargetTask final : public Task {
   void Begin(const CreatureLayout& layout, CreatureWorld& world) override {
     start_ = CentreOfMass(layout, world);
     target_ = TargetPoint(start_, config_.task.Get<TargetSpec>(), trial_, config_.module_size_m);
+    stage_start_ = start_;
     begun_ = true;
   }
 
-  // REACH_TARGET, the only stage kind: the distance closed (module units),
-  // the task's own fitness; closed, it ends within goal_modules of the
-  // target, its share the way there.
+  // REACH_TARGET, the only stage kind: the distance to the target closed
+  // since the stage began (module units), so that a stage starts at 0;
+  // the first begins where the creature settled, so one open stage is the
+  // task's own fitness. Closed, it ends within goal_modules of the target,
+  // its share the way there.
   std::string Observe(const CreatureLayout& layout, const CreatureWorld& world) override {
     if (!stages_)
       return "";
     const double s = config_.module_size_m;
     const Eigen::Vector3d now = CentreOfMass(layout, world);
+    const int before = stages_->current();
     if (stages_->open()) {
-      stages_->Observe(TargetFitness(start_, target_, now, s), false);
-      return "";
+      stages_->Observe(TargetFitness(stage_start_, target_, now, s), false);
+    } else {
+      const double goal = stages_->stage().goal_modules * s;
+      const double start = HorizontalDistance(target_, stage_start_);
+      const double left = HorizontalDistance(target_, now);
+      stages_->Observe(start > goal ? (start - left) / (start - goal) : 1.0, left <= goal);
     }
-    const double goal = stages_->stage().goal_modules * s;
-    const double start = HorizontalDistance(target_, start_),
-                 left = HorizontalDistance(target_, now);
-    stages_->Observe(start > goal ? (start - left) / (start - goal) : 1.0, left <= goal);
+    if (stages_->current() != before)
+      stage_start_ = now;
     return "";
   }
+
+  std::string Stage() const override { return stages_ ? stages_->Describe() : ""; }
 
   std::array<double, 2> Sense(const CreatureLayout& layout, const CreatureWorld& world,
                               int joint) const override {
@@ -82,8 +90,9 @@ class TargetTask final : public Task {
     score.metrics.push_back({"final_distance_modules", HorizontalDistance(target_, end) / s});
     score.metrics.push_back({"bearing_deg", config_.task.Get<TargetSpec>().BearingDeg(trial_)});
     if (stages_) {
-      score.fitness = stages_->Fitness(score.fitness);
-      for (Metric& m : stages_->Metrics(TargetFitness(start_, target_, end, s)))
+      const double open = TargetFitness(stage_start_, target_, end, s);
+      score.fitness = stages_->Fitness(open);
+      for (Metric& m : stages_->Metrics(open))
         score.metrics.push_back(std::move(m));
     }
     return score;
@@ -102,6 +111,7 @@ class TargetTask final : public Task {
   bool begun_ = false;
   Eigen::Vector3d start_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d target_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d stage_start_ = Eigen::Vector3d::Zero();  // the centre of mass as the stage began
 };
 
 const bool kRegistered = RegisterTask(
