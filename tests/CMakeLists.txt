@@ -49,6 +49,7 @@ molecube_test(worker_tests molecube_sim
   worker/servo_loop_test.cc
   worker/scene_test.cc
   worker/simulator_test.cc
+  worker/build_task_test.cc
   worker/slot_assignment_test.cc
   worker/stage_track_test.cc
   worker/task_test.cc

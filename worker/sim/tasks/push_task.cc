@@ -17,34 +17,6 @@ namespace molecube::sim {
 
 namespace {
 
-// The distance (m) from a point to a box of this size in this state: 0 on
-// or inside it, however the box has turned.
-double DistanceToBox(const Eigen::Vector3d& point, const GroupState& box,
-                     const Eigen::Vector3d& size) {
-  const Eigen::Vector3d local = box.pose.linear().transpose() * (point - box.com);
-  const Eigen::Vector3d half = size / 2;
-  Eigen::Vector3d outside = Eigen::Vector3d::Zero();
-  for (int i = 0; i < 3; ++i)
-    outside[i] = std::max(0.0, std::abs(local[i]) - half[i]);
-  return outside.norm();
-}
-
-// The distance (m) from the nearest corner of the creature's parts to the
-// box: 0 once a corner touches it. A part's edge or face can touch the
-// box a little before its corners come within the distance.
-double CreatureToBox(const CreatureLayout& layout, const CreatureWorld& world,
-                     const GroupState& box, const Eigen::Vector3d& size, double module_size_m) {
-  double nearest = std::numeric_limits<double>::infinity();
-  for (const Part& part : layout.parts) {
-    const Eigen::Isometry3d pose = world.Group(part.group).pose;
-    const int orientation = layout.orientation_of_module[static_cast<size_t>(part.module)];
-    for (const Eigen::Vector3d& v : ShrunkPartVertices(part.kind, orientation, module_size_m, 0.0))
-      nearest =
-          std::min(nearest, DistanceToBox(pose * (part.module_centre + part.axes * v), box, size));
-  }
-  return nearest;
-}
-
 class PushTask final : public Task {
  public:
   explicit PushTask(const SimConfig& config) : config_(config), spec_(config.task.Get<PushSpec>()) {
@@ -67,16 +39,7 @@ class PushTask final : public Task {
   std::string Observe(const CreatureLayout& layout, const CreatureWorld& world) override {
     if (stages_)
       ObserveStage(layout, world);
-    const GroupState s = world.Box(box_);
-    if (!s.com.allFinite() || !s.linear_velocity.allFinite())
-      return "the box: position or velocity is not finite";
-    if (s.linear_velocity.norm() > config_.max_speed_m_s) {
-      return fmt::format("the box: speed {:.1f} m/s above {} m/s", s.linear_velocity.norm(),
-                         config_.max_speed_m_s);
-    }
-    if (s.com.z() < -config_.sink_limit_modules * config_.module_size_m)
-      return fmt::format("the box sank {:.3f} m below the ground", -s.com.z());
-    return "";
+    return BoxError(world.Box(box_), config_, "the box");
   }
 
   TaskScore Score(const CreatureLayout& layout, const CreatureWorld& world) const override {
@@ -159,26 +122,73 @@ class PushTask final : public Task {
 BoxBody PlaceBox(const CreatureLayout& layout, const CreatureWorld& world,
                  const SimConfig& config) {
   const double s = config.module_size_m;
-  // The creature's bounding box from its parts' true corners.
-  double min_x = std::numeric_limits<double>::infinity(), max_x = -min_x, max_y = -min_x;
-  for (const Part& part : layout.parts) {
-    const Eigen::Isometry3d pose = world.Group(part.group).pose;
-    const int orientation = layout.orientation_of_module[static_cast<size_t>(part.module)];
-    for (const Eigen::Vector3d& v : ShrunkPartVertices(part.kind, orientation, s, 0.0)) {
-      const Eigen::Vector3d w = pose * (part.module_centre + part.axes * v);
-      min_x = std::min(min_x, w.x());
-      max_x = std::max(max_x, w.x());
-      max_y = std::max(max_y, w.y());
-    }
-  }
+  const Eigen::Vector3d front = CreatureFront(layout, world, s);
   const PushSpec& p = config.task.Get<PushSpec>();
   BoxBody box;
   box.size = Eigen::Vector3d(p.box_width_modules, p.box_depth_modules, p.box_height_modules) * s;
   box.mass_kg = p.box_mass_kg;
   box.friction = p.box_friction;
   box.pose.translation() = Eigen::Vector3d(
-      (min_x + max_x) / 2, max_y + p.gap_modules * s + box.size.y() / 2, box.size.z() / 2);
+      front.x(), front.y() + p.gap_modules * s + box.size.y() / 2, box.size.z() / 2);
   return box;
+}
+
+Eigen::Vector3d CreatureFront(const CreatureLayout& layout, const CreatureWorld& world,
+                              double module_size_m) {
+  // The creature's bounding box from its parts' true corners.
+  double min_x = std::numeric_limits<double>::infinity(), max_x = -min_x, max_y = -min_x;
+  for (const Part& part : layout.parts) {
+    const Eigen::Isometry3d pose = world.Group(part.group).pose;
+    const int orientation = layout.orientation_of_module[static_cast<size_t>(part.module)];
+    for (const Eigen::Vector3d& v :
+         ShrunkPartVertices(part.kind, orientation, module_size_m, 0.0)) {
+      const Eigen::Vector3d w = pose * (part.module_centre + part.axes * v);
+      min_x = std::min(min_x, w.x());
+      max_x = std::max(max_x, w.x());
+      max_y = std::max(max_y, w.y());
+    }
+  }
+  return {(min_x + max_x) / 2, max_y, 0.0};
+}
+
+// The distance (m) from a point to a box of this size in this state: 0 on
+// or inside it, however the box has turned.
+double DistanceToBox(const Eigen::Vector3d& point, const GroupState& box,
+                     const Eigen::Vector3d& size) {
+  const Eigen::Vector3d local = box.pose.linear().transpose() * (point - box.com);
+  const Eigen::Vector3d half = size / 2;
+  Eigen::Vector3d outside = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i)
+    outside[i] = std::max(0.0, std::abs(local[i]) - half[i]);
+  return outside.norm();
+}
+
+// The distance (m) from the nearest corner of the creature's parts to the
+// box: 0 once a corner touches it. A part's edge or face can touch the
+// box a little before its corners come within the distance.
+double CreatureToBox(const CreatureLayout& layout, const CreatureWorld& world,
+                     const GroupState& box, const Eigen::Vector3d& size, double module_size_m) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const Part& part : layout.parts) {
+    const Eigen::Isometry3d pose = world.Group(part.group).pose;
+    const int orientation = layout.orientation_of_module[static_cast<size_t>(part.module)];
+    for (const Eigen::Vector3d& v : ShrunkPartVertices(part.kind, orientation, module_size_m, 0.0))
+      nearest =
+          std::min(nearest, DistanceToBox(pose * (part.module_centre + part.axes * v), box, size));
+  }
+  return nearest;
+}
+
+std::string BoxError(const GroupState& box, const SimConfig& config, std::string_view what) {
+  if (!box.com.allFinite() || !box.linear_velocity.allFinite())
+    return fmt::format("{}: position or velocity is not finite", what);
+  if (box.linear_velocity.norm() > config.max_speed_m_s) {
+    return fmt::format("{}: speed {:.1f} m/s above {} m/s", what, box.linear_velocity.norm(),
+                       config.max_speed_m_s);
+  }
+  if (box.com.z() < -config.sink_limit_modules * config.module_size_m)
+    return fmt::format("{} sank {:.3f} m below the ground", what, -box.com.z());
+  return "";
 }
 
 double PushFitness(const Eigen::Vector3d& start, const Eigen::Vector3d& end,

@@ -62,25 +62,7 @@ class TargetTask final : public Task {
 
   std::array<double, 2> Sense(const CreatureLayout& layout, const CreatureWorld& world,
                               int joint) const override {
-    const Joint& j = layout.joints[static_cast<size_t>(joint)];
-    const Eigen::Isometry3d pose = world.Group(j.minus_group).pose;
-    const Eigen::Vector3d centre = pose * j.anchor;
-    // The module's forward axis on the ground; its x axis if y stands up.
-    Eigen::Vector3d forward = pose.linear().col(1);
-    forward.z() = 0;
-    if (forward.squaredNorm() < 1e-6) {
-      forward = pose.linear().col(0);
-      forward.z() = 0;
-    }
-    Eigen::Vector3d to_target = target_ - centre;
-    to_target.z() = 0;
-    const double norms = std::sqrt(forward.squaredNorm() * to_target.squaredNorm());
-    if (norms < 1e-12)
-      return {0.0, 0.0};
-    // cos and sin of the angle from forward to the target, turning from
-    // +x towards +y.
-    return {forward.dot(to_target) / norms,
-            (forward.x() * to_target.y() - forward.y() * to_target.x()) / norms};
+    return BearingSense(layout, world, joint, target_);
   }
 
   TaskScore Score(const CreatureLayout& layout, const CreatureWorld& world) const override {
@@ -120,6 +102,29 @@ const bool kRegistered = RegisterTask(
     });
 
 }  // namespace
+
+std::array<double, 2> BearingSense(const CreatureLayout& layout, const CreatureWorld& world,
+                                   int joint, const Eigen::Vector3d& target) {
+  const Joint& j = layout.joints[static_cast<size_t>(joint)];
+  const Eigen::Isometry3d pose = world.Group(j.minus_group).pose;
+  const Eigen::Vector3d centre = pose * j.anchor;
+  // The module's forward axis on the ground; its x axis if y stands up.
+  Eigen::Vector3d forward = pose.linear().col(1);
+  forward.z() = 0;
+  if (forward.squaredNorm() < 1e-6) {
+    forward = pose.linear().col(0);
+    forward.z() = 0;
+  }
+  Eigen::Vector3d to_target = target - centre;
+  to_target.z() = 0;
+  const double norms = std::sqrt(forward.squaredNorm() * to_target.squaredNorm());
+  if (norms < 1e-12)
+    return {0.0, 0.0};
+  // cos and sin of the angle from forward to the target, turning from
+  // +x towards +y.
+  return {forward.dot(to_target) / norms,
+          (forward.x() * to_target.y() - forward.y() * to_target.x()) / norms};
+}
 
 Eigen::Vector3d TargetPoint(const Eigen::Vector3d& start, const TargetSpec& spec, int trial,
                             double module_size_m) {

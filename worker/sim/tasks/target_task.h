@@ -9,6 +9,7 @@
 // from the module's forward axis (its "-" half's y axis, on the ground).
 #pragma once
 
+#include <array>
 #include <memory>
 
 #include "common/tasks/target_spec.h"
@@ -16,6 +17,12 @@
 
 namespace molecube::sim {
 
+// The task sensors of TARGET, for any task that steers to a point: the
+// cosine and sine of the bearing of `target` (world) from the joint's
+// module's forward axis (its "-" half's y axis, on the ground; its x axis
+// if y stands up), turning from +x towards +y; zeros on top of it.
+std::array<double, 2> BearingSense(const CreatureLayout& layout, const CreatureWorld& world,
+                                   int joint, const Eigen::Vector3d& target);
 // The target of trial `trial` for a creature that settled at `start`
 // (world, m; on the ground plane of start).
 Eigen::Vector3d TargetPoint(const Eigen::Vector3d& start, const TargetSpec& spec, int trial,
