@@ -41,6 +41,10 @@ OrbitCamera Renderer::FramingCamera() const {
     low = low.cwiseMin(*recording_.marker);
     high = high.cwiseMax(*recording_.marker);
   }
+  for (const sim::GoalSlot& slot : recording_.slots) {
+    low = low.cwiseMin(slot.pose.translation());
+    high = high.cwiseMax(slot.pose.translation());
+  }
   // The body's reach around its centre of mass, from its assembly layout.
   double reach = recording_.config.module_size_m;
   for (const sim::Part& p : recording_.layout.parts) {
@@ -110,46 +114,76 @@ void Renderer::DrawTerrain() const {
   }
 }
 
+namespace {
+
+// A box of these half edge lengths at this pose: its faces filled (lit),
+// then its edges. alpha < 1: a ghost, its faces see-through.
+void DrawBox(const Eigen::Isometry3d& pose, const Eigen::Vector3d& half, const Rgb& fill,
+             const Rgb& edge, double alpha) {
+  auto corner = [&](int i) {
+    return Eigen::Vector3d(pose * Eigen::Vector3d((i & 1) ? half.x() : -half.x(),
+                                                  (i & 2) ? half.y() : -half.y(),
+                                                  (i & 4) ? half.z() : -half.z()));
+  };
+  // Each face: its corners in winding order, and its outward normal.
+  static constexpr int kFaces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1},
+                                       {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
+  static constexpr double kNormals[6][3] = {{-1, 0, 0}, {1, 0, 0},  {0, -1, 0},
+                                            {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
+  const bool ghost = alpha < 1;
+  if (ghost) {
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    glDepthMask(GL_FALSE);
+  }
+  glEnable(GL_LIGHTING);
+  glColor4ub(fill[0], fill[1], fill[2], static_cast<GLubyte>(std::lround(255 * alpha)));
+  glBegin(GL_QUADS);
+  for (int face = 0; face < 6; ++face) {
+    const Eigen::Vector3d n =
+        pose.linear() * Eigen::Vector3d(kNormals[face][0], kNormals[face][1], kNormals[face][2]);
+    glNormal3d(n.x(), n.y(), n.z());
+    for (int c : kFaces[face]) {
+      const Eigen::Vector3d p = corner(c);
+      glVertex3d(p.x(), p.y(), p.z());
+    }
+  }
+  glEnd();
+  glDisable(GL_LIGHTING);
+  if (ghost) {
+    glDepthMask(GL_TRUE);
+    glDisable(GL_BLEND);
+    glLineWidth(2);
+  }
+  Colour(edge);
+  for (const auto& face : kFaces) {
+    glBegin(GL_LINE_LOOP);
+    for (int c : face) {
+      const Eigen::Vector3d p = corner(c);
+      glVertex3d(p.x(), p.y(), p.z());
+    }
+    glEnd();
+  }
+  glLineWidth(1);
+}
+
+}  // namespace
+
 void Renderer::DrawScene(int frame) const {
   const Frame& f = recording_.frames[static_cast<size_t>(frame)];
   const double size = recording_.config.module_size_m;
-  // Boxes: wood brown, dark edges.
+  // Boxes: wood brown, dark edges; green once the task counts one placed.
   for (size_t b = 0; b < f.box_poses.size() && b < recording_.box_sizes.size(); ++b) {
-    const Eigen::Isometry3d& pose = f.box_poses[b];
-    const Eigen::Vector3d half = recording_.box_sizes[b] / 2;
-    auto corner = [&](int i) {
-      return Eigen::Vector3d(pose * Eigen::Vector3d((i & 1) ? half.x() : -half.x(),
-                                                    (i & 2) ? half.y() : -half.y(),
-                                                    (i & 4) ? half.z() : -half.z()));
-    };
-    // Each face: its axis, its side, and its corners in winding order.
-    static constexpr int kFaces[6][4] = {{0, 2, 6, 4}, {1, 5, 7, 3}, {0, 4, 5, 1},
-                                         {2, 3, 7, 6}, {0, 1, 3, 2}, {4, 6, 7, 5}};
-    static constexpr double kNormals[6][3] = {{-1, 0, 0}, {1, 0, 0},  {0, -1, 0},
-                                              {0, 1, 0},  {0, 0, -1}, {0, 0, 1}};
-    glEnable(GL_LIGHTING);
-    glColor3ub(176, 122, 72);
-    glBegin(GL_QUADS);
-    for (int face = 0; face < 6; ++face) {
-      const Eigen::Vector3d n =
-          pose.linear() * Eigen::Vector3d(kNormals[face][0], kNormals[face][1], kNormals[face][2]);
-      glNormal3d(n.x(), n.y(), n.z());
-      for (int c : kFaces[face]) {
-        const Eigen::Vector3d p = corner(c);
-        glVertex3d(p.x(), p.y(), p.z());
-      }
-    }
-    glEnd();
-    glDisable(GL_LIGHTING);
-    glColor3ub(60, 40, 20);
-    for (const auto& face : kFaces) {
-      glBegin(GL_LINE_LOOP);
-      for (int c : face) {
-        const Eigen::Vector3d p = corner(c);
-        glVertex3d(p.x(), p.y(), p.z());
-      }
-      glEnd();
-    }
+    const bool placed = std::find(f.placed_boxes.begin(), f.placed_boxes.end(),
+                                  static_cast<int>(b)) != f.placed_boxes.end();
+    DrawBox(f.box_poses[b], recording_.box_sizes[b] / 2,
+            placed ? Rgb{70, 180, 70} : Rgb{176, 122, 72},
+            placed ? Rgb{20, 70, 20} : Rgb{60, 40, 20}, 1.0);
+  }
+  // Goal slots, once the task has begun: green ghost cubes.
+  if (recording_.InMotion(frame)) {
+    for (const sim::GoalSlot& slot : recording_.slots)
+      DrawBox(slot.pose, slot.size / 2, Rgb{90, 200, 90}, Rgb{40, 150, 40}, 0.25);
   }
   if (!recording_.marker)
     return;

@@ -27,7 +27,9 @@ std::array<std::array<double, 2>, 4> Footprint(const BlockPose& pose, double siz
   const double yaw = pose.yaw_deg * std::numbers::pi / 180;
   const double c = portable::Cos(yaw) * size / 2, s = portable::Sin(yaw) * size / 2;
   const double x = pose.x_modules, y = pose.y_modules;
-  return {{{x + c - s, y + s + c}, {x - c - s, y - s + c}, {x - c + s, y - s - c},
+  return {{{x + c - s, y + s + c},
+           {x - c - s, y - s + c},
+           {x - c + s, y - s - c},
            {x + c + s, y + s - c}}};
 }
 

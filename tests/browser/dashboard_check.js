@@ -3,7 +3,8 @@
 // name, the generation count at load and a few seconds later, whether the
 // fitness chart and the replay canvas have drawn something, the worker
 // table's rows, the replay's verdict and the slope its ground is drawn at,
-// and with connectors its welded frames, stages and timeline.
+// with connectors its welded frames, stages and timeline, and BUILD's
+// goal slots and placed frames.
 // Takes a screenshot.
 //   node dashboard_check.js URL SCREENSHOT.png [SECONDS_TO_WATCH] [CLIP_HEIGHT]
 // CLIP_HEIGHT: the screenshot is the page's top this many pixels high
@@ -50,6 +51,9 @@ async function main() {
       // the event marks on the timeline (its cursor left out).
       replay_welded_frames: await page.evaluate(() => document.getElementById('replay').dataset.weldedFrames),
       replay_stage_frames: await page.evaluate(() => document.getElementById('replay').dataset.stageFrames),
+      // BUILD's: its goal slots and the frames with a block placed.
+      replay_slots: await page.evaluate(() => document.getElementById('replay').dataset.slots),
+      replay_placed_frames: await page.evaluate(() => document.getElementById('replay').dataset.placedFrames),
       timeline_hidden: await page.evaluate(() => document.getElementById('replay-timeline').hidden),
       timeline_marks: await page.evaluate(
         () => document.querySelectorAll('#replay-timeline span:not(.cursor)').length),

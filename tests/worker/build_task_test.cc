@@ -110,12 +110,16 @@ TEST(Build, TheBlockStandsAheadOfTheCreatureAndItsSlotBesideIt) {
             1e-12);
   EXPECT_LT((world.boxes[0].size - Eigen::Vector3d::Constant(s)).norm(), 1e-12);
   EXPECT_EQ(world.boxes[0].mass_kg, BuildSpec{}.block_mass_kg);
-  // Reaching, the task senses the block straight ahead, and marks it.
+  // Its slot, a ghost for the viewer, beside it; the block not placed.
+  const std::vector<GoalSlot> slots = task->GoalSlots();
+  ASSERT_EQ(slots.size(), 1U);
+  EXPECT_LT((slots[0].pose.translation() - Eigen::Vector3d(2 * s, 1.5 * s, 0.5 * s)).norm(), 1e-12);
+  EXPECT_LT((slots[0].size - world.boxes[0].size).norm(), 1e-12);
+  EXPECT_EQ(task->PlacedBoxes(world), std::vector<bool>{false});
+  // Reaching, the task senses the block straight ahead.
   const std::array<double, 2> ahead = task->Sense(layout, world, 0);
   EXPECT_NEAR(ahead[0], 1, 1e-12);
   EXPECT_NEAR(ahead[1], 0, 1e-12);
-  ASSERT_TRUE(task->Marker().has_value());
-  EXPECT_LT((*task->Marker() - Eigen::Vector3d(0, 1.5 * s, 0)).norm(), 1e-12);
   EXPECT_EQ(task->Stage(), "stage 1 of 4, REACH_BLOCK: 0% (block 1 to slot 1)");
   // Through to BRING_BLOCK: it then senses the slot, side_modules (2) to
   // the right of the block.
@@ -166,6 +170,7 @@ TEST(Build, ABlockSetOnItsSlotIsPlacedAndOneTurnedBeyondTheToleranceIsNot) {
     task->Observe(layout, world);
     const TaskScore score = task->Score(layout, world);
     EXPECT_EQ(MetricOf(score.metrics, "blocks_placed"), c.placed) << c.what;
+    EXPECT_EQ(task->PlacedBoxes(world), std::vector<bool>{c.placed == 1}) << c.what;
     EXPECT_EQ(MetricOf(score.metrics, "blocks_held_at_end"), c.held_at_end ? 1 : 0) << c.what;
     EXPECT_EQ(MetricOf(score.metrics, "welds_formed"), c.latched ? 1 : 0) << c.what;
     EXPECT_NEAR(MetricOf(score.metrics, "mean_slot_distance_modules"), c.offset.norm() / s, 1e-12)
@@ -188,14 +193,43 @@ TEST(Build, TheStagesAdvanceInOrderOnePerStepAndTheFitnessRunsThroughThem) {
   // Default stages: REACH (ends 0.1 from the block, which starts 0.5
   // away), LATCH, BRING (ends 0.25 from the slot, 2 away), RELEASE (open).
   const std::vector<Step> steps = {
-      {[&] { world.pose.translation().y() = 0.2 * s; }, 0, 0.5},  // 0.3 left of 0.4
-      {[&] { world.pose.translation().y() = 0.45 * s; }, 1, 1},   // within 0.1: latch next
+      {[&] {
+         world.pose.translation().y() = 0.2 * s;
+       },
+       0, 0.5},  // 0.3 left of 0.4
+      {[&] {
+         world.pose.translation().y() = 0.45 * s;
+       },
+       1, 1},  // within 0.1: latch next
       {[] {}, 1, 1},
-      {[&] { world.Latch(0); }, 2, 2},
-      {[&] { world.boxes[0].pose.translation().x() += 1 * s; }, 2, 2 + 1 / 1.75},
-      {[&] { world.boxes[0].pose.translation() = slot; }, 3, 3},  // held: not placed yet
-      {[&] { world.Release(); }, 3, 4},                           // let go on its slot
-      {[&] { world.Latch(0); }, 3, 3},                            // taken back
+      {[&] {
+         world.Latch(0);
+       },
+       2, 2},
+      {[&] {
+         world.boxes[0].pose.translation().x() += 1 * s;
+       },
+       2, 2 + 1 / 1.75},
+      {[&] {
+         world.boxes[0].pose.translation() = slot;
+       },
+       3, 3},  // held: not placed yet
+      {[&] {
+         world.Release();
+       },
+       3, 4},  // let go on its slot
+      {[&] {
+         world.Latch(0);
+       },
+       3, 3},  // taken back
+      {[&] {
+         world.boxes[0].pose.translation().x() += 1.5 * s;
+       },
+       3, 1.5},  // dragged 1.5 modules on past its slot
+      {[&] {
+         world.boxes[0].pose.translation().x() -= 1.4 * s;
+       },
+       3, 2.9},  // back to 0.1 beyond it
   };
   for (size_t i = 0; i < steps.size(); ++i) {
     steps[i].act();
@@ -304,15 +338,22 @@ TEST(Build, BadSettingsAreRefusedByTheirField) {
          b.slots = {{3, 1, 0, 0}};
        },
        "task.build.blocks[0] reaches y = -0.107, behind the creature's front"},
-      {[](BuildSpec& b) { b.blocks = {{0, 1, 0, 0}}; }, "task.build lists 1 blocks and 0 slots"},
+      {[](BuildSpec& b) {
+         b.blocks = {{0, 1, 0, 0}};
+       },
+       "task.build lists 1 blocks and 0 slots"},
       {[](BuildSpec& b) {
          b.blocks = {{0, 1, 0, 0}};
          b.slots = {{3, 1, 0, 0}, {5, 1, 0, 0}};
        },
        "task.build.slots has 2 slots but blocks only 1"},
-      {[](BuildSpec& b) { b.stages = {{"FLY", 1, 1}}; },
+      {[](BuildSpec& b) {
+         b.stages = {{"FLY", 1, 1}};
+       },
        "task.build.stages[0].kind = \"FLY\" is not a stage of BUILD"},
-      {[](BuildSpec& b) { b.stages = {{kReleaseBlock, 1, 1}, {kReleaseBlock, 1, 1}}; },
+      {[](BuildSpec& b) {
+         b.stages = {{kReleaseBlock, 1, 1}, {kReleaseBlock, 1, 1}};
+       },
        "task.build.stages has 2 RELEASE_BLOCK stages, but the scene has 1 slots"},
       {[](BuildSpec& b) {
          b.count = 8;  // touching neighbours, each shifted: some overlap
@@ -322,9 +363,14 @@ TEST(Build, BadSettingsAreRefusedByTheirField) {
        },
        "the generator's (task.build.count, distance_modules, spacing_modules, scatter_modules, "
        "seed = 1) blocks["},
-      {[](BuildSpec& b) { b.place_tolerance_modules = 0.6; },
+      {[](BuildSpec& b) {
+         b.place_tolerance_modules = 0.6;
+       },
        "task.build.place_tolerance_modules = 0.6 is outside (0, 0.5]"},
-      {[](BuildSpec& b) { b.count = 9; }, "task.build.count = 9 is outside [1, 8]"},
+      {[](BuildSpec& b) {
+         b.count = 9;
+       },
+       "task.build.count = 9 is outside [1, 8]"},
   };
   for (const Case& c : cases) {
     BuildSpec spec;
@@ -387,7 +433,9 @@ TEST(Build, AStillChainLatchesTheBlockAtItsNoseAndHoldsItSoPlacesNothing) {
   ASSERT_GE(r.welds.size(), 1U);
   EXPECT_EQ(r.welds[0].cause, WeldRecord::Cause::kCapture);
   EXPECT_EQ(r.welds[0].other.block, 0);
-  const auto metric = [&](const char* name) { return *r.FindMetric(name); };
+  const auto metric = [&](const char* name) {
+    return *r.FindMetric(name);
+  };
   EXPECT_EQ(metric("welds_formed"), 1);
   EXPECT_EQ(metric("blocks_held_at_end"), 1);
   EXPECT_EQ(metric("blocks_placed"), 0);

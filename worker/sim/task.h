@@ -34,6 +34,13 @@ struct TaskScore {
   std::vector<Metric> metrics;  // any order; the simulator sorts them by name
 };
 
+// A goal of the task's scene that is no body: a slot a block should fill
+// (BUILD's), drawn as a ghost cube.
+struct GoalSlot {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // its centre and axes, world
+  Eigen::Vector3d size = Eigen::Vector3d::Ones();          // edge lengths (m)
+};
+
 class Task {
  public:
   virtual ~Task() = default;
@@ -93,6 +100,14 @@ class Task {
   // A point the viewer marks, once begun (world, m): TARGET's target,
   // PUSH's box's centre where it was placed.
   virtual std::optional<Eigen::Vector3d> Marker() const { return std::nullopt; }
+  // The scene's goal slots, once begun: none by default.
+  virtual std::vector<GoalSlot> GoalSlots() const { return {}; }
+  // By box (CreatureWorld::AddBox's index), whether the task counts it as
+  // placed now, for the viewer: none by default.
+  virtual std::vector<bool> PlacedBoxes(const CreatureWorld& world) const {
+    (void)world;
+    return {};
+  }
 };
 
 // Builds the task of config.task for trial `trial` (a task may vary with

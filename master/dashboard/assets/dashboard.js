@@ -226,6 +226,20 @@ function buildScene(replay) {
     world.add(box);
     return box;
   });
+  // BUILD's goal slots: green ghost cubes, shown once the task has begun.
+  const slots = (task.slots || []).map(slot => {
+    const [w, d, h] = slot.size.map(v => v * m);
+    const ghost = new THREE.Mesh(new THREE.BoxGeometry(w, d, h), new THREE.MeshLambertMaterial(
+      { color: 0x5ac85a, transparent: true, opacity: 0.25, depthWrite: false }));
+    ghost.add(new THREE.LineSegments(new THREE.EdgesGeometry(ghost.geometry),
+                                     new THREE.LineBasicMaterial({ color: 0x289628 })));
+    const p = slot.pose, u = replay.quaternion_unit;
+    ghost.position.set(p[0] * m, p[1] * m, p[2] * m);
+    ghost.quaternion.set(p[3] * u, p[4] * u, p[5] * u, p[6] * u);
+    ghost.visible = false;
+    world.add(ghost);
+    return ghost;
+  });
   if (task.marker) {
     const pole = new THREE.Mesh(new THREE.CylinderGeometry(0.05 * size, 0.05 * size, 3 * size, 12),
                                 new THREE.MeshLambertMaterial({ color: 0xd21e28 }));
@@ -264,7 +278,7 @@ function buildScene(replay) {
   });
   const camera = new THREE.PerspectiveCamera(40, container.clientWidth / container.clientHeight, 0.01, 100);
   camera.up.set(0, 0, 1);
-  return { renderer, scene, world, camera, groups, boxes, size, welded };
+  return { renderer, scene, world, camera, groups, boxes, slots, size, welded };
 }
 
 // A task's terrain (replay.scene.terrain): its heights on a square grid.
@@ -298,6 +312,11 @@ function showFrame(view, replay, index) {
     view.boxes[b].position.set(p[0] * m, p[1] * m, p[2] * m);
     view.boxes[b].quaternion.set(p[3] * u, p[4] * u, p[5] * u, p[6] * u);
   });
+  // A block the task counts as placed turns green; the slots show from
+  // the end of the rest phase, when the task places its scene.
+  const placed = new Set(frame.placed || []);
+  view.boxes.forEach((box, b) => box.material.color.setHex(placed.has(b) ? 0x46b446 : 0xb07a48));
+  view.slots.forEach(ghost => { ghost.visible = frame.placed !== undefined && frame.t > replay.rest_seconds; });
   const shown = new Set(frame.welded || []);
   view.welded.forEach((square, i) => { square.visible = shown.has(i); });
   $('replay').dataset.welded = String(shown.size);
@@ -356,6 +375,9 @@ async function playReplay() {
   // a welded face, frames with a stage.
   $('replay').dataset.weldedFrames = String(replay.frames.filter(f => (f.welded || []).length).length);
   $('replay').dataset.stageFrames = String(replay.frames.filter(f => f.stage).length);
+  // BUILD's: its goal slots, and the frames with a block placed.
+  $('replay').dataset.slots = String((replay.scene.slots || []).length);
+  $('replay').dataset.placedFrames = String(replay.frames.filter(f => (f.placed || []).length).length);
   showTimeline(replay);
   const seconds = replay.frames.length ? replay.frames[replay.frames.length - 1].t : 0;
   const start = performance.now();

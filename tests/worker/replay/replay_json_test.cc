@@ -1,7 +1,8 @@
 // The replay JSON the dashboard draws: a tilted trial's replay carries the
 // turn molecube-view draws it with (worker/sim/replay/upright_frame.h), under which
 // the simulator's gravity points straight down and the ground has the
-// trial's slope; a flat one carries the identity.
+// trial's slope; a flat one carries the identity. BUILD's carries its goal
+// slots and, in each frame, the blocks placed.
 #include "worker/sim/replay/replay_json.h"
 
 #include <cmath>
@@ -9,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include "common/directive.h"
 #include "common/genome_file.h"
+#include "common/tasks/build_spec.h"
 #include "common/trials.h"
 #include "worker/sim/bullet_eigen.h"
 #include "worker/sim/replay/upright_frame.h"
@@ -62,6 +65,37 @@ TEST(ReplayJson, ATiltedGroundsReplayCarriesTheTurnThatDrawsItAsASlope) {
 TEST(ReplayJson, AFlatGroundsReplayCarriesTheIdentity) {
   const nlohmann::json replay = ReplayJson(ShortWalk(Short()), 30);
   EXPECT_TRUE(UprightOf(replay).isApprox(Eigen::Isometry3d::Identity(), 0));
+}
+
+TEST(ReplayJson, ABuildReplayCarriesItsSlotsAndTheBlocksPlacedInEachFrame) {
+  SimConfig config = Short();
+  config.task = TaskChoice::Of(BuildSpec{});
+  config.connectors.enabled = true;
+  // Three still molecubes in a row: they place nothing.
+  Gene still = SineGene({{0, 0, 0}, {0, 0, 0}});
+  still.push_back(0);  // the latch window: from the first latch step, none long
+  still.push_back(0);
+  Genome chain;
+  for (int i = 0; i < 3; ++i)
+    chain.modules.push_back(
+        Module{ModuleType::kMolecube, 0, static_cast<uint8_t>(i < 2 ? 1 << kFront : 0), still});
+  const Recording recording = Record(chain, config, 0);
+  const nlohmann::json replay = ReplayJson(recording, 30);
+  const double unit = replay.at("pose_unit_m"), s = config.module_size_m;
+  const nlohmann::json& slots = replay.at("scene").at("slots");
+  ASSERT_EQ(slots.size(), 1U);
+  // Beside the block (side_modules, 2, to its right), as the block started.
+  const nlohmann::json& block = replay.at("frames").back().at("boxes").at(0);
+  const nlohmann::json& slot = slots.at(0).at("pose");
+  EXPECT_NEAR(slot.at(0).get<double>() * unit, block.at(0).get<double>() * unit + 2 * s, 2e-4);
+  EXPECT_NEAR(slot.at(1).get<double>() * unit, block.at(1).get<double>() * unit, 2e-4);
+  EXPECT_NEAR(slots.at(0).at("size").at(0).get<double>() * unit, s, 1e-4);
+  for (const nlohmann::json& frame : replay.at("frames"))
+    EXPECT_EQ(frame.at("placed"), nlohmann::json::array());
+  // A task without slots writes neither.
+  const nlohmann::json walk = ReplayJson(ShortWalk(Short()), 30);
+  EXPECT_FALSE(walk.at("scene").contains("slots"));
+  EXPECT_FALSE(walk.at("frames").back().contains("placed"));
 }
 
 }  // namespace

@@ -69,6 +69,13 @@ Recording Record(const Genome& genome, const SimConfig& config, int trial) {
           frame.stage = task.Stage();
           if (!recording.marker)
             recording.marker = task.Marker();
+          if (step == rest_steps)
+            recording.slots = task.GoalSlots();
+          const std::vector<bool> placed = task.PlacedBoxes(world);
+          for (size_t b = 0; b < placed.size(); ++b) {
+            if (placed[b])
+              frame.placed_boxes.push_back(static_cast<int>(b));
+          }
         }
         recording.frames.push_back(std::move(frame));
       });

@@ -16,6 +16,7 @@
 #include "common/sim_config.h"
 #include "worker/sim/creature_layout.h"
 #include "worker/sim/ground_surface.h"
+#include "worker/sim/task.h"
 
 namespace molecube::replay {
 
@@ -26,7 +27,8 @@ struct Frame {
   double fitness_so_far = 0.0;                 // Task::ScoreSoFar; 0 while resting
   // With connectors: both faces of every weld that holds (docs/reconfiguration.md).
   std::vector<WeldFace> welded_faces;
-  std::string stage;  // Task::Stage; "" while resting and for a task of one stage
+  std::string stage;              // Task::Stage; "" while resting and for a task of one stage
+  std::vector<int> placed_boxes;  // the boxes the task counts as placed (Task::PlacedBoxes)
 };
 
 struct Recording {
@@ -39,10 +41,12 @@ struct Recording {
   EvaluationResult result;
   Eigen::Vector3d start_com;  // at the end of the rest phase: the fitness origin
   // The task's scene (worker/sim/task.h): its ground (null: the plane z = 0),
-  // its boxes' edge lengths, and its marked point (Task::Marker).
+  // its boxes' edge lengths, its marked point (Task::Marker) and its goal
+  // slots.
   std::shared_ptr<const sim::GroundSurface> ground;
   std::vector<Eigen::Vector3d> box_sizes;
   std::optional<Eigen::Vector3d> marker;
+  std::vector<sim::GoalSlot> slots;  // Task::GoalSlots: ghost cubes
 
   double Seconds(int frame) const { return (frame + 1) * config.time_step_s; }
   bool InMotion(int frame) const { return frame + 1 > config.RestSteps(); }

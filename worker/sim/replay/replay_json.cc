@@ -48,8 +48,8 @@ nlohmann::json PoseJson(const Eigen::Isometry3d& pose) {
 }
 
 // The task's scene (docs/tasks.md): its name, its boxes' edge lengths, its
-// marker and its terrain (heights on a grid of a quarter module, 32 x 32
-// modules about the start), all in pose units.
+// marker, its goal slots (each a pose and edge lengths) and its terrain (heights on a grid of a
+// quarter module, 32 x 32 modules about the start), all in pose units.
 nlohmann::json SceneJson(const Recording& recording) {
   nlohmann::json boxes = nlohmann::json::array();
   for (const Eigen::Vector3d& size : recording.box_sizes) {
@@ -61,6 +61,16 @@ nlohmann::json SceneJson(const Recording& recording) {
     const Eigen::Vector3d& m = *recording.marker;
     scene["marker"] = {InUnits(m.x(), kPoseUnit), InUnits(m.y(), kPoseUnit),
                        InUnits(m.z(), kPoseUnit)};
+  }
+  if (!recording.slots.empty()) {
+    nlohmann::json slots = nlohmann::json::array();
+    for (const sim::GoalSlot& slot : recording.slots) {
+      slots.push_back({{"pose", PoseJson(slot.pose)},
+                       {"size",
+                        {InUnits(slot.size.x(), kPoseUnit), InUnits(slot.size.y(), kPoseUnit),
+                         InUnits(slot.size.z(), kPoseUnit)}}});
+    }
+    scene["slots"] = slots;
   }
   const TerrainSamples terrain = SampleTerrain(recording, 4, 16);
   if (terrain.side > 0) {
@@ -152,6 +162,8 @@ nlohmann::json ReplayJson(const Recording& recording, int frames_per_second) {
     }
     if (!frame.stage.empty())
       frames.back()["stage"] = frame.stage;
+    if (!recording.slots.empty())
+      frames.back()["placed"] = frame.placed_boxes;
   }
   nlohmann::json replay = {{"format", kReplayFormat},
                            {"position_unit_m", kPositionUnit},

@@ -1,8 +1,9 @@
 // A replay as JSON, for the dashboard's 3D view in the browser (three.js):
 // every part's triangles once, in assembly-time world coordinates with its
-// colour, the task's scene (its boxes' sizes, its marker, its terrain's
-// heights), then each rigid group's and box's pose per frame, sampled at a
-// frame rate. All in the simulation's world, with the turn that draws it
+// colour, the task's scene (its boxes' sizes, its marker, its goal slots,
+// its terrain's heights), then each rigid group's and box's pose per frame
+// (with the boxes the task counts as placed, when it has slots), sampled
+// at a frame rate. All in the simulation's world, with the turn that draws it
 // upright ("upright_from_world", worker/sim/replay/upright_frame.h): on a tilted
 // ground, the reader applies it to the whole scene to show the slope.
 // Made by `molecube-sim CREATURE --replay-json FILE`, from the very

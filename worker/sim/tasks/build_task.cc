@@ -12,9 +12,9 @@
 #include <fmt/format.h>
 
 #include "common/portable_math.h"
-#include "worker/sim/tasks/locomotion_task.h"
 #include "worker/sim/slot_assignment.h"
 #include "worker/sim/stage_track.h"
+#include "worker/sim/tasks/locomotion_task.h"
 #include "worker/sim/tasks/push_task.h"
 #include "worker/sim/tasks/target_task.h"
 
@@ -61,7 +61,6 @@ class BuildTask final : public Task {
       slots_.push_back({.pose = BlockWorldPose(front, pose, spec_, s)});
     start_ = CentreOfMass(layout, world);
     StartStage(layout, world);
-    begun_ = true;
   }
 
   std::string Observe(const CreatureLayout& layout, const CreatureWorld& world) override {
@@ -75,8 +74,8 @@ class BuildTask final : public Task {
       }
     }
     for (size_t b = 0; b < blocks_.size(); ++b) {
-      if (std::string error = BoxError(world.Box(blocks_[b].box), config_,
-                                       fmt::format("block {}", b));
+      if (std::string error =
+              BoxError(world.Box(blocks_[b].box), config_, fmt::format("block {}", b));
           !error.empty())
         return error;
     }
@@ -112,7 +111,8 @@ class BuildTask final : public Task {
   TaskScore Score(const CreatureLayout& layout, const CreatureWorld& world) const override {
     const double s = config_.module_size_m;
     const double open = track_.open() ? OpenMeasure(layout, world) : 0.0;
-    TaskScore score{track_.Fitness(open), DisplacementMetrics(start_, CentreOfMass(layout, world), s)};
+    TaskScore score{track_.Fitness(open),
+                    DisplacementMetrics(start_, CentreOfMass(layout, world), s)};
     for (Metric& m : track_.Metrics(open))
       score.metrics.push_back(std::move(m));
     const std::vector<bool> held = Held(world);
@@ -139,12 +139,24 @@ class BuildTask final : public Task {
     return fmt::format("{} (block {} to slot {})", track_.Describe(), current_ + 1, slot_ + 1);
   }
 
-  // The current stage's target where it was when the stage began, on the
-  // ground: the viewer's marker.
-  std::optional<Eigen::Vector3d> Marker() const override {
-    if (!begun_ || current_ < 0)
-      return std::nullopt;
-    return marker_;
+  std::vector<GoalSlot> GoalSlots() const override {
+    std::vector<GoalSlot> slots;
+    for (const Slot& slot : slots_)
+      slots.push_back({slot.pose, size_});
+    return slots;
+  }
+
+  // Each block placed on some slot now, by its box.
+  std::vector<bool> PlacedBoxes(const CreatureWorld& world) const override {
+    const std::vector<bool> held = Held(world);
+    std::vector<bool> placed(static_cast<size_t>(world.BoxCount()), false);
+    for (size_t b = 0; b < blocks_.size(); ++b) {
+      for (const Slot& slot : slots_) {
+        if (Placed(world, held, b, slot))
+          placed[static_cast<size_t>(blocks_[b].box)] = true;
+      }
+    }
+    return placed;
   }
 
  private:
@@ -155,7 +167,7 @@ class BuildTask final : public Task {
   };
   struct Slot {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // the block's centre and axes there
-    bool filled = false;                                     // a RELEASE_BLOCK stage placed a block there
+    bool filled = false;  // a RELEASE_BLOCK stage placed a block there
   };
 
   // The blocks whose RELEASE_BLOCK stage completed.
@@ -248,14 +260,23 @@ class BuildTask final : public Task {
   }
 
   // The open stage's measure (module units, or a count), from where it
-  // stood when the stage began; the open RELEASE_BLOCK's, the slots filled
+  // stood when the stage began. The open RELEASE_BLOCK's: the slots filled
   // beyond those the earlier RELEASE_BLOCK stages filled (so that the
-  // block it releases counts even if it let go on the step it arrived).
+  // block it releases counts even if it let go on the step it arrived),
+  // less, while its block is not placed, how far (modules) the block
+  // ended beyond its distance to its slot when the stage began: a robot
+  // that drags the block on past its slot scores less than one that stops
+  // there, which is the way to letting go on it.
   double OpenMeasure(const CreatureLayout& layout, const CreatureWorld& world) const {
     const std::string& kind = track_.stage().kind;
     const std::vector<bool> held = Held(world);
-    if (kind == kReleaseBlock)
-      return SlotsFilled(world, held) - stage_from_;
+    if (kind == kReleaseBlock) {
+      double measure = SlotsFilled(world, held) - stage_from_;
+      if (current_ >= 0 &&
+          !Placed(world, held, static_cast<size_t>(current_), slots_[static_cast<size_t>(slot_)]))
+        measure -= std::max(0.0, SlotDistance(world) - release_from_) / config_.module_size_m;
+      return measure;
+    }
     if (current_ < 0)
       return 0.0;
     const double s = config_.module_size_m;
@@ -272,18 +293,15 @@ class BuildTask final : public Task {
     if (current_ < 0)
       ChooseBlock(layout, world);
     const std::string& kind = track_.stage().kind;
-    if (track_.open() && kind == kReleaseBlock)
+    if (track_.open() && kind == kReleaseBlock) {
       stage_from_ = BlocksDone();
-    else if (current_ < 0)
+      release_from_ = current_ >= 0 ? SlotDistance(world) : 0.0;
+    } else if (current_ < 0)
       stage_from_ = 0.0;
     else if (kind == kReachBlock)
       stage_from_ = Reach(layout, world);
     else if (kind == kBringBlock)
       stage_from_ = SlotDistance(world);
-    if (current_ >= 0) {
-      marker_ = TargetPoint(world);
-      marker_.z() = 0;
-    }
   }
 
   // The blocks not yet placed matched to the free slots by the least
@@ -313,8 +331,9 @@ class BuildTask final : public Task {
     double nearest = std::numeric_limits<double>::infinity();
     for (size_t k = 0; k < free_slots.size(); ++k) {
       const int b = open_blocks[static_cast<size_t>(match[k])];
-      const double reach = CreatureToBox(layout, world, world.Box(blocks_[static_cast<size_t>(b)].box),
-                                         size_, config_.module_size_m);
+      const double reach =
+          CreatureToBox(layout, world, world.Box(blocks_[static_cast<size_t>(b)].box), size_,
+                        config_.module_size_m);
       if (reach < nearest) {
         nearest = reach;
         current_ = b;
@@ -337,8 +356,7 @@ class BuildTask final : public Task {
   // Where the current stage's measure starts: the reach or the block's
   // distance to its slot (m), or the blocks done (the open RELEASE_BLOCK).
   double stage_from_ = 0.0;
-  Eigen::Vector3d marker_ = Eigen::Vector3d::Zero();
-  bool begun_ = false;
+  double release_from_ = 0.0;  // the open RELEASE_BLOCK's block's distance to its slot then (m)
 };
 
 // The cosine of CubeTurn.
@@ -372,9 +390,8 @@ Eigen::Isometry3d BlockWorldPose(const Eigen::Vector3d& front, const BlockPose& 
   const double yaw = pose.yaw_deg * std::numbers::pi / 180;
   const double c = portable::Cos(yaw), sin = portable::Sin(yaw);
   world.linear() << c, -sin, 0, sin, c, 0, 0, 0, 1;
-  world.translation() =
-      front + Eigen::Vector3d(pose.x_modules * s, pose.y_modules * s,
-                              (pose.z_modules + spec.block_size_modules / 2) * s);
+  world.translation() = front + Eigen::Vector3d(pose.x_modules * s, pose.y_modules * s,
+                                                (pose.z_modules + spec.block_size_modules / 2) * s);
   return world;
 }
 
