@@ -179,7 +179,9 @@ TEST(Build, ABlockSetOnItsSlotIsPlacedAndOneTurnedBeyondTheToleranceIsNot) {
 }
 
 TEST(Build, TheStagesAdvanceInOrderOnePerStepAndTheFitnessRunsThroughThem) {
-  const SimConfig config = BuildConfig();
+  SimConfig config = BuildConfig();
+  config.motion_s = 10 * config.time_step_s;  // a motion of 10 steps
+  ASSERT_EQ(config.MotionSteps(), 10);
   const double s = config.module_size_m;
   const CreatureLayout layout = BuildLayout(Single(), config, 0.0);
   ScriptedWorld world;
@@ -191,7 +193,9 @@ TEST(Build, TheStagesAdvanceInOrderOnePerStepAndTheFitnessRunsThroughThem) {
   };
   const Eigen::Vector3d slot(2 * s, 1.5 * s, 0.5 * s);
   // Default stages: REACH (ends 0.1 from the block, which starts 0.5
-  // away), LATCH, BRING (ends 0.25 from the slot, 2 away), RELEASE (open).
+  // away), LATCH, BRING (ends 0.25 from the slot, 2 away), RELEASE (open:
+  // half whether the block lies placed, half the share of the 4 steps
+  // after the one it began in that it did).
   const std::vector<Step> steps = {
       {[&] {
          world.pose.translation().y() = 0.2 * s;
@@ -217,19 +221,16 @@ TEST(Build, TheStagesAdvanceInOrderOnePerStepAndTheFitnessRunsThroughThem) {
       {[&] {
          world.Release();
        },
-       3, 4},  // let go on its slot
+       3, 3 + (1 + 1 / 4.0) / 2},  // let go on its slot
       {[&] {
          world.Latch(0);
        },
-       3, 3},  // taken back
+       3, 3 + (0 + 1 / 4.0) / 2},  // taken back
       {[&] {
-         world.boxes[0].pose.translation().x() += 1.5 * s;
+         world.Release();
        },
-       3, 1.5},  // dragged 1.5 modules on past its slot
-      {[&] {
-         world.boxes[0].pose.translation().x() -= 1.4 * s;
-       },
-       3, 2.9},  // back to 0.1 beyond it
+       3, 3 + (1 + 2 / 4.0) / 2},  // let go again
+      {[] {}, 3, 3 + (1 + 3 / 4.0) / 2},
   };
   for (size_t i = 0; i < steps.size(); ++i) {
     steps[i].act();
@@ -257,7 +258,8 @@ TEST(Build, TheStagesAdvanceInOrderOnePerStepAndTheFitnessRunsThroughThem) {
     task->Observe(layout, at_once);
     EXPECT_EQ(MetricOf(task->Score(layout, at_once).metrics, "stages_completed"), completed);
   }
-  EXPECT_EQ(task->Score(layout, at_once).fitness, 4);
+  // Placed from the step the last stage began in (the 4th of 10).
+  EXPECT_NEAR(task->Score(layout, at_once).fitness, 3 + (1 + 1 / 6.0) / 2, 1e-12);
 }
 
 TEST(Build, EachBlockGoesToTheSlotOfTheLeastSummedDistanceNearestFirst) {
@@ -306,9 +308,8 @@ TEST(Build, ACubeTurnedByAnyOfItsSymmetriesFillsTheSameSlot) {
     EXPECT_NEAR(CubeTurn(a, turned), angle, 1e-6);
     largest = std::max(largest, CubeTurn(a, b));
   }
-  // No orientation is farther than 62.8 degrees from a cube's nearest
-  // symmetry (about a body diagonal, by 120 degrees, then 45 about a face axis
-  // ... at most the cube group's covering radius).
+  // No two orientations of a cube are farther apart than 62.8 degrees: the
+  // largest misorientation under cubic symmetry (Mackenzie 1958).
   EXPECT_LE(largest * 180 / kPi, 62.81);
 }
 

@@ -79,8 +79,15 @@ class BuildTask final : public Task {
           !error.empty())
         return error;
     }
+    ++steps_;
     const std::string kind = track_.stage().kind;
     const int before = track_.current();
+    if (track_.open() && kind == kReleaseBlock) {
+      const std::vector<bool> held = Held(world);
+      placed_sum_ += SlotsFilled(world, held) - stage_from_;
+      finished_ = current_ >= 0 && Placed(world, held, static_cast<size_t>(current_),
+                                          slots_[static_cast<size_t>(slot_)]);
+    }
     if (track_.open()) {
       track_.Observe(OpenMeasure(layout, world), false);
     } else {
@@ -100,10 +107,11 @@ class BuildTask final : public Task {
   }
 
   // The bearing of the current stage's target: the block, until it is
-  // latched; its slot, from BRING_BLOCK on.
+  // latched; its slot, from BRING_BLOCK on; zeros once the last stage's
+  // block lies placed (nothing is left to steer to).
   std::array<double, 2> Sense(const CreatureLayout& layout, const CreatureWorld& world,
                               int joint) const override {
-    if (current_ < 0)
+    if (current_ < 0 || finished_)
       return {0.0, 0.0};
     return BearingSense(layout, world, joint, TargetPoint(world));
   }
@@ -260,22 +268,21 @@ class BuildTask final : public Task {
   }
 
   // The open stage's measure (module units, or a count), from where it
-  // stood when the stage began. The open RELEASE_BLOCK's: the slots filled
-  // beyond those the earlier RELEASE_BLOCK stages filled (so that the
-  // block it releases counts even if it let go on the step it arrived),
-  // less, while its block is not placed, how far (modules) the block
-  // ended beyond its distance to its slot when the stage began: a robot
-  // that drags the block on past its slot scores less than one that stops
-  // there, which is the way to letting go on it.
+  // stood when the stage began. The open RELEASE_BLOCK's counts the slots
+  // filled beyond those the earlier RELEASE_BLOCK stages filled (so that
+  // the block it releases counts even if it let go on the step it
+  // arrived): half that count now, and half its mean over the rest of the
+  // motion from the step the stage began. A block placed at once and left
+  // there scores 1; placed on the last step, a half; placed early and taken
+  // up again, less than a half: the way to placing it sooner and letting
+  // it lie.
   double OpenMeasure(const CreatureLayout& layout, const CreatureWorld& world) const {
     const std::string& kind = track_.stage().kind;
     const std::vector<bool> held = Held(world);
     if (kind == kReleaseBlock) {
-      double measure = SlotsFilled(world, held) - stage_from_;
-      if (current_ >= 0 &&
-          !Placed(world, held, static_cast<size_t>(current_), slots_[static_cast<size_t>(slot_)]))
-        measure -= std::max(0.0, SlotDistance(world) - release_from_) / config_.module_size_m;
-      return measure;
+      const long rest = config_.MotionSteps() - release_start_step_;
+      const double mean = rest > 0 ? placed_sum_ / static_cast<double>(rest) : 0.0;
+      return (SlotsFilled(world, held) - stage_from_ + mean) / 2;
     }
     if (current_ < 0)
       return 0.0;
@@ -295,7 +302,7 @@ class BuildTask final : public Task {
     const std::string& kind = track_.stage().kind;
     if (track_.open() && kind == kReleaseBlock) {
       stage_from_ = BlocksDone();
-      release_from_ = current_ >= 0 ? SlotDistance(world) : 0.0;
+      release_start_step_ = steps_;
     } else if (current_ < 0)
       stage_from_ = 0.0;
     else if (kind == kReachBlock)
@@ -356,7 +363,11 @@ class BuildTask final : public Task {
   // Where the current stage's measure starts: the reach or the block's
   // distance to its slot (m), or the blocks done (the open RELEASE_BLOCK).
   double stage_from_ = 0.0;
-  double release_from_ = 0.0;  // the open RELEASE_BLOCK's block's distance to its slot then (m)
+  // Whether the open RELEASE_BLOCK's block lies placed, as of the last step.
+  bool finished_ = false;
+  long steps_ = 0;               // motion steps observed
+  long release_start_step_ = 0;  // the step the open RELEASE_BLOCK began in
+  double placed_sum_ = 0.0;      // its count of slots filled, summed over its steps
 };
 
 // The cosine of CubeTurn.

@@ -1,0 +1,94 @@
+#!/usr/bin/python3
+"""How often a BUILD run's last kept set places its blocks, trial by trial:
+the placement table docs/reconfiguration.md gives for build-quick.
+
+    tests/bench/building.py runs/build-quick
+
+Reads the run's run.db (read-only): its last stored generation's kept set
+(the experiment's kept fraction of the population, in rank order), and for
+each of those individuals every trial's stored metrics. Prints one line per
+individual (its fitness, and per trial the blocks placed, the stages
+completed, the blocks held at the end and the welds formed), then how many
+place every slot in every trial, and per trial how many of the kept do.
+"""
+import argparse
+import json
+import os
+import sqlite3
+import sys
+from contextlib import closing
+
+sys.path.insert(0, os.path.dirname(__file__))
+from assembly import kept_count  # noqa: E402
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("run_dir")
+    args = parser.parse_args()
+    path = os.path.join(args.run_dir, "run.db")
+    if not os.path.exists(path):
+        sys.exit(f"building.py: no run.db in {args.run_dir}")
+    with closing(sqlite3.connect(f"file:{path}?mode=ro", uri=True)) as db:
+        config, = db.execute("SELECT config FROM run").fetchone()
+        generation, = db.execute("SELECT MAX(generation) FROM generation").fetchone()
+        if generation is None:
+            sys.exit(f"building.py: {path} has no generation yet")
+        kept = kept_count(config)
+        rows = db.execute(
+            "SELECT i.rank, i.hash, i.fitness, t.trial, t.metrics FROM individual i "
+            "JOIN individual_trial t USING (generation, rank) "
+            "WHERE i.generation = ? AND i.rank < ? ORDER BY i.rank, t.trial",
+            (generation, kept)).fetchall()
+    individuals = {}
+    for rank, genome_hash, fitness, trial, metrics in rows:
+        entry = individuals.setdefault(rank, {"hash": genome_hash, "fitness": fitness,
+                                              "trials": []})
+        entry["trials"].append(json.loads(metrics))
+    if not individuals or "blocks_placed" not in individuals[min(individuals)]["trials"][0]:
+        sys.exit(f"building.py: {path}: no blocks_placed metric (not a BUILD run?)")
+    slots = slot_count(config)
+    print(f"generation {generation}, its {kept} kept; {slots} slot(s)")
+    print(f"{'rank':>4}  {'genome':16}  {'fitness':>8}  "
+          "placed / stages / held at end / welds, by trial")
+    every_trial, per_trial = 0, {}
+    for rank, entry in sorted(individuals.items()):
+        trials = entry["trials"]
+        full = [t["blocks_placed"] >= slots for t in trials]
+        every_trial += all(full)
+        for k, placed in enumerate(full):
+            per_trial[k] = per_trial.get(k, 0) + placed
+        cells = "  ".join(f"{int(t['blocks_placed'])}/{int(t['stages_completed'])}/"
+                          f"{int(t['blocks_held_at_end'])}/{int(t['welds_formed']):2d}"
+                          for t in trials)
+        print(f"{rank:>4}  {entry['hash']:16}  {entry['fitness']:8.3f}  {cells}"
+              f"{'  *' if all(full) else ''}")
+    print(f"{every_trial} of {len(individuals)} kept place every slot in every trial (*)")
+    print("by trial: " + ", ".join(f"trial {k}: {n} of {len(individuals)}"
+                                   for k, n in sorted(per_trial.items())))
+
+
+def slot_count(config):
+    """The slots of the stored experiment's BUILD scene: the listed ones,
+    else the generator's count (default 1), read inside its `build {}`."""
+    start = config.find("build {")
+    if start < 0:
+        return 1
+    depth, end = 0, start
+    for end in range(start, len(config)):
+        depth += {"{": 1, "}": -1}.get(config[end], 0)
+        if depth == 0 and config[end] == "}":
+            break
+    block = config[start:end]
+    listed = block.count("slots {")
+    if listed:
+        return listed
+    for line in block.splitlines():
+        name, _, rest = line.strip().partition(":")
+        if name == "count":
+            return int(rest.split("#")[0])
+    return 1
+
+
+if __name__ == "__main__":
+    main()
