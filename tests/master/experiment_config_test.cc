@@ -82,6 +82,16 @@ TEST(ExperimentConfig, ShippedExperimentsLoad) {
   EXPECT_GT(quick.sim.trials.count, 1);
   EXPECT_TRUE(quick.sim.trials.Perturbs());
   EXPECT_EQ(paper.sim.trials.count, 1);
+  // Every other shipped experiment loads too, its task's settings checked.
+  int loaded = 0;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(MOLECUBE_SOURCE_DIR "/experiments")) {
+    if (entry.path().extension() != ".pbtxt")
+      continue;
+    EXPECT_NO_THROW(LoadExperimentConfigFile(entry.path().string())) << entry.path();
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 12);
 }
 
 TEST(ExperimentConfig, SyntaxErrorNamesLineAndField) {
