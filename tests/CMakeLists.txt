@@ -188,7 +188,7 @@ set_tests_properties(cluster_ssh PROPERTIES
 molecube_integration_tests(integration_deploy test_deploy_files.py DeployFiles InstallRules)
 molecube_integration_tests(integration_cli test_exit_codes.py ExitCodes)
 molecube_integration_tests(integration_dashboard test_dashboard.py Api Serve ReadOnlyRunDir Images Browser
-                           BrowserAssembly)
+                           BrowserAssembly BrowserBuild)
 molecube_integration_tests(integration_campaign test_campaign_report.py CampaignReport)
 molecube_integration_tests(integration_campaign_run test_campaign.py SameAsSolo CampaignInput
                            VerifyElites)

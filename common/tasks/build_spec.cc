@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <string>
 
@@ -43,7 +44,8 @@ bool Overlap(const BlockPose& a, const BlockPose& b, double size) {
   for (const auto* f : {&fa, &fb}) {
     for (int e = 0; e < 2; ++e) {
       const double nx = (*f)[e + 1][0] - (*f)[e][0], ny = (*f)[e + 1][1] - (*f)[e][1];
-      double min_a = INFINITY, max_a = -INFINITY, min_b = INFINITY, max_b = -INFINITY;
+      constexpr double kInf = std::numeric_limits<double>::infinity();
+      double min_a = kInf, max_a = -kInf, min_b = kInf, max_b = -kInf;
       for (int k = 0; k < 4; ++k) {
         const double pa = nx * fa[k][0] + ny * fa[k][1], pb = nx * fb[k][0] + ny * fb[k][1];
         min_a = std::min(min_a, pa);
@@ -83,7 +85,7 @@ std::string SceneError(const BuildSpec& b, const BuildScene& scene, const std::s
         return fmt::format("{}.z_modules = {} is below the ground (z = 0)", name,
                            poses[i].z_modules);
       if (what[0] == 'b') {
-        double front = INFINITY;
+        double front = std::numeric_limits<double>::infinity();
         for (const auto& corner : Footprint(poses[i], size))
           front = std::min(front, corner[1]);
         if (front < -kOverlapSlack) {

@@ -26,7 +26,7 @@ def shrunk_build_quick():
         text = f.read()
     text = re.sub(r"population_size: \d+", "population_size: 32", text)
     text = re.sub(r"stop \{ generations: \d+ \}", "stop { generations: 3 }", text)
-    return text.replace("sim {", "sim {\n  motion_s: 8", 1)
+    return re.sub(r"motion_s: \d+", "motion_s: 8", text, count=1)
 
 
 EXPERIMENT = shrunk_build_quick()

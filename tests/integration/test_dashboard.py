@@ -486,6 +486,42 @@ class BrowserAssembly(unittest.TestCase):
             run.close()
 
 
+def build_quick_start():
+    """experiments/build-quick.pbtxt's first 3 generations, 32 creatures."""
+    with open(os.path.join(SOURCE, "experiments", "build-quick.pbtxt")) as f:
+        text = re.sub(r"stop \{ generations: \d+ \}", "stop { generations: 3 }", f.read())
+    return re.sub(r"population_size: \d+", "population_size: 32", text)
+
+
+class BrowserBuild(unittest.TestCase):
+    def test_the_replay_of_a_build_run_shows_its_goal_slot_and_placed_blocks(self):
+        reason = browser_available()
+        if reason:
+            self.fail(reason)
+        run = finished_run(build_quick_start())
+        try:
+            with Serving(run.run_dir) as base:
+                _, replay, _ = get(base + "api/runs/0/replay/2")
+                shot = os.path.join(os.path.dirname(os.path.abspath(BIN)), "dashboard-build-test.png")
+                checked = subprocess.run(["node", os.path.join(BROWSER_DIR, "dashboard_check.js"), base,
+                                          shot, "1"], capture_output=True, text=True, timeout=180,
+                                         cwd=BROWSER_DIR)
+            self.assertEqual(checked.returncode, 0, checked.stderr)
+            seen = json.loads(checked.stdout.strip().splitlines()[-1])
+            self.assertEqual(seen["errors"], [])
+            self.assertEqual(seen["replay_matches"], "true", seen)
+            self.assertGreater(seen["replay_creature_pixels"], 500, seen)
+            # The goal slot, and the frames with the block placed, as the replay has them.
+            self.assertEqual(len(replay["scene"]["slots"]), 1)
+            self.assertEqual(seen["replay_slots"], "1", seen)
+            placed = sum(bool(frame["placed"]) for frame in replay["frames"])
+            self.assertEqual(int(seen["replay_placed_frames"]), placed, seen)
+            motion_frames = sum(frame["t"] > replay["rest_seconds"] for frame in replay["frames"])
+            self.assertEqual(int(seen["replay_stage_frames"]), motion_frames, seen)
+        finally:
+            run.close()
+
+
 class Browser(unittest.TestCase):
     def test_page_of_a_live_run(self):
         reason = browser_available()
