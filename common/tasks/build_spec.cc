@@ -101,6 +101,16 @@ std::string SceneError(const BuildSpec& b, const BuildScene& scene, const std::s
       }
     }
   }
+  for (size_t i = 0; i < scene.blocks.size(); ++i) {
+    for (size_t j = 0; j < scene.slots.size(); ++j) {
+      if (Overlap(scene.blocks[i], scene.slots[j], size)) {
+        return fmt::format(
+            "{}blocks[{}] starts on slots[{}]: a block must be carried to its slot, not stand on "
+            "it",
+            where, i, j);
+      }
+    }
+  }
   return "";
 }
 

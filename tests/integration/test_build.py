@@ -72,7 +72,8 @@ class Determinism(unittest.TestCase):
                 self.assertIn(name, metrics)
             captured = [w for w in welds if w["cause"] == "capture" and "block" in w["other"]]
             self.assertEqual(len(captured), metrics["welds_formed"])
-            self.assertLessEqual(metrics["blocks_held_at_end"], 1)
+            # Held at the end only if some weld caught it.
+            self.assertLessEqual(metrics["blocks_held_at_end"], min(1, metrics["welds_formed"]))
             reached += metrics["stages_completed"] >= 1
         self.assertGreater(reached, 0, "no creature of the run ever reached the block")
 

@@ -137,42 +137,50 @@ TEST(Build, ABlockSetOnItsSlotIsPlacedAndOneTurnedBeyondTheToleranceIsNot) {
   const double s = config.module_size_m;
   const CreatureLayout layout = BuildLayout(Single(), config, 0.0);
   const Eigen::Vector3d slot(2 * s, 1.5 * s, 0.5 * s);
+  enum class Way { kCarried, kHeldAtEnd, kLetGoAtItsStart, kNeverLatched };
   struct Case {
     std::string what;
     Eigen::Vector3d offset;  // from the slot
     double yaw_deg;
-    bool latched, held_at_end;
+    Way way;
     double placed;
   };
   const double tolerance = BuildSpec{}.place_tolerance_deg;  // 15
   const std::vector<Case> cases = {
-      {"on its slot", {0, 0, 0}, 0, true, false, 1},
-      {"a quarter turn: the same cube", {0, 0, 0}, 90, true, false, 1},
-      {"within the turn", {0, 0, 0}, tolerance - 1, true, false, 1},
-      {"turned beyond the tolerance", {0, 0, 0}, tolerance + 1, true, false, 0},
-      {"within the distance", {0.2 * s, 0.1 * s, 0}, 0, true, false, 1},
-      {"beyond the distance", {0.3 * s, 0, 0}, 0, true, false, 0},
-      {"pushed there, never latched", {0, 0, 0}, 0, false, false, 0},
-      {"still welded at the end", {0, 0, 0}, 0, true, true, 0},
+      {"on its slot", {0, 0, 0}, 0, Way::kCarried, 1},
+      {"a quarter turn: the same cube", {0, 0, 0}, 90, Way::kCarried, 1},
+      {"within the turn", {0, 0, 0}, tolerance - 1, Way::kCarried, 1},
+      {"turned beyond the tolerance", {0, 0, 0}, tolerance + 1, Way::kCarried, 0},
+      {"within the distance", {0.2 * s, 0.1 * s, 0}, 0, Way::kCarried, 1},
+      {"beyond the distance", {0.3 * s, 0, 0}, 0, Way::kCarried, 0},
+      {"pushed there, never latched", {0, 0, 0}, 0, Way::kNeverLatched, 0},
+      {"latched, let go where it stood, pushed there", {0, 0, 0}, 0, Way::kLetGoAtItsStart, 0},
+      {"still welded at the end", {0, 0, 0}, 0, Way::kHeldAtEnd, 0},
   };
   for (const Case& c : cases) {
     ScriptedWorld world;
     std::unique_ptr<Task> task = MakeTask(config, 0);
     task->Begin(layout, world);
-    if (c.latched) {
+    if (c.way != Way::kNeverLatched) {
       world.Latch(0);
       task->Observe(layout, world);
-      if (!c.held_at_end)
-        world.Release();
+    }
+    if (c.way == Way::kLetGoAtItsStart) {
+      world.Release();
+      task->Observe(layout, world);
     }
     world.boxes[0].pose.linear() = Yaw(c.yaw_deg);
     world.boxes[0].pose.translation() = slot + c.offset;
+    if (c.way == Way::kCarried)
+      world.Release();  // let go where it was brought
     task->Observe(layout, world);
     const TaskScore score = task->Score(layout, world);
     EXPECT_EQ(MetricOf(score.metrics, "blocks_placed"), c.placed) << c.what;
     EXPECT_EQ(task->PlacedBoxes(world), std::vector<bool>{c.placed == 1}) << c.what;
-    EXPECT_EQ(MetricOf(score.metrics, "blocks_held_at_end"), c.held_at_end ? 1 : 0) << c.what;
-    EXPECT_EQ(MetricOf(score.metrics, "welds_formed"), c.latched ? 1 : 0) << c.what;
+    EXPECT_EQ(MetricOf(score.metrics, "blocks_held_at_end"), c.way == Way::kHeldAtEnd ? 1 : 0)
+        << c.what;
+    EXPECT_EQ(MetricOf(score.metrics, "welds_formed"), c.way == Way::kNeverLatched ? 0 : 1)
+        << c.what;
     EXPECT_NEAR(MetricOf(score.metrics, "mean_slot_distance_modules"), c.offset.norm() / s, 1e-12)
         << c.what;
   }
@@ -284,6 +292,23 @@ TEST(Build, EachBlockGoesToTheSlotOfTheLeastSummedDistanceNearestFirst) {
   (void)s;
 }
 
+TEST(Build, AStackIsBuiltFromTheGroundUp) {
+  // Two blocks, two slots stacked at x = 3: the least-sum matching gives
+  // the ground slot to the block nearer it (x = 1.5) and the upper slot to
+  // the one nearer the creature (x = 0). Yet the first to fetch is the
+  // ground slot's: the upper one has nothing to stand on yet.
+  BuildSpec spec;
+  spec.blocks = {{0, 1, 0, 0}, {1.5, 1, 0, 0}};
+  spec.slots = {{3, 1, 1, 0}, {3, 1, 0, 0}};  // the upper one listed first
+  const SimConfig config = BuildConfig(spec);
+  ASSERT_EQ(SimConfigError(config), "");
+  const CreatureLayout layout = BuildLayout(Single(), config, 0.0);
+  ScriptedWorld world;
+  std::unique_ptr<Task> task = MakeTask(config, 0);
+  task->Begin(layout, world);
+  EXPECT_EQ(task->Stage(), "stage 1 of 8, REACH_BLOCK: 0% (block 2 to slot 2)");
+}
+
 TEST(Build, ACubeTurnedByAnyOfItsSymmetriesFillsTheSameSlot) {
   Rng rng(33);
   const auto random_turn = [&] {
@@ -379,6 +404,17 @@ TEST(Build, BadSettingsAreRefusedByTheirField) {
     const std::string error = SimConfigError(BuildConfig(spec));
     EXPECT_NE(error.find(c.expected), std::string::npos) << error << "\nexpected: " << c.expected;
   }
+  // Touching faces are no overlap: a given row and a stack are accepted,
+  // and so are turned blocks that come close without meeting.
+  BuildSpec fine;
+  fine.blocks = {{0, 1, 0, 0}, {1, 1, 0, 0}, {3, 1, 0, 45}, {4.5, 1, 0, 45}};
+  fine.slots = {{-3, 4, 0, 0}, {-3, 4, 1, 0}, {-3, 5, 0, 90}};
+  EXPECT_EQ(SimConfigError(BuildConfig(fine)), "");
+  BuildSpec on_slot;
+  on_slot.blocks = {{0, 1, 0, 0}};
+  on_slot.slots = {{0.5, 1.2, 0, 0}};
+  EXPECT_NE(SimConfigError(BuildConfig(on_slot)).find("task.build.blocks[0] starts on slots[0]"),
+            std::string::npos);
   // Without connectors a block cannot be latched.
   SimConfig config = BuildConfig();
   config.connectors.enabled = false;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -67,11 +68,13 @@ class BuildTask final : public Task {
     const std::vector<WeldEvent>& events = world.WeldEvents();
     for (; events_seen_ < events.size(); ++events_seen_) {
       const WeldEvent& e = events[events_seen_];
-      if (e.cause == WeldCause::kCapture && e.other.block >= 0) {
+      Block* block = e.other.block >= 0 ? OfBox(e.other.block) : nullptr;
+      if (block == nullptr)
+        continue;
+      if (e.cause == WeldCause::kCapture)
         ++welds_formed_;
-        if (Block* block = OfBox(e.other.block))
-          block->latched = true;
-      }
+      else  // released or broken in the step just taken: where it is now
+        block->let_go_at = world.Box(block->box).com;
     }
     for (size_t b = 0; b < blocks_.size(); ++b) {
       if (std::string error =
@@ -169,9 +172,11 @@ class BuildTask final : public Task {
 
  private:
   struct Block {
-    int box = -1;          // the world's box index
-    bool latched = false;  // a weld has held it, at some step
-    bool done = false;     // its RELEASE_BLOCK stage completed
+    int box = -1;  // the world's box index
+    // Its centre when a weld on it last ended (a release or a break):
+    // none while no weld has held it and let it go.
+    std::optional<Eigen::Vector3d> let_go_at;
+    bool done = false;  // its RELEASE_BLOCK stage completed
   };
   struct Slot {
     Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();  // the block's centre and axes there
@@ -205,9 +210,15 @@ class BuildTask final : public Task {
     return held;
   }
 
+  // On the slot now, welded no more, and let go near it: within twice the
+  // placing distance of its centre, so that it got there carried (a block
+  // let go elsewhere and pushed there does not count).
   bool Placed(const CreatureWorld& world, const std::vector<bool>& held, size_t block,
               const Slot& slot) const {
-    return blocks_[block].latched && !held[block] &&
+    const std::optional<Eigen::Vector3d>& let_go = blocks_[block].let_go_at;
+    return let_go.has_value() && !held[block] &&
+           (*let_go - slot.pose.translation()).norm() <=
+               2 * spec_.place_tolerance_modules * config_.module_size_m &&
            OnSlot(world.Box(blocks_[block].box).pose, slot.pose, spec_, config_.module_size_m);
   }
 
@@ -311,8 +322,22 @@ class BuildTask final : public Task {
       stage_from_ = SlotDistance(world);
   }
 
+  // Whether another free slot lies below slot k (a stack's lower level,
+  // under its footprint): k's block has nothing to stand on yet.
+  bool Unsupported(size_t k) const {
+    const Eigen::Vector3d& centre = slots_[k].pose.translation();
+    for (size_t j = 0; j < slots_.size(); ++j) {
+      const Eigen::Vector3d& other = slots_[j].pose.translation();
+      if (j != k && !slots_[j].filled && other.z() < centre.z() - size_.z() / 2 &&
+          (other - centre).head<2>().norm() < size_.x())
+        return true;
+    }
+    return false;
+  }
+
   // The blocks not yet placed matched to the free slots by the least
-  // summed distance; of the matched blocks, the one nearest the creature.
+  // summed distance; of the matched blocks whose slot has what it stands
+  // on (a stack is built from the ground up), the one nearest the creature.
   void ChooseBlock(const CreatureLayout& layout, const CreatureWorld& world) {
     std::vector<int> free_slots, open_blocks;
     for (size_t k = 0; k < slots_.size(); ++k) {
@@ -337,6 +362,8 @@ class BuildTask final : public Task {
     const std::vector<int> match = OptimalSlots(cost);
     double nearest = std::numeric_limits<double>::infinity();
     for (size_t k = 0; k < free_slots.size(); ++k) {
+      if (Unsupported(static_cast<size_t>(free_slots[k])))
+        continue;
       const int b = open_blocks[static_cast<size_t>(match[k])];
       const double reach =
           CreatureToBox(layout, world, world.Box(blocks_[static_cast<size_t>(b)].box), size_,

@@ -8,10 +8,12 @@
 //
 // The current block is chosen when a block's first stage begins: the
 // blocks not yet placed are matched to the free slots by the least summed
-// distance (slot_assignment.h), and of those the one nearest the creature
-// is taken, with its slot. A block is placed when it lies on a slot within
-// the placing tolerances (OnSlot), was latched on the way (pushed there, it
-// does not count) and is welded no more (the robot must let go).
+// distance (slot_assignment.h), and of those whose slot has what it stands
+// on (a stack goes up from the ground) the one nearest the creature is
+// taken, with its slot. A block is placed when it lies on a slot within the
+// placing tolerances (OnSlot), is welded no more (the robot must let go),
+// and the weld that last held it let it go near the slot: carried there
+// (pushed there, it does not count).
 //
 // Metrics: blocks_placed (slots filled at the end), mean_slot_distance_
 // modules (each slot's block, by the least-sum matching, its distance at
