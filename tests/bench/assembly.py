@@ -23,25 +23,8 @@ def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run_dir")
     args = parser.parse_args()
+    generation, kept, config, individuals = last_kept_trials(args.run_dir, "assembly.py")
     path = os.path.join(args.run_dir, "run.db")
-    if not os.path.exists(path):
-        sys.exit(f"assembly.py: no run.db in {args.run_dir}")
-    with closing(sqlite3.connect(f"file:{path}?mode=ro", uri=True)) as db:
-        config, = db.execute("SELECT config FROM run").fetchone()
-        generation, = db.execute("SELECT MAX(generation) FROM generation").fetchone()
-        if generation is None:
-            sys.exit(f"assembly.py: {path} has no generation yet")
-        kept = kept_count(config)
-        rows = db.execute(
-            "SELECT i.rank, i.hash, i.fitness, t.trial, t.metrics FROM individual i "
-            "JOIN individual_trial t USING (generation, rank) "
-            "WHERE i.generation = ? AND i.rank < ? ORDER BY i.rank, t.trial",
-            (generation, kept)).fetchall()
-    individuals = {}
-    for rank, genome_hash, fitness, trial, metrics in rows:
-        entry = individuals.setdefault(rank, {"hash": genome_hash, "fitness": fitness,
-                                              "trials": []})
-        entry["trials"].append(json.loads(metrics))
     if not individuals or "welds_at_end" not in individuals[min(individuals)]["trials"][0]:
         sys.exit(f"assembly.py: {path}: no welds_at_end metric (connectors off?)")
     print(f"generation {generation}, its {kept} kept")
@@ -58,6 +41,33 @@ def main():
               f"{'  *' if every else ''}")
     print(f"{ended} of {len(individuals)} kept end welded in every trial (*); "
           f"{sum(distinct.values())} of {len(distinct)} distinct genomes")
+
+
+def last_kept_trials(run_dir, tool):
+    """(generation, kept count, stored experiment config, {rank: {"hash",
+    "fitness", "trials": [metrics per trial]}}) of a run's last stored
+    generation's kept set, read-only; exits naming `tool` when there is
+    none."""
+    path = os.path.join(run_dir, "run.db")
+    if not os.path.exists(path):
+        sys.exit(f"{tool}: no run.db in {run_dir}")
+    with closing(sqlite3.connect(f"file:{path}?mode=ro", uri=True)) as db:
+        config, = db.execute("SELECT config FROM run").fetchone()
+        generation, = db.execute("SELECT MAX(generation) FROM generation").fetchone()
+        if generation is None:
+            sys.exit(f"{tool}: {path} has no generation yet")
+        kept = kept_count(config)
+        rows = db.execute(
+            "SELECT i.rank, i.hash, i.fitness, t.trial, t.metrics FROM individual i "
+            "JOIN individual_trial t USING (generation, rank) "
+            "WHERE i.generation = ? AND i.rank < ? ORDER BY i.rank, t.trial",
+            (generation, kept)).fetchall()
+    individuals = {}
+    for rank, genome_hash, fitness, trial, metrics in rows:
+        entry = individuals.setdefault(rank, {"hash": genome_hash, "fitness": fitness,
+                                              "trials": []})
+        entry["trials"].append(json.loads(metrics))
+    return generation, kept, config, individuals
 
 
 def kept_count(config):

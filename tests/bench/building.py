@@ -12,39 +12,19 @@ completed, the blocks held at the end and the welds formed), then how many
 place every slot in every trial, and per trial how many of the kept do.
 """
 import argparse
-import json
 import os
-import sqlite3
 import sys
-from contextlib import closing
 
 sys.path.insert(0, os.path.dirname(__file__))
-from assembly import kept_count  # noqa: E402
+from assembly import last_kept_trials  # noqa: E402
 
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("run_dir")
     args = parser.parse_args()
+    generation, kept, config, individuals = last_kept_trials(args.run_dir, "building.py")
     path = os.path.join(args.run_dir, "run.db")
-    if not os.path.exists(path):
-        sys.exit(f"building.py: no run.db in {args.run_dir}")
-    with closing(sqlite3.connect(f"file:{path}?mode=ro", uri=True)) as db:
-        config, = db.execute("SELECT config FROM run").fetchone()
-        generation, = db.execute("SELECT MAX(generation) FROM generation").fetchone()
-        if generation is None:
-            sys.exit(f"building.py: {path} has no generation yet")
-        kept = kept_count(config)
-        rows = db.execute(
-            "SELECT i.rank, i.hash, i.fitness, t.trial, t.metrics FROM individual i "
-            "JOIN individual_trial t USING (generation, rank) "
-            "WHERE i.generation = ? AND i.rank < ? ORDER BY i.rank, t.trial",
-            (generation, kept)).fetchall()
-    individuals = {}
-    for rank, genome_hash, fitness, trial, metrics in rows:
-        entry = individuals.setdefault(rank, {"hash": genome_hash, "fitness": fitness,
-                                              "trials": []})
-        entry["trials"].append(json.loads(metrics))
     if not individuals or "blocks_placed" not in individuals[min(individuals)]["trials"][0]:
         sys.exit(f"building.py: {path}: no blocks_placed metric (not a BUILD run?)")
     slots = slot_count(config)
