@@ -8,10 +8,12 @@
 // bit.
 #include "worker/sim/tasks/build_task.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -23,6 +25,7 @@
 #include "common/sim_config.h"
 #include "worker/sim/creature_layout.h"
 #include "worker/sim/simulator.h"
+#include "worker/sim/tasks/target_task.h"
 
 namespace molecube::sim {
 namespace {
@@ -121,15 +124,51 @@ TEST(Build, TheBlockStandsAheadOfTheCreatureAndItsSlotBesideIt) {
   EXPECT_NEAR(ahead[0], 1, 1e-12);
   EXPECT_NEAR(ahead[1], 0, 1e-12);
   EXPECT_EQ(task->Stage(), "stage 1 of 4, REACH_BLOCK: 0% (block 1 to slot 1)");
-  // Through to BRING_BLOCK: it then senses the slot, side_modules (2) to
-  // the right of the block.
+  // Through to BRING_BLOCK: it then senses the way from the block to its
+  // slot, side_modules (2) to the block's right: a unit bearing while
+  // more than a module away, shorter within it, zeros on the slot.
   world.pose.translation().y() = 0.5 * s;  // touching the block
   task->Observe(layout, world);
   world.Latch(0);
   task->Observe(layout, world);
-  const std::array<double, 2> slot = task->Sense(layout, world, 0);
-  EXPECT_NEAR(slot[0], 1 / std::sqrt(5.0), 1e-12);   // (2, 1) from the module's centre
-  EXPECT_NEAR(slot[1], -2 / std::sqrt(5.0), 1e-12);  // to its right
+  const auto sense_with_block_at = [&](double x_modules) {
+    world.boxes[0].pose.translation().x() = x_modules * s;
+    return task->Sense(layout, world, 0);
+  };
+  for (const auto& [x, right] : std::vector<std::pair<double, double>>{
+           {0.0, 1.0}, {1.0, 1.0}, {1.5, 0.5}, {1.9, 0.1}, {2.0, 0.0}, {2.5, -0.5}}) {
+    const std::array<double, 2> way = sense_with_block_at(x);
+    EXPECT_NEAR(way[0], 0, 1e-12) << "the block at x = " << x;
+    EXPECT_NEAR(way[1], -right, 1e-12) << "the block at x = " << x;  // to the module's right
+  }
+}
+
+// ArrivalSense over random headings and ways: BearingSense's bearing of the
+// same way from the module's centre, with the length min(1, way / fade).
+TEST(Build, TheWayToTheSlotIsItsBearingFadingWithinAModule) {
+  const SimConfig config = BuildConfig();
+  const double s = config.module_size_m;
+  const CreatureLayout layout = BuildLayout(Single(), config, 0.0);
+  ScriptedWorld world;
+  Rng rng(34);
+  const auto uniform = [&](double low, double high) {
+    return low + (high - low) * rng.UniformReal();
+  };
+  for (int i = 0; i < 200; ++i) {
+    world.pose = Eigen::Isometry3d::Identity();
+    world.pose.linear() = Yaw(uniform(-180, 180));
+    world.pose.translation() = Eigen::Vector3d(uniform(-1, 1), uniform(-1, 1), 0.5 * s);
+    const Eigen::Vector3d from(uniform(-4, 4) * s, uniform(-4, 4) * s, 0.5 * s);
+    const Eigen::Vector3d way(uniform(-3, 3) * s, uniform(-3, 3) * s,
+                              uniform(0, 1) * s);  // height is ignored
+    const std::array<double, 2> sense = ArrivalSense(layout, world, 0, from, from + way, s);
+    const Eigen::Vector3d centre = world.pose * layout.joints[0].anchor;
+    const std::array<double, 2> bearing = BearingSense(layout, world, 0, centre + way);
+    const double length = std::min(1.0, std::hypot(way.x(), way.y()) / s);
+    EXPECT_NEAR(std::hypot(sense[0], sense[1]), length, 1e-12) << "case " << i;
+    EXPECT_NEAR(sense[0], bearing[0] * length, 1e-12) << "case " << i;
+    EXPECT_NEAR(sense[1], bearing[1] * length, 1e-12) << "case " << i;
+  }
 }
 
 TEST(Build, ABlockSetOnItsSlotIsPlacedAndOneTurnedBeyondTheToleranceIsNot) {

@@ -56,10 +56,15 @@ class BuildTask final : public Task {
       box.mass_kg = spec_.block_mass_kg;
       box.friction = spec_.block_friction;
       box.pose = BlockWorldPose(front, pose, spec_, s);
-      blocks_.push_back({.box = world.AddBox(box)});
+      Block block;
+      block.box = world.AddBox(box);
+      blocks_.push_back(block);
     }
-    for (const BlockPose& pose : scene.slots)
-      slots_.push_back({.pose = BlockWorldPose(front, pose, spec_, s)});
+    for (const BlockPose& pose : scene.slots) {
+      Slot slot;
+      slot.pose = BlockWorldPose(front, pose, spec_, s);
+      slots_.push_back(slot);
+    }
     start_ = CentreOfMass(layout, world);
     StartStage(layout, world);
   }
@@ -109,14 +114,24 @@ class BuildTask final : public Task {
     return "";
   }
 
-  // The bearing of the current stage's target: the block, until it is
-  // latched; its slot, from BRING_BLOCK on; zeros once the last stage's
-  // block lies placed (nothing is left to steer to).
+  // The current stage's target in each module's heading frame. Reaching
+  // and latching: the bearing of the block from the module. Bringing and
+  // releasing: the way from the block to its slot, a unit bearing while
+  // more than a module away and falling to zeros on the slot, so that the
+  // controller can tell the block has arrived and let it go (with the
+  // bearing alone, elites dragged the block past its slot). Zeros once the
+  // last stage's block lies placed: nothing is left to steer to.
   std::array<double, 2> Sense(const CreatureLayout& layout, const CreatureWorld& world,
                               int joint) const override {
     if (current_ < 0 || finished_)
       return {0.0, 0.0};
-    return BearingSense(layout, world, joint, TargetPoint(world));
+    const Eigen::Vector3d block = world.Box(blocks_[static_cast<size_t>(current_)].box).com;
+    const std::string& kind = track_.stage().kind;
+    if (kind == kReachBlock || kind == kLatchBlock)
+      return BearingSense(layout, world, joint, block);
+    return ArrivalSense(layout, world, joint, block,
+                        slots_[static_cast<size_t>(slot_)].pose.translation(),
+                        config_.module_size_m);
   }
 
   TaskScore Score(const CreatureLayout& layout, const CreatureWorld& world) const override {
@@ -234,13 +249,6 @@ class BuildTask final : public Task {
       }
     }
     return filled;
-  }
-
-  Eigen::Vector3d TargetPoint(const CreatureWorld& world) const {
-    const std::string& kind = track_.stage().kind;
-    if (kind == kReachBlock || kind == kLatchBlock)
-      return world.Box(blocks_[static_cast<size_t>(current_)].box).com;
-    return slots_[static_cast<size_t>(slot_)].pose.translation();
   }
 
   double Reach(const CreatureLayout& layout, const CreatureWorld& world) const {

@@ -1,5 +1,6 @@
 #include "worker/sim/tasks/target_task.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <optional>
@@ -103,18 +104,28 @@ const bool kRegistered = RegisterTask(
 
 }  // namespace
 
-std::array<double, 2> BearingSense(const CreatureLayout& layout, const CreatureWorld& world,
-                                   int joint, const Eigen::Vector3d& target) {
-  const Joint& j = layout.joints[static_cast<size_t>(joint)];
-  const Eigen::Isometry3d pose = world.Group(j.minus_group).pose;
-  const Eigen::Vector3d centre = pose * j.anchor;
-  // The module's forward axis on the ground; its x axis if y stands up.
+namespace {
+
+// The joint's module's forward axis on the ground: its "-" half's y axis;
+// its x axis if y stands up. Not normalised.
+Eigen::Vector3d ModuleForward(const Eigen::Isometry3d& pose) {
   Eigen::Vector3d forward = pose.linear().col(1);
   forward.z() = 0;
   if (forward.squaredNorm() < 1e-6) {
     forward = pose.linear().col(0);
     forward.z() = 0;
   }
+  return forward;
+}
+
+}  // namespace
+
+std::array<double, 2> BearingSense(const CreatureLayout& layout, const CreatureWorld& world,
+                                   int joint, const Eigen::Vector3d& target) {
+  const Joint& j = layout.joints[static_cast<size_t>(joint)];
+  const Eigen::Isometry3d pose = world.Group(j.minus_group).pose;
+  const Eigen::Vector3d centre = pose * j.anchor;
+  const Eigen::Vector3d forward = ModuleForward(pose);
   Eigen::Vector3d to_target = target - centre;
   to_target.z() = 0;
   const double norms = std::sqrt(forward.squaredNorm() * to_target.squaredNorm());
@@ -124,6 +135,20 @@ std::array<double, 2> BearingSense(const CreatureLayout& layout, const CreatureW
   // +x towards +y.
   return {forward.dot(to_target) / norms,
           (forward.x() * to_target.y() - forward.y() * to_target.x()) / norms};
+}
+
+std::array<double, 2> ArrivalSense(const CreatureLayout& layout, const CreatureWorld& world,
+                                   int joint, const Eigen::Vector3d& from,
+                                   const Eigen::Vector3d& to, double fade_m) {
+  const Joint& j = layout.joints[static_cast<size_t>(joint)];
+  const Eigen::Vector3d forward = ModuleForward(world.Group(j.minus_group).pose);
+  Eigen::Vector3d way = to - from;
+  way.z() = 0;
+  // Dividing by fade_m within it: the length falls to 0 at the target.
+  const double norms = std::sqrt(forward.squaredNorm()) * std::max(way.norm(), fade_m);
+  if (norms < 1e-12)
+    return {0.0, 0.0};
+  return {forward.dot(way) / norms, (forward.x() * way.y() - forward.y() * way.x()) / norms};
 }
 
 Eigen::Vector3d TargetPoint(const Eigen::Vector3d& start, const TargetSpec& spec, int trial,

@@ -23,6 +23,14 @@ namespace molecube::sim {
 // if y stands up), turning from +x towards +y; zeros on top of it.
 std::array<double, 2> BearingSense(const CreatureLayout& layout, const CreatureWorld& world,
                                    int joint, const Eigen::Vector3d& target);
+// The way from `from` to `to` (world, horizontal), in the joint's module's
+// heading frame as BearingSense's: the cosine and sine of its bearing from
+// the module's forward axis, times min(1, its length / fade_m). A unit
+// bearing while far; it falls to zeros on arrival, so that a controller
+// can tell it has got there (BUILD's block to its slot).
+std::array<double, 2> ArrivalSense(const CreatureLayout& layout, const CreatureWorld& world,
+                                   int joint, const Eigen::Vector3d& from,
+                                   const Eigen::Vector3d& to, double fade_m);
 // The target of trial `trial` for a creature that settled at `start`
 // (world, m; on the ground plane of start).
 Eigen::Vector3d TargetPoint(const Eigen::Vector3d& start, const TargetSpec& spec, int trial,
