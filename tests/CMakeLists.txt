@@ -167,7 +167,7 @@ molecube_integration_tests(integration_algorithms test_algorithms.py ToyAlgorith
 molecube_integration_tests(integration_tasks test_tasks.py Determinism QuickExperiments ToyTask
                            BadTaskSettings)
 molecube_integration_tests(integration_connectors test_connectors.py Determinism CreatureFile)
-molecube_integration_tests(integration_build test_build.py Determinism CreatureFile)
+molecube_integration_tests(integration_build test_build.py Determinism CreatureFile Builder)
 
 # Cluster tests (label "cluster", not in the default run; .ci/run runs them
 # when it can install Slurm): a real single-node Slurm cluster runs the

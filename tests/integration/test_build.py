@@ -5,7 +5,9 @@ a goal slot off the walking axis): the same digest on 1 and on 3 workers,
 and after a SIGKILL mid-generation and a resume; the report's best
 creature re-evaluated by molecube-sim to the stored fitness bit for bit,
 its stage metrics and weld events with it; its replay carrying the goal
-slot and the placed blocks of each frame; and molecube-view drawing it."""
+slot and the placed blocks of each frame; and molecube-view drawing it,
+the slot a green ghost from the start of the motion; and the shipped
+examples/builder.pbtxt placing its block in every trial, drawn green."""
 import json
 import os
 import re
@@ -15,7 +17,7 @@ import unittest
 
 sys.path.insert(0, os.path.dirname(__file__))
 from service_harness import (BIN, SOURCE, Run, report_best, run_master_to_end,  # noqa: E402
-                             run_to_completion, sim_json, view_png)
+                             read_png, run_to_completion, sim_json, view_png)
 
 
 def shrunk_build_quick():
@@ -27,6 +29,15 @@ def shrunk_build_quick():
     text = re.sub(r"population_size: \d+", "population_size: 32", text)
     text = re.sub(r"stop \{ generations: \d+ \}", "stop { generations: 3 }", text)
     return re.sub(r"motion_s: \d+", "motion_s: 8", text, count=1)
+
+
+def green_pixels(rows):
+    """The pixels of a frame in the greens of a goal slot's ghost and a
+    placed block (as much red as blue: the start marker's green is bluer),
+    above the timeline of weld events, 16 pixels from the bottom, whose
+    captures are green ticks."""
+    return sum(1 for row in rows[:len(rows) - 28] for r, g, b in row
+               if g > r + 40 and g > b + 40 and abs(r - b) < 25)
 
 
 EXPERIMENT = shrunk_build_quick()
@@ -115,7 +126,48 @@ class CreatureFile(unittest.TestCase):
             self.assertTrue(all("placed" in frame for frame in replay["frames"]))
             stages = {frame["stage"].split(",")[0] for frame in motion}
             self.assertIn("stage 1 of 4", stages)
-            view_png(best, run.path("best.png"))
+            # The viewer draws the slot as a green ghost cube once the
+            # motion begins, and nothing green before.
+            for at, ghost in ((replay["rest_seconds"] - 1, False), (replay["rest_seconds"] + 1, True)):
+                png = run.path(f"best-{at}.png")
+                view_png(best, png, at=at)
+                greens = green_pixels(read_png(png)[2])
+                if ghost:
+                    self.assertGreater(greens, 20, f"no ghost slot drawn at {at} s")
+                else:
+                    self.assertEqual(greens, 0, f"green drawn at {at} s, resting")
+        finally:
+            run.close()
+
+
+class Builder(unittest.TestCase):
+    """examples/builder.pbtxt, build-quick's champion, as a user watches it."""
+
+    def test_the_shipped_builder_places_its_block_in_every_trial_and_is_drawn_green(self):
+        builder = os.path.join(SOURCE, "examples", "builder.pbtxt")
+        result = sim_json(builder)
+        self.assertTrue(result["matches_stored"], "examples/builder.pbtxt no longer scores its "
+                        "stored fitness: evolve build-quick again and copy its best.pbtxt there")
+        for trial in result["trials"]:
+            self.assertEqual(trial["blocks_placed"], 1, trial)
+            self.assertEqual(trial["blocks_held_at_end"], 0, trial)
+        run = Run(EXPERIMENT)
+        try:
+            replay_path = run.path("replay.json")
+            sim_json(builder, "--replay-json", replay_path)
+            with open(replay_path) as f:
+                replay = json.load(f)
+            motion = [frame for frame in replay["frames"] if frame["t"] > replay["rest_seconds"]]
+            self.assertEqual(motion[0]["placed"], [])
+            self.assertEqual(motion[-1]["placed"], [0])
+            # Drawn: the slot's ghost at the start of the motion, and the
+            # block in it, green, at the end.
+            start, end = run.path("start.png"), run.path("end.png")
+            view_png(builder, start, at=replay["rest_seconds"] + 1)
+            view_png(builder, end, at=motion[-1]["t"])
+            ghost, placed = (green_pixels(read_png(png)[2]) for png in (start, end))
+            self.assertGreater(ghost, 20)
+            self.assertGreater(placed, 1.3 * ghost, "the placed block is not drawn green")
         finally:
             run.close()
 

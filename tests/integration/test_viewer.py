@@ -8,10 +8,9 @@ import subprocess
 import sys
 import tempfile
 import unittest
-import zlib
 
 sys.path.insert(0, os.path.dirname(__file__))
-from service_harness import BIN, SOURCE, Run  # noqa: E402
+from service_harness import BIN, SOURCE, Run, read_png  # noqa: E402
 
 WALKER = os.path.join(SOURCE, "examples/walker.pbtxt")
 
@@ -19,43 +18,6 @@ WALKER = os.path.join(SOURCE, "examples/walker.pbtxt")
 def view(*args):
     return subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x1024x24",
                            f"{BIN}/molecube-view", *args], capture_output=True, text=True)
-
-
-def read_png(path):
-    """(width, height, rows of (r, g, b)) of an 8-bit RGB PNG, with the
-    standard's five row filters undone."""
-    with open(path, "rb") as f:
-        data = f.read()
-    assert data[:8] == b"\x89PNG\r\n\x1a\n", path
-    pos, idat = 8, b""
-    while pos < len(data):
-        length = int.from_bytes(data[pos:pos + 4], "big")
-        kind, body = data[pos + 4:pos + 8], data[pos + 8:pos + 8 + length]
-        if kind == b"IHDR":
-            width, height = int.from_bytes(body[0:4], "big"), int.from_bytes(body[4:8], "big")
-            assert body[8] == 8 and body[9] == 2, "8-bit RGB expected"
-        elif kind == b"IDAT":
-            idat += body
-        pos += 12 + length
-    raw, stride, rows, prev = zlib.decompress(idat), width * 3, [], bytearray(width * 3)
-    for y in range(height):
-        kind, line = raw[y * (stride + 1)], bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
-        for i in range(stride):
-            a = line[i - 3] if i >= 3 else 0
-            b, c = prev[i], prev[i - 3] if i >= 3 else 0
-            if kind == 1:
-                line[i] = (line[i] + a) & 255
-            elif kind == 2:
-                line[i] = (line[i] + b) & 255
-            elif kind == 3:
-                line[i] = (line[i] + (a + b) // 2) & 255
-            elif kind == 4:
-                p = a + b - c
-                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
-                line[i] = (line[i] + (a if pa <= pb and pa <= pc else b if pb <= pc else c)) & 255
-        rows.append([tuple(line[x * 3:x * 3 + 3]) for x in range(width)])
-        prev = line
-    return width, height, rows
 
 
 def creature_pixels(rows):

@@ -92,6 +92,22 @@ TEST(ReplayJson, ABuildReplayCarriesItsSlotsAndTheBlocksPlacedInEachFrame) {
   EXPECT_NEAR(slots.at(0).at("size").at(0).get<double>() * unit, s, 1e-4);
   for (const nlohmann::json& frame : replay.at("frames"))
     EXPECT_EQ(frame.at("placed"), nlohmann::json::array());
+  // A block the task counts as placed from half way on is placed in every
+  // frame drawn from then, and in none before.
+  Recording placing = recording;
+  const size_t half = placing.frames.size() / 2;
+  for (size_t f = half; f < placing.frames.size(); ++f)
+    placing.frames[f].placed_boxes = {0};
+  const double placed_from = placing.Seconds(static_cast<int>(half));
+  int frames_placed = 0;
+  const nlohmann::json placing_replay = ReplayJson(placing, 30);
+  for (const nlohmann::json& frame : placing_replay.at("frames")) {
+    const bool placed = frame.at("t").get<double>() >= placed_from - 1e-9;
+    EXPECT_EQ(frame.at("placed"), placed ? nlohmann::json::array({0}) : nlohmann::json::array())
+        << "at " << frame.at("t");
+    frames_placed += placed ? 1 : 0;
+  }
+  EXPECT_GT(frames_placed, 0);
   // A task without slots writes neither.
   const nlohmann::json walk = ReplayJson(ShortWalk(Short()), 30);
   EXPECT_FALSE(walk.at("scene").contains("slots"));
