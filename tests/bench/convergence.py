@@ -332,6 +332,40 @@ def main():
     print("row for the docs (NAME | floor med / champ | step/2 med / champ | step/4 med / champ | iter x4 med / champ | time step/2 med / champ):")
     print(f"| {name} | {' | '.join(cells)} |")
     welds_table(configs, taken, results)
+    placed_table(configs, taken, results, build_slots(block))
+
+
+def build_slots(block):
+    """BUILD's slot count from a sim block: the slots it lists, else the
+    generator's count (1 by default); None for another task."""
+    task = find(block, "task")
+    build = task and find(block[task[0]:task[1]], "build")
+    if not build:
+        return None
+    body = block[task[0]:task[1]][build[0]:build[1]]
+    listed = len(re.findall(r"\bslots\s*\{", body))
+    return listed or int(value(body, "count", "1"))
+
+
+def placed_table(configs, taken, results, slots):
+    """BUILD: the share of the genomes' trials that end with every slot
+    filled (metric blocks_placed) under each config: whether a block lies
+    placed is the step that a fitness's share hides."""
+    def trials(r):
+        return r.get("trials") or [r]
+    if not slots:
+        return
+    print(f"trials that end with all {slots} slot(s) filled (genomes x trials):")
+    print("| config | all placed |")
+    print("|---|---|")
+    for v, (label, _) in enumerate(configs):
+        placed = count = 0
+        for i in range(len(taken)):
+            r = results[(v, i)]
+            for t in trials(r):
+                count += 1
+                placed += r["status"] == "OK" and t["blocks_placed"] >= slots
+        print(f"| {label} | {placed}/{count} |")
 
 
 def welds_table(configs, taken, results):
