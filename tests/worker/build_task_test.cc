@@ -449,6 +449,16 @@ TEST(Build, BadSettingsAreRefusedByTheirField) {
   fine.blocks = {{0, 1, 0, 0}, {1, 1, 0, 0}, {3, 1, 0, 45}, {4.5, 1, 0, 45}};
   fine.slots = {{-3, 4, 0, 0}, {-3, 4, 1, 0}, {-3, 5, 0, 90}};
   EXPECT_EQ(SimConfigError(BuildConfig(fine)), "");
+  // docs/reconfiguration.md's copy of a small tree of cubes (a T) is given
+  // slots; so is a slot on the walking axis, straight ahead of its block.
+  BuildSpec tree;
+  tree.blocks = {{-3, 1, 0, 0}, {-1, 1, 0, 0}, {1, 1, 0, 0}, {3, 1, 0, 0}};
+  tree.slots = {{6, 1, 0, 0}, {6, 2, 0, 0}, {6, 3, 0, 0}, {7, 2, 0, 0}};
+  EXPECT_EQ(SimConfigError(BuildConfig(tree)), "");
+  BuildSpec ahead;
+  ahead.blocks = {{0, 1, 0, 0}};
+  ahead.slots = {{0, 3, 0, 0}};
+  EXPECT_EQ(SimConfigError(BuildConfig(ahead)), "");
   BuildSpec on_slot;
   on_slot.blocks = {{0, 1, 0, 0}};
   on_slot.slots = {{0.5, 1.2, 0, 0}};
