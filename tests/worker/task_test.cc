@@ -33,6 +33,7 @@
 #include "common/tasks/target_spec.h"
 #include "common/trials.h"
 #include "tests/worker/kind_files.h"
+#include "tests/worker/scripted_world.h"
 #include "worker/sim/controller.h"
 #include "worker/sim/group_bodies.h"
 #include "worker/sim/simulator.h"
@@ -65,33 +66,6 @@ double MetricOf(const EvaluationResult& result, const std::string& name) {
   EXPECT_NE(value, nullptr) << "no metric " << name;
   return value != nullptr ? *value : 0;
 }
-
-// A world whose bodies sit where the test puts them: every group at `com`
-// with the identity pose, and boxes that stay where they were added until
-// moved. For the tasks' scoring logic alone.
-class ScriptedWorld final : public CreatureWorld {
- public:
-  Eigen::Vector3d com = Eigen::Vector3d::Zero();
-  std::vector<BoxBody> boxes;
-
-  void SetMotorTarget(int, double) override {}
-  double JointAngle(int) const override { return 0; }
-  double JointVelocity(int) const override { return 0; }
-  void Step() override {}
-  GroupState Group(int) const override {
-    return {com, Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), Eigen::Isometry3d::Identity()};
-  }
-  int AddBox(const BoxBody& box) override {
-    boxes.push_back(box);
-    return static_cast<int>(boxes.size()) - 1;
-  }
-  int BoxCount() const override { return static_cast<int>(boxes.size()); }
-  GroupState Box(int b) const override {
-    const BoxBody& box = boxes[static_cast<size_t>(b)];
-    return {box.pose.translation(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), box.pose};
-  }
-  Eigen::Vector3d BoxSize(int b) const override { return boxes[static_cast<size_t>(b)].size; }
-};
 
 SimConfig WithTask(const std::string& name) {
   SimConfig config;
@@ -143,7 +117,7 @@ TEST(PushTask, TheBoxGoesAheadOfTheCreatureAndScoresItsDisplacement) {
   EXPECT_EQ(box.friction, config.task.Get<PushSpec>().box_friction);
   // Pushed 2 modules ahead and 0.3 sideways: 2 - 0.5 * 0.3.
   world.boxes[0].pose.translation() += Eigen::Vector3d(-0.3 * s, 2.0 * s, 0);
-  world.com += Eigen::Vector3d(0, 1.5 * s, 0);
+  world.pose.translation() += Eigen::Vector3d(0, 1.5 * s, 0);
   const TaskScore score = task->Score(layout, world);
   EXPECT_NEAR(score.fitness, 1.85, 1e-12);
   EXPECT_NEAR(MetricOf(score.metrics, "box_dy_modules"), 2.0, 1e-12);
@@ -352,23 +326,24 @@ TEST(TargetTask, ACreatureThatEndsAtTheTargetClosedTheWholeDistance) {
   const CreatureLayout layout = BuildLayout(Example("single"), config, 0.0);
   for (int trial = 0; trial < 6; ++trial) {
     ScriptedWorld world;
-    world.com = Eigen::Vector3d(0.2, -0.1, 0.05);
+    world.pose.translation() = Eigen::Vector3d(0.2, -0.1, 0.05);
     std::unique_ptr<Task> task = MakeTask(config, trial);
     task->Begin(layout, world);
     const double bearing =
         config.task.Get<TargetSpec>().bearings_deg[static_cast<size_t>(trial % 3)];
     const Eigen::Vector3d target =
-        world.com +
+        world.pose.translation() +
         5 * s * Eigen::Vector3d(std::sin(bearing * kPi / 180), std::cos(bearing * kPi / 180), 0);
     ASSERT_TRUE(task->Marker().has_value());
     EXPECT_NEAR((task->Marker()->head<2>() - target.head<2>()).norm(), 0, 1e-9);
-    world.com = target;
+    world.pose.translation() = target;
     TaskScore score = task->Score(layout, world);
     EXPECT_NEAR(score.fitness, 5.0, 1e-9) << "trial " << trial;
     EXPECT_NEAR(MetricOf(score.metrics, "final_distance_modules"), 0, 1e-9);
     EXPECT_EQ(MetricOf(score.metrics, "bearing_deg"), bearing);
     // One module straight away from the target: 1 module lost.
-    world.com = Eigen::Vector3d(0.2, -0.1, 0.05) - (target - Eigen::Vector3d(0.2, -0.1, 0.05)) / 5;
+    world.pose.translation() =
+        Eigen::Vector3d(0.2, -0.1, 0.05) - (target - Eigen::Vector3d(0.2, -0.1, 0.05)) / 5;
     score = task->Score(layout, world);
     EXPECT_NEAR(score.fitness, -1.0, 1e-9) << "trial " << trial;
   }
@@ -384,7 +359,7 @@ TEST(TargetTask, EachMoleculeSensesTheTargetsBearingFromItsForwardAxis) {
        std::vector<std::tuple<double, double, double>>{{0, 1, 0}, {90, 0, -1}, {-90, 0, 1}}) {
     config.task.Get<TargetSpec>().bearings_deg = {bearing};
     ScriptedWorld world;
-    world.com = anchor;
+    world.pose.translation() = anchor;
     std::unique_ptr<Task> task = MakeTask(config, 0);
     task->Begin(layout, world);
     const Sensors sensors(layout, world, Eigen::Vector3d(0, 0, -1), 0.0, task.get());
