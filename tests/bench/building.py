@@ -13,6 +13,7 @@ place every slot in every trial, and per trial how many of the kept do.
 """
 import argparse
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
@@ -50,7 +51,9 @@ def main():
 
 def slot_count(config):
     """The slots of the stored experiment's BUILD scene: the listed ones,
-    else the generator's count (default 1), read inside its `build {}`."""
+    else the generator's count (default 1), read inside its `build {}`
+    with the comments left out."""
+    config = re.sub(r"#[^\n]*", "", config)
     start = config.find("build {")
     if start < 0:
         return 1
@@ -60,14 +63,11 @@ def slot_count(config):
         if depth == 0 and config[end] == "}":
             break
     block = config[start:end]
-    listed = block.count("slots {")
+    listed = len(re.findall(r"\bslots\s*\{", block))
     if listed:
         return listed
-    for line in block.splitlines():
-        name, _, rest = line.strip().partition(":")
-        if name == "count":
-            return int(rest.split("#")[0])
-    return 1
+    count = re.search(r"\bcount\s*:\s*(\d+)", block)
+    return int(count.group(1)) if count else 1
 
 
 if __name__ == "__main__":

@@ -44,6 +44,9 @@ import tempfile
 import urllib.parse
 from contextlib import closing
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from building import slot_count  # noqa: E402
+
 
 def fail(message):
     sys.exit(f"convergence.py: {message}")
@@ -336,15 +339,12 @@ def main():
 
 
 def build_slots(block):
-    """BUILD's slot count from a sim block: the slots it lists, else the
-    generator's count (1 by default); None for another task."""
+    """BUILD's slot count from a sim block (building.py's reading); None for
+    another task."""
     task = find(block, "task")
-    build = task and find(block[task[0]:task[1]], "build")
-    if not build:
+    if not task or value(block[task[0]:task[1]], "type", "").strip('"') != "BUILD":
         return None
-    body = block[task[0]:task[1]][build[0]:build[1]]
-    listed = len(re.findall(r"\bslots\s*\{", body))
-    return listed or int(value(body, "count", "1"))
+    return slot_count(block)
 
 
 def placed_table(configs, taken, results, slots):

@@ -32,12 +32,13 @@ def shrunk_build_quick():
 
 
 def green_pixels(rows):
-    """The pixels of a frame in the greens of a goal slot's ghost and a
-    placed block (as much red as blue: the start marker's green is bluer),
-    above the timeline of weld events, 16 pixels from the bottom, whose
-    captures are green ticks."""
+    """The pixels of a frame in the greens of a goal slot's ghost edges and
+    a placed block, lit or shaded: as much red as blue. The start marker's
+    green is bluer and a weld's is redder, by 10 or more where it is green
+    at all. Only the rows above the timeline of weld events (16 pixels from
+    the bottom, its captures green ticks)."""
     return sum(1 for row in rows[:len(rows) - 28] for r, g, b in row
-               if g > r + 40 and g > b + 40 and abs(r - b) < 25)
+               if g > r + 40 and g > b + 40 and abs(r - b) <= 2)
 
 
 EXPERIMENT = shrunk_build_quick()
@@ -167,7 +168,7 @@ class Builder(unittest.TestCase):
             view_png(builder, end, at=motion[-1]["t"])
             ghost, placed = (green_pixels(read_png(png)[2]) for png in (start, end))
             self.assertGreater(ghost, 20)
-            self.assertGreater(placed, 1.3 * ghost, "the placed block is not drawn green")
+            self.assertGreater(placed, 1.8 * ghost, "the placed block is not drawn green")
         finally:
             run.close()
 
