@@ -60,6 +60,17 @@ option(MOLECUBE_VIEWER "Build molecube-view (needs OpenGL, freeglut, libpng)" ON
 include(CMakeDependentOption)
 cmake_dependent_option(MOLECUBE_TESTS "Build the tests and benchmarks" ON "MOLECUBE_VIEWER" OFF)
 
+# The Python package (python/, docs/python.md), for Debian's /usr/bin/python3.
+# Off in a server-only build. Its module holds the libraries' code, which must
+# then be position-independent (no semantic interposition: calls within a
+# library stay direct, as in the programs).
+cmake_dependent_option(MOLECUBE_PYTHON "Build the Python package (needs python3-dev, pybind11-dev)"
+                       ON "MOLECUBE_VIEWER" OFF)
+if(MOLECUBE_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 include(GNUInstallDirs)
 enable_testing()
 
@@ -68,6 +79,9 @@ add_subdirectory(common)
 add_subdirectory(worker)
 add_subdirectory(master)
 add_subdirectory(viewer)  # molecube-view, with MOLECUBE_VIEWER
+if(MOLECUBE_PYTHON)
+  add_subdirectory(python)
+endif()
 if(MOLECUBE_TESTS)
   add_subdirectory(tests)
 endif()

@@ -69,6 +69,9 @@ class ControllerGenes {
     (void)spec;
     return 0;
   }
+  // Whether it drives latches with connectors on: by its latch genes, or
+  // (EXTERNAL) from outside.
+  virtual bool DrivesLatches(const ControllerChoice& spec) const { return LatchGeneSize(spec) > 0; }
   // Latch value i's range and name (i from 0, after GeneSize's values).
   virtual ValueRange LatchRange(int i, const ControllerChoice& spec) const;
   virtual std::string LatchValueName(int i, const ControllerChoice& spec) const;

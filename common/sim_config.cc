@@ -85,7 +85,7 @@ std::string SimConfigError(const SimConfig& c) {
                        static_cast<int>(c.motor.model));
   if (std::string error = RepresentationError(c.representation); !error.empty())
     return error;
-  if (c.connectors.enabled && GenesOf(c.controller).LatchGeneSize(c.controller) == 0) {
+  if (c.connectors.enabled && !GenesOf(c.controller).DrivesLatches(c.controller)) {
     return fmt::format(
         "connectors.enabled needs a controller that drives latches, and {} has no latch genes "
         "(SINE, NEURAL and CPG do: docs/reconfiguration.md)",

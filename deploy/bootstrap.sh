@@ -63,6 +63,9 @@ if [ "$headless" = 0 ]; then
   packages+=(
     libgtest-dev libgmock-dev libbenchmark-dev
     python3 python3-zmq          # the integration tests (Debian's /usr/bin/python3)
+    python3-dev pybind11-dev     # the Python package (build/python/molecube)
+    python3-numpy python3-pandas python3-pytest  # what it returns, and its tests
+    jupyter-nbconvert python3-ipykernel python3-matplotlib  # its example notebooks, run by the tests
     sqlite3                      # querying run.db by hand
     freeglut3-dev libgl-dev libpng-dev  # the viewer: window, text, OpenGL, PNG frames
     xvfb xauth libgl1-mesa-dri   # headless rendering and the viewer's tests
@@ -141,6 +144,18 @@ elif ! grep -q "^MOLECUBE_VIEWER:BOOL=$viewer\$" "$build_dir/CMakeCache.txt"; th
 fi
 cmake --build "$build_dir" --parallel "$jobs"
 echo "bootstrap: built into $build_dir (executables in $build_dir/bin)"
+# The Python package (docs/python.md): Debian's python3 finds the build
+# tree's through a .pth file in /usr/local's dist-packages, as an editable
+# install would, when this user may write there (an installed package, in
+# the same folder, comes first).
+if [ -d "$build_dir/python/molecube" ]; then
+  site=/usr/local/lib/$(/usr/bin/python3 -c 'import sys; print(f"python{sys.version_info[0]}.{sys.version_info[1]}")')/dist-packages
+  if mkdir -p "$site" 2>/dev/null && echo "$build_dir/python" > "$site/molecube-evo-build.pth" 2>/dev/null; then
+    echo "bootstrap: /usr/bin/python3 imports molecube from $build_dir/python ($site/molecube-evo-build.pth)"
+  else
+    echo "bootstrap: the Python package is in $build_dir/python: PYTHONPATH=$build_dir/python /usr/bin/python3"
+  fi
+fi
 if [ "$package" = 1 ]; then
   cpack --config "$build_dir/CPackConfig.cmake" -B "$build_dir/packages"
   rm -rf "$build_dir/packages/_CPack_Packages"

@@ -3,6 +3,7 @@
 #   molecube-evo         master, worker, molecube-sim, molecube-run-master,
 #                        the experiments, examples, docs and the systemd unit
 #   molecube-evo-viewer  molecube-view, which pulls in the OpenGL stack
+#   python3-molecube     the Python package molecube (docs/python.md)
 # The packages' Depends are computed by dpkg-shlibdeps from the binaries, so
 # they name Debian's runtime libraries only (never a -dev package).
 #   cmake --install build --prefix /usr/local
@@ -26,7 +27,6 @@ install(FILES ${PROJECT_SOURCE_DIR}/deploy/systemd/molecube-worker@.service
 if(MOLECUBE_VIEWER)
   install(TARGETS molecube-view RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT viewer)
 endif()
-
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME molecube-evo)
 set(CPACK_PACKAGE_VENDOR "molecube-evo")
@@ -38,6 +38,9 @@ set(CPACK_DEB_COMPONENT_INSTALL ON)
 set(CPACK_COMPONENTS_ALL server)
 if(MOLECUBE_VIEWER)
   list(APPEND CPACK_COMPONENTS_ALL viewer)
+endif()
+if(MOLECUBE_PYTHON)
+  list(APPEND CPACK_COMPONENTS_ALL python)
 endif()
 set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # NAME_VERSION-REVISION_ARCH.deb
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
@@ -60,5 +63,13 @@ set(CPACK_COMPONENT_VIEWER_DESCRIPTION "molecube-evo viewer: 3D replay of evolve
  it headless (under Xvfb) into PNG frames, a GIF or an MP4.")
 set(CPACK_COMPONENT_VIEWER_DEPENDS server)
 set(CPACK_DEBIAN_VIEWER_PACKAGE_RECOMMENDS "xvfb, xauth, imagemagick")
+
+set(CPACK_DEBIAN_PYTHON_PACKAGE_NAME python3-molecube)
+set(CPACK_DEBIAN_PYTHON_PACKAGE_SECTION python)
+set(CPACK_COMPONENT_PYTHON_DESCRIPTION "molecube-evo from Python: simulate creatures, read runs
+ The module molecube evaluates creatures with molecube-evo's own simulator,
+ reads and writes its genomes and configs, and reads runs as data frames.")
+set(CPACK_COMPONENT_PYTHON_DEPENDS server)
+set(CPACK_DEBIAN_PYTHON_PACKAGE_DEPENDS "python3 (>= ${molecube_python_version}), python3 (<< ${molecube_python_version}.99), python3-numpy, python3-pandas")
 
 include(CPack)

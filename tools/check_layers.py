@@ -18,9 +18,11 @@ The parts, bottom up (each may use the ones it lists, and itself):
   master            the master process (runs, campaigns, serve)
   viewer            molecube-view: draws worker/sim's replays, picks creatures
                     through master/store/run_creatures.h only
+  python            the Python package's module: the simulator, the configs and
+                    (for a MAP-Elites archive) the run store
 
 Two checks, both over the sources as written: every #include "..." of the
-C++ files under common/ worker/ master/ viewer/, and every
+C++ files under common/ worker/ master/ viewer/ python/, and every
 target_link_libraries of their CMakeLists.txt. Prints each violation as
 FILE:LINE and exits 1 when there is one. The test Layers.PointOneWay runs it
 on the checkout, and on a copy with a violation added, which must fail.
@@ -43,6 +45,7 @@ ALLOWED = {
     "master": ["proto", "common", "master/evolution", "master/store", "master/dispatch",
                "master/campaign", "master/dashboard"],
     "viewer": ["proto", "common", "worker/sim", "master/store/run_creatures.h"],
+    "python": ["proto", "common", "worker/sim", "master/evolution", "master/store"],
 }
 
 # CMake targets -> their part.
@@ -70,11 +73,12 @@ TARGETS = {
     "molecube_viewer": "viewer",
     "molecube-view": "viewer",
     "molecube_view_command": "viewer",
+    "_molecube": "python",
 }
 # A part whose read-only API is one header may be linked for it.
 LINKABLE_FOR = {"master/store/run_creatures.h": "master/store"}
 
-SOURCE_DIRS = ["common", "worker", "master", "viewer"]
+SOURCE_DIRS = ["common", "worker", "master", "viewer", "python"]
 
 
 def part_of(path):

@@ -24,6 +24,7 @@ add_library(molecube_sim_core STATIC
   sim/scene_layout.cc
   sim/self_collision.cc
   sim/servo_loop.cc
+  sim/episode.cc
   sim/simulator.cc
   sim/slot_assignment.cc
   sim/stage_track.cc

@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include "common/check.h"
+#include "common/controllers/external_genes.h"
 #include "common/kind_codec.h"
 #include "common/proto_codec.h"
 #include "common/text_format.h"
@@ -109,6 +110,11 @@ namespace {}  // namespace
 std::string ExperimentConfigError(const ExperimentConfig& c) {
   if (std::string e = SimConfigError(c.sim); !e.empty())
     return "sim." + e;
+  if (c.sim.controller.kind() == ExternalSpec::kKind) {
+    return "sim.controller = \"EXTERNAL\" is driven from outside (the Python package's "
+           "CreatureEnv, docs/python.md): it has no genes to evolve; choose SINE, NEURAL, CPG "
+           "or SPIN";
+  }
   for (std::string e : {
            OutOfRange("population_size", c.population_size, 2, 100000),
            OutOfRange("passive_fraction", c.passive_fraction, 0.0, 1.0),

@@ -151,11 +151,12 @@ TEST(Controller, EveryBuiltInControllerIsRegisteredWithItsHashId) {
   EXPECT_EQ(FindControllerKind("SINE")->hash_id, 0);
   EXPECT_EQ(FindControllerKind("NEURAL")->hash_id, 1);
   EXPECT_EQ(FindControllerKind("CPG")->hash_id, 2);
+  EXPECT_EQ(FindControllerKind("EXTERNAL")->hash_id, 4);
   for (const std::string& name : ControllerKindNames())
     EXPECT_EQ(FindControllerKindById(FindControllerKind(name)->hash_id)->name, name);
   EXPECT_EQ(FindControllerKind("sine"), nullptr);
   EXPECT_EQ(ControllerOfName("FUZZY").kind(), "FUZZY");
-  EXPECT_NE(ControllerSpecError(ControllerOfName("FUZZY")).find("CPG, NEURAL, SINE"),
+  EXPECT_NE(ControllerSpecError(ControllerOfName("FUZZY")).find("CPG, EXTERNAL, NEURAL, SINE"),
             std::string::npos);
 }
 

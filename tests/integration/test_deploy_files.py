@@ -91,6 +91,18 @@ class InstallRules(unittest.TestCase):
                                   os.path.join(prefix, "run")], env=env, capture_output=True, text=True)
             self.assertIn("/nonexistent.pbtxt: cannot open", ran.stderr + ran.stdout, ran.stderr)
             self.assertEqual(ran.returncode, 2)
+            # The Python package, where Debian's python3 looks under the prefix
+            # (lib/python3.X/dist-packages), imports and simulates from there.
+            version = "python%d.%d" % sys.version_info[:2]
+            site = os.path.join(prefix, "lib", version, "dist-packages")
+            self.assertTrue(os.path.isfile(os.path.join(site, "molecube", "__init__.py")), site)
+            env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+            env["PYTHONPATH"] = site
+            ran = subprocess.run([sys.executable, "-c", "import molecube; print(molecube.__file__); "
+                                  "print(molecube.simulate(molecube.Genome.random(3)).status)"],
+                                 env=env, cwd=prefix, capture_output=True, text=True)
+            self.assertEqual(ran.returncode, 0, ran.stderr)
+            self.assertEqual(ran.stdout.split(), [os.path.join(site, "molecube", "__init__.py"), "OK"])
         finally:
             shutil.rmtree(prefix, ignore_errors=True)
 

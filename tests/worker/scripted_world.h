@@ -29,6 +29,7 @@ class ScriptedWorld final : public CreatureWorld {
   GroupState Group(int) const override {
     return {pose.translation(), Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero(), pose};
   }
+  std::vector<int> GroundContactPoints() const override { return {}; }
   int AddBox(const BoxBody& box) override {
     boxes.push_back(box);
     return static_cast<int>(boxes.size()) - 1;

@@ -43,6 +43,9 @@ class CreatureWorld {
   // SimConfig::time_step_s: solver.substeps physics steps.
   virtual void Step() = 0;
   virtual GroupState Group(int group) const = 0;
+  // Each rigid group's contact points with the ground (its ground
+  // manifolds', ground_contacts.h) as the last step solved them, by group.
+  virtual std::vector<int> GroundContactPoints() const = 0;
   // Adds a box in contact with the ground and the creature; returns its
   // index.
   virtual int AddBox(const BoxBody& box);

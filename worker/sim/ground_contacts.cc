@@ -105,6 +105,15 @@ GroundContacts::~GroundContacts() {
       dispatcher_->releaseManifold(set.manifold);
 }
 
+std::vector<int> GroundContacts::PointsByGroup(int groups) const {
+  std::vector<int> points(static_cast<size_t>(groups), 0);
+  for (int g = 0; g < groups && g < static_cast<int>(groups_.size()); ++g) {
+    for (const VertexSet& set : groups_[static_cast<size_t>(g)].sets)
+      points[static_cast<size_t>(g)] += set.manifold->getNumContacts();
+  }
+  return points;
+}
+
 void GroundContacts::Update() {
   const btTransform& ground_pose = ground_->getWorldTransform();
   const btVector3 up(0, 0, 1);

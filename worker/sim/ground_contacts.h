@@ -45,6 +45,9 @@ class GroundContacts {
 
   // Refreshes every group's ground contacts for the bodies' current poses.
   void Update();
+  // The contact points of the first `groups` groups (the creature's, in
+  // layout order) as the last Update made them.
+  std::vector<int> PointsByGroup(int groups) const;
 
  private:
   // Up to 4 vertices of one part, in the body frame, and their manifold.

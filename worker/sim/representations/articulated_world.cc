@@ -251,6 +251,10 @@ class ArticulatedWorld final : public CreatureWorld {
             pose * bodies_info_.groups[static_cast<size_t>(group)].frame.inverse()};
   }
 
+  std::vector<int> GroundContactPoints() const override {
+    return ground_contacts_->PointsByGroup(static_cast<int>(bodies_info_.groups.size()));
+  }
+
   int AddBox(const BoxBody& box) override {
     const double margin = kCollisionMarginFraction * config_.module_size_m;
     AddedBox& added = boxes_.emplace_back();

@@ -154,6 +154,10 @@ class RigidGroupWorld final : public CreatureWorld {
             ToEigen(body.getAngularVelocity()), pose * bodies_info_.groups[group].frame.inverse()};
   }
 
+  std::vector<int> GroundContactPoints() const override {
+    return ground_contacts_->PointsByGroup(static_cast<int>(bodies_info_.groups.size()));
+  }
+
   // A box is one more body for the solver, with its hull's corners on the
   // ground and its hull against every part of the creature.
   int AddBox(const BoxBody& box) override {

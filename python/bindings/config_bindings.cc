@@ -1,0 +1,210 @@
+// molecube.SimConfig and molecube.ExperimentConfig: the C++ configs
+// (common/sim_config.h, master/evolution/experiment_config.h) from a text
+// file, a string or a dict, checked by the same code as the programs' (an
+// error names the field), and back to text or a dict.
+#include <filesystem>
+#include <string>
+
+#include "python/bindings/bindings.h"
+#include <fmt/format.h>
+#include <google/protobuf/text_format.h>
+#include <google/protobuf/util/json_util.h>
+#include <pybind11/operators.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "common/config.h"
+#include "common/input_error.h"
+#include "common/proto_codec.h"
+#include "common/sim_config.h"
+#include "master/evolution/experiment_config.h"
+#include "master/evolution/experiment_config_codec.h"
+#include "molecube/v1/experiment.pb.h"
+#include "molecube/v1/sim_config.pb.h"
+
+namespace py = pybind11;
+
+namespace molecube::python {
+
+namespace {
+
+// A missing or unreadable file is the OS's error, not the config's.
+void RequireReadableFile(const std::filesystem::path& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    const std::string message = fmt::format("{}: no such file", path.string());
+    PyErr_SetString(PyExc_FileNotFoundError, message.c_str());
+    throw py::error_already_set();
+  }
+}
+
+std::string ToText(const google::protobuf::Message& message) {
+  std::string text;
+  google::protobuf::TextFormat::PrintToString(message, &text);
+  return text;
+}
+
+// A dict, through protobuf's JSON mapping (the schema's field names), into
+// the message's text: the text parser and its checks do the rest.
+template <typename Message>
+std::string DictToText(const py::dict& dict, const std::string& source) {
+  const std::string json = py::module_::import("json").attr("dumps")(dict).cast<std::string>();
+  Message proto;
+  google::protobuf::util::JsonParseOptions options;
+  options.ignore_unknown_fields = false;
+  if (auto status = google::protobuf::util::JsonStringToMessage(json, &proto, options);
+      !status.ok()) {
+    throw InputError(fmt::format("{}: {}", source, std::string(status.message())));
+  }
+  return ToText(proto);
+}
+
+py::dict ToDict(const google::protobuf::Message& message) {
+  google::protobuf::util::JsonPrintOptions options;
+  options.preserve_proto_field_names = true;
+  std::string json;
+  (void)google::protobuf::util::MessageToJsonString(message, &json, options);
+  return py::module_::import("json").attr("loads")(json).cast<py::dict>();
+}
+
+}  // namespace
+
+void BindConfigs(py::module_& m) {
+  py::class_<SimConfig>(m, "SimConfig",
+                        "How a creature is simulated and scored (molecube.v1.SimConfig; "
+                        "proto/molecube/v1/sim_config.proto documents every field). "
+                        "SimConfig() is the defaults.")
+      .def(py::init<>())
+      .def_static(
+          "from_file",
+          [](const std::filesystem::path& path) {
+            RequireReadableFile(path);
+            return LoadSimConfigFile(path.string());
+          },
+          py::arg("path"), "A sim config text file (what --sim-config takes).")
+      .def_static(
+          "from_text",
+          [](const std::string& text) {
+            return ParseSimConfig(text, "SimConfig.from_text");
+          },
+          py::arg("text"), "From protobuf text format.")
+      .def_static(
+          "from_dict",
+          [](const py::dict& d) {
+            const std::string source = "SimConfig.from_dict";
+            return ParseSimConfig(DictToText<v1::SimConfig>(d, source), source);
+          },
+          py::arg("fields"), "From a dict of the schema's fields, nested as the messages are.")
+      .def("to_text",
+           [](const SimConfig& c) {
+             return ToText(SimConfigToProto(c));
+           })
+      .def("to_dict",
+           [](const SimConfig& c) {
+             return ToDict(SimConfigToProto(c));
+           })
+      .def_property_readonly("controller",
+                             [](const SimConfig& c) {
+                               return c.controller.kind();
+                             })
+      .def_property_readonly("task",
+                             [](const SimConfig& c) {
+                               return c.task.kind();
+                             })
+      .def_property_readonly("trial_count",
+                             [](const SimConfig& c) {
+                               return c.trials.count;
+                             })
+      .def_property_readonly("time_step_s",
+                             [](const SimConfig& c) {
+                               return c.time_step_s;
+                             })
+      .def_property_readonly("max_modules",
+                             [](const SimConfig& c) {
+                               return c.max_modules;
+                             })
+      .def(py::self == py::self)
+      .def("__repr__",
+           [](const SimConfig& c) {
+             return fmt::format("<molecube.SimConfig {}, {}, {} trial(s)>", c.controller.kind(),
+                                c.task.kind(), c.trials.count);
+           })
+      .def(py::pickle(
+          [](const SimConfig& c) {
+            return ToText(SimConfigToProto(c));
+          },
+          [](const std::string& text) {
+            return ParseSimConfig(text, "pickle");
+          }));
+
+  py::class_<ExperimentConfig>(m, "ExperimentConfig",
+                               "An evolution experiment (molecube.v1.ExperimentConfig; "
+                               "proto/molecube/v1/experiment.proto). ExperimentConfig() is the "
+                               "defaults, the paper's.")
+      .def(py::init<>())
+      .def_static(
+          "from_file",
+          [](const std::filesystem::path& path) {
+            RequireReadableFile(path);
+            return LoadExperimentConfigFile(path.string());
+          },
+          py::arg("path"), "An experiment file (what molecube-master --config takes).")
+      .def_static(
+          "from_text",
+          [](const std::string& text) {
+            return ParseExperimentConfig(text, "ExperimentConfig.from_text");
+          },
+          py::arg("text"))
+      .def_static(
+          "from_dict",
+          [](const py::dict& d) {
+            const std::string source = "ExperimentConfig.from_dict";
+            return ParseExperimentConfig(DictToText<v1::ExperimentConfig>(d, source), source);
+          },
+          py::arg("fields"))
+      .def("to_text",
+           [](const ExperimentConfig& c) {
+             return ToText(ExperimentConfigToProto(c));
+           })
+      .def("to_dict",
+           [](const ExperimentConfig& c) {
+             return ToDict(ExperimentConfigToProto(c));
+           })
+      .def_property_readonly(
+          "sim",
+          [](const ExperimentConfig& c) {
+            return c.sim;
+          },
+          "Its sim config (a copy).")
+      .def_property_readonly("name",
+                             [](const ExperimentConfig& c) {
+                               return c.name;
+                             })
+      .def_property_readonly("seed",
+                             [](const ExperimentConfig& c) {
+                               return c.seed;
+                             })
+      .def_property_readonly("population_size",
+                             [](const ExperimentConfig& c) {
+                               return c.population_size;
+                             })
+      .def_property_readonly("generations",
+                             [](const ExperimentConfig& c) {
+                               return c.stop.generations;
+                             })
+      .def(py::self == py::self)
+      .def("__repr__",
+           [](const ExperimentConfig& c) {
+             return fmt::format("<molecube.ExperimentConfig {}: seed {}, {} x {} generations>",
+                                c.name, c.seed, c.population_size, c.stop.generations);
+           })
+      .def(py::pickle(
+          [](const ExperimentConfig& c) {
+            return ToText(ExperimentConfigToProto(c));
+          },
+          [](const std::string& text) {
+            return ParseExperimentConfig(text, "pickle");
+          }));
+}
+
+}  // namespace molecube::python
