@@ -39,6 +39,7 @@ molecube_test(worker_tests molecube_sim
   worker/connectors_test.cc
   worker/control_rate_test.cc
   worker/controller_test.cc
+  worker/episode_test.cc
   worker/face_contacts_test.cc
   worker/hull_distance_test.cc
   worker/physics_test.cc

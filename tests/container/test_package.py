@@ -17,6 +17,9 @@ SERVER_FILES = [
     "./usr/share/doc/molecube-evo/README.md", "./usr/share/doc/molecube-evo/deploy.md",
     "./usr/lib/systemd/system/molecube-worker@.service",
 ]
+PYTHON_FILES = ["./usr/lib/python3.11/dist-packages/molecube/__init__.py",
+                "./usr/lib/python3.11/dist-packages/molecube/run.py",
+                "./usr/lib/python3.11/dist-packages/molecube/_molecube.cpython-311-x86_64-linux-gnu.so"]
 # Depends that are part of every Debian system or of the toolchain's runtime,
 # beyond the libraries bootstrap --runtime installs.
 BASE_LIBRARIES = {"libc6", "libgcc-s1", "libstdc++6", "passwd"}
@@ -71,9 +74,15 @@ class Package(unittest.TestCase):
         self.assertIn("molecube-evo", depends(viewer))
         missing = depends(server) - runtime_libraries() - BASE_LIBRARIES
         self.assertFalse(missing, f"bootstrap.sh --runtime does not install {missing}")
+        python = package("python3-molecube")
+        for path in PYTHON_FILES:
+            self.assertIn(path, contents(python), f"{os.path.basename(python)} lacks {path}")
+        self.assertTrue({"molecube-evo", "python3-numpy", "python3-pandas"} <= depends(python),
+                        depends(python))
+        self.assertFalse([d for d in depends(python) if d.endswith("-dev")], depends(python))
 
     def test_installs_and_runs_in_fresh_debian(self):
-        server = package("molecube-evo")
+        server, python = package("molecube-evo"), package("python3-molecube")
         scratch = tempfile.mkdtemp(prefix="molecube-deb-")
         script = (
             "set -e; apt-get update -q >/dev/null; "
@@ -82,12 +91,20 @@ class Package(unittest.TestCase):
             "getent passwd molecube; test -d /etc/molecube; "
             f"molecube-master --config {QUICK} --run-dir /out/quick --generations {GENERATIONS} --workers 2; "
             "molecube-master report --run-dir /out/quick --no-plot >/dev/null; "
-            "molecube-sim /out/quick/best.pbtxt >/out/best-sim.txt")
+            "molecube-sim /out/quick/best.pbtxt >/out/best-sim.txt; "
+            # The Python package: the installed module, the installed programs.
+            f"DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends /debs/{os.path.basename(python)}"
+            " >/tmp/apt.log || { cat /tmp/apt.log; exit 1; }; "
+            "cd /tmp && python3 -c 'import molecube; c = molecube.Creature.load(\"/out/quick/best.pbtxt\"); "
+            "print(molecube.simulate(c.genome, c.sim_config).fitness == c.fitness, molecube.programs_dir())' "
+            ">/out/python.txt")
         ran = podman("run", "--rm", "--network", "host", "--volume", f"{os.path.dirname(server)}:/debs:ro",
                      "--volume", f"{scratch}:/out", BASE, "bash", "-c", script, check=False, timeout=1200)
         self.assertEqual(ran.returncode, 0, f"{ran.stdout[-8000:]}\n{ran.stderr[-8000:]}")
         assert_same_run(self, os.path.join(scratch, "quick", "summary.json"))
         self.assertTrue(os.path.getsize(os.path.join(scratch, "best-sim.txt")) > 0)
+        with open(os.path.join(scratch, "python.txt")) as f:
+            self.assertEqual(f.read().split(), ["True", "/usr/bin"])
 
 
 if __name__ == "__main__":

@@ -33,7 +33,7 @@ class Setup(unittest.TestCase):
         self.assertEqual(packed.returncode, 0, packed.stdout + packed.stderr)
         shutil.rmtree(os.path.join(PACKAGES, "_CPack_Packages"), ignore_errors=True)
         debs = sorted(d for d in os.listdir(PACKAGES) if d.endswith(".deb"))
-        self.assertEqual({d.split("_")[0] for d in debs}, {"molecube-evo", "molecube-evo-viewer"}, debs)
+        self.assertEqual({d.split("_")[0] for d in debs}, {"molecube-evo", "molecube-evo-viewer", "python3-molecube"}, debs)
 
     def test_local_run(self):
         run_dir = os.path.join(STATE, "local")
