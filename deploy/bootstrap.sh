@@ -146,14 +146,23 @@ cmake --build "$build_dir" --parallel "$jobs"
 echo "bootstrap: built into $build_dir (executables in $build_dir/bin)"
 # The Python package (docs/python.md): Debian's python3 finds the build
 # tree's through a .pth file in /usr/local's dist-packages, as an editable
-# install would, when this user may write there (an installed package, in
-# the same folder, comes first).
+# install would: written as root, or with sudo as the packages were. A
+# package installed into /usr/local comes before it; the build tree's comes
+# before a python3-molecube .deb's (/usr/lib).
 if [ -d "$build_dir/python/molecube" ]; then
+  python_dir=$(cd "$build_dir/python" && pwd)
   site=/usr/local/lib/$(/usr/bin/python3 -c 'import sys; print(f"python{sys.version_info[0]}.{sys.version_info[1]}")')/dist-packages
-  if mkdir -p "$site" 2>/dev/null && echo "$build_dir/python" > "$site/molecube-evo-build.pth" 2>/dev/null; then
-    echo "bootstrap: /usr/bin/python3 imports molecube from $build_dir/python ($site/molecube-evo-build.pth)"
+  pth="$site/molecube-evo-build.pth"
+  if [ "$(id -u)" -eq 0 ]; then
+    write_pth=(sh -c 'mkdir -p "$1" && echo "$2" > "$3"' sh "$site" "$python_dir" "$pth")
   else
-    echo "bootstrap: the Python package is in $build_dir/python: PYTHONPATH=$build_dir/python /usr/bin/python3"
+    write_pth=(sudo -n sh -c 'mkdir -p "$1" && echo "$2" > "$3"' sh "$site" "$python_dir" "$pth")
+  fi
+  if [ "$(cat "$pth" 2>/dev/null)" = "$python_dir" ] || "${write_pth[@]}" 2>/dev/null; then
+    echo "bootstrap: /usr/bin/python3 imports molecube from $python_dir ($pth)"
+  else
+    echo "bootstrap: the Python package is in $python_dir: PYTHONPATH=$python_dir /usr/bin/python3" \
+      "(or run the bootstrap as root once to point /usr/bin/python3 at it)"
   fi
 fi
 if [ "$package" = 1 ]; then

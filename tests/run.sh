@@ -8,6 +8,7 @@
 #   tests/bench/perturbation.py RUN_DIR (a run's best genomes under changed physics)
 #   tests/bench/convergence.py RUN_DIR  (a run's best genomes at a smaller step, more iterations)
 #   tests/bench/status_query.py         (the dashboard's status on a 10,000-generation run.db)
+#   tests/bench/python_overhead.py      (the Python package's cost beside molecube-sim)
 set -euo pipefail
 root_dir=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root_dir/deploy/bootstrap.sh"

@@ -14,6 +14,7 @@
 #include "common/input_error.h"
 #include "common/proto_codec.h"
 #include "master/store/archive_report.h"
+#include "master/store/migrations.h"
 #include "master/store/run_store.h"
 #include "master/store/sqlite.h"
 #include "molecube/v1/genome.pb.h"
@@ -84,6 +85,8 @@ py::tuple ReplayArchive(const std::string& run_dir) {
 
 void BindArchive(py::module_& m) {
   m.def("_replay_archive", &ReplayArchive, py::arg("run_dir"));
+  // The run.db schema the package's Run reads (master/store/migrations.h).
+  m.attr("_RUN_SCHEMA_VERSION") = kSchemaVersion;
 }
 
 }  // namespace molecube::python

@@ -59,12 +59,44 @@ std::string DictToText(const py::dict& dict, const std::string& source) {
   return ToText(proto);
 }
 
+// Protobuf's JSON mapping writes 64-bit integers as strings (a seed,
+// "1"): numbers again, field by field of the message's schema.
+void Int64sAsNumbers(const google::protobuf::Descriptor* descriptor, const py::dict& dict) {
+  using google::protobuf::FieldDescriptor;
+  const py::object as_int = py::module_::import("builtins").attr("int");
+  for (const auto& [key, value] : dict) {
+    const FieldDescriptor* field = descriptor->FindFieldByName(py::str(key).cast<std::string>());
+    if (field == nullptr)
+      continue;
+    const auto type = field->cpp_type();
+    if (type == FieldDescriptor::CPPTYPE_INT64 || type == FieldDescriptor::CPPTYPE_UINT64) {
+      if (field->is_repeated()) {
+        py::list numbers;
+        for (const py::handle item : value)
+          numbers.append(as_int(item));
+        dict[key] = numbers;
+      } else {
+        dict[key] = as_int(value);
+      }
+    } else if (type == FieldDescriptor::CPPTYPE_MESSAGE) {
+      if (field->is_repeated()) {
+        for (const py::handle item : value)
+          Int64sAsNumbers(field->message_type(), item.cast<py::dict>());
+      } else {
+        Int64sAsNumbers(field->message_type(), value.cast<py::dict>());
+      }
+    }
+  }
+}
+
 py::dict ToDict(const google::protobuf::Message& message) {
   google::protobuf::util::JsonPrintOptions options;
   options.preserve_proto_field_names = true;
   std::string json;
   (void)google::protobuf::util::MessageToJsonString(message, &json, options);
-  return py::module_::import("json").attr("loads")(json).cast<py::dict>();
+  py::dict dict = py::module_::import("json").attr("loads")(json).cast<py::dict>();
+  Int64sAsNumbers(message.GetDescriptor(), dict);
+  return dict;
 }
 
 }  // namespace

@@ -60,7 +60,9 @@ class Env {
     connectors_ = config_.connectors.enabled;
   }
 
-  py::array_t<double> Reset(int trial) {
+  // The first observation, and the trial's Result when it ended while
+  // resting (a creature not sane: UNSTABLE), else None.
+  py::tuple Reset(int trial) {
     if (trial < 0 || trial >= config_.trials.count) {
       throw InputError(fmt::format("CreatureEnv.reset: trial {} is outside 0..{}", trial,
                                    config_.trials.count - 1));
@@ -74,7 +76,9 @@ class Env {
     }
     score_ = 0.0;
     ticks_ = 0;
-    return Observation();
+    if (episode_->ended())
+      return py::make_tuple(Observation(), py::cast(episode_->Result()));
+    return py::make_tuple(Observation(), py::none());
   }
 
   py::tuple Step(const py::array_t<double, py::array::c_style | py::array::forcecast>& action) {

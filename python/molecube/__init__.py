@@ -82,16 +82,21 @@ def evaluate_many(genomes, sim_config, threads=None):
     return _molecube._evaluate_many(genomes, sim_config, threads)
 
 
-def _replace(self, **fields):
-    """A copy with these top-level fields changed (a message field takes a dict,
-    merged into the one it replaces): config.replace(time_step_s=0.01)."""
-    merged = self.to_dict()
-    for name, value in fields.items():
-        if isinstance(value, dict) and isinstance(merged.get(name), dict):
-            merged[name] = {**merged[name], **value}
+def _merged(base, changes):
+    out = dict(base)
+    for name, value in changes.items():
+        if isinstance(value, dict) and isinstance(out.get(name), dict):
+            out[name] = _merged(out[name], value)
         else:
-            merged[name] = value
-    return type(self).from_dict(merged)
+            out[name] = value
+    return out
+
+
+def _replace(self, **fields):
+    """A copy with these fields changed; a message field takes a dict, merged
+    into the one it has at every depth: config.replace(time_step_s=0.01,
+    trials={"count": 4})."""
+    return type(self).from_dict(_merged(self.to_dict(), fields))
 
 
 SimConfig.replace = _replace

@@ -3,7 +3,7 @@ commanded from Python, with the Gymnasium interface (reset, step, spaces)
 and without needing gymnasium."""
 import numpy
 
-from molecube._molecube import SimConfig, _Env
+from molecube._molecube import Genome, SimConfig, _Env
 
 __all__ = ["Box", "CreatureEnv"]
 
@@ -60,6 +60,9 @@ class CreatureEnv:
     metadata = {"render_modes": []}
 
     def __init__(self, genome, sim_config=None):
+        if not isinstance(genome, Genome):
+            raise TypeError(f"CreatureEnv: genome must be a molecube.Genome, not "
+                            f"{type(genome).__name__}")
         sim = SimConfig.from_dict({"controller": genome.controller}) if sim_config is None \
             else sim_config
         self._env = _Env(genome, sim)
@@ -84,7 +87,9 @@ class CreatureEnv:
     def reset(self, seed=None, options=None):
         """Starts an episode: trial options["trial"], else seed modulo the
         config's trial count, else 0 (the nominal physics); returns
-        (observation, info)."""
+        (observation, info). A creature that is not sane while resting ends
+        its episode there: info["result"] is then its UNSTABLE Result, and
+        step() refuses to go on."""
         trials = self.sim_config.trial_count
         if options and "trial" in options:
             trial = int(options["trial"])
@@ -92,9 +97,13 @@ class CreatureEnv:
             trial = int(seed) % trials
         else:
             trial = 0
-        observation = self._env.reset(trial)
+        observation, ended = self._env.reset(trial)
         self._trial = trial
-        return observation, {"trial": trial, "time_s": 0.0}
+        info = {"trial": trial, "time_s": 0.0}
+        if ended is not None:
+            # Not sane while resting (UNSTABLE): there is nothing to step.
+            info["result"] = ended
+        return observation, info
 
     def step(self, action):
         """One control tick under these commands: (observation, reward,

@@ -35,6 +35,24 @@ def programs_dir():
                             f"(looked in {', '.join(map(str, candidates))}): set MOLECUBE_BIN_DIR")
 
 
+def _stop(master, log):
+    """Stops the master as Ctrl-C on it does (it stops its workers, and every
+    completed generation is saved), and waits for it: a minute at most, then
+    SIGKILL (its workers then exit when they miss it). A second Ctrl-C kills
+    it at once."""
+    master.send_signal(signal.SIGINT)
+    try:
+        rest, _ = master.communicate(timeout=60)
+        log.write(rest or "")
+    except subprocess.TimeoutExpired:
+        master.kill()
+        master.communicate()
+    except KeyboardInterrupt:
+        master.kill()
+        master.communicate()
+        raise
+
+
 def run_experiment(config, run_dir, workers=None, http=None, resume=False, log=None):
     """Runs the experiment into run_dir and returns its Run.
 
@@ -80,14 +98,7 @@ def run_experiment(config, run_dir, workers=None, http=None, resume=False, log=N
                 tail = (tail + [line.rstrip("\n")])[-20:]
             code = master.wait()
         except KeyboardInterrupt:
-            master.send_signal(signal.SIGINT)
-            try:
-                for line in master.stdout:
-                    log.write(line)
-                master.wait(timeout=60)
-            except subprocess.TimeoutExpired:
-                master.kill()
-                master.wait()
+            _stop(master, log)
             raise
     if code == 2:
         raise ValueError("molecube-master refused the input:\n" + "\n".join(tail[-5:]))

@@ -74,13 +74,26 @@ class Run:
             raise FileNotFoundError(f"{db_path}: no run.db: is {self.dir} a run dir?")
         self._db = _connect(db_path)
         try:
-            row = self._db.execute(
-                "SELECT run_id, config, seed, build_id, started_at, physics_version, "
-                "schema_version FROM run WHERE id = 1").fetchone()
+            self._open(db_path)
+        except BaseException:
+            self._db.close()
+            raise
+
+    def _open(self, db_path):
+        try:
+            version = self._db.execute("SELECT schema_version FROM run WHERE id = 1").fetchone()
         except sqlite3.DatabaseError as e:
             raise ValueError(f"{db_path}: not a molecube-evo run.db: {e}") from None
-        if row is None:
+        if version is None:
             raise ValueError(f"{db_path}: its run table is empty")
+        if version[0] != _molecube._RUN_SCHEMA_VERSION:
+            raise ValueError(
+                f"{db_path}: run.db schema {version[0]}, and this package reads schema "
+                f"{_molecube._RUN_SCHEMA_VERSION} only: molecube-master report and serve, and "
+                "molecube-view, read older run dirs (docs/run-store.md)")
+        row = self._db.execute(
+            "SELECT run_id, config, seed, build_id, started_at, physics_version, "
+            "schema_version FROM run WHERE id = 1").fetchone()
         (self.run_id, config_text, self.seed, self.build_id, self.started_at,
          self.physics_version, self.schema_version) = row
         self.config = ExperimentConfig.from_text(config_text)

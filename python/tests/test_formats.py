@@ -103,6 +103,11 @@ def test_every_experiment_round_trips(path):
     assert molecube.SimConfig.from_dict(sim.to_dict()) == sim
     assert sim.replace(friction=0.5) != sim
     assert sim.replace(friction=0.5).to_dict()["friction"] == 0.5
+    # 64-bit fields are numbers, as the schema says (protobuf's JSON writes strings).
+    assert config.to_dict()["seed"] == config.seed
+    nested = sim.replace(trials={"count": 2, "friction_range": 0.1})
+    assert nested.trial_count == 2
+    assert nested.to_dict()["trials"]["friction_range"] == 0.1
 
 
 def test_the_defaults_are_the_schemas():

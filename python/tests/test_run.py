@@ -263,3 +263,11 @@ def test_a_campaign_is_its_runs(tmp_path):
         campaign.run("tiny", 3)
     with pytest.raises(FileNotFoundError, match="no run dir in it"):
         molecube.Campaign(tmp_path)
+
+
+def test_an_older_run_dir_is_named_with_what_reads_it(tmp_path):
+    # run.db of schema 3, copied: opening it must not touch the fixture.
+    import shutil
+    shutil.copytree(ROOT / "tests" / "fixtures" / "run-store" / "v3", tmp_path / "v3")
+    with pytest.raises(ValueError, match="run.db schema 3, and this package reads schema"):
+        molecube.Run(tmp_path / "v3")

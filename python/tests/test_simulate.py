@@ -99,19 +99,21 @@ def test_bad_arguments_are_named():
 
 def test_a_simulation_leaves_the_gil_to_other_threads():
     # A default evaluation of 20 s simulated takes a good fraction of a
-    # second. Were the GIL held, this thread could not wake from its sleep
-    # until the simulation ended.
-    genome = molecube.Genome.random(12, seed=8)
+    # second. Were the GIL held through it, this thread could not wake from
+    # its 10 ms sleep before the simulation had returned.
+    genome = molecube.Genome.random(30, seed=8)
     started = threading.Event()
+    returned = []
 
     def run():
         started.set()
         molecube.simulate(genome)
+        returned.append(time.perf_counter())
 
     worker = threading.Thread(target=run)
     worker.start()
     started.wait()
     time.sleep(0.01)
-    alive = worker.is_alive()
+    woke = time.perf_counter()
     worker.join()
-    assert alive
+    assert woke < returned[0] - 0.05, (woke, returned[0])
