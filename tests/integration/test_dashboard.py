@@ -130,7 +130,15 @@ class Api(unittest.TestCase):
             base = wait_for_file(os.path.join(run.run_dir, "dashboard.url"), run.master)
             self.assertRegex(base, r"^http://127\.0\.0\.1:\d+/$")
             run.wait_for_log(run.master, r"generation +1:", timeout=120)
-            status, s, _ = get(base + "api/status")
+            # The log line comes when the generation is done; its checkpoint
+            # commits on the store's own thread beside the next one
+            # (master/store/store_writer.h), and the status reads the store.
+            deadline = time.time() + 30
+            while True:
+                status, s, _ = get(base + "api/status")
+                if status != 200 or s.get("generation", 0) >= 2 or time.time() > deadline:
+                    break
+                time.sleep(0.1)
             self.assertEqual(status, 200)
             for key in ("experiment", "generation", "evaluations", "best_fitness", "workers"):
                 self.assertIn(key, s)
