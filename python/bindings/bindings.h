@@ -4,9 +4,15 @@
 // fitness computed here is molecube-sim's bit for bit.
 #pragma once
 
+#include <filesystem>
+
 #include <pybind11/pybind11.h>
 
 namespace molecube::python {
+
+// A file the caller names must be there: FileNotFoundError (the OS's
+// error, not the file's contents') naming it otherwise.
+void RequireFile(const std::filesystem::path& path);
 
 // Genome: its formats (JSON, text, protobuf bytes), random creatures, validity.
 void BindGenome(pybind11::module_& m);

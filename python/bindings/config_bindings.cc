@@ -28,16 +28,6 @@ namespace molecube::python {
 
 namespace {
 
-// A missing or unreadable file is the OS's error, not the config's.
-void RequireReadableFile(const std::filesystem::path& path) {
-  std::error_code error;
-  if (!std::filesystem::is_regular_file(path, error)) {
-    const std::string message = fmt::format("{}: no such file", path.string());
-    PyErr_SetString(PyExc_FileNotFoundError, message.c_str());
-    throw py::error_already_set();
-  }
-}
-
 std::string ToText(const google::protobuf::Message& message) {
   std::string text;
   google::protobuf::TextFormat::PrintToString(message, &text);
@@ -110,7 +100,7 @@ void BindConfigs(py::module_& m) {
       .def_static(
           "from_file",
           [](const std::filesystem::path& path) {
-            RequireReadableFile(path);
+            RequireFile(path);
             return LoadSimConfigFile(path.string());
           },
           py::arg("path"), "A sim config text file (what --sim-config takes).")
@@ -177,7 +167,7 @@ void BindConfigs(py::module_& m) {
       .def_static(
           "from_file",
           [](const std::filesystem::path& path) {
-            RequireReadableFile(path);
+            RequireFile(path);
             return LoadExperimentConfigFile(path.string());
           },
           py::arg("path"), "An experiment file (what molecube-master --config takes).")

@@ -3,6 +3,15 @@
 
 #include "common/input_error.h"
 
+void molecube::python::RequireFile(const std::filesystem::path& path) {
+  std::error_code error;
+  if (!std::filesystem::is_regular_file(path, error)) {
+    const std::string message = path.string() + ": no such file";
+    PyErr_SetString(PyExc_FileNotFoundError, message.c_str());
+    throw pybind11::error_already_set();
+  }
+}
+
 namespace {
 
 // Bad input (a genome, a config, a file's contents) is InputError in C++,

@@ -33,13 +33,18 @@ namespace molecube::python {
 
 namespace {
 
-// One evaluation as molecube-sim makes it: every trial and their aggregate,
-// or the one trial asked for.
-EvaluationResult Simulate(const Genome& genome, const SimConfig& config, std::optional<int> trial) {
+// A trial asked for must be one of the config's.
+void CheckTrial(const SimConfig& config, std::optional<int> trial) {
   if (trial && (*trial < 0 || *trial >= config.trials.count)) {
     throw InputError(fmt::format("simulate: trial = {} is outside 0..{} (the sim config's trials)",
                                  *trial, config.trials.count - 1));
   }
+}
+
+// One evaluation as molecube-sim makes it: every trial and their aggregate,
+// or the one trial asked for.
+EvaluationResult Simulate(const Genome& genome, const SimConfig& config, std::optional<int> trial) {
+  CheckTrial(config, trial);
   py::gil_scoped_release unlocked;
   return trial ? sim::Evaluate(genome, config, *trial) : sim::EvaluateTrials(genome, config);
 }
@@ -55,10 +60,7 @@ py::array_t<T> Array(const std::vector<T>& values, std::vector<py::ssize_t> shap
 // asked for) recorded; the trajectory as a dict of numpy arrays.
 py::tuple SimulateRecorded(const Genome& genome, const SimConfig& config,
                            std::optional<int> trial) {
-  if (trial && (*trial < 0 || *trial >= config.trials.count)) {
-    throw InputError(fmt::format("simulate: trial = {} is outside 0..{} (the sim config's trials)",
-                                 *trial, config.trials.count - 1));
-  }
+  CheckTrial(config, trial);
   Trajectory t;
   EvaluationResult result;
   {
@@ -160,12 +162,7 @@ void BindSimulate(py::module_& m) {
       .def_static(
           "load",
           [](const std::filesystem::path& path) {
-            std::error_code error;
-            if (!std::filesystem::is_regular_file(path, error)) {
-              const std::string message = fmt::format("{}: no such file", path.string());
-              PyErr_SetString(PyExc_FileNotFoundError, message.c_str());
-              throw py::error_already_set();
-            }
+            RequireFile(path);
             return LoadCreatureFile(path.string(), SimConfig{}.max_modules);
           },
           py::arg("path"))
