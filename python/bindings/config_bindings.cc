@@ -89,46 +89,66 @@ py::dict ToDict(const google::protobuf::Message& message) {
   return dict;
 }
 
-}  // namespace
-
-void BindConfigs(py::module_& m) {
-  py::class_<SimConfig>(m, "SimConfig",
-                        "How a creature is simulated and scored (molecube.v1.SimConfig; "
-                        "proto/molecube/v1/sim_config.proto documents every field). "
-                        "SimConfig() is the defaults.")
-      .def(py::init<>())
+// What both configs share: from a file, text or a dict, to text or a dict,
+// equality and pickling, each through the programs' own parser and checks.
+// Parse(text, source) parses and checks; Load(path) reads a file; ToProto
+// gives the message.
+template <typename Config, typename Message, typename Parse, typename Load, typename ToProto>
+void AddFormats(py::class_<Config>& cls, const std::string& name, Parse parse, Load load,
+                ToProto to_proto, const char* file_doc) {
+  cls.def(py::init<>())
       .def_static(
           "from_file",
-          [](const std::filesystem::path& path) {
+          [load](const std::filesystem::path& path) {
             RequireFile(path);
-            return LoadSimConfigFile(path.string());
+            return load(path.string());
           },
-          py::arg("path"), "A sim config text file (what --sim-config takes).")
+          py::arg("path"), file_doc)
       .def_static(
           "from_text",
-          [](const std::string& text) {
-            return ParseSimConfig(text, "SimConfig.from_text");
+          [parse, name](const std::string& text) {
+            return parse(text, name + ".from_text");
           },
           py::arg("text"), "From protobuf text format.")
       .def_static(
           "from_dict",
-          [](const py::dict& d) {
-            const std::string source = "SimConfig.from_dict";
-            return ParseSimConfig(DictToText<v1::SimConfig>(d, source), source);
+          [parse, name](const py::dict& d) {
+            const std::string source = name + ".from_dict";
+            return parse(DictToText<Message>(d, source), source);
           },
           py::arg("fields"), "From a dict of the schema's fields, nested as the messages are.")
       .def("to_text",
-           [](const SimConfig& c) {
-             return ToText(SimConfigToProto(c));
+           [to_proto](const Config& c) {
+             return ToText(to_proto(c));
            })
       .def("to_dict",
-           [](const SimConfig& c) {
-             return ToDict(SimConfigToProto(c));
+           [to_proto](const Config& c) {
+             return ToDict(to_proto(c));
            })
-      .def_property_readonly("controller",
-                             [](const SimConfig& c) {
-                               return c.controller.kind();
-                             })
+      .def(py::self == py::self)
+      .def(py::pickle(
+          [to_proto](const Config& c) {
+            return ToText(to_proto(c));
+          },
+          [parse](const std::string& text) {
+            return parse(text, "pickle");
+          }));
+}
+
+}  // namespace
+
+void BindConfigs(py::module_& m) {
+  py::class_<SimConfig> sim(m, "SimConfig",
+                            "How a creature is simulated and scored (molecube.v1.SimConfig; "
+                            "proto/molecube/v1/sim_config.proto documents every field). "
+                            "SimConfig() is the defaults.");
+  AddFormats<SimConfig, v1::SimConfig>(sim, "SimConfig", &ParseSimConfig, &LoadSimConfigFile,
+                                       &SimConfigToProto,
+                                       "A sim config text file (what --sim-config takes).");
+  sim.def_property_readonly("controller",
+                            [](const SimConfig& c) {
+                              return c.controller.kind();
+                            })
       .def_property_readonly("task",
                              [](const SimConfig& c) {
                                return c.task.kind();
@@ -145,53 +165,19 @@ void BindConfigs(py::module_& m) {
                              [](const SimConfig& c) {
                                return c.max_modules;
                              })
-      .def(py::self == py::self)
-      .def("__repr__",
-           [](const SimConfig& c) {
-             return fmt::format("<molecube.SimConfig {}, {}, {} trial(s)>", c.controller.kind(),
-                                c.task.kind(), c.trials.count);
-           })
-      .def(py::pickle(
-          [](const SimConfig& c) {
-            return ToText(SimConfigToProto(c));
-          },
-          [](const std::string& text) {
-            return ParseSimConfig(text, "pickle");
-          }));
+      .def("__repr__", [](const SimConfig& c) {
+        return fmt::format("<molecube.SimConfig {}, {}, {} trial(s)>", c.controller.kind(),
+                           c.task.kind(), c.trials.count);
+      });
 
-  py::class_<ExperimentConfig>(m, "ExperimentConfig",
-                               "An evolution experiment (molecube.v1.ExperimentConfig; "
-                               "proto/molecube/v1/experiment.proto). ExperimentConfig() is the "
-                               "defaults, the paper's.")
-      .def(py::init<>())
-      .def_static(
-          "from_file",
-          [](const std::filesystem::path& path) {
-            RequireFile(path);
-            return LoadExperimentConfigFile(path.string());
-          },
-          py::arg("path"), "An experiment file (what molecube-master --config takes).")
-      .def_static(
-          "from_text",
-          [](const std::string& text) {
-            return ParseExperimentConfig(text, "ExperimentConfig.from_text");
-          },
-          py::arg("text"))
-      .def_static(
-          "from_dict",
-          [](const py::dict& d) {
-            const std::string source = "ExperimentConfig.from_dict";
-            return ParseExperimentConfig(DictToText<v1::ExperimentConfig>(d, source), source);
-          },
-          py::arg("fields"))
-      .def("to_text",
-           [](const ExperimentConfig& c) {
-             return ToText(ExperimentConfigToProto(c));
-           })
-      .def("to_dict",
-           [](const ExperimentConfig& c) {
-             return ToDict(ExperimentConfigToProto(c));
-           })
+  py::class_<ExperimentConfig> experiment(
+      m, "ExperimentConfig",
+      "An evolution experiment (molecube.v1.ExperimentConfig; "
+      "proto/molecube/v1/experiment.proto). ExperimentConfig() is the defaults, the paper's.");
+  AddFormats<ExperimentConfig, v1::ExperimentConfig>(
+      experiment, "ExperimentConfig", &ParseExperimentConfig, &LoadExperimentConfigFile,
+      &ExperimentConfigToProto, "An experiment file (what molecube-master --config takes).");
+  experiment
       .def_property_readonly(
           "sim",
           [](const ExperimentConfig& c) {
@@ -214,19 +200,10 @@ void BindConfigs(py::module_& m) {
                              [](const ExperimentConfig& c) {
                                return c.stop.generations;
                              })
-      .def(py::self == py::self)
-      .def("__repr__",
-           [](const ExperimentConfig& c) {
-             return fmt::format("<molecube.ExperimentConfig {}: seed {}, {} x {} generations>",
-                                c.name, c.seed, c.population_size, c.stop.generations);
-           })
-      .def(py::pickle(
-          [](const ExperimentConfig& c) {
-            return ToText(ExperimentConfigToProto(c));
-          },
-          [](const std::string& text) {
-            return ParseExperimentConfig(text, "pickle");
-          }));
+      .def("__repr__", [](const ExperimentConfig& c) {
+        return fmt::format("<molecube.ExperimentConfig {}: seed {}, {} x {} generations>", c.name,
+                           c.seed, c.population_size, c.stop.generations);
+      });
 }
 
 }  // namespace molecube::python
