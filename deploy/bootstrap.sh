@@ -67,6 +67,9 @@ if [ "$headless" = 0 ]; then
     python3-numpy python3-pandas python3-pytest  # what it returns, and its tests
     jupyter-nbconvert python3-ipykernel python3-matplotlib  # its example notebooks, run by the tests
     sqlite3                      # querying run.db by hand
+    libmujoco-dev libqhull-dev   # the export tests load MJCF in MuJoCo (its CMake target names qhull's headers)
+    libmujoco-samples            # mujoco-testspeed, mujoco-simulate: an exported MJCF in MuJoCo's own tools
+    liburdfdom-dev liburdfdom-tools libsdformat-dev  # ... and URDF and SDF with their own parsers, check_urdf
     freeglut3-dev libgl-dev libpng-dev  # the viewer: window, text, OpenGL, PNG frames
     xvfb xauth libgl1-mesa-dri   # headless rendering and the viewer's tests
     imagemagick fonts-dejavu-core  # molecube-view --gif; report --images' contact sheet

@@ -58,6 +58,16 @@ molecube_test(worker_tests molecube_sim
 )
 # The tests read genome and config files: the codec beside the model.
 target_link_libraries(worker_tests PRIVATE molecube_codec molecube_evolution)  # the toy controller runs the operators
+# The export (worker/sim/export/), read back by each format's own parser:
+# urdfdom (liburdfdom-dev), libsdformat (libsdformat-dev) and MuJoCo
+# (libmujoco-dev), which the bootstrap installs; check_urdf is
+# liburdfdom-tools'.
+find_package(mujoco REQUIRED)
+find_package(sdformat12 REQUIRED)
+pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+molecube_test(export_tests molecube_export worker/export_test.cc)
+target_link_libraries(export_tests PRIVATE molecube_codec mujoco::mujoco sdformat12::sdformat12
+                                           PkgConfig::URDFDOM)
 # The worker service over a fake master (tests/worker/fake_master.h).
 molecube_test(worker_service_tests molecube_worker worker/service_test.cc)
 # The replay and the frame it is drawn in (no OpenGL: built without the viewer too).
@@ -169,6 +179,7 @@ molecube_integration_tests(integration_tasks test_tasks.py Determinism QuickExpe
                            BadTaskSettings)
 molecube_integration_tests(integration_connectors test_connectors.py Determinism CreatureFile)
 molecube_integration_tests(integration_build test_build.py Determinism CreatureFile Builder)
+molecube_integration_tests(integration_export test_export.py Export)
 
 # Cluster tests (label "cluster", not in the default run; .ci/run runs them
 # when it can install Slurm): a real single-node Slurm cluster runs the

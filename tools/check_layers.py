@@ -57,6 +57,7 @@ TARGETS = {
     "molecube_sim": "worker/sim",
     "molecube_sim_core": "worker/sim",
     "molecube_sim_kinds": "worker/sim",
+    "molecube_export": "worker/sim",
     "molecube_worker": "worker",
     "molecube-sim": "worker",
     "molecube_sim_command": "worker",

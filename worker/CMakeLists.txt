@@ -64,9 +64,22 @@ add_library(molecube_sim INTERFACE)
 target_link_libraries(molecube_sim INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,molecube_sim_kinds>"
                                              molecube_sim_core)
 
+# A creature as URDF, MJCF or SDF (sim/export/export_formats.h): text the
+# project writes itself, so it needs none of those formats' libraries.
+add_library(molecube_export STATIC
+  sim/export/export_files.cc
+  sim/export/export_model.cc
+  sim/export/mjcf_writer.cc
+  sim/export/sdf_writer.cc
+  sim/export/sidecar_json.cc
+  sim/export/stl_writer.cc
+  sim/export/urdf_writer.cc
+)
+target_link_libraries(molecube_export PUBLIC molecube_sim molecube_codec)
+
 # molecube-sim's work, a library under its command line (sim_main.cc).
 add_library(molecube_sim_command STATIC sim_command.cc)
-target_link_libraries(molecube_sim_command PUBLIC molecube_sim molecube_codec
+target_link_libraries(molecube_sim_command PUBLIC molecube_sim molecube_codec molecube_export
                                            PRIVATE CLI11::CLI11)
 add_executable(molecube-sim sim_main.cc)
 target_link_libraries(molecube-sim PRIVATE molecube_sim_command CLI11::CLI11)

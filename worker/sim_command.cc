@@ -19,6 +19,7 @@
 #include "common/random_creature.h"
 #include "common/text_format.h"
 #include "common/trials.h"
+#include "worker/sim/export/export_formats.h"
 #include "worker/sim/replay/recording.h"
 #include "worker/sim/replay/replay_json.h"
 #include "worker/sim/simulator.h"
@@ -165,6 +166,26 @@ int EvaluateFile(const std::string& genome_path, molecube::SimConfig config, boo
   return 0;
 }
 
+// --export: the creature file's creature (under its own sim config unless
+// --sim-config is given) written for another simulator.
+int ExportFile(const std::string& genome_path, molecube::SimConfig config, bool config_given,
+               const std::string& format_name, const std::string& path) {
+  const molecube::CreatureFile file = molecube::LoadCreatureFile(genome_path, config.max_modules);
+  if (!config_given && file.sim_config)
+    config = *file.sim_config;
+  const auto format = molecube::sim::ParseExportFormat(format_name);
+  if (!format)
+    throw molecube::InputError(fmt::format("--export {}: not urdf, mjcf or sdf", format_name));
+  const std::string name = std::filesystem::path(path).stem().string();
+  const molecube::sim::ExportModel model =
+      molecube::sim::BuildExportModel(file.genome, config, name);
+  const molecube::sim::ExportedFiles files = molecube::sim::WriteExport(model, *format, path);
+  std::cout << fmt::format("{}: {} links, {} joints, {} meshes in {}, sidecar {}\n", files.model,
+                           model.links.size(), model.joints.size(), files.meshes.size(),
+                           files.mesh_dir, files.sidecar);
+  return 0;
+}
+
 }  // namespace
 
 void molecube::AddSimOptions(CLI::App& app, SimOptions* o) {
@@ -183,6 +204,14 @@ void molecube::AddSimOptions(CLI::App& app, SimOptions* o) {
   app.add_option("--replay-json", o->replay_path,
                  "also record the nominal trial into this file as a replay for the dashboard's "
                  "browser view (every part's triangles, each group's pose at 30 frames/s)");
+  app.add_option("--export", o->export_format,
+                 "instead of evaluating, write the creature as the simulator builds it (its "
+                 "assembled pose) for another simulator: urdf, mjcf (MuJoCo) or sdf (Gazebo), "
+                 "into -o FILE, its meshes into STEM_meshes/ and what the format cannot hold "
+                 "(controller, genes, control rate, motor) into STEM.molecube.json beside it "
+                 "(docs/export.md)")
+      ->check(CLI::IsMember({"urdf", "mjcf", "sdf"}));
+  app.add_option("-o,--output", o->export_path, "with --export: the file to write");
   app.add_option("--random", o->random_modules,
                  "evaluate random valid creatures of exactly this many modules")
       ->check(CLI::Range(1, 64));
@@ -244,6 +273,14 @@ int molecube::RunSim(const SimOptions& o) {
       throw molecube::InputError("give either a GENOME file or --random N (see --help)");
     if (!o.replay_path.empty() && o.genome_path.empty())
       throw molecube::InputError("--replay-json records a GENOME file's creature, not --random");
+    if (o.export_format.empty() != o.export_path.empty())
+      throw molecube::InputError("--export FORMAT and -o FILE go together (see --help)");
+    if (!o.export_format.empty()) {
+      if (o.genome_path.empty())
+        throw molecube::InputError("--export writes a GENOME file's creature, not --random");
+      return ExportFile(o.genome_path, config, !o.sim_config_path.empty(), o.export_format,
+                        o.export_path);
+    }
     if (!o.genome_path.empty())
       return EvaluateFile(o.genome_path, config, !o.sim_config_path.empty(), o.json, o.replay_path);
     return EvaluateRandom(o, config);

@@ -15,6 +15,7 @@ namespace molecube {
 
 struct SimOptions {
   std::string genome_path, sim_config_path, log_level, replay_path;
+  std::string export_format, export_path;  // --export FORMAT -o FILE
   bool json = false;
   std::optional<int> random_modules;
   int count = 10;

@@ -12,14 +12,19 @@ double ContactThreshold(const SimConfig& config) {
   return 0.02 * config.module_size_m;
 }
 
-btVector3 Gravity(const SimConfig& config) {
+Eigen::Vector3d GravityVector(const SimConfig& config) {
   const double tilt = config.ground_tilt_deg * std::numbers::pi / 180;
   const double azimuth = config.ground_tilt_azimuth_deg * std::numbers::pi / 180;
   const double g = config.gravity_m_s2;
   // The project's own trigonometry: same bits on every CPU (portable_math.h).
-  return btVector3(static_cast<btScalar>(g * portable::Sin(tilt) * portable::Cos(azimuth)),
-                   static_cast<btScalar>(g * portable::Sin(tilt) * portable::Sin(azimuth)),
-                   static_cast<btScalar>(-g * portable::Cos(tilt)));
+  return {g * portable::Sin(tilt) * portable::Cos(azimuth),
+          g * portable::Sin(tilt) * portable::Sin(azimuth), -g * portable::Cos(tilt)};
+}
+
+btVector3 Gravity(const SimConfig& config) {
+  const Eigen::Vector3d g = GravityVector(config);
+  return btVector3(static_cast<btScalar>(g.x()), static_cast<btScalar>(g.y()),
+                   static_cast<btScalar>(g.z()));
 }
 
 std::unique_ptr<btRigidBody> MakeGround(const SimConfig& config, btStaticPlaneShape* shape) {

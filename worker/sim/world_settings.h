@@ -17,8 +17,9 @@ namespace molecube::sim {
 // Contact points are kept while the surfaces are closer than this (m).
 double ContactThreshold(const SimConfig& config);
 
-// Gravity in the ground's frame: along -z, tilted by the ground's slope
-// towards its azimuth.
+// Gravity in the ground's frame (m/s^2): along -z, tilted by the ground's
+// slope towards its azimuth; Gravity is the same in Bullet's scalars.
+Eigen::Vector3d GravityVector(const SimConfig& config);
 btVector3 Gravity(const SimConfig& config);
 
 // The static ground plane z = 0. Bullet multiplies the friction of the two

@@ -11,10 +11,6 @@
 
 namespace molecube::replay {
 
-namespace {
-
-// The faces of the convex hull of `points`, fanned into triangles, and the
-// faces themselves.
 void BuildHull(const std::vector<Eigen::Vector3d>& points, PartMesh* mesh) {
   std::vector<double> coords;
   for (const Eigen::Vector3d& p : points)
@@ -48,8 +44,6 @@ void BuildHull(const std::vector<Eigen::Vector3d>& points, PartMesh* mesh) {
     }
   }
 }
-
-}  // namespace
 
 std::vector<PartMesh> BuildMeshes(const sim::CreatureLayout& layout, double module_size) {
   std::vector<PartMesh> meshes;

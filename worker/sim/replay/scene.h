@@ -36,6 +36,11 @@ inline constexpr Rgb kWeldColour{70, 200, 60};  // green: a welded face
 // How far towards white the odd creatures of a scene are drawn.
 inline constexpr double kPaleShare = 0.45;
 
+// The faces of the convex hull of `points` into mesh->faces, and fanned
+// into triangles (wound counter-clockwise seen from outside) into
+// mesh->triangles.
+void BuildHull(const std::vector<Eigen::Vector3d>& points, PartMesh* mesh);
+
 std::vector<PartMesh> BuildMeshes(const sim::CreatureLayout& layout, double module_size);
 
 // A connector face for drawing (docs/reconfiguration.md): a square a little

@@ -1,0 +1,58 @@
+// The creature of an ExportModel (export_model.h) in the formats other
+// simulators read (docs/export.md): URDF (ROS, PyBullet, Isaac), MJCF
+// (MuJoCo) and SDF (Gazebo), with its part meshes as binary STL and what
+// the formats cannot hold (the controller and its genes, the control rate,
+// the motor's servo loop) in a sidecar JSON.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "worker/sim/export/export_model.h"
+
+namespace molecube::sim {
+
+enum class ExportFormat { kUrdf, kMjcf, kSdf };
+
+// "urdf", "mjcf", "sdf"; nullopt for anything else.
+std::optional<ExportFormat> ParseExportFormat(const std::string& name);
+std::string ExportFormatName(ExportFormat format);
+
+// MuJoCo's settings an MJCF states (docs/export.md gives why each).
+struct MjcfOptions {
+  double timestep_s = 0;  // 0: the config's physics step (time_step_s / solver.substeps)
+  std::string integrator = "implicit";
+  std::string cone = "elliptic";  // the Coulomb cone itself, as the simulator's friction
+  int iterations = 100;
+  // Contact softness: MuJoCo's solref (time constant, damping ratio) and
+  // solimp's first two (impedance at zero and full penetration).
+  double contact_time_constant_s = 0.02;
+  double contact_damping_ratio = 1.0;
+};
+
+// The file's text; mesh_dir: where its meshes are, relative to the file.
+std::string WriteUrdf(const ExportModel& model, const std::string& mesh_dir);
+std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
+                      const MjcfOptions& options = {});
+std::string WriteSdf(const ExportModel& model, const std::string& mesh_dir);
+// A mesh as a binary STL file's bytes.
+std::string StlBytes(const ExportMesh& mesh);
+// What the formats cannot hold: the genome, the sim config, the controller
+// and its rate, the motor model and its servo loop, each joint's module.
+nlohmann::json SidecarJson(const ExportModel& model, ExportFormat format,
+                           const std::string& file_name, const std::string& mesh_dir);
+
+// The files an export writes: FILE, its meshes in STEM_meshes/ beside it,
+// and its sidecar STEM.molecube.json.
+struct ExportedFiles {
+  std::string model, sidecar, mesh_dir;
+  std::vector<std::string> meshes;
+};
+// Writes them, each whole then renamed into place. Throws InputError when
+// a file cannot be written, naming it.
+ExportedFiles WriteExport(const ExportModel& model, ExportFormat format, const std::string& path);
+
+}  // namespace molecube::sim

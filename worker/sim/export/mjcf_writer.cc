@@ -1,0 +1,150 @@
+// MJCF: the links as nested <body>s under a free joint, a hinge per
+// molecube, an actuator per motor that is the project's motor model, the
+// ground plane with the creature's friction, and the contact settings
+// stated in a comment where MuJoCo's defaults are not the project's.
+#include <fmt/format.h>
+
+#include "worker/sim/export/export_formats.h"
+#include "worker/sim/export/export_text.h"
+
+namespace molecube::sim {
+
+namespace {
+
+using export_text::Num;
+using export_text::Quat;
+using export_text::Vec;
+
+// MuJoCo's friction is (sliding, torsional, rolling); the simulator has
+// Coulomb friction in force only, so the other two are 0 (condim 3 reads
+// only the first).
+std::string Friction(double mu) {
+  return fmt::format("{} 0 0", Num(mu));
+}
+
+void WriteBody(const ExportModel& model, int l, const std::string& mesh_dir,
+               const std::vector<std::vector<int>>& children, int depth, std::string* out) {
+  const ExportLink& link = model.links[static_cast<size_t>(l)];
+  const std::string pad(static_cast<size_t>(2 * depth), ' ');
+  const Eigen::Vector3d pos = link.parent_joint < 0
+                                  ? link.origin
+                                  : model.joints[static_cast<size_t>(link.parent_joint)].origin;
+  *out += fmt::format("{}<body name=\"{}\" pos=\"{}\">\n", pad, link.name, Vec(pos));
+  if (link.parent_joint < 0) {
+    *out += fmt::format("{}  <freejoint name=\"root\"/>\n", pad);
+  } else {
+    const ExportJoint& joint = model.joints[static_cast<size_t>(link.parent_joint)];
+    *out += fmt::format("{}  <joint name=\"{}\" type=\"hinge\" pos=\"0 0 0\" axis=\"{}\"/>\n", pad,
+                        joint.name, Vec(joint.axis));
+  }
+  const Eigen::Matrix3d& I = link.inertia;
+  *out += fmt::format("{}  <inertial pos=\"{}\" mass=\"{}\" fullinertia=\"{} {} {} {} {} {}\"/>\n",
+                      pad, Vec(link.com), Num(link.mass), Num(I(0, 0)), Num(I(1, 1)), Num(I(2, 2)),
+                      Num(I(0, 1)), Num(I(0, 2)), Num(I(1, 2)));
+  for (const ExportGeometry& g : link.geometries) {
+    const std::string shape =
+        g.mesh < 0 ? fmt::format("type=\"box\" size=\"{0} {0} {0}\"", Num(g.box_edge / 2))
+                   : fmt::format("type=\"mesh\" mesh=\"{}\"",
+                                 model.meshes[static_cast<size_t>(g.mesh)].name);
+    *out += fmt::format("{}  <geom name=\"{}\" {} pos=\"{}\" quat=\"{}\" rgba=\"{}\"/>\n", pad,
+                        g.name, shape, Vec(g.pose.translation()), Quat(g.pose.linear()),
+                        export_text::Rgba(g.rgba));
+  }
+  for (const int child : children[static_cast<size_t>(l)])
+    WriteBody(model, child, mesh_dir, children, depth + 1, out);
+  *out += fmt::format("{}</body>\n", pad);
+}
+
+}  // namespace
+
+std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
+                      const MjcfOptions& options) {
+  const SimConfig& config = model.config;
+  const double timestep = options.timestep_s > 0 ? options.timestep_s : config.PhysicsStepS();
+  std::vector<std::vector<int>> children(model.links.size());
+  for (const ExportJoint& joint : model.joints)
+    children[static_cast<size_t>(joint.parent_link)].push_back(joint.child_link);
+
+  std::string out;
+  out += fmt::format("<mujoco model=\"{}\">\n", model.name);
+  out += fmt::format(
+      "  <!-- A molecube-evo creature (docs/export.md) in its assembled pose: every joint at\n"
+      "       angle 0, the lowest face {} m above the ground, before the rest phase. SI units.\n"
+      "       Each body is a rigid group, framed at the joint to its parent with the world's\n"
+      "       axes; each hinge's angle is the simulator's (the \"-\" half turning about the\n"
+      "       axis relative to the \"+\" half).\n"
+      "       The controller, its genes and its rate ({} Hz) are in the sidecar JSON.\n"
+      "     Contacts: friction {} (Coulomb, in force) at every contact, the cone {} (the\n"
+      "       simulator's is the Coulomb cone itself); restitution {} (MuJoCo's contacts are\n"
+      "       inelastic at damping ratio 1); softness solref=\"{} {}\" (MuJoCo's default).\n"
+      "       The links of directly joined modules do not collide (<exclude>){}.\n"
+      "     Motors: {} -->\n",
+      fmt::format("{:.4g}", model.clearance_m), Num(config.control.rate_hz), Num(model.friction),
+      options.cone, Num(model.restitution), Num(options.contact_time_constant_s),
+      Num(options.contact_damping_ratio),
+      config.self_collision ? ", every other pair of links does"
+                            : "; self_collision is off, so no two links do",
+      config.motor.model == MotorModel::kDcServo
+          ? fmt::format(
+                "a DC gearmotor each, torque = {0} (ctrl - qvel / {1}) N m\n"
+                "       with ctrl the voltage fraction in [-1, 1]: the torque-speed line of\n"
+                "       stall torque {0} N m and no-load speed {1} rad/s. The simulator's\n"
+                "       servo closes a velocity loop on it (the sidecar's \"motor\").",
+                Num(model.stall_torque_nm), Num(model.velocity_limit_rad_s))
+          : fmt::format("a torque each, within {} N m (the simulator's VELOCITY_ROW\n"
+                        "       motor is a solver row, which MJCF cannot state).",
+                        Num(model.stall_torque_nm)));
+  out += fmt::format(
+      "  <compiler angle=\"radian\" meshdir=\"{}\" inertiafromgeom=\"false\"/>\n"
+      "  <option timestep=\"{}\" gravity=\"{}\" integrator=\"{}\" cone=\"{}\" "
+      "iterations=\"{}\"/>\n",
+      mesh_dir, Num(timestep), Vec(model.gravity), options.integrator, options.cone,
+      options.iterations);
+  // Creature geoms (contype 1, conaffinity 2 without self-collision) always
+  // meet the ground (contype 2, conaffinity 1).
+  const int affinity = config.self_collision ? 3 : 2;
+  out += fmt::format(
+      "  <default>\n    <geom condim=\"3\" friction=\"{}\" solref=\"{} {}\" contype=\"1\" "
+      "conaffinity=\"{}\"/>\n  </default>\n",
+      Friction(model.friction), Num(options.contact_time_constant_s),
+      Num(options.contact_damping_ratio), affinity);
+  out += "  <asset>\n";
+  for (const ExportMesh& mesh : model.meshes)
+    out += fmt::format("    <mesh name=\"{0}\" file=\"{0}.stl\"/>\n", mesh.name);
+  out += "  </asset>\n  <worldbody>\n";
+  out +=
+      "    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\" contype=\"2\" conaffinity=\"1\" "
+      "rgba=\"0.8 0.8 0.75 1\"/>\n";
+  WriteBody(model, 0, mesh_dir, children, 2, &out);
+  out += "  </worldbody>\n";
+  if (!model.excluded_pairs.empty()) {
+    out += "  <contact>\n";
+    for (const auto& [a, b] : model.excluded_pairs) {
+      out += fmt::format("    <exclude body1=\"{}\" body2=\"{}\"/>\n",
+                         model.links[static_cast<size_t>(a)].name,
+                         model.links[static_cast<size_t>(b)].name);
+    }
+    out += "  </contact>\n";
+  }
+  if (!model.joints.empty()) {
+    out += "  <actuator>\n";
+    const double t = model.stall_torque_nm;
+    for (const ExportJoint& joint : model.joints) {
+      if (config.motor.model == MotorModel::kDcServo) {
+        out += fmt::format(
+            "    <general name=\"{0}\" joint=\"{0}\" ctrllimited=\"true\" ctrlrange=\"-1 1\" "
+            "gainprm=\"{1}\" biastype=\"affine\" biasprm=\"0 0 {2}\"/>\n",
+            joint.name, Num(t), Num(-t / model.velocity_limit_rad_s));
+      } else {
+        out += fmt::format(
+            "    <motor name=\"{0}\" joint=\"{0}\" ctrllimited=\"true\" ctrlrange=\"{1} {2}\"/>\n",
+            joint.name, Num(-t), Num(t));
+      }
+    }
+    out += "  </actuator>\n";
+  }
+  out += "</mujoco>\n";
+  return out;
+}
+
+}  // namespace molecube::sim
