@@ -71,6 +71,27 @@ if(MOLECUBE_PYTHON)
   add_compile_options(-fno-semantic-interposition)
 endif()
 
+# MuJoCo (libmujoco-dev), for the MUJOCO representation
+# (worker/sim/mujoco/, docs/cross-engine.md): on when it is present, which
+# the bootstrap sees to. Found by hand: Debian's CMake package names a qhull
+# include directory that libmujoco-dev does not pull in.
+find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+find_library(MUJOCO_LIBRARY mujoco)
+if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+  set(mujoco_present ON)
+else()
+  set(mujoco_present OFF)
+endif()
+option(MOLECUBE_MUJOCO "Build the MUJOCO representation (needs libmujoco-dev)" ${mujoco_present})
+if(MOLECUBE_MUJOCO)
+  if(NOT mujoco_present)
+    message(FATAL_ERROR "MOLECUBE_MUJOCO is on, but libmujoco-dev is not installed")
+  endif()
+  add_library(molecube_mujoco_library INTERFACE)
+  target_include_directories(molecube_mujoco_library SYSTEM INTERFACE ${MUJOCO_INCLUDE_DIR})
+  target_link_libraries(molecube_mujoco_library INTERFACE ${MUJOCO_LIBRARY})
+endif()
+
 include(GNUInstallDirs)
 enable_testing()
 

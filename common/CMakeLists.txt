@@ -68,4 +68,8 @@ file(GLOB kind_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tasks/*.cc
      ${CMAKE_CURRENT_SOURCE_DIR}/representations/*.cc)
 add_library(molecube_kinds STATIC ${kind_sources})
 target_link_libraries(molecube_kinds PUBLIC molecube_model molecube_proto)
+if(MOLECUBE_MUJOCO)  # MUJOCO's settings say whether its world is built
+  set_source_files_properties(representations/mujoco_spec.cc PROPERTIES
+                              COMPILE_DEFINITIONS MOLECUBE_MUJOCO)
+endif()
 target_link_libraries(molecube_codec PUBLIC "$<LINK_LIBRARY:WHOLE_ARCHIVE,molecube_kinds>")

@@ -19,6 +19,7 @@ class Message;
 namespace molecube {
 
 struct RepresentationSeam;
+struct SimConfig;
 using RepresentationChoice = KindChoice<RepresentationSeam>;
 
 // What a representation kind registers (RegisterRepresentationKind).
@@ -34,6 +35,9 @@ struct RepresentationKind {
   RepresentationChoice (*from_proto)(const google::protobuf::Message& settings) = nullptr;
   void (*to_proto)(const RepresentationChoice& representation,
                    google::protobuf::Message* settings) = nullptr;
+  // "" when the kind can simulate the rest of the config (its task, motor,
+  // contacts), else why not, naming what it cannot do. Null: everything.
+  std::string (*config_error)(const SimConfig& config) = nullptr;
 };
 
 // Adds a kind; returns true, for a registrar at namespace scope in a file

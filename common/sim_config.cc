@@ -85,6 +85,11 @@ std::string SimConfigError(const SimConfig& c) {
                        static_cast<int>(c.motor.model));
   if (std::string error = RepresentationError(c.representation); !error.empty())
     return error;
+  if (const RepresentationKind* kind = FindRepresentationKind(c.representation.kind());
+      kind != nullptr && kind->config_error != nullptr) {
+    if (std::string error = kind->config_error(c); !error.empty())
+      return error;
+  }
   if (c.connectors.enabled && !GenesOf(c.controller).DrivesLatches(c.controller)) {
     return fmt::format(
         "connectors.enabled needs a controller that drives latches, and {} has no latch genes "

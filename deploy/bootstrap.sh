@@ -58,6 +58,7 @@ packages=(
   libcpp-httplib-dev           # the dashboard's HTTP server
   libjs-chart.js libjs-three   # the dashboard page's chart and 3D replay, served by the master
   gnuplot-nox                  # the report's figures
+  libmujoco-dev                # the MUJOCO representation (docs/cross-engine.md)
 )
 if [ "$headless" = 0 ]; then
   packages+=(
@@ -67,7 +68,6 @@ if [ "$headless" = 0 ]; then
     python3-numpy python3-pandas python3-pytest  # what it returns, and its tests
     jupyter-nbconvert python3-ipykernel python3-matplotlib  # its example notebooks, run by the tests
     sqlite3                      # querying run.db by hand
-    libmujoco-dev libqhull-dev   # the export tests load MJCF in MuJoCo (its CMake target names qhull's headers)
     libmujoco-samples            # mujoco-testspeed, mujoco-simulate: an exported MJCF in MuJoCo's own tools
     liburdfdom-dev liburdfdom-tools libsdformat-dev  # ... and URDF and SDF with their own parsers, check_urdf
     freeglut3-dev libgl-dev libpng-dev  # the viewer: window, text, OpenGL, PNG frames
@@ -81,7 +81,7 @@ fi
 # molecube-evo package's Depends name (test_packages.py checks that they agree).
 if [ "$runtime_only" = 1 ]; then
   packages=(libbullet3.24 libprotobuf32 libzmq5 libspdlog1.10 libfmt9 libsqlite3-0 libxxhash0
-            libcpp-httplib0.11 libjs-chart.js libjs-three gnuplot-nox)
+            libcpp-httplib0.11 libjs-chart.js libjs-three gnuplot-nox libmujoco2.2.2)
 fi
 
 if [ "$with_slurm" = 1 ]; then

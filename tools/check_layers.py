@@ -58,6 +58,8 @@ TARGETS = {
     "molecube_sim_core": "worker/sim",
     "molecube_sim_kinds": "worker/sim",
     "molecube_export": "worker/sim",
+    "molecube_mujoco": "worker/sim",
+    "molecube_mujoco_library": "worker/sim",
     "molecube_worker": "worker",
     "molecube-sim": "worker",
     "molecube_sim_command": "worker",

@@ -60,9 +60,6 @@ file(GLOB kind_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/tasks/*
      ${CMAKE_CURRENT_SOURCE_DIR}/sim/representations/*.cc)
 add_library(molecube_sim_kinds STATIC ${kind_sources})
 target_link_libraries(molecube_sim_kinds PUBLIC molecube_sim_core)
-add_library(molecube_sim INTERFACE)
-target_link_libraries(molecube_sim INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,molecube_sim_kinds>"
-                                             molecube_sim_core)
 
 # A creature as URDF, MJCF or SDF (sim/export/export_formats.h): text the
 # project writes itself, so it needs none of those formats' libraries.
@@ -75,7 +72,19 @@ add_library(molecube_export STATIC
   sim/export/stl_writer.cc
   sim/export/urdf_writer.cc
 )
-target_link_libraries(molecube_export PUBLIC molecube_sim molecube_codec)
+target_link_libraries(molecube_export PUBLIC molecube_sim_core molecube_codec)
+
+# MUJOCO's world (sim/mujoco/, docs/cross-engine.md): the export's MJCF
+# compiled and stepped by MuJoCo, registered as the kinds are.
+set(mujoco_world "")
+if(MOLECUBE_MUJOCO)
+  add_library(molecube_mujoco STATIC sim/mujoco/mujoco_world.cc)
+  target_link_libraries(molecube_mujoco PUBLIC molecube_export molecube_mujoco_library)
+  set(mujoco_world "$<LINK_LIBRARY:WHOLE_ARCHIVE,molecube_mujoco>")
+endif()
+add_library(molecube_sim INTERFACE)
+target_link_libraries(molecube_sim INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,molecube_sim_kinds>"
+                                             ${mujoco_world} molecube_export molecube_sim_core)
 
 # molecube-sim's work, a library under its command line (sim_main.cc).
 add_library(molecube_sim_command STATIC sim_command.cc)

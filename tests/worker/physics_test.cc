@@ -17,6 +17,7 @@
 #include "common/genome_file.h"
 #include "common/random_creature.h"
 #include "common/representations/articulated_spec.h"
+#include "common/representations/mujoco_spec.h"
 #include "common/representations/rigid_groups_spec.h"
 #include "worker/sim/creature_layout.h"
 #include "worker/sim/creature_world.h"
@@ -239,6 +240,9 @@ TEST_P(Physics, FreeFallTakesSqrtTwoHOverG) {
 // A block dropped with restitution e leaves the ground at e times the
 // speed it hit it with, so it rises to e^2 of the height it fell.
 TEST_P(Physics, BlockBouncesToRestitutionSquaredOfItsDrop) {
+  if (Config().representation.kind() == MujocoSpec::kKind)
+    GTEST_SKIP()
+        << "MuJoCo's contacts have a damping ratio, not a restitution (MUJOCO refuses one)";
   SimConfig config = Config();
   config.restitution = 0.5;
   const double height = 0.5;  // m, from the block's lowest face
@@ -493,16 +497,27 @@ TEST_P(Physics, RandomStillCreaturesStayStill) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Worlds, Physics,
-    ::testing::Values(
-        World{"RIGID_GROUPS", RepresentationChoice::Of(RigidGroupsSpec{}), 1, 20, true},
-        World{"ARTICULATED", RepresentationChoice::Of(ArticulatedSpec{}), 1, 20, true},
-        World{"DEFAULT", SimConfig{}.representation, SimConfig{}.solver.substeps,
-              SimConfig{}.solver_iterations, false}),
-    [](const ::testing::TestParamInfo<World>& param) {
-      return std::string(param.param.name);
-    });
+// The worlds: both Bullet representations as the default was chosen from
+// them, and the default. Built with MOLECUBE_PHYSICS_MUJOCO (the
+// mujoco_physics_tests binary, label "mujoco", not in the default run):
+// MuJoCo at its defaults instead, whose figures are not all within these
+// tolerances yet (docs/cross-engine.md).
+std::vector<World> Worlds() {
+#ifdef MOLECUBE_PHYSICS_MUJOCO
+  return {World{"MUJOCO", RepresentationChoice::Of(MujocoSpec{}), SimConfig{}.solver.substeps,
+                SimConfig{}.solver_iterations, false}};
+#else
+  return {World{"RIGID_GROUPS", RepresentationChoice::Of(RigidGroupsSpec{}), 1, 20, true},
+          World{"ARTICULATED", RepresentationChoice::Of(ArticulatedSpec{}), 1, 20, true},
+          World{"DEFAULT", SimConfig{}.representation, SimConfig{}.solver.substeps,
+                SimConfig{}.solver_iterations, false}};
+#endif
+}
+
+INSTANTIATE_TEST_SUITE_P(Worlds, Physics, ::testing::ValuesIn(Worlds()),
+                         [](const ::testing::TestParamInfo<World>& param) {
+                           return std::string(param.param.name);
+                         });
 
 }  // namespace
 }  // namespace molecube::sim

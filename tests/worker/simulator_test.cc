@@ -202,9 +202,9 @@ TEST(Simulator, EveryRepresentationIsRegisteredWithItsWorld) {
   config.representation = RepresentationOfName(SimConfig{}.representation.kind());
   EXPECT_EQ(config.representation, SimConfig{}.representation);
   SimConfig unknown;
-  unknown.representation = RepresentationOfName("MUJOCO");
+  unknown.representation = RepresentationOfName("ODE");
   const std::string error = SimConfigError(unknown);
-  EXPECT_NE(error.find("representation = \"MUJOCO\" is not a registered representation ("),
+  EXPECT_NE(error.find("representation = \"ODE\" is not a registered representation ("),
             std::string::npos)
       << error;
   for (const char* name : {"ARTICULATED", "RIGID_GROUPS"})

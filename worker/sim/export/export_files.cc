@@ -63,7 +63,7 @@ ExportedFiles WriteExport(const ExportModel& model, ExportFormat format, const s
       text = WriteUrdf(model, mesh_dir);
       break;
     case ExportFormat::kMjcf:
-      text = WriteMjcf(model, mesh_dir);
+      text = WriteMjcf(model, mesh_dir, ExportMjcfOptions(model.config));
       break;
     case ExportFormat::kSdf:
       text = WriteSdf(model, mesh_dir);

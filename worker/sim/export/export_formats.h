@@ -11,6 +11,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/representations/mujoco_spec.h"
 #include "worker/sim/export/export_model.h"
 
 namespace molecube::sim {
@@ -21,22 +22,24 @@ enum class ExportFormat { kUrdf, kMjcf, kSdf };
 std::optional<ExportFormat> ParseExportFormat(const std::string& name);
 std::string ExportFormatName(ExportFormat format);
 
-// MuJoCo's settings an MJCF states (docs/export.md gives why each).
+// What an MJCF states beyond the creature: MuJoCo's settings (the
+// config's own when its representation is MUJOCO, else MujocoSpec's
+// defaults), and whether it has actuators (the MUJOCO world drives the
+// joints itself).
 struct MjcfOptions {
-  double timestep_s = 0;  // 0: the config's physics step (time_step_s / solver.substeps)
-  std::string integrator = "implicit";
-  std::string cone = "elliptic";  // the Coulomb cone itself, as the simulator's friction
-  int iterations = 100;
-  // Contact softness: MuJoCo's solref (time constant, damping ratio) and
-  // solimp's first two (impedance at zero and full penetration).
-  double contact_time_constant_s = 0.02;
-  double contact_damping_ratio = 1.0;
+  MujocoSpec settings;
+  bool actuators = true;
+  // MuJoCo 2.2's contact and constraint buffers (<size nconmax njmax>),
+  // which it does not grow: 0 sizes them for the creature's parts.
+  int max_contacts = 0;
 };
+// The options an export of this config writes.
+MjcfOptions ExportMjcfOptions(const SimConfig& config);
 
 // The file's text; mesh_dir: where its meshes are, relative to the file.
 std::string WriteUrdf(const ExportModel& model, const std::string& mesh_dir);
 std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
-                      const MjcfOptions& options = {});
+                      const MjcfOptions& options);
 std::string WriteSdf(const ExportModel& model, const std::string& mesh_dir);
 // A mesh as a binary STL file's bytes.
 std::string StlBytes(const ExportMesh& mesh);

@@ -55,12 +55,32 @@ void WriteBody(const ExportModel& model, int l, const std::string& mesh_dir,
   *out += fmt::format("{}</body>\n", pad);
 }
 
+const char* SolverName(MujocoSpec::Solver solver) {
+  switch (solver) {
+    case MujocoSpec::Solver::kCg:
+      return "CG";
+    case MujocoSpec::Solver::kPgs:
+      return "PGS";
+    case MujocoSpec::Solver::kNewton:
+      break;
+  }
+  return "Newton";
+}
+
 }  // namespace
+
+MjcfOptions ExportMjcfOptions(const SimConfig& config) {
+  MjcfOptions options;
+  if (config.representation.kind() == MujocoSpec::kKind)
+    options.settings = config.representation.Get<MujocoSpec>();
+  return options;
+}
 
 std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
                       const MjcfOptions& options) {
   const SimConfig& config = model.config;
-  const double timestep = options.timestep_s > 0 ? options.timestep_s : config.PhysicsStepS();
+  const MujocoSpec& settings = options.settings;
+  const std::string cone = settings.cone == MujocoSpec::Cone::kElliptic ? "elliptic" : "pyramidal";
   std::vector<std::vector<int>> children(model.links.size());
   for (const ExportJoint& joint : model.joints)
     children[static_cast<size_t>(joint.parent_link)].push_back(joint.child_link);
@@ -76,12 +96,13 @@ std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
       "       The controller, its genes and its rate ({} Hz) are in the sidecar JSON.\n"
       "     Contacts: friction {} (Coulomb, in force) at every contact, the cone {} (the\n"
       "       simulator's is the Coulomb cone itself); restitution {} (MuJoCo's contacts are\n"
-      "       inelastic at damping ratio 1); softness solref=\"{} {}\" (MuJoCo's default).\n"
+      "       inelastic at damping ratio 1); softness solref=\"{} {}\" (the MUJOCO "
+      "representation's settings).\n"
       "       The links of directly joined modules do not collide (<exclude>){}.\n"
       "     Motors: {} -->\n",
       fmt::format("{:.4g}", model.clearance_m), Num(config.control.rate_hz), Num(model.friction),
-      options.cone, Num(model.restitution), Num(options.contact_time_constant_s),
-      Num(options.contact_damping_ratio),
+      cone, Num(model.restitution), Num(settings.contact_time_constant_s),
+      Num(settings.contact_damping_ratio),
       config.self_collision ? ", every other pair of links does"
                             : "; self_collision is off, so no two links do",
       config.motor.model == MotorModel::kDcServo
@@ -94,20 +115,32 @@ std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
           : fmt::format("a torque each, within {} N m (the simulator's VELOCITY_ROW\n"
                         "       motor is a solver row, which MJCF cannot state).",
                         Num(model.stall_torque_nm)));
+  // Euler, MuJoCo's default, integrates joint damping implicitly, which the
+  // MUJOCO world's servo relies on.
   out += fmt::format(
-      "  <compiler angle=\"radian\" meshdir=\"{}\" inertiafromgeom=\"false\"/>\n"
-      "  <option timestep=\"{}\" gravity=\"{}\" integrator=\"{}\" cone=\"{}\" "
-      "iterations=\"{}\"/>\n",
-      mesh_dir, Num(timestep), Vec(model.gravity), options.integrator, options.cone,
-      options.iterations);
+      "  <compiler angle=\"radian\"{} inertiafromgeom=\"false\"/>\n"
+      "  <option timestep=\"{}\" gravity=\"{}\" integrator=\"Euler\" solver=\"{}\" "
+      "iterations=\"{}\" tolerance=\"{}\" cone=\"{}\" impratio=\"{}\" "
+      "noslip_iterations=\"{}\"/>\n",
+      mesh_dir.empty() ? "" : fmt::format(" meshdir=\"{}\"", mesh_dir), Num(config.PhysicsStepS()),
+      Vec(model.gravity), SolverName(settings.solver), settings.iterations, Num(settings.tolerance),
+      cone, Num(settings.impratio), settings.noslip_iterations);
+  // Room for every part's contacts with the ground and the other parts
+  // (MuJoCo 2.2 drops the contacts beyond its buffer, with a warning).
+  size_t parts = 0;
+  for (const ExportLink& link : model.links)
+    parts += link.geometries.size();
+  const size_t contacts =
+      options.max_contacts > 0 ? static_cast<size_t>(options.max_contacts) : 100 + 8 * parts;
+  out += fmt::format("  <size nconmax=\"{}\" njmax=\"{}\"/>\n", contacts, 4 * contacts);
   // Creature geoms (contype 1, conaffinity 2 without self-collision) always
   // meet the ground (contype 2, conaffinity 1).
   const int affinity = config.self_collision ? 3 : 2;
   out += fmt::format(
       "  <default>\n    <geom condim=\"3\" friction=\"{}\" solref=\"{} {}\" contype=\"1\" "
       "conaffinity=\"{}\"/>\n  </default>\n",
-      Friction(model.friction), Num(options.contact_time_constant_s),
-      Num(options.contact_damping_ratio), affinity);
+      Friction(model.friction), Num(settings.contact_time_constant_s),
+      Num(settings.contact_damping_ratio), affinity);
   out += "  <asset>\n";
   for (const ExportMesh& mesh : model.meshes)
     out += fmt::format("    <mesh name=\"{0}\" file=\"{0}.stl\"/>\n", mesh.name);
@@ -126,7 +159,7 @@ std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
     }
     out += "  </contact>\n";
   }
-  if (!model.joints.empty()) {
+  if (options.actuators && !model.joints.empty()) {
     out += "  <actuator>\n";
     const double t = model.stall_torque_nm;
     for (const ExportJoint& joint : model.joints) {
