@@ -30,8 +30,8 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from convergence import (evaluate, fail, kept_genomes, read_run, sim_block, value,  # noqa: E402
-                         with_value)
+from convergence import (evaluate, fail, kept_genomes, physics_step_variant,  # noqa: E402
+                         read_run, sim_block, value, with_value)
 
 BULLET = "ARTICULATED"
 MUJOCO = "MUJOCO"
@@ -71,12 +71,17 @@ def main():
     parser.add_argument("--bin", default=os.path.join(os.path.dirname(os.path.abspath(__file__)),
                                                       "..", "..", "build", "bin"),
                         help="where molecube-master and molecube-sim are (default: build/bin)")
+    parser.add_argument("--mujoco-step-divisor", type=int, default=1,
+                        help="MuJoCo's physics step divided by this in the comparison (the "
+                             "solver's substeps multiplied; default 1: the run's own step). A "
+                             "run evolved in MuJoCo is evaluated there at its own step for the "
+                             "stored fitness, and at the finer one for the comparison")
     parser.add_argument("--jobs", type=int, default=1,
                         help="molecube-sim processes at once (default 1: the costs are then "
                              "one core's)")
     args = parser.parse_args()
-    if args.genomes < 1 or args.jobs < 1:
-        parser.error("--genomes and --jobs must be at least 1")
+    if args.genomes < 1 or args.jobs < 1 or args.mujoco_step_divisor < 1:
+        parser.error("--genomes, --jobs and --mujoco-step-divisor must be at least 1")
 
     config, last = read_run(args.run_dir)
     db = os.path.join(args.run_dir, "run.db")
@@ -96,14 +101,19 @@ def main():
     name = value(config, "name", '"experiment"').strip('"')
     print(f"experiment {name}, evolved in {own_engine} ({own}), generation {last}: "
           f"{len(taken)} of {len(rows)} distinct kept genomes (of {kept} kept) with fitness "
-          f">= {args.min_fitness}, each under the run's own sim config in both engines")
+          f">= {args.min_fitness}, each under the run's own sim config in both engines"
+          + (f", MuJoCo's physics step / {args.mujoco_step_divisor}"
+             if args.mujoco_step_divisor > 1 else ""))
 
     with tempfile.TemporaryDirectory() as tmp:
         configs = {}
         for representation in (BULLET, MUJOCO):
+            text = with_value(block, "representation", f'"{representation}"')
+            if representation == MUJOCO and args.mujoco_step_divisor > 1:
+                text = physics_step_variant(text, args.mujoco_step_divisor)
             path = os.path.join(tmp, f"{representation}.pbtxt")
             with open(path, "w") as f:
-                f.write(with_value(block, "representation", f'"{representation}"'))
+                f.write(text)
             configs[representation] = path
         jobs = []
         for i, row in enumerate(taken):
@@ -130,7 +140,8 @@ def main():
     for i, row in enumerate(taken):
         bullet, mujoco = results[(i, BULLET)], results[(i, MUJOCO)]
         mine, theirs = results[(i, own_key)], results[(i, other_key)]
-        if fitness(mine) != row["fitness"]:
+        if fitness(mine) != row["fitness"] and not (own_key == MUJOCO and
+                                                    args.mujoco_step_divisor > 1):
             print(f"warning: genome {i}'s fitness in its own engine is {fitness(mine)!r}, "
                   f"not the stored {row['fitness']!r}", file=sys.stderr)
         ratio = fitness(theirs) / fitness(mine) if fitness(mine) != 0 else float("nan")
