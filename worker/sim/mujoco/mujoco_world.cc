@@ -22,6 +22,7 @@
 #include <spdlog/spdlog.h>
 
 #include "common/check.h"
+#include "common/mutex.h"
 #include "common/representations/mujoco_spec.h"
 #include "worker/sim/creature_world.h"
 #include "worker/sim/export/export_formats.h"
@@ -63,7 +64,13 @@ class MujocoWorld final : public CreatureWorld {
       vfs.Add(mesh.name + ".stl", StlBytes(mesh));
     vfs.Add("creature.xml", WriteMjcf(model_, "", options));
     char error[1000] = "";
-    m_ = mj_loadXML("creature.xml", vfs.get(), error, sizeof error);
+    {
+      // MuJoCo's parser keeps the last model it loaded in a global: one
+      // compile at a time, whatever it guards itself.
+      static Mutex compile;
+      const MutexLock lock(compile);
+      m_ = mj_loadXML("creature.xml", vfs.get(), error, sizeof error);
+    }
     MOLECUBE_CHECK(m_ != nullptr, "MuJoCo did not compile the creature: {}", error);
     d_ = mj_makeData(m_);
     for (const ExportLink& link : model_.links) {
