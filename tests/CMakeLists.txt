@@ -58,31 +58,34 @@ molecube_test(worker_tests molecube_sim
 )
 # The tests read genome and config files: the codec beside the model.
 target_link_libraries(worker_tests PRIVATE molecube_codec molecube_evolution)  # the toy controller runs the operators
-# The physics validation suite in MuJoCo's world (label "mujoco", not in the
-# default run: its figures are printed, and not all are within the suite's
-# tolerances yet; docs/cross-engine.md).
-add_executable(mujoco_physics_tests worker/physics_test.cc)
-target_link_libraries(mujoco_physics_tests PRIVATE molecube_sim molecube_codec GTest::gtest
-                                                   GTest::gtest_main)
-target_include_directories(mujoco_physics_tests PRIVATE ${PROJECT_SOURCE_DIR})
-target_compile_definitions(mujoco_physics_tests PRIVATE MOLECUBE_PHYSICS_MUJOCO
-                                                        MOLECUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-set_target_properties(mujoco_physics_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
-add_test(NAME mujoco_physics COMMAND mujoco_physics_tests)
-set_tests_properties(mujoco_physics PROPERTIES LABELS mujoco TIMEOUT 600)
-
-# The export (worker/sim/export/), read back by each format's own parser:
-# urdfdom (liburdfdom-dev), libsdformat (libsdformat-dev) and MuJoCo
-# (libmujoco-dev: MOLECUBE_MUJOCO), which the bootstrap installs;
+# With MuJoCo (MOLECUBE_MUJOCO, which the bootstrap sees to): the physics
+# validation suite in MuJoCo's world (label "mujoco", not in the default
+# run: its figures are printed, and not all are within the suite's
+# tolerances yet; docs/cross-engine.md), and the export (worker/sim/export/)
+# read back by each format's own parser: urdfdom (liburdfdom-dev),
+# libsdformat (libsdformat-dev) and MuJoCo, with MUJOCO's world tests;
 # check_urdf is liburdfdom-tools'.
-if(NOT MOLECUBE_MUJOCO)
-  message(FATAL_ERROR "the tests need MuJoCo (libmujoco-dev): run deploy/bootstrap.sh")
+if(MOLECUBE_MUJOCO)
+  add_executable(mujoco_physics_tests worker/physics_test.cc)
+  target_link_libraries(mujoco_physics_tests PRIVATE molecube_sim molecube_codec GTest::gtest
+                                                     GTest::gtest_main)
+  target_include_directories(mujoco_physics_tests PRIVATE ${PROJECT_SOURCE_DIR})
+  target_compile_definitions(mujoco_physics_tests PRIVATE MOLECUBE_PHYSICS_MUJOCO
+                                                          MOLECUBE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(mujoco_physics_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                        ${CMAKE_BINARY_DIR}/tests)
+  add_test(NAME mujoco_physics COMMAND mujoco_physics_tests)
+  set_tests_properties(mujoco_physics PROPERTIES LABELS mujoco TIMEOUT 600)
+
+  find_package(sdformat12 REQUIRED)
+  pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
+  molecube_test(export_tests molecube_sim worker/export_test.cc worker/mujoco_world_test.cc)
+  target_link_libraries(export_tests PRIVATE molecube_codec molecube_mujoco_library
+                                             sdformat12::sdformat12 PkgConfig::URDFDOM)
+else()
+  message(WARNING "MuJoCo (libmujoco-dev) is not installed: no export or MUJOCO tests "
+                  "(deploy/bootstrap.sh installs it)")
 endif()
-find_package(sdformat12 REQUIRED)
-pkg_check_modules(URDFDOM REQUIRED IMPORTED_TARGET urdfdom)
-molecube_test(export_tests molecube_sim worker/export_test.cc worker/mujoco_world_test.cc)
-target_link_libraries(export_tests PRIVATE molecube_codec molecube_mujoco_library sdformat12::sdformat12
-                                           PkgConfig::URDFDOM)
 # The worker service over a fake master (tests/worker/fake_master.h).
 molecube_test(worker_service_tests molecube_worker worker/service_test.cc)
 # The replay and the frame it is drawn in (no OpenGL: built without the viewer too).

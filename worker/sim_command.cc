@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -176,7 +177,12 @@ int ExportFile(const std::string& genome_path, molecube::SimConfig config, bool 
   const auto format = molecube::sim::ParseExportFormat(format_name);
   if (!format)
     throw molecube::InputError(fmt::format("--export {}: not urdf, mjcf or sdf", format_name));
-  const std::string name = std::filesystem::path(path).stem().string();
+  // The file's stem names the robot, as far as XML names and comments allow.
+  std::string name = std::filesystem::path(path).stem().string();
+  for (char& c : name) {
+    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_')
+      c = '_';
+  }
   const molecube::sim::ExportModel model =
       molecube::sim::BuildExportModel(file.genome, config, name);
   const molecube::sim::ExportedFiles files = molecube::sim::WriteExport(model, *format, path);

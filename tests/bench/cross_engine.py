@@ -33,7 +33,6 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from convergence import (evaluate, fail, kept_genomes, physics_step_variant,  # noqa: E402
                          read_run, sim_block, value, with_value)
 
-BULLET = "ARTICULATED"
 MUJOCO = "MUJOCO"
 
 
@@ -72,10 +71,9 @@ def main():
                                                       "..", "..", "build", "bin"),
                         help="where molecube-master and molecube-sim are (default: build/bin)")
     parser.add_argument("--mujoco-step-divisor", type=int, default=1,
-                        help="MuJoCo's physics step divided by this in the comparison (the "
-                             "solver's substeps multiplied; default 1: the run's own step). A "
-                             "run evolved in MuJoCo is evaluated there at its own step for the "
-                             "stored fitness, and at the finer one for the comparison")
+                        help="MuJoCo's physics step divided by this (the solver's substeps "
+                             "multiplied; default 1: the run's own step). For a run evolved in "
+                             "Bullet only: it checks Bullet's elites in a finer MuJoCo")
     parser.add_argument("--jobs", type=int, default=1,
                         help="molecube-sim processes at once (default 1: the costs are then "
                              "one core's)")
@@ -86,8 +84,10 @@ def main():
     config, last = read_run(args.run_dir)
     db = os.path.join(args.run_dir, "run.db")
     block = sim_block(config, db)
-    own = value(block, "representation", f'"{BULLET}"').strip('"')
-    own_engine, other = ("MuJoCo", BULLET) if own == MUJOCO else ("Bullet", MUJOCO)
+    own = value(block, "representation", '"ARTICULATED"').strip('"')
+    # Bullet's world: the run's own, or the default for a run evolved in MuJoCo.
+    bullet_kind = "ARTICULATED" if own == MUJOCO else own
+    own_engine, other = ("MuJoCo", bullet_kind) if own == MUJOCO else ("Bullet", MUJOCO)
     rows, kept = kept_genomes(args.bin, args.run_dir, config, last)
     taken = [r for r in rows if r["status"] == "OK" and r["fitness"] >= args.min_fitness]
     taken = taken[:args.genomes]
@@ -107,7 +107,7 @@ def main():
 
     with tempfile.TemporaryDirectory() as tmp:
         configs = {}
-        for representation in (BULLET, MUJOCO):
+        for representation in (bullet_kind, MUJOCO):
             text = with_value(block, "representation", f'"{representation}"')
             if representation == MUJOCO and args.mujoco_step_divisor > 1:
                 text = physics_step_variant(text, args.mujoco_step_divisor)
@@ -120,7 +120,7 @@ def main():
             genome = os.path.join(tmp, f"genome{i}.json")
             with open(genome, "w") as f:
                 json.dump(row["genome"], f)
-            for representation in (BULLET, MUJOCO):
+            for representation in (bullet_kind, MUJOCO):
                 jobs.append((i, representation, genome))
         results = {}
         with concurrent.futures.ThreadPoolExecutor(max_workers=args.jobs) as pool:
@@ -130,15 +130,15 @@ def main():
             for future in concurrent.futures.as_completed(futures):
                 results[futures[future]] = future.result()
 
-    own_key = MUJOCO if own == MUJOCO else BULLET
+    own_key = MUJOCO if own == MUJOCO else bullet_kind
     other_key = other
     print()
-    print(f"| genome | stored | Bullet | MuJoCo | {'MuJoCo / Bullet' if own_key == BULLET else 'Bullet / MuJoCo'} "
+    print(f"| genome | stored | Bullet | MuJoCo | {'MuJoCo / Bullet' if own_key == bullet_kind else 'Bullet / MuJoCo'} "
           f"| Bullet displacement | MuJoCo displacement | angle | same way |")
     print("|---|---|---|---|---|---|---|---|---|")
     ratios, agree, angles = [], 0, []
     for i, row in enumerate(taken):
-        bullet, mujoco = results[(i, BULLET)], results[(i, MUJOCO)]
+        bullet, mujoco = results[(i, bullet_kind)], results[(i, MUJOCO)]
         mine, theirs = results[(i, own_key)], results[(i, other_key)]
         if fitness(mine) != row["fitness"] and not (own_key == MUJOCO and
                                                     args.mujoco_step_divisor > 1):
@@ -164,14 +164,14 @@ def main():
           f"{statistics.median(finite) if finite else float('nan'):.2f} (goal >= 0.5)")
     if angles:
         print(f"median angle between the displacements: {statistics.median(angles):.0f}°")
-    bullet_ms = [results[(i, BULLET)]["wall_ms"] for i in range(len(taken))]
+    bullet_ms = [results[(i, bullet_kind)]["wall_ms"] for i in range(len(taken))]
     mujoco_ms = [results[(i, MUJOCO)]["wall_ms"] for i in range(len(taken))]
     print()
     print(f"cost per evaluation (median wall time, {args.jobs} molecube-sim at once, the same "
           f"{len(taken)} genomes, every trial):")
     print("| engine | ms | ratio |")
     print("|---|---|---|")
-    print(f"| Bullet ({BULLET}) | {statistics.median(bullet_ms):.1f} | 1.00 |")
+    print(f"| Bullet ({bullet_kind}) | {statistics.median(bullet_ms):.1f} | 1.00 |")
     print(f"| MuJoCo ({MUJOCO}) | {statistics.median(mujoco_ms):.1f} | "
           f"{statistics.median(mujoco_ms) / statistics.median(bullet_ms):.2f} |")
 

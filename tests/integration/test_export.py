@@ -55,7 +55,7 @@ class Export(unittest.TestCase):
                     self.assertIn("Successfully Parsed XML", check.stdout)
             with open(self.path(example + ".molecube.json")) as f:
                 sidecar = json.load(f)
-            self.assertEqual(sidecar["format"], "sdf")  # the last one written
+            self.assertEqual(sidecar["model_name"], example)
             self.assertEqual(sidecar["controller"]["rate_hz"], 60)
 
     def test_the_sidecar_evaluates_to_the_creatures_fitness(self):

@@ -1,8 +1,10 @@
 // The export (worker/sim/export/): each format's file, read back by that
 // format's own parser (urdfdom, libsdformat, MuJoCo), holds the simulator's
 // masses and inertias, and its links sit where the Bullet world's groups do,
-// both as assembled and, driven by the world's joint angles, after the rest
-// phase. The meshes are the parts' closed hulls.
+// both as assembled and, driven by the world's joint angles, a second into the
+// motion. The meshes are the parts' closed hulls.
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -154,15 +156,19 @@ int JointOfModule(const CreatureLayout& layout, int module) {
   return 0;
 }
 
-// The trial's world at the end of its rest phase.
+// The trial's world a second into its motion phase, where the joints have
+// turned well away from their assembled angles (the rest phase holds them
+// near 0, which would not tell a joint's sign).
 struct Settled {
   std::vector<Eigen::Isometry3d> group_pose;  // assembly-time world -> now, by group
   std::vector<double> angle;                  // by layout joint
 };
 Settled SettleAndRead(const Genome& genome, const SimConfig& config) {
   Episode episode(genome, config, 0);
-  while (episode.steps() < episode.rest_steps())
-    EXPECT_TRUE(episode.Step());
+  const int steps =
+      std::min(episode.rest_steps() + config.StepsPerTick() * 60, episode.total_steps());
+  while (episode.steps() < steps && episode.Step()) {
+  }
   Settled settled;
   for (int g = 0; g < episode.layout().group_count; ++g)
     settled.group_pose.push_back(episode.world().Group(g).pose);
@@ -229,7 +235,7 @@ void CheckAgainstSimulator(const FileModel& file, const CreatureLayout& layout,
   for (const auto& [name, pose] : now) {
     const Eigen::Isometry3d expected =
         settled.group_pose[static_cast<size_t>(GroupOfLink(name))] * file.links.at(name).assembled;
-    ExpectNear(pose, expected, 1e-5, what + " link " + name + " after the rest phase");
+    ExpectNear(pose, expected, 1e-5, what + " link " + name + " in the motion");
   }
 }
 
@@ -292,7 +298,7 @@ void CheckMujoco(const std::string& path, const CreatureLayout& layout,
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c)
         pose.linear()(r, c) = d->xmat[9 * b + 3 * r + c];
-    ExpectNear(pose, expected, 1e-5, what + " body " + name + " after the rest phase");
+    ExpectNear(pose, expected, 1e-5, what + " body " + name + " in the motion");
   }
   (void)root;
   mj_deleteData(d);
@@ -344,7 +350,7 @@ class ExportTest : public testing::Test {
     const nlohmann::json sidecar = nlohmann::json::parse(std::ifstream(files.sidecar));
     const std::vector<double> base = sidecar["links"][0]["origin_m"];
     // Debian's own URDF checker (liburdfdom-tools). One thread runs it.
-    const std::string check = "check_urdf " + urdf + " > /dev/null";
+    const std::string check = "check_urdf '" + urdf + "' > /dev/null";
     EXPECT_EQ(std::system(check.c_str()), 0) << what;  // NOLINT(concurrency-mt-unsafe)
     CheckAgainstSimulator(ReadUrdf(urdf, Eigen::Vector3d(base[0], base[1], base[2])),
                           prepared.layout, bodies, config, settled, what + " (URDF)");
@@ -378,6 +384,17 @@ TEST_F(ExportTest, EveryExampleReadsBackAsTheSimulatorBuildsIt) {
     const SimConfig config = file.sim_config.value_or(SimConfig{});
     CheckCreature(file.genome, config, name);
   }
+}
+
+TEST_F(ExportTest, TheMotionTurnsTheJointsFarEnoughToTellTheirSigns) {
+  // The poses checked in CheckCreature are a second into the motion.
+  const CreatureFile file =
+      LoadCreatureFile(std::string(MOLECUBE_SOURCE_DIR) + "/examples/walker.pbtxt", 64);
+  const Settled settled = SettleAndRead(file.genome, file.sim_config.value_or(SimConfig{}));
+  double largest = 0;
+  for (const double q : settled.angle)
+    largest = std::max(largest, std::abs(q));
+  EXPECT_GT(largest, 0.2);
 }
 
 TEST_F(ExportTest, RandomCreaturesReadBackAsTheSimulatorBuildsThem) {

@@ -13,16 +13,20 @@ namespace {
 // Whole, then renamed: a reader never sees half a file.
 void WriteWhole(const std::filesystem::path& path, const std::string& bytes) {
   const std::filesystem::path partial = path.string() + ".partial";
-  {
-    std::ofstream out(partial, std::ios::binary | std::ios::trunc);
-    out << bytes;
-    if (!out)
-      throw InputError(fmt::format("cannot write {}", partial.string()));
-  }
+  std::ofstream out(partial, std::ios::binary | std::ios::trunc);
+  out << bytes;
+  out.close();  // flushed before the check: a full disk shows here
   std::error_code error;
+  if (out.fail()) {
+    std::filesystem::remove(partial, error);
+    throw InputError(fmt::format("cannot write {}", partial.string()));
+  }
   std::filesystem::rename(partial, path, error);
-  if (error)
-    throw InputError(fmt::format("cannot write {}: {}", path.string(), error.message()));
+  if (error) {
+    const std::string why = error.message();
+    std::filesystem::remove(partial, error);
+    throw InputError(fmt::format("cannot write {}: {}", path.string(), why));
+  }
 }
 
 }  // namespace
@@ -84,8 +88,7 @@ ExportedFiles WriteExport(const ExportModel& model, ExportFormat format, const s
     files.meshes.push_back((dir / mesh_dir / (mesh.name + ".stl")).string());
     WriteWhole(files.meshes.back(), StlBytes(mesh));
   }
-  WriteWhole(files.sidecar,
-             SidecarJson(model, format, file.filename().string(), mesh_dir).dump(2) + "\n");
+  WriteWhole(files.sidecar, SidecarJson(model, mesh_dir).dump(2) + "\n");
   WriteWhole(file, text);
   return files;
 }

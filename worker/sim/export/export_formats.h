@@ -45,8 +45,8 @@ std::string WriteSdf(const ExportModel& model, const std::string& mesh_dir);
 std::string StlBytes(const ExportMesh& mesh);
 // What the formats cannot hold: the genome, the sim config, the controller
 // and its rate, the motor model and its servo loop, each joint's module.
-nlohmann::json SidecarJson(const ExportModel& model, ExportFormat format,
-                           const std::string& file_name, const std::string& mesh_dir);
+// The same for every format, so the exports of one stem share it.
+nlohmann::json SidecarJson(const ExportModel& model, const std::string& mesh_dir);
 
 // The files an export writes: FILE, its meshes in STEM_meshes/ beside it,
 // and its sidecar STEM.molecube.json.

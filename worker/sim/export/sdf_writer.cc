@@ -46,7 +46,8 @@ std::string WriteSdf(const ExportModel& model, const std::string& mesh_dir) {
       "      <real_time_factor>1</real_time_factor>\n    </physics>\n",
       Num(config.PhysicsStepS()));
   out +=
-      "    <model name=\"ground\">\n      <static>true</static>\n      <link name=\"plane\">\n"
+      "    <model name=\"molecube_ground\">\n      <static>true</static>\n      <link "
+      "name=\"plane\">\n"
       "        <collision name=\"plane\">\n          <geometry><plane><normal>0 0 1</normal>"
       "<size>100 100</size></plane></geometry>\n";
   out += Surface(model.friction, "          ");

@@ -32,8 +32,7 @@ std::string MotorText(const SimConfig& config) {
 
 }  // namespace
 
-nlohmann::json SidecarJson(const ExportModel& model, ExportFormat format,
-                           const std::string& file_name, const std::string& mesh_dir) {
+nlohmann::json SidecarJson(const ExportModel& model, const std::string& mesh_dir) {
   const SimConfig& config = model.config;
   std::string config_text;
   google::protobuf::TextFormat::PrintToString(SimConfigToProto(config), &config_text);
@@ -64,8 +63,7 @@ nlohmann::json SidecarJson(const ExportModel& model, ExportFormat format,
   }
   return {
       {"molecube_export", 1},
-      {"file", file_name},
-      {"format", ExportFormatName(format)},
+      {"model_name", model.name},
       {"mesh_dir", mesh_dir},
       {"generator", std::string("molecube-sim ") + kBuildId},
       {"physics_version", kPhysicsVersion},

@@ -114,12 +114,14 @@ class MujocoWorld final : public CreatureWorld {
       Drive();
       mj_step(m_, d_);
       Saturate();
-      // MuJoCo resets a simulation whose accelerations went bad, and drops
-      // the contacts beyond its buffers: this world's instability, reported
-      // as non-finite poses (Group).
-      if (d_->warning[mjWARN_BADQACC].number > 0 || d_->warning[mjWARN_CONTACTFULL].number > 0 ||
-          d_->warning[mjWARN_CNSTRFULL].number > 0)
-        diverged_ = true;
+      // MuJoCo resets a simulation whose positions, velocities or
+      // accelerations went bad, and drops the contacts beyond its buffers: this world's
+      // instability, reported as non-finite poses (Group).
+      for (const int warning :
+           {mjWARN_BADQPOS, mjWARN_BADQVEL, mjWARN_BADQACC, mjWARN_CONTACTFULL, mjWARN_CNSTRFULL}) {
+        if (d_->warning[warning].number > 0)
+          diverged_ = true;
+      }
     }
     // mj_step leaves the bodies' poses and velocities at the step's start:
     // brought to its end, which the observers read (the mass matrix and
