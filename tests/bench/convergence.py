@@ -211,6 +211,23 @@ def kept_genomes(bin_dir, run_dir, config, last):
     return rows, kept
 
 
+def elites(bin_dir, run_dir, config, last, min_fitness, count):
+    """The run's genomes to measure: (taken, rows, kept), taken the distinct
+    genomes of the last kept set that ended OK with a stored fitness of at
+    least min_fitness, best first, at most count; and molecube-sim's path.
+    Exits with the reason when there are none or no molecube-sim."""
+    db = os.path.join(run_dir, "run.db")
+    rows, kept = kept_genomes(bin_dir, run_dir, config, last)
+    taken = [r for r in rows if r["status"] == "OK" and r["fitness"] >= min_fitness][:count]
+    if not taken:
+        fail(f"{db}: none of the {len(rows)} distinct genomes of generation {last}'s kept set "
+             f"has a fitness >= {min_fitness}")
+    sim = os.path.join(bin_dir, "molecube-sim")
+    if not os.access(sim, os.X_OK):
+        fail(f"{sim}: no molecube-sim there (build it, or name its dir with --bin)")
+    return taken, rows, kept, sim
+
+
 def sim_block(config, db):
     span = find(config, "sim")
     if span is None:
@@ -247,14 +264,8 @@ def main():
     config, last = read_run(args.run_dir)
     db = os.path.join(args.run_dir, "run.db")
     block = sim_block(config, db)
-    rows, kept = kept_genomes(args.bin, args.run_dir, config, last)
-    taken = [r for r in rows if r["status"] == "OK" and r["fitness"] >= args.min_fitness][:args.genomes]
-    if not taken:
-        fail(f"{db}: none of the {len(rows)} distinct genomes of generation {last}'s kept set "
-             f"has a fitness >= {args.min_fitness}")
-    sim = os.path.join(args.bin, "molecube-sim")
-    if not os.access(sim, os.X_OK):
-        fail(f"{sim}: no molecube-sim there (build it, or name its dir with --bin)")
+    taken, rows, kept, sim = elites(args.bin, args.run_dir, config, last, args.min_fitness,
+                                    args.genomes)
 
     name = value(config, "name", '"experiment"').strip('"')
     about = [f"experiment {name}"]

@@ -30,8 +30,8 @@ import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from convergence import (evaluate, fail, kept_genomes, physics_step_variant,  # noqa: E402
-                         read_run, sim_block, value, with_value)
+from convergence import (elites, evaluate, physics_step_variant, read_run,  # noqa: E402
+                         sim_block, value, with_value)
 
 MUJOCO = "MUJOCO"
 
@@ -88,15 +88,8 @@ def main():
     # Bullet's world: the run's own, or the default for a run evolved in MuJoCo.
     bullet_kind = "ARTICULATED" if own == MUJOCO else own
     own_engine, other = ("MuJoCo", bullet_kind) if own == MUJOCO else ("Bullet", MUJOCO)
-    rows, kept = kept_genomes(args.bin, args.run_dir, config, last)
-    taken = [r for r in rows if r["status"] == "OK" and r["fitness"] >= args.min_fitness]
-    taken = taken[:args.genomes]
-    if not taken:
-        fail(f"{db}: none of the {len(rows)} distinct genomes of generation {last}'s kept set "
-             f"has a fitness >= {args.min_fitness}")
-    sim = os.path.join(args.bin, "molecube-sim")
-    if not os.access(sim, os.X_OK):
-        fail(f"{sim}: no molecube-sim there (build it, or name its dir with --bin)")
+    taken, rows, kept, sim = elites(args.bin, args.run_dir, config, last, args.min_fitness,
+                                    args.genomes)
 
     name = value(config, "name", '"experiment"').strip('"')
     print(f"experiment {name}, evolved in {own_engine} ({own}), generation {last}: "

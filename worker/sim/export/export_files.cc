@@ -41,18 +41,6 @@ std::optional<ExportFormat> ParseExportFormat(const std::string& name) {
   return std::nullopt;
 }
 
-std::string ExportFormatName(ExportFormat format) {
-  switch (format) {
-    case ExportFormat::kUrdf:
-      return "urdf";
-    case ExportFormat::kMjcf:
-      return "mjcf";
-    case ExportFormat::kSdf:
-      return "sdf";
-  }
-  return "?";
-}
-
 ExportedFiles WriteExport(const ExportModel& model, ExportFormat format, const std::string& path) {
   const std::filesystem::path file(path);
   const std::filesystem::path dir = file.parent_path();

@@ -20,7 +20,6 @@ enum class ExportFormat { kUrdf, kMjcf, kSdf };
 
 // "urdf", "mjcf", "sdf"; nullopt for anything else.
 std::optional<ExportFormat> ParseExportFormat(const std::string& name);
-std::string ExportFormatName(ExportFormat format);
 
 // What an MJCF states beyond the creature: MuJoCo's settings (the
 // config's own when its representation is MUJOCO, else MujocoSpec's
@@ -29,9 +28,6 @@ std::string ExportFormatName(ExportFormat format);
 struct MjcfOptions {
   MujocoSpec settings;
   bool actuators = true;
-  // MuJoCo 2.2's contact and constraint buffers (<size nconmax njmax>),
-  // which it does not grow: 0 sizes them for the creature's parts.
-  int max_contacts = 0;
 };
 // The options an export of this config writes.
 MjcfOptions ExportMjcfOptions(const SimConfig& config);

@@ -22,8 +22,8 @@ std::string Friction(double mu) {
   return fmt::format("{} 0 0", Num(mu));
 }
 
-void WriteBody(const ExportModel& model, int l, const std::string& mesh_dir,
-               const std::vector<std::vector<int>>& children, int depth, std::string* out) {
+void WriteBody(const ExportModel& model, int l, const std::vector<std::vector<int>>& children,
+               int depth, std::string* out) {
   const ExportLink& link = model.links[static_cast<size_t>(l)];
   const std::string pad(static_cast<size_t>(2 * depth), ' ');
   const Eigen::Vector3d pos = link.parent_joint < 0
@@ -51,7 +51,7 @@ void WriteBody(const ExportModel& model, int l, const std::string& mesh_dir,
                         export_text::Rgba(g.rgba));
   }
   for (const int child : children[static_cast<size_t>(l)])
-    WriteBody(model, child, mesh_dir, children, depth + 1, out);
+    WriteBody(model, child, children, depth + 1, out);
   *out += fmt::format("{}</body>\n", pad);
 }
 
@@ -130,8 +130,7 @@ std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
   size_t parts = 0;
   for (const ExportLink& link : model.links)
     parts += link.geometries.size();
-  const size_t contacts =
-      options.max_contacts > 0 ? static_cast<size_t>(options.max_contacts) : 100 + 8 * parts;
+  const size_t contacts = 100 + 8 * parts;
   out += fmt::format("  <size nconmax=\"{}\" njmax=\"{}\"/>\n", contacts, 4 * contacts);
   // Creature geoms (contype 1, conaffinity 2 without self-collision) always
   // meet the ground (contype 2, conaffinity 1).
@@ -148,7 +147,7 @@ std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
   out +=
       "    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\" contype=\"2\" conaffinity=\"1\" "
       "rgba=\"0.8 0.8 0.75 1\"/>\n";
-  WriteBody(model, 0, mesh_dir, children, 2, &out);
+  WriteBody(model, 0, children, 2, &out);
   out += "  </worldbody>\n";
   if (!model.excluded_pairs.empty()) {
     out += "  <contact>\n";

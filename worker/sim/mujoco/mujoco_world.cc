@@ -53,16 +53,15 @@ class Vfs {
 class MujocoWorld final : public CreatureWorld {
  public:
   MujocoWorld(const CreatureLayout& layout, const SimConfig& config)
-      : config_(config),
-        spec_(config.representation.Get<MujocoSpec>()),
-        model_(ModelOfLayout(layout, config, "creature")) {
+      : config_(config), spec_(config.representation.Get<MujocoSpec>()) {
+    const ExportModel model = ModelOfLayout(layout, config, "creature");
     MjcfOptions options;
     options.settings = spec_;
     options.actuators = false;  // the motors are this world's (Drive)
     Vfs vfs;
-    for (const ExportMesh& mesh : model_.meshes)
+    for (const ExportMesh& mesh : model.meshes)
       vfs.Add(mesh.name + ".stl", StlBytes(mesh));
-    vfs.Add("creature.xml", WriteMjcf(model_, "", options));
+    vfs.Add("creature.xml", WriteMjcf(model, "", options));
     char error[1000] = "";
     {
       // MuJoCo's parser keeps the last model it loaded in a global: one
@@ -73,9 +72,10 @@ class MujocoWorld final : public CreatureWorld {
     }
     MOLECUBE_CHECK(m_ != nullptr, "MuJoCo did not compile the creature: {}", error);
     d_ = mj_makeData(m_);
-    for (const ExportLink& link : model_.links) {
-      body_of_group_.resize(std::max<size_t>(body_of_group_.size(), link.group + 1));
-      origin_of_group_.resize(body_of_group_.size());
+    // One link per group (ModelOfLayout).
+    body_of_group_.resize(model.links.size());
+    origin_of_group_.resize(model.links.size());
+    for (const ExportLink& link : model.links) {
       body_of_group_[static_cast<size_t>(link.group)] =
           mj_name2id(m_, mjOBJ_BODY, link.name.c_str());
       origin_of_group_[static_cast<size_t>(link.group)] = link.origin;
@@ -222,7 +222,6 @@ class MujocoWorld final : public CreatureWorld {
 
   SimConfig config_;
   MujocoSpec spec_;
-  ExportModel model_;
   mjModel* m_ = nullptr;
   mjData* d_ = nullptr;
   std::vector<int> body_of_group_;
