@@ -31,8 +31,6 @@ std::string Error(const RepresentationChoice& representation) {
   if (std::string e = Positive("mujoco.contact_damping_ratio", s.contact_damping_ratio, 10);
       !e.empty())
     return e;
-  if (!(s.servo_stiffness >= 0.1 && s.servo_stiffness <= 1000))
-    return fmt::format("mujoco.servo_stiffness = {} is outside [0.1, 1000]", s.servo_stiffness);
   if (!(s.impratio >= 1 && s.impratio <= 1000))
     return fmt::format("mujoco.impratio = {} is outside [1, 1000]", s.impratio);
   if (s.noslip_iterations < 0 || s.noslip_iterations > 1000)
@@ -83,7 +81,6 @@ RepresentationChoice FromProto(const google::protobuf::Message& message) {
   s.cone = static_cast<MujocoSpec::Cone>(m.cone());
   s.contact_time_constant_s = m.contact_time_constant_s();
   s.contact_damping_ratio = m.contact_damping_ratio();
-  s.servo_stiffness = m.servo_stiffness();
   s.impratio = m.impratio();
   s.noslip_iterations = static_cast<int>(std::min<uint32_t>(m.noslip_iterations(), 1u << 30));
   return RepresentationChoice::Of(s);
@@ -98,7 +95,6 @@ void ToProto(const RepresentationChoice& representation, google::protobuf::Messa
   m->set_cone(static_cast<v1::MujocoSpec::Cone>(s.cone));
   m->set_contact_time_constant_s(s.contact_time_constant_s);
   m->set_contact_damping_ratio(s.contact_damping_ratio);
-  m->set_servo_stiffness(s.servo_stiffness);
   m->set_impratio(s.impratio);
   m->set_noslip_iterations(static_cast<uint32_t>(s.noslip_iterations));
 }

@@ -16,7 +16,6 @@ struct MujocoSpec {
   Cone cone = Cone::kElliptic;
   double contact_time_constant_s = 0.02;
   double contact_damping_ratio = 1.0;
-  double servo_stiffness = 10.0;
   double impratio = 100.0;
   int noslip_iterations = 0;
   friend bool operator==(const MujocoSpec&, const MujocoSpec&) = default;

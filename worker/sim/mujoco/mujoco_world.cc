@@ -4,11 +4,16 @@
 // controller and task that needs no more than a flat ground runs in it
 // unchanged (docs/cross-engine.md).
 //
-// The motor is the DC_SERVO model: a velocity servo on the torque-speed
-// line. Per physics step each joint's torque either reaches the target
-// velocity within the line, applied as a damping towards it that MuJoCo's
-// Euler integrator takes implicitly, or, when it cannot, is the line at
-// full voltage, its back-EMF term implicit the same way.
+// The motor is the DC_SERVO model, as the Bullet worlds solve it
+// (worker/sim/joint_system.cc): a velocity servo on the torque-speed line.
+// Each motor is one row of MuJoCo's own constraint solve, so that it is
+// solved together with the contacts it pushes against: a dof friction-loss
+// row whose reference is set each step (MuJoCo allows that between
+// mj_step1 and mj_step2). While the servo tracks, the row is rigid towards
+// the target velocity, its force bounded to the line at that velocity;
+// when it cannot reach it, the row is the line itself at full voltage, a
+// soft row towards +-w0 whose compliance is w0 / (T h), until the joint
+// reaches the target.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -86,11 +91,14 @@ class MujocoWorld final : public CreatureWorld {
       qpos_.push_back(m_->jnt_qposadr[id]);
       dof_.push_back(m_->jnt_dofadr[id]);
     }
+    joint_of_dof_.assign(static_cast<size_t>(m_->nv), -1);
+    for (size_t j = 0; j < dof_.size(); ++j)
+      joint_of_dof_[static_cast<size_t>(dof_[j])] = static_cast<int>(j);
     target_.assign(layout.joints.size(), 0.0);
-    gain_.assign(layout.joints.size(), 0.0);
-    saturated_.assign(layout.joints.size(), 0);
+    mode_.assign(layout.joints.size(), Mode::kTrack);
+    row_.assign(layout.joints.size(), -1);
     ground_ = mj_name2id(m_, mjOBJ_GEOM, "ground");
-    mj_forward(m_, d_);  // the mass matrix the first step's servo reads
+    mj_forward(m_, d_);  // the poses the observers read before the first step
   }
   MujocoWorld(const MujocoWorld&) = delete;
   MujocoWorld& operator=(const MujocoWorld&) = delete;
@@ -111,9 +119,11 @@ class MujocoWorld final : public CreatureWorld {
 
   void Step() override {
     for (int s = 0; s < config_.solver.substeps; ++s) {
-      Drive();
-      mj_step(m_, d_);
-      Saturate();
+      SetMotorRows();
+      mj_step1(m_, d_);
+      AimMotorRows();
+      mj_step2(m_, d_);
+      UpdateModes();
       // MuJoCo resets a simulation whose positions, velocities or
       // accelerations went bad, and drops the contacts beyond its buffers: this world's
       // instability, reported as non-finite poses (Group).
@@ -123,10 +133,9 @@ class MujocoWorld final : public CreatureWorld {
           diverged_ = true;
       }
     }
-    // mj_step leaves the bodies' poses and velocities at the step's start:
-    // brought to its end, which the observers read (the mass matrix and
-    // the contacts stay the step's, which the servo and the ground
-    // contacts read).
+    // mj_step2 leaves the bodies' poses and velocities at the step's
+    // start: brought to its end, which the observers read (the contacts
+    // stay the step's, which GroundContactPoints reads).
     mj_kinematics(m_, d_);
     mj_comPos(m_, d_);
     mj_comVel(m_, d_);
@@ -169,56 +178,91 @@ class MujocoWorld final : public CreatureWorld {
   }
 
  private:
-  // Each motor's torque for the next physics step (the class comment). A
-  // motor saturates when the servo would need more than the line: to bring
-  // the joint's own inertia to the target within the step, or to hold the
-  // load it met (the servo's torque in the last step, above the line). It
-  // stays saturated, at full voltage, until the joint reaches the target.
-  void Drive() {
+  enum class Mode { kTrack, kFullForward, kFullReverse };
+
+  // Before a step: each motor's row as its mode has it. A friction-loss
+  // row is symmetric, +-bound about 0; the line's bounds at the target,
+  // T (+-1 - target / w0), are centred on the constant -T target / w0,
+  // applied beside the row. Its regularisation R = (1 - imp) / imp times
+  // the joint's dof_invweight0 (MuJoCo's efc_diagApprox for the row):
+  // rigid (MuJoCo's stiffest impedance) while tracking, exactly
+  // w0 / (T h) at full voltage.
+  void SetMotorRows() {
     const double h = m_->opt.timestep;
+    const double stall = config_.motor_max_torque_nm;
+    const double w0 = config_.motor.no_load_speed_rad_s;
     for (size_t j = 0; j < dof_.size(); ++j) {
       const int k = dof_[j];
-      const double w = d_->qvel[k];
-      const double inertia = d_->qM[m_->dof_Madr[k]];  // the joint's own, from the last step
-      const double needed = inertia * (target_[j] - w) / h;
-      const auto [low, high] = Line(w);
-      int& saturated = saturated_[j];
-      if (saturated != 0 && (target_[j] - w) * saturated <= 0)
-        saturated = 0;  // reached the target
-      if (saturated == 0 && needed > high)
-        saturated = 1;
-      if (saturated == 0 && needed < low)
-        saturated = -1;
-      if (saturated == 0) {
-        gain_[j] = spec_.servo_stiffness * inertia / h;
-        m_->dof_damping[k] = gain_[j];
-        d_->qfrc_applied[k] = gain_[j] * target_[j];
+      double impedance = mjMAXIMP;
+      if (mode_[j] == Mode::kTrack) {
+        m_->dof_frictionloss[k] = stall;
+        d_->qfrc_applied[k] = -stall * target_[j] / w0;
       } else {
-        // The line at full voltage, its back-EMF term implicit as damping.
-        m_->dof_damping[k] = config_.motor_max_torque_nm / config_.motor.no_load_speed_rad_s;
-        d_->qfrc_applied[k] = saturated * config_.motor_max_torque_nm;
+        m_->dof_frictionloss[k] = kUnbounded * stall;  // the line holds the torque
+        d_->qfrc_applied[k] = 0;
+        const double weight = m_->dof_invweight0[k];
+        const double compliance = w0 / (stall * h);
+        impedance = std::clamp(weight / (weight + compliance), mjMINIMP, mjMAXIMP);
+      }
+      mjtNum* solimp = m_->dof_solimp + ptrdiff_t{mjNIMP} * k;
+      solimp[0] = solimp[1] = impedance;
+    }
+  }
+
+  // Between mj_step1 and mj_step2: each row's reference acceleration,
+  // which takes the joint to its velocity within the step (the target's
+  // while tracking, +-w0 at full voltage).
+  void AimMotorRows() {
+    const double h = m_->opt.timestep;
+    const double w0 = config_.motor.no_load_speed_rad_s;
+    for (int i = d_->ne; i < d_->ne + d_->nf; ++i) {
+      if (d_->efc_type[i] != mjCNSTR_FRICTION_DOF)
+        continue;
+      const int j = joint_of_dof_[static_cast<size_t>(d_->efc_id[i])];
+      MOLECUBE_CHECK(j >= 0, "a friction-loss row on dof {}, which no motor drives",
+                     d_->efc_id[i]);
+      const size_t u = static_cast<size_t>(j);
+      row_[u] = i;
+      const double velocity = mode_[u] == Mode::kTrack        ? target_[u]
+                              : mode_[u] == Mode::kFullForward ? w0
+                                                               : -w0;
+      d_->efc_aref[i] = (velocity - d_->efc_vel[i]) / h;
+    }
+  }
+
+  // After a step, each motor's mode for the next one (JointSystem's
+  // rule): a tracking servo whose row reached its bound runs at full
+  // voltage that way, until the joint's velocity passes the target.
+  void UpdateModes() {
+    const double w0 = config_.motor.no_load_speed_rad_s;
+    for (size_t j = 0; j < dof_.size(); ++j) {
+      const double w = d_->qvel[dof_[j]];
+      const double margin = 1e-9 * (w0 + std::abs(target_[j]));
+      Mode& mode = mode_[j];
+      switch (mode) {
+        case Mode::kTrack: {
+          const int state = d_->efc_state[row_[j]];
+          if (state == mjCNSTRSTATE_LINEARNEG)  // the row pushes at +bound
+            mode = Mode::kFullForward;
+          else if (state == mjCNSTRSTATE_LINEARPOS)
+            mode = Mode::kFullReverse;
+          break;
+        }
+        case Mode::kFullForward:
+          if (w > target_[j] + margin)
+            mode = Mode::kTrack;
+          break;
+        case Mode::kFullReverse:
+          if (w < target_[j] - margin)
+            mode = Mode::kTrack;
+          break;
       }
     }
   }
 
-  // After a step: a servo whose torque went beyond the line saturates.
-  void Saturate() {
-    for (size_t j = 0; j < dof_.size(); ++j) {
-      if (saturated_[j] != 0)
-        continue;
-      const double w = d_->qvel[dof_[j]];
-      const double torque = gain_[j] * (target_[j] - w);
-      const auto [low, high] = Line(w);
-      saturated_[j] = torque > high ? 1 : torque < low ? -1 : 0;
-    }
-  }
-
-  // The torque-speed line's bounds at joint velocity w (MotorSpec).
-  std::pair<double, double> Line(double w) const {
-    const double stall = config_.motor_max_torque_nm;
-    const double w0 = config_.motor.no_load_speed_rad_s;
-    return {-stall * (1 + w / w0), stall * (1 - w / w0)};
-  }
+  // A bound on the torque of a row at full voltage that the line never
+  // reaches (it gives 2 T at -w0), in stall torques.
+  static constexpr double kUnbounded = 100;
 
   SimConfig config_;
   MujocoSpec spec_;
@@ -227,8 +271,10 @@ class MujocoWorld final : public CreatureWorld {
   std::vector<int> body_of_group_;
   std::vector<Eigen::Vector3d> origin_of_group_;
   std::vector<int> qpos_, dof_;
-  std::vector<double> target_, gain_;
-  std::vector<int> saturated_;  // by joint: 0, or the direction the motor runs at full voltage
+  std::vector<int> joint_of_dof_;  // by dof: the joint whose motor drives it, or -1
+  std::vector<double> target_;
+  std::vector<Mode> mode_;
+  std::vector<int> row_;  // by joint: its motor's row in the step's constraints
   int ground_ = -1;
   bool diverged_ = false;
 };
