@@ -2,6 +2,10 @@
 // molecube, an actuator per motor that is the project's motor model, the
 // ground plane with the creature's friction, and the contact settings
 // stated in a comment where MuJoCo's defaults are not the project's.
+#include <algorithm>
+#include <array>
+#include <vector>
+
 #include <fmt/format.h>
 
 #include "worker/sim/export/export_formats.h"
@@ -21,6 +25,36 @@ using export_text::Vec;
 std::string Friction(double mu) {
   return fmt::format("{} 0 0", Num(mu));
 }
+
+// The ground's contact points of a part: its hull's vertices, in its
+// link's frame. MuJoCo 2.2 gives a mesh on a plane at most 3 contacts
+// (maxplanemesh), which leaves a half lying on a face with a lopsided
+// support, and the creature turns; the Bullet worlds touch the ground at
+// every vertex of a part's hull (worker/sim/ground_contacts.cc), and so
+// does the MJCF, with a small sphere at each.
+std::vector<Eigen::Vector3d> GroundPoints(const ExportModel& model, const ExportGeometry& g) {
+  std::vector<std::array<double, 3>> vertices;
+  if (g.mesh < 0) {
+    const double e = g.box_edge / 2;
+    for (int corner = 0; corner < 8; ++corner)
+      vertices.push_back({corner & 1 ? e : -e, corner & 2 ? e : -e, corner & 4 ? e : -e});
+  } else {
+    for (const auto& triangle : model.meshes[static_cast<size_t>(g.mesh)].triangles) {
+      for (const Eigen::Vector3d& v : triangle)
+        vertices.push_back({v.x(), v.y(), v.z()});
+    }
+  }
+  std::sort(vertices.begin(), vertices.end());
+  vertices.erase(std::unique(vertices.begin(), vertices.end()), vertices.end());
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& v : vertices)
+    points.push_back(g.pose * Eigen::Vector3d(v[0], v[1], v[2]));
+  return points;
+}
+
+// The contact spheres' radius (m): small against a module, large against
+// rounding.
+constexpr double kGroundPointRadius = 1e-4;
 
 void WriteBody(const ExportModel& model, int l, const std::vector<std::vector<int>>& children,
                int depth, std::string* out) {
@@ -49,6 +83,11 @@ void WriteBody(const ExportModel& model, int l, const std::vector<std::vector<in
     *out += fmt::format("{}  <geom name=\"{}\" {} pos=\"{}\" quat=\"{}\" rgba=\"{}\"/>\n", pad,
                         g.name, shape, Vec(g.pose.translation()), Quat(g.pose.linear()),
                         export_text::Rgba(g.rgba));
+  }
+  for (const ExportGeometry& g : link.geometries) {
+    for (const Eigen::Vector3d& point : GroundPoints(model, g)) {
+      *out += fmt::format("{}  <geom class=\"ground_point\" pos=\"{}\"/>\n", pad, Vec(point));
+    }
   }
   for (const int child : children[static_cast<size_t>(l)])
     WriteBody(model, child, children, depth + 1, out);
@@ -98,6 +137,9 @@ std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
       "       simulator's is the Coulomb cone itself); restitution {} (MuJoCo's contacts are\n"
       "       inelastic at damping ratio 1); softness solref=\"{} {}\" (the MUJOCO "
       "representation's settings).\n"
+      "       The ground touches each part at every vertex of its hull, as the simulator's\n"
+      "       does: a 0.1 mm sphere at each (class ground_point, geom group 3), not the mesh,\n"
+      "       which MuJoCo would give at most 3 contacts.\n"
       "       The links of directly joined modules do not collide (<exclude>){}.\n"
       "     Motors: {} -->\n",
       fmt::format("{:.4g}", model.clearance_m), Num(config.control.rate_hz), Num(model.friction),
@@ -115,8 +157,8 @@ std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
           : fmt::format("a torque each, within {} N m (the simulator's VELOCITY_ROW\n"
                         "       motor is a solver row, which MJCF cannot state).",
                         Num(model.stall_torque_nm)));
-  // Euler, MuJoCo's default, integrates joint damping implicitly, which the
-  // MUJOCO world's servo relies on.
+  // Euler, MuJoCo's default (the MUJOCO world's servo is a constraint row,
+  // which needs no implicit damping).
   out += fmt::format(
       "  <compiler angle=\"radian\"{} inertiafromgeom=\"false\"/>\n"
       "  <option timestep=\"{}\" gravity=\"{}\" integrator=\"Euler\" solver=\"{}\" "
@@ -130,22 +172,27 @@ std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
   size_t parts = 0;
   for (const ExportLink& link : model.links)
     parts += link.geometries.size();
-  const size_t contacts = 100 + 8 * parts;
+  const size_t contacts = 100 + 16 * parts;
   out += fmt::format("  <size nconmax=\"{}\" njmax=\"{}\"/>\n", contacts, 4 * contacts);
-  // Creature geoms (contype 1, conaffinity 2 without self-collision) always
-  // meet the ground (contype 2, conaffinity 1).
-  const int affinity = config.self_collision ? 3 : 2;
+  // The parts' shapes (contype 1) meet one another when self_collision is
+  // on (conaffinity 1); only their ground points (contype 2, hidden in
+  // geom group 3) meet the ground (conaffinity 2).
+  const int affinity = config.self_collision ? 1 : 0;
   out += fmt::format(
       "  <default>\n    <geom condim=\"3\" friction=\"{}\" solref=\"{} {}\" contype=\"1\" "
-      "conaffinity=\"{}\"/>\n  </default>\n",
+      "conaffinity=\"{}\"/>\n"
+      "    <default class=\"ground_point\">\n"
+      "      <geom type=\"sphere\" size=\"{}\" contype=\"2\" conaffinity=\"0\" group=\"3\" "
+      "rgba=\"1 0 0 1\"/>\n"
+      "    </default>\n  </default>\n",
       Friction(model.friction), Num(settings.contact_time_constant_s),
-      Num(settings.contact_damping_ratio), affinity);
+      Num(settings.contact_damping_ratio), affinity, Num(kGroundPointRadius));
   out += "  <asset>\n";
   for (const ExportMesh& mesh : model.meshes)
     out += fmt::format("    <mesh name=\"{0}\" file=\"{0}.stl\"/>\n", mesh.name);
   out += "  </asset>\n  <worldbody>\n";
   out +=
-      "    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\" contype=\"2\" conaffinity=\"1\" "
+      "    <geom name=\"ground\" type=\"plane\" size=\"0 0 1\" contype=\"0\" conaffinity=\"2\" "
       "rgba=\"0.8 0.8 0.75 1\"/>\n";
   WriteBody(model, 0, children, 2, &out);
   out += "  </worldbody>\n";

@@ -219,11 +219,10 @@ class MujocoWorld final : public CreatureWorld {
       if (d_->efc_type[i] != mjCNSTR_FRICTION_DOF)
         continue;
       const int j = joint_of_dof_[static_cast<size_t>(d_->efc_id[i])];
-      MOLECUBE_CHECK(j >= 0, "a friction-loss row on dof {}, which no motor drives",
-                     d_->efc_id[i]);
+      MOLECUBE_CHECK(j >= 0, "a friction-loss row on dof {}, which no motor drives", d_->efc_id[i]);
       const size_t u = static_cast<size_t>(j);
       row_[u] = i;
-      const double velocity = mode_[u] == Mode::kTrack        ? target_[u]
+      const double velocity = mode_[u] == Mode::kTrack         ? target_[u]
                               : mode_[u] == Mode::kFullForward ? w0
                                                                : -w0;
       d_->efc_aref[i] = (velocity - d_->efc_vel[i]) / h;
