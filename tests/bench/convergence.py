@@ -146,11 +146,23 @@ def whole_step_variant(block, factor):
     return with_value(block, "time_step_s", repr(step / factor))
 
 
+# MuJoCo's iterations per step when a MUJOCO block leaves them out
+# (MujocoSpec.iterations).
+DEFAULT_MUJOCO_ITERATIONS = 100
+
+
 def iterations_variant(block, factor):
     """The sim block with the constraint solver's iterations per step
-    multiplied by factor (an integer): `solver { iterations: N }` when the
-    solver block names them, else the field solver_iterations (20 when
-    absent)."""
+    multiplied by factor (an integer): for representation MUJOCO, MuJoCo's
+    own (`mujoco { iterations: N }`, 100 when absent); else `solver {
+    iterations: N }` when the solver block names them, else the field
+    solver_iterations (20 when absent)."""
+    if value(block, "representation", '""').strip('"') == "MUJOCO":
+        if find(block, "mujoco") is not None:
+            return with_sub(block, "mujoco", lambda mujoco: with_value(
+                mujoco, "iterations",
+                int(value(mujoco, "iterations", str(DEFAULT_MUJOCO_ITERATIONS))) * factor))
+        return f"{block.rstrip()}\nmujoco {{ iterations: {DEFAULT_MUJOCO_ITERATIONS * factor} }}\n"
     solver = find(block, "solver")
     if solver is not None and find(block[solver[0]:solver[1]], "iterations") is not None:
         return with_sub(block, "solver", lambda solver: with_value(
