@@ -153,6 +153,24 @@ ExportModel ModelOfLayout(const CreatureLayout& layout, const SimConfig& config,
   }
   for (const auto& [pair, unused] : excluded)
     model.excluded_pairs.push_back(pair);
+  // And the pairs of parts that do collide, for a format that lists them.
+  if (config.self_collision) {
+    std::vector<const std::string*> name_of_part;
+    std::vector<size_t> next(model.links.size(), 0);
+    for (const Part& part : layout.parts) {
+      const size_t l = static_cast<size_t>(link_of_group[part.group]);
+      name_of_part.push_back(&model.links[l].geometries[next[l]++].name);
+    }
+    for (size_t a = 0; a < layout.parts.size(); ++a) {
+      for (size_t b = a + 1; b < layout.parts.size(); ++b) {
+        const Part& pa = layout.parts[a];
+        const Part& pb = layout.parts[b];
+        if (pa.group != pb.group &&
+            !layout.joined[static_cast<size_t>(pa.module)][static_cast<size_t>(pb.module)])
+          model.colliding_parts.emplace_back(*name_of_part[a], *name_of_part[b]);
+      }
+    }
+  }
   return model;
 }
 

@@ -72,6 +72,10 @@ struct ExportModel {
   // that are directly joined (docs/model.md), as the simulator filters
   // module pairs; a format that filters by link filters these whole.
   std::vector<std::pair<int, int>> excluded_pairs;
+  // Pairs of geometries (their names) that collide with each other: the
+  // parts of different links whose modules are not directly joined, as the
+  // simulator pairs them (none when self_collision is off).
+  std::vector<std::pair<std::string, std::string>> colliding_parts;
   double friction = 0, restitution = 0;
   Eigen::Vector3d gravity = Eigen::Vector3d::Zero();  // m/s^2, the ground's frame (z up)
   double clearance_m = 0;           // the lowest face's height above the ground, as assembled

@@ -19,13 +19,6 @@ using export_text::Num;
 using export_text::Quat;
 using export_text::Vec;
 
-// MuJoCo's friction is (sliding, torsional, rolling); the simulator has
-// Coulomb friction in force only, so the other two are 0 (condim 3 reads
-// only the first).
-std::string Friction(double mu) {
-  return fmt::format("{} 0 0", Num(mu));
-}
-
 // The ground's contact points of a part: its hull's vertices, in its
 // link's frame. MuJoCo 2.2 gives a mesh on a plane at most 3 contacts
 // (maxplanemesh), which leaves a half lying on a face with a lopsided
@@ -140,13 +133,16 @@ std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
       "       The ground touches each part at every vertex of its hull, as the simulator's\n"
       "       does: a 0.1 mm sphere at each (class ground_point, geom group 3), not the mesh,\n"
       "       which MuJoCo would give at most 3 contacts.\n"
-      "       The links of directly joined modules do not collide (<exclude>){}.\n"
+      "       The parts collide as the simulator pairs them: {}.\n"
       "     Motors: {} -->\n",
       fmt::format("{:.4g}", model.clearance_m), Num(config.control.rate_hz), Num(model.friction),
       cone, Num(model.restitution), Num(settings.contact_time_constant_s),
       Num(settings.contact_damping_ratio),
-      config.self_collision ? ", every other pair of links does"
-                            : "; self_collision is off, so no two links do",
+      config.self_collision
+          ? "each pair of parts in different links\n"
+            "       whose modules are not directly joined (<contact><pair>; MuJoCo's own\n"
+            "       filter would drop a link and its parent whole)"
+          : "none with another (self_collision is off)",
       config.motor.model == MotorModel::kDcServo
           ? fmt::format(
                 "a DC gearmotor each, torque = {0} (ctrl - qvel / {1}) N m\n"
@@ -174,19 +170,24 @@ std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
     parts += link.geometries.size();
   const size_t contacts = 100 + 16 * parts;
   out += fmt::format("  <size nconmax=\"{}\" njmax=\"{}\"/>\n", contacts, 4 * contacts);
-  // The parts' shapes (contype 1) meet one another when self_collision is
-  // on (conaffinity 1); only their ground points (contype 2, hidden in
-  // geom group 3) meet the ground (conaffinity 2).
-  const int affinity = config.self_collision ? 1 : 0;
+  // MuJoCo's friction is (sliding, torsional, rolling), a pair's (sliding
+  // twice, torsional, rolling twice); the simulator has Coulomb friction in
+  // force only, so the others are 0 (condim 3 reads only the sliding ones).
+  // The parts' shapes meet nothing by their contype and conaffinity: they
+  // meet one another in the explicit pairs (<contact>), and the ground
+  // only through their ground points (contype 2, hidden in geom group 3),
+  // which meet the ground (conaffinity 2) and nothing else.
   out += fmt::format(
-      "  <default>\n    <geom condim=\"3\" friction=\"{}\" solref=\"{} {}\" contype=\"1\" "
-      "conaffinity=\"{}\"/>\n"
+      "  <default>\n    <geom condim=\"3\" friction=\"{0} 0 0\" solref=\"{1} {2}\" contype=\"0\" "
+      "conaffinity=\"0\"/>\n"
+      // A pair's contact settings are its own, not its geoms' (MJCF).
+      "    <pair condim=\"3\" friction=\"{0} {0} 0 0 0\" solref=\"{1} {2}\"/>\n"
       "    <default class=\"ground_point\">\n"
-      "      <geom type=\"sphere\" size=\"{}\" contype=\"2\" conaffinity=\"0\" group=\"3\" "
+      "      <geom type=\"sphere\" size=\"{3}\" contype=\"2\" conaffinity=\"0\" group=\"3\" "
       "rgba=\"1 0 0 1\"/>\n"
       "    </default>\n  </default>\n",
-      Friction(model.friction), Num(settings.contact_time_constant_s),
-      Num(settings.contact_damping_ratio), affinity, Num(kGroundPointRadius));
+      Num(model.friction), Num(settings.contact_time_constant_s),
+      Num(settings.contact_damping_ratio), Num(kGroundPointRadius));
   out += "  <asset>\n";
   for (const ExportMesh& mesh : model.meshes)
     out += fmt::format("    <mesh name=\"{0}\" file=\"{0}.stl\"/>\n", mesh.name);
@@ -196,13 +197,10 @@ std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
       "rgba=\"0.8 0.8 0.75 1\"/>\n";
   WriteBody(model, 0, children, 2, &out);
   out += "  </worldbody>\n";
-  if (!model.excluded_pairs.empty()) {
+  if (!model.colliding_parts.empty()) {
     out += "  <contact>\n";
-    for (const auto& [a, b] : model.excluded_pairs) {
-      out += fmt::format("    <exclude body1=\"{}\" body2=\"{}\"/>\n",
-                         model.links[static_cast<size_t>(a)].name,
-                         model.links[static_cast<size_t>(b)].name);
-    }
+    for (const auto& [a, b] : model.colliding_parts)
+      out += fmt::format("    <pair geom1=\"{}\" geom2=\"{}\"/>\n", a, b);
     out += "  </contact>\n";
   }
   if (options.actuators && !model.joints.empty()) {
