@@ -159,7 +159,7 @@ std::string WriteMjcf(const ExportModel& model, const std::string& mesh_dir,
       "  <compiler angle=\"radian\"{} inertiafromgeom=\"false\"/>\n"
       "  <option timestep=\"{}\" gravity=\"{}\" integrator=\"Euler\" solver=\"{}\" "
       "iterations=\"{}\" tolerance=\"{}\" cone=\"{}\" impratio=\"{}\" "
-      "noslip_iterations=\"{}\"/>\n",
+      "noslip_iterations=\"{}\">\n    <flag multiccd=\"enable\"/>\n  </option>\n",
       mesh_dir.empty() ? "" : fmt::format(" meshdir=\"{}\"", mesh_dir), Num(config.PhysicsStepS()),
       Vec(model.gravity), SolverName(settings.solver), settings.iterations, Num(settings.tolerance),
       cone, Num(settings.impratio), settings.noslip_iterations);
