@@ -243,12 +243,59 @@ void CheckAgainstSimulator(const FileModel& file, const CreatureLayout& layout,
 // the free joint and the hinges set from the settled world, mj_kinematics'
 // body frames against the groups'.
 void CheckMujoco(const std::string& path, const CreatureLayout& layout,
-                 const CreatureBodies& bodies, const Settled& settled, const std::string& what) {
+                 const CreatureBodies& bodies, const Settled& settled, bool self_collision,
+                 const std::string& what) {
   char error[1000] = "";
   mjModel* m = mj_loadXML(path.c_str(), nullptr, error, sizeof error);
   ASSERT_NE(m, nullptr) << what << ": " << error;
   EXPECT_EQ(m->nbody, layout.group_count + 1) << what;  // and the world body
   EXPECT_EQ(m->nu, static_cast<int>(layout.joints.size())) << what;
+  // The parts collide in the simulator's pairs: those of different groups
+  // whose modules are not directly joined, each once, and nothing else by
+  // MuJoCo's own filter (contype and conaffinity 0).
+  std::set<std::pair<std::string, std::string>> expected_pairs, pairs;
+  const auto ordered = [](std::string a, std::string b) {
+    return a < b ? std::pair(std::move(a), std::move(b)) : std::pair(std::move(b), std::move(a));
+  };
+  const auto part_name = [&](const Part& part) {
+    return fmt::format("m{}_{}", part.module,
+                       part.kind == PartKind::kPassiveCube ? "cube"
+                       : part.kind == PartKind::kPlusHalf  ? "plus"
+                                                           : "minus");
+  };
+  for (size_t a = 0; a < layout.parts.size() && self_collision; ++a) {
+    for (size_t b = a + 1; b < layout.parts.size(); ++b) {
+      const Part& pa = layout.parts[a];
+      const Part& pb = layout.parts[b];
+      if (pa.group != pb.group &&
+          !layout.joined[static_cast<size_t>(pa.module)][static_cast<size_t>(pb.module)])
+        expected_pairs.insert(ordered(part_name(pa), part_name(pb)));
+    }
+  }
+  for (int i = 0; i < m->npair; ++i) {
+    const auto pair = ordered(mj_id2name(m, mjOBJ_GEOM, m->pair_geom1[i]),
+                              mj_id2name(m, mjOBJ_GEOM, m->pair_geom2[i]));
+    EXPECT_TRUE(pairs.insert(pair).second) << what << ": pair " << pair.first << " " << pair.second
+                                           << " twice";
+  }
+  EXPECT_EQ(pairs, expected_pairs) << what;
+  // The ground meets the parts only at their ground points: a sphere at
+  // each vertex of each part's hull (10 for a half, 8 for a cube).
+  int ground_points = 0, expected_points = 0;
+  for (const Part& part : layout.parts) {
+    const int g = mj_name2id(m, mjOBJ_GEOM, part_name(part).c_str());
+    ASSERT_GE(g, 0) << what << " " << part_name(part);
+    EXPECT_EQ(m->geom_contype[g] | m->geom_conaffinity[g], 0) << what << " " << part_name(part);
+    expected_points += part.kind == PartKind::kPassiveCube ? 8 : 10;
+  }
+  const int ground = mj_name2id(m, mjOBJ_GEOM, "ground");
+  for (int g = 0; g < m->ngeom; ++g) {
+    if (g != ground && (m->geom_contype[g] & m->geom_conaffinity[ground]) != 0) {
+      EXPECT_EQ(m->geom_type[g], mjGEOM_SPHERE) << what;
+      ++ground_points;
+    }
+  }
+  EXPECT_EQ(ground_points, expected_points) << what;
   mjData* d = mj_makeData(m);
   for (int b = 1; b < m->nbody; ++b) {
     const std::string name = mj_id2name(m, mjOBJ_BODY, b);
@@ -356,7 +403,7 @@ class ExportTest : public testing::Test {
                           prepared.layout, bodies, config, settled, what + " (URDF)");
     CheckAgainstSimulator(ReadSdf(sdf, "creature"), prepared.layout, bodies, config, settled,
                           what + " (SDF)");
-    CheckMujoco(mjcf, prepared.layout, bodies, settled, what + " (MJCF)");
+    CheckMujoco(mjcf, prepared.layout, bodies, settled, config.self_collision, what + " (MJCF)");
 
     // Each mesh is a half's closed hull, wound outwards: its volume is half
     // the cube's (the divergence theorem over its triangles).
