@@ -275,8 +275,8 @@ void CheckMujoco(const std::string& path, const CreatureLayout& layout,
   for (int i = 0; i < m->npair; ++i) {
     const auto pair = ordered(mj_id2name(m, mjOBJ_GEOM, m->pair_geom1[i]),
                               mj_id2name(m, mjOBJ_GEOM, m->pair_geom2[i]));
-    EXPECT_TRUE(pairs.insert(pair).second) << what << ": pair " << pair.first << " " << pair.second
-                                           << " twice";
+    EXPECT_TRUE(pairs.insert(pair).second)
+        << what << ": pair " << pair.first << " " << pair.second << " twice";
   }
   EXPECT_EQ(pairs, expected_pairs) << what;
   // The ground meets the parts only at their ground points: a sphere at
