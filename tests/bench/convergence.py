@@ -34,6 +34,7 @@ dir is only read.
 import argparse
 import concurrent.futures
 import json
+import math
 import os
 import re
 import sqlite3
@@ -357,8 +358,42 @@ def main():
     print("\n".join(table))
     print("row for the docs (NAME | floor med / champ | step/2 med / champ | step/4 med / champ | iter x4 med / champ | time step/2 med / champ):")
     print(f"| {name} | {' | '.join(cells)} |")
+    trials_table(configs, taken, results)
     welds_table(configs, taken, results)
     placed_table(configs, taken, results, build_slots(block))
+
+
+def trials_table(configs, taken, results):
+    """A task that moves the creature (metrics dx_modules, dy_modules): trial
+    by trial, under each change, the share of the genomes' trials whose
+    displacement stays within 45 degrees of the same trial's under the run's
+    own config, and the median share of each trial's fitness: what of the
+    behaviour a change keeps, apart from the aggregate (a MIN over the
+    trials falls with the one trial that goes worst)."""
+    def trials(r):
+        return r.get("trials") or [r]
+    if not all("dx_modules" in t for t in trials(results[(0, 0)])):
+        return
+    print("trial by trial:")
+    print("| change | trials that keep their direction | median share of a trial's fitness |")
+    print("|---|---|---|")
+    for v, (label, _) in enumerate(configs[1:], start=1):
+        kept, count, shares = 0, 0, []
+        for i in range(len(taken)):
+            if results[(0, i)]["status"] != "OK" or results[(v, i)]["status"] != "OK":
+                continue
+            for a, b in zip(trials(results[(0, i)]), trials(results[(v, i)])):
+                count += 1
+                da, db = (a["dx_modules"], a["dy_modules"]), (b["dx_modules"], b["dy_modules"])
+                na, nb = math.hypot(*da), math.hypot(*db)
+                if na > 0 and nb > 0:
+                    cos = (da[0] * db[0] + da[1] * db[1]) / (na * nb)
+                    kept += math.degrees(math.acos(max(-1.0, min(1.0, cos)))) <= 45
+                if a["fitness"] > 0:
+                    shares.append(b["fitness"] / a["fitness"])
+        if count:
+            median = f"{statistics.median(shares):.2f}" if shares else "-"
+            print(f"| {label} | {kept} of {count} ({100 * kept / count:.0f}%) | {median} |")
 
 
 def build_slots(block):

@@ -6,8 +6,10 @@ run's own sim config, trials and aggregate included, and prints per genome
 both fitnesses, their ratio, and whether the two engines move the creature
 the same way: the angle between its mean displacements over the trials, and
 "yes" when it is within 45 degrees. Then the share of genomes that agree,
-the median ratio, and each engine's cost per evaluation, measured side by
-side in this one run (the same genomes, alternating engines).
+the median ratio, the same two trial by trial (each trial's fitness and
+displacement, apart from the aggregate), and each engine's cost per
+evaluation, measured side by side in this one run (the same genomes,
+alternating engines).
 
     tests/bench/cross_engine.py runs/quick-DATE [--genomes N] [--min-fitness F] [--jobs J]
 
@@ -150,6 +152,21 @@ def main():
               f"{ratio:.2f} | {show(db_)} | {show(dm)} | "
               f"{'—' if angle is None else f'{angle:.0f}°'} | {'yes' if same else 'no'} |")
     finite = [r for r in ratios if not math.isnan(r)]
+    # The same, trial by trial: how much of the genomes' behaviour carries
+    # over, apart from the aggregate (a MIN over the trials falls with the
+    # one trial that goes worst in the other engine).
+    trial_ratios, trial_agree, trial_count = [], 0, 0
+    for i in range(len(taken)):
+        mine, theirs = results[(i, own_key)], results[(i, other_key)]
+        if mine["status"] != "OK" or theirs["status"] != "OK":
+            continue
+        for a, b in zip(mine.get("trials") or [mine], theirs.get("trials") or [theirs]):
+            trial_count += 1
+            if a["fitness"] != 0:
+                trial_ratios.append(b["fitness"] / a["fitness"])
+            angle = angle_deg(*[(t["dx_modules"], t["dy_modules"]) if "dx_modules" in t else None
+                                for t in (a, b)])
+            trial_agree += angle is not None and angle <= 45
     print()
     print(f"direction of travel kept: {agree} of {len(taken)} genomes "
           f"({100 * agree / len(taken):.0f}%; goal >= 80%)")
@@ -157,6 +174,10 @@ def main():
           f"{statistics.median(finite) if finite else float('nan'):.2f} (goal >= 0.5)")
     if angles:
         print(f"median angle between the displacements: {statistics.median(angles):.0f}°")
+    if trial_count:
+        print(f"trial by trial: direction kept in {trial_agree} of {trial_count} trials "
+              f"({100 * trial_agree / trial_count:.0f}%), median ratio "
+              f"{statistics.median(trial_ratios) if trial_ratios else float('nan'):.2f}")
     bullet_ms = [results[(i, bullet_kind)]["wall_ms"] for i in range(len(taken))]
     mujoco_ms = [results[(i, MUJOCO)]["wall_ms"] for i in range(len(taken))]
     print()
