@@ -162,7 +162,7 @@ def main():
             continue
         for a, b in zip(mine.get("trials") or [mine], theirs.get("trials") or [theirs]):
             trial_count += 1
-            if a["fitness"] != 0:
+            if a["fitness"] > 0:  # a share of a positive fitness, as convergence.py
                 trial_ratios.append(b["fitness"] / a["fitness"])
             angle = angle_deg(*[(t["dx_modules"], t["dy_modules"]) if "dx_modules" in t else None
                                 for t in (a, b)])

@@ -62,7 +62,7 @@ class MujocoWorld final : public CreatureWorld {
     const ExportModel model = ModelOfLayout(layout, config, "creature");
     MjcfOptions options;
     options.settings = spec_;
-    options.actuators = false;  // the motors are this world's (Drive)
+    options.actuators = false;  // the motors are this world's rows (SetMotorRows)
     Vfs vfs;
     for (const ExportMesh& mesh : model.meshes)
       vfs.Add(mesh.name + ".stl", StlBytes(mesh));
@@ -202,6 +202,8 @@ class MujocoWorld final : public CreatureWorld {
         d_->qfrc_applied[k] = 0;
         const double weight = m_->dof_invweight0[k];
         const double compliance = w0 / (stall * h);
+        // MuJoCo's range of impedances: at its ends the row would be
+        // stiffer or softer than the line.
         impedance = std::clamp(weight / (weight + compliance), mjMINIMP, mjMAXIMP);
       }
       mjtNum* solimp = m_->dof_solimp + ptrdiff_t{mjNIMP} * k;
@@ -215,6 +217,7 @@ class MujocoWorld final : public CreatureWorld {
   void AimMotorRows() {
     const double h = m_->opt.timestep;
     const double w0 = config_.motor.no_load_speed_rad_s;
+    std::fill(row_.begin(), row_.end(), -1);  // this step's rows only
     for (int i = d_->ne; i < d_->ne + d_->nf; ++i) {
       if (d_->efc_type[i] != mjCNSTR_FRICTION_DOF)
         continue;
@@ -240,6 +243,8 @@ class MujocoWorld final : public CreatureWorld {
       Mode& mode = mode_[j];
       switch (mode) {
         case Mode::kTrack: {
+          if (row_[j] < 0)
+            break;  // no row this step (a full constraint buffer: Step ends it UNSTABLE)
           const int state = d_->efc_state[row_[j]];
           if (state == mjCNSTRSTATE_LINEARNEG)  // the row pushes at +bound
             mode = Mode::kFullForward;
