@@ -114,6 +114,7 @@ ExportModel ModelOfLayout(const CreatureLayout& layout, const SimConfig& config,
   // Each part's exact shape (the simulator's hull is this, shrunk by the
   // collision margin and rounded by it again: the same faces, rounded edges).
   std::map<std::pair<int, Half>, int> mesh_of;
+  std::vector<std::string> part_names;  // by part, its geometry's
   model.clearance_m = std::numeric_limits<double>::infinity();
   for (const Part& part : layout.parts) {
     model.clearance_m =
@@ -134,43 +135,30 @@ ExportModel ModelOfLayout(const CreatureLayout& layout, const SimConfig& config,
       geometry.rgba =
           Rgba(half == Half::kPlus ? replay::kPlusHalfColour : replay::kMinusHalfColour);
     }
+    part_names.push_back(geometry.name);
     link.geometries.push_back(std::move(geometry));
   }
 
   // The links of directly joined modules (two halves of one molecube, a
-  // module and its parent) never collide, as in the simulator.
+  // module and its parent) never collide, as in the simulator; every other
+  // pair of parts in different groups does, when self_collision is on.
   std::map<std::pair<int, int>, bool> excluded;
   for (size_t a = 0; a < layout.parts.size(); ++a) {
     for (size_t b = a + 1; b < layout.parts.size(); ++b) {
       const Part& pa = layout.parts[a];
       const Part& pb = layout.parts[b];
-      if (pa.group == pb.group ||
-          !layout.joined[static_cast<size_t>(pa.module)][static_cast<size_t>(pb.module)])
+      if (pa.group == pb.group)
         continue;
-      const int la = link_of_group[pa.group], lb = link_of_group[pb.group];
-      excluded[{std::min(la, lb), std::max(la, lb)}] = true;
+      if (layout.joined[static_cast<size_t>(pa.module)][static_cast<size_t>(pb.module)]) {
+        const int la = link_of_group[pa.group], lb = link_of_group[pb.group];
+        excluded[{std::min(la, lb), std::max(la, lb)}] = true;
+      } else if (config.self_collision) {
+        model.colliding_parts.emplace_back(part_names[a], part_names[b]);
+      }
     }
   }
   for (const auto& [pair, unused] : excluded)
     model.excluded_pairs.push_back(pair);
-  // And the pairs of parts that do collide, for a format that lists them.
-  if (config.self_collision) {
-    std::vector<const std::string*> name_of_part;
-    std::vector<size_t> next(model.links.size(), 0);
-    for (const Part& part : layout.parts) {
-      const size_t l = static_cast<size_t>(link_of_group[part.group]);
-      name_of_part.push_back(&model.links[l].geometries[next[l]++].name);
-    }
-    for (size_t a = 0; a < layout.parts.size(); ++a) {
-      for (size_t b = a + 1; b < layout.parts.size(); ++b) {
-        const Part& pa = layout.parts[a];
-        const Part& pb = layout.parts[b];
-        if (pa.group != pb.group &&
-            !layout.joined[static_cast<size_t>(pa.module)][static_cast<size_t>(pb.module)])
-          model.colliding_parts.emplace_back(*name_of_part[a], *name_of_part[b]);
-      }
-    }
-  }
   return model;
 }
 
